@@ -1,0 +1,84 @@
+#pragma once
+// A deployment file says which processes make up a running system on this host: which service
+// binary each one runs, with which arguments, on which DDS vendor, and how the launcher treats
+// it (wait for READY, restart policy). Parsing validates everything up front so that a typo
+// stops the launch before any process starts, with a message that names the file, the entry
+// and the problem.
+//
+//   name: local                 # label for reports
+//   domain: 0                   # DDS domain id, 0..232
+//   mode: lockstep              # lockstep | realtime (passed to processes as {mode})
+//   vendor: cyclone             # default vendor: fast | cyclone
+//   params: ../params/default.yaml   # parameter file ({params}); relative to this file
+//   ready_timeout_s: 20         # every process must print READY within this
+//   shutdown_timeout_s: 3       # SIGTERM, then SIGKILL after this
+//   common_args: [--vendor, "{vendor}", --domain, "{domain}", --params, "{params}"]
+//   processes:
+//     - name: plant               # unique
+//       service: bolter-plant-emulator   # binary name (searched) or a path
+//       args: [--mode, "{mode}"]
+//       vendor: fast              # optional override
+//       wait_ready: true          # default true
+//       restart: never            # never | on-failure | always (supervision policy)
+//       joints: [1, 2, 3]         # optional: one process per joint, {joint} substituted
+//
+// Placeholders in name/args/common_args: {joint} {vendor} {domain} {mode} {params} {name}
+// {run_dir} {duration_s} {ticks} (the last three come from the launcher at run time).
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace bolter::launcher {
+
+class DeploymentError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class RestartPolicy { kNever, kOnFailure, kAlways };
+enum class Mode { kLockstep, kRealtime };
+
+struct ProcessSpec {
+  std::string name;               // unique, after {joint} substitution
+  std::string service;            // as written in the file
+  std::filesystem::path binary;   // resolved absolute path (empty until resolve_binaries)
+  std::vector<std::string> args;  // common_args + args, placeholders not yet expanded
+  std::string vendor;             // "fast" | "cyclone"
+  std::optional<int> joint;       // set for per-joint expansions
+  bool wait_ready = true;
+  RestartPolicy restart = RestartPolicy::kNever;
+};
+
+struct Deployment {
+  std::filesystem::path file;
+  std::string name;
+  int domain = 0;
+  Mode mode = Mode::kLockstep;
+  std::string vendor = "cyclone";
+  std::filesystem::path params;  // absolute, empty when not given
+  double ready_timeout_s = 20.0;
+  double shutdown_timeout_s = 3.0;
+  std::vector<ProcessSpec> processes;
+};
+
+// Parses and validates; throws DeploymentError naming file, entry and problem.
+Deployment parse_deployment_file(const std::filesystem::path& file);
+// Same from text (file is used for messages and to resolve relative paths).
+Deployment parse_deployment(const std::string& yaml_text, const std::filesystem::path& file);
+
+// Finds each process's binary: a service containing '/' is a path (relative to the deployment
+// file); otherwise it is searched in search_dirs (each dir, then each dir's immediate
+// subdirectories' children up to depth 2, e.g. build/services/shaper/bolter-shaper).
+// Throws DeploymentError naming the process, the service and where it looked.
+void resolve_binaries(Deployment& d, const std::vector<std::filesystem::path>& search_dirs);
+
+// Expands the placeholders of one argument. Unknown placeholders throw DeploymentError.
+std::string expand(const std::string& text, const std::map<std::string, std::string>& values);
+
+const char* to_string(Mode m);
+const char* to_string(RestartPolicy p);
+
+}  // namespace bolter::launcher

@@ -1,0 +1,318 @@
+#include "bolter/launcher/deployment.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace bolter::launcher {
+namespace fs = std::filesystem;
+
+const char* to_string(Mode m) { return m == Mode::kLockstep ? "lockstep" : "realtime"; }
+
+const char* to_string(RestartPolicy p) {
+  switch (p) {
+    case RestartPolicy::kNever:
+      return "never";
+    case RestartPolicy::kOnFailure:
+      return "on-failure";
+    case RestartPolicy::kAlways:
+      return "always";
+  }
+  return "?";
+}
+
+namespace {
+
+// Every message starts with "<file>: " so the user knows which file to fix.
+[[noreturn]] void fail(const fs::path& file, const std::string& what) {
+  throw DeploymentError(fmt::format("{}: {}", file.string(), what));
+}
+
+void check_keys(const fs::path& file, const YAML::Node& node, const std::string& where,
+                const std::set<std::string>& allowed) {
+  for (const auto& kv : node) {
+    const auto key = kv.first.as<std::string>();
+    if (allowed.count(key) == 0) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      fail(file, fmt::format("{}: unknown key '{}' (allowed: {})", where, key, list));
+    }
+  }
+}
+
+std::string scalar(const fs::path& file, const YAML::Node& n, const std::string& where) {
+  if (!n.IsScalar()) fail(file, fmt::format("{}: expected a scalar value", where));
+  return n.as<std::string>();
+}
+
+double number(const fs::path& file, const YAML::Node& n, const std::string& where) {
+  const auto s = scalar(file, n, where);
+  try {
+    size_t used = 0;
+    const double v = std::stod(s, &used);
+    if (used != s.size() || !std::isfinite(v)) throw std::invalid_argument(s);
+    return v;
+  } catch (const std::exception&) {
+    fail(file, fmt::format("{}: '{}' is not a finite number", where, s));
+  }
+}
+
+int integer(const fs::path& file, const YAML::Node& n, const std::string& where) {
+  const double v = number(file, n, where);
+  if (v != std::floor(v) || std::abs(v) > 1e9)
+    fail(file, fmt::format("{}: '{}' is not an integer", where, scalar(file, n, where)));
+  return static_cast<int>(v);
+}
+
+bool boolean(const fs::path& file, const YAML::Node& n, const std::string& where) {
+  const auto s = scalar(file, n, where);
+  if (s == "true" || s == "yes" || s == "on") return true;
+  if (s == "false" || s == "no" || s == "off") return false;
+  fail(file, fmt::format("{}: '{}' is not true or false", where, s));
+}
+
+std::string vendor_of(const fs::path& file, const YAML::Node& n, const std::string& where) {
+  const auto v = scalar(file, n, where);
+  if (v != "fast" && v != "cyclone")
+    fail(file, fmt::format("{}: unknown vendor '{}' (fast | cyclone)", where, v));
+  return v;
+}
+
+std::vector<std::string> string_list(const fs::path& file, const YAML::Node& n,
+                                     const std::string& where) {
+  if (!n.IsSequence()) fail(file, fmt::format("{}: expected a list", where));
+  std::vector<std::string> out;
+  for (size_t i = 0; i < n.size(); ++i)
+    out.push_back(scalar(file, n[i], fmt::format("{}[{}]", where, i)));
+  return out;
+}
+
+// Replaces {joint} and {name} early (they define the process identity); the rest stays.
+std::string substitute_joint(std::string s, int joint) {
+  const std::string key = "{joint}";
+  for (auto pos = s.find(key); pos != std::string::npos; pos = s.find(key, pos))
+    s.replace(pos, key.size(), std::to_string(joint));
+  return s;
+}
+
+}  // namespace
+
+std::string expand(const std::string& text, const std::map<std::string, std::string>& values) {
+  std::string out;
+  size_t i = 0;
+  while (i < text.size()) {
+    const auto open = text.find('{', i);
+    if (open == std::string::npos) {
+      out += text.substr(i);
+      break;
+    }
+    const auto close = text.find('}', open);
+    if (close == std::string::npos)
+      throw DeploymentError("unterminated placeholder in '" + text + "'");
+    out += text.substr(i, open - i);
+    const auto key = text.substr(open + 1, close - open - 1);
+    const auto it = values.find(key);
+    if (it == values.end())
+      throw DeploymentError(fmt::format("unknown placeholder '{{{}}}' in '{}'", key, text));
+    out += it->second;
+    i = close + 1;
+  }
+  return out;
+}
+
+Deployment parse_deployment(const std::string& yaml_text, const fs::path& file) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    fail(file, fmt::format("malformed YAML at line {}, column {}: {}", e.mark.line + 1,
+                           e.mark.column + 1, e.msg));
+  }
+  if (!root.IsMap()) fail(file, "expected a mapping at the top level (name, processes, ...)");
+  check_keys(file, root, "top level",
+             {"name", "domain", "mode", "vendor", "params", "ready_timeout_s", "shutdown_timeout_s",
+              "common_args", "processes"});
+
+  Deployment d;
+  d.file = fs::absolute(file);
+  const auto base = d.file.parent_path();
+  d.name = root["name"] ? scalar(file, root["name"], "name") : d.file.stem().string();
+  if (root["domain"]) {
+    d.domain = integer(file, root["domain"], "domain");
+    if (d.domain < 0 || d.domain > 232)
+      fail(file, fmt::format("domain: {} is out of range 0..232", d.domain));
+  }
+  if (root["mode"]) {
+    const auto m = scalar(file, root["mode"], "mode");
+    if (m == "lockstep")
+      d.mode = Mode::kLockstep;
+    else if (m == "realtime")
+      d.mode = Mode::kRealtime;
+    else
+      fail(file, fmt::format("mode: unknown mode '{}' (lockstep | realtime)", m));
+  }
+  if (root["vendor"]) d.vendor = vendor_of(file, root["vendor"], "vendor");
+  if (root["params"]) {
+    fs::path p = scalar(file, root["params"], "params");
+    if (p.is_relative()) p = base / p;
+    d.params = p.lexically_normal();
+    if (!fs::exists(d.params))
+      fail(file, fmt::format("params: file '{}' does not exist", d.params.string()));
+  }
+  if (root["ready_timeout_s"]) {
+    d.ready_timeout_s = number(file, root["ready_timeout_s"], "ready_timeout_s");
+    if (d.ready_timeout_s <= 0) fail(file, "ready_timeout_s: must be > 0");
+  }
+  if (root["shutdown_timeout_s"]) {
+    d.shutdown_timeout_s = number(file, root["shutdown_timeout_s"], "shutdown_timeout_s");
+    if (d.shutdown_timeout_s <= 0) fail(file, "shutdown_timeout_s: must be > 0");
+  }
+  std::vector<std::string> common = {"--vendor", "{vendor}", "--domain", "{domain}"};
+  if (!d.params.empty()) {
+    common.push_back("--params");
+    common.push_back("{params}");
+  }
+  if (root["common_args"]) common = string_list(file, root["common_args"], "common_args");
+
+  const auto procs = root["processes"];
+  if (!procs) fail(file, "missing 'processes' (the list of services to start)");
+  if (!procs.IsSequence() || procs.size() == 0)
+    fail(file, "processes: expected a non-empty list of process entries");
+
+  std::set<std::string> names;
+  for (size_t i = 0; i < procs.size(); ++i) {
+    const auto& p = procs[i];
+    const auto where0 = fmt::format("processes[{}]", i);
+    if (!p.IsMap())
+      fail(file, fmt::format("{}: expected a mapping (name, service, args, ...)", where0));
+    const auto label = p["name"] && p["name"].IsScalar() ? p["name"].as<std::string>() : where0;
+    const auto where = fmt::format("process '{}'", label);
+    check_keys(file, p, where,
+               {"name", "service", "args", "vendor", "wait_ready", "restart", "joints"});
+    if (!p["service"]) fail(file, fmt::format("{}: missing 'service' (the binary to run)", where));
+
+    ProcessSpec spec;
+    spec.name = p["name"] ? scalar(file, p["name"], where + ": name") : "";
+    spec.service = scalar(file, p["service"], where + ": service");
+    if (spec.service.empty()) fail(file, fmt::format("{}: empty 'service'", where));
+    if (spec.name.empty()) spec.name = spec.service;
+    spec.vendor = p["vendor"] ? vendor_of(file, p["vendor"], where + ": vendor") : d.vendor;
+    if (p["wait_ready"]) spec.wait_ready = boolean(file, p["wait_ready"], where + ": wait_ready");
+    if (p["restart"]) {
+      const auto r = scalar(file, p["restart"], where + ": restart");
+      if (r == "never")
+        spec.restart = RestartPolicy::kNever;
+      else if (r == "on-failure")
+        spec.restart = RestartPolicy::kOnFailure;
+      else if (r == "always")
+        spec.restart = RestartPolicy::kAlways;
+      else
+        fail(file, fmt::format("{}: restart: unknown policy '{}' (never | on-failure | always)",
+                               where, r));
+    }
+    std::vector<std::string> args = common;
+    if (p["args"]) {
+      const auto own = string_list(file, p["args"], where + ": args");
+      args.insert(args.end(), own.begin(), own.end());
+    }
+
+    std::vector<std::optional<int>> joints;
+    if (p["joints"]) {
+      if (!p["joints"].IsSequence() || p["joints"].size() == 0)
+        fail(file, fmt::format("{}: joints: expected a non-empty list of joint ids 1..6", where));
+      for (size_t j = 0; j < p["joints"].size(); ++j) {
+        const int id = integer(file, p["joints"][j], fmt::format("{}: joints[{}]", where, j));
+        if (id < 1 || id > 6)
+          fail(file, fmt::format("{}: joints[{}]: joint id {} is out of range 1..6", where, j, id));
+        joints.emplace_back(id);
+      }
+      if (spec.name.find("{joint}") == std::string::npos)
+        fail(file, fmt::format("{}: a per-joint entry needs '{{joint}}' in its name", where));
+    } else {
+      joints.emplace_back(std::nullopt);
+    }
+
+    for (const auto& j : joints) {
+      ProcessSpec inst = spec;
+      inst.joint = j;
+      if (j) {
+        inst.name = substitute_joint(spec.name, *j);
+        inst.args.clear();
+        for (const auto& a : args) inst.args.push_back(substitute_joint(a, *j));
+      } else {
+        inst.args = args;
+      }
+      if (!names.insert(inst.name).second)
+        fail(file, fmt::format("{}: duplicate process name '{}'", where, inst.name));
+      d.processes.push_back(std::move(inst));
+    }
+  }
+  return d;
+}
+
+Deployment parse_deployment_file(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw DeploymentError(fmt::format("{}: cannot open the deployment file", file.string()));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_deployment(ss.str(), file);
+}
+
+namespace {
+bool is_executable(const fs::path& p) {
+  std::error_code ec;
+  return fs::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0;
+}
+}  // namespace
+
+void resolve_binaries(Deployment& d, const std::vector<fs::path>& search_dirs) {
+  for (auto& p : d.processes) {
+    if (p.service.find('/') != std::string::npos) {
+      fs::path b = p.service;
+      if (b.is_relative()) b = d.file.parent_path() / b;
+      if (!is_executable(b))
+        throw DeploymentError(
+            fmt::format("{}: process '{}': service binary '{}' not found or not executable",
+                        d.file.string(), p.name, b.string()));
+      p.binary = fs::absolute(b).lexically_normal();
+      continue;
+    }
+    std::vector<fs::path> candidates;
+    for (const auto& dir : search_dirs) {
+      std::error_code ec;
+      if (!fs::is_directory(dir, ec)) continue;
+      candidates.push_back(dir / p.service);
+      // build/<area>/<component>/<binary>: look two levels down, in sorted order.
+      std::vector<fs::path> subs;
+      for (const auto& e : fs::directory_iterator(dir, ec))
+        if (e.is_directory()) subs.push_back(e.path());
+      std::sort(subs.begin(), subs.end());
+      for (const auto& s : subs) {
+        candidates.push_back(s / p.service);
+        std::vector<fs::path> subs2;
+        for (const auto& e : fs::directory_iterator(s, ec))
+          if (e.is_directory()) subs2.push_back(e.path());
+        std::sort(subs2.begin(), subs2.end());
+        for (const auto& s2 : subs2) candidates.push_back(s2 / p.service);
+      }
+    }
+    const auto it = std::find_if(candidates.begin(), candidates.end(), is_executable);
+    if (it == candidates.end()) {
+      std::string where;
+      for (const auto& s : search_dirs) where += (where.empty() ? "" : ", ") + s.string();
+      throw DeploymentError(fmt::format(
+          "{}: process '{}': service binary '{}' not found (searched {} and two levels below; "
+          "is it built?)",
+          d.file.string(), p.name, p.service, where.empty() ? "nothing" : where));
+    }
+    p.binary = fs::absolute(*it).lexically_normal();
+  }
+}
+
+}  // namespace bolter::launcher

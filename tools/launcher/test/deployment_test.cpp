@@ -1,0 +1,134 @@
+#include "bolter/launcher/deployment.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace bl = bolter::launcher;
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+namespace {
+
+const fs::path kFile = "/tmp/bolter-launcher-test/deploy.yaml";
+
+std::string error_of(const std::string& yaml) {
+  try {
+    bl::parse_deployment(yaml, kFile);
+  } catch (const bl::DeploymentError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+constexpr const char* kMinimal = R"(
+name: demo
+domain: 7
+mode: realtime
+vendor: fast
+processes:
+  - name: plant
+    service: bolter-plant-emulator
+    args: [--mode, "{mode}"]
+  - name: controller.{joint}
+    service: bolter-joint-controller
+    joints: [1, 2, 3]
+    vendor: cyclone
+    args: [--joint, "{joint}"]
+    restart: on-failure
+)";
+
+}  // namespace
+
+TEST(Deployment, PerJointEntriesExpandIntoOneProcessEach) {
+  const auto d = bl::parse_deployment(kMinimal, kFile);
+  EXPECT_EQ(d.name, "demo");
+  EXPECT_EQ(d.domain, 7);
+  EXPECT_EQ(d.mode, bl::Mode::kRealtime);
+  ASSERT_EQ(d.processes.size(), 4u);  // plant + joints 1, 2, 3
+  EXPECT_EQ(d.processes[2].name, "controller.2");
+  EXPECT_EQ(d.processes[2].joint, 2);
+  EXPECT_EQ(d.processes[2].vendor, "cyclone");
+  EXPECT_EQ(d.processes[0].vendor, "fast");  // the file's default
+  EXPECT_EQ(d.processes[3].restart, bl::RestartPolicy::kOnFailure);
+  // common_args default (--vendor {vendor} --domain {domain}) come before the own args.
+  const std::vector<std::string> expected = {"--vendor", "{vendor}", "--domain",
+                                             "{domain}", "--joint",  "3"};
+  EXPECT_EQ(d.processes[3].args, expected);
+}
+
+TEST(Deployment, MalformedYamlNamesFileAndLine) {
+  const auto e = error_of("name: x\nprocesses: [\n  - {name: a\n");
+  EXPECT_THAT(e, HasSubstr(kFile.string()));
+  EXPECT_THAT(e, HasSubstr("malformed YAML"));
+}
+
+TEST(Deployment, MissingServiceIsNamed) {
+  const auto e = error_of("processes:\n  - name: shaper\n    args: []\n");
+  EXPECT_THAT(e, HasSubstr("process 'shaper'"));
+  EXPECT_THAT(e, HasSubstr("missing 'service'"));
+}
+
+TEST(Deployment, UnknownKeysVendorsModesAndPoliciesAreRejected) {
+  EXPECT_THAT(error_of("procesess: []\n"), HasSubstr("unknown key 'procesess'"));
+  EXPECT_THAT(error_of("processes:\n  - service: a\n    argz: []\n"),
+              HasSubstr("unknown key 'argz'"));
+  EXPECT_THAT(error_of("vendor: rti\nprocesses:\n  - service: a\n"),
+              HasSubstr("unknown vendor 'rti'"));
+  EXPECT_THAT(error_of("mode: fast\nprocesses:\n  - service: a\n"),
+              HasSubstr("unknown mode 'fast'"));
+  EXPECT_THAT(error_of("processes:\n  - service: a\n    restart: sometimes\n"),
+              HasSubstr("unknown policy 'sometimes'"));
+  EXPECT_THAT(error_of("domain: 300\nprocesses:\n  - service: a\n"), HasSubstr("out of range"));
+  EXPECT_THAT(error_of("domain: zero\nprocesses:\n  - service: a\n"),
+              HasSubstr("not a finite number"));
+}
+
+TEST(Deployment, JointIdsAndNamesAreChecked) {
+  EXPECT_THAT(error_of("processes:\n  - name: c.{joint}\n    service: a\n    joints: [0]\n"),
+              HasSubstr("joint id 0 is out of range 1..6"));
+  EXPECT_THAT(error_of("processes:\n  - name: c\n    service: a\n    joints: [1, 2]\n"),
+              HasSubstr("needs '{joint}' in its name"));
+  EXPECT_THAT(error_of("processes:\n  - {name: a, service: x}\n  - {name: a, service: y}\n"),
+              HasSubstr("duplicate process name 'a'"));
+  EXPECT_THAT(error_of("processes: []\n"), HasSubstr("non-empty list"));
+  EXPECT_THAT(error_of("name: x\n"), HasSubstr("missing 'processes'"));
+}
+
+TEST(Deployment, MissingParamsFileIsNamed) {
+  EXPECT_THAT(error_of("params: nowhere.yaml\nprocesses:\n  - service: a\n"),
+              HasSubstr("nowhere.yaml' does not exist"));
+}
+
+TEST(Deployment, PlaceholdersExpandAndUnknownOnesAreErrors) {
+  EXPECT_EQ(bl::expand("{a}-{b}x", {{"a", "1"}, {"b", "two"}}), "1-twox");
+  EXPECT_THROW(bl::expand("{nope}", {{"a", "1"}}), bl::DeploymentError);
+  EXPECT_THROW(bl::expand("{open", {}), bl::DeploymentError);
+}
+
+TEST(Deployment, BinariesAreFoundTwoLevelsDownOrReportedMissing) {
+  const fs::path root =
+      fs::temp_directory_path() / ("bolter-launcher-bin-" + std::to_string(::getpid()));
+  fs::create_directories(root / "services" / "shaper");
+  const auto bin = root / "services" / "shaper" / "bolter-shaper";
+  std::ofstream(bin) << "#!/bin/sh\n";
+  fs::permissions(bin, fs::perms::owner_all);
+
+  auto d = bl::parse_deployment("processes:\n  - service: bolter-shaper\n", kFile);
+  bl::resolve_binaries(d, {root});
+  EXPECT_EQ(d.processes[0].binary, bin);
+
+  auto missing =
+      bl::parse_deployment("processes:\n  - name: sh\n    service: bolter-nope\n", kFile);
+  try {
+    bl::resolve_binaries(missing, {root});
+    ADD_FAILURE() << "a missing binary must throw";
+  } catch (const bl::DeploymentError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("process 'sh'"));
+    EXPECT_THAT(e.what(), HasSubstr("'bolter-nope' not found"));
+  }
+  fs::remove_all(root);
+}
