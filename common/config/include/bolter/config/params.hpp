@@ -1,0 +1,201 @@
+#pragma once
+// Per-joint parameter files (deploy/params/*.yaml): schema, units, ranges and validation.
+//
+// A parameter file holds `defaults:` (applied to every joint), `joints:` (per-joint overrides
+// keyed by joint id 1..6) and `poses:` (named six-joint targets). Each joint's settings are its
+// overrides layered over the defaults, key by key (maps merge, scalars and lists replace).
+// Validation is strict: unknown keys, wrong types, out-of-range or non-finite values, missing
+// required settings and inconsistent combinations are all errors, and every error names the
+// file, the line, the key path where the value was written and the problem, e.g.
+//
+//   joints.yaml:27: joints.3.controller.gains.mu = 2.5: must be in (0, 2)
+//
+// The schema (units in the key names; see common/config/README.md and deploy/params/joints.yaml):
+//
+//   version: 1                                   optional, the only version there is
+//   defaults / joints.N:
+//     name: STRING                               joints.N only; [a-z][a-z0-9_]*, default "jointN"
+//     sample_time_s: 0.001                       (0, 0.1]; the same for every joint (one plant
+//     tick) plant:
+//       model: linear | nonlinear                default linear
+//       preset: paper | table1 | physical | custom    default paper
+//         paper    : eq. 1 as printed (linear only)
+//         table1   : the paper's Table 1 cylinder (physical parameters built in)
+//         physical : `physical:` map, every field required
+//         custom   : `linear:` map {velocity_gain, omega_h_rad_s, zeta_h} (linear only)
+//       gain_scale: 1                            (0, 10], multiplies Kv (model mismatch studies)
+//     controller:
+//       type: fopd | pd | pid | fopid            required
+//       gains:  {kp, kd, mu, ki, lambda, derivative_filter_s}   exactly one of gains / tuning
+//       tuning: {wcg_rad_s, phase_margin_deg}    resolved by the tuner at configure time
+//       approximation: {method: oustaloup|refined_oustaloup|gl, order, band_low_rad_s,
+//                       band_high_rad_s, gl_memory}  fractional laws only (ignored otherwise)
+//       output_limits: {min: -1, max: 1}         normalised spool command, within [-1, 1]
+//       force_unstable: false                    activate even if the analysis finds it unstable
+//     shaper:
+//       type: zvd | zv | zvdd | ei | ei2 | ei3 | mzv | none     default zvd
+//       design: auto | {omega_rad_s, zeta}       default auto (identified closed-loop mode)
+//       tolerance: 0.05                          EI family residual vibration, (0, 1)
+//     limits:                                    all required except jerk_max_m_s3
+//       position_min_m, position_max_m           0 <= min < max (<= stroke when known)
+//       velocity_max_m_s, acceleration_max_m_s2, jerk_max_m_s3, stop_deceleration_m_s2   > 0
+//     timeouts:
+//       command_timeout_ticks: 3                 integer >= 1 (plant: valve held after this)
+//       input_timeout_ticks: 3                   integer >= 1 (controller: holds after this)
+//   poses:
+//     NAME: [x1, x2, x3, x4, x5, x6]             m, each within that joint's position limits
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "bolter/controller/gains.hpp"
+#include "bolter/plant/linear_plant.hpp"
+
+namespace bolter::config {
+
+inline constexpr int kJointCount = 6;
+
+// Every problem found in one file; what() lists them one per line.
+class ConfigError : public std::runtime_error {
+ public:
+  explicit ConfigError(std::vector<std::string> issues);
+  const std::vector<std::string>& issues() const { return issues_; }
+
+ private:
+  std::vector<std::string> issues_;
+};
+
+enum class PlantModel { kLinear, kNonlinear };
+enum class PlantPreset { kPaper, kTable1, kPhysical, kCustom };
+
+// The physical parameters of a valve-controlled cylinder (the paper's Table 1 names), SI units.
+struct PhysicalParams {
+  double stroke_m = 0.0;                      // L
+  double bore_m = 0.0;                        // D, cylinder bore
+  double rod_m = 0.0;                         // d, piston rod diameter
+  double load_mass_kg = 0.0;                  // m_t, drive equivalent load
+  double bulk_modulus_pa = 0.0;               // beta_e, oil effective bulk modulus
+  double damping_ratio = 0.0;                 // xi_h, hydraulic damping ratio, -
+  double valve_area_gradient_m = 0.0;         // c_w, spool area gradient (m^2 per m of stroke)
+  double valve_rated_pressure_drop_pa = 0.0;  // Delta p, rated pressure drop across the valve
+  double oil_density_kg_m3 = 0.0;             // rho
+};
+
+// Table 1 of the paper (stroke 1100 mm, bore 80 mm, rod 45 mm, 2000 kg, 7e8 Pa, xi_h 0.4,
+// c_w 18 mm, 1.6 MPa, 860 kg/m^3), converted to SI. The plant library owns what they mean.
+PhysicalParams table1_physical_params();
+
+struct PlantConfig {
+  PlantModel model = PlantModel::kLinear;
+  PlantPreset preset = PlantPreset::kPaper;
+  double gain_scale = 1.0;
+  std::optional<plant::LinearPlant> linear;  // preset custom only
+  std::optional<PhysicalParams> physical;    // presets table1 (built in) and physical
+  // The stroke when the preset knows it (table1, physical), for the limit check.
+  std::optional<double> stroke_m() const;
+};
+
+struct TuningSpec {
+  double wcg_rad_s = 0.0;         // gain crossover frequency, rad/s
+  double phase_margin_deg = 0.0;  // phase margin, degrees
+};
+
+enum class FractionalMethod { kOustaloup, kRefinedOustaloup, kGrunwaldLetnikov };
+
+struct FractionalApproximation {
+  FractionalMethod method = FractionalMethod::kOustaloup;
+  int order = 5;                 // Oustaloup order N (2N+1 poles/zeros)
+  double band_low_rad_s = 1e-2;  // approximation band, rad/s
+  double band_high_rad_s = 1e3;  // below the Nyquist frequency pi / sample_time_s
+  int gl_memory = 2000;          // Gruenwald-Letnikov memory, samples
+};
+
+struct ControllerConfig {
+  controller::ControllerType type = controller::ControllerType::kFoPd;
+  // Either explicit gains (gains.type == type) or a tuning spec for the tuner.
+  std::variant<controller::ControllerGains, TuningSpec> law;
+  FractionalApproximation approximation;
+  double output_min = -1.0;  // normalised spool command
+  double output_max = 1.0;
+  bool force_unstable = false;
+
+  const controller::ControllerGains* gains() const {
+    return std::get_if<controller::ControllerGains>(&law);
+  }
+  const TuningSpec* tuning() const { return std::get_if<TuningSpec>(&law); }
+};
+
+enum class ShaperType { kNone, kZv, kZvd, kZvdd, kEi, kEi2, kEi3, kMzv };
+
+struct ShaperMode {
+  double omega_rad_s = 0.0;  // natural frequency of the mode to cancel, rad/s
+  double zeta = 0.0;         // its damping ratio, [0, 1)
+};
+
+struct ShaperConfig {
+  ShaperType type = ShaperType::kZvd;
+  std::optional<ShaperMode> mode;  // nullopt = design on the identified closed-loop mode (auto)
+  double tolerance = 0.05;         // EI family: residual vibration allowed, (0, 1)
+};
+
+struct JointLimits {
+  double position_min_m = 0.0;
+  double position_max_m = 0.0;
+  double velocity_max_m_s = 0.0;
+  double acceleration_max_m_s2 = 0.0;
+  std::optional<double> jerk_max_m_s3;  // nullopt: the planner's profile bounds jerk itself
+  double stop_deceleration_m_s2 = 0.0;
+};
+
+struct Timeouts {
+  int command_timeout_ticks = 3;  // plant/valve driver holds after this many ticks without command
+  int input_timeout_ticks = 3;    // controller holds after this many ticks without state/reference
+};
+
+struct JointConfig {
+  int id = 0;  // 1..6
+  std::string name;
+  double sample_time_s = 1e-3;
+  PlantConfig plant;
+  ControllerConfig controller;
+  ShaperConfig shaper;
+  JointLimits limits;
+  Timeouts timeouts;
+};
+
+struct Pose {
+  std::string name;
+  std::array<double, kJointCount> position_m{};
+};
+
+struct Params {
+  std::string source;  // file name (or the name given to parse_params)
+  std::array<JointConfig, kJointCount> joints;
+  std::vector<Pose> poses;  // in file order
+
+  double sample_time_s() const { return joints[0].sample_time_s; }
+  // id in 1..6; throws std::out_of_range otherwise.
+  const JointConfig& joint(int id) const;
+  // "3" or a joint's name -> its id; nullopt when no joint matches.
+  std::optional<int> find_joint(std::string_view id_or_name) const;
+  const Pose* find_pose(std::string_view name) const;
+};
+
+// Reads and validates a parameter file; throws ConfigError (every issue found) or, when the file
+// cannot be read, ConfigError with that one issue.
+Params load_params(const std::string& path);
+// The same for text in memory; `source` is the name used in messages.
+Params parse_params(std::string_view yaml_text, const std::string& source);
+
+std::string_view to_string(PlantModel v);
+std::string_view to_string(PlantPreset v);
+std::string_view to_string(controller::ControllerType v);
+std::string_view to_string(FractionalMethod v);
+std::string_view to_string(ShaperType v);  // the names used in the file ("zvd", "none", ...)
+
+}  // namespace bolter::config
