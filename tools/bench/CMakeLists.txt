@@ -1,0 +1,51 @@
+# bolter-bench-rtt: round-trip benchmark of the transport against the raw vendor APIs, ddsperf and
+# plain UDP (issue 2, "Benchmark"). A tool printing a table, not a timed test; see README.md.
+if(NOT BOLTER_BUILD_BENCHMARKS)
+  return()
+endif()
+foreach(dep bolter::transport bolter::msgs_fastdds bolter::msgs_cyclone)
+  if(NOT TARGET ${dep})
+    # e.g. -DBOLTER_SKIP_DIRS=transport: the bench needs every one of them.
+    message(STATUS "tools/bench skipped: target ${dep} is not part of this build")
+    return()
+  endif()
+endforeach()
+
+find_program(BOLTER_DDSPERF ddsperf)
+if(NOT BOLTER_DDSPERF)
+  set(BOLTER_DDSPERF /usr/bin/ddsperf)  # cyclonedds-tools; the ddsperf rows fail clearly without it
+endif()
+
+# The raw rows live in their own libraries: fastddsgen and idlc both generate a bolter.h, and each
+# raw row sees only its own vendor's generated code and headers.
+add_library(bolter_bench_raw_qos STATIC src/raw_qos.cpp)
+target_link_libraries(bolter_bench_raw_qos PUBLIC bolter::transport)
+bolter_warnings(bolter_bench_raw_qos)
+
+add_library(bolter_bench_raw_fast STATIC src/raw_fast_endpoint.cpp)
+target_link_libraries(bolter_bench_raw_fast PRIVATE bolter::msgs_fastdds bolter_bench_raw_qos)
+bolter_warnings(bolter_bench_raw_fast)
+
+add_library(bolter_bench_raw_cyclone STATIC src/raw_cyclone_endpoint.cpp)
+target_link_libraries(bolter_bench_raw_cyclone PRIVATE bolter::msgs_cyclone bolter_bench_raw_qos)
+bolter_warnings(bolter_bench_raw_cyclone)
+
+add_executable(bolter-bench-rtt
+  src/main.cpp
+  src/role.cpp
+  src/ping_driver.cpp
+  src/stats.cpp
+  src/child_process.cpp
+  src/udp_endpoint.cpp
+  src/transport_endpoint.cpp)
+target_compile_definitions(bolter-bench-rtt PRIVATE BOLTER_DDSPERF="${BOLTER_DDSPERF}")
+target_link_libraries(bolter-bench-rtt PRIVATE
+  bolter_bench_raw_fast bolter_bench_raw_cyclone bolter_bench_raw_qos bolter::transport
+  CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json Threads::Threads)
+bolter_warnings(bolter-bench-rtt)
+
+# Smoke test: the tool runs a tiny count on two rows and prints its table. No timing assertions.
+bolter_add_dds_test(bench_rtt_smoke
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/smoke-test.sh $<TARGET_FILE:bolter-bench-rtt>
+  LABELS bench-smoke
+  TIMEOUT 120)

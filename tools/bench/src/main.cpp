@@ -1,0 +1,655 @@
+// bolter-bench-rtt: round trip of a JointState-sized sample through the project transport, the
+// raw vendor APIs, Cyclone's ddsperf and plain UDP, measured in one run and printed as a table.
+//
+// The orchestrator (this process without --child) starts, per row, a pong process and a ping
+// process (itself with --child, or ddsperf), waits until both report matched endpoints, lets the
+// ping run and collects its summary. See tools/bench/README.md.
+#include <fnmatch.h>
+#include <sched.h>
+#include <sys/mount.h>
+#include <unistd.h>
+
+#include <fmt/core.h>
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "child_process.hpp"
+#include "role.hpp"
+
+#ifndef BOLTER_DDSPERF
+#define BOLTER_DDSPERF "/usr/bin/ddsperf"
+#endif
+
+namespace fs = std::filesystem;
+using bolter::bench::ChildProcess;
+using bolter::bench::RoleConfig;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+// The project's target: the transport adds at most this much to the raw API's median.
+constexpr double kOverheadTargetPct = 10.0;
+// KS topic of ddsperf: the "size" argument counts its 12-byte fixed part, so KS of size
+// 80 - 4 (encapsulation header) = 76 carries the same serialized bytes as one JointState.
+constexpr std::size_t kDdsperfSize = bolter::bench::kJointStateWireBytes - 4;
+// ddsperf prints one statistics line per second; 4 s leaves start-up in the first lines and at
+// least two full seconds of round trips before the last line (which is the one reported).
+constexpr int kDdsperfSeconds = 4;
+constexpr std::chrono::milliseconds kStopGrace{5000};
+
+enum class Kind { kUdp, kDdsperf, kDds };
+
+struct Row {
+  std::string name;
+  Kind kind = Kind::kDds;
+  std::string ping_impl, ping_vendor, pong_impl, pong_vendor, qos;
+  bool reliable = true;   // ddsperf rows
+  std::string reference;  // transport rows: the raw row with the same vendors and QoS
+};
+
+struct Result {
+  bool ok = false;
+  std::string error;
+  std::size_t count = 0;
+  double median_us = 0, p99_us = 0, max_us = 0, min_us = 0, mean_us = 0, p90_us = 0;
+  std::uint64_t resends = 0;
+  double match_ms = 0;
+  std::size_t shm_leftovers = 0;
+};
+
+struct Settings {
+  std::size_t round_trips = 20000;
+  std::size_t warmup = 1000;
+  std::chrono::milliseconds resend_after{100};
+  std::chrono::milliseconds match_timeout{15000};
+  std::chrono::milliseconds run_timeout{0};
+  std::string self_exe;
+  fs::path log_dir;
+  bool verbose = false;
+};
+
+const std::vector<std::string> kPairs = {"fast-fast", "cyclone-cyclone", "fast-cyclone",
+                                         "cyclone-fast"};
+const std::vector<std::string> kProfiles = {"control", "command", "status"};
+
+Row simple_row(std::string name, Kind kind, bool reliable) {
+  Row r;
+  r.name = std::move(name);
+  r.kind = kind;
+  r.reliable = reliable;
+  return r;
+}
+
+Row dds_row(const std::string& impl, const std::string& ping, const std::string& pong,
+            const std::string& qos) {
+  Row r;
+  r.name = impl + "/" + ping + "-" + pong + "/" + qos;
+  r.ping_impl = r.pong_impl = impl;
+  r.ping_vendor = ping;
+  r.pong_vendor = pong;
+  r.qos = qos;
+  if (impl == "transport") {
+    r.reference = "raw/" + ping + "-" + pong + "/" + qos;
+  }
+  return r;
+}
+
+// Each transport row runs right after its raw reference, so slow drifts of the machine hit both.
+std::vector<Row> all_rows() {
+  std::vector<Row> rows;
+  rows.push_back(simple_row("udp", Kind::kUdp, false));
+  rows.push_back(simple_row("ddsperf/best-effort", Kind::kDdsperf, false));
+  rows.push_back(simple_row("ddsperf/reliable", Kind::kDdsperf, true));
+  for (const auto& pair : kPairs) {
+    const auto dash = pair.find('-');
+    const std::string ping = pair.substr(0, dash);
+    const std::string pong = pair.substr(dash + 1);
+    for (const auto& qos : kProfiles) {
+      rows.push_back(dds_row("raw", ping, pong, qos));
+      rows.push_back(dds_row("transport", ping, pong, qos));
+    }
+  }
+  return rows;
+}
+
+std::vector<Row> select_rows(const std::vector<Row>& rows, const std::string& filter) {
+  if (filter.empty()) {
+    return rows;
+  }
+  std::vector<std::string> patterns;
+  std::stringstream ss(filter);
+  for (std::string p; std::getline(ss, p, ',');) {
+    if (!p.empty()) {
+      patterns.push_back(p);
+    }
+  }
+  std::vector<Row> out;
+  for (const auto& p : patterns) {
+    if (std::none_of(rows.begin(), rows.end(),
+                     [&](const Row& r) { return fnmatch(p.c_str(), r.name.c_str(), 0) == 0; })) {
+      throw CLI::ValidationError("--rows", "pattern '" + p + "' matches no row (see --list)");
+    }
+  }
+  for (const auto& r : rows) {
+    if (std::any_of(patterns.begin(), patterns.end(), [&](const std::string& p) {
+          return fnmatch(p.c_str(), r.name.c_str(), 0) == 0;
+        })) {
+      out.push_back(r);
+    }
+  }
+  return out;
+}
+
+// /dev/shm is shared across network namespaces. A private tmpfs on it, in a mount namespace of
+// our own, takes every segment Fast DDS creates (even after a SIGKILL) with the last process.
+bool make_private_shm() {
+  if (::unshare(CLONE_NEWNS) != 0) {
+    return false;
+  }
+  if (::mount(nullptr, "/", nullptr, MS_REC | MS_PRIVATE, nullptr) != 0) {
+    return false;
+  }
+  return ::mount("bolter-bench-shm", "/dev/shm", "tmpfs", MS_NOSUID | MS_NODEV,
+                 "mode=1777,size=512m") == 0;
+}
+
+// Files in /dev/shm now; with the private tmpfs every one is a leftover of the last row.
+std::size_t count_and_clear_shm(bool private_shm) {
+  std::size_t n = 0;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator("/dev/shm", ec)) {
+    ++n;
+    if (private_shm) {
+      fs::remove_all(e.path(), ec);
+    }
+  }
+  return n;
+}
+
+std::string slug(const std::string& name) {
+  std::string s = name;
+  std::replace(s.begin(), s.end(), '/', '_');
+  return s;
+}
+
+void dump_log_tail(const fs::path& log) {
+  std::ifstream in(log);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);) {
+    lines.push_back(l);
+  }
+  const std::size_t from = lines.size() > 15 ? lines.size() - 15 : 0;
+  std::cerr << "  --- " << log.string() << " (last lines)\n";
+  for (std::size_t i = from; i < lines.size(); ++i) {
+    std::cerr << "  | " << lines[i] << "\n";
+  }
+}
+
+std::vector<std::string> child_args(const Settings& st, const Row& row, const std::string& role,
+                                    std::size_t row_index, int udp_port) {
+  const bool ping = role == "ping";
+  const std::string impl = row.kind == Kind::kUdp ? "udp" : (ping ? row.ping_impl : row.pong_impl);
+  const std::string vendor = ping ? row.ping_vendor : row.pong_vendor;
+  // Fresh topic names per row, so a row can never see a straggler of the previous one.
+  const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(row_index);
+  return {st.self_exe,
+          "--child",
+          role,
+          "--impl",
+          impl,
+          "--vendor",
+          vendor.empty() ? "none" : vendor,
+          "--qos",
+          row.qos.empty() ? "none" : row.qos,
+          "--topic-ping",
+          "bench_rtt_ping_" + tag,
+          "--topic-pong",
+          "bench_rtt_pong_" + tag,
+          "--round-trips",
+          std::to_string(st.round_trips),
+          "--warmup",
+          std::to_string(st.warmup),
+          "--udp-port",
+          std::to_string(udp_port),
+          "--resend-ms",
+          std::to_string(st.resend_after.count()),
+          "--match-timeout-ms",
+          std::to_string(st.match_timeout.count()),
+          "--run-timeout-ms",
+          std::to_string(st.run_timeout.count())};
+}
+
+// Reads report lines until one starts with `prefix`; the rest of the line, or an error text.
+std::optional<std::string> expect_line(ChildProcess& c, const std::string& prefix,
+                                       Clock::time_point deadline, std::string& error,
+                                       const std::string& who) {
+  for (;;) {
+    auto line = c.read_line(deadline);
+    if (!line) {
+      error =
+          who + (c.eof() ? " exited before reporting " : " timed out before reporting ") + prefix;
+      if (c.eof()) {
+        if (auto status = c.wait_until(Clock::now() + std::chrono::seconds(2))) {
+          error += " (" + bolter::bench::describe_wait_status(*status) + ")";
+        }
+      }
+      return std::nullopt;
+    }
+    if (line->rfind(prefix, 0) == 0) {
+      return line->substr(prefix.size());
+    }
+  }
+}
+
+Result run_dds_like_row(const Settings& st, const Row& row, std::size_t index) {
+  Result res;
+  const fs::path pong_log = st.log_dir / (slug(row.name) + ".pong.log");
+  const fs::path ping_log = st.log_dir / (slug(row.name) + ".ping.log");
+  auto fail = [&](const std::string& why) {
+    res.ok = false;
+    res.error = why;
+    return res;
+  };
+  ChildProcess pong({.argv = child_args(st, row, "pong", index, 0),
+                     .report_fd = 3,
+                     .stdin_pipe = false,
+                     .log_path = pong_log.string()});
+  const auto match_deadline = Clock::now() + st.match_timeout + std::chrono::seconds(5);
+  std::string error;
+  auto ready = expect_line(pong, "READY", match_deadline, error, "pong");
+  if (!ready) {
+    return fail(error);
+  }
+  int port = 0;
+  if (const auto at = ready->find("port="); at != std::string::npos) {
+    port = std::stoi(ready->substr(at + 5));
+  }
+  ChildProcess ping({.argv = child_args(st, row, "ping", index, port),
+                     .report_fd = 3,
+                     .stdin_pipe = true,
+                     .log_path = ping_log.string()});
+  auto ping_matched = expect_line(ping, "MATCHED", match_deadline, error, "ping");
+  if (!ping_matched) {
+    return fail(error);
+  }
+  if (!expect_line(pong, "MATCHED", match_deadline, error, "pong")) {
+    return fail(error);
+  }
+  ping.write_line("GO");
+  auto result = expect_line(ping, "RESULT ",
+                            Clock::now() + st.run_timeout + std::chrono::seconds(5), error, "ping");
+  if (!result) {
+    return fail(error);
+  }
+  const auto j = nlohmann::json::parse(*result);
+  res.count = j.at("count").get<std::size_t>();
+  res.median_us = j.at("median_us").get<double>();
+  res.p99_us = j.at("p99_us").get<double>();
+  res.max_us = j.at("max_us").get<double>();
+  res.min_us = j.at("min_us").get<double>();
+  res.mean_us = j.at("mean_us").get<double>();
+  res.p90_us = j.at("p90_us").get<double>();
+  res.resends = j.at("resends").get<std::uint64_t>();
+  res.match_ms = j.at("match_ms").get<double>();
+  const int ping_status = ping.wait_until(Clock::now() + kStopGrace).value_or(-1);
+  const int pong_status = pong.stop(kStopGrace);
+  if (!j.at("completed").get<bool>()) {
+    return fail(fmt::format("only {} of {} round trips within {} ms", res.count, st.round_trips,
+                            st.run_timeout.count()));
+  }
+  if (ping_status != 0 || pong_status != 0) {
+    return fail("ping " + bolter::bench::describe_wait_status(ping_status) + ", pong " +
+                bolter::bench::describe_wait_status(pong_status));
+  }
+  res.ok = true;
+  return res;
+}
+
+// Parses the last statistics line of ddsperf ping, e.g.
+// "[6555] 5.000  vm:6545 size 76 mean 19.683us min 11.666us 50% 18.474us 90% 20.218us 99% 48.241us
+// max 1586.807us cnt 25295"
+std::optional<Result> parse_ddsperf(const std::vector<std::string>& lines) {
+  for (auto it = lines.rbegin(); it != lines.rend(); ++it) {
+    std::istringstream in(*it);
+    std::vector<std::string> tok;
+    for (std::string t; in >> t;) {
+      tok.push_back(t);
+    }
+    auto value = [&](const std::string& key) -> std::optional<double> {
+      for (std::size_t i = 0; i + 1 < tok.size(); ++i) {
+        if (tok[i] == key) {
+          try {
+            return std::stod(tok[i + 1]);  // stod stops at the "us" suffix
+          } catch (const std::exception&) {
+            return std::nullopt;
+          }
+        }
+      }
+      return std::nullopt;
+    };
+    const auto cnt = value("cnt");
+    const auto med = value("50%");
+    const auto p99 = value("99%");
+    const auto max = value("max");
+    if (!cnt || !med || !p99 || !max || *cnt <= 0) {
+      continue;
+    }
+    Result r;
+    r.ok = true;
+    r.count = static_cast<std::size_t>(*cnt);
+    r.median_us = *med;
+    r.p99_us = *p99;
+    r.max_us = *max;
+    r.min_us = value("min").value_or(0.0);
+    r.mean_us = value("mean").value_or(0.0);
+    r.p90_us = value("90%").value_or(0.0);
+    return r;
+  }
+  return std::nullopt;
+}
+
+Result run_ddsperf_row(const Settings& st, const Row& row) {
+  Result res;
+  std::vector<std::string> common = {BOLTER_DDSPERF};
+  if (!row.reliable) {
+    common.push_back("-u");
+  }
+  std::vector<std::string> pong_args = common;
+  // Bounded by -D as a backstop only; it is stopped with SIGTERM once the ping is done.
+  pong_args.insert(pong_args.end(), {"-D", "60", "pong"});
+  std::vector<std::string> ping_args = common;
+  const std::string initwait = "initwait:" + std::to_string(st.match_timeout.count() / 1000);
+  ping_args.insert(ping_args.end(), {"-D", std::to_string(kDdsperfSeconds), "-Q", "minmatch:1",
+                                     "-Q", initwait, "ping", "size", std::to_string(kDdsperfSize)});
+  const fs::path pong_log = st.log_dir / (slug(row.name) + ".pong.log");
+  const fs::path ping_log = st.log_dir / (slug(row.name) + ".ping.log");
+  ChildProcess pong(
+      {.argv = pong_args, .report_fd = 1, .stdin_pipe = false, .log_path = pong_log.string()});
+  ChildProcess ping(
+      {.argv = ping_args, .report_fd = 1, .stdin_pipe = false, .log_path = ping_log.string()});
+  std::vector<std::string> lines;
+  const auto deadline =
+      Clock::now() + st.match_timeout + std::chrono::seconds(kDdsperfSeconds + 10);
+  while (auto line = ping.read_line(deadline)) {
+    lines.push_back(*line);
+  }
+  const int ping_status = ping.wait_until(Clock::now() + kStopGrace).value_or(-1);
+  pong.stop(kStopGrace);
+  auto parsed = parse_ddsperf(lines);
+  if (!parsed) {
+    res.error = "no statistics line from ddsperf ping (" +
+                bolter::bench::describe_wait_status(ping_status) + ")";
+    std::ofstream(ping_log, std::ios::app) << "--- stdout:\n";
+    for (const auto& l : lines) {
+      std::ofstream(ping_log, std::ios::app) << l << "\n";
+    }
+    return res;
+  }
+  if (ping_status != 0) {
+    parsed->ok = false;
+    parsed->error = "ddsperf ping " + bolter::bench::describe_wait_status(ping_status);
+  }
+  return *parsed;
+}
+
+std::string fmt_us(double v) {
+  return v >= 1000.0 ? fmt::format("{:.0f}", v) : fmt::format("{:.1f}", v);
+}
+
+struct Verdict {
+  std::optional<double> overhead_pct;
+  std::string text;  // "PASS", "MISS", "n/a", ""
+};
+
+Verdict verdict_for(const Row& row, const Result& res, const std::vector<Row>& rows,
+                    const std::vector<Result>& results) {
+  if (row.reference.empty()) {
+    return {};
+  }
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (rows[i].name == row.reference && results[i].ok && res.ok && results[i].median_us > 0) {
+      const double pct = (res.median_us / results[i].median_us - 1.0) * 100.0;
+      return {pct, pct <= kOverheadTargetPct ? "PASS" : "MISS"};
+    }
+  }
+  return {std::nullopt, "n/a"};
+}
+
+void print_table(const Settings& st, const std::vector<Row>& rows,
+                 const std::vector<Result>& results, bool private_shm) {
+  fmt::print("bolter-bench-rtt: round trip of a JointState-sized sample ({} B serialized)\n",
+             bolter::bench::kJointStateWireBytes);
+  fmt::print(
+      "  {} round trips after {} warm-up, ping and pong in separate processes, "
+      "CLOCK_MONOTONIC, times in us\n",
+      st.round_trips, st.warmup);
+  fmt::print("  ddsperf rows: its last 1 s statistics line (n = round trips in that second)\n");
+  fmt::print(
+      "  target: transport median <= raw API median + {:.0f} % (same vendors, same QoS)"
+      "{}\n\n",
+      kOverheadTargetPct, private_shm ? "" : "  [warning: /dev/shm not private]");
+  const std::string head = fmt::format("{:<32} {:>6} {:>9} {:>9} {:>9} {:>7} {:>9}  {}", "setup",
+                                       "n", "median", "p99", "max", "resent", "vs raw", "target");
+  fmt::print("{}\n{}\n", head, std::string(head.size() + 4, '-'));
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& r = results[i];
+    if (!r.ok) {
+      fmt::print("{:<32} FAILED: {}\n", rows[i].name, r.error);
+      continue;
+    }
+    const Verdict v = verdict_for(rows[i], r, rows, results);
+    const std::string over = v.overhead_pct ? fmt::format("{:+.1f}%", *v.overhead_pct) : "";
+    const std::string resent = rows[i].kind == Kind::kDdsperf ? "-" : std::to_string(r.resends);
+    fmt::print("{:<32} {:>6} {:>9} {:>9} {:>9} {:>7} {:>9}  {}\n", rows[i].name, r.count,
+               fmt_us(r.median_us), fmt_us(r.p99_us), fmt_us(r.max_us), resent, over, v.text);
+  }
+  std::fflush(stdout);
+}
+
+void write_json(const std::string& path, const Settings& st, const std::vector<Row>& rows,
+                const std::vector<Result>& results) {
+  nlohmann::json rows_json = nlohmann::json::array();
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& r = results[i];
+    const Verdict v = verdict_for(rows[i], r, rows, results);
+    nlohmann::json j = {{"name", rows[i].name}, {"ok", r.ok}};
+    if (!r.ok) {
+      j["error"] = r.error;
+    } else {
+      j.update({{"count", r.count},
+                {"min_us", r.min_us},
+                {"median_us", r.median_us},
+                {"mean_us", r.mean_us},
+                {"p90_us", r.p90_us},
+                {"p99_us", r.p99_us},
+                {"max_us", r.max_us},
+                {"resends", r.resends},
+                {"match_ms", r.match_ms},
+                {"shm_leftovers", r.shm_leftovers}});
+    }
+    if (!rows[i].reference.empty()) {
+      j["reference"] = rows[i].reference;
+      j["verdict"] = v.text;
+      j["overhead_pct"] = v.overhead_pct ? nlohmann::json(*v.overhead_pct) : nlohmann::json();
+    }
+    rows_json.push_back(j);
+  }
+  const nlohmann::json doc = {{"tool", "bolter-bench-rtt"},
+                              {"payload_bytes", bolter::bench::kJointStateWireBytes},
+                              {"round_trips", st.round_trips},
+                              {"warmup", st.warmup},
+                              {"overhead_target_pct", kOverheadTargetPct},
+                              {"rows", rows_json}};
+  std::ofstream out(path);
+  if (!out) {
+    throw std::runtime_error("cannot write --json file '" + path + "'");
+  }
+  out << doc.dump(2) << "\n";
+}
+
+int child_main(int argc, char** argv) {
+  CLI::App app{"bolter-bench-rtt child (started by the orchestrator)"};
+  RoleConfig cfg;
+  long long resend_ms = 100, match_ms = 15000, run_ms = 60000;
+  app.add_option("--child", cfg.role)->required()->check(CLI::IsMember({"ping", "pong"}));
+  app.add_option("--impl", cfg.impl)->required()->check(CLI::IsMember({"udp", "raw", "transport"}));
+  app.add_option("--vendor", cfg.vendor)->required();
+  app.add_option("--qos", cfg.qos)->required();
+  app.add_option("--topic-ping", cfg.topic_ping)->required();
+  app.add_option("--topic-pong", cfg.topic_pong)->required();
+  app.add_option("--round-trips", cfg.round_trips)->required();
+  app.add_option("--warmup", cfg.warmup)->required();
+  app.add_option("--udp-port", cfg.udp_port);
+  app.add_option("--domain", cfg.domain);
+  app.add_option("--resend-ms", resend_ms);
+  app.add_option("--match-timeout-ms", match_ms);
+  app.add_option("--run-timeout-ms", run_ms);
+  CLI11_PARSE(app, argc, argv);
+  cfg.resend_after = std::chrono::milliseconds(resend_ms);
+  cfg.match_timeout = std::chrono::milliseconds(match_ms);
+  cfg.run_timeout = std::chrono::milliseconds(run_ms);
+  try {
+    return bolter::bench::run_role(cfg);
+  } catch (const std::exception& e) {
+    std::cerr << cfg.role << " (" << cfg.impl << "/" << cfg.vendor << "/" << cfg.qos
+              << "): " << e.what() << "\n";
+    return 2;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "--child") {
+    return child_main(argc, argv);
+  }
+  CLI::App app{
+      "Round trip of a JointState-sized sample: project transport (every vendor pairing and QoS "
+      "profile) against the raw vendor APIs, Cyclone's ddsperf and plain UDP, in one run.\n"
+      "Runs only inside a private network namespace: use tools/bench/run-bench.sh."};
+  Settings st;
+  std::string rows_filter;
+  std::string json_path;
+  bool list = false;
+  bool keep_logs = false;
+  long long resend_ms = 100, match_s = 15, row_timeout_s = 0;
+  app.add_option("--round-trips", st.round_trips, "measured round trips per row")
+      ->check(CLI::Range(1, 10'000'000));
+  app.add_option("--warmup", st.warmup, "round trips before measuring")
+      ->check(CLI::Range(0, 10'000'000));
+  app.add_option("--rows", rows_filter,
+                 "comma-separated glob patterns of rows to run, e.g. 'udp,*/cyclone-cyclone/*' "
+                 "(default: all; see --list)");
+  app.add_option("--json", json_path, "also write the results as JSON to this file");
+  app.add_option("--resend-ms", resend_ms, "resend a ping after this long without its echo")
+      ->check(CLI::Range(1, 10000));
+  app.add_option("--match-timeout", match_s, "seconds allowed for discovery per row")
+      ->check(CLI::Range(1, 600));
+  app.add_option(
+         "--row-timeout", row_timeout_s,
+         "seconds allowed for the round trips of one row (default: 30 + 2 ms per round trip)")
+      ->check(CLI::Range(1, 3600));
+  app.add_flag("--list", list, "print the row names and exit");
+  app.add_flag("--keep-logs", keep_logs, "keep the per-process logs (printed path)");
+  CLI11_PARSE(app, argc, argv);
+
+  const std::vector<Row> every = all_rows();
+  std::vector<Row> rows;
+  try {
+    rows = select_rows(every, rows_filter);
+  } catch (const CLI::Error& e) {
+    return app.exit(e);
+  }
+  if (list) {
+    for (const auto& r : rows) {
+      fmt::print("{}\n", r.name);
+    }
+    return 0;
+  }
+  if (std::getenv("BOLTER_ISOLATED_NETNS") == nullptr) {
+    std::cerr << "bolter-bench-rtt: refusing to start DDS participants outside a private network "
+                 "namespace (BOLTER_ISOLATED_NETNS is unset); run it through "
+                 "tools/bench/run-bench.sh or tools/bolter-isolated\n";
+    return 2;
+  }
+  const bool private_shm = make_private_shm();
+  if (!private_shm) {
+    std::cerr << "bolter-bench-rtt: warning: could not mount a private /dev/shm; leftovers of "
+                 "killed Fast DDS processes would stay in the shared one\n";
+  }
+
+  st.resend_after = std::chrono::milliseconds(resend_ms);
+  st.match_timeout = std::chrono::seconds(match_s);
+  st.run_timeout = row_timeout_s > 0
+                       ? std::chrono::milliseconds(row_timeout_s * 1000)
+                       : std::chrono::milliseconds(
+                             30000 + 2 * static_cast<long long>(st.round_trips + st.warmup));
+  st.self_exe = fs::read_symlink("/proc/self/exe").string();
+  char log_template[] = "/tmp/bolter-bench-rtt.XXXXXX";
+  if (::mkdtemp(log_template) == nullptr) {
+    std::cerr << "bolter-bench-rtt: cannot create a log directory in /tmp\n";
+    return 2;
+  }
+  st.log_dir = log_template;
+
+  std::vector<Result> results(rows.size());
+  bool all_ok = true;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& row = rows[i];
+    std::cerr << fmt::format("[{}/{}] {} ...", i + 1, rows.size(), row.name) << std::flush;
+    const auto t0 = Clock::now();
+    try {
+      results[i] =
+          row.kind == Kind::kDdsperf ? run_ddsperf_row(st, row) : run_dds_like_row(st, row, i);
+    } catch (const std::exception& e) {
+      results[i].ok = false;
+      results[i].error = e.what();
+    }
+    results[i].shm_leftovers = count_and_clear_shm(private_shm);
+    const double secs = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (results[i].ok) {
+      std::cerr << fmt::format(" median {} us ({:.1f} s)", fmt_us(results[i].median_us), secs);
+      if (results[i].shm_leftovers > 0) {
+        std::cerr << fmt::format(", {} files left in /dev/shm", results[i].shm_leftovers);
+      }
+      std::cerr << "\n";
+    } else {
+      all_ok = false;
+      std::cerr << " FAILED: " << results[i].error << "\n";
+      for (const char* side : {".ping.log", ".pong.log"}) {
+        const fs::path log = st.log_dir / (slug(row.name) + side);
+        if (fs::exists(log)) {
+          dump_log_tail(log);
+        }
+      }
+    }
+  }
+
+  print_table(st, rows, results, private_shm);
+  int rc = all_ok ? 0 : 1;
+  if (!json_path.empty()) {
+    try {
+      write_json(json_path, st, rows, results);
+    } catch (const std::exception& e) {
+      std::cerr << "bolter-bench-rtt: " << e.what() << "\n";
+      rc = 2;
+    }
+  }
+  if (keep_logs) {
+    std::cerr << "logs kept in " << st.log_dir.string() << "\n";
+  } else {
+    std::error_code ec;
+    fs::remove_all(st.log_dir, ec);
+  }
+  return rc;
+}
