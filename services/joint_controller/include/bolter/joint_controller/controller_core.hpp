@@ -1,0 +1,82 @@
+#pragma once
+// The per-tick logic of one joint controller, without DDS (services/README.md, timing
+// contract): command k is computed once both the state of tick k and the reference of tick k
+// are held; tick 0 uses the measured position as its reference (hold).
+//
+// lockstep : waits for the reference of exactly tick k (buffered in a ring when it comes first).
+//            A repeated state for the tick already answered re-publishes the same command.
+// realtime : answers every new state at once with the newest reference at or before k (a
+//            missed input is counted when it is not the reference of k). Until the first
+//            reference arrives it regulates to the first measured position (the tick-0 rule);
+//            a reference older than input_timeout_ticks puts the output in hold (valve
+//            centred, hold = true).
+//
+// on_state / on_reference run on the middleware's thread: no allocation, locking or I/O.
+#include <cstdint>
+#include <optional>
+
+#include "bolter/joint_controller/reference_ring.hpp"
+
+namespace bolter::joint_controller {
+
+// The discrete control law the core drives (an adapter over bolter::controller).
+class ControlLaw {
+ public:
+  virtual ~ControlLaw() = default;
+  // One sample: reference and measurement (m) in, valve command out (already limited).
+  virtual double update(double reference, double measurement) noexcept = 0;
+  // True when the last update() clamped its output.
+  virtual bool saturated() const noexcept { return false; }
+};
+
+enum class LoopMode { kLockstep, kRealtime };
+
+struct Command {
+  std::uint64_t state_tick = 0;
+  double spool = 0.0;
+  bool hold = false;
+  double reference = 0.0;
+  double measurement = 0.0;
+  bool repeated = false;  // a re-publication of an already computed command
+};
+
+struct CoreCounters {
+  std::uint64_t computed = 0;       // control-law updates
+  std::uint64_t repeated = 0;       // re-published commands for repeated states
+  std::uint64_t stale_inputs = 0;   // states/references older than the last answered tick
+  std::uint64_t missed_inputs = 0;  // ticks without a fresh state or reference
+  std::uint64_t holds = 0;          // ticks answered with hold (realtime, references missing)
+  std::uint64_t saturated = 0;      // updates whose output was clamped
+};
+
+class ControllerCore {
+ public:
+  static constexpr std::size_t kRingSize = 16;
+
+  ControllerCore(ControlLaw& law, LoopMode mode, int input_timeout_ticks) noexcept
+      : law_(law), mode_(mode), input_timeout_ticks_(input_timeout_ticks) {}
+
+  std::optional<Command> on_state(std::uint64_t tick, double position) noexcept;
+  std::optional<Command> on_reference(std::uint64_t tick, double position) noexcept;
+
+  const CoreCounters& counters() const noexcept { return counters_; }
+  const std::optional<Command>& last() const noexcept { return last_; }
+  LoopMode mode() const noexcept { return mode_; }
+
+ private:
+  std::optional<Command> compute(std::uint64_t tick, double reference, double position,
+                                 bool hold) noexcept;
+  std::optional<Command> try_lockstep() noexcept;
+
+  ControlLaw& law_;
+  LoopMode mode_;
+  int input_timeout_ticks_;
+  TickRing<kRingSize> references_;
+  std::optional<std::uint64_t> pending_tick_;  // lockstep: state waiting for its reference
+  double pending_position_ = 0.0;
+  std::optional<double> fallback_reference_;  // realtime: first measured position
+  std::optional<Command> last_;
+  CoreCounters counters_;
+};
+
+}  // namespace bolter::joint_controller

@@ -1,0 +1,72 @@
+#include "bolter/joint_controller/controller_core.hpp"
+
+namespace bolter::joint_controller {
+
+std::optional<Command> ControllerCore::compute(std::uint64_t tick, double reference,
+                                               double position, bool hold) noexcept {
+  Command c;
+  c.state_tick = tick;
+  c.reference = reference;
+  c.measurement = position;
+  c.hold = hold;
+  if (hold) {
+    c.spool = 0.0;
+    ++counters_.holds;
+  } else {
+    c.spool = law_.update(reference, position);
+    ++counters_.computed;
+    if (law_.saturated()) ++counters_.saturated;
+  }
+  if (last_ && tick > last_->state_tick + 1)
+    counters_.missed_inputs += tick - last_->state_tick - 1;
+  last_ = c;
+  pending_tick_.reset();
+  return c;
+}
+
+std::optional<Command> ControllerCore::try_lockstep() noexcept {
+  if (!pending_tick_) return std::nullopt;
+  const auto k = *pending_tick_;
+  if (k == 0) return compute(k, pending_position_, pending_position_, false);
+  const auto r = references_.get(k);
+  if (!r) return std::nullopt;
+  return compute(k, *r, pending_position_, false);
+}
+
+std::optional<Command> ControllerCore::on_state(std::uint64_t tick, double position) noexcept {
+  if (last_ && tick == last_->state_tick) {  // the emulator re-sent this tick
+    ++counters_.repeated;
+    Command c = *last_;
+    c.repeated = true;
+    return c;
+  }
+  if (last_ && tick < last_->state_tick) {
+    ++counters_.stale_inputs;
+    return std::nullopt;
+  }
+  if (mode_ == LoopMode::kLockstep) {
+    pending_tick_ = tick;
+    pending_position_ = position;
+    return try_lockstep();
+  }
+  // Real time: answer now with the newest reference at or before this tick.
+  if (!fallback_reference_) fallback_reference_ = position;  // the tick-0 hold rule
+  const auto r = references_.latest_at_or_before(tick);
+  if (!r) return compute(tick, *fallback_reference_, position, false);  // no reference yet
+  if (r->tick != tick) ++counters_.missed_inputs;
+  const bool too_old = tick - r->tick > static_cast<std::uint64_t>(input_timeout_ticks_);
+  return compute(tick, r->value, position, too_old);
+}
+
+std::optional<Command> ControllerCore::on_reference(std::uint64_t tick, double position) noexcept {
+  if (last_ && tick <= last_->state_tick && mode_ == LoopMode::kLockstep) {
+    ++counters_.stale_inputs;
+    return std::nullopt;
+  }
+  references_.put(tick, position);
+  if (mode_ == LoopMode::kLockstep && pending_tick_ && *pending_tick_ == tick)
+    return try_lockstep();
+  return std::nullopt;
+}
+
+}  // namespace bolter::joint_controller

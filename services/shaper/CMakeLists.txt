@@ -1,0 +1,9 @@
+# bolter-shaper: per-joint input shaping of the planner's setpoints.
+add_library(bolter_shaper_core STATIC src/shaper_core.cpp)
+target_include_directories(bolter_shaper_core PUBLIC include)
+target_link_libraries(bolter_shaper_core PUBLIC bolter::shaping)
+bolter_warnings(bolter_shaper_core)
+
+bolter_add_unit_test(shaper_service_test
+  SOURCES test/shaper_core_test.cpp
+  LIBS bolter_shaper_core)
