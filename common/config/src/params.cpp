@@ -603,8 +603,19 @@ JointLimits parse_limits(Ctx& ctx, const Layers& joint, const PlantConfig& plant
   const bool min_ok = read_required(ctx, ls, "position_min_m", non_negative(), lim.position_min_m);
   const bool max_ok = read_required(ctx, ls, "position_max_m", positive(), lim.position_max_m);
   read_required(ctx, ls, "velocity_max_m_s", positive(), lim.velocity_max_m_s);
-  read_required(ctx, ls, "acceleration_max_m_s2", positive(), lim.acceleration_max_m_s2);
-  read_required(ctx, ls, "stop_deceleration_m_s2", positive(), lim.stop_deceleration_m_s2);
+  const bool acc_ok =
+      read_required(ctx, ls, "acceleration_max_m_s2", positive(), lim.acceleration_max_m_s2);
+  const bool stop_ok =
+      read_required(ctx, ls, "stop_deceleration_m_s2", positive(), lim.stop_deceleration_m_s2);
+  if (acc_ok && stop_ok && lim.stop_deceleration_m_s2 < lim.acceleration_max_m_s2) {
+    // A stop that brakes softer than the planned motion would travel further than the plan
+    // (past a target that lies next to a limit).
+    const auto f = find(ls, "stop_deceleration_m_s2");
+    std::ostringstream s;
+    s << "must be at least acceleration_max_m_s2 (" << lim.acceleration_max_m_s2
+      << "): a stop brakes at least as hard as a planned motion";
+    ctx.error(f->node, f->path, s.str());
+  }
   if (find(ls, "jerk_max_m_s3")) {
     double j = 0.0;
     if (read(ctx, ls, "jerk_max_m_s3", positive(), j)) lim.jerk_max_m_s3 = j;

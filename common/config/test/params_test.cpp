@@ -652,6 +652,15 @@ TEST(LimitRules, RatesMustBePositive) {
   EXPECT_FALSE(p.joint(5).limits.jerk_max_m_s3.has_value());
 }
 
+TEST(LimitRules, AStopBrakesAtLeastAsHardAsAPlannedMotion) {
+  // kLimits: acceleration 1.0 m/s^2; a stop deceleration of 0.5 is softer.
+  EXPECT_THAT(issues_of(valid_file("joints:\n  2: {limits: {stop_deceleration_m_s2: 0.5}}\n")),
+              HasIssue("joints.2.limits.stop_deceleration_m_s2 = 0.5: must be at least "
+                       "acceleration_max_m_s2 (1)"));
+  EXPECT_TRUE(
+      issues_of(valid_file("joints:\n  2: {limits: {stop_deceleration_m_s2: 1.0}}\n")).empty());
+}
+
 // ------------------------------------------------------------------ timeouts
 
 TEST(TimeoutRules, TimeoutsAreAtLeastOneTick) {

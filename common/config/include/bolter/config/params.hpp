@@ -39,6 +39,7 @@
 //     limits:                                    all required except jerk_max_m_s3
 //       position_min_m, position_max_m           0 <= min < max (<= stroke when known)
 //       velocity_max_m_s, acceleration_max_m_s2, jerk_max_m_s3, stop_deceleration_m_s2   > 0
+//       (stop_deceleration_m_s2 >= acceleration_max_m_s2)
 //     timeouts:
 //       command_timeout_ticks: 3                 integer >= 1 (plant: valve held after this)
 //       input_timeout_ticks: 3                   integer >= 1 (controller: holds after this)
