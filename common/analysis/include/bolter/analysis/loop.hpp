@@ -20,7 +20,8 @@ using bolter::plant::LinearPlant;
 using Complex = std::complex<double>;
 
 // Throw std::invalid_argument naming the field: Kv, wh must be finite and > 0; zeta_h finite and
-// > 0 (poles on the imaginary axis are not analysed); kp finite and > 0; kd, ki finite and >= 0;
+// > 0 (poles on the imaginary axis are not analysed); kp finite and > 0; kd finite and >= 0;
+// ki finite and > 0 for pid/fopid;
 // mu, lambda in (0, 2) for fractional laws; derivative filter finite and >= 0.
 void validate(const LinearPlant& plant);
 void validate(const ControllerGains& gains);

@@ -20,9 +20,9 @@
 namespace bolter::analysis {
 
 struct MarginOptions {
-  double omega_min_rad_s = 0.0;  // 0: automatic (1e-4 * min(wh, crossover estimate))
-  double omega_max_rad_s = 0.0;  // 0: automatic (1e4 * wh)
-  std::size_t grid_points = 4000;
+  double omega_min_rad_s = 0.0;     // 0: automatic (1e-4 * min(wh, crossover estimate))
+  double omega_max_rad_s = 0.0;     // 0: automatic (1e4 * wh)
+  std::size_t grid_points = 16000;  // log grid; brackets crossovers, then Brent
 };
 
 struct Margins {
