@@ -1,0 +1,19 @@
+# bolter::transport — typed publish/subscribe with named QoS profiles over Fast DDS or Cyclone DDS
+# (chosen at run time). Public headers include no vendor header; the backends are
+# src/fast_backend.cpp and src/cyclone_backend.cpp.
+add_library(bolter_transport
+  src/catalogue.cpp
+  src/cli.cpp
+  src/participant.cpp
+  src/qos.cpp
+  src/shutdown.cpp
+  src/type_support.cpp
+  src/vendor.cpp
+  src/fast_backend.cpp
+  src/cyclone_backend.cpp)
+target_include_directories(bolter_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(bolter_transport
+  PUBLIC bolter::msgs CLI11::CLI11
+  PRIVATE bolter::msgs_fastdds bolter::msgs_cyclone fastcdr fastrtps CycloneDDS::ddsc Threads::Threads)
+bolter_warnings(bolter_transport)
+add_library(bolter::transport ALIAS bolter_transport)

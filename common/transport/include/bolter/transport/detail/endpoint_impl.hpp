@@ -1,0 +1,103 @@
+// Internal: the vendor-neutral interface the backends implement. Not for direct use; see
+// participant.hpp. No vendor header may ever be included from here.
+#pragma once
+
+#include <chrono>
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <bolter/msgs.hpp>
+#include <bolter/transport/catalogue.hpp>
+#include <bolter/transport/qos.hpp>
+#include <bolter/transport/status.hpp>
+
+namespace bolter::transport::detail {
+
+// Type-erased operations on one generated message class (see type_support.cpp). Samples are
+// passed as void* pointing at the fastddsgen class named by type_name.
+struct TypeSupport {
+  const char* type_name;  // "bolter::msg::JointState"
+  const char* c_name;     // idlc's name, "bolter_msg_JointState"
+  bool keyed;
+  void* (*create)();
+  void (*destroy)(void*);
+  // Throws Error naming the first bounded sequence longer than its IDL bound (fastddsgen 2.3's
+  // serializers do not check bounds; Cyclone rejects such samples).
+  void (*check_bounds)(const void* sample);
+  // XCDR1 little-endian with the 4-byte encapsulation header; padding bytes are zero, so equal
+  // samples give equal bytes. Throws Error if the sample does not fit its IDL bounds.
+  void (*serialize)(const void* sample, std::vector<std::byte>& out);
+  // Reads a full sample (with header, either endianness); false if the bytes are malformed.
+  bool (*deserialize)(const std::byte* data, std::size_t size, void* sample);
+};
+
+template <class T>
+const TypeSupport& type_support();  // specialised (in type_support.cpp) for every IDL struct
+#define BOLTER_TRANSPORT_DECLARE_TYPE_SUPPORT_(scope, name, c_name) \
+  template <>                                                       \
+  const TypeSupport& type_support<::scope::name>();
+BOLTER_MSGS_FOR_EACH_STRUCT(BOLTER_TRANSPORT_DECLARE_TYPE_SUPPORT_)
+#undef BOLTER_TRANSPORT_DECLARE_TYPE_SUPPORT_
+const TypeSupport* find_type_support(std::string_view type_name);
+
+using Clock = std::chrono::steady_clock;
+
+class EndpointImpl {
+ public:
+  virtual ~EndpointImpl() = default;
+  virtual EndpointStatus status() const = 0;
+  virtual bool wait_for_matched(int count, std::chrono::nanoseconds timeout) = 0;
+  const TopicInfo& topic() const { return topic_; }
+  const QosProfile& qos() const { return qos_; }
+  const TypeSupport& type() const { return *type_; }
+
+ protected:
+  EndpointImpl(TopicInfo topic, QosProfile qos, const TypeSupport& type)
+      : topic_(std::move(topic)), qos_(std::move(qos)), type_(&type) {}
+
+ private:
+  TopicInfo topic_;
+  QosProfile qos_;
+  const TypeSupport* type_;
+};
+
+class WriterImpl : public EndpointImpl {
+ public:
+  using EndpointImpl::EndpointImpl;
+  virtual void write(const void* sample) = 0;
+  virtual void write_serialized(const std::byte* data, std::size_t size) = 0;
+  virtual bool wait_for_acks(std::chrono::nanoseconds timeout) = 0;
+};
+
+// Called with each valid sample (a pointer to the type's class) from a middleware thread.
+using SampleCallback = std::function<void(const void* sample)>;
+
+class ReaderImpl : public EndpointImpl {
+ public:
+  using EndpointImpl::EndpointImpl;
+  // Next valid sample into *sample; false when none is waiting.
+  virtual bool take(void* sample) = 0;
+  virtual bool take_serialized(std::vector<std::byte>& out) = 0;
+  // True as soon as a sample is waiting (false on timeout).
+  virtual bool wait_for_data(std::chrono::nanoseconds timeout) = 0;
+};
+
+struct EndpointRequest {
+  TopicInfo topic;
+  QosProfile qos;
+  const TypeSupport* type;
+  StatusCallback on_status;
+  SampleCallback on_sample;  // readers only; empty = poll with take()
+};
+
+class ParticipantImpl {
+ public:
+  virtual ~ParticipantImpl() = default;
+  virtual std::shared_ptr<WriterImpl> create_writer(const EndpointRequest& request) = 0;
+  virtual std::shared_ptr<ReaderImpl> create_reader(const EndpointRequest& request) = 0;
+};
+
+}  // namespace bolter::transport::detail

@@ -1,0 +1,79 @@
+#include <bolter/transport/participant.hpp>
+
+#include <filesystem>
+#include <string>
+
+#include "backends.hpp"
+
+namespace bolter::transport {
+namespace {
+
+const TopicInfo* find_in(const std::vector<TopicInfo>& extra, std::string_view name) {
+  for (const TopicInfo& t : extra)
+    if (t.name == name) return &t;
+  return nullptr;
+}
+
+void check_config_file(const std::string& path) {
+  if (path.empty()) return;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw Error("DDS configuration file '" + path + "' does not exist or is not a file");
+}
+
+}  // namespace
+
+Participant Participant::create(const ParticipantOptions& options) {
+  Participant p;
+  p.vendor_ = options.vendor ? *options.vendor : default_vendor();
+  p.domain_ = options.domain ? parse_domain(std::to_string(*options.domain)) : default_domain();
+  check_config_file(options.config_file);
+  for (const TopicInfo& t : options.extra_topics) {
+    if (find_topic(t.name) != nullptr || find_in(p.extra_topics_, t.name) != nullptr)
+      throw Error("extra topic '" + t.name + "' is already defined");
+    if (detail::find_type_support(t.type_name) == nullptr)
+      throw Error("extra topic '" + t.name + "': unknown IDL type '" + t.type_name + "'");
+    qos_profile(t.default_profile);  // throws on an unknown profile
+    p.extra_topics_.push_back(t);
+  }
+  const detail::BackendOptions backend{p.domain_, options.name, options.config_file};
+  p.impl_ = p.vendor_ == Vendor::kFast ? detail::make_fast_participant(backend)
+                                       : detail::make_cyclone_participant(backend);
+  return p;
+}
+
+const TopicInfo& Participant::topic_info(std::string_view name) const {
+  if (const TopicInfo* t = find_in(extra_topics_, name)) return *t;
+  return transport::topic_info(name);
+}
+
+detail::EndpointRequest Participant::request(std::string_view topic, std::string_view type_name,
+                                             const std::string& profile,
+                                             const std::optional<QosProfile>& qos,
+                                             StatusCallback on_status,
+                                             detail::SampleCallback on_sample,
+                                             const detail::TypeSupport* type) const {
+  if (!impl_) throw Error("participant was moved from");
+  const TopicInfo& info = topic_info(topic);
+  if (!type_name.empty() && info.type_name != type_name)
+    throw Error("topic '" + info.name + "' carries " + info.type_name + ", not " +
+                std::string(type_name));
+  if (type == nullptr) type = detail::find_type_support(info.type_name);
+  if (type == nullptr)
+    throw Error("topic '" + info.name + "': no type support for " + info.type_name);
+  QosProfile q = qos ? *qos : qos_profile(profile.empty() ? info.default_profile : profile);
+  validate(q);
+  return {info, std::move(q), type, std::move(on_status), std::move(on_sample)};
+}
+
+RawWriter Participant::create_raw_writer(std::string_view topic, const EndpointOptions& options) {
+  return RawWriter(impl_->create_writer(
+      request(topic, {}, options.profile, options.qos, options.on_status, {}, nullptr)));
+}
+
+RawReader Participant::create_raw_reader(std::string_view topic, const EndpointOptions& options) {
+  return RawReader(impl_->create_reader(
+      request(topic, {}, options.profile, options.qos, options.on_status, {}, nullptr)));
+}
+
+}  // namespace bolter::transport
