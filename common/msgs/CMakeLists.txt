@@ -30,6 +30,10 @@ target_link_libraries(bolter_msgs_cyclone PUBLIC CycloneDDS::ddsc)
 set_target_properties(bolter_msgs_cyclone PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_library(bolter::msgs_cyclone ALIAS bolter_msgs_cyclone)
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/msgs_test.cpp)
-  bolter_add_unit_test(msgs_test SOURCES test/msgs_test.cpp LIBS bolter::msgs)
-endif()
+# Test support: a deterministic generator filling every field of any message (reflection-driven).
+add_library(bolter_msgs_testing INTERFACE)
+target_include_directories(bolter_msgs_testing INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/testing/include)
+target_link_libraries(bolter_msgs_testing INTERFACE bolter_msgs)
+add_library(bolter::msgs_testing ALIAS bolter_msgs_testing)
+
+bolter_add_unit_test(msgs_test SOURCES test/msgs_test.cpp LIBS bolter::msgs_testing fastcdr)

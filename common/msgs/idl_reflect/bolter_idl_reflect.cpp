@@ -320,6 +320,10 @@ void emit(std::ostream& o, const Parser& p, const std::string& idl_name) {
   for (const Struct& s : p.structs)
     o << " \\\n  X(" << join(s.scope, "::") << ", " << s.name << ", " << join(s.scope, "_") << "_"
       << s.name << ")";
+  o << "\n\n// Every IDL struct's C++ class, comma-separated (for type lists).\n"
+    << "#define BOLTER_MSGS_STRUCT_TYPES";
+  for (std::size_t i = 0; i < p.structs.size(); ++i)
+    o << (i ? ", \\\n  " : " \\\n  ") << cpp_name(p.structs[i].scope, p.structs[i].name);
   o << "\n\n#define BOLTER_MSGS_STRUCT_COUNT " << p.structs.size() << "\n";
 }
 

@@ -35,6 +35,11 @@ constexpr bool is_keyed() {
   return StructTraits<T>::kKeyed;
 }
 
+template <class... T>
+struct TypeList {};
+// Every IDL struct, in IDL order.
+using AllStructs = TypeList<BOLTER_MSGS_STRUCT_TYPES>;
+
 // Names of every IDL struct, in IDL order.
 inline constexpr std::array<std::string_view, BOLTER_MSGS_STRUCT_COUNT> kStructTypeNames = {
 #define BOLTER_MSGS_NAME_(scope, name, c_name) StructTraits<::scope::name>::kTypeName,
