@@ -1,0 +1,11 @@
+# bolter::planner - synchronized, jerk-limited point-to-point motions, jog and stop for the six
+# joints, evaluated per tick without allocation. No DDS.
+add_library(bolter_planner src/profile.cpp src/planner.cpp)
+add_library(bolter::planner ALIAS bolter_planner)
+target_include_directories(bolter_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(bolter_planner PUBLIC bolter::config)
+bolter_warnings(bolter_planner)
+
+bolter_add_unit_test(bolter_planner_profile_test SOURCES test/profile_test.cpp
+  LIBS bolter::planner)
+bolter_add_unit_test(bolter_planner_test SOURCES test/planner_test.cpp LIBS bolter::planner)

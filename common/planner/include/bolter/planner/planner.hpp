@@ -1,0 +1,197 @@
+#pragma once
+// The setpoint planner of the six-joint arm (no DDS): operator goals in, one setpoint per joint
+// and tick out.
+//
+// Motions. A point-to-point move of all six joints follows the straight line in joint space
+//   x_i(t) = x0_i + D_i u(t),  D_i = target_i - x0_i,  u: 0 -> 1,
+// where u(t) is one jerk-limited rest-to-rest profile (profile.hpp) whose limits are the
+// tightest of the joints' own: V_u = min_i vmax_i/|D_i|, A_u = min_i amax_i/|D_i|,
+// J_u = min_i jmax_i/|D_i|. So every joint starts and finishes at the same tick, the slowest
+// joint sets the duration, the others are its time-scaled copies (|v_i| = |D_i| u' <= vmax_i),
+// and a stop (below) stays on the line. When a joint has no jerk limit configured, it is taken
+// as 2 amax^2 / vmax (the jerk ramps last half the time needed to reach full speed).
+//
+// Goals (each with an id; effect_tick = the first tick whose setpoint it may change, 0 = the
+// next tick):
+//   move / pose  the line above, optionally stretched to a requested duration;
+//   jog          one joint at a constant velocity (|v| <= vmax) towards its position limit, or
+//                over the distance v * jog_duration_s; it brakes to rest at the limit;
+//   stop / hold  the shortest jerk-limited deceleration to rest within each joint's
+//                stop_deceleration_m_s2, along the current line, then hold (hold never jumps:
+//                it is a stop; the immediate hold is the emergency stop).
+// A goal that arrives during a motion first stops that motion (controlled, as above), then runs
+// from where the stop ends; the interrupted goal reports stopped. A goal that is rejected
+// disturbs nothing.
+//
+// Validation: submit() rejects at once what is wrong in itself (NaN/inf, targets outside the
+// position limits, unknown pose, bad joint id, jog faster than the limit, negative durations,
+// emergency stop engaged); the activation at its effect tick rejects what depends on where the
+// arm will be (a requested duration shorter than the limits allow, a jog into the limit it is
+// already at). Every rejection carries a reason naming the joint and the numbers.
+//
+// Per tick: step(tick) evaluates closed-form profiles; it never allocates (tested).
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "bolter/config/params.hpp"
+#include "bolter/planner/profile.hpp"
+
+namespace bolter::planner {
+
+inline constexpr int kJoints = config::kJointCount;
+using JointArray = std::array<double, kJoints>;
+
+struct JointSetpointSample {
+  double position = 0.0;      // m
+  double velocity = 0.0;      // m/s
+  double acceleration = 0.0;  // m/s^2
+};
+using ArmSetpoint = std::array<JointSetpointSample, kJoints>;
+
+enum class GoalKind { kMoveJoints, kNamedPose, kJog, kStop, kHold };
+
+struct Goal {
+  std::uint64_t id = 0;  // non-zero, chosen by the sender
+  GoalKind kind = GoalKind::kHold;
+  JointArray target{};            // kMoveJoints, m
+  std::string pose_name;          // kNamedPose
+  int jog_joint = 0;              // kJog, 1..6
+  double jog_velocity = 0.0;      // kJog, m/s, signed
+  double jog_duration_s = 0.0;    // kJog, 0 = to the limit (until the next goal)
+  double duration_s = 0.0;        // kMoveJoints / kNamedPose: 0 = as fast as the limits allow
+  std::uint64_t effect_tick = 0;  // 0 = the next tick
+};
+
+// Mirrors bolter::msg::GoalState.
+enum class GoalState { kAccepted, kRejected, kActive, kCompleted, kStopped };
+
+struct GoalEvent {
+  std::uint64_t goal_id = 0;
+  GoalState state = GoalState::kAccepted;
+  std::uint64_t tick = 0;           // the tick whose setpoint first reflects it
+  double planned_duration_s = 0.0;  // kAccepted: duration of the motion, s
+  std::array<char, 200> reason{};   // NUL-terminated; empty for accepted/active/completed
+  std::string_view reason_view() const { return reason.data(); }
+};
+
+struct SubmitResult {
+  bool queued = false;
+  std::string reason;  // why not, when !queued
+};
+
+enum class PlannerMode { kUninitialized, kHolding, kMoving, kJogging, kStopping, kEmergencyHold };
+
+class Planner {
+ public:
+  static constexpr std::size_t kMaxPending = 16;
+  static constexpr std::size_t kMaxEvents = 2 * kMaxPending + 8;
+
+  explicit Planner(const config::Params& params);
+
+  // Starts holding at the measured positions of plant tick `tick` (the first state seen).
+  void initialize(std::uint64_t tick, const JointArray& measured_positions);
+  bool initialized() const { return mode_ != PlannerMode::kUninitialized; }
+
+  // Validates what can be validated without knowing where the arm will be, and queues the goal
+  // for its effect tick. Goals are activated in the order submitted.
+  SubmitResult submit(const Goal& goal);
+
+  // Engaged: from the next step the setpoints freeze where they are (velocity 0), the active
+  // and pending goals are stopped and new goals are rejected until released.
+  void set_emergency_stop(bool engaged);
+  bool emergency_stop() const { return estop_requested_; }
+
+  // The setpoint for plant tick `tick` (the planner is asked for tick k+1 on the state of tick
+  // k). A tick at or before the last one returns the last setpoint again with no events.
+  const ArmSetpoint& step(std::uint64_t tick);
+  const ArmSetpoint& setpoint() const { return out_; }
+  // Events of the last step (and of set_emergency_stop), in order.
+  std::span<const GoalEvent> events() const { return {events_.data(), event_count_}; }
+  // Goal the current setpoints serve (0 = none / holding).
+  std::uint64_t active_goal_id() const { return motion_.goal_id; }
+  PlannerMode mode() const { return mode_; }
+  std::uint64_t last_tick() const { return last_tick_; }
+  double sample_time_s() const { return ts_; }
+
+  // Minimum duration of a move from `from` to `to` within the limits (0 if no joint moves),
+  // and the joint (1..6) whose limits set it (0 if none).
+  double minimum_move_duration(const JointArray& from, const JointArray& to,
+                               int* slowest_joint = nullptr) const;
+
+ private:
+  struct JointLimits {
+    double position_min = 0.0;
+    double position_max = 0.0;
+    double velocity = 0.0;
+    double acceleration = 0.0;
+    double jerk = 0.0;
+    double stop_deceleration = 0.0;
+  };
+  struct Pending {
+    std::uint64_t id = 0;
+    GoalKind kind = GoalKind::kHold;
+    JointArray target{};
+    int jog_joint = 0;
+    double jog_velocity = 0.0;
+    double jog_duration_s = 0.0;
+    double duration_s = 0.0;
+    std::uint64_t effect_tick = 0;
+  };
+  // A motion along x = origin + delta * u(t), u from profile, t = (tick - start_tick) Ts.
+  struct Motion {
+    enum class Kind { kNone, kMove, kJog, kStop } kind = Kind::kNone;
+    std::uint64_t goal_id = 0;
+    JointArray origin{};
+    JointArray delta{};
+    JerkProfile profile;
+    ProfileLimits stop_limits{};  // u-space limits a stop of this motion uses
+    std::uint64_t start_tick = 0;
+    JointArray end{};  // positions at the end (exact target for moves)
+  };
+
+  JointArray positions_of(const Motion& m, const ProfileState& u) const;
+  void write_output(const Motion& m, const ProfileState& u);
+  // A stop of `m` from its state at `tick`.
+  Motion stop_of(const Motion& m, std::uint64_t tick) const;
+  bool plan_move(const Pending& g, const JointArray& from, Motion& out, GoalEvent& rejection);
+  bool plan_jog(const Pending& g, const JointArray& from, Motion& out, GoalEvent& rejection);
+  void activate(const Pending& g, std::uint64_t tick);
+  void advance(std::uint64_t tick);
+  void start_motion(Motion m, std::uint64_t tick);
+  void hold_at(const JointArray& positions);
+  GoalEvent& emit(std::uint64_t goal_id, GoalState state, std::uint64_t tick);
+  std::string joint_label(int id) const;
+
+  std::array<JointLimits, kJoints> limits_{};
+  std::array<std::string, kJoints> names_{};
+  std::vector<config::Pose> poses_;
+  double ts_ = 1e-3;
+
+  PlannerMode mode_ = PlannerMode::kUninitialized;
+  Motion motion_;                   // what the setpoints follow now (kind kNone = holding)
+  Motion next_;                     // started when the current stop ends (kind kNone = none)
+  std::uint64_t stop_goal_id_ = 0;  // a stop/hold goal that completes when the arm is at rest
+  JointArray hold_{};
+  ArmSetpoint out_{};
+  std::uint64_t last_tick_ = 0;
+  bool stepped_ = false;
+
+  std::array<Pending, kMaxPending> pending_{};
+  std::size_t pending_count_ = 0;
+
+  bool estop_requested_ = false;
+  bool estop_applied_ = false;
+
+  std::array<GoalEvent, kMaxEvents> events_{};
+  std::size_t event_count_ = 0;
+};
+
+std::string_view to_string(GoalState s);
+std::string_view to_string(PlannerMode m);
+
+}  // namespace bolter::planner

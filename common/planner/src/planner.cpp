@@ -1,0 +1,515 @@
+#include "bolter/planner/planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+
+namespace bolter::planner {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// A joint this close to a position limit counts as at it (m): far below any sensor resolution.
+constexpr double kAtLimitTolerance = 1e-9;
+// A requested duration this much (relative) below the minimum still counts as feasible, so
+// that asking for exactly the minimum duration the planner reported is accepted.
+constexpr double kDurationTolerance = 1e-9;
+// A motion whose remaining time is below this fraction of a tick is finished.
+constexpr double kEndTolerance = 1e-6;
+
+__attribute__((format(printf, 1, 2))) std::string format(const char* fmt, ...) {
+  std::array<char, 256> buf{};
+  va_list args;
+  va_start(args, fmt);
+  std::vsnprintf(buf.data(), buf.size(), fmt, args);
+  va_end(args);
+  return buf.data();
+}
+
+__attribute__((format(printf, 2, 3))) void format_into(std::array<char, 200>& out, const char* fmt,
+                                                       ...) {
+  va_list args;
+  va_start(args, fmt);
+  std::vsnprintf(out.data(), out.size(), fmt, args);
+  va_end(args);
+}
+
+}  // namespace
+
+Planner::Planner(const config::Params& params) : poses_(params.poses), ts_(params.sample_time_s()) {
+  for (int i = 0; i < kJoints; ++i) {
+    const config::JointConfig& j = params.joints[static_cast<std::size_t>(i)];
+    JointLimits& l = limits_[static_cast<std::size_t>(i)];
+    l.position_min = j.limits.position_min_m;
+    l.position_max = j.limits.position_max_m;
+    l.velocity = j.limits.velocity_max_m_s;
+    l.acceleration = j.limits.acceleration_max_m_s2;
+    // Without a configured jerk limit the jerk ramps take half the time to full speed:
+    // t_ramp = (vmax / amax) / 2 and J = amax / t_ramp = 2 amax^2 / vmax.
+    l.jerk = j.limits.jerk_max_m_s3.value_or(2.0 * l.acceleration * l.acceleration / l.velocity);
+    // A stop never brakes softer than a motion accelerates (config also requires this).
+    l.stop_deceleration = std::max(j.limits.stop_deceleration_m_s2, l.acceleration);
+    names_[static_cast<std::size_t>(i)] = j.name;
+  }
+}
+
+std::string Planner::joint_label(int id) const {
+  return format("joint %d (%s)", id, names_[static_cast<std::size_t>(id - 1)].c_str());
+}
+
+void Planner::initialize(std::uint64_t tick, const JointArray& measured_positions) {
+  for (double x : measured_positions) {
+    if (!std::isfinite(x)) throw std::invalid_argument("planner: measured position is not finite");
+  }
+  hold_at(measured_positions);
+  mode_ = PlannerMode::kHolding;
+  last_tick_ = tick;
+  motion_ = Motion{};
+  next_ = Motion{};
+}
+
+void Planner::hold_at(const JointArray& positions) {
+  hold_ = positions;
+  for (int i = 0; i < kJoints; ++i) {
+    out_[static_cast<std::size_t>(i)] = {positions[static_cast<std::size_t>(i)], 0.0, 0.0};
+  }
+}
+
+SubmitResult Planner::submit(const Goal& goal) {
+  auto reject = [](std::string reason) { return SubmitResult{false, std::move(reason)}; };
+  if (estop_requested_) return reject("emergency stop engaged: release it before sending goals");
+  if (goal.id == 0) return reject("goal id 0 is reserved (no goal); use ids from 1");
+  if (pending_count_ == kMaxPending) {
+    return reject(format("too many goals waiting for their effect tick (%zu)", kMaxPending));
+  }
+  Pending p;
+  p.id = goal.id;
+  p.kind = goal.kind;
+  p.effect_tick = goal.effect_tick;
+  switch (goal.kind) {
+    case GoalKind::kNamedPose: {
+      const auto it = std::find_if(poses_.begin(), poses_.end(),
+                                   [&](const config::Pose& q) { return q.name == goal.pose_name; });
+      if (it == poses_.end()) {
+        std::string known;
+        for (const auto& q : poses_) known += (known.empty() ? "" : ", ") + q.name;
+        return reject("unknown pose '" + goal.pose_name +
+                      "' (known: " + (known.empty() ? std::string("none") : known) + ")");
+      }
+      p.target = it->position_m;
+      [[fallthrough]];
+    }
+    case GoalKind::kMoveJoints: {
+      if (goal.kind == GoalKind::kMoveJoints) p.target = goal.target;
+      for (int i = 1; i <= kJoints; ++i) {
+        const double x = p.target[static_cast<std::size_t>(i - 1)];
+        const JointLimits& l = limits_[static_cast<std::size_t>(i - 1)];
+        if (!std::isfinite(x)) {
+          return reject(format("%s target is not a finite number (%g)", joint_label(i).c_str(), x));
+        }
+        if (x < l.position_min || x > l.position_max) {
+          return reject(format("%s target %g m is outside its position limits [%g, %g] m",
+                               joint_label(i).c_str(), x, l.position_min, l.position_max));
+        }
+      }
+      if (!std::isfinite(goal.duration_s) || goal.duration_s < 0.0) {
+        return reject(
+            format("requested duration %g s must be a finite number >= 0 (0 = as fast "
+                   "as the limits allow)",
+                   goal.duration_s));
+      }
+      p.duration_s = goal.duration_s;
+      break;
+    }
+    case GoalKind::kJog: {
+      if (goal.jog_joint < 1 || goal.jog_joint > kJoints) {
+        return reject(format("jog joint %d is not a joint id 1..6", goal.jog_joint));
+      }
+      const JointLimits& l = limits_[static_cast<std::size_t>(goal.jog_joint - 1)];
+      const std::string label = joint_label(goal.jog_joint);
+      if (!std::isfinite(goal.jog_velocity) || goal.jog_velocity == 0.0) {
+        return reject(format("jog velocity of %s must be a non-zero finite number (m/s), got %g",
+                             label.c_str(), goal.jog_velocity));
+      }
+      if (std::abs(goal.jog_velocity) > l.velocity) {
+        return reject(format("jog velocity %g m/s of %s exceeds its velocity limit %g m/s",
+                             goal.jog_velocity, label.c_str(), l.velocity));
+      }
+      if (!std::isfinite(goal.jog_duration_s) || goal.jog_duration_s < 0.0) {
+        return reject(
+            format("jog duration %g s must be a finite number >= 0 (0 = until the next "
+                   "goal or the limit)",
+                   goal.jog_duration_s));
+      }
+      p.jog_joint = goal.jog_joint;
+      p.jog_velocity = goal.jog_velocity;
+      p.jog_duration_s = goal.jog_duration_s;
+      break;
+    }
+    case GoalKind::kStop:
+    case GoalKind::kHold:
+      break;
+    default:
+      return reject(format("unknown goal kind %d", static_cast<int>(goal.kind)));
+  }
+  pending_[pending_count_++] = p;
+  return {true, {}};
+}
+
+void Planner::set_emergency_stop(bool engaged) { estop_requested_ = engaged; }
+
+GoalEvent& Planner::emit(std::uint64_t goal_id, GoalState state, std::uint64_t tick) {
+  static GoalEvent overflow;  // only if kMaxEvents were exceeded, which the bounds rule out
+  if (event_count_ == kMaxEvents) return overflow;
+  GoalEvent& e = events_[event_count_++];
+  e.goal_id = goal_id;
+  e.state = state;
+  e.tick = tick;
+  e.planned_duration_s = 0.0;
+  e.reason[0] = '\0';
+  return e;
+}
+
+JointArray Planner::positions_of(const Motion& m, const ProfileState& u) const {
+  const double s = std::clamp(u.position, 0.0, 1.0);
+  JointArray x{};
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = m.origin[i] + m.delta[i] * s;
+  return x;
+}
+
+void Planner::write_output(const Motion& m, const ProfileState& u) {
+  const double s = std::clamp(u.position, 0.0, 1.0);
+  for (std::size_t i = 0; i < out_.size(); ++i) {
+    out_[i].position = m.origin[i] + m.delta[i] * s;
+    out_[i].velocity = m.delta[i] * u.velocity;
+    out_[i].acceleration = m.delta[i] * u.acceleration;
+  }
+}
+
+Planner::Motion Planner::stop_of(const Motion& m, std::uint64_t tick) const {
+  const double t = static_cast<double>(tick - m.start_tick) * ts_;
+  const ProfileState u = m.profile.at(t);
+  Motion s = m;
+  s.kind = Motion::Kind::kStop;
+  s.profile = JerkProfile::stop_from(u, m.stop_limits.acceleration, m.stop_limits.jerk);
+  s.start_tick = tick;
+  s.end = positions_of(m, s.profile.final_state());
+  return s;
+}
+
+bool Planner::plan_move(const Pending& g, const JointArray& from, Motion& out,
+                        GoalEvent& rejection) {
+  ProfileLimits u{kInf, kInf, kInf};
+  double stop_decel = kInf;
+  JointArray delta{};
+  for (std::size_t i = 0; i < delta.size(); ++i) {
+    delta[i] = g.target[i] - from[i];
+    const double d = std::abs(delta[i]);
+    if (d == 0.0) continue;
+    const JointLimits& l = limits_[i];
+    u.velocity = std::min(u.velocity, l.velocity / d);
+    u.acceleration = std::min(u.acceleration, l.acceleration / d);
+    u.jerk = std::min(u.jerk, l.jerk / d);
+    stop_decel = std::min(stop_decel, l.stop_deceleration / d);
+  }
+  int slowest = 0;
+  const double t_min = minimum_move_duration(from, g.target, &slowest);
+  if (g.duration_s > 0.0 && g.duration_s < t_min * (1.0 - kDurationTolerance)) {
+    const auto& name = names_[static_cast<std::size_t>(slowest - 1)];
+    format_into(rejection.reason,
+                "requested duration %g s is shorter than the %.4g s the limits allow (joint %d "
+                "(%s) is the slowest)",
+                g.duration_s, t_min, slowest, name.c_str());
+    return false;
+  }
+  out = Motion{};
+  out.kind = Motion::Kind::kMove;
+  out.goal_id = g.id;
+  out.origin = from;
+  out.delta = delta;
+  out.end = g.target;
+  if (slowest == 0) {
+    out.profile = JerkProfile::dwell(0.0, g.duration_s);  // nothing moves: just wait
+    out.stop_limits = {1.0, 1.0, 1.0};
+  } else {
+    out.profile = JerkProfile::rest_to_rest(1.0, u, g.duration_s);
+    out.stop_limits = {u.velocity, stop_decel, u.jerk};
+  }
+  return true;
+}
+
+bool Planner::plan_jog(const Pending& g, const JointArray& from, Motion& out,
+                       GoalEvent& rejection) {
+  const std::size_t j = static_cast<std::size_t>(g.jog_joint - 1);
+  const JointLimits& l = limits_[j];
+  const double x0 = from[j];
+  const bool up = g.jog_velocity > 0.0;
+  const double limit = up ? l.position_max : l.position_min;
+  if (up ? x0 >= limit - kAtLimitTolerance : x0 <= limit + kAtLimitTolerance) {
+    format_into(rejection.reason,
+                "joint %d (%s) is at its %s position limit %g m: it cannot jog further %s",
+                g.jog_joint, names_[j].c_str(), up ? "upper" : "lower", limit, up ? "up" : "down");
+    return false;
+  }
+  double target = limit;
+  if (g.jog_duration_s > 0.0) {
+    const double x = x0 + g.jog_velocity * g.jog_duration_s;
+    target = up ? std::min(x, limit) : std::max(x, limit);
+  }
+  const double dist = std::abs(target - x0);
+  out = Motion{};
+  out.kind = Motion::Kind::kJog;
+  out.goal_id = g.id;
+  out.origin = from;
+  out.delta[j] = target - x0;
+  out.end = from;
+  out.end[j] = target;
+  const ProfileLimits u{std::abs(g.jog_velocity) / dist, l.acceleration / dist, l.jerk / dist};
+  out.profile = JerkProfile::rest_to_rest(1.0, u);
+  out.stop_limits = {u.velocity, l.stop_deceleration / dist, u.jerk};
+  return true;
+}
+
+double Planner::minimum_move_duration(const JointArray& from, const JointArray& to,
+                                      int* slowest_joint) const {
+  // Each joint alone needs at least its own minimum time; the shared line profile needs the
+  // tightest u-space limits, which is at least the largest of these.
+  ProfileLimits u{kInf, kInf, kInf};
+  double slowest_time = -1.0;
+  int slowest = 0;
+  for (std::size_t i = 0; i < from.size(); ++i) {
+    const double d = std::abs(to[i] - from[i]);
+    if (d == 0.0) continue;
+    const JointLimits& l = limits_[i];
+    u.velocity = std::min(u.velocity, l.velocity / d);
+    u.acceleration = std::min(u.acceleration, l.acceleration / d);
+    u.jerk = std::min(u.jerk, l.jerk / d);
+    const double t_i = JerkProfile::minimum_duration(d, {l.velocity, l.acceleration, l.jerk});
+    if (t_i > slowest_time) {
+      slowest_time = t_i;
+      slowest = static_cast<int>(i) + 1;
+    }
+  }
+  if (slowest_joint) *slowest_joint = slowest;
+  return slowest == 0 ? 0.0 : JerkProfile::minimum_duration(1.0, u);
+}
+
+void Planner::start_motion(Motion m, std::uint64_t tick) {
+  m.start_tick = tick;
+  motion_ = m;
+}
+
+void Planner::activate(const Pending& g, std::uint64_t tick) {
+  const bool moving = motion_.kind != Motion::Kind::kNone;
+  const bool stopping = motion_.kind == Motion::Kind::kStop;
+  // Where the arm will be at rest when this goal's own motion starts.
+  Motion stop;
+  JointArray from = hold_;
+  if (stopping) {
+    from = motion_.end;
+  } else if (moving) {
+    stop = stop_of(motion_, tick);
+    from = stop.end;
+  }
+
+  Motion planned;
+  GoalEvent rejection;
+  bool ok = true;
+  double planned_duration = 0.0;
+  switch (g.kind) {
+    case GoalKind::kMoveJoints:
+    case GoalKind::kNamedPose:
+      ok = plan_move(g, from, planned, rejection);
+      planned_duration = planned.profile.duration();
+      break;
+    case GoalKind::kJog:
+      ok = plan_jog(g, from, planned, rejection);
+      planned_duration = planned.profile.duration();
+      break;
+    case GoalKind::kStop:
+    case GoalKind::kHold:
+      if (stopping) {
+        planned_duration =
+            motion_.profile.duration() - static_cast<double>(tick - motion_.start_tick) * ts_;
+      } else if (moving) {
+        planned_duration = stop.profile.duration();
+      }
+      break;
+  }
+  if (!ok) {
+    GoalEvent& e = emit(g.id, GoalState::kRejected, tick);
+    e.reason = rejection.reason;
+    return;  // nothing running is disturbed
+  }
+  emit(g.id, GoalState::kAccepted, tick).planned_duration_s = std::max(0.0, planned_duration);
+
+  // Everything this goal supersedes reports stopped.
+  if (next_.kind != Motion::Kind::kNone) {
+    format_into(emit(next_.goal_id, GoalState::kStopped, tick).reason,
+                "superseded by goal %llu before it started", static_cast<unsigned long long>(g.id));
+    next_ = Motion{};
+  }
+  if (stop_goal_id_ != 0) {
+    format_into(emit(stop_goal_id_, GoalState::kStopped, tick).reason, "superseded by goal %llu",
+                static_cast<unsigned long long>(g.id));
+    stop_goal_id_ = 0;
+  }
+  if (moving && !stopping) {
+    format_into(emit(motion_.goal_id, GoalState::kStopped, tick).reason, "interrupted by goal %llu",
+                static_cast<unsigned long long>(g.id));
+    motion_ = stop;
+  }
+  if (motion_.kind != Motion::Kind::kNone) motion_.goal_id = g.id;  // the stop now serves g
+
+  const bool is_stop = g.kind == GoalKind::kStop || g.kind == GoalKind::kHold;
+  if (is_stop) {
+    if (motion_.kind == Motion::Kind::kNone) {
+      emit(g.id, GoalState::kActive, tick);
+      emit(g.id, GoalState::kCompleted, tick);  // already at rest
+    } else {
+      stop_goal_id_ = g.id;
+      emit(g.id, GoalState::kActive, tick);
+    }
+  } else if (motion_.kind == Motion::Kind::kNone) {
+    start_motion(planned, tick);
+    emit(g.id, GoalState::kActive, tick);
+  } else {
+    next_ = planned;  // active when the stop ends
+  }
+}
+
+void Planner::advance(std::uint64_t tick) {
+  // At most two rounds: a stop that ends at this tick hands over to the motion after it.
+  for (int round = 0; round < 2; ++round) {
+    if (motion_.kind == Motion::Kind::kNone) {
+      hold_at(hold_);
+      mode_ = PlannerMode::kHolding;
+      return;
+    }
+    const double t = static_cast<double>(tick - motion_.start_tick) * ts_;
+    // A profile that ends on a tick (a requested 5 s) may sum to a hair above it.
+    if (t < motion_.profile.duration() - kEndTolerance * ts_) {
+      write_output(motion_, motion_.profile.at(t));
+      switch (motion_.kind) {
+        case Motion::Kind::kMove:
+          mode_ = PlannerMode::kMoving;
+          break;
+        case Motion::Kind::kJog:
+          mode_ = PlannerMode::kJogging;
+          break;
+        default:
+          mode_ = PlannerMode::kStopping;
+          break;
+      }
+      return;
+    }
+    // Finished: rest exactly at its end.
+    hold_ = motion_.end;
+    if (motion_.kind == Motion::Kind::kStop) {
+      if (next_.kind != Motion::Kind::kNone) {
+        next_.origin = hold_;  // equal by construction; this makes the hand-over exact
+        start_motion(next_, tick);
+        emit(next_.goal_id, GoalState::kActive, tick);
+        next_ = Motion{};
+        continue;
+      }
+      if (stop_goal_id_ != 0) {
+        emit(stop_goal_id_, GoalState::kCompleted, tick);
+        stop_goal_id_ = 0;
+      }
+    } else {
+      emit(motion_.goal_id, GoalState::kCompleted, tick);
+    }
+    motion_ = Motion{};
+  }
+  hold_at(hold_);
+  mode_ = PlannerMode::kHolding;
+}
+
+const ArmSetpoint& Planner::step(std::uint64_t tick) {
+  if (!initialized()) throw std::logic_error("planner: step() before initialize()");
+  event_count_ = 0;
+  if (tick <= last_tick_) return out_;
+  last_tick_ = tick;
+
+  if (estop_requested_ && !estop_applied_) {
+    // Freeze where the setpoints are; everything running or waiting is stopped.
+    for (std::size_t i = 0; i < pending_count_; ++i) {
+      std::snprintf(emit(pending_[i].id, GoalState::kRejected, tick).reason.data(), 200,
+                    "emergency stop engaged before it took effect");
+    }
+    pending_count_ = 0;
+    for (const std::uint64_t id : {motion_.goal_id, next_.goal_id, stop_goal_id_}) {
+      if (id != 0) {
+        std::snprintf(emit(id, GoalState::kStopped, tick).reason.data(), 200, "emergency stop");
+      }
+    }
+    JointArray frozen{};
+    for (std::size_t i = 0; i < frozen.size(); ++i) frozen[i] = out_[i].position;
+    motion_ = Motion{};
+    next_ = Motion{};
+    stop_goal_id_ = 0;
+    hold_at(frozen);
+    estop_applied_ = true;
+  } else if (!estop_requested_ && estop_applied_) {
+    estop_applied_ = false;  // stays in hold; new goals start from here
+  }
+  if (estop_applied_) {
+    mode_ = PlannerMode::kEmergencyHold;
+    hold_at(hold_);
+    return out_;
+  }
+
+  // Activate due goals in submission order; keep the others in order.
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < pending_count_; ++i) {
+    const Pending& g = pending_[i];
+    if (g.effect_tick <= tick) {
+      activate(g, tick);
+    } else {
+      pending_[kept++] = g;
+    }
+  }
+  pending_count_ = kept;
+  advance(tick);
+  return out_;
+}
+
+std::string_view to_string(GoalState s) {
+  switch (s) {
+    case GoalState::kAccepted:
+      return "accepted";
+    case GoalState::kRejected:
+      return "rejected";
+    case GoalState::kActive:
+      return "active";
+    case GoalState::kCompleted:
+      return "completed";
+    case GoalState::kStopped:
+      return "stopped";
+  }
+  return "?";
+}
+
+std::string_view to_string(PlannerMode m) {
+  switch (m) {
+    case PlannerMode::kUninitialized:
+      return "uninitialized";
+    case PlannerMode::kHolding:
+      return "holding";
+    case PlannerMode::kMoving:
+      return "moving";
+    case PlannerMode::kJogging:
+      return "jogging";
+    case PlannerMode::kStopping:
+      return "stopping";
+    case PlannerMode::kEmergencyHold:
+      return "emergency_hold";
+  }
+  return "?";
+}
+
+}  // namespace bolter::planner
