@@ -17,3 +17,9 @@ target_link_libraries(bolter_transport
   PRIVATE bolter::msgs_fastdds bolter::msgs_cyclone fastcdr fastrtps CycloneDDS::ddsc Threads::Threads)
 bolter_warnings(bolter_transport)
 add_library(bolter::transport ALIAS bolter_transport)
+
+bolter_add_unit_test(transport_test SOURCES test/transport_test.cpp
+  LIBS bolter::transport bolter::msgs_testing)
+target_compile_definitions(transport_test PRIVATE
+  BOLTER_TEST_IDL_FILE="${BOLTER_IDL_FILE}"
+  BOLTER_TEST_FAST_XML="${PROJECT_SOURCE_DIR}/deploy/dds/fastdds-loopback.xml")
