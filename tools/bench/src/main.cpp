@@ -62,9 +62,12 @@ struct Result {
   std::string error;
   std::size_t count = 0;
   double median_us = 0, p99_us = 0, max_us = 0, min_us = 0, mean_us = 0, p90_us = 0;
-  std::uint64_t resends = 0;
+  std::uint64_t resends = 0;           // pings resent (no echo within --resend-ms), in total
+  std::uint64_t measured_resends = 0;  // ... of which after the warm-up
   double match_ms = 0;
   std::size_t shm_leftovers = 0;
+  std::vector<double> run_medians_us;  // one per repeat
+  double cpu_per_rt_us = 0;            // ping + pong CPU time per round trip (0 = unknown)
 };
 
 struct Settings {
@@ -75,7 +78,8 @@ struct Settings {
   std::chrono::milliseconds run_timeout{0};
   std::string self_exe;
   fs::path log_dir;
-  bool verbose = false;
+  std::size_t repeat = 1;
+  std::string load_before, load_after;  // /proc/loadavg: 1, 5 and 15 min
 };
 
 const std::vector<std::string> kPairs = {"fast-fast", "cyclone-cyclone", "fast-cyclone",
@@ -300,9 +304,18 @@ Result run_dds_like_row(const Settings& st, const Row& row, std::size_t index) {
   res.mean_us = j.at("mean_us").get<double>();
   res.p90_us = j.at("p90_us").get<double>();
   res.resends = j.at("resends").get<std::uint64_t>();
+  res.measured_resends = j.at("measured_resends").get<std::uint64_t>();
   res.match_ms = j.at("match_ms").get<double>();
   const int ping_status = ping.wait_until(Clock::now() + kStopGrace).value_or(-1);
   const int pong_status = pong.stop(kStopGrace);
+  std::string ignored;
+  if (auto cpu =
+          expect_line(pong, "CPU us=", Clock::now() + std::chrono::seconds(1), ignored, "pong")) {
+    // CPU of both processes per round trip (warm-up included on both sides): unlike latency,
+    // hardly affected by other load on the machine, so it shows the cost the transport adds.
+    const double total = j.at("cpu_us").get<double>() + std::stod(*cpu);
+    res.cpu_per_rt_us = total / static_cast<double>(st.round_trips + st.warmup);
+  }
   if (!j.at("completed").get<bool>()) {
     return fail(fmt::format("only {} of {} round trips within {} ms", res.count, st.round_trips,
                             st.run_timeout.count()));
@@ -344,15 +357,18 @@ std::optional<Result> parse_ddsperf(const std::vector<std::string>& lines) {
     if (!cnt || !med || !p99 || !max || *cnt <= 0) {
       continue;
     }
+    // ddsperf records (now - ping's source timestamp) / 2 per pong, i.e. HALF the round trip
+    // (ddsperf.c, process_pong); doubled here so the row compares with the others. Check:
+    // cnt x 2 x mean is about 1 s, since the ping runs back to back for the whole second.
     Result r;
     r.ok = true;
     r.count = static_cast<std::size_t>(*cnt);
-    r.median_us = *med;
-    r.p99_us = *p99;
-    r.max_us = *max;
-    r.min_us = value("min").value_or(0.0);
-    r.mean_us = value("mean").value_or(0.0);
-    r.p90_us = value("90%").value_or(0.0);
+    r.median_us = 2.0 * *med;
+    r.p99_us = 2.0 * *p99;
+    r.max_us = 2.0 * *max;
+    r.min_us = 2.0 * value("min").value_or(0.0);
+    r.mean_us = 2.0 * value("mean").value_or(0.0);
+    r.p90_us = 2.0 * value("90%").value_or(0.0);
     return r;
   }
   return std::nullopt;
@@ -402,6 +418,63 @@ Result run_ddsperf_row(const Settings& st, const Row& row) {
   return *parsed;
 }
 
+double middle(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// One row over its repeats: the median of the per-run medians (and p90, p99, mean), the
+// extremes of min and max, summed counts. A single failed run fails the row.
+Result combine(const std::vector<Result>& rs) {
+  for (std::size_t k = 0; k < rs.size(); ++k) {
+    if (!rs[k].ok) {
+      Result bad = rs[k];
+      if (rs.size() > 1) {
+        bad.error = fmt::format("run {}: {}", k + 1, bad.error);
+      }
+      return bad;
+    }
+  }
+  if (rs.size() == 1) {
+    Result one = rs.front();
+    one.run_medians_us = {one.median_us};
+    return one;
+  }
+  Result c;
+  c.ok = true;
+  std::vector<double> med, p90, p99, mean, cpu;
+  c.min_us = rs.front().min_us;
+  for (const auto& r : rs) {
+    med.push_back(r.median_us);
+    p90.push_back(r.p90_us);
+    p99.push_back(r.p99_us);
+    mean.push_back(r.mean_us);
+    cpu.push_back(r.cpu_per_rt_us);
+    c.count += r.count;
+    c.min_us = std::min(c.min_us, r.min_us);
+    c.max_us = std::max(c.max_us, r.max_us);
+    c.resends += r.resends;
+    c.measured_resends += r.measured_resends;
+    c.match_ms = std::max(c.match_ms, r.match_ms);
+    c.shm_leftovers += r.shm_leftovers;
+  }
+  c.run_medians_us = med;
+  c.median_us = middle(med);
+  c.p90_us = middle(p90);
+  c.p99_us = middle(p99);
+  c.mean_us = middle(mean);
+  c.cpu_per_rt_us = middle(cpu);
+  return c;
+}
+
+std::string load_average() {
+  std::ifstream in("/proc/loadavg");
+  std::string a, b, c;
+  in >> a >> b >> c;
+  return a + " " + b + " " + c;
+}
+
 std::string fmt_us(double v) {
   return v >= 1000.0 ? fmt::format("{:.0f}", v) : fmt::format("{:.1f}", v);
 }
@@ -433,25 +506,40 @@ void print_table(const Settings& st, const std::vector<Row>& rows,
       "  {} round trips after {} warm-up, ping and pong in separate processes, "
       "CLOCK_MONOTONIC, times in us\n",
       st.round_trips, st.warmup);
-  fmt::print("  ddsperf rows: its last 1 s statistics line (n = round trips in that second)\n");
+  if (st.repeat > 1) {
+    fmt::print("  {} runs per row: median of the run medians / p99s, max of the maxima, n summed\n",
+               st.repeat);
+  }
+  fmt::print("  load average (1/5/15 min) before {}, after {}\n", st.load_before, st.load_after);
+  fmt::print(
+      "  ddsperf rows: its last 1 s statistics line, doubled (ddsperf prints half the round "
+      "trip); n = round trips in that second\n");
+  fmt::print("  cpu/rt: CPU time of ping + pong process per round trip (user + system)\n");
+  fmt::print("  resent: pings resent after {} ms without echo, during warm-up / measurement\n",
+             st.resend_after.count());
   fmt::print(
       "  target: transport median <= raw API median + {:.0f} % (same vendors, same QoS)"
       "{}\n\n",
       kOverheadTargetPct, private_shm ? "" : "  [warning: /dev/shm not private]");
-  const std::string head = fmt::format("{:<32} {:>6} {:>9} {:>9} {:>9} {:>7} {:>9}  {}", "setup",
-                                       "n", "median", "p99", "max", "resent", "vs raw", "target");
+  const std::string head =
+      fmt::format("{:<34} {:>6} {:>8} {:>8} {:>8} {:>7} {:>7} {:>8}  {}", "setup", "n", "median",
+                  "p99", "max", "cpu/rt", "resent", "vs raw", "target");
   fmt::print("{}\n{}\n", head, std::string(head.size() + 4, '-'));
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const auto& r = results[i];
     if (!r.ok) {
-      fmt::print("{:<32} FAILED: {}\n", rows[i].name, r.error);
+      fmt::print("{:<34} FAILED: {}\n", rows[i].name, r.error);
       continue;
     }
     const Verdict v = verdict_for(rows[i], r, rows, results);
     const std::string over = v.overhead_pct ? fmt::format("{:+.1f}%", *v.overhead_pct) : "";
-    const std::string resent = rows[i].kind == Kind::kDdsperf ? "-" : std::to_string(r.resends);
-    fmt::print("{:<32} {:>6} {:>9} {:>9} {:>9} {:>7} {:>9}  {}\n", rows[i].name, r.count,
-               fmt_us(r.median_us), fmt_us(r.p99_us), fmt_us(r.max_us), resent, over, v.text);
+    const std::string resent =
+        rows[i].kind == Kind::kDdsperf
+            ? "-"
+            : fmt::format("{}/{}", r.resends - r.measured_resends, r.measured_resends);
+    const std::string cpu = r.cpu_per_rt_us > 0 ? fmt_us(r.cpu_per_rt_us) : "-";
+    fmt::print("{:<34} {:>6} {:>8} {:>8} {:>8} {:>7} {:>7} {:>8}  {}\n", rows[i].name, r.count,
+               fmt_us(r.median_us), fmt_us(r.p99_us), fmt_us(r.max_us), cpu, resent, over, v.text);
   }
   std::fflush(stdout);
 }
@@ -474,8 +562,11 @@ void write_json(const std::string& path, const Settings& st, const std::vector<R
                 {"p99_us", r.p99_us},
                 {"max_us", r.max_us},
                 {"resends", r.resends},
+                {"measured_resends", r.measured_resends},
                 {"match_ms", r.match_ms},
-                {"shm_leftovers", r.shm_leftovers}});
+                {"shm_leftovers", r.shm_leftovers},
+                {"run_medians_us", r.run_medians_us},
+                {"cpu_per_rt_us", r.cpu_per_rt_us}});
     }
     if (!rows[i].reference.empty()) {
       j["reference"] = rows[i].reference;
@@ -488,6 +579,9 @@ void write_json(const std::string& path, const Settings& st, const std::vector<R
                               {"payload_bytes", bolter::bench::kJointStateWireBytes},
                               {"round_trips", st.round_trips},
                               {"warmup", st.warmup},
+                              {"repeat", st.repeat},
+                              {"load_before", st.load_before},
+                              {"load_after", st.load_after},
                               {"overhead_target_pct", kOverheadTargetPct},
                               {"rows", rows_json}};
   std::ofstream out(path);
@@ -559,6 +653,9 @@ int main(int argc, char** argv) {
          "--row-timeout", row_timeout_s,
          "seconds allowed for the round trips of one row (default: 30 + 2 ms per round trip)")
       ->check(CLI::Range(1, 3600));
+  app.add_option("--repeat", st.repeat,
+                 "run every row this many times (round-robin) and report the median of the runs")
+      ->check(CLI::Range(1, 100));
   app.add_flag("--list", list, "print the row names and exit");
   app.add_flag("--keep-logs", keep_logs, "keep the per-process logs (printed path)");
   CLI11_PARSE(app, argc, argv);
@@ -602,38 +699,55 @@ int main(int argc, char** argv) {
   }
   st.log_dir = log_template;
 
-  std::vector<Result> results(rows.size());
+  // Rows run round-robin over the repeats, so a slow phase of the machine spreads over every
+  // row instead of hitting one row's repeats.
+  const std::size_t repeat = st.repeat;
+  st.load_before = load_average();
+  std::vector<std::vector<Result>> runs(rows.size());
   bool all_ok = true;
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    const auto& row = rows[i];
-    std::cerr << fmt::format("[{}/{}] {} ...", i + 1, rows.size(), row.name) << std::flush;
-    const auto t0 = Clock::now();
-    try {
-      results[i] =
-          row.kind == Kind::kDdsperf ? run_ddsperf_row(st, row) : run_dds_like_row(st, row, i);
-    } catch (const std::exception& e) {
-      results[i].ok = false;
-      results[i].error = e.what();
-    }
-    results[i].shm_leftovers = count_and_clear_shm(private_shm);
-    const double secs = std::chrono::duration<double>(Clock::now() - t0).count();
-    if (results[i].ok) {
-      std::cerr << fmt::format(" median {} us ({:.1f} s)", fmt_us(results[i].median_us), secs);
-      if (results[i].shm_leftovers > 0) {
-        std::cerr << fmt::format(", {} files left in /dev/shm", results[i].shm_leftovers);
+  std::size_t launch = 0;
+  for (std::size_t rep = 0; rep < repeat; ++rep) {
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const auto& row = rows[i];
+      std::cerr << fmt::format("[{}/{}] {} ...", rep * rows.size() + i + 1, repeat * rows.size(),
+                               row.name)
+                << std::flush;
+      const auto t0 = Clock::now();
+      Result res;
+      try {
+        res = row.kind == Kind::kDdsperf ? run_ddsperf_row(st, row)
+                                         : run_dds_like_row(st, row, launch++);
+      } catch (const std::exception& e) {
+        res.ok = false;
+        res.error = e.what();
       }
-      std::cerr << "\n";
-    } else {
-      all_ok = false;
-      std::cerr << " FAILED: " << results[i].error << "\n";
-      for (const char* side : {".ping.log", ".pong.log"}) {
-        const fs::path log = st.log_dir / (slug(row.name) + side);
-        if (fs::exists(log)) {
-          dump_log_tail(log);
+      res.shm_leftovers = count_and_clear_shm(private_shm);
+      const double secs = std::chrono::duration<double>(Clock::now() - t0).count();
+      if (res.ok) {
+        std::cerr << fmt::format(" median {} us ({:.1f} s)", fmt_us(res.median_us), secs);
+        if (res.shm_leftovers > 0) {
+          std::cerr << fmt::format(", {} files left in /dev/shm", res.shm_leftovers);
+        }
+        std::cerr << "\n";
+      } else {
+        all_ok = false;
+        std::cerr << " FAILED: " << res.error << "\n";
+        for (const char* side : {".ping.log", ".pong.log"}) {
+          const fs::path log = st.log_dir / (slug(row.name) + side);
+          if (fs::exists(log)) {
+            dump_log_tail(log);
+          }
         }
       }
+      runs[i].push_back(std::move(res));
     }
   }
+  std::vector<Result> results;
+  results.reserve(rows.size());
+  for (const auto& r : runs) {
+    results.push_back(combine(r));
+  }
+  st.load_after = load_average();
 
   print_table(st, rows, results, private_shm);
   int rc = all_ok ? 0 : 1;

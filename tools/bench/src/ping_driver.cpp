@@ -70,6 +70,9 @@ bool PingDriver::run(std::chrono::milliseconds resend_after,
       // No echo for a whole interval: give up on `seen` and send a fresh sequence number.
       if (expect_.compare_exchange_strong(current, seen + 1, std::memory_order_acq_rel)) {
         ++resends_;
+        if (answered_.load(std::memory_order_acquire) >= warmup_) {
+          ++measured_resends_;
+        }
         lock.unlock();
         send_claimed(seen + 1);
         lock.lock();
@@ -88,6 +91,7 @@ PingOutcome PingDriver::finish() {
   PingOutcome out;
   out.completed = done_;
   out.resends = resends_;
+  out.measured_resends = measured_resends_;
   out.rtt_ns = std::move(rtt_ns_);
   return out;
 }

@@ -22,9 +22,10 @@ namespace bolter::bench {
 std::int64_t monotonic_ns() noexcept;
 
 struct PingOutcome {
-  std::vector<std::int64_t> rtt_ns;  // measured round trips (warm-up excluded), in arrival order
-  std::uint64_t resends = 0;         // pings sent again because no echo came back in time
-  bool completed = false;            // false: the deadline passed first
+  std::vector<std::int64_t> rtt_ns;    // measured round trips (warm-up excluded), in arrival order
+  std::uint64_t resends = 0;           // pings sent again because no echo came back in time
+  std::uint64_t measured_resends = 0;  // those of them after the warm-up
+  bool completed = false;              // false: the deadline passed first
 };
 
 class PingDriver {
@@ -61,6 +62,7 @@ class PingDriver {
   std::condition_variable done_cv_;
   bool done_ = false;
   std::uint64_t resends_ = 0;
+  std::uint64_t measured_resends_ = 0;
 };
 
 }  // namespace bolter::bench

@@ -46,6 +46,11 @@ class RawCycloneEndpoint final : public Endpoint {
     if (r.deadline_ns) {
       dds_qset_deadline(q, *r.deadline_ns);
     }
+    // The other policies the transport's Cyclone backend sets on every endpoint, so the QoS is
+    // the same: XCDR1 only, and no auto-dispose of unregistered instances.
+    const dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
+    dds_qset_data_representation(q, 1, &xcdr1);
+    dds_qset_writer_data_lifecycle(q, false);
     writer_ = check(dds_create_writer(participant_, out_topic, q, nullptr), "writer");
     dds_listener_t* l = dds_create_listener(this);
     dds_lset_data_available(l, &RawCycloneEndpoint::on_data_available);

@@ -2,6 +2,7 @@
 // JointState type support, sample taken and written from the reader's listener. No project code.
 #include <bolter_gen/fast/bolterPubSubTypes.h>
 
+#include <algorithm>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -36,6 +37,19 @@ void apply(Qos& q, const RawQos& r) {
         eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(*r.deadline_ns / 1'000'000'000),
                                        static_cast<std::uint32_t>(*r.deadline_ns % 1'000'000'000));
   }
+  // The other policies the transport's Fast DDS backend sets on every endpoint (so the QoS is
+  // the same, not just the profile): 100 ms max blocking, 64 instances of `depth` samples, and
+  // data-sharing off.
+  constexpr std::int32_t kMaxInstances = 64;
+  constexpr std::int32_t kKeepAllPerInstance = 1000;
+  constexpr std::int32_t kMaxPreallocated = 100;
+  const std::int32_t per_instance = r.keep_all ? kKeepAllPerInstance : r.depth;
+  q.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(0, 100'000'000);
+  q.resource_limits().max_instances = kMaxInstances;
+  q.resource_limits().max_samples_per_instance = per_instance;
+  q.resource_limits().max_samples = kMaxInstances * per_instance;
+  q.resource_limits().allocated_samples = std::min(per_instance, kMaxPreallocated);
+  q.data_sharing().off();
 }
 
 template <class T>

@@ -1,5 +1,6 @@
 #include "role.hpp"
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <csignal>
@@ -50,6 +51,16 @@ std::unique_ptr<Endpoint> make_endpoint(const RoleConfig& cfg, OnEcho on_echo) {
                               "'");
 }
 
+// CPU time (user + system, all threads) this process has used so far, in microseconds.
+double cpu_us() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  const auto us = [](const timeval& t) {
+    return static_cast<double>(t.tv_sec) * 1e6 + static_cast<double>(t.tv_usec);
+  };
+  return us(ru.ru_utime) + us(ru.ru_stime);
+}
+
 double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -92,10 +103,13 @@ int run_role(const RoleConfig& cfg) {
   }
   const double match_ms = ms_since(t0);
   report("MATCHED ms=" + std::to_string(match_ms));
+  const double cpu_at_match = cpu_us();
 
   if (!is_ping) {
     int sig = 0;
     sigwait(&stop_set, &sig);
+    // CPU spent since both sides matched: the echoes, plus the vendor's idle housekeeping.
+    report("CPU us=" + std::to_string(cpu_us() - cpu_at_match));
     ep.reset();  // orderly deletion of the entities (and their shared-memory segments)
     return 0;
   }
@@ -105,8 +119,10 @@ int run_role(const RoleConfig& cfg) {
     std::cerr << "ping: expected GO from the orchestrator\n";
     return kExitNoGo;
   }
+  const double cpu_at_go = cpu_us();
   const bool completed =
       driver->run(cfg.resend_after, std::chrono::steady_clock::now() + cfg.run_timeout);
+  const double ping_cpu = cpu_us() - cpu_at_go;
   ep.reset();  // no receive callback runs after this
   const PingOutcome out = driver->finish();
   const RttStats s = summarize(out.rtt_ns);
@@ -114,7 +130,8 @@ int run_role(const RoleConfig& cfg) {
                             {"min_us", s.min_us},     {"median_us", s.median_us},
                             {"mean_us", s.mean_us},   {"p90_us", s.p90_us},
                             {"p99_us", s.p99_us},     {"max_us", s.max_us},
-                            {"resends", out.resends}, {"match_ms", match_ms}};
+                            {"resends", out.resends}, {"measured_resends", out.measured_resends},
+                            {"match_ms", match_ms},   {"cpu_us", ping_cpu}};
   report("RESULT " + j.dump());
   return completed ? 0 : kExitIncomplete;
 }
