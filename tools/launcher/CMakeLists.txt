@@ -10,3 +10,10 @@ bolter_add_unit_test(launcher_test
   SOURCES test/deployment_test.cpp test/scenario_test.cpp test/supervisor_test.cpp
           test/metrics_test.cpp
   LIBS bolter_launcher)
+
+add_executable(bolter-launch src/main.cpp)
+target_link_libraries(bolter-launch PRIVATE bolter_launcher bolter::transport bolter::config
+                                            CLI11::CLI11 fmt::fmt)
+target_compile_definitions(bolter-launch PRIVATE BOLTER_ISOLATED="${BOLTER_ISOLATED}"
+                                                 BOLTER_BUILD_DIR="${PROJECT_BINARY_DIR}")
+bolter_warnings(bolter-launch)

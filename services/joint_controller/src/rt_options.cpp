@@ -6,7 +6,10 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
+#pragma GCC diagnostic push  // GCC 12: false -Wnull-dereference in CLI11's string helpers
+#pragma GCC diagnostic ignored "-Wnull-dereference"
 #include <CLI/App.hpp>
+#pragma GCC diagnostic pop
 #include <cerrno>
 #include <cstring>
 

@@ -173,7 +173,9 @@ Deployment parse_deployment(const std::string& yaml_text, const fs::path& file) 
     d.shutdown_timeout_s = number(file, root["shutdown_timeout_s"], "shutdown_timeout_s");
     if (d.shutdown_timeout_s <= 0) fail(file, "shutdown_timeout_s: must be > 0");
   }
-  std::vector<std::string> common = {"--vendor", "{vendor}", "--domain", "{domain}"};
+  // Vendor and domain reach every process through BOLTER_DDS_VENDOR / BOLTER_DDS_DOMAIN (the
+  // transport's defaults), so only the parameter file is passed on the command line.
+  std::vector<std::string> common;
   if (!d.params.empty()) {
     common.push_back("--params");
     common.push_back("{params}");

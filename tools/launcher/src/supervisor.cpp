@@ -122,7 +122,7 @@ void Supervisor::handle_line(Child& c, std::string_view line, std::vector<ChildE
   if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
   if (!c.ready_at && line.substr(0, 5) == "READY") {
     c.ready_at = Clock::now();
-    events.push_back({ChildEvent::Kind::kReady, index});
+    events.push_back({ChildEvent::Kind::kReady, index, c.pid});
   }
   if (sink_) sink_(c.spec.name, line);
 }
@@ -183,7 +183,7 @@ std::vector<ChildEvent> Supervisor::poll(std::chrono::milliseconds timeout) {
     if (i == children_.size()) continue;  // a reaped grandchild
     auto& c = children_[i];
     drain(c, true, events, i);
-    ChildEvent ev{ChildEvent::Kind::kExited, i};
+    ChildEvent ev{ChildEvent::Kind::kExited, i, r};
     ev.signaled = WIFSIGNALED(status);
     ev.signal = ev.signaled ? WTERMSIG(status) : 0;
     ev.exit_code = ev.signaled ? 128 + ev.signal : WEXITSTATUS(status);
@@ -197,7 +197,7 @@ std::vector<ChildEvent> Supervisor::poll(std::chrono::milliseconds timeout) {
     if (again && c.restarts < c.spec.max_restarts) {
       ++c.restarts;
       spawn(c);
-      events.push_back({ChildEvent::Kind::kRestarted, i});
+      events.push_back({ChildEvent::Kind::kRestarted, i, c.pid});
     }
   }
   return events;

@@ -54,9 +54,8 @@ TEST(Deployment, PerJointEntriesExpandIntoOneProcessEach) {
   EXPECT_EQ(d.processes[2].vendor, "cyclone");
   EXPECT_EQ(d.processes[0].vendor, "fast");  // the file's default
   EXPECT_EQ(d.processes[3].restart, bl::RestartPolicy::kOnFailure);
-  // common_args default (--vendor {vendor} --domain {domain}) come before the own args.
-  const std::vector<std::string> expected = {"--vendor", "{vendor}", "--domain",
-                                             "{domain}", "--joint",  "3"};
+  // No params file: no common args; {joint} is substituted at parse time.
+  const std::vector<std::string> expected = {"--joint", "3"};
   EXPECT_EQ(d.processes[3].args, expected);
 }
 

@@ -12,7 +12,8 @@
 //   params: ../params/default.yaml   # parameter file ({params}); relative to this file
 //   ready_timeout_s: 20         # every process must print READY within this
 //   shutdown_timeout_s: 3       # SIGTERM, then SIGKILL after this
-//   common_args: [--vendor, "{vendor}", --domain, "{domain}", --params, "{params}"]
+//   common_args: [--params, "{params}"]   # before every process's own args (this default
+//                                        # when params is given, else none)
 //   processes:
 //     - name: plant               # unique
 //       service: bolter-plant-emulator   # binary name (searched) or a path
@@ -22,8 +23,10 @@
 //       restart: never            # never | on-failure | always (supervision policy)
 //       joints: [1, 2, 3]         # optional: one process per joint, {joint} substituted
 //
+// Every process gets BOLTER_DDS_VENDOR=<its vendor> and BOLTER_DDS_DOMAIN=<domain> in its
+// environment (the transport's defaults for --dds-vendor / --dds-domain).
 // Placeholders in name/args/common_args: {joint} {vendor} {domain} {mode} {params} {name}
-// {run_dir} {duration_s} {ticks} (the last three come from the launcher at run time).
+// {run_dir} {duration_s} {ticks} {breakpoints} (the last four come from the launcher at run time).
 #include <filesystem>
 #include <map>
 #include <optional>

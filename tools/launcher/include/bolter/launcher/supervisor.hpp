@@ -34,6 +34,7 @@ struct ChildEvent {
   enum class Kind { kReady, kExited, kRestarted };
   Kind kind;
   size_t index;
+  pid_t pid = -1;     // the process this is about
   int exit_code = 0;  // kExited: exit status, or 128 + signal
   bool signaled = false;
   int signal = 0;

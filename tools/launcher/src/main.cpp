@@ -1,0 +1,671 @@
+// bolter-launch DEPLOYMENT.yaml [--scenario FILE] [--plot OUT.png] ...
+//
+// Starts every process of a deployment inside one private network namespace, waits until each
+// printed READY, runs the scenario's timed goals, supervises, stops everything (SIGTERM, then
+// SIGKILL after the timeout), and prints per-joint metrics from the plant emulator's recording.
+// Exit status: 0 all well; 130 interrupted (Ctrl-C) and stopped cleanly; 1 the run failed (a
+// process crashed or was killed, READY timed out, a goal was rejected unexpectedly or not answered,
+// files left in /dev/shm); 2 bad usage or a malformed deployment/scenario/missing binary (nothing
+// is started).
+#include <fmt/format.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+// CLI11 comes wrapped (GCC 12's false -Wnull-dereference in its string helpers).
+#include <algorithm>
+#include <atomic>
+#include <bolter/config/params.hpp>
+#include <bolter/transport/cli.hpp>
+#include <bolter/transport/transport.hpp>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "bolter/launcher/deployment.hpp"
+#include "bolter/launcher/metrics.hpp"
+#include "bolter/launcher/scenario.hpp"
+#include "bolter/launcher/supervisor.hpp"
+
+#ifndef BOLTER_ISOLATED
+#define BOLTER_ISOLATED ""
+#endif
+#ifndef BOLTER_BUILD_DIR
+#define BOLTER_BUILD_DIR ""
+#endif
+
+namespace fs = std::filesystem;
+namespace bl = bolter::launcher;
+namespace bt = bolter::transport;
+namespace msg = bolter::msg;
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+namespace {
+
+std::atomic<int> g_signal{0};
+extern "C" void on_signal(int sig) { g_signal = sig; }
+
+void say(const std::string& s) { std::cout << "bolter-launch: " << s << std::endl; }
+void warn(const std::string& s) { std::cerr << "bolter-launch: " << s << std::endl; }
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::set<std::string> shm_entries() {
+  std::set<std::string> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator("/dev/shm", ec)) out.insert(e.path().filename());
+  return out;
+}
+
+// What the launcher's own participant sees of the running system.
+struct Observed {
+  std::mutex m;
+  std::condition_variable cv;
+  std::optional<std::uint64_t> plant_tick;  // newest ArmState tick
+  std::set<std::uint64_t> paused_at;        // RunEvent "paused" ticks from the emulator
+  std::map<std::uint64_t, msg::GoalStatus> goal_status;  // first decisive status per goal
+};
+
+struct Options {
+  fs::path deployment;
+  fs::path scenario;
+  fs::path plot;
+  fs::path run_dir;
+  bool keep_run_dir = false;
+  std::vector<fs::path> bin_dirs;
+  bool quiet = false;
+  bool check_only = false;
+  double duration_s = 0.0;
+  double goal_timeout_s = 5.0;
+  double stall_timeout_s = 10.0;
+};
+
+msg::OperatorGoal make_goal(const bl::ScenarioStep& st, std::uint64_t id, std::uint64_t tick,
+                            double ts, const std::string& source) {
+  msg::OperatorGoal g;
+  g.header().seq(id);
+  g.header().tick(tick);
+  g.header().stamp_ns(
+      static_cast<std::int64_t>(std::llround(static_cast<double>(tick) * ts * 1e9)));
+  g.goal_id(id);
+  switch (st.kind) {
+    case bl::ScenarioStep::Kind::kMove:
+      g.kind(msg::GOAL_MOVE_JOINTS);
+      for (size_t j = 0; j < 6; ++j) g.target()[j] = st.target[j];
+      break;
+    case bl::ScenarioStep::Kind::kPose:
+      g.kind(msg::GOAL_NAMED_POSE);
+      g.pose_name(st.pose);
+      break;
+    case bl::ScenarioStep::Kind::kJog:
+      g.kind(msg::GOAL_JOG);
+      g.jog_joint(static_cast<std::uint8_t>(st.jog_joint));
+      g.jog_velocity(st.jog_velocity);
+      g.jog_duration_s(st.jog_duration_s);
+      break;
+    case bl::ScenarioStep::Kind::kStop:
+      g.kind(msg::GOAL_STOP);
+      break;
+    case bl::ScenarioStep::Kind::kHold:
+      g.kind(msg::GOAL_HOLD);
+      break;
+  }
+  g.duration_s(st.duration_s);
+  g.source(source.substr(0, 64));
+  return g;
+}
+
+const char* goal_state_name(msg::GoalState s) {
+  switch (s) {
+    case msg::GOAL_ACCEPTED:
+      return "accepted";
+    case msg::GOAL_REJECTED:
+      return "rejected";
+    case msg::GOAL_ACTIVE:
+      return "active";
+    case msg::GOAL_COMPLETED:
+      return "completed";
+    case msg::GOAL_STOPPED:
+      return "stopped";
+  }
+  return "?";
+}
+
+class Launch {
+ public:
+  Launch(Options opt, bl::Deployment dep, std::optional<bl::Scenario> sc, double ts)
+      : opt_(std::move(opt)), dep_(std::move(dep)), scenario_(std::move(sc)), ts_(ts) {}
+
+  int run();
+
+ private:
+  bool start_processes();
+  bool wait_ready();
+  bool run_scenario();
+  void wait_until_end();
+  void pump(std::chrono::milliseconds timeout);
+  bool interrupted() const { return g_signal != 0; }
+  // True (and reported) when the plant's tick has not advanced for stall_timeout_s.
+  bool stalled() {
+    std::optional<std::uint64_t> t;
+    {
+      std::lock_guard lk(seen_.m);
+      t = seen_.plant_tick;
+    }
+    if (plant_index_ == SIZE_MAX) return false;
+    if (t != stall_tick_) {
+      stall_tick_ = t;
+      stall_since_ = Clock::now();
+      return false;
+    }
+    if (seconds_since(stall_since_) < opt_.stall_timeout_s) return false;
+    warn(fmt::format("the loop made no progress for {:.1f} s (plant tick {}): giving up",
+                     opt_.stall_timeout_s, t ? std::to_string(*t) : "none"));
+    failed_ = true;
+    return true;
+  }
+  std::uint64_t to_tick(double t) const {
+    return static_cast<std::uint64_t>(std::llround(t / ts_));
+  }
+  bool publish_goal_and_wait(const bl::ScenarioStep& st, std::uint64_t tick);
+  void report_metrics();
+
+  Options opt_;
+  bl::Deployment dep_;
+  std::optional<bl::Scenario> scenario_;
+  double ts_;
+  std::unique_ptr<bl::Supervisor> sup_;
+  Clock::time_point launched_;
+  bool failed_ = false;
+  bool plant_finished_ = false;
+  size_t plant_index_ = SIZE_MAX;
+  std::uint64_t end_tick_ = 0;
+  std::vector<std::uint64_t> breakpoints_;
+  std::uint64_t next_goal_id_ = 1;
+  std::uint64_t next_event_seq_ = 1;
+  std::set<size_t> stop_exit_reported_;
+  std::optional<std::uint64_t> stall_tick_;
+  Clock::time_point stall_since_ = Clock::now();
+
+  std::optional<bt::Participant> participant_;
+  bt::Writer<msg::OperatorGoal> goal_writer_;
+  bt::Writer<msg::RunEvent> event_writer_;
+  bt::Reader<msg::GoalStatus> status_reader_;
+  bt::Reader<msg::RunEvent> event_reader_;
+  bt::Reader<msg::ArmState> arm_reader_;
+  Observed seen_;
+};
+
+void Launch::pump(std::chrono::milliseconds timeout) {
+  for (const auto& ev : sup_->poll(timeout)) {
+    const auto& name = sup_->name(ev.index);
+    if (ev.kind == bl::ChildEvent::Kind::kExited) {
+      const bool is_plant = ev.index == plant_index_;
+      if (is_plant && ev.exit_code == 0) {
+        plant_finished_ = true;
+        say(fmt::format("{} finished (exit 0)", name));
+      } else {
+        failed_ = true;
+        stop_exit_reported_.insert(ev.index);
+        warn(fmt::format("process '{}' (pid {}) ended unexpectedly: {}", name, ev.pid,
+                         bl::describe_exit(ev.exit_code, ev.signaled, ev.signal)));
+      }
+    } else if (ev.kind == bl::ChildEvent::Kind::kRestarted) {
+      warn(
+          fmt::format("restarted '{}' (restart {} of its policy)", name, sup_->restarts(ev.index)));
+    }
+  }
+}
+
+bool Launch::start_processes() {
+  std::map<std::string, std::string> values = {
+      {"domain", std::to_string(dep_.domain)},
+      {"mode", bl::to_string(dep_.mode)},
+      {"params", dep_.params.string()},
+      {"run_dir", opt_.run_dir.string()},
+      {"duration_s", fmt::format("{:g}", static_cast<double>(end_tick_) * ts_)},
+      {"ticks", std::to_string(end_tick_)},
+  };
+  std::string bps;
+  for (auto b : breakpoints_) bps += (bps.empty() ? "" : ",") + std::to_string(b);
+  values["breakpoints"] = bps;
+
+  sup_ = std::make_unique<bl::Supervisor>([this](const std::string& n, std::string_view line) {
+    if (!opt_.quiet || line.substr(0, 5) == "READY" || line.find("error") != std::string::npos)
+      std::cout << "[" << n << "] " << line << "\n";
+  });
+  launched_ = Clock::now();
+  for (const auto& p : dep_.processes) {
+    auto v = values;
+    v["vendor"] = p.vendor;
+    v["name"] = p.name;
+    v["joint"] = p.joint ? std::to_string(*p.joint) : "";
+    bl::ChildSpec c;
+    c.name = p.name;
+    c.binary = p.binary;
+    c.wait_ready = p.wait_ready;
+    c.restart = p.restart;
+    c.env = {{"BOLTER_DDS_VENDOR", p.vendor}, {"BOLTER_DDS_DOMAIN", std::to_string(dep_.domain)}};
+    try {
+      for (const auto& a : p.args) c.args.push_back(bl::expand(a, v));
+    } catch (const bl::DeploymentError& e) {
+      warn(fmt::format("{}: process '{}': {}", dep_.file.string(), p.name, e.what()));
+      return false;
+    }
+    try {
+      const auto i = sup_->start(std::move(c));
+      if (p.service == "bolter-plant-emulator" || p.binary.filename() == "bolter-plant-emulator")
+        plant_index_ = i;
+    } catch (const std::exception& e) {
+      warn(e.what());
+      return false;
+    }
+  }
+  std::string pids;
+  for (size_t i = 0; i < sup_->size(); ++i)
+    pids += fmt::format("{}{}={}", i ? " " : "", sup_->name(i), sup_->pid(i));
+  say("started " + pids);
+  return true;
+}
+
+bool Launch::wait_ready() {
+  const auto deadline = launched_ + std::chrono::duration<double>(dep_.ready_timeout_s);
+  while (!sup_->all_ready()) {
+    if (interrupted() || failed_) return false;
+    if (Clock::now() > deadline) {
+      std::string missing;
+      for (size_t i = 0; i < sup_->size(); ++i)
+        if (!sup_->ready(i)) missing += (missing.empty() ? "" : ", ") + sup_->name(i);
+      warn(fmt::format("not ready after {:.1f} s (ready_timeout_s): {}", dep_.ready_timeout_s,
+                       missing));
+      return false;
+    }
+    pump(20ms);
+  }
+  double last = 0.0;
+  for (size_t i = 0; i < sup_->size(); ++i)
+    if (auto r = sup_->ready_at(i))
+      last = std::max(last, std::chrono::duration<double>(*r - launched_).count());
+  say(fmt::format("all {} processes ready {:.3f} s after launch (every participant matched)",
+                  sup_->size(), last));
+  return true;
+}
+
+bool Launch::publish_goal_and_wait(const bl::ScenarioStep& st, std::uint64_t tick) {
+  const auto id = next_goal_id_++;
+  const auto source = fmt::format("bolter-launch:{}", opt_.scenario.filename().string());
+  goal_writer_.write(make_goal(st, id, tick, ts_, source));
+  const auto deadline = Clock::now() + std::chrono::duration<double>(opt_.goal_timeout_s);
+  std::optional<msg::GoalStatus> status;
+  while (!status && Clock::now() < deadline && !interrupted()) {
+    {
+      std::lock_guard lk(seen_.m);
+      if (auto it = seen_.goal_status.find(id); it != seen_.goal_status.end()) status = it->second;
+    }
+    if (!status) pump(2ms);
+  }
+  if (!status) {
+    warn(
+        fmt::format("scenario line {}: no goal status for goal {} within {:.1f} s (is the planner "
+                    "running?): {}",
+                    st.line, id, opt_.goal_timeout_s, st.text));
+    failed_ = true;
+    return false;
+  }
+  const bool rejected = status->state() == msg::GOAL_REJECTED;
+  say(fmt::format("t={:.3f} s goal {} '{}': {}{}", static_cast<double>(tick) * ts_, id, st.text,
+                  goal_state_name(status->state()),
+                  status->reason().size() == 0 ? "" : " (" + status->reason().to_string() + ")"));
+  if (rejected != st.expect_reject) {
+    warn(fmt::format("scenario line {}: goal {} was {} but the scenario expected it to be {}",
+                     st.line, id, rejected ? "rejected" : "accepted",
+                     st.expect_reject ? "rejected" : "accepted"));
+    failed_ = true;
+  }
+  return true;
+}
+
+bool Launch::run_scenario() {
+  auto resume = [&](std::uint64_t tick) {
+    msg::RunEvent e;
+    e.header().seq(next_event_seq_++);
+    e.header().tick(tick);
+    e.kind(tick == 0 ? "run_start" : "resume");
+    e.text(fmt::format("resume at tick {}", tick));
+    event_writer_.write(e);
+  };
+  auto wait_paused = [&](std::uint64_t tick) {
+    while (!interrupted() && !failed_ && !plant_finished_) {
+      {
+        std::lock_guard lk(seen_.m);
+        if (seen_.paused_at.count(tick)) return true;
+      }
+      if (stalled()) return false;
+      pump(2ms);
+    }
+    return false;
+  };
+  auto wait_tick = [&](std::uint64_t tick) {
+    while (!interrupted() && !failed_ && !plant_finished_) {
+      {
+        std::lock_guard lk(seen_.m);
+        if (seen_.plant_tick && *seen_.plant_tick >= tick) return true;
+      }
+      pump(2ms);
+    }
+    return false;
+  };
+
+  std::vector<bl::ScenarioStep> steps =
+      scenario_ ? scenario_->steps : std::vector<bl::ScenarioStep>{};
+  size_t next = 0;
+  if (dep_.mode == bl::Mode::kLockstep && plant_index_ != SIZE_MAX) {
+    // The emulator pauses before publishing each breakpoint tick: goals for that tick reach the
+    // planner before it sees the tick, so lockstep scenarios are deterministic.
+    for (auto b : breakpoints_) {
+      if (!wait_paused(b)) return false;
+      while (next < steps.size() && to_tick(steps[next].time_s) == b)
+        if (!publish_goal_and_wait(steps[next++], b)) return false;
+      resume(b);
+    }
+  } else {
+    resume(0);
+    for (; next < steps.size(); ++next) {
+      if (!wait_tick(to_tick(steps[next].time_s))) return false;
+      if (!publish_goal_and_wait(steps[next], to_tick(steps[next].time_s))) return false;
+    }
+  }
+  return true;
+}
+
+void Launch::wait_until_end() {
+  while (!interrupted() && !failed_ && !plant_finished_ && !stalled()) {
+    if (end_tick_ > 0) {
+      std::lock_guard lk(seen_.m);
+      if (seen_.plant_tick && *seen_.plant_tick >= end_tick_) break;
+    }
+    pump(5ms);
+  }
+}
+
+void Launch::report_metrics() {
+  const auto csv = opt_.run_dir / "plant.csv";
+  if (!fs::exists(csv)) {
+    say("no recording (the plant emulator was not given --record {run_dir}/plant.csv): no metrics");
+    return;
+  }
+  try {
+    const auto rec = bl::read_recording(csv);
+    std::vector<double> starts;
+    std::vector<std::string> labels;
+    if (scenario_) {
+      for (const auto& st : scenario_->steps) {
+        if (!starts.empty() && std::abs(starts.back() - st.time_s) < 0.5 * ts_) {
+          labels.back() += "; " + st.text;
+          continue;
+        }
+        starts.push_back(st.time_s);
+        labels.push_back(st.text);
+      }
+    }
+    if (starts.empty()) {
+      starts.push_back(0.0);
+      labels.push_back("whole run");
+    }
+    say(
+        fmt::format("per-joint metrics ({} ticks recorded; target = the planner's final setpoint "
+                    "of each segment, settling band 2 %):",
+                    rec.rows));
+    std::cout << bl::format_metrics(bl::segment_metrics(rec, starts, labels)) << std::flush;
+    if (!opt_.plot.empty()) {
+      fs::create_directories(fs::absolute(opt_.plot).parent_path());
+      bl::plot_recording(csv, opt_.plot,
+                         fmt::format("bolter: {} ({})", dep_.name, bl::to_string(dep_.mode)));
+      say(fmt::format("plot written to {}", opt_.plot.string()));
+    }
+  } catch (const std::exception& e) {
+    warn(fmt::format("metrics: {}", e.what()));
+    failed_ = true;
+  }
+}
+
+int Launch::run() {
+  // Breakpoints: tick 0 (start gate) and, in lockstep, every tick a scenario goal is due.
+  breakpoints_.push_back(0);
+  if (scenario_) {
+    end_tick_ = to_tick(scenario_->end_time_s);
+    if (dep_.mode == bl::Mode::kLockstep)
+      for (const auto& st : scenario_->steps) breakpoints_.push_back(to_tick(st.time_s));
+  } else if (opt_.duration_s > 0) {
+    end_tick_ = to_tick(opt_.duration_s);
+  }
+  std::sort(breakpoints_.begin(), breakpoints_.end());
+  breakpoints_.erase(std::unique(breakpoints_.begin(), breakpoints_.end()), breakpoints_.end());
+  while (!breakpoints_.empty() && end_tick_ > 0 && breakpoints_.back() >= end_tick_)
+    breakpoints_.pop_back();
+  if (breakpoints_.empty()) breakpoints_.push_back(0);
+
+  const auto shm_before = shm_entries();
+  say(fmt::format(
+      "deployment '{}' ({}, domain {}, {} processes){}", dep_.name, bl::to_string(dep_.mode),
+      dep_.domain, dep_.processes.size(),
+      scenario_ ? fmt::format(", scenario {} ({} goals, end at {:.3f} s)", opt_.scenario.string(),
+                              scenario_->steps.size(), scenario_->end_time_s)
+                : ""));
+  try {
+    bt::ParticipantOptions po;
+    po.vendor = bt::parse_vendor(dep_.vendor);
+    po.domain = dep_.domain;
+    po.name = "bolter-launch";
+    participant_ = bt::Participant::create(po);
+    goal_writer_ = participant_->create_writer<msg::OperatorGoal>("bolter/goal");
+    event_writer_ = participant_->create_writer<msg::RunEvent>("bolter/run_event");
+    status_reader_ = participant_->create_reader<msg::GoalStatus>(
+        "bolter/goal_status",
+        bt::ReaderOptions<msg::GoalStatus>{.on_sample = [this](const msg::GoalStatus& s) {
+          if (s.state() != msg::GOAL_ACCEPTED && s.state() != msg::GOAL_REJECTED &&
+              s.state() != msg::GOAL_ACTIVE)
+            return;
+          std::lock_guard lk(seen_.m);
+          seen_.goal_status.emplace(s.goal_id(), s);
+        }});
+    event_reader_ = participant_->create_reader<msg::RunEvent>(
+        "bolter/run_event",
+        bt::ReaderOptions<msg::RunEvent>{.on_sample = [this](const msg::RunEvent& e) {
+          if (e.kind().to_string() != "paused") return;
+          std::lock_guard lk(seen_.m);
+          seen_.paused_at.insert(e.header().tick());
+        }});
+    arm_reader_ = participant_->create_reader<msg::ArmState>(
+        "bolter/arm_state",
+        bt::ReaderOptions<msg::ArmState>{.on_sample = [this](const msg::ArmState& a) {
+          std::lock_guard lk(seen_.m);
+          if (!seen_.plant_tick || a.header().tick() > *seen_.plant_tick)
+            seen_.plant_tick = a.header().tick();
+        }});
+  } catch (const std::exception& e) {
+    warn(fmt::format("cannot start the launcher's DDS participant: {}", e.what()));
+    return 1;
+  }
+
+  bool ok = start_processes() && wait_ready() && run_scenario();
+  if (ok) wait_until_end();
+  if (interrupted())
+    say(fmt::format("interrupted (signal {}): stopping", g_signal.load()));
+  else if (ok && !failed_)
+    say(fmt::format("run ended at tick {}: stopping", end_tick_));
+
+  const auto t_stop = Clock::now();
+  const auto killed =
+      sup_
+          ? sup_->stop(std::chrono::milliseconds(static_cast<long>(dep_.shutdown_timeout_s * 1000)))
+          : std::vector<std::string>{};
+  // Exits during stop() are expected (SIGTERM): only SIGKILLed ones are a failure.
+  if (!killed.empty()) {
+    std::string names;
+    for (const auto& k : killed) names += (names.empty() ? "" : ", ") + k;
+    warn(fmt::format("killed after {:.1f} s without exiting on SIGTERM: {}",
+                     dep_.shutdown_timeout_s, names));
+    failed_ = true;
+  }
+  if (sup_) {
+    // A process that exited non-zero on SIGTERM did not shut down cleanly.
+    for (size_t i = 0; i < sup_->size(); ++i) {
+      const auto code = sup_->exit_code(i);
+      if (code && *code != 0 && *code != 128 + SIGTERM &&
+          std::find(killed.begin(), killed.end(), sup_->name(i)) == killed.end() &&
+          stop_exit_reported_.insert(i).second) {
+        warn(fmt::format("process '{}' exited with status {} when stopped", sup_->name(i), *code));
+        failed_ = true;
+      }
+    }
+    say(fmt::format("stopped {} processes in {:.3f} s", sup_->size(), seconds_since(t_stop)));
+  }
+  arm_reader_ = {};
+  event_reader_ = {};
+  status_reader_ = {};
+  goal_writer_ = {};
+  event_writer_ = {};
+  participant_.reset();
+
+  // Nothing of ours may stay in /dev/shm.
+  std::vector<std::string> left;
+  for (const auto& e : shm_entries())
+    if (!shm_before.count(e)) left.push_back(e);
+  if (!left.empty()) {
+    std::string names;
+    for (const auto& l : left) names += (names.empty() ? "" : ", ") + l;
+    warn(fmt::format("new files in /dev/shm after the run: {}", names));
+    failed_ = true;
+  }
+  if (sup_) report_metrics();
+  if (!opt_.keep_run_dir && opt_.run_dir.string().find("/bolter-run-") != std::string::npos)
+    fs::remove_all(opt_.run_dir);
+  else
+    say(fmt::format("run directory kept: {}", opt_.run_dir.string()));
+  if (interrupted() && !failed_) {
+    say("interrupted; everything stopped cleanly");
+    return 130;
+  }
+  const bool success = ok && !failed_;
+  say(success ? "OK" : "FAILED");
+  return success ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "bolter-launch: run a bolter deployment on this host in a private network namespace"};
+  Options opt;
+  std::string deployment;
+  app.add_option("deployment", deployment, "Deployment file (deploy/deployments/*.yaml)")
+      ->required();
+  app.add_option("--scenario", opt.scenario, "Scenario file of timed operator goals");
+  app.add_option("--plot", opt.plot, "Write a plot of the run (PNG, gnuplot pngcairo)");
+  app.add_option("--run-dir", opt.run_dir, "Directory for recordings (default: a temporary one)");
+  app.add_flag("--keep-run-dir", opt.keep_run_dir, "Keep the temporary run directory");
+  app.add_option("--bin-dir", opt.bin_dirs,
+                 "Where to look for service binaries (repeatable; "
+                 "default: the build tree this launcher belongs to)");
+  app.add_option("--duration", opt.duration_s, "Without a scenario: run this long (simulated s)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--goal-timeout", opt.goal_timeout_s, "Seconds to wait for a goal's status")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--stall-timeout", opt.stall_timeout_s,
+                 "Fail when the plant's tick does not advance for this many seconds")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--quiet", opt.quiet, "Show only READY and error lines of the processes");
+  app.add_flag("--check", opt.check_only, "Validate the deployment and scenario, start nothing");
+  CLI11_PARSE(app, argc, argv);
+  opt.deployment = deployment;
+
+  // Validate everything before any process (or namespace) exists.
+  bl::Deployment dep;
+  std::optional<bl::Scenario> scenario;
+  double ts = 0.001;
+  try {
+    dep = bl::parse_deployment_file(opt.deployment);
+    if (!opt.scenario.empty()) scenario = bl::parse_scenario_file(opt.scenario);
+    if (opt.bin_dirs.empty()) {
+      const fs::path self = fs::read_symlink("/proc/self/exe");
+      if (std::string(BOLTER_BUILD_DIR).size() > 0) opt.bin_dirs.push_back(BOLTER_BUILD_DIR);
+      opt.bin_dirs.push_back(
+          self.parent_path().parent_path().parent_path());  // build/tools/launcher -> build
+    }
+    bl::resolve_binaries(dep, opt.bin_dirs);
+    if (!dep.params.empty()) ts = bolter::config::load_params(dep.params.string()).sample_time_s();
+  } catch (const bl::DeploymentError& e) {
+    std::cerr << "bolter-launch: error: " << e.what() << std::endl;
+    return 2;
+  } catch (const bl::ScenarioError& e) {
+    std::cerr << "bolter-launch: error: " << e.what() << std::endl;
+    return 2;
+  } catch (const bolter::config::ConfigError& e) {
+    std::cerr << "bolter-launch: error: parameter file " << dep.params.string() << ":\n"
+              << e.what() << std::endl;
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "bolter-launch: error: " << e.what() << std::endl;
+    return 2;
+  }
+  if (opt.check_only) {
+    std::cout << "bolter-launch: " << opt.deployment.string() << ": " << dep.processes.size()
+              << " processes, all binaries found" << (scenario ? ", scenario valid" : "")
+              << std::endl;
+    return 0;
+  }
+
+  // Every process of the run shares one private network namespace: re-exec through
+  // tools/bolter-isolated unless we are already inside one.
+  const char* inside = std::getenv("BOLTER_ISOLATED_NETNS");
+  if (!inside || std::string(inside) != "1") {
+    const std::string isolated = BOLTER_ISOLATED;
+    if (isolated.empty() || ::access(isolated.c_str(), X_OK) != 0) {
+      std::cerr << "bolter-launch: error: cannot find tools/bolter-isolated ('" << isolated << "')"
+                << std::endl;
+      return 2;
+    }
+    std::vector<std::string> args = {isolated, fs::read_symlink("/proc/self/exe").string()};
+    for (int i = 1; i < argc; ++i) args.emplace_back(argv[i]);
+    std::vector<char*> cargs;
+    for (auto& a : args) cargs.push_back(a.data());
+    cargs.push_back(nullptr);
+    ::execv(cargs[0], cargs.data());
+    std::cerr << "bolter-launch: error: cannot execute " << isolated << ": " << std::strerror(errno)
+              << std::endl;
+    return 2;
+  }
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  std::signal(SIGPIPE, SIG_IGN);
+
+  if (opt.run_dir.empty()) {
+    std::string tmpl = (fs::temp_directory_path() / "bolter-run-XXXXXX").string();
+    if (!::mkdtemp(tmpl.data())) {
+      std::cerr << "bolter-launch: error: cannot create a run directory" << std::endl;
+      return 2;
+    }
+    opt.run_dir = tmpl;
+  } else {
+    fs::create_directories(opt.run_dir);
+    opt.run_dir = fs::absolute(opt.run_dir);
+    opt.keep_run_dir = true;
+  }
+  Launch launch(opt, std::move(dep), std::move(scenario), ts);
+  return launch.run();
+}
