@@ -11,19 +11,22 @@
 #include <cstdlib>
 #include <new>
 #include <random>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 // Counts heap allocations so that the per-tick path can be shown not to allocate.
 namespace {
 std::atomic<long> g_allocations{0};
 }
-void* operator new(std::size_t n) {
+// noinline: GCC would otherwise see new/free pairs after inlining and warn about a mismatch.
+__attribute__((noinline)) void* operator new(std::size_t n) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+__attribute__((noinline)) void operator delete(void* p) noexcept { std::free(p); }
+__attribute__((noinline)) void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace bolter::planner {
 namespace {
@@ -139,11 +142,17 @@ class Harness {
     }
     return s;
   }
-  const GoalEvent* find(std::uint64_t goal, GoalState state) const {
+  bool has(std::uint64_t goal, GoalState state) const {
+    return std::any_of(events.begin(), events.end(),
+                       [&](const GoalEvent& e) { return e.goal_id == goal && e.state == state; });
+  }
+  // The first event of `goal` in `state`; throws (failing the test) when there is none.
+  const GoalEvent& event(std::uint64_t goal, GoalState state) const {
     for (const auto& e : events) {
-      if (e.goal_id == goal && e.state == state) return &e;
+      if (e.goal_id == goal && e.state == state) return e;
     }
-    return nullptr;
+    throw std::runtime_error("goal " + std::to_string(goal) + " has no event " +
+                             std::string(to_string(state)));
   }
 
   Planner planner;
@@ -204,8 +213,8 @@ TEST(Move, AcceptedMoveReachesTheTargetAtRest) {
     EXPECT_EQ(h.last[i].acceleration, 0.0);
   }
   // Completed at the first tick at or after the planned duration.
-  const double planned = h.find(1, GoalState::kAccepted)->planned_duration_s;
-  const auto accepted_tick = h.find(1, GoalState::kAccepted)->tick;
+  const double planned = h.event(1, GoalState::kAccepted).planned_duration_s;
+  const auto accepted_tick = h.event(1, GoalState::kAccepted).tick;
   EXPECT_EQ(done, accepted_tick + static_cast<std::uint64_t>(std::ceil(planned / kTs - 1e-9)));
   expect_within_limits(h.history);
 }
@@ -260,13 +269,13 @@ TEST(Move, TheSlowestJointSetsTheDuration) {
   Harness h;
   ASSERT_TRUE(h.planner.submit(move_to(1, {0.9, 0.5, 0.3, 0.5, 0.5, 0.5})).queued);
   h.tick();
-  EXPECT_NEAR(h.find(1, GoalState::kAccepted)->planned_duration_s, 2.3, 1e-12);
+  EXPECT_NEAR(h.event(1, GoalState::kAccepted).planned_duration_s, 2.3, 1e-12);
   // Joint 2 (V = 0.1, A = 0.5) moving 0.4 m: Tj = 0.05, Ta = 0.25, cruise 4 - 0.25 = 3.75,
   // T = 4.25 s; joint 1 moving as far is time-scaled to it.
   Harness h2;
   ASSERT_TRUE(h2.planner.submit(move_to(1, {0.9, 0.9, 0.5, 0.5, 0.5, 0.5})).queued);
   h2.tick();
-  EXPECT_NEAR(h2.find(1, GoalState::kAccepted)->planned_duration_s, 4.25, 1e-12);
+  EXPECT_NEAR(h2.event(1, GoalState::kAccepted).planned_duration_s, 4.25, 1e-12);
   int slowest = 0;
   EXPECT_NEAR(h2.planner.minimum_move_duration({0.5, 0.5, 0.5, 0.5, 0.5, 0.5},
                                                {0.9, 0.9, 0.5, 0.5, 0.5, 0.5}, &slowest),
@@ -280,7 +289,7 @@ TEST(Move, ARequestedDurationStretchesTheMotion) {
   const auto done = h.run_until_done(1);
   // Accepted at tick 1, 5 s = 5000 ticks later it is there.
   EXPECT_EQ(done, 1u + 5000u);
-  EXPECT_NEAR(h.find(1, GoalState::kAccepted)->planned_duration_s, 5.0, 1e-12);
+  EXPECT_NEAR(h.event(1, GoalState::kAccepted).planned_duration_s, 5.0, 1e-12);
   expect_within_limits(h.history);
 }
 
@@ -334,7 +343,7 @@ TEST(Stop, AStopDeceleratesWithinTheStopDecelerationAndHolds) {
   EXPECT_EQ(h.planner.mode(), PlannerMode::kHolding);
   EXPECT_THAT(h.states_of(1), ::testing::ElementsAre(GoalState::kAccepted, GoalState::kActive,
                                                      GoalState::kStopped));
-  EXPECT_THAT(h.find(1, GoalState::kStopped)->reason_view(), HasSubstr("interrupted by goal 2"));
+  EXPECT_THAT(h.event(1, GoalState::kStopped).reason_view(), HasSubstr("interrupted by goal 2"));
   EXPECT_THAT(h.states_of(2), ::testing::ElementsAre(GoalState::kAccepted, GoalState::kActive,
                                                      GoalState::kCompleted));
   double peak_decel = 0.0;
@@ -410,7 +419,7 @@ TEST(Stop, ANewGoalDuringAMotionStopsItThenRunsFromTheStop) {
   EXPECT_THAT(h.states_of(2), ::testing::ElementsAre(GoalState::kAccepted, GoalState::kActive,
                                                      GoalState::kCompleted));
   // Active only after the stop: later than accepted.
-  EXPECT_GT(h.find(2, GoalState::kActive)->tick, h.find(2, GoalState::kAccepted)->tick);
+  EXPECT_GT(h.event(2, GoalState::kActive).tick, h.event(2, GoalState::kAccepted).tick);
   EXPECT_EQ(positions(h.last), second);
   expect_within_limits(h.history, true);
 }
@@ -477,12 +486,12 @@ TEST(Jog, AJogIntoTheLimitItIsAtIsRejected) {
   Harness h({1.0, 0.5, 0.5, 0.5, 0.5, 0.5});
   ASSERT_TRUE(h.planner.submit(jog(1, 1, 0.1)).queued);  // can only be known at activation
   h.tick();
-  ASSERT_NE(h.find(1, GoalState::kRejected), nullptr);
-  EXPECT_EQ(h.find(1, GoalState::kRejected)->reason_view(),
+  ASSERT_TRUE(h.has(1, GoalState::kRejected));
+  EXPECT_EQ(h.event(1, GoalState::kRejected).reason_view(),
             "joint 1 (lift) is at its upper position limit 1 m: it cannot jog further up");
   ASSERT_TRUE(h.planner.submit(jog(2, 1, -0.1, 1.0)).queued);  // the other way is fine
   ASSERT_NE(h.run_until_done(2), 0u);
-  EXPECT_EQ(h.find(2, GoalState::kRejected), nullptr);
+  EXPECT_FALSE(h.has(2, GoalState::kRejected));
 }
 
 TEST(Jog, AStopEndsAJog) {
@@ -507,7 +516,7 @@ TEST(Timing, AGoalTakesEffectAtItsTick) {
   EXPECT_TRUE(h.events.empty());
   EXPECT_EQ(h.last[0].position, 0.5);
   h.tick();  // tick 100: accepted and active, still at the start
-  EXPECT_EQ(h.find(1, GoalState::kActive)->tick, 100u);
+  EXPECT_EQ(h.event(1, GoalState::kActive).tick, 100u);
   EXPECT_EQ(h.last[0].position, 0.5);
   h.tick();
   EXPECT_GT(h.last[0].position, 0.5);
@@ -573,8 +582,8 @@ TEST(EmergencyStop, FreezesTheSetpointsAndStopsEveryGoal) {
   EXPECT_EQ(h.planner.mode(), PlannerMode::kEmergencyHold);
   EXPECT_EQ(h.last[0].position, frozen);
   EXPECT_EQ(h.last[0].velocity, 0.0);
-  EXPECT_THAT(h.find(1, GoalState::kStopped)->reason_view(), HasSubstr("emergency stop"));
-  EXPECT_NE(h.find(2, GoalState::kRejected), nullptr);
+  EXPECT_THAT(h.event(1, GoalState::kStopped).reason_view(), HasSubstr("emergency stop"));
+  EXPECT_TRUE(h.has(2, GoalState::kRejected));
   const SubmitResult r = h.planner.submit(move_to(3, {0.2, 0.5, 0.5, 0.5, 0.5, 0.5}));
   EXPECT_FALSE(r.queued);
   EXPECT_THAT(r.reason, HasSubstr("emergency stop engaged"));
@@ -650,15 +659,14 @@ TEST(Rejection, RequestedDurationTooShortForTheLimits) {
   Harness h;
   ASSERT_TRUE(h.planner.submit(move_to(1, {0.9, 0.9, 0.5, 0.5, 0.5, 0.5}, 2.0)).queued);
   h.tick();
-  const GoalEvent* e = h.find(1, GoalState::kRejected);
-  ASSERT_NE(e, nullptr);
-  EXPECT_EQ(e->reason_view(),
+  ASSERT_TRUE(h.has(1, GoalState::kRejected));
+  EXPECT_EQ(h.event(1, GoalState::kRejected).reason_view(),
             "requested duration 2 s is shorter than the 4.25 s the limits allow (joint 2 (swing) "
             "is the slowest)");
   // Exactly the minimum is fine.
   ASSERT_TRUE(h.planner.submit(move_to(2, {0.9, 0.9, 0.5, 0.5, 0.5, 0.5}, 4.25)).queued);
   h.tick();
-  EXPECT_NE(h.find(2, GoalState::kAccepted), nullptr);
+  EXPECT_TRUE(h.has(2, GoalState::kAccepted));
 }
 
 TEST(Rejection, ARejectedGoalDoesNotDisturbTheRunningMotion) {
@@ -672,7 +680,7 @@ TEST(Rejection, ARejectedGoalDoesNotDisturbTheRunningMotion) {
   b.planner.submit(move_to(2, {0.1, 0.1, 0.5, 0.5, 0.5, 0.5}, 0.01));  // too short: rejected
   a.run_until_done(1);
   b.run_until_done(1);
-  ASSERT_NE(b.find(2, GoalState::kRejected), nullptr);
+  ASSERT_TRUE(b.has(2, GoalState::kRejected));
   EXPECT_EQ(b.states_of(1).back(), GoalState::kCompleted);
   ASSERT_EQ(a.history.size(), b.history.size());
   for (std::size_t k = 0; k < a.history.size(); ++k) {
