@@ -17,7 +17,7 @@ constexpr double kAtLimitTolerance = 1e-9;
 // A requested duration this much (relative) below the minimum still counts as feasible, so
 // that asking for exactly the minimum duration the planner reported is accepted.
 constexpr double kDurationTolerance = 1e-9;
-// A motion whose remaining time is below this fraction of a tick is finished.
+// A motion whose remaining time is below this fraction of a tick ends at that tick.
 constexpr double kEndTolerance = 1e-6;
 
 __attribute__((format(printf, 1, 2))) std::string format(const char* fmt, ...) {
@@ -79,12 +79,14 @@ void Planner::hold_at(const JointArray& positions) {
 }
 
 SubmitResult Planner::submit(const Goal& goal) {
-  auto reject = [](std::string reason) { return SubmitResult{false, std::move(reason)}; };
-  if (estop_requested_) return reject("emergency stop engaged: release it before sending goals");
+  event_count_ = 0;
+  auto reject = [&](std::string reason) {
+    GoalEvent& e = emit(goal.id, GoalState::kRejected, last_tick_);
+    std::snprintf(e.reason.data(), e.reason.size(), "%s", reason.c_str());
+    return SubmitResult{false, std::move(reason)};
+  };
+  if (estop_) return reject("emergency stop engaged: release it before sending goals");
   if (goal.id == 0) return reject("goal id 0 is reserved (no goal); use ids from 1");
-  if (pending_count_ == kMaxPending) {
-    return reject(format("too many goals waiting for their effect tick (%zu)", kMaxPending));
-  }
   Pending p;
   p.id = goal.id;
   p.kind = goal.kind;
@@ -155,11 +157,42 @@ SubmitResult Planner::submit(const Goal& goal) {
     default:
       return reject(format("unknown goal kind %d", static_cast<int>(goal.kind)));
   }
+  if (initialized() && p.effect_tick <= last_tick_) {
+    // Due now: decided before the next tick (anchored at the last published setpoint).
+    if (activate(p, last_tick_)) return {true, {}};
+    return {false, events_[event_count_ - 1].reason.data()};
+  }
+  if (pending_count_ == kMaxPending) {
+    return reject(format("too many goals waiting for their effect tick (%zu)", kMaxPending));
+  }
   pending_[pending_count_++] = p;
   return {true, {}};
 }
 
-void Planner::set_emergency_stop(bool engaged) { estop_requested_ = engaged; }
+void Planner::set_emergency_stop(bool engaged) {
+  event_count_ = 0;
+  if (engaged == estop_) return;
+  estop_ = engaged;
+  if (!engaged) return;  // released: keep holding; new goals start from here
+  // Freeze at the last published setpoint; everything running or scheduled is stopped.
+  for (std::size_t i = 0; i < pending_count_; ++i) {
+    std::snprintf(emit(pending_[i].id, GoalState::kRejected, last_tick_).reason.data(), 200,
+                  "emergency stop engaged before it took effect");
+  }
+  pending_count_ = 0;
+  for (const std::uint64_t id : {motion_.goal_id, next_.goal_id, stop_goal_id_}) {
+    if (id != 0) {
+      std::snprintf(emit(id, GoalState::kStopped, last_tick_).reason.data(), 200, "emergency stop");
+    }
+  }
+  JointArray frozen{};
+  for (std::size_t i = 0; i < frozen.size(); ++i) frozen[i] = out_[i].position;
+  motion_ = Motion{};
+  next_ = Motion{};
+  stop_goal_id_ = 0;
+  hold_at(frozen);
+  if (initialized()) mode_ = PlannerMode::kEmergencyHold;
+}
 
 GoalEvent& Planner::emit(std::uint64_t goal_id, GoalState state, std::uint64_t tick) {
   static GoalEvent overflow;  // only if kMaxEvents were exceeded, which the bounds rule out
@@ -302,7 +335,8 @@ void Planner::start_motion(Motion m, std::uint64_t tick) {
   motion_ = m;
 }
 
-void Planner::activate(const Pending& g, std::uint64_t tick) {
+bool Planner::activate(const Pending& g, std::uint64_t tick) {
+  settle(tick);
   const bool moving = motion_.kind != Motion::Kind::kNone;
   const bool stopping = motion_.kind == Motion::Kind::kStop;
   // Where the arm will be at rest when this goal's own motion starts.
@@ -342,7 +376,7 @@ void Planner::activate(const Pending& g, std::uint64_t tick) {
   if (!ok) {
     GoalEvent& e = emit(g.id, GoalState::kRejected, tick);
     e.reason = rejection.reason;
-    return;  // nothing running is disturbed
+    return false;  // nothing running is disturbed
   }
   emit(g.id, GoalState::kAccepted, tick).planned_duration_s = std::max(0.0, planned_duration);
 
@@ -379,102 +413,86 @@ void Planner::activate(const Pending& g, std::uint64_t tick) {
   } else {
     next_ = planned;  // active when the stop ends
   }
+  return true;
 }
 
-void Planner::advance(std::uint64_t tick) {
-  // At most two rounds: a stop that ends at this tick hands over to the motion after it.
-  for (int round = 0; round < 2; ++round) {
-    if (motion_.kind == Motion::Kind::kNone) {
-      hold_at(hold_);
-      mode_ = PlannerMode::kHolding;
-      return;
-    }
-    const double t = static_cast<double>(tick - motion_.start_tick) * ts_;
-    // A profile that ends on a tick (a requested 5 s) may sum to a hair above it.
-    if (t < motion_.profile.duration() - kEndTolerance * ts_) {
-      write_output(motion_, motion_.profile.at(t));
-      switch (motion_.kind) {
-        case Motion::Kind::kMove:
-          mode_ = PlannerMode::kMoving;
-          break;
-        case Motion::Kind::kJog:
-          mode_ = PlannerMode::kJogging;
-          break;
-        default:
-          mode_ = PlannerMode::kStopping;
-          break;
-      }
-      return;
-    }
-    // Finished: rest exactly at its end.
-    hold_ = motion_.end;
+std::uint64_t Planner::end_tick(const Motion& m) const {
+  // The first tick at or after the end (a profile that ends on a tick, a requested 5 s, may sum
+  // to a hair above it).
+  const double ticks = m.profile.duration() / ts_ - kEndTolerance;
+  return m.start_tick + static_cast<std::uint64_t>(std::max(0.0, std::ceil(ticks)));
+}
+
+void Planner::settle(std::uint64_t tick) {
+  // Bounded: a stop hands over to at most one motion, which cannot hand over again.
+  for (int round = 0; round < 3 && motion_.kind != Motion::Kind::kNone; ++round) {
+    const std::uint64_t end = end_tick(motion_);
+    if (end > tick) return;
+    hold_ = motion_.end;  // rest exactly at its end
     if (motion_.kind == Motion::Kind::kStop) {
       if (next_.kind != Motion::Kind::kNone) {
         next_.origin = hold_;  // equal by construction; this makes the hand-over exact
-        start_motion(next_, tick);
-        emit(next_.goal_id, GoalState::kActive, tick);
+        start_motion(next_, end);
+        emit(next_.goal_id, GoalState::kActive, end);
         next_ = Motion{};
         continue;
       }
       if (stop_goal_id_ != 0) {
-        emit(stop_goal_id_, GoalState::kCompleted, tick);
+        emit(stop_goal_id_, GoalState::kCompleted, end);
         stop_goal_id_ = 0;
       }
     } else {
-      emit(motion_.goal_id, GoalState::kCompleted, tick);
+      emit(motion_.goal_id, GoalState::kCompleted, end);
     }
     motion_ = Motion{};
   }
-  hold_at(hold_);
-  mode_ = PlannerMode::kHolding;
+}
+
+void Planner::write_at(std::uint64_t tick) {
+  switch (motion_.kind) {
+    case Motion::Kind::kNone:
+      hold_at(hold_);
+      mode_ = PlannerMode::kHolding;
+      return;
+    case Motion::Kind::kMove:
+      mode_ = PlannerMode::kMoving;
+      break;
+    case Motion::Kind::kJog:
+      mode_ = PlannerMode::kJogging;
+      break;
+    case Motion::Kind::kStop:
+      mode_ = PlannerMode::kStopping;
+      break;
+  }
+  const double t = static_cast<double>(tick - motion_.start_tick) * ts_;
+  write_output(motion_, motion_.profile.at(t));
 }
 
 const ArmSetpoint& Planner::step(std::uint64_t tick) {
   if (!initialized()) throw std::logic_error("planner: step() before initialize()");
   event_count_ = 0;
   if (tick <= last_tick_) return out_;
-  last_tick_ = tick;
-
-  if (estop_requested_ && !estop_applied_) {
-    // Freeze where the setpoints are; everything running or waiting is stopped.
-    for (std::size_t i = 0; i < pending_count_; ++i) {
-      std::snprintf(emit(pending_[i].id, GoalState::kRejected, tick).reason.data(), 200,
-                    "emergency stop engaged before it took effect");
-    }
-    pending_count_ = 0;
-    for (const std::uint64_t id : {motion_.goal_id, next_.goal_id, stop_goal_id_}) {
-      if (id != 0) {
-        std::snprintf(emit(id, GoalState::kStopped, tick).reason.data(), 200, "emergency stop");
-      }
-    }
-    JointArray frozen{};
-    for (std::size_t i = 0; i < frozen.size(); ++i) frozen[i] = out_[i].position;
-    motion_ = Motion{};
-    next_ = Motion{};
-    stop_goal_id_ = 0;
-    hold_at(frozen);
-    estop_applied_ = true;
-  } else if (!estop_requested_ && estop_applied_) {
-    estop_applied_ = false;  // stays in hold; new goals start from here
-  }
-  if (estop_applied_) {
-    mode_ = PlannerMode::kEmergencyHold;
+  if (estop_) {
+    last_tick_ = tick;
     hold_at(hold_);
+    mode_ = PlannerMode::kEmergencyHold;
     return out_;
   }
-
-  // Activate due goals in submission order; keep the others in order.
+  // Activate goals whose origin has been reached (in submission order), each anchored at its
+  // effect tick or the last published tick, whichever is later; keep the others in order.
   std::size_t kept = 0;
   for (std::size_t i = 0; i < pending_count_; ++i) {
-    const Pending& g = pending_[i];
-    if (g.effect_tick <= tick) {
-      activate(g, tick);
+    const Pending g = pending_[i];
+    if (g.effect_tick < tick) {
+      activate(g, std::max(g.effect_tick, last_tick_));
     } else {
       pending_[kept++] = g;
     }
   }
   pending_count_ = kept;
-  advance(tick);
+  settle(tick);
+  write_at(tick);
+  last_tick_ = tick;
   return out_;
 }
 

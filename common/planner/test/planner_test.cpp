@@ -110,6 +110,15 @@ class Harness {
     planner.initialize(0, start);
     last = planner.setpoint();
   }
+  SubmitResult submit(const Goal& g) {
+    SubmitResult r = planner.submit(g);
+    for (const auto& e : planner.events()) events.push_back(e);
+    return r;
+  }
+  void estop(bool engaged) {
+    planner.set_emergency_stop(engaged);
+    for (const auto& e : planner.events()) events.push_back(e);
+  }
   const ArmSetpoint& tick() {
     ++now;
     const ArmSetpoint& sp = planner.step(now);
@@ -123,6 +132,13 @@ class Harness {
   }
   // Runs until the goal completes or is stopped; returns the completion tick (0 if never).
   std::uint64_t run_until_done(std::uint64_t goal, int max_ticks = 200000) {
+    for (const auto& e : events) {
+      if (e.goal_id == goal &&
+          (e.state == GoalState::kCompleted || e.state == GoalState::kStopped ||
+           e.state == GoalState::kRejected)) {
+        return e.tick;
+      }
+    }
     for (int i = 0; i < max_ticks; ++i) {
       tick();
       for (const auto& e : planner.events()) {
@@ -202,7 +218,7 @@ JointArray positions(const ArmSetpoint& sp) {
 TEST(Move, AcceptedMoveReachesTheTargetAtRest) {
   Harness h;
   const JointArray target{0.7, 0.6, 0.3, 0.5, 0.9, 0.1};
-  ASSERT_TRUE(h.planner.submit(move_to(1, target)).queued);
+  ASSERT_TRUE(h.submit(move_to(1, target)).ok);
   const auto done = h.run_until_done(1);
   ASSERT_NE(done, 0u);
   EXPECT_THAT(h.states_of(1), ::testing::ElementsAre(GoalState::kAccepted, GoalState::kActive,
@@ -221,21 +237,23 @@ TEST(Move, AcceptedMoveReachesTheTargetAtRest) {
 
 TEST(Move, StartsAtRestFromTheHeldPosition) {
   Harness h;
-  ASSERT_TRUE(h.planner.submit(move_to(1, {0.7, 0.6, 0.3, 0.5, 0.9, 0.1})).queued);
-  const ArmSetpoint& first = h.tick();  // the goal's effect tick: still the start, at rest
-  for (const auto& s : first) {
+  ASSERT_TRUE(h.submit(move_to(1, {0.7, 0.6, 0.3, 0.5, 0.9, 0.1})).ok);
+  // Due now: anchored at the last published tick (0), whose setpoint is the start at rest.
+  EXPECT_EQ(h.event(1, GoalState::kActive).tick, 0u);
+  for (const auto& s : h.planner.setpoint()) {
     EXPECT_EQ(s.position, 0.5);
     EXPECT_EQ(s.velocity, 0.0);
     EXPECT_EQ(s.acceleration, 0.0);
   }
-  h.tick();
-  EXPECT_GT(h.last[0].position, 0.5);  // moving from the next tick on
+  h.tick();  // tick 1 is the first to move
+  EXPECT_GT(h.last[0].position, 0.5);
+  EXPECT_GT(h.last[0].velocity, 0.0);
 }
 
 TEST(Move, AllJointsFinishAtTheSameTick) {
   Harness h;
   const JointArray target{0.9, 0.45, 0.1, 0.52, 0.5, 0.2};  // joint 5 does not move
-  ASSERT_TRUE(h.planner.submit(move_to(1, target)).queued);
+  ASSERT_TRUE(h.submit(move_to(1, target)).ok);
   const auto done = h.run_until_done(1);
   ASSERT_GE(h.history.size(), 2u);
   const auto& before = h.history[h.history.size() - 2].sp;
@@ -255,7 +273,7 @@ TEST(Move, OtherJointsAreTimeScaledCopiesOfTheSlowest) {
   // Joint 1 moves 0.4 m, joint 3 moves -0.2 m: x3 - x3(0) = -(1/2) (x1 - x1(0)) at every tick
   // (straight line in joint space).
   Harness h;
-  ASSERT_TRUE(h.planner.submit(move_to(1, {0.9, 0.5, 0.3, 0.5, 0.5, 0.5})).queued);
+  ASSERT_TRUE(h.submit(move_to(1, {0.9, 0.5, 0.3, 0.5, 0.5, 0.5})).ok);
   h.run_until_done(1);
   for (const auto& r : h.history) {
     EXPECT_NEAR(r.sp[2].position - 0.5, -0.5 * (r.sp[0].position - 0.5), 1e-15);
@@ -267,13 +285,13 @@ TEST(Move, TheSlowestJointSetsTheDuration) {
   // Joint 1 alone, 0.4 m with V = 0.2, A = 1, J = 10: Tj = 0.1 s, Ta = V/A + Tj = 0.3 s,
   // cruise 0.4/0.2 - 0.3 = 1.7 s, T = 2.3 s. Adding joint 3 with a shorter move leaves it.
   Harness h;
-  ASSERT_TRUE(h.planner.submit(move_to(1, {0.9, 0.5, 0.3, 0.5, 0.5, 0.5})).queued);
+  ASSERT_TRUE(h.submit(move_to(1, {0.9, 0.5, 0.3, 0.5, 0.5, 0.5})).ok);
   h.tick();
   EXPECT_NEAR(h.event(1, GoalState::kAccepted).planned_duration_s, 2.3, 1e-12);
   // Joint 2 (V = 0.1, A = 0.5) moving 0.4 m: Tj = 0.05, Ta = 0.25, cruise 4 - 0.25 = 3.75,
   // T = 4.25 s; joint 1 moving as far is time-scaled to it.
   Harness h2;
-  ASSERT_TRUE(h2.planner.submit(move_to(1, {0.9, 0.9, 0.5, 0.5, 0.5, 0.5})).queued);
+  ASSERT_TRUE(h2.submit(move_to(1, {0.9, 0.9, 0.5, 0.5, 0.5, 0.5})).ok);
   h2.tick();
   EXPECT_NEAR(h2.event(1, GoalState::kAccepted).planned_duration_s, 4.25, 1e-12);
   int slowest = 0;
@@ -285,10 +303,10 @@ TEST(Move, TheSlowestJointSetsTheDuration) {
 
 TEST(Move, ARequestedDurationStretchesTheMotion) {
   Harness h;
-  ASSERT_TRUE(h.planner.submit(move_to(1, {0.9, 0.5, 0.5, 0.5, 0.5, 0.5}, 5.0)).queued);
+  ASSERT_TRUE(h.submit(move_to(1, {0.9, 0.5, 0.5, 0.5, 0.5, 0.5}, 5.0)).ok);
   const auto done = h.run_until_done(1);
-  // Accepted at tick 1, 5 s = 5000 ticks later it is there.
-  EXPECT_EQ(done, 1u + 5000u);
+  // Anchored at tick 0, 5 s = 5000 ticks later it is there.
+  EXPECT_EQ(done, 5000u);
   EXPECT_NEAR(h.event(1, GoalState::kAccepted).planned_duration_s, 5.0, 1e-12);
   expect_within_limits(h.history);
 }
@@ -299,14 +317,14 @@ TEST(Move, ANamedPoseMovesToItsPositions) {
   g.id = 4;
   g.kind = GoalKind::kNamedPose;
   g.pose_name = "far";
-  ASSERT_TRUE(h.planner.submit(g).queued);
+  ASSERT_TRUE(h.submit(g).ok);
   ASSERT_NE(h.run_until_done(4), 0u);
   EXPECT_EQ(positions(h.last), (JointArray{0.9, 0.8, 0.7, 0.6, 0.5, 0.4}));
 }
 
 TEST(Move, AMoveToWhereTheArmIsCompletesAtOnce) {
   Harness h;
-  ASSERT_TRUE(h.planner.submit(move_to(1, {0.5, 0.5, 0.5, 0.5, 0.5, 0.5})).queued);
+  ASSERT_TRUE(h.submit(move_to(1, {0.5, 0.5, 0.5, 0.5, 0.5, 0.5})).ok);
   h.tick();
   EXPECT_THAT(h.states_of(1), ::testing::ElementsAre(GoalState::kAccepted, GoalState::kActive,
                                                      GoalState::kCompleted));
@@ -322,7 +340,7 @@ TEST(Move, RandomGoalsNeverExceedTheLimits) {
     JointArray t{};
     for (auto& x : t) x = pos(rng);
     const double duration = slow(rng) == 0 ? 12.0 : 0.0;  // sometimes stretched
-    ASSERT_TRUE(h.planner.submit(move_to(id, t, duration)).queued);
+    ASSERT_TRUE(h.submit(move_to(id, t, duration)).ok);
     ASSERT_NE(h.run_until_done(id), 0u);
     ASSERT_EQ(positions(h.last), t);
   }
@@ -333,11 +351,11 @@ TEST(Move, RandomGoalsNeverExceedTheLimits) {
 
 TEST(Stop, AStopDeceleratesWithinTheStopDecelerationAndHolds) {
   Harness h;
-  ASSERT_TRUE(h.planner.submit(move_to(1, {1.0, 0.5, 0.0, 0.5, 0.5, 0.5})).queued);
+  ASSERT_TRUE(h.submit(move_to(1, {1.0, 0.5, 0.0, 0.5, 0.5, 0.5})).ok);
   h.run(1200);  // cruising: joint 1 at vmax
   ASSERT_NEAR(h.last[0].velocity, kVmax, 1e-12);
   const std::size_t from = h.history.size();
-  ASSERT_TRUE(h.planner.submit(stop(2)).queued);
+  ASSERT_TRUE(h.submit(stop(2)).ok);
   const auto done = h.run_until_done(2);
   ASSERT_NE(done, 0u);
   EXPECT_EQ(h.planner.mode(), PlannerMode::kHolding);
@@ -373,22 +391,22 @@ TEST(Stop, StopDistanceMatchesTheClosedForm) {
   // Ramps of Ad/J = 0.12 s each, a plateau of t2 = (v0 - Ad^2/J)/Ad = 0.056/1.2 s, so
   // T = 0.24 + 0.056/1.2 s and the symmetric braking covers v0 T / 2.
   Harness h;
-  ASSERT_TRUE(h.planner.submit(move_to(1, {1.0, 0.5, 0.5, 0.5, 0.5, 0.5})).queued);
+  ASSERT_TRUE(h.submit(move_to(1, {1.0, 0.5, 0.5, 0.5, 0.5, 0.5})).ok);
   h.run(1000);
   ASSERT_NEAR(h.last[0].velocity, kVmax, 1e-12);
   const double x0 = h.last[0].position;
-  ASSERT_TRUE(h.planner.submit(stop(2)).queued);
+  ASSERT_TRUE(h.submit(stop(2)).ok);
   h.run_until_done(2);
   const double stop_time =
       2.0 * kStopDecel / kJmax + (kVmax - kStopDecel * kStopDecel / kJmax) / kStopDecel;
   const double expected_distance = kVmax * stop_time / 2.0;
-  // Sampled at 1 kHz: the stop starts at the tick after the last cruise sample.
-  EXPECT_NEAR(h.last[0].position - x0, expected_distance + kVmax * kTs, 1e-12);
+  // The stop is anchored at the last published setpoint (x0).
+  EXPECT_NEAR(h.last[0].position - x0, expected_distance, 1e-12);
 }
 
 TEST(Stop, AStopWhileHoldingCompletesAtOnce) {
   Harness h;
-  ASSERT_TRUE(h.planner.submit(stop(9)).queued);
+  ASSERT_TRUE(h.submit(stop(9)).ok);
   h.tick();
   EXPECT_THAT(h.states_of(9), ::testing::ElementsAre(GoalState::kAccepted, GoalState::kActive,
                                                      GoalState::kCompleted));
@@ -396,12 +414,12 @@ TEST(Stop, AStopWhileHoldingCompletesAtOnce) {
 
 TEST(Stop, HoldIsAControlledStopToo) {
   Harness h;
-  ASSERT_TRUE(h.planner.submit(move_to(1, {1.0, 0.5, 0.5, 0.5, 0.5, 0.5})).queued);
+  ASSERT_TRUE(h.submit(move_to(1, {1.0, 0.5, 0.5, 0.5, 0.5, 0.5})).ok);
   h.run(800);
   Goal hold;
   hold.id = 2;
   hold.kind = GoalKind::kHold;
-  ASSERT_TRUE(h.planner.submit(hold).queued);
+  ASSERT_TRUE(h.submit(hold).ok);
   ASSERT_NE(h.run_until_done(2), 0u);
   expect_within_limits(h.history, true);
   EXPECT_EQ(h.last[0].velocity, 0.0);
@@ -409,10 +427,10 @@ TEST(Stop, HoldIsAControlledStopToo) {
 
 TEST(Stop, ANewGoalDuringAMotionStopsItThenRunsFromTheStop) {
   Harness h;
-  ASSERT_TRUE(h.planner.submit(move_to(1, {1.0, 0.9, 0.1, 0.5, 0.5, 0.5})).queued);
+  ASSERT_TRUE(h.submit(move_to(1, {1.0, 0.9, 0.1, 0.5, 0.5, 0.5})).ok);
   h.run(700);
   const JointArray second{0.2, 0.3, 0.8, 0.6, 0.4, 0.5};
-  ASSERT_TRUE(h.planner.submit(move_to(2, second)).queued);
+  ASSERT_TRUE(h.submit(move_to(2, second)).ok);
   ASSERT_NE(h.run_until_done(2), 0u);
   EXPECT_THAT(h.states_of(1), ::testing::ElementsAre(GoalState::kAccepted, GoalState::kActive,
                                                      GoalState::kStopped));
@@ -438,16 +456,16 @@ TEST(Stop, RandomInterruptionsKeepEverySampleWithinLimitsAndContinuous) {
     if (k < 6) {
       JointArray t{};
       for (auto& x : t) x = pos(rng);
-      h.planner.submit(move_to(id, t));
+      h.submit(move_to(id, t));
     } else if (k < 8) {
       const double v = vel(rng);
-      h.planner.submit(jog(id, joint(rng), v == 0.0 ? 0.05 : v));
+      h.submit(jog(id, joint(rng), v == 0.0 ? 0.05 : v));
     } else {
-      h.planner.submit(stop(id));
+      h.submit(stop(id));
     }
     h.run(wait(rng));
   }
-  h.planner.submit(stop(1000));
+  h.submit(stop(1000));
   h.run_until_done(1000);
   expect_within_limits(h.history, true);
   // Every accepted goal ended in exactly one of completed / stopped (or is the last one).
@@ -465,7 +483,7 @@ TEST(Stop, RandomInterruptionsKeepEverySampleWithinLimitsAndContinuous) {
 
 TEST(Jog, JogsAtTheRequestedVelocityAndStopsAtTheLimit) {
   Harness h;
-  ASSERT_TRUE(h.planner.submit(jog(1, 3, 0.15)).queued);
+  ASSERT_TRUE(h.submit(jog(1, 3, 0.15)).ok);
   h.run(2000);
   EXPECT_NEAR(h.last[2].velocity, 0.15, 1e-12);  // cruising at the jog velocity
   ASSERT_NE(h.run_until_done(1), 0u);
@@ -477,28 +495,29 @@ TEST(Jog, JogsAtTheRequestedVelocityAndStopsAtTheLimit) {
 
 TEST(Jog, AJogWithADurationCoversVelocityTimesDuration) {
   Harness h;
-  ASSERT_TRUE(h.planner.submit(jog(1, 1, -0.1, 2.0)).queued);
+  ASSERT_TRUE(h.submit(jog(1, 1, -0.1, 2.0)).ok);
   ASSERT_NE(h.run_until_done(1), 0u);
   EXPECT_NEAR(h.last[0].position, 0.5 - 0.1 * 2.0, 1e-15);
 }
 
 TEST(Jog, AJogIntoTheLimitItIsAtIsRejected) {
   Harness h({1.0, 0.5, 0.5, 0.5, 0.5, 0.5});
-  ASSERT_TRUE(h.planner.submit(jog(1, 1, 0.1)).queued);  // can only be known at activation
-  h.tick();
-  ASSERT_TRUE(h.has(1, GoalState::kRejected));
-  EXPECT_EQ(h.event(1, GoalState::kRejected).reason_view(),
+  const SubmitResult r = h.submit(jog(1, 1, 0.1));
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.reason,
             "joint 1 (lift) is at its upper position limit 1 m: it cannot jog further up");
-  ASSERT_TRUE(h.planner.submit(jog(2, 1, -0.1, 1.0)).queued);  // the other way is fine
+  ASSERT_TRUE(h.has(1, GoalState::kRejected));
+  EXPECT_EQ(h.event(1, GoalState::kRejected).reason_view(), r.reason);
+  ASSERT_TRUE(h.submit(jog(2, 1, -0.1, 1.0)).ok);  // the other way is fine
   ASSERT_NE(h.run_until_done(2), 0u);
   EXPECT_FALSE(h.has(2, GoalState::kRejected));
 }
 
 TEST(Jog, AStopEndsAJog) {
   Harness h;
-  ASSERT_TRUE(h.planner.submit(jog(1, 4, 0.2)).queued);
+  ASSERT_TRUE(h.submit(jog(1, 4, 0.2)).ok);
   h.run(1000);
-  ASSERT_TRUE(h.planner.submit(stop(2)).queued);
+  ASSERT_TRUE(h.submit(stop(2)).ok);
   ASSERT_NE(h.run_until_done(2), 0u);
   EXPECT_LT(h.last[3].position, kPosMax);
   EXPECT_EQ(h.last[3].velocity, 0.0);
@@ -511,41 +530,45 @@ TEST(Timing, AGoalTakesEffectAtItsTick) {
   Harness h;
   Goal g = move_to(1, {0.9, 0.5, 0.5, 0.5, 0.5, 0.5});
   g.effect_tick = 100;
-  ASSERT_TRUE(h.planner.submit(g).queued);
-  h.run(99);
+  ASSERT_TRUE(h.submit(g).ok);
+  h.run(100);  // tick 100 is the motion's origin: still the start
   EXPECT_TRUE(h.events.empty());
   EXPECT_EQ(h.last[0].position, 0.5);
-  h.tick();  // tick 100: accepted and active, still at the start
+  h.tick();  // tick 101: the first setpoint it changes
+  EXPECT_EQ(h.event(1, GoalState::kAccepted).tick, 100u);
   EXPECT_EQ(h.event(1, GoalState::kActive).tick, 100u);
-  EXPECT_EQ(h.last[0].position, 0.5);
-  h.tick();
   EXPECT_GT(h.last[0].position, 0.5);
 }
 
 TEST(Timing, SetpointsDependOnlyOnTicksNotOnWhenStepIsCalled) {
-  // Two planners given the same goal at different points before its effect tick produce the
-  // same setpoints bit for bit (deterministic lockstep replays).
+  // Three planners given the same goal for tick 50 at different times (long before, a little
+  // before, and at tick 50 itself, decided at once) produce the same setpoints bit for bit
+  // (deterministic lockstep replays).
   Harness a;
   Harness b;
+  Harness c;
   Goal g = move_to(1, {0.9, 0.2, 0.5, 0.7, 0.5, 0.5});
   g.effect_tick = 50;
-  a.planner.submit(g);
+  a.submit(g);
   b.run(30);
-  b.planner.submit(g);
+  b.submit(g);
+  c.run(50);
+  ASSERT_TRUE(c.submit(g).ok);
+  EXPECT_TRUE(c.has(1, GoalState::kAccepted));  // decided before tick 51 is asked for
   a.run(4000);
   b.run(4000 - 30);
+  c.run(4000 - 50);
   ASSERT_EQ(a.history.size(), b.history.size());
+  ASSERT_EQ(a.history.size(), c.history.size());
   for (std::size_t k = 0; k < a.history.size(); ++k) {
-    for (int j = 0; j < kJoints; ++j) {
-      ASSERT_EQ(a.history[k].sp[static_cast<std::size_t>(j)].position,
-                b.history[k].sp[static_cast<std::size_t>(j)].position);
-    }
+    ASSERT_EQ(positions(a.history[k].sp), positions(b.history[k].sp)) << "tick " << k + 1;
+    ASSERT_EQ(positions(a.history[k].sp), positions(c.history[k].sp)) << "tick " << k + 1;
   }
 }
 
 TEST(Timing, ARepeatedTickReturnsTheSameSetpointWithoutEvents) {
   Harness h;
-  ASSERT_TRUE(h.planner.submit(move_to(1, {0.9, 0.5, 0.5, 0.5, 0.5, 0.5})).queued);
+  ASSERT_TRUE(h.submit(move_to(1, {0.9, 0.5, 0.5, 0.5, 0.5, 0.5})).ok);
   h.run(10);
   const ArmSetpoint before = h.last;
   const ArmSetpoint& again = h.planner.step(h.now);
@@ -559,8 +582,8 @@ TEST(Timing, SkippedTicksAreEvaluatedAtTheirTime) {
   // Real-time runs can miss states: the setpoint for tick k is the profile at k Ts regardless.
   Harness a;
   Harness b;
-  a.planner.submit(move_to(1, {0.9, 0.5, 0.5, 0.5, 0.5, 0.5}));
-  b.planner.submit(move_to(1, {0.9, 0.5, 0.5, 0.5, 0.5, 0.5}));
+  a.submit(move_to(1, {0.9, 0.5, 0.5, 0.5, 0.5, 0.5}));
+  b.submit(move_to(1, {0.9, 0.5, 0.5, 0.5, 0.5, 0.5}));
   a.run(600);
   b.tick();
   b.planner.step(600);
@@ -571,29 +594,29 @@ TEST(Timing, SkippedTicksAreEvaluatedAtTheirTime) {
 
 TEST(EmergencyStop, FreezesTheSetpointsAndStopsEveryGoal) {
   Harness h;
-  ASSERT_TRUE(h.planner.submit(move_to(1, {0.9, 0.5, 0.5, 0.5, 0.5, 0.5})).queued);
+  ASSERT_TRUE(h.submit(move_to(1, {0.9, 0.5, 0.5, 0.5, 0.5, 0.5})).ok);
   Goal later = move_to(2, {0.1, 0.5, 0.5, 0.5, 0.5, 0.5});
   later.effect_tick = 5000;
-  ASSERT_TRUE(h.planner.submit(later).queued);
+  ASSERT_TRUE(h.submit(later).ok);
   h.run(1000);
   const double frozen = h.last[0].position;
-  h.planner.set_emergency_stop(true);
+  h.estop(true);
   h.tick();
   EXPECT_EQ(h.planner.mode(), PlannerMode::kEmergencyHold);
   EXPECT_EQ(h.last[0].position, frozen);
   EXPECT_EQ(h.last[0].velocity, 0.0);
   EXPECT_THAT(h.event(1, GoalState::kStopped).reason_view(), HasSubstr("emergency stop"));
   EXPECT_TRUE(h.has(2, GoalState::kRejected));
-  const SubmitResult r = h.planner.submit(move_to(3, {0.2, 0.5, 0.5, 0.5, 0.5, 0.5}));
-  EXPECT_FALSE(r.queued);
+  const SubmitResult r = h.submit(move_to(3, {0.2, 0.5, 0.5, 0.5, 0.5, 0.5}));
+  EXPECT_FALSE(r.ok);
   EXPECT_THAT(r.reason, HasSubstr("emergency stop engaged"));
   h.run(100);
   EXPECT_EQ(h.last[0].position, frozen);
   // Released: still holding; new goals start from the frozen point.
-  h.planner.set_emergency_stop(false);
+  h.estop(false);
   h.tick();
   EXPECT_EQ(h.planner.mode(), PlannerMode::kHolding);
-  ASSERT_TRUE(h.planner.submit(move_to(4, {0.2, 0.5, 0.5, 0.5, 0.5, 0.5})).queued);
+  ASSERT_TRUE(h.submit(move_to(4, {0.2, 0.5, 0.5, 0.5, 0.5, 0.5})).ok);
   ASSERT_NE(h.run_until_done(4), 0u);
   EXPECT_EQ(h.last[0].position, 0.2);
 }
@@ -610,7 +633,7 @@ TEST(Rejection, NonFiniteTargets) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
   auto r = submit_to_fresh(move_to(1, {0.5, 0.5, nan, 0.5, 0.5, 0.5}));
-  EXPECT_FALSE(r.queued);
+  EXPECT_FALSE(r.ok);
   EXPECT_EQ(r.reason, "joint 3 (joint3) target is not a finite number (nan)");
   r = submit_to_fresh(move_to(1, {0.5, inf, 0.5, 0.5, 0.5, 0.5}));
   EXPECT_EQ(r.reason, "joint 2 (swing) target is not a finite number (inf)");
@@ -618,12 +641,12 @@ TEST(Rejection, NonFiniteTargets) {
 
 TEST(Rejection, TargetsOutsideThePositionLimits) {
   auto r = submit_to_fresh(move_to(1, {1.2, 0.5, 0.5, 0.5, 0.5, 0.5}));
-  EXPECT_FALSE(r.queued);
+  EXPECT_FALSE(r.ok);
   EXPECT_EQ(r.reason, "joint 1 (lift) target 1.2 m is outside its position limits [0, 1] m");
   r = submit_to_fresh(move_to(1, {0.5, 0.5, 0.5, 0.5, 0.5, -0.01}));
   EXPECT_EQ(r.reason, "joint 6 (joint6) target -0.01 m is outside its position limits [0, 1] m");
   // The limits themselves are reachable.
-  EXPECT_TRUE(submit_to_fresh(move_to(1, {0.0, 1.0, 0.5, 0.5, 0.5, 0.5})).queued);
+  EXPECT_TRUE(submit_to_fresh(move_to(1, {0.0, 1.0, 0.5, 0.5, 0.5, 0.5})).ok);
 }
 
 TEST(Rejection, UnknownPoseListsTheKnownOnes) {
@@ -632,7 +655,7 @@ TEST(Rejection, UnknownPoseListsTheKnownOnes) {
   g.kind = GoalKind::kNamedPose;
   g.pose_name = "hom";
   const auto r = submit_to_fresh(g);
-  EXPECT_FALSE(r.queued);
+  EXPECT_FALSE(r.ok);
   EXPECT_EQ(r.reason, "unknown pose 'hom' (known: home, far)");
 }
 
@@ -657,14 +680,14 @@ TEST(Rejection, NegativeOrNonFiniteDuration) {
 TEST(Rejection, RequestedDurationTooShortForTheLimits) {
   // Joint 2 moving 0.4 m needs 4.25 s (see TheSlowestJointSetsTheDuration); 2 s is too short.
   Harness h;
-  ASSERT_TRUE(h.planner.submit(move_to(1, {0.9, 0.9, 0.5, 0.5, 0.5, 0.5}, 2.0)).queued);
-  h.tick();
-  ASSERT_TRUE(h.has(1, GoalState::kRejected));
-  EXPECT_EQ(h.event(1, GoalState::kRejected).reason_view(),
+  const SubmitResult r = h.submit(move_to(1, {0.9, 0.9, 0.5, 0.5, 0.5, 0.5}, 2.0));
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.reason,
             "requested duration 2 s is shorter than the 4.25 s the limits allow (joint 2 (swing) "
             "is the slowest)");
+  EXPECT_EQ(h.event(1, GoalState::kRejected).reason_view(), r.reason);
   // Exactly the minimum is fine.
-  ASSERT_TRUE(h.planner.submit(move_to(2, {0.9, 0.9, 0.5, 0.5, 0.5, 0.5}, 4.25)).queued);
+  ASSERT_TRUE(h.submit(move_to(2, {0.9, 0.9, 0.5, 0.5, 0.5, 0.5}, 4.25)).ok);
   h.tick();
   EXPECT_TRUE(h.has(2, GoalState::kAccepted));
 }
@@ -673,11 +696,11 @@ TEST(Rejection, ARejectedGoalDoesNotDisturbTheRunningMotion) {
   Harness a;
   Harness b;
   const JointArray target{0.9, 0.7, 0.5, 0.5, 0.5, 0.5};
-  a.planner.submit(move_to(1, target));
-  b.planner.submit(move_to(1, target));
+  a.submit(move_to(1, target));
+  b.submit(move_to(1, target));
   a.run(500);
   b.run(500);
-  b.planner.submit(move_to(2, {0.1, 0.1, 0.5, 0.5, 0.5, 0.5}, 0.01));  // too short: rejected
+  b.submit(move_to(2, {0.1, 0.1, 0.5, 0.5, 0.5, 0.5}, 0.01));  // too short: rejected
   a.run_until_done(1);
   b.run_until_done(1);
   ASSERT_TRUE(b.has(2, GoalState::kRejected));
@@ -696,10 +719,12 @@ TEST(Rejection, GoalIdZeroAndAFullQueue) {
   for (std::uint64_t id = 1; id <= Planner::kMaxPending; ++id) {
     Goal g = stop(id);
     g.effect_tick = 1000;
-    ASSERT_TRUE(p.submit(g).queued);
+    ASSERT_TRUE(p.submit(g).ok);
   }
   Goal g = stop(99);
+  g.effect_tick = 1000;
   EXPECT_THAT(p.submit(g).reason, HasSubstr("too many goals waiting"));
+  EXPECT_TRUE(p.submit(stop(100)).ok);  // one due now needs no room in the queue
 }
 
 TEST(Rejection, UnknownGoalKind) {
@@ -716,16 +741,16 @@ TEST(RealTime, StepDoesNotAllocate) {
   h.history.reserve(100000);
   h.events.reserve(1000);
   // A move, a preempting move, a stop and a jog, all activated inside step().
-  h.planner.submit(move_to(1, {0.9, 0.1, 0.5, 0.8, 0.2, 0.5}));
+  h.submit(move_to(1, {0.9, 0.1, 0.5, 0.8, 0.2, 0.5}));
   Goal g2 = move_to(2, {0.2, 0.8, 0.5, 0.2, 0.8, 0.5});
   g2.effect_tick = 800;
-  h.planner.submit(g2);
+  h.submit(g2);
   Goal g3 = stop(3);
   g3.effect_tick = 2500;
-  h.planner.submit(g3);
+  h.submit(g3);
   Goal g4 = jog(4, 3, 0.1);
   g4.effect_tick = 4000;
-  h.planner.submit(g4);
+  h.submit(g4);
   const long before = g_allocations.load();
   for (std::uint64_t k = 1; k <= 12000; ++k) h.planner.step(k);
   EXPECT_EQ(g_allocations.load() - before, 0);

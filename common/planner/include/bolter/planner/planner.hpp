@@ -11,8 +11,9 @@
 // and a stop (below) stays on the line. When a joint has no jerk limit configured, it is taken
 // as 2 amax^2 / vmax (the jerk ramps last half the time needed to reach full speed).
 //
-// Goals (each with an id; effect_tick = the first tick whose setpoint it may change, 0 = the
-// next tick):
+// Goals (each with an id and an effect tick T: the motion's time origin. The setpoint of tick T
+// is where the goal starts from, the setpoint of T+1 the first that it changes; T = 0, or a tick
+// the planner has already published, means the last published tick):
 //   move / pose  the line above, optionally stretched to a requested duration;
 //   jog          one joint at a constant velocity (|v| <= vmax) towards its position limit, or
 //                over the distance v * jog_duration_s; it brakes to rest at the limit;
@@ -23,11 +24,13 @@
 // from where the stop ends; the interrupted goal reports stopped. A goal that is rejected
 // disturbs nothing.
 //
-// Validation: submit() rejects at once what is wrong in itself (NaN/inf, targets outside the
-// position limits, unknown pose, bad joint id, jog faster than the limit, negative durations,
-// emergency stop engaged); the activation at its effect tick rejects what depends on where the
-// arm will be (a requested duration shorter than the limits allow, a jog into the limit it is
-// already at). Every rejection carries a reason naming the joint and the numbers.
+// Validation: what is wrong in itself (NaN/inf, targets outside the position limits, unknown
+// pose, bad joint id, jog faster than the limit, negative durations, emergency stop engaged) is
+// rejected by submit(); what depends on where the arm is (a requested duration shorter than the
+// limits allow, a jog into the limit it is already at) is decided when the goal is activated:
+// inside submit() for a goal due now (so its accepted/rejected status exists before the next
+// tick, which lockstep runs rely on), or in the step that reaches its effect tick. Every
+// rejection carries a reason naming the joint and the numbers.
 //
 // Per tick: step(tick) evaluates closed-form profiles; it never allocates (tested).
 #include <array>
@@ -64,7 +67,7 @@ struct Goal {
   double jog_velocity = 0.0;      // kJog, m/s, signed
   double jog_duration_s = 0.0;    // kJog, 0 = to the limit (until the next goal)
   double duration_s = 0.0;        // kMoveJoints / kNamedPose: 0 = as fast as the limits allow
-  std::uint64_t effect_tick = 0;  // 0 = the next tick
+  std::uint64_t effect_tick = 0;  // motion time origin; 0 = the last published tick
 };
 
 // Mirrors bolter::msg::GoalState.
@@ -73,15 +76,15 @@ enum class GoalState { kAccepted, kRejected, kActive, kCompleted, kStopped };
 struct GoalEvent {
   std::uint64_t goal_id = 0;
   GoalState state = GoalState::kAccepted;
-  std::uint64_t tick = 0;           // the tick whose setpoint first reflects it
+  std::uint64_t tick = 0;           // accepted/active: the motion's origin; completed: its end
   double planned_duration_s = 0.0;  // kAccepted: duration of the motion, s
   std::array<char, 200> reason{};   // NUL-terminated; empty for accepted/active/completed
   std::string_view reason_view() const { return reason.data(); }
 };
 
 struct SubmitResult {
-  bool queued = false;
-  std::string reason;  // why not, when !queued
+  bool ok = false;     // accepted, or (effect tick in the future) scheduled
+  std::string reason;  // why not, when !ok
 };
 
 enum class PlannerMode { kUninitialized, kHolding, kMoving, kJogging, kStopping, kEmergencyHold };
@@ -97,20 +100,21 @@ class Planner {
   void initialize(std::uint64_t tick, const JointArray& measured_positions);
   bool initialized() const { return mode_ != PlannerMode::kUninitialized; }
 
-  // Validates what can be validated without knowing where the arm will be, and queues the goal
-  // for its effect tick. Goals are activated in the order submitted.
+  // Validates the goal; one due now (effect tick 0 or already published, planner initialized)
+  // is activated at once, a later one is scheduled and activated by the step that needs it.
+  // Goals due at the same tick are activated in the order submitted.
   SubmitResult submit(const Goal& goal);
 
-  // Engaged: from the next step the setpoints freeze where they are (velocity 0), the active
-  // and pending goals are stopped and new goals are rejected until released.
+  // Engaged: the setpoints freeze at the last published one (velocity 0) from now on, the
+  // active and scheduled goals are stopped, new goals are rejected until released.
   void set_emergency_stop(bool engaged);
-  bool emergency_stop() const { return estop_requested_; }
+  bool emergency_stop() const { return estop_; }
 
   // The setpoint for plant tick `tick` (the planner is asked for tick k+1 on the state of tick
   // k). A tick at or before the last one returns the last setpoint again with no events.
   const ArmSetpoint& step(std::uint64_t tick);
   const ArmSetpoint& setpoint() const { return out_; }
-  // Events of the last step (and of set_emergency_stop), in order.
+  // Events of the last call to submit, set_emergency_stop or step, in order.
   std::span<const GoalEvent> events() const { return {events_.data(), event_count_}; }
   // Goal the current setpoints serve (0 = none / holding).
   std::uint64_t active_goal_id() const { return motion_.goal_id; }
@@ -160,8 +164,11 @@ class Planner {
   Motion stop_of(const Motion& m, std::uint64_t tick) const;
   bool plan_move(const Pending& g, const JointArray& from, Motion& out, GoalEvent& rejection);
   bool plan_jog(const Pending& g, const JointArray& from, Motion& out, GoalEvent& rejection);
-  void activate(const Pending& g, std::uint64_t tick);
-  void advance(std::uint64_t tick);
+  bool activate(const Pending& g, std::uint64_t anchor);
+  // Completes (and hands over) every motion that ends at or before `tick`.
+  void settle(std::uint64_t tick);
+  std::uint64_t end_tick(const Motion& m) const;
+  void write_at(std::uint64_t tick);
   void start_motion(Motion m, std::uint64_t tick);
   void hold_at(const JointArray& positions);
   GoalEvent& emit(std::uint64_t goal_id, GoalState state, std::uint64_t tick);
@@ -178,14 +185,12 @@ class Planner {
   std::uint64_t stop_goal_id_ = 0;  // a stop/hold goal that completes when the arm is at rest
   JointArray hold_{};
   ArmSetpoint out_{};
-  std::uint64_t last_tick_ = 0;
-  bool stepped_ = false;
+  std::uint64_t last_tick_ = 0;  // the last tick whose setpoint was computed
 
   std::array<Pending, kMaxPending> pending_{};
   std::size_t pending_count_ = 0;
 
-  bool estop_requested_ = false;
-  bool estop_applied_ = false;
+  bool estop_ = false;
 
   std::array<GoalEvent, kMaxEvents> events_{};
   std::size_t event_count_ = 0;
