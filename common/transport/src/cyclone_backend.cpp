@@ -65,6 +65,12 @@ void apply(const QosProfile& p, dds_qos_t* q) {
                              : DDS_DURABILITY_VOLATILE);
   dds_qset_history(
       q, p.history == History::kKeepLast ? DDS_HISTORY_KEEP_LAST : DDS_HISTORY_KEEP_ALL, p.depth);
+  // Cyclone serves late joiners from the durability-service history (default keep-last 1),
+  // not from the writer history: give it the profile's history.
+  if (p.durability == Durability::kTransientLocal)
+    dds_qset_durability_service(
+        q, 0, p.history == History::kKeepLast ? DDS_HISTORY_KEEP_LAST : DDS_HISTORY_KEEP_ALL,
+        p.depth, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   dds_qset_deadline(q,
                     p.deadline ? static_cast<dds_duration_t>(p.deadline->count()) : DDS_INFINITY);
   // XCDR1 only: it is what Fast CDR writes, and it keeps the writer's sertype the topic's.

@@ -92,6 +92,9 @@ class FastWriter final : public WriterImpl, private dds::DataWriterListener {
         scratch_(r.type->create(), r.type->destroy) {
     dds::DataWriterQos qos = publisher->get_default_datawriter_qos();
     apply(r.qos, qos);
+    // Heartbeat every 100 ms (Fast's default is 3 s; Cyclone's is 100 ms): readers then
+    // acknowledge, and recover lost samples, within a tenth of a second.
+    qos.reliable_writer_qos().times.heartbeatPeriod = to_duration(std::chrono::milliseconds(100));
     writer_ = publisher->create_datawriter(topic, qos, this, dds::StatusMask::all());
     if (writer_ == nullptr) throw Error("Fast DDS: cannot create writer on '" + r.topic.name + "'");
   }
