@@ -1,15 +1,11 @@
 # bolter::simulation - the sampled joint loop (shaper -> discrete controller -> ZOH plant) exactly
 # as the services run it in lockstep; the reference the distributed system must reproduce. No DDS.
-add_library(bolter_simulation src/joint_loop.cpp src/zoh_plant.cpp)
+add_library(bolter_simulation src/joint_loop.cpp)
 add_library(bolter::simulation ALIAS bolter_simulation)
-target_include_directories(bolter_simulation PUBLIC
-  ${CMAKE_CURRENT_SOURCE_DIR}/include
-  ${PROJECT_SOURCE_DIR}/common/plant/include)
-target_link_libraries(bolter_simulation
-  PUBLIC bolter::controller bolter::shaping
-  PRIVATE Eigen3::Eigen)
+target_include_directories(bolter_simulation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(bolter_simulation PUBLIC bolter::plant bolter::controller bolter::shaping)
 bolter_warnings(bolter_simulation)
 
 bolter_add_unit_test(simulation_test
-  SOURCES test/joint_loop_test.cpp test/zoh_plant_test.cpp
+  SOURCES test/joint_loop_test.cpp test/loop_plant_test.cpp
   LIBS bolter::simulation bolter::analysis bolter::metrics)

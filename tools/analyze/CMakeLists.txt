@@ -1,23 +1,18 @@
 # bolter-analyze: the offline analysis CLI (step, stability, tune, shaper, paper).
-# TEMPORARY while the libraries it builds on are being written: skip until they exist.
-foreach(_dep bolter::plant bolter::controller bolter::analysis bolter::shaping bolter::metrics bolter::simulation)
-  if(NOT TARGET ${_dep})
-    message(STATUS "tools/analyze: ${_dep} not available yet, bolter-analyze skipped")
-    return()
-  endif()
-endforeach()
-
-# The parsers, plotting and subcommands live in a static library so tests can link them.
+# The parsers, computations, plotting and report live in a static library so tests can link them.
 add_library(bolter_analyze_core STATIC
   src/specs.cpp
   src/plant_presets.cpp
+  src/discrete_options.cpp
+  src/evaluate.cpp
+  src/commands.cpp
+  src/report.cpp
   src/gnuplot.cpp
-  src/csv.cpp
-)
+  src/csv.cpp)
 target_include_directories(bolter_analyze_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(bolter_analyze_core PUBLIC
-  bolter::plant bolter::controller
-  nlohmann_json::nlohmann_json yaml-cpp fmt::fmt)
+  bolter::plant bolter::controller bolter::analysis bolter::shaping bolter::metrics
+  bolter::simulation nlohmann_json::nlohmann_json fmt::fmt)
 bolter_warnings(bolter_analyze_core)
 
 add_executable(bolter-analyze src/main.cpp)

@@ -35,6 +35,8 @@ std::string gnuplot_script(const Plot& plot, const std::string& png_path) {
   s << "set grid\nset key outside right top box noenhanced\n";
   if (plot.logx) s << "set logscale x\n";
   if (plot.logy) s << "set logscale y\n";
+  if (plot.yrange) s << "set yrange [" << plot.yrange->first << ":" << plot.yrange->second << "]\n";
+  if (plot.xrange) s << "set xrange [" << plot.xrange->first << ":" << plot.xrange->second << "]\n";
   for (std::size_t i = 0; i < plot.series.size(); ++i) {
     const auto& ser = plot.series[i];
     s << "$D" << i << " << EOD\n";

@@ -1,7 +1,9 @@
 #pragma once
 // A small gnuplot driver: PNG (pngcairo) line plots with axis labels, units, legend and title.
 // The data travel inside the script as datablocks, so nothing but the PNG is written.
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace bolter::analyze {
@@ -21,6 +23,8 @@ struct Plot {
   std::vector<PlotSeries> series;
   bool logx = false;
   bool logy = false;
+  std::optional<std::pair<double, double>> yrange;  // clip (e.g. for a diverging response)
+  std::optional<std::pair<double, double>> xrange;
   std::vector<double> hlines;  // horizontal reference lines (drawn thin, grey)
   int width = 1000;
   int height = 600;

@@ -1,11 +1,10 @@
 #include "plant_presets.hpp"
 
+#include "bolter/plant/hydraulic_params.hpp"
+
 namespace bolter::analyze {
 
-// Eq. 1 exactly as printed: 45.1 / (s (s^2/436.81 + 0.04 s + 1)).
-plant::LinearPlant paper_plant() {
-  return plant::LinearPlant::from_coefficients(45.1, 1.0 / 436.81, 0.04);
-}
-plant::LinearPlant table1_plant() { return paper_plant(); }  // TODO(plant lib)
+plant::LinearPlant paper_plant() { return plant::paper_plant(); }
+plant::LinearPlant table1_plant() { return plant::table1_plant(); }
 
 }  // namespace bolter::analyze

@@ -1,7 +1,5 @@
 #include "specs.hpp"
 
-#include <yaml-cpp/yaml.h>
-
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -9,7 +7,7 @@
 #include <set>
 #include <vector>
 
-#include "plant_presets.hpp"
+#include "bolter/plant/hydraulic_params.hpp"
 
 namespace bolter::analyze {
 namespace {
@@ -143,26 +141,6 @@ double parse_finite_double(std::string_view value, std::string_view what) {
   return out;
 }
 
-std::string_view to_string(ShaperType type) {
-  switch (type) {
-    case ShaperType::kZv:
-      return "zv";
-    case ShaperType::kZvd:
-      return "zvd";
-    case ShaperType::kZvdd:
-      return "zvdd";
-    case ShaperType::kEi:
-      return "ei";
-    case ShaperType::kEi2:
-      return "ei2";
-    case ShaperType::kEi3:
-      return "ei3";
-    case ShaperType::kMzv:
-      return "mzv";
-  }
-  return "?";
-}
-
 std::string_view to_string(controller::ControllerType type) {
   switch (type) {
     case ControllerType::kPd:
@@ -179,8 +157,8 @@ std::string_view to_string(controller::ControllerType type) {
 
 ShaperType parse_shaper_type(std::string_view name) {
   static const std::map<std::string, ShaperType, std::less<>> kTypes = {
-      {"zv", ShaperType::kZv},  {"zvd", ShaperType::kZvd}, {"zvdd", ShaperType::kZvdd},
-      {"ei", ShaperType::kEi},  {"ei2", ShaperType::kEi2}, {"ei3", ShaperType::kEi3},
+      {"zv", ShaperType::kZv},  {"zvd", ShaperType::kZvd},     {"zvdd", ShaperType::kZvdd},
+      {"ei", ShaperType::kEi},  {"ei2", ShaperType::kEi2Hump}, {"ei3", ShaperType::kEi3Hump},
       {"mzv", ShaperType::kMzv}};
   const auto it = kTypes.find(name);
   if (it == kTypes.end()) {
@@ -248,11 +226,11 @@ ControllerSpec parse_controller_spec(std::string_view text) {
   auto& d = spec.discrete;
   if (const auto approx = r.optional_word("approx")) {
     if (*approx == "oustaloup") {
-      d.approx = FractionalApprox::kOustaloup;
+      d.approx = fractional::Method::kOustaloup;
     } else if (*approx == "refined") {
-      d.approx = FractionalApprox::kRefinedOustaloup;
+      d.approx = fractional::Method::kRefinedOustaloup;
     } else if (*approx == "gl") {
-      d.approx = FractionalApprox::kGrunwaldLetnikov;
+      d.approx = fractional::Method::kGrunwaldLetnikov;
     } else {
       throw SpecError(r.where("approx") + ": unknown approximation " + squote(*approx) +
                       " (expected oustaloup, refined or gl)");
@@ -263,12 +241,15 @@ ControllerSpec parse_controller_spec(std::string_view text) {
             r.where("order") + " must be an integer in [1, 20], got " + std::to_string(*order));
     d.order = *order;
   }
-  d.omega_low = r.optional_number("wb").value_or(d.omega_low);
-  d.omega_high = r.optional_number("wh").value_or(d.omega_high);
-  require(d.omega_low > 0.0, r.where("wb") + " must be > 0");
-  require(d.omega_high > d.omega_low, r.where("wh") + " must be > wb (" +
-                                          std::to_string(d.omega_high) +
-                                          " <= " + std::to_string(d.omega_low) + ")");
+  d.omega_low = r.optional_number("wb");
+  d.omega_high = r.optional_number("wh");
+  if (d.omega_low) require(*d.omega_low > 0.0, r.where("wb") + " must be > 0");
+  if (d.omega_high) require(*d.omega_high > 0.0, r.where("wh") + " must be > 0");
+  if (d.omega_low && d.omega_high) {
+    require(*d.omega_high > *d.omega_low, r.where("wh") + " must be > wb (" +
+                                              std::to_string(*d.omega_high) +
+                                              " <= " + std::to_string(*d.omega_low) + ")");
+  }
   if (const auto memory = r.optional_integer("memory")) {
     require(*memory >= 1, r.where("memory") + " must be an integer >= 1");
     d.gl_memory = *memory;
@@ -303,7 +284,7 @@ ShaperSpec parse_shaper_spec(std::string_view text) {
     reject_unknown_keys(raw, {"v"}, text, kKind);
     const KeyReader r(raw, text, kKind);
     spec.tolerance = r.optional_number("v").value_or(spec.tolerance);
-    require(spec.tolerance > 0.0 && spec.tolerance < 1.0, r.where("v") + " must be in (0, 1)");
+    require(spec.tolerance > 0.0 && spec.tolerance < 0.3, r.where("v") + " must be in (0, 0.3)");
     return spec;
   }
   const RawSpec raw = split_spec(body, kKind);
@@ -319,7 +300,7 @@ ShaperSpec parse_shaper_spec(std::string_view text) {
   require(spec.zeta >= 0.0 && spec.zeta < 1.0,
           r.where("zeta") + " must be in [0, 1), got " + std::to_string(spec.zeta));
   spec.tolerance = r.optional_number("v").value_or(spec.tolerance);
-  require(spec.tolerance > 0.0 && spec.tolerance < 1.0, r.where("v") + " must be in (0, 1)");
+  require(spec.tolerance > 0.0 && spec.tolerance < 0.3, r.where("v") + " must be in (0, 0.3)");
   return spec;
 }
 
@@ -336,70 +317,21 @@ void validate_plant(const plant::LinearPlant& p, std::string_view where) {
 PlantSpec parse_plant_spec(std::string_view text) {
   PlantSpec spec;
   spec.name = std::string(text);
-  if (text == "paper") {
-    spec.plant = paper_plant();
-    return spec;
+  const std::string t(text);
+  if (t.empty()) throw SpecError("plant spec is empty (expected paper, table1 or a YAML file)");
+  const bool preset = t == "paper" || t == "table1";
+  if (!preset) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(t, ec)) {
+      throw SpecError("plant " + squote(t) + ": not a preset (paper, table1) and no such file");
+    }
   }
-  if (text == "table1") {
-    spec.plant = table1_plant();
-    return spec;
-  }
-  const std::filesystem::path path{std::string(text)};
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw SpecError("plant " + squote(text) +
-                    ": not 'paper', 'table1' or a readable YAML file (no such file)");
-  }
-  YAML::Node root;
   try {
-    root = YAML::LoadFile(path.string());
-  } catch (const YAML::Exception& e) {
-    throw SpecError("plant file " + squote(text) + ": invalid YAML: " + e.what());
+    spec.plant = plant::plant_from_spec(t);
+  } catch (const std::exception& e) {
+    throw SpecError("plant " + squote(t) + ": " + e.what());
   }
-  if (!root.IsMap()) throw SpecError("plant file " + squote(text) + ": expected a YAML mapping");
-  const std::set<std::string> allowed = {"velocity_gain", "omega_h", "zeta_h", "k", "a2", "a1",
-                                         "gain_scale"};
-  std::map<std::string, double> values;
-  for (const auto& item : root) {
-    const auto key = item.first.as<std::string>();
-    if (!allowed.contains(key)) {
-      throw SpecError("plant file " + squote(text) + ": unknown key " + squote(key) +
-                      " (allowed: velocity_gain, omega_h, zeta_h | k, a2, a1; gain_scale)");
-    }
-    if (!item.second.IsScalar()) {
-      throw SpecError("plant file " + squote(text) + ": " + key + " must be a number");
-    }
-    values[key] =
-        parse_finite_double(item.second.Scalar(), "plant file " + squote(text) + ": " + key);
-  }
-  const bool physical =
-      values.contains("velocity_gain") || values.contains("omega_h") || values.contains("zeta_h");
-  const bool coefficients = values.contains("k") || values.contains("a2") || values.contains("a1");
-  const auto need = [&](const char* key) {
-    if (!values.contains(key)) {
-      throw SpecError("plant file " + squote(text) + ": missing key " + squote(key));
-    }
-    return values.at(key);
-  };
-  if (physical == coefficients) {
-    throw SpecError(
-        "plant file " + squote(text) +
-        ": give either velocity_gain, omega_h, zeta_h or k, a2, a1 (not both, not none)");
-  }
-  if (physical) {
-    spec.plant.velocity_gain = need("velocity_gain");
-    spec.plant.omega_h = need("omega_h");
-    spec.plant.zeta_h = need("zeta_h");
-  } else {
-    const double a2 = need("a2");
-    require(a2 > 0.0, "plant file " + squote(text) + ": a2 must be > 0");
-    spec.plant = plant::LinearPlant::from_coefficients(need("k"), a2, need("a1"));
-  }
-  if (values.contains("gain_scale")) {
-    require(values["gain_scale"] > 0.0, "plant file " + squote(text) + ": gain_scale must be > 0");
-    spec.plant.velocity_gain *= values["gain_scale"];
-  }
-  validate_plant(spec.plant, "plant file " + squote(text));
+  validate_plant(spec.plant, "plant " + squote(t));
   return spec;
 }
 

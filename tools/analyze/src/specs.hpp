@@ -8,27 +8,27 @@
 //                mu (fopd/fopid, required, in (0, 2)), lambda (fopid, required, in (0, 2)),
 //                tf (pd/pid derivative filter time constant, s, >= 0, default 0)
 //       discrete realization (used by the sampled loop only):
-//                approx = oustaloup | refined | gl (fractional laws, default oustaloup),
-//                order (Oustaloup order N, integer >= 1, default 5),
-//                wb, wh (Oustaloup band, rad/s, 0 < wb < wh; default 1e-2 .. 1e4),
+//                approx = oustaloup | refined | gl (fractional laws),
+//                order (Oustaloup order N, integer in [1, 20]),
+//                wb, wh (Oustaloup band, rad/s, 0 < wb < wh),
 //                memory (Gruenwald-Letnikov memory length in samples, integer >= 1),
 //                umin, umax (output limits, umin < umax; default unlimited)
+//                (defaults: those of common/controller's ControllerParams)
 //   shaper     : "TYPE:w=RAD_S,zeta=Z[,v=TOL]" TYPE in zv | zvd | zvdd | ei | ei2 | ei3 | mzv,
-//                w > 0, zeta in [0, 1), v = EI residual tolerance in (0, 1) (default 0.05);
+//                w > 0, zeta in [0, 1), v = EI residual tolerance in (0, 0.3) (default 0.05);
 //                or "auto:TYPE[,v=TOL]": design TYPE on the dominant oscillatory mode
 //                identified from the closed loop it will shape.
-//   plant      : "paper" | "table1" | a YAML file holding either
-//                  velocity_gain, omega_h, zeta_h         (Kv, wh, zeta of eq. 1)
-//                or k, a2, a1                          (eq. 1's printed coefficients
-//                                                       K / (s (a2 s^2 + a1 s + 1)))
-//                and optionally gain_scale (multiplies Kv; default 1).
+//   plant      : "paper" | "table1" | a YAML plant file (common/plant's schema: a `linear`,
+//                `coefficients` or `cylinder` section; see common/plant/presets/).
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 
 #include "bolter/controller/gains.hpp"
+#include "bolter/fractional/fractional_operator.hpp"
 #include "bolter/plant/linear_plant.hpp"
+#include "bolter/shaping/shaper.hpp"
 
 namespace bolter::analyze {
 
@@ -37,15 +37,14 @@ class SpecError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-enum class FractionalApprox { kOustaloup, kRefinedOustaloup, kGrunwaldLetnikov };
-
 // How the sampled loop realizes the controller in discrete time (ignored by continuous analyses).
+// Unset fields keep common/controller's defaults (ControllerParams / FractionalApproximation).
 struct DiscreteOptions {
-  FractionalApprox approx = FractionalApprox::kOustaloup;
-  int order = 5;
-  double omega_low = 1e-2;
-  double omega_high = 1e4;
-  int gl_memory = 2000;
+  std::optional<fractional::Method> approx;
+  std::optional<int> order;
+  std::optional<double> omega_low;
+  std::optional<double> omega_high;
+  std::optional<int> gl_memory;
   std::optional<double> u_min;
   std::optional<double> u_max;
 };
@@ -56,14 +55,14 @@ struct ControllerSpec {
   std::string text;  // the spec as given, for reports
 };
 
-enum class ShaperType { kZv, kZvd, kZvdd, kEi, kEi2, kEi3, kMzv };
+using shaping::ShaperType;
 
 struct ShaperSpec {
   ShaperType type = ShaperType::kZvd;
   bool automatic = false;  // "auto:TYPE": w and zeta come from the identified closed-loop mode
   double omega = 0.0;      // rad/s
   double zeta = 0.0;
-  double tolerance = 0.05;  // EI family residual vibration tolerance
+  double tolerance = shaping::kDefaultEiTolerance;  // EI family residual vibration tolerance
   std::string text;
 };
 
@@ -74,15 +73,15 @@ struct PlantSpec {
 
 ControllerSpec parse_controller_spec(std::string_view text);
 ShaperSpec parse_shaper_spec(std::string_view text);
-// Presets come from common/plant; a file is read as YAML (see above).
+// Presets and files through common/plant (plant_from_spec); errors become SpecError.
 PlantSpec parse_plant_spec(std::string_view text);
 
 // Parses a whole string as a finite double; throws SpecError naming `what` otherwise.
 double parse_finite_double(std::string_view value, std::string_view what);
 
-std::string_view to_string(ShaperType type);
 std::string_view to_string(controller::ControllerType type);
-ShaperType parse_shaper_type(std::string_view name);  // throws SpecError
+// Only the short names (zv zvd zvdd ei ei2 ei3 mzv); throws SpecError.
+ShaperType parse_shaper_type(std::string_view name);
 
 // Checks a physical plant: finite, Kv > 0, wh > 0, zeta_h > 0 (throws SpecError naming `where`).
 void validate_plant(const plant::LinearPlant& p, std::string_view where);

@@ -33,16 +33,16 @@ TEST(ControllerSpec, FoPdKeepsTheWrittenGains) {
   EXPECT_DOUBLE_EQ(spec.gains.kp, 32.0);
   EXPECT_DOUBLE_EQ(spec.gains.kd, 0.189);
   EXPECT_DOUBLE_EQ(spec.gains.mu, 0.308);
-  EXPECT_EQ(spec.discrete.approx, FractionalApprox::kOustaloup);
+  EXPECT_FALSE(spec.discrete.approx.has_value());  // the controller library's default
 }
 
 TEST(ControllerSpec, FoPdAcceptsApproximationOptions) {
   const auto spec =
       parse_controller_spec("fopd:kp=1,kd=0.01,mu=1.5,approx=refined,order=7,wb=0.1,wh=1000");
-  EXPECT_EQ(spec.discrete.approx, FractionalApprox::kRefinedOustaloup);
+  EXPECT_EQ(spec.discrete.approx, fractional::Method::kRefinedOustaloup);
   EXPECT_EQ(spec.discrete.order, 7);
-  EXPECT_DOUBLE_EQ(spec.discrete.omega_low, 0.1);
-  EXPECT_DOUBLE_EQ(spec.discrete.omega_high, 1000.0);
+  EXPECT_EQ(spec.discrete.omega_low, 0.1);
+  EXPECT_EQ(spec.discrete.omega_high, 1000.0);
 }
 
 TEST(ControllerSpec, PdHasUnitDerivativeOrder) {
@@ -140,7 +140,7 @@ TEST(ShaperSpec, ZvdKeepsTheWrittenMode) {
 TEST(ShaperSpec, EveryTypeNameIsKnown) {
   for (const char* name : {"zv", "zvd", "zvdd", "ei", "ei2", "ei3", "mzv"}) {
     const auto spec = parse_shaper_spec(std::string(name) + ":w=10,zeta=0.1");
-    EXPECT_EQ(to_string(spec.type), name);
+    EXPECT_EQ(shaping::to_string(spec.type), name);
   }
 }
 
@@ -161,6 +161,13 @@ TEST(ShaperSpec, BadModesAndNamesAreRejected) {
   expect_spec_error([] { parse_shaper_spec("auto:"); }, {"missing type"});
   expect_spec_error([] { parse_shaper_spec("auto:zvd,w=3"); }, {"unknown key", "'w'"});
   expect_spec_error([] { parse_shaper_spec("zvd:w=nan,zeta=0.1"); }, {"w", "finite"});
+}
+
+TEST(PlantSpec, TableOnePresetIsAValidPlant) {
+  const auto spec = parse_plant_spec("table1");
+  EXPECT_GT(spec.plant.velocity_gain, 0.0);
+  EXPECT_GT(spec.plant.omega_h, 0.0);
+  EXPECT_GT(spec.plant.zeta_h, 0.0);
 }
 
 TEST(PlantSpec, PaperPresetIsEquationOne) {
@@ -192,19 +199,12 @@ class PlantFileTest : public ::testing::Test {
   std::vector<std::filesystem::path> paths_;
 };
 
-TEST_F(PlantFileTest, PhysicalKeysAreReadAsWritten) {
-  const auto spec = parse_plant_spec(write("velocity_gain: 10\nomega_h: 50\nzeta_h: 0.2\n"));
+TEST_F(PlantFileTest, LinearSectionIsReadAsWritten) {
+  const auto spec =
+      parse_plant_spec(write("linear:\n  velocity_gain: 10\n  omega_h: 50\n  zeta_h: 0.2\n"));
   EXPECT_DOUBLE_EQ(spec.plant.velocity_gain, 10.0);
   EXPECT_DOUBLE_EQ(spec.plant.omega_h, 50.0);
   EXPECT_DOUBLE_EQ(spec.plant.zeta_h, 0.2);
-}
-
-TEST_F(PlantFileTest, CoefficientsAndGainScaleAreApplied) {
-  // k / (s (a2 s^2 + a1 s + 1)) with a2 = 1/2500 -> wh = 50, zeta = a1 wh / 2 = 0.25.
-  const auto spec = parse_plant_spec(write("k: 4\na2: 0.0004\na1: 0.01\ngain_scale: 1.5\n"));
-  EXPECT_DOUBLE_EQ(spec.plant.velocity_gain, 6.0);
-  EXPECT_NEAR(spec.plant.omega_h, 50.0, 1e-12);
-  EXPECT_NEAR(spec.plant.zeta_h, 0.25, 1e-12);
 }
 
 TEST_F(PlantFileTest, MissingFileIsNamed) {
@@ -212,19 +212,16 @@ TEST_F(PlantFileTest, MissingFileIsNamed) {
                     {"/nonexistent/bolter_plant.yaml", "no such file"});
 }
 
-TEST_F(PlantFileTest, BadContentsAreNamed) {
-  expect_spec_error([&] { parse_plant_spec(write("velocity_gain: 10\nomega_h: 50\n")); },
-                    {"missing key", "'zeta_h'"});
+TEST_F(PlantFileTest, BadContentsNameTheFileAndTheKey) {
+  const auto missing = write("linear:\n  velocity_gain: 10\n  omega_h: 50\n");
+  expect_spec_error([&] { parse_plant_spec(missing); }, {missing.c_str(), "zeta_h"});
   expect_spec_error(
-      [&] { parse_plant_spec(write("velocity_gain: 10\nomega_h: 50\nzeta_h: .nan\n")); },
-      {"zeta_h"});
-  expect_spec_error(
-      [&] { parse_plant_spec(write("velocity_gain: -1\nomega_h: 50\nzeta_h: 0.2\n")); },
-      {"velocity gain", "> 0"});
-  expect_spec_error([&] { parse_plant_spec(write("bore: 80\n")); }, {"unknown key", "'bore'"});
-  expect_spec_error([&] { parse_plant_spec(write("velocity_gain: [1, 2\n")); }, {"invalid YAML"});
-  expect_spec_error([&] { parse_plant_spec(write("k: 1\na2: 0.1\na1: 0.1\nomega_h: 3\n")); },
-                    {"either"});
+      [&] {
+        parse_plant_spec(write("linear:\n  velocity_gain: -1\n  omega_h: 50\n  zeta_h: 0.2\n"));
+      },
+      {"velocity_gain"});
+  expect_spec_error([&] { parse_plant_spec(write("linear:\n  bore: 80\n")); }, {"'bore'"});
+  expect_spec_error([&] { parse_plant_spec(write("linear: [1, 2\n")); }, {"plant"});
 }
 
 TEST(FiniteDouble, AcceptsSignsAndExponents) {

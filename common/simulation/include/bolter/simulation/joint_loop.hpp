@@ -34,10 +34,10 @@
 
 #include "bolter/controller/controller_params.hpp"
 #include "bolter/controller/discrete_controller.hpp"
+#include "bolter/plant/discrete_linear_plant.hpp"
 #include "bolter/plant/linear_plant.hpp"
 #include "bolter/shaping/sampled_shaper.hpp"
 #include "bolter/shaping/shaper.hpp"
-#include "bolter/simulation/detail/zoh_plant.hpp"
 
 namespace bolter::simulation {
 
@@ -80,7 +80,7 @@ class JointLoop {
 
  private:
   JointLoopConfig config_;
-  detail::ZohPlant plant_;
+  plant::DiscreteLinearPlant plant_;
   controller::DiscreteController controller_;
   std::optional<shaping::SampledShaper> shaper_;
   double ts_ = 0.0;

@@ -1,13 +1,14 @@
-// The ZOH plant against the closed-form response of eq. 1 to a constant input (for a held
-// constant input, the zero-order-hold discretization is exact at the sample instants).
-#include "bolter/simulation/detail/zoh_plant.hpp"
+// The loop's plant (common/plant's exact ZOH discretization) against the closed-form response of
+// eq. 1 to a constant input (for a held constant input, the zero-order-hold discretization is exact
+// at the sample instants).
+#include "bolter/plant/discrete_linear_plant.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <stdexcept>
 
-namespace bolter::simulation::detail {
+namespace bolter::simulation {
 namespace {
 
 // Eq. 1 as printed ("paper" preset): Kv = 45.1, wh^2 = 436.81, 2 zeta / wh = 0.04.
@@ -29,12 +30,12 @@ double held_input_response(const plant::LinearPlant& p, double u, double t) {
               (2.0 * z / wh * std::cos(wd * t) + (2.0 * z * z - 1.0) / wd * std::sin(wd * t)));
 }
 
-TEST(ZohPlant, HeldInputMatchesClosedFormAtSampleInstants) {
+TEST(LoopPlant, HeldInputMatchesClosedFormAtSampleInstants) {
   constexpr double kTs = 1e-3;
   constexpr double kU = 0.01;
   constexpr int kTicks = 2000;
   const auto p = paper_plant();
-  ZohPlant zoh(p, kTs);
+  plant::DiscreteLinearPlant zoh(p, kTs);
   zoh.reset(0.0);
   double worst = 0.0;
   for (int k = 1; k <= kTicks; ++k) {
@@ -46,23 +47,23 @@ TEST(ZohPlant, HeldInputMatchesClosedFormAtSampleInstants) {
   EXPECT_LT(worst, 1e-12);
 }
 
-TEST(ZohPlant, ZeroInputStaysAtRest) {
-  ZohPlant zoh(paper_plant(), 1e-3);
+TEST(LoopPlant, ZeroInputStaysAtRest) {
+  plant::DiscreteLinearPlant zoh(paper_plant(), 1e-3);
   constexpr double kY0 = 0.37;
   zoh.reset(kY0);
   for (int k = 0; k < 1000; ++k) zoh.step(0.0);
-  // An integrator at rest with no input: exactly the same position (Ad's first row is (1, ., .)
-  // and the velocity states stay exactly 0).
-  EXPECT_EQ(zoh.position(), kY0);
+  // An integrator at rest with no input stays where it is: Ad's first column is (1, 0, 0) in
+  // exact arithmetic, so only rounding of the matrix exponential can move it (a few ulps a step).
+  EXPECT_NEAR(zoh.position(), kY0, 1e-12);
 }
 
-TEST(ZohPlant, RejectsInvalidParameters) {
+TEST(LoopPlant, RejectsInvalidParameters) {
   auto p = paper_plant();
-  EXPECT_THROW(ZohPlant(p, 0.0), std::invalid_argument);
-  EXPECT_THROW(ZohPlant(p, std::nan("")), std::invalid_argument);
+  EXPECT_THROW(plant::DiscreteLinearPlant(p, 0.0), std::invalid_argument);
+  EXPECT_THROW(plant::DiscreteLinearPlant(p, std::nan("")), std::invalid_argument);
   p.zeta_h = -0.1;
-  EXPECT_THROW(ZohPlant(p, 1e-3), std::invalid_argument);
+  EXPECT_THROW(plant::DiscreteLinearPlant(p, 1e-3), std::invalid_argument);
 }
 
 }  // namespace
-}  // namespace bolter::simulation::detail
+}  // namespace bolter::simulation
