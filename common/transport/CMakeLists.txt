@@ -23,3 +23,11 @@ bolter_add_unit_test(transport_test SOURCES test/transport_test.cpp
 target_compile_definitions(transport_test PRIVATE
   BOLTER_TEST_IDL_FILE="${BOLTER_IDL_FILE}"
   BOLTER_TEST_FAST_XML="${PROJECT_SOURCE_DIR}/deploy/dds/fastdds-loopback.xml")
+
+# In-process tests that start participants: run in a private network namespace.
+add_executable(transport_participant_test test/participant_test.cpp)
+target_link_libraries(transport_participant_test PRIVATE bolter::transport bolter::msgs_testing
+  fastrtps GTest::gtest GTest::gtest_main GTest::gmock)
+bolter_warnings(transport_participant_test)
+bolter_add_dds_test(transport_participant_test COMMAND $<TARGET_FILE:transport_participant_test>
+  LABELS transport TIMEOUT 120)

@@ -52,3 +52,11 @@ foreach(v ${vendors})
     COMMAND ${driver} ${peer} expect-fail "'bolter/goal' carries bolter::msg::OperatorGoal, not bolter::msg::JointState"
             ${peer} --dds-vendor ${v} probe --topic bolter/goal LABELS transport TIMEOUT 30)
 endforeach()
+bolter_add_dds_test(transport_bad_input_invalid_env_config_fast
+  COMMAND ${driver} ${peer} expect-fail "rejected FASTRTPS_DEFAULT_PROFILES_FILE='.*not-a-config.xml'"
+          env FASTRTPS_DEFAULT_PROFILES_FILE=${bad_xml} ${demo} --role sub --dds-vendor fast
+          LABELS transport TIMEOUT 30)
+bolter_add_dds_test(transport_bad_input_invalid_env_config_cyclone
+  COMMAND ${driver} ${peer} expect-fail "cannot create a participant.*CYCLONEDDS_URI=file://.*not-a-config.xml"
+          env CYCLONEDDS_URI=file://${bad_xml} ${demo} --role sub --dds-vendor cyclone
+          LABELS transport TIMEOUT 30)

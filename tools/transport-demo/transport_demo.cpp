@@ -86,8 +86,11 @@ int subscribe(bt::Participant& participant, double duration_s, const bt::Shutdow
                                                       }});
   fmt::print("sub[{}]: listening on bolter/joint_state\n", bt::to_string(participant.vendor()));
   const auto start = std::chrono::steady_clock::now();
-  while (!shutdown.wait_for(1s) &&
-         std::chrono::steady_clock::now() - start < std::chrono::duration<double>(duration_s)) {
+  const auto end = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                               std::chrono::duration<double>(duration_s));
+  while (std::chrono::steady_clock::now() < end &&
+         !shutdown.wait_for(std::min<std::chrono::steady_clock::duration>(
+             1s, end - std::chrono::steady_clock::now()))) {
     std::lock_guard lock(mutex);
     for (int j = 0; j < kJoints; ++j)
       if (count[j] > 0)

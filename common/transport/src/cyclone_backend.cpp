@@ -88,18 +88,30 @@ class DomainRegistry {
   static void acquire(int domain, const std::string& config_file) {
     std::lock_guard lock(mutex());
     Entry& e = entries()[domain];
-    if (e.refs++ > 0 || config_file.empty()) return;
-    const std::string uri = "file://" + std::filesystem::absolute(config_file).string();
-    e.entity = dds_create_domain(static_cast<dds_domainid_t>(domain), uri.c_str());
-    if (e.entity == DDS_RETCODE_PRECONDITION_NOT_MET) {
-      e.entity = 0;  // already created implicitly: the first configuration stays
-    } else if (e.entity < 0) {
-      const dds_return_t rc = e.entity;
-      e = Entry{};
-      entries().erase(domain);
-      throw Error("Cyclone DDS rejected configuration file '" + config_file + "' (" + rc_text(rc) +
-                  "; see Cyclone's messages above)");
+    if (e.refs > 0) {
+      // One configuration per domain and process: refuse to silently ignore a different one.
+      if (e.config_file != config_file)
+        throw Error("Cyclone DDS domain " + std::to_string(domain) +
+                    " is already in use in this process with configuration '" +
+                    (e.config_file.empty() ? "CYCLONEDDS_URI" : e.config_file) +
+                    "'; cannot also use '" +
+                    (config_file.empty() ? "CYCLONEDDS_URI" : config_file) + "'");
+      ++e.refs;
+      return;
     }
+    if (!config_file.empty()) {
+      const std::string uri = "file://" + std::filesystem::absolute(config_file).string();
+      const dds_entity_t entity =
+          dds_create_domain(static_cast<dds_domainid_t>(domain), uri.c_str());
+      if (entity < 0) {
+        entries().erase(domain);
+        throw Error("Cyclone DDS rejected configuration file '" + config_file + "' (" +
+                    rc_text(entity) + "; see Cyclone's messages above)");
+      }
+      e.entity = entity;
+    }
+    e.config_file = config_file;
+    e.refs = 1;
   }
   static void release(int domain) {
     std::lock_guard lock(mutex());
@@ -112,7 +124,8 @@ class DomainRegistry {
  private:
   struct Entry {
     int refs = 0;
-    dds_entity_t entity = 0;
+    dds_entity_t entity = 0;  // only when created here from a configuration file
+    std::string config_file;
   };
   static std::mutex& mutex() {
     static std::mutex m;

@@ -16,8 +16,11 @@
 #include <bolter_gen/fast/bolterPubSubTypes.h>
 
 #include <cstdlib>
+#include <fstream>
 #include <map>
 #include <mutex>
+#include <regex>
+#include <sstream>
 #include <string>
 
 #include "backends.hpp"
@@ -77,6 +80,37 @@ void apply(const QosProfile& p, EndpointQos& q) {
   q.resource_limits().max_samples = kMaxInstances * per_instance;
   q.resource_limits().allocated_samples = std::min(per_instance, 100);
   q.data_sharing().off();
+}
+
+// The participant QoS of a given XML file: its participant profile marked
+// is_default_profile="true". (load_XML_profiles_file alone does not change the factory's
+// default participant QoS, so the file would otherwise be silently ignored.)
+dds::DomainParticipantQos qos_from_file(dds::DomainParticipantFactory* factory,
+                                        const std::string& file) {
+  if (factory->load_XML_profiles_file(file) != ReturnCode_t::RETCODE_OK)
+    throw Error("Fast DDS rejected configuration file '" + file +
+                "' (see Fast DDS's messages above)");
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string xml = text.str();
+  static const std::regex element(R"re(<participant\b([^>]*)>)re");
+  static const std::regex is_default(R"re(\bis_default_profile\s*=\s*"true")re");
+  static const std::regex name(R"re(\bprofile_name\s*=\s*"([^"]*)")re");
+  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), element);
+       it != std::sregex_iterator(); ++it) {
+    const std::string attributes = (*it)[1];
+    std::smatch m;
+    if (std::regex_search(attributes, is_default) && std::regex_search(attributes, m, name)) {
+      dds::DomainParticipantQos qos;
+      if (factory->get_participant_qos_from_profile(m[1], qos) != ReturnCode_t::RETCODE_OK)
+        throw Error("Fast DDS configuration file '" + file + "': cannot use participant profile '" +
+                    m[1].str() + "'");
+      return qos;
+    }
+  }
+  throw Error("Fast DDS configuration file '" + file +
+              "' has no participant profile with is_default_profile=\"true\"");
 }
 
 class FastParticipant;
@@ -239,17 +273,17 @@ class FastParticipant final : public ParticipantImpl,
     auto* factory = dds::DomainParticipantFactory::get_instance();
     // The default XML (FASTRTPS_DEFAULT_PROFILES_FILE) must be loaded before the default
     // participant QoS is read, or the participant silently uses the builtin transports.
-    if (factory->load_profiles() != ReturnCode_t::RETCODE_OK) {
-      const char* env = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE");
-      throw Error(
-          std::string("Fast DDS rejected its XML profiles (FASTRTPS_DEFAULT_PROFILES_FILE=") +
-          (env ? env : "<unset>") + "; see Fast DDS's messages above)");
+    // load_profiles() reports success even when that file is missing or malformed (and then
+    // runs on every interface with shared memory), so load it explicitly to see the error.
+    if (factory->load_profiles() != ReturnCode_t::RETCODE_OK)
+      throw Error("Fast DDS could not load its default XML profiles (see its messages above)");
+    if (const char* env = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE"); env && *env) {
+      if (factory->load_XML_profiles_file(env) != ReturnCode_t::RETCODE_OK)
+        throw Error(std::string("Fast DDS rejected FASTRTPS_DEFAULT_PROFILES_FILE='") + env +
+                    "' (see Fast DDS's messages above)");
     }
-    if (!o.config_file.empty() &&
-        factory->load_XML_profiles_file(o.config_file) != ReturnCode_t::RETCODE_OK)
-      throw Error("Fast DDS rejected configuration file '" + o.config_file +
-                  "' (see Fast DDS's messages above)");
     dds::DomainParticipantQos qos = factory->get_default_participant_qos();
+    if (!o.config_file.empty()) qos = qos_from_file(factory, o.config_file);
     qos.name(o.name);
     participant_ = factory->create_participant(static_cast<dds::DomainId_t>(o.domain), qos, nullptr,
                                                dds::StatusMask::none());
