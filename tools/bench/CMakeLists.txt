@@ -49,3 +49,10 @@ bolter_add_dds_test(bench_rtt_smoke
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/smoke-test.sh $<TARGET_FILE:bolter-bench-rtt>
   LABELS bench-smoke
   TIMEOUT 120)
+
+# bolter-bench-steps: CPU cost of the transport's per-sample steps on its Cyclone path against
+# the raw C API (Google Benchmark); explains the overhead bolter-bench-rtt reports.
+add_executable(bolter-bench-steps src/steps_bench.cpp)
+target_link_libraries(bolter-bench-steps PRIVATE bolter::transport bolter::msgs_cyclone
+  benchmark::benchmark)
+bolter_warnings(bolter-bench-steps)

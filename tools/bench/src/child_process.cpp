@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <sched.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -63,6 +64,16 @@ ChildProcess::ChildProcess(const Options& opt) {
     sigset_t none;
     sigemptyset(&none);
     ::sigprocmask(SIG_SETMASK, &none, nullptr);
+    if (opt.cpu >= 0) {
+      cpu_set_t set;
+      CPU_ZERO(&set);
+      CPU_SET(opt.cpu, &set);
+      if (::sched_setaffinity(0, sizeof set, &set) != 0) {
+        const char msg[] = "bolter-bench-rtt: sched_setaffinity failed\n";
+        (void)!::write(2, msg, sizeof msg - 1);
+        ::_exit(126);
+      }
+    }
     ::execv(args[0], args.data());
     const char msg[] = "bolter-bench-rtt: exec failed\n";
     (void)!::write(2, msg, sizeof msg - 1);

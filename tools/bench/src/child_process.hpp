@@ -17,6 +17,7 @@ class ChildProcess {
     int report_fd = 3;              // descriptor the child reports on (3, or 1 for stdout)
     bool stdin_pipe = false;        // true: write_line() feeds the child's stdin
     std::string log_path;           // the child's stdout/stderr (those not used for reports)
+    int cpu = -1;                   // >= 0: pin the child (all its threads) to this CPU
   };
 
   explicit ChildProcess(const Options& opt);

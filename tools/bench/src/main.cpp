@@ -79,6 +79,8 @@ struct Settings {
   std::string self_exe;
   fs::path log_dir;
   std::size_t repeat = 1;
+  std::string pin = "none";  // --pin
+  int ping_cpu = -1, pong_cpu = -1;
   std::string load_before, load_after;  // /proc/loadavg: 1, 5 and 15 min
 };
 
@@ -267,7 +269,8 @@ Result run_dds_like_row(const Settings& st, const Row& row, std::size_t index) {
   ChildProcess pong({.argv = child_args(st, row, "pong", index, 0),
                      .report_fd = 3,
                      .stdin_pipe = false,
-                     .log_path = pong_log.string()});
+                     .log_path = pong_log.string(),
+                     .cpu = st.pong_cpu});
   const auto match_deadline = Clock::now() + st.match_timeout + std::chrono::seconds(5);
   std::string error;
   auto ready = expect_line(pong, "READY", match_deadline, error, "pong");
@@ -281,7 +284,8 @@ Result run_dds_like_row(const Settings& st, const Row& row, std::size_t index) {
   ChildProcess ping({.argv = child_args(st, row, "ping", index, port),
                      .report_fd = 3,
                      .stdin_pipe = true,
-                     .log_path = ping_log.string()});
+                     .log_path = ping_log.string(),
+                     .cpu = st.ping_cpu});
   auto ping_matched = expect_line(ping, "MATCHED", match_deadline, error, "ping");
   if (!ping_matched) {
     return fail(error);
@@ -389,10 +393,16 @@ Result run_ddsperf_row(const Settings& st, const Row& row) {
                                      "-Q", initwait, "ping", "size", std::to_string(kDdsperfSize)});
   const fs::path pong_log = st.log_dir / (slug(row.name) + ".pong.log");
   const fs::path ping_log = st.log_dir / (slug(row.name) + ".ping.log");
-  ChildProcess pong(
-      {.argv = pong_args, .report_fd = 1, .stdin_pipe = false, .log_path = pong_log.string()});
-  ChildProcess ping(
-      {.argv = ping_args, .report_fd = 1, .stdin_pipe = false, .log_path = ping_log.string()});
+  ChildProcess pong({.argv = pong_args,
+                     .report_fd = 1,
+                     .stdin_pipe = false,
+                     .log_path = pong_log.string(),
+                     .cpu = st.pong_cpu});
+  ChildProcess ping({.argv = ping_args,
+                     .report_fd = 1,
+                     .stdin_pipe = false,
+                     .log_path = ping_log.string(),
+                     .cpu = st.ping_cpu});
   std::vector<std::string> lines;
   const auto deadline =
       Clock::now() + st.match_timeout + std::chrono::seconds(kDdsperfSeconds + 10);
@@ -510,7 +520,11 @@ void print_table(const Settings& st, const std::vector<Row>& rows,
     fmt::print("  {} runs per row: median of the run medians / p99s, max of the maxima, n summed\n",
                st.repeat);
   }
-  fmt::print("  load average (1/5/15 min) before {}, after {}\n", st.load_before, st.load_after);
+  fmt::print("  load average (1/5/15 min) before {}, after {}; CPU placement: {}\n", st.load_before,
+             st.load_after,
+             st.pin == "none"   ? "scheduler"
+             : st.pin == "same" ? "both on CPU 0"
+                                : "pong 0, ping 1");
   fmt::print(
       "  ddsperf rows: its last 1 s statistics line, doubled (ddsperf prints half the round "
       "trip); n = round trips in that second\n");
@@ -580,6 +594,7 @@ void write_json(const std::string& path, const Settings& st, const std::vector<R
                               {"round_trips", st.round_trips},
                               {"warmup", st.warmup},
                               {"repeat", st.repeat},
+                              {"pin", st.pin},
                               {"load_before", st.load_before},
                               {"load_after", st.load_after},
                               {"overhead_target_pct", kOverheadTargetPct},
@@ -656,6 +671,10 @@ int main(int argc, char** argv) {
   app.add_option("--repeat", st.repeat,
                  "run every row this many times (round-robin) and report the median of the runs")
       ->check(CLI::Range(1, 100));
+  app.add_option("--pin", st.pin,
+                 "CPU placement of ping and pong: none (the scheduler's), same (both on CPU 0), "
+                 "split (pong on CPU 0, ping on CPU 1)")
+      ->check(CLI::IsMember({"none", "same", "split"}));
   app.add_flag("--list", list, "print the row names and exit");
   app.add_flag("--keep-logs", keep_logs, "keep the per-process logs (printed path)");
   CLI11_PARSE(app, argc, argv);
@@ -685,6 +704,10 @@ int main(int argc, char** argv) {
                  "killed Fast DDS processes would stay in the shared one\n";
   }
 
+  if (st.pin != "none") {
+    st.pong_cpu = 0;
+    st.ping_cpu = st.pin == "same" ? 0 : 1;
+  }
   st.resend_after = std::chrono::milliseconds(resend_ms);
   st.match_timeout = std::chrono::seconds(match_s);
   st.run_timeout = row_timeout_s > 0
