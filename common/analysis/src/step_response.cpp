@@ -1,12 +1,10 @@
 #include "bolter/analysis/step_response.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <functional>
 #include <limits>
 #include <numbers>
-#include <queue>
 #include <stdexcept>
 #include <string>
 
@@ -37,95 +35,59 @@ double talbot(const std::function<Complex(Complex)>& f, double t, int m) {
   return r / m * sum;
 }
 
-// Gauss-Kronrod 7-15 (QUADPACK qk15) nodes and weights on [-1, 1].
-constexpr std::array<double, 8> kXgk = {
-    0.991455371120812639206854697526329, 0.949107912342758524526189684047851,
-    0.864864423359769072789712788640926, 0.741531185599394439863864773280788,
-    0.586087235467691130294144845693013, 0.405845151377397166906606412076961,
-    0.207784955007898467600689403773245, 0.0};
-constexpr std::array<double, 8> kWgk = {
-    0.022935322010529224963732008058970, 0.063092092629978553290700663189204,
-    0.104790010322250183839876322541518, 0.140653259715525918745189590510238,
-    0.169004726639267902826583426598550, 0.190350578064785409913256402421014,
-    0.204432940075298892414161999234649, 0.209482141084727828012999174891714};
-constexpr std::array<double, 4> kWg = {
-    0.129484966168869693270611432679082, 0.279705391489276667901467771423780,
-    0.381830050505118944950369775488975, 0.417959183673469387755102040816327};
-
-struct Panel {
-  double a = 0.0;
-  double b = 0.0;
-  std::vector<double> value;  // Kronrod estimate per time
-  double error = 0.0;         // max over times of |K - G| (already scaled)
-  bool operator<(const Panel& o) const { return error < o.error; }
-};
-
-// y(t) = e^{ct} / pi * int_0^inf Re[Y(c + jw) e^{jwt}] dw for every t, adaptive GK15 with a
-// global error budget (largest-error panel split first).
+// y(t) = e^{ct} / pi * int_0^inf Re[Y(c + jw) e^{jwt}] dw by the trapezoid rule with step dw
+// (half weight at w = 0). By Poisson summation the infinite rule is exact up to the aliases
+// sum_{k >= 1} e^{-2kcT} y(t + 2kT), T = pi / dw (y is causal, so negative aliases vanish for
+// t < 2T). With growth rate sigma of y, (c - sigma) 2T = 25 makes them ~1e-11 relative.
+// The tail j > n of the sum F_j z^j (z = e^{j dw t}, F_j ~ w^-p smooth there) is summed by
+// Euler's transformation, sum_m a_m z^m = sum_k z^k D^k a_0 / (1 - z)^(k+1) (D the forward
+// difference), to three terms; each further term is smaller by ~p / (W t), so the remainder
+// is ~ e^{ct}/pi |F(W)| (p / (W t))^3 / t. W is doubled until that is below the tolerance at
+// t_ref = max(smallest t, 1e-3 largest t) and W t_ref >= 50.
 std::vector<double> bromwich(const std::function<Complex(Complex)>& y_of_s,
-                             const std::vector<double>& times, double c, double tol) {
+                             const std::vector<double>& times, double sigma, double tol) {
   const double t_max = *std::max_element(times.begin(), times.end());
-  const double scale_max = std::exp(c * t_max) / pi;
-  std::vector<double> scale(times.size());
-  for (std::size_t j = 0; j < times.size(); ++j) scale[j] = std::exp(c * times[j]) / pi;
-  auto panel = [&](double a, double b) {
-    Panel p;
-    p.a = a;
-    p.b = b;
-    p.value.assign(times.size(), 0.0);
-    std::vector<double> gauss(times.size(), 0.0);
-    const double h = 0.5 * (b - a);
-    const double mid = 0.5 * (a + b);
-    for (int i = 0; i < 15; ++i) {
-      const int k = i < 7 ? i : (i == 7 ? 7 : 14 - i);
-      const double x = i < 7 ? -kXgk[k] : kXgk[k];
-      const double w = mid + h * x;
-      const Complex y = y_of_s(Complex(c, w));
-      const double wk = kWgk[k] * h;
-      const bool gauss_node = k % 2 == 1;
-      const double wg = gauss_node ? kWg[k / 2] * h : 0.0;
-      for (std::size_t j = 0; j < times.size(); ++j) {
-        const double v = y.real() * std::cos(w * times[j]) - y.imag() * std::sin(w * times[j]);
-        p.value[j] += wk * v;
-        if (gauss_node) gauss[j] += wg * v;
-      }
-    }
-    for (std::size_t j = 0; j < times.size(); ++j) {
-      p.error = std::max(p.error, std::abs(p.value[j] - gauss[j]) * scale[j]);
-    }
-    return p;
+  const double t_min = *std::min_element(times.begin(), times.end());
+  const double t_ref = std::max(t_min, 1e-3 * t_max);
+  constexpr double kAmplification = 2.0;  // (c - sigma) t_max: e^2 on the truncation error
+  constexpr double kAliasExponent = 25.0;
+  constexpr double kDecay = 4.0;  // upper bound on the decay power p of |Y| used for the tail
+  const double c = sigma + kAmplification / t_max;
+  const double period = kAliasExponent / (2.0 * (c - sigma));  // T
+  const double dw = pi / period;
+  const double amp = std::exp(c * t_max) / pi;
+  auto tail_error = [&](double w) {
+    const double q = kDecay / (w * t_ref);
+    return amp * std::abs(y_of_s(Complex(c, w))) * q * q * q / t_ref;
   };
-  // Initial partition: [0, w1] then doubling until the tail bound |Y| w (|Y| ~ w^-p, p >= 2)
-  // is negligible.
-  const double w1 = std::max(c, 1e-3);
-  double w_end = w1;
-  while (std::abs(y_of_s(Complex(c, w_end))) * w_end * scale_max > 1e-3 * tol && w_end < 1e12) {
-    w_end *= 2.0;
+  double w_end = std::max(16.0 * dw, 50.0 / t_ref);
+  while (tail_error(w_end) > 0.1 * tol && w_end < 1e12) w_end *= 2.0;
+  constexpr std::size_t kMaxNodes = std::size_t{1} << 23;
+  const auto n = std::min(kMaxNodes, static_cast<std::size_t>(std::ceil(w_end / dw)));
+  std::vector<Complex> f(n + 4);
+  for (std::size_t j = 0; j < f.size(); ++j) {
+    f[j] = y_of_s(Complex(c, static_cast<double>(j) * dw));
   }
-  std::priority_queue<Panel> heap;
-  double total_error = 0.0;
-  for (double a = 0.0, b = w1; a < w_end; a = b, b *= 2.0) {
-    Panel p = panel(a, b);
-    total_error += p.error;
-    heap.push(std::move(p));
-  }
-  for (int it = 0; it < 200000 && total_error > tol; ++it) {
-    Panel worst = heap.top();
-    heap.pop();
-    const double m = 0.5 * (worst.a + worst.b);
-    Panel left = panel(worst.a, m);
-    Panel right = panel(m, worst.b);
-    total_error += left.error + right.error - worst.error;
-    heap.push(std::move(left));
-    heap.push(std::move(right));
-  }
+  f[0] *= 0.5;
+  const Complex d1 = f[n + 2] - f[n + 1];
+  const Complex d2 = f[n + 3] - 2.0 * f[n + 2] + f[n + 1];
   std::vector<double> out(times.size(), 0.0);
-  while (!heap.empty()) {
-    const Panel& p = heap.top();
-    for (std::size_t j = 0; j < times.size(); ++j) out[j] += p.value[j];
-    heap.pop();
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    const double t = times[k];
+    const Complex rot = std::polar(1.0, dw * t);
+    Complex z(1.0, 0.0);
+    double sum = 0.0;
+    for (std::size_t j = 0; j <= n; ++j) {
+      if ((j & 1023) == 0) z = std::polar(1.0, static_cast<double>(j) * dw * t);  // no drift
+      sum += f[j].real() * z.real() - f[j].imag() * z.imag();
+      z *= rot;
+    }
+    const Complex one_minus = 1.0 - rot;
+    const Complex tail = std::polar(1.0, static_cast<double>(n + 1) * dw * t) *
+                         (f[n + 1] / one_minus + rot * d1 / (one_minus * one_minus) +
+                          rot * rot * d2 / (one_minus * one_minus * one_minus));
+    out[k] = std::exp(c * t) / pi * dw * (sum + tail.real());
   }
-  for (std::size_t j = 0; j < times.size(); ++j) out[j] *= scale[j];
   return out;
 }
 
@@ -170,11 +132,11 @@ std::vector<double> step_values(const LinearPlant& plant, const ControllerGains&
   }
   if (positive.empty()) return out;
   if (o.method == InversionMethod::kBromwich) {
-    const double t_max = *std::max_element(positive.begin(), positive.end());
-    // Right of every pole: the argument principle says none is in the RHP when stable.
-    const double c = (prep.stable ? 0.0 : std::max(0.0, prep.max_real)) + 1.0 / t_max;
+    // Growth rate: 0 (the step) when the argument principle finds no RHP pole, else the
+    // rightmost located pole.
+    const double sigma = prep.stable ? 0.0 : std::max(0.0, prep.max_real);
     auto y_of_s = [&](Complex s) { return closed_loop(plant, gains, s) / s; };
-    const auto v = bromwich(y_of_s, positive, c, o.bromwich_tolerance);
+    const auto v = bromwich(y_of_s, positive, sigma, o.bromwich_tolerance);
     for (std::size_t k = 0; k < v.size(); ++k) out[index[k]] = v[k];
     return out;
   }

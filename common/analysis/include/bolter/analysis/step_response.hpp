@@ -6,8 +6,11 @@
 //               principal sheet (stability.hpp) and Res_k = N(p_k) / (p_k Q'(p_k)). The remainder
 //               is analytic off the cut (-inf, 0], which the fixed Talbot contour encloses.
 //   kBromwich : y(t) = e^{ct}/pi * int_0^inf Re[Y(c + jw) e^{jwt}] dw on the vertical line
-//               Re s = c to the right of every pole, adaptive Gauss-Kronrod quadrature. Uses
-//               only values of T on that line (no roots), hence an independent check.
+//               Re s = c to the right of every pole, trapezoid rule (its error is exactly the
+//               time aliases e^{-2kcT} y(t + 2kT), made ~1e-11) truncated where the tail is
+//               below the tolerance. Uses only T(s) = L/(1+L) from the contract headers on that
+//               line (no roots, no Q), hence an independent check. Accuracy degrades for
+//               t < 1e-3 * (largest requested t).
 // With a shaper in front the output is sum_i A_i y(t - t_i) (linearity), each term evaluated
 // exactly at its own shifted time.
 #include <optional>
@@ -23,7 +26,7 @@ enum class InversionMethod { kTalbot, kBromwich };
 struct StepOptions {
   InversionMethod method = InversionMethod::kTalbot;
   int talbot_points = 32;            // M of the fixed Talbot rule (double precision optimum ~32)
-  double bromwich_tolerance = 1e-9;  // absolute quadrature tolerance per time point
+  double bromwich_tolerance = 1e-9;  // absolute truncation tolerance per time point
   std::optional<shaping::Shaper> shaper;
 };
 
