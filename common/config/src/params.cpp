@@ -12,6 +12,7 @@
 #include <fstream>
 #include <limits>
 #include <numbers>
+#include <regex>
 #include <set>
 #include <span>
 #include <sstream>
@@ -725,6 +726,46 @@ void check_duplicates(Ctx& ctx, const YAML::Node& map, const std::string& path) 
   }
 }
 
+// The same problem in several joints (typically a setting missing from the defaults) becomes one
+// line: "joints.{1,2,3,4,5,6}.limits.velocity_max_m_s: missing; ...".
+std::vector<std::string> merge_per_joint_issues(const std::vector<std::string>& issues) {
+  static const std::regex kPerJoint(R"(^(.*): joints\.([1-6])\.(\S+): (.*)$)");
+  struct Group {
+    std::string head, path, problem, joints;
+  };
+  std::vector<std::string> out;
+  std::vector<Group> groups;
+  std::vector<std::size_t> where;  // out index of each group
+  for (const auto& issue : issues) {
+    std::smatch m;
+    if (!std::regex_match(issue, m, kPerJoint)) {
+      out.push_back(issue);
+      continue;
+    }
+    // Problems that name the joint's own layer paths differ only in that joint number.
+    const std::string joint = m[2];
+    std::string problem = m[4];
+    const std::string own = "joints." + joint + ".";
+    for (std::size_t pos; (pos = problem.find(own)) != std::string::npos;) {
+      problem.replace(pos, own.size(), "joints.N.");
+    }
+    auto it = std::find_if(groups.begin(), groups.end(), [&](const Group& g) {
+      return g.head == m[1].str() && g.path == m[3].str() && g.problem == problem;
+    });
+    if (it == groups.end()) {
+      groups.push_back({m[1], m[3], problem, joint});
+      where.push_back(out.size());
+      out.push_back(issue);
+    } else {
+      it->joints += "," + joint;
+      const auto& g = *it;
+      out[where[static_cast<std::size_t>(it - groups.begin())]] =
+          g.head + ": joints.{" + g.joints + "}." + g.path + ": " + g.problem;
+    }
+  }
+  return out;
+}
+
 Params parse_root(Ctx& ctx, const YAML::Node& root) {
   Params params;
   params.source = ctx.file();
@@ -803,7 +844,7 @@ Params parse_root(Ctx& ctx, const YAML::Node& root) {
     if (p.IsMap()) check_duplicates(ctx, p, "poses");
     parse_poses(ctx, p, params, limits_ok);
   }
-  if (!ctx.issues().empty()) throw ConfigError(ctx.issues());
+  if (!ctx.issues().empty()) throw ConfigError(merge_per_joint_issues(ctx.issues()));
   return params;
 }
 

@@ -227,6 +227,15 @@ TEST(Messages, EveryProblemInAFileIsReportedTogether) {
   EXPECT_THAT(issues, HasIssue("defaults.controller.gains.kd = -0.1: must be >= 0"));
 }
 
+TEST(Messages, TheSameProblemInSeveralJointsIsOneLineNamingThem) {
+  const auto issues = issues_of(
+      valid_file("joints:\n  2: {plant: {preset: custom}}\n  4: {plant: {preset: custom}}\n"));
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_EQ(issues[0],
+            "joints.yaml: joints.{2,4}.plant.linear: missing; set it in defaults.plant or "
+            "joints.N.plant");
+}
+
 TEST(Messages, ConfigErrorWhatListsEveryIssue) {
   try {
     parse_params(file_with("\n  controller: {type: fopd, gains: {kp: 0, kd: -1, mu: 0.5}}\n"),
@@ -396,10 +405,10 @@ joints:
 
 TEST(PlantRules, ThePhysicalPresetNeedsEveryParameter) {
   EXPECT_THAT(issues_of(valid_file("  plant: {preset: physical}\n")),
-              HasIssue("joints.1.plant.physical: missing; set it in defaults.plant or "
-                       "joints.1.plant"));
+              HasIssue("joints.{1,2,3,4,5,6}.plant.physical: missing; set it in defaults.plant or "
+                       "joints.N.plant"));
   EXPECT_THAT(issues_of(valid_file("  plant: {preset: physical, physical: {stroke_m: 1.1}}\n")),
-              HasIssue("joints.1.plant.physical.bore_m: missing"));
+              HasIssue("joints.{1,2,3,4,5,6}.plant.physical.bore_m: missing"));
 }
 
 TEST(PlantRules, TheRodMustBeThinnerThanTheBore) {
@@ -416,9 +425,9 @@ TEST(PlantRules, TheCustomPresetTakesLinearCoefficients) {
   ASSERT_TRUE(p.joint(1).plant.linear.has_value());
   EXPECT_DOUBLE_EQ(p.joint(1).plant.linear->omega_h, 30.0);
   EXPECT_THAT(issues_of(valid_file("  plant: {preset: custom}\n")),
-              HasIssue("joints.1.plant.linear: missing"));
+              HasIssue("joints.{1,2,3,4,5,6}.plant.linear: missing"));
   EXPECT_THAT(issues_of(valid_file("  plant: {preset: custom, linear: {velocity_gain: 2}}\n")),
-              HasIssue("joints.1.plant.linear.omega_h_rad_s: missing"));
+              HasIssue("joints.{1,2,3,4,5,6}.plant.linear.omega_h_rad_s: missing"));
 }
 
 TEST(PlantRules, SectionsThatDoNotBelongToThePresetAreErrors) {
@@ -436,16 +445,17 @@ TEST(PlantRules, GainScaleIsPositiveAndAtMostTen) {
 // ------------------------------------------------------------------ controller
 
 TEST(ControllerRules, TypeIsRequiredAndMustBeKnown) {
-  EXPECT_THAT(issues_of(file_with("\n  controller: {gains: {kp: 1, kd: 0}}\n")),
-              HasIssue("joints.1.controller.type: missing; set it in defaults.controller or "
-                       "joints.1.controller"));
+  EXPECT_THAT(
+      issues_of(file_with("\n  controller: {gains: {kp: 1, kd: 0}}\n")),
+      HasIssue("joints.{1,2,3,4,5,6}.controller.type: missing; set it in defaults.controller "
+               "or joints.N.controller"));
   EXPECT_THAT(issues_of(file_with("\n  controller: {type: lqr, gains: {kp: 1, kd: 0}}\n")),
               HasIssue("defaults.controller.type = lqr: must be one of fopd | pd | pid | fopid"));
 }
 
 TEST(ControllerRules, GainsOrTuningIsRequired) {
   EXPECT_THAT(issues_of(file_with("\n  controller: {type: pd}\n")),
-              HasIssue("joints.1.controller.gains: missing; set gains or tuning"));
+              HasIssue("joints.{1,2,3,4,5,6}.controller.gains: missing; set gains or tuning"));
 }
 
 TEST(ControllerRules, GainsAndTuningInOneSectionAreAnError) {
@@ -460,12 +470,12 @@ TEST(ControllerRules, GainsAndTuningInOneSectionAreAnError) {
 
 TEST(ControllerRules, EachTypeRequiresItsOwnGains) {
   EXPECT_THAT(issues_of(file_with("\n  controller: {type: fopd, gains: {kp: 1, kd: 0.1}}\n")),
-              HasIssue("joints.1.controller.gains.mu: missing"));
+              HasIssue("joints.{1,2,3,4,5,6}.controller.gains.mu: missing"));
   EXPECT_THAT(issues_of(file_with("\n  controller: {type: pid, gains: {kp: 1, kd: 0.1}}\n")),
-              HasIssue("joints.1.controller.gains.ki: missing"));
+              HasIssue("joints.{1,2,3,4,5,6}.controller.gains.ki: missing"));
   EXPECT_THAT(issues_of(file_with("\n  controller: {type: fopid, gains: {kp: 1, kd: 0.1, ki: 1, "
                                   "mu: 0.5}}\n")),
-              HasIssue("joints.1.controller.gains.lambda: missing"));
+              HasIssue("joints.{1,2,3,4,5,6}.controller.gains.lambda: missing"));
   const Params p = parse_params(
       file_with("\n  controller: {type: fopid, gains: {kp: 1, kd: 0.1, ki: 2, mu: 0.5, lambda: "
                 "0.9}}\n"),
@@ -513,8 +523,9 @@ TEST(ControllerRules, TuningSpecRanges) {
   EXPECT_THAT(tuned("wcg_rad_s: 0, phase_margin_deg: 70"), HasIssue("wcg_rad_s = 0: must be in"));
   EXPECT_THAT(tuned("wcg_rad_s: 12, phase_margin_deg: 180"),
               HasIssue("phase_margin_deg = 180: must be in (0, 180)"));
-  EXPECT_THAT(tuned("wcg_rad_s: 12"), HasIssue("joints.1.controller.tuning.phase_margin_deg: "
-                                               "missing"));
+  EXPECT_THAT(tuned("wcg_rad_s: 12"),
+              HasIssue("joints.{1,2,3,4,5,6}.controller.tuning.phase_margin_deg: "
+                       "missing"));
 }
 
 TEST(ControllerRules, CrossoverMustBeBelowTheNyquistFrequency) {
@@ -585,7 +596,7 @@ TEST(ShaperRules, DesignIsAutoOrAMode) {
   EXPECT_THAT(issues_of(valid_file("  shaper: {design: manual}\n")),
               HasIssue("defaults.shaper.design = manual: must be auto or a mapping"));
   EXPECT_THAT(issues_of(valid_file("  shaper: {design: {omega_rad_s: 20}}\n")),
-              HasIssue("joints.1.shaper.design.zeta: missing"));
+              HasIssue("joints.{1,2,3,4,5,6}.shaper.design.zeta: missing"));
   EXPECT_THAT(issues_of(valid_file("  shaper: {design: {omega_rad_s: 20, zeta: 1}}\n")),
               HasIssue("defaults.shaper.design.zeta = 1: must be in [0, 1)"));
   EXPECT_THAT(issues_of(valid_file("  shaper: {design: {omega_rad_s: 20, zeta: 0.1, w: 1}}\n")),
@@ -606,8 +617,9 @@ TEST(LimitRules, EveryLimitExceptJerkIsRequired) {
   const auto issues = issues_of("defaults:" + std::string(kFopdController));
   for (const char* key : {"position_min_m", "position_max_m", "velocity_max_m_s",
                           "acceleration_max_m_s2", "stop_deceleration_m_s2"}) {
-    EXPECT_THAT(issues, HasIssue(std::string("joints.1.limits.") + key +
-                                 ": missing; set it in defaults.limits or joints.1.limits"));
+    // One line for the six joints, naming where to set it.
+    EXPECT_THAT(issues, HasIssue(std::string("joints.{1,2,3,4,5,6}.limits.") + key +
+                                 ": missing; set it in defaults.limits or joints.N.limits"));
   }
   EXPECT_THAT(issues, ::testing::Not(HasIssue("jerk")));
 }
@@ -622,7 +634,7 @@ joints:
 )";
   const auto issues = issues_of(text);
   EXPECT_THAT(issues, ::testing::Not(HasIssue("joints.1.limits.velocity_max_m_s")));
-  EXPECT_THAT(issues, HasIssue("joints.2.limits.velocity_max_m_s: missing"));
+  EXPECT_THAT(issues, HasIssue("joints.{2,3,4,5,6}.limits.velocity_max_m_s: missing"));
 }
 
 TEST(LimitRules, PositionMaxMustBeAboveMin) {

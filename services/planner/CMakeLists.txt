@@ -1,0 +1,20 @@
+# bolter-planner: the setpoint planner service (a thin adapter over bolter::planner).
+add_library(bolter_planner_adapter STATIC src/planner_adapter.cpp)
+target_include_directories(bolter_planner_adapter PUBLIC include)
+target_link_libraries(bolter_planner_adapter PUBLIC bolter::planner bolter::config bolter::msgs)
+bolter_warnings(bolter_planner_adapter)
+
+bolter_add_unit_test(bolter_planner_adapter_test SOURCES test/planner_adapter_test.cpp
+  LIBS bolter_planner_adapter)
+target_compile_definitions(bolter_planner_adapter_test PRIVATE
+  BOLTER_PARAMS_DIR="${BOLTER_SOURCE_DIR}/deploy/params")
+
+add_executable(bolter-planner src/main.cpp)
+target_link_libraries(bolter-planner PRIVATE bolter_planner_adapter bolter::transport CLI11::CLI11
+  Threads::Threads)
+# The real-time options shared by the services (services/joint_controller), when built.
+if(TARGET bolter_service_rt)
+  target_link_libraries(bolter-planner PRIVATE bolter_service_rt)
+  target_compile_definitions(bolter-planner PRIVATE BOLTER_HAVE_SERVICE_RT)
+endif()
+bolter_warnings(bolter-planner)

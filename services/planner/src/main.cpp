@@ -1,0 +1,310 @@
+// bolter-planner: the setpoint planner service. Wiring only: parameters, transport endpoints,
+// the PlannerAdapter (planner_adapter.hpp) and the heartbeat. See README.md for topics, options
+// and the timing contract.
+#include <unistd.h>
+
+// GCC 12 reports a false -Wnull-dereference inside CLI11's inline string helpers.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wnull-dereference"
+#include <CLI/CLI.hpp>
+#pragma GCC diagnostic pop
+#include <atomic>
+#include <bolter/config/params.hpp>
+#include <bolter/transport/cli.hpp>
+#include <bolter/transport/transport.hpp>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <iostream>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "bolter/planner_service/planner_adapter.hpp"
+#ifdef BOLTER_HAVE_SERVICE_RT
+#include "bolter/services/rt_options.hpp"
+#endif
+
+namespace {
+
+namespace bt = bolter::transport;
+namespace msg = bolter::msg;
+using namespace std::chrono_literals;
+
+std::int64_t realtime_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+
+std::string host_name() {
+  char buf[256] = {};
+  if (gethostname(buf, sizeof buf - 1) != 0) return "?";
+  return buf;
+}
+
+const char* state_name(msg::GoalState s) {
+  switch (s) {
+    case msg::GOAL_ACCEPTED:
+      return "accepted";
+    case msg::GOAL_REJECTED:
+      return "rejected";
+    case msg::GOAL_ACTIVE:
+      return "active";
+    case msg::GOAL_COMPLETED:
+      return "completed";
+    case msg::GOAL_STOPPED:
+      return "stopped";
+  }
+  return "?";
+}
+
+struct Options {
+  std::string params;
+  bt::ParticipantOptions transport;
+  bool self_clock = false;
+  std::string initial_pose;
+  std::vector<double> initial_positions;
+  double heartbeat_period_s = 0.2;
+  bool quiet = false;
+#ifdef BOLTER_HAVE_SERVICE_RT
+  bolter::services::RtOptions rt;
+#endif
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options opt;
+  CLI::App app{
+      "bolter-planner: plans synchronized, jerk-limited setpoints for the six joints from "
+      "operator goals (bolter/goal), one tick ahead of the plant (bolter/joint_state tick k -> "
+      "bolter/setpoint tick k+1)."};
+  app.add_option("--params", opt.params, "Parameter file (deploy/params/joints.yaml)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  bt::add_transport_options(app, opt.transport);
+  app.add_flag("--self-clock", opt.self_clock,
+               "Tick on the wall clock at the parameter file's sample time instead of following "
+               "the plant's states (for consoles and tests without a plant)");
+  app.add_option("--initial-pose", opt.initial_pose,
+                 "With --self-clock: start holding this pose of the parameter file");
+  app.add_option("--initial-positions", opt.initial_positions,
+                 "With --self-clock: start holding these six positions, m (six values)")
+      ->expected(6);
+  app.add_option("--heartbeat-period", opt.heartbeat_period_s, "Heartbeat period, s")
+      ->check(CLI::Range(0.01, 10.0));
+  app.add_flag("--quiet", opt.quiet, "Do not log goal statuses on stderr");
+#ifdef BOLTER_HAVE_SERVICE_RT
+  bolter::services::add_rt_options(app, opt.rt);
+#endif
+  CLI11_PARSE(app, argc, argv);
+
+  bolter::config::Params params;
+  try {
+    params = bolter::config::load_params(opt.params);
+  } catch (const bolter::config::ConfigError& e) {
+    std::cerr << "bolter-planner: invalid parameter file:\n" << e.what() << "\n";
+    return 2;
+  }
+  bolter::planner::JointArray start{};
+  if (opt.self_clock) {
+    if (!opt.initial_pose.empty() && !opt.initial_positions.empty()) {
+      std::cerr << "bolter-planner: give --initial-pose or --initial-positions, not both\n";
+      return 2;
+    }
+    if (!opt.initial_pose.empty()) {
+      const auto* pose = params.find_pose(opt.initial_pose);
+      if (!pose) {
+        std::cerr << "bolter-planner: --initial-pose " << opt.initial_pose << ": no such pose in "
+                  << opt.params << "\n";
+        return 2;
+      }
+      start = pose->position_m;
+    } else if (!opt.initial_positions.empty()) {
+      for (std::size_t i = 0; i < start.size(); ++i) start[i] = opt.initial_positions[i];
+    } else {
+      // Mid-stroke of every joint: inside the limits whatever they are.
+      for (std::size_t i = 0; i < start.size(); ++i) {
+        const auto& l = params.joints[i].limits;
+        start[i] = 0.5 * (l.position_min_m + l.position_max_m);
+      }
+    }
+  } else if (!opt.initial_pose.empty() || !opt.initial_positions.empty()) {
+    std::cerr << "bolter-planner: --initial-pose/--initial-positions need --self-clock (with a "
+                 "plant, the planner starts where the plant says the arm is)\n";
+    return 2;
+  }
+
+  bt::ShutdownSignal shutdown;  // before any thread
+#ifdef BOLTER_HAVE_SERVICE_RT
+  std::cerr << "bolter-planner: "
+            << bolter::services::describe(bolter::services::apply_rt_options(opt.rt)) << "\n";
+#endif
+
+  try {
+    if (opt.transport.name == "bolter") opt.transport.name = "planner";
+    bt::Participant participant = bt::Participant::create(opt.transport);
+    auto setpoint_writer = participant.create_writer<msg::JointSetpoint>("bolter/setpoint");
+    auto status_writer = participant.create_writer<msg::GoalStatus>("bolter/goal_status");
+    auto heartbeat_writer = participant.create_writer<msg::Heartbeat>("bolter/heartbeat");
+
+    // One lock serializes the adapter between the state, goal and e-stop callbacks. It is
+    // contended only while a goal or an e-stop is being decided (microseconds, rarely).
+    std::mutex mutex;
+    bolter::planner_service::PlannerAdapter adapter(params);
+    const bool log = !opt.quiet;
+
+    // Called with the lock held. Statuses are few (a goal's life is about four of them).
+    auto publish_statuses = [&] {
+      for (const msg::GoalStatus& s : adapter.statuses()) {
+        status_writer.write(s);
+        if (log) {
+          std::fprintf(stderr, "bolter-planner: goal %llu %s at tick %llu%s%s\n",
+                       static_cast<unsigned long long>(s.goal_id()), state_name(s.state()),
+                       static_cast<unsigned long long>(s.header().tick()),
+                       s.reason().size() ? ": " : "", s.reason().c_str());
+        }
+      }
+    };
+    auto publish_setpoints = [&] {
+      for (const msg::JointSetpoint& sp : adapter.setpoints()) setpoint_writer.write(sp);
+    };
+
+    bt::ReaderOptions<msg::OperatorGoal> goal_opts;
+    goal_opts.on_sample = [&](const msg::OperatorGoal& g) {
+      std::lock_guard lock(mutex);
+      adapter.on_goal(g);
+      publish_statuses();
+    };
+    auto goal_reader = participant.create_reader<msg::OperatorGoal>("bolter/goal", goal_opts);
+
+    bt::ReaderOptions<msg::EmergencyStop> estop_opts;
+    estop_opts.on_sample = [&](const msg::EmergencyStop& e) {
+      std::lock_guard lock(mutex);
+      adapter.on_emergency_stop(e);
+      publish_statuses();
+      if (log) {
+        std::fprintf(stderr, "bolter-planner: emergency stop %s by %s\n",
+                     e.engaged() ? "engaged" : "released", e.source().c_str());
+      }
+    };
+    auto estop_reader =
+        participant.create_reader<msg::EmergencyStop>("bolter/emergency_stop", estop_opts);
+
+    bt::Reader<msg::JointState> state_reader;
+    if (!opt.self_clock) {
+      bt::ReaderOptions<msg::JointState> state_opts;
+      // The update path: no allocation (statuses_ is reserved), no I/O unless a goal changes
+      // state at this tick.
+      state_opts.on_sample = [&](const msg::JointState& s) {
+        std::lock_guard lock(mutex);
+        if (adapter.on_joint_state(s)) publish_setpoints();
+        if (!adapter.statuses().empty()) publish_statuses();
+      };
+      state_reader = participant.create_reader<msg::JointState>("bolter/joint_state", state_opts);
+    }
+
+    std::thread clock_thread;
+    std::atomic<bool> clock_run{true};
+    if (opt.self_clock) {
+      {
+        std::lock_guard lock(mutex);
+        adapter.start_self_clocked(start, realtime_ns());
+      }
+      clock_thread = std::thread([&] {
+        const auto period = std::chrono::nanoseconds(std::llround(params.sample_time_s() * 1e9));
+        auto next = std::chrono::steady_clock::now();
+        for (std::uint64_t tick = 1; clock_run.load(); ++tick) {
+          next += period;
+          std::this_thread::sleep_until(next);
+          std::lock_guard lock(mutex);
+          if (adapter.on_self_tick(tick, realtime_ns())) publish_setpoints();
+          if (!adapter.statuses().empty()) publish_statuses();
+        }
+      });
+    }
+
+    // READY once the peers this service cannot work without are matched: the plant's states
+    // in and a consumer of the setpoints (the shaper). Self-clocked, there are none.
+    bool ready = false;
+    auto check_ready = [&] {
+      if (ready) return;
+      if (!opt.self_clock &&
+          (state_reader.status().matched < 1 || setpoint_writer.status().matched < 1)) {
+        return;
+      }
+      ready = true;
+      std::printf("READY bolter-planner %s domain %d%s\n",
+                  std::string(bt::to_string(participant.vendor())).c_str(), participant.domain(),
+                  opt.self_clock ? " (self-clocked)" : "");
+      std::fflush(stdout);
+    };
+
+    msg::Heartbeat hb;
+    hb.service("planner");
+    hb.vendor(std::string(bt::to_string(participant.vendor())));
+    hb.host(host_name());
+    hb.pid(static_cast<std::uint32_t>(getpid()));
+    hb.period_s(opt.heartbeat_period_s);
+    std::uint64_t hb_seq = 0;
+    auto next_hb = std::chrono::steady_clock::now();
+    const auto hb_period = std::chrono::duration<double>(opt.heartbeat_period_s);
+
+    while (!shutdown.wait_for(20ms)) {
+      check_ready();
+      if (std::chrono::steady_clock::now() < next_hb) continue;
+      next_hb += std::chrono::duration_cast<std::chrono::steady_clock::duration>(hb_period);
+      std::string message;
+      msg::HealthLevel level = msg::HEALTH_OK;
+      {
+        std::lock_guard lock(mutex);
+        const auto& p = adapter.planner();
+        const auto& c = adapter.counters();
+        if (adapter.emergency_stop()) {
+          level = msg::HEALTH_WARN;
+          message = "emergency stop engaged";
+        } else if (!adapter.initialized()) {
+          level = msg::HEALTH_WARN;
+          message = "waiting for the plant's first complete state";
+        } else {
+          message = std::string(bolter::planner::to_string(p.mode())) + " tick " +
+                    std::to_string(adapter.setpoint_tick()) + " goal " +
+                    std::to_string(p.active_goal_id()) + " accepted " +
+                    std::to_string(c.goals_accepted) + " rejected " +
+                    std::to_string(c.goals_rejected);
+        }
+        hb.header().tick(adapter.setpoint_tick());
+      }
+      hb.header().seq(++hb_seq);
+      hb.header().stamp_ns(realtime_ns());
+      hb.health(level);
+      hb.message(message.substr(0, 127));
+      heartbeat_writer.write(hb);
+    }
+
+    clock_run = false;
+    if (clock_thread.joinable()) clock_thread.join();
+    const auto c = adapter.counters();
+    std::fprintf(stderr,
+                 "bolter-planner: shutting down (signal %d): %llu ticks, %llu re-published, %llu "
+                 "stale and %llu invalid states, goals %llu accepted / %llu rejected / %llu "
+                 "duplicate\n",
+                 shutdown.signal_number(), static_cast<unsigned long long>(c.ticks),
+                 static_cast<unsigned long long>(c.republished),
+                 static_cast<unsigned long long>(c.stale_states),
+                 static_cast<unsigned long long>(c.invalid_states),
+                 static_cast<unsigned long long>(c.goals_accepted),
+                 static_cast<unsigned long long>(c.goals_rejected),
+                 static_cast<unsigned long long>(c.duplicate_goals));
+    // Readers first, so no callback runs while the writers and the adapter go away.
+    state_reader = {};
+    goal_reader = {};
+    estop_reader = {};
+  } catch (const bt::Error& e) {
+    std::cerr << "bolter-planner: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

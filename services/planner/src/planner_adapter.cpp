@@ -1,0 +1,190 @@
+#include "bolter/planner_service/planner_adapter.hpp"
+
+#include <cmath>
+
+namespace bolter::planner_service {
+
+namespace {
+
+constexpr unsigned kAllJoints = (1u << planner::kJoints) - 1u;
+
+msg::GoalState to_msg(planner::GoalState s) {
+  switch (s) {
+    case planner::GoalState::kAccepted:
+      return msg::GOAL_ACCEPTED;
+    case planner::GoalState::kRejected:
+      return msg::GOAL_REJECTED;
+    case planner::GoalState::kActive:
+      return msg::GOAL_ACTIVE;
+    case planner::GoalState::kCompleted:
+      return msg::GOAL_COMPLETED;
+    case planner::GoalState::kStopped:
+      return msg::GOAL_STOPPED;
+  }
+  return msg::GOAL_REJECTED;
+}
+
+planner::GoalKind to_kind(msg::GoalKind k) {
+  // Values outside the enum pass through and are rejected by the planner with their number.
+  switch (k) {
+    case msg::GOAL_MOVE_JOINTS:
+      return planner::GoalKind::kMoveJoints;
+    case msg::GOAL_NAMED_POSE:
+      return planner::GoalKind::kNamedPose;
+    case msg::GOAL_JOG:
+      return planner::GoalKind::kJog;
+    case msg::GOAL_STOP:
+      return planner::GoalKind::kStop;
+    case msg::GOAL_HOLD:
+      return planner::GoalKind::kHold;
+  }
+  return static_cast<planner::GoalKind>(static_cast<int>(k));
+}
+
+}  // namespace
+
+PlannerAdapter::PlannerAdapter(const config::Params& params)
+    : planner_(params), ts_(params.sample_time_s()) {
+  statuses_.reserve(planner::Planner::kMaxEvents);
+  for (int j = 0; j < planner::kJoints; ++j) {
+    setpoints_[static_cast<std::size_t>(j)].joint(static_cast<std::uint8_t>(j + 1));
+  }
+}
+
+std::int64_t PlannerAdapter::stamp_of(std::uint64_t tick) const {
+  return stamp_offset_ns_ + std::llround(static_cast<double>(tick) * ts_ * 1e9);
+}
+
+void PlannerAdapter::collect_statuses() {
+  statuses_.clear();
+  for (const planner::GoalEvent& e : planner_.events()) {
+    msg::GoalStatus s;
+    s.header().seq(++status_seq_);
+    s.header().tick(e.tick);
+    s.header().stamp_ns(stamp_of(e.tick));
+    s.goal_id(e.goal_id);
+    s.state(to_msg(e.state));
+    s.reason(e.reason.data());
+    s.planned_duration_s(e.planned_duration_s);
+    if (e.state == planner::GoalState::kAccepted) ++counters_.goals_accepted;
+    if (e.state == planner::GoalState::kRejected) ++counters_.goals_rejected;
+    statuses_.push_back(s);
+  }
+}
+
+void PlannerAdapter::step_and_fill(std::uint64_t state_tick) {
+  const std::uint64_t tick = state_tick + 1;
+  const planner::ArmSetpoint& sp = planner_.step(tick);
+  collect_statuses();
+  const std::uint64_t goal = planner_.active_goal_id();
+  for (std::size_t j = 0; j < setpoints_.size(); ++j) {
+    msg::JointSetpoint& m = setpoints_[j];
+    m.header().seq(++setpoint_seq_);
+    m.header().tick(tick);
+    m.header().stamp_ns(stamp_of(tick));
+    m.goal_id(goal);
+    m.position(sp[j].position);
+    m.velocity(sp[j].velocity);
+    m.acceleration(sp[j].acceleration);
+  }
+  setpoint_tick_ = tick;
+  ++counters_.ticks;
+}
+
+bool PlannerAdapter::on_joint_state(const msg::JointState& state) {
+  statuses_.clear();
+  const int joint = state.joint();
+  if (joint < 1 || joint > planner::kJoints || !std::isfinite(state.position())) {
+    ++counters_.invalid_states;
+    return false;
+  }
+  const unsigned bit = 1u << (joint - 1);
+  const std::uint64_t tick = state.header().tick();
+
+  if (!planner_.initialized()) {
+    // Collect one complete tick: where the arm is when planning starts.
+    if (!have_tick_ || tick != state_tick_) {
+      have_tick_ = true;
+      state_tick_ = tick;
+      seen_mask_ = 0;
+    }
+    seen_mask_ |= bit;
+    first_positions_[static_cast<std::size_t>(joint - 1)] = state.position();
+    if (seen_mask_ != kAllJoints) return false;
+    stamp_offset_ns_ =
+        state.header().stamp_ns() - std::llround(static_cast<double>(tick) * ts_ * 1e9);
+    planner_.initialize(tick, first_positions_);
+    step_and_fill(tick);
+    return true;
+  }
+
+  if (tick > state_tick_) {
+    state_tick_ = tick;
+    seen_mask_ = bit;
+    step_and_fill(tick);
+    return true;
+  }
+  if (tick == state_tick_) {
+    if ((seen_mask_ & bit) == 0) {
+      seen_mask_ |= bit;  // another joint of the tick already answered
+      return false;
+    }
+    // The same joint's state again: a re-send round; answer it once with the same setpoints.
+    seen_mask_ = bit;
+    for (auto& m : setpoints_) m.header().seq(++setpoint_seq_);
+    ++counters_.republished;
+    return true;
+  }
+  ++counters_.stale_states;
+  return false;
+}
+
+void PlannerAdapter::start_self_clocked(const planner::JointArray& positions,
+                                        std::int64_t stamp_ns) {
+  stamp_offset_ns_ = stamp_ns;
+  planner_.initialize(0, positions);
+  have_tick_ = true;
+  state_tick_ = 0;
+}
+
+bool PlannerAdapter::on_self_tick(std::uint64_t tick, std::int64_t stamp_ns) {
+  statuses_.clear();
+  if (!planner_.initialized() || tick <= state_tick_) return false;
+  // Keep stamps on the wall clock (the tick grid drifts from it when the host is late).
+  stamp_offset_ns_ = stamp_ns - std::llround(static_cast<double>(tick) * ts_ * 1e9);
+  state_tick_ = tick;
+  step_and_fill(tick);
+  return true;
+}
+
+void PlannerAdapter::on_goal(const msg::OperatorGoal& goal) {
+  statuses_.clear();
+  const std::string source = goal.source().to_string();
+  auto [it, inserted] = last_goal_id_.try_emplace(source, 0);
+  if (!inserted && goal.goal_id() <= it->second) {
+    ++counters_.duplicate_goals;
+    return;
+  }
+  it->second = goal.goal_id();
+
+  planner::Goal g;
+  g.id = goal.goal_id();
+  g.kind = to_kind(goal.kind());
+  g.target = goal.target();
+  g.pose_name = goal.pose_name().to_string();
+  g.jog_joint = goal.jog_joint();
+  g.jog_velocity = goal.jog_velocity();
+  g.jog_duration_s = goal.jog_duration_s();
+  g.duration_s = goal.duration_s();
+  g.effect_tick = goal.header().tick();
+  planner_.submit(g);
+  collect_statuses();
+}
+
+void PlannerAdapter::on_emergency_stop(const msg::EmergencyStop& stop) {
+  statuses_.clear();
+  planner_.set_emergency_stop(stop.engaged());
+  collect_statuses();
+}
+
+}  // namespace bolter::planner_service
