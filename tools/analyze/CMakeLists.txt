@@ -22,3 +22,20 @@ bolter_warnings(bolter-analyze)
 bolter_add_unit_test(bolter_analyze_specs_test
   SOURCES test/specs_test.cpp
   LIBS bolter_analyze_core)
+
+# Integration tests: the real binary in --json mode, one ctest test per case (test/cli_test.py).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(_analyze_cli_cases
+  step_continuous step_sampled_matches_continuous step_unstable_has_null_metrics
+  step_writes_csv_and_plot stability_unstable_gain stability_stable tune_fopd_roundtrip
+  tune_pd_roundtrip tune_infeasible shaper_types paper_report
+  bad_input_bad_number bad_input_unknown_key bad_input_mu_out_of_range bad_input_missing_kp
+  bad_input_unknown_plant_file bad_input_nan_wcg bad_input_nan_gain bad_input_nan_ts
+  bad_input_negative_ts bad_input_bad_shaper bad_input_bad_zeta bad_input_unknown_shaper
+  bad_input_unknown_option bad_input_pm_out_of_range bad_input_auto_on_unstable)
+foreach(_case ${_analyze_cli_cases})
+  add_test(NAME bolter_analyze_cli.${_case}
+    COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test/cli_test.py
+            $<TARGET_FILE:bolter-analyze> ${_case})
+  set_tests_properties(bolter_analyze_cli.${_case} PROPERTIES LABELS "unit;cli" TIMEOUT 300)
+endforeach()

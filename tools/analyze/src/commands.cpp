@@ -132,7 +132,7 @@ CommandResult run_shaper(const ShaperOptions& opt) {
   CommandResult result;
   result.json = shaper_json(shaper);
   if (opt.sensitivity_png) {
-    constexpr double kLo = 0.0;
+    constexpr double kLo = 0.05;  // sensitivity_curve needs ratio_lo > 0
     constexpr double kHi = 2.0;
     constexpr std::size_t kPoints = 801;
     const auto curve = shaping::sensitivity_curve(shaper, kLo, kHi, kPoints);

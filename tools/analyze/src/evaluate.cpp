@@ -19,15 +19,16 @@ using nlohmann::json;
 
 json optional_json(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 
-// A record long enough to settle: 8 time constants of the slowest root, at least 8 periods of the
-// slowest oscillation; for an unstable loop, until the growing mode has gained e^6 (~400x).
+// A record long enough to settle: 14 time constants of the slowest root (its term decays to
+// e^-14 < 1e-6 of its residue); for an unstable loop, until the growing mode has gained e^6
+// (~400x).
 double automatic_duration(const analysis::StabilityReport& report, double shaper_duration) {
   constexpr double kMin = 0.05;
   constexpr double kMax = 60.0;
   double duration = kMin;
   if (report.stable) {
     for (const auto& p : report.roots) {
-      if (p.real() < 0.0) duration = std::max(duration, 8.0 / -p.real());
+      if (p.real() < 0.0) duration = std::max(duration, 14.0 / -p.real());
     }
     duration = std::min(duration, kMax);
   } else if (report.dominant_root && report.dominant_root->real() > 0.0) {

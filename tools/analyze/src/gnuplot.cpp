@@ -32,7 +32,7 @@ std::string gnuplot_script(const Plot& plot, const std::string& png_path) {
   s << "set title " << quote(plot.title) << " noenhanced\n";
   s << "set xlabel " << quote(plot.xlabel) << " noenhanced\n";
   s << "set ylabel " << quote(plot.ylabel) << " noenhanced\n";
-  s << "set grid\nset key outside right top box noenhanced\n";
+  s << "set grid\nset key inside right top box opaque noenhanced\n";
   if (plot.logx) s << "set logscale x\n";
   if (plot.logy) s << "set logscale y\n";
   if (plot.yrange) s << "set yrange [" << plot.yrange->first << ":" << plot.yrange->second << "]\n";

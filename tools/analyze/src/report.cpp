@@ -13,8 +13,11 @@
 #include "bolter/analysis/frequency_response.hpp"
 #include "bolter/analysis/mode.hpp"
 #include "bolter/analysis/stability.hpp"
+#include "bolter/analysis/step_response.hpp"
 #include "bolter/analysis/tuning.hpp"
+#include "bolter/plant/hydraulic_params.hpp"
 #include "bolter/shaping/shaper.hpp"
+#include "bolter/simulation/joint_loop.hpp"
 #include "commands.hpp"
 #include "evaluate.hpp"
 #include "gnuplot.hpp"
@@ -218,9 +221,21 @@ std::pair<double, double> plot_range(const std::vector<Response>& rs) {
   return {lo - 0.05, hi + 0.1};
 }
 
+// 1.5 x the longest 2 % settling time among the responses (the records run much longer).
+std::optional<double> settled_span(const std::vector<Response>& rs) {
+  double span = 0.0;
+  for (const auto& r : rs) {
+    if (r.run.metrics && r.run.metrics->settling_time_2pct_s) {
+      span = std::max(span, 1.5 * *r.run.metrics->settling_time_2pct_s);
+    }
+  }
+  return span > 0.0 ? std::optional<double>(span) : std::nullopt;
+}
+
 std::string plot_steps(const std::filesystem::path& dir, const std::string& file,
                        const std::string& title, const std::vector<Response>& rs,
                        std::optional<double> tmax = std::nullopt) {
+  if (!tmax) tmax = settled_span(rs);
   Plot p;
   p.title = title;
   p.xlabel = "time t (s)";
@@ -304,6 +319,38 @@ CommandResult run_paper(const PaperOptions& opt) {
                      num(zeta_implied, 4)),
          std::fabs(a1 - paper::kA1) < 5e-4 ? "holds" : "does not hold",
          "eq. 1 rounds 0.0383 to 0.04; the `paper` preset keeps the printed 0.04 (ζ_h = 0.418)"});
+  }
+
+  {
+    // Eq. 1 against Table 1 (common/plant's derivation; its assumptions are in its README).
+    const auto d = plant::derive_linear(plant::table1_params());
+    claims.push_back(
+        {"E1d", "A_p = 3434e-6 m² for Table 1's D = 80 mm, d = 45 mm",
+         fmt::format("annulus π(D²−d²)/4 = {} m²", num(d.piston_area_m2, 5)),
+         std::fabs(d.piston_area_m2 - paper::kAp) < 5e-3 * paper::kAp ? "holds" : "does not hold",
+         "A_p is the rod-side annulus"});
+    // V_t that would give eq. 1's omega_h with Table 1's beta_e, A_p, m_t.
+    const auto t1p = plant::table1_params();
+    const double vt_needed = 4.0 * t1p.bulk_modulus_pa * d.piston_area_m2 * d.piston_area_m2 /
+                             (paper::kOmegaH * paper::kOmegaH * t1p.mass_kg);
+    claims.push_back(
+        {"E1e", "ω_h = √(4 β_e A_p² / (V_t m_t)) = 20.9 rad/s with Table 1's parameters",
+         fmt::format("{} rad/s with V_t = stroke × A_p = {} m³; 20.9 rad/s would need V_t = {} m³ "
+                     "({}× stroke × A_p)",
+                     num(d.omega_h_rad_s), num(d.total_volume_m3, 4), num(vt_needed, 4),
+                     num(vt_needed / d.total_volume_m3, 3)),
+         std::fabs(d.omega_h_rad_s - paper::kOmegaH) < 0.05 * paper::kOmegaH ? "holds"
+                                                                             : "does not hold",
+         "Table 1 does not state V_t; no volume consistent with the stroke gives 20.9 rad/s"});
+    claims.push_back(
+        {"E1f", "k_q = 0.155 follows from Table 1's valve (c_w = 18 mm, Δp = 1.6 MPa, ρ = 860)",
+         fmt::format("orifice equation k_q = C_d w √(Δp/ρ) with C_d = {} gives {} m²/s (K_v = {} "
+                     "1/s against eq. 1's 45.1)",
+                     num(t1p.discharge_coefficient, 3), num(d.flow_gain_m2_s, 4),
+                     num(d.velocity_gain_per_s, 4)),
+         std::fabs(d.flow_gain_m2_s - paper::kKq) < 0.05 * paper::kKq ? "holds"
+                                                                      : "cannot be reproduced",
+         "the paper gives no derivation of k_q; C_d is an assumption"});
   }
 
   // ---------------------------------------------------------------- 1. Paper's controllers
@@ -403,9 +450,10 @@ CommandResult run_paper(const PaperOptions& opt) {
       step("PD 32(1+0.189 s)", plant, c_pd, std::nullopt, fig_duration)};
   const double t6 = fig6[1].run.duration_s;
   fig6[0] = step(fig6[0].label, plant, c_fo, std::nullopt, std::min(t6, fig6[0].run.duration_s));
+  constexpr double kPaperFigureSpan = 0.3;  // s: the PD loop's 345 rad/s ringing stays visible
   plots.push_back(plot_steps(dir, "fig6_paper_fopd_vs_pd.png",
                              "Fig. 6 redone: paper's FO-PD vs PD on eq. 1 (continuous, exact)",
-                             fig6, t6));
+                             fig6, std::min(t6, kPaperFigureSpan)));
   std::vector<Response> fig7 = {fig6[0]};
   fig7.push_back(step("ZVD(345.8 rad/s, ζ 0.0176) + FO-PD", plant, c_fo,
                       zvd_spec(paper::kZvdOmega, paper::kZvdZeta), fig6[0].run.duration_s));
@@ -417,7 +465,7 @@ CommandResult run_paper(const PaperOptions& opt) {
   }
   plots.push_back(plot_steps(dir, "fig7_paper_fopd_zvd.png",
                              "Fig. 7 redone: paper's FO-PD with and without the paper's ZVD", fig7,
-                             fig6[0].run.duration_s));
+                             std::min(fig6[0].run.duration_s, kPaperFigureSpan)));
   // The same ZVD on the loop it was designed for (the PD loop).
   std::vector<Response> fig7pd = {fig6[1], step("ZVD(345.8 rad/s, ζ 0.0176) + PD", plant, c_pd,
                                                 zvd_spec(paper::kZvdOmega, paper::kZvdZeta), t6)};
@@ -428,15 +476,16 @@ CommandResult run_paper(const PaperOptions& opt) {
   }
   plots.push_back(plot_steps(dir, "fig7_paper_pd_zvd.png",
                              "The paper's ZVD on the loop it fits: PD 32(1+0.189 s) with ZVD",
-                             fig7pd, std::min(t6, 0.3)));
+                             fig7pd, std::min(t6, kPaperFigureSpan)));
 
   md << "### Step responses (Figs. 6 and 7 redone)\n\n" << kMetricsHeader;
   for (const auto& r : fig6) md << metrics_row(r);
   for (std::size_t i = 1; i < fig7.size(); ++i) md << metrics_row(fig7[i]);
   for (std::size_t i = 1; i < fig7pd.size(); ++i) md << metrics_row(fig7pd[i]);
-  if (!auto_fo_note.empty())
-    md << "| ZVD on identified mode + FO-PD | — | cannot be designed: " << auto_fo_note
-       << " |||||||\n";
+  if (!auto_fo_note.empty()) {
+    md << "| ZVD on identified mode + FO-PD | — | — | — | — | — | — | — | cannot be designed: "
+       << auto_fo_note << " |\n";
+  }
   md << "\n![Fig. 6 redone](fig6_paper_fopd_vs_pd.png)\n\n![Fig. 7 "
         "redone](fig7_paper_fopd_zvd.png)\n\n"
      << "![The paper's ZVD on the PD loop](fig7_paper_pd_zvd.png)\n\n";
@@ -607,13 +656,12 @@ CommandResult run_paper(const PaperOptions& opt) {
     }
     plots.push_back(plot_steps(
         dir, "fig6_tuned_fopd_vs_pd.png",
-        fmt::format("Tuned to wcg = {} rad/s, PM = {} deg: FO-PD vs PD", num(wcg), num(pm)), b6,
-        tb));
+        fmt::format("Tuned to wcg = {} rad/s, PM = {} deg: FO-PD vs PD", num(wcg), num(pm)), b6));
     std::vector<Response> b7all = b7;
     b7all.insert(b7all.end(), b7pd.begin(), b7pd.end());
-    plots.push_back(plot_steps(
-        dir, "fig7_tuned_zvd.png",
-        "Tuned loops with and without a ZVD on the identified closed-loop mode", b7all, tb));
+    plots.push_back(
+        plot_steps(dir, "fig7_tuned_zvd.png",
+                   "Tuned loops with and without a ZVD on the identified closed-loop mode", b7all));
     md << kMetricsHeader;
     for (const auto& r : b7all) md << metrics_row(r);
     md << "\n![tuned FO-PD vs PD](fig6_tuned_fopd_vs_pd.png)\n\n![tuned loops with "
@@ -624,12 +672,18 @@ CommandResult run_paper(const PaperOptions& opt) {
       const auto& b = *pd_r.run.metrics;
       const bool better = a.overshoot_pct < b.overshoot_pct && settle2(fo_r) && settle2(pd_r) &&
                           *settle2(fo_r) < *settle2(pd_r);
-      claims.push_back({"C2", "FO-PD beats an integer PD in overshoot and settling (same spec)",
-                        fmt::format("overshoot {} % vs {} %; settling (2 %) {} s vs {} s",
-                                    num(a.overshoot_pct), num(b.overshoot_pct),
-                                    num(a.settling_time_2pct_s), num(b.settling_time_2pct_s)),
-                        better ? "holds" : "does not hold",
-                        "both tuned to the same (ω_cg, φ_m) by section 3's constraints"});
+      claims.push_back(
+          {"C2", "FO-PD beats an integer PD in overshoot and settling (same spec)",
+           fmt::format("overshoot {} % vs {} %; settling (2 %) {} s vs {} s", num(a.overshoot_pct),
+                       num(b.overshoot_pct), num(a.settling_time_2pct_s),
+                       num(b.settling_time_2pct_s)),
+           better ? "holds" : "does not hold",
+           fmt::format("both tuned to the same (ω_cg, φ_m); the FO-PD has the {} "
+                       "overshoot and the {} settling time",
+                       a.overshoot_pct < b.overshoot_pct ? "smaller" : "larger",
+                       settle2(fo_r) && settle2(pd_r) && *settle2(fo_r) < *settle2(pd_r)
+                           ? "shorter"
+                           : "longer (or undefined)")});
     }
     if (b7.size() > 1 && b7[0].run.metrics && b7[1].run.metrics) {
       const double o0 = b7[0].run.metrics->overshoot_pct;
@@ -693,7 +747,7 @@ CommandResult run_paper(const PaperOptions& opt) {
     render_png(po, (dir / "robust_overshoot.png").string());
     plots.push_back("robust_overshoot.png");
     plots.push_back(
-        plot_steps(dir, "robust_steps.png", "Step responses at Kv x 0.7, 1.0, 1.3", rob, tb));
+        plot_steps(dir, "robust_steps.png", "Step responses at Kv x 0.7, 1.0, 1.3", rob));
     md << "\n![overshoot vs gain](robust_overshoot.png)\n\n![steps at three "
           "gains](robust_steps.png)\n\n";
     const auto spread = [](const std::vector<double>& v) {
@@ -724,6 +778,42 @@ CommandResult run_paper(const PaperOptions& opt) {
        << (tuned_pd.feasible ? "" : tuned_pd.reason) << "\n\n";
     claims.push_back({"C2", "tuned FO-PD vs PD", "tuning infeasible at the chosen spec",
                       "cannot be reproduced", tuned_fo.reason});
+  }
+
+  // ---------------------------------------------------------------- 4. Sampled loop
+  if (tuned_fo.feasible && tuned_pd.feasible) {
+    constexpr double kTs = 1e-3;  // the services' default control rate, 1 kHz
+    md << "## 4. The same tuned loops sampled as the services run them (Ts = 1 ms)\n\n"
+       << "common/simulation's lockstep loop (SampledShaper, then the discrete controller of "
+          "common/controller with its default fractional approximation, then the exact ZOH "
+          "plant); the deviation is from the exact continuous response above.\n\n"
+       << "| loop | max \\|y_sampled − y_continuous\\| | overshoot (%) | settling 2 % (s) |\n"
+          "|---|---|---|---|\n";
+    std::vector<Response> sampled_plots;
+    for (const auto* g : {&tuned_fo.gains, &tuned_pd.gains}) {
+      StepRequest req;
+      req.plant = plant;
+      req.controller.gains = *g;
+      req.controller.text = controller_spec_string(*g);
+      req.ts_s = kTs;
+      req.duration_s = fo_r.run.duration_s;
+      const StepRun srun = run_step_request(req);
+      const auto yc = analysis::closed_loop_step_at(plant, *g, srun.time_s);
+      double worst = 0.0;
+      for (std::size_t i = 0; i < yc.size(); ++i)
+        worst = std::max(worst, std::fabs(srun.output[i] - yc[i]));
+      const std::string name = g->type == ControllerType::kFoPd ? "tuned FO-PD" : "tuned PD";
+      md << fmt::format("| {} | {:.3e} | {} | {} |\n", name, worst,
+                        srun.metrics ? num(srun.metrics->overshoot_pct) : "—",
+                        srun.metrics ? num(srun.metrics->settling_time_2pct_s) : "—");
+      sampled_plots.push_back({name + ", sampled 1 kHz", srun});
+    }
+    sampled_plots.push_back({"tuned FO-PD, continuous", fo_r.run});
+    sampled_plots.push_back({"tuned PD, continuous", pd_r.run});
+    plots.push_back(plot_steps(dir, "sampled_vs_continuous.png",
+                               "Sampled loop (Ts = 1 ms) against the exact continuous response",
+                               sampled_plots));
+    md << "\n![sampled vs continuous](sampled_vs_continuous.png)\n\n";
   }
 
   // ---------------------------------------------------------------- Summary (first in the file)

@@ -1,0 +1,244 @@
+#!/usr/bin/env python3
+"""Integration tests of the real bolter-analyze binary: cli_test.py BINARY CASE.
+
+Every case runs the binary in --json mode, requires stdout to be exactly one JSON object, and
+checks invariants of the result (never numbers copied from an earlier run).
+"""
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+BIN = sys.argv[1]
+CASE = sys.argv[2]
+
+# A loop that is stable by construction: the integer PD tuned to 60 deg at 15 rad/s comes from
+# the tuner itself in the cases that need it; this fixed one has Kp Kv = 13.5 1/s well under the
+# P-only limit 2 zeta_h wh = 17.5 1/s and a derivative lead, so it is stable with margin.
+STABLE_PD = "pd:kp=0.3,kd=0.05"
+PAPER_FOPD = "fopd:kp=32,kd=0.189,mu=0.308"
+STEP_KEYS = ["stable", "peak", "overshoot_pct", "peak_time_s", "rise_time_s",
+             "settling_time_2pct_s", "settling_time_5pct_s", "steady_state_error"]
+METRIC_KEYS = STEP_KEYS[1:]
+STABILITY_KEYS = ["stable", "rhp_roots", "phase_margin_deg", "gain_crossover_rad_s",
+                  "gain_margin_db", "phase_crossover_rad_s"]
+
+
+def run(*args, expect_ok=True):
+    proc = subprocess.run([BIN, *args, "--json"], capture_output=True, text=True, timeout=300)
+    try:
+        obj = json.loads(proc.stdout)  # the WHOLE stdout must be one JSON value
+    except json.JSONDecodeError as e:
+        fail(f"stdout of {args} is not exactly one JSON object ({e}):\n{proc.stdout!r}\n"
+             f"stderr: {proc.stderr}")
+    if not isinstance(obj, dict):
+        fail(f"stdout of {args} is JSON but not an object: {obj!r}")
+    if expect_ok and proc.returncode != 0:
+        fail(f"{args} exited {proc.returncode}: {proc.stderr}")
+    return proc, obj
+
+
+def fail(msg):
+    print("FAIL:", msg, file=sys.stderr)
+    sys.exit(1)
+
+
+def check(cond, msg):
+    if not cond:
+        fail(msg)
+
+
+def require_keys(obj, keys, what):
+    for k in keys:
+        check(k in obj, f"{what}: key {k!r} missing in {sorted(obj)}")
+
+
+def case_step_continuous():
+    _, j = run("step", "--plant", "paper", "--controller", STABLE_PD)
+    require_keys(j, STEP_KEYS, "step")
+    check(j["stable"] is True, "a stable PD must be reported stable")
+    # The plant integrates, so a stable loop's final value is the setpoint; the automatic record
+    # lasts 14 time constants of the slowest root, leaving e^-14 ~ 1e-6 of its residue.
+    check(abs(j["steady_state_error"]) < 1e-5, f"steady-state error {j['steady_state_error']}")
+    check(j["overshoot_pct"] >= 0.0, "overshoot is floored at 0")
+    check(j["peak"] >= 1.0 - 1e-6, "the peak of a unit step that settles at 1 is >= 1")
+    check(0 < j["rise_time_s"] < j["settling_time_2pct_s"], "rise before 2 % settling")
+    check(j["settling_time_5pct_s"] <= j["settling_time_2pct_s"], "5 % band settles first")
+
+
+def case_step_sampled_matches_continuous():
+    _, c = run("step", "--plant", "paper", "--controller", STABLE_PD)
+    _, s = run("step", "--plant", "paper", "--controller", STABLE_PD, "--ts", "1e-4")
+    check(s["mode"] == "sampled" and c["mode"] == "continuous", "modes")
+    check(s["stable"] is True and abs(s["steady_state_error"]) < 1e-5,
+          f"sampled loop settles: {s['steady_state_error']}")
+    # At Ts = 0.1 ms the sampled response is within ~1e-3 of the continuous one (simulation's
+    # convergence test), so the peaks agree to well within 1 %.
+    check(abs(s["peak"] - c["peak"]) < 0.01, f"peaks {s['peak']} vs {c['peak']}")
+
+
+def case_step_unstable_has_null_metrics():
+    _, j = run("step", "--plant", "paper", "--controller", PAPER_FOPD)
+    require_keys(j, STEP_KEYS, "step")
+    check(j["stable"] is False, "the paper's FO-PD on eq. 1 has RHP roots (stability case)")
+    for k in METRIC_KEYS:
+        check(j[k] is None, f"{k} must be null for an unstable loop, got {j[k]}")
+
+
+def case_step_writes_csv_and_plot():
+    with tempfile.TemporaryDirectory() as d:
+        csv = os.path.join(d, "step.csv")
+        png = os.path.join(d, "step.png")
+        _, j = run("step", "--plant", "paper", "--controller", STABLE_PD, "--ts", "1e-3",
+                   "--shaper", "auto:zvd", "--csv", csv, "--plot", png)
+        with open(csv) as f:
+            lines = f.read().splitlines()
+        check(lines[0].split(",")[:4] == ["t_s", "setpoint_m", "reference_m", "position_m"],
+              f"csv header {lines[0]}")
+        check(len(lines) - 1 == j["samples"], "one csv row per sample")
+        with open(png, "rb") as f:
+            check(f.read(8) == b"\x89PNG\r\n\x1a\n", "plot is a PNG")
+        check(abs(sum(j["shaper"]["amplitudes"]) - 1.0) < 1e-12, "auto ZVD has unit DC gain")
+
+
+def case_stability_unstable_gain():
+    # kp = 1000: Kp Kv = 45100 1/s, far beyond the P-only limit; the PD's lead cannot save a
+    # crossover that high above wh (plant phase near -270 deg there).
+    _, j = run("stability", "--plant", "paper", "--controller", "pd:kp=1000,kd=0.0001")
+    require_keys(j, STABILITY_KEYS, "stability")
+    check(j["stable"] is False, "huge kp must be unstable")
+    check(len(j["rhp_roots"]) > 0, "unstable loop lists its RHP roots")
+    for r in j["rhp_roots"]:
+        check(len(r) == 2 and r[0] >= 0.0, f"rhp root {r} is [re >= 0, im]")
+
+
+def case_stability_stable():
+    _, j = run("stability", "--plant", "paper", "--controller", STABLE_PD)
+    require_keys(j, STABILITY_KEYS, "stability")
+    check(j["stable"] is True and j["rhp_roots"] == [], "stable PD")
+    check(0 < j["phase_margin_deg"] < 180, "phase margin in (0, 180)")
+
+
+def tune_roundtrip(extra, wcg, pm):
+    _, t = run("tune", "--plant", "paper", "--wcg", str(wcg), "--pm", str(pm), *extra)
+    check(t["feasible"] is True, f"spec ({wcg}, {pm}) feasible: {t}")
+    for k in ["kp", "kd", "mu", "gain_crossover_rad_s", "phase_margin_deg", "phase_slope"]:
+        check(k in t, f"tune key {k}")
+    _, s = run("stability", "--plant", "paper", "--controller", t["controller"])
+    check(abs(s["phase_margin_deg"] - pm) < 1e-6, f"PM {s['phase_margin_deg']} vs {pm}")
+    check(abs(s["gain_crossover_rad_s"] - wcg) / wcg < 1e-6,
+          f"crossover {s['gain_crossover_rad_s']} vs {wcg}")
+    return t, s
+
+
+def case_tune_fopd_roundtrip():
+    t, s = tune_roundtrip([], 15.0, 60.0)
+    check(t["type"] == "fopd" and 0.0 < t["mu"] < 2.0, "fopd with mu in (0, 2)")
+    # Flat phase (constraint 12) at the crossover.
+    check(abs(t["phase_slope"]) < 1e-6, f"phase slope {t['phase_slope']}")
+    check(abs(s["phase_slope_rad_per_rad_s"]) < 1e-6, "stability sees the same flat phase")
+
+
+def case_tune_pd_roundtrip():
+    t, _ = tune_roundtrip(["--pd"], 12.0, 55.0)
+    check(t["type"] == "pd" and t["mu"] == 1.0, "integer PD")
+
+
+def case_tune_infeasible():
+    # Section 3.1's range mu <= 1 cannot flatten the phase at 15 rad/s (the plant's phase falls
+    # too steeply there; see the paper report).
+    proc, j = run("tune", "--plant", "paper", "--wcg", "15", "--pm", "60", "--mu-max", "1",
+                  expect_ok=False)
+    check(proc.returncode != 0, "infeasible spec exits non-zero")
+    check(j.get("feasible") is False, "feasible: false")
+    check(isinstance(j.get("reason"), str) and j["reason"], "a reason is given")
+    check(j["reason"] in proc.stderr, "the reason is also on stderr")
+
+
+def case_shaper_types():
+    with tempfile.TemporaryDirectory() as d:
+        for t in ["zv", "zvd", "zvdd", "ei", "ei2", "ei3", "mzv"]:
+            png = os.path.join(d, t + ".png")
+            _, j = run("shaper", "--type", t, "--w", "345.8105", "--zeta", "0.0176",
+                       "--sensitivity", png)
+            a, ts = j["amplitudes"], j["times_s"]
+            check(abs(sum(a) - 1.0) < 1e-12, f"{t}: amplitudes sum to {sum(a)}")
+            check(all(x > 0 for x in a), f"{t}: positive amplitudes")
+            check(ts[0] == 0.0 and all(b > a_ for a_, b in zip(ts, ts[1:])), f"{t}: times")
+            check(j["duration_s"] == ts[-1], f"{t}: duration is the last impulse time")
+            with open(png, "rb") as f:
+                check(f.read(4) == b"\x89PNG", f"{t}: sensitivity plot")
+            if t in ("zv", "zvd", "zvdd", "mzv"):
+                check(j["residual_vibration_at_design"] < 1e-9, f"{t}: zero vibration at design")
+
+
+def case_paper_report():
+    with tempfile.TemporaryDirectory() as d:
+        _, j = run("paper", "--out", d)
+        report = os.path.join(d, "report.md")
+        with open(report) as f:
+            text = f.read()
+        check("Summary of claims" in text, "report has its summary")
+        check(len(j["plots"]) >= 5, "several plots")
+        for p in j["plots"]:
+            with open(os.path.join(d, p), "rb") as f:
+                check(f.read(4) == b"\x89PNG", f"{p} is a PNG")
+            check(f"({p})" in text, f"report links {p}")
+        verdicts = {c["verdict"] for c in j["claims"]}
+        check(verdicts <= {"holds", "does not hold", "cannot be reproduced", "—"},
+              f"verdicts {verdicts}")
+
+
+BAD_INPUT = {
+    "bad_number": (["stability", "--controller", "fopd:kp=abc,kd=0.189,mu=0.308"], "kp"),
+    "unknown_key": (["stability", "--controller", "fopd:kp=32,kd=0.189,mu=0.3,foo=1"], "foo"),
+    "mu_out_of_range": (["stability", "--controller", "fopd:kp=32,kd=0.189,mu=2.5"], "mu"),
+    "missing_kp": (["stability", "--controller", "fopd:kd=0.189,mu=0.308"], "kp"),
+    "unknown_plant_file": (["stability", "--plant", "/nonexistent/plant.yaml",
+                            "--controller", STABLE_PD], "/nonexistent/plant.yaml"),
+    "nan_wcg": (["tune", "--wcg", "nan", "--pm", "60"], "--wcg"),
+    "nan_gain": (["step", "--controller", "pd:kp=nan,kd=0.1"], "kp"),
+    "nan_ts": (["step", "--controller", STABLE_PD, "--ts", "nan"], "--ts"),
+    "negative_ts": (["step", "--controller", STABLE_PD, "--ts", "-1e-3"], "--ts"),
+    "bad_shaper": (["step", "--controller", STABLE_PD, "--shaper", "zvd:w=10"], "zeta"),
+    "bad_zeta": (["shaper", "--type", "zvd", "--w", "10", "--zeta", "1.5"], "--zeta"),
+    "unknown_shaper": (["shaper", "--type", "foo", "--w", "10", "--zeta", "0.1"], "foo"),
+    "unknown_option": (["stability", "--controller", STABLE_PD, "--bogus"], "bogus"),
+    "pm_out_of_range": (["tune", "--wcg", "10", "--pm", "200"], "--pm"),
+    "auto_on_unstable": (["step", "--controller", PAPER_FOPD, "--shaper", "auto:zvd"], "stable"),
+}
+
+
+def case_bad_input(name):
+    args, needle = BAD_INPUT[name]
+    proc, j = run(*args, expect_ok=False)
+    check(proc.returncode != 0, f"{name}: exit code 0")
+    check("error" in j, f"{name}: JSON has no 'error': {j}")
+    check(needle in j["error"], f"{name}: error {j['error']!r} does not name {needle!r}")
+    check(needle in proc.stderr, f"{name}: stderr {proc.stderr!r} does not name {needle!r}")
+
+
+CASES = {
+    "step_continuous": case_step_continuous,
+    "step_sampled_matches_continuous": case_step_sampled_matches_continuous,
+    "step_unstable_has_null_metrics": case_step_unstable_has_null_metrics,
+    "step_writes_csv_and_plot": case_step_writes_csv_and_plot,
+    "stability_unstable_gain": case_stability_unstable_gain,
+    "stability_stable": case_stability_stable,
+    "tune_fopd_roundtrip": case_tune_fopd_roundtrip,
+    "tune_pd_roundtrip": case_tune_pd_roundtrip,
+    "tune_infeasible": case_tune_infeasible,
+    "shaper_types": case_shaper_types,
+    "paper_report": case_paper_report,
+}
+
+if __name__ == "__main__":
+    if CASE == "list":
+        print(";".join(list(CASES) + ["bad_input_" + n for n in BAD_INPUT]))
+    elif CASE.startswith("bad_input_"):
+        case_bad_input(CASE[len("bad_input_"):])
+    else:
+        CASES[CASE]()
+    print("ok", CASE)
