@@ -15,5 +15,12 @@ if [ ! -f "$build/CMakeCache.txt" ]; then
   # shellcheck disable=SC2086
   cmake -S "$root" -B "$build" $gen -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBOLTER_BUILD_BENCHMARKS=ON >/dev/null
 fi
-cmake --build "$build" --target bolter-bench-rtt -j "$(nproc)" >/dev/null
+log=$(mktemp)
+if ! cmake --build "$build" --target bolter-bench-rtt -j "$(nproc)" >"$log" 2>&1; then
+  cat "$log" >&2
+  rm -f "$log"
+  echo "run-bench: building bolter-bench-rtt in $build failed" >&2
+  exit 1
+fi
+rm -f "$log"
 exec "$root/tools/bolter-isolated" "$build/tools/bench/bolter-bench-rtt" "$@"

@@ -586,6 +586,12 @@ void write_json(const std::string& path, const Settings& st, const std::vector<R
       j["reference"] = rows[i].reference;
       j["verdict"] = v.text;
       j["overhead_pct"] = v.overhead_pct ? nlohmann::json(*v.overhead_pct) : nlohmann::json();
+      for (std::size_t k = 0; k < rows.size(); ++k) {
+        if (rows[k].name == rows[i].reference && results[k].ok && r.ok &&
+            results[k].cpu_per_rt_us > 0 && r.cpu_per_rt_us > 0) {
+          j["cpu_overhead_pct"] = (r.cpu_per_rt_us / results[k].cpu_per_rt_us - 1.0) * 100.0;
+        }
+      }
     }
     rows_json.push_back(j);
   }

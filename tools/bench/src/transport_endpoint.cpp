@@ -29,7 +29,13 @@ class TransportEndpoint final : public Endpoint {
     if (is_ping_) {
       ro.on_sample = [this](const JointState& s) { on_echo_(s.header().seq()); };
     } else {
-      ro.on_sample = [this](const JointState& s) { writer_.write(s); };
+      ro.on_sample = [this](const JointState& s) {
+        try {
+          writer_.write(s);
+        } catch (const bt::Error&) {
+          // A failed echo is a lost sample; the ping resends. Never unwind into the vendor.
+        }
+      };
     }
     reader_ = participant_->create_reader<JointState>(in_name, ro);
     out_.joint(kPingJoint);
