@@ -66,6 +66,7 @@ NonlinearCylinderParams symmetric_cylinder_matching(const LinearPlant& target,
   const double kq = target.velocity_gain * a * a0;
   p.area_gradient_m = kq / (d.discharge_coefficient * std::sqrt(2.0 / d.density_kg_m3) * phi);
   p.initial_position_m = 0.5 * d.stroke_m;
+  p.substeps = 4;
   validate(p);
   return p;
 }
@@ -97,7 +98,10 @@ NonlinearCylinderParams with_damping_ratio(NonlinearCylinderParams p, double zet
 }
 
 NonlinearCylinderParams paper_equivalent_cylinder() {
-  return symmetric_cylinder_matching(paper_plant(), SymmetricCylinderDesign{});
+  NonlinearCylinderParams p = symmetric_cylinder_matching(paper_plant(), SymmetricCylinderDesign{});
+  // Slow (20.9 rad/s, 17 L chambers): one RK4 step per 1 ms tick is within 1e-11 m of 80.
+  p.substeps = 1;
+  return p;
 }
 
 NonlinearCylinderParams table1_cylinder() {
@@ -122,6 +126,11 @@ NonlinearCylinderParams table1_cylinder() {
   p.supply_pressure_pa = 16e6;
   p.tank_pressure_pa = 0.0;
   p.initial_position_m = 0.5 * t.stroke_m;
+  // RK4 at 0.5 ms: the stiffest mode over the operating range (orifice near zero drop into a
+  // 0.5 L end volume) has |lambda| ~ 2.4e3 1/s, so |lambda| h = 1.2, inside RK4's stability
+  // interval (2.78); positions stay within 0.6 um of an 80-substep reference over full-travel
+  // moves into the stops (README).
+  p.substeps = 2;
   return with_damping_ratio(p, t.damping_ratio, 0.5 * t.stroke_m);
 }
 

@@ -81,6 +81,8 @@ NonlinearCylinder::NonlinearCylinder(const NonlinearCylinderParams& params) : p_
   validate(p_);
   orifice_k_ = p_.discharge_coefficient * p_.area_gradient_m * std::sqrt(2.0 / p_.density_kg_m3);
   inv_mass_ = 1.0 / p_.mass_kg;
+  inv_spool_max_ = 1.0 / p_.spool_max_m;
+  opening_scale_ = p_.spool_max_m / (1.0 - p_.deadband);
   reset();
 }
 
@@ -98,8 +100,8 @@ void NonlinearCylinder::reset() {
 }
 
 double NonlinearCylinder::opening_m(double spool) const noexcept {
-  const double mag = std::max(std::abs(spool) - p_.deadband, 0.0) / (1.0 - p_.deadband);
-  return std::copysign(mag * p_.spool_max_m, spool);
+  const double mag = std::max(std::abs(spool) - p_.deadband, 0.0) * opening_scale_;
+  return std::copysign(mag, spool);
 }
 
 std::array<double, 2> NonlinearCylinder::chamber_flows(double opening, double pa,
@@ -124,10 +126,12 @@ std::array<double, 2> NonlinearCylinder::chamber_flows(double opening, double pa
   return {qa, qb};
 }
 
-CylinderState NonlinearCylinder::derivatives(const CylinderState& s,
-                                             double command_m) const noexcept {
+// Inlined into the integrators: a call per evaluation (and the 48-byte result through memory)
+// costs as much as the arithmetic.
+[[gnu::always_inline]] inline CylinderState NonlinearCylinder::rhs(
+    const CylinderState& s, double command_m) const noexcept {
   CylinderState d{};
-  const double c = std::clamp(command_m / p_.spool_max_m, -1.0, 1.0);
+  const double c = std::clamp(command_m * inv_spool_max_, -1.0, 1.0);
   switch (p_.spool) {
     case SpoolModel::kIdeal:
       break;  // the spool is set to the command between substeps
@@ -141,16 +145,33 @@ CylinderState NonlinearCylinder::derivatives(const CylinderState& s,
       break;
     }
   }
-  const auto [qa, qb] = chamber_flows(opening_m(s.spool), s.pressure_a, s.pressure_b);
+  const double ps = p_.supply_pressure_pa, pt = p_.tank_pressure_pa;
+  const double pa = s.pressure_a, pb = s.pressure_b;
+  // Orifices: the two open edges' pressure drops d1 (at A) and d2 (at B), as in chamber_flows().
+  const double xe = opening_m(s.spool);
+  const double d1 = xe >= 0.0 ? ps - pa : pa - pt;
+  const double d2 = xe >= 0.0 ? pb - pt : ps - pb;
+  const double r1 = std::sqrt(std::abs(d1) + p_.transition_pressure_pa);
+  const double r2 = std::sqrt(std::abs(d2) + p_.transition_pressure_pa);
   // Volumes are kept positive even if a stiff stop is overrun (they never are with sane data).
   const double va =
       std::max(p_.dead_volume_a_m3 + p_.area_a_m2 * s.position, 0.01 * p_.dead_volume_a_m3);
   const double vb = std::max(p_.dead_volume_b_m3 + p_.area_b_m2 * (p_.stroke_m - s.position),
                              0.01 * p_.dead_volume_b_m3);
-  d.pressure_a = p_.bulk_modulus_pa * (qa - p_.area_a_m2 * s.velocity) / va;
-  d.pressure_b = p_.bulk_modulus_pa * (qb + p_.area_b_m2 * s.velocity) / vb;
-  double force = p_.area_a_m2 * s.pressure_a - p_.area_b_m2 * s.pressure_b -
-                 p_.viscous_friction_n_s_m * s.velocity + p_.external_force_n;
+  // One division for phi(d1) = d1/r1, phi(d2) = d2/r2, 1/va and 1/vb (the RHS is evaluated
+  // 4 x substeps x 6 times per tick; sqrt and division dominate its cost).
+  const double inv = 1.0 / (r1 * r2 * va * vb);
+  const double inv_r1r2 = inv * va * vb;
+  const double kx = orifice_k_ * xe;  // signed: flows reverse with the opening
+  const double g = p_.leakage_m3_s_pa;
+  const double cross = p_.cross_port_leakage_m3_s_pa * (pa - pb);
+  const double qa = kx * d1 * r2 * inv_r1r2 + g * (ps - pa) - g * (pa - pt) - cross;
+  const double qb = -kx * d2 * r1 * inv_r1r2 + g * (ps - pb) - g * (pb - pt) + cross;
+  const double inv_vab = inv * r1 * r2;
+  d.pressure_a = p_.bulk_modulus_pa * (qa - p_.area_a_m2 * s.velocity) * vb * inv_vab;
+  d.pressure_b = p_.bulk_modulus_pa * (qb + p_.area_b_m2 * s.velocity) * va * inv_vab;
+  double force = p_.area_a_m2 * pa - p_.area_b_m2 * pb - p_.viscous_friction_n_s_m * s.velocity +
+                 p_.external_force_n;
   if (p_.end_stop == EndStopModel::kStiffContact) {
     if (s.position > p_.stroke_m) {
       force += std::min(0.0, -p_.contact_stiffness_n_m * (s.position - p_.stroke_m) -
@@ -165,6 +186,11 @@ CylinderState NonlinearCylinder::derivatives(const CylinderState& s,
   return d;
 }
 
+CylinderState NonlinearCylinder::derivatives(const CylinderState& s,
+                                             double command_m) const noexcept {
+  return rhs(s, command_m);
+}
+
 namespace {
 
 inline CylinderState axpy(const CylinderState& x, double h, const CylinderState& d) noexcept {
@@ -175,16 +201,16 @@ inline CylinderState axpy(const CylinderState& x, double h, const CylinderState&
 
 }  // namespace
 
-void NonlinearCylinder::substep(double command_m, double h) noexcept {
+inline void NonlinearCylinder::begin_substep(double command_m) noexcept {
   if (p_.spool == SpoolModel::kIdeal) {
-    state_.spool = std::clamp(command_m / p_.spool_max_m, -1.0, 1.0);
+    state_.spool = std::clamp(command_m * inv_spool_max_, -1.0, 1.0);
     state_.spool_rate = 0.0;
   }
-  const CylinderState& s = state_;
-  const CylinderState k1 = derivatives(s, command_m);
-  const CylinderState k2 = derivatives(axpy(s, 0.5 * h, k1), command_m);
-  const CylinderState k3 = derivatives(axpy(s, 0.5 * h, k2), command_m);
-  const CylinderState k4 = derivatives(axpy(s, h, k3), command_m);
+}
+
+inline void NonlinearCylinder::finish_substep(const CylinderState& k1, const CylinderState& k2,
+                                              const CylinderState& k3, const CylinderState& k4,
+                                              double h) noexcept {
   const double w = h / 6.0;
   state_.spool += w * (k1.spool + 2.0 * (k2.spool + k3.spool) + k4.spool);
   state_.spool_rate += w * (k1.spool_rate + 2.0 * (k2.spool_rate + k3.spool_rate) + k4.spool_rate);
@@ -215,7 +241,14 @@ void NonlinearCylinder::apply_constraints() noexcept {
 
 double NonlinearCylinder::step(double command_m, double dt_s) noexcept {
   const double h = dt_s / p_.substeps;
-  for (int i = 0; i < p_.substeps; ++i) substep(command_m, h);
+  for (int i = 0; i < p_.substeps; ++i) {
+    begin_substep(command_m);
+    const CylinderState k1 = rhs(state_, command_m);
+    const CylinderState k2 = rhs(axpy(state_, 0.5 * h, k1), command_m);
+    const CylinderState k3 = rhs(axpy(state_, 0.5 * h, k2), command_m);
+    const CylinderState k4 = rhs(axpy(state_, h, k3), command_m);
+    finish_substep(k1, k2, k3, k4, h);
+  }
   return state_.position;
 }
 
@@ -227,7 +260,34 @@ SixJointPlant::SixJointPlant(const std::array<NonlinearCylinderParams, kJoints>&
 
 const std::array<double, SixJointPlant::kJoints>& SixJointPlant::step(
     const std::array<double, kJoints>& commands_m, double dt_s) noexcept {
-  for (std::size_t i = 0; i < kJoints; ++i) positions_[i] = joints_[i].step(commands_m[i], dt_s);
+  const int substeps = joints_[0].p_.substeps;
+  bool same = true;
+  for (const auto& j : joints_) same = same && j.p_.substeps == substeps;
+  if (!same) {
+    for (std::size_t i = 0; i < kJoints; ++i) positions_[i] = joints_[i].step(commands_m[i], dt_s);
+    return positions_;
+  }
+  // Stage by stage across the joints: the same operations per joint as NonlinearCylinder::step.
+  const double h = dt_s / substeps;
+  std::array<CylinderState, kJoints> k1, k2, k3, k4;
+  for (int s = 0; s < substeps; ++s) {
+    for (std::size_t i = 0; i < kJoints; ++i) joints_[i].begin_substep(commands_m[i]);
+    for (std::size_t i = 0; i < kJoints; ++i) {
+      k1[i] = joints_[i].rhs(joints_[i].state_, commands_m[i]);
+    }
+    for (std::size_t i = 0; i < kJoints; ++i) {
+      k2[i] = joints_[i].rhs(axpy(joints_[i].state_, 0.5 * h, k1[i]), commands_m[i]);
+    }
+    for (std::size_t i = 0; i < kJoints; ++i) {
+      k3[i] = joints_[i].rhs(axpy(joints_[i].state_, 0.5 * h, k2[i]), commands_m[i]);
+    }
+    for (std::size_t i = 0; i < kJoints; ++i) {
+      k4[i] = joints_[i].rhs(axpy(joints_[i].state_, h, k3[i]), commands_m[i]);
+    }
+    for (std::size_t i = 0; i < kJoints; ++i)
+      joints_[i].finish_substep(k1[i], k2[i], k3[i], k4[i], h);
+  }
+  for (std::size_t i = 0; i < kJoints; ++i) positions_[i] = joints_[i].state_.position;
   return positions_;
 }
 

@@ -106,16 +106,25 @@ class NonlinearCylinder {
   const NonlinearCylinderParams& params() const noexcept { return p_; }
 
  private:
-  void substep(double command_m, double h) noexcept;
+  friend class SixJointPlant;  // interleaves the RK4 stages of its joints
+  CylinderState rhs(const CylinderState& s, double command_m) const noexcept;
+  void begin_substep(double command_m) noexcept;
+  void finish_substep(const CylinderState& k1, const CylinderState& k2, const CylinderState& k3,
+                      const CylinderState& k4, double h) noexcept;
   void apply_constraints() noexcept;
 
   NonlinearCylinderParams p_;
   CylinderState state_{};
-  double orifice_k_ = 0.0;  // Cd w sqrt(2/rho)
-  double inv_mass_ = 0.0;
+  double orifice_k_ = 0.0;      // Cd w sqrt(2/rho)
+  double inv_mass_ = 0.0;       // 1/m
+  double inv_spool_max_ = 0.0;  // 1/x_v,max
+  double opening_scale_ = 0.0;  // x_v,max / (1 - db)
 };
 
-// Six joints, each with its own parameters, stepped together (the emulator's plant).
+// Six joints, each with its own parameters, stepped together (the emulator's plant). When all
+// joints use the same number of substeps the RK4 stages of the six joints are computed side by
+// side (independent dependency chains the CPU can overlap); the arithmetic of each joint is
+// unchanged, so every joint's trajectory is bit-identical to a lone NonlinearCylinder's.
 class SixJointPlant {
  public:
   static constexpr std::size_t kJoints = 6;
