@@ -67,7 +67,7 @@ TEST(DominantMode, IntegerPdLoopModeMatchesTheStepResponseOscillation) {
   ASSERT_TRUE(mode);
   const FittedMode fit = fit_oscillation(pl, test::paper_pd(), 0.02, 0.2, 2e-5);
   // Only the real pole at -5.3 disturbs the fit (its slow offset cancels in the paired
-  // amplitudes); observed agreement ~3e-8 in wn and 2e-6 in zeta.
+  // amplitudes); observed agreement ~3e-8 in wn and 2e-7 in zeta.
   EXPECT_NEAR(fit.omega_n, mode->omega_n_rad_s, 1e-6 * mode->omega_n_rad_s);
   EXPECT_NEAR(fit.zeta, mode->zeta, 1e-4 * mode->zeta);
 }
