@@ -1,6 +1,7 @@
 #include "bolter/shaping/shaper.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <complex>
 #include <numbers>
