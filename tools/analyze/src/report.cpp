@@ -262,8 +262,6 @@ std::optional<double> settle2(const Response& r) {
   return r.run.metrics ? r.run.metrics->settling_time_2pct_s : std::nullopt;
 }
 
-std::string verdict_icon(const std::string& v) { return v; }
-
 }  // namespace
 
 CommandResult run_paper(const PaperOptions& opt) {
@@ -341,7 +339,11 @@ CommandResult run_paper(const PaperOptions& opt) {
                      num(vt_needed / d.total_volume_m3, 3)),
          std::fabs(d.omega_h_rad_s - paper::kOmegaH) < 0.05 * paper::kOmegaH ? "holds"
                                                                              : "does not hold",
-         "Table 1 does not state V_t; no volume consistent with the stroke gives 20.9 rad/s"});
+         std::fabs(vt_needed / d.total_volume_m3 - 10.0) < 0.2
+             ? "Table 1 does not state V_t; the factor is 10 within 2 %, which looks like a "
+               "decimal slip in V_t (or in β_e or m_t)"
+             : "Table 1 does not state V_t; no volume consistent with the stroke gives 20.9 "
+               "rad/s"});
     claims.push_back(
         {"E1f", "k_q = 0.155 follows from Table 1's valve (c_w = 18 mm, Δp = 1.6 MPa, ρ = 860)",
          fmt::format("orifice equation k_q = C_d w √(Δp/ρ) with C_d = {} gives {} m²/s (K_v = {} "
@@ -566,11 +568,9 @@ CommandResult run_paper(const PaperOptions& opt) {
 
   // ---------------------------------------------------------------- 2. Section 3 tuning
   md << "## 2. Section 3's method with a sensible spec\n\n";
-  const ControllerGains plant_only = pd(1.0, 0.0);
   const double plant_phase_deg =
       std::arg(plant.evaluate(analysis::Complex(0.0, wcg))) * 180.0 / kPi;
   const double p_only_limit = 2.0 * plant.zeta_h * plant.omega_h;  // Kp Kv < 2 zeta wh (Routh)
-  (void)plant_only;
   md << fmt::format(
       "**Spec: ω_cg = {} rad/s, φ_m = {} deg.** Why: the plant's resonance is at ω_h = {} rad/s "
       "with ζ_h = {}; above it the plant's phase falls by 180 deg within about a decade, so a "
@@ -612,8 +612,14 @@ CommandResult run_paper(const PaperOptions& opt) {
   md << "\n";
   claims.push_back(
       {"S3.1", "μ ∈ (0, 1] suffices for the three constraints on this plant",
-       tuned_fo_mu1.feasible ? fmt::format("feasible with μ = {}", num(tuned_fo_mu1.gains.mu))
-                             : "infeasible: " + tuned_fo_mu1.reason,
+       tuned_fo_mu1.feasible
+           ? fmt::format("feasible with μ = {}", num(tuned_fo_mu1.gains.mu))
+           : "infeasible: " + tuned_fo_mu1.reason +
+                 (tuned_fo_mu1.feasible_crossovers_rad_s.empty()
+                      ? fmt::format("; with μ ≤ 1 no crossover in {}…{} rad/s is feasible at "
+                                    "φ_m = {} deg",
+                                    num(1e-3 * plant.omega_h), num(1e2 * plant.omega_h), num(pm))
+                      : ""),
        tuned_fo_mu1.feasible ? "holds" : "does not hold",
        tuned_fo.feasible ? fmt::format("at this spec the flat-phase solution needs μ = {}",
                                        num(tuned_fo.gains.mu))
@@ -734,7 +740,7 @@ CommandResult run_paper(const PaperOptions& opt) {
     po.ylabel = "overshoot (%)";
     PlotSeries sfo{"tuned FO-PD", {}, {}, "linespoints", "linewidth 2"};
     PlotSeries spd{"tuned PD", {}, {}, "linespoints", "linewidth 2 dashtype 2"};
-    for (int i = 0; i <= 12; ++i) {
+    for (int i = 0; i <= 16; ++i) {  // K_v x 0.6 .. 1.4
       const double k = 0.6 + 0.05 * i;
       LinearPlant pk = plant;
       pk.velocity_gain *= k;
@@ -823,7 +829,7 @@ CommandResult run_paper(const PaperOptions& opt) {
   json jclaims = json::array();
   for (const auto& c : claims) {
     head << fmt::format("| {} | {} | {} | **{}** | {} |\n", c.id, c.statement, c.computed,
-                        verdict_icon(c.verdict), c.why);
+                        c.verdict, c.why);
     jclaims.push_back({{"id", c.id},
                        {"statement", c.statement},
                        {"computed", c.computed},
