@@ -1,0 +1,662 @@
+// bolter-console: the operator console. Publishes goals (bolter/goal) from its command line, a
+// command file or an interactive prompt, waits for the planner's decision on each
+// (bolter/goal_status), and shows the live joint states, references, tracking errors and
+// controller health. Exit status: 0 ok, 1 a goal was rejected (the reason is printed),
+// 2 a malformed command or option, 3 no planner / no answer in time.
+#include <unistd.h>
+
+// GCC 12 reports a false -Wnull-dereference inside CLI11's inline string helpers.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wnull-dereference"
+#include <CLI/CLI.hpp>
+#pragma GCC diagnostic pop
+#include <fmt/format.h>
+
+#include <array>
+#include <bolter/config/params.hpp>
+#include <bolter/transport/cli.hpp>
+#include <bolter/transport/transport.hpp>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "bolter/console/commands.hpp"
+
+namespace {
+
+namespace bt = bolter::transport;
+namespace msg = bolter::msg;
+namespace bc = bolter::console;
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+constexpr int kExitOk = 0;
+constexpr int kExitRejected = 1;
+constexpr int kExitUsage = 2;
+constexpr int kExitNoPlanner = 3;
+
+std::int64_t realtime_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+
+const char* state_name(msg::GoalState s) {
+  switch (s) {
+    case msg::GOAL_ACCEPTED:
+      return "accepted";
+    case msg::GOAL_REJECTED:
+      return "rejected";
+    case msg::GOAL_ACTIVE:
+      return "active";
+    case msg::GOAL_COMPLETED:
+      return "completed";
+    case msg::GOAL_STOPPED:
+      return "stopped";
+  }
+  return "?";
+}
+
+const char* mode_name(msg::ControllerMode m) {
+  switch (m) {
+    case msg::MODE_UNCONFIGURED:
+      return "unconfigured";
+    case msg::MODE_INACTIVE:
+      return "inactive";
+    case msg::MODE_ACTIVE:
+      return "active";
+    case msg::MODE_HOLD:
+      return "hold";
+    case msg::MODE_FAULT:
+      return "FAULT";
+  }
+  return "?";
+}
+
+const char* health_name(msg::HealthLevel h) {
+  switch (h) {
+    case msg::HEALTH_OK:
+      return "OK";
+    case msg::HEALTH_WARN:
+      return "WARN";
+    case msg::HEALTH_ERROR:
+      return "ERROR";
+    case msg::HEALTH_FATAL:
+      return "FATAL";
+  }
+  return "?";
+}
+
+struct Options {
+  std::string file;
+  std::string params;
+  bt::ParticipantOptions transport;
+  double timeout_s = 5.0;         // planner match and goal decision
+  double done_timeout_s = 120.0;  // wait-done without its own timeout
+  bool watch = false;
+  bool quiet = false;
+  std::string source;
+};
+
+// Everything seen on the topics, written by middleware threads, read by the main thread.
+struct Observed {
+  std::mutex m;
+  std::condition_variable cv;
+  std::map<std::uint64_t, std::vector<msg::GoalStatus>> statuses;  // by goal id
+  std::array<std::optional<msg::JointState>, 6> state;
+  std::array<std::optional<msg::ShapedReference>, 6> reference;
+  std::array<std::optional<msg::JointSetpoint>, 6> setpoint;
+  std::array<std::optional<msg::ControllerStatus>, 6> controller;
+  struct Beat {
+    msg::Heartbeat hb;
+    Clock::time_point at;
+  };
+  std::map<std::string, Beat> heartbeats;
+};
+
+template <class T>
+void store_keyed(Observed& o, std::array<std::optional<T>, 6>& slot, const T& s) {
+  if (s.joint() < 1 || s.joint() > 6) return;
+  std::lock_guard lock(o.m);
+  slot[static_cast<std::size_t>(s.joint() - 1)] = s;
+}
+
+class Session {
+ public:
+  Session(const Options& opt, std::optional<bolter::config::Params> params)
+      : opt_(opt), params_(std::move(params)), participant_(make_participant(opt)) {
+    goal_writer_ = participant_.create_writer<msg::OperatorGoal>("bolter/goal");
+    estop_writer_ = participant_.create_writer<msg::EmergencyStop>("bolter/emergency_stop");
+    bt::ReaderOptions<msg::GoalStatus> so;
+    so.on_sample = [this](const msg::GoalStatus& s) {
+      {
+        std::lock_guard lock(seen_.m);
+        seen_.statuses[s.goal_id()].push_back(s);
+      }
+      seen_.cv.notify_all();
+    };
+    status_reader_ = participant_.create_reader<msg::GoalStatus>("bolter/goal_status", so);
+    bt::ReaderOptions<msg::JointState> js;
+    js.on_sample = [this](const msg::JointState& s) { store_keyed(seen_, seen_.state, s); };
+    state_reader_ = participant_.create_reader<msg::JointState>("bolter/joint_state", js);
+    bt::ReaderOptions<msg::ShapedReference> rs;
+    rs.on_sample = [this](const msg::ShapedReference& s) {
+      store_keyed(seen_, seen_.reference, s);
+    };
+    reference_reader_ = participant_.create_reader<msg::ShapedReference>("bolter/reference", rs);
+    bt::ReaderOptions<msg::JointSetpoint> sp;
+    sp.on_sample = [this](const msg::JointSetpoint& s) { store_keyed(seen_, seen_.setpoint, s); };
+    setpoint_reader_ = participant_.create_reader<msg::JointSetpoint>("bolter/setpoint", sp);
+    bt::ReaderOptions<msg::ControllerStatus> cs;
+    cs.on_sample = [this](const msg::ControllerStatus& s) {
+      store_keyed(seen_, seen_.controller, s);
+    };
+    controller_reader_ =
+        participant_.create_reader<msg::ControllerStatus>("bolter/controller_status", cs);
+    bt::ReaderOptions<msg::Heartbeat> hs;
+    hs.on_sample = [this](const msg::Heartbeat& h) {
+      std::lock_guard lock(seen_.m);
+      seen_.heartbeats[h.service().to_string()] = {h, Clock::now()};
+    };
+    heartbeat_reader_ = participant_.create_reader<msg::Heartbeat>("bolter/heartbeat", hs);
+    // Ids above every earlier session's (the planner ignores ids it has seen from a source,
+    // and status history of other sessions must not match ours).
+    next_goal_id_ = static_cast<std::uint64_t>(realtime_ns() / 1000);
+    source_ = opt.source.empty() ? fmt::format("bolter-console:{}", getpid()) : opt.source;
+  }
+
+  ~Session() {
+    // Readers first: no callback may run into a half-destroyed session.
+    status_reader_ = {};
+    state_reader_ = {};
+    reference_reader_ = {};
+    setpoint_reader_ = {};
+    controller_reader_ = {};
+    heartbeat_reader_ = {};
+  }
+
+  // Resolves what can be checked before anything is sent: joint names.
+  std::string check(const bc::Command& c) const {
+    if (c.kind != bc::CommandKind::kJog) return {};
+    if (resolve_joint(c.joint) == 0) {
+      if (!params_) {
+        return "jog: joint '" + c.joint + "' is not 1..6 (joint names need --params FILE)";
+      }
+      std::string names;
+      for (const auto& j : params_->joints) names += (names.empty() ? "" : ", ") + j.name;
+      return "jog: unknown joint '" + c.joint + "' (1..6 or " + names + ")";
+    }
+    return {};
+  }
+
+  // Runs one command; returns an exit status (kExitOk to go on).
+  int run(const bc::Command& c) {
+    switch (c.kind) {
+      case bc::CommandKind::kMove:
+      case bc::CommandKind::kPose:
+      case bc::CommandKind::kJog:
+      case bc::CommandKind::kStop:
+      case bc::CommandKind::kHold:
+        return send_goal(c);
+      case bc::CommandKind::kEstop: {
+        msg::EmergencyStop e;
+        e.header().seq(++estop_seq_);
+        e.header().stamp_ns(realtime_ns());
+        e.engaged(c.engage);
+        e.source(source_);
+        estop_writer_.write(e);
+        say(fmt::format("emergency stop {}", c.engage ? "engaged" : "released"));
+        return kExitOk;
+      }
+      case bc::CommandKind::kStatus:
+        print_status();
+        return kExitOk;
+      case bc::CommandKind::kWait:
+        pause(std::chrono::duration<double>(c.seconds));
+        return kExitOk;
+      case bc::CommandKind::kWaitDone:
+        return wait_done(c.has_seconds ? c.seconds : opt_.done_timeout_s);
+      case bc::CommandKind::kHelp:
+        std::cout << bc::help_text();
+        return kExitOk;
+      case bc::CommandKind::kQuit:
+        return kExitOk;
+    }
+    return kExitOk;
+  }
+
+ private:
+  static bt::Participant make_participant(const Options& opt) {
+    bt::ParticipantOptions popt = opt.transport;
+    if (popt.name == "bolter") popt.name = "console";
+    return bt::Participant::create(popt);
+  }
+
+  int resolve_joint(const std::string& j) const {
+    if (j.size() == 1 && j[0] >= '1' && j[0] <= '6') return j[0] - '0';
+    if (params_) {
+      if (auto id = params_->find_joint(j)) return *id;
+    }
+    return 0;
+  }
+
+  void say(const std::string& line) const {
+    if (!opt_.quiet) std::cout << line << std::endl;
+  }
+
+  bool ensure_planner() {
+    if (planner_matched_) return true;
+    const auto timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
+        std::chrono::duration<double>(opt_.timeout_s));
+    planner_matched_ =
+        goal_writer_.wait_for_matched(1, timeout) && status_reader_.wait_for_matched(1, timeout);
+    if (!planner_matched_) {
+      std::cerr << fmt::format(
+          "bolter-console: no planner matched bolter/goal and bolter/goal_status within {:g} s "
+          "(is bolter-planner running with the same --dds-vendor/--dds-domain?)\n",
+          opt_.timeout_s);
+    }
+    return planner_matched_;
+  }
+
+  int send_goal(const bc::Command& c) {
+    if (!ensure_planner()) return kExitNoPlanner;
+    msg::OperatorGoal g;
+    g.header().seq(++goal_seq_);
+    g.header().stamp_ns(realtime_ns());
+    g.header().tick(0);  // now
+    const std::uint64_t id = ++next_goal_id_;
+    const int number = ++goals_sent_;
+    g.goal_id(id);
+    g.source(source_);
+    g.duration_s(c.duration);
+    switch (c.kind) {
+      case bc::CommandKind::kMove:
+        g.kind(msg::GOAL_MOVE_JOINTS);
+        g.target(c.targets);
+        break;
+      case bc::CommandKind::kPose:
+        g.kind(msg::GOAL_NAMED_POSE);
+        g.pose_name(c.pose);
+        break;
+      case bc::CommandKind::kJog:
+        g.kind(msg::GOAL_JOG);
+        g.jog_joint(static_cast<std::uint8_t>(resolve_joint(c.joint)));
+        g.jog_velocity(c.velocity);
+        g.jog_duration_s(c.seconds);
+        break;
+      case bc::CommandKind::kStop:
+        g.kind(msg::GOAL_STOP);
+        break;
+      default:
+        g.kind(msg::GOAL_HOLD);
+        break;
+    }
+    goal_writer_.write(g);
+    last_goal_ = id;
+    last_goal_number_ = number;
+    sent_at_ = Clock::now();
+
+    std::unique_lock lock(seen_.m);
+    const Clock::time_point deadline =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                           std::chrono::duration<double>(opt_.timeout_s));
+    std::optional<msg::GoalStatus> decision;
+    seen_.cv.wait_until(lock, deadline, [&] {
+      auto it = seen_.statuses.find(id);
+      if (it == seen_.statuses.end()) return false;
+      for (const auto& s : it->second) {
+        if (s.state() == msg::GOAL_ACCEPTED || s.state() == msg::GOAL_REJECTED) {
+          decision = s;
+          return true;
+        }
+      }
+      return false;
+    });
+    lock.unlock();
+    if (!decision) {
+      std::cerr << fmt::format(
+          "bolter-console: goal {} ({}): no answer from the planner within "
+          "{:g} s\n",
+          number, c.text, opt_.timeout_s);
+      return kExitNoPlanner;
+    }
+    if (decision->state() == msg::GOAL_REJECTED) {
+      // Always printed (also with --quiet): this is why the console exits non-zero.
+      std::cout << fmt::format("goal {} rejected: {}", number, decision->reason().to_string())
+                << std::endl;
+      return kExitRejected;
+    }
+    say(fmt::format("goal {} accepted: {} (planned {:.3f} s)", number, c.text,
+                    decision->planned_duration_s()));
+    return kExitOk;
+  }
+
+  int wait_done(double timeout_s) {
+    if (last_goal_ == 0) {
+      say("wait-done: no goal sent yet");
+      return kExitOk;
+    }
+    const Clock::time_point deadline =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                           std::chrono::duration<double>(timeout_s));
+    auto next_watch = Clock::now();
+    while (true) {
+      std::optional<msg::GoalStatus> end;
+      {
+        std::unique_lock lock(seen_.m);
+        seen_.cv.wait_until(lock, std::min(deadline, Clock::now() + 100ms), [&] {
+          auto it = seen_.statuses.find(last_goal_);
+          if (it == seen_.statuses.end()) return false;
+          for (const auto& s : it->second) {
+            if (s.state() == msg::GOAL_COMPLETED || s.state() == msg::GOAL_STOPPED ||
+                s.state() == msg::GOAL_REJECTED) {
+              end = s;
+              return true;
+            }
+          }
+          return false;
+        });
+      }
+      if (end) {
+        const double t = std::chrono::duration<double>(Clock::now() - sent_at_).count();
+        say(fmt::format("goal {} {} at tick {} ({:.2f} s after it was sent){}", last_goal_number_,
+                        state_name(end->state()), end->header().tick(), t,
+                        end->reason().size() ? ": " + end->reason().to_string() : ""));
+        return kExitOk;
+      }
+      if (Clock::now() >= deadline) {
+        std::cerr << fmt::format("bolter-console: goal {} not completed within {:g} s\n",
+                                 last_goal_number_, timeout_s);
+        return kExitNoPlanner;
+      }
+      if (opt_.watch && Clock::now() >= next_watch) {
+        watch_line();
+        next_watch = Clock::now() + 500ms;
+      }
+    }
+  }
+
+  void pause(std::chrono::duration<double> d) {
+    const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(d);
+    while (Clock::now() < end) {
+      if (opt_.watch) watch_line();
+      std::this_thread::sleep_for(std::min<Clock::duration>(end - Clock::now(), 500ms));
+    }
+  }
+
+  std::string joint_name(int j) const {
+    if (params_) return params_->joints[static_cast<std::size_t>(j)].name;
+    return "joint" + std::to_string(j + 1);
+  }
+
+  // One compact line: positions (or setpoints when no plant runs) and the largest error.
+  void watch_line() {
+    std::lock_guard lock(seen_.m);
+    std::string pos;
+    double worst = 0.0;
+    int worst_joint = 0;
+    for (int j = 0; j < 6; ++j) {
+      const auto& s = seen_.state[static_cast<std::size_t>(j)];
+      const auto& sp = seen_.setpoint[static_cast<std::size_t>(j)];
+      const auto& r = seen_.reference[static_cast<std::size_t>(j)];
+      pos += s ? fmt::format(" {:.4f}", s->position())
+               : (sp ? fmt::format(" {:.4f}*", sp->position()) : std::string(" -"));
+      if (s && r && std::abs(r->position() - s->position()) > std::abs(worst)) {
+        worst = r->position() - s->position();
+        worst_joint = j + 1;
+      }
+    }
+    std::cout << fmt::format("  [{}] x(m):{}{}", state_tick(), pos,
+                             worst_joint ? fmt::format(" | max |ref-x| {:.2f} mm (joint {})",
+                                                       std::abs(worst) * 1e3, worst_joint)
+                                         : std::string())
+              << std::endl;
+  }
+
+  std::string state_tick() const {  // with seen_.m held
+    for (const auto& s : seen_.state) {
+      if (s) return fmt::format("tick {}", s->header().tick());
+    }
+    for (const auto& s : seen_.setpoint) {
+      if (s) return fmt::format("setpoint tick {}", s->header().tick());
+    }
+    return "no data";
+  }
+
+  void print_status() {
+    // Give the streams a moment to deliver if nothing has arrived yet.
+    const auto deadline = Clock::now() + 500ms;
+    while (Clock::now() < deadline) {
+      {
+        std::lock_guard lock(seen_.m);
+        bool any = false;
+        for (const auto& s : seen_.state) any |= s.has_value();
+        for (const auto& s : seen_.setpoint) any |= s.has_value();
+        if (any && !seen_.heartbeats.empty()) break;
+      }
+      std::this_thread::sleep_for(20ms);
+    }
+    std::lock_guard lock(seen_.m);
+    auto num = [](const auto& o, auto get, const char* f) {
+      return o ? fmt::format(fmt::runtime(f), get(*o)) : std::string("-");
+    };
+    std::cout << fmt::format("status ({}):\n", state_tick());
+    std::cout << fmt::format("  {:<2} {:<14} {:>10} {:>10} {:>10} {:>10} {:>9}  {}\n", "j", "name",
+                             "position", "velocity", "setpoint", "reference", "ref-x mm",
+                             "controller");
+    for (int j = 0; j < 6; ++j) {
+      const auto i = static_cast<std::size_t>(j);
+      const auto& s = seen_.state[i];
+      const auto& sp = seen_.setpoint[i];
+      const auto& r = seen_.reference[i];
+      const auto& c = seen_.controller[i];
+      std::string err = "-";
+      if (c) {
+        err = fmt::format("{:+.3f}", c->tracking_error() * 1e3);
+      } else if (s && r) {
+        err = fmt::format("{:+.3f}", (r->position() - s->position()) * 1e3);
+      }
+      std::string ctrl = "-";
+      if (c) {
+        ctrl = fmt::format("{} {}{}{}", mode_name(c->mode()), c->controller_type().to_string(),
+                           c->saturated() ? " SATURATED" : "",
+                           c->message().size() ? " (" + c->message().to_string() + ")" : "");
+      }
+      std::cout << fmt::format(
+          "  {:<2} {:<14} {:>10} {:>10} {:>10} {:>10} {:>9}  {}\n", j + 1, joint_name(j),
+          num(
+              s, [](const msg::JointState& x) { return x.position(); }, "{:.5f}"),
+          num(
+              s, [](const msg::JointState& x) { return x.velocity(); }, "{:+.4f}"),
+          num(
+              sp, [](const msg::JointSetpoint& x) { return x.position(); }, "{:.5f}"),
+          num(
+              r, [](const msg::ShapedReference& x) { return x.position(); }, "{:.5f}"),
+          err, ctrl);
+    }
+    if (seen_.heartbeats.empty()) {
+      std::cout << "  services: no heartbeats\n";
+    } else {
+      std::cout << "  services:\n";
+      const auto now = Clock::now();
+      for (const auto& [name, beat] : seen_.heartbeats) {
+        const double age = std::chrono::duration<double>(now - beat.at).count();
+        const bool lost = age > 3.0 * beat.hb.period_s();
+        std::cout << fmt::format("    {:<22} {:<5} {:<8} {:.1f} s ago{}  {}\n", name,
+                                 lost ? "LOST" : health_name(beat.hb.health()),
+                                 beat.hb.vendor().to_string(), age, lost ? "" : "",
+                                 beat.hb.message().to_string());
+      }
+    }
+    if (last_goal_ != 0) {
+      auto it = seen_.statuses.find(last_goal_);
+      if (it != seen_.statuses.end() && !it->second.empty()) {
+        std::cout << fmt::format("  last goal {}: {}\n", last_goal_number_,
+                                 state_name(it->second.back().state()));
+      }
+    }
+    std::cout << std::flush;
+  }
+
+  Options opt_;
+  std::optional<bolter::config::Params> params_;
+  bt::Participant participant_;
+  bt::Writer<msg::OperatorGoal> goal_writer_;
+  bt::Writer<msg::EmergencyStop> estop_writer_;
+  bt::Reader<msg::GoalStatus> status_reader_;
+  bt::Reader<msg::JointState> state_reader_;
+  bt::Reader<msg::ShapedReference> reference_reader_;
+  bt::Reader<msg::JointSetpoint> setpoint_reader_;
+  bt::Reader<msg::ControllerStatus> controller_reader_;
+  bt::Reader<msg::Heartbeat> heartbeat_reader_;
+  Observed seen_;
+  std::string source_;
+  std::uint64_t next_goal_id_ = 0;
+  std::uint64_t goal_seq_ = 0;
+  std::uint64_t estop_seq_ = 0;
+  std::uint64_t last_goal_ = 0;
+  int goals_sent_ = 0;
+  int last_goal_number_ = 0;
+  bool planner_matched_ = false;
+  Clock::time_point sent_at_{};
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options opt;
+  std::vector<std::string> words;
+  CLI::App app{
+      "bolter-console: operator console of the bolter arm.\n"
+      "  bolter-console [OPTIONS] COMMAND...      one command, e.g. move 0.1 0.2 0.3 0.4 0.5 0.6\n"
+      "  bolter-console [OPTIONS] --file FILE     a command file (one command per line)\n"
+      "  bolter-console [OPTIONS]                 interactive (commands from stdin)\n"
+      "Exit status: 0 ok, 1 a goal was rejected, 2 malformed command or option, 3 no planner."};
+  app.add_option("--file,-f", opt.file, "Command file (scenario), one command per line")
+      ->check(CLI::ExistingFile);
+  app.add_option("--params", opt.params,
+                 "Parameter file, for joint names (jog by name, status table)")
+      ->check(CLI::ExistingFile);
+  bt::add_transport_options(app, opt.transport);
+  app.add_option("--timeout", opt.timeout_s,
+                 "Seconds to wait for the planner to match and to decide each goal")
+      ->check(CLI::Range(0.1, 600.0));
+  app.add_option("--done-timeout", opt.done_timeout_s, "Default timeout of wait-done (s)")
+      ->check(CLI::Range(0.1, 86400.0));
+  app.add_flag("--watch", opt.watch, "Print a live line every 0.5 s while waiting");
+  app.add_flag("--quiet,-q", opt.quiet, "Print only rejections and errors");
+  app.add_option("--source", opt.source, "Name sent as OperatorGoal.source");
+  app.add_option("command", words, "A command and its arguments (see 'help')");
+  app.prefix_command();  // everything after the command word is its arguments (e.g. -0.05)
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitUsage;
+  }
+  for (const auto& w : app.remaining()) words.push_back(w);
+
+  std::optional<bolter::config::Params> params;
+  if (!opt.params.empty()) {
+    try {
+      params = bolter::config::load_params(opt.params);
+    } catch (const bolter::config::ConfigError& e) {
+      std::cerr << "bolter-console: invalid parameter file:\n" << e.what() << "\n";
+      return kExitUsage;
+    }
+  }
+
+  // The commands to run, all parsed before anything is sent.
+  std::vector<bc::Command> commands;
+  const bool interactive = words.empty() && opt.file.empty();
+  if (!words.empty() && !opt.file.empty()) {
+    std::cerr << "bolter-console: give a command or --file, not both\n";
+    return kExitUsage;
+  }
+  if (!words.empty()) {
+    std::string line;
+    for (const auto& w : words) line += (line.empty() ? "" : " ") + w;
+    bc::ParseResult r = bc::parse_command(line);
+    if (!r.error.empty()) {
+      std::cerr << "bolter-console: " << r.error << "\n";
+      return kExitUsage;
+    }
+    if (r.command) commands.push_back(*r.command);
+  } else if (!opt.file.empty()) {
+    std::ifstream in(opt.file);
+    std::stringstream text;
+    text << in.rdbuf();
+    bc::ParsedFile f = bc::parse_commands(text.str(), opt.file);
+    if (!f.errors.empty()) {
+      for (const auto& e : f.errors) std::cerr << e << "\n";
+      std::cerr << "bolter-console: " << f.errors.size()
+                << " malformed line(s); nothing was sent\n";
+      return kExitUsage;
+    }
+    commands = std::move(f.commands);
+  }
+
+  try {
+    bt::ShutdownSignal shutdown;
+    Session session(opt, std::move(params));
+    for (const auto& c : commands) {
+      if (const std::string err = session.check(c); !err.empty()) {
+        std::cerr << (c.line ? fmt::format("{}:{}: ", opt.file, c.line) : "bolter-console: ") << err
+                  << "\n";
+        return kExitUsage;
+      }
+    }
+    if (!interactive) {
+      for (const auto& c : commands) {
+        if (shutdown.requested()) return kExitUsage;
+        const int code = session.run(c);
+        if (code != kExitOk) {
+          if (c.line)
+            std::cerr << fmt::format("bolter-console: stopped at {}:{}\n", opt.file, c.line);
+          return code;
+        }
+      }
+      return kExitOk;
+    }
+    // Interactive (or piped): a prompt on a terminal; piped input stops at the first failure
+    // like a file, a terminal session goes on.
+    const bool tty = isatty(STDIN_FILENO) == 1;
+    int line_no = 0;
+    for (std::string line;;) {
+      if (tty) std::cout << "bolter> " << std::flush;
+      if (!std::getline(std::cin, line) || shutdown.requested()) break;
+      ++line_no;
+      bc::ParseResult r = bc::parse_command(line);
+      int code = kExitOk;
+      if (!r.error.empty()) {
+        std::cerr << (tty ? "" : fmt::format("stdin:{}: ", line_no)) << r.error << "\n";
+        code = kExitUsage;
+      } else if (r.command) {
+        if (r.command->kind == bc::CommandKind::kQuit) break;
+        if (const std::string err = session.check(*r.command); !err.empty()) {
+          std::cerr << err << "\n";
+          code = kExitUsage;
+        } else {
+          code = session.run(*r.command);
+        }
+      }
+      if (code != kExitOk && !tty) return code;
+    }
+    return kExitOk;
+  } catch (const bt::Error& e) {
+    std::cerr << "bolter-console: " << e.what() << "\n";
+    return kExitNoPlanner;
+  }
+}
