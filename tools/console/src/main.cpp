@@ -310,8 +310,8 @@ class Session {
 
     std::unique_lock lock(seen_.m);
     const Clock::time_point deadline =
-        Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                           std::chrono::duration<double>(opt_.timeout_s));
+        Clock::now() +
+        std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(opt_.timeout_s));
     std::optional<msg::GoalStatus> decision;
     seen_.cv.wait_until(lock, deadline, [&] {
       auto it = seen_.statuses.find(id);
@@ -348,9 +348,8 @@ class Session {
       say("wait-done: no goal sent yet");
       return kExitOk;
     }
-    const Clock::time_point deadline =
-        Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                           std::chrono::duration<double>(timeout_s));
+    const Clock::time_point deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                                          std::chrono::duration<double>(timeout_s));
     auto next_watch = Clock::now();
     while (true) {
       std::optional<msg::GoalStatus> end;
