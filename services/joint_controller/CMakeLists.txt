@@ -5,6 +5,21 @@ target_include_directories(bolter_service_rt PUBLIC include)
 target_link_libraries(bolter_service_rt PUBLIC CLI11::CLI11 PRIVATE fmt::fmt)
 bolter_warnings(bolter_service_rt)
 
+# bolter_service_runtime: READY handshake, heartbeat (DDS through bolter::transport).
+add_library(bolter_service_runtime STATIC src/service_runtime.cpp)
+target_include_directories(bolter_service_runtime PUBLIC include)
+target_link_libraries(bolter_service_runtime PUBLIC bolter::transport bolter_service_rt
+  PRIVATE fmt::fmt)
+bolter_warnings(bolter_service_runtime)
+
+# bolter_service_setup: parameter-file entry -> plant model, controller, shaper (shared by the
+# services and the system tests).
+add_library(bolter_service_setup STATIC src/joint_setup.cpp)
+target_include_directories(bolter_service_setup PUBLIC include)
+target_link_libraries(bolter_service_setup PUBLIC bolter::config bolter::plant bolter::controller
+  bolter::shaping bolter::analysis bolter::simulation PRIVATE fmt::fmt)
+bolter_warnings(bolter_service_setup)
+
 add_library(bolter_joint_controller_core STATIC src/controller_core.cpp)
 target_include_directories(bolter_joint_controller_core PUBLIC include)
 bolter_warnings(bolter_joint_controller_core)
@@ -12,3 +27,8 @@ bolter_warnings(bolter_joint_controller_core)
 bolter_add_unit_test(joint_controller_test
   SOURCES test/controller_core_test.cpp
   LIBS bolter_joint_controller_core)
+
+add_executable(bolter-joint-controller src/main.cpp)
+target_link_libraries(bolter-joint-controller PRIVATE bolter_joint_controller_core
+  bolter_service_setup bolter_service_runtime bolter::controller fmt::fmt)
+bolter_warnings(bolter-joint-controller)

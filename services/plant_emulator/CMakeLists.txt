@@ -1,7 +1,14 @@
 # bolter-plant-emulator: six simulated joints, lockstep or real time.
-add_library(bolter_plant_emulator_core INTERFACE)
-target_include_directories(bolter_plant_emulator_core INTERFACE include)
+add_library(bolter_plant_emulator_core STATIC src/engine.cpp)
+target_include_directories(bolter_plant_emulator_core PUBLIC include)
+target_link_libraries(bolter_plant_emulator_core PUBLIC bolter::plant)
+bolter_warnings(bolter_plant_emulator_core)
 
 bolter_add_unit_test(plant_emulator_test
-  SOURCES test/command_intake_test.cpp
-  LIBS bolter_plant_emulator_core Threads::Threads)
+  SOURCES test/command_intake_test.cpp test/engine_test.cpp
+  LIBS bolter_plant_emulator_core bolter::simulation Threads::Threads)
+
+add_executable(bolter-plant-emulator src/main.cpp)
+target_link_libraries(bolter-plant-emulator PRIVATE bolter_plant_emulator_core
+  bolter_service_setup bolter_service_runtime fmt::fmt Threads::Threads)
+bolter_warnings(bolter-plant-emulator)

@@ -97,7 +97,7 @@ TEST(ControllerCore, RealtimeUsesTheNewestReferenceAndHoldsWhenItIsTooOld) {
 }
 
 TEST(ControllerCore, TickRingKeepsTheNewestPerSlotAndFindsTheLatest) {
-  jc::TickRing<4> ring;
+  bolter::services::TickRing<4> ring;
   ring.put(1, 1.0);
   ring.put(2, 2.0);
   ring.put(5, 5.0);  // same slot as 1: replaces it

@@ -180,6 +180,11 @@ class Launch {
   std::uint64_t to_tick(double t) const {
     return static_cast<std::uint64_t>(std::llround(t / ts_));
   }
+  // A goal's tick: the planner needs the plant's first state (tick 0) before it can plan, so a
+  // goal at t = 0 takes effect from tick 1 (its setpoint 1 is the hold of the initial position).
+  std::uint64_t goal_tick(const bl::ScenarioStep& st) const {
+    return std::max<std::uint64_t>(1, to_tick(st.time_s));
+  }
   bool publish_goal_and_wait(const bl::ScenarioStep& st, std::uint64_t tick);
   void report_metrics();
 
@@ -377,15 +382,15 @@ bool Launch::run_scenario() {
     // planner before it sees the tick, so lockstep scenarios are deterministic.
     for (auto b : breakpoints_) {
       if (!wait_paused(b)) return false;
-      while (next < steps.size() && to_tick(steps[next].time_s) == b)
+      while (next < steps.size() && goal_tick(steps[next]) == b)
         if (!publish_goal_and_wait(steps[next++], b)) return false;
       resume(b);
     }
   } else {
     resume(0);
     for (; next < steps.size(); ++next) {
-      if (!wait_tick(to_tick(steps[next].time_s))) return false;
-      if (!publish_goal_and_wait(steps[next], to_tick(steps[next].time_s))) return false;
+      if (!wait_tick(goal_tick(steps[next]))) return false;
+      if (!publish_goal_and_wait(steps[next], goal_tick(steps[next]))) return false;
     }
   }
   return true;
@@ -448,7 +453,7 @@ int Launch::run() {
   if (scenario_) {
     end_tick_ = to_tick(scenario_->end_time_s);
     if (dep_.mode == bl::Mode::kLockstep)
-      for (const auto& st : scenario_->steps) breakpoints_.push_back(to_tick(st.time_s));
+      for (const auto& st : scenario_->steps) breakpoints_.push_back(goal_tick(st));
   } else if (opt_.duration_s > 0) {
     end_tick_ = to_tick(opt_.duration_s);
   }

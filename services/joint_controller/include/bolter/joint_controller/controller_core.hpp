@@ -15,7 +15,7 @@
 #include <cstdint>
 #include <optional>
 
-#include "bolter/joint_controller/reference_ring.hpp"
+#include "bolter/services/tick_ring.hpp"
 
 namespace bolter::joint_controller {
 
@@ -71,7 +71,7 @@ class ControllerCore {
   ControlLaw& law_;
   LoopMode mode_;
   int input_timeout_ticks_;
-  TickRing<kRingSize> references_;
+  services::TickRing<kRingSize> references_;
   std::optional<std::uint64_t> pending_tick_;  // lockstep: state waiting for its reference
   double pending_position_ = 0.0;
   std::optional<double> fallback_reference_;  // realtime: first measured position

@@ -7,7 +7,7 @@
 #include <limits>
 #include <optional>
 
-namespace bolter::joint_controller {
+namespace bolter::services {
 
 template <std::size_t N>
 class TickRing {
@@ -45,4 +45,4 @@ class TickRing {
   std::array<Slot, N> slots_{};
 };
 
-}  // namespace bolter::joint_controller
+}  // namespace bolter::services

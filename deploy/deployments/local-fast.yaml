@@ -1,0 +1,22 @@
+# As local.yaml, but every process on Fast DDS.
+name: local-fast
+domain: 0
+mode: lockstep
+vendor: fast
+params: ../params/joints.yaml
+ready_timeout_s: 20
+shutdown_timeout_s: 5
+processes:
+  - name: plant_emulator
+    service: bolter-plant-emulator
+    args: [--mode, "{mode}", --pace, "1.0", --ticks, "{ticks}", --breakpoints, "{breakpoints}",
+           --record, "{run_dir}/plant.csv"]
+  - name: joint_controller.{joint}
+    service: bolter-joint-controller
+    joints: [1, 2, 3, 4, 5, 6]
+    args: [--joint, "{joint}", --mode, "{mode}"]
+  - name: shaper
+    service: bolter-shaper
+  - name: planner
+    service: bolter-planner
+    args: [--quiet]

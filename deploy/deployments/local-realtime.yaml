@@ -1,0 +1,23 @@
+# The whole system in real time (1 kHz wall clock; latest command held, late/missing counted),
+# every process on Cyclone DDS.
+name: local-realtime
+domain: 0
+mode: realtime
+vendor: cyclone
+params: ../params/joints.yaml
+ready_timeout_s: 20
+shutdown_timeout_s: 5
+processes:
+  - name: plant_emulator
+    service: bolter-plant-emulator
+    args: [--mode, "{mode}", --ticks, "{ticks}", --breakpoints, "{breakpoints}",
+           --record, "{run_dir}/plant.csv"]
+  - name: joint_controller.{joint}
+    service: bolter-joint-controller
+    joints: [1, 2, 3, 4, 5, 6]
+    args: [--joint, "{joint}", --mode, "{mode}"]
+  - name: shaper
+    service: bolter-shaper
+  - name: planner
+    service: bolter-planner
+    args: [--quiet]

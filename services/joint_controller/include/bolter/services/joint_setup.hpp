@@ -1,0 +1,74 @@
+#pragma once
+// From one joint's parameter-file entry (bolter::config) to the objects the services run, in one
+// place so that the plant emulator, the controller, the shaper and the system tests all build
+// the same thing:
+//
+//   plant model (emulator)    linear: eq. 1 sampled exactly (DiscreteLinearPlant); the plant's
+//                             input is the normalised valve command itself.
+//                             nonlinear: NonlinearCylinder from the physical parameters; the
+//                             normalised command u maps to u * spool_max_m of spool travel and
+//                             the supply pressure is the valve's rated pressure drop, so that its
+//                             linearisation (derive_linear) is the controller's design model.
+//   design model (controller) the LinearPlant of the joint per unit of normalised command
+//                             (x gain_scale): the paper's eq. 1, Table 1, a custom one, or the
+//                             linearisation of the physical parameters (x spool_max_m).
+//   controller                gains from the file, or a tuning spec resolved here by
+//                             analysis::tune_fopd (fopd) / tune_pd (pd); then checked by the exact
+//                             stability analysis (analysis::analyze_stability).
+//   shaper                    none | a type designed on an explicit mode | "auto": designed on the
+//                             dominant oscillatory mode of the continuous closed loop
+//                             (analysis::design_shaper_for_loop).
+// Every failure throws SetupError naming the joint and the problem.
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "bolter/analysis/stability.hpp"
+#include "bolter/config/params.hpp"
+#include "bolter/controller/controller_params.hpp"
+#include "bolter/plant/linear_plant.hpp"
+#include "bolter/plant/nonlinear_cylinder.hpp"
+#include "bolter/shaping/shaper.hpp"
+#include "bolter/simulation/joint_loop.hpp"
+
+namespace bolter::services {
+
+class SetupError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct JointSetup {
+  int id = 0;
+  std::string name;
+  double ts_s = 1e-3;
+  config::PlantModel model = config::PlantModel::kLinear;
+  plant::LinearPlant design_plant;                         // per unit normalised command
+  std::optional<plant::NonlinearCylinderParams> cylinder;  // model nonlinear
+  controller::ControllerParams controller;
+  std::string gains_source;  // "file" or the tuner's summary
+  std::optional<shaping::Shaper> shaper;
+  std::string shaper_source;  // "none", "explicit", "auto (mode w = .., zeta = ..)"
+  config::Timeouts timeouts;
+};
+
+// The design model of a joint (see above).
+plant::LinearPlant design_plant_of(const config::JointConfig& joint);
+
+// Builds everything; throws SetupError. Does not check stability (see check_stability).
+JointSetup joint_setup(const config::JointConfig& joint);
+
+// The exact stability analysis of the joint's continuous loop (design plant, gains).
+analysis::StabilityReport stability_of(const JointSetup& setup);
+// A one-line reason when unstable or marginal; empty when stable.
+std::string instability_reason(const JointSetup& setup, const analysis::StabilityReport& report);
+
+// The monolithic sampled loop of this joint (common/simulation) with the plant at rest at y0:
+// the reference a lockstep distributed run must reproduce. Linear joints only.
+simulation::JointLoopConfig loop_config(const JointSetup& setup, double initial_position);
+
+// The initial plant positions: a named pose of the file, or mid-range of each joint's limits.
+std::array<double, config::kJointCount> initial_positions(const config::Params& params,
+                                                          const std::string& pose_name);
+
+}  // namespace bolter::services

@@ -1,0 +1,247 @@
+#include "bolter/services/joint_setup.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "bolter/analysis/mode.hpp"
+#include "bolter/analysis/tuning.hpp"
+#include "bolter/plant/hydraulic_params.hpp"
+
+namespace bolter::services {
+
+namespace {
+
+[[noreturn]] void fail(const config::JointConfig& j, const std::string& what) {
+  throw SetupError(fmt::format("joint {} ({}): {}", j.id, j.name, what));
+}
+
+plant::HydraulicCylinderParams hydraulic_of(const config::PhysicalParams& p) {
+  plant::HydraulicCylinderParams h;
+  h.stroke_m = p.stroke_m;
+  h.bore_m = p.bore_m;
+  h.rod_m = p.rod_m;
+  h.area = plant::PistonArea::kAnnulus;
+  h.bulk_modulus_pa = p.bulk_modulus_pa;
+  h.mass_kg = p.load_mass_kg;
+  h.area_gradient_m = p.valve_area_gradient_m;
+  h.valve_pressure_drop_pa = p.valve_rated_pressure_drop_pa;
+  h.density_kg_m3 = p.oil_density_kg_m3;
+  h.damping_ratio = p.damping_ratio;
+  return h;
+}
+
+const config::PhysicalParams& physical_of(const config::JointConfig& j) {
+  if (!j.plant.physical) fail(j, "the plant preset has no physical parameters");
+  return *j.plant.physical;
+}
+
+shaping::ShaperType shaper_type_of(config::ShaperType t) {
+  switch (t) {
+    case config::ShaperType::kZv:
+      return shaping::ShaperType::kZv;
+    case config::ShaperType::kZvd:
+      return shaping::ShaperType::kZvd;
+    case config::ShaperType::kZvdd:
+      return shaping::ShaperType::kZvdd;
+    case config::ShaperType::kEi:
+      return shaping::ShaperType::kEi;
+    case config::ShaperType::kEi2:
+      return shaping::ShaperType::kEi2Hump;
+    case config::ShaperType::kEi3:
+      return shaping::ShaperType::kEi3Hump;
+    case config::ShaperType::kMzv:
+      return shaping::ShaperType::kMzv;
+    case config::ShaperType::kNone:
+      break;
+  }
+  return shaping::ShaperType::kZvd;
+}
+
+fractional::Method method_of(config::FractionalMethod m) {
+  switch (m) {
+    case config::FractionalMethod::kOustaloup:
+      return fractional::Method::kOustaloup;
+    case config::FractionalMethod::kRefinedOustaloup:
+      return fractional::Method::kRefinedOustaloup;
+    case config::FractionalMethod::kGrunwaldLetnikov:
+      return fractional::Method::kGrunwaldLetnikov;
+  }
+  return fractional::Method::kOustaloup;
+}
+
+}  // namespace
+
+plant::LinearPlant design_plant_of(const config::JointConfig& j) {
+  plant::LinearPlant p;
+  if (j.plant.model == config::PlantModel::kNonlinear) {
+    // Linearisation of the cylinder at mid-stroke, per unit of normalised command.
+    p = plant::derive_linear(hydraulic_of(physical_of(j))).plant;
+    p.velocity_gain *= plant::NonlinearCylinderParams{}.spool_max_m;
+  } else {
+    switch (j.plant.preset) {
+      case config::PlantPreset::kPaper:
+        p = plant::paper_plant();
+        break;
+      case config::PlantPreset::kTable1:
+        p = plant::table1_plant();
+        break;
+      case config::PlantPreset::kCustom:
+        if (!j.plant.linear) fail(j, "plant preset custom without a linear model");
+        p = *j.plant.linear;
+        break;
+      case config::PlantPreset::kPhysical:
+        p = plant::derive_linear(hydraulic_of(physical_of(j))).plant;
+        break;
+    }
+  }
+  p.velocity_gain *= j.plant.gain_scale;
+  return p;
+}
+
+JointSetup joint_setup(const config::JointConfig& j) {
+  JointSetup s;
+  s.id = j.id;
+  s.name = j.name;
+  s.ts_s = j.sample_time_s;
+  s.model = j.plant.model;
+  s.timeouts = j.timeouts;
+  try {
+    s.design_plant = design_plant_of(j);
+  } catch (const std::invalid_argument& e) {
+    fail(j, fmt::format("plant: {}", e.what()));
+  }
+
+  if (j.plant.model == config::PlantModel::kNonlinear) {
+    const auto& ph = physical_of(j);
+    plant::NonlinearCylinderParams c;
+    c.stroke_m = ph.stroke_m;
+    c.area_a_m2 = std::numbers::pi * ph.bore_m * ph.bore_m / 4.0;
+    c.area_b_m2 = std::numbers::pi * (ph.bore_m * ph.bore_m - ph.rod_m * ph.rod_m) / 4.0;
+    c.bulk_modulus_pa = ph.bulk_modulus_pa;
+    c.density_kg_m3 = ph.oil_density_kg_m3;
+    c.mass_kg = ph.load_mass_kg;
+    c.area_gradient_m = ph.valve_area_gradient_m;
+    c.supply_pressure_pa = ph.valve_rated_pressure_drop_pa;
+    s.cylinder = c;
+  }
+
+  // Controller: gains from the file or from the tuner.
+  auto& cp = s.controller;
+  cp.sample_time_s = j.sample_time_s;
+  cp.output_min = j.controller.output_min;
+  cp.output_max = j.controller.output_max;
+  cp.anti_windup = controller::AntiWindup::kClamping;
+  const auto& ap = j.controller.approximation;
+  cp.approximation.method = method_of(ap.method);
+  cp.approximation.order = ap.order;
+  cp.approximation.omega_low = ap.band_low_rad_s;
+  cp.approximation.omega_high = ap.band_high_rad_s;
+  cp.approximation.gl_memory = static_cast<std::size_t>(ap.gl_memory);
+  if (const auto* g = j.controller.gains()) {
+    cp.gains = *g;
+    s.gains_source = "file";
+  } else {
+    const auto* t = j.controller.tuning();
+    analysis::TuningResult r;
+    try {
+      if (j.controller.type == controller::ControllerType::kFoPd)
+        r = analysis::tune_fopd(s.design_plant, t->wcg_rad_s, t->phase_margin_deg);
+      else if (j.controller.type == controller::ControllerType::kPd)
+        r = analysis::tune_pd(s.design_plant, t->wcg_rad_s, t->phase_margin_deg);
+      else
+        fail(j, fmt::format("tuning specs are supported for fopd and pd only, not {}",
+                            controller::type_name(j.controller.type)));
+    } catch (const std::invalid_argument& e) {
+      fail(j, fmt::format("tuning (wcg {} rad/s, phase margin {} deg): {}", t->wcg_rad_s,
+                          t->phase_margin_deg, e.what()));
+    }
+    if (!r.feasible)
+      fail(j, fmt::format("tuning (wcg {} rad/s, phase margin {} deg) is infeasible: {}",
+                          t->wcg_rad_s, t->phase_margin_deg, r.reason));
+    cp.gains = r.gains;
+    s.gains_source = fmt::format(
+        "tuned for wcg {} rad/s, phase margin {} deg (achieved {:.3f} "
+        "rad/s, {:.2f} deg)",
+        t->wcg_rad_s, t->phase_margin_deg, r.gain_crossover_rad_s, r.phase_margin_deg);
+  }
+  if (const auto err = controller::validate(cp); !err.empty())
+    fail(j, fmt::format("controller: {}", err));
+
+  // Shaper.
+  if (j.shaper.type == config::ShaperType::kNone) {
+    s.shaper_source = "none (pass-through)";
+  } else {
+    const auto type = shaper_type_of(j.shaper.type);
+    try {
+      if (j.shaper.mode) {
+        s.shaper = shaping::design_shaper(type, j.shaper.mode->omega_rad_s, j.shaper.mode->zeta,
+                                          j.shaper.tolerance);
+        s.shaper_source = "explicit mode";
+      } else {
+        s.shaper =
+            analysis::design_shaper_for_loop(s.design_plant, cp.gains, type, j.shaper.tolerance);
+        s.shaper_source = "auto: the closed loop's dominant oscillatory mode";
+      }
+    } catch (const std::exception& e) {
+      fail(j, fmt::format("shaper {}: {}", config::to_string(j.shaper.type), e.what()));
+    }
+  }
+  return s;
+}
+
+analysis::StabilityReport stability_of(const JointSetup& s) {
+  return analysis::analyze_stability(s.design_plant, s.controller.gains);
+}
+
+std::string instability_reason(const JointSetup& s, const analysis::StabilityReport& r) {
+  if (r.stable && !r.marginal) return "";
+  std::string roots;
+  for (size_t i = 0; i < r.rhp_roots.size() && i < 4; ++i)
+    roots += fmt::format("{}{:.4g}{:+.4g}j", i ? ", " : "", r.rhp_roots[i].real(),
+                         r.rhp_roots[i].imag());
+  const auto& g = s.controller.gains;
+  return fmt::format(
+      "joint {} ({}): the {} gains kp={} kd={} mu={} give an {} closed loop on its plant model "
+      "(Kv={}, wh={} rad/s, zeta={}): {} closed-loop pole(s) in the right half plane{}{}",
+      s.id, s.name, controller::type_name(g.type), g.kp, g.kd, g.mu,
+      r.marginal ? "marginally stable" : "unstable", s.design_plant.velocity_gain,
+      s.design_plant.omega_h, s.design_plant.zeta_h, r.rhp_root_count,
+      roots.empty() ? "" : " (" + roots + ")", r.note.empty() ? "" : "; " + r.note);
+}
+
+simulation::JointLoopConfig loop_config(const JointSetup& s, double initial_position) {
+  if (s.model != config::PlantModel::kLinear)
+    throw SetupError(
+        fmt::format("joint {} ({}): the monolithic loop models linear plants only", s.id, s.name));
+  simulation::JointLoopConfig c;
+  c.plant = s.design_plant;
+  c.controller = s.controller;
+  c.shaper = s.shaper;
+  c.ts_s = s.ts_s;
+  c.initial_position = initial_position;
+  return c;
+}
+
+std::array<double, config::kJointCount> initial_positions(const config::Params& params,
+                                                          const std::string& pose_name) {
+  std::array<double, config::kJointCount> x{};
+  if (!pose_name.empty()) {
+    const auto* pose = params.find_pose(pose_name);
+    if (!pose) {
+      std::string known;
+      for (const auto& p : params.poses) known += (known.empty() ? "" : ", ") + p.name;
+      throw SetupError(fmt::format("{}: unknown pose '{}' (known: {})", params.source, pose_name,
+                                   known.empty() ? "none" : known));
+    }
+    return pose->position_m;
+  }
+  for (int j = 0; j < config::kJointCount; ++j) {
+    const auto& l = params.joints[static_cast<size_t>(j)].limits;
+    x[static_cast<size_t>(j)] = 0.5 * (l.position_min_m + l.position_max_m);
+  }
+  return x;
+}
+
+}  // namespace bolter::services

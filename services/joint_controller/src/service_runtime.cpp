@@ -1,0 +1,73 @@
+#include "bolter/services/service_runtime.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <ctime>
+#include <iostream>
+
+namespace bolter::services {
+
+std::int64_t realtime_ns() {
+  timespec t{};
+  ::clock_gettime(CLOCK_REALTIME, &t);
+  return static_cast<std::int64_t>(t.tv_sec) * 1000000000 + t.tv_nsec;
+}
+
+std::int64_t monotonic_ns() {
+  timespec t{};
+  ::clock_gettime(CLOCK_MONOTONIC, &t);
+  return static_cast<std::int64_t>(t.tv_sec) * 1000000000 + t.tv_nsec;
+}
+
+bool wait_until_ready(const std::string& service, const std::vector<MatchRequirement>& reqs,
+                      const transport::ShutdownSignal& shutdown,
+                      std::chrono::milliseconds report_after) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto next_report = t0 + report_after;
+  for (;;) {
+    std::string missing;
+    for (const auto& r : reqs) {
+      const int m = r.matched();
+      if (m < r.required)
+        missing += fmt::format("{}{} {}/{}", missing.empty() ? "" : ", ", r.what, m, r.required);
+    }
+    if (missing.empty()) {
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::cout << fmt::format("READY {} (all endpoints matched after {:.3f} s)", service, s)
+                << std::endl;
+      return true;
+    }
+    if (std::chrono::steady_clock::now() > next_report) {
+      std::cerr << fmt::format("{}: still waiting for peers: {}", service, missing) << std::endl;
+      next_report += report_after;
+    }
+    if (shutdown.wait_for(std::chrono::milliseconds(10))) return false;
+  }
+}
+
+Heartbeat::Heartbeat(transport::Participant& participant, std::string service, double period_s)
+    : writer_(participant.create_writer<msg::Heartbeat>("bolter/heartbeat")),
+      service_(std::move(service)),
+      vendor_(transport::to_string(participant.vendor())),
+      period_s_(period_s) {
+  char host[256] = {};
+  ::gethostname(host, sizeof host - 1);
+  host_ = host;
+}
+
+void Heartbeat::beat(msg::HealthLevel level, const std::string& message) {
+  msg::Heartbeat h;
+  h.service(service_.substr(0, 64));
+  h.header().seq(++seq_);
+  h.header().stamp_ns(realtime_ns());
+  h.health(level);
+  h.message(message.substr(0, 128));
+  h.vendor(vendor_.substr(0, 16));
+  h.host(host_.substr(0, 64));
+  h.pid(static_cast<std::uint32_t>(::getpid()));
+  h.period_s(period_s_);
+  writer_.write(h);
+}
+
+}  // namespace bolter::services

@@ -1,0 +1,110 @@
+#pragma once
+// The emulated arm without DDS: six joint models advanced together one tick at a time with the
+// valve decision of each joint held over the tick (zero-order hold), plus the per-tick recording.
+//
+//   linear joint     DiscreteLinearPlant (eq. 1 sampled exactly); input = normalised command;
+//                    pressures are not modelled (reported as 0), the spool follows the command.
+//   nonlinear joint  NonlinearCylinder integrated over Ts with command u * spool_max_m; end-stop
+//                    flags when the rod is at either end of its stroke.
+// advance() does not allocate; the recorder's rows are reserved up front.
+#include <array>
+#include <cstdint>
+#include <cstdio>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "bolter/plant/discrete_linear_plant.hpp"
+#include "bolter/plant/nonlinear_cylinder.hpp"
+#include "bolter/plant_emulator/command_intake.hpp"
+
+namespace bolter::plant_emulator {
+
+struct JointReading {
+  double position = 0.0;    // m
+  double velocity = 0.0;    // m/s
+  double pressure_a = 0.0;  // Pa
+  double pressure_b = 0.0;  // Pa
+  double spool = 0.0;       // normalised
+  std::uint32_t flags = 0;  // JOINT_* bits of the last decision and the model
+};
+
+class JointModel {
+ public:
+  static JointModel linear(const plant::LinearPlant& plant, double ts_s, double x0);
+  static JointModel nonlinear(const plant::NonlinearCylinderParams& params, double ts_s, double x0);
+
+  void step(double spool) noexcept;
+  JointReading reading() const noexcept;
+
+ private:
+  JointModel() = default;
+  std::variant<plant::DiscreteLinearPlant, plant::NonlinearCylinder> model_{};
+  double ts_ = 0.0;
+  double spool_ = 0.0;
+};
+
+class Engine {
+ public:
+  Engine(std::array<JointModel, kJointCount> joints, int command_timeout_ticks, double ts_s);
+
+  std::uint64_t tick() const noexcept { return tick_; }
+  double time_s() const noexcept { return static_cast<double>(tick_) * ts_; }
+  double ts_s() const noexcept { return ts_; }
+  // The state at tick(): what the emulator publishes for that tick.
+  const std::array<JointReading, kJointCount>& readings() const noexcept { return readings_; }
+  // The valve decisions applied over the last tick (what advance() used).
+  const std::array<ValveDecision, kJointCount>& decisions() const noexcept { return decisions_; }
+  const ValveGuard& guard(int joint) const noexcept {
+    return guards_[static_cast<std::size_t>(joint - 1)];
+  }
+
+  // Decides each joint's valve from its fresh input (nullopt = none arrived for this tick),
+  // holds it over [t_k, t_k+1) and advances to tick k+1.
+  void advance(const std::array<std::optional<ValveInput>, kJointCount>& fresh) noexcept;
+
+ private:
+  std::array<JointModel, kJointCount> joints_;
+  std::array<ValveGuard, kJointCount> guards_;
+  std::array<JointReading, kJointCount> readings_{};
+  std::array<ValveDecision, kJointCount> decisions_{};
+  double ts_;
+  std::uint64_t tick_ = 0;
+};
+
+// Per-tick rows: tick, t_s, then per joint q v u r sp f (see services/plant_emulator/README.md).
+class Recorder {
+ public:
+  struct JointRow {
+    double q, v, u, r, sp;
+    std::uint32_t f;
+  };
+  struct Row {
+    std::uint64_t tick;
+    double t_s;
+    std::array<JointRow, kJointCount> joints;
+  };
+
+  explicit Recorder(std::size_t capacity) { rows_.reserve(capacity); }
+  // False (and counted) when the reserved capacity is full: the hot path never reallocates.
+  bool add(const Row& row) noexcept {
+    if (rows_.size() == rows_.capacity()) {
+      ++dropped_;
+      return false;
+    }
+    rows_.push_back(row);
+    return true;
+  }
+  std::size_t size() const noexcept { return rows_.size(); }
+  std::uint64_t dropped() const noexcept { return dropped_; }
+  const std::vector<Row>& rows() const noexcept { return rows_; }
+  // Every double with %.17g (round-trips exactly). Returns an error message, empty on success.
+  std::string write_csv(const std::string& path) const;
+
+ private:
+  std::vector<Row> rows_;
+  std::uint64_t dropped_ = 0;
+};
+
+}  // namespace bolter::plant_emulator

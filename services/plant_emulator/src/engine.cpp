@@ -1,0 +1,90 @@
+#include "bolter/plant_emulator/engine.hpp"
+
+#include <cerrno>
+#include <cstring>
+
+namespace bolter::plant_emulator {
+
+JointModel JointModel::linear(const plant::LinearPlant& plant, double ts_s, double x0) {
+  JointModel m;
+  plant::DiscreteLinearPlant p(plant, ts_s);
+  p.reset(x0);
+  m.model_ = p;
+  m.ts_ = ts_s;
+  return m;
+}
+
+JointModel JointModel::nonlinear(const plant::NonlinearCylinderParams& params, double ts_s,
+                                 double x0) {
+  JointModel m;
+  auto p = params;
+  p.initial_position_m = x0;
+  m.model_.emplace<plant::NonlinearCylinder>(p);
+  m.ts_ = ts_s;
+  return m;
+}
+
+void JointModel::step(double spool) noexcept {
+  spool_ = spool;
+  if (auto* lin = std::get_if<plant::DiscreteLinearPlant>(&model_)) {
+    lin->step(spool);
+  } else {
+    auto& cyl = std::get<plant::NonlinearCylinder>(model_);
+    cyl.step(spool * cyl.params().spool_max_m, ts_);
+  }
+}
+
+JointReading JointModel::reading() const noexcept {
+  JointReading r;
+  if (const auto* lin = std::get_if<plant::DiscreteLinearPlant>(&model_)) {
+    r.position = lin->position();
+    r.velocity = lin->velocity();
+    r.spool = spool_;
+  } else {
+    const auto& cyl = std::get<plant::NonlinearCylinder>(model_);
+    const auto& s = cyl.state();
+    r.position = s.position;
+    r.velocity = s.velocity;
+    r.pressure_a = s.pressure_a;
+    r.pressure_b = s.pressure_b;
+    r.spool = s.spool;
+    if (s.position <= 0.0) r.flags |= kAtLowerStop;
+    if (s.position >= cyl.params().stroke_m) r.flags |= kAtUpperStop;
+  }
+  return r;
+}
+
+Engine::Engine(std::array<JointModel, kJointCount> joints, int command_timeout_ticks, double ts_s)
+    : joints_(std::move(joints)), ts_(ts_s) {
+  guards_.fill(ValveGuard(command_timeout_ticks));
+  for (std::size_t j = 0; j < kJointCount; ++j) readings_[j] = joints_[j].reading();
+}
+
+void Engine::advance(const std::array<std::optional<ValveInput>, kJointCount>& fresh) noexcept {
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    decisions_[j] = guards_[j].decide(fresh[j]);
+    joints_[j].step(decisions_[j].spool);
+    readings_[j] = joints_[j].reading();
+    readings_[j].flags |= decisions_[j].flags;
+  }
+  ++tick_;
+}
+
+std::string Recorder::write_csv(const std::string& path) const {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) return "cannot write " + path + ": " + std::strerror(errno);
+  std::fputs("tick,t_s", f);
+  for (int j = 1; j <= kJointCount; ++j)
+    std::fprintf(f, ",q%d,v%d,u%d,r%d,sp%d,f%d", j, j, j, j, j, j);
+  std::fputc('\n', f);
+  for (const auto& row : rows_) {
+    std::fprintf(f, "%llu,%.17g", static_cast<unsigned long long>(row.tick), row.t_s);
+    for (const auto& j : row.joints)
+      std::fprintf(f, ",%.17g,%.17g,%.17g,%.17g,%.17g,%u", j.q, j.v, j.u, j.r, j.sp, j.f);
+    std::fputc('\n', f);
+  }
+  const bool ok = std::fclose(f) == 0;
+  return ok ? "" : "error closing " + path;
+}
+
+}  // namespace bolter::plant_emulator
