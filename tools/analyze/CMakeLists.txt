@@ -27,6 +27,7 @@ bolter_add_unit_test(bolter_analyze_specs_test
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(_analyze_cli_cases
   step_continuous step_sampled_matches_continuous step_unstable_has_null_metrics
+  step_sampled_divergence_is_unstable
   step_writes_csv_and_plot stability_unstable_gain stability_stable tune_fopd_roundtrip
   tune_pd_roundtrip tune_infeasible shaper_types paper_report
   bad_input_bad_number bad_input_unknown_key bad_input_mu_out_of_range bad_input_missing_kp
@@ -39,3 +40,5 @@ foreach(_case ${_analyze_cli_cases})
             $<TARGET_FILE:bolter-analyze> ${_case})
   set_tests_properties(bolter_analyze_cli.${_case} PROPERTIES LABELS "unit;cli" TIMEOUT 300)
 endforeach()
+# The report computes a few dozen exact responses; give it room under the sanitizers.
+set_tests_properties(bolter_analyze_cli.paper_report PROPERTIES TIMEOUT 1200)

@@ -127,8 +127,12 @@ StepRun run_step_request(const StepRequest& req) {
   }
   bool finite =
       std::all_of(run.output.begin(), run.output.end(), [](double y) { return std::isfinite(y); });
-  if (!finite) {
-    run.metrics_note = "response not finite (sampled loop diverged)";
+  // The continuous loop is stable; sampling can still destabilize it (Ts too coarse for the
+  // loop's bandwidth). A record that ends farther from the setpoint than the step itself, or
+  // not finite, is reported as unstable rather than given metrics.
+  if (!finite || std::fabs(run.output.back() - req.amplitude) > std::fabs(req.amplitude)) {
+    run.stable = false;
+    run.metrics_note = "the sampled loop diverges at this Ts (the continuous loop is stable)";
     return run;
   }
   // T(0) = 1 for every stable loop here (the plant integrates), so the bands are taken about the

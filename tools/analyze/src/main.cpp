@@ -55,6 +55,7 @@ int main(int argc, char** argv) {
       "bolter joint position loop"};
   app.require_subcommand(1);
   bool json_flag = false;
+  app.add_flag("--json", json_flag, "print one JSON object (also accepted after the subcommand)");
 
   bolter::analyze::StepOptions step;
   auto* step_cmd = app.add_subcommand("step", "step response (continuous, or sampled with --ts)");

@@ -87,6 +87,19 @@ def case_step_unstable_has_null_metrics():
         check(j[k] is None, f"{k} must be null for an unstable loop, got {j[k]}")
 
 
+def case_step_sampled_divergence_is_unstable():
+    # Ts = 0.1 s puts the Nyquist frequency (31 rad/s) barely above wh = 20.9 rad/s and adds a
+    # ZOH lag of w Ts / 2 of the order of a radian near the crossover: the sampled loop diverges
+    # although the continuous one is stable; the tool must say so instead of giving metrics.
+    _, c = run("step", "--plant", "paper", "--controller", STABLE_PD)
+    _, s = run("step", "--plant", "paper", "--controller", STABLE_PD, "--ts", "0.1")
+    check(c["stable"] is True, "continuous loop stable")
+    check(s["stable"] is False, f"sampled at 0.1 s reported stable: {s}")
+    check(abs(s["final_output"] - 1.0) > 1.0, "the record indeed ends far from the setpoint")
+    for k in METRIC_KEYS:
+        check(s[k] is None, f"{k} must be null for a diverging sampled loop")
+
+
 def case_step_writes_csv_and_plot():
     with tempfile.TemporaryDirectory() as d:
         csv = os.path.join(d, "step.csv")
@@ -224,6 +237,7 @@ CASES = {
     "step_continuous": case_step_continuous,
     "step_sampled_matches_continuous": case_step_sampled_matches_continuous,
     "step_unstable_has_null_metrics": case_step_unstable_has_null_metrics,
+    "step_sampled_divergence_is_unstable": case_step_sampled_divergence_is_unstable,
     "step_writes_csv_and_plot": case_step_writes_csv_and_plot,
     "stability_unstable_gain": case_stability_unstable_gain,
     "stability_stable": case_stability_stable,
