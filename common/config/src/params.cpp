@@ -12,7 +12,6 @@
 #include <fstream>
 #include <limits>
 #include <numbers>
-#include <regex>
 #include <set>
 #include <span>
 #include <sstream>
@@ -729,38 +728,50 @@ void check_duplicates(Ctx& ctx, const YAML::Node& map, const std::string& path) 
 // The same problem in several joints (typically a setting missing from the defaults) becomes one
 // line: "joints.{1,2,3,4,5,6}.limits.velocity_max_m_s: missing; ...".
 std::vector<std::string> merge_per_joint_issues(const std::vector<std::string>& issues) {
-  static const std::regex kPerJoint(R"(^(.*): joints\.([1-6])\.(\S+): (.*)$)");
   struct Group {
     std::string head, path, problem, joints;
+    std::size_t at = 0;  // index in out
+  };
+  // "HEAD: joints.N.PATH: PROBLEM" with PATH free of spaces, or nullopt.
+  auto split = [](const std::string& issue) -> std::optional<std::array<std::string, 4>> {
+    const std::string marker = ": joints.";
+    const std::size_t p = issue.find(marker);
+    if (p == std::string::npos) return std::nullopt;
+    const std::size_t d = p + marker.size();
+    if (d + 1 >= issue.size() || issue[d] < '1' || issue[d] > '6' || issue[d + 1] != '.') {
+      return std::nullopt;
+    }
+    const std::size_t path_end = issue.find(": ", d + 2);
+    if (path_end == std::string::npos) return std::nullopt;
+    std::string path = issue.substr(d + 2, path_end - d - 2);
+    if (path.find(' ') != std::string::npos) return std::nullopt;
+    return std::array<std::string, 4>{issue.substr(0, p), std::string(1, issue[d]), path,
+                                      issue.substr(path_end + 2)};
   };
   std::vector<std::string> out;
   std::vector<Group> groups;
-  std::vector<std::size_t> where;  // out index of each group
   for (const auto& issue : issues) {
-    std::smatch m;
-    if (!std::regex_match(issue, m, kPerJoint)) {
+    const auto parts = split(issue);
+    if (!parts) {
       out.push_back(issue);
       continue;
     }
+    const auto& [head, joint, path, raw_problem] = *parts;
     // Problems that name the joint's own layer paths differ only in that joint number.
-    const std::string joint = m[2];
-    std::string problem = m[4];
+    std::string problem = raw_problem;
     const std::string own = "joints." + joint + ".";
     for (std::size_t pos; (pos = problem.find(own)) != std::string::npos;) {
       problem.replace(pos, own.size(), "joints.N.");
     }
     auto it = std::find_if(groups.begin(), groups.end(), [&](const Group& g) {
-      return g.head == m[1].str() && g.path == m[3].str() && g.problem == problem;
+      return g.head == head && g.path == path && g.problem == problem;
     });
     if (it == groups.end()) {
-      groups.push_back({m[1], m[3], problem, joint});
-      where.push_back(out.size());
+      groups.push_back({head, path, problem, joint, out.size()});
       out.push_back(issue);
     } else {
       it->joints += "," + joint;
-      const auto& g = *it;
-      out[where[static_cast<std::size_t>(it - groups.begin())]] =
-          g.head + ": joints.{" + g.joints + "}." + g.path + ": " + g.problem;
+      out[it->at] = it->head + ": joints.{" + it->joints + "}." + it->path + ": " + it->problem;
     }
   }
   return out;
