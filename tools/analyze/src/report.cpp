@@ -95,6 +95,16 @@ ControllerGains pd(double kp, double kd) {
   return g;
 }
 
+// Text for a Markdown table cell: a literal '|' would end the cell.
+std::string cell(const std::string& text) {
+  std::string out;
+  for (const char ch : text) {
+    if (ch == '|') out += '\\';
+    out += ch;
+  }
+  return out;
+}
+
 struct Claim {
   std::string id;
   std::string statement;  // what the paper says
@@ -828,8 +838,8 @@ CommandResult run_paper(const PaperOptions& opt) {
           "|\n|---|---|---|---|---|\n";
   json jclaims = json::array();
   for (const auto& c : claims) {
-    head << fmt::format("| {} | {} | {} | **{}** | {} |\n", c.id, c.statement, c.computed,
-                        c.verdict, c.why);
+    head << fmt::format("| {} | {} | {} | **{}** | {} |\n", c.id, cell(c.statement),
+                        cell(c.computed), c.verdict, cell(c.why));
     jclaims.push_back({{"id", c.id},
                        {"statement", c.statement},
                        {"computed", c.computed},
