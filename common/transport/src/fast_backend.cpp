@@ -341,3 +341,12 @@ std::shared_ptr<ParticipantImpl> make_fast_participant(const BackendOptions& opt
 }
 
 }  // namespace bolter::transport::detail
+
+#if defined(__SANITIZE_ADDRESS__)
+// Debian's libfastrtps 2.9 deletes its statistics readers (StatisticsReaderImpl, 64 bytes)
+// through RTPSReader* with a sized delete of 56 bytes, which ASan reports as
+// new-delete-type-mismatch in every process that deletes a Fast DDS participant. The bug is
+// inside the library (not built with ASan), so only that one check is turned off, for every
+// program linking the transport; all other ASan checks stay on and ASAN_OPTIONS still applies.
+extern "C" const char* __asan_default_options() { return "new_delete_type_mismatch=0"; }
+#endif

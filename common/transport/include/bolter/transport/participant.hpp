@@ -70,7 +70,9 @@ class Endpoint {
   const std::string& topic() const { return impl_->topic().name; }
   const QosProfile& qos() const { return impl_->qos(); }
   EndpointStatus status() const { return impl_->status(); }
-  // True once at least `count` remote endpoints are matched; false on timeout.
+  // True once at least `count` remote endpoints are matched; false on timeout. This is this
+  // side's view: across vendors the remote side may accept the match up to ~1 s later, and
+  // volatile samples written before that are lost (see README.md).
   bool wait_for_matched(int count, std::chrono::nanoseconds timeout) const {
     return impl_->wait_for_matched(count, timeout);
   }
