@@ -218,7 +218,7 @@ JointArray positions(const ArmSetpoint& sp) {
 TEST(Move, AcceptedMoveReachesTheTargetAtRest) {
   Harness h;
   const JointArray target{0.7, 0.6, 0.3, 0.5, 0.9, 0.1};
-  ASSERT_TRUE(h.submit(move_to(1, target)).ok);
+  ASSERT_TRUE(h.submit(move_to(1, target)).queued);
   const auto done = h.run_until_done(1);
   ASSERT_NE(done, 0u);
   EXPECT_THAT(h.states_of(1), ::testing::ElementsAre(GoalState::kAccepted, GoalState::kActive,
@@ -237,7 +237,7 @@ TEST(Move, AcceptedMoveReachesTheTargetAtRest) {
 
 TEST(Move, StartsAtRestFromTheHeldPosition) {
   Harness h;
-  ASSERT_TRUE(h.submit(move_to(1, {0.7, 0.6, 0.3, 0.5, 0.9, 0.1})).ok);
+  ASSERT_TRUE(h.submit(move_to(1, {0.7, 0.6, 0.3, 0.5, 0.9, 0.1})).queued);
   // Due now: anchored at the last published tick (0), whose setpoint is the start at rest.
   EXPECT_EQ(h.event(1, GoalState::kActive).tick, 0u);
   for (const auto& s : h.planner.setpoint()) {
@@ -253,7 +253,7 @@ TEST(Move, StartsAtRestFromTheHeldPosition) {
 TEST(Move, AllJointsFinishAtTheSameTick) {
   Harness h;
   const JointArray target{0.9, 0.45, 0.1, 0.52, 0.5, 0.2};  // joint 5 does not move
-  ASSERT_TRUE(h.submit(move_to(1, target)).ok);
+  ASSERT_TRUE(h.submit(move_to(1, target)).queued);
   const auto done = h.run_until_done(1);
   ASSERT_GE(h.history.size(), 2u);
   const auto& before = h.history[h.history.size() - 2].sp;
@@ -273,7 +273,7 @@ TEST(Move, OtherJointsAreTimeScaledCopiesOfTheSlowest) {
   // Joint 1 moves 0.4 m, joint 3 moves -0.2 m: x3 - x3(0) = -(1/2) (x1 - x1(0)) at every tick
   // (straight line in joint space).
   Harness h;
-  ASSERT_TRUE(h.submit(move_to(1, {0.9, 0.5, 0.3, 0.5, 0.5, 0.5})).ok);
+  ASSERT_TRUE(h.submit(move_to(1, {0.9, 0.5, 0.3, 0.5, 0.5, 0.5})).queued);
   h.run_until_done(1);
   for (const auto& r : h.history) {
     EXPECT_NEAR(r.sp[2].position - 0.5, -0.5 * (r.sp[0].position - 0.5), 1e-15);
@@ -285,13 +285,13 @@ TEST(Move, TheSlowestJointSetsTheDuration) {
   // Joint 1 alone, 0.4 m with V = 0.2, A = 1, J = 10: Tj = 0.1 s, Ta = V/A + Tj = 0.3 s,
   // cruise 0.4/0.2 - 0.3 = 1.7 s, T = 2.3 s. Adding joint 3 with a shorter move leaves it.
   Harness h;
-  ASSERT_TRUE(h.submit(move_to(1, {0.9, 0.5, 0.3, 0.5, 0.5, 0.5})).ok);
+  ASSERT_TRUE(h.submit(move_to(1, {0.9, 0.5, 0.3, 0.5, 0.5, 0.5})).queued);
   h.tick();
   EXPECT_NEAR(h.event(1, GoalState::kAccepted).planned_duration_s, 2.3, 1e-12);
   // Joint 2 (V = 0.1, A = 0.5) moving 0.4 m: Tj = 0.05, Ta = 0.25, cruise 4 - 0.25 = 3.75,
   // T = 4.25 s; joint 1 moving as far is time-scaled to it.
   Harness h2;
-  ASSERT_TRUE(h2.submit(move_to(1, {0.9, 0.9, 0.5, 0.5, 0.5, 0.5})).ok);
+  ASSERT_TRUE(h2.submit(move_to(1, {0.9, 0.9, 0.5, 0.5, 0.5, 0.5})).queued);
   h2.tick();
   EXPECT_NEAR(h2.event(1, GoalState::kAccepted).planned_duration_s, 4.25, 1e-12);
   int slowest = 0;
@@ -303,7 +303,7 @@ TEST(Move, TheSlowestJointSetsTheDuration) {
 
 TEST(Move, ARequestedDurationStretchesTheMotion) {
   Harness h;
-  ASSERT_TRUE(h.submit(move_to(1, {0.9, 0.5, 0.5, 0.5, 0.5, 0.5}, 5.0)).ok);
+  ASSERT_TRUE(h.submit(move_to(1, {0.9, 0.5, 0.5, 0.5, 0.5, 0.5}, 5.0)).queued);
   const auto done = h.run_until_done(1);
   // Anchored at tick 0, 5 s = 5000 ticks later it is there.
   EXPECT_EQ(done, 5000u);
@@ -317,14 +317,14 @@ TEST(Move, ANamedPoseMovesToItsPositions) {
   g.id = 4;
   g.kind = GoalKind::kNamedPose;
   g.pose_name = "far";
-  ASSERT_TRUE(h.submit(g).ok);
+  ASSERT_TRUE(h.submit(g).queued);
   ASSERT_NE(h.run_until_done(4), 0u);
   EXPECT_EQ(positions(h.last), (JointArray{0.9, 0.8, 0.7, 0.6, 0.5, 0.4}));
 }
 
 TEST(Move, AMoveToWhereTheArmIsCompletesAtOnce) {
   Harness h;
-  ASSERT_TRUE(h.submit(move_to(1, {0.5, 0.5, 0.5, 0.5, 0.5, 0.5})).ok);
+  ASSERT_TRUE(h.submit(move_to(1, {0.5, 0.5, 0.5, 0.5, 0.5, 0.5})).queued);
   h.tick();
   EXPECT_THAT(h.states_of(1), ::testing::ElementsAre(GoalState::kAccepted, GoalState::kActive,
                                                      GoalState::kCompleted));
@@ -340,7 +340,7 @@ TEST(Move, RandomGoalsNeverExceedTheLimits) {
     JointArray t{};
     for (auto& x : t) x = pos(rng);
     const double duration = slow(rng) == 0 ? 12.0 : 0.0;  // sometimes stretched
-    ASSERT_TRUE(h.submit(move_to(id, t, duration)).ok);
+    ASSERT_TRUE(h.submit(move_to(id, t, duration)).queued);
     ASSERT_NE(h.run_until_done(id), 0u);
     ASSERT_EQ(positions(h.last), t);
   }
@@ -351,11 +351,11 @@ TEST(Move, RandomGoalsNeverExceedTheLimits) {
 
 TEST(Stop, AStopDeceleratesWithinTheStopDecelerationAndHolds) {
   Harness h;
-  ASSERT_TRUE(h.submit(move_to(1, {1.0, 0.5, 0.0, 0.5, 0.5, 0.5})).ok);
+  ASSERT_TRUE(h.submit(move_to(1, {1.0, 0.5, 0.0, 0.5, 0.5, 0.5})).queued);
   h.run(1200);  // cruising: joint 1 at vmax
   ASSERT_NEAR(h.last[0].velocity, kVmax, 1e-12);
   const std::size_t from = h.history.size();
-  ASSERT_TRUE(h.submit(stop(2)).ok);
+  ASSERT_TRUE(h.submit(stop(2)).queued);
   const auto done = h.run_until_done(2);
   ASSERT_NE(done, 0u);
   EXPECT_EQ(h.planner.mode(), PlannerMode::kHolding);
@@ -391,11 +391,11 @@ TEST(Stop, StopDistanceMatchesTheClosedForm) {
   // Ramps of Ad/J = 0.12 s each, a plateau of t2 = (v0 - Ad^2/J)/Ad = 0.056/1.2 s, so
   // T = 0.24 + 0.056/1.2 s and the symmetric braking covers v0 T / 2.
   Harness h;
-  ASSERT_TRUE(h.submit(move_to(1, {1.0, 0.5, 0.5, 0.5, 0.5, 0.5})).ok);
+  ASSERT_TRUE(h.submit(move_to(1, {1.0, 0.5, 0.5, 0.5, 0.5, 0.5})).queued);
   h.run(1000);
   ASSERT_NEAR(h.last[0].velocity, kVmax, 1e-12);
   const double x0 = h.last[0].position;
-  ASSERT_TRUE(h.submit(stop(2)).ok);
+  ASSERT_TRUE(h.submit(stop(2)).queued);
   h.run_until_done(2);
   const double stop_time =
       2.0 * kStopDecel / kJmax + (kVmax - kStopDecel * kStopDecel / kJmax) / kStopDecel;
@@ -406,7 +406,7 @@ TEST(Stop, StopDistanceMatchesTheClosedForm) {
 
 TEST(Stop, AStopWhileHoldingCompletesAtOnce) {
   Harness h;
-  ASSERT_TRUE(h.submit(stop(9)).ok);
+  ASSERT_TRUE(h.submit(stop(9)).queued);
   h.tick();
   EXPECT_THAT(h.states_of(9), ::testing::ElementsAre(GoalState::kAccepted, GoalState::kActive,
                                                      GoalState::kCompleted));
@@ -414,12 +414,12 @@ TEST(Stop, AStopWhileHoldingCompletesAtOnce) {
 
 TEST(Stop, HoldIsAControlledStopToo) {
   Harness h;
-  ASSERT_TRUE(h.submit(move_to(1, {1.0, 0.5, 0.5, 0.5, 0.5, 0.5})).ok);
+  ASSERT_TRUE(h.submit(move_to(1, {1.0, 0.5, 0.5, 0.5, 0.5, 0.5})).queued);
   h.run(800);
   Goal hold;
   hold.id = 2;
   hold.kind = GoalKind::kHold;
-  ASSERT_TRUE(h.submit(hold).ok);
+  ASSERT_TRUE(h.submit(hold).queued);
   ASSERT_NE(h.run_until_done(2), 0u);
   expect_within_limits(h.history, true);
   EXPECT_EQ(h.last[0].velocity, 0.0);
@@ -427,10 +427,10 @@ TEST(Stop, HoldIsAControlledStopToo) {
 
 TEST(Stop, ANewGoalDuringAMotionStopsItThenRunsFromTheStop) {
   Harness h;
-  ASSERT_TRUE(h.submit(move_to(1, {1.0, 0.9, 0.1, 0.5, 0.5, 0.5})).ok);
+  ASSERT_TRUE(h.submit(move_to(1, {1.0, 0.9, 0.1, 0.5, 0.5, 0.5})).queued);
   h.run(700);
   const JointArray second{0.2, 0.3, 0.8, 0.6, 0.4, 0.5};
-  ASSERT_TRUE(h.submit(move_to(2, second)).ok);
+  ASSERT_TRUE(h.submit(move_to(2, second)).queued);
   ASSERT_NE(h.run_until_done(2), 0u);
   EXPECT_THAT(h.states_of(1), ::testing::ElementsAre(GoalState::kAccepted, GoalState::kActive,
                                                      GoalState::kStopped));
@@ -483,7 +483,7 @@ TEST(Stop, RandomInterruptionsKeepEverySampleWithinLimitsAndContinuous) {
 
 TEST(Jog, JogsAtTheRequestedVelocityAndStopsAtTheLimit) {
   Harness h;
-  ASSERT_TRUE(h.submit(jog(1, 3, 0.15)).ok);
+  ASSERT_TRUE(h.submit(jog(1, 3, 0.15)).queued);
   h.run(2000);
   EXPECT_NEAR(h.last[2].velocity, 0.15, 1e-12);  // cruising at the jog velocity
   ASSERT_NE(h.run_until_done(1), 0u);
@@ -495,7 +495,7 @@ TEST(Jog, JogsAtTheRequestedVelocityAndStopsAtTheLimit) {
 
 TEST(Jog, AJogWithADurationCoversVelocityTimesDuration) {
   Harness h;
-  ASSERT_TRUE(h.submit(jog(1, 1, -0.1, 2.0)).ok);
+  ASSERT_TRUE(h.submit(jog(1, 1, -0.1, 2.0)).queued);
   ASSERT_NE(h.run_until_done(1), 0u);
   EXPECT_NEAR(h.last[0].position, 0.5 - 0.1 * 2.0, 1e-15);
 }
@@ -503,21 +503,21 @@ TEST(Jog, AJogWithADurationCoversVelocityTimesDuration) {
 TEST(Jog, AJogIntoTheLimitItIsAtIsRejected) {
   Harness h({1.0, 0.5, 0.5, 0.5, 0.5, 0.5});
   const SubmitResult r = h.submit(jog(1, 1, 0.1));
-  EXPECT_FALSE(r.ok);
+  EXPECT_FALSE(r.queued);
   EXPECT_EQ(r.reason,
             "joint 1 (lift) is at its upper position limit 1 m: it cannot jog further up");
   ASSERT_TRUE(h.has(1, GoalState::kRejected));
   EXPECT_EQ(h.event(1, GoalState::kRejected).reason_view(), r.reason);
-  ASSERT_TRUE(h.submit(jog(2, 1, -0.1, 1.0)).ok);  // the other way is fine
+  ASSERT_TRUE(h.submit(jog(2, 1, -0.1, 1.0)).queued);  // the other way is fine
   ASSERT_NE(h.run_until_done(2), 0u);
   EXPECT_FALSE(h.has(2, GoalState::kRejected));
 }
 
 TEST(Jog, AStopEndsAJog) {
   Harness h;
-  ASSERT_TRUE(h.submit(jog(1, 4, 0.2)).ok);
+  ASSERT_TRUE(h.submit(jog(1, 4, 0.2)).queued);
   h.run(1000);
-  ASSERT_TRUE(h.submit(stop(2)).ok);
+  ASSERT_TRUE(h.submit(stop(2)).queued);
   ASSERT_NE(h.run_until_done(2), 0u);
   EXPECT_LT(h.last[3].position, kPosMax);
   EXPECT_EQ(h.last[3].velocity, 0.0);
@@ -530,7 +530,7 @@ TEST(Timing, AGoalTakesEffectAtItsTick) {
   Harness h;
   Goal g = move_to(1, {0.9, 0.5, 0.5, 0.5, 0.5, 0.5});
   g.effect_tick = 100;
-  ASSERT_TRUE(h.submit(g).ok);
+  ASSERT_TRUE(h.submit(g).queued);
   h.run(100);  // tick 100 is the motion's origin: still the start
   EXPECT_TRUE(h.events.empty());
   EXPECT_EQ(h.last[0].position, 0.5);
@@ -553,7 +553,7 @@ TEST(Timing, SetpointsDependOnlyOnTicksNotOnWhenStepIsCalled) {
   b.run(30);
   b.submit(g);
   c.run(50);
-  ASSERT_TRUE(c.submit(g).ok);
+  ASSERT_TRUE(c.submit(g).queued);
   EXPECT_TRUE(c.has(1, GoalState::kAccepted));  // decided before tick 51 is asked for
   a.run(4000);
   b.run(4000 - 30);
@@ -568,7 +568,7 @@ TEST(Timing, SetpointsDependOnlyOnTicksNotOnWhenStepIsCalled) {
 
 TEST(Timing, ARepeatedTickReturnsTheSameSetpointWithoutEvents) {
   Harness h;
-  ASSERT_TRUE(h.submit(move_to(1, {0.9, 0.5, 0.5, 0.5, 0.5, 0.5})).ok);
+  ASSERT_TRUE(h.submit(move_to(1, {0.9, 0.5, 0.5, 0.5, 0.5, 0.5})).queued);
   h.run(10);
   const ArmSetpoint before = h.last;
   const ArmSetpoint& again = h.planner.step(h.now);
@@ -594,10 +594,10 @@ TEST(Timing, SkippedTicksAreEvaluatedAtTheirTime) {
 
 TEST(EmergencyStop, FreezesTheSetpointsAndStopsEveryGoal) {
   Harness h;
-  ASSERT_TRUE(h.submit(move_to(1, {0.9, 0.5, 0.5, 0.5, 0.5, 0.5})).ok);
+  ASSERT_TRUE(h.submit(move_to(1, {0.9, 0.5, 0.5, 0.5, 0.5, 0.5})).queued);
   Goal later = move_to(2, {0.1, 0.5, 0.5, 0.5, 0.5, 0.5});
   later.effect_tick = 5000;
-  ASSERT_TRUE(h.submit(later).ok);
+  ASSERT_TRUE(h.submit(later).queued);
   h.run(1000);
   const double frozen = h.last[0].position;
   h.estop(true);
@@ -608,7 +608,7 @@ TEST(EmergencyStop, FreezesTheSetpointsAndStopsEveryGoal) {
   EXPECT_THAT(h.event(1, GoalState::kStopped).reason_view(), HasSubstr("emergency stop"));
   EXPECT_TRUE(h.has(2, GoalState::kRejected));
   const SubmitResult r = h.submit(move_to(3, {0.2, 0.5, 0.5, 0.5, 0.5, 0.5}));
-  EXPECT_FALSE(r.ok);
+  EXPECT_FALSE(r.queued);
   EXPECT_THAT(r.reason, HasSubstr("emergency stop engaged"));
   h.run(100);
   EXPECT_EQ(h.last[0].position, frozen);
@@ -616,7 +616,7 @@ TEST(EmergencyStop, FreezesTheSetpointsAndStopsEveryGoal) {
   h.estop(false);
   h.tick();
   EXPECT_EQ(h.planner.mode(), PlannerMode::kHolding);
-  ASSERT_TRUE(h.submit(move_to(4, {0.2, 0.5, 0.5, 0.5, 0.5, 0.5})).ok);
+  ASSERT_TRUE(h.submit(move_to(4, {0.2, 0.5, 0.5, 0.5, 0.5, 0.5})).queued);
   ASSERT_NE(h.run_until_done(4), 0u);
   EXPECT_EQ(h.last[0].position, 0.2);
 }
@@ -633,7 +633,7 @@ TEST(Rejection, NonFiniteTargets) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
   auto r = submit_to_fresh(move_to(1, {0.5, 0.5, nan, 0.5, 0.5, 0.5}));
-  EXPECT_FALSE(r.ok);
+  EXPECT_FALSE(r.queued);
   EXPECT_EQ(r.reason, "joint 3 (joint3) target is not a finite number (nan)");
   r = submit_to_fresh(move_to(1, {0.5, inf, 0.5, 0.5, 0.5, 0.5}));
   EXPECT_EQ(r.reason, "joint 2 (swing) target is not a finite number (inf)");
@@ -641,12 +641,12 @@ TEST(Rejection, NonFiniteTargets) {
 
 TEST(Rejection, TargetsOutsideThePositionLimits) {
   auto r = submit_to_fresh(move_to(1, {1.2, 0.5, 0.5, 0.5, 0.5, 0.5}));
-  EXPECT_FALSE(r.ok);
+  EXPECT_FALSE(r.queued);
   EXPECT_EQ(r.reason, "joint 1 (lift) target 1.2 m is outside its position limits [0, 1] m");
   r = submit_to_fresh(move_to(1, {0.5, 0.5, 0.5, 0.5, 0.5, -0.01}));
   EXPECT_EQ(r.reason, "joint 6 (joint6) target -0.01 m is outside its position limits [0, 1] m");
   // The limits themselves are reachable.
-  EXPECT_TRUE(submit_to_fresh(move_to(1, {0.0, 1.0, 0.5, 0.5, 0.5, 0.5})).ok);
+  EXPECT_TRUE(submit_to_fresh(move_to(1, {0.0, 1.0, 0.5, 0.5, 0.5, 0.5})).queued);
 }
 
 TEST(Rejection, UnknownPoseListsTheKnownOnes) {
@@ -655,7 +655,7 @@ TEST(Rejection, UnknownPoseListsTheKnownOnes) {
   g.kind = GoalKind::kNamedPose;
   g.pose_name = "hom";
   const auto r = submit_to_fresh(g);
-  EXPECT_FALSE(r.ok);
+  EXPECT_FALSE(r.queued);
   EXPECT_EQ(r.reason, "unknown pose 'hom' (known: home, far)");
 }
 
@@ -681,13 +681,13 @@ TEST(Rejection, RequestedDurationTooShortForTheLimits) {
   // Joint 2 moving 0.4 m needs 4.25 s (see TheSlowestJointSetsTheDuration); 2 s is too short.
   Harness h;
   const SubmitResult r = h.submit(move_to(1, {0.9, 0.9, 0.5, 0.5, 0.5, 0.5}, 2.0));
-  EXPECT_FALSE(r.ok);
+  EXPECT_FALSE(r.queued);
   EXPECT_EQ(r.reason,
             "requested duration 2 s is shorter than the 4.25 s the limits allow (joint 2 (swing) "
             "is the slowest)");
   EXPECT_EQ(h.event(1, GoalState::kRejected).reason_view(), r.reason);
   // Exactly the minimum is fine.
-  ASSERT_TRUE(h.submit(move_to(2, {0.9, 0.9, 0.5, 0.5, 0.5, 0.5}, 4.25)).ok);
+  ASSERT_TRUE(h.submit(move_to(2, {0.9, 0.9, 0.5, 0.5, 0.5, 0.5}, 4.25)).queued);
   h.tick();
   EXPECT_TRUE(h.has(2, GoalState::kAccepted));
 }
@@ -719,12 +719,12 @@ TEST(Rejection, GoalIdZeroAndAFullQueue) {
   for (std::uint64_t id = 1; id <= Planner::kMaxPending; ++id) {
     Goal g = stop(id);
     g.effect_tick = 1000;
-    ASSERT_TRUE(p.submit(g).ok);
+    ASSERT_TRUE(p.submit(g).queued);
   }
   Goal g = stop(99);
   g.effect_tick = 1000;
   EXPECT_THAT(p.submit(g).reason, HasSubstr("too many goals waiting"));
-  EXPECT_TRUE(p.submit(stop(100)).ok);  // one due now needs no room in the queue
+  EXPECT_TRUE(p.submit(stop(100)).queued);  // one due now needs no room in the queue
 }
 
 TEST(Rejection, UnknownGoalKind) {

@@ -83,8 +83,8 @@ struct GoalEvent {
 };
 
 struct SubmitResult {
-  bool ok = false;     // accepted, or (effect tick in the future) scheduled
-  std::string reason;  // why not, when !ok
+  bool queued = false;  // accepted (decided now) or scheduled (decided at its effect tick)
+  std::string reason;   // why not, when !queued
 };
 
 enum class PlannerMode { kUninitialized, kHolding, kMoving, kJogging, kStopping, kEmergencyHold };
