@@ -87,22 +87,29 @@ TEST(StepResponse, FractionalLoopsAgreeBetweenTalbotAndBromwich) {
   }
 }
 
-TEST(StepResponse, FractionalLoopAgreesWithAFineStepTimeSimulation) {
-  // GL + RK4 at h = 1e-5 is first-order accurate: its error is O(h) times the size of the
-  // derivative kick; 5e-3 bounds it here (it shrinks ~10x for h 10x smaller).
+TEST(StepResponse, FineStepTimeSimulationConvergesToTheFractionalResponseAtFirstOrder) {
+  // GL + RK4 (held input) is first-order accurate in h: its distance to the exact response
+  // must halve when h halves (observed 5.4e-4 at h = 4e-5, 2.7e-4 at 2e-5), which only happens
+  // if both converge to the same function.
   const auto pl = test::paper_plant();
   const TuningResult t = tune_fopd(pl, 20.0, 45.0);
   ASSERT_TRUE(t.feasible);
-  constexpr double kH = 1e-5;
-  constexpr std::size_t kN = 50000;  // 0.5 s
-  const auto sim = test::simulate_fopd_step(pl, t.gains.kp, t.gains.kd, t.gains.mu, kH, kN);
-  std::vector<double> times;
-  std::vector<double> sim_at;
-  for (std::size_t k = 0; k <= kN; k += 500) {
-    times.push_back(static_cast<double>(k) * kH);
-    sim_at.push_back(sim[k]);
+  constexpr double kDuration = 0.3;
+  double error[2] = {0.0, 0.0};
+  for (int i = 0; i < 2; ++i) {
+    const double h = i == 0 ? 4e-5 : 2e-5;
+    const auto n = static_cast<std::size_t>(std::llround(kDuration / h));
+    const auto sim = test::simulate_fopd_step(pl, t.gains.kp, t.gains.kd, t.gains.mu, h, n);
+    std::vector<double> times;
+    std::vector<double> sim_at;
+    for (std::size_t k = 0; k <= n; k += n / 100) {
+      times.push_back(static_cast<double>(k) * h);
+      sim_at.push_back(sim[k]);
+    }
+    error[i] = max_abs_diff(closed_loop_step_at(pl, t.gains, times), sim_at);
   }
-  EXPECT_LT(max_abs_diff(closed_loop_step_at(pl, t.gains, times), sim_at), 5e-3);
+  EXPECT_LT(error[1], 5e-4);
+  EXPECT_NEAR(error[0] / error[1], 2.0, 0.2);
 }
 
 TEST(StepResponse, UnstableLoopGrowsTheSameWayByBothMethods) {
@@ -156,8 +163,8 @@ TEST(StepResponse, ShapedFractionalResponseAgreesBetweenMethodsAndReachesOne) {
   o.shaper = design_shaper_for_loop(pl, t.gains, shaping::ShaperType::kEi);
   StepOptions ob = o;
   ob.method = InversionMethod::kBromwich;
-  const StepResponse a = closed_loop_step(pl, t.gains, 3.0, 0.02, o);
-  const StepResponse b = closed_loop_step(pl, t.gains, 3.0, 0.02, ob);
+  const StepResponse a = closed_loop_step(pl, t.gains, 2.0, 0.02, o);
+  const StepResponse b = closed_loop_step(pl, t.gains, 2.0, 0.02, ob);
   EXPECT_LT(max_abs_diff(a.output, b.output), 1e-8);
   EXPECT_NEAR(a.output.back(), 1.0, 1e-2);
 }
