@@ -13,8 +13,17 @@
 #   expect-fail REGEX CMD...                CMD must fail with output matching REGEX
 #
 # On exit every peer still running is stopped, and the test fails if a peer left files in
-# /dev/shm (the loopback profiles use UDP only and data-sharing is off, so there must be none).
+# /dev/shm (the loopback profiles use UDP only and data-sharing is off, so there must be none;
+# each test gets a private /dev/shm, see below).
 set -u
+# Give the test its own /dev/shm (a private mount namespace with a fresh tmpfs), so the
+# leftover check below sees exactly this test's files, never those of tests running at the
+# same time. Falls back to the shared /dev/shm (comparing before/after) if that is not allowed.
+if [ "${BOLTER_TEST_PRIVATE_SHM:-}" != 1 ] && unshare --mount --propagation private true 2>/dev/null; then
+  export BOLTER_TEST_PRIVATE_SHM=1
+  exec unshare --mount --propagation private \
+    sh -c 'mount -t tmpfs -o size=256m bolter-test-shm /dev/shm && exec "$0" "$@"' "$0" "$@"
+fi
 peer=$1
 case_=$2
 shift 2

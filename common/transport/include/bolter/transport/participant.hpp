@@ -59,7 +59,8 @@ struct ReaderOptions {
   StatusCallback on_status{};
   // Listener-driven delivery: called for every valid sample from a middleware thread as soon
   // as it arrives (the reader's queue is drained before returning). It may write to other
-  // writers; it must not block or destroy this reader. Empty = poll with take()/take_all().
+  // writers; it must not block or destroy this reader. The sample is only valid during the
+  // call (copy what you keep). Empty = poll with take()/take_all().
   std::function<void(const T&)> on_sample{};
 };
 

@@ -43,8 +43,6 @@ BOLTER_MSGS_FOR_EACH_STRUCT(BOLTER_TRANSPORT_DECLARE_TYPE_SUPPORT_)
 #undef BOLTER_TRANSPORT_DECLARE_TYPE_SUPPORT_
 const TypeSupport* find_type_support(std::string_view type_name);
 
-using Clock = std::chrono::steady_clock;
-
 class EndpointImpl {
  public:
   virtual ~EndpointImpl() = default;
