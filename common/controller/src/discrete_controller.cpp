@@ -85,6 +85,9 @@ void DiscreteController::activate(double /*current_measurement*/, double current
   // The measurement is not needed: the first update() sees it together with the reference and
   // seeds the filters with that error.
   if (!configured_) return;
+  // A parameter change still waiting for its transfer sample is simply taken over: activation
+  // seeds the filters anyway.
+  if (transfer_ == Transfer::kParameterChange) std::swap(design_, pending_);
   active_ = true;
   transfer_ = Transfer::kActivation;
   activation_output_ = std::isfinite(current_output) ? current_output : 0.0;

@@ -169,3 +169,16 @@ TEST(Bumpless, StructuralChangeWhileRunningContinuesTheOldOutput) {
     }
   }
 }
+
+TEST(Bumpless, ActivationTakesOverAPendingParameterChange) {
+  // configure() while active defers the new law to the next update(); an activate() in between
+  // must not lose it.
+  bc::DiscreteController c;
+  ASSERT_TRUE(c.configure(law(bc::ControllerType::kPd)).ok());
+  c.reset();
+  (void)c.update(0.1, 0.0);
+  ASSERT_TRUE(c.configure(law(bc::ControllerType::kFoPid)).ok());
+  c.activate(0.0, 0.75);
+  EXPECT_NEAR(c.update(0.3, 0.0), 0.75, 1e-12);
+  EXPECT_EQ(c.params().gains.type, bc::ControllerType::kFoPid);
+}
