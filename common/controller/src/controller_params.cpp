@@ -15,14 +15,6 @@ std::string num(double v) {
 
 }  // namespace
 
-bool is_fractional(ControllerType type) {
-  return type == ControllerType::kFoPd || type == ControllerType::kFoPid;
-}
-
-bool has_integral(const ControllerGains& g) {
-  return g.type == ControllerType::kPid || g.type == ControllerType::kFoPid;
-}
-
 const char* type_name(ControllerType type) {
   switch (type) {
     case ControllerType::kPd:

@@ -133,7 +133,7 @@ double DiscreteController::integral_input_step(Design& d, double e) noexcept {
 double DiscreteController::law_step(double e) noexcept {
   const ControllerParams& p = design_.params;
   const ControllerGains& g = p.gains;
-  bias_ *= design_.bias_decay;
+  bias_ = fractional::SosFilter::flush(bias_ * design_.bias_decay);
   const double d = derivative_step(design_, e);
   last_derivative_ = d;
   double increment = 0.0;

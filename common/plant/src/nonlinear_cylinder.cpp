@@ -237,6 +237,14 @@ void NonlinearCylinder::apply_constraints() noexcept {
   }
   state_.pressure_a = std::max(state_.pressure_a, 0.0);
   state_.pressure_b = std::max(state_.pressure_b, 0.0);
+  // A joint at rest has velocity and spool rate decaying towards zero: below 1e-200 they become
+  // zero instead of subnormal numbers (whose arithmetic is several times slower).
+  const auto flush = [](double& v) {
+    if (std::abs(v) < 1e-200) v = 0.0;
+  };
+  flush(state_.velocity);
+  flush(state_.spool_rate);
+  flush(state_.spool);
 }
 
 double NonlinearCylinder::step(double command_m, double dt_s) noexcept {

@@ -53,8 +53,12 @@ struct ControllerParams {
 // (0, 2) for fopd, got 2.5").
 std::string validate(const ControllerParams& params);
 
-bool has_integral(const ControllerGains& gains);
-bool is_fractional(ControllerType type);
+inline bool is_fractional(ControllerType type) {
+  return type == ControllerType::kFoPd || type == ControllerType::kFoPid;
+}
+inline bool has_integral(const ControllerGains& gains) {
+  return gains.type == ControllerType::kPid || gains.type == ControllerType::kFoPid;
+}
 const char* type_name(ControllerType type);
 
 }  // namespace bolter::controller

@@ -73,7 +73,7 @@ class DiscreteController {
     double a = 0.0, b = 0.0;
     double e_prev = 0.0, d_prev = 0.0;
     double step(double e) noexcept {
-      d_prev = a * d_prev + b * (e - e_prev);
+      d_prev = fractional::SosFilter::flush(a * d_prev + b * (e - e_prev));
       e_prev = e;
       return d_prev;
     }

@@ -9,6 +9,7 @@
 // Storage is a fixed-capacity array: step() never allocates and the object is trivially
 // copyable, so a controller can hold it by value.
 #include <array>
+#include <cmath>
 #include <complex>
 #include <cstddef>
 #include <vector>
@@ -38,12 +39,18 @@ class SosFilter {
       const Biquad& c = sections_[i];
       double* st = state_[i].data();
       const double y = c.b0 * v + st[0];
-      st[0] = c.b1 * v - c.a1 * y + st[1];
-      st[1] = c.b2 * v - c.a2 * y;
+      st[0] = flush(c.b1 * v - c.a1 * y + st[1]);
+      st[1] = flush(c.b2 * v - c.a2 * y);
       v = y;
     }
     return gain_ * v;
   }
+
+  // States decaying towards zero (a loop that has converged exactly, as in a noiseless
+  // simulation) would pass through subnormal numbers, whose arithmetic is several times slower;
+  // anything below 1e-200 is set to zero instead (deterministic, far below any signal).
+  static constexpr double kFlushBelow = 1e-200;
+  static double flush(double v) noexcept { return std::abs(v) < kFlushBelow ? 0.0 : v; }
 
   void reset() noexcept;
   // State of a filter that has seen the constant input x forever (next output = dc_gain() x).

@@ -8,6 +8,7 @@
 // step(u) holds u over one sample and returns x at the end of it. Deterministic, no allocation,
 // no state besides the object's.
 #include <array>
+#include <cmath>
 
 #include "bolter/plant/linear_plant.hpp"
 
@@ -22,7 +23,11 @@ class DiscreteLinearPlant {
   double step(double u) noexcept {
     const std::array<double, 3> z = state_;
     for (int i = 0; i < 3; ++i) {
-      state_[i] = ad_[3 * i] * z[0] + ad_[3 * i + 1] * z[1] + ad_[3 * i + 2] * z[2] + bd_[i] * u;
+      const double v =
+          ad_[3 * i] * z[0] + ad_[3 * i + 1] * z[1] + ad_[3 * i + 2] * z[2] + bd_[i] * u;
+      // At rest v and a decay towards zero; below 1e-200 they are set to zero rather than run
+      // through (several times slower) subnormal arithmetic. Deterministic, far below any signal.
+      state_[i] = std::abs(v) < 1e-200 ? 0.0 : v;
     }
     return state_[0];
   }
