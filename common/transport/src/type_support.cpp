@@ -26,6 +26,33 @@ inline constexpr bool kIsArray = false;
 template <class E, std::size_t N>
 inline constexpr bool kIsArray<std::array<E, N>> = true;
 
+// Fast pass on every write: no strings, no allocation. Only when it finds a violation does
+// BoundsChecker run to name the field (building paths per field cost ~0.7 us per sample, most
+// of the transport's overhead over the raw vendor API; tools/bench/README.md).
+struct WithinBounds {
+  bool ok = true;
+
+  template <class V>
+  void operator()(const msgs::Field& field, const V& value) {
+    if (ok) check(field.bound, value);
+  }
+
+  template <class V>
+  void check(std::uint32_t bound, const V& value) {
+    if constexpr (kIsVector<V>) {
+      if (bound != 0 && value.size() > bound) {
+        ok = false;
+        return;
+      }
+      for (const auto& e : value) check(0, e);
+    } else if constexpr (kIsArray<V>) {
+      for (const auto& e : value) check(0, e);
+    } else if constexpr (msgs::Message<V>) {
+      msgs::StructTraits<V>::visit(value, *this);
+    }
+  }
+};
+
 // Finds the first bounded sequence longer than its IDL bound; returns its dotted path.
 struct BoundsChecker {
   std::string path;
@@ -59,6 +86,9 @@ struct BoundsChecker {
 
 template <class T>
 void check_bounds(const T& sample) {
+  WithinBounds fast;
+  msgs::StructTraits<T>::visit(sample, fast);
+  if (fast.ok) return;
   BoundsChecker checker{std::string(msgs::type_name<T>()), {}};
   msgs::StructTraits<T>::visit(sample, checker);
   if (!checker.problem.empty()) throw Error("sample exceeds its bounds: " + checker.problem);
