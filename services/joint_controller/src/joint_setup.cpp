@@ -100,7 +100,7 @@ plant::LinearPlant design_plant_of(const config::JointConfig& j) {
   return p;
 }
 
-JointSetup joint_setup(const config::JointConfig& j) {
+JointSetup joint_setup(const config::JointConfig& j, WithShaper with_shaper) {
   JointSetup s;
   s.id = j.id;
   s.name = j.name;
@@ -170,7 +170,9 @@ JointSetup joint_setup(const config::JointConfig& j) {
     fail(j, fmt::format("controller: {}", err));
 
   // Shaper.
-  if (j.shaper.type == config::ShaperType::kNone) {
+  if (with_shaper == WithShaper::kNo) {
+    s.shaper_source = "not designed here";
+  } else if (j.shaper.type == config::ShaperType::kNone) {
     s.shaper_source = "none (pass-through)";
   } else {
     const auto type = shaper_type_of(j.shaper.type);

@@ -80,6 +80,11 @@ int run(int argc, char** argv) {
                "Activate gains even if the stability analysis finds the loop unstable");
   app.add_option("--status-every", status_every, "Publish ControllerStatus every N ticks")
       ->check(CLI::PositiveNumber);
+  std::string layout_name = "per-joint";
+  app.add_option("--topics", layout_name,
+                 "per-joint: read bolter/joint_state/<j> and bolter/reference/<j> (default); "
+                 "keyed: the catalogue topics, filtering this joint's samples")
+      ->check(CLI::IsMember({"per-joint", "keyed"}));
   CLI11_PARSE(app, argc, argv);
   if (joint_id == 0 && joint_name.empty()) {
     std::cerr << "bolter-joint-controller: error: give --joint N (1..6) or --joint-name NAME"
@@ -114,7 +119,7 @@ int run(int argc, char** argv) {
   const std::string service = fmt::format("joint_controller.{}", joint_id);
   bs::JointSetup setup;
   try {
-    setup = bs::joint_setup(jcfg);
+    setup = bs::joint_setup(jcfg, bs::WithShaper::kNo);
   } catch (const bs::SetupError& e) {
     std::cerr << "bolter-joint-controller: error: " << e.what() << std::endl;
     return 2;
@@ -161,6 +166,12 @@ int run(int argc, char** argv) {
 
   try {
     popts.name = service;
+    popts.extra_topics = bs::per_joint_topics();
+    const bool per_joint = bs::parse_topic_layout(layout_name) == bs::TopicLayout::kPerJoint;
+    const std::string state_topic =
+        per_joint ? bs::joint_topic("bolter/joint_state", joint_id) : "bolter/joint_state";
+    const std::string reference_topic =
+        per_joint ? bs::joint_topic("bolter/reference", joint_id) : "bolter/reference";
     auto participant = bt::Participant::create(popts);
     auto command_writer = participant.create_writer<msg::ValveCommand>("bolter/valve_command");
     auto status_writer =
@@ -188,8 +199,7 @@ int run(int argc, char** argv) {
       }
     };
     auto state_reader = participant.create_reader<msg::JointState>(
-        "bolter/joint_state",
-        bt::ReaderOptions<msg::JointState>{.on_sample = [&](const msg::JointState& s) {
+        state_topic, bt::ReaderOptions<msg::JointState>{.on_sample = [&](const msg::JointState& s) {
           if (s.joint() != joint_key) return;
           core_lock.lock();
           const auto c = core.on_state(s.header().tick(), s.position());
@@ -197,7 +207,7 @@ int run(int argc, char** argv) {
           core_lock.unlock();
         }});
     auto reference_reader = participant.create_reader<msg::ShapedReference>(
-        "bolter/reference",
+        reference_topic,
         bt::ReaderOptions<msg::ShapedReference>{.on_sample = [&](const msg::ShapedReference& r) {
           if (r.joint() != joint_key) return;
           core_lock.lock();
@@ -207,8 +217,8 @@ int run(int argc, char** argv) {
         }});
 
     if (!bs::wait_until_ready(service,
-                              {bs::requirement(state_reader, 1, "bolter/joint_state writers"),
-                               bs::requirement(reference_reader, 1, "bolter/reference writers"),
+                              {bs::requirement(state_reader, 1, state_topic + " writers"),
+                               bs::requirement(reference_reader, 1, reference_topic + " writers"),
                                bs::requirement(command_writer, 1, "bolter/valve_command readers")},
                               shutdown))
       return 0;
@@ -250,7 +260,7 @@ int run(int argc, char** argv) {
     const auto k = core.counters();
     core_lock.unlock();
     std::cout << fmt::format(
-                     "{}: stopped at tick {}: {} updates, {} repeated commands, {} stale "
+                     "SUMMARY {}: stopped at tick {}: {} updates, {} repeated commands, {} stale "
                      "inputs, {} missed inputs, {} holds, {} saturated",
                      service, snap.tick, k.computed, k.repeated, k.stale_inputs, k.missed_inputs,
                      k.holds, k.saturated)

@@ -5,8 +5,29 @@
 
 #include <ctime>
 #include <iostream>
+#include <stdexcept>
 
 namespace bolter::services {
+
+TopicLayout parse_topic_layout(const std::string& name) {
+  if (name == "per-joint") return TopicLayout::kPerJoint;
+  if (name == "keyed") return TopicLayout::kKeyed;
+  throw std::invalid_argument("unknown topic layout '" + name + "' (per-joint | keyed)");
+}
+
+std::string joint_topic(const std::string& base, int joint) {
+  return fmt::format("{}/{}", base, joint);
+}
+
+std::vector<transport::TopicInfo> per_joint_topics() {
+  std::vector<transport::TopicInfo> t;
+  for (const char* base : {"bolter/joint_state", "bolter/reference"}) {
+    const auto& info = transport::topic_info(base);
+    for (int j = 1; j <= 6; ++j)
+      t.push_back({joint_topic(base, j), info.type_name, info.default_profile});
+  }
+  return t;
+}
 
 std::int64_t realtime_ns() {
   timespec t{};

@@ -64,8 +64,9 @@ struct Options {
   double resend_ms = 20.0;
   double lockstep_timeout_ms = 2000.0;
   int arm_state_every = 10;
-  int expect_readers = 6;
+  int expect_readers = 1;
   bool observe_references = true;
+  bool per_joint_topics = true;
 };
 
 void sleep_until_ns(std::int64_t t_ns) {
@@ -90,6 +91,10 @@ class Emulator {
         participant_(p) {
     if (o.wait_start) breakpoints_.insert(0);
     state_writer_ = p.create_writer<msg::JointState>("bolter/joint_state");
+    if (o.per_joint_topics)
+      for (int j = 1; j <= pe::kJointCount; ++j)
+        joint_writers_[static_cast<size_t>(j - 1)] =
+            p.create_writer<msg::JointState>(bs::joint_topic("bolter/joint_state", j));
     arm_writer_ = p.create_writer<msg::ArmState>("bolter/arm_state");
     event_writer_ = p.create_writer<msg::RunEvent>("bolter/run_event");
     for (size_t j = 0; j < pe::kJointCount; ++j) {
@@ -125,11 +130,14 @@ class Emulator {
   }
 
   bool wait_ready() {
-    return bs::wait_until_ready(
-        "plant_emulator",
-        {bs::requirement(command_reader_, pe::kJointCount, "bolter/valve_command writers"),
-         bs::requirement(state_writer_, o_.expect_readers, "bolter/joint_state readers")},
-        shutdown_);
+    std::vector<bs::MatchRequirement> reqs = {
+        bs::requirement(command_reader_, pe::kJointCount, "bolter/valve_command writers"),
+        bs::requirement(state_writer_, o_.expect_readers, "bolter/joint_state readers")};
+    if (o_.per_joint_topics)
+      for (int j = 1; j <= pe::kJointCount; ++j)
+        reqs.push_back(bs::requirement(joint_writers_[static_cast<size_t>(j - 1)], 1,
+                                       bs::joint_topic("bolter/joint_state", j) + " readers"));
+    return bs::wait_until_ready("plant_emulator", reqs, shutdown_);
   }
 
   int run() {
@@ -208,6 +216,7 @@ class Emulator {
       m.pressure_b(rd[j].pressure_b);
       m.spool_position(rd[j].spool);
       m.status_flags(rd[j].flags);
+      if (joint_writers_[j]) joint_writers_[j].write(m);  // the controller's topic first
       state_writer_.write(m);
     }
     if (o_.arm_state_every > 0 && k % static_cast<std::uint64_t>(o_.arm_state_every) == 0) {
@@ -336,13 +345,25 @@ class Emulator {
         last_change_ns = last_resend_ns = now;
         continue;
       }
-      if (static_cast<double>(now - last_change_ns) > o_.lockstep_timeout_ms * 1e6) {
+      // At tick 0 nothing has moved yet: waiting longer for a slow peer costs nothing and keeps
+      // the run deterministic (the launcher's stall detection still bounds it).
+      const double timeout_ms =
+          engine_.tick() == 0 ? std::max(o_.lockstep_timeout_ms, 10000.0) : o_.lockstep_timeout_ms;
+      if (static_cast<double>(now - last_change_ns) > timeout_ms * 1e6) {
         // Commands missing for too long: advance with those joints held (counted by the guard).
         lock_.lock();
         bool publish_now = false;
         std::uint64_t k1 = 0;
         if (progress_.load() == p && handoff_.load() == kNone && !done_.load()) {
           ++lockstep_timeouts_;
+          std::string missing;
+          for (int j = 1; j <= pe::kJointCount; ++j)
+            if (!collector_.has(j)) missing += fmt::format(" {}", j);
+          std::cerr << fmt::format(
+                           "plant_emulator: warning: tick {}: no command from joint(s){} "
+                           "within {} ms: advancing with their valves held",
+                           engine_.tick(), missing, timeout_ms)
+                    << std::endl;
           step_locked();
           publish_now = after_step_locked(copy);
           k1 = engine_.tick();
@@ -463,6 +484,7 @@ class Emulator {
   bt::Participant& participant_;
 
   bt::Writer<msg::JointState> state_writer_;
+  std::array<bt::Writer<msg::JointState>, pe::kJointCount> joint_writers_;
   bt::Writer<msg::ArmState> arm_writer_;
   bt::Writer<msg::RunEvent> event_writer_;
   bt::Reader<msg::ValveCommand> command_reader_;
@@ -526,11 +548,18 @@ int run(int argc, char** argv) {
                  "Publish ArmState every N ticks (0 = never)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--expect-readers", o.expect_readers,
-                 "bolter/joint_state readers to wait for before READY (default 6 controllers)")
+                 "bolter/joint_state (keyed) readers to wait for before READY (default 1: the "
+                 "planner; with --topics keyed add the six controllers)")
       ->check(CLI::NonNegativeNumber);
+  std::string layout_name = "per-joint";
+  app.add_option("--topics", layout_name,
+                 "per-joint: also publish bolter/joint_state/<j> for the controllers (default); "
+                 "keyed: only the catalogue topic")
+      ->check(CLI::IsMember({"per-joint", "keyed"}));
   app.add_flag("!--no-observe-references", o.observe_references,
                "Do not subscribe to bolter/reference (no r/sp columns, ArmState.reference NaN)");
   CLI11_PARSE(app, argc, argv);
+  o.per_joint_topics = layout_name == "per-joint";
 
   for (size_t pos = 0; pos < breakpoints.size();) {
     const auto comma = breakpoints.find(',', pos);
@@ -563,7 +592,7 @@ int run(int argc, char** argv) {
     std::array<std::optional<pe::JointModel>, pe::kJointCount> models;
     int timeout_ticks = 3;
     for (int j = 1; j <= pe::kJointCount; ++j) {
-      const auto setup = bs::joint_setup(params.joint(j));
+      const auto setup = bs::joint_setup(params.joint(j), bs::WithShaper::kNo);
       const auto idx = static_cast<size_t>(j - 1);
       timeout_ticks = setup.timeouts.command_timeout_ticks;
       if (setup.cylinder)
@@ -592,6 +621,7 @@ int run(int argc, char** argv) {
 
   try {
     popts.name = "plant_emulator";
+    popts.extra_topics = bs::per_joint_topics();
     auto participant = bt::Participant::create(popts);
     bs::Heartbeat heartbeat(participant, "plant_emulator", 1.0);
     Emulator emu(o, std::move(*engine), participant, shutdown);

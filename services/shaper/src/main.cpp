@@ -38,7 +38,7 @@ int run(int argc, char** argv) {
   bs::add_rt_options(app, rt);
   std::string params_file;
   std::vector<int> joints = {1, 2, 3, 4, 5, 6};
-  int expect_readers = 6;
+  int expect_readers = 1;
   app.add_option("--params", params_file, "Per-joint parameter file (deploy/params/*.yaml)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -46,8 +46,13 @@ int run(int argc, char** argv) {
       ->delimiter(',')
       ->check(CLI::Range(1, 6));
   app.add_option("--expect-readers", expect_readers,
-                 "bolter/reference readers to wait for before READY (default 6 controllers)")
+                 "bolter/reference (keyed) readers to wait for before READY")
       ->check(CLI::NonNegativeNumber);
+  std::string layout_name = "per-joint";
+  app.add_option("--topics", layout_name,
+                 "per-joint: also publish bolter/reference/<j> for the controllers (default); "
+                 "keyed: only the catalogue topic")
+      ->check(CLI::IsMember({"per-joint", "keyed"}));
   CLI11_PARSE(app, argc, argv);
 
   bt::ShutdownSignal shutdown;
@@ -88,8 +93,20 @@ int run(int argc, char** argv) {
 
   try {
     popts.name = "shaper";
+    popts.extra_topics = bs::per_joint_topics();
+    const bool per_joint = bs::parse_topic_layout(layout_name) == bs::TopicLayout::kPerJoint;
     auto participant = bt::Participant::create(popts);
     auto ref_writer = participant.create_writer<msg::ShapedReference>("bolter/reference");
+    std::array<bt::Writer<msg::ShapedReference>, 6> joint_writers;
+    std::vector<bs::MatchRequirement> ready_reqs;
+    if (per_joint)
+      for (int j : joints) {
+        const auto topic = bs::joint_topic("bolter/reference", j);
+        joint_writers[static_cast<size_t>(j - 1)] =
+            participant.create_writer<msg::ShapedReference>(topic);
+        ready_reqs.push_back(
+            bs::requirement(joint_writers[static_cast<size_t>(j - 1)], 1, topic + " readers"));
+      }
     auto status_writer = participant.create_writer<msg::ShaperStatus>("bolter/shaper_status");
     bs::Heartbeat heartbeat(participant, "shaper", 1.0);
 
@@ -135,16 +152,14 @@ int run(int argc, char** argv) {
             out.unshaped_position(r->unshaped);
             out.shaping_active(ch.active());
             ref_writer.write(out);
+            if (auto& w = joint_writers[static_cast<size_t>(j - 1)]) w.write(out);
           }
           lock.unlock();
         }});
 
-    if (!bs::wait_until_ready(
-            "shaper",
-            {bs::requirement(reader, 1, "bolter/setpoint writers"),
-             bs::requirement(ref_writer, expect_readers, "bolter/reference readers")},
-            shutdown))
-      return 0;
+    ready_reqs.push_back(bs::requirement(reader, 1, "bolter/setpoint writers"));
+    ready_reqs.push_back(bs::requirement(ref_writer, expect_readers, "bolter/reference readers"));
+    if (!bs::wait_until_ready("shaper", ready_reqs, shutdown)) return 0;
     while (!shutdown.wait_for(1s)) heartbeat.beat(msg::HEALTH_OK, "");
     lock.lock();
     std::string summary;
@@ -154,7 +169,7 @@ int run(int argc, char** argv) {
                              c.repeated, c.stale, c.gap_ticks);
     }
     lock.unlock();
-    std::cout << "shaper: stopped;" << summary << std::endl;
+    std::cout << "SUMMARY shaper: stopped;" << summary << std::endl;
   } catch (const bt::Error& e) {
     std::cerr << "bolter-shaper: error: " << e.what() << std::endl;
     return 1;

@@ -90,7 +90,7 @@ struct Options {
   bool check_only = false;
   double duration_s = 0.0;
   double goal_timeout_s = 5.0;
-  double stall_timeout_s = 10.0;
+  double stall_timeout_s = 15.0;  // above the emulator's 10 s wait for tick 0's commands
 };
 
 msg::OperatorGoal make_goal(const bl::ScenarioStep& st, std::uint64_t id, std::uint64_t tick,
@@ -249,7 +249,8 @@ bool Launch::start_processes() {
   values["breakpoints"] = bps;
 
   sup_ = std::make_unique<bl::Supervisor>([this](const std::string& n, std::string_view line) {
-    if (!opt_.quiet || line.substr(0, 5) == "READY" || line.find("error") != std::string::npos)
+    if (!opt_.quiet || line.substr(0, 5) == "READY" || line.substr(0, 7) == "SUMMARY" ||
+        line.find("error") != std::string::npos || line.find("warning") != std::string::npos)
       std::cout << "[" << n << "] " << line << "\n";
   });
   launched_ = Clock::now();
@@ -325,8 +326,9 @@ bool Launch::publish_goal_and_wait(const bl::ScenarioStep& st, std::uint64_t tic
   if (!status) {
     warn(
         fmt::format("scenario line {}: no goal status for goal {} within {:.1f} s (is the planner "
-                    "running?): {}",
-                    st.line, id, opt_.goal_timeout_s, st.text));
+                    "running? bolter/goal readers {}, bolter/goal_status writers {}): {}",
+                    st.line, id, opt_.goal_timeout_s, goal_writer_.status().matched,
+                    status_reader_.status().matched, st.text));
     failed_ = true;
     return false;
   }
@@ -377,6 +379,22 @@ bool Launch::run_scenario() {
   std::vector<bl::ScenarioStep> steps =
       scenario_ ? scenario_->steps : std::vector<bl::ScenarioStep>{};
   size_t next = 0;
+  // Goals need the planner's side matched with ours (its READY only covers its loop topics).
+  if (!steps.empty()) {
+    const auto deadline = Clock::now() + std::chrono::duration<double>(dep_.ready_timeout_s);
+    while (goal_writer_.status().matched < 1 || status_reader_.status().matched < 1) {
+      if (interrupted() || failed_) return false;
+      if (Clock::now() > deadline) {
+        warn(fmt::format(
+            "no planner matched on bolter/goal ({} readers) and bolter/goal_status "
+            "({} writers) within {:.1f} s",
+            goal_writer_.status().matched, status_reader_.status().matched, dep_.ready_timeout_s));
+        failed_ = true;
+        return false;
+      }
+      pump(5ms);
+    }
+  }
   if (dep_.mode == bl::Mode::kLockstep && plant_index_ != SIZE_MAX) {
     // The emulator pauses before publishing each breakpoint tick: goals for that tick reach the
     // planner before it sees the tick, so lockstep scenarios are deterministic.
@@ -538,6 +556,13 @@ int Launch::run() {
       }
     }
     say(fmt::format("stopped {} processes in {:.3f} s", sup_->size(), seconds_since(t_stop)));
+    double cpu = 0.0;
+    std::string per;
+    for (size_t i = 0; i < sup_->size(); ++i) {
+      cpu += sup_->cpu_seconds(i);
+      per += fmt::format("{}{} {:.2f}", i ? ", " : "", sup_->name(i), sup_->cpu_seconds(i));
+    }
+    say(fmt::format("CPU (user+sys) of all processes: {:.3f} s ({})", cpu, per));
   }
   arm_reader_ = {};
   event_reader_ = {};
@@ -593,7 +618,8 @@ int main(int argc, char** argv) {
   app.add_option("--stall-timeout", opt.stall_timeout_s,
                  "Fail when the plant's tick does not advance for this many seconds")
       ->check(CLI::PositiveNumber);
-  app.add_flag("--quiet", opt.quiet, "Show only READY and error lines of the processes");
+  app.add_flag("--quiet", opt.quiet,
+               "Show only the READY, SUMMARY, warning and error lines of the processes");
   app.add_flag("--check", opt.check_only, "Validate the deployment and scenario, start nothing");
   CLI11_PARSE(app, argc, argv);
   opt.deployment = deployment;

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -176,12 +177,15 @@ std::vector<ChildEvent> Supervisor::poll(std::chrono::milliseconds timeout) {
   }
   for (;;) {
     int status = 0;
-    const pid_t r = ::waitpid(-1, &status, WNOHANG);
+    rusage ru{};
+    const pid_t r = ::wait4(-1, &status, WNOHANG, &ru);
     if (r <= 0) break;
     size_t i = 0;
     while (i < children_.size() && children_[i].pid != r) ++i;
     if (i == children_.size()) continue;  // a reaped grandchild
     auto& c = children_[i];
+    c.cpu_s += static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+               1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
     drain(c, true, events, i);
     ChildEvent ev{ChildEvent::Kind::kExited, i, r};
     ev.signaled = WIFSIGNALED(status);

@@ -55,8 +55,11 @@ struct JointSetup {
 // The design model of a joint (see above).
 plant::LinearPlant design_plant_of(const config::JointConfig& joint);
 
-// Builds everything; throws SetupError. Does not check stability (see check_stability).
-JointSetup joint_setup(const config::JointConfig& joint);
+// Builds everything; throws SetupError. Does not check stability (stability_of). The shaper is
+// designed only when asked: "auto" needs a stable loop, and the controller, which does not shape,
+// must be able to report an unstable gain set itself.
+enum class WithShaper { kYes, kNo };
+JointSetup joint_setup(const config::JointConfig& joint, WithShaper shaper = WithShaper::kYes);
 
 // The exact stability analysis of the joint's continuous loop (design plant, gains).
 analysis::StabilityReport stability_of(const JointSetup& setup);

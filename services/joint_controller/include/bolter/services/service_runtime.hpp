@@ -46,6 +46,19 @@ class Heartbeat {
   std::uint64_t seq_ = 0;
 };
 
+// Per-joint hot-path topics. The catalogue's bolter/joint_state and bolter/reference carry all
+// six joints as keyed instances, so a controller subscribed there is woken for six states and
+// six references per tick and drops ten of them. The emulator and the shaper therefore also
+// publish each joint's sample on its own topic, "bolter/joint_state/<j>" and
+// "bolter/reference/<j>" (same type and QoS profile), which the controllers subscribe to; the
+// catalogue topics stay complete for the planner, consoles and recorders.
+enum class TopicLayout { kPerJoint, kKeyed };
+TopicLayout parse_topic_layout(const std::string& name);  // "per-joint" | "keyed"
+std::string joint_topic(const std::string& base,
+                        int joint);  // joint_topic("bolter/joint_state", 3)
+// The twelve per-joint topics, for ParticipantOptions::extra_topics.
+std::vector<transport::TopicInfo> per_joint_topics();
+
 std::int64_t realtime_ns();
 std::int64_t monotonic_ns();
 

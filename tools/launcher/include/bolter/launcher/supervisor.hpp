@@ -70,6 +70,8 @@ class Supervisor {
   Clock::time_point started_at(size_t i) const { return children_[i].started_at; }
   int restarts(size_t i) const { return children_[i].restarts; }
   std::optional<int> exit_code(size_t i) const { return children_[i].exit_code; }
+  // CPU time (user + system, all threads) of the child's finished runs, from wait4().
+  double cpu_seconds(size_t i) const { return children_[i].cpu_s; }
   // True when every child with wait_ready has printed READY.
   bool all_ready() const;
   bool any_running() const;
@@ -86,6 +88,7 @@ class Supervisor {
     std::optional<Clock::time_point> ready_at;
     std::optional<int> exit_code;
     int restarts = 0;
+    double cpu_s = 0.0;
   };
   void spawn(Child& c);
   void drain(Child& c, bool to_eof, std::vector<ChildEvent>& events, size_t index);

@@ -1,0 +1,40 @@
+# System tests (ctest label "system"): the distributed loop started by bolter-launch against the
+# monolithic sampled loop and the offline analysis, the launcher as a user drives it, and smoke
+# tests of every binary. Each case is its own ctest test, in its own network namespace.
+add_executable(bolter-step-source step_source.cpp)
+target_link_libraries(bolter-step-source PRIVATE bolter_service_setup bolter_service_runtime
+  fmt::fmt)
+bolter_warnings(bolter-step-source)
+
+add_executable(system_test system_test.cpp)
+target_link_libraries(system_test PRIVATE bolter_launcher bolter_service_setup bolter::planner
+  bolter::metrics bolter::analysis bolter::simulation fmt::fmt GTest::gtest GTest::gtest_main
+  GTest::gmock)
+target_compile_definitions(system_test PRIVATE
+  BOLTER_SYSTEM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+  BOLTER_SOURCE_DIR_PATH="${BOLTER_SOURCE_DIR}"
+  BOLTER_BUILD_DIR_PATH="${PROJECT_BINARY_DIR}"
+  BOLTER_LAUNCH_BINARY="$<TARGET_FILE:bolter-launch>")
+bolter_warnings(system_test)
+# The launched binaries must exist when ctest runs this.
+add_dependencies(system_test bolter-launch bolter-plant-emulator bolter-joint-controller
+  bolter-shaper bolter-planner bolter-step-source)
+
+set(_system_cases
+  "distributed_equals_monolithic_cyclone:DistributedEqualsMonolithic.OnCyclone"
+  "distributed_equals_monolithic_fast:DistributedEqualsMonolithic.OnFast"
+  "distributed_equals_monolithic_mixed:DistributedEqualsMonolithic.OnMixedVendors"
+  "lockstep_runs_bit_identical:DistributedEqualsMonolithic.TwoIdenticalRunsAreIdenticalBitForBit"
+  "shaping_reduces_overshoot_as_predicted:CompositeController.*"
+  "launcher_runs_scenario_cleanly:Launcher.RunsADeploymentWithAScenarioAndLeavesNothingBehind"
+  "launcher_ctrl_c:Launcher.CtrlCStopsEverythingCleanly"
+  "launcher_bad_input:Launcher.Malformed*:Launcher.Missing*"
+  "binaries_smoke:Binaries.*")
+foreach(entry ${_system_cases})
+  string(REPLACE ":" ";" parts "${entry}")
+  list(GET parts 0 name)
+  list(SUBLIST parts 1 -1 filters)
+  string(REPLACE ";" ":" filter "${filters}")
+  bolter_add_dds_test(system.${name} COMMAND $<TARGET_FILE:system_test> --gtest_filter=${filter}
+    LABELS system TIMEOUT 240)
+endforeach()
