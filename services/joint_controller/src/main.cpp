@@ -81,10 +81,20 @@ int run(int argc, char** argv) {
   app.add_option("--status-every", status_every, "Publish ControllerStatus every N ticks")
       ->check(CLI::PositiveNumber);
   std::string layout_name = "per-joint";
+  std::string reference_source = "topic";
+  app.add_option("--reference", reference_source,
+                 "topic: follow the shaped references (default); hold: no reference input, hold "
+                 "the first measured position (for benchmarks of the plant + controllers shape)")
+      ->check(CLI::IsMember({"topic", "hold"}));
   app.add_option("--topics", layout_name,
                  "per-joint: read bolter/joint_state/<j> and bolter/reference/<j> (default); "
                  "keyed: the catalogue topics, filtering this joint's samples")
       ->check(CLI::IsMember({"per-joint", "keyed"}));
+  std::string qos_name = "control";
+  app.add_option("--hot-qos", qos_name,
+                 "QoS of the hot-path endpoints: control (best-effort) | reliable; the same in "
+                 "every process of a deployment")
+      ->check(CLI::IsMember({"control", "reliable"}));
   CLI11_PARSE(app, argc, argv);
   if (joint_id == 0 && joint_name.empty()) {
     std::cerr << "bolter-joint-controller: error: give --joint N (1..6) or --joint-name NAME"
@@ -173,7 +183,9 @@ int run(int argc, char** argv) {
     const std::string reference_topic =
         per_joint ? bs::joint_topic("bolter/reference", joint_id) : "bolter/reference";
     auto participant = bt::Participant::create(popts);
-    auto command_writer = participant.create_writer<msg::ValveCommand>("bolter/valve_command");
+    const auto hot_qos = bs::hot_path_qos(qos_name);
+    auto command_writer = participant.create_writer<msg::ValveCommand>(
+        "bolter/valve_command", bt::WriterOptions{.qos = hot_qos});
     auto status_writer =
         participant.create_writer<msg::ControllerStatus>("bolter/controller_status");
     bs::Heartbeat heartbeat(participant, service, 1.0);
@@ -198,30 +210,39 @@ int run(int argc, char** argv) {
                           c->reference - c->measurement, c->spool, law.saturated(), c->hold});
       }
     };
+    const bool hold_reference = reference_source == "hold";
+    std::optional<double> held;  // --reference hold: the first measured position
     auto state_reader = participant.create_reader<msg::JointState>(
-        state_topic, bt::ReaderOptions<msg::JointState>{.on_sample = [&](const msg::JointState& s) {
-          if (s.joint() != joint_key) return;
-          core_lock.lock();
-          const auto c = core.on_state(s.header().tick(), s.position());
-          emit(c);
-          core_lock.unlock();
-        }});
-    auto reference_reader = participant.create_reader<msg::ShapedReference>(
-        reference_topic,
-        bt::ReaderOptions<msg::ShapedReference>{.on_sample = [&](const msg::ShapedReference& r) {
-          if (r.joint() != joint_key) return;
-          core_lock.lock();
-          const auto c = core.on_reference(r.header().tick(), r.position());
-          emit(c);
-          core_lock.unlock();
-        }});
+        state_topic, bt::ReaderOptions<msg::JointState>{
+                         .qos = hot_qos, .on_sample = [&](const msg::JointState& s) {
+                           if (s.joint() != joint_key) return;
+                           core_lock.lock();
+                           if (hold_reference) {
+                             if (!held) held = s.position();
+                             core.on_reference(s.header().tick(), *held);
+                           }
+                           const auto c = core.on_state(s.header().tick(), s.position());
+                           emit(c);
+                           core_lock.unlock();
+                         }});
+    bt::Reader<msg::ShapedReference> reference_reader;
+    if (!hold_reference)
+      reference_reader = participant.create_reader<msg::ShapedReference>(
+          reference_topic, bt::ReaderOptions<msg::ShapedReference>{
+                               .qos = hot_qos, .on_sample = [&](const msg::ShapedReference& r) {
+                                 if (r.joint() != joint_key) return;
+                                 core_lock.lock();
+                                 const auto c = core.on_reference(r.header().tick(), r.position());
+                                 emit(c);
+                                 core_lock.unlock();
+                               }});
 
-    if (!bs::wait_until_ready(service,
-                              {bs::requirement(state_reader, 1, state_topic + " writers"),
-                               bs::requirement(reference_reader, 1, reference_topic + " writers"),
-                               bs::requirement(command_writer, 1, "bolter/valve_command readers")},
-                              shutdown))
-      return 0;
+    std::vector<bs::MatchRequirement> reqs = {
+        bs::requirement(state_reader, 1, state_topic + " writers"),
+        bs::requirement(command_writer, 1, "bolter/valve_command readers")};
+    if (!hold_reference)
+      reqs.push_back(bs::requirement(reference_reader, 1, reference_topic + " writers"));
+    if (!bs::wait_until_ready(service, reqs, shutdown)) return 0;
 
     // Main thread: status every status_every ticks (polled), heartbeat every second.
     std::uint64_t last_status_block = 0;

@@ -29,6 +29,13 @@ std::vector<transport::TopicInfo> per_joint_topics() {
   return t;
 }
 
+std::optional<transport::QosProfile> hot_path_qos(const std::string& name) {
+  if (name == "control") return std::nullopt;
+  if (name == "reliable")
+    return transport::qos_profile("control").with_reliability(transport::Reliability::kReliable);
+  throw std::invalid_argument("unknown hot-path QoS '" + name + "' (control | reliable)");
+}
+
 std::int64_t realtime_ns() {
   timespec t{};
   ::clock_gettime(CLOCK_REALTIME, &t);

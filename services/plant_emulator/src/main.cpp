@@ -67,6 +67,7 @@ struct Options {
   int expect_readers = 1;
   bool observe_references = true;
   bool per_joint_topics = true;
+  std::string hot_qos = "control";
 };
 
 void sleep_until_ns(std::int64_t t_ns) {
@@ -94,7 +95,8 @@ class Emulator {
     if (o.per_joint_topics)
       for (int j = 1; j <= pe::kJointCount; ++j)
         joint_writers_[static_cast<size_t>(j - 1)] =
-            p.create_writer<msg::JointState>(bs::joint_topic("bolter/joint_state", j));
+            p.create_writer<msg::JointState>(bs::joint_topic("bolter/joint_state", j),
+                                             bt::WriterOptions{.qos = bs::hot_path_qos(o.hot_qos)});
     arm_writer_ = p.create_writer<msg::ArmState>("bolter/arm_state");
     event_writer_ = p.create_writer<msg::RunEvent>("bolter/run_event");
     for (size_t j = 0; j < pe::kJointCount; ++j) {
@@ -104,6 +106,7 @@ class Emulator {
     command_reader_ = p.create_reader<msg::ValveCommand>(
         "bolter/valve_command",
         bt::ReaderOptions<msg::ValveCommand>{
+            .qos = bs::hot_path_qos(o.hot_qos),
             .on_sample = [this](const msg::ValveCommand& c) { on_command(c); }});
     event_reader_ = p.create_reader<msg::RunEvent>(
         "bolter/run_event",
@@ -558,6 +561,10 @@ int run(int argc, char** argv) {
       ->check(CLI::IsMember({"per-joint", "keyed"}));
   app.add_flag("!--no-observe-references", o.observe_references,
                "Do not subscribe to bolter/reference (no r/sp columns, ArmState.reference NaN)");
+  app.add_option("--hot-qos", o.hot_qos,
+                 "QoS of the hot-path endpoints: control (best-effort) | reliable; the same in "
+                 "every process of a deployment")
+      ->check(CLI::IsMember({"control", "reliable"}));
   CLI11_PARSE(app, argc, argv);
   o.per_joint_topics = layout_name == "per-joint";
 

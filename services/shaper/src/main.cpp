@@ -53,6 +53,11 @@ int run(int argc, char** argv) {
                  "per-joint: also publish bolter/reference/<j> for the controllers (default); "
                  "keyed: only the catalogue topic")
       ->check(CLI::IsMember({"per-joint", "keyed"}));
+  std::string qos_name = "control";
+  app.add_option("--hot-qos", qos_name,
+                 "QoS of the hot-path endpoints: control (best-effort) | reliable; the same in "
+                 "every process of a deployment")
+      ->check(CLI::IsMember({"control", "reliable"}));
   CLI11_PARSE(app, argc, argv);
 
   bt::ShutdownSignal shutdown;
@@ -102,8 +107,8 @@ int run(int argc, char** argv) {
     if (per_joint)
       for (int j : joints) {
         const auto topic = bs::joint_topic("bolter/reference", j);
-        joint_writers[static_cast<size_t>(j - 1)] =
-            participant.create_writer<msg::ShapedReference>(topic);
+        joint_writers[static_cast<size_t>(j - 1)] = participant.create_writer<msg::ShapedReference>(
+            topic, bt::WriterOptions{.qos = bs::hot_path_qos(qos_name)});
         ready_reqs.push_back(
             bs::requirement(joint_writers[static_cast<size_t>(j - 1)], 1, topic + " readers"));
       }

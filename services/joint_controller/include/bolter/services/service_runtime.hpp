@@ -4,6 +4,7 @@
 // its summary line. DDS only through bolter::transport.
 #include <chrono>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,14 @@ std::string joint_topic(const std::string& base,
                         int joint);  // joint_topic("bolter/joint_state", 3)
 // The twelve per-joint topics, for ParticipantOptions::extra_topics.
 std::vector<transport::TopicInfo> per_joint_topics();
+
+// QoS of the hot-path endpoints (per-joint states and references, valve commands):
+//   "control"  the catalogue's profile (best-effort, keep-last 1): works with every vendor mix;
+//   "reliable" the same, reliable: faster on Cyclone DDS (its best-effort path wakes a gc thread
+//              twice per tick; /work/shared/notes/lockstep-floors.md), slower on Fast DDS. All
+//              processes of a deployment must use the same choice (a best-effort writer does not
+//              match a reliable reader).
+std::optional<transport::QosProfile> hot_path_qos(const std::string& name);
 
 std::int64_t realtime_ns();
 std::int64_t monotonic_ns();
