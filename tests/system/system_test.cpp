@@ -353,7 +353,7 @@ TEST(Launcher, RunsADeploymentWithAScenarioAndLeavesNothingBehind) {
   EXPECT_THAT(r.output, HasSubstr("rejected"));  // the expect-reject goal, reason printed
   EXPECT_THAT(r.output, HasSubstr("per-joint metrics"));
   for (int j = 1; j <= kJoints; ++j)
-    EXPECT_THAT(r.output, ::testing::ContainsRegex(fmt::format("move 0.20 0.45 +{} ", j)));
+    EXPECT_THAT(r.output, ::testing::ContainsRegex(fmt::format("move 0.20 0.45 [^\n]* {} ", j)));
   EXPECT_TRUE(fs::exists(png) && fs::file_size(png) > 1000) << "no plot written";
   const auto pids = started_pids(r.output);
   EXPECT_EQ(pids.size(), 9u);

@@ -436,12 +436,16 @@ void Launch::report_metrics() {
     std::vector<std::string> labels;
     if (scenario_) {
       for (const auto& st : scenario_->steps) {
+        // The command without its time (the table has a time column).
+        auto cmd = st.text.substr(st.text.find_first_not_of(" \t"));
+        cmd = cmd.substr(cmd.find_first_of(" \t"));
+        cmd = cmd.substr(cmd.find_first_not_of(" \t"));
         if (!starts.empty() && std::abs(starts.back() - st.time_s) < 0.5 * ts_) {
-          labels.back() += "; " + st.text;
+          labels.back() += "; " + cmd;
           continue;
         }
         starts.push_back(st.time_s);
-        labels.push_back(st.text);
+        labels.push_back(cmd);
       }
     }
     if (starts.empty()) {

@@ -119,18 +119,18 @@ std::vector<SegmentMetrics> segment_metrics(const Recording& rec, const std::vec
 
 std::string format_metrics(const std::vector<SegmentMetrics>& segs) {
   std::string s =
-      fmt::format("{:<26} {:>5} {:>10} {:>10} {:>11} {:>12} {:>13}\n", "segment", "joint",
+      fmt::format("{:>8} {:<28} {:>5} {:>10} {:>10} {:>11} {:>12} {:>13}\n", "t s", "goal", "joint",
                   "start m", "target m", "overshoot %", "settling s", "final err m");
   for (const auto& seg : segs) {
-    const auto label = fmt::format("{:.3f}s {}", seg.t0, seg.label).substr(0, 26);
+    const auto label = seg.label.substr(0, 28);
     for (int j = 0; j < 6; ++j) {
       const auto& m = seg.joints[static_cast<size_t>(j)];
       const auto over = m.moved ? fmt::format("{:.2f}", 100.0 * m.overshoot) : std::string("-");
       const auto settle = !m.moved            ? std::string("-")
                           : m.settling_time_s ? fmt::format("{:.3f}", *m.settling_time_s)
                                               : std::string("not settled");
-      s += fmt::format("{:<26} {:>5} {:>10.4f} {:>10.4f} {:>11} {:>12} {:>13.3e}\n", label, j + 1,
-                       m.start, m.target, over, settle, m.final_error);
+      s += fmt::format("{:>8.3f} {:<28} {:>5} {:>10.4f} {:>10.4f} {:>11} {:>12} {:>13.3e}\n",
+                       seg.t0, label, j + 1, m.start, m.target, over, settle, m.final_error);
     }
   }
   return s;
