@@ -26,6 +26,7 @@ set(_system_cases
   "distributed_equals_monolithic_mixed:DistributedEqualsMonolithic.OnMixedVendors"
   "lockstep_runs_bit_identical:DistributedEqualsMonolithic.TwoIdenticalRunsAreIdenticalBitForBit"
   "shaping_reduces_overshoot_as_predicted:CompositeController.*"
+  "nonlinear_plant_follows_a_move:NonlinearPlant.*"
   "launcher_runs_scenario_cleanly:Launcher.RunsADeploymentWithAScenarioAndLeavesNothingBehind"
   "launcher_ctrl_c:Launcher.CtrlCStopsEverythingCleanly"
   "launcher_bad_input:Launcher.Malformed*:Launcher.Missing*"

@@ -339,6 +339,31 @@ TEST(CompositeController, ShapingReducesEachJointsStepOvershootAsPredicted) {
   }
 }
 
+// The physical preset: six nonlinear Table 1 cylinders in the emulator, FO-PD gains tuned at
+// configure time on their small-signal model (tests/system/params/nonlinear.yaml). The planned
+// move (0.1 m on every joint, finished after ~0.5 s) must be followed to within the 2 % settling
+// band of its step by the end of the 0.8 s scenario, in both directions (extending and
+// retracting differ in a single-rod cylinder).
+TEST(NonlinearPlant, FollowsAPlannedMoveOnEveryJoint) {
+  const auto dir = fresh_dir("nonlinear");
+  const auto scenario_file = kSystemDir / "scenarios/move.txt";
+  const auto r = launch("nonlinear.yaml", fmt::format("--scenario {} --run-dir {} --quiet",
+                                                      scenario_file.string(), dir.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr(" lockstep_timeouts=0 ")) << r.output;
+  const auto rec = bl::read_recording(dir / "plant.csv");
+  const auto sc = bl::parse_scenario_file(scenario_file);
+  const auto x0 = bs::initial_positions(
+      bolter::config::load_params((kSystemDir / "params/nonlinear.yaml").string()), "home");
+  for (int j = 1; j <= kJoints; ++j) {
+    const auto idx = static_cast<size_t>(j - 1);
+    const double target = sc.steps[0].target[idx];
+    const double band = 0.02 * std::abs(target - x0[idx]);
+    EXPECT_NEAR(rec.column(fmt::format("q{}", j)).back(), target, band) << "joint " << j;
+  }
+  fs::remove_all(dir);
+}
+
 // ---------------------------------------------------------------- (c) launcher integration
 TEST(Launcher, RunsADeploymentWithAScenarioAndLeavesNothingBehind) {
   const auto shm_before = shm_dds_files();

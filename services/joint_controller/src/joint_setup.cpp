@@ -7,7 +7,9 @@
 
 #include "bolter/analysis/mode.hpp"
 #include "bolter/analysis/tuning.hpp"
+#include "bolter/plant/cylinder_presets.hpp"
 #include "bolter/plant/hydraulic_params.hpp"
+#include "bolter/plant/linearization.hpp"
 
 namespace bolter::services {
 
@@ -71,14 +73,35 @@ fractional::Method method_of(config::FractionalMethod m) {
   return fractional::Method::kOustaloup;
 }
 
+// The emulator's cylinder: common/plant's Table 1 cylinder (16 MPa supply, 1 mm spool, friction
+// for Table 1's damping ratio at mid-stroke) with the file's physical parameters on top.
+plant::NonlinearCylinderParams cylinder_of(const config::JointConfig& j) {
+  const auto& ph = physical_of(j);
+  auto c = plant::table1_cylinder();
+  c.stroke_m = ph.stroke_m;
+  c.area_a_m2 = std::numbers::pi * ph.bore_m * ph.bore_m / 4.0;
+  c.area_b_m2 = std::numbers::pi * (ph.bore_m * ph.bore_m - ph.rod_m * ph.rod_m) / 4.0;
+  c.bulk_modulus_pa = ph.bulk_modulus_pa;
+  c.density_kg_m3 = ph.oil_density_kg_m3;
+  c.mass_kg = ph.load_mass_kg;
+  c.area_gradient_m = ph.valve_area_gradient_m;
+  c.initial_position_m = 0.5 * ph.stroke_m;
+  return plant::with_damping_ratio(c, ph.damping_ratio, 0.5 * ph.stroke_m);
+}
+
 }  // namespace
 
 plant::LinearPlant design_plant_of(const config::JointConfig& j) {
   plant::LinearPlant p;
   if (j.plant.model == config::PlantModel::kNonlinear) {
-    // Linearisation of the cylinder at mid-stroke, per unit of normalised command.
-    p = plant::derive_linear(hydraulic_of(physical_of(j))).plant;
-    p.velocity_gain *= plant::NonlinearCylinderParams{}.spool_max_m;
+    // The cylinder's small-signal model at its rest point at mid-stroke, per unit of
+    // normalised command (opening = command x spool_max_m).
+    const auto c = cylinder_of(j);
+    const plant::NonlinearCylinder cyl(c);
+    const auto op = plant::find_rest_point(cyl, 0.5 * c.stroke_m);
+    p = op ? plant::linearize_numerically(cyl, *op).plant
+           : plant::linearize_analytically(c, 0.5 * c.stroke_m).plant;
+    p.velocity_gain *= c.spool_max_m;
   } else {
     switch (j.plant.preset) {
       case config::PlantPreset::kPaper:
@@ -114,17 +137,11 @@ JointSetup joint_setup(const config::JointConfig& j, WithShaper with_shaper) {
   }
 
   if (j.plant.model == config::PlantModel::kNonlinear) {
-    const auto& ph = physical_of(j);
-    plant::NonlinearCylinderParams c;
-    c.stroke_m = ph.stroke_m;
-    c.area_a_m2 = std::numbers::pi * ph.bore_m * ph.bore_m / 4.0;
-    c.area_b_m2 = std::numbers::pi * (ph.bore_m * ph.bore_m - ph.rod_m * ph.rod_m) / 4.0;
-    c.bulk_modulus_pa = ph.bulk_modulus_pa;
-    c.density_kg_m3 = ph.oil_density_kg_m3;
-    c.mass_kg = ph.load_mass_kg;
-    c.area_gradient_m = ph.valve_area_gradient_m;
-    c.supply_pressure_pa = ph.valve_rated_pressure_drop_pa;
-    s.cylinder = c;
+    try {
+      s.cylinder = cylinder_of(j);
+    } catch (const std::invalid_argument& e) {
+      fail(j, fmt::format("nonlinear cylinder: {}", e.what()));
+    }
   }
 
   // Controller: gains from the file or from the tuner.

@@ -5,13 +5,14 @@
 //
 //   plant model (emulator)    linear: eq. 1 sampled exactly (DiscreteLinearPlant); the plant's
 //                             input is the normalised valve command itself.
-//                             nonlinear: NonlinearCylinder from the physical parameters; the
-//                             normalised command u maps to u * spool_max_m of spool travel and
-//                             the supply pressure is the valve's rated pressure drop, so that its
-//                             linearisation (derive_linear) is the controller's design model.
+//                             nonlinear: NonlinearCylinder, common/plant's Table 1 cylinder
+//                             (16 MPa supply, 1 mm spool travel) with the file's physical
+//                             parameters on top and friction set for their damping ratio; the
+//                             normalised command u maps to u * spool_max_m of spool travel.
 //   design model (controller) the LinearPlant of the joint per unit of normalised command
-//                             (x gain_scale): the paper's eq. 1, Table 1, a custom one, or the
-//                             linearisation of the physical parameters (x spool_max_m).
+//                             (x gain_scale): the paper's eq. 1, Table 1, a custom one, or, for
+//                             a nonlinear joint, the cylinder's small-signal model at its rest
+//                             point at mid-stroke (plant::linearize_numerically, x spool_max_m).
 //   controller                gains from the file, or a tuning spec resolved here by
 //                             analysis::tune_fopd (fopd) / tune_pd (pd); then checked by the exact
 //                             stability analysis (analysis::analyze_stability).
