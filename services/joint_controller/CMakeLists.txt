@@ -27,6 +27,12 @@ bolter_warnings(bolter_joint_controller_core)
 bolter_add_unit_test(joint_controller_test
   SOURCES test/controller_core_test.cpp
   LIBS bolter_joint_controller_core)
+# Its own binary: it replaces the global operator new to count allocations.
+bolter_add_unit_test(joint_controller_no_allocation_test
+  SOURCES test/no_allocation_test.cpp
+  LIBS bolter_joint_controller_core bolter_service_setup bolter::controller)
+target_compile_definitions(joint_controller_no_allocation_test PRIVATE
+  BOLTER_DEFAULT_PARAMS="${BOLTER_SOURCE_DIR}/deploy/params/joints.yaml")
 
 add_executable(bolter-joint-controller src/main.cpp)
 target_link_libraries(bolter-joint-controller PRIVATE bolter_joint_controller_core

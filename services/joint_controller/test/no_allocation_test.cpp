@@ -1,0 +1,72 @@
+// The update path of a controller (the core plus the discrete FO-PD law, configured from the
+// default parameter file) must not allocate: every operator new inside the measured window is
+// counted by the replacement below.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "bolter/controller/discrete_controller.hpp"
+#include "bolter/joint_controller/controller_core.hpp"
+#include "bolter/services/joint_setup.hpp"
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+// Not inlinable: GCC would otherwise pair the inlined free() with operator new and warn
+// (-Wmismatched-new-delete) although they are the replacement pair.
+[[gnu::noinline]] void* operator new(std::size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+class Law final : public bolter::joint_controller::ControlLaw {
+ public:
+  explicit Law(bolter::controller::DiscreteController& c) : c_(c) {}
+  double update(double r, double y) noexcept override {
+    if (!c_.active()) c_.activate(y, 0.0);
+    return c_.update(r, y);
+  }
+
+ private:
+  bolter::controller::DiscreteController& c_;
+};
+}  // namespace
+
+TEST(ControllerUpdatePath, DoesNotAllocate) {
+  const auto params = bolter::config::load_params(BOLTER_DEFAULT_PARAMS);
+  const auto setup =
+      bolter::services::joint_setup(params.joint(1), bolter::services::WithShaper::kNo);
+  bolter::controller::DiscreteController c;
+  ASSERT_TRUE(c.configure(setup.controller).ok());
+  Law law(c);
+  bolter::joint_controller::ControllerCore core(law, bolter::joint_controller::LoopMode::kLockstep,
+                                                3);
+  constexpr int kTicks = 2000;
+  {  // The counter works: a direct call cannot be elided.
+    g_counting = true;
+    void* probe = ::operator new(sizeof(double));
+    g_counting = false;
+    ::operator delete(probe);
+    ASSERT_EQ(g_allocations.exchange(0), 1);
+  }
+  g_counting = true;
+  double y = 0.1, sum = 0.0;
+  for (int k = 0; k < kTicks; ++k) {
+    const auto tick = static_cast<std::uint64_t>(k);
+    if (k > 0) core.on_reference(tick, 0.2);
+    if (const auto cmd = core.on_state(tick, y)) sum += cmd->spool;
+    y += 1e-5;
+  }
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(core.counters().computed, static_cast<std::uint64_t>(kTicks));
+  EXPECT_NE(sum, 0.0);  // the law ran
+}

@@ -1,0 +1,62 @@
+// The emulator's per-tick path (lockstep collector, engine advance with the valve guard, the
+// recorder within its reserved rows) must not allocate.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "bolter/plant/hydraulic_params.hpp"
+#include "bolter/plant_emulator/engine.hpp"
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+// Not inlinable: GCC would otherwise pair the inlined free() with operator new and warn
+// (-Wmismatched-new-delete) although they are the replacement pair.
+[[gnu::noinline]] void* operator new(std::size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace pe = bolter::plant_emulator;
+
+TEST(EmulatorUpdatePath, DoesNotAllocate) {
+  constexpr double kTs = 1e-3;
+  constexpr std::size_t kTicks = 1000;
+  const auto lin = bolter::plant::paper_plant();
+  bolter::plant::NonlinearCylinderParams cyl;
+  pe::Engine e({pe::JointModel::linear(lin, kTs, 0.1), pe::JointModel::nonlinear(cyl, kTs, 0.5),
+                pe::JointModel::linear(lin, kTs, 0.1), pe::JointModel::linear(lin, kTs, 0.1),
+                pe::JointModel::linear(lin, kTs, 0.1), pe::JointModel::linear(lin, kTs, 0.1)},
+               3, kTs);
+  pe::Recorder rec(kTicks);
+  pe::LockstepCollector col;
+  {  // The counter works: a direct call cannot be elided.
+    g_counting = true;
+    void* probe = ::operator new(sizeof(double));
+    g_counting = false;
+    ::operator delete(probe);
+    ASSERT_EQ(g_allocations.exchange(0), 1);
+  }
+  g_counting = true;
+  for (std::uint64_t k = 0; k < kTicks; ++k) {
+    col.begin(k);
+    for (int j = 1; j <= pe::kJointCount; ++j) col.offer(j, {k, 0.01, false});
+    std::array<std::optional<pe::ValveInput>, pe::kJointCount> fresh{};
+    for (int j = 1; j <= pe::kJointCount; ++j) fresh[static_cast<size_t>(j - 1)] = col.input(j);
+    pe::Recorder::Row row{};
+    row.tick = k;
+    e.advance(fresh);
+    rec.add(row);
+  }
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(rec.size(), kTicks);
+  EXPECT_GT(e.readings()[1].position, 0.5);  // the nonlinear joint extended under +0.01
+}
