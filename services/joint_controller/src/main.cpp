@@ -90,12 +90,19 @@ int run(int argc, char** argv) {
                  "per-joint: read bolter/joint_state/<j> and bolter/reference/<j> (default); "
                  "keyed: the catalogue topics, filtering this joint's samples")
       ->check(CLI::IsMember({"per-joint", "keyed"}));
-  std::string qos_name = "control";
+  std::string qos_name = "no-deadline";
+  std::string command_qos_name;  // default: no-deadline in lockstep, control in real time
   app.add_option("--hot-qos", qos_name,
                  "QoS of the hot-path endpoints: control (best-effort) | reliable; the same in "
                  "every process of a deployment")
-      ->check(CLI::IsMember({"control", "reliable"}));
+      ->check(CLI::IsMember({"control", "reliable", "no-deadline"}));
+  app.add_option("--command-qos", command_qos_name,
+                 "QoS of bolter/valve_command: control (the catalogue's; default in realtime) | "
+                 "no-deadline (default in lockstep) | reliable; the same in the emulator")
+      ->check(CLI::IsMember({"control", "reliable", "no-deadline"}));
   CLI11_PARSE(app, argc, argv);
+  if (command_qos_name.empty())
+    command_qos_name = mode_name == "lockstep" ? "no-deadline" : "control";
   if (joint_id == 0 && joint_name.empty()) {
     std::cerr << "bolter-joint-controller: error: give --joint N (1..6) or --joint-name NAME"
               << std::endl;
@@ -185,7 +192,7 @@ int run(int argc, char** argv) {
     auto participant = bt::Participant::create(popts);
     const auto hot_qos = bs::hot_path_qos(qos_name);
     auto command_writer = participant.create_writer<msg::ValveCommand>(
-        "bolter/valve_command", bt::WriterOptions{.qos = hot_qos});
+        "bolter/valve_command", bt::WriterOptions{.qos = bs::hot_path_qos(command_qos_name)});
     auto status_writer =
         participant.create_writer<msg::ControllerStatus>("bolter/controller_status");
     bs::Heartbeat heartbeat(participant, service, 1.0);

@@ -33,6 +33,7 @@ std::optional<transport::QosProfile> hot_path_qos(const std::string& name) {
   if (name == "control") return std::nullopt;
   if (name == "reliable")
     return transport::qos_profile("control").with_reliability(transport::Reliability::kReliable);
+  if (name == "no-deadline") return transport::qos_profile("control").with_deadline(std::nullopt);
   throw std::invalid_argument("unknown hot-path QoS '" + name + "' (control | reliable)");
 }
 

@@ -58,7 +58,7 @@ struct Options {
   double duration_s = 0.0;
   std::string initial_pose;
   std::string record;
-  std::size_t record_max_ticks = 600000;
+  std::size_t record_max_ticks = 120000;  // 2 min at 1 kHz, 36 MB (rows are reserved up front)
   std::vector<std::uint64_t> breakpoints;
   bool wait_start = false;
   double resend_ms = 20.0;
@@ -67,7 +67,8 @@ struct Options {
   int expect_readers = 1;
   bool observe_references = true;
   bool per_joint_topics = true;
-  std::string hot_qos = "control";
+  std::string hot_qos = "no-deadline";
+  std::string command_qos;  // default: no-deadline in lockstep, control in real time
 };
 
 void sleep_until_ns(std::int64_t t_ns) {
@@ -91,7 +92,13 @@ class Emulator {
         lockstep_(o.mode == "lockstep"),
         participant_(p) {
     if (o.wait_start) breakpoints_.insert(0);
-    state_writer_ = p.create_writer<msg::JointState>("bolter/joint_state");
+    // The keyed topic is written only while someone reads it (the controllers read their own
+    // per-joint topics): a write without readers still costs the middleware's bookkeeping.
+    state_writer_ = p.create_writer<msg::JointState>(
+        "bolter/joint_state", bt::WriterOptions{.on_status = [this](const bt::StatusEvent& e) {
+          keyed_state_readers_.store(e.status.matched, std::memory_order_relaxed);
+        }});
+    keyed_state_readers_.store(state_writer_.status().matched);
     if (o.per_joint_topics)
       for (int j = 1; j <= pe::kJointCount; ++j)
         joint_writers_[static_cast<size_t>(j - 1)] =
@@ -106,7 +113,7 @@ class Emulator {
     command_reader_ = p.create_reader<msg::ValveCommand>(
         "bolter/valve_command",
         bt::ReaderOptions<msg::ValveCommand>{
-            .qos = bs::hot_path_qos(o.hot_qos),
+            .qos = bs::hot_path_qos(o.command_qos),
             .on_sample = [this](const msg::ValveCommand& c) { on_command(c); }});
     event_reader_ = p.create_reader<msg::RunEvent>(
         "bolter/run_event",
@@ -120,16 +127,17 @@ class Emulator {
         }});
     if (o.observe_references)
       reference_reader_ = p.create_reader<msg::ShapedReference>(
-          "bolter/reference",
-          bt::ReaderOptions<msg::ShapedReference>{.on_sample = [this](
-                                                                   const msg::ShapedReference& r) {
-            const int j = r.joint();
-            if (j < 1 || j > pe::kJointCount) return;
-            const auto t = r.header().tick();
-            refs_[static_cast<size_t>(j - 1)][t % kRefRing].store(
-                {t, r.position(), r.unshaped_position()});
-            latest_ref_[static_cast<size_t>(j - 1)].store({t, r.position(), r.unshaped_position()});
-          }});
+          "bolter/reference", bt::ReaderOptions<msg::ShapedReference>{
+                                  .qos = bs::hot_path_qos("no-deadline"),
+                                  .on_sample = [this](const msg::ShapedReference& r) {
+                                    const int j = r.joint();
+                                    if (j < 1 || j > pe::kJointCount) return;
+                                    const auto t = r.header().tick();
+                                    refs_[static_cast<size_t>(j - 1)][t % kRefRing].store(
+                                        {t, r.position(), r.unshaped_position()});
+                                    latest_ref_[static_cast<size_t>(j - 1)].store(
+                                        {t, r.position(), r.unshaped_position()});
+                                  }});
   }
 
   bool wait_ready() {
@@ -220,7 +228,7 @@ class Emulator {
       m.spool_position(rd[j].spool);
       m.status_flags(rd[j].flags);
       if (joint_writers_[j]) joint_writers_[j].write(m);  // the controller's topic first
-      state_writer_.write(m);
+      if (keyed_state_readers_.load(std::memory_order_relaxed) > 0) state_writer_.write(m);
     }
     if (o_.arm_state_every > 0 && k % static_cast<std::uint64_t>(o_.arm_state_every) == 0) {
       auto& a = box.arm;
@@ -503,6 +511,7 @@ class Emulator {
   std::atomic<std::uint64_t> handoff_{kNone};
   std::atomic<std::uint64_t> resumed_{kNone};
   std::atomic<bool> done_{false};
+  std::atomic<int> keyed_state_readers_{0};
   Outbox cb_box_, main_box_;
   std::array<pe::JointReading, pe::kJointCount> cb_copy_{};
   std::uint64_t event_seq_ = 0;
@@ -561,12 +570,17 @@ int run(int argc, char** argv) {
       ->check(CLI::IsMember({"per-joint", "keyed"}));
   app.add_flag("!--no-observe-references", o.observe_references,
                "Do not subscribe to bolter/reference (no r/sp columns, ArmState.reference NaN)");
+  app.add_option("--command-qos", o.command_qos,
+                 "QoS of bolter/valve_command: control (default in realtime) | no-deadline "
+                 "(default in lockstep) | reliable; the same in the controllers")
+      ->check(CLI::IsMember({"control", "reliable", "no-deadline"}));
   app.add_option("--hot-qos", o.hot_qos,
                  "QoS of the hot-path endpoints: control (best-effort) | reliable; the same in "
                  "every process of a deployment")
-      ->check(CLI::IsMember({"control", "reliable"}));
+      ->check(CLI::IsMember({"control", "reliable", "no-deadline"}));
   CLI11_PARSE(app, argc, argv);
   o.per_joint_topics = layout_name == "per-joint";
+  if (o.command_qos.empty()) o.command_qos = o.mode == "lockstep" ? "no-deadline" : "control";
 
   for (size_t pos = 0; pos < breakpoints.size();) {
     const auto comma = breakpoints.find(',', pos);

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include <array>
+#include <atomic>
 #include <bolter/transport/cli.hpp>
 #include <bolter/transport/transport.hpp>
 #include <chrono>
@@ -53,11 +54,11 @@ int run(int argc, char** argv) {
                  "per-joint: also publish bolter/reference/<j> for the controllers (default); "
                  "keyed: only the catalogue topic")
       ->check(CLI::IsMember({"per-joint", "keyed"}));
-  std::string qos_name = "control";
+  std::string qos_name = "no-deadline";
   app.add_option("--hot-qos", qos_name,
                  "QoS of the hot-path endpoints: control (best-effort) | reliable; the same in "
                  "every process of a deployment")
-      ->check(CLI::IsMember({"control", "reliable"}));
+      ->check(CLI::IsMember({"control", "reliable", "no-deadline"}));
   CLI11_PARSE(app, argc, argv);
 
   bt::ShutdownSignal shutdown;
@@ -101,7 +102,13 @@ int run(int argc, char** argv) {
     popts.extra_topics = bs::per_joint_topics();
     const bool per_joint = bs::parse_topic_layout(layout_name) == bs::TopicLayout::kPerJoint;
     auto participant = bt::Participant::create(popts);
-    auto ref_writer = participant.create_writer<msg::ShapedReference>("bolter/reference");
+    // The keyed topic is written only while someone reads it (see the emulator).
+    std::atomic<int> keyed_readers{0};
+    auto ref_writer = participant.create_writer<msg::ShapedReference>(
+        "bolter/reference", bt::WriterOptions{.on_status = [&](const bt::StatusEvent& e) {
+          keyed_readers.store(e.status.matched, std::memory_order_relaxed);
+        }});
+    keyed_readers.store(ref_writer.status().matched);
     std::array<bt::Writer<msg::ShapedReference>, 6> joint_writers;
     std::vector<bs::MatchRequirement> ready_reqs;
     if (per_joint)
@@ -141,26 +148,29 @@ int run(int argc, char** argv) {
     msg::ShapedReference out;
     auto reader = participant.create_reader<msg::JointSetpoint>(
         "bolter/setpoint",
-        bt::ReaderOptions<msg::JointSetpoint>{.on_sample = [&](const msg::JointSetpoint& sp) {
-          const int j = sp.joint();
-          if (j < 1 || j > 6 || !channels[static_cast<size_t>(j - 1)]) return;
-          lock.lock();
-          auto& ch = *channels[static_cast<size_t>(j - 1)];
-          const auto r = ch.on_setpoint(sp.header().tick(), sp.position());
-          if (r) {
-            out.joint(sp.joint());
-            out.header().seq(++seq);
-            out.header().tick(r->tick);
-            out.header().stamp_ns(sp.header().stamp_ns());
-            out.setpoint_seq(sp.header().seq());
-            out.position(r->position);
-            out.unshaped_position(r->unshaped);
-            out.shaping_active(ch.active());
-            ref_writer.write(out);
-            if (auto& w = joint_writers[static_cast<size_t>(j - 1)]) w.write(out);
-          }
-          lock.unlock();
-        }});
+        // A reader without a deadline matches the planner's (3 ms) writer and skips the
+        // per-sample deadline bookkeeping (see service_runtime.hpp, hot_path_qos).
+        bt::ReaderOptions<msg::JointSetpoint>{
+            .qos = bs::hot_path_qos("no-deadline"), .on_sample = [&](const msg::JointSetpoint& sp) {
+              const int j = sp.joint();
+              if (j < 1 || j > 6 || !channels[static_cast<size_t>(j - 1)]) return;
+              lock.lock();
+              auto& ch = *channels[static_cast<size_t>(j - 1)];
+              const auto r = ch.on_setpoint(sp.header().tick(), sp.position());
+              if (r) {
+                out.joint(sp.joint());
+                out.header().seq(++seq);
+                out.header().tick(r->tick);
+                out.header().stamp_ns(sp.header().stamp_ns());
+                out.setpoint_seq(sp.header().seq());
+                out.position(r->position);
+                out.unshaped_position(r->unshaped);
+                out.shaping_active(ch.active());
+                if (keyed_readers.load(std::memory_order_relaxed) > 0) ref_writer.write(out);
+                if (auto& w = joint_writers[static_cast<size_t>(j - 1)]) w.write(out);
+              }
+              lock.unlock();
+            }});
 
     ready_reqs.push_back(bs::requirement(reader, 1, "bolter/setpoint writers"));
     ready_reqs.push_back(bs::requirement(ref_writer, expect_readers, "bolter/reference readers"));

@@ -60,12 +60,18 @@ std::string joint_topic(const std::string& base,
 // The twelve per-joint topics, for ParticipantOptions::extra_topics.
 std::vector<transport::TopicInfo> per_joint_topics();
 
-// QoS of the hot-path endpoints (per-joint states and references, valve commands):
-//   "control"  the catalogue's profile (best-effort, keep-last 1): works with every vendor mix;
-//   "reliable" the same, reliable: faster on Cyclone DDS (its best-effort path wakes a gc thread
-//              twice per tick; /work/shared/notes/lockstep-floors.md), slower on Fast DDS. All
-//              processes of a deployment must use the same choice (a best-effort writer does not
-//              match a reliable reader).
+// QoS of the hot-path endpoints (--hot-qos: the per-joint states and references, read only by
+// the controllers; --command-qos: bolter/valve_command, which recorders may read too):
+//   "control"     the catalogue's profile: best-effort, keep-last 1, 3 ms deadline;
+//   "no-deadline" the same without the deadline (the per-joint default). Fast DDS re-arms a
+//                 deadline timer on its event thread for every sample written and received,
+//                 which halved the lockstep rate of the plant + six controllers loop (about
+//                 1 900 -> 3 800 ticks/s measured here); in lockstep the deadline has no meaning
+//                 anyway (simulated time), and the emulator's command timeout covers real time;
+//   "reliable"    control, reliable (Cyclone's best-effort path wakes a gc thread per sample,
+//                 lockstep-floors.md), with the deadline.
+// Writer and reader must agree: a writer without a deadline does not match a reader that
+// requests one, and a best-effort writer does not match a reliable reader.
 std::optional<transport::QosProfile> hot_path_qos(const std::string& name);
 
 std::int64_t realtime_ns();
