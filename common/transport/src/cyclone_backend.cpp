@@ -8,11 +8,14 @@
 
 #include <bolter_gen/cyclone/bolter.h>
 
+#include <array>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <mutex>
 #include <string>
+#include <unordered_map>
 
 #include "backends.hpp"
 #include "status_tracker.hpp"
@@ -280,13 +283,21 @@ class CycloneReader final : public ReaderImpl {
     return got;
   }
 
-  bool take_serialized(std::vector<std::byte>& out) override {
+  bool take_serialized(std::vector<std::byte>& out, RawSampleInfo* info) override {
     tracker_.clear_pending();
-    const bool got = take_next(reader_, [&](const std::byte* data, std::size_t size) {
-      out.assign(data, data + size);
-      return true;
-    });
+    dds_sample_info_t si{};
+    const bool got = take_next(
+        reader_,
+        [&](const std::byte* data, std::size_t size) {
+          out.assign(data, data + size);
+          return true;
+        },
+        &si);
     if (got) tracker_.found_sample();
+    if (got && info != nullptr) {
+      info->source_timestamp_ns = si.source_timestamp;
+      info->writer_guid = writer_guid(si.publication_handle);
+    }
     return got;
   }
 
@@ -294,7 +305,7 @@ class CycloneReader final : public ReaderImpl {
   // Takes serdatas until one is a valid sample that `consume` accepts. Invalid samples
   // (dispose/unregister) carry only a key in XCDR2 and are skipped; every serdata is unref'd.
   template <class F>
-  static bool take_next(dds_entity_t reader, F&& consume) {
+  static bool take_next(dds_entity_t reader, F&& consume, dds_sample_info_t* out_info = nullptr) {
     for (;;) {
       ddsi_serdata* sd = nullptr;
       dds_sample_info_t info{};
@@ -302,8 +313,25 @@ class CycloneReader final : public ReaderImpl {
       if (n <= 0) return false;
       const bool ok = info.valid_data && with_bytes(sd, consume);
       ddsi_serdata_unref(sd);
-      if (ok) return true;
+      if (ok) {
+        if (out_info != nullptr) *out_info = info;
+        return true;
+      }
     }
+  }
+
+  // Cyclone's sample info names the writer by a local handle; its GUID comes from the matched
+  // publication data (looked up once per writer, cached).
+  std::array<std::uint8_t, 16> writer_guid(dds_instance_handle_t handle) {
+    std::lock_guard lock(guid_mutex_);
+    if (const auto it = guids_.find(handle); it != guids_.end()) return it->second;
+    std::array<std::uint8_t, 16> guid{};
+    if (dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader_, handle)) {
+      std::memcpy(guid.data(), ep->key.v, guid.size());
+      dds_builtintopic_free_endpoint(ep);
+      guids_.emplace(handle, guid);  // only cached when known (a writer may match late)
+    }
+    return guid;
   }
 
   // Runs on Cyclone's listener thread (and once at construction); `reader` is passed in because
@@ -324,6 +352,8 @@ class CycloneReader final : public ReaderImpl {
   std::shared_ptr<CycloneParticipant> participant_;
   StatusTracker tracker_;
   SampleCallback on_sample_;
+  std::mutex guid_mutex_;  // guards guids_
+  std::unordered_map<dds_instance_handle_t, std::array<std::uint8_t, 16>> guids_;
   std::mutex drain_mutex_;                          // guards scratch_
   std::unique_ptr<void, void (*)(void*)> scratch_;  // listener-thread sample for on_sample
   dds_entity_t reader_ = 0;

@@ -15,7 +15,9 @@
 
 #include <bolter_gen/fast/bolterPubSubTypes.h>
 
+#include <array>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -218,18 +220,30 @@ class FastReader final : public ReaderImpl, private dds::DataReaderListener {
     return got;
   }
 
-  bool take_serialized(std::vector<std::byte>& out) override {
+  bool take_serialized(std::vector<std::byte>& out, RawSampleInfo* info) override {
     std::lock_guard lock(scratch_mutex_);
-    if (!take(scratch_.get())) return false;
+    tracker_.clear_pending();
+    dds::SampleInfo si;
+    if (!take_next(reader_, scratch_.get(), &si)) return false;
+    tracker_.found_sample();
     type().serialize(scratch_.get(), out);
+    if (info != nullptr) {
+      const auto& guid = si.sample_identity.writer_guid();
+      std::memcpy(info->writer_guid.data(), guid.guidPrefix.value, 12);
+      std::memcpy(info->writer_guid.data() + 12, guid.entityId.value, 4);
+      info->source_timestamp_ns = static_cast<std::int64_t>(si.source_timestamp.to_ns());
+    }
     return true;
   }
 
  private:
-  static bool take_next(dds::DataReader* reader, void* sample) {
+  static bool take_next(dds::DataReader* reader, void* sample, dds::SampleInfo* out = nullptr) {
     dds::SampleInfo info;
     while (reader->take_next_sample(sample, &info) == ReturnCode_t::RETCODE_OK)
-      if (info.valid_data) return true;  // skip dispose/unregister notifications
+      if (info.valid_data) {  // skip dispose/unregister notifications
+        if (out != nullptr) *out = info;
+        return true;
+      }
     return false;
   }
 

@@ -137,7 +137,11 @@ class RawWriter : public Endpoint<detail::WriterImpl> {
 class RawReader : public Endpoint<detail::ReaderImpl> {
  public:
   RawReader() = default;
-  bool take(std::vector<std::byte>& cdr) { return impl_->take_serialized(cdr); }
+  bool take(std::vector<std::byte>& cdr) { return impl_->take_serialized(cdr, nullptr); }
+  // The same, with the writer's identity and source time stamp.
+  bool take(std::vector<std::byte>& cdr, RawSampleInfo& info) {
+    return impl_->take_serialized(cdr, &info);
+  }
   bool wait_for_data(std::chrono::nanoseconds timeout) { return impl_->wait_for_data(timeout); }
   const std::string& type_name() const { return impl_->topic().type_name; }
 

@@ -2,8 +2,10 @@
 // participant.hpp. No vendor header may ever be included from here.
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -13,6 +15,16 @@
 #include <bolter/transport/catalogue.hpp>
 #include <bolter/transport/qos.hpp>
 #include <bolter/transport/status.hpp>
+
+namespace bolter::transport {
+
+// What the middleware tells about a raw sample besides its bytes (RawReader::take).
+struct RawSampleInfo {
+  std::array<std::uint8_t, 16> writer_guid{};  // RTPS GUID of the writer (prefix + entity id)
+  std::int64_t source_timestamp_ns = 0;        // the writer's CLOCK_REALTIME at write
+};
+
+}  // namespace bolter::transport
 
 namespace bolter::transport::detail {
 
@@ -78,7 +90,8 @@ class ReaderImpl : public EndpointImpl {
   using EndpointImpl::EndpointImpl;
   // Next valid sample into *sample; false when none is waiting.
   virtual bool take(void* sample) = 0;
-  virtual bool take_serialized(std::vector<std::byte>& out) = 0;
+  // `info`, when not null, receives the writer's GUID and source time stamp (recorders).
+  virtual bool take_serialized(std::vector<std::byte>& out, RawSampleInfo* info) = 0;
   // True as soon as a sample is waiting (false on timeout).
   virtual bool wait_for_data(std::chrono::nanoseconds timeout) = 0;
 };

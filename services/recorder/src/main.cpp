@@ -1,0 +1,274 @@
+// bolter-recorder --out FILE [--topics a,b | --exclude a,b] [--expect TOPIC=N ...]
+//                 [--deployment FILE] [--params FILE ...] [--meta KEY=VALUE ...]
+//
+// Records every topic of the catalogue (or the chosen ones) from either vendor as the
+// serialized samples, with writer GUID, source and receive time stamps, into one SQLite bag
+// (services/recorder/README.md). A thin adapter: the raw readers feed the RecordingSink, which
+// commits every --commit-ms.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <bolter/transport/cli.hpp>
+#include <bolter/transport/transport.hpp>
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "bolter/recorder/bag.hpp"
+#include "bolter/recorder/idl_text.hpp"
+#include "bolter/recorder/recording_sink.hpp"
+#include "bolter/services/joint_setup.hpp"
+#include "bolter/services/service_runtime.hpp"
+
+namespace bt = bolter::transport;
+namespace br = bolter::recorder;
+namespace bs = bolter::services;
+using namespace std::chrono_literals;
+
+namespace {
+
+constexpr auto kIdlePoll = 1ms;  // readers are keep-all: nothing is lost while we sleep
+constexpr auto kProgressPeriod = 1s;
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw br::BagError(path + ": cannot read");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The recorder's reader QoS for a topic: the topic's profile, made to match every writer the
+// system may use on it and to never drop a sample in the reader's own cache. Control streams
+// are best-effort (a reliable reader would not match the best-effort writers; --hot-qos
+// reliable writers match it too); history keep-all; no deadline (matches any writer's).
+bt::QosProfile recorder_qos(const bt::TopicInfo& topic) {
+  bt::QosProfile q = bt::qos_profile(topic.default_profile);
+  if (topic.default_profile == "control") q.reliability = bt::Reliability::kBestEffort;
+  q.history = bt::History::kKeepAll;
+  q.deadline.reset();
+  q.name = "recorder(" + topic.default_profile + ")";
+  return q;
+}
+
+std::string describe(const bt::QosProfile& q) {
+  return fmt::format(
+      "profile={} reliability={} durability={} history={} deadline={}", q.name,
+      q.reliability == bt::Reliability::kReliable ? "reliable" : "best_effort",
+      q.durability == bt::Durability::kTransientLocal ? "transient_local" : "volatile",
+      q.history == bt::History::kKeepAll ? "keep_all" : fmt::format("keep_last({})", q.depth),
+      q.deadline ? fmt::format("{}ns", q.deadline->count()) : "infinite");
+}
+
+// The resolved controller tunings of a parameter file (what the controllers will run).
+std::string tunings_of(const std::string& params_file) {
+  const auto params = bolter::config::load_params(params_file);
+  std::string out;
+  for (int j = 1; j <= bolter::config::kJointCount; ++j) {
+    const auto s = bs::joint_setup(params.joint(j));
+    const auto& g = s.controller.gains;
+    out += fmt::format(
+        "joint {} {}: {} kp={:.17g} ki={:.17g} kd={:.17g} lambda={:.17g} mu={:.17g} "
+        "tf={:.17g} ts={:.17g} gains={} shaper={}\n",
+        j, s.name, bolter::controller::type_name(g.type), g.kp, g.ki, g.kd, g.lambda, g.mu,
+        g.derivative_filter_s, s.ts_s, s.gains_source, s.shaper_source);
+  }
+  return out;
+}
+
+std::string hostname() {
+  char buf[256] = {};
+  ::gethostname(buf, sizeof buf - 1);
+  return buf;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"bolter-recorder: records DDS topics into one crash-safe SQLite file"};
+  bt::ParticipantOptions popts;
+  popts.name = "recorder";
+  bt::add_transport_options(app, popts);
+  std::string out_file;
+  std::vector<std::string> topics_opt, exclude, expect, params_files, meta;
+  std::string deployment_file, commit_log;
+  int commit_ms = 50, ready_delay_ms = 0, drain_ms = 300;
+  double duration_s = 0;
+  bool overwrite = false, progress = false;
+  app.add_option("--out,-o", out_file, "The recording to create (SQLite)")->required();
+  app.add_option("--topics", topics_opt,
+                 "Topics to record (default: every catalogue topic; per-joint topics such as "
+                 "bolter/joint_state/3 may be named too)")
+      ->delimiter(',');
+  app.add_option("--exclude", exclude, "Topics not to record")->delimiter(',');
+  app.add_option("--expect", expect,
+                 "TOPIC=N: print READY only once N writers of TOPIC are matched (repeatable)");
+  app.add_option("--ready-delay-ms", ready_delay_ms,
+                 "Wait this long after the matches before READY (cross-vendor discovery: the "
+                 "writer's side may accept the match ~1 s after ours)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--commit-ms", commit_ms, "Commit period, ms (1..100; a crash loses at most this)")
+      ->check(CLI::Range(1, 100));
+  app.add_option("--drain-ms", drain_ms,
+                 "After SIGTERM/SIGINT keep recording this long (samples still in flight)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--duration", duration_s, "Stop after this many seconds (0 = until a signal)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--deployment", deployment_file, "Deployment file to store in the recording")
+      ->check(CLI::ExistingFile);
+  app.add_option("--params", params_files,
+                 "Parameter file(s) to store; the first one's resolved tunings are stored too")
+      ->check(CLI::ExistingFile);
+  app.add_option("--meta", meta, "KEY=VALUE run metadata to store (repeatable)");
+  app.add_option("--commit-log", commit_log,
+                 "Append 'committed <samples>' after every commit to this file (tests)");
+  app.add_flag("--overwrite", overwrite, "Replace an existing file");
+  app.add_flag("--progress", progress, "Print the recorded count every second (stderr)");
+  CLI11_PARSE(app, argc, argv);
+
+  bt::ShutdownSignal shutdown;
+  popts.extra_topics = bs::per_joint_topics();
+  std::map<std::string, int> expected;
+  for (const auto& e : expect) {
+    const auto eq = e.find('=');
+    if (eq == std::string::npos)
+      throw br::BagError("--expect '" + e + "': expected TOPIC=N (e.g. bolter/joint_state=1)");
+    expected[e.substr(0, eq)] = std::stoi(e.substr(eq + 1));
+  }
+  std::vector<std::pair<std::string, std::string>> metadata;
+  for (const auto& m : meta) {
+    const auto eq = m.find('=');
+    if (eq == std::string::npos) throw br::BagError("--meta '" + m + "': expected KEY=VALUE");
+    metadata.emplace_back(m.substr(0, eq), m.substr(eq + 1));
+  }
+
+  auto participant = bt::Participant::create(popts);
+  std::vector<bt::TopicInfo> chosen;
+  if (topics_opt.empty()) {
+    for (const auto& t : bt::topics()) chosen.push_back(t);
+  } else {
+    for (const auto& name : topics_opt) chosen.push_back(participant.topic_info(name));
+  }
+  std::erase_if(chosen, [&](const bt::TopicInfo& t) {
+    return std::find(exclude.begin(), exclude.end(), t.name) != exclude.end();
+  });
+  for (const auto& [topic, n] : expected)
+    if (std::none_of(chosen.begin(), chosen.end(), [&](const auto& t) { return t.name == topic; }))
+      throw br::BagError("--expect names '" + topic + "', which is not recorded");
+
+  // The file and its metadata first: a recording that fails later still says what it was.
+  br::BagWriter bag(out_file, overwrite);
+  bag.set_metadata("software_version", std::string(br::software_version()));
+  bag.set_metadata("recorder_vendor", std::string(bt::to_string(participant.vendor())));
+  bag.set_metadata("dds_domain", std::to_string(participant.domain()));
+  bag.set_metadata("host", hostname());
+  bag.set_metadata("started_ns", std::to_string(bs::realtime_ns()));
+  std::string cmdline;
+  for (int i = 0; i < argc; ++i) cmdline += (i ? " " : "") + std::string(argv[i]);
+  bag.set_metadata("command_line", cmdline);
+  for (const auto& [k, v] : metadata) bag.set_metadata(k, v);
+  if (!deployment_file.empty()) {
+    bag.add_file("deployment", std::filesystem::absolute(deployment_file).string(),
+                 slurp(deployment_file));
+    bag.set_metadata("deployment", std::filesystem::absolute(deployment_file).string());
+  }
+  for (const auto& p : params_files)
+    bag.add_file("params", std::filesystem::absolute(p).string(), slurp(p));
+  if (!params_files.empty()) {
+    try {
+      bag.set_metadata("tunings", tunings_of(params_files.front()));
+    } catch (const std::exception& e) {
+      bag.set_metadata("tunings", std::string("unavailable: ") + e.what());
+    }
+  }
+
+  std::ofstream commit_out;
+  if (!commit_log.empty()) commit_out.open(commit_log, std::ios::app);
+  br::RecordingSink sink(bag, {std::chrono::milliseconds(commit_ms)}, [&](const br::SinkStats& s) {
+    if (commit_out) commit_out << "committed " << s.committed << std::endl;
+  });
+  std::vector<bt::RawReader> readers;
+  std::vector<int> slots;
+  for (const auto& t : chosen) {
+    const auto qos = recorder_qos(t);
+    slots.push_back(sink.add_topic(t.name, t.type_name, describe(qos)));
+    readers.push_back(participant.create_raw_reader(t.name, {.qos = qos}));
+  }
+  sink.start();
+
+  std::vector<std::byte> buffer;
+  bt::RawSampleInfo info;
+  auto drain = [&] {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < readers.size(); ++i)
+      while (readers[i].take(buffer, info)) {
+        sink.push(slots[i], info.writer_guid, info.source_timestamp_ns, bs::realtime_ns(), buffer);
+        ++n;
+      }
+    return n;
+  };
+
+  // READY once the expected writers are matched (recording all the while).
+  const auto t_start = std::chrono::steady_clock::now();
+  std::optional<std::chrono::steady_clock::time_point> matched_at;
+  bool ready = false;
+  auto next_progress = t_start + kProgressPeriod;
+  std::uint64_t last_count = 0;
+  while (!shutdown.requested()) {
+    const auto now = std::chrono::steady_clock::now();
+    if (!ready) {
+      if (!matched_at) {
+        bool all = true;
+        for (std::size_t i = 0; i < chosen.size(); ++i)
+          if (auto it = expected.find(chosen[i].name);
+              it != expected.end() && readers[i].status().matched < it->second)
+            all = false;
+        if (all) matched_at = now;
+      }
+      if (matched_at && now - *matched_at >= std::chrono::milliseconds(ready_delay_ms)) {
+        ready = true;
+        std::cout << fmt::format("READY recorder topics={} file={}", chosen.size(), out_file)
+                  << std::endl;
+      }
+    }
+    if (duration_s > 0 && now - t_start >= std::chrono::duration<double>(duration_s)) break;
+    if (progress && now >= next_progress) {
+      const auto s = sink.stats();
+      std::cerr << fmt::format("recorder: {} samples ({} /s), {} committed\n", s.pushed,
+                               s.pushed - last_count, s.committed);
+      last_count = s.pushed;
+      next_progress += kProgressPeriod;
+    }
+    if (drain() == 0) shutdown.wait_for(kIdlePoll);
+  }
+  // Samples still in flight from writers that are stopping too.
+  const auto drain_until = std::chrono::steady_clock::now() + std::chrono::milliseconds(drain_ms);
+  while (std::chrono::steady_clock::now() < drain_until)
+    if (drain() == 0) std::this_thread::sleep_for(kIdlePoll);
+  drain();
+  sink.stop();
+  bag.set_metadata("ended_ns", std::to_string(bs::realtime_ns()));
+  bag.finish();
+  const auto s = sink.stats();
+  std::string per_topic;
+  for (std::size_t i = 0; i < chosen.size(); ++i)
+    per_topic += fmt::format(" {}={}", chosen[i].name, s.per_topic[static_cast<size_t>(slots[i])]);
+  std::cout << fmt::format("SUMMARY recorder samples={} batches={} file={}{}", s.committed,
+                           s.batches, out_file, per_topic)
+            << std::endl;
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "bolter-recorder: error: " << e.what() << std::endl;
+    return 1;
+  }
+}
