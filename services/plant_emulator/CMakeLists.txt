@@ -5,7 +5,7 @@ target_link_libraries(bolter_plant_emulator_core PUBLIC bolter::plant)
 bolter_warnings(bolter_plant_emulator_core)
 
 bolter_add_unit_test(plant_emulator_test
-  SOURCES test/command_intake_test.cpp test/engine_test.cpp
+  SOURCES test/command_intake_test.cpp test/engine_test.cpp test/round_timer_test.cpp
   LIBS bolter_plant_emulator_core bolter::simulation Threads::Threads)
 bolter_add_unit_test(plant_emulator_no_allocation_test SOURCES test/no_allocation_test.cpp
   LIBS bolter_plant_emulator_core)

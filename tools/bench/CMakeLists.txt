@@ -56,3 +56,21 @@ add_executable(bolter-bench-steps src/steps_bench.cpp)
 target_link_libraries(bolter-bench-steps PRIVATE bolter::transport bolter::msgs_cyclone
   benchmark::benchmark)
 bolter_warnings(bolter-bench-steps)
+
+# bolter-bench-loop: the minimal seven-process loops (plain UDP, raw Cyclone, raw Fast DDS; no
+# project code on the data path) that tools/launcher/bench/run-bench.sh puts the project beside.
+add_library(bolter_bench_loop_cyclone STATIC src/loop_cyclone.cpp)
+target_link_libraries(bolter_bench_loop_cyclone PRIVATE bolter::msgs_cyclone)
+bolter_warnings(bolter_bench_loop_cyclone)
+add_library(bolter_bench_loop_fast STATIC src/loop_fast.cpp)
+target_link_libraries(bolter_bench_loop_fast PRIVATE bolter::msgs_fastdds)
+bolter_warnings(bolter_bench_loop_fast)
+add_executable(bolter-bench-loop src/loop_main.cpp src/loop_core.cpp src/loop_udp.cpp
+  src/child_process.cpp)
+target_link_libraries(bolter-bench-loop PRIVATE bolter_bench_loop_cyclone bolter_bench_loop_fast
+  CLI11::CLI11 Threads::Threads)
+bolter_warnings(bolter-bench-loop)
+bolter_add_dds_test(bench_loop_smoke
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/loop-smoke-test.sh $<TARGET_FILE:bolter-bench-loop>
+  LABELS bench-smoke
+  TIMEOUT 120)

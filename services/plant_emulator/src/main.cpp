@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "bolter/plant_emulator/engine.hpp"
+#include "bolter/plant_emulator/round_timer.hpp"
 #include "bolter/services/concurrency.hpp"
 #include "bolter/services/joint_setup.hpp"
 #include "bolter/services/rt_options.hpp"
@@ -68,7 +69,8 @@ struct Options {
   bool observe_references = true;
   bool per_joint_topics = true;
   std::string hot_qos = "no-deadline";
-  std::string command_qos;  // default: no-deadline in lockstep, control in real time
+  std::string command_qos;         // default: no-deadline in lockstep, control in real time
+  std::uint64_t warmup_ticks = 0;  // real time: ticks not counted in on-time share and latency
 };
 
 void sleep_until_ns(std::int64_t t_ns) {
@@ -90,7 +92,8 @@ class Emulator {
         recorder_(o.record.empty() ? 0 : (o.ticks ? o.ticks + 1 : o.record_max_ticks)),
         ts_(engine_.ts_s()),
         lockstep_(o.mode == "lockstep"),
-        participant_(p) {
+        participant_(p),
+        round_timer_(o.warmup_ticks) {
     if (o.wait_start) breakpoints_.insert(0);
     // The keyed topic is written only while someone reads it (the controllers read their own
     // per-joint topics): a write without readers still costs the middleware's bookkeeping.
@@ -300,6 +303,7 @@ class Emulator {
     const pe::ValveInput in{c.state_tick(), c.spool_command(), c.hold()};
     if (!lockstep_) {
       if (j >= 1 && j <= pe::kJointCount) mailboxes_[static_cast<size_t>(j - 1)].store(in);
+      round_timer_.on_command(j, in.state_tick, bs::monotonic_ns());
       return;
     }
     lock_.lock();
@@ -406,6 +410,7 @@ class Emulator {
     const auto period_ns = static_cast<std::int64_t>(std::llround(ts_ * 1e9));
     std::array<std::uint64_t, pe::kJointCount> seen{};
     auto copy = engine_.readings();
+    round_timer_.begin(0, bs::monotonic_ns());
     publish(0, copy, main_box_);
     std::int64_t next = bs::monotonic_ns();
     while (!shutdown_.requested()) {
@@ -428,12 +433,13 @@ class Emulator {
           all_on_time = false;
         }
       }
-      if (all_on_time) ++on_time_ticks_;
+      if (all_on_time && k >= o_.warmup_ticks) ++on_time_ticks_;
       const auto before = engine_.readings();
       engine_.advance(fresh);
       record(k, before);
       if (limit_reached(engine_.tick())) break;
       copy = engine_.readings();
+      round_timer_.begin(engine_.tick(), bs::monotonic_ns());
       publish(engine_.tick(), copy, main_box_);
       const auto now = bs::monotonic_ns();
       if (now > next + period_ns) {
@@ -441,6 +447,9 @@ class Emulator {
         next = now;  // do not try to catch up a burst of ticks
       }
     }
+    // Commands of the last ticks may still be on their way: give them 50 ms, then close.
+    shutdown_.wait_for(50ms);
+    round_timer_.finish();
   }
 
   // ------------------------------------------------------------------ end
@@ -474,6 +483,22 @@ class Emulator {
                      recorder_.dropped())
               << std::endl;
     std::cout << "plant_emulator: per joint:" << per_joint << std::endl;
+    if (!lockstep_) {
+      // Issue 7's real-time figures: the share of ticks with all six commands on time and the
+      // latency from publishing a tick's states to holding all six commands computed from them.
+      const auto r = round_timer_.summary();
+      const auto measured = ticks > o_.warmup_ticks ? ticks - o_.warmup_ticks : 0;
+      std::cout << fmt::format(
+                       "SUMMARY plant_emulator realtime: measured_ticks={} on_time_ticks={} "
+                       "on_time_pct={:.3f} rounds_timed={} rounds_incomplete={} "
+                       "latency_p50_us={:.1f} latency_p99_us={:.1f} latency_max_us={:.1f}",
+                       measured, on_time_ticks_,
+                       measured ? 100.0 * static_cast<double>(on_time_ticks_) /
+                                      static_cast<double>(measured)
+                                : 0.0,
+                       r.timed, r.incomplete, r.p50_us, r.p99_us, r.max_us)
+                << std::endl;
+    }
     if (!o_.record.empty()) {
       if (const auto err = recorder_.write_csv(o_.record); !err.empty()) {
         std::cerr << "bolter-plant-emulator: error: " << err << std::endl;
@@ -518,6 +543,7 @@ class Emulator {
 
   std::uint64_t resends_ = 0, lockstep_timeouts_ = 0, duplicates_ = 0, other_tick_ = 0;
   std::uint64_t on_time_ticks_ = 0, overruns_ = 0;
+  pe::RoundTimer round_timer_;
   std::array<std::uint64_t, pe::kJointCount> late_{}, missing_{};
   std::int64_t t_start_ns_ = 0, t_end_ns_ = 0;
 };
@@ -550,6 +576,8 @@ int run(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--breakpoints", breakpoints,
                  "Comma-separated ticks to pause before (RunEvent paused / resume), e.g. 0,1500");
+  app.add_option("--warmup-ticks", o.warmup_ticks,
+                 "Real time: leave the first N ticks out of the on-time share and the latency");
   app.add_flag("--wait-start", o.wait_start, "Wait for a run_start RunEvent before tick 0");
   app.add_option("--resend-ms", o.resend_ms, "Lockstep: re-send the state after this wait, ms")
       ->check(CLI::PositiveNumber);
