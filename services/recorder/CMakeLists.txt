@@ -15,7 +15,7 @@ configure_file(src/idl_source.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/idl_source.cpp 
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${BOLTER_IDL_FILE})
 
 add_library(bolter_recording STATIC src/bag.cpp src/sample_codec.cpp src/idl_text.cpp
-  src/recording_sink.cpp ${CMAKE_CURRENT_BINARY_DIR}/idl_source.cpp)
+  src/recording_sink.cpp src/bag_stats.cpp ${CMAKE_CURRENT_BINARY_DIR}/idl_source.cpp)
 target_include_directories(bolter_recording PUBLIC include)
 target_link_libraries(bolter_recording PUBLIC bolter::msgs SQLite::SQLite3 Threads::Threads
   PRIVATE fmt::fmt)
@@ -25,3 +25,31 @@ add_executable(bolter-recorder src/main.cpp)
 target_link_libraries(bolter-recorder PRIVATE bolter_recording bolter_service_runtime
   bolter_service_setup bolter::transport CLI11::CLI11 fmt::fmt)
 bolter_warnings(bolter-recorder)
+
+bolter_add_unit_test(recorder_bag_test SOURCES test/bag_test.cpp
+  LIBS bolter_recording bolter::msgs_testing SQLite::SQLite3)
+
+# Real processes over real DDS (each case in its own network namespace).
+add_executable(recorder_dds_test test/recorder_dds_test.cpp)
+target_link_libraries(recorder_dds_test PRIVATE bolter_recording bolter::transport fmt::fmt
+  GTest::gtest GTest::gmock)
+target_compile_definitions(recorder_dds_test PRIVATE
+  BOLTER_RECORDER_BINARY="$<TARGET_FILE:bolter-recorder>"
+  BOLTER_LAUNCH_BINARY="$<TARGET_FILE:bolter-launch>"
+  BOLTER_SOURCE_DIR_PATH="${BOLTER_SOURCE_DIR}")
+bolter_warnings(recorder_dds_test)
+add_dependencies(recorder_dds_test bolter-recorder bolter-launch bolter-plant-emulator
+  bolter-joint-controller bolter-shaper bolter-planner)
+bolter_add_dds_test(recorder.sigkill_leaves_committed_batches
+  COMMAND $<TARGET_FILE:recorder_dds_test> --gtest_filter=RecorderKilledWithSigkill.*
+  LABELS recorder TIMEOUT 120)
+bolter_add_dds_test(recorder.writer_identity_both_vendors
+  COMMAND $<TARGET_FILE:recorder_dds_test> --gtest_filter=Vendors/RecorderOnVendor.*
+  LABELS recorder TIMEOUT 120)
+bolter_add_dds_test(recorder.zero_loss_realtime
+  COMMAND $<TARGET_FILE:recorder_dds_test> --gtest_filter=RealTimeRun.* --realtime-seconds 5
+  LABELS recorder system TIMEOUT 180)
+# The issue's acceptance run: 60 s at full system rate (ctest -L long).
+bolter_add_dds_test(recorder.zero_loss_realtime_60s
+  COMMAND $<TARGET_FILE:recorder_dds_test> --gtest_filter=RealTimeRun.* --realtime-seconds 60
+  LABELS recorder long TIMEOUT 400)

@@ -34,8 +34,8 @@ std::uint64_t from_sql(std::int64_t v) { return static_cast<std::uint64_t>(v); }
 class Statement {
  public:
   Statement(sqlite3* db, const char* sql, const fs::path& file) : db_(db) {
-    if (sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr) != SQLITE_OK)
-      throw BagError(file.string() + ": " + sqlite3_errmsg(db));
+    if (const int rc = sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr); rc != SQLITE_OK)
+      throw BagError(file.string() + ": " + describe(rc, sqlite3_errmsg(db)));
   }
   ~Statement() { sqlite3_finalize(stmt_); }
   Statement(const Statement&) = delete;
