@@ -1,14 +1,14 @@
 # bolter-launch: starts a deployment in one private network namespace, waits for READY, runs a
 # scenario, supervises, shuts down cleanly, prints per-joint metrics and plots.
 add_library(bolter_launcher STATIC src/deployment.cpp src/scenario.cpp src/supervisor.cpp
-                                   src/metrics.cpp)
+                                   src/metrics.cpp src/host_config.cpp)
 target_include_directories(bolter_launcher PUBLIC include)
 target_link_libraries(bolter_launcher PUBLIC fmt::fmt yaml-cpp)
 bolter_warnings(bolter_launcher)
 
 bolter_add_unit_test(launcher_test
   SOURCES test/deployment_test.cpp test/scenario_test.cpp test/supervisor_test.cpp
-          test/metrics_test.cpp
+          test/metrics_test.cpp test/host_config_test.cpp
   LIBS bolter_launcher)
 
 add_executable(bolter-launch src/main.cpp)
@@ -17,3 +17,8 @@ target_link_libraries(bolter-launch PRIVATE bolter_launcher bolter::transport bo
 target_compile_definitions(bolter-launch PRIVATE BOLTER_ISOLATED="${BOLTER_ISOLATED}"
                                                  BOLTER_BUILD_DIR="${PROJECT_BINARY_DIR}")
 bolter_warnings(bolter-launch)
+
+# bolter-deploy-gen: per-host DDS configurations and systemd units from a deployment file.
+add_executable(bolter-deploy-gen src/deploy_gen.cpp)
+target_link_libraries(bolter-deploy-gen PRIVATE bolter_launcher CLI11::CLI11 fmt::fmt)
+bolter_warnings(bolter-deploy-gen)

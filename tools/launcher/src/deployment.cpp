@@ -1,5 +1,6 @@
 #include "bolter/launcher/deployment.hpp"
 
+#include <arpa/inet.h>
 #include <fmt/format.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
@@ -101,7 +102,79 @@ std::string substitute_joint(std::string s, int joint) {
   return s;
 }
 
+std::vector<Host> parse_hosts(const fs::path& file, const YAML::Node& n,
+                              const std::string& default_vendor) {
+  if (!n.IsSequence() || n.size() == 0)
+    fail(file, "hosts: expected a non-empty list of hosts (name, address, interface, ...)");
+  std::vector<Host> hosts;
+  std::set<std::string> names, addresses;
+  for (size_t i = 0; i < n.size(); ++i) {
+    const auto& h = n[i];
+    const auto where0 = fmt::format("hosts[{}]", i);
+    if (!h.IsMap()) fail(file, fmt::format("{}: expected a mapping (name, address, ...)", where0));
+    const auto where = h["name"] && h["name"].IsScalar()
+                           ? fmt::format("host '{}'", h["name"].as<std::string>())
+                           : where0;
+    check_keys(file, h, where, {"name", "address", "interface", "vendor", "console"});
+    for (const char* key : {"name", "address", "interface"})
+      if (!h[key]) fail(file, fmt::format("{}: missing '{}'", where, key));
+    Host host;
+    host.name = scalar(file, h["name"], where + ": name");
+    host.address = scalar(file, h["address"], where + ": address");
+    host.interface = scalar(file, h["interface"], where + ": interface");
+    host.vendor = h["vendor"] ? vendor_of(file, h["vendor"], where + ": vendor") : default_vendor;
+    if (h["console"]) host.console = boolean(file, h["console"], where + ": console");
+    // Host names become file and unit names.
+    if (host.name.empty() ||
+        host.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                    "0123456789_-") != std::string::npos)
+      fail(file, fmt::format("{}: name '{}' may use only letters, digits, '_' and '-'", where,
+                             host.name));
+    in_addr a{};
+    if (::inet_pton(AF_INET, host.address.c_str(), &a) != 1)
+      fail(file, fmt::format("{}: address '{}' is not an IPv4 address", where, host.address));
+    if (host.interface.empty() || host.interface.size() > 15 ||
+        host.interface.find_first_of(" /") != std::string::npos)
+      fail(file, fmt::format("{}: '{}' is not a network interface name", where, host.interface));
+    if (!names.insert(host.name).second)
+      fail(file, fmt::format("{}: duplicate host name '{}'", where, host.name));
+    if (!addresses.insert(host.address).second)
+      fail(file, fmt::format("{}: address {} is already another host's", where, host.address));
+    hosts.push_back(std::move(host));
+  }
+  const auto consoles =
+      std::count_if(hosts.begin(), hosts.end(), [](const Host& h) { return h.console; });
+  if (consoles != 1)
+    fail(file, fmt::format("hosts: exactly one host needs 'console: true' (its launcher drives "
+                           "the scenario); {} have it",
+                           consoles));
+  return hosts;
+}
+
 }  // namespace
+
+const Host& find_host(const Deployment& d, const std::string& name) {
+  for (const auto& h : d.hosts)
+    if (h.name == name) return h;
+  std::string known;
+  for (const auto& h : d.hosts) known += (known.empty() ? "" : ", ") + h.name;
+  throw DeploymentError(
+      fmt::format("unknown host '{}' (hosts: {})", name,
+                  known.empty() ? "none, the deployment has no 'hosts' section" : known));
+}
+
+Deployment for_host(const Deployment& d, const std::string& name) {
+  try {
+    find_host(d, name);
+  } catch (const DeploymentError& e) {
+    throw DeploymentError(fmt::format("{}: {}", d.file.string(), e.what()));
+  }
+  Deployment out = d;
+  out.processes.clear();
+  for (const auto& p : d.processes)
+    if (p.host == name) out.processes.push_back(p);
+  return out;
+}
 
 std::string expand(const std::string& text, const std::map<std::string, std::string>& values) {
   std::string out;
@@ -137,7 +210,7 @@ Deployment parse_deployment(const std::string& yaml_text, const fs::path& file) 
   if (!root.IsMap()) fail(file, "expected a mapping at the top level (name, processes, ...)");
   check_keys(file, root, "top level",
              {"name", "domain", "mode", "vendor", "params", "ready_timeout_s", "shutdown_timeout_s",
-              "common_args", "processes"});
+              "common_args", "hosts", "security", "processes"});
 
   Deployment d;
   d.file = fs::absolute(file);
@@ -182,6 +255,21 @@ Deployment parse_deployment(const std::string& yaml_text, const fs::path& file) 
   }
   if (root["common_args"]) common = string_list(file, root["common_args"], "common_args");
 
+  if (root["hosts"]) d.hosts = parse_hosts(file, root["hosts"], d.vendor);
+  if (const auto sec = root["security"]) {
+    if (!sec.IsMap()) fail(file, "security: expected a mapping (pki, protection)");
+    check_keys(file, sec, "security", {"pki", "protection"});
+    Deployment::Security s;
+    if (sec["pki"]) {
+      fs::path p = scalar(file, sec["pki"], "security: pki");
+      s.pki = (p.is_relative() ? base / p : p).lexically_normal();
+    }
+    if (sec["protection"]) s.protection = scalar(file, sec["protection"], "security: protection");
+    if (s.protection != "encrypt" && s.protection != "sign")
+      fail(file, fmt::format("security: protection: unknown '{}' (encrypt | sign)", s.protection));
+    d.security = s;
+  }
+
   const auto procs = root["processes"];
   if (!procs) fail(file, "missing 'processes' (the list of services to start)");
   if (!procs.IsSequence() || procs.size() == 0)
@@ -196,7 +284,7 @@ Deployment parse_deployment(const std::string& yaml_text, const fs::path& file) 
     const auto label = p["name"] && p["name"].IsScalar() ? p["name"].as<std::string>() : where0;
     const auto where = fmt::format("process '{}'", label);
     check_keys(file, p, where,
-               {"name", "service", "args", "vendor", "wait_ready", "restart", "joints"});
+               {"name", "service", "args", "vendor", "wait_ready", "restart", "joints", "host"});
     if (!p["service"]) fail(file, fmt::format("{}: missing 'service' (the binary to run)", where));
 
     ProcessSpec spec;
@@ -204,7 +292,23 @@ Deployment parse_deployment(const std::string& yaml_text, const fs::path& file) 
     spec.service = scalar(file, p["service"], where + ": service");
     if (spec.service.empty()) fail(file, fmt::format("{}: empty 'service'", where));
     if (spec.name.empty()) spec.name = spec.service;
-    spec.vendor = p["vendor"] ? vendor_of(file, p["vendor"], where + ": vendor") : d.vendor;
+    spec.vendor = d.vendor;
+    if (p["host"]) {
+      spec.host = scalar(file, p["host"], where + ": host");
+      if (d.hosts.empty())
+        fail(file, fmt::format("{}: host '{}' given but the deployment has no 'hosts' section",
+                               where, spec.host));
+      try {
+        spec.vendor = find_host(d, spec.host).vendor;
+      } catch (const DeploymentError& e) {
+        fail(file, fmt::format("{}: {}", where, e.what()));
+      }
+    } else if (!d.hosts.empty()) {
+      fail(file, fmt::format("{}: missing 'host' (the deployment has a 'hosts' section, so every "
+                             "process names the computer it runs on)",
+                             where));
+    }
+    if (p["vendor"]) spec.vendor = vendor_of(file, p["vendor"], where + ": vendor");
     if (p["wait_ready"]) spec.wait_ready = boolean(file, p["wait_ready"], where + ": wait_ready");
     if (p["restart"]) {
       const auto r = scalar(file, p["restart"], where + ": restart");
@@ -240,6 +344,8 @@ Deployment parse_deployment(const std::string& yaml_text, const fs::path& file) 
       joints.emplace_back(std::nullopt);
     }
 
+    spec.name_pattern = spec.name;
+    spec.arg_patterns = args;
     for (const auto& j : joints) {
       ProcessSpec inst = spec;
       inst.joint = j;

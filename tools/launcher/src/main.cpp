@@ -7,7 +7,11 @@
 // process crashed or was killed, READY timed out, a goal was rejected unexpectedly or not answered,
 // files left in /dev/shm); 2 bad usage or a malformed deployment/scenario/missing binary (nothing
 // is started).
+#include <arpa/inet.h>
 #include <fmt/format.h>
+#include <ifaddrs.h>
+#include <net/if.h>
+#include <netinet/in.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -23,6 +27,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <mutex>
@@ -33,6 +38,7 @@
 #include <vector>
 
 #include "bolter/launcher/deployment.hpp"
+#include "bolter/launcher/host_config.hpp"
 #include "bolter/launcher/metrics.hpp"
 #include "bolter/launcher/scenario.hpp"
 #include "bolter/launcher/supervisor.hpp"
@@ -91,7 +97,31 @@ struct Options {
   double duration_s = 0.0;
   double goal_timeout_s = 5.0;
   double stall_timeout_s = 15.0;  // above the emulator's 10 s wait for tick 0's commands
+  std::string host;               // --host: start this host's share only
+  fs::path pki;                   // --pki: the PKI directory of a secured deployment
 };
+
+// The emulator publishes ArmState every this many ticks (its --arm-state-every default) and
+// never the end tick itself: a host without the plant sees at most this close to the end.
+constexpr std::uint64_t kArmStateEvery = 10;
+// After that, a host without the plant ends when the plant has left (its ArmState writer
+// unmatched), or after this long.
+constexpr double kRemoteEndGraceS = 5.0;
+
+// True when `address` is assigned to the interface `ifname` of this machine (network namespace).
+bool address_on_interface(const std::string& address, const std::string& ifname) {
+  ifaddrs* list = nullptr;
+  if (::getifaddrs(&list) != 0) return false;
+  bool found = false;
+  for (auto* a = list; a; a = a->ifa_next) {
+    if (!a->ifa_addr || a->ifa_addr->sa_family != AF_INET || ifname != a->ifa_name) continue;
+    char text[INET_ADDRSTRLEN] = {};
+    const auto* in = reinterpret_cast<const sockaddr_in*>(a->ifa_addr);
+    if (::inet_ntop(AF_INET, &in->sin_addr, text, sizeof text) && address == text) found = true;
+  }
+  ::freeifaddrs(list);
+  return found;
+}
 
 msg::OperatorGoal make_goal(const bl::ScenarioStep& st, std::uint64_t id, std::uint64_t tick,
                             double ts, const std::string& source) {
@@ -146,8 +176,12 @@ const char* goal_state_name(msg::GoalState s) {
 
 class Launch {
  public:
-  Launch(Options opt, bl::Deployment dep, std::optional<bl::Scenario> sc, double ts)
-      : opt_(std::move(opt)), dep_(std::move(dep)), scenario_(std::move(sc)), ts_(ts) {}
+  Launch(Options opt, bl::Deployment dep, std::optional<bl::Scenario> sc, double ts, bool has_plant)
+      : opt_(std::move(opt)),
+        dep_(std::move(dep)),
+        scenario_(std::move(sc)),
+        ts_(ts),
+        has_plant_(has_plant) {}
 
   int run();
 
@@ -165,7 +199,7 @@ class Launch {
       std::lock_guard lk(seen_.m);
       t = seen_.plant_tick;
     }
-    if (plant_index_ == SIZE_MAX) return false;
+    if (!has_plant_) return false;
     if (t != stall_tick_) {
       stall_tick_ = t;
       stall_since_ = Clock::now();
@@ -187,11 +221,20 @@ class Launch {
   }
   bool publish_goal_and_wait(const bl::ScenarioStep& st, std::uint64_t tick);
   void report_metrics();
+  bool write_dds_files();
+  // The launcher that publishes goals and run events: the only one, or the console host's.
+  bool drives() const { return !host_ || host_->console; }
+  // A host without the plant: has the remote plant reached the end (and left)?
+  bool remote_plant_ended();
 
   Options opt_;
   bl::Deployment dep_;
   std::optional<bl::Scenario> scenario_;
   double ts_;
+  bool has_plant_;  // the deployment runs a plant emulator (on this host or another)
+  std::optional<bl::Host> host_;
+  std::map<std::string, std::vector<std::pair<std::string, std::string>>> dds_env_;
+  std::optional<Clock::time_point> near_end_since_;
   std::unique_ptr<bl::Supervisor> sup_;
   Clock::time_point launched_;
   bool failed_ = false;
@@ -265,6 +308,8 @@ bool Launch::start_processes() {
     c.wait_ready = p.wait_ready;
     c.restart = p.restart;
     c.env = {{"BOLTER_DDS_VENDOR", p.vendor}, {"BOLTER_DDS_DOMAIN", std::to_string(dep_.domain)}};
+    if (auto it = dds_env_.find(bl::identity_of(p)); it != dds_env_.end())
+      c.env.insert(c.env.end(), it->second.begin(), it->second.end());
     try {
       for (const auto& a : p.args) c.args.push_back(bl::expand(a, v));
     } catch (const bl::DeploymentError& e) {
@@ -395,7 +440,7 @@ bool Launch::run_scenario() {
       pump(5ms);
     }
   }
-  if (dep_.mode == bl::Mode::kLockstep && plant_index_ != SIZE_MAX) {
+  if (dep_.mode == bl::Mode::kLockstep && has_plant_) {
     // The emulator pauses before publishing each breakpoint tick: goals for that tick reach the
     // planner before it sees the tick, so lockstep scenarios are deterministic.
     for (auto b : breakpoints_) {
@@ -414,8 +459,53 @@ bool Launch::run_scenario() {
   return true;
 }
 
+bool Launch::remote_plant_ended() {
+  if (plant_index_ != SIZE_MAX || !has_plant_ || end_tick_ == 0) return false;
+  {
+    std::lock_guard lk(seen_.m);
+    if (!seen_.plant_tick || *seen_.plant_tick + kArmStateEvery < end_tick_) return false;
+  }
+  if (!near_end_since_) near_end_since_ = Clock::now();
+  if (arm_reader_.status().matched == 0) {
+    say("the plant emulator reached the end and left");
+    return true;
+  }
+  if (seconds_since(*near_end_since_) > kRemoteEndGraceS) {
+    say(fmt::format("the plant emulator reached the end; still matched after {:.0f} s: stopping",
+                    kRemoteEndGraceS));
+    return true;
+  }
+  return false;
+}
+
+bool Launch::write_dds_files() {
+  // A host's share, or a secured deployment: this run's own DDS files (unicast to the host
+  // list, or loopback; identities), for the launcher's participant and every process.
+  if (!host_ && !dep_.security) return true;
+  try {
+    const auto dir = opt_.run_dir / "dds";
+    fs::create_directories(dir);
+    auto cfg =
+        bl::host_dds(dep_, host_ ? &*host_ : nullptr, dir,
+                     opt_.pki.empty() ? std::nullopt : std::optional<fs::path>(opt_.pki), true);
+    for (const auto& [path, text] : cfg.files) {
+      std::ofstream out(path);
+      out << text;
+      if (!out) throw std::runtime_error("cannot write " + path.string());
+    }
+    dds_env_ = std::move(cfg.env);
+    const auto self = host_ ? bl::launcher_identity(*host_) : std::string("console");
+    for (const auto& [k, v] : dds_env_.at(self)) ::setenv(k.c_str(), v.c_str(), 1);
+  } catch (const std::exception& e) {
+    warn(fmt::format("DDS configuration: {}", e.what()));
+    return false;
+  }
+  return true;
+}
+
 void Launch::wait_until_end() {
   while (!interrupted() && !failed_ && !plant_finished_ && !stalled()) {
+    if (remote_plant_ended()) break;
     if (end_tick_ > 0) {
       std::lock_guard lk(seen_.m);
       if (seen_.plant_tick && *seen_.plant_tick >= end_tick_) break;
@@ -485,37 +575,24 @@ int Launch::run() {
     breakpoints_.pop_back();
   if (breakpoints_.empty()) breakpoints_.push_back(0);
 
+  if (!opt_.host.empty()) host_ = bl::find_host(dep_, opt_.host);
+  if (!write_dds_files()) return 1;
   const auto shm_before = shm_entries();
   say(fmt::format(
-      "deployment '{}' ({}, domain {}, {} processes){}", dep_.name, bl::to_string(dep_.mode),
-      dep_.domain, dep_.processes.size(),
+      "deployment '{}'{} ({}, domain {}, {} processes){}", dep_.name,
+      host_ ? fmt::format(" host {} ({} on {}{})", host_->name, host_->address, host_->interface,
+                          host_->console ? ", console" : "")
+            : "",
+      bl::to_string(dep_.mode), dep_.domain, dep_.processes.size(),
       scenario_ ? fmt::format(", scenario {} ({} goals, end at {:.3f} s)", opt_.scenario.string(),
                               scenario_->steps.size(), scenario_->end_time_s)
                 : ""));
   try {
     bt::ParticipantOptions po;
-    po.vendor = bt::parse_vendor(dep_.vendor);
+    po.vendor = bt::parse_vendor(host_ ? host_->vendor : dep_.vendor);
     po.domain = dep_.domain;
     po.name = "bolter-launch";
     participant_ = bt::Participant::create(po);
-    goal_writer_ = participant_->create_writer<msg::OperatorGoal>("bolter/goal");
-    event_writer_ = participant_->create_writer<msg::RunEvent>("bolter/run_event");
-    status_reader_ = participant_->create_reader<msg::GoalStatus>(
-        "bolter/goal_status",
-        bt::ReaderOptions<msg::GoalStatus>{.on_sample = [this](const msg::GoalStatus& s) {
-          if (s.state() != msg::GOAL_ACCEPTED && s.state() != msg::GOAL_REJECTED &&
-              s.state() != msg::GOAL_ACTIVE)
-            return;
-          std::lock_guard lk(seen_.m);
-          seen_.goal_status.emplace(s.goal_id(), s);
-        }});
-    event_reader_ = participant_->create_reader<msg::RunEvent>(
-        "bolter/run_event",
-        bt::ReaderOptions<msg::RunEvent>{.on_sample = [this](const msg::RunEvent& e) {
-          if (e.kind().to_string() != "paused") return;
-          std::lock_guard lk(seen_.m);
-          seen_.paused_at.insert(e.header().tick());
-        }});
     arm_reader_ = participant_->create_reader<msg::ArmState>(
         "bolter/arm_state",
         bt::ReaderOptions<msg::ArmState>{.on_sample = [this](const msg::ArmState& a) {
@@ -523,12 +600,33 @@ int Launch::run() {
           if (!seen_.plant_tick || a.header().tick() > *seen_.plant_tick)
             seen_.plant_tick = a.header().tick();
         }});
+    // Another host's launcher only watches (its identity may not publish).
+    if (drives()) {
+      goal_writer_ = participant_->create_writer<msg::OperatorGoal>("bolter/goal");
+      event_writer_ = participant_->create_writer<msg::RunEvent>("bolter/run_event");
+      status_reader_ = participant_->create_reader<msg::GoalStatus>(
+          "bolter/goal_status",
+          bt::ReaderOptions<msg::GoalStatus>{.on_sample = [this](const msg::GoalStatus& s) {
+            if (s.state() != msg::GOAL_ACCEPTED && s.state() != msg::GOAL_REJECTED &&
+                s.state() != msg::GOAL_ACTIVE)
+              return;
+            std::lock_guard lk(seen_.m);
+            seen_.goal_status.emplace(s.goal_id(), s);
+          }});
+      event_reader_ = participant_->create_reader<msg::RunEvent>(
+          "bolter/run_event",
+          bt::ReaderOptions<msg::RunEvent>{.on_sample = [this](const msg::RunEvent& e) {
+            if (e.kind().to_string() != "paused") return;
+            std::lock_guard lk(seen_.m);
+            seen_.paused_at.insert(e.header().tick());
+          }});
+    }
   } catch (const std::exception& e) {
     warn(fmt::format("cannot start the launcher's DDS participant: {}", e.what()));
     return 1;
   }
 
-  bool ok = start_processes() && wait_ready() && run_scenario();
+  bool ok = start_processes() && wait_ready() && (!drives() || run_scenario());
   if (ok) wait_until_end();
   if (interrupted())
     say(fmt::format("interrupted (signal {}): stopping", g_signal.load()));
@@ -625,6 +723,12 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", opt.quiet,
                "Show only the READY, SUMMARY, warning and error lines of the processes");
   app.add_flag("--check", opt.check_only, "Validate the deployment and scenario, start nothing");
+  app.add_option("--host", opt.host,
+                 "Start only this host's share of a multi-host deployment (its 'hosts' entry), "
+                 "in this network namespace, with unicast DDS configurations for that host");
+  app.add_option("--pki", opt.pki,
+                 "PKI directory of a secured deployment (tools/security/bolter-pki.sh; default: "
+                 "the deployment's security: pki)");
   CLI11_PARSE(app, argc, argv);
   opt.deployment = deployment;
 
@@ -632,8 +736,34 @@ int main(int argc, char** argv) {
   bl::Deployment dep;
   std::optional<bl::Scenario> scenario;
   double ts = 0.001;
+  bool has_plant = false;
   try {
     dep = bl::parse_deployment_file(opt.deployment);
+    has_plant = std::any_of(dep.processes.begin(), dep.processes.end(), [](const auto& p) {
+      return fs::path(p.service).filename() == "bolter-plant-emulator";
+    });
+    if (!opt.host.empty()) {
+      dep = bl::for_host(dep, opt.host);
+      const auto& h = bl::find_host(dep, opt.host);
+      // The host's address must be here: guards against starting B's share on the wrong
+      // computer (or in a namespace where its traffic could go anywhere).
+      if (!address_on_interface(h.address, h.interface))
+        throw bl::DeploymentError(fmt::format(
+            "{}: host '{}': address {} is not assigned to interface '{}' here (is this computer "
+            "{}?)",
+            opt.deployment.string(), h.name, h.address, h.interface, h.name));
+    }
+    if (!opt.pki.empty() && !dep.security)
+      throw bl::DeploymentError(fmt::format(
+          "{}: --pki given but the deployment has no 'security' section", opt.deployment.string()));
+    if (dep.security) {
+      // Every identity's files must exist before anything starts.
+      const bl::Host* h = opt.host.empty() ? nullptr : &bl::find_host(dep, opt.host);
+      bl::host_dds(dep, h, "/nonexistent",
+                   opt.pki.empty() ? std::nullopt : std::optional<fs::path>(fs::absolute(opt.pki)),
+                   true);
+      if (!opt.pki.empty()) opt.pki = fs::absolute(opt.pki);
+    }
     if (!opt.scenario.empty()) scenario = bl::parse_scenario_file(opt.scenario);
     if (opt.bin_dirs.empty()) {
       const fs::path self = fs::read_symlink("/proc/self/exe");
@@ -658,7 +788,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (opt.check_only) {
-    std::cout << "bolter-launch: " << opt.deployment.string() << ": " << dep.processes.size()
+    std::cout << "bolter-launch: " << opt.deployment.string() << ": "
+              << (opt.host.empty() ? "" : "host " + opt.host + ": ") << dep.processes.size()
               << " processes, all binaries found" << (scenario ? ", scenario valid" : "")
               << std::endl;
     return 0;
@@ -666,8 +797,9 @@ int main(int argc, char** argv) {
 
   // Every process of the run shares one private network namespace: re-exec through
   // tools/bolter-isolated unless we are already inside one.
+  // A host's share runs where its address is (checked above), with its own DDS files.
   const char* inside = std::getenv("BOLTER_ISOLATED_NETNS");
-  if (!inside || std::string(inside) != "1") {
+  if (opt.host.empty() && (!inside || std::string(inside) != "1")) {
     const std::string isolated = BOLTER_ISOLATED;
     if (isolated.empty() || ::access(isolated.c_str(), X_OK) != 0) {
       std::cerr << "bolter-launch: error: cannot find tools/bolter-isolated ('" << isolated << "')"
@@ -701,6 +833,6 @@ int main(int argc, char** argv) {
     opt.run_dir = fs::absolute(opt.run_dir);
     opt.keep_run_dir = true;
   }
-  Launch launch(opt, std::move(dep), std::move(scenario), ts);
+  Launch launch(opt, std::move(dep), std::move(scenario), ts, has_plant);
   return launch.run();
 }

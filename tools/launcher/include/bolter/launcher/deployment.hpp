@@ -22,6 +22,17 @@
 //       wait_ready: true          # default true
 //       restart: never            # never | on-failure | always (supervision policy)
 //       joints: [1, 2, 3]         # optional: one process per joint, {joint} substituted
+//       host: B                   # with a hosts section: the onboard computer it runs on
+//
+// Several onboard computers (deploy/README.md): a `hosts` list names each computer, its address
+// and network interface, its default vendor, and which one is the console host (its launcher
+// drives the scenario); every process then names its host. `bolter-launch FILE --host B` starts
+// B's share only, with unicast DDS configurations generated for B (host_config.hpp).
+//
+//   hosts:
+//     - {name: A, address: 10.77.0.1, interface: eth0, vendor: fast, console: true}
+//     - {name: B, address: 10.77.0.2, interface: eth0}
+//   security: {pki: ../pki, protection: encrypt}   # optional: DDS Security (encrypt | sign)
 //
 // Every process gets BOLTER_DDS_VENDOR=<its vendor> and BOLTER_DDS_DOMAIN=<domain> in its
 // environment (the transport's defaults for --dds-vendor / --dds-domain).
@@ -51,8 +62,21 @@ struct ProcessSpec {
   std::vector<std::string> args;  // common_args + args, placeholders not yet expanded
   std::string vendor;             // "fast" | "cyclone"
   std::optional<int> joint;       // set for per-joint expansions
+  std::string host;               // with a hosts section: the host it runs on
+  // Per-joint entries: name and args before {joint} substitution (systemd templates).
+  std::string name_pattern;
+  std::vector<std::string> arg_patterns;
   bool wait_ready = true;
   RestartPolicy restart = RestartPolicy::kNever;
+};
+
+// One onboard computer of a multi-host deployment.
+struct Host {
+  std::string name;
+  std::string address;    // IPv4, dotted quad
+  std::string interface;  // the network interface DDS is bound to
+  std::string vendor;     // default vendor of its processes and of its launcher's participant
+  bool console = false;   // its launcher drives the scenario (exactly one host)
 };
 
 struct Deployment {
@@ -64,8 +88,24 @@ struct Deployment {
   std::filesystem::path params;  // absolute, empty when not given
   double ready_timeout_s = 20.0;
   double shutdown_timeout_s = 3.0;
+  std::vector<Host> hosts;  // empty: a single-host deployment
+  // DDS Security (tools/security): every participant authenticates with its identity (the
+  // process name; the launcher is "console" or "monitor.<host>"), under the governance variant
+  // `protection` (encrypt: control topics encrypted; sign: authenticated, in clear).
+  struct Security {
+    std::filesystem::path pki;  // absolute; empty = must come from bolter-launch --pki
+    std::string protection = "encrypt";
+  };
+  std::optional<Security> security;
   std::vector<ProcessSpec> processes;
 };
+
+// The host called `name`; throws DeploymentError naming the known hosts.
+const Host& find_host(const Deployment& d, const std::string& name);
+
+// The share of one host: its processes only. Throws DeploymentError when the deployment has no
+// hosts section or does not know the host.
+Deployment for_host(const Deployment& d, const std::string& name);
 
 // Parses and validates; throws DeploymentError naming file, entry and problem.
 Deployment parse_deployment_file(const std::filesystem::path& file);

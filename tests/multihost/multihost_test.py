@@ -1,0 +1,334 @@
+#!/usr/bin/env python3
+"""The system across onboard computers: multihost_test.py BUILD_DIR CASE.
+
+Three network namespaces are the computers A, B and C of a deployment file (their addresses and
+interface names), joined by a bridge in a fourth (netns_lab.py). On each runs
+`bolter-launch DEPLOYMENT --host X`, which starts that host's share with the unicast DDS
+configurations generated for it. Cases:
+
+  closed_loop_cyclone   lockstep across hosts, every host on Cyclone DDS
+  closed_loop_mixed     the same with host A (planner, shaper, console) on Fast DDS
+  link_cut              deploy/deployments/onboard.yaml in real time; B's link down for 1 s
+  wrong_host            --host with an unknown host or on a computer without its address
+
+Every run case asserts that discovery needed no multicast (no multicast frame crossed the
+bridge, no group joined) and that nothing is left behind (namespaces, processes, /dev/shm).
+"""
+import csv
+import math
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import time
+
+import yaml
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import netns_lab  # noqa: E402
+
+BUILD = os.path.abspath(sys.argv[1]) if len(sys.argv) > 1 else ""
+CASE = sys.argv[2] if len(sys.argv) > 2 else ""
+HERE = os.path.dirname(os.path.abspath(__file__))
+SOURCE = os.path.dirname(os.path.dirname(HERE))
+LAUNCH = os.path.join(BUILD, "tools", "launcher", "bolter-launch")
+RUN_TIMEOUT_S = 150
+
+# Closed loop: every joint within this fraction of its step of the target at the end, and no
+# overshoot beyond this fraction (the tuned loop settles well inside both; a loop that does not
+# act stays at 100 % error).
+FINAL_ERROR_FRACTION = 0.02
+OVERSHOOT_FRACTION = 0.15
+# Link cut: the link of host B is down this long, starting this long after the run started.
+CUT_S = 1.0
+CUT_AFTER_S = 2.0
+# While the link is down the emulator must hold every joint for most of the cut: at least this
+# share of the ticks it made in that second (on a loaded machine it makes fewer than 1000 per
+# wall second; its command timeout is 3 ticks), and a held joint must stay put.
+MIN_HELD_SHARE = 0.6
+HELD_DRIFT_M = 1e-3
+SAMPLE_TIME_S = 0.001
+CUT_MARGIN_S = 0.5  # the link commands take effect within this
+
+
+def fail(msg):
+    print(f"FAIL: {msg}", flush=True)
+    sys.exit(1)
+
+
+def check(cond, msg):
+    if not cond:
+        fail(msg)
+    print(f"ok: {msg}", flush=True)
+
+
+def hosts_of(deployment):
+    with open(deployment) as f:
+        d = yaml.safe_load(f)
+    return [(h["name"], h["address"], h["interface"]) for h in d["hosts"]], d
+
+
+def read_csv(path):
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    return {k: [float(r[k]) for r in rows] for k in rows[0]}
+
+
+def scenario_targets(path):
+    """[(time, [6 targets])] of the scenario's move lines."""
+    out = []
+    for line in open(path):
+        parts = line.split("#")[0].split()
+        if len(parts) >= 8 and parts[1] == "move":
+            out.append((float(parts[0]), [float(x) for x in parts[2:8]]))
+    return out
+
+
+def started_pids(log):
+    """Pids the launcher reported ('started name=pid ...')."""
+    pids = []
+    for line in open(log):
+        if "bolter-launch: started " in line:
+            pids += [int(p.split("=")[1]) for p in line.split("started ", 1)[1].split()]
+    return pids
+
+
+def run_hosts(lab, deployment, scenario, work, during=None):
+    """Starts every host's launcher (console host last), waits for all; returns their logs."""
+    names = [n for n, _, _ in lab.hosts]
+    _, d = hosts_of(deployment)
+    console = next(h["name"] for h in d["hosts"] if h.get("console"))
+    order = [n for n in names if n != console] + [console]
+    procs, logs = {}, {}
+    for n in order:
+        logs[n] = os.path.join(work, f"launch-{n}.log")
+        argv = [LAUNCH, deployment, "--host", n, "--run-dir", os.path.join(work, n),
+                "--scenario", scenario]
+        procs[n] = lab.start(n, argv, logs[n])
+    if during:
+        during(logs)
+    deadline = time.monotonic() + RUN_TIMEOUT_S
+    codes = {}
+    for n in order:
+        try:
+            codes[n] = procs[n].wait(timeout=max(1, deadline - time.monotonic()))
+        except subprocess.TimeoutExpired:
+            codes[n] = None
+    for n in order:
+        print(f"----- host {n} (exit {codes[n]}) -----")
+        print(open(logs[n]).read())
+    for n in order:
+        check(codes[n] == 0, f"host {n}'s launcher exited 0 (got {codes[n]})")
+    return logs
+
+
+def check_no_multicast(lab, frames, control_frames):
+    check(len(control_frames) > 0,
+          f"the sniffer sees multicast on the bridge (control datagram: {len(control_frames)} "
+          "frames)")
+    check(frames == [], f"no multicast frame crossed the bridge during the run ({frames[:5]})")
+    for n, _, _ in lab.hosts:
+        groups = lab.igmp_groups(n)
+        check(groups == [], f"host {n} joined no multicast group ({groups})")
+
+
+def send_control_multicast(lab, host, address):
+    code = ("import socket;s=socket.socket(socket.AF_INET,socket.SOCK_DGRAM);"
+            f"s.setsockopt(socket.IPPROTO_IP,socket.IP_MULTICAST_IF,socket.inet_aton('{address}'));"
+            "s.sendto(b'control',('239.255.0.1',7399))")
+    lab.run(host, [sys.executable, "-c", code])
+
+
+def check_loop(rec, scenario, until_s=None):
+    """Each move of the scenario: final error and overshoot per joint."""
+    t = rec["t_s"]
+    moves = scenario_targets(scenario)
+    for i, (t0, target) in enumerate(moves):
+        t1 = moves[i + 1][0] if i + 1 < len(moves) else (until_s or t[-1])
+        i0 = next(k for k, tk in enumerate(t) if tk >= t0)
+        i1 = max(k for k, tk in enumerate(t) if tk < t1)
+        for j in range(6):
+            q = rec[f"q{j + 1}"]
+            start, goal = q[i0], target[j]
+            step = abs(goal - start)
+            if step < 1e-9:
+                continue
+            err = abs(q[i1] - goal) / step
+            sign = 1 if goal > start else -1
+            over = max(0.0, max(sign * (q[k] - goal) for k in range(i0, i1 + 1))) / step
+            check(err < FINAL_ERROR_FRACTION and over < OVERSHOOT_FRACTION,
+                  f"move {i + 1} joint {j + 1}: {start:.3f} -> {goal:.3f} m: final error "
+                  f"{100 * err:.2f} % of the step (< {100 * FINAL_ERROR_FRACTION:g} %), "
+                  f"overshoot {100 * over:.2f} % (< {100 * OVERSHOOT_FRACTION:g} %)")
+
+
+def check_clean(lab, pids, shm_before):
+    left = lab.teardown()
+    check(left == [], f"no network namespace left ({left})")
+    alive = [p for p in pids if os.path.exists(f"/proc/{p}")]
+    check(alive == [], f"every started process has exited ({alive})")
+    shm = sorted(set(os.listdir("/dev/shm")) - shm_before)
+    check(shm == [], f"nothing new in /dev/shm ({shm})")
+
+
+def closed_loop(deployment, expect_vendor_a):
+    scenario = os.path.join(HERE, "scenarios", "move.txt")
+    hosts, _ = hosts_of(deployment)
+    lab = netns_lab.Lab(hosts)
+    shm_before = set(os.listdir("/dev/shm"))
+    with tempfile.TemporaryDirectory(prefix="bolter-multihost-") as work:
+        pids = []
+        try:
+            lab.up()
+            sniff_log = os.path.join(work, "sniff.log")
+            sn = lab.start_sniffer(sniff_log)
+            send_control_multicast(lab, hosts[0][0], hosts[0][1])
+            time.sleep(0.3)
+            control = lab.stop_sniffer(sn, sniff_log)
+            sn = lab.start_sniffer(sniff_log)
+            logs = run_hosts(lab, deployment, scenario, work)
+            frames = lab.stop_sniffer(sn, sniff_log)
+            for n in logs:
+                pids += started_pids(logs[n])
+            check_no_multicast(lab, frames, control)
+            for n, _, _ in hosts:
+                c = lab.counters(n)
+                check(c["rx_packets"] > 1000 and c["tx_packets"] > 1000,
+                      f"host {n} exchanged its traffic over its link ({c})")
+            a_log = open(logs[hosts[0][0]]).read()
+            check(re.search(rf"READY bolter-planner {expect_vendor_a}\b", a_log) is not None,
+                  f"the planner on host A runs on {expect_vendor_a}")
+            rec = read_csv(os.path.join(work, "C", "plant.csv"))
+            check(len(rec["tick"]) > 1000, f"the plant recorded {len(rec['tick'])} ticks")
+            check_loop(rec, scenario)
+        finally:
+            check_clean(lab, pids, shm_before)
+
+
+def link_cut():
+    deployment = os.path.join(SOURCE, "deploy", "deployments", "onboard.yaml")
+    scenario = os.path.join(HERE, "scenarios", "cut.txt")
+    hosts, _ = hosts_of(deployment)
+    lab = netns_lab.Lab(hosts)
+    shm_before = set(os.listdir("/dev/shm"))
+    cut = {}
+
+    def cut_link_b(logs):
+        console_log = logs["A"]
+        deadline = time.monotonic() + RUN_TIMEOUT_S
+        while time.monotonic() < deadline:
+            text = open(console_log).read()
+            if "goal 1 " in text:  # the first goal was accepted: the loop is running
+                break
+            if "FAILED" in text:
+                return
+            time.sleep(0.02)
+        time.sleep(CUT_AFTER_S)
+        lab.link("B", "down")
+        cut["down"] = time.monotonic()
+        time.sleep(CUT_S)
+        lab.link("B", "up")
+        cut["up"] = time.monotonic()
+        print(f"link of B down for {cut['up'] - cut['down']:.3f} s", flush=True)
+
+    with tempfile.TemporaryDirectory(prefix="bolter-multihost-") as work:
+        pids = []
+        try:
+            lab.up()
+            sniff_log = os.path.join(work, "sniff.log")
+            sn = lab.start_sniffer(sniff_log)
+            logs = run_hosts(lab, deployment, scenario, work, during=cut_link_b)
+            frames = lab.stop_sniffer(sn, sniff_log)
+            for n in logs:
+                pids += started_pids(logs[n])
+            check("down" in cut, "the link of host B was cut while the loop ran")
+            check(frames == [], f"no multicast frame crossed the bridge ({frames[:5]})")
+            plant_log = open(logs["C"]).read()
+            m = re.search(r"SUMMARY plant_emulator .*", plant_log)
+            check(m is not None, "the plant emulator printed its SUMMARY")
+            summary = m.group(0)
+            rate = float(re.search(r"ticks_per_s=([0-9.]+)", summary).group(1))
+            min_held = int(MIN_HELD_SHARE * rate * CUT_S)
+            per_joint = re.search(r"plant_emulator: per joint:.*", plant_log)
+            check(per_joint is not None, "the plant emulator printed its per-joint counters")
+            per_joint = per_joint.group(0)
+            rec = read_csv(os.path.join(work, "C", "plant.csv"))
+            held_flag, timeout_flag = 4, 8  # JOINT_VALVE_HELD, JOINT_COMMAND_TIMEOUT (bolter.idl)
+            for j in range(1, 7):
+                jm = re.search(rf"j{j}:late=\d+,missing=(\d+),invalid=\d+,timeout_ticks=(\d+)",
+                               per_joint)
+                check(jm is not None, f"joint {j}'s counters are in the SUMMARY")
+                missing, timeouts = int(jm.group(1)), int(jm.group(2))
+                check(timeouts >= min_held and missing >= min_held,
+                      f"joint {j}: the emulator counted the cut (missing={missing}, "
+                      f"timeout_ticks={timeouts} >= {min_held} = {MIN_HELD_SHARE:g} x "
+                      f"{rate:.0f} ticks/s x {CUT_S:g} s)")
+                f = rec[f"f{j}"]
+                q = rec[f"q{j}"]
+                held = [k for k, fk in enumerate(f)
+                        if int(fk) & held_flag and int(fk) & timeout_flag]
+                check(len(held) >= min_held,
+                      f"joint {j}: valve held on command timeout for {len(held)} ticks")
+                # The longest stretch of held ticks: the cut; the joint must not move in it.
+                runs, start = [], held[0]
+                for a, b in zip(held, held[1:] + [None]):
+                    if b != a + 1:
+                        runs.append((start, a))
+                        start = b
+                k0, k1 = max(runs, key=lambda r: r[1] - r[0])
+                drift = max(q[k0:k1 + 1]) - min(q[k0:k1 + 1])
+                n_held = k1 - k0 + 1
+                check(min_held <= n_held <= (CUT_S + CUT_MARGIN_S) / SAMPLE_TIME_S
+                      and drift < HELD_DRIFT_M,
+                      f"joint {j}: held {n_held} ticks in one stretch (the cut), moved "
+                      f"{drift * 1e3:.3f} mm (< {HELD_DRIFT_M * 1e3:g} mm)")
+            # After the link is back the loop answers again: the move after the cut is followed.
+            moves = scenario_targets(scenario)
+            check_loop(rec, scenario)
+            check(len(moves) == 2, "the scenario has a move after the cut")
+        finally:
+            check_clean(lab, pids, shm_before)
+
+
+def wrong_host():
+    deployment = os.path.join(SOURCE, "deploy", "deployments", "onboard.yaml")
+    hosts, _ = hosts_of(deployment)
+    lab = netns_lab.Lab(hosts)
+    try:
+        lab.up()
+        r = lab.run("B", [LAUNCH, deployment, "--host", "D", "--check"])
+        check(r.returncode == 2 and "unknown host 'D' (hosts: A, B, C)" in r.stderr,
+              f"--host D: exit 2 naming the known hosts ({r.returncode}: {r.stderr.strip()})")
+        r = lab.run("B", [LAUNCH, deployment, "--host", "A", "--check"])
+        check(r.returncode == 2 and "address 10.77.0.1 is not assigned to interface 'eth0' here"
+              in r.stderr,
+              f"--host A on computer B: exit 2 ({r.returncode}: {r.stderr.strip()})")
+        r = lab.run("B", [LAUNCH, deployment, "--host", "B", "--check"])
+        check(r.returncode == 0 and "host B: 6 processes" in r.stdout,
+              f"--host B on computer B: valid ({r.returncode}: {r.stdout.strip()})")
+    finally:
+        left = lab.teardown()
+        check(left == [], f"no network namespace left ({left})")
+
+
+def main():
+    netns_lab.private_mounts()
+    if not os.access(LAUNCH, os.X_OK):
+        fail(f"{LAUNCH} is not built")
+    cases = {
+        "closed_loop_cyclone": lambda: closed_loop(
+            os.path.join(HERE, "deployments", "lockstep-cyclone.yaml"), "cyclone"),
+        "closed_loop_mixed": lambda: closed_loop(
+            os.path.join(HERE, "deployments", "lockstep-mixed.yaml"), "fast"),
+        "link_cut": link_cut,
+        "wrong_host": wrong_host,
+    }
+    if CASE not in cases:
+        fail(f"unknown case '{CASE}' (cases: {', '.join(cases)})")
+    cases[CASE]()
+    print(f"PASS {CASE}")
+
+
+if __name__ == "__main__":
+    main()
