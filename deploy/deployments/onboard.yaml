@@ -38,3 +38,4 @@ processes:
     host: C
     args: [--mode, "{mode}", --ticks, "{ticks}", --breakpoints, "{breakpoints}",
            --record, "{run_dir}/plant.csv"]
+    restart: on-failure

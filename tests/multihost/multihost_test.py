@@ -42,7 +42,7 @@ FINAL_ERROR_FRACTION = 0.02
 OVERSHOOT_FRACTION = 0.15
 # Link cut: the link of host B is down this long, starting this long after the run started.
 CUT_S = 1.0
-CUT_AFTER_S = 2.0
+CUT_AFTER_S = 3.0
 # While the link is down the emulator must hold every joint for most of the cut: at least this
 # share of the ticks it made in that second (on a loaded machine it makes fewer than 1000 per
 # wall second; its command timeout is 3 ticks), and a held joint must stay put.
@@ -50,6 +50,7 @@ MIN_HELD_SHARE = 0.6
 HELD_DRIFT_M = 1e-3
 SAMPLE_TIME_S = 0.001
 CUT_MARGIN_S = 0.5  # the link commands take effect within this
+HOLD_SETTLE_TICKS = 100
 
 
 def fail(msg):
@@ -277,12 +278,16 @@ def link_cut():
                         runs.append((start, a))
                         start = b
                 k0, k1 = max(runs, key=lambda r: r[1] - r[0])
-                drift = max(q[k0:k1 + 1]) - min(q[k0:k1 + 1])
                 n_held = k1 - k0 + 1
+                # A joint still moving when its valve is centred coasts to rest first.
+                settled = min(k0 + HOLD_SETTLE_TICKS, k1)
+                drift = max(q[settled:k1 + 1]) - min(q[settled:k1 + 1])
+                v = rec[f"v{j}"]
                 check(min_held <= n_held <= (CUT_S + CUT_MARGIN_S) / SAMPLE_TIME_S
                       and drift < HELD_DRIFT_M,
-                      f"joint {j}: held {n_held} ticks in one stretch (the cut), moved "
-                      f"{drift * 1e3:.3f} mm (< {HELD_DRIFT_M * 1e3:g} mm)")
+                      f"joint {j}: held {n_held} ticks in one stretch (the cut; speed "
+                      f"{abs(v[k0]) * 1e3:.2f} mm/s when it began), moved {drift * 1e3:.3f} mm "
+                      f"after its first {HOLD_SETTLE_TICKS} ticks (< {HELD_DRIFT_M * 1e3:g} mm)")
             # After the link is back the loop answers again: the move after the cut is followed.
             moves = scenario_targets(scenario)
             check_loop(rec, scenario)

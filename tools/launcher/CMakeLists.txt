@@ -22,3 +22,9 @@ bolter_warnings(bolter-launch)
 add_executable(bolter-deploy-gen src/deploy_gen.cpp)
 target_link_libraries(bolter-deploy-gen PRIVATE bolter_launcher CLI11::CLI11 fmt::fmt)
 bolter_warnings(bolter-deploy-gen)
+# What bolter-deploy-gen writes: the shipped deploy/hosts/onboard is current, systemd accepts
+# the units, every process has its unit and DDS files (no DDS traffic: not a dds test).
+add_test(NAME launcher.deploy_gen_output
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/deploy_gen_test.sh ${PROJECT_BINARY_DIR}
+          ${BOLTER_SOURCE_DIR})
+set_tests_properties(launcher.deploy_gen_output PROPERTIES LABELS unit TIMEOUT 120)
