@@ -1,0 +1,14 @@
+# DDS Security tests (ctest label "security"): a PKI from tools/security/bolter-pki.sh, secured
+# deployments on each vendor attacked by bolter-intruder (security_test.py), and the same attack
+# on an unsecured deployment as the control.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_executable(bolter-intruder intruder.cpp)
+target_link_libraries(bolter-intruder PRIVATE bolter::transport fmt::fmt)
+bolter_warnings(bolter-intruder)
+
+foreach(case secure_cyclone secure_fast open_control)
+  bolter_add_dds_test(security.${case}
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/security_test.py
+            ${PROJECT_BINARY_DIR} ${case}
+    LABELS security system TIMEOUT 240)
+endforeach()

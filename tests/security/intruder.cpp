@@ -1,0 +1,108 @@
+// bolter-intruder: what the security tests attack a deployment with. For --seconds it writes
+// operator goals (a valid move, goal ids from 1000: the planner would accept and log them) on
+// bolter/goal and out-of-range valve commands (spool 5: the plant emulator would count every
+// one it receives as invalid) for every joint on bolter/valve_command. Its identity is whatever
+// DDS configuration it is given (none, a rogue CA's, a valid one without publish rights).
+// Prints one SUMMARY line: whether each writer could be created, how many readers it matched,
+// how many samples it wrote. Exit 0 unless it could not run at all.
+#include <fmt/format.h>
+
+#include <bolter/transport/cli.hpp>
+#include <bolter/transport/transport.hpp>
+#include <chrono>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <thread>
+
+namespace bt = bolter::transport;
+namespace msg = bolter::msg;
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+namespace {
+
+constexpr std::uint64_t kFirstGoalId = 1000;
+constexpr double kInvalidSpool = 5.0;  // outside [-1, 1]
+constexpr auto kCommandPeriod = 1ms;
+constexpr int kCommandsPerGoal = 50;
+
+struct Attempt {
+  std::string state = "refused";
+  std::string reason;
+  int matched = 0;
+  std::uint64_t written = 0;
+};
+
+template <class T>
+std::optional<bt::Writer<T>> try_writer(bt::Participant& p, const char* topic, Attempt& a) {
+  try {
+    auto w = p.create_writer<T>(topic);
+    a.state = "created";
+    return w;
+  } catch (const std::exception& e) {
+    a.reason = e.what();
+    std::cout << "intruder: writer on " << topic << " refused: " << e.what() << std::endl;
+    return std::nullopt;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"bolter-intruder: unauthorised goals and valve commands (security tests)"};
+  bt::ParticipantOptions popts;
+  bt::add_transport_options(app, popts);
+  double seconds = 3.0;
+  app.add_option("--seconds", seconds, "How long to attack")->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
+  popts.name = "intruder";
+  try {
+    auto p = bt::Participant::create(popts);
+    Attempt goal, command;
+    auto goal_writer = try_writer<msg::OperatorGoal>(p, "bolter/goal", goal);
+    auto command_writer = try_writer<msg::ValveCommand>(p, "bolter/valve_command", command);
+    msg::OperatorGoal g;
+    g.kind(msg::GOAL_MOVE_JOINTS);
+    for (size_t j = 0; j < 6; ++j) g.target()[j] = 0.3;
+    g.duration_s(1.0);
+    g.source("intruder");
+    msg::ValveCommand c;
+    c.spool_command(kInvalidSpool);
+    const auto end = Clock::now() + std::chrono::duration<double>(seconds);
+    std::uint64_t tick = 0;
+    while (Clock::now() < end) {
+      if (goal_writer && tick % kCommandsPerGoal == 0) {
+        g.goal_id(kFirstGoalId + goal.written);
+        g.header().seq(g.goal_id());
+        goal_writer->write(g);
+        ++goal.written;
+      }
+      if (command_writer) {
+        for (std::uint8_t j = 1; j <= 6; ++j) {
+          c.joint(j);
+          c.header().seq(tick);
+          c.header().tick(tick);
+          c.state_tick(tick);
+          command_writer->write(c);
+          ++command.written;
+        }
+      }
+      ++tick;
+      std::this_thread::sleep_for(kCommandPeriod);
+    }
+    if (goal_writer) goal.matched = goal_writer->status().matched;
+    if (command_writer) command.matched = command_writer->status().matched;
+    std::cout << fmt::format(
+                     "SUMMARY intruder vendor={} goal_writer={} goal_readers={} goals={} "
+                     "command_writer={} command_readers={} commands={}",
+                     bt::to_string(p.vendor()), goal.state, goal.matched, goal.written,
+                     command.state, command.matched, command.written)
+              << std::endl;
+  } catch (const std::exception& e) {
+    // A participant refused as a whole (e.g. an identity the security plugins reject locally)
+    // attacked nothing: that is a result, not a tool failure.
+    std::cout << "SUMMARY intruder participant=refused reason=\"" << e.what() << "\"" << std::endl;
+  }
+  return 0;
+}

@@ -1,0 +1,201 @@
+#!/bin/sh
+# bolter-pki.sh --out DIR [--hosts "A B C"] [--controllers N] [--days N] [--test-intruders]
+#
+# Makes the DDS Security files of a bolter deployment with OpenSSL (README.md beside this):
+#   DIR/ca_cert.pem, ca_key.pem           the CA (identity CA and permissions CA), EC P-256
+#   DIR/identities/<id>_cert.pem, _key.pem one identity per participant: planner, shaper,
+#                                          plant_emulator, joint_controller.1..N, console (the
+#                                          operator; also the launcher that drives a scenario),
+#                                          monitor.<host> (other hosts' launchers; read only)
+#   DIR/governance-encrypt.p7s             control topics encrypted, the rest signed
+#   DIR/governance-sign.p7s                every topic signed (authenticated, not secret)
+#   DIR/permissions.p7s                    every identity's grant, default DENY
+# Documents are signed S/MIME (text) by the CA; the .xml sources stay beside them. They have no
+# <?xml?> declaration: Cyclone 0.10's parser of signed documents rejects one.
+# --test-intruders also makes what the tests attack with: identities/intruder (our CA, a grant
+# that may only subscribe) and DIR/rogue/ (a second, self-made CA: rogue identity, governance
+# and permissions signed by it).
+# The private keys are written 0600; keep DIR off version control.
+set -eu
+set -f  # topic expressions hold "*": no filename expansion anywhere
+
+out=""
+hosts="A B C"
+controllers=6
+days=3650
+intruders=0
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --out) out=$2; shift 2 ;;
+    --hosts) hosts=$2; shift 2 ;;
+    --controllers) controllers=$2; shift 2 ;;
+    --days) days=$2; shift 2 ;;
+    --test-intruders) intruders=1; shift ;;
+    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
+    *) echo "bolter-pki: unknown argument '$1' (see --help)" >&2; exit 2 ;;
+  esac
+done
+[ -n "$out" ] || { echo "bolter-pki: --out DIR is required" >&2; exit 2; }
+command -v openssl >/dev/null 2>&1 || { echo "bolter-pki: openssl is missing" >&2; exit 2; }
+case "$controllers" in ''|*[!0-9]*) echo "bolter-pki: --controllers: '$controllers' is not a number" >&2; exit 2 ;; esac
+for h in $hosts; do
+  case "$h" in *[!A-Za-z0-9_-]*) echo "bolter-pki: --hosts: '$h' is not a host name" >&2; exit 2 ;; esac
+done
+
+# Subject names: O and C fixed, CN = the identity. Permissions name them in RFC 2253 order.
+org="bolter"
+country="DE"
+domain_min=0
+domain_max=230  # Cyclone 0.10 rejects larger ids in the documents
+umask 077
+mkdir -p "$out/identities"
+log() { echo "bolter-pki: $*"; }
+
+# --- certificate authority -----------------------------------------------------------------
+make_ca() {  # make_ca DIR CN
+  openssl ecparam -name prime256v1 -genkey -noout -out "$1/ca_key.pem"
+  openssl req -x509 -new -key "$1/ca_key.pem" -sha256 -days "$days" \
+    -subj "/C=$country/O=$org/CN=$2" -out "$1/ca_cert.pem" 2>/dev/null
+}
+make_identity() {  # make_identity CA_DIR ID OUT_DIR
+  openssl ecparam -name prime256v1 -genkey -noout -out "$3/$2_key.pem"
+  openssl req -new -key "$3/$2_key.pem" -subj "/C=$country/O=$org/CN=$2" -out "$3/$2.csr"
+  openssl x509 -req -in "$3/$2.csr" -CA "$1/ca_cert.pem" -CAkey "$1/ca_key.pem" \
+    -CAcreateserial -sha256 -days "$days" -out "$3/$2_cert.pem" 2>/dev/null
+  rm -f "$3/$2.csr"
+}
+sign() {  # sign CA_DIR FILE.xml -> FILE.p7s
+  openssl smime -sign -in "$2" -text -out "${2%.xml}.p7s" -signer "$1/ca_cert.pem" \
+    -inkey "$1/ca_key.pem"
+}
+
+[ -f "$out/ca_key.pem" ] || make_ca "$out" "bolter CA"
+log "CA: $out/ca_cert.pem"
+
+ids="planner shaper plant_emulator console"
+j=1
+while [ "$j" -le "$controllers" ]; do ids="$ids joint_controller.$j"; j=$((j + 1)); done
+for h in $hosts; do ids="$ids monitor.$h"; done
+[ "$intruders" = 1 ] && ids="$ids intruder"
+for id in $ids; do make_identity "$out" "$id" "$out/identities"; done
+log "identities: $ids"
+
+# --- governance ----------------------------------------------------------------------------
+# Control topics: the closed loop's and the operator's (goal -> setpoint -> reference -> valve
+# command, joint state back). First matching rule wins.
+control_topics="bolter/goal bolter/setpoint bolter/reference* bolter/valve_command bolter/joint_state*"
+topic_rule() {  # topic_rule EXPRESSION PROTECTION
+  cat <<RULE
+        <topic_rule>
+          <topic_expression>$1</topic_expression>
+          <enable_discovery_protection>true</enable_discovery_protection>
+          <enable_liveliness_protection>true</enable_liveliness_protection>
+          <enable_read_access_control>true</enable_read_access_control>
+          <enable_write_access_control>true</enable_write_access_control>
+          <metadata_protection_kind>$2</metadata_protection_kind>
+          <data_protection_kind>$2</data_protection_kind>
+        </topic_rule>
+RULE
+}
+governance() {  # governance CONTROL_PROTECTION DISCOVERY_PROTECTION
+  cat <<GOV
+<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
+     xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd">
+  <domain_access_rules>
+    <domain_rule>
+      <domains><id_range><min>$domain_min</min><max>$domain_max</max></id_range></domains>
+      <allow_unauthenticated_participants>false</allow_unauthenticated_participants>
+      <enable_join_access_control>true</enable_join_access_control>
+      <discovery_protection_kind>$2</discovery_protection_kind>
+      <liveliness_protection_kind>$2</liveliness_protection_kind>
+      <rtps_protection_kind>NONE</rtps_protection_kind>
+      <topic_access_rules>
+GOV
+  for t in $control_topics; do topic_rule "$t" "$1"; done
+  topic_rule "*" SIGN
+  cat <<GOV
+      </topic_access_rules>
+    </domain_rule>
+  </domain_access_rules>
+</dds>
+GOV
+}
+governance ENCRYPT ENCRYPT >"$out/governance-encrypt.xml"
+governance SIGN SIGN >"$out/governance-sign.xml"
+sign "$out" "$out/governance-encrypt.xml"
+sign "$out" "$out/governance-sign.xml"
+log "governance: governance-encrypt.p7s (control topics encrypted), governance-sign.p7s"
+
+# --- permissions ---------------------------------------------------------------------------
+now=$(date -u +%Y-%m-%dT%H:%M:%S)
+until=$(date -u -d "+$days days" +%Y-%m-%dT%H:%M:%S)
+topics() { for t in "$@"; do printf '<topic>%s</topic>' "$t"; done; }
+# Every grant also allows the transport's private sertype probe topics: the Cyclone backend
+# learns a type's sertype from one sample written and read back in-process on
+# __bolter_sertype_probe_<pid>_<n> (common/transport/src/cyclone_backend.cpp), and access
+# control checks those endpoints like any other. Nothing else uses these topics.
+probe_topic="__bolter_sertype_probe_*"
+grant() {  # grant ID "PUBLISH TOPICS" "SUBSCRIBE TOPICS"
+  # shellcheck disable=SC2086
+  cat <<GRANT
+    <grant name="$1">
+      <subject_name>CN=$1,O=$org,C=$country</subject_name>
+      <validity><not_before>$now</not_before><not_after>$until</not_after></validity>
+      <allow_rule>
+        <domains><id_range><min>$domain_min</min><max>$domain_max</max></id_range></domains>
+        <publish><topics>$(topics $2 "$probe_topic")</topics></publish>
+        <subscribe><topics>$(topics $3 "$probe_topic")</topics></subscribe>
+      </allow_rule>
+      <default>DENY</default>
+    </grant>
+GRANT
+}
+permissions() {
+  cat <<PERM
+<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
+     xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">
+  <permissions>
+PERM
+  # Who may publish what (services/README.md): goals only from the operator, setpoints only
+  # from the planner, references only from the shaper, valve commands only from the joint
+  # controllers, joint states only from the plant.
+  grant planner "bolter/setpoint bolter/goal_status bolter/heartbeat" \
+    "bolter/goal bolter/joint_state bolter/emergency_stop"
+  grant shaper "bolter/reference bolter/reference/* bolter/shaper_status bolter/heartbeat" \
+    "bolter/setpoint"
+  grant plant_emulator \
+    "bolter/joint_state bolter/joint_state/* bolter/arm_state bolter/run_event bolter/heartbeat" \
+    "bolter/valve_command bolter/reference bolter/reference/* bolter/run_event"
+  j=1
+  while [ "$j" -le "$controllers" ]; do
+    grant "joint_controller.$j" "bolter/valve_command bolter/controller_status bolter/heartbeat" \
+      "bolter/joint_state bolter/joint_state/$j bolter/reference bolter/reference/$j"
+    j=$((j + 1))
+  done
+  grant console "bolter/goal bolter/emergency_stop bolter/run_event" "*"
+  for h in $hosts; do grant "monitor.$h" "" "*"; done
+  [ "$intruders" = 1 ] && grant intruder "" "*"
+  cat <<PERM
+  </permissions>
+</dds>
+PERM
+}
+permissions >"$out/permissions.xml"
+sign "$out" "$out/permissions.xml"
+log "permissions: $out/permissions.p7s"
+
+# --- what the tests attack with --------------------------------------------------------------
+if [ "$intruders" = 1 ]; then
+  rogue="$out/rogue"
+  mkdir -p "$rogue/identities"
+  make_ca "$rogue" "bolter CA"  # same name as ours, different key
+  make_identity "$rogue" intruder "$rogue/identities"
+  cp "$out/governance-encrypt.xml" "$out/governance-sign.xml" "$rogue/"
+  # Forged: the rogue identity may publish everything.
+  sed "s|<grant name=\"intruder\">|&|; /<subject_name>CN=intruder/,/<default>/ s|<subscribe>|<publish><topics><topic>*</topic></topics></publish><subscribe>|" \
+    "$out/permissions.xml" >"$rogue/permissions.xml"
+  for f in governance-encrypt governance-sign permissions; do sign "$rogue" "$rogue/$f.xml"; done
+  log "test intruders: identities/intruder (subscribe-only grant), rogue/ (another CA)"
+fi
+find "$out" \( -name "*.p7s" -o -name "*.xml" -o -name "*_cert.pem" \) -exec chmod 0644 {} +
+log "done: $out"
