@@ -1,0 +1,102 @@
+#pragma once
+// What bolter-bag does with a recording, without DDS: the info report, CSV export and plot,
+// the comparison of two recordings (replay checks), and the derivation of a replay run (the
+// scenario of the recorded goals, the deployment with a recorder). `play` (DDS) lives in
+// src/main.cpp over bolter::transport.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <ostream>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "bolter/recorder/bag.hpp"
+#include "bolter/recorder/bag_stats.hpp"
+
+namespace bolter::bag {
+
+namespace fs = std::filesystem;
+using recorder::BagReader;
+
+// Progress of long work: (done, total) units.
+using Progress = std::function<void(std::uint64_t, std::uint64_t)>;
+
+// ---------------------------------------------------------------- info
+// Human-readable: file, completeness, metadata, then one row per topic (type, count, rate,
+// writers, missed samples) and the writers with gaps.
+std::string format_info(const BagReader& bag, const recorder::BagStats& stats);
+
+// ---------------------------------------------------------------- export
+struct ExportOptions {
+  std::vector<std::string> fields;  // empty = every field; else these flat names, in this order
+  std::optional<std::string> key;   // only this instance (e.g. "3" for joint 3)
+};
+// CSV: receive_s (from the first sample of the bag), source_ns, writer, then the fields.
+// Returns the number of rows; throws BagError for an unknown topic, type or field.
+std::uint64_t export_csv(const BagReader& bag, const std::string& topic, std::ostream& out,
+                         const ExportOptions& options = {}, const Progress& progress = {});
+// Writes a gnuplot script plotting `fields` of the CSV against receive_s and runs gnuplot to
+// make `png`; throws BagError if gnuplot is missing or fails.
+void plot_csv(const fs::path& csv, const std::vector<std::string>& fields, const fs::path& png,
+              const std::string& title);
+
+// ---------------------------------------------------------------- compare
+struct CompareOptions {
+  // Topics compared, sample by sample, keyed by (instance key, header.tick).
+  std::vector<std::string> topics = {"bolter/joint_state", "bolter/valve_command"};
+  double tolerance = 0.0;  // 0 = exact (the text of every value must be identical)
+  // Writer bookkeeping, not behaviour (a re-send renumbers the controllers' commands).
+  std::set<std::string> ignored_fields = {"header.seq"};
+};
+
+struct Divergence {
+  std::string topic;
+  std::string key;
+  std::uint64_t tick = 0;
+  std::string field;
+  std::string expected;
+  std::string actual;
+  double deviation = 0.0;  // |actual - expected|; infinity for non-numeric differences
+};
+
+struct CompareResult {
+  std::uint64_t compared_samples = 0;
+  std::uint64_t compared_values = 0;
+  std::uint64_t divergent_values = 0;
+  std::uint64_t missing = 0;          // in the expected recording, absent from the actual one
+  std::uint64_t extra = 0;            // the other way round
+  std::optional<Divergence> first;    // earliest tick (then topic order, then key)
+  std::optional<Divergence> largest;  // largest numeric deviation (also when within tolerance)
+  std::optional<std::string> first_missing;
+  bool equal() const { return divergent_values == 0 && missing == 0 && extra == 0; }
+};
+
+CompareResult compare(const BagReader& expected, const BagReader& actual,
+                      const CompareOptions& options, const Progress& progress = {});
+std::string format_compare(const CompareResult& r, const CompareOptions& options);
+
+// ---------------------------------------------------------------- replay run
+struct ReplayPlan {
+  std::string scenario;     // launcher scenario text
+  std::uint64_t ticks = 0;  // the recorded run's length (joint-state ticks 0 .. ticks-1)
+  std::size_t goals = 0;
+};
+// The recorded operator goals (bolter/goal, de-duplicated by goal_id, at their header.tick)
+// as a launcher scenario ("expect-reject" when the recording shows the planner rejected it),
+// ending where the recorded run ended. ts = the parameter file's sample time.
+ReplayPlan replay_plan(const BagReader& bag, double ts);
+
+// The recorded deployment rewritten for a replay: parameters from `params`, service paths made
+// absolute (relative to the original file's folder), any recorder replaced by one that records
+// `recorder_args`. Throws BagError naming the problem.
+std::string replay_deployment(const std::string& yaml_text, const fs::path& original_file,
+                              const fs::path& params,
+                              const std::vector<std::string>& recorder_args);
+
+// The recording's deployment file (role "deployment") and first parameter file; throws
+// BagError when the recording does not hold them.
+recorder::FileRow recorded_file(const BagReader& bag, const std::string& role);
+
+}  // namespace bolter::bag

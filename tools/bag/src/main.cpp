@@ -1,0 +1,374 @@
+// bolter-bag: look into, export, play back and replay-check recordings of bolter-recorder.
+//
+//   bolter-bag info RECORDING
+//   bolter-bag export RECORDING --topic T [--fields a,b] [--key 3] [--out F.csv] [--plot F.png]
+//   bolter-bag play RECORDING [--rate F] [--start S] [--end S] [--topics a,b] [--loop]
+//   bolter-bag check RECORDING [--tolerance X] [--params F] [--deployment F] [--work-dir D]
+//
+// Exit status: 0 ok / equal; 1 check diverged; 2 bad input (unreadable, foreign, truncated file;
+// bad option); 3 the replay run failed. See tools/bag/README.md.
+#include <fmt/format.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <bolter/transport/cli.hpp>
+#include <bolter/transport/transport.hpp>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <thread>
+
+#include "bolter/bag/bag_tools.hpp"
+#include "bolter/config/params.hpp"
+#include "bolter/recorder/bag_stats.hpp"
+#include "bolter/services/service_runtime.hpp"
+
+namespace bb = bolter::bag;
+namespace br = bolter::recorder;
+namespace bt = bolter::transport;
+namespace bs = bolter::services;
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+namespace {
+
+constexpr int kExitDiverged = 1;
+constexpr int kExitBadInput = 2;
+constexpr int kExitReplayFailed = 3;
+
+// Progress on stderr: rewritten in place on a terminal, one line per step otherwise.
+bb::Progress progress_printer(const std::string& what, bool enabled) {
+  if (!enabled) return {};
+  const bool tty = ::isatty(2) != 0;
+  auto last = std::make_shared<std::chrono::steady_clock::time_point>();
+  return [what, tty, last](std::uint64_t done, std::uint64_t total) {
+    const auto now = std::chrono::steady_clock::now();
+    const bool end = total != 0 && done >= total;
+    if (!end && now - *last < (tty ? 200ms : 1s)) return;
+    *last = now;
+    const std::string line =
+        total ? fmt::format("{}: {}/{} ({:.0f} %)", what, done, total,
+                            100.0 * static_cast<double>(done) / static_cast<double>(total))
+              : fmt::format("{}: {}", what, done);
+    std::cerr << (tty ? "\r" : "") << line << (tty && !end ? "" : "\n") << std::flush;
+  };
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw br::BagError(p.string() + ": cannot read");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// ---------------------------------------------------------------- play (DDS)
+struct PlayOptions {
+  double rate = 1.0;
+  double start_s = 0.0;
+  double end_s = 0.0;  // 0 = to the end
+  std::vector<std::string> topics;
+  bool loop = false;
+  int wait_ms = 1500;
+  bool progress = true;
+};
+
+int play(const br::BagReader& bag, bt::ParticipantOptions popts, const PlayOptions& o,
+         const bt::ShutdownSignal& shutdown) {
+  popts.extra_topics = bs::per_joint_topics();
+  auto participant = bt::Participant::create(popts);
+  std::map<std::int64_t, bt::RawWriter> writers;
+  std::vector<std::int64_t> ids;
+  for (const auto& t : bag.topics()) {
+    if (!o.topics.empty() && std::find(o.topics.begin(), o.topics.end(), t.name) == o.topics.end())
+      continue;
+    const auto* info = bt::find_topic(t.name);
+    if (!info) {
+      bool per_joint = false;
+      for (const auto& pj : bs::per_joint_topics()) per_joint = per_joint || pj.name == t.name;
+      if (!per_joint) {
+        std::cerr << "bolter-bag play: skipping '" << t.name << "' (not a topic of this build)\n";
+        continue;
+      }
+    }
+    if (participant.topic_info(t.name).type_name != t.type_name) {
+      std::cerr << "bolter-bag play: skipping '" << t.name << "': recorded as " << t.type_name
+                << ", this build's topic carries " << participant.topic_info(t.name).type_name
+                << "\n";
+      continue;
+    }
+    // The topic's profile without the deadline: a paused or slowed replay is not a fault.
+    auto qos = bt::qos_profile(participant.topic_info(t.name).default_profile).with_deadline({});
+    writers.emplace(t.id, participant.create_raw_writer(t.name, {.qos = qos}));
+    ids.push_back(t.id);
+  }
+  for (const auto& name : o.topics)
+    if (!bag.find_topic(name))
+      throw br::BagError("--topics: '" + name + "' is not in the recording");
+  if (writers.empty()) throw br::BagError("nothing to play (no known topic selected)");
+  std::this_thread::sleep_for(std::chrono::milliseconds(o.wait_ms));  // discovery
+  std::cout << fmt::format("READY bolter-bag play {} topics", writers.size()) << std::endl;
+
+  std::int64_t t0 = 0;
+  bag.for_each_sample({}, [&](const br::SampleView& v) {
+    t0 = v.receive_ns;
+    return false;
+  });
+  br::SampleFilter filter;
+  filter.topic_ids = ids;
+  filter.receive_from_ns = t0 + static_cast<std::int64_t>(o.start_s * 1e9);
+  if (o.end_s > 0) filter.receive_to_ns = t0 + static_cast<std::int64_t>(o.end_s * 1e9);
+  std::uint64_t total = 0;
+  bag.for_each_sample(filter, [&](const br::SampleView&) {
+    ++total;
+    return true;
+  });
+  const auto show = progress_printer("played", o.progress);
+  std::uint64_t played = 0;
+  do {
+    std::optional<std::int64_t> first;
+    timespec wall0{};
+    ::clock_gettime(CLOCK_MONOTONIC, &wall0);
+    const auto wall0_ns = static_cast<std::int64_t>(wall0.tv_sec) * 1000000000 + wall0.tv_nsec;
+    std::uint64_t n = 0;
+    bag.for_each_sample(filter, [&](const br::SampleView& v) {
+      if (shutdown.requested()) return false;
+      if (!first) first = v.receive_ns;
+      // The recorded spacing, scaled by 1 / rate, on the monotonic clock.
+      const auto due =
+          wall0_ns + static_cast<std::int64_t>(static_cast<double>(v.receive_ns - *first) / o.rate);
+      const timespec ts{static_cast<time_t>(due / 1000000000), static_cast<long>(due % 1000000000)};
+      ::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+      writers.at(v.topic_id).write(v.data);
+      ++played;
+      if (show) show(++n, total);
+      return true;
+    });
+  } while (o.loop && !shutdown.requested());
+  for (auto& [id, w] : writers)
+    if (w.qos().reliability == bt::Reliability::kReliable) w.wait_for_acks(2s);
+  std::cout << fmt::format("SUMMARY bolter-bag play samples={}", played) << std::endl;
+  return 0;
+}
+
+// ---------------------------------------------------------------- check
+struct CheckOptions {
+  double tolerance = 0.0;
+  std::string params, deployment, work_dir, launcher;
+  bool keep = false;
+  bool progress = true;
+};
+
+std::string default_launcher() {
+  std::error_code ec;
+  const auto self = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const auto sibling = self.parent_path().parent_path() / "launcher" / "bolter-launch";
+    if (fs::exists(sibling)) return sibling.string();
+  }
+  return "bolter-launch";  // from PATH
+}
+
+int check(const br::BagReader& bag, const CheckOptions& o) {
+  const auto meta = bag.metadata();
+  // The deployment (recorded, or given) and the parameters (recorded, or given: e.g. a changed
+  // gain to see the check fail).
+  br::FileRow dep;
+  if (o.deployment.empty())
+    dep = bb::recorded_file(bag, "deployment");
+  else
+    dep = {"deployment", fs::absolute(o.deployment).string(), slurp(o.deployment)};
+  const auto mode_it = meta.find("mode");
+  const std::string mode = mode_it != meta.end() ? mode_it->second : "";
+  if (mode != "lockstep")
+    throw br::BagError(bag.file().string() +
+                       ": check replays lockstep recordings only (this one is '" +
+                       (mode.empty() ? "of unknown mode: no mode metadata" : mode) +
+                       "'; record with --meta mode={mode})");
+  const fs::path work = o.work_dir.empty() ? fs::temp_directory_path() /
+                                                 fmt::format("bolter-bag-check-{}", ::getpid())
+                                           : fs::path(o.work_dir);
+  fs::remove_all(work / "run");
+  fs::create_directories(work / "run");
+  fs::path params = o.params;
+  if (params.empty()) {
+    params = work / "params.yaml";
+    std::ofstream(params) << bb::recorded_file(bag, "params").content;
+  }
+  const double ts = bolter::config::load_params(params.string()).sample_time_s();
+  const auto plan = bb::replay_plan(bag, ts);
+  std::ofstream(work / "scenario.txt") << plan.scenario;
+
+  bb::CompareOptions copt;
+  copt.tolerance = o.tolerance;
+  std::vector<std::string> rec_args = {"--out",
+                                       (work / "replay.bag").string(),
+                                       "--overwrite",
+                                       "--topics",
+                                       "bolter/goal,bolter/goal_status,bolter/joint_state,"
+                                       "bolter/valve_command",
+                                       "--meta",
+                                       "mode={mode}"};
+  // READY once as many writers are matched as the recording had.
+  std::map<std::int64_t, int> writers_per_topic;
+  for (const auto& w : bag.writers()) ++writers_per_topic[w.topic_id];
+  for (const auto& name : copt.topics)
+    if (const auto* t = bag.find_topic(name))
+      rec_args.insert(rec_args.end(),
+                      {"--expect", fmt::format("{}={}", name, writers_per_topic[t->id])});
+  auto deployment = bb::replay_deployment(dep.content, dep.path, params, rec_args);
+  if (deployment.find("vendor: fast") != std::string::npos &&
+      deployment.find("vendor: cyclone") != std::string::npos) {
+    // Mixed vendors: the writer's side may accept the recorder up to ~1 s after ours.
+    rec_args.insert(rec_args.end(), {"--ready-delay-ms", "1500"});
+    deployment = bb::replay_deployment(dep.content, dep.path, params, rec_args);
+  }
+  std::ofstream(work / "deployment.yaml") << deployment;
+  std::cerr << fmt::format("bolter-bag check: replaying {} goal(s) over {} ticks in {}\n",
+                           plan.goals, plan.ticks, work.string());
+  const auto launcher = o.launcher.empty() ? default_launcher() : o.launcher;
+  const std::string cmd = fmt::format("{} {} --scenario {} --run-dir {} --quiet 2>&1", launcher,
+                                      (work / "deployment.yaml").string(),
+                                      (work / "scenario.txt").string(), (work / "run").string());
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) throw br::BagError("cannot start " + launcher);
+  std::string log;
+  char line[4096];
+  while (std::fgets(line, sizeof line, p)) {
+    log += line;
+    if (o.progress && std::string_view(line).find("READY") == std::string_view::npos)
+      std::cerr << "  " << line;
+  }
+  const int rc = ::pclose(p);
+  std::ofstream(work / "launch.log") << log;
+  if (rc != 0) {
+    std::cerr << fmt::format(
+        "bolter-bag check: the replay run failed (launcher status {}); see {}\n", rc,
+        (work / "launch.log").string());
+    return kExitReplayFailed;
+  }
+  const br::BagReader replay(work / "replay.bag");
+  const auto result = bb::compare(bag, replay, copt, progress_printer("comparing", o.progress));
+  std::cout << bb::format_compare(result, copt);
+  if (!o.keep && o.work_dir.empty()) fs::remove_all(work);
+  return result.equal() ? 0 : kExitDiverged;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"bolter-bag: inspect, export, play and replay-check bolter recordings"};
+  app.require_subcommand(1);
+  std::string file;
+  bool no_progress = false;
+  app.add_flag("--no-progress", no_progress, "No progress display on stderr");
+
+  auto* info = app.add_subcommand("info", "Topics, types, counts, duration, rates, missed samples");
+  info->add_option("recording", file, "The recording")->required();
+
+  auto* exp = app.add_subcommand("export", "CSV of one topic, every field flattened; --plot");
+  exp->add_option("recording", file, "The recording")->required();
+  std::string topic, out_csv, plot_png, key;
+  std::vector<std::string> fields, plot_fields;
+  exp->add_option("--topic,-t", topic, "The topic")->required();
+  exp->add_option("--fields", fields, "Only these flat fields (e.g. position,header.tick)")
+      ->delimiter(',');
+  exp->add_option("--key", key, "Only this instance (joint id, service name)");
+  exp->add_option("--out,-o", out_csv, "CSV file (default: stdout)");
+  exp->add_option("--plot", plot_png, "Also plot --plot-fields (or --fields) into this PNG");
+  exp->add_option("--plot-fields", plot_fields, "Fields to plot")->delimiter(',');
+
+  auto* pl = app.add_subcommand("play", "Republish with the recorded timing (either vendor)");
+  pl->add_option("recording", file, "The recording")->required();
+  bt::ParticipantOptions popts;
+  popts.name = "bolter-bag-play";
+  bt::add_transport_options(*pl, popts);
+  PlayOptions po;
+  pl->add_option("--rate", po.rate, "Speed factor (2 = twice as fast)")->check(CLI::PositiveNumber);
+  pl->add_option("--start", po.start_s, "Start at this many seconds into the recording")
+      ->check(CLI::NonNegativeNumber);
+  pl->add_option("--end", po.end_s, "Stop at this many seconds into the recording (0 = end)")
+      ->check(CLI::NonNegativeNumber);
+  pl->add_option("--topics", po.topics, "Only these topics")->delimiter(',');
+  pl->add_flag("--loop", po.loop, "Start over at the end (until Ctrl-C)");
+  pl->add_option("--wait-ms", po.wait_ms, "Discovery time before the first sample")
+      ->check(CLI::NonNegativeNumber);
+
+  auto* ck = app.add_subcommand(
+      "check", "Replay the recorded goals into a fresh lockstep system and compare");
+  ck->add_option("recording", file, "The recording (lockstep)")->required();
+  CheckOptions co;
+  ck->add_option("--tolerance", co.tolerance, "Largest accepted |difference| (0 = exact)")
+      ->check(CLI::NonNegativeNumber);
+  ck->add_option("--params", co.params, "Parameter file instead of the recorded one")
+      ->check(CLI::ExistingFile);
+  ck->add_option("--deployment", co.deployment, "Deployment instead of the recorded one")
+      ->check(CLI::ExistingFile);
+  ck->add_option("--work-dir", co.work_dir, "Keep the replay (deployment, scenario, bag) here");
+  ck->add_option("--launcher", co.launcher, "bolter-launch binary");
+  ck->add_flag("--keep", co.keep, "Keep the temporary work directory");
+  CLI11_PARSE(app, argc, argv);
+
+  const bool show = !no_progress;
+  try {
+    const br::BagReader bag(file);
+    if (info->parsed()) {
+      const auto stats = br::analyze(bag, progress_printer("reading", show));
+      std::cout << bb::format_info(bag, stats);
+      return 0;
+    }
+    if (exp->parsed()) {
+      bb::ExportOptions eo;
+      eo.fields = fields;
+      if (!key.empty()) eo.key = key;
+      if (!plot_png.empty() && out_csv.empty())
+        throw br::BagError("--plot needs --out (the CSV gnuplot reads)");
+      std::uint64_t rows = 0;
+      if (out_csv.empty()) {
+        rows = bb::export_csv(bag, topic, std::cout, eo, progress_printer("exported", show));
+      } else {
+        std::ofstream out(out_csv);
+        if (!out) throw br::BagError(out_csv + ": cannot write");
+        rows = bb::export_csv(bag, topic, out, eo, progress_printer("exported", show));
+        std::cerr << fmt::format("bolter-bag: {} rows of {} -> {}\n", rows, topic, out_csv);
+      }
+      if (!plot_png.empty()) {
+        const auto pf = plot_fields.empty() ? fields : plot_fields;
+        if (pf.empty()) throw br::BagError("--plot needs --plot-fields or --fields");
+        if (!plot_fields.empty()) {  // the CSV must hold exactly the plotted fields
+          eo.fields = plot_fields;
+          std::ofstream out(out_csv);
+          bb::export_csv(bag, topic, out, eo);
+        }
+        bb::plot_csv(out_csv, pf, plot_png, fmt::format("{}: {}", file, topic));
+        std::cerr << "bolter-bag: plot -> " << plot_png << "\n";
+      }
+      return 0;
+    }
+    if (pl->parsed()) {
+      bt::ShutdownSignal shutdown;
+      po.progress = show;
+      if (po.end_s > 0 && po.end_s <= po.start_s) throw br::BagError("--end must be after --start");
+      return play(bag, popts, po, shutdown);
+    }
+    co.progress = show;
+    return check(bag, co);
+  } catch (const br::BagError& e) {
+    std::cerr << "bolter-bag: error: " << e.what() << std::endl;
+    return kExitBadInput;
+  } catch (const bolter::config::ConfigError& e) {
+    std::cerr << "bolter-bag: error: " << e.what() << std::endl;
+    return kExitBadInput;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "bolter-bag: error: " << e.what() << std::endl;
+    return kExitBadInput;
+  }
+}

@@ -1,0 +1,131 @@
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <map>
+
+#include "bolter/bag/bag_tools.hpp"
+#include "bolter/recorder/sample_codec.hpp"
+
+namespace bolter::bag {
+namespace msg = bolter::msg;
+
+namespace {
+
+std::string num(double v) { return fmt::format("{:.17g}", v); }
+
+std::string goal_line(const msg::OperatorGoal& g, double ts, bool rejected) {
+  const double t = static_cast<double>(g.header().tick()) * ts;
+  std::string line = num(t) + " ";
+  switch (g.kind()) {
+    case msg::GOAL_MOVE_JOINTS:
+      line += "move";
+      for (double q : g.target()) line += " " + num(q);
+      if (g.duration_s() > 0) line += " duration " + num(g.duration_s());
+      break;
+    case msg::GOAL_NAMED_POSE:
+      line += "pose " + g.pose_name().to_string();
+      if (g.duration_s() > 0) line += " duration " + num(g.duration_s());
+      break;
+    case msg::GOAL_JOG:
+      line += fmt::format("jog {} {}", static_cast<int>(g.jog_joint()), num(g.jog_velocity()));
+      if (g.jog_duration_s() > 0) line += " for " + num(g.jog_duration_s());
+      break;
+    case msg::GOAL_STOP:
+      line += "stop";
+      break;
+    case msg::GOAL_HOLD:
+      line += "hold";
+      break;
+  }
+  if (rejected) line += " expect-reject";
+  return line + "\n";
+}
+
+template <class T>
+std::vector<T> samples_of(const BagReader& bag, const std::string& topic) {
+  std::vector<T> out;
+  const auto* t = bag.find_topic(topic);
+  if (!t) return out;
+  recorder::SampleFilter f;
+  f.topic_ids = {t->id};
+  bag.for_each_sample(f, [&](const recorder::SampleView& v) {
+    T s;
+    if (!recorder::decode(v.data, s))
+      throw recorder::BagError(bag.file().string() + ": a malformed sample on " + topic);
+    out.push_back(std::move(s));
+    return true;
+  });
+  return out;
+}
+
+}  // namespace
+
+recorder::FileRow recorded_file(const BagReader& bag, const std::string& role) {
+  for (auto& f : bag.files())
+    if (f.role == role) return f;
+  throw recorder::BagError(bag.file().string() + ": the recording holds no " + role +
+                           " file (record with bolter-recorder --" + role + " FILE, or give --" +
+                           role + ")");
+}
+
+ReplayPlan replay_plan(const BagReader& bag, double ts) {
+  ReplayPlan plan;
+  if (!bag.find_topic("bolter/joint_state"))
+    throw recorder::BagError(bag.file().string() + ": no bolter/joint_state recorded");
+  const auto states = samples_of<msg::JointState>(bag, "bolter/joint_state");
+  if (states.empty()) throw recorder::BagError(bag.file().string() + ": no joint state recorded");
+  for (const auto& s : states) plan.ticks = std::max(plan.ticks, s.header().tick() + 1);
+  std::map<std::uint64_t, bool> rejected;
+  for (const auto& s : samples_of<msg::GoalStatus>(bag, "bolter/goal_status"))
+    if (s.state() == msg::GOAL_REJECTED) rejected[s.goal_id()] = true;
+  std::map<std::uint64_t, msg::OperatorGoal> goals;  // by goal_id: re-deliveries collapse
+  for (auto& g : samples_of<msg::OperatorGoal>(bag, "bolter/goal")) goals.emplace(g.goal_id(), g);
+  std::vector<msg::OperatorGoal> ordered;
+  for (auto& [id, g] : goals) ordered.push_back(g);
+  std::stable_sort(ordered.begin(), ordered.end(), [](const auto& a, const auto& b) {
+    return a.header().tick() < b.header().tick();
+  });
+  plan.scenario = fmt::format("# replay of {}: {} goals, {} ticks\n", bag.file().string(),
+                              ordered.size(), plan.ticks);
+  for (const auto& g : ordered) plan.scenario += goal_line(g, ts, rejected.count(g.goal_id()) > 0);
+  plan.scenario += num(static_cast<double>(plan.ticks) * ts) + " end\n";
+  plan.goals = ordered.size();
+  return plan;
+}
+
+std::string replay_deployment(const std::string& yaml_text, const fs::path& original_file,
+                              const fs::path& params,
+                              const std::vector<std::string>& recorder_args) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw recorder::BagError(original_file.string() + ": not a deployment: " + e.what());
+  }
+  if (!root.IsMap() || !root["processes"] || !root["processes"].IsSequence())
+    throw recorder::BagError(original_file.string() + ": not a deployment (no processes list)");
+  root["params"] = fs::absolute(params).string();
+  YAML::Node processes(YAML::NodeType::Sequence);
+  const auto base = original_file.parent_path();
+  for (const auto& p : root["processes"]) {
+    YAML::Node q = YAML::Clone(p);
+    const auto service = q["service"] ? q["service"].as<std::string>() : std::string();
+    if (fs::path(service).filename() == "bolter-recorder") continue;  // replaced below
+    if (service.find('/') != std::string::npos && fs::path(service).is_relative())
+      q["service"] = (base / service).lexically_normal().string();
+    processes.push_back(q);
+  }
+  YAML::Node rec;
+  rec["name"] = "replay_recorder";
+  rec["service"] = "bolter-recorder";
+  for (const auto& a : recorder_args) rec["args"].push_back(a);
+  processes.push_back(rec);
+  root["processes"] = processes;
+  YAML::Emitter out;
+  out << root;
+  return std::string("# generated by bolter-bag check from ") + original_file.string() + "\n" +
+         out.c_str() + "\n";
+}
+
+}  // namespace bolter::bag
