@@ -5,8 +5,11 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_executable(bolter-intruder intruder.cpp)
 target_link_libraries(bolter-intruder PRIVATE bolter::transport fmt::fmt)
 bolter_warnings(bolter-intruder)
+add_executable(bolter-goal-pair goal_pair.cpp)
+target_link_libraries(bolter-goal-pair PRIVATE bolter::transport fmt::fmt)
+bolter_warnings(bolter-goal-pair)
 
-foreach(case secure_cyclone secure_fast open_control)
+foreach(case secure_cyclone secure_fast open_control cross_vendor)
   bolter_add_dds_test(security.${case}
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/security_test.py
             ${PROJECT_BINARY_DIR} ${case}

@@ -11,9 +11,14 @@ the plant emulator would count as invalid. Cases:
                                  identity with forged permissions, our CA's intruder identity
                                  whose grant may only subscribe, the shaper's identity (granted
                                  references, not goals or valve commands)
+  cross_vendor                   secured across vendors: where the handshake fails (exactly the
+                                 pairs predicted from the certificates), and a deployment whose
+                                 vendor split avoids those pairs working
   open_control                   the same intruder against the deployment without security does
                                  get through (so the observables above can fail)
 """
+import base64
+import hashlib
 import os
 import re
 import shutil
@@ -28,6 +33,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE = os.path.dirname(os.path.dirname(HERE))
 LAUNCH = os.path.join(BUILD, "tools", "launcher", "bolter-launch")
 INTRUDER = os.path.join(BUILD, "tests", "security", "bolter-intruder")
+PAIR = os.path.join(BUILD, "tests", "security", "bolter-goal-pair")
+PAIR_S = 6.0  # secure discovery and handshake take ~0.5 s; failed ones retry every second
 PKI_TOOL = os.path.join(SOURCE, "tools", "security", "bolter-pki.sh")
 SCENARIO = os.path.join(HERE, "scenarios", "move.txt")
 RUN_TIMEOUT_S = 150
@@ -113,6 +120,8 @@ def run_attack(deployment, pki, work, intruders):
     results = {}
     try:
         ready = wait_for(log, r"all \d+ processes ready", launcher)
+        if not intruders:
+            ready = ready or None  # the caller judges readiness
         if ready:
             configs = intruder_configs(run_dir, pki, work) if pki else {}
             procs = []
@@ -134,7 +143,8 @@ def run_attack(deployment, pki, work, intruders):
             launcher.wait()
     text = open(log).read()
     print(f"----- bolter-launch (exit {launcher.returncode}) -----\n{text}")
-    check(ready, "every process of the deployment was ready")
+    if ready is not None:
+        check(ready, "every process of the deployment was ready")
     return code, text, results
 
 
@@ -197,14 +207,125 @@ def open_control():
                   f"{label}: matched the planner")
 
 
+def der_items(data, pos, end):
+    """(tag, start, content_start, end) of each DER item in data[pos:end]."""
+    items = []
+    while pos < end:
+        tag, length, head = data[pos], data[pos + 1], 2
+        if length & 0x80:
+            n = length & 0x7F
+            length, head = int.from_bytes(data[pos + 2:pos + 2 + n], "big"), 2 + n
+        items.append((tag, pos, pos + head, pos + head + length))
+        pos += head + length
+    return items
+
+
+def guid_prefix(cert_pem):
+    """The first 6 bytes of the participant GUID both vendors derive under DDS Security:
+    0x80 | (SHA-256 of the DER subject name >> 1) (netns-security-facts.md §8)."""
+    body = "".join(l for l in open(cert_pem) if not l.startswith("-----"))
+    der = base64.b64decode(body)
+    cert = der_items(der, 0, len(der))[0]
+    tbs = der_items(der, cert[2], cert[3])[0]
+    fields = der_items(der, tbs[2], tbs[3])
+    if fields[0][0] == 0xA0:  # [0] version
+        fields = fields[1:]
+    subject = fields[4]  # serial, signature algorithm, issuer, validity, subject
+    h = hashlib.sha256(der[subject[1]:subject[3]]).digest()
+    return ((int.from_bytes(h[:6], "big") >> 1) | (1 << 47)).to_bytes(6, "big").hex()
+
+
+def vendors_of(deployment):
+    """{process name: vendor} of a single-host deployment file (the launcher is console)."""
+    import yaml
+    d = yaml.safe_load(open(deployment))
+    out = {"console": d.get("vendor", "cyclone")}
+    for p in d["processes"]:
+        v = p.get("vendor", d.get("vendor", "cyclone"))
+        for j in p.get("joints", [None]):
+            out[p["name"].replace("{joint}", str(j))] = v
+    return out
+
+
+def cross_vendor():
+    with tempfile.TemporaryDirectory(prefix="bolter-security-") as work:
+        pki = make_pki(work)
+        prefix = {os.path.basename(f)[:-len("_cert.pem")]: guid_prefix(os.path.join(
+            pki, "identities", f)) for f in os.listdir(os.path.join(pki, "identities"))
+            if f.endswith("_cert.pem")}
+        for name in sorted(prefix, key=prefix.get):
+            print(f"guid prefix {prefix[name]} {name}")
+
+        # 1. The vendor split of deploy/deployments/mixed.yaml: Fast initiates (lower GUID)
+        # towards some Cyclone participants, whose handshakes fail: never ready.
+        deployment = os.path.join(HERE, "deployments", "secure-mixed.yaml")
+        vendors = vendors_of(deployment)
+        cyc = [n for n, v in vendors.items() if v == "cyclone"]
+        fast = [n for n, v in vendors.items() if v == "fast"]
+        predicted = {(c, f) for c in cyc for f in fast if prefix[f] < prefix[c]}
+        check(predicted, f"the mixed split has Fast-initiated pairs ({len(predicted)} of "
+              f"{len(cyc) * len(fast)})")
+        code, text, _ = run_attack(deployment, pki, work, [])
+        check(code == 1 and "not ready after" in text,
+              "the secured mixed deployment does not become ready")
+        asn1 = "Begin handshake reply failed: Failed to convert octet sequence to ASN1 integer"
+        check(asn1 in text, f"Cyclone logged '{asn1}'")
+
+        # 2. One pair, the same two identities in both vendor assignments: console writes goals,
+        # planner reads them. It works exactly when the Cyclone one has the lower GUID.
+        check(prefix["console"] < prefix["planner"],
+              f"premise: console's GUID prefix {prefix['console']} < planner's {prefix['planner']}")
+        dds = os.path.join(work, "run", "dds")
+        for writer_vendor, expect in (("cyclone", True), ("fast", False)):
+            reader_vendor = "fast" if writer_vendor == "cyclone" else "cyclone"
+            procs = {}
+            for role, ident, vendor in (("reader", "planner", reader_vendor),
+                                        ("writer", "console", writer_vendor)):
+                env = dict(os.environ, BOLTER_DDS_VENDOR=vendor, BOLTER_DDS_DOMAIN="0",
+                           FASTRTPS_DEFAULT_PROFILES_FILE=os.path.join(dds, f"fast-{ident}.xml"),
+                           CYCLONEDDS_URI="file://" + os.path.join(dds, "cyclone.xml") +
+                           ",file://" + os.path.join(dds, f"cyclone-security-{ident}.xml"))
+                procs[role] = subprocess.Popen([PAIR, "--role", role, "--seconds",
+                                                str(PAIR_S)], env=env, stdout=subprocess.PIPE,
+                                               stderr=subprocess.STDOUT, text=True)
+            out = {r: p.communicate(timeout=60)[0] for r, p in procs.items()}
+            print(f"----- pair {writer_vendor} console -> {reader_vendor} planner -----\n"
+                  f"{out['writer']}{out['reader']}")
+            got = re.search(r"role=reader .* samples=(\d+)", out["reader"])
+            received = int(got.group(1)) if got else -1
+            initiator = writer_vendor if prefix["console"] < prefix["planner"] else reader_vendor
+            if expect:
+                check(received > 0, f"secured {writer_vendor} console -> {reader_vendor} planner "
+                      f"({initiator} initiates): {received} goals delivered")
+            else:
+                cyclone_role = "reader" if reader_vendor == "cyclone" else "writer"
+                check(received == 0 and asn1 in out[cyclone_role],
+                      f"secured {writer_vendor} console -> {reader_vendor} planner "
+                      f"({initiator} initiates): nothing delivered, Cyclone logs '{asn1}'")
+
+        # 3. A split where every Cyclone participant has the lower GUID works end to end.
+        deployment = os.path.join(HERE, "deployments", "secure-mixed-ordered.yaml")
+        vendors = vendors_of(deployment)
+        cyc = [n for n, v in vendors.items() if v == "cyclone"]
+        fast = [n for n, v in vendors.items() if v == "fast"]
+        check(max(prefix[c] for c in cyc) < min(prefix[f] for f in fast),
+              "in the ordered split every Cyclone GUID is below every Fast GUID")
+        work2 = os.path.join(work, "ordered")
+        os.makedirs(work2)
+        code, text, _ = run_attack(deployment, pki, work2, [])
+        check(code == 0, f"the secured ordered mixed deployment ran its scenario (exit {code})")
+        check(re.search(r"goal 1 '.*': accepted", text) is not None,
+              "its operator goal was accepted across vendors")
+
+
 def main():
-    for f in (LAUNCH, INTRUDER):
+    for f in (LAUNCH, INTRUDER, PAIR):
         if not os.access(f, os.X_OK):
             fail(f"{f} is not built")
     if os.environ.get("BOLTER_ISOLATED_NETNS") != "1":
         fail("run inside tools/bolter-isolated (ctest does)")
     cases = {"secure_cyclone": lambda: secure("cyclone"), "secure_fast": lambda: secure("fast"),
-             "open_control": open_control}
+             "open_control": open_control, "cross_vendor": cross_vendor}
     if CASE not in cases:
         fail(f"unknown case '{CASE}' (cases: {', '.join(cases)})")
     cases[CASE]()
