@@ -8,6 +8,7 @@ configurations generated for it. Cases:
 
   closed_loop_cyclone   lockstep across hosts, every host on Cyclone DDS
   closed_loop_mixed     the same with host A (planner, shaper, console) on Fast DDS
+  secure_closed_loop    the Cyclone one with DDS Security (tools/security/bolter-pki.sh)
   link_cut              deploy/deployments/onboard.yaml in real time; B's link down for 1 s
   wrong_host            --host with an unknown host or on a computer without its address
 
@@ -33,6 +34,7 @@ CASE = sys.argv[2] if len(sys.argv) > 2 else ""
 HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE = os.path.dirname(os.path.dirname(HERE))
 LAUNCH = os.path.join(BUILD, "tools", "launcher", "bolter-launch")
+PKI_TOOL = os.path.join(SOURCE, "tools", "security", "bolter-pki.sh")
 RUN_TIMEOUT_S = 150
 
 # Closed loop: every joint within this fraction of its step of the target at the end, and no
@@ -95,7 +97,7 @@ def started_pids(log):
     return pids
 
 
-def run_hosts(lab, deployment, scenario, work, during=None):
+def run_hosts(lab, deployment, scenario, work, during=None, extra=()):
     """Starts every host's launcher (console host last), waits for all; returns their logs."""
     names = [n for n, _, _ in lab.hosts]
     _, d = hosts_of(deployment)
@@ -105,7 +107,7 @@ def run_hosts(lab, deployment, scenario, work, during=None):
     for n in order:
         logs[n] = os.path.join(work, f"launch-{n}.log")
         argv = [LAUNCH, deployment, "--host", n, "--run-dir", os.path.join(work, n),
-                "--scenario", scenario]
+                "--scenario", scenario, *extra]
         procs[n] = lab.start(n, argv, logs[n])
     if during:
         during(logs)
@@ -173,7 +175,7 @@ def check_clean(lab, pids, shm_before):
     check(shm == [], f"nothing new in /dev/shm ({shm})")
 
 
-def closed_loop(deployment, expect_vendor_a):
+def closed_loop(deployment, expect_vendor_a, secure=False):
     scenario = os.path.join(HERE, "scenarios", "move.txt")
     hosts, _ = hosts_of(deployment)
     lab = netns_lab.Lab(hosts)
@@ -188,7 +190,14 @@ def closed_loop(deployment, expect_vendor_a):
             time.sleep(0.3)
             control = lab.stop_sniffer(sn, sniff_log)
             sn = lab.start_sniffer(sniff_log)
-            logs = run_hosts(lab, deployment, scenario, work)
+            extra = []
+            if secure:
+                pki = os.path.join(work, "pki")
+                r = subprocess.run([PKI_TOOL, "--out", pki, "--hosts", "A B C"],
+                                   capture_output=True, text=True)
+                check(r.returncode == 0, f"bolter-pki.sh made the PKI ({r.stderr.strip()})")
+                extra = ["--pki", pki]
+            logs = run_hosts(lab, deployment, scenario, work, extra=extra)
             frames = lab.stop_sniffer(sn, sniff_log)
             for n in logs:
                 pids += started_pids(logs[n])
@@ -203,6 +212,12 @@ def closed_loop(deployment, expect_vendor_a):
             rec = read_csv(os.path.join(work, "C", "plant.csv"))
             check(len(rec["tick"]) > 1000, f"the plant recorded {len(rec['tick'])} ticks")
             check_loop(rec, scenario)
+            if secure:
+                for n, _, _ in hosts:
+                    cfg = os.path.join(work, n, "dds", "cyclone-security-" +
+                                       ("console" if n == "A" else f"monitor.{n}") + ".xml")
+                    check(os.path.exists(cfg), f"host {n}'s launcher ran with its identity "
+                          f"({os.path.basename(cfg)})")
         finally:
             check_clean(lab, pids, shm_before)
 
@@ -326,6 +341,9 @@ def main():
             os.path.join(HERE, "deployments", "lockstep-cyclone.yaml"), "cyclone"),
         "closed_loop_mixed": lambda: closed_loop(
             os.path.join(HERE, "deployments", "lockstep-mixed.yaml"), "fast"),
+        "secure_closed_loop": lambda: closed_loop(
+            os.path.join(HERE, "deployments", "lockstep-cyclone-secure.yaml"), "cyclone",
+            secure=True),
         "link_cut": link_cut,
         "wrong_host": wrong_host,
     }

@@ -1,0 +1,35 @@
+# deploy/deployments/onboard.yaml in lockstep, every host on Cyclone DDS, with DDS Security
+# (control topics encrypted; PKI from bolter-launch --pki). tests/multihost secure_closed_loop.
+name: onboard-lockstep-cyclone-secure
+domain: 17
+mode: lockstep
+vendor: cyclone
+params: ../../../deploy/params/joints.yaml
+ready_timeout_s: 40
+shutdown_timeout_s: 5
+security: {protection: encrypt}
+hosts:
+  - {name: A, address: 10.77.0.1, interface: eth0, vendor: cyclone, console: true}
+  - {name: B, address: 10.77.0.2, interface: eth0, vendor: cyclone}
+  - {name: C, address: 10.77.0.3, interface: eth0, vendor: cyclone}
+processes:
+  - name: planner
+    service: bolter-planner
+    host: A
+    args: [--quiet]
+    restart: on-failure
+  - name: shaper
+    service: bolter-shaper
+    host: A
+    restart: on-failure
+  - name: joint_controller.{joint}
+    service: bolter-joint-controller
+    host: B
+    joints: [1, 2, 3, 4, 5, 6]
+    args: [--joint, "{joint}", --mode, "{mode}"]
+    restart: on-failure
+  - name: plant_emulator
+    service: bolter-plant-emulator
+    host: C
+    args: [--mode, "{mode}", --ticks, "{ticks}", --breakpoints, "{breakpoints}",
+           --record, "{run_dir}/plant.csv"]
