@@ -175,18 +175,19 @@ int check(const br::BagReader& bag, const CheckOptions& o) {
   const auto meta = bag.metadata();
   // The deployment (recorded, or given) and the parameters (recorded, or given: e.g. a changed
   // gain to see the check fail).
+  const auto mode_it = meta.find("mode");
+  const std::string mode = mode_it != meta.end() ? mode_it->second : "";
+  if (mode != "lockstep")
+    throw br::BagError(
+        bag.file().string() + ": check replays lockstep recordings only (this one is " +
+        (mode.empty() ? std::string("of unknown mode: record with --meta mode={mode}")
+                      : "'" + mode + "'") +
+        ")");
   br::FileRow dep;
   if (o.deployment.empty())
     dep = bb::recorded_file(bag, "deployment");
   else
     dep = {"deployment", fs::absolute(o.deployment).string(), slurp(o.deployment)};
-  const auto mode_it = meta.find("mode");
-  const std::string mode = mode_it != meta.end() ? mode_it->second : "";
-  if (mode != "lockstep")
-    throw br::BagError(bag.file().string() +
-                       ": check replays lockstep recordings only (this one is '" +
-                       (mode.empty() ? "of unknown mode: no mode metadata" : mode) +
-                       "'; record with --meta mode={mode})");
   const fs::path work = o.work_dir.empty() ? fs::temp_directory_path() /
                                                  fmt::format("bolter-bag-check-{}", ::getpid())
                                            : fs::path(o.work_dir);

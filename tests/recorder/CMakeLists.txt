@@ -1,0 +1,33 @@
+# Recorder and replay with real processes (ctest label "recorder"): the golden recordings of
+# golden/ checked against the current build, a changed gain detected, play across vendors.
+# Regenerate the golden recordings with regenerate-golden.sh (README.md).
+add_executable(replay_test replay_test.cpp)
+target_link_libraries(replay_test PRIVATE bolter_bag_tools bolter_recording fmt::fmt
+  GTest::gtest GTest::gtest_main GTest::gmock)
+target_compile_definitions(replay_test PRIVATE
+  BOLTER_BAG_BINARY="$<TARGET_FILE:bolter-bag>"
+  BOLTER_RECORDER_BINARY="$<TARGET_FILE:bolter-recorder>"
+  BOLTER_SOURCE_DIR_PATH="${BOLTER_SOURCE_DIR}")
+bolter_warnings(replay_test)
+add_dependencies(replay_test bolter-bag bolter-recorder bolter-launch bolter-plant-emulator
+  bolter-joint-controller bolter-shaper bolter-planner)
+
+foreach(name cyclone mixed)
+  bolter_add_dds_test(recorder.golden_${name}
+    COMMAND $<TARGET_FILE:bolter-bag> --no-progress check
+            ${CMAKE_CURRENT_SOURCE_DIR}/golden/${name}.bag
+            --deployment ${CMAKE_CURRENT_SOURCE_DIR}/deployments/golden-${name}.yaml
+    LABELS recorder system TIMEOUT 120)
+endforeach()
+set(_replay_cases
+  "replay_check_detects_changed_gain:ReplayCheck.DetectsAChangedControllerGain*"
+  "replay_check_tolerance:ReplayCheck.AcceptsTheChangedGain*"
+  "replay_check_refuses:ReplayCheck.Refuses*"
+  "play_across_vendors:Vendors/PlayOnVendor.*")
+foreach(entry ${_replay_cases})
+  string(REPLACE ":" ";" parts "${entry}")
+  list(GET parts 0 name)
+  list(GET parts 1 filter)
+  bolter_add_dds_test(recorder.${name} COMMAND $<TARGET_FILE:replay_test> --gtest_filter=${filter}
+    LABELS recorder TIMEOUT 180)
+endforeach()

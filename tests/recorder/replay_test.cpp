@@ -1,0 +1,125 @@
+// Replay testing with real processes: `bolter-bag check` on the golden recordings detects a
+// changed controller gain (and accepts it within a loose tolerance), refuses recordings it
+// cannot replay, and `bolter-bag play` republishes a recording that a recorder on the other
+// vendor receives sample for sample. Each case is its own ctest test (CMakeLists.txt).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <regex>
+
+#include "../../services/recorder/test/process_support.hpp"
+#include "bolter/bag/bag_tools.hpp"
+#include "bolter/recorder/bag.hpp"
+
+namespace br = bolter::recorder;
+namespace bb = bolter::bag;
+using namespace bolter::recorder::testing;
+using namespace std::chrono_literals;
+using ::testing::HasSubstr;
+
+namespace {
+
+const std::string kBag = BOLTER_BAG_BINARY;
+const std::string kRecorder = BOLTER_RECORDER_BINARY;
+const fs::path kSourceDir = BOLTER_SOURCE_DIR_PATH;
+const fs::path kGolden = kSourceDir / "tests/recorder/golden/cyclone.bag";
+const fs::path kGoldenDeployment = kSourceDir / "tests/recorder/deployments/golden-cyclone.yaml";
+constexpr int kExitDiverged = 1;
+constexpr int kExitBadInput = 2;
+
+// deploy/params/joints.yaml with joint 3's proportional gain changed.
+fs::path params_with_changed_gain(const fs::path& dir) {
+  auto text = slurp(kSourceDir / "deploy/params/joints.yaml");
+  const std::string from = "3: {name: boom_extend}";
+  const auto pos = text.find(from);
+  EXPECT_NE(pos, std::string::npos) << "the parameter file changed: update this test";
+  text.replace(pos, from.size(),
+               "3: {name: boom_extend, controller: {gains: {kp: 0.16, kd: 0.1, mu: 0.5}}}");
+  const auto file = dir / "changed-gain.yaml";
+  std::ofstream(file) << text;
+  return file;
+}
+
+std::string check_command(const std::string& extra) {
+  return fmt::format("{} --no-progress check {} --deployment {} {}", kBag, kGolden.string(),
+                     kGoldenDeployment.string(), extra);
+}
+
+}  // namespace
+
+TEST(ReplayCheck, DetectsAChangedControllerGainAndNamesTheFirstDivergence) {
+  const auto dir = fresh_dir("changed-gain");
+  const auto params = params_with_changed_gain(dir);
+  const auto r = run(check_command("--params " + params.string()));
+  EXPECT_EQ(r.exit_code, kExitDiverged) << r.output;
+  // The gain acts on joint 3's command first; its state follows one tick later.
+  EXPECT_THAT(r.output, HasSubstr("FIRST DIVERGENCE: bolter/valve_command [3] tick "));
+  EXPECT_THAT(r.output, HasSubstr("field spool_command"));
+  EXPECT_THAT(r.output, HasSubstr("largest deviation: "));
+  EXPECT_THAT(r.output, HasSubstr("DIVERGED"));
+  fs::remove_all(dir);
+}
+
+TEST(ReplayCheck, AcceptsTheChangedGainWithinALooseTolerance) {
+  const auto dir = fresh_dir("tolerance");
+  const auto params = params_with_changed_gain(dir);
+  // The changed gain moves the commands by far less than the whole spool range.
+  const auto r = run(check_command("--params " + params.string() + " --tolerance 2"));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("tolerance 2"));
+  EXPECT_THAT(r.output, HasSubstr("EQUAL"));
+  fs::remove_all(dir);
+}
+
+TEST(ReplayCheck, RefusesRecordingsItCannotReplay) {
+  const auto dir = fresh_dir("refuse");
+  {
+    br::BagWriter w(dir / "realtime.bag");
+    w.set_metadata("mode", "realtime");
+    w.finish();
+  }
+  auto r = run(fmt::format("{} check {}", kBag, (dir / "realtime.bag").string()));
+  EXPECT_EQ(r.exit_code, kExitBadInput) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("lockstep recordings only (this one is 'realtime')"));
+  {
+    br::BagWriter w(dir / "nodeployment.bag");
+    w.set_metadata("mode", "lockstep");
+    w.finish();
+  }
+  r = run(fmt::format("{} check {}", kBag, (dir / "nodeployment.bag").string()));
+  EXPECT_EQ(r.exit_code, kExitBadInput) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("holds no deployment file"));
+  fs::remove_all(dir);
+}
+
+class PlayOnVendor : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(PlayOnVendor, RepublishesEverySampleForARecorderOnTheOtherVendor) {
+  const std::string player = GetParam();
+  const std::string recorder = player == "fast" ? "cyclone" : "fast";
+  constexpr double kRate = 0.5;  // half speed: the recorded run took a few hundred ms
+  const auto dir = fresh_dir("play-" + player);
+  Child rec({kRecorder, "--out", (dir / "played.bag").string(), "--dds-vendor", recorder,
+             "--topics", "bolter/goal,bolter/goal_status,bolter/joint_state,bolter/valve_command",
+             "--expect", "bolter/joint_state=1", "--expect", "bolter/valve_command=1"},
+            dir / "recorder.log");
+  const auto r =
+      run(fmt::format("{} --no-progress play {} --dds-vendor {} --rate {} --wait-ms 2500", kBag,
+                      kGolden.string(), player, kRate));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(rec.output(), HasSubstr("READY")) << "the recorder matched the player in time";
+  rec.signal(SIGTERM);
+  ASSERT_EQ(rec.wait(), 0) << rec.output();
+
+  const br::BagReader golden(kGolden), played(dir / "played.bag");
+  const auto result = bb::compare(golden, played, {});
+  EXPECT_TRUE(result.equal()) << bb::format_compare(result, {});
+  EXPECT_GT(result.compared_samples, 1000u);
+  // The recorded timing, stretched by 1 / rate.
+  const auto gs = br::analyze(golden), ps = br::analyze(played);
+  EXPECT_EQ(ps.samples, gs.samples);
+  EXPECT_NEAR(ps.duration_s(), gs.duration_s() / kRate, 0.05 + 0.2 * gs.duration_s() / kRate);
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Vendors, PlayOnVendor, ::testing::Values("cyclone", "fast"));
