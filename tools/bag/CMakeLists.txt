@@ -9,3 +9,9 @@ add_executable(bolter-bag src/main.cpp)
 target_link_libraries(bolter-bag PRIVATE bolter_bag_tools bolter_recording bolter_service_runtime
   bolter::config bolter::transport CLI11::CLI11 fmt::fmt)
 bolter_warnings(bolter-bag)
+
+bolter_add_unit_test(bag_tools_test SOURCES test/bag_tools_test.cpp LIBS bolter_bag_tools)
+target_compile_definitions(bag_tools_test PRIVATE
+  BOLTER_BAG_BINARY="$<TARGET_FILE:bolter-bag>"
+  BOLTER_RECORDER_BINARY="$<TARGET_FILE:bolter-recorder>")
+add_dependencies(bag_tools_test bolter-bag bolter-recorder)
