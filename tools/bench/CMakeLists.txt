@@ -74,3 +74,10 @@ bolter_add_dds_test(bench_loop_smoke
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/loop-smoke-test.sh $<TARGET_FILE:bolter-bench-loop>
   LABELS bench-smoke
   TIMEOUT 120)
+# The issue-7 benchmark script end to end on a few short rows (needs the launcher and services).
+if(TARGET bolter-plant-emulator AND TARGET bolter-joint-controller AND NOT "launcher" IN_LIST BOLTER_SKIP_DIRS)
+  bolter_add_dds_test(launcher_bench_smoke
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/loop-bench-smoke-test.sh ${CMAKE_BINARY_DIR}
+    LABELS bench-smoke
+    TIMEOUT 180)
+endif()

@@ -105,6 +105,7 @@ std::string Plant::run(const std::function<bool()>& stop) {
 std::string Plant::run_lockstep(const std::function<bool()>& stop) {
   {
     SpinGuard g(lock_);
+    if (cfg_.warmup == 0) window_start_ns_.store(monotonic_ns());  // measured from tick 0
     transport_->publish(0, q_);
   }
   std::uint64_t last = 0;

@@ -1,64 +1,161 @@
 #!/usr/bin/env bash
-# Lockstep benchmark of the distributed loop, printed as a table (issue 7's benchmark rows):
-#   shape-*  the floors' shape: plant emulator + six controller processes (lockstep-floors.md)
-#   full-*   the whole loop: + shaper + planner (9 processes)
-# For each row: lockstep ticks/s (median and range over the repeats), time from launch until
-# every process printed READY (all its endpoints matched), and CPU per tick of all processes
-# (user + system from wait4, start-up included).
+# Benchmark of the distributed loop against minimal floor loops, all in one run, printed as
+# tables (issue 7's benchmark). Rows:
+#   shape-*     the project in the floors' shape: plant emulator + six controller processes
+#   full-*      the whole project loop: + shaper + planner (9 processes)
+#   loop-*      bolter-bench-loop: the same seven-process shape with no project code (raw
+#               Cyclone C API, raw Fast DDS, plain UDP), same topics, types and QoS
+#   rt-*        the same at 1 kHz on the wall clock (the first second left out)
+# Lockstep: ticks/s (median and range over the repeats), time from launch until every process
+# was matched (project: all printed READY; loop: the plant matched), CPU per tick of all
+# processes (start-up included), and the project's rate as a share of the raw loop's for the
+# same vendor and QoS (target >= 90 %). Real time: the share of ticks with all six commands on
+# time and the p50/p99/max latency from a tick's states to the plant holding its six commands,
+# against the UDP loop paced the same way (targets: on-time within 0.5 points, p99 <= 1.5x).
 #
-#   tools/launcher/bench/run-bench.sh [-b BUILD_DIR] [-n REPEATS] [-t SECONDS] [ROW...]
+#   tools/launcher/bench/run-bench.sh [-b BUILD] [-n REPEATS] [-t SECONDS] [-r RT_SECONDS] [ROW...]
+#     -t  simulated seconds per lockstep run (1 000 ticks each), default 10
+#     -r  measured seconds per real-time run, default 60 (0: no real-time rows)
 # Rows run interleaved (row1 row2 ... row1 row2 ...) so that load drifts hit all rows alike.
+# Run it as root (each run gets its own network namespace through tools/bolter-isolated).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../../.." && pwd)
-build="$root/build"; repeats=3; seconds=5
-while getopts "b:n:t:h" o; do
+build="$root/build"; repeats=3; seconds=10; rt_seconds=60
+while getopts "b:n:t:r:h" o; do
   case $o in
-    b) build=$OPTARG ;; n) repeats=$OPTARG ;; t) seconds=$OPTARG ;;
-    *) sed -n 2,10p "$0"; exit 2 ;;
+    b) build=$OPTARG ;; n) repeats=$OPTARG ;; t) seconds=$OPTARG ;; r) rt_seconds=$OPTARG ;;
+    *) sed -n 2,20p "$0"; exit 2 ;;
   esac
 done
 shift $((OPTIND - 1))
 rows=("$@")
-[ ${#rows[@]} -gt 0 ] || rows=(shape-cyclone shape-cyclone-reliable shape-fast shape-mixed full-cyclone full-fast full-mixed)
+if [ ${#rows[@]} -eq 0 ]; then
+  rows=(shape-cyclone loop-cyclone shape-cyclone-reliable loop-cyclone-reliable shape-fast loop-fast
+        shape-mixed loop-mixed loop-udp full-cyclone full-fast full-mixed)
+  [ "$rt_seconds" = 0 ] || rows+=(rt-shape-cyclone rt-loop-cyclone rt-shape-fast rt-loop-fast rt-loop-udp)
+fi
 launch="$build/tools/launcher/bolter-launch"
-[ -x "$launch" ] || { echo "run-bench: $launch not built (cmake --build $build)" >&2; exit 2; }
+loop="$build/tools/bench/bolter-bench-loop"
+for t in "$launch" "$loop"; do
+  [ -x "$t" ] || { echo "run-bench: $t not built (cmake --build $build)" >&2; exit 2; }
+done
 out=$(mktemp -d /tmp/bolter-bench-XXXXXX)
 trap 'rm -rf "$out"' EXIT
+ticks=$(awk -v s="$seconds" 'BEGIN{printf "%d", s*1000}')
+rt_ticks=$(awk -v s="$rt_seconds" 'BEGIN{printf "%d", s*1000}')
+mixed=cyclone,cyclone,cyclone,fast,fast,fast  # as shape-mixed.yaml: controllers 4-6 on Fast
+
+# One run of a row; its output (the launcher's or the loop's) goes to the log.
+run_row() {
+  local row=$1 log=$2 iso="$root/tools/bolter-isolated"
+  case $row in
+    shape-*|full-*)
+      "$launch" "$here/$row.yaml" --duration "$seconds" --quiet ;;
+    rt-shape-*)
+      "$launch" "$here/$row.yaml" --duration "$((rt_seconds + 1))" --quiet ;;
+    loop-cyclone) "$iso" "$loop" --plant cyclone --controllers cyclone --ticks "$ticks" --warmup 0 ;;
+    loop-cyclone-reliable)
+      "$iso" "$loop" --plant cyclone --controllers cyclone --qos reliable --ticks "$ticks" --warmup 0 ;;
+    loop-fast) "$iso" "$loop" --plant fast --controllers fast --ticks "$ticks" --warmup 0 ;;
+    loop-mixed) "$iso" "$loop" --plant cyclone --controllers "$mixed" --ticks "$ticks" --warmup 0 ;;
+    loop-udp) "$iso" "$loop" --plant udp --controllers udp --ticks "$ticks" --warmup 0 ;;
+    rt-loop-*)
+      local t=${row#rt-loop-}
+      "$iso" "$loop" --plant "$t" --controllers "$t" --mode realtime --rate 1000 \
+        --ticks "$rt_ticks" --warmup 1000 ;;
+    *) echo "run-bench: unknown row '$row'" ;;
+  esac >"$log" 2>&1
+}
 
 for r in $(seq 1 "$repeats"); do
   for row in "${rows[@]}"; do
-    log="$out/$row.$r.log"
-    "$launch" "$here/$row.yaml" --duration "$seconds" --quiet >"$log" 2>&1 || echo "run-bench: $row run $r failed (see below)" >&2
+    # One real-time run per row: 60 s each, and its spread is in its percentiles.
+    case $row in rt-*) [ "$r" -eq 1 ] || continue ;; esac
+    run_row "$row" "$out/$row.$r.log" || echo "run-bench: $row run $r failed (see below)" >&2
   done
 done
 
-median() { sort -g | awk '{a[NR]=$1} END {if (NR == 0) {print "-"; exit} m = (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2; printf "%.0f", m}'; }
+ok() { grep -q -e "bolter-launch: OK" -e "^RESULT mode=" "$1"; }
+field() { { grep -o "$2=[0-9.]*" "$1" || true; } | tail -1 | cut -d= -f2; }  # last key=value
+median() { sort -g | awk '{a[NR]=$1} END {if (NR == 0) {print "-"; exit} m = (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2; printf "%.'"${1:-0}"'f", m}'; }
 range() { sort -g | awk 'NR==1{lo=$1} {hi=$1} END {if (NR) printf "%.0f-%.0f", lo, hi; else print "-"}'; }
-median3() { sort -g | awk '{a[NR]=$1} END {if (NR == 0) {print "-"; exit} m = (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2; printf "%.3f", m}'; }
 
-printf "\nlockstep, %s s simulated (%d ticks) per run, %d runs per row, %s, load %s\n" "$seconds" \
-  "$(awk -v s="$seconds" 'BEGIN{printf "%d", s*1000}')" "$repeats" "$(nproc) CPUs" "$(cut -d' ' -f1-3 /proc/loadavg)"
-printf "| %-22s | %5s | %-24s | %-16s | %-12s | %s |\n" "row" "procs" "ticks/s median (min-max)" "ready s median" "CPU us/tick" "failed runs"
-printf "|%s|%s|%s|%s|%s|%s|\n" "------------------------" "-------" "--------------------------" "------------------" "--------------" "-------------"
+# Pass 1: every lockstep row's figures; pass 2 prints them with the project/raw ratio.
+declare -A rate_of range_of ready_of cpu_of procs_of failed_of
 for row in "${rows[@]}"; do
-  rates=(); readys=(); cpus=(); failed=0; procs="-"
+  case $row in rt-*) continue ;; esac
+  rates=(); readys=(); cpus=(); failed=0; procs=7
   for r in $(seq 1 "$repeats"); do
     log="$out/$row.$r.log"
-    if ! grep -q "bolter-launch: OK" "$log"; then failed=$((failed + 1)); continue; fi
-    rate=$(grep -o 'ticks_per_s=[0-9.]*' "$log" | head -1 | cut -d= -f2)
-    ticks=$(grep -o ' ticks=[0-9]*' "$log" | head -1 | cut -d= -f2)
-    ready=$(grep -o 'ready [0-9.]* s after launch' "$log" | awk '{print $2}')
-    cpu=$(grep -o 'CPU (user+sys) of all processes: [0-9.]* s' "$log" | awk '{print $6}')
-    procs=$(grep -o 'all [0-9]* processes ready' "$log" | awk '{print $2}')
-    rates+=("$rate"); readys+=("$ready")
-    cpus+=("$(awk -v c="$cpu" -v t="$ticks" 'BEGIN{printf "%.0f", 1e6 * c / t}')")
+    if ! ok "$log"; then failed=$((failed + 1)); continue; fi
+    case $row in
+      loop-*)
+        rates+=("$(field "$log" ticks_per_s)"); readys+=("$(field "$log" matched_after_s)")
+        cpus+=("$(field "$log" cpu_us_per_tick)") ;;
+      *)
+        rates+=("$(grep -o 'ticks_per_s=[0-9.]*' "$log" | head -1 | cut -d= -f2)")
+        readys+=("$(grep -o 'ready [0-9.]* s after launch' "$log" | awk '{print $2}')")
+        procs=$(grep -o 'all [0-9]* processes ready' "$log" | awk '{print $2}')
+        cpu=$(grep -o 'CPU (user+sys) of all processes: [0-9.]* s' "$log" | awk '{print $6}')
+        n=$(grep -o ' ticks=[0-9]*' "$log" | head -1 | cut -d= -f2)
+        cpus+=("$(awk -v c="$cpu" -v t="$n" 'BEGIN{printf "%.0f", 1e6 * c / t}')") ;;
+    esac
   done
-  printf "| %-22s | %5s | %-24s | %-16s | %-12s | %s |\n" "$row" "$procs" \
-    "$(printf '%s\n' "${rates[@]:-}" | grep . | median) ($(printf '%s\n' "${rates[@]:-}" | grep . | range))" \
-    "$(printf '%s\n' "${readys[@]:-}" | grep . | median3)" \
-    "$(printf '%s\n' "${cpus[@]:-}" | grep . | median)" "$failed"
+  rate_of[$row]=$(printf '%s\n' "${rates[@]:-}" | grep . | median)
+  range_of[$row]=$(printf '%s\n' "${rates[@]:-}" | grep . | range)
+  ready_of[$row]=$(printf '%s\n' "${readys[@]:-}" | grep . | median 2)
+  cpu_of[$row]=$(printf '%s\n' "${cpus[@]:-}" | grep . | median)
+  procs_of[$row]=$procs; failed_of[$row]=$failed
 done
+printf "\nlockstep, %s s simulated (%s ticks) per run, %d runs per row, %s CPUs, load %s\n" \
+  "$seconds" "$ticks" "$repeats" "$(nproc)" "$(cut -d' ' -f1-3 /proc/loadavg)"
+printf "| %-22s | %5s | %-24s | %-7s | %-11s | %-22s | %s |\n" row procs "ticks/s median (min-max)" \
+  "ready s" "CPU us/tick" "vs raw loop (>= 90 %)" failed
+printf "|%s|%s|%s|%s|%s|%s|%s|\n" ------------------------ ------- -------------------------- \
+  --------- ------------- ------------------------ --------
+for row in "${rows[@]}"; do
+  case $row in rt-*) continue ;; esac
+  med=${rate_of[$row]}
+  verdict="-"
+  case $row in
+    shape-*)
+      base=${rate_of[loop-${row#shape-}]:-}
+      if [ -n "$base" ] && [ "$base" != "-" ] && [ "$med" != "-" ]; then
+        verdict=$(awk -v p="$med" -v b="$base" 'BEGIN{s = 100 * p / b; printf "%.0f %% %s", s, (s >= 90 ? "PASS" : "MISS")}')
+      fi ;;
+  esac
+  printf "| %-22s | %5s | %-24s | %-7s | %-11s | %-22s | %s |\n" "$row" "${procs_of[$row]}" \
+    "$med (${range_of[$row]})" "${ready_of[$row]}" "${cpu_of[$row]}" "$verdict" "${failed_of[$row]}"
+done
+printf "launch until matched: target <= 2 s (the ready column)\n"
+
+rt_rows=()
+for row in "${rows[@]}"; do case $row in rt-*) rt_rows+=("$row") ;; esac; done
+if [ ${#rt_rows[@]} -gt 0 ]; then
+  udp_log="$out/rt-loop-udp.1.log"
+  udp_on=$(ok "$udp_log" && field "$udp_log" on_time_pct || echo "")
+  udp_p99=$(ok "$udp_log" && field "$udp_log" latency_p99_us || echo "")
+  printf "\nreal time, 1 kHz, %s s measured per run (after 1 s), 1 run per row\n" "$rt_seconds"
+  printf "| %-18s | %-12s | %-8s | %-8s | %-8s | %-10s | %-20s | %-18s |\n" row "on time %" "p50 us" \
+    "p99 us" "max us" incomplete "vs UDP (>= -0.5 pt)" "p99 vs UDP (<= 1.5x)"
+  printf "|%s|%s|%s|%s|%s|%s|%s|%s|\n" -------------------- -------------- ---------- ---------- \
+    ---------- ------------ ---------------------- --------------------
+  for row in "${rt_rows[@]}"; do
+    log="$out/$row.1.log"
+    if ! ok "$log"; then printf "| %-18s | FAILED |\n" "$row"; continue; fi
+    on=$(field "$log" on_time_pct); p50=$(field "$log" latency_p50_us)
+    p99=$(field "$log" latency_p99_us); mx=$(field "$log" latency_max_us)
+    inc=$(field "$log" rounds_incomplete); [ -n "$inc" ] || inc=$(field "$log" incomplete)
+    v1="-"; v2="-"
+    if [ "$row" != rt-loop-udp ] && [ -n "$udp_on" ]; then
+      v1=$(awk -v a="$on" -v b="$udp_on" 'BEGIN{d = a - b; printf "%+.2f pt %s", d, (d >= -0.5 ? "PASS" : "MISS")}')
+      v2=$(awk -v a="$p99" -v b="$udp_p99" 'BEGIN{r = a / b; printf "%.2fx %s", r, (r <= 1.5 ? "PASS" : "MISS")}')
+    fi
+    printf "| %-18s | %-12s | %-8s | %-8s | %-8s | %-10s | %-20s | %-18s |\n" "$row" "$on" "$p50" \
+      "$p99" "$mx" "$inc" "$v1" "$v2"
+  done
+fi
 for f in "$out"/*.log; do
-  grep -q "bolter-launch: OK" "$f" || { echo "--- $(basename "$f")"; tail -5 "$f"; }
+  ok "$f" || { echo "--- $(basename "$f")"; tail -5 "$f"; }
 done
