@@ -1,5 +1,6 @@
 #!/bin/sh
 # bolter-pki.sh --out DIR [--hosts "A B C"] [--controllers N] [--days N] [--test-intruders]
+#                [--bench]
 #
 # Makes the DDS Security files of a bolter deployment with OpenSSL (README.md beside this):
 #   DIR/ca_cert.pem, ca_key.pem           the CA (identity CA and permissions CA), EC P-256
@@ -15,6 +16,8 @@
 # --test-intruders also makes what the tests attack with: identities/intruder (our CA, a grant
 # that may only subscribe) and DIR/rogue/ (a second, self-made CA: rogue identity, governance
 # and permissions signed by it).
+# --bench adds identities/bench for tools/security/bench.sh: it may publish and subscribe the
+# round-trip benchmark's topics bench_*, which are then protected like the control topics.
 # The private keys are written 0600; keep DIR off version control.
 set -eu
 set -f  # topic expressions hold "*": no filename expansion anywhere
@@ -24,6 +27,7 @@ hosts="A B C"
 controllers=6
 days=3650
 intruders=0
+bench=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --out) out=$2; shift 2 ;;
@@ -31,7 +35,8 @@ while [ $# -gt 0 ]; do
     --controllers) controllers=$2; shift 2 ;;
     --days) days=$2; shift 2 ;;
     --test-intruders) intruders=1; shift ;;
-    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
+    --bench) bench=1; shift ;;
+    -h|--help) sed -n '2,23p' "$0"; exit 0 ;;
     *) echo "bolter-pki: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -77,6 +82,7 @@ j=1
 while [ "$j" -le "$controllers" ]; do ids="$ids joint_controller.$j"; j=$((j + 1)); done
 for h in $hosts; do ids="$ids monitor.$h"; done
 [ "$intruders" = 1 ] && ids="$ids intruder"
+[ "$bench" = 1 ] && ids="$ids bench"
 for id in $ids; do make_identity "$out" "$id" "$out/identities"; done
 log "identities: $ids"
 
@@ -84,6 +90,7 @@ log "identities: $ids"
 # Control topics: the closed loop's and the operator's (goal -> setpoint -> reference -> valve
 # command, joint state back). First matching rule wins.
 control_topics="bolter/goal bolter/setpoint bolter/reference* bolter/valve_command bolter/joint_state*"
+[ "$bench" = 1 ] && control_topics="$control_topics bench_*"
 topic_rule() {  # topic_rule EXPRESSION PROTECTION
   cat <<RULE
         <topic_rule>
@@ -175,6 +182,7 @@ PERM
   grant console "bolter/goal bolter/emergency_stop bolter/run_event" "*"
   for h in $hosts; do grant "monitor.$h" "" "*"; done
   [ "$intruders" = 1 ] && grant intruder "" "*"
+  [ "$bench" = 1 ] && grant bench "bench_*" "bench_*"
   cat <<PERM
   </permissions>
 </dds>
