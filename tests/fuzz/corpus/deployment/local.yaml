@@ -1,0 +1,24 @@
+# The whole system on this host, every process on Cyclone DDS, lockstep paced at real time.
+#   bolter-launch deploy/deployments/local.yaml --scenario deploy/scenarios/demo.txt --plot demo.png
+# {placeholders} are filled in by the launcher (tools/launcher/include/bolter/launcher/deployment.hpp).
+name: local
+domain: 0
+mode: lockstep
+vendor: cyclone
+params: ../params/joints.yaml
+ready_timeout_s: 20
+shutdown_timeout_s: 5
+processes:
+  - name: plant_emulator
+    service: bolter-plant-emulator
+    args: [--mode, "{mode}", --pace, "1.0", --ticks, "{ticks}", --breakpoints, "{breakpoints}",
+           --record, "{run_dir}/plant.csv"]
+  - name: joint_controller.{joint}
+    service: bolter-joint-controller
+    joints: [1, 2, 3, 4, 5, 6]
+    args: [--joint, "{joint}", --mode, "{mode}"]
+  - name: shaper
+    service: bolter-shaper
+  - name: planner
+    service: bolter-planner
+    args: [--quiet]
