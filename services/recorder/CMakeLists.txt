@@ -53,3 +53,17 @@ bolter_add_dds_test(recorder.zero_loss_realtime
 bolter_add_dds_test(recorder.zero_loss_realtime_60s
   COMMAND $<TARGET_FILE:recorder_dds_test> --gtest_filter=RealTimeRun.* --realtime-seconds 60
   LABELS recorder long TIMEOUT 400)
+
+# Benchmark (prints a table; run it in a network namespace, README.md) and its smoke test.
+add_executable(bolter-recorder-bench bench/recorder_bench.cpp)
+target_link_libraries(bolter-recorder-bench PRIVATE bolter_recording bolter::transport
+  CLI11::CLI11 fmt::fmt)
+target_compile_definitions(bolter-recorder-bench PRIVATE
+  BOLTER_RECORDER_BINARY="$<TARGET_FILE:bolter-recorder>"
+  BOLTER_LAUNCH_BINARY="$<TARGET_FILE:bolter-launch>"
+  BOLTER_SOURCE_DIR_PATH="${BOLTER_SOURCE_DIR}")
+bolter_warnings(bolter-recorder-bench)
+add_dependencies(bolter-recorder-bench bolter-recorder)
+bolter_add_dds_test(recorder.bench_smoke
+  COMMAND $<TARGET_FILE:bolter-recorder-bench> --seconds 0.3 --rows storage,dds-cyclone
+  LABELS recorder bench-smoke TIMEOUT 120)

@@ -47,9 +47,10 @@ std::string slurp(const std::string& path) {
 // system may use on it and to never drop a sample in the reader's own cache. Control streams
 // are best-effort (a reliable reader would not match the best-effort writers; --hot-qos
 // reliable writers match it too); history keep-all; no deadline (matches any writer's).
-bt::QosProfile recorder_qos(const bt::TopicInfo& topic) {
+bt::QosProfile recorder_qos(const bt::TopicInfo& topic, bool reliable_control) {
   bt::QosProfile q = bt::qos_profile(topic.default_profile);
-  if (topic.default_profile == "control") q.reliability = bt::Reliability::kBestEffort;
+  if (topic.default_profile == "control")
+    q.reliability = reliable_control ? bt::Reliability::kReliable : bt::Reliability::kBestEffort;
   q.history = bt::History::kKeepAll;
   q.deadline.reset();
   q.name = "recorder(" + topic.default_profile + ")";
@@ -97,7 +98,7 @@ int run(int argc, char** argv) {
   std::string deployment_file, commit_log;
   int commit_ms = 50, ready_delay_ms = 0, drain_ms = 300;
   double duration_s = 0;
-  bool overwrite = false, progress = false;
+  bool overwrite = false, progress = false, reliable_control = false;
   app.add_option("--out,-o", out_file, "The recording to create (SQLite)")->required();
   app.add_option("--topics", topics_opt,
                  "Topics to record (default: every catalogue topic; per-joint topics such as "
@@ -126,6 +127,9 @@ int run(int argc, char** argv) {
   app.add_option("--commit-log", commit_log,
                  "Append 'committed <samples>' after every commit to this file (tests)");
   app.add_flag("--overwrite", overwrite, "Replace an existing file");
+  app.add_flag("--reliable-control", reliable_control,
+               "Read the control streams reliably (matches only reliable writers, e.g. "
+               "--hot-qos reliable; then a slow recorder slows the writers instead of losing)");
   app.add_flag("--progress", progress, "Print the recorded count every second (stderr)");
   CLI11_PARSE(app, argc, argv);
 
@@ -193,7 +197,7 @@ int run(int argc, char** argv) {
   std::vector<bt::RawReader> readers;
   std::vector<int> slots;
   for (const auto& t : chosen) {
-    const auto qos = recorder_qos(t);
+    const auto qos = recorder_qos(t, reliable_control);
     slots.push_back(sink.add_topic(t.name, t.type_name, describe(qos)));
     readers.push_back(participant.create_raw_reader(t.name, {.qos = qos}));
   }

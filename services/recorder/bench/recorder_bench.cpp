@@ -1,0 +1,175 @@
+// Recorder benchmark: prints a table (not a timed test).
+//
+//   tools/bolter-isolated build/services/recorder/bolter-recorder-bench [--seconds S] [--rows ...]
+//
+// Rows:
+//   storage    JointState samples pushed into the RecordingSink (SQLite, WAL, 50 ms batches) as
+//              fast as one thread can: sustained samples/s until the last one is committed.
+//   dds-<v>    a publisher (vendor v, reliable keep-all) writing JointState as fast as it can to
+//              a bolter-recorder process on Cyclone (--reliable-control): samples/s recorded,
+//              and the loss.
+//   system     the whole system in real time (1 kHz, mixed vendors) recorded in full: file
+//              size per minute.
+#include <fmt/format.h>
+
+#include <bolter/transport/cli.hpp>  // CLI11, with its GCC 12 warning silenced
+#include <bolter/transport/transport.hpp>
+#include <chrono>
+#include <iostream>
+
+#include "../test/process_support.hpp"
+#include "bolter/recorder/bag.hpp"
+#include "bolter/recorder/bag_stats.hpp"
+#include "bolter/recorder/recording_sink.hpp"
+#include "bolter/recorder/sample_codec.hpp"
+
+namespace br = bolter::recorder;
+namespace bt = bolter::transport;
+namespace msg = bolter::msg;
+using namespace bolter::recorder::testing;
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+const std::string kRecorder = BOLTER_RECORDER_BINARY;
+const std::string kLaunch = BOLTER_LAUNCH_BINARY;
+const fs::path kSourceDir = BOLTER_SOURCE_DIR_PATH;
+
+msg::JointState state(std::uint64_t k, std::uint8_t joint) {
+  msg::JointState s;
+  s.joint(joint);
+  s.header().seq(k + 1);
+  s.header().tick(k);
+  s.header().stamp_ns(static_cast<std::int64_t>(k) * 1000000);
+  s.position(0.5 + 1e-6 * static_cast<double>(k));
+  s.velocity(1e-3);
+  return s;
+}
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+void row(const std::string& name, double rate, const std::string& extra) {
+  std::cout << fmt::format("| {:<14} | {:>12.0f} | {} |\n", name, rate, extra) << std::flush;
+}
+
+void storage(double seconds, const fs::path& dir) {
+  const auto file = dir / "storage.bag";
+  br::BagWriter bag(file, true);
+  br::RecordingSink sink(bag, {50ms});
+  const int topic = sink.add_topic("bolter/joint_state", "bolter::msg::JointState", "bench");
+  sink.start();
+  std::vector<std::vector<std::byte>> samples;
+  for (std::uint8_t j = 1; j <= 6; ++j) samples.push_back(br::encode(state(0, j)));
+  const br::Guid guid{1};
+  const auto t0 = Clock::now();
+  std::uint64_t n = 0;
+  while (seconds_since(t0) < seconds)
+    for (int i = 0; i < 1000; ++i, ++n)
+      sink.push(topic, guid, 0, static_cast<std::int64_t>(n), samples[n % 6]);
+  sink.stop();  // everything committed
+  const double dt = seconds_since(t0);
+  bag.finish();
+  row("storage", static_cast<double>(n) / dt,
+      fmt::format("{} samples of {} B in {:.2f} s, {:.0f} B/sample on disk", n, samples[0].size(),
+                  dt, static_cast<double>(fs::file_size(file)) / static_cast<double>(n)));
+}
+
+void dds(bt::Vendor vendor, double seconds, const fs::path& dir) {
+  const auto file = dir / "dds.bag";
+  fs::remove(file);
+  Child rec({kRecorder, "--out", file.string(), "--topics", "bolter/joint_state", "--expect",
+             "bolter/joint_state=1", "--reliable-control", "--ready-delay-ms",
+             vendor == bt::Vendor::kCyclone ? "0" : "1500"},
+            dir / "recorder.log");
+  auto p = bt::Participant::create({.vendor = vendor, .name = "bench-publisher"});
+  const auto qos =
+      bt::qos_profile("control").with_deadline({}).with_reliability(bt::Reliability::kReliable);
+  bt::QosProfile keep_all = qos;
+  keep_all.history = bt::History::kKeepAll;
+  auto w = p.create_raw_writer("bolter/joint_state", {.qos = keep_all});
+  if (!rec.wait_for_output("READY", 20s)) {
+    std::cerr << rec.output();
+    return;
+  }
+  std::vector<std::vector<std::byte>> samples;
+  for (std::uint64_t k = 0; k < 1000; ++k)
+    for (std::uint8_t j = 1; j <= 6; ++j) samples.push_back(br::encode(state(k, j)));
+  const auto t0 = Clock::now();
+  std::uint64_t n = 0;
+  while (seconds_since(t0) < seconds)
+    for (int i = 0; i < 600; ++i) w.write(samples[n++ % samples.size()]);
+  w.wait_for_acks(10s);
+  const double dt = seconds_since(t0);
+  rec.signal(SIGTERM);
+  rec.wait();
+  const br::BagReader bag(file);
+  const auto recorded = static_cast<std::uint64_t>(bag.sample_count());
+  row(fmt::format("dds-{}", bt::to_string(vendor)), static_cast<double>(recorded) / dt,
+      fmt::format("{} published, {} recorded ({} lost) in {:.2f} s", n, recorded, n - recorded,
+                  dt));
+}
+
+void system_run(double seconds, const fs::path& dir) {
+  const auto dep = dir / "system.yaml";
+  std::ofstream(dep) << fmt::format(
+      R"(name: recorder-bench
+mode: realtime
+vendor: cyclone
+params: {}
+ready_timeout_s: 30
+processes:
+  - {{name: plant_emulator, service: bolter-plant-emulator,
+     args: [--mode, "{{mode}}", --ticks, "{{ticks}}", --breakpoints, "{{breakpoints}}"]}}
+  - {{name: "joint_controller.{{joint}}", service: bolter-joint-controller, joints: [1, 2, 3],
+     args: [--joint, "{{joint}}", --mode, "{{mode}}"]}}
+  - {{name: "joint_controller.{{joint}}", service: bolter-joint-controller, joints: [4, 5, 6],
+     vendor: fast, args: [--joint, "{{joint}}", --mode, "{{mode}}"]}}
+  - {{name: shaper, service: bolter-shaper, vendor: fast}}
+  - {{name: planner, service: bolter-planner, vendor: fast, args: [--quiet]}}
+  - {{name: recorder, service: {}, args: [--out, "{}", --overwrite, --expect,
+     bolter/joint_state=1, --expect, bolter/valve_command=6, --ready-delay-ms, "1500"]}}
+)",
+      (kSourceDir / "deploy/params/joints.yaml").string(), kRecorder,
+      (dir / "system.bag").string());
+  std::ofstream(dir / "system.txt") << fmt::format(
+      "0.0 move 0.20 0.45 0.20 0.45 0.45 0.20\n{:.1f} move 0.25 0.40 0.25 0.40 0.40 0.25\n{:.1f} "
+      "end\n",
+      seconds / 2, seconds);
+  const auto r = run(fmt::format("{} {} --scenario {} --quiet", kLaunch, dep.string(),
+                                 (dir / "system.txt").string()));
+  if (r.exit_code != 0) {
+    std::cerr << r.output;
+    return;
+  }
+  const br::BagReader bag(dir / "system.bag");
+  const auto stats = br::analyze(bag);
+  const double size = static_cast<double>(fs::file_size(dir / "system.bag"));
+  row("system", static_cast<double>(stats.samples) / stats.duration_s(),
+      fmt::format("{:.1f} s, {} samples, {:.1f} MB/min ({:.0f} B/sample)", stats.duration_s(),
+                  stats.samples, size / stats.duration_s() * 60 / 1e6,
+                  size / static_cast<double>(stats.samples)));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"bolter-recorder-bench: recording rate and file size (run in a network namespace)"};
+  double seconds = 5.0;
+  std::vector<std::string> rows = {"storage", "dds-cyclone", "dds-fast", "system"};
+  app.add_option("--seconds", seconds, "Duration of each row")->check(CLI::PositiveNumber);
+  app.add_option("--rows", rows, "storage, dds-cyclone, dds-fast, system")->delimiter(',');
+  CLI11_PARSE(app, argc, argv);
+  const auto dir = fresh_dir("bench");
+  std::cout << "| row            |    samples/s | notes |\n|---|---|---|\n";
+  for (const auto& r : rows) {
+    if (r == "storage") storage(seconds, dir);
+    if (r == "dds-cyclone") dds(bt::Vendor::kCyclone, seconds, dir);
+    if (r == "dds-fast") dds(bt::Vendor::kFast, seconds, dir);
+    if (r == "system") system_run(seconds, dir);
+  }
+  fs::remove_all(dir);
+  return 0;
+}
