@@ -147,9 +147,14 @@ processes:
   const br::BagReader bag(dir / "system.bag");
   const auto stats = br::analyze(bag);
   const double size = static_cast<double>(fs::file_size(dir / "system.bag"));
-  row("system", static_cast<double>(stats.samples) / stats.duration_s(),
-      fmt::format("{:.1f} s, {} samples, {:.1f} MB/min ({:.0f} B/sample)", stats.duration_s(),
-                  stats.samples, size / stats.duration_s() * 60 / 1e6,
+  // The run is the span of the plant's states (the recording also holds start-up and shutdown).
+  double run_s = 0;
+  for (const auto& t : stats.topics)
+    if (t.name == "bolter/joint_state")
+      run_s = static_cast<double>(t.last_receive_ns - t.first_receive_ns) * 1e-9;
+  row("system", static_cast<double>(stats.samples) / run_s,
+      fmt::format("{:.1f} s run, {} samples, {:.1f} MB file, {:.1f} MB/min ({:.0f} B/sample)",
+                  run_s, stats.samples, size / 1e6, size / run_s * 60 / 1e6,
                   size / static_cast<double>(stats.samples)));
 }
 
