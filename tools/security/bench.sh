@@ -11,6 +11,13 @@
 # Needs root (private network namespaces) and a build with bolter-launch, bolter-deploy-gen,
 # bolter-bench-rtt and the services (default: build/).
 set -euo pipefail
+# Its own /dev/shm (a private mount namespace with a fresh tmpfs): the launcher's leftover check
+# must not see other work's files in the shared one.
+if [ "${BOLTER_BENCH_PRIVATE_SHM:-}" != 1 ]; then
+  export BOLTER_BENCH_PRIVATE_SHM=1
+  exec unshare --mount --propagation private \
+    sh -c 'mount -t tmpfs -o size=256m bolter-bench-shm /dev/shm && exec "$0" "$@"' "$0" "$@"
+fi
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 build="$root/build"; repeats=3; seconds=5; round_trips=5000
@@ -70,28 +77,37 @@ done
 
 echo
 echo "== lockstep, whole loop (9 processes), $seconds s simulated ($((seconds * 1000)) ticks), $repeats runs each =="
-printf '%-24s %10s %18s %9s %9s\n' row "ticks/s" "(min-max)" "ready s" "x off"
-declare -A rate_off
+printf '%-24s %10s %18s %9s %9s %7s\n' row "ticks/s" "(min-max)" "ready s" "x off" failed
+declare -A rate_off failed
 for rep in $(seq "$repeats"); do
   for v in cyclone fast; do
     for s in plain secure; do
       args=()
       [ "$s" = secure ] && args=(--pki "$pki")
       log="$work/lockstep-$v-$s-$rep.log"
-      "$launch" "$here/bench/full-$v-$s.yaml" --duration "$seconds" --quiet "${args[@]}" >"$log" 2>&1 ||
-        { echo "bench: bolter-launch failed ($v $s):" >&2; tail -20 "$log" >&2; exit 1; }
+      # A failed run (not ready in time, ...) is counted and shown, and its log kept.
+      if ! "$launch" "$here/bench/full-$v-$s.yaml" --duration "$seconds" "${args[@]}" >"$log" 2>&1; then
+        failed[$v-$s]=$((${failed[$v-$s]:-0} + 1))
+        mkdir -p /tmp/bolter-security-bench-failed
+        cp "$log" /tmp/bolter-security-bench-failed/
+        echo "bench: run $rep of full-$v-$s failed: $(grep -m1 -e 'not ready' -e 'FAILED' -e 'new files' "$log")" >&2
+        mv "$log" "$log.failed"
+      fi
     done
   done
 done
 for v in cyclone fast; do
   for s in plain secure; do
-    rates=$(cat "$work"/lockstep-$v-$s-*.log | grep -o 'ticks_per_s=[0-9.]*' | cut -d= -f2)
-    ready=$(cat "$work"/lockstep-$v-$s-*.log | sed -n 's/.*all [0-9]* processes ready \([0-9.]*\) s.*/\1/p' | median)
+    logs=$(ls "$work"/lockstep-$v-$s-*.log 2>/dev/null || true)
+    [ -n "$logs" ] || { printf '%-24s %10s\n' "full-$v-$s" "all runs failed"; continue; }
+    rates=$(cat $logs | grep -o 'SUMMARY plant_emulator .*ticks_per_s=[0-9.]*' | grep -o 'ticks_per_s=[0-9.]*' | cut -d= -f2)
+    ready=$(cat $logs | sed -n 's/.*all [0-9]* processes ready \([0-9.]*\) s.*/\1/p' | median)
     med=$(echo "$rates" | median)
     lo=$(echo "$rates" | sort -g | head -1); hi=$(echo "$rates" | sort -g | tail -1)
     ratio=""
     if [ "$s" = plain ]; then rate_off[$v]=$med; else ratio=$(awk -v a="$med" -v b="${rate_off[$v]}" 'BEGIN {printf "%.2f", a / b}'); fi
-    printf '%-24s %10.0f %18s %9.2f %9s\n' "full-$v-$s" "$med" "($lo-$hi)" "$ready" "$ratio"
+    printf '%-24s %10.0f %18s %9.2f %9s %7s\n' "full-$v-$s" "$med" "($lo-$hi)" "$ready" "$ratio" \
+      "${failed[$v-$s]:-0}"
   done
 done
 echo

@@ -2,9 +2,7 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <cmath>
-#include <set>
 
 namespace bolter::launcher {
 namespace fs = std::filesystem;
@@ -62,13 +60,12 @@ bool is_joint_controller(const ProcessSpec& p) {
   return p.joint.has_value() && fs::path(p.service).filename() == "bolter-joint-controller";
 }
 
+// The unit of a process: bolter-<name> with '.', '/' and '_' as '-' (plant_emulator ->
+// bolter-plant-emulator, the binary's name).
 std::string unit_base(const ProcessSpec& p) {
-  // bolter-planner -> bolter-planner; a name different from its service gets its own unit.
-  const auto service = fs::path(p.service).filename().string();
-  const auto name = p.name;
   std::string n;
-  for (char c : name) n += (c == '.' || c == '/' || c == '_') ? '-' : c;
-  return service == "bolter-" + n ? service : "bolter-" + n;
+  for (char c : p.name) n += (c == '.' || c == '/' || c == '_') ? '-' : c;
+  return "bolter-" + n;
 }
 
 }  // namespace
