@@ -7,6 +7,7 @@ target_link_libraries(replay_test PRIVATE bolter_bag_tools bolter_recording fmt:
 target_compile_definitions(replay_test PRIVATE
   BOLTER_BAG_BINARY="$<TARGET_FILE:bolter-bag>"
   BOLTER_RECORDER_BINARY="$<TARGET_FILE:bolter-recorder>"
+  BOLTER_LAUNCH_BINARY="$<TARGET_FILE:bolter-launch>"
   BOLTER_SOURCE_DIR_PATH="${BOLTER_SOURCE_DIR}")
 bolter_warnings(replay_test)
 add_dependencies(replay_test bolter-bag bolter-recorder bolter-launch bolter-plant-emulator
@@ -23,7 +24,8 @@ set(_replay_cases
   "replay_check_detects_changed_gain:ReplayCheck.DetectsAChangedControllerGain*"
   "replay_check_tolerance:ReplayCheck.AcceptsTheChangedGain*"
   "replay_check_refuses:ReplayCheck.Refuses*"
-  "play_across_vendors:Vendors/PlayOnVendor.*")
+  "play_across_vendors:Vendors/PlayOnVendor.*"
+  "component_replay:ComponentReplay.*")
 foreach(entry ${_replay_cases})
   string(REPLACE ":" ";" parts "${entry}")
   list(GET parts 0 name)

@@ -123,3 +123,49 @@ TEST_P(PlayOnVendor, RepublishesEverySampleForARecorderOnTheOtherVendor) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Vendors, PlayOnVendor, ::testing::Values("cyclone", "fast"));
+
+// ---------------------------------------------------------------- one component
+namespace {
+
+// A fresh lockstep recording of the golden scenario that also holds the shaped references (the
+// controllers' second input), on Cyclone.
+fs::path record_with_references(const fs::path& dir) {
+  auto yaml = slurp(kGoldenDeployment);
+  auto replace = [&](const std::string& from, const std::string& to) {
+    const auto pos = yaml.find(from);
+    ASSERT_NE(pos, std::string::npos) << from;
+    yaml.replace(pos, from.size(), to);
+  };
+  replace("bolter/valve_command\",", "bolter/valve_command,bolter/reference\",");
+  replace("tests/recorder/deployments/golden-cyclone.yaml", kGoldenDeployment.string());
+  replace("../../../deploy/params/joints.yaml",
+          (kSourceDir / "deploy/params/joints.yaml").string());
+  std::ofstream(dir / "deployment.yaml") << yaml;
+  const auto r = run(fmt::format("{} {} --scenario {} --run-dir {} --quiet", BOLTER_LAUNCH_BINARY,
+                                 (dir / "deployment.yaml").string(),
+                                 (kSourceDir / "tests/recorder/scenarios/golden.txt").string(),
+                                 (dir / "run").string()));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  return dir / "run" / "golden.bag";
+}
+
+}  // namespace
+
+TEST(ComponentReplay, AControllerFedItsRecordedInputsRepeatsItsCommandsAndAChangedGainDoesNot) {
+  const auto dir = fresh_dir("component");
+  const auto bag = record_with_references(dir);
+  ASSERT_TRUE(fs::exists(bag));
+  auto r = run(fmt::format("{} --no-progress check-component {} --joint 3", kBag, bag.string()));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("fed 150 recorded ticks"));
+  EXPECT_THAT(r.output, HasSubstr("EQUAL"));
+  r = run(fmt::format("{} --no-progress check-component {} --joint 3 --params {}", kBag,
+                      bag.string(), params_with_changed_gain(dir).string()));
+  EXPECT_EQ(r.exit_code, kExitDiverged) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("FIRST DIVERGENCE: bolter/valve_command [3] tick "));
+  // Joint 2's controller is unchanged by joint 3's gain.
+  r = run(fmt::format("{} --no-progress check-component {} --joint 2 --params {}", kBag,
+                      bag.string(), params_with_changed_gain(dir).string()));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  fs::remove_all(dir);
+}

@@ -20,7 +20,8 @@ struct Indexed {
   std::map<SampleKey, std::vector<std::byte>> samples;  // the first sample of each (key, tick)
 };
 
-Indexed index(const BagReader& bag, const std::vector<std::string>& topics) {
+Indexed index(const BagReader& bag, const std::vector<std::string>& topics,
+              const std::optional<std::string>& only_key) {
   Indexed out;
   for (std::size_t order = 0; order < topics.size(); ++order) {
     const auto* t = bag.find_topic(topics[order]);
@@ -36,6 +37,7 @@ Indexed index(const BagReader& bag, const std::vector<std::string>& topics) {
     bag.for_each_sample(f, [&](const recorder::SampleView& v) {
       if (!v.tick) return true;
       const auto key = codec->key(v.data).value_or("?");
+      if (only_key && key != *only_key) return true;
       out.samples.try_emplace({*v.tick, order, key}, v.data.begin(), v.data.end());
       return true;
     });
@@ -52,8 +54,8 @@ std::string describe_key(const std::string& topic, const std::string& key) {
 CompareResult compare(const BagReader& expected, const BagReader& actual,
                       const CompareOptions& options, const Progress& progress) {
   CompareResult r;
-  const auto want = index(expected, options.topics);
-  const auto got = index(actual, options.topics);
+  const auto want = index(expected, options.topics, options.key);
+  const auto got = index(actual, options.topics, options.key);
   std::vector<const recorder::Codec*> codecs;
   for (const auto& name : options.topics)
     codecs.push_back(recorder::find_codec(expected.find_topic(name)->type_name));

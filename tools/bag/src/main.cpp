@@ -7,22 +7,28 @@
 //
 // Exit status: 0 ok / equal; 1 check diverged; 2 bad input (unreadable, foreign, truncated file;
 // bad option); 3 the replay run failed. See tools/bag/README.md.
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
 
 #include <bolter/transport/cli.hpp>
 #include <bolter/transport/transport.hpp>
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <mutex>
 #include <thread>
 
 #include "bolter/bag/bag_tools.hpp"
 #include "bolter/config/params.hpp"
 #include "bolter/recorder/bag_stats.hpp"
+#include "bolter/recorder/sample_codec.hpp"
 #include "bolter/services/service_runtime.hpp"
 
 namespace bb = bolter::bag;
@@ -257,6 +263,148 @@ int check(const br::BagReader& bag, const CheckOptions& o) {
   return result.equal() ? 0 : kExitDiverged;
 }
 
+// ---------------------------------------------------------------- one component
+// Feeds one joint controller process, in lockstep, the recorded inputs of its joint (the shaped
+// reference and the joint state of every tick, tick 0 without a reference as in the system) and
+// compares the valve command it answers for each tick with the recorded one.
+struct ComponentOptions {
+  int joint = 0;
+  double tolerance = 0.0;
+  std::string params, controller, work_dir;
+  int tick_timeout_ms = 2000;
+  bool progress = true;
+};
+
+std::string default_controller() {
+  std::error_code ec;
+  const auto self = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const auto p = self.parent_path().parent_path().parent_path() / "services" /
+                   "joint_controller" / "bolter-joint-controller";
+    if (fs::exists(p)) return p.string();
+  }
+  return "bolter-joint-controller";
+}
+
+// The first recorded sample of each tick of one joint on a keyed topic.
+template <class T>
+std::map<std::uint64_t, T> per_tick(const br::BagReader& bag, const std::string& topic, int joint) {
+  std::map<std::uint64_t, T> out;
+  const auto* t = bag.find_topic(topic);
+  if (!t)
+    throw br::BagError(bag.file().string() + ": no " + topic +
+                       " recorded (a one-component replay of a controller needs its inputs)");
+  br::SampleFilter f;
+  f.topic_ids = {t->id};
+  bag.for_each_sample(f, [&](const br::SampleView& v) {
+    T s;
+    if (!br::decode(v.data, s)) throw br::BagError(bag.file().string() + ": malformed " + topic);
+    if (s.joint() == joint) out.try_emplace(s.header().tick(), s);
+    return true;
+  });
+  return out;
+}
+
+int check_component(const br::BagReader& bag, const ComponentOptions& o) {
+  const auto meta = bag.metadata();
+  if (!meta.count("mode") || meta.at("mode") != "lockstep")
+    throw br::BagError(bag.file().string() + ": a one-component replay needs a lockstep recording");
+  const auto states = per_tick<bolter::msg::JointState>(bag, "bolter/joint_state", o.joint);
+  const auto refs = per_tick<bolter::msg::ShapedReference>(bag, "bolter/reference", o.joint);
+  if (states.empty())
+    throw br::BagError(fmt::format("no joint state of joint {} recorded", o.joint));
+  const fs::path work = o.work_dir.empty() ? fs::temp_directory_path() /
+                                                 fmt::format("bolter-bag-component-{}", ::getpid())
+                                           : fs::path(o.work_dir);
+  fs::create_directories(work);
+  fs::path params = o.params;
+  if (params.empty()) {
+    params = work / "params.yaml";
+    std::ofstream(params) << bb::recorded_file(bag, "params").content;
+  }
+  // The controller under test, reliable on both sides so that no input or output is lost.
+  const std::string controller = o.controller.empty() ? default_controller() : o.controller;
+  const auto log = work / "controller.log";
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, 1);
+    ::dup2(fd, 2);
+    const std::string j = std::to_string(o.joint), p = params.string();
+    ::execl(controller.c_str(), controller.c_str(), "--joint", j.c_str(), "--mode", "lockstep",
+            "--params", p.c_str(), "--hot-qos", "reliable", "--command-qos", "reliable", nullptr);
+    ::_exit(127);
+  }
+  struct Reap {
+    pid_t pid;
+    ~Reap() {
+      ::kill(pid, SIGTERM);
+      ::waitpid(pid, nullptr, 0);
+    }
+  } reap{pid};
+  bt::ParticipantOptions popts;
+  popts.name = "bolter-bag-component";
+  popts.extra_topics = bs::per_joint_topics();
+  auto participant = bt::Participant::create(popts);
+  const auto qos = bs::hot_path_qos("reliable");
+  auto state_writer = participant.create_writer<bolter::msg::JointState>(
+      bs::joint_topic("bolter/joint_state", o.joint), {.qos = qos});
+  auto ref_writer = participant.create_writer<bolter::msg::ShapedReference>(
+      bs::joint_topic("bolter/reference", o.joint), {.qos = qos});
+  std::mutex m;
+  std::condition_variable cv;
+  std::map<std::uint64_t, bolter::msg::ValveCommand> answers;
+  auto command_reader = participant.create_reader<bolter::msg::ValveCommand>(
+      "bolter/valve_command", bt::ReaderOptions<bolter::msg::ValveCommand>{
+                                  .qos = qos, .on_sample = [&](const bolter::msg::ValveCommand& c) {
+                                    if (c.joint() != o.joint) return;
+                                    std::lock_guard lock(m);
+                                    answers.try_emplace(c.state_tick(), c);
+                                    cv.notify_all();
+                                  }});
+  const auto ready_until = std::chrono::steady_clock::now() + 20s;
+  while (slurp(log).find("READY") == std::string::npos) {
+    if (std::chrono::steady_clock::now() > ready_until || ::waitpid(pid, nullptr, WNOHANG) == pid)
+      throw br::BagError("the controller did not get ready: " + slurp(log));
+    std::this_thread::sleep_for(10ms);
+  }
+  std::this_thread::sleep_for(200ms);  // the controller's side of the matches
+  const auto show = progress_printer("replayed ticks", o.progress);
+  br::BagWriter out(work / "component.bag", true);
+  out.set_metadata("mode", "lockstep");
+  const auto topic = out.add_topic("bolter/valve_command", "bolter::msg::ValveCommand", "", "");
+  out.begin();
+  const auto writer = out.add_writer(topic, "component");
+  std::vector<std::vector<std::byte>> keep;
+  std::uint64_t n = 0;
+  for (const auto& [tick, state] : states) {
+    if (const auto r = refs.find(tick); r != refs.end()) ref_writer.write(r->second);
+    state_writer.write(state);
+    std::unique_lock lock(m);
+    if (!cv.wait_for(lock, std::chrono::milliseconds(o.tick_timeout_ms),
+                     [&, t = tick] { return answers.count(t) > 0; }))
+      throw br::BagError(fmt::format("the controller did not answer tick {} within {} ms", tick,
+                                     o.tick_timeout_ms));
+    const auto& c = answers.at(tick);
+    keep.push_back(br::encode(c));
+    out.add_sample({topic, writer, 0, 0, c.header().seq(), c.header().tick(), keep.back()});
+    if (show) show(++n, states.size());
+  }
+  out.commit();
+  out.finish();
+  bb::CompareOptions copt;
+  copt.topics = {"bolter/valve_command"};
+  copt.key = std::to_string(o.joint);
+  copt.tolerance = o.tolerance;
+  const br::BagReader actual(work / "component.bag");
+  const auto result = bb::compare(bag, actual, copt);
+  std::cout << fmt::format("joint_controller.{} fed {} recorded ticks of its inputs\n", o.joint,
+                           states.size())
+            << bb::format_compare(result, copt);
+  if (o.work_dir.empty()) fs::remove_all(work);
+  return result.equal() ? 0 : kExitDiverged;
+}
+
 int run(int argc, char** argv) {
   CLI::App app{"bolter-bag: inspect, export, play and replay-check bolter recordings"};
   app.require_subcommand(1);
@@ -308,6 +456,20 @@ int run(int argc, char** argv) {
   ck->add_option("--work-dir", co.work_dir, "Keep the replay (deployment, scenario, bag) here");
   ck->add_option("--launcher", co.launcher, "bolter-launch binary");
   ck->add_flag("--keep", co.keep, "Keep the temporary work directory");
+  auto* cc = app.add_subcommand(
+      "check-component",
+      "Feed one joint controller its recorded inputs in lockstep and compare its commands");
+  cc->add_option("recording", file, "The recording (lockstep, with bolter/reference)")->required();
+  ComponentOptions cco;
+  cc->add_option("--joint", cco.joint, "The controller's joint")
+      ->required()
+      ->check(CLI::Range(1, 6));
+  cc->add_option("--tolerance", cco.tolerance, "Largest accepted |difference| (0 = exact)")
+      ->check(CLI::NonNegativeNumber);
+  cc->add_option("--params", cco.params, "Parameter file instead of the recorded one")
+      ->check(CLI::ExistingFile);
+  cc->add_option("--controller", cco.controller, "bolter-joint-controller binary");
+  cc->add_option("--work-dir", cco.work_dir, "Keep the controller log and its commands here");
   CLI11_PARSE(app, argc, argv);
 
   const bool show = !no_progress;
@@ -351,6 +513,10 @@ int run(int argc, char** argv) {
       po.progress = show;
       if (po.end_s > 0 && po.end_s <= po.start_s) throw br::BagError("--end must be after --start");
       return play(bag, popts, po, shutdown);
+    }
+    if (cc->parsed()) {
+      cco.progress = show;
+      return check_component(bag, cco);
     }
     co.progress = show;
     return check(bag, co);

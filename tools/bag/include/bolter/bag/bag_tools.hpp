@@ -49,6 +49,7 @@ struct CompareOptions {
   double tolerance = 0.0;  // 0 = exact (the text of every value must be identical)
   // Writer bookkeeping, not behaviour (a re-send renumbers the controllers' commands).
   std::set<std::string> ignored_fields = {"header.seq"};
+  std::optional<std::string> key;  // only this instance (one-component replay: one joint)
 };
 
 struct Divergence {
