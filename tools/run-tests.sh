@@ -1,22 +1,27 @@
 #!/usr/bin/env bash
 # The test command (README, .ci/run): installs what is missing, builds with warnings as errors,
-# runs every ctest test, then builds again with ASan+UBSan and runs the tests again.
+# runs every ctest test, then builds again with ASan+UBSan and runs the tests again, then builds
+# the libFuzzer targets with clang and fuzzes each for BOLTER_FUZZ_SECONDS (default 60).
 #
-#   tools/run-tests.sh              # both stages
-#   tools/run-tests.sh --no-asan    # the main stage only
+#   tools/run-tests.sh              # all three stages
+#   tools/run-tests.sh --no-asan    # without the sanitizer stage
+#   tools/run-tests.sh --no-fuzz    # without the fuzz stage
 #   tools/run-tests.sh --asan-only  # the sanitizer stage only
+#   tools/run-tests.sh --fuzz-only  # the fuzz stage only
 #   extra arguments after -- go to ctest (e.g. -- -R transport -L unit)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 
-main=1 asan=1 ctest_args=()
+main=1 asan=1 fuzz=1 ctest_args=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --no-asan) asan=0 ;;
-    --asan-only) main=0 ;;
+    --no-fuzz) fuzz=0 ;;
+    --asan-only) main=0; fuzz=0 ;;
+    --fuzz-only) main=0; asan=0 ;;
     --) shift; ctest_args=("$@"); break ;;
-    -h|--help) sed -n 2,9p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,12p "$0"; exit 0 ;;
     *) echo "run-tests: unknown option '$1' (try --help)" >&2; exit 2 ;;
   esac
   shift
@@ -43,4 +48,19 @@ if [ $asan = 1 ]; then
   export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
   stage "asan+ubsan" build-asan -DCMAKE_BUILD_TYPE=Debug -DBOLTER_SANITIZE=ON \
     -DBOLTER_WERROR=ON -DBOLTER_BUILD_BENCHMARKS=OFF
+fi
+if [ $fuzz = 1 ]; then
+  # Only the fuzz targets and what they link are built; the corpus they find stays in the build
+  # tree (tests/fuzz/CMakeLists.txt). A finding fails the stage and leaves its crash-* input
+  # in build-fuzz/tests/fuzz.
+  echo "=== fuzz: configure and build (build-fuzz, clang)"
+  cmake -S . -B build-fuzz -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBOLTER_FUZZ=ON -DBOLTER_WERROR=ON \
+    -DBOLTER_BUILD_BENCHMARKS=OFF -DBOLTER_FUZZ_SECONDS="${BOLTER_FUZZ_SECONDS:-60}" >/dev/null
+  targets=$(cd build-fuzz && ctest -N -L '^fuzz$' | sed -n 's/.*Test *#[0-9]*: fuzz_\(.*\)_run$/fuzz_\1/p')
+  [ -n "$targets" ] || { echo "run-tests: no fuzz targets configured" >&2; exit 1; }
+  # shellcheck disable=SC2086
+  cmake --build build-fuzz -j "$jobs" --target $targets
+  echo "=== fuzz: ctest (${BOLTER_FUZZ_SECONDS:-60} s per target)"
+  (cd build-fuzz && ctest --output-on-failure -j "$jobs" -L '^fuzz$')
 fi

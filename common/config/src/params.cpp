@@ -756,7 +756,10 @@ std::vector<std::string> merge_per_joint_issues(const std::vector<std::string>& 
       out.push_back(issue);
       continue;
     }
-    const auto& [head, joint, path, raw_problem] = *parts;
+    const auto& [head_part, joint, path_part, raw_problem] = *parts;
+    // Named references: clang 14 cannot capture structured bindings in a lambda.
+    const auto& head = head_part;
+    const auto& path = path_part;
     // Problems that name the joint's own layer paths differ only in that joint number.
     std::string problem = raw_problem;
     const std::string own = "joints." + joint + ".";

@@ -23,6 +23,8 @@ using detail::parse_quantity;
 void reject_unknown(const YAML::Node& map, const std::set<std::string>& known,
                     const std::string& where) {
   for (const auto& kv : map) {
+    // A key that is a sequence or mapping (YAML allows "? [a, b]: 1") names nothing here.
+    if (!kv.first.IsScalar()) throw std::invalid_argument(where + ": a key that is not a name");
     const std::string key = kv.first.as<std::string>();
     if (!known.count(key)) {
       std::string list;

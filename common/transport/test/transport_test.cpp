@@ -5,6 +5,7 @@
 
 #include <csignal>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -394,6 +395,35 @@ TEST(TypeSupport, RefusesSequencesLongerThanTheirBoundNamingTheField) {
   e.tags().resize(9);
   expect_error([&] { bt::detail::type_support<bolter::msg::RunEvent>().serialize(&e, bytes); },
                {"RunEvent.tags", "9", "8"});
+}
+
+TEST(TypeSupport, RejectsReceivedSequenceCountsPastTheirBoundOrTheBytesLeft) {
+  // A RunEvent with kind = text = "" and eight empty tags, as XCDR1 after the 4-byte header:
+  // header 3 x 8 B (0..24), kind: count 1 + NUL (24..29), text: pad to 32, count 1 + NUL
+  // (32..37), tags: pad to 40, count at 40..44, then per tag a count 1 + NUL, padded to 4.
+  constexpr std::size_t kTagsCountAt = 4 + 40;
+  const auto& ts = bt::detail::type_support<bolter::msg::RunEvent>();
+  bolter::msg::RunEvent e;
+  e.tags().resize(8);
+  std::vector<std::byte> bytes;
+  ts.serialize(&e, bytes);
+  auto set_count = [](std::vector<std::byte>& b, std::uint32_t n) {
+    std::memcpy(b.data() + kTagsCountAt, &n, sizeof n);
+  };
+  bolter::msg::RunEvent out;
+  ASSERT_TRUE(ts.deserialize(bytes.data(), bytes.size(), &out));
+  ASSERT_EQ(out.tags().size(), 8u);  // the layout above is the one on the wire
+  // A ninth tag really present in the bytes: still past sequence<string<64>, 8>.
+  auto nine = bytes;
+  while ((nine.size() - 4) % 4 != 0) nine.push_back(std::byte{0});
+  for (const int b : {1, 0, 0, 0, 0}) nine.push_back(std::byte(b));
+  set_count(nine, 9);
+  EXPECT_FALSE(ts.deserialize(nine.data(), nine.size(), &out));
+  // A hostile count (tests/fuzz found it: the generated code resized to it before reading):
+  // rejected at once, without allocating.
+  auto huge = bytes;
+  set_count(huge, 0xffffffffu);
+  EXPECT_FALSE(ts.deserialize(huge.data(), huge.size(), &out));
 }
 
 // ------------------------------------------------------------------ shutdown
