@@ -1,0 +1,9 @@
+# Fault injection (issue 5, ctest label "faults"): real processes, faults injected with signals,
+# expected outcomes asserted from what the services record and report.
+if(NOT TARGET bolter-plant-emulator OR NOT TARGET bolter-joint-controller)
+  return()
+endif()
+bolter_add_dds_test(faults.controller_stalled_and_killed
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/controller_faults.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+  LABELS faults
+  TIMEOUT 120)
