@@ -15,3 +15,5 @@ target_compile_definitions(bag_tools_test PRIVATE
   BOLTER_BAG_BINARY="$<TARGET_FILE:bolter-bag>"
   BOLTER_RECORDER_BINARY="$<TARGET_FILE:bolter-recorder>")
 add_dependencies(bag_tools_test bolter-bag bolter-recorder)
+target_compile_definitions(bolter-bag PRIVATE
+  BOLTER_RECORDER_DDS_CONFIG="${BOLTER_SOURCE_DIR}/services/recorder/dds/cyclonedds-recorder.xml")

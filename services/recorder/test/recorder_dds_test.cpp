@@ -194,7 +194,8 @@ namespace {
 // The whole system in real time on both vendors (the mixed layout) with a recorder of every
 // catalogue topic on Cyclone.
 std::string realtime_deployment(const fs::path& dir) {
-  return fmt::format(R"(name: recorder-zero-loss
+  return fmt::format(
+      R"(name: recorder-zero-loss
 domain: 0
 mode: realtime
 vendor: cyclone
@@ -228,11 +229,14 @@ processes:
            --expect, bolter/setpoint=1, --expect, bolter/reference=1,
            --expect, bolter/arm_state=1, --expect, bolter/controller_status=6,
            --expect, bolter/shaper_status=1, --expect, bolter/goal_status=1,
-           --expect, bolter/heartbeat=9, --ready-delay-ms, "1500", --progress]
+           --expect, bolter/heartbeat=9, --ready-delay-ms, "1500", --progress,
+           --dds-config, "{dds_config}"]
 )",
-                     fmt::arg("params", (kSourceDir / "deploy/params/joints.yaml").string()),
-                     fmt::arg("recorder", kRecorder), fmt::arg("bag", (dir / "run.bag").string()),
-                     fmt::arg("self", (dir / "deployment.yaml").string()));
+      fmt::arg("params", (kSourceDir / "deploy/params/joints.yaml").string()),
+      fmt::arg("recorder", kRecorder), fmt::arg("bag", (dir / "run.bag").string()),
+      fmt::arg("self", (dir / "deployment.yaml").string()),
+      fmt::arg("dds_config",
+               (kSourceDir / "services/recorder/dds/cyclonedds-recorder.xml").string()));
 }
 
 // Moves back and forth between two poses every 2 s for the whole run.

@@ -218,6 +218,10 @@ int check(const br::BagReader& bag, const CheckOptions& o) {
                                        "bolter/valve_command",
                                        "--meta",
                                        "mode={mode}"};
+  // A larger socket receive buffer: a recorder starved of CPU must not drop what it compares.
+  if (fs::exists(BOLTER_RECORDER_DDS_CONFIG))
+    rec_args.insert(rec_args.end(),
+                    {"--dds-vendor", "cyclone", "--dds-config", BOLTER_RECORDER_DDS_CONFIG});
   // READY once as many writers are matched as the recording had.
   std::map<std::int64_t, int> writers_per_topic;
   for (const auto& w : bag.writers()) ++writers_per_topic[w.topic_id];
