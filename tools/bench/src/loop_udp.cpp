@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "loop_core.hpp"
+#include "udp_util.hpp"
 
 namespace bolter::bench::loop {
 
@@ -20,7 +21,6 @@ namespace {
 // encapsulation + joint and padding 8 + SampleHeader 24 + state_tick 8 + spool 8 + hold 1 = 53).
 constexpr std::size_t kStateBytes = 80;
 constexpr std::size_t kCommandBytes = 53;
-constexpr timeval kRecvTimeout{0, 100'000};  // only so a thread notices shutdown
 
 struct StateWire {
   std::uint64_t tick;
@@ -34,17 +34,9 @@ struct CommandWire {
   std::uint8_t pad[kCommandBytes - 17];
 };
 
-[[noreturn]] void fail(const char* what) {
-  throw std::system_error(errno, std::generic_category(), what);
-}
-
-sockaddr_in loopback(int port) {
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<std::uint16_t>(port));
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  return a;
-}
+using udp::fail;
+using udp::kRecvTimeout;
+using udp::loopback;
 
 int bound_socket(int port) {
   const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);

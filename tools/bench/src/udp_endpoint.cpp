@@ -16,25 +16,15 @@
 #include <thread>
 
 #include "role.hpp"
+#include "udp_util.hpp"
 
 namespace bolter::bench {
 
 namespace {
 
-// A receive timeout only so the thread notices shutdown; it never fires while traffic flows.
-constexpr timeval kRecvTimeout{0, 100'000};
-
-[[noreturn]] void fail(const char* what) {
-  throw std::system_error(errno, std::generic_category(), what);
-}
-
-sockaddr_in loopback(int port) {
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<std::uint16_t>(port));
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  return a;
-}
+using udp::fail;
+using udp::kRecvTimeout;
+using udp::loopback;
 
 class UdpEndpoint final : public Endpoint {
  public:
