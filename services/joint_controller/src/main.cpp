@@ -251,7 +251,9 @@ int run(int argc, char** argv) {
       reqs.push_back(bs::requirement(reference_reader, 1, reference_topic + " writers"));
     if (!bs::wait_until_ready(service, reqs, shutdown)) return 0;
 
-    // Main thread: status every status_every ticks (polled), heartbeat every second.
+    // Main thread: status every status_every ticks (polled every 10 ms: status is for people and
+    // the console, and each wake-up of six controllers costs the hot path CPU on a 2-core
+    // machine), heartbeat every second.
     std::uint64_t last_status_block = 0;
     std::uint64_t status_seq = 0;
     auto next_beat = std::chrono::steady_clock::now();
@@ -261,7 +263,7 @@ int run(int argc, char** argv) {
     st.kp(g.kp);
     st.kd(g.kd);
     st.mu(g.mu);
-    while (!shutdown.wait_for(2ms)) {
+    while (!shutdown.wait_for(10ms)) {
       StatusSnapshot snap;
       if (status_box.load(snap) &&
           snap.computed / static_cast<std::uint64_t>(status_every) != last_status_block) {
