@@ -5,7 +5,8 @@
 #  2. With binaries staged under a prefix, `systemd-analyze verify` accepts every host's units
 #     (the template through each instance the target wants) without a single complaint.
 #  3. Structure: each host's target wants one unit per process of that host, each unit's
-#     EnvironmentFile exists and names DDS files that exist.
+#     EnvironmentFile exists and names DDS files that exist; a secured deployment's files name
+#     each participant's own identity.
 #  4. Bad input is an error naming the problem (exit 2).
 set -eu
 build=$(cd "$1" && pwd)
@@ -76,6 +77,21 @@ done
 grep -q '<Peer address="10.77.0.3"/>' "$work/shipped/A/etc/dds/A/cyclone.xml" ||
   fail "host A's Cyclone configuration does not list host C as a peer"
 ok "peer lists name every host"
+
+# 3b. A secured deployment: every process's files name its own identity under PREFIX/etc/pki.
+secured=$src/tests/multihost/deployments/lockstep-cyclone-secure.yaml
+"$gen" "$secured" --out "$work/secured" >/dev/null
+env=$work/secured/B/etc/dds/B/joint_controller.4.env
+grep -q "^CYCLONEDDS_URI=file:///opt/bolter/etc/dds/B/cyclone.xml,file:///opt/bolter/etc/dds/B/cyclone-security-joint_controller.4.xml$" "$env" ||
+  fail "joint_controller.4.env does not chain its security fragment: $(cat "$env")"
+grep -q "<IdentityCertificate>file:/opt/bolter/etc/pki/identities/joint_controller.4_cert.pem<" \
+  "$work/secured/B/etc/dds/B/cyclone-security-joint_controller.4.xml" ||
+  fail "joint_controller.4's Cyclone security fragment does not name its certificate"
+grep -q "file:///opt/bolter/etc/pki/identities/planner_key.pem" "$work/secured/A/etc/dds/A/fast-planner.xml" ||
+  fail "the planner's Fast DDS profile does not name its key"
+grep -q "governance-encrypt.p7s" "$work/secured/A/etc/dds/A/fast-planner.xml" ||
+  fail "the planner's Fast DDS profile does not use the encrypt governance"
+ok "a secured deployment's files name each participant's own identity"
 
 # 4. Bad input.
 if out=$("$gen" "$src/deploy/deployments/local.yaml" --out "$work/x" 2>&1); then
