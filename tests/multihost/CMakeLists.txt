@@ -3,7 +3,8 @@
 # They need root (ctest runs as root in CI) and run inside tools/bolter-isolated like every DDS
 # test, so even the namespaces they create hang off a private one.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-foreach(case closed_loop_cyclone closed_loop_mixed secure_closed_loop link_cut wrong_host)
+foreach(case closed_loop_cyclone closed_loop_mixed secure_closed_loop network_intruder link_cut
+    wrong_host)
   bolter_add_dds_test(multihost.${case}
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.py
             ${PROJECT_BINARY_DIR} ${case}

@@ -9,6 +9,8 @@ configurations generated for it. Cases:
   closed_loop_cyclone   lockstep across hosts, every host on Cyclone DDS
   closed_loop_mixed     the same with host A (planner, shaper, console) on Fast DDS
   secure_closed_loop    the Cyclone one with DDS Security (tools/security/bolter-pki.sh)
+  network_intruder      a fourth computer on the bridge without identity: gets goals accepted
+                        by the unsecured deployment, nothing by the secured one
   link_cut              deploy/deployments/onboard.yaml in real time; B's link down for 1 s
   wrong_host            --host with an unknown host or on a computer without its address
 
@@ -35,6 +37,9 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE = os.path.dirname(os.path.dirname(HERE))
 LAUNCH = os.path.join(BUILD, "tools", "launcher", "bolter-launch")
 PKI_TOOL = os.path.join(SOURCE, "tools", "security", "bolter-pki.sh")
+INTRUDER = os.path.join(BUILD, "tests", "security", "bolter-intruder")
+INTRUDER_ADDRESS = "10.77.0.66"  # on the bridge, not in the deployment
+INTRUDER_S = 4  # longer than the run after every host is ready
 RUN_TIMEOUT_S = 150
 
 # Closed loop: every joint within this fraction of its step of the target at the end, and no
@@ -97,10 +102,10 @@ def started_pids(log):
     return pids
 
 
-def run_hosts(lab, deployment, scenario, work, during=None, extra=()):
+def run_hosts(lab, deployment, scenario, work, during=None, extra=(), expect_ok=True):
     """Starts every host's launcher (console host last), waits for all; returns their logs."""
-    names = [n for n, _, _ in lab.hosts]
     _, d = hosts_of(deployment)
+    names = [h["name"] for h in d["hosts"]]  # the lab may hold more computers
     console = next(h["name"] for h in d["hosts"] if h.get("console"))
     order = [n for n in names if n != console] + [console]
     procs, logs = {}, {}
@@ -122,7 +127,10 @@ def run_hosts(lab, deployment, scenario, work, during=None, extra=()):
         print(f"----- host {n} (exit {codes[n]}) -----")
         print(open(logs[n]).read())
     for n in order:
-        check(codes[n] == 0, f"host {n}'s launcher exited 0 (got {codes[n]})")
+        if expect_ok:
+            check(codes[n] == 0, f"host {n}'s launcher exited 0 (got {codes[n]})")
+        else:
+            check(codes[n] is not None, f"host {n}'s launcher ended (exit {codes[n]})")
     return logs
 
 
@@ -311,6 +319,79 @@ def link_cut():
             check_clean(lab, pids, shm_before)
 
 
+def network_intruder():
+    """A fourth computer D on the same bridge, not in the deployment, runs bolter-intruder
+    (Cyclone, no identity, unicast to A, B and C) during the whole run: against the unsecured
+    deployment its goals are accepted (the control), against the secured one nothing of it is."""
+    scenario = os.path.join(HERE, "scenarios", "move.txt")
+    for secure in (False, True):
+        name = "lockstep-cyclone-secure.yaml" if secure else "lockstep-cyclone.yaml"
+        deployment = os.path.join(HERE, "deployments", name)
+        hosts, d = hosts_of(deployment)
+        lab = netns_lab.Lab(hosts + [("D", INTRUDER_ADDRESS, "eth0")])
+        shm_before = set(os.listdir("/dev/shm"))
+        with tempfile.TemporaryDirectory(prefix="bolter-multihost-") as work:
+            pids = []
+            try:
+                lab.up()
+                cfg = os.path.join(work, "intruder-cyclone.xml")
+                peers = "".join(f'<Peer address="{a}"/>' for _, a, _ in hosts)
+                open(cfg, "w").write(
+                    '<CycloneDDS xmlns="https://cdds.io/config"><Domain id="any"><General>'
+                    '<Interfaces><NetworkInterface name="eth0"/></Interfaces>'
+                    '<AllowMulticast>false</AllowMulticast></General><Discovery>'
+                    '<ParticipantIndex>auto</ParticipantIndex>'
+                    f'<MaxAutoParticipantIndex>31</MaxAutoParticipantIndex><Peers>{peers}'
+                    '</Peers></Discovery></Domain></CycloneDDS>')
+                env = dict(os.environ, BOLTER_DDS_VENDOR="cyclone",
+                           BOLTER_DDS_DOMAIN=str(d["domain"]), CYCLONEDDS_URI="file://" + cfg)
+                started = {}
+
+                def start_intruder(logs):
+                    # Once every host is ready: a participant announces itself to its peers
+                    # when it starts and then only every 30 s, so the intruder must come last.
+                    deadline = time.monotonic() + RUN_TIMEOUT_S
+                    while time.monotonic() < deadline:
+                        if all("processes ready" in open(logs[n]).read() for n in logs):
+                            break
+                        time.sleep(0.01)
+                    started["p"] = lab.start("D", [INTRUDER, "--seconds", str(INTRUDER_S)],
+                                             os.path.join(work, "intruder.log"), env=env)
+
+                extra = []
+                if secure:
+                    pki = os.path.join(work, "pki")
+                    r = subprocess.run([PKI_TOOL, "--out", pki], capture_output=True, text=True)
+                    check(r.returncode == 0, f"bolter-pki.sh made the PKI ({r.stderr.strip()})")
+                    extra = ["--pki", pki]
+                logs = run_hosts(lab, deployment, scenario, work, extra=extra,
+                                 expect_ok=secure, during=start_intruder)
+                for n in logs:
+                    pids += started_pids(logs[n])
+                a_log = open(logs["A"]).read()
+                m = re.search(r"goals (\d+) accepted", a_log)
+                check(m is not None, "the planner reported its goal counters")
+                check("p" in started, "the intruder ran during the run")
+                started["p"].wait(timeout=INTRUDER_S + 30)
+                intruder_log = open(os.path.join(work, "intruder.log")).read()
+                print(intruder_log)
+                accepted = int(m.group(1))
+                if secure:
+                    check(accepted == 1, f"secured: the planner accepted only the operator's "
+                          f"goal ({accepted})")
+                    summary = re.search(r"SUMMARY plant_emulator .* invalid=(\d+) ",
+                                        open(logs["C"]).read())
+                    check(summary is not None and int(summary.group(1)) == 0,
+                          "secured: the plant received no intruder valve command")
+                    check("goal_readers=0" in intruder_log and "command_readers=0" in
+                          intruder_log, "secured: the intruder never matched a reader")
+                else:
+                    check(accepted > 1, f"unsecured: the planner accepted the intruder's goals "
+                          f"too ({accepted} accepted)")
+            finally:
+                check_clean(lab, pids, shm_before)
+
+
 def wrong_host():
     deployment = os.path.join(SOURCE, "deploy", "deployments", "onboard.yaml")
     hosts, _ = hosts_of(deployment)
@@ -344,6 +425,7 @@ def main():
         "secure_closed_loop": lambda: closed_loop(
             os.path.join(HERE, "deployments", "lockstep-cyclone-secure.yaml"), "cyclone",
             secure=True),
+        "network_intruder": network_intruder,
         "link_cut": link_cut,
         "wrong_host": wrong_host,
     }

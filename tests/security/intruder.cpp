@@ -3,10 +3,11 @@
 // bolter/goal and out-of-range valve commands (spool 5: the plant emulator would count every
 // one it receives as invalid) for every joint on bolter/valve_command. Its identity is whatever
 // DDS configuration it is given (none, a rogue CA's, a valid one without publish rights).
-// Prints one SUMMARY line: whether each writer could be created, how many readers it matched,
-// how many samples it wrote. Exit 0 unless it could not run at all.
+// Prints one SUMMARY line: whether each writer could be created, the most readers it matched at
+// any time, how many samples it wrote. Exit 0 unless it could not run at all.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <bolter/transport/cli.hpp>
 #include <bolter/transport/transport.hpp>
 #include <chrono>
@@ -88,11 +89,13 @@ int main(int argc, char** argv) {
           ++command.written;
         }
       }
+      // The most readers ever matched (at the end the services may be gone).
+      if (goal_writer) goal.matched = std::max(goal.matched, goal_writer->status().matched);
+      if (command_writer)
+        command.matched = std::max(command.matched, command_writer->status().matched);
       ++tick;
       std::this_thread::sleep_for(kCommandPeriod);
     }
-    if (goal_writer) goal.matched = goal_writer->status().matched;
-    if (command_writer) command.matched = command_writer->status().matched;
     std::cout << fmt::format(
                      "SUMMARY intruder vendor={} goal_writer={} goal_readers={} goals={} "
                      "command_writer={} command_readers={} commands={}",
