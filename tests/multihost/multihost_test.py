@@ -26,7 +26,10 @@ import sys
 import tempfile
 import time
 
-import yaml
+try:
+    import yaml  # python3-yaml
+except ImportError:
+    sys.exit("FAIL: python3-yaml is missing (apt-get install python3-yaml)")
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import netns_lab  # noqa: E402

@@ -27,6 +27,11 @@ import sys
 import tempfile
 import time
 
+try:
+    import yaml  # python3-yaml
+except ImportError:
+    sys.exit("FAIL: python3-yaml is missing (apt-get install python3-yaml)")
+
 BUILD = os.path.abspath(sys.argv[1]) if len(sys.argv) > 1 else ""
 CASE = sys.argv[2] if len(sys.argv) > 2 else ""
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -237,7 +242,6 @@ def guid_prefix(cert_pem):
 
 def vendors_of(deployment):
     """{process name: vendor} of a single-host deployment file (the launcher is console)."""
-    import yaml
     d = yaml.safe_load(open(deployment))
     out = {"console": d.get("vendor", "cyclone")}
     for p in d["processes"]:
