@@ -7,7 +7,7 @@ PKGS=(
   cyclonedds-dev cyclonedds-tools
   libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libyaml-cpp-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
-  libsqlite3-dev iproute2 util-linux gnuplot-nox python3 openssl
+  libsqlite3-dev iproute2 util-linux gnuplot-nox python3 python3-yaml openssl
 )
 missing=()
 for p in "${PKGS[@]}"; do

@@ -7,3 +7,9 @@ bolter_add_dds_test(faults.controller_stalled_and_killed
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/controller_faults.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
   LABELS faults
   TIMEOUT 120)
+if(TARGET bolter-console AND NOT "launcher" IN_LIST BOLTER_SKIP_DIRS)
+  bolter_add_dds_test(faults.emergency_stop_holds_every_valve
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/estop.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+    LABELS faults
+    TIMEOUT 120)
+endif()

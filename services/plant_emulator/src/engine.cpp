@@ -63,10 +63,15 @@ Engine::Engine(std::array<JointModel, kJointCount> joints, int command_timeout_t
 void Engine::advance(const std::array<std::optional<ValveInput>, kJointCount>& fresh) noexcept {
   for (std::size_t j = 0; j < kJointCount; ++j) {
     decisions_[j] = guards_[j].decide(fresh[j]);
+    if (estop_) {
+      decisions_[j].spool = 0.0;
+      decisions_[j].flags |= kValveHeld;
+    }
     joints_[j].step(decisions_[j].spool);
     readings_[j] = joints_[j].reading();
     readings_[j].flags |= decisions_[j].flags;
   }
+  if (estop_) ++estop_ticks_;
   ++tick_;
 }
 

@@ -128,6 +128,15 @@ class Emulator {
           while ((cur == kNone || t > cur) && !resumed_.compare_exchange_weak(cur, t)) {
           }
         }});
+    // The networked emergency stop (supplementary: on a machine the category-0 stop is
+    // hard-wired): every valve centred from the next tick on, until released.
+    estop_reader_ = p.create_reader<msg::EmergencyStop>(
+        "bolter/emergency_stop",
+        bt::ReaderOptions<msg::EmergencyStop>{.on_sample = [this](const msg::EmergencyStop& e) {
+          if (estop_.exchange(e.engaged()) != e.engaged())
+            std::cout << "plant_emulator: emergency stop " << (e.engaged() ? "engaged" : "released")
+                      << " by '" << e.source() << "'" << std::endl;
+        }});
     if (o.observe_references)
       reference_reader_ = p.create_reader<msg::ShapedReference>(
           "bolter/reference", bt::ReaderOptions<msg::ShapedReference>{
@@ -276,6 +285,7 @@ class Emulator {
       if (collector_.has(j)) fresh[static_cast<size_t>(j - 1)] = collector_.input(j);
     const auto k = engine_.tick();
     const auto before = engine_.readings();
+    engine_.set_emergency_stop(estop_.load(std::memory_order_acquire));
     engine_.advance(fresh);
     record(k, before);
     progress_.fetch_add(1, std::memory_order_release);
@@ -435,6 +445,7 @@ class Emulator {
       }
       if (all_on_time && k >= o_.warmup_ticks) ++on_time_ticks_;
       const auto before = engine_.readings();
+      engine_.set_emergency_stop(estop_.load(std::memory_order_acquire));
       engine_.advance(fresh);
       record(k, before);
       if (limit_reached(engine_.tick())) break;
@@ -476,11 +487,11 @@ class Emulator {
                      "SUMMARY plant_emulator mode={} ticks={} wall_s={:.6f} ticks_per_s={:.1f} "
                      "resends={} lockstep_timeouts={} duplicates={} other_tick={} late={} "
                      "missing={} invalid={} timeout_ticks={} on_time_ticks={} overruns={} "
-                     "recorded={} record_dropped={}",
+                     "estop_ticks={} recorded={} record_dropped={}",
                      o_.mode, ticks, wall, wall > 0 ? static_cast<double>(ticks) / wall : 0.0,
                      resends_, lockstep_timeouts_, duplicates_, other_tick_, late, missing, invalid,
-                     timeouts, lockstep_ ? ticks : on_time_ticks_, overruns_, recorder_.size(),
-                     recorder_.dropped())
+                     timeouts, lockstep_ ? ticks : on_time_ticks_, overruns_,
+                     engine_.emergency_stop_ticks(), recorder_.size(), recorder_.dropped())
               << std::endl;
     std::cout << "plant_emulator: per joint:" << per_joint << std::endl;
     if (!lockstep_) {
@@ -525,6 +536,7 @@ class Emulator {
   bt::Writer<msg::RunEvent> event_writer_;
   bt::Reader<msg::ValveCommand> command_reader_;
   bt::Reader<msg::RunEvent> event_reader_;
+  bt::Reader<msg::EmergencyStop> estop_reader_;
   bt::Reader<msg::ShapedReference> reference_reader_;
 
   bs::SpinFlag lock_;
@@ -536,6 +548,7 @@ class Emulator {
   std::atomic<std::uint64_t> handoff_{kNone};
   std::atomic<std::uint64_t> resumed_{kNone};
   std::atomic<bool> done_{false};
+  std::atomic<bool> estop_{false};  // bolter/emergency_stop: every valve centred while set
   std::atomic<int> keyed_state_readers_{0};
   Outbox cb_box_, main_box_;
   std::array<pe::JointReading, pe::kJointCount> cb_copy_{};

@@ -60,6 +60,35 @@ TEST(Engine, MissingCommandsHoldThenCentreTheValveOfThatJointOnly) {
   EXPECT_EQ(e.guard(5).counters().missing, static_cast<std::uint64_t>(kTimeout + 1));
 }
 
+TEST(Engine, EmergencyStopCentresEveryValveWhateverTheCommandsSayUntilReleased) {
+  constexpr double kPush = 0.01;  // a command that moves every joint
+  // Eq. 1 with the valve centred: the velocity decays with the flow dynamics' envelope
+  // exp(-zeta_h omega_h t), zeta_h omega_h = 0.418 * 20.9 = 8.7 1/s: to < 1 % in 0.53 s.
+  constexpr std::uint64_t kHeldTicks = 800;  // 0.8 s: exp(-7.0) = 9e-4
+  pe::Engine e(linear_joints(0.3), kTimeout, kTs);
+  for (std::uint64_t k = 0; k < 20; ++k) e.advance(all(k, kPush));
+  const double v_at_stop = e.readings()[0].velocity;
+  ASSERT_GT(std::abs(v_at_stop), 0.0);
+  e.set_emergency_stop(true);
+  for (std::uint64_t k = 20; k < 20 + kHeldTicks; ++k) {
+    e.advance(all(k, kPush));
+    for (std::size_t j = 0; j < pe::kJointCount; ++j) {
+      EXPECT_EQ(e.decisions()[j].spool, 0.0);
+      EXPECT_TRUE(e.readings()[j].flags & pe::kValveHeld);
+    }
+  }
+  for (std::size_t j = 0; j < pe::kJointCount; ++j)
+    EXPECT_LT(std::abs(e.readings()[j].velocity), 0.01 * std::abs(v_at_stop)) << "joint " << j + 1;
+  EXPECT_EQ(e.emergency_stop_ticks(), kHeldTicks);
+  // Released: the commands act again, without a timeout flag (they kept arriving).
+  e.set_emergency_stop(false);
+  const double before = e.readings()[0].position;
+  for (std::uint64_t k = 20 + kHeldTicks; k < 120 + kHeldTicks; ++k) e.advance(all(k, kPush));
+  EXPECT_EQ(e.decisions()[0].spool, kPush);
+  EXPECT_EQ(e.readings()[0].flags & (pe::kValveHeld | pe::kCommandTimeout), 0u);
+  EXPECT_GT(std::abs(e.readings()[0].position - before), 1e-3);
+}
+
 TEST(Engine, NonlinearJointReportsPressuresAndMovesWithTheSpool) {
   pl::NonlinearCylinderParams p;
   const double x0 = 0.5;

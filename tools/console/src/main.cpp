@@ -45,6 +45,7 @@ constexpr int kExitOk = 0;
 constexpr int kExitRejected = 1;
 constexpr int kExitUsage = 2;
 constexpr int kExitNoPlanner = 3;
+constexpr int kExitNoReader = 4;  // an emergency stop nobody was matched to receive
 
 std::int64_t realtime_ns() {
   timespec ts{};
@@ -215,7 +216,20 @@ class Session {
         e.header().stamp_ns(realtime_ns());
         e.engaged(c.engage);
         e.source(source_);
-        estop_writer_.write(e);
+        // A stop sent to nobody is worse than none: wait until a reader (the plant's valve
+        // driver, the planner) is matched, and say so when none is.
+        const auto timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
+            std::chrono::duration<double>(opt_.timeout_s));
+        const bool heard = estop_writer_.wait_for_matched(1, timeout);
+        estop_writer_.write(e);  // transient-local: a reader that joins later still gets it
+        if (!heard) {
+          std::cerr << fmt::format(
+              "bolter-console: emergency stop {} but no reader of bolter/emergency_stop matched "
+              "within {:g} s (is the plant emulator running with the same "
+              "--dds-vendor/--dds-domain?)\n",
+              c.engage ? "sent" : "release sent", opt_.timeout_s);
+          return kExitNoReader;
+        }
         say(fmt::format("emergency stop {}", c.engage ? "engaged" : "released"));
         return kExitOk;
       }

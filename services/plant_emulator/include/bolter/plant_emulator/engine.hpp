@@ -64,6 +64,13 @@ class Engine {
   // holds it over [t_k, t_k+1) and advances to tick k+1.
   void advance(const std::array<std::optional<ValveInput>, kJointCount>& fresh) noexcept;
 
+  // Emergency stop (bolter/emergency_stop): while engaged every valve is centred (JOINT_VALVE_HELD)
+  // whatever the commands say; the guards keep their bookkeeping, so releasing it resumes with
+  // the commands that arrive then.
+  void set_emergency_stop(bool engaged) noexcept { estop_ = engaged; }
+  bool emergency_stop() const noexcept { return estop_; }
+  std::uint64_t emergency_stop_ticks() const noexcept { return estop_ticks_; }
+
  private:
   std::array<JointModel, kJointCount> joints_;
   std::array<ValveGuard, kJointCount> guards_;
@@ -71,6 +78,8 @@ class Engine {
   std::array<ValveDecision, kJointCount> decisions_{};
   double ts_;
   std::uint64_t tick_ = 0;
+  bool estop_ = false;
+  std::uint64_t estop_ticks_ = 0;
 };
 
 // Per-tick rows: tick, t_s, then per joint q v u r sp f (see services/plant_emulator/README.md).
