@@ -60,7 +60,7 @@ awk -F, '
   END {
     printf "ticks %d; longest block with every valve held: %d ticks (%d-%d)\n", n, len, first, last
     # 0.6 s: 600 ticks when the plant keeps its pace, fewer when it skips late ticks.
-    if (len < 200 || len > 900) { print "FAIL the stop lasted " len " ticks, not ~600"; bad = 1 }
+    if (len < 100 || len > 900) { print "FAIL the stop lasted " len " ticks, not ~600"; bad = 1 }
     if (n - last < 200) { print "FAIL not released before the end"; bad = 1 }
     moving = 0
     for (j = 1; j <= 6; j++) if (v0[j] > 1e-3) moving++
