@@ -14,6 +14,9 @@ for name in cyclone mixed; do
     --scenario tests/recorder/scenarios/golden.txt --run-dir "$run" --quiet
   cp "$run/golden.bag" "tests/recorder/golden/$name.bag"
   rm -rf "$run"
-  "$build/tools/bag/bolter-bag" --no-progress info "tests/recorder/golden/$name.bag" | head -3
+  info=$("$build/tools/bag/bolter-bag" --no-progress info "tests/recorder/golden/$name.bag")
+  echo "$info" | head -3
+  # A golden run must be complete: every writer's samples numbered without a hole.
+  echo "$info" | grep -q "no missed samples" || { echo "$info" >&2; echo "regenerate-golden: $name lost samples" >&2; exit 1; }
 done
 ls -l tests/recorder/golden/

@@ -140,6 +140,8 @@ fs::path record_with_references(const fs::path& dir) {
   replace("tests/recorder/deployments/golden-cyclone.yaml", kGoldenDeployment.string());
   replace("../../../deploy/params/joints.yaml",
           (kSourceDir / "deploy/params/joints.yaml").string());
+  replace("services/recorder/dds/cyclonedds-recorder.xml",
+          (kSourceDir / "services/recorder/dds/cyclonedds-recorder.xml").string());
   std::ofstream(dir / "deployment.yaml") << yaml;
   const auto r = run(fmt::format("{} {} --scenario {} --run-dir {} --quiet", BOLTER_LAUNCH_BINARY,
                                  (dir / "deployment.yaml").string(),

@@ -31,4 +31,5 @@ processes:
     args: [--out, "{run_dir}/golden.bag", --deployment, tests/recorder/deployments/golden-cyclone.yaml,
            --meta, "mode={mode}", --meta, "scenario=tests/recorder/scenarios/golden.txt",
            --topics, "bolter/goal,bolter/goal_status,bolter/joint_state,bolter/valve_command",
+           --dds-config, services/recorder/dds/cyclonedds-recorder.xml,
            --expect, bolter/joint_state=1, --expect, bolter/valve_command=6]

@@ -43,6 +43,7 @@ namespace {
 constexpr int kExitDiverged = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitReplayFailed = 3;
+constexpr auto kResendPeriod = 100ms;  // one-component replay: re-send an unanswered tick
 
 // Progress on stderr: rewritten in place on a terminal, one line per step otherwise.
 bb::Progress progress_printer(const std::string& what, bool enabled) {
@@ -372,7 +373,10 @@ int check_component(const br::BagReader& bag, const ComponentOptions& o) {
       throw br::BagError("the controller did not get ready: " + slurp(log));
     std::this_thread::sleep_for(10ms);
   }
-  std::this_thread::sleep_for(200ms);  // the controller's side of the matches
+  // Our side of the matches too: a volatile sample written before its reader is matched is lost.
+  if (!state_writer.wait_for_matched(1, 10s) || !ref_writer.wait_for_matched(1, 10s) ||
+      !command_reader.wait_for_matched(1, 10s))
+    throw br::BagError("the controller's endpoints did not match: " + slurp(log));
   const auto show = progress_printer("replayed ticks", o.progress);
   br::BagWriter out(work / "component.bag", true);
   out.set_metadata("mode", "lockstep");
@@ -382,13 +386,21 @@ int check_component(const br::BagReader& bag, const ComponentOptions& o) {
   std::vector<std::vector<std::byte>> keep;
   std::uint64_t n = 0;
   for (const auto& [tick, state] : states) {
-    if (const auto r = refs.find(tick); r != refs.end()) ref_writer.write(r->second);
-    state_writer.write(state);
+    // Re-sent like the plant emulator does (a controller answers a repeated state with the same
+    // command, without a second update).
+    const auto give_up =
+        std::chrono::steady_clock::now() + std::chrono::milliseconds(o.tick_timeout_ms);
     std::unique_lock lock(m);
-    if (!cv.wait_for(lock, std::chrono::milliseconds(o.tick_timeout_ms),
-                     [&, t = tick] { return answers.count(t) > 0; }))
-      throw br::BagError(fmt::format("the controller did not answer tick {} within {} ms", tick,
-                                     o.tick_timeout_ms));
+    for (;;) {
+      lock.unlock();
+      if (const auto r = refs.find(tick); r != refs.end()) ref_writer.write(r->second);
+      state_writer.write(state);
+      lock.lock();
+      if (cv.wait_for(lock, kResendPeriod, [&, t = tick] { return answers.count(t) > 0; })) break;
+      if (std::chrono::steady_clock::now() > give_up)
+        throw br::BagError(fmt::format("the controller did not answer tick {} within {} ms", tick,
+                                       o.tick_timeout_ms));
+    }
     const auto& c = answers.at(tick);
     keep.push_back(br::encode(c));
     out.add_sample({topic, writer, 0, 0, c.header().seq(), c.header().tick(), keep.back()});
