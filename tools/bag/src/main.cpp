@@ -322,6 +322,13 @@ int check_component(const br::BagReader& bag, const ComponentOptions& o) {
                                                  fmt::format("bolter-bag-component-{}", ::getpid())
                                            : fs::path(o.work_dir);
   fs::create_directories(work);
+  struct RemoveTemporary {  // on every way out; a given --work-dir is kept
+    fs::path dir;
+    ~RemoveTemporary() {
+      std::error_code ec;
+      if (!dir.empty()) fs::remove_all(dir, ec);
+    }
+  } cleanup{o.work_dir.empty() ? work : fs::path()};
   fs::path params = o.params;
   if (params.empty()) {
     params = work / "params.yaml";
@@ -417,7 +424,6 @@ int check_component(const br::BagReader& bag, const ComponentOptions& o) {
   std::cout << fmt::format("joint_controller.{} fed {} recorded ticks of its inputs\n", o.joint,
                            states.size())
             << bb::format_compare(result, copt);
-  if (o.work_dir.empty()) fs::remove_all(work);
   return result.equal() ? 0 : kExitDiverged;
 }
 
