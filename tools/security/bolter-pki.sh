@@ -165,14 +165,15 @@ permissions() {
 PERM
   # Who may publish what (services/README.md): goals only from the operator, setpoints only
   # from the planner, references only from the shaper, valve commands only from the joint
-  # controllers, joint states only from the plant.
+  # controllers, joint states only from the plant. The emergency stop (from the console) is
+  # read by the planner and by the plant, which centres every valve while it is engaged.
   grant planner "bolter/setpoint bolter/goal_status bolter/heartbeat" \
     "bolter/goal bolter/joint_state bolter/emergency_stop"
   grant shaper "bolter/reference bolter/reference/* bolter/shaper_status bolter/heartbeat" \
     "bolter/setpoint"
   grant plant_emulator \
     "bolter/joint_state bolter/joint_state/* bolter/arm_state bolter/run_event bolter/heartbeat" \
-    "bolter/valve_command bolter/reference bolter/reference/* bolter/run_event"
+    "bolter/valve_command bolter/reference bolter/reference/* bolter/run_event bolter/emergency_stop"
   j=1
   while [ "$j" -le "$controllers" ]; do
     grant "joint_controller.$j" "bolter/valve_command bolter/controller_status bolter/heartbeat" \
