@@ -9,4 +9,7 @@ foreach(case closed_loop_cyclone closed_loop_mixed secure_closed_loop network_in
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.py
             ${PROJECT_BINARY_DIR} ${case}
     LABELS multihost system TIMEOUT 240)
+  # Each runs a dozen processes (secured: with crypto); alone, so that under ASan with
+  # ctest -j2 they neither time out nor starve the other system tests.
+  set_tests_properties(multihost.${case} PROPERTIES RUN_SERIAL TRUE)
 endforeach()

@@ -14,4 +14,7 @@ foreach(case secure_cyclone secure_fast open_control cross_vendor)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/security_test.py
             ${PROJECT_BINARY_DIR} ${case}
     LABELS security system TIMEOUT 240)
+  # A dozen processes with crypto each; alone, so that under ASan with ctest -j2 they neither
+  # time out nor starve the other system tests.
+  set_tests_properties(security.${case} PROPERTIES RUN_SERIAL TRUE)
 endforeach()

@@ -32,8 +32,11 @@ double g_realtime_seconds = 5.0;
 constexpr auto kReadyTimeout = 20s;
 constexpr const char* kTopic = "bolter/controller_status";  // reliable: no loss by design
 
+// Reliable with room to repair: a keep-last-1 writer replaces sample k with k+1 before a lost
+// first transmission of k can be re-sent (seen under ASan: the first sample, sent while the
+// reader was still setting up its proxy of the writer, was gone). 1000 samples = 1 s at 1 kHz.
 bt::QosProfile publisher_qos() {
-  return bt::qos_profile("status").with_depth(1).with_reliability(bt::Reliability::kReliable);
+  return bt::qos_profile("status").with_depth(1000).with_reliability(bt::Reliability::kReliable);
 }
 
 // Sample i of the test publisher (deterministic, so the test knows every recorded byte).
