@@ -96,7 +96,9 @@ int run(int argc, char** argv) {
   std::string out_file;
   std::vector<std::string> topics_opt, exclude, expect, params_files, meta;
   std::string deployment_file, commit_log;
-  int commit_ms = 50, ready_delay_ms = 0, drain_ms = 300;
+  // READY waits 500 ms past the matches by default: a writer may learn of our reader later than
+  // we of it, also within one vendor (seen under ASan: a replay's first valve command missed).
+  int commit_ms = 50, ready_delay_ms = 500, drain_ms = 300;
   double duration_s = 0;
   bool overwrite = false, progress = false, reliable_control = false;
   app.add_option("--out,-o", out_file, "The recording to create (SQLite)")->required();
