@@ -13,3 +13,7 @@ foreach(case closed_loop_cyclone closed_loop_mixed secure_closed_loop network_in
   # ctest -j2 they neither time out nor starve the other system tests.
   set_tests_properties(multihost.${case} PROPERTIES RUN_SERIAL TRUE)
 endforeach()
+# link_cut asserts real-time behaviour at 1 kHz (valves held for the length of the cut): label
+# "timing", which the sanitizer stage leaves out (a Debug+ASan build of a dozen processes does
+# not keep 1 kHz on two cores: 24 % of ticks on time there).
+set_tests_properties(multihost.link_cut PROPERTIES LABELS "dds;multihost;system;timing")

@@ -38,6 +38,9 @@ namespace {
 void check_keys(const fs::path& file, const YAML::Node& node, const std::string& where,
                 const std::set<std::string>& allowed) {
   for (const auto& kv : node) {
+    // YAML allows a sequence or mapping as a key ("? - a"); it names nothing here
+    // (tests/fuzz found it escaping as YAML::BadConversion).
+    if (!kv.first.IsScalar()) fail(file, fmt::format("{}: a key that is not a name", where));
     const auto key = kv.first.as<std::string>();
     if (allowed.count(key) == 0) {
       std::string list;
