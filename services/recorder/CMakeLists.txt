@@ -49,10 +49,12 @@ bolter_add_dds_test(recorder.writer_identity_both_vendors
 bolter_add_dds_test(recorder.zero_loss_realtime
   COMMAND $<TARGET_FILE:recorder_dds_test> --gtest_filter=RealTimeRun.* --realtime-seconds 5
   LABELS recorder system TIMEOUT 180)
-# The issue's acceptance run: 60 s at full system rate (ctest -L long).
+# The issue's acceptance run: 60 s at full system rate (ctest -L long). Label "timing": a
+# Debug+ASan build cannot keep the full system at 1 kHz for 60 s on two cores (367 ticks/s
+# there), so the sanitizer stage leaves it out; the 5 s run above stays in.
 bolter_add_dds_test(recorder.zero_loss_realtime_60s
   COMMAND $<TARGET_FILE:recorder_dds_test> --gtest_filter=RealTimeRun.* --realtime-seconds 60
-  LABELS recorder long TIMEOUT 400)
+  LABELS recorder long timing TIMEOUT 400)
 
 # Benchmark (prints a table; run it in a network namespace, README.md) and its smoke test.
 add_executable(bolter-recorder-bench bench/recorder_bench.cpp)
