@@ -10,6 +10,7 @@
 #include <fastcdr/FastBuffer.h>
 #include <fastcdr/exceptions/Exception.h>
 
+#include <bolter/msgs/member_traits.hpp>
 #include <bolter/transport/detail/endpoint_impl.hpp>
 #include <bolter/transport/error.hpp>
 
@@ -18,19 +19,9 @@
 namespace bolter::transport::detail {
 namespace {
 
-template <class>
-inline constexpr bool kIsVector = false;
-template <class E, class A>
-inline constexpr bool kIsVector<std::vector<E, A>> = true;
-template <class>
-inline constexpr bool kIsArray = false;
-template <class E, std::size_t N>
-inline constexpr bool kIsArray<std::array<E, N>> = true;
-
-template <class>
-inline constexpr bool kIsFixedString = false;
-template <std::size_t N>
-inline constexpr bool kIsFixedString<eprosima::fastrtps::fixed_string<N>> = true;
+using msgs::kIsArray;
+using msgs::kIsFixedString;
+using msgs::kIsVector;
 
 // Walks received XCDR1 bytes by the IDL's reflection before the generated deserializer sees
 // them: fastddsgen 2.3's code resizes a sequence to the length read off the wire before it reads

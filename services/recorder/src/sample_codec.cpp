@@ -3,23 +3,15 @@
 #include <fmt/format.h>
 
 #include <array>
+#include <bolter/msgs/member_traits.hpp>
 #include <type_traits>
 
 namespace bolter::recorder {
 namespace {
 
-template <class>
-inline constexpr bool kIsVector = false;
-template <class E, class A>
-inline constexpr bool kIsVector<std::vector<E, A>> = true;
-template <class>
-inline constexpr bool kIsArray = false;
-template <class E, std::size_t N>
-inline constexpr bool kIsArray<std::array<E, N>> = true;
-template <class>
-inline constexpr bool kIsFixedString = false;
-template <std::size_t N>
-inline constexpr bool kIsFixedString<eprosima::fastrtps::fixed_string<N>> = true;
+using msgs::kIsArray;
+using msgs::kIsFixedString;
+using msgs::kIsVector;
 
 std::string double_text(double v) { return fmt::format("{:.17g}", v); }
 

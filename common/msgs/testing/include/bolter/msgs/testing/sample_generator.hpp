@@ -22,6 +22,7 @@
 #include <vector>
 
 #include <bolter/msgs.hpp>
+#include <bolter/msgs/member_traits.hpp>
 
 namespace bolter::msgs::testing {
 
@@ -42,18 +43,9 @@ class SplitMix64 {
 
 namespace detail {
 
-template <class>
-inline constexpr bool kIsVector = false;
-template <class E, class A>
-inline constexpr bool kIsVector<std::vector<E, A>> = true;
-template <class>
-inline constexpr bool kIsArray = false;
-template <class E, std::size_t N>
-inline constexpr bool kIsArray<std::array<E, N>> = true;
-template <class>
-inline constexpr bool kIsFixedString = false;
-template <std::size_t N>
-inline constexpr bool kIsFixedString<eprosima::fastrtps::fixed_string<N>> = true;
+using ::bolter::msgs::kIsArray;
+using ::bolter::msgs::kIsFixedString;
+using ::bolter::msgs::kIsVector;
 
 inline constexpr std::uint32_t kUnboundedMax = 12;  // max length used for unbounded containers
 
