@@ -14,8 +14,8 @@ namespace {
 
 constexpr double kDt = 1e-3;     // simulated step, s
 constexpr double kTarget = 0.1;  // every controller's target position, m
-constexpr double kKp = 40.0;     // PD gains of the floor law (a stable double integrator)
-constexpr double kKd = 8.0;
+constexpr double kKp = 40.0;     // the floor law: u = kp (target - q)
+constexpr double kKd = 8.0;      // the floor plant's damping: dv/dt = u - kd v
 
 void sleep_until(std::int64_t t_ns) {
   timespec ts{};

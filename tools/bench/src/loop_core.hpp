@@ -68,7 +68,7 @@ class Plant {
 
   const Config cfg_;
   PlantTransport* transport_ = nullptr;
-  // Lockstep state: guarded by mutex_ (the listener and the re-send watchdog both step).
+  // Lockstep state, guarded by lock_ (the listener steps, the re-send watchdog re-publishes).
   std::atomic<std::uint64_t> tick_{0};
   std::array<std::uint64_t, kJoints> have_{};  // tick of the command held per joint (+1; 0: none)
   std::array<double, kJoints> u_{};
