@@ -30,7 +30,8 @@ bolter_add_unit_test(joint_controller_test
 # Its own binary: it replaces the global operator new to count allocations.
 bolter_add_unit_test(joint_controller_no_allocation_test
   SOURCES test/no_allocation_test.cpp
-  LIBS bolter_joint_controller_core bolter_service_setup bolter::controller)
+  LIBS bolter_joint_controller_core bolter_service_setup bolter::controller
+    bolter_allocation_counter)
 target_compile_definitions(joint_controller_no_allocation_test PRIVATE
   BOLTER_DEFAULT_PARAMS="${BOLTER_SOURCE_DIR}/deploy/params/joints.yaml")
 

@@ -8,7 +8,7 @@ bolter_add_unit_test(plant_emulator_test
   SOURCES test/command_intake_test.cpp test/engine_test.cpp test/round_timer_test.cpp
   LIBS bolter_plant_emulator_core bolter::simulation Threads::Threads)
 bolter_add_unit_test(plant_emulator_no_allocation_test SOURCES test/no_allocation_test.cpp
-  LIBS bolter_plant_emulator_core)
+  LIBS bolter_plant_emulator_core bolter_allocation_counter)
 
 add_executable(bolter-plant-emulator src/main.cpp)
 target_link_libraries(bolter-plant-emulator PRIVATE bolter_plant_emulator_core

@@ -8,7 +8,7 @@ bolter_add_unit_test(shaper_service_test
   SOURCES test/shaper_core_test.cpp
   LIBS bolter_shaper_core)
 bolter_add_unit_test(shaper_no_allocation_test SOURCES test/no_allocation_test.cpp
-  LIBS bolter_shaper_core)
+  LIBS bolter_shaper_core bolter_allocation_counter)
 
 add_executable(bolter-shaper src/main.cpp)
 target_link_libraries(bolter-shaper PRIVATE bolter_shaper_core bolter_service_setup

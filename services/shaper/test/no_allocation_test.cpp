@@ -1,26 +1,15 @@
 // The shaper's update path (ShaperChannel with a ZVD SampledShaper) must not allocate.
 #include <gtest/gtest.h>
 
+#include <bolter/testing/allocation_counter.hpp>
+
 #include <atomic>
-#include <cstdlib>
-#include <new>
 
 #include "bolter/shaper_service/shaper_core.hpp"
 
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// Not inlinable: GCC would otherwise pair the inlined free() with operator new and warn
-// (-Wmismatched-new-delete) although they are the replacement pair.
-[[gnu::noinline]] void* operator new(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+// operator new counts while g_counting is set (bolter_allocation_counter).
+using bolter::testing::g_allocations;
+using bolter::testing::g_counting;
 
 TEST(ShaperUpdatePath, DoesNotAllocate) {
   constexpr double kTs = 1e-3;
