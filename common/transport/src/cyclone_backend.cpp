@@ -8,6 +8,7 @@
 
 #include <bolter_gen/cyclone/bolter.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdlib>
 #include <cstring>
@@ -148,10 +149,12 @@ auto with_bytes(ddsi_serdata* sd, F&& f) {
   const std::size_t size = ddsi_serdata_size(sd);
   ddsrt_iovec_t iov{};
   ddsi_serdata* ref = ddsi_serdata_to_ser_ref(sd, 0, size, &iov);
-  auto result =
-      f(static_cast<const std::byte*>(iov.iov_base), static_cast<std::size_t>(iov.iov_len));
-  ddsi_serdata_to_ser_unref(ref, &iov);
-  return result;
+  struct Unref {  // also when f throws
+    ddsi_serdata* ref;
+    ddsrt_iovec_t* iov;
+    ~Unref() { ddsi_serdata_to_ser_unref(ref, iov); }
+  } unref{ref, &iov};
+  return f(static_cast<const std::byte*>(iov.iov_base), static_cast<std::size_t>(iov.iov_len));
 }
 
 class CycloneWriter final : public WriterImpl {
@@ -201,6 +204,20 @@ class CycloneWriter final : public WriterImpl {
     if (size < kEncapsulationSize || data[0] != std::byte{0} || std::to_integer<int>(data[1]) > 1)
       throw Error("raw sample for '" + topic().name +
                   "' does not start with a plain CDR header (00 00 or 00 01)");
+    // Cyclone sends a sample straight from its serdata, rounded up to a multiple of 4 bytes
+    // (RTPS alignment), but from_ser_iov allocates exactly `size`: an unpadded sample (Fast CDR
+    // does not pad) made the socket read up to 3 bytes past that block (found by ASan in
+    // transport_roundtrip_cyclone_to_cyclone). So pad to 4 here and declare the padding in the
+    // encapsulation options' low 2 bits (XCDR1), as Cyclone's own serializer does; Fast CDR and
+    // the WireCheck ignore trailing padding.
+    thread_local std::vector<std::byte> padded;
+    if (const std::size_t pad = (4 - size % 4) % 4; pad != 0) {
+      padded.assign(data, data + size);
+      padded.resize(size + pad, std::byte{0});
+      padded[3] = (padded[3] & std::byte{0xfc}) | static_cast<std::byte>(pad);
+      data = padded.data();
+      size = padded.size();
+    }
     ddsrt_iovec_t iov{};
     iov.iov_base = const_cast<std::byte*>(data);
     iov.iov_len = size;
@@ -299,6 +316,45 @@ class CycloneReader final : public ReaderImpl {
       info->writer_guid = writer_guid(si.publication_handle);
     }
     return got;
+  }
+
+  std::size_t take_serialized_each(std::size_t max, const RawVisitor& each) override {
+    constexpr std::size_t kBatch = 64;
+    tracker_.clear_pending();
+    std::array<ddsi_serdata*, kBatch> sds{};
+    std::array<dds_sample_info_t, kBatch> infos{};
+    std::size_t n = 0;
+    while (n < max) {
+      const auto want = static_cast<std::uint32_t>(std::min(kBatch, max - n));
+      const dds_return_t k = dds_takecdr(reader_, sds.data(), want, infos.data(), DDS_ANY_STATE);
+      if (k <= 0) break;
+      // Every serdata taken is unref'd, also when `each` throws.
+      std::size_t next = 0;
+      struct Unref {
+        std::array<ddsi_serdata*, kBatch>& sds;
+        std::size_t& next;
+        std::size_t count;
+        ~Unref() {
+          for (; next < count; ++next) ddsi_serdata_unref(sds[next]);
+        }
+      } unref{sds, next, static_cast<std::size_t>(k)};
+      for (; next < static_cast<std::size_t>(k); ++next) {
+        if (infos[next].valid_data) {  // dispose/unregister: key only, skipped
+          RawSampleInfo info;
+          info.source_timestamp_ns = infos[next].source_timestamp;
+          info.writer_guid = writer_guid(infos[next].publication_handle);
+          with_bytes(sds[next], [&](const std::byte* data, std::size_t size) {
+            each(std::span<const std::byte>(data, size), info);
+            return true;
+          });
+          ++n;
+        }
+        ddsi_serdata_unref(sds[next]);
+      }
+      if (static_cast<std::uint32_t>(k) < want) break;
+    }
+    if (n > 0) tracker_.found_sample();
+    return n;
   }
 
  private:

@@ -8,7 +8,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <mutex>
+#include <set>
+#include <span>
 #include <thread>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -180,6 +183,103 @@ TEST_P(OnVendor, RawWriterFeedsTypedReaders) {
   std::vector<std::byte> again;
   bt::detail::type_support<bolter::msg::ShaperStatus>().serialize(&got, again);
   EXPECT_EQ(again, bytes);
+}
+
+// Fast CDR does not pad a sample to 4 bytes, RTPS sends 4-byte multiples: a sample ending in
+// a string of any length must arrive intact on every path (Cyclone pads it and declares the
+// padding in the encapsulation options; it once read past its buffer instead).
+TEST_P(OnVendor, SamplesOfEveryLengthModuloFourArriveIntact) {
+  using bolter::msg::ControllerStatus;
+  auto pub = make("pub");
+  auto sub = make("sub");
+  bt::QosProfile keep_all = bt::qos_profile("status");
+  keep_all.history = bt::History::kKeepAll;
+  auto typed_writer =
+      pub.create_writer<ControllerStatus>("bolter/controller_status", {.qos = keep_all});
+  auto raw_writer = pub.create_raw_writer("bolter/controller_status", {.qos = keep_all});
+  auto reader = sub.create_raw_reader("bolter/controller_status", {.qos = keep_all});
+  ASSERT_TRUE(typed_writer.wait_for_matched(1, kMatchTimeout));
+  ASSERT_TRUE(raw_writer.wait_for_matched(1, kMatchTimeout));
+  ASSERT_TRUE(reader.wait_for_matched(2, kMatchTimeout));
+  const auto& ts = bt::detail::type_support<ControllerStatus>();
+  std::vector<std::vector<std::byte>> sent;
+  std::set<std::size_t> residues;
+  for (int len = 0; len < 4; ++len) {
+    ControllerStatus s = bolter::msgs::testing::make_sample<ControllerStatus>(5, 1 + len);
+    s.message(std::string(static_cast<std::size_t>(len), 'm'));
+    std::vector<std::byte> b;
+    ts.serialize(&s, b);
+    residues.insert(b.size() % 4);
+    sent.push_back(b);
+    typed_writer.write(s);
+    raw_writer.write(b);
+  }
+  ASSERT_EQ(residues.size(), 4u) << "the samples must cover every length modulo 4";
+  ASSERT_TRUE(typed_writer.wait_for_acks(kMatchTimeout));
+  ASSERT_TRUE(raw_writer.wait_for_acks(kMatchTimeout));
+  std::multiset<std::vector<std::byte>> got;
+  std::vector<std::byte> bytes;
+  while (reader.take(bytes)) {
+    ControllerStatus decoded;
+    ASSERT_TRUE(ts.deserialize(bytes.data(), bytes.size(), &decoded));
+    std::vector<std::byte> again;
+    ts.serialize(&decoded, again);
+    if (GetParam() == bt::Vendor::kCyclone) {  // as Cyclone sent it: padded, padding declared
+      EXPECT_EQ(bytes.size() % 4, 0u);
+      ASSERT_GE(bytes.size(), again.size());
+      EXPECT_EQ(std::to_integer<std::size_t>(bytes[3]) & 3u, bytes.size() - again.size());
+    }
+    got.insert(again);
+  }
+  std::multiset<std::vector<std::byte>> expected;
+  for (const auto& b : sent) expected.insert({b, b});
+  EXPECT_EQ(got, expected);
+}
+
+// take_each: every waiting sample, in write order per instance (DDS orders samples within an
+// instance only; Fast hands them out instance by instance), with the writer's GUID and time
+// stamp, in batches larger than one middleware call (Cyclone takes 64 at a time), at most `max`.
+TEST_P(OnVendor, TakeEachHandsOutEveryWaitingSampleWithItsWriter) {
+  constexpr int kSamples = 150;  // > two of Cyclone's 64-sample batches
+  constexpr std::size_t kFirst = 10;
+  auto pub = make("pub");
+  auto sub = make("sub");
+  bt::QosProfile keep_all = bt::qos_profile("status");
+  keep_all.history = bt::History::kKeepAll;
+  auto writer = pub.create_writer<JointState>("bolter/joint_state", {.qos = keep_all});
+  auto reader = sub.create_raw_reader("bolter/joint_state", {.qos = keep_all});
+  ASSERT_TRUE(writer.wait_for_matched(1, kMatchTimeout));
+  ASSERT_TRUE(reader.wait_for_matched(1, kMatchTimeout));
+  using PerJoint = std::map<int, std::vector<std::vector<std::byte>>>;
+  PerJoint sent;
+  const auto& ts = bt::detail::type_support<JointState>();
+  for (int i = 0; i < kSamples; ++i) {
+    const JointState s =
+        bolter::msgs::testing::make_sample<JointState>(static_cast<std::uint64_t>(i), 1 + i % 6);
+    writer.write(s);
+    ts.serialize(&s, sent[s.joint()].emplace_back());
+  }
+  ASSERT_TRUE(writer.wait_for_acks(kMatchTimeout));
+  PerJoint got;
+  std::set<std::array<std::uint8_t, 16>> writers;
+  std::map<int, std::int64_t> last_stamp;
+  bool stamps_ordered = true;
+  const auto collect = [&](std::span<const std::byte> cdr, const bt::RawSampleInfo& info) {
+    JointState decoded;
+    ASSERT_TRUE(ts.deserialize(cdr.data(), cdr.size(), &decoded));
+    ts.serialize(&decoded, got[decoded.joint()].emplace_back());
+    writers.insert(info.writer_guid);
+    stamps_ordered = stamps_ordered && info.source_timestamp_ns > 0 &&
+                     info.source_timestamp_ns >= last_stamp[decoded.joint()];
+    last_stamp[decoded.joint()] = info.source_timestamp_ns;
+  };
+  EXPECT_EQ(reader.take_each(collect, kFirst), kFirst);
+  EXPECT_EQ(reader.take_each(collect), static_cast<std::size_t>(kSamples) - kFirst);
+  EXPECT_EQ(reader.take_each(collect), 0u);
+  EXPECT_EQ(got, sent);  // one writer, keep-all reliable: all of them, per joint in write order
+  ASSERT_EQ(writers.size(), 1u);
+  EXPECT_NE(*writers.begin(), (std::array<std::uint8_t, 16>{}));
+  EXPECT_TRUE(stamps_ordered);
 }
 
 TEST_P(OnVendor, RefusesSamplesItCannotSendNamingTheProblem) {

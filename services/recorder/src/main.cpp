@@ -205,15 +205,13 @@ int run(int argc, char** argv) {
   }
   sink.start();
 
-  std::vector<std::byte> buffer;
-  bt::RawSampleInfo info;
+  // Batches of samples per middleware call, pushed without an intermediate copy.
   auto drain = [&] {
     std::size_t n = 0;
     for (std::size_t i = 0; i < readers.size(); ++i)
-      while (readers[i].take(buffer, info)) {
-        sink.push(slots[i], info.writer_guid, info.source_timestamp_ns, bs::realtime_ns(), buffer);
-        ++n;
-      }
+      n += readers[i].take_each([&](std::span<const std::byte> cdr, const bt::RawSampleInfo& info) {
+        sink.push(slots[i], info.writer_guid, info.source_timestamp_ns, bs::realtime_ns(), cdr);
+      });
     return n;
   };
 

@@ -142,6 +142,13 @@ class RawReader : public Endpoint<detail::ReaderImpl> {
   bool take(std::vector<std::byte>& cdr, RawSampleInfo& info) {
     return impl_->take_serialized(cdr, &info);
   }
+  // Calls each(std::span<const std::byte> cdr, const RawSampleInfo&) for every sample waiting
+  // (at most `max`), without a copy on Cyclone: the bytes are valid during the call only.
+  // Returns how many. For recorders: one middleware call per batch, not per sample.
+  template <class F>
+  std::size_t take_each(F&& each, std::size_t max = SIZE_MAX) {
+    return impl_->take_serialized_each(max, std::forward<F>(each));
+  }
   bool wait_for_data(std::chrono::nanoseconds timeout) { return impl_->wait_for_data(timeout); }
   const std::string& type_name() const { return impl_->topic().type_name; }
 

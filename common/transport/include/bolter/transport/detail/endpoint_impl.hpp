@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -92,6 +93,20 @@ class ReaderImpl : public EndpointImpl {
   virtual bool take(void* sample) = 0;
   // `info`, when not null, receives the writer's GUID and source time stamp (recorders).
   virtual bool take_serialized(std::vector<std::byte>& out, RawSampleInfo* info) = 0;
+  // Calls each(bytes, info) for up to `max` valid samples waiting; the bytes are valid during
+  // the call only. Returns how many. Backends that can hand out many samples per middleware
+  // call without copying override this (Cyclone); the default takes them one by one.
+  using RawVisitor = std::function<void(std::span<const std::byte>, const RawSampleInfo&)>;
+  virtual std::size_t take_serialized_each(std::size_t max, const RawVisitor& each) {
+    thread_local std::vector<std::byte> bytes;
+    RawSampleInfo info;
+    std::size_t n = 0;
+    while (n < max && take_serialized(bytes, &info)) {
+      each(bytes, info);
+      ++n;
+    }
+    return n;
+  }
   // True as soon as a sample is waiting (false on timeout).
   virtual bool wait_for_data(std::chrono::nanoseconds timeout) = 0;
 };
