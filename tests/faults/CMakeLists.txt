@@ -12,4 +12,10 @@ if(TARGET bolter-console AND NOT "launcher" IN_LIST BOLTER_SKIP_DIRS)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/estop.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
     LABELS faults
     TIMEOUT 120)
+  # "timing": the bound on command steps assumes references on time (1 kHz), which a
+  # Debug+ASan build on two cores cannot keep (its controllers hold for stale references).
+  bolter_add_dds_test(faults.killed_controller_restarted_bumplessly
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/controller_restart.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+    LABELS faults timing
+    TIMEOUT 120)
 endif()

@@ -13,6 +13,8 @@ std::optional<Command> ControllerCore::compute(std::uint64_t tick, double refere
     c.spool = 0.0;
     ++counters_.holds;
   } else {
+    if (!law_started_ && waited_for_plant_) ++counters_.takeovers;
+    law_started_ = true;
     c.spool = law_.update(reference, position);
     ++counters_.computed;
     if (law_.saturated()) ++counters_.saturated;
@@ -33,7 +35,8 @@ std::optional<Command> ControllerCore::try_lockstep() noexcept {
   return compute(k, *r, pending_position_, false);
 }
 
-std::optional<Command> ControllerCore::on_state(std::uint64_t tick, double position) noexcept {
+std::optional<Command> ControllerCore::on_state(std::uint64_t tick, double position,
+                                                bool plant_timed_out) noexcept {
   if (last_ && tick == last_->state_tick) {  // the emulator re-sent this tick
     ++counters_.repeated;
     Command c = *last_;
@@ -52,10 +55,14 @@ std::optional<Command> ControllerCore::on_state(std::uint64_t tick, double posit
   // Real time: answer now with the newest reference at or before this tick.
   if (!fallback_reference_) fallback_reference_ = position;  // the tick-0 hold rule
   const auto r = references_.latest_at_or_before(tick);
-  if (!r) return compute(tick, *fallback_reference_, position, false);  // no reference yet
+  // Not started yet and the plant holds our valve: hold (command 0, what the plant applies
+  // anyway) until it applies our commands; then the law starts from that 0.
+  const bool wait_for_plant = plant_timed_out && !law_started_;
+  waited_for_plant_ = waited_for_plant_ || wait_for_plant;
+  if (!r) return compute(tick, *fallback_reference_, position, wait_for_plant);  // no reference
   if (r->tick != tick) ++counters_.missed_inputs;
   const bool too_old = tick - r->tick > static_cast<std::uint64_t>(input_timeout_ticks_);
-  return compute(tick, r->value, position, too_old);
+  return compute(tick, r->value, position, too_old || wait_for_plant);
 }
 
 std::optional<Command> ControllerCore::on_reference(std::uint64_t tick, double position) noexcept {

@@ -217,21 +217,29 @@ int run(int argc, char** argv) {
                           c->reference - c->measurement, c->spool, law.saturated(), c->hold});
       }
     };
+    // Real time: the law is activated (bumplessly, from the held valve's command 0) only once
+    // the command writer is matched, so that the activation output is the first command the
+    // plant receives; before that, states are not answered. This is what makes a restarted
+    // controller take over without a jump (README "Restart"). Lockstep answers from the start
+    // (the plant waits for every match before tick 0 and resends states until answered).
+    std::atomic<bool> delivering{mode_name == "lockstep"};
     const bool hold_reference = reference_source == "hold";
     std::optional<double> held;  // --reference hold: the first measured position
     auto state_reader = participant.create_reader<msg::JointState>(
-        state_topic, bt::ReaderOptions<msg::JointState>{
-                         .qos = hot_qos, .on_sample = [&](const msg::JointState& s) {
-                           if (s.joint() != joint_key) return;
-                           core_lock.lock();
-                           if (hold_reference) {
-                             if (!held) held = s.position();
-                             core.on_reference(s.header().tick(), *held);
-                           }
-                           const auto c = core.on_state(s.header().tick(), s.position());
-                           emit(c);
-                           core_lock.unlock();
-                         }});
+        state_topic,
+        bt::ReaderOptions<msg::JointState>{
+            .qos = hot_qos, .on_sample = [&](const msg::JointState& s) {
+              if (s.joint() != joint_key || !delivering.load(std::memory_order_acquire)) return;
+              core_lock.lock();
+              if (hold_reference) {
+                if (!held) held = s.position();
+                core.on_reference(s.header().tick(), *held);
+              }
+              const auto c = core.on_state(s.header().tick(), s.position(),
+                                           (s.status_flags() & msg::JOINT_COMMAND_TIMEOUT) != 0);
+              emit(c);
+              core_lock.unlock();
+            }});
     bt::Reader<msg::ShapedReference> reference_reader;
     if (!hold_reference)
       reference_reader = participant.create_reader<msg::ShapedReference>(
@@ -250,6 +258,7 @@ int run(int argc, char** argv) {
     if (!hold_reference)
       reqs.push_back(bs::requirement(reference_reader, 1, reference_topic + " writers"));
     if (!bs::wait_until_ready(service, reqs, shutdown)) return 0;
+    delivering.store(true, std::memory_order_release);
 
     // Main thread: status every status_every ticks (polled every 10 ms: status is for people and
     // the console, and each wake-up of six controllers costs the hot path CPU on a 2-core
@@ -291,9 +300,9 @@ int run(int argc, char** argv) {
     core_lock.unlock();
     std::cout << fmt::format(
                      "SUMMARY {}: stopped at tick {}: {} updates, {} repeated commands, {} stale "
-                     "inputs, {} missed inputs, {} holds, {} saturated",
+                     "inputs, {} missed inputs, {} holds, {} saturated, {} takeovers",
                      service, snap.tick, k.computed, k.repeated, k.stale_inputs, k.missed_inputs,
-                     k.holds, k.saturated)
+                     k.holds, k.saturated, k.takeovers)
               << std::endl;
   } catch (const bt::Error& e) {
     std::cerr << "bolter-joint-controller: error: " << e.what() << std::endl;

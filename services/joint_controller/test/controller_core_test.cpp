@@ -15,6 +15,7 @@ class RecordingLaw : public jc::ControlLaw {
     calls.push_back({r, y});
     return 10.0 * (r - y);
   }
+
   struct Call {
     double r, y;
   };
@@ -94,6 +95,34 @@ TEST(ControllerCore, RealtimeUsesTheNewestReferenceAndHoldsWhenItIsTooOld) {
   EXPECT_DOUBLE_EQ(c->spool, 0.0);
   EXPECT_EQ(core.counters().holds, 1u);
   EXPECT_EQ(core.counters().missed_inputs, 4u);  // ticks 7, 8, 9, 10 without their reference
+}
+
+// A controller that has not run its law yet (a restarted process) answers hold while the
+// plant reports that it holds the valve for missing commands, and runs the law from the first
+// state without that flag (one takeover). Once running, the flag no longer holds it: a running
+// controller whose commands were cut off keeps its law (its state stays valid).
+TEST(ControllerCore, RealtimeWaitsForThePlantToApplyItsCommandsBeforeStartingTheLaw) {
+  RecordingLaw law;
+  jc::ControllerCore core(law, jc::LoopMode::kRealtime, kTimeout);
+  for (std::uint64_t k = 1; k <= 3; ++k) {
+    core.on_reference(k, 0.5);
+    const auto c = core.on_state(k, 0.4, /*plant_timed_out=*/true);
+    ASSERT_TRUE(c.has_value());
+    EXPECT_TRUE(c->hold) << k;
+    EXPECT_DOUBLE_EQ(c->spool, 0.0);
+  }
+  EXPECT_TRUE(law.calls.empty());
+  core.on_reference(4, 0.5);
+  auto c = core.on_state(4, 0.4, false);
+  EXPECT_FALSE(c->hold);
+  EXPECT_DOUBLE_EQ(c->spool, 10.0 * (0.5 - 0.4));
+  EXPECT_EQ(core.counters().takeovers, 1u);
+  EXPECT_EQ(core.counters().holds, 3u);
+  core.on_reference(5, 0.5);
+  c = core.on_state(5, 0.4, true);  // cut off later: the law keeps running
+  EXPECT_FALSE(c->hold);
+  EXPECT_EQ(law.calls.size(), 2u);
+  EXPECT_EQ(core.counters().takeovers, 1u);
 }
 
 TEST(ControllerCore, TickRingKeepsTheNewestPerSlotAndFindsTheLatest) {

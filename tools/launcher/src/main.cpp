@@ -245,6 +245,7 @@ class Launch {
   std::uint64_t next_goal_id_ = 1;
   std::uint64_t next_event_seq_ = 1;
   std::set<size_t> stop_exit_reported_;
+  std::vector<std::string> crashes_restarted_;  // processes that crashed and were restarted
   std::optional<std::uint64_t> stall_tick_;
   Clock::time_point stall_since_ = Clock::now();
 
@@ -258,16 +259,27 @@ class Launch {
 };
 
 void Launch::pump(std::chrono::milliseconds timeout) {
-  for (const auto& ev : sup_->poll(timeout)) {
+  const auto events = sup_->poll(timeout);
+  for (auto it = events.begin(); it != events.end(); ++it) {
+    const auto& ev = *it;
     const auto& name = sup_->name(ev.index);
     if (ev.kind == bl::ChildEvent::Kind::kExited) {
       const bool is_plant = ev.index == plant_index_;
+      // The supervisor restarts by policy in the same poll: such a crash is reported, and the
+      // run goes on (the safe state holds the joint meanwhile); any other ends it as failed.
+      const bool restarted = std::any_of(std::next(it), events.end(), [&](const auto& e) {
+        return e.kind == bl::ChildEvent::Kind::kRestarted && e.index == ev.index;
+      });
       if (is_plant && ev.exit_code == 0) {
         plant_finished_ = true;
         say(fmt::format("{} finished (exit 0)", name));
       } else {
-        failed_ = true;
-        stop_exit_reported_.insert(ev.index);
+        if (restarted) {
+          crashes_restarted_.push_back(name);
+        } else {
+          failed_ = true;
+          stop_exit_reported_.insert(ev.index);
+        }
         warn(fmt::format("process '{}' (pid {}) ended unexpectedly: {}", name, ev.pid,
                          bl::describe_exit(ev.exit_code, ev.signaled, ev.signal)));
       }
@@ -665,6 +677,12 @@ int Launch::run() {
       per += fmt::format("{}{} {:.2f}", i ? ", " : "", sup_->name(i), sup_->cpu_seconds(i));
     }
     say(fmt::format("CPU (user+sys) of all processes: {:.3f} s ({})", cpu, per));
+    if (!crashes_restarted_.empty()) {
+      std::string names;
+      for (const auto& n : crashes_restarted_) names += (names.empty() ? "" : ", ") + n;
+      warn(fmt::format("{} crash(es) during the run, restarted by policy: {}",
+                       crashes_restarted_.size(), names));
+    }
   }
   arm_reader_ = {};
   event_reader_ = {};

@@ -9,7 +9,11 @@
 //            missed input is counted when it is not the reference of k). Until the first
 //            reference arrives it regulates to the first measured position (the tick-0 rule);
 //            a reference older than input_timeout_ticks puts the output in hold (valve
-//            centred, hold = true).
+//            centred, hold = true). A controller that has not run its law yet (a restarted
+//            process) answers hold while the plant reports that it holds the valve for missing
+//            commands (JOINT_COMMAND_TIMEOUT in the state), so that the law is activated, from
+//            the held valve's 0, only once the plant applies its commands: a bumpless takeover.
+//            A running controller whose commands were cut off keeps its law's state.
 //
 // on_state / on_reference run on the middleware's thread: no allocation, locking or I/O.
 #include <cstdint>
@@ -45,7 +49,9 @@ struct CoreCounters {
   std::uint64_t repeated = 0;       // re-published commands for repeated states
   std::uint64_t stale_inputs = 0;   // states/references older than the last answered tick
   std::uint64_t missed_inputs = 0;  // ticks without a fresh state or reference
-  std::uint64_t holds = 0;          // ticks answered with hold (realtime, references missing)
+  std::uint64_t holds = 0;          // ticks answered with hold (realtime: references missing
+                                    // or the plant timed our commands out)
+  std::uint64_t takeovers = 0;      // first law update after waiting for a held valve
   std::uint64_t saturated = 0;      // updates whose output was clamped
 };
 
@@ -56,7 +62,9 @@ class ControllerCore {
   ControllerCore(ControlLaw& law, LoopMode mode, int input_timeout_ticks) noexcept
       : law_(law), mode_(mode), input_timeout_ticks_(input_timeout_ticks) {}
 
-  std::optional<Command> on_state(std::uint64_t tick, double position) noexcept;
+  // plant_timed_out: the state says the plant holds this valve for missing commands.
+  std::optional<Command> on_state(std::uint64_t tick, double position,
+                                  bool plant_timed_out = false) noexcept;
   std::optional<Command> on_reference(std::uint64_t tick, double position) noexcept;
 
   const CoreCounters& counters() const noexcept { return counters_; }
@@ -75,6 +83,8 @@ class ControllerCore {
   std::optional<std::uint64_t> pending_tick_;  // lockstep: state waiting for its reference
   double pending_position_ = 0.0;
   std::optional<double> fallback_reference_;  // realtime: first measured position
+  bool law_started_ = false;                  // realtime: the law has run at least once
+  bool waited_for_plant_ = false;             // realtime: held before the first law update
   std::optional<Command> last_;
   CoreCounters counters_;
 };
