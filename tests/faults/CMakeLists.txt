@@ -19,3 +19,10 @@ if(TARGET bolter-console AND NOT "launcher" IN_LIST BOLTER_SKIP_DIRS)
     LABELS faults timing
     TIMEOUT 120)
 endif()
+# The soak benchmark's script end to end (issue 5's benchmark; tools/launcher/bench/soak.sh).
+if(TARGET bolter-recorder AND TARGET bolter-bag AND NOT "launcher" IN_LIST BOLTER_SKIP_DIRS)
+  bolter_add_dds_test(soak_bench_smoke
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/soak_smoke.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+    LABELS bench-smoke
+    TIMEOUT 180)
+endif()

@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# soak_smoke.sh BUILD_DIR SOURCE_DIR: the soak benchmark (tools/launcher/bench/soak.sh) end to end
+# on a 15 s run: it must finish and print its three tables with a row for each of the 10
+# processes and a number of lost samples. No timing or memory figure is asserted here (that is
+# the benchmark's job on a quiet machine).
+set -euo pipefail
+build=$1; src=$2
+out=$("$src/tools/launcher/bench/soak.sh" -b "$build" -d 15 -w 2 2>&1) || { echo "$out"; echo "soak_smoke: FAIL: soak.sh exited non-zero"; exit 1; }
+echo "$out" | tail -n 30
+rows=$(echo "$out" | grep -cE '^\| (plant_emulator|joint_controller\.[1-6]|shaper|planner|recorder) \| [0-9]+ \| [0-9]+ \|' || true)
+[ "$rows" = 10 ] || { echo "soak_smoke: FAIL: $rows process rows, expected 10"; exit 1; }
+echo "$out" | grep -qE '^\| plant ticks \| [0-9]+ \|' || { echo "soak_smoke: FAIL: no plant tick count"; exit 1; }
+echo "$out" | grep -qE '^\| samples lost .* \| [0-9]+ \|' || { echo "soak_smoke: FAIL: no lost-sample count"; exit 1; }
+echo "soak_smoke: ok"
