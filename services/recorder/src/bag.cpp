@@ -25,6 +25,9 @@ CREATE TABLE writers (id INTEGER PRIMARY KEY, topic_id INTEGER NOT NULL REFERENC
 CREATE TABLE samples (id INTEGER PRIMARY KEY, topic_id INTEGER NOT NULL, writer_id INTEGER NOT NULL,
                       source_ns INTEGER NOT NULL, receive_ns INTEGER NOT NULL,
                       seq INTEGER, tick INTEGER, data BLOB NOT NULL);
+-- Kept up to date while recording: built at the end instead, it took over 10 s for a 10-minute
+-- full-system run (14 M samples), longer than a launcher waits for a process to stop.
+CREATE INDEX samples_by_topic ON samples(topic_id, id);
 )sql";
 
 // SQLite keeps uint64 as int64: header values above 2^63 wrap, and wrap back when read.
@@ -229,7 +232,6 @@ void BagWriter::commit() {
 void BagWriter::finish() {
   if (finished_) return;
   commit();
-  exec("CREATE INDEX IF NOT EXISTS samples_by_topic ON samples(topic_id, id)");
   exec("UPDATE bolter_bag SET value = '1' WHERE key = 'complete'");
   exec("PRAGMA wal_checkpoint(TRUNCATE)");
   exec("PRAGMA journal_mode=DELETE");  // one self-contained file from now on
