@@ -25,4 +25,7 @@ if(TARGET bolter-recorder AND TARGET bolter-bag AND NOT "launcher" IN_LIST BOLTE
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/soak_smoke.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
     LABELS bench-smoke
     TIMEOUT 180)
+  # Ten processes at 1 kHz plus a recorder: alone, so that it does not starve the real-time
+  # assertions of the tests beside it (as the multihost tests).
+  set_tests_properties(soak_bench_smoke PROPERTIES RUN_SERIAL TRUE)
 endif()
