@@ -89,6 +89,8 @@ awk -F, -v timeout_flag=8 -v kp=$kKp -v first_share=$kFirstShare -v step_share=$
     if (e < min_error) { print "FAIL the error at the takeover is too small to tell"; exit 1 }
     if (abs(u[resume]) > first_share * a) { print "FAIL the first command after the takeover jumped"; bad = 1 }
     if (worst > step_share * a) { print "FAIL a command step after the takeover exceeds the bound"; bad = 1 }
+    # The restarted controller drives joint 3 to its goal: within 2 mm at the end (2 % of its
+    # 0.1 m move; the undisturbed joints end within ~0.2 mm).
     printf "joint 3 final error %.2e m\n", last_q - last_r
     if (abs(last_q - last_r) > 2e-3) { print "FAIL joint 3 did not reach its reference after the takeover"; bad = 1 }
     exit bad
