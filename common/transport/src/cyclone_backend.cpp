@@ -157,6 +157,19 @@ auto with_bytes(ddsi_serdata* sd, F&& f) {
   return f(static_cast<const std::byte*>(iov.iov_base), static_cast<std::size_t>(iov.iov_len));
 }
 
+// Cyclone sends a sample straight from its serdata, rounded up to a multiple of 4 bytes (RTPS
+// alignment), but from_ser_iov allocates exactly the size given: an unpadded sample (Fast CDR
+// does not pad) made the socket read up to 3 bytes past that block (found by ASan in
+// transport_roundtrip_cyclone_to_cyclone). So samples are padded to 4 bytes, the padding
+// declared in the encapsulation options' low 2 bits (XCDR1) as Cyclone's own serializer does;
+// Fast CDR and the WireCheck ignore trailing padding. `cdr` holds at least the 4-byte header.
+void pad_to_4(std::vector<std::byte>& cdr) {
+  const std::size_t pad = (4 - cdr.size() % 4) % 4;
+  if (pad == 0) return;
+  cdr.resize(cdr.size() + pad, std::byte{0});
+  cdr[3] = (cdr[3] & std::byte{0xfc}) | static_cast<std::byte>(pad);
+}
+
 class CycloneWriter final : public WriterImpl {
  public:
   CycloneWriter(std::shared_ptr<CycloneParticipant> participant, const EndpointRequest& r,
@@ -197,6 +210,7 @@ class CycloneWriter final : public WriterImpl {
   void write(const void* sample) override {
     thread_local std::vector<std::byte> buffer;
     type().serialize(sample, buffer);
+    pad_to_4(buffer);  // in place: write_serialized then has nothing to copy
     write_serialized(buffer.data(), buffer.size());
   }
 
@@ -204,17 +218,10 @@ class CycloneWriter final : public WriterImpl {
     if (size < kEncapsulationSize || data[0] != std::byte{0} || std::to_integer<int>(data[1]) > 1)
       throw Error("raw sample for '" + topic().name +
                   "' does not start with a plain CDR header (00 00 or 00 01)");
-    // Cyclone sends a sample straight from its serdata, rounded up to a multiple of 4 bytes
-    // (RTPS alignment), but from_ser_iov allocates exactly `size`: an unpadded sample (Fast CDR
-    // does not pad) made the socket read up to 3 bytes past that block (found by ASan in
-    // transport_roundtrip_cyclone_to_cyclone). So pad to 4 here and declare the padding in the
-    // encapsulation options' low 2 bits (XCDR1), as Cyclone's own serializer does; Fast CDR and
-    // the WireCheck ignore trailing padding.
     thread_local std::vector<std::byte> padded;
-    if (const std::size_t pad = (4 - size % 4) % 4; pad != 0) {
+    if (size % 4 != 0) {  // raw bytes from elsewhere (a recording, a Fast writer): pad a copy
       padded.assign(data, data + size);
-      padded.resize(size + pad, std::byte{0});
-      padded[3] = (padded[3] & std::byte{0xfc}) | static_cast<std::byte>(pad);
+      pad_to_4(padded);
       data = padded.data();
       size = padded.size();
     }
@@ -301,21 +308,10 @@ class CycloneReader final : public ReaderImpl {
   }
 
   bool take_serialized(std::vector<std::byte>& out, RawSampleInfo* info) override {
-    tracker_.clear_pending();
-    dds_sample_info_t si{};
-    const bool got = take_next(
-        reader_,
-        [&](const std::byte* data, std::size_t size) {
-          out.assign(data, data + size);
-          return true;
-        },
-        &si);
-    if (got) tracker_.found_sample();
-    if (got && info != nullptr) {
-      info->source_timestamp_ns = si.source_timestamp;
-      info->writer_guid = writer_guid(si.publication_handle);
-    }
-    return got;
+    return take_serialized_each(1, [&](std::span<const std::byte> cdr, const RawSampleInfo& i) {
+             out.assign(cdr.begin(), cdr.end());
+             if (info != nullptr) *info = i;
+           }) == 1;
   }
 
   std::size_t take_serialized_each(std::size_t max, const RawVisitor& each) override {

@@ -13,8 +13,7 @@ std::optional<Command> ControllerCore::compute(std::uint64_t tick, double refere
     c.spool = 0.0;
     ++counters_.holds;
   } else {
-    if (!law_started_ && waited_for_plant_) ++counters_.takeovers;
-    law_started_ = true;
+    if (counters_.computed == 0 && waited_for_plant_) ++counters_.takeovers;
     c.spool = law_.update(reference, position);
     ++counters_.computed;
     if (law_.saturated()) ++counters_.saturated;
@@ -57,7 +56,7 @@ std::optional<Command> ControllerCore::on_state(std::uint64_t tick, double posit
   const auto r = references_.latest_at_or_before(tick);
   // Not started yet and the plant holds our valve: hold (command 0, what the plant applies
   // anyway) until it applies our commands; then the law starts from that 0.
-  const bool wait_for_plant = plant_timed_out && !law_started_;
+  const bool wait_for_plant = plant_timed_out && counters_.computed == 0;  // law not run yet
   waited_for_plant_ = waited_for_plant_ || wait_for_plant;
   if (!r) return compute(tick, *fallback_reference_, position, wait_for_plant);  // no reference
   if (r->tick != tick) ++counters_.missed_inputs;

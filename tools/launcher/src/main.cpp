@@ -259,22 +259,17 @@ class Launch {
 };
 
 void Launch::pump(std::chrono::milliseconds timeout) {
-  const auto events = sup_->poll(timeout);
-  for (auto it = events.begin(); it != events.end(); ++it) {
-    const auto& ev = *it;
+  for (const auto& ev : sup_->poll(timeout)) {
     const auto& name = sup_->name(ev.index);
     if (ev.kind == bl::ChildEvent::Kind::kExited) {
       const bool is_plant = ev.index == plant_index_;
-      // The supervisor restarts by policy in the same poll: such a crash is reported, and the
-      // run goes on (the safe state holds the joint meanwhile); any other ends it as failed.
-      const bool restarted = std::any_of(std::next(it), events.end(), [&](const auto& e) {
-        return e.kind == bl::ChildEvent::Kind::kRestarted && e.index == ev.index;
-      });
       if (is_plant && ev.exit_code == 0) {
         plant_finished_ = true;
         say(fmt::format("{} finished (exit 0)", name));
       } else {
-        if (restarted) {
+        // A crash the restart policy answers is reported and the run goes on (the safe state
+        // holds the joint meanwhile); any other ends the run as failed.
+        if (ev.restarting) {
           crashes_restarted_.push_back(name);
         } else {
           failed_ = true;

@@ -194,11 +194,12 @@ std::vector<ChildEvent> Supervisor::poll(std::chrono::milliseconds timeout) {
     ::kill(-c.pid, SIGKILL);  // leftovers of its group, if any
     c.exit_code = ev.exit_code;
     c.pid = -1;
-    events.push_back(ev);
     const bool failed = ev.exit_code != 0;
     const bool again = c.spec.restart == RestartPolicy::kAlways ||
                        (c.spec.restart == RestartPolicy::kOnFailure && failed);
-    if (again && c.restarts < c.spec.max_restarts) {
+    ev.restarting = again && c.restarts < c.spec.max_restarts;
+    events.push_back(ev);
+    if (ev.restarting) {
       ++c.restarts;
       spawn(c);
       events.push_back({ChildEvent::Kind::kRestarted, i, c.pid});

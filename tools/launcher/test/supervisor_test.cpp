@@ -94,17 +94,19 @@ TEST(Supervisor, CrashIsReportedAndOnFailureRestartsUpToTheLimit) {
   std::vector<bl::ChildEvent> events;
   pump(
       sup, [&] { return !sup.running(0); }, &events);
-  int exits = 0, restarts = 0;
+  int exits = 0, restarts = 0, exits_restarting = 0;
   for (const auto& e : events) {
     if (e.kind == bl::ChildEvent::Kind::kExited) {
       ++exits;
       EXPECT_TRUE(e.signaled);
       EXPECT_EQ(e.signal, SIGSEGV);
+      if (e.restarting) ++exits_restarting;
     }
     if (e.kind == bl::ChildEvent::Kind::kRestarted) ++restarts;
   }
   EXPECT_EQ(restarts, 2);
-  EXPECT_EQ(exits, 3);  // first run + two restarts
+  EXPECT_EQ(exits, 3);             // first run + two restarts
+  EXPECT_EQ(exits_restarting, 2);  // the third exit is past max_restarts: not restarted
   EXPECT_EQ(bl::describe_exit(139, true, SIGSEGV), "killed by SIGSEGV");
 }
 

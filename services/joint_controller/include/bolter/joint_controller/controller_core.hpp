@@ -83,7 +83,6 @@ class ControllerCore {
   std::optional<std::uint64_t> pending_tick_;  // lockstep: state waiting for its reference
   double pending_position_ = 0.0;
   std::optional<double> fallback_reference_;  // realtime: first measured position
-  bool law_started_ = false;                  // realtime: the law has run at least once
   bool waited_for_plant_ = false;             // realtime: held before the first law update
   std::optional<Command> last_;
   CoreCounters counters_;

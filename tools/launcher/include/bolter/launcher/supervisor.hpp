@@ -38,6 +38,7 @@ struct ChildEvent {
   int exit_code = 0;  // kExited: exit status, or 128 + signal
   bool signaled = false;
   int signal = 0;
+  bool restarting = false;  // kExited: the restart policy starts it again (kRestarted follows)
 };
 
 class Supervisor {
