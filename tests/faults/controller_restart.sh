@@ -70,7 +70,7 @@ awk -F, -v timeout_flag=8 -v kp=$kKp -v first_share=$kFirstShare -v step_share=$
   function abs(x) { return x < 0 ? -x : x }
   NR == 1 { next }
   {
-    n++; t = int($20 / timeout_flag) % 2; u[n] = $17; q[n] = $15
+    n++; t = int($20 / timeout_flag) % 2; u[n] = $17; q[n] = $15; h[n] = int($20 / 4) % 2
     if ($18 !~ /nan/) { last_q = $15; last_r = $18 }  # r: the reference the plant observed
     r[n] = last_r
     if (t && !prev) { blocks++; start = n }
@@ -83,11 +83,23 @@ awk -F, -v timeout_flag=8 -v kp=$kKp -v first_share=$kFirstShare -v step_share=$
     if (prev || resume <= start) { print "FAIL joint 3 still held at the end: the restarted controller did not take over"; exit 1 }
     if (r[resume] == "") { print "FAIL the plant observed no reference for joint 3"; exit 1 }
     e = abs(r[resume] - q[resume]); a = kp * e
-    worst = 0
-    for (k = resume + 1; k <= resume + settle && k <= n; k++) if (abs(u[k] - u[k - 1]) > worst) worst = abs(u[k] - u[k - 1])
-    printf "takeover: error %.4f m, a cold start would command >= %.5f; first command %.2e (%.1f %% of it), largest step %.2e (%.1f %%) in %d ticks after\n", e, a, u[resume], 100 * abs(u[resume]) / a, worst, 100 * worst / a, settle
+    # The takeover: the first tick the plant applies the restarted law (the controller may
+    # answer hold first, JOINT_VALVE_HELD, while it waits for the plant); its command is the
+    # step from the held valve (0).
+    for (k1 = resume; k1 <= n && h[k1]; k1++) {}
+    if (k1 > n) { print "FAIL the restarted controller never drove the valve"; exit 1 }
+    first = u[k1]
+    # Then steps between ticks whose valve was applied: a later hold by the controller itself for
+    # a late reference (JOINT_VALVE_HELD without the timeout) centres the valve and the law
+    # output returns after it, a documented step that a loaded machine causes at any time.
+    worst = 0; own_holds = 0
+    for (k = k1 + 1; k <= k1 + settle && k <= n; k++) {
+      if (h[k] || h[k - 1]) { own_holds += h[k]; continue }
+      if (abs(u[k] - u[k - 1]) > worst) worst = abs(u[k] - u[k - 1])
+    }
+    printf "takeover at tick %d: error %.4f m, a cold start would command >= %.5f; first command %.2e (%.1f %% of it), largest step %.2e (%.1f %%) in %d ticks after (%d of them held for late references)\n", k1, e, a, first, 100 * abs(first) / a, worst, 100 * worst / a, settle, own_holds
     if (e < min_error) { print "FAIL the error at the takeover is too small to tell"; exit 1 }
-    if (abs(u[resume]) > first_share * a) { print "FAIL the first command after the takeover jumped"; bad = 1 }
+    if (abs(first) > first_share * a) { print "FAIL the first command after the takeover jumped"; bad = 1 }
     if (worst > step_share * a) { print "FAIL a command step after the takeover exceeds the bound"; bad = 1 }
     # The restarted controller drives joint 3 to its goal: within 2 mm at the end (2 % of its
     # 0.1 m move; the undisturbed joints end within ~0.2 mm).
