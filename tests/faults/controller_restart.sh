@@ -11,14 +11,15 @@
 # process is running at the end.
 #
 # Bumpless, quantified (services/joint_controller/README.md, "Restart"): the restarted
-# controller activates, once its command writer is matched, with the held valve's command 0 as
-# its output; the transfer bias b = -(law output) then decays by exp(-Ts / bumpless_decay_s) a
+# controller answers hold while the plant reports its valve timed out, then activates its law
+# on the first state without that flag, with the held valve's command 0 as its output; the transfer bias b = -(law output) then decays by exp(-Ts / bumpless_decay_s) a
 # tick (1 ms / 50 ms: 2 % of b). A cold start would instead jump at once to the law's output,
 # at least its proportional part a = Kp |e| (e: joint 3's tracking error at the takeover, a few
 # cm after ~0.2 s held mid-motion; Kp 0.155 per m in deploy/params/joints.yaml). So:
-#   the first command applied after the hold  <= kFirstShare a   (0 when it is the first sent)
-#   every tick-to-tick step in the next 300 ms <= kStepShare a   (2 % from b, plus the law's own
-#                                                                 change while tracking)
+#   the first command the plant applies from the restarted law  <= kFirstShare a
+#                                  (0 if it is the law's first output; a few % when it is a later one)
+#   every step in the next 300 ms between applied (not held) ticks  <= kStepShare a
+#                                  (2 % from b, plus the law's own change while tracking)
 set -euo pipefail
 build=$1; src=$2
 work=$(mktemp -d /tmp/bolter-restart-XXXXXX)
