@@ -238,8 +238,12 @@ Deployment parse_deployment(const std::string& yaml_text, const fs::path& file) 
     fs::path p = scalar(file, root["params"], "params");
     if (p.is_relative()) p = base / p;
     d.params = p.lexically_normal();
-    if (!fs::exists(d.params))
-      fail(file, fmt::format("params: file '{}' does not exist", d.params.string()));
+    // The error_code form: a name the system refuses (a component over NAME_MAX bytes, say)
+    // is a bad file, not an exception of std::filesystem's.
+    std::error_code ec;
+    if (!fs::exists(d.params, ec))
+      fail(file, fmt::format("params: file '{}' does not exist{}", d.params.string(),
+                             ec ? " (" + ec.message() + ")" : std::string()));
   }
   if (root["ready_timeout_s"]) {
     d.ready_timeout_s = number(file, root["ready_timeout_s"], "ready_timeout_s");

@@ -523,7 +523,8 @@ void Launch::wait_until_end() {
 
 void Launch::report_metrics() {
   const auto csv = opt_.run_dir / "plant.csv";
-  if (!fs::exists(csv)) {
+  std::error_code ec;
+  if (!fs::exists(csv, ec)) {
     say("no recording (the plant emulator was not given --record {run_dir}/plant.csv): no metrics");
     return;
   }
