@@ -442,6 +442,11 @@ TEST(Launcher, MalformedScenarioAndMissingFilesAreRejected) {
   r = run(kLaunch + " /nonexistent/deployment.yaml");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.output, HasSubstr("/nonexistent/deployment.yaml: cannot open"));
+  // /proc refuses new directories: the run directory is named, nothing is started.
+  r = launch("cyclone.yaml", "--run-dir /proc/bolter-no-such/run");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("--run-dir '/proc/bolter-no-such/run': cannot create it"));
+  EXPECT_THAT(r.output, ::testing::Not(HasSubstr("started")));
 }
 
 // ---------------------------------------------------------------- (d) smoke tests of the binaries

@@ -843,7 +843,13 @@ int main(int argc, char** argv) {
     }
     opt.run_dir = tmpl;
   } else {
-    fs::create_directories(opt.run_dir);
+    std::error_code ec;
+    fs::create_directories(opt.run_dir, ec);
+    if (ec) {
+      std::cerr << "bolter-launch: error: --run-dir '" << opt.run_dir.string()
+                << "': cannot create it: " << ec.message() << std::endl;
+      return 2;
+    }
     opt.run_dir = fs::absolute(opt.run_dir);
     opt.keep_run_dir = true;
   }
