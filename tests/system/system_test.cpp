@@ -459,7 +459,9 @@ TEST(Binaries, HelpWorksAndBadOptionsFailWithAClearMessage) {
        "--joint 1 --params " + params},
       {kBuildDir + "/services/shaper/bolter-shaper", "--params " + params},
       {kLaunch, (kSystemDir / "deployments/cyclone.yaml").string()},
-      {kBuildDir + "/tests/system/bolter-step-source", "--params " + params}};
+      {kBuildDir + "/tests/system/bolter-step-source", "--params " + params},
+      {kBuildDir + "/services/planner/bolter-planner", "--params " + params},
+      {kBuildDir + "/services/recorder/bolter-recorder", "--out /nonexistent/smoke.bag"}};
   for (const auto& [b, required] : bins) {
     auto r = run(b + " --help");
     EXPECT_EQ(r.exit_code, 0) << b << ": " << r.output;
@@ -484,6 +486,10 @@ TEST(Binaries, HelpWorksAndBadOptionsFailWithAClearMessage) {
           " --breakpoints 0,x");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.output, HasSubstr("'x' is not a tick number"));
+  r = run(kBuildDir + "/services/recorder/bolter-recorder --out " +
+          (fresh_dir("smoke-recorder") / "r.bag").string() + " --expect bolter/setpoint=many");
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("--expect 'bolter/setpoint=many': N must be a whole number"));
 }
 
 TEST(Binaries, ControllerRefusesGainsTheStabilityAnalysisFindsUnstable) {

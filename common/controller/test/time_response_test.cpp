@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "bolter/controller/discrete_controller.hpp"
 
@@ -111,7 +112,7 @@ TEST(ControllerTimeResponse, NonFiniteInputsHoldTheLastOutput) {
   const double u = c.update(1.0, 0.0);
   EXPECT_EQ(c.update(std::nan(""), 0.0), u);
   EXPECT_TRUE(c.status().input_invalid);
-  EXPECT_EQ(c.update(1.0, INFINITY), u);
+  EXPECT_EQ(c.update(1.0, std::numeric_limits<double>::infinity()), u);
   const double next = c.update(1.0, 0.0);
   EXPECT_FALSE(c.status().input_invalid);
   EXPECT_NEAR(next - u, 1.0 * 1.0 * kTs, 1e-12);  // one trapezoid step of e = 1

@@ -26,7 +26,6 @@ __attribute__((noinline)) void operator delete(void* p, std::size_t) noexcept { 
 namespace bolter::planner_service {
 namespace {
 
-constexpr double kTs = 0.001;
 // Plant stamps in a real-time run: an epoch plus tick * Ts.
 constexpr std::int64_t kEpochNs = 1'700'000'000'000'000'000;
 

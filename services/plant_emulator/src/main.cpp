@@ -92,7 +92,6 @@ class Emulator {
         recorder_(o.record.empty() ? 0 : (o.ticks ? o.ticks + 1 : o.record_max_ticks)),
         ts_(engine_.ts_s()),
         lockstep_(o.mode == "lockstep"),
-        participant_(p),
         round_timer_(o.warmup_ticks) {
     if (o.wait_start) breakpoints_.insert(0);
     // The keyed topic is written only while someone reads it (the controllers read their own
@@ -528,7 +527,6 @@ class Emulator {
   pe::Recorder recorder_;
   double ts_;
   bool lockstep_;
-  bt::Participant& participant_;
 
   bt::Writer<msg::JointState> state_writer_;
   std::array<bt::Writer<msg::JointState>, pe::kJointCount> joint_writers_;

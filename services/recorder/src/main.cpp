@@ -10,6 +10,8 @@
 
 #include <bolter/transport/cli.hpp>
 #include <bolter/transport/transport.hpp>
+#include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <fstream>
 #include <iostream>
@@ -142,7 +144,13 @@ int run(int argc, char** argv) {
     const auto eq = e.find('=');
     if (eq == std::string::npos)
       throw br::BagError("--expect '" + e + "': expected TOPIC=N (e.g. bolter/joint_state=1)");
-    expected[e.substr(0, eq)] = std::stoi(e.substr(eq + 1));
+    const std::string count = e.substr(eq + 1);
+    int n = -1;
+    const auto [end, err] = std::from_chars(count.data(), count.data() + count.size(), n);
+    if (err != std::errc{} || end != count.data() + count.size() || n < 0)
+      throw br::BagError("--expect '" + e + "': N must be a whole number >= 0, not '" + count +
+                         "'");
+    expected[e.substr(0, eq)] = n;
   }
   std::vector<std::pair<std::string, std::string>> metadata;
   for (const auto& m : meta) {
@@ -161,9 +169,11 @@ int run(int argc, char** argv) {
   std::erase_if(chosen, [&](const bt::TopicInfo& t) {
     return std::find(exclude.begin(), exclude.end(), t.name) != exclude.end();
   });
-  for (const auto& [topic, n] : expected)
+  for (const auto& e : expected) {
+    const std::string& topic = e.first;  // a plain reference: lambdas cannot capture bindings
     if (std::none_of(chosen.begin(), chosen.end(), [&](const auto& t) { return t.name == topic; }))
       throw br::BagError("--expect names '" + topic + "', which is not recorded");
+  }
 
   // The file and its metadata first: a recording that fails later still says what it was.
   br::BagWriter bag(out_file, overwrite);
