@@ -19,6 +19,21 @@ if(TARGET bolter-console AND NOT "launcher" IN_LIST BOLTER_SKIP_DIRS)
     LABELS faults timing
     TIMEOUT 120)
 endif()
+# SIGKILL each other kind of service during a motion, the whole system recorded.
+if(TARGET bolter-console AND TARGET bolter-recorder AND TARGET bolter-bag AND
+   NOT "launcher" IN_LIST BOLTER_SKIP_DIRS)
+  foreach(case "planner:planner_holds_every_joint" "shaper:shaper_holds_every_joint"
+          "plant_emulator:plant_leaves_the_others_running"
+          "recorder:recorder_leaves_the_loop_running")
+    string(REPLACE ":" ";" parts "${case}")
+    list(GET parts 0 victim)
+    list(GET parts 1 outcome)
+    bolter_add_dds_test(faults.killed_${outcome}
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/service_kills.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${victim}
+      LABELS faults
+      TIMEOUT 120)
+  endforeach()
+endif()
 # The soak benchmark's script end to end (issue 5's benchmark; tools/launcher/bench/soak.sh).
 if(TARGET bolter-recorder AND TARGET bolter-bag AND NOT "launcher" IN_LIST BOLTER_SKIP_DIRS)
   bolter_add_dds_test(soak_bench_smoke

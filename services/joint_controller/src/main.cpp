@@ -274,9 +274,11 @@ int run(int argc, char** argv) {
     st.mu(g.mu);
     while (!shutdown.wait_for(10ms)) {
       StatusSnapshot snap;
+      // By the state's tick, not the law's updates: a holding controller computes nothing and
+      // must still say so.
       if (status_box.load(snap) &&
-          snap.computed / static_cast<std::uint64_t>(status_every) != last_status_block) {
-        last_status_block = snap.computed / static_cast<std::uint64_t>(status_every);
+          snap.tick / static_cast<std::uint64_t>(status_every) != last_status_block) {
+        last_status_block = snap.tick / static_cast<std::uint64_t>(status_every);
         st.header().seq(++status_seq);
         st.header().tick(snap.tick);
         st.header().stamp_ns(bs::realtime_ns());
@@ -285,12 +287,16 @@ int run(int argc, char** argv) {
         st.command(snap.command);
         st.saturated(snap.saturated);
         st.missed_inputs(snap.missed);
-        st.message(snap.hold ? "holding: references stopped" : "");
+        st.message(snap.hold ? "holding: valve centred (inputs stale or plant holding)" : "");
         status_writer.write(st);
       }
       if (std::chrono::steady_clock::now() >= next_beat) {
         next_beat += 1s;
-        heartbeat.beat(msg::HEALTH_OK, fmt::format("tick {}", snap.tick));
+        if (snap.hold)
+          heartbeat.beat(msg::HEALTH_WARN,
+                         fmt::format("holding: valve centred (tick {})", snap.tick));
+        else
+          heartbeat.beat(msg::HEALTH_OK, fmt::format("tick {}", snap.tick));
       }
     }
     StatusSnapshot snap;

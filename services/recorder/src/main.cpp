@@ -8,9 +8,9 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <bolter/transport/cli.hpp>
 #include <bolter/transport/transport.hpp>
-#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <fstream>
@@ -36,6 +36,7 @@ namespace {
 
 constexpr auto kIdlePoll = 1ms;  // readers are keep-all: nothing is lost while we sleep
 constexpr auto kProgressPeriod = 1s;
+constexpr std::chrono::duration<double> kHeartbeatPeriod{1.0};  // as the other services
 
 std::string slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -225,6 +226,11 @@ int run(int argc, char** argv) {
     return n;
   };
 
+  // Health for the console and the launcher (bolter/heartbeat): WARN until the expected writers
+  // are matched, then OK with what is recorded so far.
+  bs::Heartbeat heartbeat(participant, "recorder", kHeartbeatPeriod.count());
+  auto next_beat = std::chrono::steady_clock::now();
+
   // READY once the expected writers are matched (recording all the while).
   const auto t_start = std::chrono::steady_clock::now();
   std::optional<std::chrono::steady_clock::time_point> matched_at;
@@ -247,6 +253,14 @@ int run(int argc, char** argv) {
         std::cout << fmt::format("READY recorder topics={} file={}", chosen.size(), out_file)
                   << std::endl;
       }
+    }
+    if (now >= next_beat) {
+      const auto st = sink.stats();
+      heartbeat.beat(ready ? bolter::msg::HEALTH_OK : bolter::msg::HEALTH_WARN,
+                     fmt::format("{}{} samples, {} committed",
+                                 ready ? "" : "waiting for writers: ", st.pushed, st.committed));
+      next_beat +=
+          std::chrono::duration_cast<std::chrono::steady_clock::duration>(kHeartbeatPeriod);
     }
     if (duration_s > 0 && now - t_start >= std::chrono::duration<double>(duration_s)) break;
     if (progress && now >= next_progress) {

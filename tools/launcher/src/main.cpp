@@ -91,6 +91,7 @@ struct Options {
   fs::path plot;
   fs::path run_dir;
   bool keep_run_dir = false;
+  bool keep_going = false;  // a crash without a restart policy fails the run at its end
   std::vector<fs::path> bin_dirs;
   bool quiet = false;
   bool check_only = false;
@@ -246,6 +247,8 @@ class Launch {
   std::uint64_t next_event_seq_ = 1;
   std::set<size_t> stop_exit_reported_;
   std::vector<std::string> crashes_restarted_;  // processes that crashed and were restarted
+  std::vector<std::string>
+      crashes_kept_going_;  // crashed, not restarted, run went on (--keep-going)
   std::optional<std::uint64_t> stall_tick_;
   Clock::time_point stall_since_ = Clock::now();
 
@@ -271,6 +274,9 @@ void Launch::pump(std::chrono::milliseconds timeout) {
         // holds the joint meanwhile); any other ends the run as failed.
         if (ev.restarting) {
           crashes_restarted_.push_back(name);
+        } else if (opt_.keep_going) {
+          crashes_kept_going_.push_back(name);
+          stop_exit_reported_.insert(ev.index);
         } else {
           failed_ = true;
           stop_exit_reported_.insert(ev.index);
@@ -679,6 +685,13 @@ int Launch::run() {
       warn(fmt::format("{} crash(es) during the run, restarted by policy: {}",
                        crashes_restarted_.size(), names));
     }
+    if (!crashes_kept_going_.empty()) {
+      std::string names;
+      for (const auto& n : crashes_kept_going_) names += (names.empty() ? "" : ", ") + n;
+      warn(fmt::format("{} crash(es) during the run, not restarted (--keep-going): {}",
+                       crashes_kept_going_.size(), names));
+      failed_ = true;
+    }
   }
   arm_reader_ = {};
   event_reader_ = {};
@@ -724,6 +737,9 @@ int main(int argc, char** argv) {
   app.add_option("--plot", opt.plot, "Write a plot of the run (PNG, gnuplot pngcairo)");
   app.add_option("--run-dir", opt.run_dir, "Directory for recordings (default: a temporary one)");
   app.add_flag("--keep-run-dir", opt.keep_run_dir, "Keep the temporary run directory");
+  app.add_flag("--keep-going", opt.keep_going,
+               "A process that crashes (and has no restart policy) is reported and the run goes "
+               "on to its end, which then fails (fault tests: what do the others do?)");
   app.add_option("--bin-dir", opt.bin_dirs,
                  "Where to look for service binaries (repeatable; "
                  "default: the build tree this launcher belongs to)");

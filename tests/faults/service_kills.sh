@@ -1,0 +1,163 @@
+#!/usr/bin/env bash
+# service_kills.sh BUILD_DIR SOURCE_DIR VICTIM: SIGKILL one service of the whole real-time system
+# during a motion (ctest label "faults", in its own network namespace). VICTIM: planner, shaper,
+# plant_emulator or recorder (joint controllers: controller_faults.sh, controller_restart.sh).
+#   The shipped real-time deployment (deploy/deployments/local-realtime.yaml) plus a recorder of
+#   every topic, run by bolter-launch --keep-going (a crash is reported, the run goes on);
+#   a 3 s move of every joint; 1 s in, VICTIM gets SIGKILL; an operator console, connected
+#   before, prints the status kStatusAfter s later; the plant ends the run at kEndS.
+# Expected:
+#   every other process runs to the end and stops cleanly on SIGTERM; the launcher reports the
+#   one crash; the console shows VICTIM LOST and the others' health;
+#   planner, shaper: the references stop, every controller holds (command 0) within
+#     kHoldWithinTicks of the last reference the plant saw, the joints stop part-way and stay
+#     still (< 1 um over the last second);
+#   plant_emulator: nothing moves any more (the others wait for states);
+#   recorder: the motion completes (every joint within 2 mm of its goal);
+#   the recording stays intact: a complete bag with no missed samples (seq numbers contiguous per
+#     writer), or, for the recorder, a readable bag of everything up to its last commit.
+set -euo pipefail
+build=$1; src=$2; victim=$3
+work=$(mktemp -d /tmp/bolter-kill-XXXXXX)
+launcher=""; console=""
+cleanup() {
+  for p in $console $launcher; do kill -INT "$p" 2>/dev/null || true; done
+  wait 2>/dev/null || true
+  if [ -n "${BOLTER_KEEP_TEST_DIR:-}" ]; then echo "kept $work" >&2; else rm -rf "$work"; fi
+}
+trap cleanup EXIT
+fail() {
+  echo "service_kills[$victim]: FAIL: $*" >&2
+  tail -n 40 "$work/launch.log" >&2 || true
+  cat "$work/console.log" >&2 2>/dev/null || true
+  exit 1
+}
+case $victim in planner | shaper | plant_emulator | recorder) ;; *) fail "unknown victim '$victim'" ;; esac
+
+kTimeout=25          # command_timeout_ticks (as controller_faults.sh: no holds from load stalls)
+kEndS=7.0            # s of scenario time: the plant's last tick
+kKillAfter=1.0       # s after the move starts (a 3 s move: mid-motion)
+kStatusAfter=4.5     # s after the kill: heartbeats of 1 s are LOST after 3 periods
+kHoldWithinTicks=100 # controllers hold after input_timeout_ticks (3) of stale references; the
+                     # rest is scheduling on 2 loaded cores (measured 3-13)
+kGoal="0.20 0.45 0.20 0.45 0.45 0.20"
+
+sed "s/command_timeout_ticks: 3 /command_timeout_ticks: $kTimeout /" "$src/deploy/params/joints.yaml" >"$work/joints.yaml"
+grep -q "command_timeout_ticks: $kTimeout " "$work/joints.yaml" || fail "cannot set command_timeout_ticks"
+{
+  sed -e "s|^params: .*|params: $work/joints.yaml|" "$src/deploy/deployments/local-realtime.yaml"
+  cat <<EOF
+  - name: recorder
+    service: $build/services/recorder/bolter-recorder
+    args: [--out, "{run_dir}/run.bag", --expect, bolter/joint_state=1,
+           --expect, bolter/valve_command=6, --expect, bolter/setpoint=1,
+           --dds-config, "$src/services/recorder/dds/cyclonedds-recorder.xml"]
+EOF
+} >"$work/deployment.yaml"
+printf '0.0 move %s duration 3\n%s end\n' "$kGoal" "$kEndS" >"$work/move.txt"
+printf 'wait %s\nstatus\n' "$(awk -v a=$kKillAfter -v b=$kStatusAfter 'BEGIN { print a + b }')" >"$work/console.txt"
+
+"$build/tools/launcher/bolter-launch" "$work/deployment.yaml" --scenario "$work/move.txt" \
+  --run-dir "$work/run" --keep-going --stall-timeout 8 >"$work/launch.log" 2>&1 &
+launcher=$!
+for _ in $(seq 1 400); do grep -q 'processes ready' "$work/launch.log" && break; sleep 0.05; done
+grep -q 'processes ready' "$work/launch.log" || fail "the system never became ready"
+"$build/tools/console/bolter-console" --params "$work/joints.yaml" --file "$work/console.txt" \
+  >"$work/console.log" 2>&1 &
+console=$!
+sleep "$kKillAfter"
+pid=$(sed -n "s/.*started .*\b$victim=\([0-9]*\).*/\1/p" "$work/launch.log" | head -n 1)
+[ -n "$pid" ] || fail "no process '$victim' found in the launcher's output"
+kill -KILL "$pid"
+rc=0; wait "$console" || rc=$?
+console=""
+[ $rc = 0 ] || fail "the console exited with $rc"
+rc=0; wait "$launcher" || rc=$?
+launcher=""
+
+# The launcher: exactly the one crash, everyone else stopped cleanly (exit 1: the crash).
+[ $rc = 1 ] || fail "the launcher exited with $rc, not 1 (one crash, --keep-going)"
+crashes=$(grep -c "ended unexpectedly" "$work/launch.log" || true)
+grep -q "process '$victim' (pid $pid) ended unexpectedly: killed by SIGKILL" "$work/launch.log" ||
+  fail "the launcher did not report the kill"
+[ "$crashes" = 1 ] || fail "$crashes processes ended unexpectedly, not 1"
+grep -q "exited with status\|killed after" "$work/launch.log" && fail "a survivor did not stop cleanly"
+grep -q "stopped 10 processes" "$work/launch.log" || fail "the launcher did not stop every process"
+grep -q "1 crash(es) during the run, not restarted (--keep-going): $victim" "$work/launch.log" ||
+  fail "the launcher's end-of-run report does not name the crash"
+
+# The console: the victim LOST, the survivors' heartbeats healthy.
+grep -Eq "^    $victim +LOST" "$work/console.log" || fail "the console does not show $victim LOST"
+for s in plant_emulator shaper planner recorder joint_controller.1 joint_controller.6; do
+  [ "$s" = "$victim" ] && continue
+  grep -Eq "^    $s +(OK|WARN) " "$work/console.log" || fail "the console does not show $s alive"
+done
+# Controllers left without references say that they hold, in their health and their status.
+if [ "$victim" = planner ] || [ "$victim" = shaper ]; then
+  for j in 1 2 3 4 5 6; do
+    grep -Eq "^    joint_controller.$j +WARN .*holding: valve centred" "$work/console.log" ||
+      fail "the console does not show joint controller $j holding"
+    grep -Eq "^  $j .*hold .*holding: valve centred" "$work/console.log" ||
+      fail "joint $j's controller status does not say it holds"
+  done
+fi
+echo "console:"; grep -A12 "services:" "$work/console.log"
+
+# The recording.
+bag=$work/run/run.bag
+info=$("$build/tools/bag/bolter-bag" --no-progress info "$bag") || fail "bolter-bag info failed on the recording"
+echo "$info" | sed -n '/^topic /,$p'
+if [ "$victim" = recorder ]; then
+  # Everything up to its last commit (every 100 ms by default) is there and readable.
+  n=$(echo "$info" | awk '$1 == "bolter/joint_state" { print $3 }')
+  [ "${n:-0}" -ge 500 ] || fail "the killed recorder's bag holds ${n:-0} joint states, not the ~1 s before the kill"
+else
+  echo "$info" | grep -q '^state: *complete' || fail "the recording is not complete"
+  # Writers that started before the recorder matched them are listed with their first samples
+  # "before the recording"; a sample missed in between would be in the missed column.
+  missed=$(echo "$info" | awk '/^topic / { t = 1; next } t && NF >= 8 { m += $7 } END { print m + 0 }')
+  [ "$missed" = 0 ] || fail "the recording missed $missed samples"
+  echo "$info" | grep -q "in [1-9][0-9]* gap(s)" && fail "the recording has gaps"
+fi
+
+[ "$victim" = plant_emulator ] && { echo "service_kills[$victim]: ok"; exit 0; }
+[ -f "$work/run/plant.csv" ] || fail "no plant recording"
+# Columns: tick,t_s, then per joint q v u r sp f: joint j's q = 2+6(j-1)+1, u +3, r +4, f +6.
+awk -F, -v victim="$victim" -v goal="$kGoal" -v within=$kHoldWithinTicks '
+  function abs(x) { return x < 0 ? -x : x }
+  NR == 1 { next }
+  {
+    n++; all = 1
+    for (j = 1; j <= 6; j++) {
+      b = 2 + 6 * (j - 1)
+      q[j, n] = $(b + 1)
+      if ($(b + 4) !~ /nan/) last_ref = n
+      # Centred: the hold itself (JOINT_VALVE_HELD), or a tick its command was late for, when
+      # the plant applies the last one (0, from the hold) unflagged.
+      if ($(b + 3) != 0) all = 0
+    }
+    if (all && !prev) held_from = n
+    prev = all
+  }
+  END {
+    split(goal, g, " ")
+    if (victim == "recorder") {
+      for (j = 1; j <= 6; j++) {
+        e = abs(q[j, n] - g[j]); printf "joint %d final error %.2e m\n", j, e
+        if (e > 2e-3) { print "FAIL joint " j " did not reach its goal"; bad = 1 }
+      }
+      exit bad
+    }
+    printf "ticks %d; last reference at tick %d; every valve centred from tick %d to the end: %s\n", n, last_ref, held_from, prev ? "yes" : "no"
+    if (!prev) { print "FAIL the valves are not all centred at the end"; exit 1 }
+    printf "held %d ticks after the last reference (bound %d)\n", held_from - last_ref, within
+    if (held_from - last_ref > within) { print "FAIL the controllers held too late"; bad = 1 }
+    for (j = 1; j <= 6; j++) {
+      still = abs(q[j, n] - q[j, n - 1000]); left = abs(g[j] - q[j, n]); moved = abs(q[j, n] - q[j, 1])
+      printf "joint %d: moved %.4f m, %.4f m short of its goal, %.1e m over the last second\n", j, moved, left, still
+      if (moved < 0.002 || left < 0.002) { print "FAIL joint " j " was not stopped part-way (the kill came too early or too late)"; bad = 1 }
+      if (still > 1e-6) { print "FAIL joint " j " moved while held"; bad = 1 }
+    }
+    exit bad
+  }' "$work/run/plant.csv" || fail "the plant's recording does not show the expected outcome (see above)"
+echo "service_kills[$victim]: ok"
