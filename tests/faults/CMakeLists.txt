@@ -19,17 +19,22 @@ if(TARGET bolter-console AND NOT "launcher" IN_LIST BOLTER_SKIP_DIRS)
     LABELS faults timing
     TIMEOUT 120)
 endif()
-# SIGKILL each other kind of service during a motion, the whole system recorded.
+# Kill or stall each other kind of service during a motion, the whole system recorded.
 if(TARGET bolter-console AND TARGET bolter-recorder AND TARGET bolter-bag AND
    NOT "launcher" IN_LIST BOLTER_SKIP_DIRS)
-  foreach(case "planner:planner_holds_every_joint" "shaper:shaper_holds_every_joint"
-          "plant_emulator:plant_leaves_the_others_running"
-          "recorder:recorder_leaves_the_loop_running")
+  foreach(case "killed:kill:planner:planner_holds_every_joint"
+          "killed:kill:shaper:shaper_holds_every_joint"
+          "killed:kill:plant_emulator:plant_leaves_the_others_running"
+          "killed:kill:recorder:recorder_leaves_the_loop_running"
+          "stalled:stall:shaper:shaper_holds_then_completes_the_move"
+          "stalled:stall:plant_emulator:plant_completes_the_move")
     string(REPLACE ":" ";" parts "${case}")
-    list(GET parts 0 victim)
-    list(GET parts 1 outcome)
-    bolter_add_dds_test(faults.killed_${outcome}
-      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/service_kills.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${victim}
+    list(GET parts 0 prefix)
+    list(GET parts 1 fault)
+    list(GET parts 2 victim)
+    list(GET parts 3 outcome)
+    bolter_add_dds_test(faults.${prefix}_${outcome}
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/service_faults.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${fault} ${victim}
       LABELS faults
       TIMEOUT 120)
   endforeach()

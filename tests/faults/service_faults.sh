@@ -1,24 +1,26 @@
 #!/usr/bin/env bash
-# service_kills.sh BUILD_DIR SOURCE_DIR VICTIM: SIGKILL one service of the whole real-time system
-# during a motion (ctest label "faults", in its own network namespace). VICTIM: planner, shaper,
+# service_faults.sh BUILD_DIR SOURCE_DIR FAULT VICTIM: a fault of one service of the whole
+# real-time system during a motion (ctest label "faults", in its own network namespace).
+# FAULT: kill (SIGKILL) or stall (SIGSTOP for kStallS, then SIGCONT). VICTIM: planner, shaper,
 # plant_emulator or recorder (joint controllers: controller_faults.sh, controller_restart.sh).
 #   The shipped real-time deployment (deploy/deployments/local-realtime.yaml) plus a recorder of
 #   every topic, run by bolter-launch --keep-going (a crash is reported, the run goes on);
-#   a 3 s move of every joint; 1 s in, VICTIM gets SIGKILL; an operator console, connected
-#   before, prints the status kStatusAfter s later; the plant ends the run at kEndS.
+#   a 3 s move of every joint; 1 s in, the fault; an operator console, connected before,
+#   prints the status kStatusAfter s later; the plant ends the run at kEndS.
 # Expected:
 #   every other process runs to the end and stops cleanly on SIGTERM; the launcher reports the
-#   one crash; the console shows VICTIM LOST and the others' health;
-#   planner, shaper: the references stop, every controller holds (command 0) within
-#     kHoldWithinTicks of the last reference the plant saw, the joints stop part-way and stay
-#     still (< 1 um over the last second);
-#   plant_emulator: nothing moves any more (the others wait for states);
-#   recorder: the motion completes (every joint within 2 mm of its goal);
+#   one crash (kill) or none (stall); the console shows VICTIM LOST (kill) and everyone's health;
 #   the recording stays intact: a complete bag with no missed samples (seq numbers contiguous per
-#     writer), or, for the recorder, a readable bag of everything up to its last commit.
+#     writer), or, for a killed recorder, a readable bag of everything up to its last commit;
+#   kill planner, shaper: the references stop, every controller holds (command 0) within
+#     kHoldWithinTicks of the last reference the plant saw and says so; the joints stop
+#     part-way and stay still (< 1 um over the last second);
+#   kill plant_emulator: nothing moves any more (the others wait for states);
+#   kill recorder, stall anything: the motion completes (every joint within 2 mm of its goal);
+#   stall shaper: besides, every valve centred for most of the stall.
 set -euo pipefail
-build=$1; src=$2; victim=$3
-work=$(mktemp -d /tmp/bolter-kill-XXXXXX)
+build=$1; src=$2; fault=$3; victim=$4
+work=$(mktemp -d /tmp/bolter-fault-XXXXXX)
 launcher=""; console=""
 cleanup() {
   for p in $console $launcher; do kill -INT "$p" 2>/dev/null || true; done
@@ -27,17 +29,19 @@ cleanup() {
 }
 trap cleanup EXIT
 fail() {
-  echo "service_kills[$victim]: FAIL: $*" >&2
+  echo "service_faults[$fault $victim]: FAIL: $*" >&2
   tail -n 40 "$work/launch.log" >&2 || true
   cat "$work/console.log" >&2 2>/dev/null || true
   exit 1
 }
 case $victim in planner | shaper | plant_emulator | recorder) ;; *) fail "unknown victim '$victim'" ;; esac
+case $fault in kill | stall) ;; *) fail "unknown fault '$fault' (kill | stall)" ;; esac
 
 kTimeout=25          # command_timeout_ticks (as controller_faults.sh: no holds from load stalls)
 kEndS=7.0            # s of scenario time: the plant's last tick
 kKillAfter=1.0       # s after the move starts (a 3 s move: mid-motion)
-kStatusAfter=4.5     # s after the kill: heartbeats of 1 s are LOST after 3 periods
+kStallS=0.5          # s a stalled process stays stopped (500 deadlines of 1 ms)
+kStatusAfter=4.5     # s after the fault: heartbeats of 1 s are LOST after 3 periods
 kHoldWithinTicks=100 # controllers hold after input_timeout_ticks (3) of stale references; the
                      # rest is scheduling on 2 loaded cores (measured 3-13)
 kGoal="0.20 0.45 0.20 0.45 0.45 0.20"
@@ -68,32 +72,44 @@ console=$!
 sleep "$kKillAfter"
 pid=$(sed -n "s/.*started .*\b$victim=\([0-9]*\).*/\1/p" "$work/launch.log" | head -n 1)
 [ -n "$pid" ] || fail "no process '$victim' found in the launcher's output"
-kill -KILL "$pid"
+if [ "$fault" = kill ]; then
+  kill -KILL "$pid"
+else
+  kill -STOP "$pid"; sleep "$kStallS"; kill -CONT "$pid"
+fi
 rc=0; wait "$console" || rc=$?
 console=""
 [ $rc = 0 ] || fail "the console exited with $rc"
 rc=0; wait "$launcher" || rc=$?
 launcher=""
 
-# The launcher: exactly the one crash, everyone else stopped cleanly (exit 1: the crash).
-[ $rc = 1 ] || fail "the launcher exited with $rc, not 1 (one crash, --keep-going)"
+# The launcher: exactly the one crash (exit 1 with --keep-going) or none (exit 0), everyone
+# else stopped cleanly.
 crashes=$(grep -c "ended unexpectedly" "$work/launch.log" || true)
-grep -q "process '$victim' (pid $pid) ended unexpectedly: killed by SIGKILL" "$work/launch.log" ||
-  fail "the launcher did not report the kill"
-[ "$crashes" = 1 ] || fail "$crashes processes ended unexpectedly, not 1"
+if [ "$fault" = kill ]; then
+  [ $rc = 1 ] || fail "the launcher exited with $rc, not 1 (one crash, --keep-going)"
+  grep -q "process '$victim' (pid $pid) ended unexpectedly: killed by SIGKILL" "$work/launch.log" ||
+    fail "the launcher did not report the kill"
+  [ "$crashes" = 1 ] || fail "$crashes processes ended unexpectedly, not 1"
+  grep -q "1 crash(es) during the run, not restarted (--keep-going): $victim" "$work/launch.log" ||
+    fail "the launcher's end-of-run report does not name the crash"
+else
+  [ $rc = 0 ] || fail "the launcher exited with $rc after a stall (0 expected)"
+  [ "$crashes" = 0 ] || fail "$crashes processes ended unexpectedly after a stall"
+fi
 grep -q "exited with status\|killed after" "$work/launch.log" && fail "a survivor did not stop cleanly"
 grep -q "stopped 10 processes" "$work/launch.log" || fail "the launcher did not stop every process"
-grep -q "1 crash(es) during the run, not restarted (--keep-going): $victim" "$work/launch.log" ||
-  fail "the launcher's end-of-run report does not name the crash"
 
-# The console: the victim LOST, the survivors' heartbeats healthy.
-grep -Eq "^    $victim +LOST" "$work/console.log" || fail "the console does not show $victim LOST"
+# The console: a killed victim LOST, everyone else (and a stalled victim) healthy.
+if [ "$fault" = kill ]; then
+  grep -Eq "^    $victim +LOST" "$work/console.log" || fail "the console does not show $victim LOST"
+fi
 for s in plant_emulator shaper planner recorder joint_controller.1 joint_controller.6; do
-  [ "$s" = "$victim" ] && continue
+  [ "$s" = "$victim" ] && [ "$fault" = kill ] && continue
   grep -Eq "^    $s +(OK|WARN) " "$work/console.log" || fail "the console does not show $s alive"
 done
 # Controllers left without references say that they hold, in their health and their status.
-if [ "$victim" = planner ] || [ "$victim" = shaper ]; then
+if [ "$fault" = kill ] && { [ "$victim" = planner ] || [ "$victim" = shaper ]; }; then
   for j in 1 2 3 4 5 6; do
     grep -Eq "^    joint_controller.$j +WARN .*holding: valve centred" "$work/console.log" ||
       fail "the console does not show joint controller $j holding"
@@ -107,7 +123,7 @@ echo "console:"; grep -A12 "services:" "$work/console.log"
 bag=$work/run/run.bag
 info=$("$build/tools/bag/bolter-bag" --no-progress info "$bag") || fail "bolter-bag info failed on the recording"
 echo "$info" | sed -n '/^topic /,$p'
-if [ "$victim" = recorder ]; then
+if [ "$fault $victim" = "kill recorder" ]; then
   # Everything up to its last commit (every 100 ms by default) is there and readable.
   n=$(echo "$info" | awk '$1 == "bolter/joint_state" { print $3 }')
   [ "${n:-0}" -ge 500 ] || fail "the killed recorder's bag holds ${n:-0} joint states, not the ~1 s before the kill"
@@ -120,10 +136,11 @@ else
   echo "$info" | grep -q "in [1-9][0-9]* gap(s)" && fail "the recording has gaps"
 fi
 
-[ "$victim" = plant_emulator ] && { echo "service_kills[$victim]: ok"; exit 0; }
+[ "$fault $victim" = "kill plant_emulator" ] && { echo "service_faults[$fault $victim]: ok"; exit 0; }
 [ -f "$work/run/plant.csv" ] || fail "no plant recording"
 # Columns: tick,t_s, then per joint q v u r sp f: joint j's q = 2+6(j-1)+1, u +3, r +4, f +6.
-awk -F, -v victim="$victim" -v goal="$kGoal" -v within=$kHoldWithinTicks '
+awk -F, -v fault="$fault" -v victim="$victim" -v goal="$kGoal" -v within=$kHoldWithinTicks \
+    -v stall_ticks="$(awk -v s=$kStallS 'BEGIN { print s * 1000 }')" '
   function abs(x) { return x < 0 ? -x : x }
   NR == 1 { next }
   {
@@ -137,11 +154,20 @@ awk -F, -v victim="$victim" -v goal="$kGoal" -v within=$kHoldWithinTicks '
       if ($(b + 3) != 0) all = 0
     }
     if (all && !prev) held_from = n
+    if (all && n - held_from + 1 > longest) longest = n - held_from + 1
     prev = all
   }
   END {
     split(goal, g, " ")
-    if (victim == "recorder") {
+    if (fault == "stall" && victim == "shaper") {
+      # The references stop for the stall: every valve centred for most of it (less the
+      # controllers input_timeout_ticks; a loaded plant skips late ticks, so not all of them),
+      # and until the resumed shaper has worked off the setpoints queued meanwhile (measured:
+      # 702-864 ticks for the 500 ms stall; the bound only says that the hold ends).
+      printf "longest block with every valve centred: %d ticks (stall %d)\n", longest, stall_ticks
+      if (longest < stall_ticks / 3 || longest > 4 * stall_ticks) { print "FAIL the controllers did not hold through the stall"; bad = 1 }
+    }
+    if (fault == "stall" || victim == "recorder") {
       for (j = 1; j <= 6; j++) {
         e = abs(q[j, n] - g[j]); printf "joint %d final error %.2e m\n", j, e
         if (e > 2e-3) { print "FAIL joint " j " did not reach its goal"; bad = 1 }
@@ -160,4 +186,4 @@ awk -F, -v victim="$victim" -v goal="$kGoal" -v within=$kHoldWithinTicks '
     }
     exit bad
   }' "$work/run/plant.csv" || fail "the plant's recording does not show the expected outcome (see above)"
-echo "service_kills[$victim]: ok"
+echo "service_faults[$fault $victim]: ok"
