@@ -27,12 +27,16 @@ if(TARGET bolter-console AND TARGET bolter-recorder AND TARGET bolter-bag AND
           "killed:kill:plant_emulator:plant_leaves_the_others_running"
           "killed:kill:recorder:recorder_leaves_the_loop_running"
           "stalled:stall:shaper:shaper_holds_then_completes_the_move"
-          "stalled:stall:plant_emulator:plant_completes_the_move")
+          "stalled:stall:plant_emulator:plant_completes_the_move"
+          "flooded:flood:plant_emulator:plant_rejects_the_flood_and_completes_the_move")
     string(REPLACE ":" ";" parts "${case}")
     list(GET parts 0 prefix)
     list(GET parts 1 fault)
     list(GET parts 2 victim)
     list(GET parts 3 outcome)
+    if(fault STREQUAL "flood" AND "security" IN_LIST BOLTER_SKIP_DIRS)  # bolter-intruder
+      continue()
+    endif()
     bolter_add_dds_test(faults.${prefix}_${outcome}
       COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/service_faults.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${fault} ${victim}
       LABELS faults

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # service_faults.sh BUILD_DIR SOURCE_DIR FAULT VICTIM: a fault of one service of the whole
 # real-time system during a motion (ctest label "faults", in its own network namespace).
-# FAULT: kill (SIGKILL) or stall (SIGSTOP for kStallS, then SIGCONT). VICTIM: planner, shaper,
+# FAULT: kill (SIGKILL), stall (SIGSTOP for kStallS, then SIGCONT), or flood (bolter-intruder
+# writes out-of-range valve commands as fast as it can for kFloodS: VICTIM plant_emulator, their
+# reader). VICTIM: planner, shaper,
 # plant_emulator or recorder (joint controllers: controller_faults.sh, controller_restart.sh).
 #   The shipped real-time deployment (deploy/deployments/local-realtime.yaml) plus a recorder of
 #   every topic, run by bolter-launch --keep-going (a crash is reported, the run goes on);
@@ -17,7 +19,8 @@
 #     part-way and stay still (< 1 um over the last second);
 #   kill plant_emulator: nothing moves any more (the others wait for states);
 #   kill recorder, stall anything: the motion completes (every joint within 2 mm of its goal);
-#   stall shaper: besides, every valve centred for most of the stall.
+#   stall shaper: besides, every valve centred for most of the stall;
+#   flood: besides, the plant rejected the flood (JOINT_COMMAND_INVALID: valve centred that tick).
 set -euo pipefail
 build=$1; src=$2; fault=$3; victim=$4
 work=$(mktemp -d /tmp/bolter-fault-XXXXXX)
@@ -35,12 +38,13 @@ fail() {
   exit 1
 }
 case $victim in planner | shaper | plant_emulator | recorder) ;; *) fail "unknown victim '$victim'" ;; esac
-case $fault in kill | stall) ;; *) fail "unknown fault '$fault' (kill | stall)" ;; esac
+case $fault in kill | stall | flood) ;; *) fail "unknown fault '$fault' (kill | stall | flood)" ;; esac
 
 kTimeout=25          # command_timeout_ticks (as controller_faults.sh: no holds from load stalls)
 kEndS=7.0            # s of scenario time: the plant's last tick
 kKillAfter=1.0       # s after the move starts (a 3 s move: mid-motion)
 kStallS=0.5          # s a stalled process stays stopped (500 deadlines of 1 ms)
+kFloodS=1.0          # s of flood
 kStatusAfter=4.5     # s after the fault: heartbeats of 1 s are LOST after 3 periods
 kHoldWithinTicks=100 # controllers hold after input_timeout_ticks (3) of stale references; the
                      # rest is scheduling on 2 loaded cores (measured 3-13)
@@ -72,11 +76,16 @@ console=$!
 sleep "$kKillAfter"
 pid=$(sed -n "s/.*started .*\b$victim=\([0-9]*\).*/\1/p" "$work/launch.log" | head -n 1)
 [ -n "$pid" ] || fail "no process '$victim' found in the launcher's output"
-if [ "$fault" = kill ]; then
-  kill -KILL "$pid"
-else
-  kill -STOP "$pid"; sleep "$kStallS"; kill -CONT "$pid"
-fi
+case $fault in
+  kill) kill -KILL "$pid" ;;
+  stall) kill -STOP "$pid"; sleep "$kStallS"; kill -CONT "$pid" ;;
+  flood)
+    "$build/tests/security/bolter-intruder" --seconds "$kFloodS" --period-us 0 --no-goals \
+      >"$work/intruder.log" 2>&1 || fail "bolter-intruder failed: $(cat "$work/intruder.log")"
+    grep SUMMARY "$work/intruder.log"
+    grep -Eq "command_readers=[1-9].* commands=[1-9]" "$work/intruder.log" ||
+      fail "the flood reached no reader" ;;
+esac
 rc=0; wait "$console" || rc=$?
 console=""
 [ $rc = 0 ] || fail "the console exited with $rc"
@@ -94,8 +103,8 @@ if [ "$fault" = kill ]; then
   grep -q "1 crash(es) during the run, not restarted (--keep-going): $victim" "$work/launch.log" ||
     fail "the launcher's end-of-run report does not name the crash"
 else
-  [ $rc = 0 ] || fail "the launcher exited with $rc after a stall (0 expected)"
-  [ "$crashes" = 0 ] || fail "$crashes processes ended unexpectedly after a stall"
+  [ $rc = 0 ] || fail "the launcher exited with $rc after a $fault (0 expected)"
+  [ "$crashes" = 0 ] || fail "$crashes processes ended unexpectedly after a $fault"
 fi
 grep -q "exited with status\|killed after" "$work/launch.log" && fail "a survivor did not stop cleanly"
 grep -q "stopped 10 processes" "$work/launch.log" || fail "the launcher did not stop every process"
@@ -132,10 +141,22 @@ else
   # Writers that started before the recorder matched them are listed with their first samples
   # "before the recording"; a sample missed in between would be in the missed column.
   missed=$(echo "$info" | awk '/^topic / { t = 1; next } t && NF >= 8 { m += $7 } END { print m + 0 }')
-  [ "$missed" = 0 ] || fail "the recording missed $missed samples"
-  echo "$info" | grep -q "in [1-9][0-9]* gap(s)" && fail "the recording has gaps"
+  if [ "$fault" = flood ]; then
+    # A flood of ~40 000 samples/s on top of the running system saturates both cores: the
+    # recorder may miss samples of the best-effort control streams (measured 0 and 7229 of
+    # ~190 000). They are counted, not hidden; the file stays complete and readable.
+    echo "recording under the flood: $missed samples missed (counted by bolter-bag info)"
+  else
+    [ "$missed" = 0 ] || fail "the recording missed $missed samples"
+    echo "$info" | grep -q "in [1-9][0-9]* gap(s)" && fail "the recording has gaps"
+  fi
 fi
 
+if [ "$fault" = flood ]; then
+  grep -Eq "^\[plant_emulator\] SUMMARY .* invalid=[1-9]" "$work/launch.log" ||
+    fail "the plant counted no invalid commands: the flood did not reach it"
+  grep -Eo "^\[plant_emulator\] SUMMARY .* invalid=[0-9]+" "$work/launch.log" | grep -Eo "invalid=[0-9]+$" | head -n 1
+fi
 [ "$fault $victim" = "kill plant_emulator" ] && { echo "service_faults[$fault $victim]: ok"; exit 0; }
 [ -f "$work/run/plant.csv" ] || fail "no plant recording"
 # Columns: tick,t_s, then per joint q v u r sp f: joint j's q = 2+6(j-1)+1, u +3, r +4, f +6.
@@ -167,7 +188,7 @@ awk -F, -v fault="$fault" -v victim="$victim" -v goal="$kGoal" -v within=$kHoldW
       printf "longest block with every valve centred: %d ticks (stall %d)\n", longest, stall_ticks
       if (longest < stall_ticks / 3 || longest > 4 * stall_ticks) { print "FAIL the controllers did not hold through the stall"; bad = 1 }
     }
-    if (fault == "stall" || victim == "recorder") {
+    if (fault != "kill" || victim == "recorder") {
       for (j = 1; j <= 6; j++) {
         e = abs(q[j, n] - g[j]); printf "joint %d final error %.2e m\n", j, e
         if (e > 2e-3) { print "FAIL joint " j " did not reach its goal"; bad = 1 }

@@ -5,6 +5,7 @@
 // DDS configuration it is given (none, a rogue CA's, a valid one without publish rights).
 // Prints one SUMMARY line: whether each writer could be created, the most readers it matched at
 // any time, how many samples it wrote. Exit 0 unless it could not run at all.
+// The fault tests flood with it: --no-goals --period-us 0 (valve commands as fast as it can).
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -56,12 +57,19 @@ int main(int argc, char** argv) {
   bt::add_transport_options(app, popts);
   double seconds = 3.0;
   app.add_option("--seconds", seconds, "How long to attack")->check(CLI::PositiveNumber);
+  long period_us = std::chrono::duration_cast<std::chrono::microseconds>(kCommandPeriod).count();
+  app.add_option("--period-us", period_us,
+                 "Pause between rounds of six commands (0: none, a flood)")
+      ->check(CLI::NonNegativeNumber);
+  bool no_goals = false;
+  app.add_flag("--no-goals", no_goals, "Write no goals (valve commands only)");
   CLI11_PARSE(app, argc, argv);
   popts.name = "intruder";
   try {
     auto p = bt::Participant::create(popts);
     Attempt goal, command;
-    auto goal_writer = try_writer<msg::OperatorGoal>(p, "bolter/goal", goal);
+    auto goal_writer =
+        no_goals ? std::nullopt : try_writer<msg::OperatorGoal>(p, "bolter/goal", goal);
     auto command_writer = try_writer<msg::ValveCommand>(p, "bolter/valve_command", command);
     msg::OperatorGoal g;
     g.kind(msg::GOAL_MOVE_JOINTS);
@@ -94,7 +102,7 @@ int main(int argc, char** argv) {
       if (command_writer)
         command.matched = std::max(command.matched, command_writer->status().matched);
       ++tick;
-      std::this_thread::sleep_for(kCommandPeriod);
+      if (period_us > 0) std::this_thread::sleep_for(std::chrono::microseconds(period_us));
     }
     std::cout << fmt::format(
                      "SUMMARY intruder vendor={} goal_writer={} goal_readers={} goals={} "
