@@ -39,8 +39,11 @@ if(TARGET bolter-console AND TARGET bolter-recorder AND TARGET bolter-bag AND
     endif()
     bolter_add_dds_test(faults.${prefix}_${outcome}
       COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/service_faults.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${fault} ${victim}
-      LABELS faults
+      LABELS faults timing
       TIMEOUT 120)
+    # Eleven processes at 1 kHz with bounds on holds and final errors: alone (as the soak
+    # smoke), and not in the Debug+ASan stage ("timing"), which cannot keep references on time.
+    set_tests_properties(faults.${prefix}_${outcome} PROPERTIES RUN_SERIAL TRUE)
   endforeach()
 endif()
 # The soak benchmark's script end to end (issue 5's benchmark; tools/launcher/bench/soak.sh).

@@ -40,7 +40,6 @@ grep -Eq '^\[plant_emulator\] SUMMARY .* estop_ticks=[1-9]' "$work/launch.log" |
 [ -f "$work/run/plant.csv" ] || fail "no plant recording"
 
 # Columns: tick,t_s, then per joint q v u r sp f: joint j's v = 2+6(j-1)+2, u = +3, f = +6.
-# Columns: tick,t_s, then per joint q v u r sp f: joint j's v = 2+6(j-1)+2, u = +3, f = +6.
 # Every valve held with spool 0 at once: the emergency stop, or (briefly, on a loaded machine)
 # all controllers holding for late references; the stop is the longest such block.
 awk -F, '

@@ -68,6 +68,7 @@ int main(int argc, char** argv) {
   try {
     auto p = bt::Participant::create(popts);
     Attempt goal, command;
+    if (no_goals) goal.state = "not-asked";
     auto goal_writer =
         no_goals ? std::nullopt : try_writer<msg::OperatorGoal>(p, "bolter/goal", goal);
     auto command_writer = try_writer<msg::ValveCommand>(p, "bolter/valve_command", command);
