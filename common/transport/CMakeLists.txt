@@ -4,6 +4,7 @@
 add_library(bolter_transport
   src/catalogue.cpp
   src/cli.cpp
+  src/fault_injection.cpp
   src/participant.cpp
   src/qos.cpp
   src/shutdown.cpp

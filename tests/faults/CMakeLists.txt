@@ -28,7 +28,8 @@ if(TARGET bolter-console AND TARGET bolter-recorder AND TARGET bolter-bag AND
           "killed:kill:recorder:recorder_leaves_the_loop_running"
           "stalled:stall:shaper:shaper_holds_then_completes_the_move"
           "stalled:stall:plant_emulator:plant_completes_the_move"
-          "flooded:flood:plant_emulator:plant_rejects_the_flood_and_completes_the_move")
+          "flooded:flood:plant_emulator:plant_rejects_the_flood_and_completes_the_move"
+          "dropped:drop:all:a_fifth_of_commands_and_states_and_completes_the_move")
     string(REPLACE ":" ";" parts "${case}")
     list(GET parts 0 prefix)
     list(GET parts 1 fault)

@@ -3,7 +3,9 @@
 # real-time system during a motion (ctest label "faults", in its own network namespace).
 # FAULT: kill (SIGKILL), stall (SIGSTOP for kStallS, then SIGCONT), or flood (bolter-intruder
 # writes out-of-range valve commands as fast as it can for kFloodS: VICTIM plant_emulator, their
-# reader). VICTIM: planner, shaper,
+# reader), or drop (every process loses kDropShare of the valve commands and joint states it
+# receives, BOLTER_FAULT_DROP: common/transport fault_injection.hpp; VICTIM all).
+# VICTIM: planner, shaper,
 # plant_emulator or recorder (joint controllers: controller_faults.sh, controller_restart.sh).
 #   The shipped real-time deployment (deploy/deployments/local-realtime.yaml) plus a recorder of
 #   every topic, run by bolter-launch --keep-going (a crash is reported, the run goes on);
@@ -20,7 +22,9 @@
 #   kill plant_emulator: nothing moves any more (the others wait for states);
 #   kill recorder, stall anything: the motion completes (every joint within 2 mm of its goal);
 #   stall shaper: besides, every valve centred for most of the stall;
-#   flood: besides, the plant rejected the flood (JOINT_COMMAND_INVALID: valve centred that tick).
+#   flood: besides, the plant rejected the flood (JOINT_COMMAND_INVALID: valve centred that tick);
+#   drop: besides, the plant missed at least kDropShare of its commands (dropped commands and
+#     commands never sent for dropped states), and the recorder (which polls) lost nothing.
 set -euo pipefail
 build=$1; src=$2; fault=$3; victim=$4
 work=$(mktemp -d /tmp/bolter-fault-XXXXXX)
@@ -37,14 +41,19 @@ fail() {
   cat "$work/console.log" >&2 2>/dev/null || true
   exit 1
 }
-case $victim in planner | shaper | plant_emulator | recorder) ;; *) fail "unknown victim '$victim'" ;; esac
-case $fault in kill | stall | flood) ;; *) fail "unknown fault '$fault' (kill | stall | flood)" ;; esac
+case $fault/$victim in
+  drop/all | kill/* | stall/* | flood/plant_emulator) ;;
+  *) fail "unknown fault/victim '$fault/$victim'" ;;
+esac
+case $victim in all | planner | shaper | plant_emulator | recorder) ;; *) fail "unknown victim '$victim'" ;; esac
+case $fault in kill | stall | flood | drop) ;; *) fail "unknown fault '$fault' (kill | stall | flood | drop)" ;; esac
 
 kTimeout=25          # command_timeout_ticks (as controller_faults.sh: no holds from load stalls)
 kEndS=7.0            # s of scenario time: the plant's last tick
 kKillAfter=1.0       # s after the move starts (a 3 s move: mid-motion)
 kStallS=0.5          # s a stalled process stays stopped (500 deadlines of 1 ms)
 kFloodS=1.0          # s of flood
+kDropShare=0.2       # of each valve command and joint state stream, at every reader
 kStatusAfter=4.5     # s after the fault: heartbeats of 1 s are LOST after 3 periods
 kHoldWithinTicks=100 # controllers hold after input_timeout_ticks (3) of stale references; the
                      # rest is scheduling on 2 loaded cores (measured 3-13)
@@ -65,7 +74,9 @@ EOF
 printf '0.0 move %s duration 3\n%s end\n' "$kGoal" "$kEndS" >"$work/move.txt"
 printf 'wait %s\nstatus\n' "$(awk -v a=$kKillAfter -v b=$kStatusAfter 'BEGIN { print a + b }')" >"$work/console.txt"
 
-"$build/tools/launcher/bolter-launch" "$work/deployment.yaml" --scenario "$work/move.txt" \
+drop_spec=""
+[ "$fault" = drop ] && drop_spec="bolter/valve_command=$kDropShare,bolter/joint_state*=$kDropShare"
+BOLTER_FAULT_DROP=$drop_spec "$build/tools/launcher/bolter-launch" "$work/deployment.yaml" --scenario "$work/move.txt" \
   --run-dir "$work/run" --keep-going --stall-timeout 8 >"$work/launch.log" 2>&1 &
 launcher=$!
 for _ in $(seq 1 400); do grep -q 'processes ready' "$work/launch.log" && break; sleep 0.05; done
@@ -75,7 +86,7 @@ grep -q 'processes ready' "$work/launch.log" || fail "the system never became re
 console=$!
 sleep "$kKillAfter"
 pid=$(sed -n "s/.*started .*\b$victim=\([0-9]*\).*/\1/p" "$work/launch.log" | head -n 1)
-[ -n "$pid" ] || fail "no process '$victim' found in the launcher's output"
+[ -n "$pid" ] || [ "$victim" = all ] || fail "no process '$victim' found in the launcher's output"
 case $fault in
   kill) kill -KILL "$pid" ;;
   stall) kill -STOP "$pid"; sleep "$kStallS"; kill -CONT "$pid" ;;
@@ -85,6 +96,7 @@ case $fault in
     grep SUMMARY "$work/intruder.log"
     grep -Eq "command_readers=[1-9].* commands=[1-9]" "$work/intruder.log" ||
       fail "the flood reached no reader" ;;
+  drop) ;;  # all along
 esac
 rc=0; wait "$console" || rc=$?
 console=""
@@ -152,6 +164,15 @@ else
   fi
 fi
 
+if [ "$fault" = drop ]; then
+  grep -q "\[plant_emulator\] .*FAULT INJECTION (BOLTER_FAULT_DROP).* bolter/valve_command" "$work/launch.log" ||
+    fail "the plant did not say that it drops samples"
+  awk -v share=$kDropShare '/^\[plant_emulator\] SUMMARY / {
+      for (i = 1; i <= NF; i++) { split($i, kv, "="); v[kv[1]] = kv[2] }
+      printf "plant: %d ticks, %d commands missing (%.1f %% of 6 per tick), %d timeout ticks\n", v["ticks"], v["missing"], 100 * v["missing"] / (6 * v["ticks"]), v["timeout_ticks"]
+      found = 1; exit !(v["missing"] >= share * 6 * v["ticks"]) }
+    END { if (!found) exit 1 }' "$work/launch.log" || fail "the plant missed fewer commands than the drop"
+fi
 if [ "$fault" = flood ]; then
   grep -Eq "^\[plant_emulator\] SUMMARY .* invalid=[1-9]" "$work/launch.log" ||
     fail "the plant counted no invalid commands: the flood did not reach it"

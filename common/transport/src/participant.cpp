@@ -1,6 +1,10 @@
 #include <bolter/transport/participant.hpp>
 
+#include <cstdlib>
 #include <filesystem>
+#include <functional>
+#include <iostream>
+#include <memory>
 #include <string>
 
 #include "backends.hpp"
@@ -36,6 +40,13 @@ Participant Participant::create(const ParticipantOptions& options) {
     qos_profile(t.default_profile);  // throws on an unknown profile
     p.extra_topics_.push_back(t);
   }
+  if (const char* spec = std::getenv("BOLTER_FAULT_DROP"); spec && *spec) {
+    p.drop_rules_ = parse_drop_rules(spec);
+    for (const DropRule& r : p.drop_rules_)
+      std::cerr << "bolter transport: FAULT INJECTION (BOLTER_FAULT_DROP): participant '"
+                << options.name << "' drops " << r.fraction * 100.0 << " % of the samples it "
+                << "receives on " << r.topic << (r.prefix ? "*" : "") << std::endl;
+  }
   const detail::BackendOptions backend{p.domain_, options.name, options.config_file};
   p.impl_ = p.vendor_ == Vendor::kFast ? detail::make_fast_participant(backend)
                                        : detail::make_cyclone_participant(backend);
@@ -63,6 +74,14 @@ detail::EndpointRequest Participant::request(std::string_view topic, std::string
     throw Error("topic '" + info.name + "': no type support for " + info.type_name);
   QosProfile q = qos ? *qos : qos_profile(profile.empty() ? info.default_profile : profile);
   validate(q);
+  if (on_sample) {
+    if (const auto fraction = drop_fraction(drop_rules_, info.name); fraction && *fraction > 0) {
+      auto filter = std::make_shared<DropFilter>(*fraction, std::hash<std::string>{}(info.name));
+      on_sample = [filter, inner = std::move(on_sample)](const void* s) {
+        if (!filter->drop()) inner(s);
+      };
+    }
+  }
   return {info, std::move(q), type, std::move(on_status), std::move(on_sample)};
 }
 

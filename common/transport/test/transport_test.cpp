@@ -456,4 +456,52 @@ TEST(ShutdownSignal, SigintAlsoCounts) {
   EXPECT_EQ(shutdown.signal_number(), SIGINT);
 }
 
+// ---------------------------------------------------------------- fault injection (drop)
+TEST(FaultDrop, ParsesExactAndPrefixRules) {
+  const auto rules = bt::parse_drop_rules("bolter/valve_command=0.2, bolter/joint_state*=1");
+  ASSERT_EQ(rules.size(), 2u);
+  EXPECT_EQ(rules[0].topic, "bolter/valve_command");
+  EXPECT_FALSE(rules[0].prefix);
+  EXPECT_DOUBLE_EQ(rules[0].fraction, 0.2);
+  EXPECT_TRUE(rules[1].prefix);
+  EXPECT_EQ(bt::drop_fraction(rules, "bolter/joint_state/3"), 1.0);
+  EXPECT_EQ(bt::drop_fraction(rules, "bolter/valve_command"), 0.2);
+  EXPECT_FALSE(bt::drop_fraction(rules, "bolter/valve_command/1"));  // exact, not a prefix
+  EXPECT_TRUE(bt::parse_drop_rules("").empty());
+}
+
+TEST(FaultDrop, RejectsMalformedRulesNamingTheEntry) {
+  for (const char* bad : {"bolter/goal", "=0.5", "bolter/goal=x", "bolter/goal=1.5",
+                          "bolter/goal=-0.1", "bolter/goal=nan", "a=0.1,bolter/goal=0.5x"}) {
+    try {
+      (void)bt::parse_drop_rules(bad);
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const bt::Error& e) {
+      EXPECT_THAT(e.what(), HasSubstr("BOLTER_FAULT_DROP")) << bad;
+      EXPECT_THAT(e.what(), HasSubstr("TOPIC=FRACTION")) << bad;
+    }
+  }
+}
+
+TEST(FaultDrop, DropsTheConfiguredShareDeterministically) {
+  // 100 000 Bernoulli(0.2) draws: standard deviation sqrt(n p (1 - p)) = 126, so +-1 000 is
+  // about 8 sigma; two filters with one seed decide alike.
+  constexpr int kSamples = 100000;
+  constexpr double kFraction = 0.2;
+  bt::DropFilter a(kFraction, 42), b(kFraction, 42), never(0.0, 1), always(1.0, 1);
+  int dropped = 0, same = 0, never_dropped = 0, always_dropped = 0;
+  for (int i = 0; i < kSamples; ++i) {
+    const bool d = a.drop();
+    dropped += d;
+    same += d == b.drop();
+    never_dropped += never.drop();
+    always_dropped += always.drop();
+  }
+  EXPECT_NEAR(dropped, kFraction * kSamples, 1000);
+  EXPECT_EQ(a.dropped(), static_cast<std::uint64_t>(dropped));
+  EXPECT_EQ(same, kSamples);
+  EXPECT_EQ(never_dropped, 0);
+  EXPECT_EQ(always_dropped, kSamples);
+}
+
 }  // namespace

@@ -26,6 +26,7 @@
 #include <bolter/transport/catalogue.hpp>
 #include <bolter/transport/detail/endpoint_impl.hpp>
 #include <bolter/transport/error.hpp>
+#include <bolter/transport/fault_injection.hpp>
 #include <bolter/transport/qos.hpp>
 #include <bolter/transport/status.hpp>
 #include <bolter/transport/vendor.hpp>
@@ -211,6 +212,7 @@ class Participant {
   Vendor vendor_ = Vendor::kCyclone;
   int domain_ = 0;
   std::vector<TopicInfo> extra_topics_;
+  std::vector<DropRule> drop_rules_;  // BOLTER_FAULT_DROP (fault_injection.hpp), usually none
 };
 
 }  // namespace bolter::transport
