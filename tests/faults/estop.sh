@@ -2,9 +2,10 @@
 # estop.sh BUILD_DIR SOURCE_DIR: the networked emergency stop during a motion (ctest label
 # "faults", in its own network namespace). The whole system in real time
 # (deploy/deployments/local-realtime.yaml) moves every joint for 3 s; one console session
-# (discovered before it acts) engages the emergency stop about 1 s into the run and releases it
+# (discovered before it acts) engages the emergency stop about 1.2 s into the run (wall time: a Debug+ASan
+# plant makes ~470 ticks/s, and its joints must be moving by then) and releases it
 # 0.6 s later.
-# Expected: from the first tick after it arrives, the plant centres every valve (JOINT_VALVE_HELD,
+# Expected: from the first tick after it arrives, the plant centres every valve (JOINT_VALVE_HELD and JOINT_EMERGENCY_STOP,
 # applied spool 0) whatever the controllers command, the moving joints come to rest, and after
 # the release the valves follow the commands again; every process survives.
 set -euo pipefail
@@ -20,7 +21,7 @@ trap cleanup EXIT
 fail() { echo "estop: FAIL: $*" >&2; tail -n 20 "$work/launch.log" >&2 || true; exit 1; }
 
 printf '0.0 move 0.20 0.45 0.20 0.45 0.45 0.20 duration 3\n4.0 end\n' >"$work/move.txt"
-printf 'wait 0.8\nestop on\nwait 0.6\nestop off\nwait 0.2\n' >"$work/estop.txt"
+printf 'wait 1.2\nestop on\nwait 0.6\nestop off\nwait 0.2\n' >"$work/estop.txt"
 "$build/tools/launcher/bolter-launch" "$src/deploy/deployments/local-realtime.yaml" \
   --scenario "$work/move.txt" --run-dir "$work/run" \
   --quiet >"$work/launch.log" 2>&1 &
@@ -40,15 +41,15 @@ grep -Eq '^\[plant_emulator\] SUMMARY .* estop_ticks=[1-9]' "$work/launch.log" |
 [ -f "$work/run/plant.csv" ] || fail "no plant recording"
 
 # Columns: tick,t_s, then per joint q v u r sp f: joint j's v = 2+6(j-1)+2, u = +3, f = +6.
-# Every valve held with spool 0 at once: the emergency stop, or (briefly, on a loaded machine)
-# all controllers holding for late references; the stop is the longest such block.
+# Every valve held with spool 0 and flagged JOINT_EMERGENCY_STOP: the stop (the longest such
+# block; the flag tells it from all controllers holding for late references).
 awk -F, '
   NR == 1 { next }
   {
     n++; all = 1
     for (j = 1; j <= 6; j++) {
       b = 2 + 6 * (j - 1)
-      held = int($(b + 6) / 4) % 2
+      held = int($(b + 6) / 4) % 2 && int($(b + 6) / 64) % 2  # JOINT_VALVE_HELD, JOINT_EMERGENCY_STOP
       if (!held || $(b + 3) != 0) all = 0
       v[j] = $(b + 2); if (v[j] < 0) v[j] = -v[j]
     }

@@ -5,10 +5,13 @@
 # the benchmark's job on a quiet machine).
 set -euo pipefail
 build=$1; src=$2
-out=$("$src/tools/launcher/bench/soak.sh" -b "$build" -d 15 -w 2 2>&1) || { echo "$out"; echo "soak_smoke: FAIL: soak.sh exited non-zero"; exit 1; }
+out=$("$src/tools/launcher/bench/soak.sh" -b "$build" -d 15 -w 2 -s 3 2>&1) || { echo "$out"; echo "soak_smoke: FAIL: soak.sh exited non-zero"; exit 1; }
 echo "$out" | tail -n 30
 rows=$(echo "$out" | grep -cE '^\| (plant_emulator|joint_controller\.[1-6]|shaper|planner|recorder) \| [0-9]+ \| [0-9]+ \|' || true)
 [ "$rows" = 10 ] || { echo "soak_smoke: FAIL: $rows process rows, expected 10"; exit 1; }
+# The RSS series: samples at 5, 8 and 10 s (-w 2 -s 3, the last 5 s before the end).
+series=$(echo "$out" | grep -cE '^  (plant_emulator|joint_controller\.[1-6]|shaper|planner|recorder) +5:[-+][0-9]+ 8:[-+][0-9]+ 10:[-+][0-9]+$' || true)
+[ "$series" = 10 ] || { echo "soak_smoke: FAIL: $series RSS series rows, expected 10"; exit 1; }
 echo "$out" | grep -qE '^\| plant ticks \| [0-9]+ \|' || { echo "soak_smoke: FAIL: no plant tick count"; exit 1; }
 echo "$out" | grep -qE '^\| samples lost .* \| [0-9]+ \|' || { echo "soak_smoke: FAIL: no lost-sample count"; exit 1; }
 echo "soak_smoke: ok"

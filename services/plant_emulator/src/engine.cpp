@@ -65,7 +65,7 @@ void Engine::advance(const std::array<std::optional<ValveInput>, kJointCount>& f
     decisions_[j] = guards_[j].decide(fresh[j]);
     if (estop_) {
       decisions_[j].spool = 0.0;
-      decisions_[j].flags |= kValveHeld;
+      decisions_[j].flags |= kValveHeld | kEmergencyStop;
     }
     joints_[j].step(decisions_[j].spool);
     readings_[j] = joints_[j].reading();

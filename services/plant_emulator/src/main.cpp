@@ -40,6 +40,15 @@ namespace pe = bolter::plant_emulator;
 namespace msg = bolter::msg;
 using namespace std::chrono_literals;
 
+// The engine's status bits are the IDL's (command_intake.hpp keeps a DDS-free copy).
+static_assert(pe::kAtLowerStop == msg::JOINT_AT_LOWER_STOP);
+static_assert(pe::kAtUpperStop == msg::JOINT_AT_UPPER_STOP);
+static_assert(pe::kValveHeld == msg::JOINT_VALVE_HELD);
+static_assert(pe::kCommandTimeout == msg::JOINT_COMMAND_TIMEOUT);
+static_assert(pe::kCommandInvalid == msg::JOINT_COMMAND_INVALID);
+static_assert(pe::kSpoolSaturated == msg::JOINT_SPOOL_SATURATED);
+static_assert(pe::kEmergencyStop == msg::JOINT_EMERGENCY_STOP);
+
 namespace {
 
 constexpr std::uint64_t kNone = std::numeric_limits<std::uint64_t>::max();

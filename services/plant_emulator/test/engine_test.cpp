@@ -75,6 +75,7 @@ TEST(Engine, EmergencyStopCentresEveryValveWhateverTheCommandsSayUntilReleased) 
     for (std::size_t j = 0; j < pe::kJointCount; ++j) {
       EXPECT_EQ(e.decisions()[j].spool, 0.0);
       EXPECT_TRUE(e.readings()[j].flags & pe::kValveHeld);
+      EXPECT_TRUE(e.readings()[j].flags & pe::kEmergencyStop);  // tells it from other holds
     }
   }
   for (std::size_t j = 0; j < pe::kJointCount; ++j)
@@ -85,7 +86,8 @@ TEST(Engine, EmergencyStopCentresEveryValveWhateverTheCommandsSayUntilReleased) 
   const double before = e.readings()[0].position;
   for (std::uint64_t k = 20 + kHeldTicks; k < 120 + kHeldTicks; ++k) e.advance(all(k, kPush));
   EXPECT_EQ(e.decisions()[0].spool, kPush);
-  EXPECT_EQ(e.readings()[0].flags & (pe::kValveHeld | pe::kCommandTimeout), 0u);
+  EXPECT_EQ(e.readings()[0].flags & (pe::kValveHeld | pe::kCommandTimeout | pe::kEmergencyStop),
+            0u);
   EXPECT_GT(std::abs(e.readings()[0].position - before), 1e-3);
 }
 

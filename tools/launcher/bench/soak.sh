@@ -5,7 +5,10 @@
 #   the loop: plant ticks, ticks with all six commands on time, late/missing commands;
 #   the recording: samples, and samples lost (holes in any writer's sequence numbers; target 0).
 #
-#   tools/launcher/bench/soak.sh [-b BUILD_DIR] [-d SECONDS (600)] [-w WARMUP_S (30)] [-k]
+#   the RSS of every process every -s seconds after the warm-up (does it level off?);
+#
+#   tools/launcher/bench/soak.sh [-b BUILD_DIR] [-d SECONDS (600)] [-w WARMUP_S (30)]
+#                                [-s SERIES_S (60)] [-k]
 #
 # Mixed vendors as in recorder.zero_loss_realtime: plant and controllers 1-3 on Cyclone,
 # controllers 4-6, shaper and planner on Fast DDS, the recorder on Cyclone. Runs in a private
@@ -13,18 +16,19 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../../.." && pwd)
-build=$root/build seconds=600 warmup=30 keep=0
-while getopts "b:d:w:kh" o; do
+build=$root/build seconds=600 warmup=30 series=60 keep=0
+while getopts "b:d:w:s:kh" o; do
   case $o in
     b) build=$(cd "$OPTARG" && pwd) ;;
     d) seconds=$OPTARG ;;
     w) warmup=$OPTARG ;;
+    s) series=$OPTARG ;;
     k) keep=1 ;;
-    *) sed -n '2,12p' "$0"; exit 2 ;;
+    *) sed -n '2,15p' "$0"; exit 2 ;;
   esac
 done
-awk -v d="$seconds" -v w="$warmup" 'BEGIN { exit !(d + 0 > 0 && w + 0 >= 0 && w + 10 < d + 0) }' ||
-  { echo "soak: need SECONDS > WARMUP_S + 10 > 10 (got -d $seconds -w $warmup)" >&2; exit 2; }
+awk -v d="$seconds" -v w="$warmup" -v s="$series" 'BEGIN { exit !(d + 0 > 0 && w + 0 >= 0 && w + 10 < d + 0 && s + 0 >= 1) }' ||
+  { echo "soak: need SECONDS > WARMUP_S + 10 > 10 and SERIES_S >= 1 (got -d $seconds -w $warmup -s $series)" >&2; exit 2; }
 launch=$build/tools/launcher/bolter-launch bag=$build/tools/bag/bolter-bag
 for t in "$launch" "$bag" "$build/services/recorder/bolter-recorder"; do
   [ -x "$t" ] || { echo "soak: $t not built (cmake --build $build)" >&2; exit 2; }
@@ -90,7 +94,20 @@ sample() {  # sample FILE: name pid rss_kib per line
   for np in "${procs[@]}"; do echo "${np%%=*} ${np##*=} $(rss "${np##*=}")"; done >"$1"
 }
 sleep "$warmup"; sample "$run/rss.start"
-sleep "$(awk -v d="$seconds" -v w="$warmup" 'BEGIN { print d - w - 5 }')"; sample "$run/rss.end"
+# The series: a sample every SERIES_S s until 5 s before the end (the last one is rss.end).
+end_at=$(awk -v d="$seconds" 'BEGIN { print d - 5 }')
+t=$warmup
+while awk -v t="$t" -v s="$series" -v e="$end_at" 'BEGIN { exit !(t + s < e) }'; do
+  sleep "$series"; t=$(awk -v t="$t" -v s="$series" 'BEGIN { print t + s }')
+  sample "$run/rss.tmp"; sed "s/^/$t /" "$run/rss.tmp" >>"$run/rss.series"
+done
+sleep "$(awk -v e="$end_at" -v t="$t" 'BEGIN { print e - t }')"; sample "$run/rss.end"
+# What the RSS is made of at the end: heap and stacks (anon), mapped files (file: libraries,
+# and a recorder's database if mapped), shared memory (shmem: SQLite's WAL index, DDS shm).
+for np in "${procs[@]}"; do
+  echo "${np%%=*} $(awk '/^Rss(Anon|File|Shmem):/ { printf " %s", $2 }' "/proc/${np##*=}/status" 2>/dev/null)"
+done >"$run/rss.split"
+sed "s/^/$end_at /" "$run/rss.end" >>"$run/rss.series"
 rc=0; wait "$launcher" || rc=$?
 launcher=""
 [ $rc = 0 ] || { tail -n 30 "$run/launch.log" >&2; echo "soak: the launcher failed (exit $rc)" >&2; }
@@ -101,6 +118,12 @@ echo "| process | RSS after warm-up KiB | RSS at end KiB | growth KiB | < 1024 K
 echo "|---|---|---|---|---|"
 join <(sort "$run/rss.start") <(sort "$run/rss.end") | sort -V | awk '{
   g = $5 - $3; printf "| %s | %d | %d | %+d | %s |\n", $1, $3, $5, g, (g < 1024 && $3 > 0 && $5 > 0) ? "PASS" : "MISS" }'
+echo
+echo "RSS KiB over time (s after the start: KiB), growth from the warm-up sample:"
+awk -v w="$warmup" 'FNR == NR { start[$1] = $3; next } { row[$2] = row[$2] sprintf(" %s:%+d", $1, $4 - start[$2]) }
+  END { for (p in row) printf "  %-22s%s\n", p, row[p] }' "$run/rss.start" "$run/rss.series" | sort -V
+echo "RSS at the end by kind, KiB (anon / file / shmem):"
+sort -V "$run/rss.split" | awk '{ printf "  %-22s %d / %d / %d\n", $1, $2, $3, $4 }'
 summary=$(grep -o 'SUMMARY plant_emulator mode=realtime.*' "$run/launch.log" | head -n 1 || true)
 rt=$(grep -o 'SUMMARY plant_emulator realtime:.*' "$run/launch.log" | head -n 1 || true)
 field() { echo "$1" | grep -o " $2=[0-9.]*" | cut -d= -f2; }

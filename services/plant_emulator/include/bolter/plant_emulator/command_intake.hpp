@@ -18,13 +18,15 @@ namespace bolter::plant_emulator {
 
 inline constexpr int kJointCount = 6;
 
-// Status bits, as in idl/bolter.idl (JOINT_*).
+// Status bits, as in idl/bolter.idl (JOINT_*; src/main.cpp checks them against the IDL at
+// compile time: this library does not include the generated message code).
 inline constexpr std::uint32_t kAtLowerStop = 1;
 inline constexpr std::uint32_t kAtUpperStop = 2;
 inline constexpr std::uint32_t kValveHeld = 4;
 inline constexpr std::uint32_t kCommandTimeout = 8;
 inline constexpr std::uint32_t kCommandInvalid = 16;
 inline constexpr std::uint32_t kSpoolSaturated = 32;
+inline constexpr std::uint32_t kEmergencyStop = 64;
 
 struct ValveInput {
   std::uint64_t state_tick = 0;
