@@ -101,11 +101,14 @@ TEST_P(PlayOnVendor, RepublishesEverySampleForARecorderOnTheOtherVendor) {
   const auto dir = fresh_dir("play-" + player);
   Child rec({kRecorder, "--out", (dir / "played.bag").string(), "--dds-vendor", recorder,
              "--topics", "bolter/goal,bolter/goal_status,bolter/joint_state,bolter/valve_command",
-             "--expect", "bolter/joint_state=1", "--expect", "bolter/valve_command=1"},
+             // Reliable on both sides: over best-effort the ASan stage lost 5 valve commands
+             // of one tick once (a starved receiver), which says nothing about play.
+             "--reliable-control", "--expect", "bolter/joint_state=1", "--expect",
+             "bolter/valve_command=1"},
             dir / "recorder.log");
-  const auto r =
-      run(fmt::format("{} --no-progress play {} --dds-vendor {} --rate {} --wait-ms 2500", kBag,
-                      kGolden.string(), player, kRate));
+  const auto r = run(
+      fmt::format("{} --no-progress play {} --reliable --dds-vendor {} --rate {} --wait-ms 2500",
+                  kBag, kGolden.string(), player, kRate));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(rec.output(), HasSubstr("READY")) << "the recorder matched the player in time";
   rec.signal(SIGTERM);

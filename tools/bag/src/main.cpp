@@ -2,7 +2,7 @@
 //
 //   bolter-bag info RECORDING
 //   bolter-bag export RECORDING --topic T [--fields a,b] [--key 3] [--out F.csv] [--plot F.png]
-//   bolter-bag play RECORDING [--rate F] [--start S] [--end S] [--topics a,b] [--loop]
+//   bolter-bag play RECORDING [--rate F] [--start S] [--end S] [--topics a,b] [--loop] [--reliable]
 //   bolter-bag check RECORDING [--tolerance X] [--params F] [--deployment F] [--work-dir D]
 //
 // Exit status: 0 ok / equal; 1 check diverged; 2 bad input (unreadable, foreign, truncated file;
@@ -78,6 +78,7 @@ struct PlayOptions {
   double end_s = 0.0;  // 0 = to the end
   std::vector<std::string> topics;
   bool loop = false;
+  bool reliable = false;  // every topic reliable, keep-all: a reliable reader misses nothing
   int wait_ms = 1500;
   bool progress = true;
 };
@@ -108,6 +109,10 @@ int play(const br::BagReader& bag, bt::ParticipantOptions popts, const PlayOptio
     }
     // The topic's profile without the deadline: a paused or slowed replay is not a fault.
     auto qos = bt::qos_profile(participant.topic_info(t.name).default_profile).with_deadline({});
+    if (o.reliable) {  // still matches best-effort readers
+      qos.reliability = bt::Reliability::kReliable;
+      qos.history = bt::History::kKeepAll;
+    }
     writers.emplace(t.id, participant.create_raw_writer(t.name, {.qos = qos}));
     ids.push_back(t.id);
   }
@@ -462,6 +467,10 @@ int run(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   pl->add_option("--topics", po.topics, "Only these topics")->delimiter(',');
   pl->add_flag("--loop", po.loop, "Start over at the end (until Ctrl-C)");
+  pl->add_flag("--reliable", po.reliable,
+               "Publish every topic reliably with keep-all history (the control streams too), "
+               "so that a reliable reader, e.g. bolter-recorder --reliable-control, gets every "
+               "sample; best-effort readers still match");
   pl->add_option("--wait-ms", po.wait_ms, "Discovery time before the first sample")
       ->check(CLI::NonNegativeNumber);
 
