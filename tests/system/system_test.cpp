@@ -486,10 +486,12 @@ TEST(Binaries, HelpWorksAndBadOptionsFailWithAClearMessage) {
           " --breakpoints 0,x");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.output, HasSubstr("'x' is not a tick number"));
-  r = run(kBuildDir + "/services/recorder/bolter-recorder --out " +
-          (fresh_dir("smoke-recorder") / "r.bag").string() + " --expect bolter/setpoint=many");
+  const auto dir = fresh_dir("smoke-recorder");
+  r = run(kBuildDir + "/services/recorder/bolter-recorder --out " + (dir / "r.bag").string() +
+          " --expect bolter/setpoint=many");
   EXPECT_NE(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("--expect 'bolter/setpoint=many': N must be a whole number"));
+  fs::remove_all(dir);
 }
 
 TEST(Binaries, ControllerRefusesGainsTheStabilityAnalysisFindsUnstable) {
