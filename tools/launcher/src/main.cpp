@@ -9,6 +9,7 @@
 // is started).
 #include <arpa/inet.h>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <ifaddrs.h>
 #include <net/if.h>
 #include <netinet/in.h>
@@ -654,8 +655,7 @@ int Launch::run() {
           : std::vector<std::string>{};
   // Exits during stop() are expected (SIGTERM): only SIGKILLed ones are a failure.
   if (!killed.empty()) {
-    std::string names;
-    for (const auto& k : killed) names += (names.empty() ? "" : ", ") + k;
+    const std::string names = fmt::format("{}", fmt::join(killed, ", "));
     warn(fmt::format("killed after {:.1f} s without exiting on SIGTERM: {}",
                      dep_.shutdown_timeout_s, names));
     failed_ = true;
@@ -680,14 +680,12 @@ int Launch::run() {
     }
     say(fmt::format("CPU (user+sys) of all processes: {:.3f} s ({})", cpu, per));
     if (!crashes_restarted_.empty()) {
-      std::string names;
-      for (const auto& n : crashes_restarted_) names += (names.empty() ? "" : ", ") + n;
+      const std::string names = fmt::format("{}", fmt::join(crashes_restarted_, ", "));
       warn(fmt::format("{} crash(es) during the run, restarted by policy: {}",
                        crashes_restarted_.size(), names));
     }
     if (!crashes_kept_going_.empty()) {
-      std::string names;
-      for (const auto& n : crashes_kept_going_) names += (names.empty() ? "" : ", ") + n;
+      const std::string names = fmt::format("{}", fmt::join(crashes_kept_going_, ", "));
       warn(fmt::format("{} crash(es) during the run, not restarted (--keep-going): {}",
                        crashes_kept_going_.size(), names));
       failed_ = true;
@@ -705,8 +703,7 @@ int Launch::run() {
   for (const auto& e : shm_entries())
     if (!shm_before.count(e)) left.push_back(e);
   if (!left.empty()) {
-    std::string names;
-    for (const auto& l : left) names += (names.empty() ? "" : ", ") + l;
+    const std::string names = fmt::format("{}", fmt::join(left, ", "));
     warn(fmt::format("new files in /dev/shm after the run: {}", names));
     failed_ = true;
   }
