@@ -9,8 +9,9 @@
 # plant_emulator or recorder (joint controllers: controller_faults.sh, controller_restart.sh).
 #   The shipped real-time deployment (deploy/deployments/local-realtime.yaml) plus a recorder of
 #   every topic, run by bolter-launch --keep-going (a crash is reported, the run goes on);
-#   a 3 s move of every joint; 1 s in, the fault; an operator console, connected before,
-#   prints the status kStatusAfter s later; the plant ends the run at kEndS.
+#   a 3 s move of every joint; 1.5 s in (and once an operator console has heard every service's
+#   heartbeat), the fault; the console prints the status >= 4 s later; the plant ends the run
+#   at kEndS.
 # Expected:
 #   every other process runs to the end and stops cleanly on SIGTERM; the launcher reports the
 #   one crash (kill) or none (stall); the console shows VICTIM LOST (kill) and everyone's health;
@@ -50,11 +51,13 @@ case $fault in kill | stall | flood | drop) ;; *) fail "unknown fault '$fault' (
 
 kTimeout=25          # command_timeout_ticks (as controller_faults.sh: no holds from load stalls)
 kEndS=7.0            # s of scenario time: the plant's last tick
-kKillAfter=1.0       # s after the move starts (a 3 s move: mid-motion)
+kKillAfter=1.5       # s after the move starts (a 3 s move: mid-motion; at 1.0 s a loaded
+                     # plant had ticked only ~600 times, 1.9 mm into the move)
 kStallS=0.5          # s a stalled process stays stopped (500 deadlines of 1 ms)
 kFloodS=1.0          # s of flood
 kDropShare=0.2       # of each valve command and joint state stream, at every reader
-kStatusAfter=4.5     # s after the fault: heartbeats of 1 s are LOST after 3 periods
+kStatusAfter=5.5     # s after the console heard everyone: >= 4 s after the fault, and
+                     # heartbeats of 1 s are LOST after 3 periods
 kHoldWithinTicks=100 # controllers hold after input_timeout_ticks (3) of stale references; the
                      # rest is scheduling on 2 loaded cores (measured 3-13)
 kGoal="0.20 0.45 0.20 0.45 0.45 0.20"
@@ -72,7 +75,10 @@ grep -q "command_timeout_ticks: $kTimeout " "$work/joints.yaml" || fail "cannot 
 EOF
 } >"$work/deployment.yaml"
 printf '0.0 move %s duration 3\n%s end\n' "$kGoal" "$kEndS" >"$work/move.txt"
-printf 'wait %s\nstatus\n' "$(awk -v a=$kKillAfter -v b=$kStatusAfter 'BEGIN { print a + b }')" >"$work/console.txt"
+# The console first hears every service (heartbeats are volatile, one a second: a console that
+# joins just before a kill may otherwise never hear the victim), then reports kStatusAfter later.
+kServices="planner shaper plant_emulator recorder joint_controller.1 joint_controller.2 joint_controller.3 joint_controller.4 joint_controller.5 joint_controller.6"
+printf 'wait-services %s timeout 20\nwait %s\nstatus\n' "$kServices" "$kStatusAfter" >"$work/console.txt"
 
 drop_spec=""
 [ "$fault" = drop ] && drop_spec="bolter/valve_command=$kDropShare,bolter/joint_state*=$kDropShare"
@@ -84,7 +90,11 @@ grep -q 'processes ready' "$work/launch.log" || fail "the system never became re
 "$build/tools/console/bolter-console" --params "$work/joints.yaml" --file "$work/console.txt" \
   >"$work/console.log" 2>&1 &
 console=$!
+# The fault comes kKillAfter into the move, and not before the console has heard everyone
+# (then the status comes at least kStatusAfter - kKillAfter after the fault).
 sleep "$kKillAfter"
+for _ in $(seq 1 400); do grep -q '^services heard' "$work/console.log" && break; sleep 0.05; done
+grep -q '^services heard' "$work/console.log" || fail "the console did not hear every service"
 pid=$(sed -n "s/.*started .*\b$victim=\([0-9]*\).*/\1/p" "$work/launch.log" | head -n 1)
 [ -n "$pid" ] || [ "$victim" = all ] || fail "no process '$victim' found in the launcher's output"
 case $fault in

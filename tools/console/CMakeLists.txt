@@ -16,7 +16,7 @@ bolter_warnings(bolter-console)
 # private network namespace, driven as a user would (command files, exit codes, output).
 if(TARGET bolter-planner)
   foreach(case accepted_move rejected_out_of_limits unknown_pose malformed_command one_shot_cli
-               jog_then_stop emergency_stop piped_stdin no_planner)
+               jog_then_stop emergency_stop piped_stdin wait_services no_planner)
     bolter_add_dds_test(console_${case}
       COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/console_integration.sh ${case}
               $<TARGET_FILE:bolter-planner> $<TARGET_FILE:bolter-console>

@@ -10,7 +10,7 @@ namespace bolter::console {
 namespace {
 
 constexpr std::string_view kCommandNames =
-    "move, pose, jog, stop, hold, estop, status, wait, wait-done, help, quit";
+    "move, pose, jog, stop, hold, estop, status, wait, wait-done, wait-services, help, quit";
 
 std::vector<std::string> split_words(std::string_view line) {
   std::vector<std::string> words;
@@ -126,6 +126,20 @@ ParseResult parse_command(std::string_view raw) {
       if (c.seconds <= 0.0) return fail("wait-done timeout: must be > 0 s");
       c.has_seconds = true;
     }
+  } else if (name == "wait-services") {
+    c.kind = CommandKind::kWaitServices;
+    std::size_t names = n;
+    if (n >= 2 && w[n - 1] == "timeout") {
+      names = n - 2;
+      if (!parse_number(w[n], c.seconds, r.error, "wait-services timeout")) return r;
+      if (c.seconds <= 0.0) return fail("wait-services timeout: must be > 0 s");
+      c.has_seconds = true;
+    }
+    if (names == 0) return fail("wait-services needs one or more service names");
+    for (std::size_t i = 1; i <= names; ++i) {
+      if (w[i] == "timeout") return fail("wait-services: 'timeout SECONDS' goes last");
+      c.services.push_back(w[i]);
+    }
   } else {
     return fail("unknown command '" + name + "' (commands: " + std::string(kCommandNames) + ")");
   }
@@ -163,6 +177,7 @@ std::string_view help_text() {
   status                                joint states, references, tracking errors, health
   wait SECONDS                          pause
   wait-done [TIMEOUT_S]                 wait until the last goal completed or stopped
+  wait-services NAME... [timeout S]     until a heartbeat of each named service is heard
   help | quit | exit
 )";
 }

@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 #pragma GCC diagnostic pop
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <array>
 #include <bolter/config/params.hpp>
@@ -167,8 +168,11 @@ class Session {
         participant_.create_reader<msg::ControllerStatus>("bolter/controller_status", cs);
     bt::ReaderOptions<msg::Heartbeat> hs;
     hs.on_sample = [this](const msg::Heartbeat& h) {
-      std::lock_guard lock(seen_.m);
-      seen_.heartbeats[h.service().to_string()] = {h, Clock::now()};
+      {
+        std::lock_guard lock(seen_.m);
+        seen_.heartbeats[h.service().to_string()] = {h, Clock::now()};
+      }
+      seen_.cv.notify_all();
     };
     heartbeat_reader_ = participant_.create_reader<msg::Heartbeat>("bolter/heartbeat", hs);
     // Ids above every earlier session's (the planner ignores ids it has seen from a source,
@@ -241,6 +245,8 @@ class Session {
         return kExitOk;
       case bc::CommandKind::kWaitDone:
         return wait_done(c.has_seconds ? c.seconds : opt_.done_timeout_s);
+      case bc::CommandKind::kWaitServices:
+        return wait_services(c.services, c.has_seconds ? c.seconds : opt_.timeout_s);
       case bc::CommandKind::kHelp:
         std::cout << bc::help_text();
         return kExitOk;
@@ -354,6 +360,30 @@ class Session {
     }
     say(fmt::format("goal {} accepted: {} (planned {:.3f} s)", number, c.text,
                     decision->planned_duration_s()));
+    return kExitOk;
+  }
+
+  // Until a heartbeat of every named service has arrived since this console started (a
+  // heartbeat is volatile: a newcomer hears each service within one of its periods).
+  int wait_services(const std::vector<std::string>& names, double timeout_s) {
+    const Clock::time_point deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                                          std::chrono::duration<double>(timeout_s));
+    std::vector<std::string> missing;
+    std::unique_lock lock(seen_.m);
+    seen_.cv.wait_until(lock, deadline, [&] {
+      missing.clear();
+      for (const auto& n : names) {
+        if (!seen_.heartbeats.contains(n)) missing.push_back(n);
+      }
+      return missing.empty();
+    });
+    if (!missing.empty()) {
+      std::cerr << fmt::format("bolter-console: no heartbeat of {} within {:g} s\n",
+                               fmt::join(missing, ", "), timeout_s);
+      return kExitNoPlanner;
+    }
+    lock.unlock();
+    say(fmt::format("services heard: {}", fmt::join(names, ", ")));
     return kExitOk;
   }
 

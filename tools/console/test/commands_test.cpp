@@ -108,6 +108,25 @@ TEST(Waits, WaitAndWaitDone) {
   EXPECT_EQ(parse_error("wait-done 0"), "wait-done timeout: must be > 0 s");
 }
 
+TEST(Waits, WaitServicesTakesNamesAndAnOptionalTimeout) {
+  Command c = parse_ok("wait-services plant_emulator joint_controller.1");
+  EXPECT_EQ(c.kind, CommandKind::kWaitServices);
+  EXPECT_THAT(c.services, ElementsAre("plant_emulator", "joint_controller.1"));
+  EXPECT_FALSE(c.has_seconds);
+  c = parse_ok("wait-services shaper timeout 2.5");
+  EXPECT_THAT(c.services, ElementsAre("shaper"));
+  EXPECT_TRUE(c.has_seconds);
+  EXPECT_EQ(c.seconds, 2.5);
+  EXPECT_EQ(parse_error("wait-services"), "wait-services needs one or more service names");
+  EXPECT_EQ(parse_error("wait-services timeout 3"),
+            "wait-services needs one or more service names");
+  EXPECT_EQ(parse_error("wait-services shaper timeout 0"), "wait-services timeout: must be > 0 s");
+  EXPECT_EQ(parse_error("wait-services shaper timeout soon"),
+            "wait-services timeout: 'soon' is not a number");
+  EXPECT_EQ(parse_error("wait-services timeout 3 shaper"),
+            "wait-services: 'timeout SECONDS' goes last");
+}
+
 TEST(Lines, UnknownCommandsListTheKnownOnes) {
   EXPECT_THAT(parse_error("mvoe 1 2 3"),
               HasSubstr("unknown command 'mvoe' (commands: move, pose, jog, stop"));

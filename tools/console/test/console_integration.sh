@@ -178,6 +178,21 @@ case "$case_name" in
     expect_no_out "goal 3"
     stop_planner
     ;;
+  wait_services)
+    start_planner
+    # The planner's heartbeat (1 s period) is heard; a service that does not run is not.
+    scenario "wait-services planner timeout 5" "status"
+    run_console --file "$work/scenario.txt"
+    expect_rc 0
+    expect_out "services heard: planner"
+    grep -Eq '^    planner +OK ' "$work/out" || fail "the status after wait-services lacks the planner"
+    scenario "wait-services planner shaper timeout 1.5" "pose home"
+    run_console --file "$work/scenario.txt"
+    expect_rc 3
+    expect_err "no heartbeat of shaper within 1.5 s"
+    expect_no_out "goal 1"  # the script stopped at the failed wait
+    stop_planner
+    ;;
   no_planner)
     timeout=1 run_console stop
     expect_rc 3

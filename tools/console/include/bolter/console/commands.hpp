@@ -11,6 +11,8 @@
 //                                         controller health, services
 //   wait SECONDS                          pause (showing live lines with --watch)
 //   wait-done [TIMEOUT_S]                 until the last goal completed or stopped
+//   wait-services NAME... [timeout S]     until a heartbeat of each named service is heard
+//                                         (e.g. before a scripted test acts on the system)
 //   help | quit | exit                    (interactive)
 #include <array>
 #include <optional>
@@ -30,6 +32,7 @@ enum class CommandKind {
   kStatus,
   kWait,
   kWaitDone,
+  kWaitServices,
   kHelp,
   kQuit,
 };
@@ -40,8 +43,9 @@ struct Command {
   std::string pose;                 // pose
   std::string joint;                // jog: "1".."6" or a name, resolved by the caller
   double velocity = 0.0;            // jog, m/s
-  double seconds = 0.0;             // jog duration (0 = to the limit), wait, wait-done timeout
-  bool has_seconds = false;         // wait-done: a timeout was given
+  double seconds = 0.0;  // jog duration (0 = to the limit), wait, wait-done/-services timeout
+  bool has_seconds = false;         // wait-done, wait-services: a timeout was given
+  std::vector<std::string> services;  // wait-services: Heartbeat.service names
   double duration = 0.0;            // move/pose: requested duration, 0 = as fast as allowed
   bool engage = false;              // estop on|off
   int line = 0;                     // 1-based line in its file (0 for the command line)
