@@ -58,7 +58,14 @@ std::optional<Command> ControllerCore::on_state(std::uint64_t tick, double posit
   // anyway) until it applies our commands; then the law starts from that 0.
   const bool wait_for_plant = plant_timed_out && counters_.computed == 0;  // law not run yet
   waited_for_plant_ = waited_for_plant_ || wait_for_plant;
-  if (!r) return compute(tick, *fallback_reference_, position, wait_for_plant);  // no reference
+  // No reference yet: the tick-0 rule (regulate to the first position), except for a restarted
+  // controller (it waited for the plant): mid-motion its first reference is far from that
+  // position, and starting the law on the fallback would make it a step of the whole tracking
+  // error, derivative kick included. It holds until a reference arrives.
+  if (!r) {
+    return compute(tick, *fallback_reference_, position,
+                   waited_for_plant_ && counters_.computed == 0);
+  }
   if (r->tick != tick) ++counters_.missed_inputs;
   const bool too_old = tick - r->tick > static_cast<std::uint64_t>(input_timeout_ticks_);
   return compute(tick, r->value, position, too_old || wait_for_plant);

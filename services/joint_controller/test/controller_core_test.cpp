@@ -125,6 +125,29 @@ TEST(ControllerCore, RealtimeWaitsForThePlantToApplyItsCommandsBeforeStartingThe
   EXPECT_EQ(core.counters().takeovers, 1u);
 }
 
+// A restarted controller whose references have not arrived yet when the plant starts applying
+// its commands keeps holding: starting the law on the first measured position (the tick-0 rule)
+// and then meeting the real reference, mid-motion 12 mm away, would step the valve by the
+// whole error (faults.killed_controller_restarted_bumplessly once saw a first command of
+// 3.6 Kp |e|: the step's fractional-derivative kick on top of the proportional part).
+TEST(ControllerCore, RestartedControllerHoldsUntilItsFirstReference) {
+  RecordingLaw law;
+  jc::ControllerCore core(law, jc::LoopMode::kRealtime, kTimeout);
+  auto c = core.on_state(1, 0.4, /*plant_timed_out=*/true);
+  EXPECT_TRUE(c->hold);
+  c = core.on_state(2, 0.4, false);  // the plant applies our hold; still no reference
+  EXPECT_TRUE(c->hold);
+  EXPECT_DOUBLE_EQ(c->spool, 0.0);
+  EXPECT_TRUE(law.calls.empty());
+  core.on_reference(3, 0.412);
+  c = core.on_state(3, 0.4, false);
+  EXPECT_FALSE(c->hold);
+  ASSERT_EQ(law.calls.size(), 1u);
+  EXPECT_DOUBLE_EQ(law.calls[0].r, 0.412);  // the law starts on the real reference
+  EXPECT_EQ(core.counters().takeovers, 1u);
+  EXPECT_EQ(core.counters().holds, 2u);
+}
+
 TEST(ControllerCore, TickRingKeepsTheNewestPerSlotAndFindsTheLatest) {
   bolter::services::TickRing<4> ring;
   ring.put(1, 1.0);

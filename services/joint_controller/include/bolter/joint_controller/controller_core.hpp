@@ -12,7 +12,8 @@
 //            centred, hold = true). A controller that has not run its law yet (a restarted
 //            process) answers hold while the plant reports that it holds the valve for missing
 //            commands (JOINT_COMMAND_TIMEOUT in the state), so that the law is activated, from
-//            the held valve's 0, only once the plant applies its commands: a bumpless takeover.
+//            the held valve's 0, only once the plant applies its commands and a reference has
+//            arrived (not on the tick-0 rule's fallback): a bumpless takeover.
 //            A running controller whose commands were cut off keeps its law's state.
 //
 // on_state / on_reference run on the middleware's thread: no allocation, locking or I/O.

@@ -39,17 +39,17 @@ enum class CommandKind {
 
 struct Command {
   CommandKind kind = CommandKind::kHelp;
-  std::array<double, 6> targets{};  // move, m
-  std::string pose;                 // pose
-  std::string joint;                // jog: "1".."6" or a name, resolved by the caller
-  double velocity = 0.0;            // jog, m/s
-  double seconds = 0.0;  // jog duration (0 = to the limit), wait, wait-done/-services timeout
-  bool has_seconds = false;         // wait-done, wait-services: a timeout was given
+  std::array<double, 6> targets{};    // move, m
+  std::string pose;                   // pose
+  std::string joint;                  // jog: "1".."6" or a name, resolved by the caller
+  double velocity = 0.0;              // jog, m/s
+  double seconds = 0.0;               // jog (0 = to the limit), wait; wait-done/-services timeout
+  bool has_seconds = false;           // wait-done, wait-services: a timeout was given
   std::vector<std::string> services;  // wait-services: Heartbeat.service names
-  double duration = 0.0;            // move/pose: requested duration, 0 = as fast as allowed
-  bool engage = false;              // estop on|off
-  int line = 0;                     // 1-based line in its file (0 for the command line)
-  std::string text;                 // the command as written
+  double duration = 0.0;              // move/pose: requested duration, 0 = as fast as allowed
+  bool engage = false;                // estop on|off
+  int line = 0;                       // 1-based line in its file (0 for the command line)
+  std::string text;                   // the command as written
 };
 
 // Either a command or an error message (no file/line prefix); a blank or comment line gives
