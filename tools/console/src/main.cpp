@@ -45,7 +45,7 @@ using namespace std::chrono_literals;
 constexpr int kExitOk = 0;
 constexpr int kExitRejected = 1;
 constexpr int kExitUsage = 2;
-constexpr int kExitNoPlanner = 3;
+constexpr int kExitNoAnswer = 3;  // no planner, decision, completion or heartbeat in time
 constexpr int kExitNoReader = 4;  // an emergency stop nobody was matched to receive
 
 std::int64_t realtime_ns() {
@@ -291,7 +291,7 @@ class Session {
   }
 
   int send_goal(const bc::Command& c) {
-    if (!ensure_planner()) return kExitNoPlanner;
+    if (!ensure_planner()) return kExitNoAnswer;
     msg::OperatorGoal g;
     g.header().seq(++goal_seq_);
     g.header().stamp_ns(realtime_ns());
@@ -350,7 +350,7 @@ class Session {
           "bolter-console: goal {} ({}): no answer from the planner within "
           "{:g} s\n",
           number, c.text, opt_.timeout_s);
-      return kExitNoPlanner;
+      return kExitNoAnswer;
     }
     if (decision->state() == msg::GOAL_REJECTED) {
       // Always printed (also with --quiet): this is why the console exits non-zero.
@@ -380,7 +380,7 @@ class Session {
     if (!missing.empty()) {
       std::cerr << fmt::format("bolter-console: no heartbeat of {} within {:g} s\n",
                                fmt::join(missing, ", "), timeout_s);
-      return kExitNoPlanner;
+      return kExitNoAnswer;
     }
     lock.unlock();
     say(fmt::format("services heard: {}", fmt::join(names, ", ")));
@@ -422,7 +422,7 @@ class Session {
       if (Clock::now() >= deadline) {
         std::cerr << fmt::format("bolter-console: goal {} not completed within {:g} s\n",
                                  last_goal_number_, timeout_s);
-        return kExitNoPlanner;
+        return kExitNoAnswer;
       }
       if (opt_.watch && Clock::now() >= next_watch) {
         watch_line();
@@ -700,6 +700,6 @@ int main(int argc, char** argv) {
     return kExitOk;
   } catch (const bt::Error& e) {
     std::cerr << "bolter-console: " << e.what() << "\n";
-    return kExitNoPlanner;
+    return kExitNoAnswer;
   }
 }

@@ -4,8 +4,8 @@
 #   per process: RSS after the warm-up and at the end, and the growth (target < 1 MiB);
 #   the loop: plant ticks, ticks with all six commands on time, late/missing commands;
 #   the recording: samples, and samples lost (holes in any writer's sequence numbers; target 0).
-#
-#   the RSS of every process every -s seconds after the warm-up (does it level off?);
+#   the RSS of every process every -s seconds after the warm-up (does it level off?), and the
+#   peak RSS of the run's second half against its first half's;
 #
 #   tools/launcher/bench/soak.sh [-b BUILD_DIR] [-d SECONDS (600)] [-w WARMUP_S (30)]
 #                                [-s SERIES_S (60)] [-k]
@@ -122,6 +122,19 @@ echo
 echo "RSS KiB over time (s after the start: KiB), growth from the warm-up sample:"
 awk -v w="$warmup" 'FNR == NR { start[$1] = $3; next } { row[$2] = row[$2] sprintf(" %s:%+d", $1, $4 - start[$2]) }
   END { for (p in row) printf "  %-22s%s\n", p, row[p] }' "$run/rss.start" "$run/rss.series" | sort -V
+# Cyclone's processes grow in a sawtooth (their receive buffers, 1 MiB regions touched a little
+# at a time and unmapped when replaced), so end - start depends on where in a tooth the run
+# ends. The peaks of the two halves do not: a leak raises the second half's peak, a sawtooth
+# does not.
+echo
+echo "| process | peak 1st half KiB | peak 2nd half KiB | peak growth KiB |"
+echo "|---|---|---|---|"
+awk -v mid="$(awk -v w="$warmup" -v e="$end_at" 'BEGIN { print (w + e) / 2 }')" '
+  FNR == NR { a[$1] = $3; next }
+  { if ($1 + 0 <= mid + 0) { if ($4 > a[$2]) a[$2] = $4 } else if ($4 > b[$2]) b[$2] = $4 }
+  END { for (p in a) printf "| %s | %d | %d | %+d |\n", p, a[p], b[p], b[p] - a[p] }' \
+  "$run/rss.start" "$run/rss.series" | sort -V
+echo
 echo "RSS at the end by kind, KiB (anon / file / shmem):"
 sort -V "$run/rss.split" | awk '{ printf "  %-22s %d / %d / %d\n", $1, $2, $3, $4 }'
 summary=$(grep -o 'SUMMARY plant_emulator mode=realtime.*' "$run/launch.log" | head -n 1 || true)
