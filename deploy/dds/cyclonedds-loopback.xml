@@ -18,5 +18,15 @@
         <Peer address="127.0.0.1"/>
       </Peers>
     </Discovery>
+    <!-- Receive buffers of 256 KiB (default 1 MiB). A receiving thread keeps about two of them
+         in use (measured: a ~2 MiB malloc arena per receiving thread once the default's have
+         been touched), so RSS grows by up to ~2 x ReceiveBufferSize per such thread before it
+         levels off: with the default +1.6 MiB over 20 min in every Cyclone controller and the
+         plant, flat after; with 256 KiB +0.3 MiB within 3 min (tools/launcher/README.md, soak).
+         The chunk (ReceiveBufferChunkSize) stays 128 KiB, more than the largest UDP datagram
+         a peer sends (Fast DDS: 65500 B). -->
+    <Sizing>
+      <ReceiveBufferSize>256KiB</ReceiveBufferSize>
+    </Sizing>
   </Domain>
 </CycloneDDS>

@@ -125,6 +125,10 @@ std::string cyclone_network_xml(const Network& n) {
       <Peers>
 {0}      </Peers>
     </Discovery>
+    <!-- 256 KiB receive buffers, not 1 MiB: see deploy/dds/cyclonedds-loopback.xml. -->
+    <Sizing>
+      <ReceiveBufferSize>256KiB</ReceiveBufferSize>
+    </Sizing>
   </Domain>
 </CycloneDDS>
 )",

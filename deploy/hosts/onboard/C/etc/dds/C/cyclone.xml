@@ -19,5 +19,9 @@
         <Peer address="10.77.0.3"/>
       </Peers>
     </Discovery>
+    <!-- 256 KiB receive buffers, not 1 MiB: see deploy/dds/cyclonedds-loopback.xml. -->
+    <Sizing>
+      <ReceiveBufferSize>256KiB</ReceiveBufferSize>
+    </Sizing>
   </Domain>
 </CycloneDDS>
