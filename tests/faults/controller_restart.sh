@@ -83,12 +83,16 @@ awk -F, -v timeout_flag=8 -v kp=$kKp -v first_share=$kFirstShare -v step_share=$
     for (j = 1; j <= 6; j++) { uj[j, n] = $(2 + 6 * (j - 1) + 3); hj[j, n] = int($(2 + 6 * (j - 1) + 6) / 4) % 2 }
     if ($18 !~ /nan/) { last_q = $15; last_r = $18 }  # r: the reference the plant observed
     r[n] = last_r
-    if (t && !prev) { blocks++; start = n }
-    if (!t && prev) resume = n
+    # The takeover follows the longest block of timed-out ticks, the one of the kill: it lasts
+    # the restart (process start, discovery, first states: 60-241 ticks measured). A load stall of
+    # the restarted (or any) controller past command_timeout_ticks makes a short block too (one
+    # of 26 ticks seen at tick 2030, after the move): its controller keeps its law, no takeover.
+    if (t && !prev) { blocks++; cur = n }
+    if (!t && prev && n - cur > longest) { longest = n - cur; start = cur; resume = n }
     prev = t
   }
   END {
-    printf "ticks %d; joint 3 held blocks %d, last from tick %d, resumed at %d\n", n, blocks, start, resume
+    printf "ticks %d; joint 3 held blocks %d, the longest %d ticks from tick %d, resumed at %d\n", n, blocks, longest, start, resume
     if (blocks < 1) { print "FAIL joint 3 was never held after its controller was killed"; exit 1 }
     if (prev || resume <= start) { print "FAIL joint 3 still held at the end: the restarted controller did not take over"; exit 1 }
     if (r[resume] == "") { print "FAIL the plant observed no reference for joint 3"; exit 1 }
