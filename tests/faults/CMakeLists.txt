@@ -3,9 +3,13 @@
 if(NOT TARGET bolter-plant-emulator OR NOT TARGET bolter-joint-controller)
   return()
 endif()
+# "timing": the held spans are counted in plant ticks, and a starved Debug+ASan plant makes far
+# fewer ticks than wall time (it does not catch up overruns): the fresh-clone ASan stage counted
+# 103 held ticks for the 0.5 s stall (~475 expected) and a 106-tick hold of a healthy joint.
+# The main stage runs it.
 bolter_add_dds_test(faults.controller_stalled_and_killed
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/controller_faults.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
-  LABELS faults
+  LABELS faults timing
   TIMEOUT 120)
 if(TARGET bolter-console AND NOT "launcher" IN_LIST BOLTER_SKIP_DIRS)
   bolter_add_dds_test(faults.emergency_stop_holds_every_valve
