@@ -122,10 +122,10 @@ echo
 echo "RSS KiB over time (s after the start: KiB), growth from the warm-up sample:"
 awk -v w="$warmup" 'FNR == NR { start[$1] = $3; next } { row[$2] = row[$2] sprintf(" %s:%+d", $1, $4 - start[$2]) }
   END { for (p in row) printf "  %-22s%s\n", p, row[p] }' "$run/rss.start" "$run/rss.series" | sort -V
-# Cyclone's processes grow in a sawtooth (their receive buffers, 1 MiB regions touched a little
-# at a time and unmapped when replaced), so end - start depends on where in a tooth the run
-# ends. The peaks of the two halves do not: a leak raises the second half's peak, a sawtooth
-# does not.
+# Cyclone's receive buffers are touched a little at a time and freed when replaced (with the
+# default 1 MiB buffers a saw tooth of ~1 MiB; tools/launcher/README.md, Soak), so end - start
+# depends on where in a tooth the run ends. The peaks of the two halves do not: a leak raises
+# the second half's peak, a saw tooth does not.
 echo
 echo "| process | peak 1st half KiB | peak 2nd half KiB | peak growth KiB |"
 echo "|---|---|---|---|"
