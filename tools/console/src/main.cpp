@@ -45,7 +45,8 @@ using namespace std::chrono_literals;
 constexpr int kExitOk = 0;
 constexpr int kExitRejected = 1;
 constexpr int kExitUsage = 2;
-constexpr int kExitNoAnswer = 3;  // no planner, decision, completion or heartbeat in time
+// No planner, decision, completion or heartbeat in time, or a DDS error (its message printed).
+constexpr int kExitNoAnswer = 3;
 constexpr int kExitNoReader = 4;  // an emergency stop nobody was matched to receive
 
 std::int64_t realtime_ns() {
