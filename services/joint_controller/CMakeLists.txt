@@ -27,6 +27,9 @@ bolter_warnings(bolter_joint_controller_core)
 bolter_add_unit_test(joint_controller_test
   SOURCES test/controller_core_test.cpp
   LIBS bolter_joint_controller_core)
+bolter_add_unit_test(service_runtime_test
+  SOURCES test/hot_path_qos_test.cpp
+  LIBS bolter_service_runtime)
 # Its own binary: it replaces the global operator new to count allocations.
 bolter_add_unit_test(joint_controller_no_allocation_test
   SOURCES test/no_allocation_test.cpp

@@ -80,4 +80,6 @@ if(TARGET bolter-plant-emulator AND TARGET bolter-joint-controller AND NOT "laun
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/loop-bench-smoke-test.sh ${CMAKE_BINARY_DIR}
     LABELS bench-smoke
     TIMEOUT 180)
+  # Its SCHED_FIFO rows would take the CPUs from the real-time tests beside it: alone.
+  set_tests_properties(launcher_bench_smoke PROPERTIES RUN_SERIAL TRUE)
 endif()

@@ -1,13 +1,15 @@
 #!/bin/sh
 # loop-bench-smoke-test.sh BUILD_DIR: runs tools/launcher/bench/run-bench.sh on a few short rows
-# (project and floor loop, lockstep and real time) and checks that both tables come out with
-# every row measured and the comparison columns filled. No timing is asserted.
+# (project and floor loop, lockstep and real time, and real time under SCHED_FIFO beside the
+# UDP floor run the same way) and checks that both tables come out with every row measured and
+# the comparison columns filled. No timing is asserted.
 set -eu
 root=$(CDPATH= cd -- "$(dirname -- "$0")/../.." && pwd)
 out=$(mktemp)
 trap 'rm -f "$out"' EXIT
-"$root/tools/launcher/bench/run-bench.sh" -b "$1" -n 1 -t 0.5 -r 1 \
-  shape-cyclone loop-cyclone rt-shape-cyclone rt-loop-udp >"$out" 2>&1
+"$root/tools/launcher/bench/run-bench.sh" -b "$1" -n 1 -m 1 -t 0.5 -r 1 \
+  shape-cyclone loop-cyclone rt-shape-cyclone rt-loop-udp rt-shape-cyclone-fifo rt-loop-udp-fifo \
+  >"$out" 2>&1
 cat "$out"
 fail() { echo "bench smoke: $*" >&2; exit 1; }
 grep -Eq '^\| shape-cyclone +\| +7 \| [0-9]+ .*\| [0-9]+ % (PASS|MISS) ' "$out" ||
@@ -16,5 +18,9 @@ grep -Eq '^\| loop-cyclone +\| +7 \| [0-9]+ ' "$out" || fail "loop-cyclone row n
 grep -Eq '^\| rt-shape-cyclone +\| [0-9.]+ +\| [0-9.]+ .*(PASS|MISS).*(PASS|MISS)' "$out" ||
   fail "rt-shape-cyclone row without figures or verdicts"
 grep -Eq '^\| rt-loop-udp +\| [0-9.]+ ' "$out" || fail "rt-loop-udp row not measured"
+# The -fifo row is judged against the FIFO floor (a verdict needs rt-loop-udp-fifo's figures).
+grep -Eq '^\| rt-shape-cyclone-fifo +\| [0-9.]+ +\| [0-9.]+ .*(PASS|MISS).*(PASS|MISS)' "$out" ||
+  fail "rt-shape-cyclone-fifo row without figures or verdicts"
+grep -Eq '^\| rt-loop-udp-fifo +\| [0-9.]+ ' "$out" || fail "rt-loop-udp-fifo row not measured"
 grep -q -e FAILED -e '^---' "$out" && fail "a run failed"
 echo "bench smoke: ok"

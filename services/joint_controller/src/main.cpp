@@ -93,13 +93,14 @@ int run(int argc, char** argv) {
   std::string qos_name = "no-deadline";
   std::string command_qos_name;  // default: no-deadline in lockstep, control in real time
   app.add_option("--hot-qos", qos_name,
-                 "QoS of the hot-path endpoints: control (best-effort) | reliable; the same in "
-                 "every process of a deployment")
-      ->check(CLI::IsMember({"control", "reliable", "no-deadline"}));
+                 "QoS of the hot-path endpoints: control (best-effort) | no-deadline | reliable | "
+                 "reliable-no-deadline; the same in every process of a deployment")
+      ->check(CLI::IsMember(bs::hot_path_qos_names()));
   app.add_option("--command-qos", command_qos_name,
                  "QoS of bolter/valve_command: control (the catalogue's; default in realtime) | "
-                 "no-deadline (default in lockstep) | reliable; the same in the emulator")
-      ->check(CLI::IsMember({"control", "reliable", "no-deadline"}));
+                 "no-deadline (default in lockstep) | reliable | reliable-no-deadline; the same in "
+                 "the emulator")
+      ->check(CLI::IsMember(bs::hot_path_qos_names()));
   CLI11_PARSE(app, argc, argv);
   if (command_qos_name.empty())
     command_qos_name = mode_name == "lockstep" ? "no-deadline" : "control";

@@ -34,7 +34,19 @@ std::optional<transport::QosProfile> hot_path_qos(const std::string& name) {
   if (name == "reliable")
     return transport::qos_profile("control").with_reliability(transport::Reliability::kReliable);
   if (name == "no-deadline") return transport::qos_profile("control").with_deadline(std::nullopt);
-  throw std::invalid_argument("unknown hot-path QoS '" + name + "' (control | reliable)");
+  if (name == "reliable-no-deadline")
+    return transport::qos_profile("control")
+        .with_reliability(transport::Reliability::kReliable)
+        .with_deadline(std::nullopt);
+  std::string known;
+  for (const auto& n : hot_path_qos_names()) known += (known.empty() ? "" : " | ") + n;
+  throw std::invalid_argument("unknown hot-path QoS '" + name + "' (" + known + ")");
+}
+
+const std::vector<std::string>& hot_path_qos_names() {
+  static const std::vector<std::string> names = {"control", "no-deadline", "reliable",
+                                                 "reliable-no-deadline"};
+  return names;
 }
 
 std::int64_t realtime_ns() {

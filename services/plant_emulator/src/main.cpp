@@ -172,7 +172,7 @@ class Emulator {
   }
 
   int run() {
-    t_start_ns_ = bs::monotonic_ns();
+    t_start_ns_ = bs::monotonic_ns();  // moved to tick 0 by the run loops
     if (lockstep_)
       run_lockstep();
     else
@@ -352,7 +352,7 @@ class Emulator {
       publish(k, copy, main_box_);
     };
     if (is_breakpoint(0) && !pause_at(0)) return;
-    t0 = bs::monotonic_ns();
+    t0 = t_start_ns_ = bs::monotonic_ns();
     begin_and_publish(0);
     auto last_progress = progress_.load();
     auto last_change_ns = bs::monotonic_ns();
@@ -425,6 +425,7 @@ class Emulator {
   // ------------------------------------------------------------------ real time
   void run_realtime() {
     if (is_breakpoint(0) && !pause_at(0)) return;
+    t_start_ns_ = bs::monotonic_ns();
     const auto period_ns = static_cast<std::int64_t>(std::llround(ts_ * 1e9));
     std::array<std::uint64_t, pe::kJointCount> seen{};
     auto copy = engine_.readings();
@@ -565,6 +566,8 @@ class Emulator {
   std::uint64_t on_time_ticks_ = 0, overruns_ = 0;
   pe::RoundTimer round_timer_;
   std::array<std::uint64_t, pe::kJointCount> late_{}, missing_{};
+  // wall_s / ticks_per_s: from publishing tick 0 (after the launcher's resume at a tick-0
+  // breakpoint, which is start-up, not stepping; the floor loops measure from tick 0 too).
   std::int64_t t_start_ns_ = 0, t_end_ns_ = 0;
 };
 
@@ -618,14 +621,15 @@ int run(int argc, char** argv) {
       ->check(CLI::IsMember({"per-joint", "keyed"}));
   app.add_flag("!--no-observe-references", o.observe_references,
                "Do not subscribe to bolter/reference (no r/sp columns, ArmState.reference NaN)");
-  app.add_option("--command-qos", o.command_qos,
-                 "QoS of bolter/valve_command: control (default in realtime) | no-deadline "
-                 "(default in lockstep) | reliable; the same in the controllers")
-      ->check(CLI::IsMember({"control", "reliable", "no-deadline"}));
+  app.add_option(
+         "--command-qos", o.command_qos,
+         "QoS of bolter/valve_command: control (default in realtime) | no-deadline "
+         "(default in lockstep) | reliable | reliable-no-deadline; the same in the controllers")
+      ->check(CLI::IsMember(bs::hot_path_qos_names()));
   app.add_option("--hot-qos", o.hot_qos,
-                 "QoS of the hot-path endpoints: control (best-effort) | reliable; the same in "
-                 "every process of a deployment")
-      ->check(CLI::IsMember({"control", "reliable", "no-deadline"}));
+                 "QoS of the hot-path endpoints: control (best-effort) | no-deadline | reliable | "
+                 "reliable-no-deadline; the same in every process of a deployment")
+      ->check(CLI::IsMember(bs::hot_path_qos_names()));
   CLI11_PARSE(app, argc, argv);
   o.per_joint_topics = layout_name == "per-joint";
   if (o.command_qos.empty()) o.command_qos = o.mode == "lockstep" ? "no-deadline" : "control";

@@ -56,9 +56,9 @@ int run(int argc, char** argv) {
       ->check(CLI::IsMember({"per-joint", "keyed"}));
   std::string qos_name = "no-deadline";
   app.add_option("--hot-qos", qos_name,
-                 "QoS of the hot-path endpoints: control (best-effort) | reliable; the same in "
-                 "every process of a deployment")
-      ->check(CLI::IsMember({"control", "reliable", "no-deadline"}));
+                 "QoS of the hot-path endpoints: control (best-effort) | no-deadline | reliable | "
+                 "reliable-no-deadline; the same in every process of a deployment")
+      ->check(CLI::IsMember(bs::hot_path_qos_names()));
   CLI11_PARSE(app, argc, argv);
 
   bt::ShutdownSignal shutdown;

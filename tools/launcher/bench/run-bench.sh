@@ -6,6 +6,8 @@
 #   loop-*      bolter-bench-loop: the same seven-process shape with no project code (raw
 #               Cyclone C API, raw Fast DDS, plain UDP), same topics, types and QoS
 #   rt-*        the same at 1 kHz on the wall clock (the first second left out)
+#   rt-*-fifo   the same with every process SCHED_FIFO 20, unpinned (the project: its
+#               --rt-priority option; the UDP floor: chrt -f 20), compared with each other
 # Lockstep: ticks/s (median and range over the repeats), time from launch until every process
 # was matched (project: all printed READY; loop: the plant matched), CPU per tick of all
 # processes (start-up included), and the project's rate as a share of the raw loop's for the
@@ -13,7 +15,11 @@
 # time and the p50/p99/max latency from a tick's states to the plant holding its six commands,
 # against the UDP loop paced the same way (targets: on-time within 0.5 points, p99 <= 1.5x).
 #
-#   tools/launcher/bench/run-bench.sh [-b BUILD] [-n REPEATS] [-t SECONDS] [-r RT_SECONDS] [ROW...]
+#   tools/launcher/bench/run-bench.sh [-b BUILD] [-n REPEATS] [-m RT_REPEATS] [-t SECONDS]
+#                                     [-r RT_SECONDS] [ROW...]
+#     -n  runs per lockstep row, default 3
+#     -m  runs per real-time row, default 3 (the table shows medians over them: one 1 kHz run's
+#         p99 moves by 2-5x between runs here, the UDP floor's as much as the project's)
 #     -t  simulated seconds per lockstep run (1 000 ticks each), default 10
 #     -r  measured seconds per real-time run, default 60 (0: no real-time rows)
 # Rows run interleaved (row1 row2 ... row1 row2 ...) so that load drifts hit all rows alike.
@@ -21,11 +27,12 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../../.." && pwd)
-build="$root/build"; repeats=3; seconds=10; rt_seconds=60
-while getopts "b:n:t:r:h" o; do
+build="$root/build"; repeats=3; rt_repeats=3; seconds=10; rt_seconds=60
+while getopts "b:n:m:t:r:h" o; do
   case $o in
-    b) build=$OPTARG ;; n) repeats=$OPTARG ;; t) seconds=$OPTARG ;; r) rt_seconds=$OPTARG ;;
-    *) sed -n 2,20p "$0"; exit 2 ;;
+    b) build=$OPTARG ;; n) repeats=$OPTARG ;; m) rt_repeats=$OPTARG ;; t) seconds=$OPTARG ;;
+    r) rt_seconds=$OPTARG ;;
+    *) sed -n 2,27p "$0"; exit 2 ;;
   esac
 done
 shift $((OPTIND - 1))
@@ -33,7 +40,9 @@ rows=("$@")
 if [ ${#rows[@]} -eq 0 ]; then
   rows=(shape-cyclone loop-cyclone shape-cyclone-reliable loop-cyclone-reliable shape-fast loop-fast
         shape-mixed loop-mixed loop-udp full-cyclone full-fast full-mixed)
-  [ "$rt_seconds" = 0 ] || rows+=(rt-shape-cyclone rt-loop-cyclone rt-shape-fast rt-loop-fast rt-loop-udp)
+  [ "$rt_seconds" = 0 ] || rows+=(rt-shape-cyclone rt-loop-cyclone rt-shape-fast rt-loop-fast rt-loop-udp
+                                  rt-shape-cyclone-fifo rt-loop-cyclone-fifo rt-shape-fast-fifo rt-loop-fast-fifo
+                                  rt-loop-udp-fifo)
 fi
 launch="$build/tools/launcher/bolter-launch"
 loop="$build/tools/bench/bolter-bench-loop"
@@ -61,17 +70,18 @@ run_row() {
     loop-mixed) "$iso" "$loop" --plant cyclone --controllers "$mixed" --ticks "$ticks" --warmup 0 ;;
     loop-udp) "$iso" "$loop" --plant udp --controllers udp --ticks "$ticks" --warmup 0 ;;
     rt-loop-*)
-      local t=${row#rt-loop-}
-      "$iso" "$loop" --plant "$t" --controllers "$t" --mode realtime --rate 1000 \
+      local t=${row#rt-loop-} fifo=()
+      case $t in *-fifo) t=${t%-fifo}; fifo=(chrt -f 20) ;; esac  # its children inherit it
+      "${fifo[@]}" "$iso" "$loop" --plant "$t" --controllers "$t" --mode realtime --rate 1000 \
         --ticks "$rt_ticks" --warmup 1000 ;;
     *) echo "run-bench: unknown row '$row'" ;;
   esac >"$log" 2>&1
 }
 
-for r in $(seq 1 "$repeats"); do
+most=$((repeats > rt_repeats ? repeats : rt_repeats))
+for r in $(seq 1 "$most"); do
   for row in "${rows[@]}"; do
-    # One real-time run per row: 60 s each, and its spread is in its percentiles.
-    case $row in rt-*) [ "$r" -eq 1 ] || continue ;; esac
+    case $row in rt-*) [ "$r" -le "$rt_repeats" ] || continue ;; *) [ "$r" -le "$repeats" ] || continue ;; esac
     run_row "$row" "$out/$row.$r.log" || echo "run-bench: $row run $r failed (see below)" >&2
   done
 done
@@ -133,27 +143,46 @@ printf "launch until matched: target <= 2 s (the ready column)\n"
 rt_rows=()
 for row in "${rows[@]}"; do case $row in rt-*) rt_rows+=("$row") ;; esac; done
 if [ ${#rt_rows[@]} -gt 0 ]; then
-  udp_log="$out/rt-loop-udp.1.log"
-  udp_on=$(ok "$udp_log" && field "$udp_log" on_time_pct || echo "")
-  udp_p99=$(ok "$udp_log" && field "$udp_log" latency_p99_us || echo "")
-  printf "\nreal time, 1 kHz, %s s measured per run (after 1 s), 1 run per row\n" "$rt_seconds"
-  printf "| %-18s | %-12s | %-8s | %-8s | %-8s | %-10s | %-20s | %-18s |\n" row "on time %" "p50 us" \
-    "p99 us" "max us" incomplete "vs UDP (>= -0.5 pt)" "p99 vs UDP (<= 1.5x)"
-  printf "|%s|%s|%s|%s|%s|%s|%s|%s|\n" -------------------- -------------- ---------- ---------- \
-    ---------- ------------ ---------------------- --------------------
+  # Per row: the median over its runs of each figure (p99 also its range); verdicts compare
+  # those medians with the UDP floor's paced the same way (a -fifo row with rt-loop-udp-fifo).
+  declare -A on_of p50_of p99_of p99r_of max_of inc_of rtfail_of
   for row in "${rt_rows[@]}"; do
-    log="$out/$row.1.log"
-    if ! ok "$log"; then printf "| %-18s | FAILED |\n" "$row"; continue; fi
-    on=$(field "$log" on_time_pct); p50=$(field "$log" latency_p50_us)
-    p99=$(field "$log" latency_p99_us); mx=$(field "$log" latency_max_us)
-    inc=$(field "$log" rounds_incomplete); [ -n "$inc" ] || inc=$(field "$log" incomplete)
+    ons=(); p50s=(); p99s=(); maxs=(); incs=(); failed=0
+    for r in $(seq 1 "$rt_repeats"); do
+      log="$out/$row.$r.log"
+      if ! ok "$log"; then failed=$((failed + 1)); continue; fi
+      ons+=("$(field "$log" on_time_pct)"); p50s+=("$(field "$log" latency_p50_us)")
+      p99s+=("$(field "$log" latency_p99_us)"); maxs+=("$(field "$log" latency_max_us)")
+      inc=$(field "$log" rounds_incomplete); [ -n "$inc" ] || inc=$(field "$log" incomplete)
+      incs+=("$inc")
+    done
+    on_of[$row]=$(printf '%s\n' "${ons[@]:-}" | grep . | median 3)
+    p50_of[$row]=$(printf '%s\n' "${p50s[@]:-}" | grep . | median 1)
+    p99_of[$row]=$(printf '%s\n' "${p99s[@]:-}" | grep . | median 1)
+    p99r_of[$row]=$(printf '%s\n' "${p99s[@]:-}" | grep . | range)
+    max_of[$row]=$(printf '%s\n' "${maxs[@]:-}" | grep . | median 1)
+    inc_of[$row]=$(printf '%s\n' "${incs[@]:-}" | grep . | median)
+    rtfail_of[$row]=$failed
+  done
+  printf "\nreal time, 1 kHz, %s s measured per run (after 1 s), %d runs per row (medians)\n" \
+    "$rt_seconds" "$rt_repeats"
+  printf "| %-21s | %-9s | %-7s | %-20s | %-8s | %-10s | %-20s | %-20s | %s |\n" row "on time %" \
+    "p50 us" "p99 us (min-max)" "max us" incomplete "vs UDP (>= -0.5 pt)" "p99 vs UDP (<= 1.5x)" failed
+  printf "|%s|%s|%s|%s|%s|%s|%s|%s|%s|\n" ----------------------- ----------- --------- \
+    ---------------------- ---------- ------------ ---------------------- ---------------------- \
+    --------
+  for row in "${rt_rows[@]}"; do
+    base=rt-loop-udp; case $row in *-fifo) base=rt-loop-udp-fifo ;; esac
+    udp_on=${on_of[$base]:-}; udp_p99=${p99_of[$base]:-}
+    on=${on_of[$row]}; p99=${p99_of[$row]}
     v1="-"; v2="-"
-    if [ "$row" != rt-loop-udp ] && [ -n "$udp_on" ]; then
+    if [ "$row" != "$base" ] && [ -n "$udp_on" ] && [ "$udp_on" != "-" ] && [ "$on" != "-" ]; then
       v1=$(awk -v a="$on" -v b="$udp_on" 'BEGIN{d = a - b; printf "%+.2f pt %s", d, (d >= -0.5 ? "PASS" : "MISS")}')
       v2=$(awk -v a="$p99" -v b="$udp_p99" 'BEGIN{r = a / b; printf "%.2fx %s", r, (r <= 1.5 ? "PASS" : "MISS")}')
     fi
-    printf "| %-18s | %-12s | %-8s | %-8s | %-8s | %-10s | %-20s | %-18s |\n" "$row" "$on" "$p50" \
-      "$p99" "$mx" "$inc" "$v1" "$v2"
+    printf "| %-21s | %-9s | %-7s | %-20s | %-8s | %-10s | %-20s | %-20s | %s |\n" "$row" "$on" \
+      "${p50_of[$row]}" "$p99 (${p99r_of[$row]})" "${max_of[$row]}" "${inc_of[$row]}" "$v1" "$v2" \
+      "${rtfail_of[$row]}"
   done
 fi
 for f in "$out"/*.log; do

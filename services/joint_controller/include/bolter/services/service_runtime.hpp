@@ -69,10 +69,15 @@ std::vector<transport::TopicInfo> per_joint_topics();
 //                 1 900 -> 3 800 ticks/s measured here); in lockstep the deadline has no meaning
 //                 anyway (simulated time), and the emulator's command timeout covers real time;
 //   "reliable"    control, reliable (Cyclone's best-effort path wakes a gc thread per sample,
-//                 lockstep-floors.md), with the deadline.
+//                 lockstep-floors.md), with the deadline;
+//   "reliable-no-deadline"  reliable without the deadline: the raw floor loop's QoS
+//                 (tools/bench), for lockstep, where the deadline's per-sample timer
+//                 bookkeeping costs Cyclone too (measured in tools/launcher/README.md).
 // Writer and reader must agree: a writer without a deadline does not match a reader that
 // requests one, and a best-effort writer does not match a reliable reader.
 std::optional<transport::QosProfile> hot_path_qos(const std::string& name);
+// The names hot_path_qos takes, for the services' option checks.
+const std::vector<std::string>& hot_path_qos_names();
 
 std::int64_t realtime_ns();
 std::int64_t monotonic_ns();
