@@ -67,5 +67,5 @@ target_compile_definitions(bolter-recorder-bench PRIVATE
 bolter_warnings(bolter-recorder-bench)
 add_dependencies(bolter-recorder-bench bolter-recorder)
 bolter_add_dds_test(recorder.bench_smoke
-  COMMAND $<TARGET_FILE:bolter-recorder-bench> --seconds 0.3 --rows storage,dds-cyclone
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/bench_smoke.sh $<TARGET_FILE:bolter-recorder-bench>
   LABELS recorder bench-smoke TIMEOUT 120)

@@ -237,6 +237,9 @@ class CycloneWriter final : public WriterImpl {
   }
 
   bool wait_for_acks(std::chrono::nanoseconds timeout) override {
+    // With Internal/WriteBatch the last samples wait in the writer until flushed; nothing
+    // written could ever be acknowledged then.
+    dds_write_flush(writer_);
     return dds_wait_for_acks(writer_, static_cast<dds_duration_t>(timeout.count())) ==
            DDS_RETCODE_OK;
   }

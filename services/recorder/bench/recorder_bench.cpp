@@ -6,8 +6,11 @@
 //   storage    JointState samples pushed into the RecordingSink (SQLite, WAL, 50 ms batches) as
 //              fast as one thread can: sustained samples/s until the last one is committed.
 //   dds-<v>    a publisher (vendor v, reliable keep-all) writing JointState as fast as it can to
-//              a bolter-recorder process on Cyclone (--reliable-control): samples/s recorded,
-//              and the loss.
+//              a bolter-recorder process on Cyclone (--reliable-control): samples/s recorded
+//              until the publisher has every sample acknowledged, and the loss.
+//   dds-cyclone-batched  the same with Cyclone's write batching on in the publisher
+//              (Internal/WriteBatch: many samples per datagram), so that the recorder, not
+//              the publisher's one sendmsg per sample, sets the rate.
 //   system     the whole system in real time (1 kHz, mixed vendors) recorded in full: file
 //              size per minute.
 #include <fmt/format.h>
@@ -15,7 +18,11 @@
 #include <bolter/transport/cli.hpp>  // CLI11, with its GCC 12 warning silenced
 #include <bolter/transport/transport.hpp>
 #include <chrono>
+#include <fstream>
 #include <iostream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
 
 #include "../test/process_support.hpp"
 #include "bolter/recorder/bag.hpp"
@@ -77,14 +84,31 @@ void storage(double seconds, const fs::path& dir) {
                   dt, static_cast<double>(fs::file_size(file)) / static_cast<double>(n)));
 }
 
-void dds(bt::Vendor vendor, double seconds, const fs::path& dir) {
+// The loopback configuration with write batching on (for the publisher only).
+fs::path batched_cyclone_config(const fs::path& dir) {
+  std::ifstream in(kSourceDir / "deploy/dds/cyclonedds-loopback.xml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string xml = text.str();
+  const auto end = xml.find("</Domain>");
+  if (end == std::string::npos) throw std::runtime_error("cyclonedds-loopback.xml: no </Domain>");
+  xml.insert(end, "<Internal><WriteBatch>true</WriteBatch></Internal>\n");
+  const auto file = dir / "publisher-batched.xml";
+  std::ofstream(file) << xml;
+  return file;
+}
+
+void dds(bt::Vendor vendor, bool batched, double seconds, const fs::path& dir) {
   const auto file = dir / "dds.bag";
   fs::remove(file);
   Child rec({kRecorder, "--out", file.string(), "--topics", "bolter/joint_state", "--expect",
              "bolter/joint_state=1", "--reliable-control", "--ready-delay-ms",
              vendor == bt::Vendor::kCyclone ? "0" : "1500"},
             dir / "recorder.log");
-  auto p = bt::Participant::create({.vendor = vendor, .name = "bench-publisher"});
+  auto p = bt::Participant::create(
+      {.vendor = vendor,
+       .name = "bench-publisher",
+       .config_file = batched ? batched_cyclone_config(dir).string() : std::string()});
   const auto qos =
       bt::qos_profile("control").with_deadline({}).with_reliability(bt::Reliability::kReliable);
   bt::QosProfile keep_all = qos;
@@ -101,15 +125,18 @@ void dds(bt::Vendor vendor, double seconds, const fs::path& dir) {
   std::uint64_t n = 0;
   while (seconds_since(t0) < seconds)
     for (int i = 0; i < 600; ++i) w.write(samples[n++ % samples.size()]);
-  w.wait_for_acks(10s);
+  // A batched publisher runs ahead of the recorder: the rate is over the time until the
+  // recorder has every sample (acknowledged), not until the last write.
+  const bool all_acked = w.wait_for_acks(60s);
   const double dt = seconds_since(t0);
   rec.signal(SIGTERM);
   rec.wait();
   const br::BagReader bag(file);
   const auto recorded = static_cast<std::uint64_t>(bag.sample_count());
-  row(fmt::format("dds-{}", bt::to_string(vendor)), static_cast<double>(recorded) / dt,
-      fmt::format("{} published, {} recorded ({} lost) in {:.2f} s", n, recorded, n - recorded,
-                  dt));
+  row(fmt::format("dds-{}{}", bt::to_string(vendor), batched ? "-batched" : ""),
+      static_cast<double>(recorded) / dt,
+      fmt::format("{} published, {} recorded ({} lost) in {:.2f} s{}", n, recorded, n - recorded,
+                  dt, all_acked ? "" : " (not all acknowledged within 60 s)"));
 }
 
 void system_run(double seconds, const fs::path& dir) {
@@ -163,16 +190,21 @@ processes:
 int main(int argc, char** argv) {
   CLI::App app{"bolter-recorder-bench: recording rate and file size (run in a network namespace)"};
   double seconds = 5.0;
-  std::vector<std::string> rows = {"storage", "dds-cyclone", "dds-fast", "system"};
+  std::vector<std::string> rows = {"storage", "dds-cyclone", "dds-cyclone-batched", "dds-fast",
+                                   "system"};
   app.add_option("--seconds", seconds, "Duration of each row")->check(CLI::PositiveNumber);
-  app.add_option("--rows", rows, "storage, dds-cyclone, dds-fast, system")->delimiter(',');
+  app.add_option("--rows", rows, "storage, dds-cyclone, dds-cyclone-batched, dds-fast, system")
+      ->delimiter(',')
+      ->check(
+          CLI::IsMember({"storage", "dds-cyclone", "dds-cyclone-batched", "dds-fast", "system"}));
   CLI11_PARSE(app, argc, argv);
   const auto dir = fresh_dir("bench");
   std::cout << "| row            |    samples/s | notes |\n|---|---|---|\n";
   for (const auto& r : rows) {
     if (r == "storage") storage(seconds, dir);
-    if (r == "dds-cyclone") dds(bt::Vendor::kCyclone, seconds, dir);
-    if (r == "dds-fast") dds(bt::Vendor::kFast, seconds, dir);
+    if (r == "dds-cyclone") dds(bt::Vendor::kCyclone, false, seconds, dir);
+    if (r == "dds-cyclone-batched") dds(bt::Vendor::kCyclone, true, seconds, dir);
+    if (r == "dds-fast") dds(bt::Vendor::kFast, false, seconds, dir);
     if (r == "system") system_run(seconds, dir);
   }
   fs::remove_all(dir);

@@ -95,8 +95,9 @@ BagWriter::BagWriter(const fs::path& file, bool overwrite) : file_(file) {
     for (const char* suffix : {"", "-wal", "-shm", "-journal"})
       fs::remove(fs::path(file.string() + suffix), ec);
   }
-  if (sqlite3_open_v2(file.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
-      SQLITE_OK) {
+  if (sqlite3_open_v2(file.c_str(), &db_,
+                      SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX,
+                      nullptr) != SQLITE_OK) {
     const std::string msg = db_ ? sqlite3_errmsg(db_) : "out of memory";
     sqlite3_close(db_);
     db_ = nullptr;
@@ -105,6 +106,7 @@ BagWriter::BagWriter(const fs::path& file, bool overwrite) : file_(file) {
   try {
     // WAL: a commit appends to the -wal file and is durable against the process dying;
     // NORMAL skips the fsync per commit (only a power loss can cost the newest commits).
+    exec("PRAGMA page_size=16384");
     exec("PRAGMA journal_mode=WAL");
     exec("PRAGMA synchronous=NORMAL");
     exec("PRAGMA foreign_keys=ON");

@@ -24,7 +24,7 @@ RecordingSink::~RecordingSink() {
 int RecordingSink::add_topic(const std::string& name, const std::string& type_name,
                              const std::string& qos) {
   const auto id = bag_.add_topic(name, type_name, idl_definition(type_name), qos);
-  topics_.push_back({id, type_name, {}});
+  topics_.push_back({id, find_codec(type_name), {}});
   stats_.per_topic.push_back(0);
   return static_cast<int>(topics_.size() - 1);
 }
@@ -94,8 +94,8 @@ void RecordingSink::write(const Batch& batch) {
     }
     const std::span<const std::byte> data(batch.bytes.data() + e.offset, e.size);
     SampleRow row{slot.id, writer_id, e.source_ns, e.receive_ns, std::nullopt, std::nullopt, data};
-    if (const Codec* c = find_codec(slot.type_name))
-      if (const auto h = c->header(data)) {
+    if (slot.codec != nullptr)
+      if (const auto h = slot.codec->header(data)) {
         row.seq = h->seq;
         row.tick = h->tick;
       }

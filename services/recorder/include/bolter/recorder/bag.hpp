@@ -53,6 +53,8 @@ struct SampleRow {
   std::span<const std::byte> data;
 };
 
+// One thread at a time (the connection has no mutex of its own: SQLite's serialized mode
+// locked one on every bind and step, ~20 % of the recorder's writer thread).
 class BagWriter {
  public:
   // Creates a new bag; an existing file is an error unless overwrite (then it is replaced).

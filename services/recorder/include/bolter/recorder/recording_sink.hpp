@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "bolter/recorder/bag.hpp"
+#include "bolter/recorder/sample_codec.hpp"
 
 namespace bolter::recorder {
 
@@ -79,7 +80,7 @@ class RecordingSink {
   std::function<void(const SinkStats&)> on_commit_;
   struct TopicSlot {
     std::int64_t id;
-    std::string type_name;
+    const Codec* codec;  // nullptr: a type without a codec (no seq/tick columns)
     std::vector<std::pair<Guid, std::int64_t>> writers;  // few per topic: linear search
   };
   std::vector<TopicSlot> topics_;
