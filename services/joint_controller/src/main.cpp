@@ -91,19 +91,20 @@ int run(int argc, char** argv) {
                  "keyed: the catalogue topics, filtering this joint's samples")
       ->check(CLI::IsMember({"per-joint", "keyed"}));
   std::string qos_name = "no-deadline";
-  std::string command_qos_name;  // default: no-deadline in lockstep, control in real time
+  // No deadline by default in both modes: nothing reads the deadline status, the plant counts
+  // late and missing commands itself, and Fast DDS re-arms a timer per sample for it
+  // (tools/launcher/README.md, Benchmark).
+  std::string command_qos_name = "no-deadline";
   app.add_option("--hot-qos", qos_name,
                  "QoS of the hot-path endpoints: control (best-effort) | no-deadline | reliable | "
                  "reliable-no-deadline; the same in every process of a deployment")
       ->check(CLI::IsMember(bs::hot_path_qos_names()));
   app.add_option("--command-qos", command_qos_name,
-                 "QoS of bolter/valve_command: control (the catalogue's; default in realtime) | "
-                 "no-deadline (default in lockstep) | reliable | reliable-no-deadline; the same in "
-                 "the emulator")
+                 "QoS of bolter/valve_command: control (the catalogue's: 3 ms deadline) | "
+                 "no-deadline (default) | reliable | reliable-no-deadline; the same in the "
+                 "emulator")
       ->check(CLI::IsMember(bs::hot_path_qos_names()));
   CLI11_PARSE(app, argc, argv);
-  if (command_qos_name.empty())
-    command_qos_name = mode_name == "lockstep" ? "no-deadline" : "control";
   if (joint_id == 0 && joint_name.empty()) {
     std::cerr << "bolter-joint-controller: error: give --joint N (1..6) or --joint-name NAME"
               << std::endl;

@@ -78,7 +78,7 @@ struct Options {
   bool observe_references = true;
   bool per_joint_topics = true;
   std::string hot_qos = "no-deadline";
-  std::string command_qos;         // default: no-deadline in lockstep, control in real time
+  std::string command_qos = "no-deadline";  // as the controllers' default (their main.cpp)
   std::uint64_t warmup_ticks = 0;  // real time: ticks not counted in on-time share and latency
 };
 
@@ -623,8 +623,8 @@ int run(int argc, char** argv) {
                "Do not subscribe to bolter/reference (no r/sp columns, ArmState.reference NaN)");
   app.add_option(
          "--command-qos", o.command_qos,
-         "QoS of bolter/valve_command: control (default in realtime) | no-deadline "
-         "(default in lockstep) | reliable | reliable-no-deadline; the same in the controllers")
+         "QoS of bolter/valve_command: control (the catalogue's: 3 ms deadline) | no-deadline "
+         "(default) | reliable | reliable-no-deadline; the same in the controllers")
       ->check(CLI::IsMember(bs::hot_path_qos_names()));
   app.add_option("--hot-qos", o.hot_qos,
                  "QoS of the hot-path endpoints: control (best-effort) | no-deadline | reliable | "
@@ -632,7 +632,6 @@ int run(int argc, char** argv) {
       ->check(CLI::IsMember(bs::hot_path_qos_names()));
   CLI11_PARSE(app, argc, argv);
   o.per_joint_topics = layout_name == "per-joint";
-  if (o.command_qos.empty()) o.command_qos = o.mode == "lockstep" ? "no-deadline" : "control";
 
   for (size_t pos = 0; pos < breakpoints.size();) {
     const auto comma = breakpoints.find(',', pos);
