@@ -190,13 +190,13 @@ processes:
 int main(int argc, char** argv) {
   CLI::App app{"bolter-recorder-bench: recording rate and file size (run in a network namespace)"};
   double seconds = 5.0;
-  std::vector<std::string> rows = {"storage", "dds-cyclone", "dds-cyclone-batched", "dds-fast",
-                                   "system"};
+  const std::vector<std::string> all_rows = {"storage", "dds-cyclone", "dds-cyclone-batched",
+                                             "dds-fast", "system"};
+  std::vector<std::string> rows = all_rows;
   app.add_option("--seconds", seconds, "Duration of each row")->check(CLI::PositiveNumber);
-  app.add_option("--rows", rows, "storage, dds-cyclone, dds-cyclone-batched, dds-fast, system")
+  app.add_option("--rows", rows, "Rows to run, comma-separated (default: all)")
       ->delimiter(',')
-      ->check(
-          CLI::IsMember({"storage", "dds-cyclone", "dds-cyclone-batched", "dds-fast", "system"}));
+      ->check(CLI::IsMember(all_rows));
   CLI11_PARSE(app, argc, argv);
   const auto dir = fresh_dir("bench");
   std::cout << "| row            |    samples/s | notes |\n|---|---|---|\n";
