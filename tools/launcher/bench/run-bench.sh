@@ -88,8 +88,9 @@ done
 
 ok() { grep -q -e "bolter-launch: OK" -e "^RESULT mode=" "$1"; }
 field() { { grep -o "$2=[0-9.]*" "$1" || true; } | tail -1 | cut -d= -f2; }  # last key=value
-median() { sort -g | awk '{a[NR]=$1} END {if (NR == 0) {print "-"; exit} m = (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2; printf "%.'"${1:-0}"'f", m}'; }
-range() { sort -g | awk 'NR==1{lo=$1} {hi=$1} END {if (NR) printf "%.0f-%.0f", lo, hi; else print "-"}'; }
+# median DIGITS VALUE... / range VALUE...: over the non-empty values ("-" when there are none).
+median() { local d=$1; shift; printf '%s\n' "$@" | grep . | sort -g | awk '{a[NR]=$1} END {if (NR == 0) {print "-"; exit} m = (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2; printf "%.'"$d"'f", m}'; }
+range() { printf '%s\n' "$@" | grep . | sort -g | awk 'NR==1{lo=$1} {hi=$1} END {if (NR) printf "%.0f-%.0f", lo, hi; else print "-"}'; }
 
 # Pass 1: every lockstep row's figures; pass 2 prints them with the project/raw ratio.
 declare -A rate_of range_of ready_of cpu_of procs_of failed_of
@@ -112,10 +113,10 @@ for row in "${rows[@]}"; do
         cpus+=("$(awk -v c="$cpu" -v t="$n" 'BEGIN{printf "%.0f", 1e6 * c / t}')") ;;
     esac
   done
-  rate_of[$row]=$(printf '%s\n' "${rates[@]:-}" | grep . | median)
-  range_of[$row]=$(printf '%s\n' "${rates[@]:-}" | grep . | range)
-  ready_of[$row]=$(printf '%s\n' "${readys[@]:-}" | grep . | median 2)
-  cpu_of[$row]=$(printf '%s\n' "${cpus[@]:-}" | grep . | median)
+  rate_of[$row]=$(median 0 "${rates[@]:-}")
+  range_of[$row]=$(range "${rates[@]:-}")
+  ready_of[$row]=$(median 2 "${readys[@]:-}")
+  cpu_of[$row]=$(median 0 "${cpus[@]:-}")
   procs_of[$row]=$procs; failed_of[$row]=$failed
 done
 printf "\nlockstep, %s s simulated (%s ticks) per run, %d runs per row, %s CPUs, load %s\n" \
@@ -156,12 +157,12 @@ if [ ${#rt_rows[@]} -gt 0 ]; then
       inc=$(field "$log" rounds_incomplete); [ -n "$inc" ] || inc=$(field "$log" incomplete)
       incs+=("$inc")
     done
-    on_of[$row]=$(printf '%s\n' "${ons[@]:-}" | grep . | median 3)
-    p50_of[$row]=$(printf '%s\n' "${p50s[@]:-}" | grep . | median 1)
-    p99_of[$row]=$(printf '%s\n' "${p99s[@]:-}" | grep . | median 1)
-    p99r_of[$row]=$(printf '%s\n' "${p99s[@]:-}" | grep . | range)
-    max_of[$row]=$(printf '%s\n' "${maxs[@]:-}" | grep . | median 1)
-    inc_of[$row]=$(printf '%s\n' "${incs[@]:-}" | grep . | median)
+    on_of[$row]=$(median 3 "${ons[@]:-}")
+    p50_of[$row]=$(median 1 "${p50s[@]:-}")
+    p99_of[$row]=$(median 1 "${p99s[@]:-}")
+    p99r_of[$row]=$(range "${p99s[@]:-}")
+    max_of[$row]=$(median 1 "${maxs[@]:-}")
+    inc_of[$row]=$(median 0 "${incs[@]:-}")
     rtfail_of[$row]=$failed
   done
   printf "\nreal time, 1 kHz, %s s measured per run (after 1 s), %d runs per row (medians)\n" \
