@@ -15,6 +15,7 @@
 //              size per minute.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <bolter/transport/cli.hpp>  // CLI11, with its GCC 12 warning silenced
 #include <bolter/transport/transport.hpp>
 #include <chrono>
@@ -39,7 +40,8 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-const std::string kRecorder = BOLTER_RECORDER_BINARY;
+// The recorder under test (--recorder: another build's, or a failing one for the smoke test).
+std::string recorder_binary = BOLTER_RECORDER_BINARY;
 const std::string kLaunch = BOLTER_LAUNCH_BINARY;
 const fs::path kSourceDir = BOLTER_SOURCE_DIR_PATH;
 
@@ -59,7 +61,7 @@ double seconds_since(Clock::time_point t0) {
 }
 
 void row(const std::string& name, double rate, const std::string& extra) {
-  std::cout << fmt::format("| {:<14} | {:>12.0f} | {} |\n", name, rate, extra) << std::flush;
+  std::cout << fmt::format("| {:<19} | {:>12.0f} | {} |\n", name, rate, extra) << std::flush;
 }
 
 void storage(double seconds, const fs::path& dir) {
@@ -101,7 +103,7 @@ fs::path batched_cyclone_config(const fs::path& dir) {
 void dds(bt::Vendor vendor, bool batched, double seconds, const fs::path& dir) {
   const auto file = dir / "dds.bag";
   fs::remove(file);
-  Child rec({kRecorder, "--out", file.string(), "--topics", "bolter/joint_state", "--expect",
+  Child rec({recorder_binary, "--out", file.string(), "--topics", "bolter/joint_state", "--expect",
              "bolter/joint_state=1", "--reliable-control", "--ready-delay-ms",
              vendor == bt::Vendor::kCyclone ? "0" : "1500"},
             dir / "recorder.log");
@@ -114,10 +116,8 @@ void dds(bt::Vendor vendor, bool batched, double seconds, const fs::path& dir) {
   bt::QosProfile keep_all = qos;
   keep_all.history = bt::History::kKeepAll;
   auto w = p.create_raw_writer("bolter/joint_state", {.qos = keep_all});
-  if (!rec.wait_for_output("READY", 20s)) {
-    std::cerr << rec.output();
-    return;
-  }
+  if (!rec.wait_for_output("READY", 20s))
+    throw std::runtime_error("the recorder was not READY within 20 s: " + rec.output());
   std::vector<std::vector<std::byte>> samples;
   for (std::uint64_t k = 0; k < 1000; ++k)
     for (std::uint8_t j = 1; j <= 6; ++j) samples.push_back(br::encode(state(k, j)));
@@ -159,7 +159,7 @@ processes:
   - {{name: recorder, service: {}, args: [--out, "{}", --overwrite, --expect,
      bolter/joint_state=1, --expect, bolter/valve_command=6, --ready-delay-ms, "1500"]}}
 )",
-      (kSourceDir / "deploy/params/joints.yaml").string(), kRecorder,
+      (kSourceDir / "deploy/params/joints.yaml").string(), recorder_binary,
       (dir / "system.bag").string());
   std::ofstream(dir / "system.txt") << fmt::format(
       "0.0 move 0.20 0.45 0.20 0.45 0.45 0.20\n{:.1f} move 0.25 0.40 0.25 0.40 0.40 0.25\n{:.1f} "
@@ -167,10 +167,8 @@ processes:
       seconds / 2, seconds);
   const auto r = run(fmt::format("{} {} --scenario {} --quiet", kLaunch, dep.string(),
                                  (dir / "system.txt").string()));
-  if (r.exit_code != 0) {
-    std::cerr << r.output;
-    return;
-  }
+  if (r.exit_code != 0)
+    throw std::runtime_error(fmt::format("bolter-launch exited {}: {}", r.exit_code, r.output));
   const br::BagReader bag(dir / "system.bag");
   const auto stats = br::analyze(bag);
   const double size = static_cast<double>(fs::file_size(dir / "system.bag"));
@@ -197,16 +195,28 @@ int main(int argc, char** argv) {
   app.add_option("--rows", rows, "Rows to run, comma-separated (default: all)")
       ->delimiter(',')
       ->check(CLI::IsMember(all_rows));
+  app.add_option("--recorder", recorder_binary, "The bolter-recorder binary to measure")
+      ->check(CLI::ExistingFile);
   CLI11_PARSE(app, argc, argv);
   const auto dir = fresh_dir("bench");
-  std::cout << "| row            |    samples/s | notes |\n|---|---|---|\n";
+  std::cout << "| row                 |    samples/s | notes |\n|---|---|---|\n";
+  // A row that fails (a write timing out, a process not starting) is reported as failed and the
+  // others still run; its child processes are stopped by unwinding (Child's destructor).
+  int failed = 0;
   for (const auto& r : rows) {
-    if (r == "storage") storage(seconds, dir);
-    if (r == "dds-cyclone") dds(bt::Vendor::kCyclone, false, seconds, dir);
-    if (r == "dds-cyclone-batched") dds(bt::Vendor::kCyclone, true, seconds, dir);
-    if (r == "dds-fast") dds(bt::Vendor::kFast, false, seconds, dir);
-    if (r == "system") system_run(seconds, dir);
+    try {
+      if (r == "storage") storage(seconds, dir);
+      if (r == "dds-cyclone") dds(bt::Vendor::kCyclone, false, seconds, dir);
+      if (r == "dds-cyclone-batched") dds(bt::Vendor::kCyclone, true, seconds, dir);
+      if (r == "dds-fast") dds(bt::Vendor::kFast, false, seconds, dir);
+      if (r == "system") system_run(seconds, dir);
+    } catch (const std::exception& e) {
+      ++failed;
+      std::string why = e.what();
+      std::replace(why.begin(), why.end(), '\n', ' ');  // one table row
+      std::cout << fmt::format("| {:<19} |       failed | {} |", r, why) << std::endl;
+    }
   }
   fs::remove_all(dir);
-  return 0;
+  return failed == 0 ? 0 : 1;
 }

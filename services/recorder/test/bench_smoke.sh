@@ -15,4 +15,13 @@ for row in dds-cyclone dds-cyclone-batched; do
   echo "$out" | grep -Eq "^\| $row +\| +[0-9]+ \| [0-9]+ published, [0-9]+ recorded \(0 lost\) in [0-9.]+ s \|$" ||
     fail "row $row lost samples or was not acknowledged"
 done
+# A row that fails is reported as failed, the others still run, and the exit code says so:
+# here the recorder is a program that exits at once (never READY).
+rc=0
+out=$("$1" --seconds 0.3 --rows dds-cyclone,storage --recorder /bin/false 2>&1) || rc=$?
+echo "$out"
+[ "$rc" -eq 1 ] || fail "a failed row must make the bench exit 1 (got $rc)"
+echo "$out" | grep -Eq "^\| dds-cyclone +\| +failed \| the recorder was not READY" ||
+  fail "the failed dds-cyclone row is not reported as failed"
+echo "$out" | grep -Eq "^\| storage +\| +[0-9]+ \|" || fail "the row after a failed one did not run"
 echo "recorder bench smoke: ok"
