@@ -59,6 +59,9 @@ bolter_warnings(bolter-bench-steps)
 
 # bolter-bench-loop: the minimal seven-process loops (plain UDP, raw Cyclone, raw Fast DDS; no
 # project code on the data path) that tools/launcher/bench/run-bench.sh puts the project beside.
+# Its parent measures the children's CPU as the launcher does (bolter_launcher's
+# process_cpu_seconds: measurement only, not on the data path), so it needs the launcher.
+if(NOT "launcher" IN_LIST BOLTER_SKIP_DIRS)
 add_library(bolter_bench_loop_cyclone STATIC src/loop_cyclone.cpp)
 target_link_libraries(bolter_bench_loop_cyclone PRIVATE bolter::msgs_cyclone)
 bolter_warnings(bolter_bench_loop_cyclone)
@@ -68,18 +71,19 @@ bolter_warnings(bolter_bench_loop_fast)
 add_executable(bolter-bench-loop src/loop_main.cpp src/loop_core.cpp src/loop_udp.cpp
   src/child_process.cpp)
 target_link_libraries(bolter-bench-loop PRIVATE bolter_bench_loop_cyclone bolter_bench_loop_fast
-  CLI11::CLI11 Threads::Threads)
+  bolter_launcher CLI11::CLI11 Threads::Threads)
 bolter_warnings(bolter-bench-loop)
 bolter_add_dds_test(bench_loop_smoke
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/loop-smoke-test.sh $<TARGET_FILE:bolter-bench-loop>
   LABELS bench-smoke
   TIMEOUT 120)
 # The issue-7 benchmark script end to end on a few short rows (needs the launcher and services).
-if(TARGET bolter-plant-emulator AND TARGET bolter-joint-controller AND NOT "launcher" IN_LIST BOLTER_SKIP_DIRS)
+if(TARGET bolter-plant-emulator AND TARGET bolter-joint-controller)
   bolter_add_dds_test(launcher_bench_smoke
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/loop-bench-smoke-test.sh ${CMAKE_BINARY_DIR}
     LABELS bench-smoke
     TIMEOUT 180)
   # Its SCHED_FIFO rows would take the CPUs from the real-time tests beside it: alone.
   set_tests_properties(launcher_bench_smoke PROPERTIES RUN_SERIAL TRUE)
+endif()
 endif()

@@ -15,6 +15,14 @@ fail() { echo "bench smoke: $*" >&2; exit 1; }
 grep -Eq '^\| shape-cyclone +\| +7 \| [0-9]+ .*\| [0-9]+ % (PASS|MISS) ' "$out" ||
   fail "shape-cyclone row without a rate or without its share of the raw loop"
 grep -Eq '^\| loop-cyclone +\| +7 \| [0-9]+ ' "$out" || fail "loop-cyclone row not measured"
+# Both CPU columns (from tick 0; with start-up) are measured in both rows: the run's share is
+# more than nothing and not more than the whole.
+for row in shape-cyclone loop-cyclone; do
+  cpu=$(grep -E "^\| $row +\|" "$out" | awk -F'|' '{gsub(/ /, "", $6); gsub(/ /, "", $7); print $6, $7}')
+  echo "$cpu" | grep -Eq '^[0-9]+ [0-9]+$' || fail "$row: CPU columns not measured ('$cpu')"
+  set -- $cpu
+  [ "$1" -gt 0 ] && [ "$1" -le "$2" ] || fail "$row: CPU per tick from tick 0 ($1) above the total ($2)"
+done
 grep -Eq '^\| rt-shape-cyclone +\| [0-9.]+ +\| [0-9.]+ .*(PASS|MISS).*(PASS|MISS)' "$out" ||
   fail "rt-shape-cyclone row without figures or verdicts"
 grep -Eq '^\| rt-loop-udp +\| [0-9.]+ ' "$out" || fail "rt-loop-udp row not measured"

@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "bolter/launcher/supervisor.hpp"  // process_cpu_seconds
 #include "child_process.hpp"
 #include "loop_core.hpp"
 
@@ -191,14 +192,19 @@ int main(int argc, char** argv) {
   po.argv = common({argv[0], "--role", "plant", "--backend", plant_backend});
   ChildProcess plant(po);
   std::string result, matched_ms;
+  double cpu_at_tick0 = 0.0;  // of all seven children when the plant matched (tick 0 follows)
   const int run_limit_s =
       40 + static_cast<int>(cfg.mode == "realtime"
                                 ? static_cast<double>(cfg.ticks + cfg.warmup) / cfg.rate_hz
                                 : static_cast<double>(cfg.ticks + cfg.warmup) / 200.0);
   for (auto line = plant.read_line(deadline(run_limit_s)); line;
        line = plant.read_line(deadline(run_limit_s))) {
-    if (line->rfind("MATCHED ms=", 0) == 0)
+    if (line->rfind("MATCHED ms=", 0) == 0) {
       matched_ms = std::to_string(static_cast<double>(loop::monotonic_ns() - t_launch) * 1e-9);
+      cpu_at_tick0 = bolter::launcher::process_cpu_seconds(plant.pid()).value_or(0.0);
+      for (const auto& k : kids)
+        cpu_at_tick0 += bolter::launcher::process_cpu_seconds(k->pid()).value_or(0.0);
+    }
     if (line->rfind("RESULT ", 0) == 0) {
       result = line->substr(7);
       break;
@@ -212,8 +218,10 @@ int main(int argc, char** argv) {
     return 1;
   }
   const double cpu = cpu_s_of_children();
-  std::cout << "RESULT " << result << " matched_after_s=" << matched_ms << " cpu_us_per_tick="
-            << static_cast<long long>(1e6 * cpu / static_cast<double>(cfg.ticks + cfg.warmup))
-            << std::endl;
+  const auto ticks = static_cast<double>(cfg.ticks + cfg.warmup);
+  std::cout << "RESULT " << result << " matched_after_s=" << matched_ms
+            << " cpu_us_per_tick=" << static_cast<long long>(1e6 * cpu / ticks)
+            << " cpu_us_per_tick_from_tick0="
+            << static_cast<long long>(1e6 * (cpu - cpu_at_tick0) / ticks) << std::endl;
   return 0;
 }

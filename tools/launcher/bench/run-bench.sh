@@ -10,8 +10,8 @@
 #               --rt-priority option; the UDP floor: chrt -f 20), compared with each other
 # Lockstep: ticks/s (median and range over the repeats), time from launch until every process
 # was matched (project: all printed READY; loop: the plant matched), CPU per tick of all
-# processes (start-up included), and the project's rate as a share of the raw loop's for the
-# same vendor and QoS (target >= 90 %). Real time: the share of ticks with all six commands on
+# processes from tick 0 to the end (and with start-up added), and the project's rate as a share
+# of the raw loop's for the same vendor and QoS (target >= 90 %). Real time: the share of ticks with all six commands on
 # time and the p50/p99/max latency from a tick's states to the plant holding its six commands,
 # against the UDP loop paced the same way (targets: on-time within 0.5 points, p99 <= 1.5x).
 #
@@ -93,38 +93,42 @@ median() { local d=$1; shift; printf '%s\n' "$@" | grep . | sort -g | awk '{a[NR
 range() { printf '%s\n' "$@" | grep . | sort -g | awk 'NR==1{lo=$1} {hi=$1} END {if (NR) printf "%.0f-%.0f", lo, hi; else print "-"}'; }
 
 # Pass 1: every lockstep row's figures; pass 2 prints them with the project/raw ratio.
-declare -A rate_of range_of ready_of cpu_of procs_of failed_of
+declare -A rate_of range_of ready_of cpu_of run_cpu_of procs_of failed_of
 for row in "${rows[@]}"; do
   case $row in rt-*) continue ;; esac
-  rates=(); readys=(); cpus=(); failed=0; procs=7
+  rates=(); readys=(); cpus=(); run_cpus=(); failed=0; procs=7
   for r in $(seq 1 "$repeats"); do
     log="$out/$row.$r.log"
     if ! ok "$log"; then failed=$((failed + 1)); continue; fi
     case $row in
       loop-*)
         rates+=("$(field "$log" ticks_per_s)"); readys+=("$(field "$log" matched_after_s)")
-        cpus+=("$(field "$log" cpu_us_per_tick)") ;;
+        cpus+=("$(field "$log" cpu_us_per_tick)")
+        run_cpus+=("$(field "$log" cpu_us_per_tick_from_tick0)") ;;
       *)
         rates+=("$(grep -o 'ticks_per_s=[0-9.]*' "$log" | head -1 | cut -d= -f2)")
         readys+=("$(grep -o 'ready [0-9.]* s after launch' "$log" | awk '{print $2}')")
         procs=$(grep -o 'all [0-9]* processes ready' "$log" | awk '{print $2}')
         cpu=$(grep -o 'CPU (user+sys) of all processes: [0-9.]* s' "$log" | awk '{print $6}')
         n=$(grep -o ' ticks=[0-9]*' "$log" | head -1 | cut -d= -f2)
-        cpus+=("$(awk -v c="$cpu" -v t="$n" 'BEGIN{printf "%.0f", 1e6 * c / t}')") ;;
+        cpus+=("$(awk -v c="$cpu" -v t="$n" 'BEGIN{printf "%.0f", 1e6 * c / t}')")
+        cpu=$(grep -o 'CPU from tick 0 to the end: [0-9.]* s' "$log" | awk '{print $8}')
+        run_cpus+=("$(awk -v c="$cpu" -v t="$n" 'BEGIN{printf "%.0f", 1e6 * c / t}')") ;;
     esac
   done
   rate_of[$row]=$(median 0 "${rates[@]:-}")
   range_of[$row]=$(range "${rates[@]:-}")
   ready_of[$row]=$(median 2 "${readys[@]:-}")
   cpu_of[$row]=$(median 0 "${cpus[@]:-}")
+  run_cpu_of[$row]=$(median 0 "${run_cpus[@]:-}")
   procs_of[$row]=$procs; failed_of[$row]=$failed
 done
 printf "\nlockstep, %s s simulated (%s ticks) per run, %d runs per row, %s CPUs, load %s\n" \
   "$seconds" "$ticks" "$repeats" "$(nproc)" "$(cut -d' ' -f1-3 /proc/loadavg)"
-printf "| %-22s | %5s | %-24s | %-7s | %-11s | %-22s | %s |\n" row procs "ticks/s median (min-max)" \
-  "ready s" "CPU us/tick" "vs raw loop (>= 90 %)" failed
-printf "|%s|%s|%s|%s|%s|%s|%s|\n" ------------------------ ------- -------------------------- \
-  --------- ------------- ------------------------ --------
+printf "| %-22s | %5s | %-24s | %-7s | %-12s | %-13s | %-22s | %s |\n" row procs \
+  "ticks/s median (min-max)" "ready s" "CPU us/tick" "+ start-up" "vs raw loop (>= 90 %)" failed
+printf "|%s|%s|%s|%s|%s|%s|%s|%s|\n" ------------------------ ------- -------------------------- \
+  --------- -------------- --------------- ------------------------ --------
 for row in "${rows[@]}"; do
   case $row in rt-*) continue ;; esac
   med=${rate_of[$row]}
@@ -136,8 +140,9 @@ for row in "${rows[@]}"; do
         verdict=$(awk -v p="$med" -v b="$base" 'BEGIN{s = 100 * p / b; printf "%.0f %% %s", s, (s >= 90 ? "PASS" : "MISS")}')
       fi ;;
   esac
-  printf "| %-22s | %5s | %-24s | %-7s | %-11s | %-22s | %s |\n" "$row" "${procs_of[$row]}" \
-    "$med (${range_of[$row]})" "${ready_of[$row]}" "${cpu_of[$row]}" "$verdict" "${failed_of[$row]}"
+  printf "| %-22s | %5s | %-24s | %-7s | %-12s | %-13s | %-22s | %s |\n" "$row" \
+    "${procs_of[$row]}" "$med (${range_of[$row]})" "${ready_of[$row]}" "${run_cpu_of[$row]}" \
+    "${cpu_of[$row]}" "$verdict" "${failed_of[$row]}"
 done
 printf "launch until matched: target <= 2 s (the ready column)\n"
 

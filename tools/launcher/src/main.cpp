@@ -244,6 +244,7 @@ class Launch {
   size_t plant_index_ = SIZE_MAX;
   std::uint64_t end_tick_ = 0;
   std::vector<std::uint64_t> breakpoints_;
+  std::optional<double> cpu_at_tick0_;  // CPU of all processes when tick 0 was released
   std::uint64_t next_goal_id_ = 1;
   std::uint64_t next_event_seq_ = 1;
   std::set<size_t> stop_exit_reported_;
@@ -411,6 +412,11 @@ bool Launch::run_scenario() {
     e.header().tick(tick);
     e.kind(tick == 0 ? "run_start" : "resume");
     e.text(fmt::format("resume at tick {}", tick));
+    if (tick == 0) {  // the run proper starts: what was used before is start-up
+      double used = 0.0;
+      for (size_t i = 0; i < sup_->size(); ++i) used += sup_->cpu_seconds_so_far(i);
+      cpu_at_tick0_ = used;
+    }
     event_writer_.write(e);
   };
   auto wait_paused = [&](std::uint64_t tick) {
@@ -679,6 +685,9 @@ int Launch::run() {
       per += fmt::format("{}{} {:.2f}", i ? ", " : "", sup_->name(i), sup_->cpu_seconds(i));
     }
     say(fmt::format("CPU (user+sys) of all processes: {:.3f} s ({})", cpu, per));
+    if (cpu_at_tick0_)
+      say(fmt::format("CPU from tick 0 to the end: {:.3f} s (start-up before it: {:.3f} s)",
+                      cpu - *cpu_at_tick0_, *cpu_at_tick0_));
     if (!crashes_restarted_.empty()) {
       const std::string names = fmt::format("{}", fmt::join(crashes_restarted_, ", "));
       warn(fmt::format("{} crash(es) during the run, restarted by policy: {}",

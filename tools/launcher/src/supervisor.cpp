@@ -10,7 +10,10 @@
 #include <cerrno>
 #include <csignal>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
+#include <string>
 #include <thread>
 
 #include <fmt/format.h>
@@ -156,6 +159,28 @@ void Supervisor::drain(Child& c, bool to_eof, std::vector<ChildEvent>& events, s
     // A dead child's helpers may still hold the pipe; do not block on them.
     return;
   }
+}
+
+std::optional<double> process_cpu_seconds(pid_t pid) {
+  // Fields 14 and 15 (utime, stime in clock ticks), counted after the ")" that ends the
+  // command name (which may itself hold spaces).
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::stringstream whole;
+  whole << in.rdbuf();
+  const std::string text = whole.str();
+  const auto close = text.rfind(')');
+  if (close == std::string::npos) return std::nullopt;
+  std::istringstream fields(text.substr(close + 1));
+  std::string skip;
+  for (int f = 3; f <= 13; ++f) fields >> skip;
+  double utime = 0, stime = 0;
+  if (!(fields >> utime >> stime)) return std::nullopt;
+  return (utime + stime) / static_cast<double>(::sysconf(_SC_CLK_TCK));
+}
+
+double Supervisor::cpu_seconds_so_far(size_t i) const {
+  const auto& c = children_[i];
+  return c.cpu_s + (c.pid > 0 ? process_cpu_seconds(c.pid).value_or(0.0) : 0.0);
 }
 
 std::vector<ChildEvent> Supervisor::poll(std::chrono::milliseconds timeout) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -121,4 +122,32 @@ TEST(Supervisor, ExecFailureThrowsNamingTheChild) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("ghost"), std::string::npos);
   }
+}
+
+// The CPU a running child has used so far (from /proc) agrees with the child's own account
+// (the shell's `times`: user and system time of the shell itself), and after it exits the
+// figure from wait4() is at least as large.
+TEST(Supervisor, CpuOfARunningChildAgreesWithItsOwnAccount) {
+  std::vector<std::string> lines;
+  bl::Supervisor sup([&](const std::string&, std::string_view l) { lines.emplace_back(l); });
+  // Some CPU work first (a few tenths of a second of shell arithmetic), then idle.
+  sup.start(shell("busy",
+                  "i=0; while [ $i -lt 300000 ]; do i=$((i+1)); done; times; echo READY; "
+                  "exec sleep 30"));
+  pump(sup, [&] { return sup.all_ready(); });
+  ASSERT_TRUE(sup.all_ready());
+  const double so_far = sup.cpu_seconds_so_far(0);
+  // `times` prints "XmU.UUUs XmS.SSSs" (the shell), then the same for its children.
+  ASSERT_FALSE(lines.empty());
+  double um = 0, us = 0, sm = 0, ss = 0;
+  ASSERT_EQ(std::sscanf(lines[0].c_str(), "%lfm%lfs %lfm%lfs", &um, &us, &sm, &ss), 4) << lines[0];
+  const double own = 60 * um + us + 60 * sm + ss;
+  // /proc counts in clock ticks (10 ms) and also holds the shell's start-up and the exec.
+  constexpr double kTickS = 0.01;
+  EXPECT_GE(so_far, own - 2 * kTickS);
+  EXPECT_LE(so_far, own + 5 * kTickS);
+  EXPECT_GT(own, 0.0);
+  sup.stop(2s);
+  EXPECT_GE(sup.cpu_seconds(0), so_far - 2 * kTickS);             // the exact figure after the exit
+  EXPECT_FALSE(bl::process_cpu_seconds(0x7fffffff).has_value());  // no such process
 }

@@ -41,6 +41,10 @@ struct ChildEvent {
   bool restarting = false;  // kExited: the restart policy starts it again (kRestarted follows)
 };
 
+// CPU time (user + system, all threads) that a running process has used so far, from
+// /proc/<pid>/stat (clock-tick resolution, 10 ms); nullopt if it is gone.
+std::optional<double> process_cpu_seconds(pid_t pid);
+
 class Supervisor {
  public:
   using Clock = std::chrono::steady_clock;
@@ -73,6 +77,8 @@ class Supervisor {
   std::optional<int> exit_code(size_t i) const { return children_[i].exit_code; }
   // CPU time (user + system, all threads) of the child's finished runs, from wait4().
   double cpu_seconds(size_t i) const { return children_[i].cpu_s; }
+  // The same plus what the running child has used so far (process_cpu_seconds).
+  double cpu_seconds_so_far(size_t i) const;
   // True when every child with wait_ready has printed READY.
   bool all_ready() const;
   bool any_running() const;
