@@ -38,7 +38,7 @@ bolter_add_unit_test(joint_controller_no_allocation_test
 target_compile_definitions(joint_controller_no_allocation_test PRIVATE
   BOLTER_DEFAULT_PARAMS="${BOLTER_SOURCE_DIR}/deploy/params/joints.yaml")
 
-add_executable(bolter-joint-controller src/main.cpp)
+add_executable(bolter-joint-controller src/main.cpp src/joint_node.cpp)
 target_link_libraries(bolter-joint-controller PRIVATE bolter_joint_controller_core
   bolter_service_setup bolter_service_runtime bolter::controller fmt::fmt)
 bolter_warnings(bolter-joint-controller)

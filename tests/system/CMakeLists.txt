@@ -24,6 +24,7 @@ set(_system_cases
   "distributed_equals_monolithic_cyclone:DistributedEqualsMonolithic.OnCyclone"
   "distributed_equals_monolithic_fast:DistributedEqualsMonolithic.OnFast"
   "distributed_equals_monolithic_mixed:DistributedEqualsMonolithic.OnMixedVendors"
+  "distributed_equals_monolithic_composed:DistributedEqualsMonolithic.WithTheControllersComposedInOneProcess"
   "lockstep_runs_bit_identical:DistributedEqualsMonolithic.TwoIdenticalRunsAreIdenticalBitForBit"
   "shaping_reduces_overshoot_as_predicted:CompositeController.*"
   "nonlinear_plant_follows_a_move:NonlinearPlant.*"

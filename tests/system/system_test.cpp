@@ -228,6 +228,11 @@ TEST(DistributedEqualsMonolithic, OnMixedVendors) {
   expect_distributed_equals_monolithic("mixed.yaml");
 }
 
+// The six controllers composed into one process (one participant, six nodes) compute what six
+// processes do: the same trajectory as the monolithic loop.
+TEST(DistributedEqualsMonolithic, WithTheControllersComposedInOneProcess) {
+  expect_distributed_equals_monolithic("composed.yaml");
+}
 TEST(DistributedEqualsMonolithic, TwoIdenticalRunsAreIdenticalBitForBit) {
   std::vector<std::string> csvs;
   for (int run_no = 0; run_no < 2; ++run_no) {
@@ -479,6 +484,15 @@ TEST(Binaries, HelpWorksAndBadOptionsFailWithAClearMessage) {
           params);
   EXPECT_NE(r.exit_code, 0);
   EXPECT_THAT(r.output, HasSubstr("no joint named 'elbow'"));
+  // Composed: every joint once, each in range.
+  r = run(kBuildDir +
+          "/services/joint_controller/bolter-joint-controller --joint 1,2,1 --params " + params);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("a joint is given twice"));
+  r = run(kBuildDir +
+          "/services/joint_controller/bolter-joint-controller --joint 1,9 --params " + params);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.output, HasSubstr("--joint"));
   r = run(kBuildDir + "/services/plant_emulator/bolter-plant-emulator --params /nonexistent.yaml");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_THAT(r.output, HasSubstr("/nonexistent.yaml"));
@@ -504,4 +518,10 @@ TEST(Binaries, ControllerRefusesGainsTheStabilityAnalysisFindsUnstable) {
   EXPECT_THAT(r.output, HasSubstr("refusing to activate"));
   EXPECT_THAT(r.output, HasSubstr("unstable"));
   EXPECT_THAT(r.output, HasSubstr("right half plane"));
+  // Composed: the process refuses as a whole, naming the first joint it refused, before any
+  // participant exists (every joint of this file carries the same unstable gains).
+  r = run(bin + " --joint 2,1 --params " + params);
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("joint 2: refusing to activate"));
+  EXPECT_THAT(r.output, ::testing::Not(HasSubstr("READY")));
 }

@@ -4,59 +4,30 @@
 // resolved by the tuner now), refuses to activate gains that the exact stability analysis finds
 // unstable for its plant model (unless --force-unstable), then answers every joint state of its
 // joint with a valve command, from the data-available callback (services/README.md, timing
-// contract). Status and heartbeat go out from the main thread.
+// contract). Status and heartbeat go out from the main thread. Several joints (--joint 1,2,3)
+// run composed in one process on one participant (README "Composition"); one joint per process
+// stays the default.
 #include <fmt/format.h>
 
-#include <atomic>
 #include <bolter/transport/cli.hpp>
 #include <bolter/transport/transport.hpp>
 #include <chrono>
-#include <cmath>
 #include <iostream>
-#include <optional>
+#include <memory>
+#include <set>
 #include <string>
+#include <vector>
 
-#include "bolter/controller/discrete_controller.hpp"
-#include "bolter/joint_controller/controller_core.hpp"
-#include "bolter/services/concurrency.hpp"
-#include "bolter/services/joint_setup.hpp"
 #include "bolter/services/rt_options.hpp"
 #include "bolter/services/service_runtime.hpp"
+#include "joint_node.hpp"
 
 namespace bs = bolter::services;
 namespace bt = bolter::transport;
 namespace jc = bolter::joint_controller;
-namespace msg = bolter::msg;
 using namespace std::chrono_literals;
 
 namespace {
-
-// The discrete controller as the core's law; activated at the first sample with the measured
-// position and a zero output, exactly as simulation::JointLoop does at tick 0.
-class DiscreteLaw final : public jc::ControlLaw {
- public:
-  explicit DiscreteLaw(bolter::controller::DiscreteController& c) : c_(c) {}
-  double update(double r, double y) noexcept override {
-    if (!c_.active()) c_.activate(y, 0.0);
-    return c_.update(r, y);
-  }
-  bool saturated() const noexcept override { return c_.status().saturated(); }
-
- private:
-  bolter::controller::DiscreteController& c_;
-};
-
-// What the hot path exports for the status sample (trivially copyable for SeqLockBox).
-struct StatusSnapshot {
-  std::uint64_t tick = 0;
-  std::uint64_t computed = 0;
-  std::uint64_t missed = 0;
-  std::uint64_t holds = 0;
-  double error = 0.0;
-  double command = 0.0;
-  bool saturated = false;
-  bool hold = false;
-};
 
 int run(int argc, char** argv) {
   CLI::App app{"bolter-joint-controller: one joint's FO-PD/PD/PID position loop"};
@@ -64,12 +35,17 @@ int run(int argc, char** argv) {
   bt::add_transport_options(app, popts);
   bs::RtOptions rt;
   bs::add_rt_options(app, rt);
-  int joint_id = 0;
-  std::string joint_name, params_file, mode_name = "lockstep";
+  std::vector<int> joint_ids;
+  std::vector<std::string> joint_names;
+  std::string params_file, mode_name = "lockstep";
   bool force_unstable = false;
-  int status_every = 50;
-  auto* opt_joint = app.add_option("--joint", joint_id, "Joint id 1..6")->check(CLI::Range(1, 6));
-  app.add_option("--joint-name", joint_name, "Joint name from the parameter file")
+  jc::NodeOptions nopts;
+  auto* opt_joint = app.add_option("--joint", joint_ids,
+                                   "Joint id 1..6; several (1,2,3) run composed in this process")
+                        ->delimiter(',')
+                        ->check(CLI::Range(1, 6));
+  app.add_option("--joint-name", joint_names, "Joint name(s) from the parameter file")
+      ->delimiter(',')
       ->excludes(opt_joint);
   app.add_option("--params", params_file, "Per-joint parameter file (deploy/params/*.yaml)")
       ->required()
@@ -78,7 +54,7 @@ int run(int argc, char** argv) {
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   app.add_flag("--force-unstable", force_unstable,
                "Activate gains even if the stability analysis finds the loop unstable");
-  app.add_option("--status-every", status_every, "Publish ControllerStatus every N ticks")
+  app.add_option("--status-every", nopts.status_every, "Publish ControllerStatus every N ticks")
       ->check(CLI::PositiveNumber);
   std::string layout_name = "per-joint";
   std::string reference_source = "topic";
@@ -105,14 +81,15 @@ int run(int argc, char** argv) {
                  "emulator")
       ->check(CLI::IsMember(bs::hot_path_qos_names()));
   CLI11_PARSE(app, argc, argv);
-  if (joint_id == 0 && joint_name.empty()) {
+  if (joint_ids.empty() && joint_names.empty()) {
     std::cerr << "bolter-joint-controller: error: give --joint N (1..6) or --joint-name NAME"
               << std::endl;
     return 2;
   }
 
   bt::ShutdownSignal shutdown;
-  // Configure: parameters, tuner, stability check. Nothing runs before this succeeded.
+  // Configure: parameters, tuner, stability check of every joint. Nothing runs before all
+  // succeeded.
   bolter::config::Params params;
   try {
     params = bolter::config::load_params(params_file);
@@ -120,198 +97,62 @@ int run(int argc, char** argv) {
     std::cerr << "bolter-joint-controller: error: " << e.what() << std::endl;
     return 2;
   }
-  if (!joint_name.empty()) {
-    const auto id = params.find_joint(joint_name);
+  for (const auto& name : joint_names) {
+    const auto id = params.find_joint(name);
     if (!id) {
       std::string names;
       for (const auto& j : params.joints) names += (names.empty() ? "" : ", ") + j.name;
       std::cerr << fmt::format(
                        "bolter-joint-controller: error: no joint named '{}' in {} "
                        "(joints: {})",
-                       joint_name, params_file, names)
+                       name, params_file, names)
                 << std::endl;
       return 2;
     }
-    joint_id = *id;
+    joint_ids.push_back(*id);
   }
-  const auto& jcfg = params.joint(joint_id);
-  const std::string service = fmt::format("joint_controller.{}", joint_id);
-  bs::JointSetup setup;
+  if (std::set<int>(joint_ids.begin(), joint_ids.end()).size() != joint_ids.size()) {
+    std::cerr << "bolter-joint-controller: error: a joint is given twice" << std::endl;
+    return 2;
+  }
+  nopts.mode = mode_name == "lockstep" ? jc::LoopMode::kLockstep : jc::LoopMode::kRealtime;
+  nopts.hold_reference = reference_source == "hold";
+  nopts.per_joint_topics = bs::parse_topic_layout(layout_name) == bs::TopicLayout::kPerJoint;
+  nopts.hot_qos = *bs::hot_path_qos(qos_name);
+  nopts.command_qos = *bs::hot_path_qos(command_qos_name);
+  std::vector<std::unique_ptr<jc::JointNode>> nodes;
   try {
-    setup = bs::joint_setup(jcfg, bs::WithShaper::kNo);
-  } catch (const bs::SetupError& e) {
+    for (const int id : joint_ids)
+      nodes.push_back(
+          std::make_unique<jc::JointNode>(params.joint(id), id, force_unstable, nopts));
+  } catch (const jc::ConfigureError& e) {
     std::cerr << "bolter-joint-controller: error: " << e.what() << std::endl;
-    return 2;
+    return e.exit_code();
   }
-  const auto report = bs::stability_of(setup);
-  const auto why = bs::instability_reason(setup, report);
-  const bool forced = force_unstable || jcfg.controller.force_unstable;
-  if (!why.empty()) {
-    if (!forced) {
-      std::cerr << "bolter-joint-controller: error: refusing to activate: " << why
-                << " (use --force-unstable or controller.force_unstable: true to override)"
-                << std::endl;
-      return 3;
-    }
-    std::cerr << "bolter-joint-controller: warning: activating despite: " << why << std::endl;
-  }
-  bolter::controller::DiscreteController controller;
-  if (const auto r = controller.configure(setup.controller); !r) {
-    std::cerr << "bolter-joint-controller: error: joint " << joint_id << ": " << r.error
-              << std::endl;
-    return 2;
-  }
-  const auto& g = setup.controller.gains;
-  std::cout << fmt::format(
-                   "{}: {} '{}' {} kp={:.6g} kd={:.6g} mu={:.6g} ({}), Ts={} s, "
-                   "output [{}, {}], stable: {}{}",
-                   service, mode_name, setup.name, bolter::controller::type_name(g.type), g.kp,
-                   g.kd, g.mu, setup.gains_source, setup.ts_s, setup.controller.output_min,
-                   setup.controller.output_max, why.empty() ? "yes" : "NO (forced)",
-                   report.margins.phase_margin_deg
-                       ? fmt::format(", phase margin {:.1f} deg", *report.margins.phase_margin_deg)
-                       : "")
-            << std::endl;
+  // One joint: "joint_controller.3"; composed: "joint_controller.1+2+3".
+  std::string service = "joint_controller.";
+  for (size_t i = 0; i < joint_ids.size(); ++i)
+    service += (i ? "+" : "") + std::to_string(joint_ids[i]);
   std::cout << service << ": " << bs::describe(bs::apply_rt_options(rt)) << std::endl;
-
-  DiscreteLaw law(controller);
-  jc::ControllerCore core(
-      law, mode_name == "lockstep" ? jc::LoopMode::kLockstep : jc::LoopMode::kRealtime,
-      setup.timeouts.input_timeout_ticks);
-  bs::SpinFlag core_lock;  // the state and reference callbacks may run on different threads
-  bs::SeqLockBox<StatusSnapshot> status_box;
-  const double ts = setup.ts_s;
-  const auto joint_key = static_cast<std::uint8_t>(joint_id);
 
   try {
     popts.name = service;
     popts.extra_topics = bs::per_joint_topics();
-    const bool per_joint = bs::parse_topic_layout(layout_name) == bs::TopicLayout::kPerJoint;
-    const std::string state_topic =
-        per_joint ? bs::joint_topic("bolter/joint_state", joint_id) : "bolter/joint_state";
-    const std::string reference_topic =
-        per_joint ? bs::joint_topic("bolter/reference", joint_id) : "bolter/reference";
     auto participant = bt::Participant::create(popts);
-    const auto hot_qos = bs::hot_path_qos(qos_name);
-    auto command_writer = participant.create_writer<msg::ValveCommand>(
-        "bolter/valve_command", bt::WriterOptions{.qos = bs::hot_path_qos(command_qos_name)});
-    auto status_writer =
-        participant.create_writer<msg::ControllerStatus>("bolter/controller_status");
-    bs::Heartbeat heartbeat(participant, service, 1.0);
-
-    // Hot path: no allocation (the sample is a member of the closure), no blocking lock.
-    std::uint64_t seq = 0;
-    msg::ValveCommand out;
-    out.joint(joint_key);
-    auto emit = [&](const std::optional<jc::Command>& c) {
-      if (!c) return;
-      out.header().seq(++seq);
-      out.header().tick(c->state_tick);
-      out.header().stamp_ns(
-          static_cast<std::int64_t>(std::llround(static_cast<double>(c->state_tick) * ts * 1e9)));
-      out.state_tick(c->state_tick);
-      out.spool_command(c->spool);
-      out.hold(c->hold);
-      command_writer.write(out);
-      if (!c->repeated) {
-        const auto& k = core.counters();
-        status_box.store({c->state_tick, k.computed, k.missed_inputs, k.holds,
-                          c->reference - c->measurement, c->spool, law.saturated(), c->hold});
-      }
-    };
-    // Real time: the law is activated (bumplessly, from the held valve's command 0) only once
-    // the command writer is matched, so that the activation output is the first command the
-    // plant receives; before that, states are not answered. This is what makes a restarted
-    // controller take over without a jump (README "Restart"). Lockstep answers from the start
-    // (the plant waits for every match before tick 0 and resends states until answered).
-    std::atomic<bool> delivering{mode_name == "lockstep"};
-    const bool hold_reference = reference_source == "hold";
-    std::optional<double> held;  // --reference hold: the first measured position
-    auto state_reader = participant.create_reader<msg::JointState>(
-        state_topic,
-        bt::ReaderOptions<msg::JointState>{
-            .qos = hot_qos, .on_sample = [&](const msg::JointState& s) {
-              if (s.joint() != joint_key || !delivering.load(std::memory_order_acquire)) return;
-              core_lock.lock();
-              if (hold_reference) {
-                if (!held) held = s.position();
-                core.on_reference(s.header().tick(), *held);
-              }
-              const auto c = core.on_state(s.header().tick(), s.position(),
-                                           (s.status_flags() & msg::JOINT_COMMAND_TIMEOUT) != 0);
-              emit(c);
-              core_lock.unlock();
-            }});
-    bt::Reader<msg::ShapedReference> reference_reader;
-    if (!hold_reference)
-      reference_reader = participant.create_reader<msg::ShapedReference>(
-          reference_topic, bt::ReaderOptions<msg::ShapedReference>{
-                               .qos = hot_qos, .on_sample = [&](const msg::ShapedReference& r) {
-                                 if (r.joint() != joint_key) return;
-                                 core_lock.lock();
-                                 const auto c = core.on_reference(r.header().tick(), r.position());
-                                 emit(c);
-                                 core_lock.unlock();
-                               }});
-
-    std::vector<bs::MatchRequirement> reqs = {
-        bs::requirement(state_reader, 1, state_topic + " writers"),
-        bs::requirement(command_writer, 1, "bolter/valve_command readers")};
-    if (!hold_reference)
-      reqs.push_back(bs::requirement(reference_reader, 1, reference_topic + " writers"));
-    if (!bs::wait_until_ready(service, reqs, shutdown)) return 0;
-    delivering.store(true, std::memory_order_release);
-
-    // Main thread: status every status_every ticks (polled every 10 ms: status is for people and
-    // the console, and each wake-up of six controllers costs the hot path CPU on a 2-core
-    // machine), heartbeat every second.
-    std::uint64_t last_status_block = 0;
-    std::uint64_t status_seq = 0;
-    auto next_beat = std::chrono::steady_clock::now();
-    msg::ControllerStatus st;
-    st.joint(joint_key);
-    st.controller_type(bolter::controller::type_name(g.type));
-    st.kp(g.kp);
-    st.kd(g.kd);
-    st.mu(g.mu);
-    while (!shutdown.wait_for(10ms)) {
-      StatusSnapshot snap;
-      // By the state's tick, not the law's updates: a holding controller computes nothing and
-      // must still say so.
-      if (status_box.load(snap) &&
-          snap.tick / static_cast<std::uint64_t>(status_every) != last_status_block) {
-        last_status_block = snap.tick / static_cast<std::uint64_t>(status_every);
-        st.header().seq(++status_seq);
-        st.header().tick(snap.tick);
-        st.header().stamp_ns(bs::realtime_ns());
-        st.mode(snap.hold ? msg::MODE_HOLD : msg::MODE_ACTIVE);
-        st.tracking_error(snap.error);
-        st.command(snap.command);
-        st.saturated(snap.saturated);
-        st.missed_inputs(snap.missed);
-        st.message(snap.hold ? "holding: valve centred (inputs stale or plant holding)" : "");
-        status_writer.write(st);
-      }
-      if (std::chrono::steady_clock::now() >= next_beat) {
-        next_beat += 1s;
-        if (snap.hold)
-          heartbeat.beat(msg::HEALTH_WARN,
-                         fmt::format("holding: valve centred (tick {})", snap.tick));
-        else
-          heartbeat.beat(msg::HEALTH_OK, fmt::format("tick {}", snap.tick));
-      }
+    std::vector<bs::MatchRequirement> reqs;
+    for (auto& n : nodes) {
+      n->connect(participant);
+      for (auto& r : n->requirements()) reqs.push_back(std::move(r));
     }
-    StatusSnapshot snap;
-    status_box.load(snap);
-    core_lock.lock();
-    const auto k = core.counters();
-    core_lock.unlock();
-    std::cout << fmt::format(
-                     "SUMMARY {}: stopped at tick {}: {} updates, {} repeated commands, {} stale "
-                     "inputs, {} missed inputs, {} holds, {} saturated, {} takeovers",
-                     service, snap.tick, k.computed, k.repeated, k.stale_inputs, k.missed_inputs,
-                     k.holds, k.saturated, k.takeovers)
-              << std::endl;
+    if (!bs::wait_until_ready(service, reqs, shutdown)) return 0;
+    for (auto& n : nodes) n->start_delivering();
+
+    // Main thread: status every --status-every ticks (polled every 10 ms: status is for people
+    // and the console, and each wake-up of six controllers costs the hot path CPU on a 2-core
+    // machine), heartbeat every second.
+    while (!shutdown.wait_for(10ms))
+      for (auto& n : nodes) n->publish_status();
+    for (auto& n : nodes) std::cout << n->summary() << std::endl;
   } catch (const bt::Error& e) {
     std::cerr << "bolter-joint-controller: error: " << e.what() << std::endl;
     return 1;

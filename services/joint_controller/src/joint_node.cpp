@@ -1,0 +1,171 @@
+#include "joint_node.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <iostream>
+
+namespace bolter::joint_controller {
+
+namespace bs = bolter::services;
+namespace bt = bolter::transport;
+using namespace std::chrono_literals;
+
+JointNode::JointNode(const config::JointConfig& joint, int joint_id, bool force_unstable,
+                     const NodeOptions& options)
+    : joint_id_(joint_id),
+      joint_key_(static_cast<std::uint8_t>(joint_id)),
+      service_(fmt::format("joint_controller.{}", joint_id)),
+      options_(options) {
+  try {
+    setup_ = bs::joint_setup(joint, bs::WithShaper::kNo);
+  } catch (const bs::SetupError& e) {
+    throw ConfigureError(e.what(), 2);
+  }
+  const auto report = bs::stability_of(setup_);
+  const auto why = bs::instability_reason(setup_, report);
+  const bool forced = force_unstable || joint.controller.force_unstable;
+  if (!why.empty()) {
+    if (!forced)
+      throw ConfigureError(fmt::format("joint {}: refusing to activate: {} (use --force-unstable "
+                                       "or controller.force_unstable: true to override)",
+                                       joint_id, why),
+                           3);
+    std::cerr << fmt::format("bolter-joint-controller: warning: joint {}: activating despite: {}",
+                             joint_id, why)
+              << std::endl;
+  }
+  if (const auto r = controller_.configure(setup_.controller); !r)
+    throw ConfigureError(fmt::format("joint {}: {}", joint_id, r.error), 2);
+  core_.emplace(law_, options_.mode, setup_.timeouts.input_timeout_ticks);
+  // Lockstep answers from the start (the plant waits for every match before tick 0 and resends
+  // states until answered); real time only once start_delivering() is called.
+  delivering_.store(options_.mode == LoopMode::kLockstep);
+
+  const auto& g = setup_.controller.gains;
+  std::cout << fmt::format(
+                   "{}: {} '{}' {} kp={:.6g} kd={:.6g} mu={:.6g} ({}), Ts={} s, "
+                   "output [{}, {}], stable: {}{}",
+                   service_, options_.mode == LoopMode::kLockstep ? "lockstep" : "realtime",
+                   setup_.name, controller::type_name(g.type), g.kp, g.kd, g.mu,
+                   setup_.gains_source, setup_.ts_s, setup_.controller.output_min,
+                   setup_.controller.output_max, why.empty() ? "yes" : "NO (forced)",
+                   report.margins.phase_margin_deg
+                       ? fmt::format(", phase margin {:.1f} deg", *report.margins.phase_margin_deg)
+                       : "")
+            << std::endl;
+  out_.joint(joint_key_);
+  status_.joint(joint_key_);
+  status_.controller_type(controller::type_name(g.type));
+  status_.kp(g.kp);
+  status_.kd(g.kd);
+  status_.mu(g.mu);
+}
+
+void JointNode::emit(const std::optional<Command>& c) {
+  if (!c) return;
+  out_.header().seq(++seq_);
+  out_.header().tick(c->state_tick);
+  out_.header().stamp_ns(static_cast<std::int64_t>(
+      std::llround(static_cast<double>(c->state_tick) * setup_.ts_s * 1e9)));
+  out_.state_tick(c->state_tick);
+  out_.spool_command(c->spool);
+  out_.hold(c->hold);
+  command_writer_.write(out_);
+  if (!c->repeated) {
+    const auto& k = core_->counters();
+    status_box_.store({c->state_tick, k.computed, k.missed_inputs, k.holds,
+                       c->reference - c->measurement, c->spool, law_.saturated(), c->hold});
+  }
+}
+
+void JointNode::connect(bt::Participant& participant) {
+  state_topic_ = options_.per_joint_topics ? bs::joint_topic("bolter/joint_state", joint_id_)
+                                           : "bolter/joint_state";
+  reference_topic_ = options_.per_joint_topics ? bs::joint_topic("bolter/reference", joint_id_)
+                                               : "bolter/reference";
+  command_writer_ = participant.create_writer<msg::ValveCommand>(
+      "bolter/valve_command", bt::WriterOptions{.qos = options_.command_qos});
+  status_writer_ = participant.create_writer<msg::ControllerStatus>("bolter/controller_status");
+  heartbeat_ = std::make_unique<bs::Heartbeat>(participant, service_, 1.0);
+  next_beat_ = std::chrono::steady_clock::now();
+  state_reader_ = participant.create_reader<msg::JointState>(
+      state_topic_, bt::ReaderOptions<msg::JointState>{
+                        .qos = options_.hot_qos, .on_sample = [this](const msg::JointState& s) {
+                          if (s.joint() != joint_key_ ||
+                              !delivering_.load(std::memory_order_acquire))
+                            return;
+                          core_lock_.lock();
+                          if (options_.hold_reference) {
+                            if (!held_) held_ = s.position();
+                            core_->on_reference(s.header().tick(), *held_);
+                          }
+                          const auto c = core_->on_state(
+                              s.header().tick(), s.position(),
+                              (s.status_flags() & msg::JOINT_COMMAND_TIMEOUT) != 0);
+                          emit(c);
+                          core_lock_.unlock();
+                        }});
+  if (!options_.hold_reference)
+    reference_reader_ = participant.create_reader<msg::ShapedReference>(
+        reference_topic_,
+        bt::ReaderOptions<msg::ShapedReference>{
+            .qos = options_.hot_qos, .on_sample = [this](const msg::ShapedReference& r) {
+              if (r.joint() != joint_key_) return;
+              core_lock_.lock();
+              const auto c = core_->on_reference(r.header().tick(), r.position());
+              emit(c);
+              core_lock_.unlock();
+            }});
+}
+
+std::vector<bs::MatchRequirement> JointNode::requirements() const {
+  std::vector<bs::MatchRequirement> reqs = {
+      bs::requirement(state_reader_, 1, state_topic_ + " writers"),
+      bs::requirement(command_writer_, 1, "bolter/valve_command readers")};
+  if (!options_.hold_reference)
+    reqs.push_back(bs::requirement(reference_reader_, 1, reference_topic_ + " writers"));
+  return reqs;
+}
+
+void JointNode::publish_status() {
+  StatusSnapshot snap;
+  // By the state's tick, not the law's updates: a holding controller computes nothing and must
+  // still say so.
+  const auto every = static_cast<std::uint64_t>(options_.status_every);
+  if (status_box_.load(snap) && snap.tick / every != last_status_block_) {
+    last_status_block_ = snap.tick / every;
+    status_.header().seq(++status_seq_);
+    status_.header().tick(snap.tick);
+    status_.header().stamp_ns(bs::realtime_ns());
+    status_.mode(snap.hold ? msg::MODE_HOLD : msg::MODE_ACTIVE);
+    status_.tracking_error(snap.error);
+    status_.command(snap.command);
+    status_.saturated(snap.saturated);
+    status_.missed_inputs(snap.missed);
+    status_.message(snap.hold ? "holding: valve centred (inputs stale or plant holding)" : "");
+    status_writer_.write(status_);
+  }
+  if (std::chrono::steady_clock::now() >= next_beat_) {
+    next_beat_ += 1s;
+    if (snap.hold)
+      heartbeat_->beat(msg::HEALTH_WARN, fmt::format("holding: valve centred (tick {})", snap.tick));
+    else
+      heartbeat_->beat(msg::HEALTH_OK, fmt::format("tick {}", snap.tick));
+  }
+}
+
+std::string JointNode::summary() {
+  StatusSnapshot snap;
+  status_box_.load(snap);
+  core_lock_.lock();
+  const auto k = core_->counters();
+  core_lock_.unlock();
+  return fmt::format(
+      "SUMMARY {}: stopped at tick {}: {} updates, {} repeated commands, {} stale inputs, {} "
+      "missed inputs, {} holds, {} saturated, {} takeovers",
+      service_, snap.tick, k.computed, k.repeated, k.stale_inputs, k.missed_inputs, k.holds,
+      k.saturated, k.takeovers);
+}
+
+}  // namespace bolter::joint_controller

@@ -1,0 +1,131 @@
+#pragma once
+// One joint's controller inside bolter-joint-controller: the configure-time work (parameters,
+// tuner, stability check) and, on a participant, its endpoints, hot path and status. The binary
+// runs one node per process by default, or several composed into one process sharing one
+// participant (--joint 1,2,3,4,5,6), as ROS 2 composition does for small onboard computers.
+#include <atomic>
+#include <bolter/transport/transport.hpp>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "bolter/config/params.hpp"
+#include "bolter/controller/discrete_controller.hpp"
+#include "bolter/joint_controller/controller_core.hpp"
+#include "bolter/services/concurrency.hpp"
+#include "bolter/services/joint_setup.hpp"
+#include "bolter/services/service_runtime.hpp"
+
+namespace bolter::joint_controller {
+
+// A joint that cannot be configured; exit_code is the binary's (2: bad configuration,
+// 3: refused as unstable).
+class ConfigureError : public std::runtime_error {
+ public:
+  ConfigureError(const std::string& what, int exit_code)
+      : std::runtime_error(what), exit_code_(exit_code) {}
+  int exit_code() const noexcept { return exit_code_; }
+
+ private:
+  int exit_code_;
+};
+
+// What every node of one process shares (the binary's options).
+struct NodeOptions {
+  LoopMode mode = LoopMode::kLockstep;
+  bool hold_reference = false;  // --reference hold: hold the first measured position
+  bool per_joint_topics = true;
+  transport::QosProfile hot_qos;
+  transport::QosProfile command_qos;
+  int status_every = 50;  // ticks per ControllerStatus
+};
+
+class JointNode {
+ public:
+  // Configure: the joint's setup, the tuner, the stability analysis (refusing unstable gains
+  // unless forced) and the discrete controller. Throws ConfigureError. Prints its description
+  // (and a warning when forced) to stdout / stderr.
+  JointNode(const config::JointConfig& joint, int joint_id, bool force_unstable,
+            const NodeOptions& options);
+  JointNode(const JointNode&) = delete;
+  JointNode& operator=(const JointNode&) = delete;
+
+  const std::string& service() const { return service_; }
+
+  // Creates the endpoints on `participant` (the callbacks capture this node).
+  void connect(transport::Participant& participant);
+  // What must be matched before the node is ready.
+  std::vector<services::MatchRequirement> requirements() const;
+  // Real time answers states only from here on (the bumpless takeover: README "Restart").
+  void start_delivering() { delivering_.store(true, std::memory_order_release); }
+  // Main thread, about every 10 ms: the status sample when its block of ticks changed, the
+  // heartbeat once a second.
+  void publish_status();
+  // The SUMMARY line.
+  std::string summary();
+
+ private:
+  void emit(const std::optional<Command>& c);
+
+  // What the hot path exports for the status sample (trivially copyable for SeqLockBox).
+  struct StatusSnapshot {
+    std::uint64_t tick = 0;
+    std::uint64_t computed = 0;
+    std::uint64_t missed = 0;
+    std::uint64_t holds = 0;
+    double error = 0.0;
+    double command = 0.0;
+    bool saturated = false;
+    bool hold = false;
+  };
+
+  // The discrete controller as the core's law; activated at the first sample with the measured
+  // position and a zero output, exactly as simulation::JointLoop does at tick 0.
+  class DiscreteLaw final : public ControlLaw {
+   public:
+    explicit DiscreteLaw(controller::DiscreteController& c) : c_(c) {}
+    double update(double r, double y) noexcept override {
+      if (!c_.active()) c_.activate(y, 0.0);
+      return c_.update(r, y);
+    }
+    bool saturated() const noexcept override { return c_.status().saturated(); }
+
+   private:
+    controller::DiscreteController& c_;
+  };
+
+  const int joint_id_;
+  const std::uint8_t joint_key_;
+  const std::string service_;
+  const NodeOptions options_;
+  services::JointSetup setup_;
+  controller::DiscreteController controller_;
+  DiscreteLaw law_{controller_};
+  std::optional<ControllerCore> core_;
+  services::SpinFlag core_lock_;  // the state and reference callbacks may run on two threads
+  services::SeqLockBox<StatusSnapshot> status_box_;
+
+  transport::Writer<msg::ValveCommand> command_writer_;
+  transport::Writer<msg::ControllerStatus> status_writer_;
+  std::unique_ptr<services::Heartbeat> heartbeat_;
+  transport::Reader<msg::JointState> state_reader_;
+  transport::Reader<msg::ShapedReference> reference_reader_;
+  std::string state_topic_, reference_topic_;
+
+  // Hot path: no allocation (the sample is a member), no blocking lock.
+  std::uint64_t seq_ = 0;
+  msg::ValveCommand out_;
+  std::atomic<bool> delivering_{false};
+  std::optional<double> held_;  // --reference hold: the first measured position
+
+  // Main thread.
+  std::uint64_t last_status_block_ = 0;
+  std::uint64_t status_seq_ = 0;
+  msg::ControllerStatus status_;
+  std::chrono::steady_clock::time_point next_beat_;
+};
+
+}  // namespace bolter::joint_controller
