@@ -1,20 +1,26 @@
 #!/bin/sh
 # loop-bench-smoke-test.sh BUILD_DIR: runs tools/launcher/bench/run-bench.sh on a few short rows
-# (project and floor loop, lockstep and real time, and real time under SCHED_FIFO beside the
-# UDP floor run the same way) and checks that both tables come out with every row measured and
+# (project and floor loop, lockstep and real time, real time under SCHED_FIFO beside the UDP
+# floor run the same way, and the controllers composed into one process) and checks that both tables come out with every row measured and
 # the comparison columns filled. No timing is asserted.
 set -eu
 root=$(CDPATH= cd -- "$(dirname -- "$0")/../.." && pwd)
 out=$(mktemp)
 trap 'rm -f "$out"' EXIT
 "$root/tools/launcher/bench/run-bench.sh" -b "$1" -n 1 -m 1 -t 0.5 -r 1 \
-  shape-cyclone loop-cyclone rt-shape-cyclone rt-loop-udp rt-shape-cyclone-fifo rt-loop-udp-fifo \
+  shape-cyclone loop-cyclone shape-cyclone-composed rt-shape-cyclone rt-loop-udp \
+  rt-shape-cyclone-fifo rt-loop-udp-fifo rt-shape-fast-composed \
   >"$out" 2>&1
 cat "$out"
 fail() { echo "bench smoke: $*" >&2; exit 1; }
 grep -Eq '^\| shape-cyclone +\| +7 \| [0-9]+ .*\| [0-9]+ % (PASS|MISS) ' "$out" ||
   fail "shape-cyclone row without a rate or without its share of the raw loop"
 grep -Eq '^\| loop-cyclone +\| +7 \| [0-9]+ ' "$out" || fail "loop-cyclone row not measured"
+# The composed row runs 2 processes and is put beside the 7-process loop without a verdict.
+grep -Eq '^\| shape-cyclone-composed +\| +2 \| [0-9]+ .*\| [0-9]+ % \(composed\) ' "$out" ||
+  fail "shape-cyclone-composed row without a rate or without its share of the loop"
+grep -Eq '^\| rt-shape-fast-composed +\| [0-9.]+ +\| [0-9.]+ .*(PASS|MISS).*(PASS|MISS)' "$out" ||
+  fail "rt-shape-fast-composed row without figures or verdicts"
 # Both CPU columns (from tick 0; with start-up) are measured in both rows: the run's share is
 # more than nothing and not more than the whole.
 for row in shape-cyclone loop-cyclone; do

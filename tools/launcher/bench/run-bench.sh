@@ -8,6 +8,8 @@
 #   rt-*        the same at 1 kHz on the wall clock (the first second left out)
 #   rt-*-fifo   the same with every process SCHED_FIFO 20, unpinned (the project: its
 #               --rt-priority option; the UDP floor: chrt -f 20), compared with each other
+#   *-composed  the project with the six controllers composed into one process (2 processes),
+#               put beside the 7-process rows
 # Lockstep: ticks/s (median and range over the repeats), time from launch until every process
 # was matched (project: all printed READY; loop: the plant matched), CPU per tick of all
 # processes from tick 0 to the end (and with start-up added), and the project's rate as a share
@@ -39,10 +41,11 @@ shift $((OPTIND - 1))
 rows=("$@")
 if [ ${#rows[@]} -eq 0 ]; then
   rows=(shape-cyclone loop-cyclone shape-cyclone-reliable loop-cyclone-reliable shape-fast loop-fast
-        shape-mixed loop-mixed loop-udp full-cyclone full-fast full-mixed)
+        shape-mixed loop-mixed loop-udp full-cyclone full-fast full-mixed shape-cyclone-composed
+        shape-fast-composed)
   [ "$rt_seconds" = 0 ] || rows+=(rt-shape-cyclone rt-loop-cyclone rt-shape-fast rt-loop-fast rt-loop-udp
                                   rt-shape-cyclone-fifo rt-loop-cyclone-fifo rt-shape-fast-fifo rt-loop-fast-fifo
-                                  rt-loop-udp-fifo)
+                                  rt-loop-udp-fifo rt-shape-cyclone-composed rt-shape-fast-composed)
 fi
 launch="$build/tools/launcher/bolter-launch"
 loop="$build/tools/bench/bolter-bench-loop"
@@ -135,9 +138,11 @@ for row in "${rows[@]}"; do
   verdict="-"
   case $row in
     shape-*)
-      base=${rate_of[loop-${row#shape-}]:-}
+      # A composed row (2 processes) is put beside the 7-process loop of its vendor, no verdict.
+      v=${row#shape-}; composed=no; case $v in *-composed) v=${v%-composed}; composed=yes ;; esac
+      base=${rate_of[loop-$v]:-}
       if [ -n "$base" ] && [ "$base" != "-" ] && [ "$med" != "-" ]; then
-        verdict=$(awk -v p="$med" -v b="$base" 'BEGIN{s = 100 * p / b; printf "%.0f %% %s", s, (s >= 90 ? "PASS" : "MISS")}')
+        verdict=$(awk -v p="$med" -v b="$base" -v c="$composed" 'BEGIN{s = 100 * p / b; printf "%.0f %% %s", s, (c == "yes" ? "(composed)" : (s >= 90 ? "PASS" : "MISS"))}')
       fi ;;
   esac
   printf "| %-22s | %5s | %-24s | %-7s | %-12s | %-13s | %-22s | %s |\n" "$row" \
@@ -172,9 +177,9 @@ if [ ${#rt_rows[@]} -gt 0 ]; then
   done
   printf "\nreal time, 1 kHz, %s s measured per run (after 1 s), %d runs per row (medians)\n" \
     "$rt_seconds" "$rt_repeats"
-  printf "| %-21s | %-9s | %-7s | %-20s | %-8s | %-10s | %-20s | %-20s | %s |\n" row "on time %" \
+  printf "| %-25s | %-9s | %-7s | %-20s | %-8s | %-10s | %-20s | %-20s | %s |\n" row "on time %" \
     "p50 us" "p99 us (min-max)" "max us" incomplete "vs UDP (>= -0.5 pt)" "p99 vs UDP (<= 1.5x)" failed
-  printf "|%s|%s|%s|%s|%s|%s|%s|%s|%s|\n" ----------------------- ----------- --------- \
+  printf "|%s|%s|%s|%s|%s|%s|%s|%s|%s|\n" --------------------------- ----------- --------- \
     ---------------------- ---------- ------------ ---------------------- ---------------------- \
     --------
   for row in "${rt_rows[@]}"; do
@@ -186,7 +191,7 @@ if [ ${#rt_rows[@]} -gt 0 ]; then
       v1=$(awk -v a="$on" -v b="$udp_on" 'BEGIN{d = a - b; printf "%+.2f pt %s", d, (d >= -0.5 ? "PASS" : "MISS")}')
       v2=$(awk -v a="$p99" -v b="$udp_p99" 'BEGIN{r = a / b; printf "%.2fx %s", r, (r <= 1.5 ? "PASS" : "MISS")}')
     fi
-    printf "| %-21s | %-9s | %-7s | %-20s | %-8s | %-10s | %-20s | %-20s | %s |\n" "$row" "$on" \
+    printf "| %-25s | %-9s | %-7s | %-20s | %-8s | %-10s | %-20s | %-20s | %s |\n" "$row" "$on" \
       "${p50_of[$row]}" "$p99 (${p99r_of[$row]})" "${max_of[$row]}" "${inc_of[$row]}" "$v1" "$v2" \
       "${rtfail_of[$row]}"
   done
