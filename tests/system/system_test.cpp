@@ -395,6 +395,22 @@ TEST(Launcher, RunsADeploymentWithAScenarioAndLeavesNothingBehind) {
   fs::remove_all(dir);
 }
 
+// The shipped composed deployment (four processes, the six controllers in one) runs a move and
+// reports every joint's metrics.
+TEST(Launcher, ShippedComposedDeploymentRunsAMove) {
+  const auto dir = fresh_dir("composed");
+  const auto r = run(fmt::format("{} {} --scenario {} --run-dir {}", kLaunch,
+                                 (kSourceDir / "deploy/deployments/local-composed.yaml").string(),
+                                 (kSystemDir / "scenarios/move.txt").string(), dir.string()));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("all 4 processes ready"));
+  EXPECT_THAT(r.output, HasSubstr("per-joint metrics"));
+  for (int j = 1; j <= kJoints; ++j)
+    EXPECT_THAT(r.output, HasSubstr(fmt::format("SUMMARY joint_controller.{}: ", j)));
+  EXPECT_EQ(started_pids(r.output).size(), 4u);
+  fs::remove_all(dir);
+}
+
 TEST(Launcher, CtrlCStopsEverythingCleanly) {
   // Without a scenario the system runs until interrupted.
   const auto log = fresh_dir("ctrlc") / "out.txt";
