@@ -501,12 +501,12 @@ TEST(Binaries, HelpWorksAndBadOptionsFailWithAClearMessage) {
   EXPECT_NE(r.exit_code, 0);
   EXPECT_THAT(r.output, HasSubstr("no joint named 'elbow'"));
   // Composed: every joint once, each in range.
-  r = run(kBuildDir +
-          "/services/joint_controller/bolter-joint-controller --joint 1,2,1 --params " + params);
+  r = run(kBuildDir + "/services/joint_controller/bolter-joint-controller --joint 1,2,1 --params " +
+          params);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.output, HasSubstr("a joint is given twice"));
-  r = run(kBuildDir +
-          "/services/joint_controller/bolter-joint-controller --joint 1,9 --params " + params);
+  r = run(kBuildDir + "/services/joint_controller/bolter-joint-controller --joint 1,9 --params " +
+          params);
   EXPECT_NE(r.exit_code, 0);
   EXPECT_THAT(r.output, HasSubstr("--joint"));
   r = run(kBuildDir + "/services/plant_emulator/bolter-plant-emulator --params /nonexistent.yaml");

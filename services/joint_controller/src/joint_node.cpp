@@ -90,22 +90,20 @@ void JointNode::connect(bt::Participant& participant) {
   heartbeat_ = std::make_unique<bs::Heartbeat>(participant, service_, 1.0);
   next_beat_ = std::chrono::steady_clock::now();
   state_reader_ = participant.create_reader<msg::JointState>(
-      state_topic_, bt::ReaderOptions<msg::JointState>{
-                        .qos = options_.hot_qos, .on_sample = [this](const msg::JointState& s) {
-                          if (s.joint() != joint_key_ ||
-                              !delivering_.load(std::memory_order_acquire))
-                            return;
-                          core_lock_.lock();
-                          if (options_.hold_reference) {
-                            if (!held_) held_ = s.position();
-                            core_->on_reference(s.header().tick(), *held_);
-                          }
-                          const auto c = core_->on_state(
-                              s.header().tick(), s.position(),
-                              (s.status_flags() & msg::JOINT_COMMAND_TIMEOUT) != 0);
-                          emit(c);
-                          core_lock_.unlock();
-                        }});
+      state_topic_,
+      bt::ReaderOptions<msg::JointState>{
+          .qos = options_.hot_qos, .on_sample = [this](const msg::JointState& s) {
+            if (s.joint() != joint_key_ || !delivering_.load(std::memory_order_acquire)) return;
+            core_lock_.lock();
+            if (options_.hold_reference) {
+              if (!held_) held_ = s.position();
+              core_->on_reference(s.header().tick(), *held_);
+            }
+            const auto c = core_->on_state(s.header().tick(), s.position(),
+                                           (s.status_flags() & msg::JOINT_COMMAND_TIMEOUT) != 0);
+            emit(c);
+            core_lock_.unlock();
+          }});
   if (!options_.hold_reference)
     reference_reader_ = participant.create_reader<msg::ShapedReference>(
         reference_topic_,
@@ -149,7 +147,8 @@ void JointNode::publish_status() {
   if (std::chrono::steady_clock::now() >= next_beat_) {
     next_beat_ += 1s;
     if (snap.hold)
-      heartbeat_->beat(msg::HEALTH_WARN, fmt::format("holding: valve centred (tick {})", snap.tick));
+      heartbeat_->beat(msg::HEALTH_WARN,
+                       fmt::format("holding: valve centred (tick {})", snap.tick));
     else
       heartbeat_->beat(msg::HEALTH_OK, fmt::format("tick {}", snap.tick));
   }

@@ -123,8 +123,7 @@ int run(int argc, char** argv) {
   std::vector<std::unique_ptr<jc::JointNode>> nodes;
   try {
     for (const int id : joint_ids)
-      nodes.push_back(
-          std::make_unique<jc::JointNode>(params.joint(id), id, force_unstable, nopts));
+      nodes.push_back(std::make_unique<jc::JointNode>(params.joint(id), id, force_unstable, nopts));
   } catch (const jc::ConfigureError& e) {
     std::cerr << "bolter-joint-controller: error: " << e.what() << std::endl;
     return e.exit_code();
