@@ -1,8 +1,9 @@
 #!/bin/sh
 # loop-bench-smoke-test.sh BUILD_DIR: runs tools/launcher/bench/run-bench.sh on a few short rows
 # (project and floor loop, lockstep and real time, real time under SCHED_FIFO beside the UDP
-# floor run the same way, and the controllers composed into one process) and checks that both tables come out with every row measured and
-# the comparison columns filled. No timing is asserted.
+# floor run the same way, and the controllers composed into one process) and checks that both
+# tables come out with every row measured and the comparison columns filled. No timing is
+# asserted.
 set -eu
 root=$(CDPATH= cd -- "$(dirname -- "$0")/../.." && pwd)
 out=$(mktemp)

@@ -20,10 +20,13 @@
 #include <bolter/transport/transport.hpp>
 #include <chrono>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "../test/process_support.hpp"
 #include "bolter/recorder/bag.hpp"
@@ -60,8 +63,12 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+// One table row; `rate` is the samples/s cell (a number, or "failed").
+void row(const std::string& name, const std::string& rate, const std::string& extra) {
+  std::cout << fmt::format("| {:<19} | {:>12} | {} |\n", name, rate, extra) << std::flush;
+}
 void row(const std::string& name, double rate, const std::string& extra) {
-  std::cout << fmt::format("| {:<19} | {:>12.0f} | {} |\n", name, rate, extra) << std::flush;
+  row(name, fmt::format("{:.0f}", rate), extra);
 }
 
 void storage(double seconds, const fs::path& dir) {
@@ -188,33 +195,40 @@ processes:
 int main(int argc, char** argv) {
   CLI::App app{"bolter-recorder-bench: recording rate and file size (run in a network namespace)"};
   double seconds = 5.0;
-  const std::vector<std::string> all_rows = {"storage", "dds-cyclone", "dds-cyclone-batched",
-                                             "dds-fast", "system"};
-  std::vector<std::string> rows = all_rows;
+  fs::path dir;  // made after the options are parsed
+  // Every row, in the default order: its name and what runs it.
+  const std::vector<std::pair<std::string, std::function<void()>>> all_rows = {
+      {"storage", [&] { storage(seconds, dir); }},
+      {"dds-cyclone", [&] { dds(bt::Vendor::kCyclone, false, seconds, dir); }},
+      {"dds-cyclone-batched", [&] { dds(bt::Vendor::kCyclone, true, seconds, dir); }},
+      {"dds-fast", [&] { dds(bt::Vendor::kFast, false, seconds, dir); }},
+      {"system", [&] { system_run(seconds, dir); }}};
+  std::vector<std::string> names;
+  for (const auto& r : all_rows) names.push_back(r.first);
+  std::vector<std::string> rows = names;
   app.add_option("--seconds", seconds, "Duration of each row")->check(CLI::PositiveNumber);
   app.add_option("--rows", rows, "Rows to run, comma-separated (default: all)")
       ->delimiter(',')
-      ->check(CLI::IsMember(all_rows));
+      ->check(CLI::IsMember(names));
   app.add_option("--recorder", recorder_binary, "The bolter-recorder binary to measure")
       ->check(CLI::ExistingFile);
   CLI11_PARSE(app, argc, argv);
-  const auto dir = fresh_dir("bench");
-  std::cout << "| row                 |    samples/s | notes |\n|---|---|---|\n";
+  dir = fresh_dir("bench");
+  row("row", "samples/s", "notes");
+  std::cout << "|---|---|---|\n";
   // A row that fails (a write timing out, a process not starting) is reported as failed and the
   // others still run; its child processes are stopped by unwinding (Child's destructor).
   int failed = 0;
   for (const auto& r : rows) {
     try {
-      if (r == "storage") storage(seconds, dir);
-      if (r == "dds-cyclone") dds(bt::Vendor::kCyclone, false, seconds, dir);
-      if (r == "dds-cyclone-batched") dds(bt::Vendor::kCyclone, true, seconds, dir);
-      if (r == "dds-fast") dds(bt::Vendor::kFast, false, seconds, dir);
-      if (r == "system") system_run(seconds, dir);
+      std::find_if(all_rows.begin(), all_rows.end(), [&](const auto& e) {
+        return e.first == r;
+      })->second();
     } catch (const std::exception& e) {
       ++failed;
       std::string why = e.what();
       std::replace(why.begin(), why.end(), '\n', ' ');  // one table row
-      std::cout << fmt::format("| {:<19} |       failed | {} |", r, why) << std::endl;
+      row(r, "failed", why);
     }
   }
   fs::remove_all(dir);

@@ -13,9 +13,10 @@
 # Lockstep: ticks/s (median and range over the repeats), time from launch until every process
 # was matched (project: all printed READY; loop: the plant matched), CPU per tick of all
 # processes from tick 0 to the end (and with start-up added), and the project's rate as a share
-# of the raw loop's for the same vendor and QoS (target >= 90 %). Real time: the share of ticks with all six commands on
-# time and the p50/p99/max latency from a tick's states to the plant holding its six commands,
-# against the UDP loop paced the same way (targets: on-time within 0.5 points, p99 <= 1.5x).
+# of the raw loop's for the same vendor and QoS (target >= 90 %). Real time: the share of ticks
+# with all six commands on time and the p50/p99/max latency from a tick's states to the plant
+# holding its six commands, against the UDP loop paced the same way (targets: on-time within
+# 0.5 points, p99 <= 1.5x).
 #
 #   tools/launcher/bench/run-bench.sh [-b BUILD] [-n REPEATS] [-m RT_REPEATS] [-t SECONDS]
 #                                     [-r RT_SECONDS] [ROW...]
@@ -94,6 +95,7 @@ field() { { grep -o "$2=[0-9.]*" "$1" || true; } | tail -1 | cut -d= -f2; }  # l
 # median DIGITS VALUE... / range VALUE...: over the non-empty values ("-" when there are none).
 median() { local d=$1; shift; printf '%s\n' "$@" | grep . | sort -g | awk '{a[NR]=$1} END {if (NR == 0) {print "-"; exit} m = (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2; printf "%.'"$d"'f", m}'; }
 range() { printf '%s\n' "$@" | grep . | sort -g | awk 'NR==1{lo=$1} {hi=$1} END {if (NR) printf "%.0f-%.0f", lo, hi; else print "-"}'; }
+per_tick_us() { awk -v c="$1" -v t="$2" 'BEGIN{printf "%.0f", 1e6 * c / t}'; }  # CPU_S TICKS
 
 # Pass 1: every lockstep row's figures; pass 2 prints them with the project/raw ratio.
 declare -A rate_of range_of ready_of cpu_of run_cpu_of procs_of failed_of
@@ -112,11 +114,11 @@ for row in "${rows[@]}"; do
         rates+=("$(grep -o 'ticks_per_s=[0-9.]*' "$log" | head -1 | cut -d= -f2)")
         readys+=("$(grep -o 'ready [0-9.]* s after launch' "$log" | awk '{print $2}')")
         procs=$(grep -o 'all [0-9]* processes ready' "$log" | awk '{print $2}')
-        cpu=$(grep -o 'CPU (user+sys) of all processes: [0-9.]* s' "$log" | awk '{print $6}')
         n=$(grep -o ' ticks=[0-9]*' "$log" | head -1 | cut -d= -f2)
-        cpus+=("$(awk -v c="$cpu" -v t="$n" 'BEGIN{printf "%.0f", 1e6 * c / t}')")
-        cpu=$(grep -o 'CPU from tick 0 to the end: [0-9.]* s' "$log" | awk '{print $8}')
-        run_cpus+=("$(awk -v c="$cpu" -v t="$n" 'BEGIN{printf "%.0f", 1e6 * c / t}')") ;;
+        cpus+=("$(per_tick_us "$(grep -o 'CPU (user+sys) of all processes: [0-9.]* s' "$log" |
+                                  awk '{print $6}')" "$n")")
+        run_cpus+=("$(per_tick_us "$(grep -o 'CPU from tick 0 to the end: [0-9.]* s' "$log" |
+                                      awk '{print $8}')" "$n")") ;;
     esac
   done
   rate_of[$row]=$(median 0 "${rates[@]:-}")
@@ -128,8 +130,10 @@ for row in "${rows[@]}"; do
 done
 printf "\nlockstep, %s s simulated (%s ticks) per run, %d runs per row, %s CPUs, load %s\n" \
   "$seconds" "$ticks" "$repeats" "$(nproc)" "$(cut -d' ' -f1-3 /proc/loadavg)"
-printf "| %-22s | %5s | %-24s | %-7s | %-12s | %-13s | %-22s | %s |\n" row procs \
-  "ticks/s median (min-max)" "ready s" "CPU us/tick" "+ start-up" "vs raw loop (>= 90 %)" failed
+lock_row="| %-22s | %5s | %-24s | %-7s | %-12s | %-13s | %-22s | %s |\n"
+# shellcheck disable=SC2059  # the format is the table's, held in one variable
+printf "$lock_row" row procs "ticks/s median (min-max)" "ready s" "CPU us/tick" "+ start-up" \
+  "vs raw loop (>= 90 %)" failed
 printf "|%s|%s|%s|%s|%s|%s|%s|%s|\n" ------------------------ ------- -------------------------- \
   --------- -------------- --------------- ------------------------ --------
 for row in "${rows[@]}"; do
@@ -145,7 +149,8 @@ for row in "${rows[@]}"; do
         verdict=$(awk -v p="$med" -v b="$base" -v c="$composed" 'BEGIN{s = 100 * p / b; printf "%.0f %% %s", s, (c == "yes" ? "(composed)" : (s >= 90 ? "PASS" : "MISS"))}')
       fi ;;
   esac
-  printf "| %-22s | %5s | %-24s | %-7s | %-12s | %-13s | %-22s | %s |\n" "$row" \
+  # shellcheck disable=SC2059
+  printf "$lock_row" "$row" \
     "${procs_of[$row]}" "$med (${range_of[$row]})" "${ready_of[$row]}" "${run_cpu_of[$row]}" \
     "${cpu_of[$row]}" "$verdict" "${failed_of[$row]}"
 done
@@ -177,7 +182,9 @@ if [ ${#rt_rows[@]} -gt 0 ]; then
   done
   printf "\nreal time, 1 kHz, %s s measured per run (after 1 s), %d runs per row (medians)\n" \
     "$rt_seconds" "$rt_repeats"
-  printf "| %-25s | %-9s | %-7s | %-20s | %-8s | %-10s | %-20s | %-20s | %s |\n" row "on time %" \
+  rt_row="| %-25s | %-9s | %-7s | %-20s | %-8s | %-10s | %-20s | %-20s | %s |\n"
+  # shellcheck disable=SC2059
+  printf "$rt_row" row "on time %" \
     "p50 us" "p99 us (min-max)" "max us" incomplete "vs UDP (>= -0.5 pt)" "p99 vs UDP (<= 1.5x)" failed
   printf "|%s|%s|%s|%s|%s|%s|%s|%s|%s|\n" --------------------------- ----------- --------- \
     ---------------------- ---------- ------------ ---------------------- ---------------------- \
@@ -191,7 +198,8 @@ if [ ${#rt_rows[@]} -gt 0 ]; then
       v1=$(awk -v a="$on" -v b="$udp_on" 'BEGIN{d = a - b; printf "%+.2f pt %s", d, (d >= -0.5 ? "PASS" : "MISS")}')
       v2=$(awk -v a="$p99" -v b="$udp_p99" 'BEGIN{r = a / b; printf "%.2fx %s", r, (r <= 1.5 ? "PASS" : "MISS")}')
     fi
-    printf "| %-25s | %-9s | %-7s | %-20s | %-8s | %-10s | %-20s | %-20s | %s |\n" "$row" "$on" \
+    # shellcheck disable=SC2059
+    printf "$rt_row" "$row" "$on" \
       "${p50_of[$row]}" "$p99 (${p99r_of[$row]})" "${max_of[$row]}" "${inc_of[$row]}" "$v1" "$v2" \
       "${rtfail_of[$row]}"
   done
