@@ -38,3 +38,12 @@ processes:
     args: [--mode, "{mode}", --ticks, "{ticks}", --breakpoints, "{breakpoints}",
            --record, "{run_dir}/plant.csv"]
     restart: on-failure
+  # Every run recorded on C, beside the plant: a new run-<UTC>.bag in {record_dir} on every
+  # start (bolter-launch: runs/onboard-<UTC>/; systemd: the state directory /var/lib/bolter), so
+  # a recorder restarted by its policy never replaces the recording it was making.
+  - name: recorder
+    service: bolter-recorder
+    host: C
+    args: [--out-dir, "{record_dir}", --meta, "mode={mode}",
+           --expect, bolter/joint_state=1, --expect, bolter/valve_command=6]
+    restart: on-failure

@@ -37,5 +37,5 @@ processes:
   - name: recorder
     service: bolter-recorder
     host: local
-    args: [--out, "{run_dir}/system.bag", --overwrite]
+    args: [--out-dir, "{record_dir}", --meta, "mode={mode}"]
     restart: on-failure

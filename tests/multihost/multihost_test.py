@@ -26,6 +26,7 @@ import math
 import os
 import re
 import shutil
+import sqlite3
 import subprocess
 import sys
 import tempfile
@@ -132,7 +133,7 @@ def run_hosts(lab, deployment, scenario, work, during=None, extra=(), expect_ok=
     for n in order:
         logs[n] = os.path.join(work, f"launch-{n}.log")
         argv = [LAUNCH, deployment, "--host", n, "--run-dir", os.path.join(work, n),
-                "--scenario", scenario, *extra]
+                "--runs-dir", os.path.join(work, n, "runs"), "--scenario", scenario, *extra]
         procs[n] = lab.start(n, argv, logs[n])
     if during:
         during(logs)
@@ -152,6 +153,30 @@ def run_hosts(lab, deployment, scenario, work, during=None, extra=(), expect_ok=
         else:
             check(codes[n] is not None, f"host {n}'s launcher ended (exit {codes[n]})")
     return logs
+
+
+def host_recording(work, host):
+    """The one recording a host's recorder made in this run (runs/latest/run-<UTC>.bag)."""
+    latest = os.path.join(work, host, "runs", "latest")
+    bags = sorted(f for f in os.listdir(latest) if f.endswith(".bag")) if os.path.isdir(latest) \
+        else []
+    check(len(bags) == 1 and re.fullmatch(r"run-\d{8}T\d{6}\.\d{3}Z\.bag", bags[0]) is not None,
+          f"host {host} kept one recording named run-<UTC>.bag in runs/latest/ ({bags})")
+    return os.path.join(latest, bags[0])
+
+
+def receive_gaps(bag, topic):
+    """{writer guid: longest gap in s between two of its samples' receive times} on a topic."""
+    db = sqlite3.connect(f"file:{bag}?mode=ro", uri=True)
+    rows = db.execute("SELECT w.guid, s.receive_ns FROM samples s JOIN topics t ON "
+                      "s.topic_id = t.id JOIN writers w ON s.writer_id = w.id WHERE t.name = ? "
+                      "ORDER BY w.guid, s.receive_ns", (topic,)).fetchall()
+    db.close()
+    gaps, last = {}, {}
+    for guid, ns in rows:
+        gaps[guid] = max(gaps.get(guid, 0.0), (ns - last.get(guid, ns)) * 1e-9)
+        last[guid] = ns
+    return gaps
 
 
 def check_no_multicast(lab, frames, control_frames):
@@ -337,6 +362,30 @@ def link_cut():
             moves = scenario_targets(scenario)
             check_loop(rec, scenario, final_error_fraction=REALTIME_FINAL_ERROR_FRACTION)
             check(len(moves) == 2, "the scenario has a move after the cut")
+            # Host C's recorder (onboard.yaml records beside the plant) kept the run: every goal
+            # the console sent, the plant's states on through the cut, and the cut itself: no
+            # valve command from any of B's six controllers while B's link was down.
+            bag = host_recording(work, "C")
+            sent = sum(1 for line in open(scenario)
+                       if line.split("#")[0].split()[1:2] not in ([], ["end"]))
+            db = sqlite3.connect(f"file:{bag}?mode=ro", uri=True)
+            goals, = db.execute("SELECT COUNT(*) FROM samples s JOIN topics t ON s.topic_id = "
+                                "t.id WHERE t.name = 'bolter/goal'").fetchone()
+            db.close()
+            check(goals == sent, f"the recording on C holds the {sent} goals sent ({goals})")
+            # Not the whole cut: B's transmit queue (1000 datagrams, about 0.3 s of the six
+            # controllers' commands) keeps the cut's last commands and sends them when the link
+            # is back, so they arrive late rather than not at all.
+            cut_s = cut["up"] - cut["down"]
+            valve = receive_gaps(bag, "bolter/valve_command")
+            check(len(valve) == 6 and all(g >= 0.5 * cut_s for g in valve.values()),
+                  f"the recording on C shows the cut: each of 6 controllers' valve commands "
+                  f"stop for >= {0.5 * cut_s:.2f} s (longest gaps "
+                  f"{sorted(round(g, 3) for g in valve.values())} s)")
+            state = receive_gaps(bag, "bolter/joint_state")
+            check(len(state) == 1 and max(state.values()) < 0.5 * CUT_S,
+                  f"the recording on C has the plant's states on through the cut (longest gap "
+                  f"{max(state.values(), default=float('nan')):.3f} s < {0.5 * CUT_S:g} s)")
         finally:
             check_clean(lab, pids, shm_before)
 
@@ -491,6 +540,16 @@ def onboard_intruder():
                 check(state_writers == 0 and states == 0,
                       f"secured: the intruder's joint-state reader matched no writer and "
                       f"received nothing ({state_writers} writers, {states} samples)")
+                # The recorder on C holds a grant to read every topic: it decrypts the states
+                # the intruder could not read, and records no valve command of the intruder.
+                bag = host_recording(work, "C")
+                valve_writers = receive_gaps(bag, "bolter/valve_command")
+                state_writers_c = receive_gaps(bag, "bolter/joint_state")
+                check(len(state_writers_c) == 1 and len(valve_writers) == 6,
+                      f"secured: the recording on C has the plant's states and the six "
+                      f"controllers' valve commands, nothing of the intruder "
+                      f"({len(state_writers_c)} state writer(s), {len(valve_writers)} valve "
+                      f"command writers)")
                 a_log = open(logs["A"]).read()
                 check(re.search(r"goals 1 accepted", a_log) is not None,
                       "secured: the planner accepted only the operator's goal")

@@ -34,3 +34,7 @@ foreach(entry ${_replay_cases})
   bolter_add_dds_test(recorder.${name} COMMAND $<TARGET_FILE:replay_test> --gtest_filter=${filter}
     LABELS recorder TIMEOUT 180)
 endforeach()
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+bolter_add_dds_test(recorder.out_dir_new_file_per_start
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/out_dir_test.py ${PROJECT_BINARY_DIR}
+  LABELS recorder TIMEOUT 120)

@@ -78,14 +78,17 @@ unshare -m -- env SRC="$root" BUILD="$build" WORK="$work" bash -euo pipefail -c 
   # Not inside a network namespace: bolter-launch re-execs through bolter-isolated itself.
   [ -z "${BOLTER_ISOLATED_NETNS:-}" ] || fail "already inside bolter-isolated"
   out=$(/usr/bin/bolter-launch /usr/share/bolter/deployments/system.yaml \
-          --scenario /usr/share/bolter/scenarios/demo.txt --run-dir "$WORK/run" --quiet 2>&1) ||
+          --scenario /usr/share/bolter/scenarios/demo.txt --run-dir "$WORK/run" --runs-dir "$WORK/runs" --quiet 2>&1) ||
     fail "installed bolter-launch failed: $(tail -30 <<<"$out")"
   tail -1 <<<"$out" | grep -qx "bolter-launch: OK" || fail "the demo did not end OK: $(tail -10 <<<"$out")"
   for p in plant_emulator shaper planner recorder joint_controller.1 joint_controller.6; do
     grep -q "READY" <<<"$(grep "$p" <<<"$out")" || fail "no READY line of $p: $(head -40 <<<"$out")"
   done
   echo "ok: installed bolter-launch ran system.yaml with the demo scenario: OK"
-  info=$(/usr/bin/bolter-bag info "$WORK/run/system.bag" 2>&1) || fail "bolter-bag info: $info"
+  # The recorder names its file itself (--out-dir: run-<UTC>.bag), in the run's directory.
+  bags=$(find "$WORK/runs/latest/" -name 'run-*.bag')
+  [ "$(wc -w <<<"$bags")" -eq 1 ] || fail "expected one recording in runs/latest/, found: $bags"
+  info=$(/usr/bin/bolter-bag info "$bags" 2>&1) || fail "bolter-bag info: $info"
   grep -q "bolter/joint_state" <<<"$info" || fail "the recording has no joint states: $info"
   echo "ok: bolter-bag reads the recording"
   j=$(/usr/bin/bolter-analyze step --plant paper --controller pd:kp=0.3,kd=0.05 --json) ||

@@ -5,7 +5,8 @@
 # Makes the DDS Security files of a bolter deployment with OpenSSL (README.md beside this):
 #   DIR/ca_cert.pem, ca_key.pem           the CA (identity CA and permissions CA), EC P-256
 #   DIR/identities/<id>_cert.pem, _key.pem one identity per participant: planner, shaper,
-#                                          plant_emulator, joint_controller.1..N, console (the
+#                                          plant_emulator, joint_controller.1..N, recorder
+#                                          (reads every topic, writes only its heartbeat), console (the
 #                                          operator; also the launcher that drives a scenario),
 #                                          monitor.<host> (other hosts' launchers; read only)
 #   DIR/governance-encrypt.p7s             control topics encrypted, the rest signed
@@ -77,7 +78,7 @@ sign() {  # sign CA_DIR FILE.xml -> FILE.p7s
 [ -f "$out/ca_key.pem" ] || make_ca "$out" "bolter CA"
 log "CA: $out/ca_cert.pem"
 
-ids="planner shaper plant_emulator console"
+ids="planner shaper plant_emulator recorder console"
 j=1
 while [ "$j" -le "$controllers" ]; do ids="$ids joint_controller.$j"; j=$((j + 1)); done
 for h in $hosts; do ids="$ids monitor.$h"; done
@@ -180,6 +181,7 @@ PERM
       "bolter/joint_state bolter/joint_state/$j bolter/reference bolter/reference/$j"
     j=$((j + 1))
   done
+  grant recorder "bolter/heartbeat" "*"
   grant console "bolter/goal bolter/emergency_stop bolter/run_event" "*"
   for h in $hosts; do grant "monitor.$h" "" "*"; done
   [ "$intruders" = 1 ] && grant intruder "" "*"

@@ -15,6 +15,7 @@
 #include <bolter/transport/transport.hpp>
 #include <charconv>
 #include <chrono>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -33,6 +34,7 @@
 namespace bt = bolter::transport;
 namespace br = bolter::recorder;
 namespace bs = bolter::services;
+namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
 namespace {
@@ -93,7 +95,6 @@ std::string tunings_of(const std::string& params_file) {
 // the repository-relative path), else its file name. A recording holds the files' contents; the
 // stored names only identify them, and must not carry the recording machine's directories.
 std::string stored_path(const std::string& path) {
-  namespace fs = std::filesystem;
   const fs::path abs = fs::absolute(path).lexically_normal();
   const fs::path rel = abs.lexically_relative(fs::current_path());
   if (!rel.empty() && *rel.begin() != "..") return rel.string();
@@ -116,6 +117,27 @@ std::string stored_command_line(int argc, char** argv) {
   return out;
 }
 
+// DIR/run-<UTC>.bag, a name no earlier start of this recorder used: a recorder that systemd
+// restarts, or a service started again after a reboot, begins a new file beside the old ones
+// instead of refusing to start or replacing a recording. Milliseconds, then -2, -3, ...
+fs::path new_recording_in(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw br::BagError("--out-dir " + dir.string() + ": cannot create it: " + ec.message());
+  const auto now = std::chrono::system_clock::now();
+  const std::time_t secs = std::chrono::system_clock::to_time_t(now);
+  const auto ms =
+      std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
+  std::tm tm{};
+  ::gmtime_r(&secs, &tm);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%S", &tm);
+  const std::string base = fmt::format("run-{}.{:03d}Z", stamp, ms);
+  fs::path file = dir / (base + ".bag");
+  for (int n = 2; fs::exists(file); ++n) file = dir / fmt::format("{}-{}.bag", base, n);
+  return file;
+}
+
 std::string hostname() {
   char buf[256] = {};
   ::gethostname(buf, sizeof buf - 1);
@@ -129,7 +151,7 @@ int run(int argc, char** argv) {
   bt::ParticipantOptions popts;
   popts.name = "recorder";
   bt::add_transport_options(app, popts);
-  std::string out_file;
+  std::string out_file, out_dir;
   std::vector<std::string> topics_opt, exclude, expect, params_files, meta;
   std::string deployment_file, commit_log;
   // READY waits 500 ms past the matches by default: a writer may learn of our reader later than
@@ -137,7 +159,12 @@ int run(int argc, char** argv) {
   int commit_ms = 50, ready_delay_ms = 500, drain_ms = 300;
   double duration_s = 0;
   bool overwrite = false, progress = false, reliable_control = false;
-  app.add_option("--out,-o", out_file, "The recording to create (SQLite)")->required();
+  auto* out_opt = app.add_option("--out,-o", out_file, "The recording to create (SQLite)");
+  auto* dir_opt = app.add_option("--out-dir", out_dir,
+                                 "Directory for a new recording run-<UTC>.bag on every start (a "
+                                 "restarted recorder never replaces an earlier one)");
+  out_opt->excludes(dir_opt);
+  dir_opt->excludes(out_opt);
   app.add_option("--topics", topics_opt,
                  "Topics to record (default: every catalogue topic; per-joint topics such as "
                  "bolter/joint_state/3 may be named too)")
@@ -171,6 +198,8 @@ int run(int argc, char** argv) {
   app.add_flag("--progress", progress, "Print the recorded count every second (stderr)");
   CLI11_PARSE(app, argc, argv);
   bolter::log::init(log_program);
+  if (out_file.empty() == out_dir.empty())
+    throw br::BagError("where to record: give --out FILE or --out-dir DIR");
 
   bt::ShutdownSignal shutdown;
   popts.extra_topics = bs::per_joint_topics();
@@ -225,6 +254,7 @@ int run(int argc, char** argv) {
   }
 
   // The file and its metadata first: a recording that fails later still says what it was.
+  if (!out_dir.empty()) out_file = new_recording_in(out_dir).string();
   br::BagWriter bag(out_file, overwrite);
   bag.set_metadata("software_version", std::string(br::software_version()));
   bag.set_metadata("recorder_vendor", std::string(bt::to_string(participant.vendor())));

@@ -31,7 +31,7 @@ ok "deploy/hosts/onboard is what bolter-deploy-gen writes"
 # 2. systemd-analyze verify on a staged prefix.
 stage=$work/stage
 mkdir -p "$stage/bin"
-for b in bolter-planner bolter-shaper bolter-joint-controller bolter-plant-emulator; do
+for b in bolter-planner bolter-shaper bolter-joint-controller bolter-plant-emulator bolter-recorder; do
   path=$(find "$build/services" -name "$b" -type f -perm -u+x | head -1)
   [ -n "$path" ] || fail "$b is not built"
   ln -s "$path" "$stage/bin/$b"
@@ -56,7 +56,7 @@ done
 # 3. Structure of the shipped copy.
 expect_A="bolter-planner.service bolter-shaper.service"
 expect_B="bolter-joint-controller@1.service bolter-joint-controller@2.service bolter-joint-controller@3.service bolter-joint-controller@4.service bolter-joint-controller@5.service bolter-joint-controller@6.service"
-expect_C="bolter-plant-emulator.service"
+expect_C="bolter-plant-emulator.service bolter-recorder.service"
 for host in A B C; do
   dir=$work/shipped/$host
   wants=$(sed -n 's/^Wants=//p' "$dir/systemd/bolter-$host.target" | tr '\n' ' ' | sed 's/ $//')
@@ -143,7 +143,7 @@ pki=$work/pki
 # processes it runs and its launcher (console on A, monitor.<host> elsewhere).
 own_A="planner shaper console"
 own_B="joint_controller.1 joint_controller.2 joint_controller.3 joint_controller.4 joint_controller.5 joint_controller.6 monitor.B"
-own_C="plant_emulator monitor.C"
+own_C="plant_emulator recorder monitor.C"
 pubkey() {  # pubkey FILE: SHA-256 of the public key of the private key in FILE (PEM or DER)
   { openssl pkey -in "$1" -pubout 2>/dev/null || openssl pkey -inform DER -in "$1" -pubout 2>/dev/null; } |
     sha256sum | cut -d' ' -f1
