@@ -49,10 +49,13 @@ processes:
     restart: on-failure
   # Every run recorded on C, beside the plant: a new run-<UTC>.bag in {record_dir} on every
   # start (bolter-launch: runs/onboard-<UTC>/; systemd: the state directory /var/lib/bolter), so
-  # a recorder restarted by its policy never replaces the recording it was making.
+  # a recorder restarted by its policy never replaces the recording it was making. What the
+  # machine did: goals, states, valve commands, statuses; not the planner's setpoints and the
+  # shaper's references between them (half the samples; each one decrypted costs C's CPU).
   - name: recorder
     service: bolter-recorder
     host: C
     args: [--out-dir, "{record_dir}", --meta, "mode={mode}",
+           --exclude, "bolter/setpoint,bolter/reference",
            --expect, bolter/joint_state=1, --expect, bolter/valve_command=6]
     restart: on-failure
