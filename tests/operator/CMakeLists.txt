@@ -21,3 +21,10 @@ set_tests_properties(operator.two_terminal_session operator.readme_walkthrough
 # pose held, the jog cut short): label "timing", which the sanitizer stage leaves out.
 set_tests_properties(operator.two_terminal_session
   PROPERTIES LABELS "dds;system;operator;timing")
+# Every installed program's --version, --help (units and defaults), and its answer to an
+# unknown option; parser only, no DDS.
+add_test(NAME operator.command_line_conventions
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/conventions_test.py
+          ${PROJECT_BINARY_DIR})
+set_tests_properties(operator.command_line_conventions PROPERTIES LABELS "operator;unit"
+  TIMEOUT 120)

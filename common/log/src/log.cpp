@@ -1,6 +1,7 @@
 #include "bolter/log/log.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <unistd.h>
 
@@ -48,6 +49,26 @@ void add_options(CLI::App& app, Program& program) {
           return std::string(e.what());
         }
       });
+}
+
+std::string parse_error_message(const CLI::App& app, const std::exception& error) {
+  const auto extra = app.remaining(true);
+  if (dynamic_cast<const CLI::ExtrasError*>(&error) || extra.empty()) return error.what();
+  return fmt::format("unknown option or argument: {} (and {})", fmt::join(extra, " "),
+                     error.what());
+}
+
+std::optional<int> parse(CLI::App& app, const Program& program, int argc,
+                         const char* const* argv) {
+  try {
+    app.parse(argc, argv);
+    return std::nullopt;
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    init(Program{program.name});
+    spdlog::error("{} ({} --help lists the options)", parse_error_message(app, e), program.name);
+    return 2;
+  }
 }
 
 void init(const Program& program) {

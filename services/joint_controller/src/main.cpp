@@ -85,7 +85,7 @@ int run(int argc, char** argv) {
                  "no-deadline (default) | reliable | reliable-no-deadline; the same in the "
                  "emulator")
       ->check(CLI::IsMember(bs::hot_path_qos_names()));
-  CLI11_PARSE(app, argc, argv);
+  if (auto rc = bolter::log::parse(app, log_program, argc, argv)) return *rc;
   bolter::log::init(log_program);
   if (joint_ids.empty() && joint_names.empty()) {
     std::cerr << "bolter-joint-controller: error: give --joint N (1..6) or --joint-name NAME"

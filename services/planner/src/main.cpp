@@ -103,27 +103,26 @@ int main(int argc, char** argv) {
 #ifdef BOLTER_HAVE_SERVICE_RT
   bolter::services::add_rt_options(app, opt.rt);
 #endif
-  CLI11_PARSE(app, argc, argv);
+  if (auto rc = bolter::log::parse(app, log_program, argc, argv)) return *rc;
   bolter::log::init(log_program);
 
   bolter::config::Params params;
   try {
     params = bolter::config::load_params(opt.params);
   } catch (const bolter::config::ConfigError& e) {
-    std::cerr << "bolter-planner: invalid parameter file:\n" << e.what() << "\n";
+    spdlog::error("invalid parameter file:\n{}", e.what());
     return 2;
   }
   bolter::planner::JointArray start{};
   if (opt.self_clock) {
     if (!opt.initial_pose.empty() && !opt.initial_positions.empty()) {
-      std::cerr << "bolter-planner: give --initial-pose or --initial-positions, not both\n";
+      spdlog::error("give --initial-pose or --initial-positions, not both");
       return 2;
     }
     if (!opt.initial_pose.empty()) {
       const auto* pose = params.find_pose(opt.initial_pose);
       if (!pose) {
-        std::cerr << "bolter-planner: --initial-pose " << opt.initial_pose << ": no such pose in "
-                  << opt.params << "\n";
+        spdlog::error("--initial-pose {}: no such pose in {}", opt.initial_pose, opt.params);
         return 2;
       }
       start = pose->position_m;
@@ -137,15 +136,15 @@ int main(int argc, char** argv) {
       }
     }
   } else if (!opt.initial_pose.empty() || !opt.initial_positions.empty()) {
-    std::cerr << "bolter-planner: --initial-pose/--initial-positions need --self-clock (with a "
-                 "plant, the planner starts where the plant says the arm is)\n";
+    spdlog::error(
+        "--initial-pose/--initial-positions need --self-clock (with a plant, the planner starts "
+        "where the plant says the arm is)");
     return 2;
   }
 
   bt::ShutdownSignal shutdown;  // before any thread
 #ifdef BOLTER_HAVE_SERVICE_RT
-  std::cerr << "bolter-planner: "
-            << bolter::services::describe(bolter::services::apply_rt_options(opt.rt)) << "\n";
+  spdlog::info("{}", bolter::services::describe(bolter::services::apply_rt_options(opt.rt)));
 #endif
 
   try {
@@ -308,7 +307,7 @@ int main(int argc, char** argv) {
     goal_reader = {};
     estop_reader = {};
   } catch (const bt::Error& e) {
-    std::cerr << "bolter-planner: " << e.what() << "\n";
+    spdlog::error("{}", e.what());
     return 1;
   }
   return 0;

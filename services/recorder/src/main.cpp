@@ -196,7 +196,7 @@ int run(int argc, char** argv) {
                "Read the control streams reliably (matches only reliable writers, e.g. "
                "--hot-qos reliable; then a slow recorder slows the writers instead of losing)");
   app.add_flag("--progress", progress, "Print the recorded count every second (stderr)");
-  CLI11_PARSE(app, argc, argv);
+  if (auto rc = bolter::log::parse(app, log_program, argc, argv)) return *rc;
   bolter::log::init(log_program);
   if (out_file.empty() == out_dir.empty())
     throw br::BagError("where to record: give --out FILE or --out-dir DIR");

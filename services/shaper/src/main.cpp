@@ -63,7 +63,7 @@ int run(int argc, char** argv) {
                  "QoS of the hot-path endpoints: control (best-effort) | no-deadline | reliable | "
                  "reliable-no-deadline; the same in every process of a deployment")
       ->check(CLI::IsMember(bs::hot_path_qos_names()));
-  CLI11_PARSE(app, argc, argv);
+  if (auto rc = bolter::log::parse(app, log_program, argc, argv)) return *rc;
   bolter::log::init(log_program);
 
   bt::ShutdownSignal shutdown;

@@ -37,7 +37,7 @@ void emit(const json& j, bool as_json) {
 }
 
 int fail(const std::string& message, bool as_json, int code) {
-  std::cerr << "bolter-analyze: error: " << message << "\n";
+  spdlog::error("{}", message);
   if (as_json) emit(json{{"error", message}}, true);
   return code;
 }
@@ -45,6 +45,7 @@ int fail(const std::string& message, bool as_json, int code) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  bolter::log::init({"bolter-analyze"});  // until --log-level is parsed
   // --json is known before parsing so that even a command-line error comes out as JSON.
   bool as_json = false;
   for (int i = 1; i < argc; ++i) {
@@ -115,7 +116,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);
-    return fail(e.what(), as_json, kExitBadInput);
+    return fail(bolter::log::parse_error_message(app, e), as_json, kExitBadInput);
   }
   bolter::log::init(log_program);
 
@@ -138,7 +139,7 @@ int main(int argc, char** argv) {
     emit(result.json, as_json);
     return result.exit_code;
   } catch (const bolter::analyze::SpecError& e) {
-    return fail(e.what(), as_json, kExitBadInput);
+    return fail(bolter::log::parse_error_message(app, e), as_json, kExitBadInput);
   } catch (const std::exception& e) {
     return fail(e.what(), as_json, kExitFailure);
   }

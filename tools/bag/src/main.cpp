@@ -512,7 +512,7 @@ int run(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   cc->add_option("--controller", cco.controller, "bolter-joint-controller binary");
   cc->add_option("--work-dir", cco.work_dir, "Keep the controller log and its commands here");
-  CLI11_PARSE(app, argc, argv);
+  if (auto rc = bolter::log::parse(app, log_program, argc, argv)) return *rc;
   bolter::log::init(log_program);
 
   const bool show = !no_progress;

@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
                  "Where DIR/<host>/etc is installed (default PREFIX/etc)");
   app.add_option("--host", only, "Only these hosts (repeatable; default all)");
   app.add_option("--target", target, "Name of the host's target (default bolter-<host>.target)");
-  CLI11_PARSE(app, argc, argv);
+  if (auto rc = bolter::log::parse(app, log_program, argc, argv)) return *rc;
   bolter::log::init(log_program);
   try {
     const auto d = bl::parse_deployment_file(deployment);

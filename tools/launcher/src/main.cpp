@@ -778,7 +778,7 @@ fs::path isolated_script() {
   try {
     return bolter::app::self().isolated();
   } catch (const bolter::app::LayoutError& e) {
-    std::cerr << "bolter-launch: " << e.what() << std::endl;
+    spdlog::error("{}", e.what());
     return {};
   }
 }
@@ -797,8 +797,7 @@ std::vector<fs::path> default_bin_dirs() {
   for (const auto& a : argv) cargs.push_back(const_cast<char*>(a.c_str()));
   cargs.push_back(nullptr);
   ::execv(cargs[0], cargs.data());
-  std::cerr << "bolter-launch: error: cannot execute " << argv[0] << ": " << std::strerror(errno)
-            << std::endl;
+  spdlog::error("cannot execute {}: {}", argv[0], std::strerror(errno));
   std::exit(2);
 }
 
@@ -807,6 +806,7 @@ std::vector<fs::path> default_bin_dirs() {
 // same loopback DDS configuration as the system there. A bolter-* CMD is found in the build
 // tree or install prefix this launcher belongs to, anything else on PATH.
 int attach_main(int argc, char** argv) {
+  bolter::log::init({"bolter-launch"});
   const char* usage =
       "usage: bolter-launch attach NAME [--] CMD [ARGS...]\n"
       "       bolter-launch attach --no-netns [--] CMD [ARGS...]\n"
@@ -825,7 +825,7 @@ int attach_main(int argc, char** argv) {
   size_t i = 1;
   if (i < a.size() && a[i] == "--") ++i;
   if (i >= a.size()) {
-    std::cerr << "bolter-launch attach: no command given\n" << usage << std::endl;
+    spdlog::error("attach: no command given\n{}", usage);
     return 2;
   }
   std::vector<std::string> cmd(a.begin() + static_cast<long>(i), a.end());
@@ -833,8 +833,7 @@ int attach_main(int argc, char** argv) {
     if (auto found = bl::find_binary(cmd[0], default_bin_dirs())) cmd[0] = found->string();
   const auto isolated = isolated_script();
   if (::access(isolated.c_str(), X_OK) != 0) {
-    std::cerr << "bolter-launch: error: cannot find bolter-isolated ('" << isolated.string() << "')"
-              << std::endl;
+    spdlog::error("cannot find bolter-isolated ('{}')", isolated.string());
     return 2;
   }
   if (loopback || fresh) {
@@ -850,17 +849,16 @@ int attach_main(int argc, char** argv) {
       std::error_code ec;
       for (const auto& e : fs::directory_iterator("/run/netns", ec))
         known += (known.empty() ? "" : ", ") + e.path().filename().string();
-      std::cerr << fmt::format(
-                       "bolter-launch attach: no network namespace '{}' (start the system with "
-                       "`bolter-launch DEPLOYMENT --netns {}`; namespaces here: {})",
-                       name, name, known.empty() ? "none" : known)
-                << std::endl;
+      spdlog::error(
+          "attach: no network namespace '{}' (start the system with `bolter-launch DEPLOYMENT "
+          "--netns {}`; namespaces here: {})",
+          name, name, known.empty() ? "none" : known);
       return 2;
     }
     ::setenv("BOLTER_NETNS", name.c_str(), 1);
     exec_or_die(bl::netns_exec_argv(name, isolated, cmd));
   } catch (const bl::NetnsError& e) {
-    std::cerr << "bolter-launch attach: error: " << e.what() << std::endl;
+    spdlog::error("attach: {}", e.what());
     return 2;
   }
 }
@@ -943,17 +941,15 @@ int main(int argc, char** argv) {
   app.footer(
       "Subcommand: bolter-launch attach NAME [--] CMD [ARGS...] runs CMD in the namespace of a "
       "running --netns NAME system (attach --help).");
-  CLI11_PARSE(app, argc, argv);
+  if (auto rc = bolter::log::parse(app, log_program, argc, argv)) return *rc;
   bolter::log::init(log_program);
   opt.deployment = deployment;
   if (!opt.netns.empty() && (opt.no_netns || !opt.host.empty())) {
-    std::cerr << "bolter-launch: error: --netns cannot be combined with "
-              << (opt.no_netns ? "--no-netns" : "--host") << std::endl;
+    spdlog::error("--netns cannot be combined with {}", opt.no_netns ? "--no-netns" : "--host");
     return 2;
   }
   if (!opt.netns.empty() && !bl::valid_netns_name(opt.netns)) {
-    std::cerr << "bolter-launch: error: --netns '" << opt.netns
-              << "': use 1 to 32 letters, digits, '_', '-' or '.'" << std::endl;
+    spdlog::error("--netns '{}': use 1 to 32 letters, digits, '_', '-' or '.'", opt.netns);
     return 2;
   }
 
@@ -1004,8 +1000,7 @@ int main(int argc, char** argv) {
     spdlog::error("{}", e.what());
     return 2;
   } catch (const bolter::config::ConfigError& e) {
-    std::cerr << "bolter-launch: error: parameter file " << dep.params.string() << ":\n"
-              << e.what() << std::endl;
+    spdlog::error("parameter file {}:\n{}", dep.params.string(), e.what());
     return 2;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
@@ -1030,8 +1025,7 @@ int main(int argc, char** argv) {
   const bool needs_exec = (!opt.netns.empty() && (!in_named || opt.netns != in_named)) ||
                           (opt.host.empty() && !isolated_here);
   if (needs_exec && (isolated.empty() || ::access(isolated.c_str(), X_OK) != 0)) {
-    std::cerr << "bolter-launch: error: cannot find bolter-isolated ('" << isolated << "')"
-              << std::endl;
+    spdlog::error("cannot find bolter-isolated ('{}')", isolated);
     return 2;
   }
   std::vector<std::string> self_args = {fs::read_symlink("/proc/self/exe").string()};
@@ -1048,11 +1042,10 @@ int main(int argc, char** argv) {
       const auto left = bl::netns_pids(opt.netns);
       std::string err;
       if (!left.empty())
-        std::cerr << "bolter-launch: processes still in network namespace '" << opt.netns
-                  << "' after the run: " << fmt::format("{}", fmt::join(left, " ")) << std::endl;
+        spdlog::error("processes still in network namespace '{}' after the run: {}", opt.netns,
+                      fmt::join(left, " "));
       if (!bl::delete_netns(opt.netns, &err)) {
-        std::cerr << "bolter-launch: cannot delete network namespace '" << opt.netns << "': " << err
-                  << std::endl;
+        spdlog::error("cannot delete network namespace '{}': {}", opt.netns, err);
         return rc == 0 ? 1 : rc;
       }
       std::cout << "bolter-launch: network namespace '" << opt.netns << "' deleted" << std::endl;
@@ -1078,7 +1071,7 @@ int main(int argc, char** argv) {
   if (opt.run_dir.empty()) {
     std::string tmpl = (fs::temp_directory_path() / "bolter-run-XXXXXX").string();
     if (!::mkdtemp(tmpl.data())) {
-      std::cerr << "bolter-launch: error: cannot create a run directory" << std::endl;
+      spdlog::error("cannot create a run directory in {}", fs::temp_directory_path().string());
       return 2;
     }
     opt.run_dir = tmpl;
@@ -1086,8 +1079,7 @@ int main(int argc, char** argv) {
     std::error_code ec;
     fs::create_directories(opt.run_dir, ec);
     if (ec) {
-      std::cerr << "bolter-launch: error: --run-dir '" << opt.run_dir.string()
-                << "': cannot create it: " << ec.message() << std::endl;
+      spdlog::error("--run-dir '{}': cannot create it: {}", opt.run_dir.string(), ec.message());
       return 2;
     }
     opt.run_dir = fs::absolute(opt.run_dir);
@@ -1102,8 +1094,8 @@ int main(int argc, char** argv) {
     try {
       opt.record_dir = make_record_dir(opt.runs_dir, dep.name);
     } catch (const std::exception& e) {
-      std::cerr << "bolter-launch: error: --runs-dir '" << opt.runs_dir.string()
-                << "': cannot create the run's recording directory: " << e.what() << std::endl;
+      spdlog::error("--runs-dir '{}': cannot create the run's recording directory: {}",
+                    opt.runs_dir.string(), e.what());
       return 2;
     }
   }

@@ -4,7 +4,8 @@
 //   CLI::App app{"bolter-planner: ..."};
 //   bolter::log::Program prog{"bolter-planner"};
 //   bolter::log::add_options(app, prog);   // first: later options show their defaults in --help
-//   ... add the program's own options, parse ...
+//   ... add the program's own options ...
+//   if (auto rc = bolter::log::parse(app, prog, argc, argv)) return *rc;
 //   bolter::log::init(prog);                // then spdlog::warn(...), spdlog::error(...)
 //
 // Log lines go to stderr as
@@ -16,6 +17,7 @@
 // `--version` prints the project version, its git revision and the DDS vendors' versions.
 #include <spdlog/spdlog.h>
 
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -39,6 +41,15 @@ void add_options(CLI::App& app, Program& program);
 
 // The level named as --log-level takes it; throws std::invalid_argument for another word.
 spdlog::level::level_enum parse_level(std::string_view name);
+
+// Parses the command line. Empty: go on; otherwise the program's exit code: 0 after --help or
+// --version, 2 (bad usage) after an error, printed as a log line that names the problem. An
+// unknown option is named even when a required one is missing too (CLI11 alone reports only
+// the missing one).
+std::optional<int> parse(CLI::App& app, const Program& program, int argc, const char* const* argv);
+
+// What parse() says of a failed parse: CLI11's message, led by the unknown arguments if any.
+std::string parse_error_message(const CLI::App& app, const std::exception& error);
 
 // Sets up the default logger as described above.
 void init(const Program& program);
