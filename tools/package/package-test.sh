@@ -85,8 +85,8 @@ unshare -m -- env SRC="$root" BUILD="$build" WORK="$work" bash -euo pipefail -c 
     grep -q "READY" <<<"$(grep "$p" <<<"$out")" || fail "no READY line of $p: $(head -40 <<<"$out")"
   done
   echo "ok: installed bolter-launch ran system.yaml with the demo scenario: OK"
-  # The recorder names its file itself (--out-dir: run-<UTC>.bag), in the run's directory.
-  bags=$(find "$WORK/runs/latest/" -name 'run-*.bag')
+  # The recorder names its file itself (--out-dir: run-<UTC>.bag), in runs/latest/.
+  bags=$(find "$WORK/runs/latest/" -name "run-*.bag")
   [ "$(wc -w <<<"$bags")" -eq 1 ] || fail "expected one recording in runs/latest/, found: $bags"
   info=$(/usr/bin/bolter-bag info "$bags" 2>&1) || fail "bolter-bag info: $info"
   grep -q "bolter/joint_state" <<<"$info" || fail "the recording has no joint states: $info"
