@@ -22,6 +22,11 @@ if(TARGET bolter-console AND NOT "launcher" IN_LIST BOLTER_SKIP_DIRS)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/controller_restart.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
     LABELS faults timing
     TIMEOUT 120)
+  # "timing": the other joints are checked for timeouts, which a starved Debug+ASan system has.
+  bolter_add_dds_test(faults.restart_with_malformed_params_holds_the_joint
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart_bad_params.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+    LABELS faults timing
+    TIMEOUT 120)
 endif()
 # Kill or stall each other kind of service during a motion, the whole system recorded.
 if(TARGET bolter-console AND TARGET bolter-recorder AND TARGET bolter-bag AND
