@@ -58,8 +58,7 @@ std::string parse_error_message(const CLI::App& app, const std::exception& error
                      error.what());
 }
 
-std::optional<int> parse(CLI::App& app, const Program& program, int argc,
-                         const char* const* argv) {
+std::optional<int> parse(CLI::App& app, const Program& program, int argc, const char* const* argv) {
   try {
     app.parse(argc, argv);
     return std::nullopt;
