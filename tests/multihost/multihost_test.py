@@ -16,6 +16,7 @@ configurations generated for it. Cases:
                         is the control (it can do both there)
   link_cut              deploy/deployments/onboard.yaml (secured) in real time; B's link down
                         for 1 s
+  link_cut_long         the same with B cut off for 5 s: it rejoins, the loop is back
   wrong_host            --host with an unknown host or on a computer without its address
 
 Every run case asserts that discovery needed no multicast (no multicast frame crossed the
@@ -70,6 +71,7 @@ REALTIME_FINAL_ERROR_FRACTION = 0.10
 # Plant time, not wall time: a loaded machine (or the secured loop's crypto) runs the plant below
 # 1 kHz, and a cut timed by the wall clock would fall into the move.
 CUT_S = 1.0
+LONG_CUT_S = 5.0  # link_cut_long: scenarios/cut-long.txt leaves the hold this long and more
 CUT_AFTER_S = 0.1
 # While the link is down the emulator must hold every joint for most of the cut: at least this
 # share of the ticks it made in that second (on a loaded machine it makes fewer than 1000 per
@@ -78,6 +80,10 @@ MIN_HELD_SHARE = 0.6
 HELD_DRIFT_M = 1e-3
 SAMPLE_TIME_S = 0.001
 CUT_MARGIN_S = 0.5  # the link commands take effect within this
+# The recording on C: the plant's states never stop there for this long (C is not cut off),
+# and every controller's commands stop for the cut, less this (the link commands' own delays).
+STATE_GAP_S = 0.5
+QUEUED_S = 0.2
 HOLD_SETTLE_TICKS = 100
 
 
@@ -166,11 +172,13 @@ def host_recording(work, host):
 
 
 def receive_gaps(bag, topic):
-    """{writer guid: longest gap in s between two of its samples' receive times} on a topic."""
+    """{writer guid: longest gap in s between two of its recorded samples} on a topic, by the
+    writer's source time stamps (when they were sent; the recorder's receive times also hold
+    its own delays, e.g. a backlog taken late)."""
     db = sqlite3.connect(f"file:{bag}?mode=ro", uri=True)
-    rows = db.execute("SELECT w.guid, s.receive_ns FROM samples s JOIN topics t ON "
+    rows = db.execute("SELECT w.guid, s.source_ns FROM samples s JOIN topics t ON "
                       "s.topic_id = t.id JOIN writers w ON s.writer_id = w.id WHERE t.name = ? "
-                      "ORDER BY w.guid, s.receive_ns", (topic,)).fetchall()
+                      "ORDER BY w.guid, s.source_ns", (topic,)).fetchall()
     db.close()
     gaps, last = {}, {}
     for guid, ns in rows:
@@ -275,9 +283,10 @@ def closed_loop(deployment, expect_vendor_a, secure=False):
             check_clean(lab, pids, shm_before)
 
 
-def link_cut():
+def link_cut(cut_s=CUT_S, scenario_file="cut.txt"):
+    """onboard.yaml (secured) in real time with host B cut off for cut_s, then back."""
     deployment = os.path.join(SOURCE, "deploy", "deployments", "onboard.yaml")
-    scenario = os.path.join(HERE, "scenarios", "cut.txt")
+    scenario = os.path.join(HERE, "scenarios", scenario_file)
     hosts, _ = hosts_of(deployment)
     lab = netns_lab.Lab(hosts)
     shm_before = set(os.listdir("/dev/shm"))
@@ -296,7 +305,7 @@ def link_cut():
         time.sleep(CUT_AFTER_S)
         lab.link("B", "down")
         cut["down"] = time.monotonic()
-        time.sleep(CUT_S)
+        time.sleep(cut_s)
         lab.link("B", "up")
         cut["up"] = time.monotonic()
         print(f"link of B down for {cut['up'] - cut['down']:.3f} s", flush=True)
@@ -320,11 +329,14 @@ def link_cut():
             check(m is not None, "the plant emulator printed its SUMMARY")
             summary = m.group(0)
             rate = float(re.search(r"ticks_per_s=([0-9.]+)", summary).group(1))
-            min_held = int(MIN_HELD_SHARE * rate * CUT_S)
+            min_held = int(MIN_HELD_SHARE * rate * cut_s)
             per_joint = re.search(r"plant_emulator: per joint:.*", plant_log)
             check(per_joint is not None, "the plant emulator printed its per-joint counters")
             per_joint = per_joint.group(0)
             rec = read_csv(os.path.join(work, "C", "plant.csv"))
+            if os.environ.get("BOLTER_KEEP_TEST_DIR"):
+                shutil.copytree(work, work + "-kept", symlinks=True)
+                print(f"kept {work}-kept", flush=True)
             held_flag, timeout_flag = 4, 8  # JOINT_VALVE_HELD, JOINT_COMMAND_TIMEOUT (bolter.idl)
             for j in range(1, 7):
                 jm = re.search(rf"j{j}:late=\d+,missing=(\d+),invalid=\d+,timeout_ticks=(\d+)",
@@ -334,7 +346,7 @@ def link_cut():
                 check(timeouts >= min_held and missing >= min_held,
                       f"joint {j}: the emulator counted the cut (missing={missing}, "
                       f"timeout_ticks={timeouts} >= {min_held} = {MIN_HELD_SHARE:g} x "
-                      f"{rate:.0f} ticks/s x {CUT_S:g} s)")
+                      f"{rate:.0f} ticks/s x {cut_s:g} s)")
                 f = rec[f"f{j}"]
                 q = rec[f"q{j}"]
                 held = [k for k, fk in enumerate(f)
@@ -353,7 +365,7 @@ def link_cut():
                 settled = min(k0 + HOLD_SETTLE_TICKS, k1)
                 drift = max(q[settled:k1 + 1]) - min(q[settled:k1 + 1])
                 v = rec[f"v{j}"]
-                check(min_held <= n_held <= (CUT_S + CUT_MARGIN_S) / SAMPLE_TIME_S
+                check(min_held <= n_held <= (cut_s + CUT_MARGIN_S) / SAMPLE_TIME_S
                       and drift < HELD_DRIFT_M,
                       f"joint {j}: held {n_held} ticks in one stretch (the cut; speed "
                       f"{abs(v[k0]) * 1e3:.2f} mm/s when it began), moved {drift * 1e3:.3f} mm "
@@ -373,19 +385,16 @@ def link_cut():
                                 "t.id WHERE t.name = 'bolter/goal'").fetchone()
             db.close()
             check(goals == sent, f"the recording on C holds the {sent} goals sent ({goals})")
-            # Not the whole cut: B's transmit queue (1000 datagrams, about 0.3 s of the six
-            # controllers' commands) keeps the cut's last commands and sends them when the link
-            # is back, so they arrive late rather than not at all.
-            cut_s = cut["up"] - cut["down"]
+            measured_s = cut["up"] - cut["down"]
             valve = receive_gaps(bag, "bolter/valve_command")
-            check(len(valve) == 6 and all(g >= 0.5 * cut_s for g in valve.values()),
+            check(len(valve) == 6 and all(g >= measured_s - QUEUED_S for g in valve.values()),
                   f"the recording on C shows the cut: each of 6 controllers' valve commands "
-                  f"stop for >= {0.5 * cut_s:.2f} s (longest gaps "
+                  f"stop for >= {measured_s - QUEUED_S:.2f} s (longest gaps "
                   f"{sorted(round(g, 3) for g in valve.values())} s)")
             state = receive_gaps(bag, "bolter/joint_state")
-            check(len(state) == 1 and max(state.values()) < 0.5 * CUT_S,
+            check(len(state) == 1 and max(state.values()) < STATE_GAP_S,
                   f"the recording on C has the plant's states on through the cut (longest gap "
-                  f"{max(state.values(), default=float('nan')):.3f} s < {0.5 * CUT_S:g} s)")
+                  f"{max(state.values(), default=float('nan')):.3f} s < {STATE_GAP_S:g} s)")
         finally:
             check_clean(lab, pids, shm_before)
 
@@ -627,6 +636,7 @@ def main():
         "network_intruder": network_intruder,
         "onboard_intruder": onboard_intruder,
         "link_cut": link_cut,
+        "link_cut_long": lambda: link_cut(LONG_CUT_S, "cut-long.txt"),
         "wrong_host": wrong_host,
     }
     if CASE not in cases:
