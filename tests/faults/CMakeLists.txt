@@ -56,6 +56,15 @@ if(TARGET bolter-console AND TARGET bolter-recorder AND TARGET bolter-bag AND
     set_tests_properties(faults.${prefix}_${outcome} PROPERTIES RUN_SERIAL TRUE)
   endforeach()
 endif()
+# The recorder's file system fills up during a run (an 8 MiB tmpfs in the test's own mount
+# namespace); "timing": the joints' final errors assume the loop at 1 kHz.
+if(TARGET bolter-recorder AND TARGET bolter-bag AND NOT "launcher" IN_LIST BOLTER_SKIP_DIRS)
+  bolter_add_dds_test(faults.recorder_disk_full_keeps_what_it_committed
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/recorder_disk_full.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+    LABELS faults timing
+    TIMEOUT 120)
+  set_tests_properties(faults.recorder_disk_full_keeps_what_it_committed PROPERTIES RUN_SERIAL TRUE)
+endif()
 # The soak benchmark's script end to end (tools/launcher/bench/soak.sh).
 if(TARGET bolter-recorder AND TARGET bolter-bag AND NOT "launcher" IN_LIST BOLTER_SKIP_DIRS)
   bolter_add_dds_test(soak_bench_smoke

@@ -231,6 +231,12 @@ void BagWriter::commit() {
   exec("COMMIT");
 }
 
+void BagWriter::rollback() noexcept {
+  if (!in_batch_) return;
+  in_batch_ = false;
+  sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);  // may have rolled back itself
+}
+
 void BagWriter::finish() {
   if (finished_) return;
   commit();

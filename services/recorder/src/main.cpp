@@ -339,6 +339,20 @@ int run(int argc, char** argv) {
           std::chrono::duration_cast<std::chrono::steady_clock::duration>(kHeartbeatPeriod);
     }
     if (duration_s > 0 && now - t_start >= std::chrono::duration<double>(duration_s)) break;
+    if (const auto failure = sink.failure()) {
+      // A full disk (or another storage error): what was committed stays in the file as after
+      // a crash; the recorder says so, tells the system, and exits without writing more.
+      const auto st = sink.stats();
+      heartbeat.beat(bolter::msg::HEALTH_ERROR, "recording stopped: " + *failure);
+      spdlog::error(
+          "recording stopped: {}; {} keeps the {} samples committed before it (of {} received)",
+          *failure, out_file, st.committed, st.pushed);
+      try {
+        sink.stop();
+      } catch (const std::exception&) {  // the failure just reported
+      }
+      return 1;
+    }
     if (progress && now >= next_progress) {
       const auto s = sink.stats();
       std::cerr << fmt::format("recorder: {} samples ({} /s), {} committed\n", s.pushed,

@@ -53,6 +53,11 @@ void RecordingSink::stop() {
   if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
 }
 
+std::optional<std::string> RecordingSink::failure() const {
+  std::lock_guard lock(mutex_);
+  return failure_;
+}
+
 SinkStats RecordingSink::stats() const {
   std::lock_guard lock(mutex_);
   return stats_;
@@ -70,9 +75,17 @@ void RecordingSink::run() {
     }
     try {
       if (!batch.entries.empty()) write(batch);
-    } catch (...) {
+    } catch (const std::exception& e) {
+      bag_.rollback();
       std::lock_guard lock(mutex_);
       error_ = std::current_exception();
+      failure_ = e.what();
+      return;
+    } catch (...) {
+      bag_.rollback();
+      std::lock_guard lock(mutex_);
+      error_ = std::current_exception();
+      failure_ = "unknown storage error";
       return;
     }
     batch.clear();

@@ -75,6 +75,9 @@ class BagWriter {
   void begin();
   void add_sample(const SampleRow& row);  // between begin() and commit()
   void commit();
+  // Drops the open batch after a failed write (e.g. SQLITE_FULL): the file keeps exactly the
+  // committed batches. Never throws.
+  void rollback() noexcept;
   bool in_batch() const { return in_batch_; }
 
   // Index, complete=1, checkpoint, single-file journal. The writer is unusable afterwards.

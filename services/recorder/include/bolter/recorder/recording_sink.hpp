@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <functional>
 #include <mutex>
+#include <optional>
 #include <span>
 #include <string>
 #include <thread>
@@ -53,6 +54,9 @@ class RecordingSink {
             std::span<const std::byte> cdr);
   // Commits everything pushed so far and stops the writer thread. Rethrows a storage error.
   void stop();
+  // The storage error that stopped the writer thread (e.g. the disk is full), empty while it
+  // runs. What was committed before it stays in the file; nothing is written after it.
+  std::optional<std::string> failure() const;
   SinkStats stats() const;
 
  private:
@@ -90,6 +94,7 @@ class RecordingSink {
   Batch pending_;
   bool stopping_ = false;
   std::exception_ptr error_;
+  std::optional<std::string> failure_;
   SinkStats stats_;
   std::thread thread_;
 };
