@@ -2,7 +2,7 @@
 # Install the Debian 12 packages bolter needs, only when some are missing (idempotent).
 set -euo pipefail
 PKGS=(
-  build-essential cmake ninja-build pkg-config clang libclang-rt-dev
+  build-essential cmake ninja-build pkg-config clang clang-format libclang-rt-dev
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   cyclonedds-dev cyclonedds-tools
   libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
