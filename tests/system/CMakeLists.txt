@@ -32,6 +32,7 @@ set(_system_cases
   "launcher_ctrl_c:Launcher.CtrlCStopsEverythingCleanly"
   "launcher_shipped_composed:Launcher.ShippedComposedDeploymentRunsAMoveAndKeepsItsRecording"
   "launcher_no_record:Launcher.NoRecordStartsNoRecorder"
+  "launcher_control_qos:Launcher.RunsAMoveWithTheCatalogueControlQos"
   "launcher_bad_input:Launcher.Malformed*:Launcher.Missing*"
   "binaries_smoke:Binaries.*")
 foreach(entry ${_system_cases})

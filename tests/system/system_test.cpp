@@ -425,6 +425,17 @@ TEST(Launcher, ShippedComposedDeploymentRunsAMoveAndKeepsItsRecording) {
   fs::remove_all(dir);
 }
 
+// --hot-qos control / --command-qos control (the catalogue's own profile, which every service
+// offers) in every process: the controllers match the plant and the shaper and the move runs.
+TEST(Launcher, RunsAMoveWithTheCatalogueControlQos) {
+  const auto r =
+      launch("control-qos.yaml", "--scenario " + (kSystemDir / "scenarios/move.txt").string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("processes ready"));
+  for (int j = 1; j <= kJoints; ++j)
+    EXPECT_THAT(r.output, ::testing::ContainsRegex(fmt::format("move 0.20 0.45 [^\n]* {} ", j)));
+}
+
 // --no-record leaves the recorder out and writes nothing into --runs-dir.
 TEST(Launcher, NoRecordStartsNoRecorder) {
   const auto dir = fresh_dir("norecord");

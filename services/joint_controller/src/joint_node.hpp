@@ -38,8 +38,9 @@ struct NodeOptions {
   LoopMode mode = LoopMode::kLockstep;
   bool hold_reference = false;  // --reference hold: hold the first measured position
   bool per_joint_topics = true;
-  transport::QosProfile hot_qos;
-  transport::QosProfile command_qos;
+  // nullopt = each topic's own catalogue profile (--hot-qos control), as in the other services.
+  std::optional<transport::QosProfile> hot_qos;
+  std::optional<transport::QosProfile> command_qos;
   int status_every = 50;  // ticks per ControllerStatus
 };
 

@@ -124,8 +124,8 @@ int run(int argc, char** argv) {
   nopts.mode = mode_name == "lockstep" ? jc::LoopMode::kLockstep : jc::LoopMode::kRealtime;
   nopts.hold_reference = reference_source == "hold";
   nopts.per_joint_topics = bs::parse_topic_layout(layout_name) == bs::TopicLayout::kPerJoint;
-  nopts.hot_qos = *bs::hot_path_qos(qos_name);
-  nopts.command_qos = *bs::hot_path_qos(command_qos_name);
+  nopts.hot_qos = bs::hot_path_qos(qos_name);
+  nopts.command_qos = bs::hot_path_qos(command_qos_name);
   std::vector<std::unique_ptr<jc::JointNode>> nodes;
   try {
     for (const int id : joint_ids)
