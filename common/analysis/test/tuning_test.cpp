@@ -204,11 +204,15 @@ TEST(Tuning, RejectsInvalidSpecsWithClearErrors) {
   FopdTuningOptions o;
   o.mu_max = 2.5;
   EXPECT_THROW(tune_fopd(p, 20.0, 45.0, o), std::invalid_argument);
+  // A zero crossover must throw, and the error must name the parameter.
+  bool threw = false;
   try {
     tune_fopd(p, 0.0, 45.0);
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("w_cg"), std::string::npos);
+    threw = true;
+    EXPECT_NE(std::string(e.what()).find("w_cg"), std::string::npos) << e.what();
   }
+  EXPECT_TRUE(threw) << "tune_fopd(p, 0.0, 45.0) returned instead of throwing";
 }
 
 }  // namespace
