@@ -1,5 +1,7 @@
 #include "bolter/shaper_service/shaper_core.hpp"
 
+#include <algorithm>
+
 namespace bolter::shaper_service {
 
 std::optional<Shaped> ShaperChannel::on_setpoint(std::uint64_t tick, double setpoint) noexcept {
@@ -16,10 +18,12 @@ std::optional<Shaped> ShaperChannel::on_setpoint(std::uint64_t tick, double setp
   if (!last_) {
     if (shaper_) shaper_->reset(setpoint);
   } else {
-    for (auto k = last_->tick + 1; k < tick; ++k) {  // real-time gap: hold the last setpoint
+    // Real-time gap: hold the last setpoint. After the longest delay's worth of held samples
+    // the history holds nothing else, so a larger gap (a rogue tick number) costs no more.
+    const std::uint64_t gap = tick - last_->tick - 1;
+    counters_.gap_ticks += gap;
+    for (std::uint64_t k = 0; k < std::min<std::uint64_t>(gap, max_delay_); ++k)
       push(last_->unshaped);
-      ++counters_.gap_ticks;
-    }
   }
   Shaped s;
   s.tick = tick;

@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <future>
+
 namespace ss = bolter::shaper_service;
 namespace sh = bolter::shaping;
 
@@ -55,4 +60,28 @@ TEST(ShaperChannel, GapsFeedTheLastSetpointAndPassThroughCopies) {
   ss::ShaperChannel pass(std::nullopt);
   EXPECT_FALSE(pass.active());
   EXPECT_DOUBLE_EQ(pass.on_setpoint(1, 0.42)->position, 0.42);
+}
+
+// A tick far ahead (a rogue or corrupted tick number) costs at most the longest delay's worth of
+// held samples: after that the history holds only the last setpoint, whatever the gap. The call
+// runs on its own thread with a generous limit: a loop over 2^40 ticks would take hours.
+TEST(ShaperChannel, AHugeGapCostsAtMostTheLongestDelay) {
+  ss::ShaperChannel ch(two_tap());
+  ch.on_setpoint(1, 0.0);
+  ch.on_setpoint(2, 1.0);
+  constexpr std::uint64_t kFar = std::uint64_t{1} << 40;
+  auto far = std::async(std::launch::async, [&ch] { return ch.on_setpoint(kFar, 0.4); });
+  if (far.wait_for(std::chrono::seconds(10)) != std::future_status::ready) {
+    std::fprintf(stderr, "FAIL: on_setpoint over a 2^40-tick gap did not return within 10 s\n");
+    std::_Exit(1);  // the thread cannot be stopped
+  }
+  const auto d = far.get();
+  ASSERT_TRUE(d.has_value());
+  // r[k] = 0.4, r[k-2] = 1.0 (the setpoint held over the gap).
+  EXPECT_DOUBLE_EQ(d->position, 0.5 * 0.4 + 0.5 * 1.0);
+  EXPECT_EQ(d->tick, kFar);
+  EXPECT_EQ(ch.counters().gap_ticks, kFar - 3);  // every skipped tick is still counted
+  // The next tick follows on as usual: r[k-2] is now the held 1.0 of the gap's last tick.
+  EXPECT_DOUBLE_EQ(ch.on_setpoint(kFar + 1, 0.4)->position, 0.5 * 0.4 + 0.5 * 1.0);
+  EXPECT_DOUBLE_EQ(ch.on_setpoint(kFar + 2, 0.4)->position, 0.4);
 }

@@ -6,9 +6,10 @@
 //     until its first goal, so the history is that held value: a bumpless start);
 //   - a repeated setpoint for the tick just shaped re-publishes the same reference;
 //   - an older tick is ignored (counted);
-//   - a gap (ticks skipped, real time only) feeds the last setpoint for the missing ticks, so
-//     the convolution's delays stay in ticks of the plant.
+//   - a gap (ticks skipped, real time only) feeds the last setpoint for the missing ticks (at
+//     most the longest delay's worth), so the convolution's delays stay in ticks of the plant.
 // on_setpoint runs on the middleware's thread: no allocation, locking or I/O.
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 
@@ -34,7 +35,11 @@ class ShaperChannel {
  public:
   // shaper = nullopt: pass-through (the reference is the setpoint).
   explicit ShaperChannel(std::optional<shaping::SampledShaper> shaper) noexcept
-      : shaper_(std::move(shaper)) {}
+      : shaper_(std::move(shaper)) {
+    if (shaper_)
+      for (const auto& t : shaper_->taps())
+        max_delay_ = std::max<std::uint64_t>(max_delay_, t.delay_samples);
+  }
 
   std::optional<Shaped> on_setpoint(std::uint64_t tick, double setpoint) noexcept;
 
@@ -48,6 +53,7 @@ class ShaperChannel {
   std::optional<shaping::SampledShaper> shaper_;
   std::optional<Shaped> last_;
   ShaperCounters counters_;
+  std::uint64_t max_delay_ = 0;  // the longest tap delay, samples: what a gap needs at most
 };
 
 }  // namespace bolter::shaper_service
