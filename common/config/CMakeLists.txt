@@ -5,7 +5,8 @@ target_include_directories(bolter_config PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include
   # Contract headers only (header-only; no link dependency on the control libraries).
   ${BOLTER_SOURCE_DIR}/common/plant/include
-  ${BOLTER_SOURCE_DIR}/common/controller/include)
+  ${BOLTER_SOURCE_DIR}/common/controller/include
+  ${BOLTER_SOURCE_DIR}/common/fractional/include)
 target_link_libraries(bolter_config PRIVATE yaml-cpp)
 bolter_warnings(bolter_config)
 

@@ -27,6 +27,9 @@ bolter_warnings(bolter_joint_controller_core)
 bolter_add_unit_test(joint_controller_test
   SOURCES test/controller_core_test.cpp
   LIBS bolter_joint_controller_core)
+bolter_add_unit_test(joint_setup_test
+  SOURCES test/joint_setup_test.cpp
+  LIBS bolter_service_setup)
 bolter_add_unit_test(service_runtime_test
   SOURCES test/hot_path_qos_test.cpp
   LIBS bolter_service_runtime)

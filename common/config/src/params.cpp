@@ -338,10 +338,10 @@ constexpr std::array<Choice<ControllerType>, 4> kControllerTypes{{
     {"pid", ControllerType::kPid},
     {"fopid", ControllerType::kFoPid},
 }};
-constexpr std::array<Choice<FractionalMethod>, 3> kFractionalMethods{{
-    {"oustaloup", FractionalMethod::kOustaloup},
-    {"refined_oustaloup", FractionalMethod::kRefinedOustaloup},
-    {"gl", FractionalMethod::kGrunwaldLetnikov},
+constexpr std::array<Choice<fractional::Method>, 3> kFractionalMethods{{
+    {"oustaloup", fractional::Method::kOustaloup},
+    {"refined_oustaloup", fractional::Method::kRefinedOustaloup},
+    {"gl", fractional::Method::kGrunwaldLetnikov},
 }};
 constexpr std::array<Choice<ShaperType>, 8> kShaperTypes{{
     {"zvd", ShaperType::kZvd},
@@ -540,11 +540,15 @@ ControllerConfig parse_controller(Ctx& ctx, const Layers& joint, double ts) {
                           {"method", "order", "band_low_rad_s", "band_high_rad_s", "gl_memory"});
   auto& a = c.approximation;
   read_choice(ctx, al, "method", kFractionalMethods, a.method);
-  read_int(ctx, al, "order", 1, 20, a.order);
-  const bool lo_ok = read(ctx, al, "band_low_rad_s", positive(), a.band_low_rad_s);
-  const bool hi_ok = read(ctx, al, "band_high_rad_s", below_nyquist(ts), a.band_high_rad_s);
-  read_int(ctx, al, "gl_memory", 1, 1000000, a.gl_memory);
-  if (lo_ok && hi_ok && a.band_low_rad_s >= a.band_high_rad_s) {
+  // The fractional library's own bound: an order it cannot design is an issue here, with the
+  // file and line, not a failure of the controller's set-up later.
+  read_int(ctx, al, "order", 1, fractional::kMaxOustaloupOrder, a.order);
+  const bool lo_ok = read(ctx, al, "band_low_rad_s", positive(), a.omega_low);
+  const bool hi_ok = read(ctx, al, "band_high_rad_s", below_nyquist(ts), a.omega_high);
+  int gl_memory = static_cast<int>(a.gl_memory);
+  if (read_int(ctx, al, "gl_memory", 1, 1000000, gl_memory))
+    a.gl_memory = static_cast<std::size_t>(gl_memory);
+  if (lo_ok && hi_ok && a.omega_low >= a.omega_high) {
     auto f = find(al, "band_high_rad_s");
     ctx.error(f ? f->node : YAML::Node(),
               f ? f->path : join_path(al.paths.front(), "band_high_rad_s"),
@@ -939,7 +943,7 @@ Params load_params(const std::string& path) {
 std::string_view to_string(PlantModel v) { return name_of(kPlantModels, v); }
 std::string_view to_string(PlantPreset v) { return name_of(kPlantPresets, v); }
 std::string_view to_string(controller::ControllerType v) { return name_of(kControllerTypes, v); }
-std::string_view to_string(FractionalMethod v) { return name_of(kFractionalMethods, v); }
+std::string_view to_string(fractional::Method v) { return name_of(kFractionalMethods, v); }
 std::string_view to_string(ShaperType v) { return name_of(kShaperTypes, v); }
 
 }  // namespace bolter::config

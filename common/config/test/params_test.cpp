@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -116,7 +117,7 @@ TEST(Merge, BuiltInDefaultsFillWhatTheFileOmits) {
   EXPECT_FALSE(j.shaper.mode.has_value());
   EXPECT_DOUBLE_EQ(j.controller.output_min, -1.0);
   EXPECT_DOUBLE_EQ(j.controller.output_max, 1.0);
-  EXPECT_EQ(j.controller.approximation.method, FractionalMethod::kOustaloup);
+  EXPECT_EQ(j.controller.approximation.method, fractional::Method::kRefinedOustaloup);
   EXPECT_FALSE(j.limits.jerk_max_m_s3.has_value());
   EXPECT_EQ(j.timeouts.command_timeout_ticks, 3);
   EXPECT_EQ(j.timeouts.input_timeout_ticks, 3);
@@ -552,7 +553,7 @@ TEST(ControllerRules, ApproximationRanges) {
   EXPECT_TRUE(with("method: gl, gl_memory: 500").empty());
   EXPECT_THAT(with("method: pade"),
               HasIssue("method = pade: must be one of oustaloup | refined_oustaloup | gl"));
-  EXPECT_THAT(with("order: 0"), HasIssue("order = 0: must be an integer in [1, 20]"));
+  EXPECT_THAT(with("order: 0"), HasIssue("order = 0: must be an integer in [1, 16]"));
   EXPECT_THAT(with("order: 5.5"), HasIssue("order = 5.5: must be an integer"));
   EXPECT_THAT(with("band_low_rad_s: 100, band_high_rad_s: 10"),
               HasIssue("band_high_rad_s = 10: must be above band_low_rad_s"));
@@ -560,6 +561,25 @@ TEST(ControllerRules, ApproximationRanges) {
   EXPECT_THAT(with("band_high_rad_s: 10000"), HasIssue("band_high_rad_s = 10000: must be in (0, "
                                                        "3141.59)"));
   EXPECT_THAT(with("gl_memory: 0"), HasIssue("gl_memory = 0: must be an integer in [1, 1000000]"));
+}
+
+// The largest order the fractional library designs is 16 (common/fractional's Oustaloup design
+// refuses more): 16 is accepted, 17 is an issue naming the file, its line and the key.
+TEST(ControllerRules, OustaloupOrderStopsWhereTheFractionalLibraryDoes) {
+  const std::string text = file_with(
+      "\n  controller:\n    type: fopd\n    gains: {kp: 0.2, kd: 0.1, mu: 0.5}\n"
+      "    approximation: {order: 17}\n");
+  // The line of "approximation:", counted here from the text (1-based).
+  const auto at = text.find("approximation:");
+  const auto line =
+      1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n');
+  EXPECT_THAT(issues_of(text),
+              HasIssue("joints.yaml:" + std::to_string(line) +
+                       ": defaults.controller.approximation.order = 17: must be an integer in "
+                       "[1, 16]"));
+  std::string sixteen = text;
+  sixteen.replace(sixteen.find("order: 17"), 9, "order: 16");
+  EXPECT_TRUE(issues_of(sixteen).empty()) << ::testing::PrintToString(issues_of(sixteen));
 }
 
 TEST(ControllerRules, OutputLimitsStayWithinTheSpoolRangeAndAroundZero) {
@@ -733,7 +753,7 @@ TEST(Names, ToStringGivesTheFileSpelling) {
   EXPECT_EQ(to_string(ShaperType::kZvd), "zvd");
   EXPECT_EQ(to_string(ShaperType::kNone), "none");
   EXPECT_EQ(to_string(controller::ControllerType::kFoPd), "fopd");
-  EXPECT_EQ(to_string(FractionalMethod::kRefinedOustaloup), "refined_oustaloup");
+  EXPECT_EQ(to_string(fractional::Method::kRefinedOustaloup), "refined_oustaloup");
   EXPECT_EQ(to_string(PlantPreset::kTable1), "table1");
   EXPECT_EQ(to_string(PlantModel::kNonlinear), "nonlinear");
 }

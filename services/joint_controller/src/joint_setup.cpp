@@ -61,18 +61,6 @@ shaping::ShaperType shaper_type_of(config::ShaperType t) {
   return shaping::ShaperType::kZvd;
 }
 
-fractional::Method method_of(config::FractionalMethod m) {
-  switch (m) {
-    case config::FractionalMethod::kOustaloup:
-      return fractional::Method::kOustaloup;
-    case config::FractionalMethod::kRefinedOustaloup:
-      return fractional::Method::kRefinedOustaloup;
-    case config::FractionalMethod::kGrunwaldLetnikov:
-      return fractional::Method::kGrunwaldLetnikov;
-  }
-  return fractional::Method::kOustaloup;
-}
-
 // The emulator's cylinder: common/plant's Table 1 cylinder (16 MPa supply, 1 mm spool, friction
 // for Table 1's damping ratio at mid-stroke) with the file's physical parameters on top.
 plant::NonlinearCylinderParams cylinder_of(const config::JointConfig& j) {
@@ -150,12 +138,7 @@ JointSetup joint_setup(const config::JointConfig& j, WithShaper with_shaper) {
   cp.output_min = j.controller.output_min;
   cp.output_max = j.controller.output_max;
   cp.anti_windup = controller::AntiWindup::kClamping;
-  const auto& ap = j.controller.approximation;
-  cp.approximation.method = method_of(ap.method);
-  cp.approximation.order = ap.order;
-  cp.approximation.omega_low = ap.band_low_rad_s;
-  cp.approximation.omega_high = ap.band_high_rad_s;
-  cp.approximation.gl_memory = static_cast<std::size_t>(ap.gl_memory);
+  cp.approximation = j.controller.approximation;
   if (const auto* g = j.controller.gains()) {
     cp.gains = *g;
     s.gains_source = "file";

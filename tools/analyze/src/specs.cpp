@@ -7,6 +7,7 @@
 #include <set>
 #include <vector>
 
+#include "bolter/fractional/oustaloup.hpp"
 #include "bolter/plant/hydraulic_params.hpp"
 
 namespace bolter::analyze {
@@ -244,8 +245,10 @@ ControllerSpec parse_controller_spec(std::string_view text) {
     }
   }
   if (const auto order = r.optional_integer("order")) {
-    require(*order >= 1 && *order <= 20,
-            r.where("order") + " must be an integer in [1, 20], got " + std::to_string(*order));
+    require(*order >= 1 && *order <= fractional::kMaxOustaloupOrder,
+            r.where("order") + " must be an integer in [1, " +
+                std::to_string(fractional::kMaxOustaloupOrder) + "], got " +
+                std::to_string(*order));
     d.order = *order;
   }
   d.omega_low = r.optional_number("wb");

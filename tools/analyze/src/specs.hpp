@@ -9,7 +9,7 @@
 //                tf (pd/pid derivative filter time constant, s, >= 0, default 0)
 //       discrete realization (used by the sampled loop only):
 //                approx = oustaloup | refined | gl (fractional laws),
-//                order (Oustaloup order N, integer in [1, 20]),
+//                order (Oustaloup order N, integer in [1, 16]: fractional::kMaxOustaloupOrder),
 //                wb, wh (Oustaloup band, rad/s, 0 < wb < wh),
 //                memory (Gruenwald-Letnikov memory length in samples, integer >= 1),
 //                umin, umax (output limits, umin < umax; default unlimited)

@@ -125,6 +125,10 @@ TEST(ControllerSpec, InvalidOustaloupBandAndOrderAreRejected) {
   expect_spec_error([] { parse_controller_spec("fopd:kp=1,kd=1,mu=0.5,wb=10,wh=1"); }, {"wh"});
   expect_spec_error([] { parse_controller_spec("fopd:kp=1,kd=1,mu=0.5,order=2.5"); },
                     {"order", "integer"});
+  // 16 is the fractional library's largest Oustaloup order: 17 is refused here, not later.
+  expect_spec_error([] { parse_controller_spec("fopd:kp=1,kd=1,mu=0.5,order=17"); },
+                    {"order", "[1, 16]", "17"});
+  EXPECT_EQ(parse_controller_spec("fopd:kp=1,kd=1,mu=0.5,order=16").discrete.order, 16);
   expect_spec_error([] { parse_controller_spec("fopd:kp=1,kd=1,mu=0.5,approx=pade"); },
                     {"approx", "'pade'"});
 }

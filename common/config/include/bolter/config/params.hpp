@@ -54,6 +54,7 @@
 #include <variant>
 #include <vector>
 
+#include "bolter/controller/controller_params.hpp"
 #include "bolter/controller/gains.hpp"
 #include "bolter/plant/linear_plant.hpp"
 
@@ -106,21 +107,13 @@ struct TuningSpec {
   double phase_margin_deg = 0.0;  // phase margin, degrees
 };
 
-enum class FractionalMethod { kOustaloup, kRefinedOustaloup, kGrunwaldLetnikov };
-
-struct FractionalApproximation {
-  FractionalMethod method = FractionalMethod::kOustaloup;
-  int order = 5;                 // Oustaloup order N (2N+1 poles/zeros)
-  double band_low_rad_s = 1e-2;  // approximation band, rad/s
-  double band_high_rad_s = 1e3;  // below the Nyquist frequency pi / sample_time_s
-  int gl_memory = 2000;          // Gruenwald-Letnikov memory, samples
-};
-
 struct ControllerConfig {
   controller::ControllerType type = controller::ControllerType::kFoPd;
   // Either explicit gains (gains.type == type) or a tuning spec for the tuner.
   std::variant<controller::ControllerGains, TuningSpec> law;
-  FractionalApproximation approximation;
+  // common/controller's own struct and defaults (the file's keys: method, order,
+  // band_low_rad_s = omega_low, band_high_rad_s = omega_high, gl_memory).
+  controller::FractionalApproximation approximation;
   double output_min = -1.0;  // normalised spool command
   double output_max = 1.0;
   bool force_unstable = false;
@@ -196,7 +189,7 @@ Params parse_params(std::string_view yaml_text, const std::string& source);
 std::string_view to_string(PlantModel v);
 std::string_view to_string(PlantPreset v);
 std::string_view to_string(controller::ControllerType v);
-std::string_view to_string(FractionalMethod v);
+std::string_view to_string(fractional::Method v);
 std::string_view to_string(ShaperType v);  // the names used in the file ("zvd", "none", ...)
 
 }  // namespace bolter::config

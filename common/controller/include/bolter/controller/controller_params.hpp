@@ -25,6 +25,12 @@ enum class DerivativeDiscretization {
 
 // How the fractional operators s^mu (derivative) and s^(1 - lambda) (the fractional part of the
 // integral, which is realised as (1/s) s^(1-lambda)) are approximated.
+// The one declaration: parameter files (common/config) fill this struct, and what a file omits
+// keeps these defaults. Refined Oustaloup because it stays within 0.35 deg and 0.25 dB over the
+// whole band for N >= 5, where the classic fit is ~14 deg off at the band edges
+// (common/fractional/README.md), for one extra biquad; [0.1, 1000] rad/s spans four decades, the
+// band those bounds hold for, around the loops' crossovers (10-20 rad/s, deploy/params) below
+// pi/Ts at 1 kHz; 1000 GL samples are 1 s of memory at 1 kHz.
 struct FractionalApproximation {
   fractional::Method method = fractional::Method::kRefinedOustaloup;
   double omega_low = 0.1;             // Oustaloup band, rad/s
