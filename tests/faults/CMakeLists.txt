@@ -11,6 +11,12 @@ bolter_add_dds_test(faults.controller_stalled_and_killed
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/controller_faults.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
   LABELS faults timing
   TIMEOUT 120)
+# Each joint's own command_timeout_ticks: two controllers stalled, only the one with the short
+# timeout held ("timing": its 0.5 s stall must be a few hundred plant ticks).
+bolter_add_dds_test(faults.plant_applies_each_joints_own_command_timeout
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/per_joint_timeout.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+  LABELS faults timing
+  TIMEOUT 120)
 if(TARGET bolter-console AND NOT "launcher" IN_LIST BOLTER_SKIP_DIRS)
   bolter_add_dds_test(faults.emergency_stop_holds_every_valve
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/estop.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}

@@ -54,11 +54,25 @@ JointReading JointModel::reading() const noexcept {
   return r;
 }
 
-Engine::Engine(std::array<JointModel, kJointCount> joints, int command_timeout_ticks, double ts_s)
-    : joints_(std::move(joints)), ts_(ts_s) {
-  guards_.fill(ValveGuard(command_timeout_ticks));
-  for (std::size_t j = 0; j < kJointCount; ++j) readings_[j] = joints_[j].reading();
+namespace {
+std::array<int, kJointCount> filled(int v) {
+  std::array<int, kJointCount> a{};
+  a.fill(v);
+  return a;
 }
+}  // namespace
+
+Engine::Engine(std::array<JointModel, kJointCount> joints,
+               const std::array<int, kJointCount>& command_timeout_ticks, double ts_s)
+    : joints_(std::move(joints)), ts_(ts_s) {
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    guards_[j] = ValveGuard(command_timeout_ticks[j]);
+    readings_[j] = joints_[j].reading();
+  }
+}
+
+Engine::Engine(std::array<JointModel, kJointCount> joints, int command_timeout_ticks, double ts_s)
+    : Engine(std::move(joints), filled(command_timeout_ticks), ts_s) {}
 
 void Engine::advance(const std::array<std::optional<ValveInput>, kJointCount>& fresh) noexcept {
   for (std::size_t j = 0; j < kJointCount; ++j) {

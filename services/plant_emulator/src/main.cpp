@@ -668,11 +668,11 @@ int run(int argc, char** argv) {
     if (o.initial_pose.empty() && params.find_pose("home")) o.initial_pose = "home";
     const auto x0 = bs::initial_positions(params, o.initial_pose);
     std::array<std::optional<pe::JointModel>, pe::kJointCount> models;
-    int timeout_ticks = 3;
+    std::array<int, pe::kJointCount> timeout_ticks{};  // each joint's own
     for (int j = 1; j <= pe::kJointCount; ++j) {
       const auto setup = bs::joint_setup(params.joint(j), bs::WithShaper::kNo);
       const auto idx = static_cast<size_t>(j - 1);
-      timeout_ticks = setup.timeouts.command_timeout_ticks;
+      timeout_ticks[idx] = setup.timeouts.command_timeout_ticks;
       if (setup.cylinder)
         models[idx] = pe::JointModel::nonlinear(*setup.cylinder, ts, x0[idx]);
       else

@@ -47,6 +47,10 @@ class JointModel {
 
 class Engine {
  public:
+  // Each joint's own command_timeout_ticks (the parameter file's, per joint).
+  Engine(std::array<JointModel, kJointCount> joints,
+         const std::array<int, kJointCount>& command_timeout_ticks, double ts_s);
+  // The same timeout for every joint.
   Engine(std::array<JointModel, kJointCount> joints, int command_timeout_ticks, double ts_s);
 
   std::uint64_t tick() const noexcept { return tick_; }
