@@ -412,10 +412,13 @@ CommandResult run_paper(const PaperOptions& opt) {
                   : f_pd.mode_note);
     const bool mode_close = f_pd.mode && std::fabs(f_pd.mode->omega_n_rad_s - wn) < 0.02 * wn &&
                             std::fabs(f_pd.mode->zeta - zeta) < 0.2 * zeta;
+    // Eq. 25 holds if the loop is that second-order one: its DC gain and its mode. The plant's
+    // integrator and resonance make the PD loop third order, so the DC gain decides as well.
+    const bool dc_matches = std::fabs(dc - paper::kClDc) < 5e-3;
     claims.push_back({"E25",
                       "eq. 25: the closed loop with k_p(1+k_d s) is 1.038 / (s²/119585 + "
                       "(12.1978/119585) s + 1)",
-                      computed, "does not hold",
+                      computed, dc_matches && mode_close ? "holds" : "does not hold",
                       std::string("a type-1 loop has T(0) = 1, not 1.038, and the loop is third "
                                   "order, not second") +
                           (mode_close ? "; the printed ω_n, ζ do match the PD loop's dominant "
@@ -424,7 +427,6 @@ CommandResult run_paper(const PaperOptions& opt) {
                                       : "; the printed ω_n, ζ do not match the PD loop's "
                                         "dominant pole pair either")});
     (void)paper::kLoopGain;
-    (void)paper::kClDc;
   }
   {
     const auto zvd =
@@ -444,6 +446,11 @@ CommandResult run_paper(const PaperOptions& opt) {
                                        num(f_fo.mode->omega_n_rad_s), num(f_fo.mode->zeta, 3))
                          : "the FO-PD loop has no oscillatory mode")
             : "the FO-PD loop is unstable, so it has no mode to shape";
+    // Designed for the FO-PD loop: that loop is stable and its dominant mode is the ZVD's.
+    const bool fo_mode_is_zvds =
+        f_fo.report.stable && f_fo.mode &&
+        std::fabs(f_fo.mode->omega_n_rad_s - paper::kZvdOmega) < 0.02 * paper::kZvdOmega &&
+        std::fabs(f_fo.mode->zeta - paper::kZvdZeta) < 0.2 * paper::kZvdZeta;
     claims.push_back(
         {"S4",
          "the ZVD (ω = 345.8105, ζ = 0.0176) is designed for the loop it shapes "
@@ -451,7 +458,8 @@ CommandResult run_paper(const PaperOptions& opt) {
          where + (f_pd.mode ? fmt::format("; the PD loop's is {} rad/s, ζ = {}",
                                           num(f_pd.mode->omega_n_rad_s), num(f_pd.mode->zeta, 3))
                             : ""),
-         "does not hold", "the design mode is the integer-PD loop's (eq. 25 uses k_d s)"});
+         fo_mode_is_zvds ? "holds" : "does not hold",
+         "the design mode is the integer-PD loop's (eq. 25 uses k_d s)"});
   }
 
   // Figures 6 and 7 redone.
@@ -546,12 +554,23 @@ CommandResult run_paper(const PaperOptions& opt) {
     } else {
       computed += "; computed: the FO-PD loop is unstable";
     }
+    // Holds if the computed responses show (at least) the claimed reductions, less 5 points.
+    bool reductions_hold = false;
+    if (fo.metrics && pdr.metrics && pdr.metrics->overshoot_pct > 0 &&
+        fo.metrics->settling_time_2pct_s && pdr.metrics->settling_time_2pct_s &&
+        *pdr.metrics->settling_time_2pct_s > 0) {
+      const double amp = 100.0 * (1.0 - fo.metrics->overshoot_pct / pdr.metrics->overshoot_pct);
+      const double settle =
+          100.0 * (1.0 - *fo.metrics->settling_time_2pct_s / *pdr.metrics->settling_time_2pct_s);
+      reductions_hold = amp >= paper::kClaimAmplitudeReductionPct - 5.0 &&
+                        settle >= paper::kClaimSettleReductionPct - 5.0;
+    }
     claims.push_back(
         {"F6c",
          fmt::format(
              "FO-PD reduces the maximum amplitude by {} % and the settling time by {} % vs PD",
              paper::kClaimAmplitudeReductionPct, paper::kClaimSettleReductionPct),
-         computed, "does not hold",
+         computed, reductions_hold ? "holds" : "does not hold",
          "the paper's own Fig. 6 numbers say the PD has the smaller peak and the "
          "shorter settling; with eq. 1 the FO-PD of eq. 21 is unstable"});
     const auto& shaped = fig7[1].run;
@@ -563,7 +582,14 @@ CommandResult run_paper(const PaperOptions& opt) {
              ? fmt::format("peak {} with ZVD vs {} without", num(shaped.metrics->peak),
                            num(fo.metrics ? fo.metrics->peak : std::nan("")))
              : "still unstable with the ZVD (a feedforward filter cannot move closed-loop poles)",
-         shaped.metrics ? "does not hold" : "cannot be reproduced",
+         !shaped.metrics || !fo.metrics
+             ? "cannot be reproduced"
+             : (std::fabs(shaped.metrics->peak - paper::kFig7ShapedPeak) < 0.05 &&
+                        shaped.metrics->overshoot_pct <=
+                            (1.0 - paper::kClaimShapedReductionPct / 100.0) *
+                                fo.metrics->overshoot_pct
+                    ? "holds"
+                    : "does not hold"),
          fmt::format("also, Fig. 6 gives the unshaped FO-PD peak as {} and Fig. 7 as {}",
                      paper::kFig6FopdPeak, paper::kFig7FopdPeak)});
     if (fig7pd.size() > 1 && fig7pd[0].run.metrics && fig7pd[1].run.metrics) {

@@ -11,6 +11,9 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import paper_claims  # noqa: E402
+
 BIN = sys.argv[1]
 CASE = sys.argv[2]
 
@@ -199,9 +202,17 @@ def case_paper_report():
             with open(os.path.join(d, p), "rb") as f:
                 check(f.read(4) == b"\x89PNG", f"{p} is a PNG")
             check(f"({p})" in text, f"report links {p}")
-        verdicts = {c["verdict"] for c in j["claims"]}
-        check(verdicts <= {"holds", "does not hold", "cannot be reproduced", "—"},
-              f"verdicts {verdicts}")
+        # Every verdict and its numbers against paper_claims.py's own computation.
+        try:
+            want = paper_claims.expected(j["claims"])
+        except AssertionError as e:
+            fail(f"the report's numbers differ from the independent computation: {e}")
+        for c in j["claims"]:
+            check(c["verdict"] == want[c["id"]],
+                  f"claim {c['id']}: verdict {c['verdict']!r}, expected {want[c['id']]!r} "
+                  f"({c['computed']})")
+            check(f"| {c['id']} | " in text and f"**{c['verdict']}**" in text,
+                  f"the summary table lacks claim {c['id']} with its verdict")
 
 
 BAD_INPUT = {
