@@ -16,12 +16,17 @@
 #   every other process runs to the end and stops cleanly on SIGTERM; the launcher reports the
 #   one crash (kill) or none (stall); the console shows VICTIM LOST (kill) and everyone's health;
 #   the recording stays intact: a complete bag with no missed samples (seq numbers contiguous per
-#     writer), or, for a killed recorder, a readable bag of everything up to its last commit;
+#     writer), or, for a killed recorder, a readable bag that holds, per writer of the control
+#     streams, exactly what a second recorder running to the end holds up to its last commit
+#     (bag_checks.py recorder-prefix);
 #   kill planner, shaper: the references stop, every controller holds (command 0) within
 #     kHoldWithinTicks of the last reference the plant saw and says so; the joints stop
 #     part-way and stay still (< 1 um over the last second);
-#   kill plant_emulator: nothing moves any more (the others wait for states);
+#   kill plant_emulator: nothing moves any more: no joint state after the kill, and every valve
+#     command answers a recorded state, each state once (bag_checks.py killed-plant);
 #   kill recorder, stall anything: the motion completes (every joint within 2 mm of its goal);
+#   stall plant_emulator: besides, the plant resumes where it stopped: consecutive ticks and no
+#     position jump across the stall, the controllers answer it (bag_checks.py stalled-plant);
 #   stall shaper: besides, every valve centred for most of the stall;
 #   flood: besides, the plant rejected the flood (JOINT_COMMAND_INVALID: valve centred that tick);
 #   drop: besides, the plant missed at least kDropShare of its commands (dropped commands and
@@ -75,7 +80,17 @@ grep -q "command_timeout_ticks: $kTimeout " "$work/joints.yaml" || fail "cannot 
            --expect, bolter/valve_command=6, --expect, bolter/setpoint=1,
            --dds-config, "$src/services/recorder/dds/cyclonedds-recorder.xml"]
 EOF
+  # A killed recorder's bag is compared with one that runs to the end.
+  if [ "$fault $victim" = "kill recorder" ]; then cat <<EOF
+  - name: recorder_full
+    service: $build/services/recorder/bolter-recorder
+    args: [--out, "{run_dir}/full.bag", --expect, bolter/joint_state=1,
+           --expect, bolter/valve_command=6, --topics, "bolter/joint_state,bolter/valve_command",
+           --dds-config, "$src/services/recorder/dds/cyclonedds-recorder.xml"]
+EOF
+  fi
 } >"$work/deployment.yaml"
+kProcesses=10; if [ "$fault $victim" = "kill recorder" ]; then kProcesses=11; fi
 printf '0.0 move %s duration 3\n%s end\n' "$kGoal" "$kEndS" >"$work/move.txt"
 # The console first hears every service (heartbeats are volatile, one a second: a console that
 # joins just before a kill may otherwise never hear the victim), then reports kStatusAfter later.
@@ -100,7 +115,7 @@ grep -q '^services heard' "$work/console.log" || fail "the console did not hear 
 pid=$(sed -n "s/.*started .*\b$victim=\([0-9]*\).*/\1/p" "$work/launch.log" | head -n 1)
 [ -n "$pid" ] || [ "$victim" = all ] || fail "no process '$victim' found in the launcher's output"
 case $fault in
-  kill) kill -KILL "$pid" ;;
+  kill) kill -KILL "$pid"; kill_ns=$(date +%s%N) ;;
   stall) kill -STOP "$pid"; sleep "$kStallS"; kill -CONT "$pid" ;;
   flood)
     "$build/tests/security/bolter-intruder" --seconds "$kFloodS" --period-us 0 --no-goals \
@@ -131,10 +146,12 @@ else
   [ "$crashes" = 0 ] || fail "$crashes processes ended unexpectedly after a $fault"
 fi
 grep -q "exited with status\|killed after" "$work/launch.log" && fail "a survivor did not stop cleanly"
-grep -q "stopped 10 processes" "$work/launch.log" || fail "the launcher did not stop every process"
+grep -q "stopped $kProcesses processes" "$work/launch.log" || fail "the launcher did not stop every process"
 
 # The console: a killed victim LOST, everyone else (and a stalled victim) healthy.
-if [ "$fault" = kill ]; then
+# (Not for a killed recorder: the second recorder beats under the same service name, "recorder";
+# the launcher's report above names the kill.)
+if [ "$fault" = kill ] && [ "$victim" != recorder ]; then
   grep -Eq "^    $victim +LOST" "$work/console.log" || fail "the console does not show $victim LOST"
 fi
 for s in plant_emulator shaper planner recorder joint_controller.1 joint_controller.6; do
@@ -156,10 +173,18 @@ echo "console:"; grep -A12 "services:" "$work/console.log"
 bag=$work/run/run.bag
 info=$("$build/tools/bag/bolter-bag" --no-progress info "$bag") || fail "bolter-bag info failed on the recording"
 echo "$info" | sed -n '/^topic /,$p'
+checks="python3 $src/tests/faults/bag_checks.py $build/tools/bag/bolter-bag"
 if [ "$fault $victim" = "kill recorder" ]; then
-  # Everything up to its last commit (every 100 ms by default) is there and readable.
-  n=$(echo "$info" | awk '$1 == "bolter/joint_state" { print $3 }')
-  [ "${n:-0}" -ge 500 ] || fail "the killed recorder's bag holds ${n:-0} joint states, not the ~1 s before the kill"
+  # Everything up to its last commit (every 100 ms by default) is there, readable and the same
+  # as in the recorder that ran to the end (itself complete, nothing missed); the last commit
+  # within kCommitLagS of the kill (ten commit periods for a starved recorder).
+  full=$("$build/tools/bag/bolter-bag" --no-progress info "$work/run/full.bag") ||
+    fail "bolter-bag info failed on the second recording"
+  echo "$full" | grep -q '^state: *complete' || fail "the second recording is not complete"
+  echo "$full" | grep -q '^no missed samples' || fail "the second recording missed samples: $full"
+  kCommitLagS=1.0
+  $checks recorder-prefix "$bag" "$work/run/full.bag" "$kill_ns" "$kCommitLagS" ||
+    fail "the killed recorder's bag is not the second recording up to its last commit"
 else
   echo "$info" | grep -q '^state: *complete' || fail "the recording is not complete"
   # Writers that started before the recorder matched them are listed with their first samples
@@ -190,7 +215,14 @@ if [ "$fault" = flood ]; then
     fail "the plant counted no invalid commands: the flood did not reach it"
   grep -Eo "^\[plant_emulator\] SUMMARY .* invalid=[0-9]+" "$work/launch.log" | grep -Eo "invalid=[0-9]+$" | head -n 1
 fi
-[ "$fault $victim" = "kill plant_emulator" ] && { echo "service_faults[$fault $victim]: ok"; exit 0; }
+if [ "$fault $victim" = "kill plant_emulator" ]; then
+  # The killed plant writes no CSV: the bag says what happened after the kill.
+  $checks killed-plant "$bag" "$kill_ns" || fail "something moved after the plant's kill (see above)"
+  echo "service_faults[$fault $victim]: ok"; exit 0
+fi
+if [ "$fault $victim" = "stall plant_emulator" ]; then
+  $checks stalled-plant "$bag" "$kStallS" 0.001 || fail "the plant did not resume where it stopped (see above)"
+fi
 [ -f "$work/run/plant.csv" ] || fail "no plant recording"
 # Columns: tick,t_s, then per joint q v u r sp f: joint j's q = 2+6(j-1)+1, u +3, r +4, f +6.
 awk -F, -v fault="$fault" -v victim="$victim" -v goal="$kGoal" -v within=$kHoldWithinTicks \
