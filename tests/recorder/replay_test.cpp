@@ -1,7 +1,8 @@
 // Replay testing with real processes: `bolter-bag check` on the golden recordings detects a
-// changed controller gain (and accepts it within a loose tolerance), refuses recordings it
-// cannot replay, and `bolter-bag play` republishes a recording that a recorder on the other
-// vendor receives sample for sample. Each case is its own ctest test (CMakeLists.txt).
+// changed controller gain (and accepts it only within a tolerance covering its largest
+// deviation), refuses recordings it cannot replay, and `bolter-bag play` republishes a recording
+// that a recorder on the other vendor receives sample for sample. Each case is its own ctest test
+// (CMakeLists.txt).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -62,14 +63,40 @@ TEST(ReplayCheck, DetectsAChangedControllerGainAndNamesTheFirstDivergence) {
   fs::remove_all(dir);
 }
 
-TEST(ReplayCheck, AcceptsTheChangedGainWithinALooseTolerance) {
+// The tolerance decides at the largest deviation the changed gain causes: an exact check
+// reports it (d), a tolerance just above d accepts the replay, one of d / 2 rejects it, naming
+// a first divergence larger than d / 2 and no larger than d.
+TEST(ReplayCheck, AcceptsTheChangedGainExactlyWhenTheToleranceCoversItsLargestDeviation) {
   const auto dir = fresh_dir("tolerance");
   const auto params = params_with_changed_gain(dir);
-  // The changed gain moves the commands by far less than the whole spool range.
-  const auto r = run(check_command("--params " + params.string() + " --tolerance 2"));
-  EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("tolerance 2"));
-  EXPECT_THAT(r.output, HasSubstr("EQUAL"));
+  const auto exact = run(check_command("--params " + params.string()));
+  ASSERT_EQ(exact.exit_code, kExitDiverged) << exact.output;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(exact.output, m, std::regex("largest deviation: ([0-9.e+-]+) ")))
+      << exact.output;
+  const double d = std::stod(m[1].str());
+  // Far below the whole range of the commands ([-1, 1]) and above 0: the gain changed
+  // something, and a tolerance of 2 would accept any replay at all.
+  ASSERT_GT(d, 0.0);
+  ASSERT_LT(d, 0.5) << exact.output;
+
+  // Printed with 6 significant digits: 1.001 d is above the exact value.
+  const auto above =
+      run(check_command(fmt::format("--params {} --tolerance {:.6g}", params.string(), 1.001 * d)));
+  EXPECT_EQ(above.exit_code, 0) << above.output;
+  EXPECT_THAT(above.output, HasSubstr("EQUAL"));
+
+  const auto half_text = fmt::format("{:.6g}", 0.5 * d);
+  const auto half =
+      run(check_command(fmt::format("--params {} --tolerance {}", params.string(), half_text)));
+  EXPECT_EQ(half.exit_code, kExitDiverged) << half.output;
+  EXPECT_THAT(half.output, HasSubstr("tolerance " + half_text));
+  ASSERT_TRUE(std::regex_search(half.output, m,
+                                std::regex("FIRST DIVERGENCE: .* \\(deviation ([0-9.e+-]+)\\)")))
+      << half.output;
+  const double first = std::stod(m[1].str());
+  EXPECT_GT(first, 0.5 * d) << half.output;
+  EXPECT_LE(first, d * (1 + 1e-5)) << half.output;
   fs::remove_all(dir);
 }
 
