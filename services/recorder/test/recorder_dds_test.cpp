@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <bolter/transport/transport.hpp>
+#include <limits>
 #include <map>
 #include <regex>
 
@@ -277,8 +278,39 @@ TEST(RealTimeRun, RecordsEverySamplePublishedOnEveryTopic) {
 
   // Published counts the services report themselves.
   const auto ticks = number_after(r.output, std::regex("SUMMARY plant_emulator .* ticks=(\\d+)"));
-  ASSERT_GT(ticks, static_cast<std::uint64_t>(g_realtime_seconds * 900)) << r.output;
+  ASSERT_GT(ticks, 0u) << r.output;
   const auto* js = by_name.at("bolter/joint_state");
+  // A real-time run: the plant publishes tick k no earlier than k periods after tick 0 (it
+  // sleeps to each deadline and never catches up), so the joint states' source stamps span at
+  // least (last tick - first tick) x Ts, and at most the plant's own wall time. 1e-3 of slack:
+  // the stamps are CLOCK_REALTIME, which NTP may slew by up to 500 ppm against the monotonic
+  // deadlines.
+  constexpr double kTs = 1e-3;  // deploy/params/joints.yaml sample_time_s
+  std::int64_t src_lo = std::numeric_limits<std::int64_t>::max(), src_hi = 0;
+  std::uint64_t tick_lo = std::numeric_limits<std::uint64_t>::max(), tick_hi = 0;
+  br::SampleFilter only_states;
+  only_states.topic_ids = {js->id};
+  bag.for_each_sample(only_states, [&](const br::SampleView& v) {
+    src_lo = std::min(src_lo, v.source_ns);
+    src_hi = std::max(src_hi, v.source_ns);
+    if (v.tick) {
+      tick_lo = std::min(tick_lo, *v.tick);
+      tick_hi = std::max(tick_hi, *v.tick);
+    }
+    return true;
+  });
+  ASSERT_LT(tick_lo, tick_hi) << "joint states carry no ticks";
+  std::smatch wall_m;
+  ASSERT_TRUE(
+      std::regex_search(r.output, wall_m, std::regex("SUMMARY plant_emulator .* wall_s=([0-9.]+)")))
+      << r.output;
+  const double wall_s = std::stod(wall_m[1].str());
+  const double span_s = static_cast<double>(src_hi - src_lo) * 1e-9;
+  const double tick_span_s = static_cast<double>(tick_hi - tick_lo) * kTs;
+  EXPECT_GE(span_s, tick_span_s * (1.0 - 1e-3))
+      << "ticks " << tick_lo << ".." << tick_hi << " published within " << span_s
+      << " s: faster than real time";
+  EXPECT_LE(span_s, wall_s * (1.0 + 1e-3) + kTs) << "the plant ran " << wall_s << " s";
   EXPECT_EQ(js->count, 6 * ticks) << "joint states: 6 per plant tick";
   for (const auto& s : js->streams) EXPECT_EQ(s.count, ticks) << "joint " << s.key;
   // Six controllers, each numbering its commands 1, 2, ...: each one's last number is its count.
@@ -299,8 +331,9 @@ TEST(RealTimeRun, RecordsEverySamplePublishedOnEveryTopic) {
   for (const char* name : {"bolter/goal", "bolter/goal_status", "bolter/setpoint",
                            "bolter/reference", "bolter/arm_state", "bolter/controller_status"})
     EXPECT_GT(by_name.at(name)->count, 0u) << name;
-  std::cout << fmt::format("{:.0f} s real time, {} plant ticks, {} samples recorded\n",
-                           g_realtime_seconds, ticks, stats.samples);
+  std::cout << fmt::format(
+      "{:.0f} s real time, {} plant ticks ({:.1f} per s of source stamps), {} samples recorded\n",
+      g_realtime_seconds, ticks, static_cast<double>(tick_hi - tick_lo) / span_s, stats.samples);
   fs::remove_all(dir);
 }
 
