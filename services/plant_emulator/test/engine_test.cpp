@@ -60,6 +60,21 @@ TEST(Engine, MissingCommandsHoldThenCentreTheValveOfThatJointOnly) {
   EXPECT_EQ(e.guard(5).counters().missing, static_cast<std::uint64_t>(kTimeout + 1));
 }
 
+TEST(Engine, EachJointHoldsAfterItsOwnTimeout) {
+  // Joint j (1..6) times out after j ticks without commands: all fall silent at once, and after
+  // t silent ticks exactly the joints with a timeout below t are held.
+  pe::Engine e(linear_joints(0.5), std::array<int, pe::kJointCount>{1, 2, 3, 4, 5, 6}, kTs);
+  e.advance(all(0, 0.02));
+  for (int t = 1; t <= 7; ++t) {
+    e.advance({});
+    for (int j = 1; j <= pe::kJointCount; ++j) {
+      const bool held =
+          (e.decisions()[static_cast<std::size_t>(j - 1)].flags & pe::kCommandTimeout) != 0;
+      EXPECT_EQ(held, t > j) << "joint " << j << " after " << t << " silent ticks";
+    }
+  }
+}
+
 TEST(Engine, EmergencyStopCentresEveryValveWhateverTheCommandsSayUntilReleased) {
   constexpr double kPush = 0.01;  // a command that moves every joint
   // Eq. 1 with the valve centred: the velocity decays with the flow dynamics' envelope
