@@ -1,6 +1,15 @@
 # bolter::transport — typed publish/subscribe with named QoS profiles over Fast DDS or Cyclone DDS
 # (chosen at run time). Public headers include no vendor header; the backends are
 # src/fast_backend.cpp and src/cyclone_backend.cpp.
+# bolter::transport_cdr: the one checked CDR decoder (no DDS), shared with the recorder and the
+# bag tools.
+add_library(bolter_transport_cdr STATIC src/cdr.cpp)
+target_include_directories(bolter_transport_cdr PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(bolter_transport_cdr PUBLIC bolter::msgs)
+set_target_properties(bolter_transport_cdr PROPERTIES POSITION_INDEPENDENT_CODE ON)
+bolter_warnings(bolter_transport_cdr)
+add_library(bolter::transport_cdr ALIAS bolter_transport_cdr)
+
 add_library(bolter_transport
   src/catalogue.cpp
   src/cli.cpp
@@ -14,7 +23,7 @@ add_library(bolter_transport
   src/cyclone_backend.cpp)
 target_include_directories(bolter_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(bolter_transport
-  PUBLIC bolter::msgs CLI11::CLI11
+  PUBLIC bolter::msgs bolter::transport_cdr CLI11::CLI11
   PRIVATE bolter::msgs_fastdds bolter::msgs_cyclone fastcdr fastrtps CycloneDDS::ddsc Threads::Threads)
 bolter_warnings(bolter_transport)
 add_library(bolter::transport ALIAS bolter_transport)

@@ -3,6 +3,8 @@
 #include "bolter/recorder/idl_text.hpp"
 #include "bolter/recorder/sample_codec.hpp"
 
+#include <utility>
+
 namespace bolter::recorder {
 
 RecordingSink::RecordingSink(BagWriter& bag, SinkOptions options,
