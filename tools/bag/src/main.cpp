@@ -190,66 +190,26 @@ std::string default_launcher() {
 }
 
 int check(const br::BagReader& bag, const CheckOptions& o) {
-  const auto meta = bag.metadata();
-  // The deployment (recorded, or given) and the parameters (recorded, or given: e.g. a changed
-  // gain to see the check fail).
-  const auto mode_it = meta.find("mode");
-  const std::string mode = mode_it != meta.end() ? mode_it->second : "";
-  if (mode != "lockstep")
-    throw br::BagError(
-        bag.file().string() + ": check replays lockstep recordings only (this one is " +
-        (mode.empty() ? std::string("of unknown mode: record with --meta mode={mode}")
-                      : "'" + mode + "'") +
-        ")");
-  br::FileRow dep;
-  if (o.deployment.empty())
-    dep = bb::recorded_file(bag, "deployment");
-  else
-    dep = {"deployment", fs::absolute(o.deployment).string(), slurp(o.deployment)};
   const fs::path work = o.work_dir.empty() ? fs::temp_directory_path() /
                                                  fmt::format("bolter-bag-check-{}", ::getpid())
                                            : fs::path(o.work_dir);
-  fs::remove_all(work / "run");
-  fs::create_directories(work / "run");
-  fs::path params = o.params;
-  if (params.empty()) {
-    params = work / "params.yaml";
-    std::ofstream(params) << bb::recorded_file(bag, "params").content;
-  }
-  const double ts = bolter::config::load_params(params.string()).sample_time_s();
-  const auto plan = bb::replay_plan(bag, ts);
-  std::ofstream(work / "scenario.txt") << plan.scenario;
-
+  // Everything taken from the recording is validated here, before anything is written or run.
+  bb::CheckInputs in;
+  in.work = fs::absolute(work);
+  in.params = o.params;
+  in.deployment = o.deployment;
+  if (const auto cfg = bolter::app::self().recorder_dds_config; fs::exists(cfg))
+    in.recorder_dds_config = cfg;
+  const auto plan = bb::plan_check(bag, in);
   bb::CompareOptions copt;
   copt.tolerance = o.tolerance;
-  std::vector<std::string> rec_args = {"--out",
-                                       (work / "replay.bag").string(),
-                                       "--overwrite",
-                                       "--topics",
-                                       "bolter/goal,bolter/goal_status,bolter/joint_state,"
-                                       "bolter/valve_command",
-                                       "--meta",
-                                       "mode={mode}"};
-  // A larger socket receive buffer: a recorder starved of CPU must not drop what it compares.
-  if (const auto cfg = bolter::app::self().recorder_dds_config; fs::exists(cfg))
-    rec_args.insert(rec_args.end(), {"--dds-vendor", "cyclone", "--dds-config", cfg.string()});
-  // READY once as many writers are matched as the recording had.
-  std::map<std::int64_t, int> writers_per_topic;
-  for (const auto& w : bag.writers()) ++writers_per_topic[w.topic_id];
-  for (const auto& name : copt.topics)
-    if (const auto* t = bag.find_topic(name))
-      rec_args.insert(rec_args.end(),
-                      {"--expect", fmt::format("{}={}", name, writers_per_topic[t->id])});
-  auto deployment = bb::replay_deployment(dep.content, dep.path, params, rec_args);
-  if (deployment.find("vendor: fast") != std::string::npos &&
-      deployment.find("vendor: cyclone") != std::string::npos) {
-    // Mixed vendors: the writer's side may accept the recorder up to ~1 s after ours.
-    rec_args.insert(rec_args.end(), {"--ready-delay-ms", "1500"});
-    deployment = bb::replay_deployment(dep.content, dep.path, params, rec_args);
-  }
-  std::ofstream(work / "deployment.yaml") << deployment;
+  fs::remove_all(work / "run");
+  fs::create_directories(work / "run");
+  if (o.params.empty()) std::ofstream(plan.params_file) << plan.params_text;
+  std::ofstream(work / "scenario.txt") << plan.replay.scenario;
+  std::ofstream(work / "deployment.yaml") << plan.deployment;
   std::cerr << fmt::format("bolter-bag check: replaying {} goal(s) over {} ticks in {}\n",
-                           plan.goals, plan.ticks, work.string());
+                           plan.replay.goals, plan.replay.ticks, work.string());
   const auto launcher = o.launcher.empty() ? default_launcher() : o.launcher;
   const std::string cmd = fmt::format("{} {} --scenario {} --run-dir {} --quiet 2>&1", launcher,
                                       (work / "deployment.yaml").string(),
@@ -331,6 +291,8 @@ int check_component(const br::BagReader& bag, const ComponentOptions& o) {
   const fs::path work = o.work_dir.empty() ? fs::temp_directory_path() /
                                                  fmt::format("bolter-bag-component-{}", ::getpid())
                                            : fs::path(o.work_dir);
+  const std::string recorded_params =
+      o.params.empty() ? bb::checked_recorded_params(bag) : std::string();
   fs::create_directories(work);
   struct RemoveTemporary {  // on every way out; a given --work-dir is kept
     fs::path dir;
@@ -342,7 +304,7 @@ int check_component(const br::BagReader& bag, const ComponentOptions& o) {
   fs::path params = o.params;
   if (params.empty()) {
     params = work / "params.yaml";
-    std::ofstream(params) << bb::recorded_file(bag, "params").content;
+    std::ofstream(params) << recorded_params;
   }
   // The controller under test, reliable on both sides so that no input or output is lost.
   const std::string controller = o.controller.empty() ? default_controller() : o.controller;

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "bolter/bag/bag_tools.hpp"
+#include "bolter/bag/replay_policy.hpp"
 #include "bolter/recorder/sample_codec.hpp"
 
 namespace bolter::bag {
@@ -12,26 +13,43 @@ namespace msg = bolter::msg;
 
 namespace {
 
-std::string num(double v) { return fmt::format("{:.17g}", v); }
-
-std::string goal_line(const msg::OperatorGoal& g, double ts, bool rejected) {
+// A goal of the recording as a scenario line. Its values come from a file, so every one is
+// checked to be what the scenario can hold (finite numbers, a plain pose name; a joint id is
+// an integer, and one out of 1..6 is the launcher's to refuse):
+// a pose name with a newline would otherwise add lines of its own to the scenario.
+std::string goal_line(const BagReader& bag, const msg::OperatorGoal& g, double ts, bool rejected) {
+  const auto bad = [&](const std::string& field, const std::string& problem) {
+    return recorder::BagError(fmt::format("{}: bolter/goal goal_id {}: {}: {}", bag.file().string(),
+                                          g.goal_id(), field, problem));
+  };
+  const auto finite = [&](double v, const std::string& field) {
+    if (!std::isfinite(v)) throw bad(field, fmt::format("{} is not a finite number", v));
+    return fmt::format("{:.17g}", v);
+  };
   const double t = static_cast<double>(g.header().tick()) * ts;
   // fmt::format, not `" " + std::string` chains: GCC 12 at -O3 reports a false -Wrestrict in
   // those (GCC bug 105329).
-  std::string line = fmt::format("{:.17g} ", t);
+  std::string line = fmt::format("{} ", finite(t, "header.tick"));
   switch (g.kind()) {
     case msg::GOAL_MOVE_JOINTS:
       line += "move";
-      for (double q : g.target()) line += fmt::format(" {:.17g}", q);
-      if (g.duration_s() > 0) line += fmt::format(" duration {:.17g}", g.duration_s());
+      for (std::size_t i = 0; i < g.target().size(); ++i)
+        line += " " + finite(g.target()[i], fmt::format("target[{}]", i));
+      if (g.duration_s() > 0) line += " duration " + finite(g.duration_s(), "duration_s");
       break;
-    case msg::GOAL_NAMED_POSE:
-      line += fmt::format("pose {}", g.pose_name().to_string());
-      if (g.duration_s() > 0) line += fmt::format(" duration {:.17g}", g.duration_s());
+    case msg::GOAL_NAMED_POSE: {
+      const auto name = g.pose_name().to_string();
+      if (name.empty() || name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUV"
+                                                 "WXYZ0123456789_.-") != std::string::npos)
+        throw bad("pose_name", "'" + printable(name, 64) + "' is not a pose name");
+      line += fmt::format("pose {}", name);
+      if (g.duration_s() > 0) line += " duration " + finite(g.duration_s(), "duration_s");
       break;
+    }
     case msg::GOAL_JOG:
-      line += fmt::format("jog {} {}", static_cast<int>(g.jog_joint()), num(g.jog_velocity()));
-      if (g.jog_duration_s() > 0) line += fmt::format(" for {:.17g}", g.jog_duration_s());
+      line += fmt::format("jog {} {}", static_cast<int>(g.jog_joint()),
+                          finite(g.jog_velocity(), "jog_velocity"));
+      if (g.jog_duration_s() > 0) line += " for " + finite(g.jog_duration_s(), "jog_duration_s");
       break;
     case msg::GOAL_STOP:
       line += "stop";
@@ -39,6 +57,8 @@ std::string goal_line(const msg::OperatorGoal& g, double ts, bool rejected) {
     case msg::GOAL_HOLD:
       line += "hold";
       break;
+    default:
+      throw bad("kind", fmt::format("{} is not a goal kind", static_cast<int>(g.kind())));
   }
   if (rejected) line += " expect-reject";
   return line + "\n";
@@ -78,6 +98,13 @@ ReplayPlan replay_plan(const BagReader& bag, double ts) {
   const auto states = samples_of<msg::JointState>(bag, "bolter/joint_state");
   if (states.empty()) throw recorder::BagError(bag.file().string() + ": no joint state recorded");
   for (const auto& s : states) plan.ticks = std::max(plan.ticks, s.header().tick() + 1);
+  // A replay runs as many ticks as the recording's last joint state: bounded by what the file
+  // holds (at least one joint state per tick), so a forged tick cannot make it run for ever.
+  if (plan.ticks > states.size())
+    throw recorder::BagError(fmt::format(
+        "{}: bolter/joint_state: header.tick {} in a recording of {} joint states (a recorded "
+        "run has one per joint and tick)",
+        bag.file().string(), plan.ticks - 1, states.size()));
   std::map<std::uint64_t, bool> rejected;
   for (const auto& s : samples_of<msg::GoalStatus>(bag, "bolter/goal_status"))
     if (s.state() == msg::GOAL_REJECTED) rejected[s.goal_id()] = true;
@@ -88,9 +115,10 @@ ReplayPlan replay_plan(const BagReader& bag, double ts) {
   std::stable_sort(ordered.begin(), ordered.end(), [](const auto& a, const auto& b) {
     return a.header().tick() < b.header().tick();
   });
-  plan.scenario = fmt::format("# replay of {}: {} goals, {} ticks\n", bag.file().string(),
-                              ordered.size(), plan.ticks);
-  for (const auto& g : ordered) plan.scenario += goal_line(g, ts, rejected.count(g.goal_id()) > 0);
+  plan.scenario = fmt::format("# replay of {}: {} goals, {} ticks\n",
+                              printable(bag.file().string()), ordered.size(), plan.ticks);
+  for (const auto& g : ordered)
+    plan.scenario += goal_line(bag, g, ts, rejected.count(g.goal_id()) > 0);
   plan.scenario += fmt::format("{:.17g} end\n", static_cast<double>(plan.ticks) * ts);
   plan.goals = ordered.size();
   return plan;

@@ -100,4 +100,29 @@ std::string replay_deployment(const std::string& yaml_text, const fs::path& orig
 // BagError when the recording does not hold them.
 recorder::FileRow recorded_file(const BagReader& bag, const std::string& role);
 
+// ---------------------------------------------------------------- check's planning step
+struct CheckInputs {
+  fs::path work;        // the replay's directory: params.yaml, scenario, replay.bag, run/
+  fs::path params;      // --params (the user's file); empty: the recorded one
+  fs::path deployment;  // --deployment (the user's file); empty: the recorded one, re-validated
+  fs::path recorder_dds_config;  // the replay recorder's Cyclone file (trusted); empty: none
+  std::vector<std::string> topics = CompareOptions{}.topics;
+};
+struct CheckPlan {
+  fs::path params_file;     // what the replay's processes read ({params})
+  std::string params_text;  // the recorded parameter file, to be written to params_file; empty
+                            // when the user gave --params
+  std::string deployment;   // the replay deployment (YAML)
+  ReplayPlan replay;
+};
+// Everything `check` takes from the recording, validated, before anything is written or
+// started: the mode, the parameter file (recorded, or the user's), every goal, joint state and
+// valve command decoded, the deployment (the user's, or the recorded one rebuilt through
+// replay_policy.hpp). Throws BagError (or config::ConfigError for a bad --params) naming the
+// field.
+CheckPlan plan_check(const BagReader& bag, const CheckInputs& in);
+// The recorded parameter file's content, checked (size, UTF-8, nesting, the parameter schema);
+// throws BagError naming the file and the problem.
+std::string checked_recorded_params(const BagReader& bag);
+
 }  // namespace bolter::bag
