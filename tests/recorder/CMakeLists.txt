@@ -34,3 +34,12 @@ foreach(entry ${_replay_cases})
   bolter_add_dds_test(recorder.${name} COMMAND $<TARGET_FILE:replay_test> --gtest_filter=${filter}
     LABELS recorder TIMEOUT 180)
 endforeach()
+# Crafted recordings (an absolute or escaping service path, unknown services and options, paths
+# outside the run directory, oversized and non-UTF-8 fields, a malformed parameter file, a
+# truncated file, malformed samples): check refuses each with exit 2 naming the field, and no
+# tool starts a process, writes outside what it was asked to or changes the file.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+bolter_add_dds_test(recorder.crafted_recordings
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/crafted_recordings.py
+          ${PROJECT_BINARY_DIR} ${BOLTER_SOURCE_DIR}
+  LABELS recorder TIMEOUT 300)

@@ -139,13 +139,20 @@ std::optional<std::string> key(std::span<const std::byte> cdr) {
 }
 
 template <class T>
+bool valid(std::span<const std::byte> cdr) {
+  thread_local T sample;
+  return decode(cdr, sample);
+}
+
+template <class T>
 Codec make() {
   return Codec{msgs::StructTraits<T>::kTypeName,
                msgs::StructTraits<T>::kKeyed,
                &columns<T>,
                &flatten<T>,
                &header<T>,
-               &key<T>};
+               &key<T>,
+               &valid<T>};
 }
 
 }  // namespace

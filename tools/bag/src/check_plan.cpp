@@ -26,8 +26,8 @@ std::string slurp(const fs::path& p) {
 
 std::string checked_recorded_params(const BagReader& bag) {
   const auto f = recorded_file(bag, "params");
-  const auto where = fmt::format("{}: stored parameter file '{}'", bag.file().string(),
-                                 printable(f.path, 256));
+  const auto where =
+      fmt::format("{}: stored parameter file '{}'", bag.file().string(), printable(f.path, 256));
   if (f.content.size() > kMaxStoredFileBytes)
     throw recorder::BagError(fmt::format("{}: content: {} bytes (at most {} accepted)", where,
                                          f.content.size(), kMaxStoredFileBytes));
@@ -117,17 +117,17 @@ CheckPlan plan_check(const BagReader& bag, const CheckInputs& in) {
   const std::vector<std::string> mixed_args = {"--ready-delay-ms", "1500"};
   if (!in.deployment.empty()) {  // the user's own file: trusted as given
     const auto text = slurp(in.deployment);
-    plan.deployment = replay_deployment(text, fs::absolute(in.deployment), plan.params_file,
-                                        rec_args);
+    plan.deployment =
+        replay_deployment(text, fs::absolute(in.deployment), plan.params_file, rec_args);
     if (plan.deployment.find("vendor: fast") != std::string::npos &&
         plan.deployment.find("vendor: cyclone") != std::string::npos) {
       rec_args.insert(rec_args.end(), mixed_args.begin(), mixed_args.end());
-      plan.deployment = replay_deployment(text, fs::absolute(in.deployment), plan.params_file,
-                                          rec_args);
+      plan.deployment =
+          replay_deployment(text, fs::absolute(in.deployment), plan.params_file, rec_args);
     }
   } else {
-    const auto where = fmt::format("{}: stored deployment '{}'", bag.file().string(),
-                                   printable(dep.path, 256));
+    const auto where =
+        fmt::format("{}: stored deployment '{}'", bag.file().string(), printable(dep.path, 256));
     auto built = trusted_replay_deployment(dep.content, where, plan.params_file, rec_args);
     if (built.mixed_vendors) {
       rec_args.insert(rec_args.end(), mixed_args.begin(), mixed_args.end());

@@ -30,6 +30,7 @@
 #include <thread>
 
 #include "bolter/bag/bag_tools.hpp"
+#include "bolter/bag/replay_policy.hpp"
 #include "bolter/config/params.hpp"
 #include "bolter/recorder/bag_stats.hpp"
 #include "bolter/recorder/sample_codec.hpp"
@@ -92,6 +93,7 @@ int play(const br::BagReader& bag, bt::ParticipantOptions popts, const PlayOptio
   popts.extra_topics = bs::per_joint_topics();
   auto participant = bt::Participant::create(popts);
   std::map<std::int64_t, bt::RawWriter> writers;
+  std::map<std::int64_t, const br::Codec*> codecs;  // only well-formed samples are published
   std::vector<std::int64_t> ids;
   for (const auto& t : bag.topics()) {
     if (!o.topics.empty() && std::find(o.topics.begin(), o.topics.end(), t.name) == o.topics.end())
@@ -101,14 +103,15 @@ int play(const br::BagReader& bag, bt::ParticipantOptions popts, const PlayOptio
       bool per_joint = false;
       for (const auto& pj : bs::per_joint_topics()) per_joint = per_joint || pj.name == t.name;
       if (!per_joint) {
-        std::cerr << "bolter-bag play: skipping '" << t.name << "' (not a topic of this build)\n";
+        std::cerr << "bolter-bag play: skipping '" << bb::printable(t.name, 256)
+                  << "' (not a topic of this build)\n";
         continue;
       }
     }
     if (participant.topic_info(t.name).type_name != t.type_name) {
-      std::cerr << "bolter-bag play: skipping '" << t.name << "': recorded as " << t.type_name
-                << ", this build's topic carries " << participant.topic_info(t.name).type_name
-                << "\n";
+      std::cerr << "bolter-bag play: skipping '" << bb::printable(t.name, 256) << "': recorded as "
+                << bb::printable(t.type_name, 256) << ", this build's topic carries "
+                << participant.topic_info(t.name).type_name << "\n";
       continue;
     }
     // The topic's profile without the deadline: a paused or slowed replay is not a fault.
@@ -118,6 +121,7 @@ int play(const br::BagReader& bag, bt::ParticipantOptions popts, const PlayOptio
       qos.history = bt::History::kKeepAll;
     }
     writers.emplace(t.id, participant.create_raw_writer(t.name, {.qos = qos}));
+    codecs[t.id] = br::find_codec(t.type_name);
     ids.push_back(t.id);
   }
   for (const auto& name : o.topics)
@@ -142,7 +146,7 @@ int play(const br::BagReader& bag, bt::ParticipantOptions popts, const PlayOptio
     return true;
   });
   const auto show = progress_printer("played", o.progress);
-  std::uint64_t played = 0;
+  std::uint64_t played = 0, skipped = 0;
   do {
     std::optional<std::int64_t> first;
     timespec wall0{};
@@ -157,6 +161,11 @@ int play(const br::BagReader& bag, bt::ParticipantOptions popts, const PlayOptio
           wall0_ns + static_cast<std::int64_t>(static_cast<double>(v.receive_ns - *first) / o.rate);
       const timespec ts{static_cast<time_t>(due / 1000000000), static_cast<long>(due % 1000000000)};
       ::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+      const auto* codec = codecs.at(v.topic_id);
+      if (!codec || !codec->valid(v.data)) {
+        ++skipped;
+        return true;
+      }
       writers.at(v.topic_id).write(v.data);
       ++played;
       if (show) show(++n, total);
@@ -165,6 +174,10 @@ int play(const br::BagReader& bag, bt::ParticipantOptions popts, const PlayOptio
   } while (o.loop && !shutdown.requested());
   for (auto& [id, w] : writers)
     if (w.qos().reliability == bt::Reliability::kReliable) w.wait_for_acks(2s);
+  if (skipped > 0)
+    std::cerr << fmt::format(
+        "bolter-bag play: skipped {} malformed sample(s) (not well-formed CDR of their type)\n",
+        skipped);
   std::cout << fmt::format("SUMMARY bolter-bag play samples={}", played) << std::endl;
   return 0;
 }

@@ -74,7 +74,8 @@ std::vector<T> samples_of(const BagReader& bag, const std::string& topic) {
   bag.for_each_sample(f, [&](const recorder::SampleView& v) {
     T s;
     if (!recorder::decode(v.data, s))
-      throw recorder::BagError(bag.file().string() + ": a malformed sample on " + topic);
+      throw recorder::BagError(fmt::format("{}: {}: sample {} (row id) is not a well-formed {}",
+                                           bag.file().string(), topic, v.id, t->type_name));
     out.push_back(std::move(s));
     return true;
   });

@@ -31,45 +31,42 @@ const std::map<std::string, Options>& replay_services() {
                                  {"--log-level", K::kName},
                                  {"--dds-vendor", K::kName},
                                  {"--dds-domain", K::kNumber}};
-  static const Options rt = {{"--cpu", K::kNumber}, {"--rt-priority", K::kNumber},
-                             {"--mlockall", K::kFlag}};
+  static const Options rt = {
+      {"--cpu", K::kNumber}, {"--rt-priority", K::kNumber}, {"--mlockall", K::kFlag}};
   static const Options qos = {{"--hot-qos", K::kName}, {"--topics", K::kName}};
   static const std::map<std::string, Options> services = {
-      {"bolter-plant-emulator",
-       with({{"--mode", K::kName},
-             {"--pace", K::kNumber},
-             {"--ticks", K::kNumber},
-             {"--duration", K::kNumber},
-             {"--initial-pose", K::kName},
-             {"--record", K::kRunPath},
-             {"--record-max-ticks", K::kNumber},
-             {"--breakpoints", K::kNumbers},
-             {"--warmup-ticks", K::kNumber},
-             {"--wait-start", K::kFlag},
-             {"--resend-ms", K::kNumber},
-             {"--lockstep-timeout-ms", K::kNumber},
-             {"--arm-state-every", K::kNumber},
-             {"--expect-readers", K::kNumber},
-             {"--no-observe-references", K::kFlag},
-             {"--command-qos", K::kName}},
-            {&common, &rt, &qos})},
-      {"bolter-joint-controller",
-       with({{"--joint", K::kNumbers},
-             {"--joint-name", K::kName},
-             {"--mode", K::kName},
-             {"--force-unstable", K::kFlag},
-             {"--status-every", K::kNumber},
-             {"--reference", K::kName},
-             {"--command-qos", K::kName}},
-            {&common, &rt, &qos})},
+      {"bolter-plant-emulator", with({{"--mode", K::kName},
+                                      {"--pace", K::kNumber},
+                                      {"--ticks", K::kNumber},
+                                      {"--duration", K::kNumber},
+                                      {"--initial-pose", K::kName},
+                                      {"--record", K::kRunPath},
+                                      {"--record-max-ticks", K::kNumber},
+                                      {"--breakpoints", K::kNumbers},
+                                      {"--warmup-ticks", K::kNumber},
+                                      {"--wait-start", K::kFlag},
+                                      {"--resend-ms", K::kNumber},
+                                      {"--lockstep-timeout-ms", K::kNumber},
+                                      {"--arm-state-every", K::kNumber},
+                                      {"--expect-readers", K::kNumber},
+                                      {"--no-observe-references", K::kFlag},
+                                      {"--command-qos", K::kName}},
+                                     {&common, &rt, &qos})},
+      {"bolter-joint-controller", with({{"--joint", K::kNumbers},
+                                        {"--joint-name", K::kName},
+                                        {"--mode", K::kName},
+                                        {"--force-unstable", K::kFlag},
+                                        {"--status-every", K::kNumber},
+                                        {"--reference", K::kName},
+                                        {"--command-qos", K::kName}},
+                                       {&common, &rt, &qos})},
       {"bolter-shaper",
        with({{"--joints", K::kNumbers}, {"--expect-readers", K::kNumber}}, {&common, &rt, &qos})},
-      {"bolter-planner",
-       with({{"--self-clock", K::kFlag},
-             {"--initial-pose", K::kName},
-             {"--heartbeat-period", K::kNumber},
-             {"--quiet", K::kFlag}},
-            {&common, &rt})},
+      {"bolter-planner", with({{"--self-clock", K::kFlag},
+                               {"--initial-pose", K::kName},
+                               {"--heartbeat-period", K::kNumber},
+                               {"--quiet", K::kFlag}},
+                              {&common, &rt})},
   };
   return services;
 }
@@ -179,8 +176,9 @@ struct Checker {
       rest += s[i];
     }
     if (rest.empty() || rest[0] == '-' || rest[0] == '.') return false;
-    return rest.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                  "0123456789_.-") == std::string::npos;
+    return rest.find_first_not_of(
+               "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+               "0123456789_.-") == std::string::npos;
   }
 
   static bool is_number(const std::string& s) {
@@ -280,8 +278,7 @@ void only_keys(const Checker& c, const YAML::Node& n, const std::string& field,
       c.fail(field.empty() ? key : field + "." + key, "not taken from a recording (give the " +
                                                           std::string("deployment with ") +
                                                           "--deployment FILE)");
-    if (!allowed.count(key))
-      c.fail(field.empty() ? key : field + "." + key, "unknown key");
+    if (!allowed.count(key)) c.fail(field.empty() ? key : field + "." + key, "unknown key");
   }
 }
 
@@ -292,8 +289,8 @@ ReplayDeployment trusted_replay_deployment(std::string_view yaml_text, const std
                                            const std::vector<std::string>& recorder_args) {
   const Checker c{where};
   if (yaml_text.size() > kMaxStoredFileBytes)
-    c.fail("content", fmt::format("{} bytes (at most {} accepted)", yaml_text.size(),
-                                  kMaxStoredFileBytes));
+    c.fail("content",
+           fmt::format("{} bytes (at most {} accepted)", yaml_text.size(), kMaxStoredFileBytes));
   if (!valid_utf8(yaml_text)) c.fail("content", "not UTF-8 text");
   if (const auto depth = flow_nesting(yaml_text); depth > kMaxYamlNesting)
     c.fail("content", fmt::format("nested {} levels deep (at most {})", depth, kMaxYamlNesting));
@@ -305,8 +302,8 @@ ReplayDeployment trusted_replay_deployment(std::string_view yaml_text, const std
   }
   if (!root.IsMap()) c.fail("content", "not a deployment (expected a mapping)");
   only_keys(c, root, "",
-            {"name", "domain", "mode", "vendor", "params", "ready_timeout_s",
-             "shutdown_timeout_s", "common_args", "processes"},
+            {"name", "domain", "mode", "vendor", "params", "ready_timeout_s", "shutdown_timeout_s",
+             "common_args", "processes"},
             {"hosts", "security"});
 
   YAML::Node out;
@@ -373,8 +370,8 @@ ReplayDeployment trusted_replay_deployment(std::string_view yaml_text, const std
     YAML::Node q;
     const auto name = p["name"] ? c.scalar(p["name"], field + ".name") : service;
     if (name.size() > 64 || !c.is_name(name, {"joint"}))
-      c.fail(field + ".name", "'" + name + "' is not a process name (letters, digits, '_', '.', " +
-                                  "'-', {joint})");
+      c.fail(field + ".name",
+             "'" + name + "' is not a process name (letters, digits, '_', '.', " + "'-', {joint})");
     field = fmt::format("processes[{}] '{}'", i, name);
     q["name"] = name;
     q["service"] = service;

@@ -46,6 +46,8 @@ struct Codec {
   std::optional<HeaderFields> (*header)(std::span<const std::byte> cdr);
   // The key members' values joined by ',' ("3", "plant_emulator"); empty for unkeyed types.
   std::optional<std::string> (*key)(std::span<const std::byte> cdr);
+  // True if the bytes are a well-formed sample of this type (the transport's checked decoder).
+  bool (*valid)(std::span<const std::byte> cdr);
 };
 
 // nullptr for a type this build does not know.
