@@ -1,12 +1,16 @@
-// Deserialization of every topic type from bytes off the wire (the path both transport
-// backends and the recorder's tools take). The first byte picks the type; the rest is the
-// serialized sample (XCDR1 with its encapsulation header). Accepted bytes must be a sample that
-// serializes, and serializing is stable: bytes -> sample -> bytes' -> sample' -> bytes'' gives
+// Deserialization of every topic type from bytes off the wire or out of a recording: the one
+// checked decoder (bolter/transport/cdr.hpp) through the transport's type support (both
+// backends) and through the recorder's sample codec (the recorder, every bag tool). The first
+// byte picks the type; the rest is the serialized sample (XCDR1 with its encapsulation header).
+// Both paths must agree on what is well-formed; accepted bytes must be a sample that serializes,
+// and serializing is stable: bytes -> sample -> bytes' -> sample' -> bytes'' gives
 // bytes' == bytes''.
+#include <bolter/recorder/sample_codec.hpp>
 #include <bolter/transport/detail/endpoint_impl.hpp>
 #include <bolter/transport/error.hpp>
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "fuzz_check.hpp"
@@ -36,7 +40,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto& type = *kTypes[data[0] % kTypeCount];
   const auto* bytes = reinterpret_cast<const std::byte*>(data + 1);
   Sample first(type);
-  if (!type.deserialize(bytes, size - 1, first.p)) return 0;
+  const bool accepted = type.deserialize(bytes, size - 1, first.p);
+  const auto* codec = bolter::recorder::find_codec(type.type_name);
+  if (!codec) bolter::fuzz::fail(type.type_name, "the recorder's codec does not know the type");
+  const std::span<const std::byte> cdr(bytes, size - 1);
+  std::vector<bolter::recorder::FieldValue> fields;
+  if (codec->valid(cdr) != accepted || codec->flatten(cdr, fields) != accepted)
+    bolter::fuzz::fail(type.type_name, "the transport and the recorder's codec disagree on it");
+  if (!accepted) return 0;
   try {
     type.check_bounds(first.p);
   } catch (const bt::Error& e) {

@@ -24,22 +24,25 @@ std::string slurp(const fs::path& p) {
 
 }  // namespace
 
-std::string checked_recorded_params(const BagReader& bag) {
-  const auto f = recorded_file(bag, "params");
-  const auto where =
-      fmt::format("{}: stored parameter file '{}'", bag.file().string(), printable(f.path, 256));
-  if (f.content.size() > kMaxStoredFileBytes)
+void check_stored_params(std::string_view content, const std::string& where) {
+  if (content.size() > kMaxStoredFileBytes)
     throw recorder::BagError(fmt::format("{}: content: {} bytes (at most {} accepted)", where,
-                                         f.content.size(), kMaxStoredFileBytes));
-  if (!valid_utf8(f.content)) throw recorder::BagError(where + ": content: not UTF-8 text");
-  if (const auto depth = flow_nesting(f.content); depth > kMaxYamlNesting)
+                                         content.size(), kMaxStoredFileBytes));
+  if (!valid_utf8(content)) throw recorder::BagError(where + ": content: not UTF-8 text");
+  if (const auto depth = flow_nesting(content); depth > kMaxYamlNesting)
     throw recorder::BagError(fmt::format("{}: content: nested {} levels deep (at most {})", where,
                                          depth, kMaxYamlNesting));
   try {
-    (void)config::parse_params(f.content, "params.yaml");
+    (void)config::parse_params(content, "params.yaml");
   } catch (const config::ConfigError& e) {
     throw recorder::BagError(where + ": " + e.what());
   }
+}
+
+std::string checked_recorded_params(const BagReader& bag) {
+  const auto f = recorded_file(bag, "params");
+  check_stored_params(f.content, fmt::format("{}: stored parameter file '{}'", bag.file().string(),
+                                             printable(f.path, 256)));
   return f.content;
 }
 

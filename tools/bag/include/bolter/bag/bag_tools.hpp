@@ -10,6 +10,7 @@
 #include <ostream>
 #include <set>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "bolter/recorder/bag.hpp"
@@ -124,5 +125,7 @@ CheckPlan plan_check(const BagReader& bag, const CheckInputs& in);
 // The recorded parameter file's content, checked (size, UTF-8, nesting, the parameter schema);
 // throws BagError naming the file and the problem.
 std::string checked_recorded_params(const BagReader& bag);
+// The same checks on a parameter file's text; `where` starts the message.
+void check_stored_params(std::string_view content, const std::string& where);
 
 }  // namespace bolter::bag
