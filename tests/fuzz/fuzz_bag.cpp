@@ -7,6 +7,7 @@
 //   little endian), value (length bytes; integer columns take the first 8 as int64 LE)
 // Bad input: BagError or ConfigError with a message; plan_check must not create its directory.
 #include <sqlite3.h>
+#include <unistd.h>
 #include <yaml-cpp/exceptions.h>
 #include <bolter/bag/bag_tools.hpp>
 #include <bolter/config/params.hpp>
@@ -16,7 +17,6 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <unistd.h>
 
 #include "fuzz_check.hpp"
 
@@ -104,8 +104,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const bool made = fs::create_directories(dir) || fs::is_directory(dir);
   if (!made) bolter::fuzz::fail(kTarget, "cannot create " + dir.string());
   const auto file = dir / "input.bag";
-  for (const char* suffix : {"", "-wal", "-shm", "-journal"})
-    fs::remove(file.string() + suffix);
+  for (const char* suffix : {"", "-wal", "-shm", "-journal"}) fs::remove(file.string() + suffix);
   const auto* header = data;
   std::size_t header_size = size;
   // Skip the edits to find the file's bytes, write them, then apply the edits to the file.

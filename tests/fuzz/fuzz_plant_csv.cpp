@@ -1,6 +1,7 @@
 // The plant emulator's per-tick CSV as the launcher reads it back for its step metrics
 // (bolter::launcher::read_recording, then segment_metrics and format_metrics).
 // Bad input: std::runtime_error with a message naming the file.
+#include <unistd.h>
 #include <bolter/launcher/metrics.hpp>
 #include <cstdint>
 #include <cstdio>
@@ -8,7 +9,6 @@
 #include <fstream>
 #include <stdexcept>
 #include <string>
-#include <unistd.h>
 
 #include "fuzz_check.hpp"
 

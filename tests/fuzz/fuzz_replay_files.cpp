@@ -6,6 +6,7 @@
 // (parse_deployment), run only allow-listed services by their bolter-* name, and every argument
 // that names a path must, once the launcher's placeholders are expanded, name the replay's
 // parameter file or lie inside its run directory.
+#include <unistd.h>
 #include <yaml-cpp/exceptions.h>
 #include <bolter/bag/bag_tools.hpp>
 #include <bolter/bag/replay_policy.hpp>
@@ -15,7 +16,6 @@
 #include <fstream>
 #include <string>
 #include <string_view>
-#include <unistd.h>
 
 #include "fuzz_check.hpp"
 
@@ -54,10 +54,16 @@ void check_accepted(const std::string& yaml) {
       bolter::fuzz::fail(kTarget, "accepted a process name with a '/': " + p.name);
     if (p.service == "bolter-recorder") continue;  // the replay's own, built by check
     const std::map<std::string, std::string> values = {
-        {"domain", "0"},       {"mode", "lockstep"}, {"params", params},
-        {"run_dir", run_dir},  {"vendor", p.vendor}, {"name", p.name},
+        {"domain", "0"},
+        {"mode", "lockstep"},
+        {"params", params},
+        {"run_dir", run_dir},
+        {"vendor", p.vendor},
+        {"name", p.name},
         {"joint", p.joint ? std::to_string(*p.joint) : ""},
-        {"duration_s", "1"},   {"ticks", "1000"},    {"breakpoints", ""}};
+        {"duration_s", "1"},
+        {"ticks", "1000"},
+        {"breakpoints", ""}};
     for (const auto& a : p.args) {
       std::string v;
       try {
@@ -81,8 +87,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto nul = input.find('\0');
   const auto deployment = input.substr(0, nul);
   try {
-    const auto built = bb::trusted_replay_deployment(
-        deployment, "fuzz", work() / "params.yaml", {"--out", (work() / "replay.bag").string()});
+    const auto built = bb::trusted_replay_deployment(deployment, "fuzz", work() / "params.yaml",
+                                                     {"--out", (work() / "replay.bag").string()});
     check_accepted(built.yaml);
   } catch (const bolter::recorder::BagError& e) {
     bolter::fuzz::expect_message(kTarget, e);

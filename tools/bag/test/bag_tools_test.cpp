@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "bolter/bag/bag_tools.hpp"
+#include "bolter/bag/replay_policy.hpp"
 #include "bolter/recorder/sample_codec.hpp"
 
 namespace fs = std::filesystem;
@@ -202,6 +203,98 @@ processes:
   EXPECT_THAT(out, Not(HasSubstr("old.bag")));
   EXPECT_THAT(out, HasSubstr("\"{mode}\""));
   EXPECT_THROW(bb::replay_deployment("just text", "/x.yaml", "/p.yaml", {}), br::BagError);
+}
+
+namespace {
+// A stored deployment as the recorder keeps it (the golden ones' shape).
+const std::string kStored = R"(name: golden
+mode: lockstep
+vendor: cyclone
+params: ../../../deploy/params/joints.yaml
+processes:
+  - name: plant_emulator
+    service: bolter-plant-emulator
+    args: [--mode, "{mode}", --ticks, "{ticks}", --record, "{run_dir}/plant.csv"]
+  - name: joint_controller.{joint}
+    service: bolter-joint-controller
+    joints: [4, 5, 6]
+    vendor: fast
+    args: [--joint, "{joint}", --mode, "{mode}"]
+  - name: recorder
+    service: bolter-recorder
+    args: [--out, "{run_dir}/golden.bag", --dds-config, /etc/x.xml]
+)";
+
+std::string stored_with(const std::string& from, const std::string& to) {
+  auto s = kStored;
+  const auto pos = s.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  return s.replace(pos, from.size(), to);
+}
+}  // namespace
+
+TEST(ReplayPolicy, RebuildsAStoredDeploymentFromTheAllowListOnly) {
+  const auto out = bb::trusted_replay_deployment(kStored, "r.bag: stored deployment", "/w/p.yaml",
+                                                 {"--out", "/w/replay.bag"});
+  EXPECT_THAT(out.yaml, HasSubstr("params: /w/p.yaml"));
+  EXPECT_THAT(out.yaml, HasSubstr("service: bolter-plant-emulator"));
+  EXPECT_THAT(out.yaml, HasSubstr("\"{run_dir}/plant.csv\""));
+  EXPECT_THAT(out.yaml, HasSubstr("/w/replay.bag"));
+  EXPECT_THAT(out.yaml, Not(HasSubstr("/etc/x.xml")));  // the stored recorder is dropped
+  EXPECT_THAT(out.yaml, Not(HasSubstr("joints.yaml")));
+  EXPECT_TRUE(out.mixed_vendors);
+}
+
+TEST(ReplayPolicy, RefusesWhatARecordingMayNotNameAndNamesTheField) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {stored_with("service: bolter-plant-emulator", "service: /bin/sh"),
+       "processes[0].service: '/bin/sh' is not a service a replay runs"},
+      {stored_with("service: bolter-plant-emulator", "service: ../bin/bolter-plant-emulator"),
+       "processes[0].service: '../bin/bolter-plant-emulator'"},
+      {stored_with("\"{run_dir}/plant.csv\"", "/tmp/plant.csv"),
+       "processes[0] 'plant_emulator'.args[5] (value of --record): '/tmp/plant.csv' is a path "
+       "outside"},
+      {stored_with("\"{run_dir}/plant.csv\"", "\"{run_dir}/a/../../x\""),
+       "'..' is not a plain file or directory name"},
+      {stored_with("--ticks, \"{ticks}\"", "--ticks, \"{record_dir}\""),
+       "(value of --ticks): '{record_dir}' is not a number"},
+      {stored_with("args: [--joint", "args: [--dds-config, /x.xml, --joint"),
+       "processes[1] 'joint_controller.{joint}'.args[0]: '--dds-config' is not an option a replay "
+       "passes to bolter-joint-controller"},
+      {stored_with("args: [--joint", "args: [--force-unstable, --joint, \"{joint}\", x, --joint"),
+       "args[3]: 'x' is not an option"},
+      {stored_with("name: plant_emulator", "name: ../plant"), "processes[0].name: '../plant'"},
+      {stored_with("mode: lockstep", "mode: realtime"), "mode: a replay runs in lockstep only"},
+      {stored_with("vendor: fast", "vendor: other"),
+       "processes[1] 'joint_controller.{joint}'.vendor: 'other' is not fast or cyclone"},
+      {stored_with("processes:", "security: {pki: /x}\nprocesses:"), "security: not taken from"},
+      {stored_with("name: golden", "name: " + std::string(300, 'g')), "name: 300 bytes"},
+      {stored_with("name: golden", "name: \"g\\e[2J\""), "name: 'g\\x1b[2J' holds a control"},
+      {stored_with("name: golden", "name: g\xff"), "content: not UTF-8 text"},
+      {"processes: " + std::string(40, '[') + std::string(40, ']'), "content: nested 40 levels"},
+  };
+  for (const auto& [yaml, expected] : cases) {
+    try {
+      bb::trusted_replay_deployment(yaml, "r.bag: stored deployment", "/w/p.yaml", {});
+      ADD_FAILURE() << "accepted:\n" << yaml;
+    } catch (const br::BagError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("r.bag: stored deployment: ")) << yaml;
+      EXPECT_THAT(e.what(), HasSubstr(expected)) << yaml;
+    }
+  }
+}
+
+TEST(ReplayPolicy, TextFromAFileIsShownEscapedAndUtf8IsCheckedStrictly) {
+  EXPECT_EQ(bb::printable("a\x1b[2Jb\xff"
+                          "c\\"),
+            "a\\x1b[2Jb\\xffc\\\\");
+  EXPECT_EQ(bb::printable("caf\xc3\xa9\nx", 100, true), "caf\xc3\xa9\nx");
+  EXPECT_EQ(bb::printable("abcdef", 3), "abc... (6 bytes)");
+  EXPECT_TRUE(bb::valid_utf8("caf\xc3\xa9 \xf0\x9f\x99\x82"));
+  EXPECT_FALSE(bb::valid_utf8("\xc0\xaf"));          // overlong '/'
+  EXPECT_FALSE(bb::valid_utf8("\xed\xa0\x80"));      // a surrogate
+  EXPECT_FALSE(bb::valid_utf8("\xf4\x90\x80\x80"));  // beyond U+10FFFF
+  EXPECT_FALSE(bb::valid_utf8("\xe2\x82"));          // cut short
 }
 
 TEST(Export, WritesOneRowPerSampleWithTheChosenFieldsAndInstance) {
