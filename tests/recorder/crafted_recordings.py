@@ -111,6 +111,17 @@ def pose_with_newline(db):
     raise AssertionError("the golden recording holds no 'pose mid' goal")
 
 
+def wal_header_with_shell(db):
+    edit_deployment(shell_payload)(db)
+
+
+def set_wal_header(path):
+    # Bytes 18 and 19 of the SQLite header: file format versions, 2 = WAL.
+    with open(path, "r+b") as f:
+        f.seek(18)
+        f.write(b"\x02\x02")
+
+
 def truncate(path):
     size = os.path.getsize(path)
     with open(path, "r+b") as f:
@@ -167,6 +178,8 @@ CASES = [
         "UPDATE metadata SET value = ? WHERE key = 'mode'", (b"lock\xffstep\x1b[2J",)),
      "lockstep recordings only (this one is 'lock\\xffstep\\x1b[2J')"),
     ("truncated-sqlite", None, "truncated or corrupt"),
+    ("wal-header-without-wal-file", wal_header_with_shell,
+     "processes[0].service: '/bin/sh' is not a service a replay runs"),
     ("malformed-valve-command", malformed_cdr("bolter/valve_command"),
      "bolter/valve_command: sample"),
     ("malformed-joint-state", malformed_cdr("bolter/joint_state"),
@@ -194,6 +207,8 @@ def check_case(name, change, expected):
         change(db)
         db.commit()
         db.close()
+        if name.startswith("wal-header"):  # opened read-only, it must not grow -shm/-wal files
+            set_wal_header(bag)
     before_hash = sha256(bag)
     before = listing(ROOT)
     work = os.path.join(case_dir, "work")

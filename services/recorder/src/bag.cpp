@@ -1,9 +1,12 @@
 #include "bolter/recorder/bag.hpp"
 
+#include <fmt/format.h>
 #include <sqlite3.h>
 
 #include <array>
+#include <cctype>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <system_error>
 
@@ -255,7 +258,21 @@ BagReader::BagReader(const fs::path& file) : file_(file) {
     if (std::string(magic.data(), 15) != "SQLite format 3")
       throw BagError(file.string() + ": not a bolter recording (not an SQLite database)");
   }
-  if (sqlite3_open_v2(file.c_str(), &db_, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+  // Without a -wal file beside it (a finished recording, or any file from elsewhere) the file is
+  // opened immutable: SQLite then creates no -shm or -wal file next to it and rolls back no
+  // journal, whatever its header says, so reading leaves the directory and the file as they
+  // were. A killed recorder's -wal holds committed batches: then SQLite reads it as usual.
+  const bool has_wal = fs::exists(file.string() + "-wal", ec);
+  std::string uri = "file:";
+  for (const unsigned char c : fs::absolute(file).string()) {
+    if (std::isalnum(c) || std::strchr("/._-~", c))
+      uri += static_cast<char>(c);
+    else
+      uri += fmt::format("%{:02X}", c);
+  }
+  uri += has_wal ? "?mode=ro" : "?mode=ro&immutable=1";
+  if (sqlite3_open_v2(uri.c_str(), &db_, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr) !=
+      SQLITE_OK) {
     const std::string msg = db_ ? sqlite3_errmsg(db_) : "out of memory";
     sqlite3_close(db_);
     db_ = nullptr;
