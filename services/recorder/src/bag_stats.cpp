@@ -60,6 +60,11 @@ BagStats analyze(const BagReader& bag,
     codecs[i] = find_codec(out.topics[i].type_name);
   std::uint64_t done = 0;
   bag.for_each_sample({}, [&](const SampleView& v) {
+    // A file from elsewhere may hold a sample whose topic is not in its topics table.
+    if (!topic_index.count(v.topic_id))
+      throw BagError(bag.file().string() + ": sample " + std::to_string(v.id) +
+                     " (row id): topic " + std::to_string(v.topic_id) +
+                     " is not among the recording's topics");
     auto& t = out.topics[topic_index.at(v.topic_id)];
     if (t.count == 0) t.first_receive_ns = v.receive_ns;
     t.last_receive_ns = v.receive_ns;

@@ -350,6 +350,7 @@ ReplayDeployment trusted_replay_deployment(std::string_view yaml_text, const std
   if (procs.size() > kMaxProcesses)
     c.fail("processes", fmt::format("{} entries (at most {})", procs.size(), kMaxProcesses));
   std::size_t started = 0;
+  std::set<std::string> names = {"replay_recorder"};
   for (std::size_t i = 0; i < procs.size(); ++i) {
     const auto& p = procs[i];
     auto field = fmt::format("processes[{}]", i);
@@ -397,15 +398,28 @@ ReplayDeployment trusted_replay_deployment(std::string_view yaml_text, const std
         c.fail(field + ".restart", "'" + r + "': never | on-failure | always");
       q["restart"] = r;
     }
+    // The launcher's own rules for names, checked here so that it refuses nothing later.
+    std::vector<std::string> instances = {name};
     if (p["joints"]) {
       const auto joints = list_of(c, p["joints"], field + ".joints");
+      if (joints.empty()) c.fail(field + ".joints", "an empty list");
+      if (name.find("{joint}") == std::string::npos)
+        c.fail(field + ".name", "a per-joint entry needs {joint} in its name");
       q["joints"] = YAML::Node(YAML::NodeType::Sequence);
+      instances.clear();
       for (std::size_t j = 0; j < joints.size(); ++j) {
         if (joints[j].size() != 1 || joints[j][0] < '1' || joints[j][0] > '6')
           c.fail(fmt::format("{}.joints[{}]", field, j), "'" + joints[j] + "' is not a joint 1..6");
         q["joints"].push_back(joints[j][0] - '0');
+        auto inst = name;
+        for (auto pos = inst.find("{joint}"); pos != std::string::npos; pos = inst.find("{joint}"))
+          inst.replace(pos, 7, joints[j]);
+        instances.push_back(inst);
       }
     }
+    for (const auto& inst : instances)
+      if (!names.insert(inst).second)
+        c.fail(field + ".name", "a second process called '" + inst + "'");
     out["processes"].push_back(q);
     ++started;
   }
