@@ -14,6 +14,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include <bolter_gen/fast/bolterPubSubTypes.h>
+#include <bolter/transport/cdr.hpp>
 
 #include <array>
 #include <cstdlib>
@@ -22,6 +23,7 @@
 #include <map>
 #include <mutex>
 #include <regex>
+#include <span>
 #include <sstream>
 #include <string>
 
@@ -34,10 +36,24 @@ namespace {
 namespace dds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
 
+// fastddsgen's PubSubType with its deserializer replaced by the one checked decoder (cdr.hpp):
+// the generated code would resize a sequence to a length read off the wire before reading it.
+template <class T, class Generated>
+class CheckedPubSubType : public Generated {
+ public:
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    const std::span<const std::byte> bytes(reinterpret_cast<const std::byte*>(payload->data),
+                                           payload->length);
+    if (!decode_cdr(bytes, *static_cast<T*>(data))) return false;
+    payload->encapsulation = std::to_integer<int>(bytes[1]) == 1 ? CDR_LE : CDR_BE;
+    return true;
+  }
+};
+
 dds::TopicDataType* make_pubsub_type(std::string_view type_name) {
 #define BOLTER_FAST_PUBSUB_(scope, name, c_name)                 \
   if (type_name == msgs::StructTraits<::scope::name>::kTypeName) \
-    return new ::scope::name##PubSubType();
+    return new CheckedPubSubType<::scope::name, ::scope::name##PubSubType>();
   BOLTER_MSGS_FOR_EACH_STRUCT(BOLTER_FAST_PUBSUB_)
 #undef BOLTER_FAST_PUBSUB_
   return nullptr;
