@@ -32,7 +32,13 @@ Recording read_recording(const std::filesystem::path& file) {
   }
   Recording rec;
   std::vector<std::vector<double>*> cols;
-  for (const auto& n : names) cols.push_back(&rec.columns[n]);
+  for (const auto& n : names) {
+    // Two cells into one column would make it longer than the others.
+    if (rec.columns.count(n))
+      throw std::runtime_error(
+          fmt::format("{}:1: column '{}' appears twice in the header", file.string(), n));
+    cols.push_back(&rec.columns[n]);
+  }
   int line_no = 1;
   while (std::getline(in, line)) {
     ++line_no;
