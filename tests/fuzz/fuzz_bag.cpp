@@ -12,6 +12,7 @@
 #include <bolter/bag/bag_tools.hpp>
 #include <bolter/config/params.hpp>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -101,7 +102,14 @@ bool apply_edits(const fs::path& file, const std::uint8_t*& data, std::size_t& s
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const fs::path dir =
       fs::temp_directory_path() / ("bolter-fuzz-bag-" + std::to_string(::getpid()));
-  static const bool made = fs::create_directories(dir) || fs::is_directory(dir);
+  static const bool made = [] {
+    std::atexit([] {  // not dir: that static is destroyed first
+      std::error_code ec;
+      fs::remove_all(fs::temp_directory_path() / ("bolter-fuzz-bag-" + std::to_string(::getpid())),
+                     ec);
+    });
+    return fs::create_directories(dir) || fs::is_directory(dir);
+  }();
   if (!made) bolter::fuzz::fail(kTarget, "cannot create " + dir.string());
   const auto file = dir / "input.bag";
   for (const char* suffix : {"", "-wal", "-shm", "-journal"}) fs::remove(file.string() + suffix);

@@ -5,6 +5,7 @@
 #include <bolter/launcher/metrics.hpp>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -15,8 +16,15 @@
 namespace fs = std::filesystem;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const fs::path file =
-      fs::temp_directory_path() / ("bolter-fuzz-plant-" + std::to_string(::getpid()) + ".csv");
+  static const fs::path file = [] {
+    std::atexit([] {
+      std::error_code ec;
+      fs::remove(
+          fs::temp_directory_path() / ("bolter-fuzz-plant-" + std::to_string(::getpid()) + ".csv"),
+          ec);
+    });
+    return fs::temp_directory_path() / ("bolter-fuzz-plant-" + std::to_string(::getpid()) + ".csv");
+  }();
   {
     std::ofstream out(file, std::ios::binary | std::ios::trunc);
     out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));

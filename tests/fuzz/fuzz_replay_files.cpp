@@ -12,6 +12,7 @@
 #include <bolter/bag/replay_policy.hpp>
 #include <bolter/launcher/deployment.hpp>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -32,6 +33,11 @@ const fs::path& work() {
     const auto d = fs::temp_directory_path() / ("bolter-fuzz-replay-" + std::to_string(::getpid()));
     fs::create_directories(d);
     std::ofstream(d / "params.yaml") << "defaults: {}\n";
+    std::atexit([] {  // not work(): that static is destroyed first
+      std::error_code ec;
+      fs::remove_all(
+          fs::temp_directory_path() / ("bolter-fuzz-replay-" + std::to_string(::getpid())), ec);
+    });
     return d;
   }();
   return dir;
