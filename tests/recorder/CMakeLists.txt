@@ -38,3 +38,11 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 bolter_add_dds_test(recorder.out_dir_new_file_per_start
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/out_dir_test.py ${PROJECT_BINARY_DIR}
   LABELS recorder TIMEOUT 120)
+# Crafted recordings (an absolute or escaping service path, unknown services and options, paths
+# outside the run directory, oversized and non-UTF-8 fields, a malformed parameter file, a
+# truncated file, malformed samples): check refuses each with exit 2 naming the field, and no
+# tool starts a process, writes outside what it was asked to or changes the file.
+bolter_add_dds_test(recorder.crafted_recordings
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/crafted_recordings.py
+          ${PROJECT_BINARY_DIR} ${BOLTER_SOURCE_DIR}
+  LABELS recorder TIMEOUT 300)

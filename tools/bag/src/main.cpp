@@ -30,6 +30,7 @@
 #include <thread>
 
 #include "bolter/bag/bag_tools.hpp"
+#include "bolter/bag/replay_policy.hpp"
 #include "bolter/config/params.hpp"
 #include "bolter/recorder/bag_stats.hpp"
 #include "bolter/recorder/sample_codec.hpp"
@@ -92,6 +93,7 @@ int play(const br::BagReader& bag, bt::ParticipantOptions popts, const PlayOptio
   popts.extra_topics = bs::per_joint_topics();
   auto participant = bt::Participant::create(popts);
   std::map<std::int64_t, bt::RawWriter> writers;
+  std::map<std::int64_t, const br::Codec*> codecs;  // only well-formed samples are published
   std::vector<std::int64_t> ids;
   for (const auto& t : bag.topics()) {
     if (!o.topics.empty() && std::find(o.topics.begin(), o.topics.end(), t.name) == o.topics.end())
@@ -101,14 +103,15 @@ int play(const br::BagReader& bag, bt::ParticipantOptions popts, const PlayOptio
       bool per_joint = false;
       for (const auto& pj : bs::per_joint_topics()) per_joint = per_joint || pj.name == t.name;
       if (!per_joint) {
-        std::cerr << "bolter-bag play: skipping '" << t.name << "' (not a topic of this build)\n";
+        std::cerr << "bolter-bag play: skipping '" << bb::printable(t.name, 256)
+                  << "' (not a topic of this build)\n";
         continue;
       }
     }
     if (participant.topic_info(t.name).type_name != t.type_name) {
-      std::cerr << "bolter-bag play: skipping '" << t.name << "': recorded as " << t.type_name
-                << ", this build's topic carries " << participant.topic_info(t.name).type_name
-                << "\n";
+      std::cerr << "bolter-bag play: skipping '" << bb::printable(t.name, 256) << "': recorded as "
+                << bb::printable(t.type_name, 256) << ", this build's topic carries "
+                << participant.topic_info(t.name).type_name << "\n";
       continue;
     }
     // The topic's profile without the deadline: a paused or slowed replay is not a fault.
@@ -118,6 +121,7 @@ int play(const br::BagReader& bag, bt::ParticipantOptions popts, const PlayOptio
       qos.history = bt::History::kKeepAll;
     }
     writers.emplace(t.id, participant.create_raw_writer(t.name, {.qos = qos}));
+    codecs[t.id] = br::find_codec(t.type_name);
     ids.push_back(t.id);
   }
   for (const auto& name : o.topics)
@@ -142,7 +146,7 @@ int play(const br::BagReader& bag, bt::ParticipantOptions popts, const PlayOptio
     return true;
   });
   const auto show = progress_printer("played", o.progress);
-  std::uint64_t played = 0;
+  std::uint64_t played = 0, skipped = 0;
   do {
     std::optional<std::int64_t> first;
     timespec wall0{};
@@ -157,6 +161,11 @@ int play(const br::BagReader& bag, bt::ParticipantOptions popts, const PlayOptio
           wall0_ns + static_cast<std::int64_t>(static_cast<double>(v.receive_ns - *first) / o.rate);
       const timespec ts{static_cast<time_t>(due / 1000000000), static_cast<long>(due % 1000000000)};
       ::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+      const auto* codec = codecs.at(v.topic_id);
+      if (!codec || !codec->valid(v.data)) {
+        ++skipped;
+        return true;
+      }
       writers.at(v.topic_id).write(v.data);
       ++played;
       if (show) show(++n, total);
@@ -165,6 +174,10 @@ int play(const br::BagReader& bag, bt::ParticipantOptions popts, const PlayOptio
   } while (o.loop && !shutdown.requested());
   for (auto& [id, w] : writers)
     if (w.qos().reliability == bt::Reliability::kReliable) w.wait_for_acks(2s);
+  if (skipped > 0)
+    std::cerr << fmt::format(
+        "bolter-bag play: skipped {} malformed sample(s) (not well-formed CDR of their type)\n",
+        skipped);
   std::cout << fmt::format("SUMMARY bolter-bag play samples={}", played) << std::endl;
   return 0;
 }
@@ -190,66 +203,26 @@ std::string default_launcher() {
 }
 
 int check(const br::BagReader& bag, const CheckOptions& o) {
-  const auto meta = bag.metadata();
-  // The deployment (recorded, or given) and the parameters (recorded, or given: e.g. a changed
-  // gain to see the check fail).
-  const auto mode_it = meta.find("mode");
-  const std::string mode = mode_it != meta.end() ? mode_it->second : "";
-  if (mode != "lockstep")
-    throw br::BagError(
-        bag.file().string() + ": check replays lockstep recordings only (this one is " +
-        (mode.empty() ? std::string("of unknown mode: record with --meta mode={mode}")
-                      : "'" + mode + "'") +
-        ")");
-  br::FileRow dep;
-  if (o.deployment.empty())
-    dep = bb::recorded_file(bag, "deployment");
-  else
-    dep = {"deployment", fs::absolute(o.deployment).string(), slurp(o.deployment)};
   const fs::path work = o.work_dir.empty() ? fs::temp_directory_path() /
                                                  fmt::format("bolter-bag-check-{}", ::getpid())
                                            : fs::path(o.work_dir);
-  fs::remove_all(work / "run");
-  fs::create_directories(work / "run");
-  fs::path params = o.params;
-  if (params.empty()) {
-    params = work / "params.yaml";
-    std::ofstream(params) << bb::recorded_file(bag, "params").content;
-  }
-  const double ts = bolter::config::load_params(params.string()).sample_time_s();
-  const auto plan = bb::replay_plan(bag, ts);
-  std::ofstream(work / "scenario.txt") << plan.scenario;
-
+  // Everything taken from the recording is validated here, before anything is written or run.
+  bb::CheckInputs in;
+  in.work = fs::absolute(work);
+  in.params = o.params;
+  in.deployment = o.deployment;
+  if (const auto cfg = bolter::app::self().recorder_dds_config; fs::exists(cfg))
+    in.recorder_dds_config = cfg;
+  const auto plan = bb::plan_check(bag, in);
   bb::CompareOptions copt;
   copt.tolerance = o.tolerance;
-  std::vector<std::string> rec_args = {"--out",
-                                       (work / "replay.bag").string(),
-                                       "--overwrite",
-                                       "--topics",
-                                       "bolter/goal,bolter/goal_status,bolter/joint_state,"
-                                       "bolter/valve_command",
-                                       "--meta",
-                                       "mode={mode}"};
-  // A larger socket receive buffer: a recorder starved of CPU must not drop what it compares.
-  if (const auto cfg = bolter::app::self().recorder_dds_config; fs::exists(cfg))
-    rec_args.insert(rec_args.end(), {"--dds-vendor", "cyclone", "--dds-config", cfg.string()});
-  // READY once as many writers are matched as the recording had.
-  std::map<std::int64_t, int> writers_per_topic;
-  for (const auto& w : bag.writers()) ++writers_per_topic[w.topic_id];
-  for (const auto& name : copt.topics)
-    if (const auto* t = bag.find_topic(name))
-      rec_args.insert(rec_args.end(),
-                      {"--expect", fmt::format("{}={}", name, writers_per_topic[t->id])});
-  auto deployment = bb::replay_deployment(dep.content, dep.path, params, rec_args);
-  if (deployment.find("vendor: fast") != std::string::npos &&
-      deployment.find("vendor: cyclone") != std::string::npos) {
-    // Mixed vendors: the writer's side may accept the recorder up to ~1 s after ours.
-    rec_args.insert(rec_args.end(), {"--ready-delay-ms", "1500"});
-    deployment = bb::replay_deployment(dep.content, dep.path, params, rec_args);
-  }
-  std::ofstream(work / "deployment.yaml") << deployment;
+  fs::remove_all(work / "run");
+  fs::create_directories(work / "run");
+  if (o.params.empty()) std::ofstream(plan.params_file) << plan.params_text;
+  std::ofstream(work / "scenario.txt") << plan.replay.scenario;
+  std::ofstream(work / "deployment.yaml") << plan.deployment;
   std::cerr << fmt::format("bolter-bag check: replaying {} goal(s) over {} ticks in {}\n",
-                           plan.goals, plan.ticks, work.string());
+                           plan.replay.goals, plan.replay.ticks, work.string());
   const auto launcher = o.launcher.empty() ? default_launcher() : o.launcher;
   const std::string cmd = fmt::format("{} {} --scenario {} --run-dir {} --quiet 2>&1", launcher,
                                       (work / "deployment.yaml").string(),
@@ -331,6 +304,8 @@ int check_component(const br::BagReader& bag, const ComponentOptions& o) {
   const fs::path work = o.work_dir.empty() ? fs::temp_directory_path() /
                                                  fmt::format("bolter-bag-component-{}", ::getpid())
                                            : fs::path(o.work_dir);
+  const std::string recorded_params =
+      o.params.empty() ? bb::checked_recorded_params(bag) : std::string();
   fs::create_directories(work);
   struct RemoveTemporary {  // on every way out; a given --work-dir is kept
     fs::path dir;
@@ -342,7 +317,7 @@ int check_component(const br::BagReader& bag, const ComponentOptions& o) {
   fs::path params = o.params;
   if (params.empty()) {
     params = work / "params.yaml";
-    std::ofstream(params) << bb::recorded_file(bag, "params").content;
+    std::ofstream(params) << recorded_params;
   }
   // The controller under test, reliable on both sides so that no input or output is lost.
   const std::string controller = o.controller.empty() ? default_controller() : o.controller;
