@@ -84,7 +84,7 @@ EOF
   if [ "$fault $victim" = "kill recorder" ]; then cat <<EOF
   - name: recorder_full
     service: $build/services/recorder/bolter-recorder
-    args: [--out, "{run_dir}/full.bag", --expect, bolter/joint_state=1,
+    args: [--out, "{run_dir}/full.bag", --name, recorder_full, --expect, bolter/joint_state=1,
            --expect, bolter/valve_command=6, --topics, "bolter/joint_state,bolter/valve_command",
            --dds-config, "$src/services/recorder/dds/cyclonedds-recorder.xml"]
 EOF
@@ -148,13 +148,14 @@ fi
 grep -q "exited with status\|killed after" "$work/launch.log" && fail "a survivor did not stop cleanly"
 grep -q "stopped $kProcesses processes" "$work/launch.log" || fail "the launcher did not stop every process"
 
-# The console: a killed victim LOST, everyone else (and a stalled victim) healthy.
-# (Not for a killed recorder: the second recorder beats under the same service name, "recorder";
-# the launcher's report above names the kill.)
-if [ "$fault" = kill ] && [ "$victim" != recorder ]; then
+# The console: a killed victim LOST, everyone else (and a stalled victim) healthy (a killed
+# recorder's twin beats as recorder_full).
+if [ "$fault" = kill ]; then
   grep -Eq "^    $victim +LOST" "$work/console.log" || fail "the console does not show $victim LOST"
 fi
-for s in plant_emulator shaper planner recorder joint_controller.1 joint_controller.6; do
+alive="plant_emulator shaper planner recorder joint_controller.1 joint_controller.6"
+[ "$fault $victim" = "kill recorder" ] && alive="$alive recorder_full"
+for s in $alive; do
   [ "$s" = "$victim" ] && [ "$fault" = kill ] && continue
   grep -Eq "^    $s +(OK|WARN) " "$work/console.log" || fail "the console does not show $s alive"
 done

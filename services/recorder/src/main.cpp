@@ -191,6 +191,9 @@ int run(int argc, char** argv) {
   app.add_option("--meta", meta, "KEY=VALUE run metadata to store (repeatable)");
   app.add_option("--commit-log", commit_log,
                  "Append 'committed <samples>' after every commit to this file (tests)");
+  app.add_option("--name", popts.name,
+                 "This recorder's name: its heartbeat's service and its participant (two "
+                 "recorders in one system tell apart in the console's status)");
   app.add_flag("--overwrite", overwrite, "Replace an existing file");
   app.add_flag("--reliable-control", reliable_control,
                "Read the control streams reliably (matches only reliable writers, e.g. "
@@ -302,7 +305,7 @@ int run(int argc, char** argv) {
 
   // Health for the console and the launcher (bolter/heartbeat): WARN until the expected writers
   // are matched, then OK with what is recorded so far.
-  bs::Heartbeat heartbeat(participant, "recorder", kHeartbeatPeriod.count());
+  bs::Heartbeat heartbeat(participant, popts.name, kHeartbeatPeriod.count());
   auto next_beat = std::chrono::steady_clock::now();
 
   // READY once the expected writers are matched (recording all the while).
