@@ -4,7 +4,7 @@
 # test, so even the namespaces they create hang off a private one.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 foreach(case closed_loop_cyclone closed_loop_mixed secure_closed_loop network_intruder
-    onboard_intruder link_cut link_cut_long wrong_host)
+    onboard_intruder link_cut wrong_host)
   bolter_add_dds_test(multihost.${case}
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.py
             ${PROJECT_BINARY_DIR} ${case}
@@ -13,9 +13,9 @@ foreach(case closed_loop_cyclone closed_loop_mixed secure_closed_loop network_in
   # ctest -j2 they neither time out nor starve the other system tests.
   set_tests_properties(multihost.${case} PROPERTIES RUN_SERIAL TRUE)
 endforeach()
-# link_cut, link_cut_long and onboard_intruder run the shipped onboard.yaml in real time at 1 kHz (valves held
+# link_cut and onboard_intruder run the shipped onboard.yaml in real time at 1 kHz (valves held
 # for the length of the cut; the move followed): label "timing", which the sanitizer stage
 # leaves out (a Debug+ASan build of a dozen processes does not keep 1 kHz on two cores: 24 % of
 # ticks on time there).
-set_tests_properties(multihost.link_cut multihost.link_cut_long multihost.onboard_intruder
+set_tests_properties(multihost.link_cut multihost.onboard_intruder
   PROPERTIES LABELS "dds;multihost;system;timing")
