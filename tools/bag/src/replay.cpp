@@ -34,22 +34,25 @@ std::string goal_line(const BagReader& bag, const msg::OperatorGoal& g, double t
     case msg::GOAL_MOVE_JOINTS:
       line += "move";
       for (std::size_t i = 0; i < g.target().size(); ++i)
-        line += " " + finite(g.target()[i], fmt::format("target[{}]", i));
-      if (g.duration_s() > 0) line += " duration " + finite(g.duration_s(), "duration_s");
+        line += fmt::format(" {}", finite(g.target()[i], fmt::format("target[{}]", i)));
+      if (g.duration_s() > 0)
+        line += fmt::format(" duration {}", finite(g.duration_s(), "duration_s"));
       break;
     case msg::GOAL_NAMED_POSE: {
       const auto name = g.pose_name().to_string();
       if (name.empty() || name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUV"
                                                  "WXYZ0123456789_.-") != std::string::npos)
-        throw bad("pose_name", "'" + printable(name, 64) + "' is not a pose name");
+        throw bad("pose_name", fmt::format("'{}' is not a pose name", printable(name, 64)));
       line += fmt::format("pose {}", name);
-      if (g.duration_s() > 0) line += " duration " + finite(g.duration_s(), "duration_s");
+      if (g.duration_s() > 0)
+        line += fmt::format(" duration {}", finite(g.duration_s(), "duration_s"));
       break;
     }
     case msg::GOAL_JOG:
       line += fmt::format("jog {} {}", static_cast<int>(g.jog_joint()),
                           finite(g.jog_velocity(), "jog_velocity"));
-      if (g.jog_duration_s() > 0) line += " for " + finite(g.jog_duration_s(), "jog_duration_s");
+      if (g.jog_duration_s() > 0)
+        line += fmt::format(" for {}", finite(g.jog_duration_s(), "jog_duration_s"));
       break;
     case msg::GOAL_STOP:
       line += "stop";
@@ -61,7 +64,8 @@ std::string goal_line(const BagReader& bag, const msg::OperatorGoal& g, double t
       throw bad("kind", fmt::format("{} is not a goal kind", static_cast<int>(g.kind())));
   }
   if (rejected) line += " expect-reject";
-  return line + "\n";
+  line += '\n';
+  return line;
 }
 
 template <class T>

@@ -154,10 +154,10 @@ struct Checker {
     const auto& s = n.Scalar();
     if (s.size() > kMaxFieldBytes)
       fail(field, fmt::format("{} bytes (at most {} accepted)", s.size(), kMaxFieldBytes));
-    if (!valid_utf8(s)) fail(field, "'" + printable(s, 64) + "' is not UTF-8 text");
+    if (!valid_utf8(s)) fail(field, fmt::format("'{}' is not UTF-8 text", printable(s, 64)));
     for (const char c : s)
       if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F)
-        fail(field, "'" + printable(s, 64) + "' holds a control character");
+        fail(field, fmt::format("'{}' holds a control character", printable(s, 64)));
     return s;
   }
 
