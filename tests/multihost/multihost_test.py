@@ -17,7 +17,8 @@ configurations generated for it. Cases:
   link_cut              deploy/deployments/onboard.yaml (secured) in real time; B's link down
                         for 1 s
   link_cut_long         the same with B cut off for 5 s (not in ctest: with DDS Security, B's
-                        controllers get no input again after the cut; unsecured they do)
+                        controllers got no input again after the cut in 2 of 3 runs;
+                        unsecured they do)
   wrong_host            --host with an unknown host or on a computer without its address
 
 Every run case asserts that discovery needed no multicast (no multicast frame crossed the
@@ -616,8 +617,8 @@ def main():
         "network_intruder": network_intruder,
         "onboard_intruder": onboard_intruder,
         "link_cut": link_cut,
-        # Not in ctest: with DDS Security B's controllers get no input after a 5 s cut
-        # (deploy/README.md, Limitations); run it by hand to see.
+        # Not in ctest: with DDS Security B's controllers got no input after a 5 s cut in 2 of
+        # 3 runs (deploy/README.md, Limitations); run it by hand to see.
         "link_cut_long": lambda: link_cut(LONG_CUT_S, "cut-long.txt"),
         "wrong_host": wrong_host,
     }
