@@ -169,20 +169,13 @@ def host_recording(work, host):
     return os.path.join(latest, bags[0])
 
 
-def receive_gaps(bag, topic):
-    """{writer guid: longest gap in s between two of its recorded samples} on a topic, by the
-    writer's source time stamps (when they were sent; the recorder's receive times also hold
-    its own delays, e.g. a backlog taken late)."""
+def topic_writers(bag, topic):
+    """The writers (GUIDs) of a topic's samples in a recording."""
     db = sqlite3.connect(f"file:{bag}?mode=ro", uri=True)
-    rows = db.execute("SELECT w.guid, s.source_ns FROM samples s JOIN topics t ON "
-                      "s.topic_id = t.id JOIN writers w ON s.writer_id = w.id WHERE t.name = ? "
-                      "ORDER BY w.guid, s.source_ns", (topic,)).fetchall()
+    rows = db.execute("SELECT DISTINCT w.guid FROM samples s JOIN topics t ON s.topic_id = t.id "
+                      "JOIN writers w ON s.writer_id = w.id WHERE t.name = ?", (topic,)).fetchall()
     db.close()
-    gaps, last = {}, {}
-    for guid, ns in rows:
-        gaps[guid] = max(gaps.get(guid, 0.0), (ns - last.get(guid, ns)) * 1e-9)
-        last[guid] = ns
-    return gaps
+    return {guid for guid, in rows}
 
 
 def check_no_multicast(lab, frames, control_frames):
@@ -531,9 +524,9 @@ def onboard_intruder():
                 # The recorder on C holds a grant to read every topic: it decrypts the states
                 # the intruder could not read, and records no valve command of the intruder.
                 bag = host_recording(work, "C")
-                valve_writers = receive_gaps(bag, "bolter/valve_command")
-                state_writers_c = receive_gaps(bag, "bolter/joint_state")
-                goal_writers = receive_gaps(bag, "bolter/goal")
+                valve_writers = topic_writers(bag, "bolter/valve_command")
+                state_writers_c = topic_writers(bag, "bolter/joint_state")
+                goal_writers = topic_writers(bag, "bolter/goal")
                 check(len(state_writers_c) == 1 and len(valve_writers) == 6
                       and len(goal_writers) == 1,
                       f"secured: the recording on C has the plant's states, the six "

@@ -11,11 +11,11 @@
 
 #include <algorithm>
 #include <bolter/app/notify.hpp>
+#include <bolter/app/run_names.hpp>
 #include <bolter/transport/cli.hpp>
 #include <bolter/transport/transport.hpp>
 #include <charconv>
 #include <chrono>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -124,15 +124,9 @@ fs::path new_recording_in(const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw br::BagError("--out-dir " + dir.string() + ": cannot create it: " + ec.message());
-  const auto now = std::chrono::system_clock::now();
-  const std::time_t secs = std::chrono::system_clock::to_time_t(now);
-  const auto ms =
-      std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
-  std::tm tm{};
-  ::gmtime_r(&secs, &tm);
-  char stamp[32];
-  std::strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%S", &tm);
-  const std::string base = fmt::format("run-{}.{:03d}Z", stamp, ms);
+  const std::string base =
+      "run-" + bolter::app::utc_stamp(std::chrono::system_clock::now(),
+                                      bolter::app::StampResolution::kMilliseconds);
   fs::path file = dir / (base + ".bag");
   for (int n = 2; fs::exists(file); ++n) file = dir / fmt::format("{}-{}.bag", base, n);
   return file;

@@ -57,7 +57,14 @@ void RecordingSink::stop() {
 
 std::optional<std::string> RecordingSink::failure() const {
   std::lock_guard lock(mutex_);
-  return failure_;
+  if (!error_) return std::nullopt;
+  try {
+    std::rethrow_exception(error_);
+  } catch (const std::exception& e) {
+    return e.what();
+  } catch (...) {
+    return "unknown storage error";
+  }
 }
 
 SinkStats RecordingSink::stats() const {
@@ -77,17 +84,10 @@ void RecordingSink::run() {
     }
     try {
       if (!batch.entries.empty()) write(batch);
-    } catch (const std::exception& e) {
-      bag_.rollback();
-      std::lock_guard lock(mutex_);
-      error_ = std::current_exception();
-      failure_ = e.what();
-      return;
     } catch (...) {
       bag_.rollback();
       std::lock_guard lock(mutex_);
       error_ = std::current_exception();
-      failure_ = "unknown storage error";
       return;
     }
     batch.clear();

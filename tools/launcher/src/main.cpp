@@ -21,6 +21,7 @@
 #include <algorithm>
 #include <atomic>
 #include <bolter/app/paths.hpp>
+#include <bolter/app/run_names.hpp>
 #include <bolter/config/params.hpp>
 #include <bolter/transport/cli.hpp>
 #include <bolter/transport/transport.hpp>
@@ -863,21 +864,13 @@ int attach_main(int argc, char** argv) {
   }
 }
 
-// The UTC time as 20261219T193512Z (ISO 8601 basic format: sorts by time, no ':' in names).
-std::string utc_stamp() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  ::gmtime_r(&now, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y%m%dT%H%M%SZ", &tm);
-  return buf;
-}
-
 // runs/<deployment>-<UTC>/ (a -N suffix if two runs start within a second), and runs/latest
 // pointing at it.
 fs::path make_record_dir(const fs::path& runs, const std::string& deployment_name) {
   fs::create_directories(runs);
-  const auto base = deployment_name + "-" + utc_stamp();
+  const auto base = deployment_name + "-" +
+                    bolter::app::utc_stamp(std::chrono::system_clock::now(),
+                                           bolter::app::StampResolution::kSeconds);
   fs::path dir = runs / base;
   for (int n = 2; !fs::create_directory(dir); ++n) dir = runs / fmt::format("{}-{}", base, n);
   const auto latest = runs / "latest";

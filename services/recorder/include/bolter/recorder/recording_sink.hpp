@@ -94,7 +94,6 @@ class RecordingSink {
   Batch pending_;
   bool stopping_ = false;
   std::exception_ptr error_;
-  std::optional<std::string> failure_;
   SinkStats stats_;
   std::thread thread_;
 };
