@@ -125,8 +125,8 @@ fs::path new_recording_in(const fs::path& dir) {
   fs::create_directories(dir, ec);
   if (ec) throw br::BagError("--out-dir " + dir.string() + ": cannot create it: " + ec.message());
   const std::string base =
-      "run-" + bolter::app::utc_stamp(std::chrono::system_clock::now(),
-                                      bolter::app::StampResolution::kMilliseconds);
+      fmt::format("run-{}", bolter::app::utc_stamp(std::chrono::system_clock::now(),
+                                                   bolter::app::StampResolution::kMilliseconds));
   fs::path file = dir / (base + ".bag");
   for (int n = 2; fs::exists(file); ++n) file = dir / fmt::format("{}-{}.bag", base, n);
   return file;

@@ -868,9 +868,9 @@ int attach_main(int argc, char** argv) {
 // pointing at it.
 fs::path make_record_dir(const fs::path& runs, const std::string& deployment_name) {
   fs::create_directories(runs);
-  const auto base = deployment_name + "-" +
-                    bolter::app::utc_stamp(std::chrono::system_clock::now(),
-                                           bolter::app::StampResolution::kSeconds);
+  const auto base = fmt::format("{}-{}", deployment_name,
+                                bolter::app::utc_stamp(std::chrono::system_clock::now(),
+                                                       bolter::app::StampResolution::kSeconds));
   fs::path dir = runs / base;
   for (int n = 2; !fs::create_directory(dir); ++n) dir = runs / fmt::format("{}-{}", base, n);
   const auto latest = runs / "latest";
