@@ -5,7 +5,8 @@ check as a CSV file.
 Each case rewrites a copy of the golden recording (tests/recorder/golden/cyclone.bag) with the
 sqlite3 module: a stored deployment naming /bin/sh, a relative path out of the tree, an unknown
 service, an argument writing outside the run directory, oversized and non-UTF-8 fields, a
-malformed stored parameter file, a truncated file, malformed samples. For each one
+malformed stored parameter file, a truncated file, malformed samples, receive times that
+would overflow a span. For each one
 `bolter-bag check` must exit 2 with a message naming the field, before anything is written or
 started (a /bin/sh payload would create a sentinel file; the work directory must not even be
 made), and `info`, `export`, `play` must start nothing and write nothing but the export the user
@@ -122,6 +123,12 @@ def set_wal_header(path):
         f.write(b"\x02\x02")
 
 
+def opposite_receive_times(db):
+    first, last = db.execute("SELECT min(id), max(id) FROM samples").fetchone()
+    db.execute("UPDATE samples SET receive_ns = ? WHERE id = ?", (-(1 << 62), first))
+    db.execute("UPDATE samples SET receive_ns = ? WHERE id = ?", (1 << 62, last))
+
+
 def truncate(path):
     size = os.path.getsize(path)
     with open(path, "r+b") as f:
@@ -186,6 +193,9 @@ CASES = [
      "bolter/joint_state: sample"),
     ("forged-tick", forged_tick, "bolter/joint_state: header.tick 1099511627776"),
     ("pose-name-with-newline", pose_with_newline, "pose_name: 'm\\x0ad' is not a pose name"),
+    # Spans and play pacing subtract receive times: -2^62 and 2^62 would overflow int64.
+    ("receive-times-of-opposite-sign", opposite_receive_times,
+     f"receive time {-(1 << 62)} ns is before 1970"),
 ]
 
 

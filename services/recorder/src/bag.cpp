@@ -404,6 +404,12 @@ void BagReader::for_each_sample(const SampleFilter& filter,
     v.writer_id = s.int64(2);
     v.source_ns = s.int64(3);
     v.receive_ns = s.int64(4);
+    // Receive times are nanoseconds since 1970 and every tool subtracts two of them (spans,
+    // export times, play pacing): a negative one could only come from an edited file, and two
+    // of opposite sign would overflow. Two non-negative int64 never overflow when subtracted.
+    if (v.receive_ns < 0)
+      throw BagError(fmt::format("{}: sample {} (row id): receive time {} ns is before 1970",
+                                 file_.string(), v.id, v.receive_ns));
     v.seq = sqlite3_column_type(s.get(), 5) == SQLITE_NULL
                 ? std::nullopt
                 : std::optional<std::uint64_t>(from_sql(s.int64(5)));
