@@ -15,10 +15,8 @@ configurations generated for it. Cases:
                         command a valve nor read joint states; the unsecured onboard-mixed.yaml
                         is the control (it can do both there)
   link_cut              deploy/deployments/onboard.yaml (secured) in real time; B's link down
-                        for 1 s
-  link_cut_long         the same with B cut off for 5 s (not in ctest: with DDS Security, B's
-                        controllers got no input again after the cut in 2 of 3 runs;
-                        unsecured they do)
+                        for 5 s, longer than the gap between two discovery announcements, so
+                        that a lease renewed by them alone would expire if they were sparse
   wrong_host            --host with an unknown host or on a computer without its address
 
 Every run case asserts that discovery needed no multicast (no multicast frame crossed the
@@ -72,8 +70,7 @@ REALTIME_FINAL_ERROR_FRACTION = 0.10
 # scenario's hold at 3 s of plant time (scenarios/cut.txt; the first move has settled then).
 # Plant time, not wall time: a loaded machine (or the secured loop's crypto) runs the plant below
 # 1 kHz, and a cut timed by the wall clock would fall into the move.
-CUT_S = 1.0
-LONG_CUT_S = 5.0  # link_cut_long: scenarios/cut-long.txt leaves the hold this long and more
+CUT_S = 5.0  # scenarios/cut.txt holds from 3 s to 10 s of plant time, longer than the cut
 CUT_AFTER_S = 0.1
 # While the link is down the emulator must hold every joint for most of the cut: at least this
 # share of the ticks it made in that second (on a loaded machine it makes fewer than 1000 per
@@ -274,8 +271,9 @@ def closed_loop(deployment, expect_vendor_a, secure=False):
             check_clean(lab, pids, shm_before)
 
 
-def link_cut(cut_s=CUT_S, scenario_file="cut.txt"):
-    """onboard.yaml (secured) in real time with host B cut off for cut_s, then back."""
+def link_cut():
+    """onboard.yaml (secured) in real time with host B cut off for CUT_S, then back."""
+    cut_s, scenario_file = CUT_S, "cut.txt"
     deployment = os.path.join(SOURCE, "deploy", "deployments", "onboard.yaml")
     scenario = os.path.join(HERE, "scenarios", scenario_file)
     hosts, _ = hosts_of(deployment)
@@ -612,7 +610,6 @@ def main():
         "link_cut": link_cut,
         # Not in ctest: with DDS Security B's controllers got no input after a 5 s cut in 2 of
         # 3 runs (deploy/README.md, Limitations); run it by hand to see.
-        "link_cut_long": lambda: link_cut(LONG_CUT_S, "cut-long.txt"),
         "wrong_host": wrong_host,
     }
     if CASE not in cases:

@@ -18,6 +18,13 @@
         <Peer address="10.77.0.2"/>
         <Peer address="10.77.0.3"/>
       </Peers>
+      <!-- A participant's lease (10 s) is renewed by whatever it sends; one that sends little
+           (a controller to the shaper, a console) renews it only by these announcements,
+           which default to 0.8 x the lease (8 s). A link cut that swallows one of them expired
+           the lease after 2 s more, and with DDS Security the side that expired it cannot
+           authenticate again while the other side still holds the session. Every 2 s, only a
+           cut longer than 8 s expires a lease (deploy/README.md, Limitations). -->
+      <SPDPInterval>2 s</SPDPInterval>
     </Discovery>
     <!-- 256 KiB receive buffers, not 1 MiB: see deploy/dds/cyclonedds-loopback.xml. -->
     <Sizing>
