@@ -1,5 +1,6 @@
 #include "bolter/metrics/step_metrics.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <stdexcept>
@@ -35,11 +36,27 @@ double crossing(std::span<const double> t, const std::vector<double>& z, std::si
   return t[k - 1] + (level - z[k - 1]) / dz * (t[k] - t[k - 1]);
 }
 
-std::vector<double> normalized(std::span<const double> y, double y0, double yf) {
+// z = (y - start) / S: the step goes from 0 to 1 whatever its sign and size.
+std::vector<double> normalized(std::span<const double> y, double start, double target) {
   std::vector<double> z(y.size());
-  const double step = yf - y0;
-  for (std::size_t k = 0; k < y.size(); ++k) z[k] = (y[k] - y0) / step;
+  const double step = target - start;
+  for (std::size_t k = 0; k < y.size(); ++k) z[k] = (y[k] - start) / step;
   return z;
+}
+
+// The start (given, or the first sample) after checking the record and the step.
+double checked_start(std::span<const double> t, std::span<const double> y,
+                     const StepReference& step, const char* who) {
+  validate_series(t, y, who);
+  const double start = step.start.value_or(y.front());
+  if (!std::isfinite(start) || !std::isfinite(step.target)) {
+    throw std::invalid_argument(std::string(who) + ": start and target must be finite");
+  }
+  if (step.target == start) {
+    throw std::invalid_argument(std::string(who) + ": zero step (target equals start " +
+                                std::to_string(start) + "): no step size to measure against");
+  }
+  return start;
 }
 
 std::optional<double> first_crossing(std::span<const double> t, const std::vector<double>& z,
@@ -51,6 +68,7 @@ std::optional<double> first_crossing(std::span<const double> t, const std::vecto
   return std::nullopt;
 }
 
+// Measured from t_0 (the instant of the step).
 std::optional<double> settling_normalized(std::span<const double> t, const std::vector<double>& z,
                                           double band) {
   std::size_t last_out = z.size();
@@ -60,54 +78,43 @@ std::optional<double> settling_normalized(std::span<const double> t, const std::
       break;
     }
   }
-  if (last_out == z.size()) return t[0];              // never outside the band
+  if (last_out == z.size()) return 0.0;               // never outside the band
   if (last_out + 1 == z.size()) return std::nullopt;  // still outside at the end of the record
   const double level = z[last_out] > 1.0 ? 1.0 + band : 1.0 - band;
-  return crossing(t, z, last_out + 1, level);
+  return crossing(t, z, last_out + 1, level) - t[0];
 }
 
 }  // namespace
 
 std::optional<double> settling_time(std::span<const double> time_s, std::span<const double> y,
-                                    double band_fraction, double initial_value,
-                                    double final_value) {
-  validate_series(time_s, y, "settling_time");
+                                    const StepReference& step, double band_fraction) {
+  const double start = checked_start(time_s, y, step, "settling_time");
   if (!std::isfinite(band_fraction) || band_fraction <= 0.0) {
     throw std::invalid_argument("settling_time: band fraction must be finite and > 0");
   }
-  if (!std::isfinite(initial_value) || !std::isfinite(final_value) ||
-      final_value == initial_value) {
-    throw std::invalid_argument("settling_time: initial and final value must differ (zero step)");
-  }
-  return settling_normalized(time_s, normalized(y, initial_value, final_value), band_fraction);
+  return settling_normalized(time_s, normalized(y, start, step.target), band_fraction);
 }
 
 StepMetrics step_metrics(std::span<const double> time_s, std::span<const double> y,
-                         const StepMetricsOptions& options) {
-  validate_series(time_s, y, "step_metrics");
+                         const StepReference& step) {
   StepMetrics m;
-  m.initial_value = y.front();
-  m.final_value = options.final_value.value_or(y.back());
-  if (!std::isfinite(m.final_value) || !std::isfinite(options.setpoint)) {
-    throw std::invalid_argument("step_metrics: final value and setpoint must be finite");
-  }
-  if (m.final_value == m.initial_value) {
-    throw std::invalid_argument("step_metrics: zero step (final value equals initial value)");
-  }
-  const auto z = normalized(y, m.initial_value, m.final_value);
+  m.start = checked_start(time_s, y, step, "step_metrics");
+  m.target = step.target;
+  m.final_value = y.back();
+  const auto z = normalized(y, m.start, m.target);
   std::size_t kpeak = 0;
   for (std::size_t k = 1; k < z.size(); ++k) {
     if (z[k] > z[kpeak]) kpeak = k;
   }
   m.peak = y[kpeak];
-  m.peak_time_s = time_s[kpeak];
+  m.peak_time_s = time_s[kpeak] - time_s[0];
   m.overshoot_pct = std::max(0.0, 100.0 * (z[kpeak] - 1.0));
   const auto t10 = first_crossing(time_s, z, 0.1);
   const auto t90 = first_crossing(time_s, z, 0.9);
   if (t10 && t90) m.rise_time_s = *t90 - *t10;
   m.settling_time_2pct_s = settling_normalized(time_s, z, 0.02);
   m.settling_time_5pct_s = settling_normalized(time_s, z, 0.05);
-  m.steady_state_error = options.setpoint - m.final_value;
+  m.steady_state_error = m.target - m.final_value;
   return m;
 }
 
