@@ -195,6 +195,16 @@ def send_control_multicast(lab, host, address):
     lab.run(host, [sys.executable, "-c", code])
 
 
+def overshoot_fraction(q, start, target):
+    """How far the samples q went past target, as a fraction of the step start -> target.
+
+    An independent check of the C++ figures, by the same definition (common/metrics/README.md):
+    relative to the commanded target, the sampled peak in the direction of the step, >= 0.
+    """
+    step = target - start
+    return max(0.0, max((qk - target) / step for qk in q))
+
+
 def check_loop(rec, scenario, until_s=None, final_error_fraction=FINAL_ERROR_FRACTION):
     """Each move of the scenario: final error and overshoot per joint."""
     t = rec["t_s"]
@@ -210,8 +220,7 @@ def check_loop(rec, scenario, until_s=None, final_error_fraction=FINAL_ERROR_FRA
             if step < 1e-9:
                 continue
             err = abs(q[i1] - goal) / step
-            sign = 1 if goal > start else -1
-            over = max(0.0, max(sign * (q[k] - goal) for k in range(i0, i1 + 1))) / step
+            over = overshoot_fraction(q[i0:i1 + 1], start, goal)
             check(err < final_error_fraction and over < OVERSHOOT_FRACTION,
                   f"move {i + 1} joint {j + 1}: {start:.3f} -> {goal:.3f} m: final error "
                   f"{100 * err:.2f} % of the step (< {100 * final_error_fraction:g} %), "
@@ -545,7 +554,7 @@ def onboard_intruder():
                     q = rec[f"q{j + 1}"]
                     step = target[j] - q[0]
                     progress = (q[-1] - q[0]) / step
-                    over = max(0.0, max((qk - target[j]) / step for qk in q))
+                    over = overshoot_fraction(q, q[0], target[j])
                     check(progress >= MIN_PROGRESS and over < OVERSHOOT_FRACTION,
                           f"secured: joint {j + 1} moved {100 * progress:.0f} % of the way to "
                           f"the operator's target (>= {100 * MIN_PROGRESS:g} %), overshoot "

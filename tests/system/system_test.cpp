@@ -294,10 +294,9 @@ double measured_overshoot_pct(const bl::Recording& rec, int joint, double x0) {
     tt.push_back(t[k]);
     yy.push_back(q[k]);
   }
-  bolter::metrics::StepMetricsOptions o;
-  o.setpoint = x0 + a;
-  o.final_value = x0 + a;  // type-1 loop: no steady-state error for a step
-  return bolter::metrics::step_metrics(tt, yy, o).overshoot_pct;
+  // The step from where the joint is when the step reaches the reference to the target.
+  return bolter::metrics::step_metrics(tt, yy, {.target = x0 + a, .start = std::nullopt})
+      .overshoot_pct;
 }
 
 double predicted_overshoot_pct(const bs::JointSetup& s, bool shaped) {
@@ -305,10 +304,8 @@ double predicted_overshoot_pct(const bs::JointSetup& s, bool shaped) {
   if (shaped) opt.shaper = s.shaper;
   const auto resp = bolter::analysis::closed_loop_step(s.design_plant, s.controller.gains,
                                                        kStepDuration, s.ts_s, opt);
-  bolter::metrics::StepMetricsOptions o;
-  o.setpoint = 1.0;
-  o.final_value = 1.0;
-  return bolter::metrics::step_metrics(resp.time_s, resp.output, o).overshoot_pct;
+  return bolter::metrics::step_metrics(resp.time_s, resp.output, {.target = 1.0, .start = 0.0})
+      .overshoot_pct;
 }
 
 TEST(CompositeController, ShapingReducesEachJointsStepOvershootAsPredicted) {
@@ -363,8 +360,10 @@ TEST(NonlinearPlant, FollowsAPlannedMoveOnEveryJoint) {
   for (int j = 1; j <= kJoints; ++j) {
     const auto idx = static_cast<size_t>(j - 1);
     const double target = sc.steps[0].target[idx];
-    const double band = 0.02 * std::abs(target - x0[idx]);
-    EXPECT_NEAR(rec.column(fmt::format("q{}", j)).back(), target, band) << "joint " << j;
+    const auto m = bolter::metrics::step_metrics(
+        rec.column("t_s"), rec.column(fmt::format("q{}", j)), {.target = target, .start = x0[idx]});
+    EXPECT_TRUE(m.settling_time_2pct_s.has_value())
+        << "joint " << j << ": steady-state error " << m.steady_state_error << " m";
   }
   fs::remove_all(dir);
 }

@@ -135,15 +135,10 @@ StepRun run_step_request(const StepRequest& req) {
     run.metrics_note = "the sampled loop diverges at this Ts (the continuous loop is stable)";
     return run;
   }
-  // T(0) = 1 for every stable loop here (the plant integrates), so the bands are taken about the
-  // setpoint; the steady-state error is what the record actually ends at.
-  metrics::StepMetricsOptions mopt;
-  mopt.setpoint = req.amplitude;
-  mopt.final_value = req.amplitude;
+  // The step of the setpoint from rest at 0 to the amplitude (common/metrics/README.md).
   try {
-    auto m = metrics::step_metrics(run.time_s, run.output, mopt);
-    m.steady_state_error = req.amplitude - run.output.back();
-    run.metrics = m;
+    run.metrics =
+        metrics::step_metrics(run.time_s, run.output, {.target = req.amplitude, .start = 0.0});
   } catch (const std::exception& e) {
     run.metrics_note = std::string("step metrics not computable: ") + e.what();
   }

@@ -298,8 +298,9 @@ CommandResult run_paper(const PaperOptions& opt) {
         "libraries when this report is generated (common/analysis: exact fractional "
         "characteristic function, argument principle, Talbot inversion of the exact T(s); "
         "common/shaping; common/metrics); the paper's own figures appear only in the column "
-        "\"the paper says\". Step responses are unit steps; settling times use the 2 % / 5 % band "
-        "as the last exit; overshoot is relative to the final value 1.\n\n";
+        "\"the paper says\". Step responses are unit steps, their figures relative to the target 1 "
+        "(the final value of these integrating loops) as common/metrics/README.md defines them: "
+        "settling times are the last exit from the 2 % / 5 % band.\n\n";
 
   // ---------------------------------------------------------------- 0. Model
   md << "## 0. The model, eq. 1\n\n"

@@ -117,6 +117,35 @@ def case_step_writes_csv_and_plot():
         with open(png, "rb") as f:
             check(f.read(8) == b"\x89PNG\r\n\x1a\n", "plot is a PNG")
         check(abs(sum(j["shaper"]["amplitudes"]) - 1.0) < 1e-12, "auto ZVD has unit DC gain")
+        rows = [[float(c) for c in line.split(",")] for line in lines[1:]]
+        t = [r[0] for r in rows]
+        y = [r[3] for r in rows]
+        over, settle, error = step_figures(t, y, 0.0, 1.0, 0.02)
+        check(abs(j["overshoot_pct"] - over) < 1e-9, f"overshoot {j['overshoot_pct']} vs {over}")
+        check(settle is not None and abs(j["settling_time_2pct_s"] - settle) < 1e-9,
+              f"2 % settling {j['settling_time_2pct_s']} vs {settle}")
+        check(abs(j["steady_state_error"] - error) < 1e-12, f"error {j['steady_state_error']}")
+
+
+def step_figures(t, y, start, target, band):
+    """Overshoot (%), settling time and steady-state error of the record t, y.
+
+    An independent check of the binary's figures, by the same definition
+    (common/metrics/README.md): relative to the target, the sampled peak beyond it, the last exit
+    from the band |y - target| <= band |target - start| interpolated linearly, from t[0].
+    """
+    step = target - start
+    over = 100.0 * max(0.0, max((yk - target) / step for yk in y))
+    out = [k for k, yk in enumerate(y) if abs(yk - target) > band * abs(step)]
+    if not out:
+        settle = 0.0
+    elif out[-1] == len(y) - 1:
+        settle = None
+    else:
+        k = out[-1]
+        edge = target + (band if y[k] > target else -band) * abs(step)
+        settle = t[k] + (edge - y[k]) / (y[k + 1] - y[k]) * (t[k + 1] - t[k]) - t[0]
+    return over, settle, target - y[-1]
 
 
 def case_stability_unstable_gain():

@@ -5,9 +5,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 
@@ -64,42 +64,8 @@ Recording read_recording(const std::filesystem::path& file) {
   return rec;
 }
 
-StepMetrics step_metrics(const std::vector<double>& t, const std::vector<double>& q, double target,
-                         double t0, double t1, const MetricsOptions& opt) {
-  StepMetrics m;
-  m.target = target;
-  size_t first = t.size();
-  size_t last = t.size();
-  for (size_t i = 0; i < t.size(); ++i) {
-    if (t[i] < t0 || t[i] >= t1) continue;
-    if (first == t.size()) first = i;
-    last = i;
-  }
-  if (first == t.size()) return m;
-  m.start = q[first];
-  m.final_error = target - q[last];
-  const double step = target - m.start;
-  if (std::abs(step) < opt.min_step) return m;
-  m.moved = true;
-  const double dir = step > 0 ? 1.0 : -1.0;
-  const double band = opt.band * std::abs(step);
-  double worst = 0.0;
-  std::optional<size_t> last_outside;
-  for (size_t i = first; i <= last; ++i) {
-    worst = std::max(worst, dir * (q[i] - target));
-    if (std::abs(q[i] - target) > band) last_outside = i;
-  }
-  m.overshoot = worst / std::abs(step);
-  if (!last_outside)
-    m.settling_time_s = 0.0;
-  else if (*last_outside < last)
-    m.settling_time_s = t[*last_outside + 1] - t0;
-  return m;
-}
-
 std::vector<SegmentMetrics> segment_metrics(const Recording& rec, const std::vector<double>& starts,
-                                            const std::vector<std::string>& labels,
-                                            const MetricsOptions& opt) {
+                                            const std::vector<std::string>& labels) {
   const auto& t = rec.column("t_s");
   std::vector<SegmentMetrics> out;
   for (size_t s = 0; s < starts.size(); ++s) {
@@ -107,16 +73,30 @@ std::vector<SegmentMetrics> segment_metrics(const Recording& rec, const std::vec
     seg.t0 = starts[s];
     seg.t1 = s + 1 < starts.size() ? starts[s + 1] : (t.empty() ? seg.t0 : t.back() + 1.0);
     seg.label = s < labels.size() ? labels[s] : "";
-    // The setpoint the planner holds at the end of the segment is the target.
+    // The samples of the segment: [first, last].
+    size_t first = t.size();
     size_t last = t.size();
-    for (size_t i = 0; i < t.size(); ++i)
-      if (t[i] >= seg.t0 && t[i] < seg.t1) last = i;
+    for (size_t i = 0; i < t.size(); ++i) {
+      if (t[i] < seg.t0 || t[i] >= seg.t1) continue;
+      if (first == t.size()) first = i;
+      last = i;
+    }
+    if (first == t.size()) {
+      out.push_back(seg);
+      continue;
+    }
+    const auto n = last - first + 1;
+    const std::span<const double> ts(t.data() + first, n);
     for (int j = 0; j < 6; ++j) {
       const auto& q = rec.column(fmt::format("q{}", j + 1));
       const auto& sp = rec.column(fmt::format("sp{}", j + 1));
-      if (last == t.size()) continue;
-      const double target = std::isfinite(sp[last]) ? sp[last] : q[last];
-      seg.joints[static_cast<size_t>(j)] = step_metrics(t, q, target, seg.t0, seg.t1, opt);
+      auto& joint = seg.joints[static_cast<size_t>(j)];
+      joint.start = q[first];
+      // The setpoint the planner holds at the end of the segment is the target.
+      joint.target = std::isfinite(sp[last]) ? sp[last] : q[last];
+      if (std::abs(joint.target - joint.start) < kMinStepM || n < 2) continue;
+      joint.step = metrics::step_metrics(ts, std::span<const double>(q.data() + first, n),
+                                         {.target = joint.target, .start = joint.start});
     }
     out.push_back(seg);
   }
@@ -130,13 +110,16 @@ std::string format_metrics(const std::vector<SegmentMetrics>& segs) {
   for (const auto& seg : segs) {
     const auto label = seg.label.substr(0, 28);
     for (int j = 0; j < 6; ++j) {
-      const auto& m = seg.joints[static_cast<size_t>(j)];
-      const auto over = m.moved ? fmt::format("{:.2f}", 100.0 * m.overshoot) : std::string("-");
-      const auto settle = !m.moved            ? std::string("-")
-                          : m.settling_time_s ? fmt::format("{:.3f}", *m.settling_time_s)
-                                              : std::string("not settled");
-      s += fmt::format("{:>8.3f} {:<28} {:>5} {:>10.4f} {:>10.4f} {:>11} {:>12} {:>13.3e}\n",
-                       seg.t0, label, j + 1, m.start, m.target, over, settle, m.final_error);
+      const auto& joint = seg.joints[static_cast<size_t>(j)];
+      const auto& m = joint.step;
+      const auto over = m ? fmt::format("{:.2f}", m->overshoot_pct) : std::string("-");
+      const auto settle = !m ? std::string("-")
+                          : m->settling_time_2pct_s
+                              ? fmt::format("{:.3f}", *m->settling_time_2pct_s)
+                              : std::string("not settled");
+      const auto error = m ? fmt::format("{:.3e}", m->steady_state_error) : std::string("-");
+      s += fmt::format("{:>8.3f} {:<28} {:>5} {:>10.4f} {:>10.4f} {:>11} {:>12} {:>13}\n", seg.t0,
+                       label, j + 1, joint.start, joint.target, over, settle, error);
     }
   }
   return s;
