@@ -31,6 +31,15 @@ void write_recording(const std::filesystem::path& file, const std::vector<double
   }
 }
 
+void expect_step(const bl::JointSegment& joint, double start, double target, double overshoot_pct,
+                 double settling_s) {
+  EXPECT_DOUBLE_EQ(joint.start, start);
+  EXPECT_DOUBLE_EQ(joint.target, target);
+  ASSERT_TRUE(joint.step && joint.step->settling_time_2pct_s);
+  EXPECT_NEAR(joint.step->overshoot_pct, overshoot_pct, 1e-9);
+  EXPECT_NEAR(*joint.step->settling_time_2pct_s, settling_s, 1e-9);
+}
+
 }  // namespace
 
 TEST(Metrics, EachSegmentIsAStepFromItsFirstSampleToTheFinalSetpoint) {
@@ -47,19 +56,9 @@ TEST(Metrics, EachSegmentIsAStepFromItsFirstSampleToTheFinalSetpoint) {
   const auto segs = bl::segment_metrics(bl::read_recording(file), {0.0, 0.4}, {"up", "down"});
   std::filesystem::remove(file);
   ASSERT_EQ(segs.size(), 2u);
-  const auto& up = segs[0].joints[0];
-  EXPECT_DOUBLE_EQ(up.start, 0.0);
-  EXPECT_DOUBLE_EQ(up.target, 1.0);
-  ASSERT_TRUE(up.step && up.step->settling_time_2pct_s);
-  EXPECT_NEAR(up.step->overshoot_pct, 10.0, 1e-9);
-  EXPECT_NEAR(*up.step->settling_time_2pct_s, 0.28, 1e-9);
-  EXPECT_NEAR(up.step->steady_state_error, 0.0, 1e-12);  // last sample of [0, 0.4): 1.0
-  const auto& down = segs[1].joints[0];
-  EXPECT_DOUBLE_EQ(down.start, 1.0);
-  EXPECT_DOUBLE_EQ(down.target, 0.5);
-  ASSERT_TRUE(down.step && down.step->settling_time_2pct_s);
-  EXPECT_NEAR(down.step->overshoot_pct, 20.0, 1e-9);
-  EXPECT_NEAR(*down.step->settling_time_2pct_s, 0.29, 1e-9);
+  expect_step(segs[0].joints[0], 0.0, 1.0, 10.0, 0.28);
+  EXPECT_NEAR(segs[0].joints[0].step->steady_state_error, 0.0, 1e-12);  // last sample: 1.0
+  expect_step(segs[1].joints[0], 1.0, 0.5, 20.0, 0.29);
   // Joints 2..6 stay at their setpoint: no step, no figures, "-" in the table.
   EXPECT_FALSE(segs[0].joints[1].step.has_value());
   const auto table = bl::format_metrics(segs);
