@@ -9,7 +9,8 @@
 // setpoint at its end (what the planner finally asked for), measured by bolter::metrics
 // (common/metrics/README.md: overshoot, 2 % settling time and steady-state error relative to
 // that target, times from the segment's first sample). A joint whose target is within
-// kMinStepM of its start does not move in that segment and gets no step figures.
+// kMinStepM of its start does not move in that segment and gets no step figures (nor does any
+// joint in a segment of fewer than 2 samples).
 #include <array>
 #include <filesystem>
 #include <map>
@@ -37,7 +38,7 @@ constexpr double kMinStepM = 1e-6;  // smaller moves are position noise, not a s
 struct JointSegment {
   double start = 0.0;                        // q at the segment's first sample, m
   double target = 0.0;                       // the planner's setpoint at the segment's end, m
-  std::optional<metrics::StepMetrics> step;  // empty: the joint does not move in the segment
+  std::optional<metrics::StepMetrics> step;  // empty: no step in the segment
 };
 
 struct SegmentMetrics {
