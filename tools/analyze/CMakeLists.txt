@@ -4,6 +4,7 @@ add_library(bolter_analyze_core STATIC
   src/specs.cpp
   src/plant_presets.cpp
   src/discrete_options.cpp
+  src/deployed.cpp
   src/evaluate.cpp
   src/commands.cpp
   src/report.cpp
@@ -12,7 +13,7 @@ add_library(bolter_analyze_core STATIC
 target_include_directories(bolter_analyze_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(bolter_analyze_core PUBLIC
   bolter::plant bolter::controller bolter::analysis bolter::shaping bolter::metrics
-  bolter::simulation nlohmann_json::nlohmann_json fmt::fmt)
+  bolter::simulation bolter_service_setup nlohmann_json::nlohmann_json fmt::fmt)
 bolter_warnings(bolter_analyze_core)
 
 add_executable(bolter-analyze src/main.cpp)
@@ -30,6 +31,7 @@ set(_analyze_cli_cases
   step_sampled_divergence_is_unstable
   step_writes_csv_and_plot stability_unstable_gain stability_stable tune_fopd_roundtrip
   tune_pd_roundtrip tune_infeasible shaper_types paper_report
+  joint_as_deployed_stability joint_as_deployed_step_and_shaper joint_selection_errors
   bad_input_bad_number bad_input_unknown_key bad_input_mu_out_of_range bad_input_missing_kp
   bad_input_unknown_plant_file bad_input_nan_wcg bad_input_nan_gain bad_input_nan_ts
   bad_input_negative_ts bad_input_bad_shaper bad_input_bad_zeta bad_input_unknown_shaper

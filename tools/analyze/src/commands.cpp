@@ -32,15 +32,60 @@ auto as_bad_input(Fn fn) {
   }
 }
 
+// With --params/--joint the joint's file says what these options would.
+void refuse_with_joint(const std::optional<std::string>& given, std::string_view option) {
+  if (given)
+    throw SpecError(
+        fmt::format("{} cannot be given with --params/--joint: the joint's parameter "
+                    "file sets it",
+                    option));
+}
+
+std::string required(const std::optional<std::string>& v, std::string_view option,
+                     std::string_view what) {
+  if (!v)
+    throw SpecError(fmt::format("{} {} is required (or --params FILE --joint N)", option, what));
+  return *v;
+}
+
+// The plant of an analysis: the joint's design plant, or --plant (default paper).
+PlantSpec plant_of(const std::optional<DeployedJoint>& joint,
+                   const std::optional<std::string>& plant_option) {
+  if (joint) {
+    refuse_with_joint(plant_option, "--plant");
+    return {joint->setup.design_plant, joint->label};
+  }
+  return parse_plant_spec(plant_option.value_or(kDefaultPlant));
+}
+
+void describe(nlohmann::json& out, const DeployedJoint& joint) {
+  out["joint"] = joint.label;
+  out["model"] = joint.model;
+  out["gains_source"] = joint.setup.gains_source;
+  out["shaper_source"] = joint.setup.shaper_source;
+}
+
 }  // namespace
 
 CommandResult run_step(const StepOptions& opt) {
   StepRequest req;
-  const auto plant = parse_plant_spec(opt.plant);
+  const auto joint = deployed_joint(opt.joint, services::WithShaper::kYes);
+  const auto plant = plant_of(joint, opt.plant);
   req.plant = plant.plant;
-  req.controller = parse_controller_spec(opt.controller);
-  if (opt.shaper) req.shaper = parse_shaper_spec(*opt.shaper);
-  if (opt.ts) req.ts_s = parse_finite_double(*opt.ts, "--ts");
+  if (joint) {
+    // As the controller runs it: sampled at the joint's period with its own realisation.
+    refuse_with_joint(opt.controller, "--controller");
+    refuse_with_joint(opt.shaper, "--shaper");
+    refuse_with_joint(opt.ts, "--ts");
+    req.controller = controller_spec_of(*joint);
+    req.deployed_controller = joint->setup.controller;
+    req.designed_shaper = joint->setup.shaper;
+    req.ts_s = joint->setup.ts_s;
+  } else {
+    req.controller = parse_controller_spec(required(opt.controller, "--controller", "SPEC"));
+    if (opt.shaper) req.shaper = parse_shaper_spec(*opt.shaper);
+    if (opt.ts) req.ts_s = parse_finite_double(*opt.ts, "--ts");
+  }
   if (opt.duration) req.duration_s = parse_finite_double(*opt.duration, "--duration");
   req.amplitude = option_number(opt.amplitude, "--amplitude", 1.0);
   if (req.ts_s && !(*req.ts_s > 0.0)) throw SpecError("--ts must be > 0 s");
@@ -51,6 +96,7 @@ CommandResult run_step(const StepOptions& opt) {
   result.json = step_json(run);
   result.json["plant"] = plant.name;
   result.json["controller"] = req.controller.text;
+  if (joint) describe(result.json, *joint);
 
   if (opt.csv) {
     std::vector<Column> cols = {{"t_s", run.time_s},
@@ -81,18 +127,24 @@ CommandResult run_step(const StepOptions& opt) {
 }
 
 CommandResult run_stability(const StabilityOptions& opt) {
-  const auto plant = parse_plant_spec(opt.plant);
-  const auto ctrl = parse_controller_spec(opt.controller);
+  const auto joint = deployed_joint(opt.joint, services::WithShaper::kNo);
+  const auto plant = plant_of(joint, opt.plant);
+  if (joint) refuse_with_joint(opt.controller, "--controller");
+  const auto ctrl = joint ? controller_spec_of(*joint)
+                          : parse_controller_spec(required(opt.controller, "--controller", "SPEC"));
   const auto report =
       as_bad_input([&] { return analysis::analyze_stability(plant.plant, ctrl.gains); });
   CommandResult result;
   result.json = stability_json(report, plant.plant, ctrl.gains);
   result.json["plant"] = plant.name;
+  if (joint) describe(result.json, *joint);
   return result;
 }
 
 CommandResult run_tune(const TuneOptions& opt) {
-  const auto plant = parse_plant_spec(opt.plant);
+  // On the joint's design plant: what its file's `tuning:` would give for this spec.
+  const auto joint = deployed_joint(opt.joint, services::WithShaper::kNo);
+  const auto plant = plant_of(joint, opt.plant);
   const double wcg = parse_finite_double(opt.wcg, "--wcg");
   const double pm = parse_finite_double(opt.pm, "--pm");
   if (!(wcg > 0.0)) throw SpecError(fmt::format("--wcg must be > 0 rad/s, got {}", wcg));
@@ -114,23 +166,48 @@ CommandResult run_tune(const TuneOptions& opt) {
   result.json = tuning_json(r);
   result.json["plant"] = plant.name;
   result.json["spec"] = {{"wcg_rad_s", wcg}, {"pm_deg", pm}};
+  if (joint) describe(result.json, *joint);
   result.exit_code = r.feasible ? 0 : 1;
   return result;
 }
 
-CommandResult run_shaper(const ShaperOptions& opt) {
-  const auto type = parse_shaper_type(opt.type);
-  const double w = parse_finite_double(opt.w, "--w");
-  const double zeta = parse_finite_double(opt.zeta, "--zeta");
+namespace {
+
+// The joint's own shaper (as its file designs it), or one designed from --type/--w/--zeta.
+shaping::Shaper shaper_of(const ShaperOptions& opt, const std::optional<DeployedJoint>& joint) {
+  if (joint) {
+    for (const auto& [given, name] : {std::pair{opt.type, "--type"},
+                                      {opt.w, "--w"},
+                                      {opt.zeta, "--zeta"},
+                                      {opt.tolerance, "--v"}})
+      refuse_with_joint(given, name);
+    if (!joint->setup.shaper)
+      throw SpecError(fmt::format("{} has no shaper (shaper: none)", joint->label));
+    return *joint->setup.shaper;
+  }
+  const auto type = parse_shaper_type(opt.type.value_or("zvd"));
+  const double w = parse_finite_double(required(opt.w, "--w", "RAD_S"), "--w");
+  const double zeta = parse_finite_double(required(opt.zeta, "--zeta", "Z"), "--zeta");
   const double tol = option_number(opt.tolerance, "--v", shaping::kDefaultEiTolerance);
   if (!(w > 0.0)) throw SpecError(fmt::format("--w must be > 0 rad/s, got {}", w));
   if (!(zeta >= 0.0 && zeta < 1.0))
     throw SpecError(fmt::format("--zeta must be in [0, 1), got {}", zeta));
   if (!(tol > 0.0 && tol < 0.3))
     throw SpecError(fmt::format("--v must be in (0, 0.3), got {}", tol));
-  const auto shaper = as_bad_input([&] { return shaping::design_shaper(type, w, zeta, tol); });
+  return as_bad_input([&] { return shaping::design_shaper(type, w, zeta, tol); });
+}
+
+}  // namespace
+
+CommandResult run_shaper(const ShaperOptions& opt) {
+  const auto joint = deployed_joint(opt.joint, services::WithShaper::kYes);
+  const auto shaper = shaper_of(opt, joint);
+  const auto type = shaper.type;
+  const double w = shaper.omega_rad_s;
+  const double zeta = shaper.zeta;
   CommandResult result;
   result.json = shaper_json(shaper);
+  if (joint) describe(result.json, *joint);
   if (opt.sensitivity_png) {
     constexpr double kLo = 0.05;  // sensitivity_curve needs ratio_lo > 0
     constexpr double kHi = 2.0;

@@ -5,6 +5,8 @@
 #include <optional>
 #include <string>
 
+#include "deployed.hpp"
+
 namespace bolter::analyze {
 
 struct CommandResult {
@@ -12,9 +14,14 @@ struct CommandResult {
   int exit_code = 0;
 };
 
+// Every analysis of one joint takes either command-line specs (--plant, --controller, ...) or a
+// joint of a parameter file (`joint`: --params FILE --joint N), not both.
+inline constexpr const char* kDefaultPlant = "paper";
+
 struct StepOptions {
-  std::string plant = "paper";
-  std::string controller;
+  JointSelection joint;
+  std::optional<std::string> plant;  // default kDefaultPlant
+  std::optional<std::string> controller;
   std::optional<std::string> shaper;
   std::optional<std::string> ts;         // sample time, s (string: parsed and checked by us)
   std::optional<std::string> duration;   // s
@@ -25,13 +32,15 @@ struct StepOptions {
 CommandResult run_step(const StepOptions& opt);
 
 struct StabilityOptions {
-  std::string plant = "paper";
-  std::string controller;
+  JointSelection joint;
+  std::optional<std::string> plant;
+  std::optional<std::string> controller;
 };
 CommandResult run_stability(const StabilityOptions& opt);
 
 struct TuneOptions {
-  std::string plant = "paper";
+  JointSelection joint;
+  std::optional<std::string> plant;
   std::string wcg;
   std::string pm;
   std::optional<std::string> mu_max;
@@ -40,9 +49,10 @@ struct TuneOptions {
 CommandResult run_tune(const TuneOptions& opt);
 
 struct ShaperOptions {
-  std::string type = "zvd";
-  std::string w;
-  std::string zeta;
+  JointSelection joint;
+  std::optional<std::string> type;  // default zvd
+  std::optional<std::string> w;
+  std::optional<std::string> zeta;
   std::optional<std::string> tolerance;
   std::optional<std::string> sensitivity_png;
 };

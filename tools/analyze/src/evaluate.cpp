@@ -70,7 +70,11 @@ StepRun run_step_request(const StepRequest& req) {
   StepRun run;
   const auto report = analysis::analyze_stability(req.plant, gains);
   run.stable = report.stable;
-  if (req.shaper) run.shaper = resolve_shaper(*req.shaper, req.plant, gains);
+  if (req.designed_shaper) {
+    run.shaper = req.designed_shaper;
+  } else if (req.shaper) {
+    run.shaper = resolve_shaper(*req.shaper, req.plant, gains);
+  }
   const double shaper_duration = run.shaper ? run.shaper->duration_s() : 0.0;
   run.duration_s = req.duration_s ? *req.duration_s : automatic_duration(report, shaper_duration);
   if (!(run.duration_s > 0.0) || !std::isfinite(run.duration_s)) {
@@ -86,7 +90,8 @@ StepRun run_step_request(const StepRequest& req) {
     }
     simulation::JointLoopConfig cfg;
     cfg.plant = req.plant;
-    cfg.controller = to_controller_params(req.controller, run.ts_s);
+    cfg.controller = req.deployed_controller ? *req.deployed_controller
+                                             : to_controller_params(req.controller, run.ts_s);
     cfg.shaper = run.shaper;
     cfg.ts_s = run.ts_s;
     const auto ticks = static_cast<std::size_t>(std::llround(run.duration_s / run.ts_s));

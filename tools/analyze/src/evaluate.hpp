@@ -9,6 +9,7 @@
 
 #include "bolter/analysis/stability.hpp"
 #include "bolter/analysis/tuning.hpp"
+#include "bolter/controller/controller_params.hpp"
 #include "bolter/metrics/step_metrics.hpp"
 #include "bolter/shaping/shaper.hpp"
 #include "specs.hpp"
@@ -23,6 +24,10 @@ struct StepRequest {
   plant::LinearPlant plant;
   ControllerSpec controller;
   std::optional<ShaperSpec> shaper;
+  // A joint of a parameter file: the controller as the service runs it (discrete realisation,
+  // limits; used by the sampled loop instead of `controller`'s) and the shaper it designed.
+  std::optional<controller::ControllerParams> deployed_controller;
+  std::optional<shaping::Shaper> designed_shaper;
   std::optional<double> ts_s;        // set: sampled loop (common/simulation); else continuous
   std::optional<double> duration_s;  // empty: chosen from the closed-loop roots
   double amplitude = 1.0;            // step size of the setpoint, m

@@ -61,11 +61,19 @@ int main(int argc, char** argv) {
   bool json_flag = false;
   app.add_flag("--json", json_flag, "print one JSON object (also accepted after the subcommand)");
 
+  // --params FILE --joint N: analyse a joint as deployed (its file's plant, gains, realisation,
+  // sample time and shaper) instead of the specs.
+  auto add_joint = [](CLI::App* cmd, bolter::analyze::JointSelection& sel) {
+    cmd->add_option("--params", sel.params, "a parameter file: analyse one of its joints");
+    cmd->add_option("--joint", sel.joint, "with --params: the joint, id 1..6 or name");
+  };
+  constexpr const char* kPlantHelp = "paper | table1 | FILE.yaml (default paper)";
+
   bolter::analyze::StepOptions step;
   auto* step_cmd = app.add_subcommand("step", "step response (continuous, or sampled with --ts)");
-  step_cmd->add_option("--plant", step.plant, "paper | table1 | FILE.yaml")->capture_default_str();
-  step_cmd->add_option("--controller", step.controller, "e.g. fopd:kp=32,kd=0.189,mu=0.308")
-      ->required();
+  add_joint(step_cmd, step.joint);
+  step_cmd->add_option("--plant", step.plant, kPlantHelp);
+  step_cmd->add_option("--controller", step.controller, "e.g. fopd:kp=32,kd=0.189,mu=0.308");
   step_cmd->add_option("--shaper", step.shaper, "e.g. zvd:w=345.8105,zeta=0.0176 or auto:zvd");
   step_cmd->add_option("--ts", step.ts, "sample time in s: simulate the sampled loop");
   step_cmd->add_option("--duration", step.duration, "simulated time in s (default: automatic)");
@@ -76,14 +84,16 @@ int main(int argc, char** argv) {
 
   bolter::analyze::StabilityOptions stab;
   auto* stab_cmd = app.add_subcommand("stability", "closed-loop stability, margins, crossovers");
-  stab_cmd->add_option("--plant", stab.plant, "paper | table1 | FILE.yaml")->capture_default_str();
-  stab_cmd->add_option("--controller", stab.controller, "controller spec")->required();
+  add_joint(stab_cmd, stab.joint);
+  stab_cmd->add_option("--plant", stab.plant, kPlantHelp);
+  stab_cmd->add_option("--controller", stab.controller, "controller spec");
   stab_cmd->add_flag("--json", json_flag, "print one JSON object");
 
   bolter::analyze::TuneOptions tune;
   auto* tune_cmd =
       app.add_subcommand("tune", "flat-phase FO-PD tuning (section 3) for (wcg, phase margin)");
-  tune_cmd->add_option("--plant", tune.plant, "paper | table1 | FILE.yaml")->capture_default_str();
+  add_joint(tune_cmd, tune.joint);
+  tune_cmd->add_option("--plant", tune.plant, kPlantHelp);
   tune_cmd->add_option("--wcg", tune.wcg, "gain crossover frequency, rad/s")->required();
   tune_cmd->add_option("--pm", tune.pm, "phase margin, degrees")->required();
   tune_cmd->add_option("--mu-max", tune.mu_max, "largest allowed mu (default 2, exclusive)");
@@ -92,10 +102,11 @@ int main(int argc, char** argv) {
 
   bolter::analyze::ShaperOptions shaper;
   auto* shaper_cmd = app.add_subcommand("shaper", "design an input shaper");
-  shaper_cmd->add_option("--type", shaper.type, "zv | zvd | zvdd | ei | ei2 | ei3 | mzv")
-      ->capture_default_str();
-  shaper_cmd->add_option("--w", shaper.w, "mode natural frequency, rad/s")->required();
-  shaper_cmd->add_option("--zeta", shaper.zeta, "mode damping ratio")->required();
+  add_joint(shaper_cmd, shaper.joint);
+  shaper_cmd->add_option("--type", shaper.type,
+                         "zv | zvd | zvdd | ei | ei2 | ei3 | mzv (default zvd)");
+  shaper_cmd->add_option("--w", shaper.w, "mode natural frequency, rad/s");
+  shaper_cmd->add_option("--zeta", shaper.zeta, "mode damping ratio");
   shaper_cmd->add_option("--v", shaper.tolerance, "EI residual vibration tolerance (default 0.05)");
   shaper_cmd->add_option("--sensitivity", shaper.sensitivity_png,
                          "plot residual vibration vs frequency ratio to this PNG");

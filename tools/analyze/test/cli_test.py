@@ -264,6 +264,143 @@ BAD_INPUT = {
 }
 
 
+# A parameter file of the services' schema (common/config): every joint the paper's eq. 1 plant
+# with the file's FO-PD; joint 2 ("swing") overrides its plant gain and its gains. Ts = 2 ms so
+# that a test can tell the file's sample time from the 1 ms default.
+JOINTS_FILE = """version: 1
+defaults:
+  sample_time_s: 0.002
+  plant: {model: linear, preset: paper, gain_scale: 1.0}
+  controller:
+    type: fopd
+    gains: {kp: 0.155, kd: 0.1, mu: 0.5}
+    approximation: {method: oustaloup, order: 5, band_low_rad_s: 0.01, band_high_rad_s: 1000.0}
+    output_limits: {min: -1.0, max: 1.0}
+  shaper: {type: zvd, design: auto}
+  limits: {position_min_m: 0.02, position_max_m: 1.08, velocity_max_m_s: 0.25,
+           acceleration_max_m_s2: 1.0, stop_deceleration_m_s2: 2.0}
+joints:
+  1: {name: lift}
+  2:
+    name: swing
+    plant: {gain_scale: 2.0}
+    controller: {gains: {kp: 0.1, kd: 0.05, mu: 0.7}}
+  3: {name: extend}
+  4: {name: tilt}
+  5: {name: drill_swing}
+  6: {name: feed}
+"""
+# Eq. 1 as printed (the `paper` preset): Kv / (s (s^2 / wh^2 + 2 zeta_h / wh s + 1)).
+PAPER_KV, PAPER_WH2, PAPER_2ZETA_OVER_WH = 45.1, 436.81, 0.04
+
+
+def joints_file(work):
+    path = os.path.join(work, "joints.yaml")
+    with open(path, "w") as f:
+        f.write(JOINTS_FILE)
+    return path
+
+
+def fopd_loop_margin(kp, kd, mu, gain_scale):
+    """Gain crossover and phase margin of kp (1 + kd s^mu) * gain_scale * eq. 1, from the
+    closed-form frequency response: |L| = 1 by bisection (|L| falls through 1 once here), the
+    phase summed from its continuous parts (no wrapping)."""
+    def controller(w):  # 1 + kd (jw)^mu
+        lead = kd * w**mu
+        return complex(1 + lead * math.cos(mu * math.pi / 2), lead * math.sin(mu * math.pi / 2))
+
+    def mag(w):
+        g = gain_scale * PAPER_KV / (1j * w * complex(1 - w * w / PAPER_WH2,
+                                                      PAPER_2ZETA_OVER_WH * w))
+        return abs(kp * controller(w) * g)
+    lo, hi = 1e-3, 1e4
+    check(mag(lo) > 1 > mag(hi), "the test loop crosses |L| = 1 in (1e-3, 1e4) rad/s")
+    for _ in range(200):
+        mid = math.sqrt(lo * hi)
+        lo, hi = (mid, hi) if mag(mid) > 1 else (lo, mid)
+    w = math.sqrt(lo * hi)
+    c = controller(w)
+    arg_c = math.atan2(c.imag, c.real)  # the lead's phase is in (0, mu pi / 2): no wrap
+    arg_g = -math.pi / 2 - math.atan2(PAPER_2ZETA_OVER_WH * w, 1 - w * w / PAPER_WH2)
+    return w, 180.0 + math.degrees(arg_c + arg_g)
+
+
+def case_joint_as_deployed_stability():
+    with tempfile.TemporaryDirectory() as work:
+        params = joints_file(work)
+        for joint, (kp, kd, mu, scale) in (("1", (0.155, 0.1, 0.5, 1.0)),
+                                           ("swing", (0.1, 0.05, 0.7, 2.0))):
+            _, out = run("stability", "--params", params, "--joint", joint)
+            wcg, pm = fopd_loop_margin(kp, kd, mu, scale)
+            check(out["stable"] and abs(out["gain_crossover_rad_s"] - wcg) < 1e-6 * wcg
+                  and abs(out["phase_margin_deg"] - pm) < 1e-6,
+                  f"joint {joint}: crossover {out['gain_crossover_rad_s']} rad/s, margin "
+                  f"{out['phase_margin_deg']} deg; closed form {wcg} rad/s, {pm} deg")
+            check(out["gains_source"] == "file" and "of " + params in out["joint"],
+                  f"joint {joint}: the result names the joint and its file ({out['joint']})")
+
+
+def zvd_closed_form(omega, zeta):
+    """ZVD on (omega, zeta): impulses at 0, T/2, T (T the damped period), amplitudes
+    [1, 2K, K^2] / (1 + K)^2 with K = exp(-zeta pi / sqrt(1 - zeta^2))."""
+    wd = omega * math.sqrt(1 - zeta * zeta)
+    k = math.exp(-zeta * math.pi / math.sqrt(1 - zeta * zeta))
+    return [0.0, math.pi / wd, 2 * math.pi / wd], [a / (1 + k) ** 2 for a in (1, 2 * k, k * k)]
+
+
+def case_joint_as_deployed_step_and_shaper():
+    with tempfile.TemporaryDirectory() as work:
+        params = joints_file(work)
+        for joint in ("1", "swing"):
+            _, stab = run("stability", "--params", params, "--joint", joint)
+            re_p, im_p = stab["dominant_root"]
+            omega = math.hypot(re_p, im_p)
+            times, amps = zvd_closed_form(omega, -re_p / omega)
+            _, sh = run("shaper", "--params", params, "--joint", joint)
+            _, step = run("step", "--params", params, "--joint", joint)
+            for what, shaper in (("shaper", sh), ("step's shaper", step["shaper"])):
+                check(shaper["type"] == "zvd"
+                      and all(abs(a - b) < 1e-9 for a, b in zip(shaper["times_s"], times))
+                      and all(abs(a - b) < 1e-9 for a, b in zip(shaper["amplitudes"], amps)),
+                      f"joint {joint}: {what} {shaper['times_s']} {shaper['amplitudes']} is ZVD "
+                      f"on the loop's dominant mode (closed form {times} {amps})")
+            check(step["mode"] == "sampled" and step["ts_s"] == 0.002,
+                  f"joint {joint}: the step is the sampled loop at the file's 2 ms "
+                  f"({step['mode']}, {step['ts_s']})")
+            check(abs(step["final_output"] - 1.0) < 0.02, f"joint {joint}: the step arrives")
+        # Joint 1 is the paper plant with the file's gains, realisation, limits and Ts: the
+        # command-line specs that say the same give the same sampled response.
+        _, sh = run("shaper", "--params", params, "--joint", "1")
+        _, by_file = run("step", "--params", params, "--joint", "lift")
+        _, by_spec = run("step", "--plant", "paper", "--ts", "0.002", "--controller",
+                         "fopd:kp=0.155,kd=0.1,mu=0.5,approx=oustaloup,order=5,wb=0.01,wh=1000,"
+                         "umin=-1,umax=1", "--shaper",
+                         f"zvd:w={sh['omega_rad_s']!r},zeta={sh['zeta']!r}")
+        for k in METRIC_KEYS + ["final_output"]:
+            a, b = by_file[k], by_spec[k]
+            check(a == b or (a is not None and b is not None and abs(a - b) < 1e-12),
+                  f"joint 1 as deployed and as specs: {k} {a} vs {b}")
+
+
+def case_joint_selection_errors():
+    with tempfile.TemporaryDirectory() as work:
+        params = joints_file(work)
+        for args, words in ((["stability", "--params", params], "--joint"),
+                            (["stability", "--joint", "1"], "--params"),
+                            (["step", "--params", params, "--joint", "elbow"], "'elbow'"),
+                            (["step", "--params", params, "--joint", "1", "--ts", "0.01"],
+                             "--ts cannot be given"),
+                            (["stability", "--params", params, "--joint", "2", "--controller",
+                              STABLE_PD], "--controller cannot be given"),
+                            (["shaper", "--params", params, "--joint", "2", "--w", "3"],
+                             "--w cannot be given"),
+                            (["stability", "--params", os.path.join(work, "none.yaml"),
+                              "--joint", "1"], "none.yaml")):
+            proc, out = run(*args, expect_ok=False)
+            check(proc.returncode == 2 and words in out.get("error", ""),
+                  f"{args}: exit {proc.returncode}, error {out.get('error')!r} names {words!r}")
+
+
 def case_bad_input(name):
     args, needle = BAD_INPUT[name]
     proc, j = run(*args, expect_ok=False)
@@ -286,6 +423,9 @@ CASES = {
     "tune_infeasible": case_tune_infeasible,
     "shaper_types": case_shaper_types,
     "paper_report": case_paper_report,
+    "joint_as_deployed_stability": case_joint_as_deployed_stability,
+    "joint_as_deployed_step_and_shaper": case_joint_as_deployed_step_and_shaper,
+    "joint_selection_errors": case_joint_selection_errors,
 }
 
 if __name__ == "__main__":
