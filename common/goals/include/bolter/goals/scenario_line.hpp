@@ -1,0 +1,31 @@
+#pragma once
+// A scenario line: a goal command with a time in front, "T COMMAND [expect-reject]", or the
+// closing "T end" (common/goals/README.md). The file-level rules (non-decreasing times, end
+// last) are the scenario reader's.
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "bolter/goals/goals.hpp"
+
+namespace bolter::goals {
+
+struct ScenarioLine {
+  double time_s = 0.0;        // simulated seconds from the start of the run, >= 0
+  std::optional<Goal> goal;   // nullopt: "end"
+  bool expect_reject = false; // the planner must reject this goal
+  bool operator==(const ScenarioLine&) const = default;
+};
+
+// A line, or an error naming the offending word; a blank or comment line gives neither.
+struct LineResult {
+  std::optional<ScenarioLine> line;
+  std::string error;
+};
+
+LineResult parse_scenario_line(std::string_view text, JointNames names = {});
+
+// Canonical text, "T COMMAND[ expect-reject]" or "T end" (no newline).
+std::string format(const ScenarioLine& l);
+
+}  // namespace bolter::goals

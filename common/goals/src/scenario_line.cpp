@@ -1,0 +1,57 @@
+#include "bolter/goals/scenario_line.hpp"
+
+#include <fmt/format.h>
+
+namespace bolter::goals {
+
+LineResult parse_scenario_line(std::string_view text, JointNames names) {
+  LineResult r;
+  std::vector<std::string> w = split_words(text);
+  if (w.empty()) return r;
+  ScenarioLine l;
+  std::string error;
+  const auto t = parse_number(w[0], "time", error);
+  if (!t) {
+    // A console command file's line has no time: say how a scenario line reads.
+    r.error = fmt::format("{} (a scenario line is 'TIME GOAL', e.g. '0.5 pose home', or 'TIME end')",
+                          error);
+    return r;
+  }
+  if (*t < 0) {
+    r.error = fmt::format("time: '{}' is negative", w[0]);
+    return r;
+  }
+  l.time_s = *t;
+  if (w.size() < 2) {
+    r.error = fmt::format("nothing after the time '{}' (expected 'TIME GOAL' or 'TIME end')", w[0]);
+    return r;
+  }
+  if (w.back() == "expect-reject") {
+    l.expect_reject = true;
+    w.pop_back();
+  }
+  if (w[1] == "end") {
+    if (w.size() > 2 || l.expect_reject) {
+      r.error = fmt::format("end takes no arguments, got '{}'",
+                            w.size() > 2 ? w[2] : std::string("expect-reject"));
+      return r;
+    }
+    r.line = l;
+    return r;
+  }
+  GoalResult g = parse(std::span<const std::string>(w).subspan(1), names);
+  if (!g.goal) {
+    r.error = std::move(g.error);
+    return r;
+  }
+  l.goal = std::move(g.goal);
+  r.line = std::move(l);
+  return r;
+}
+
+std::string format(const ScenarioLine& l) {
+  return fmt::format("{} {}{}", l.time_s, l.goal ? format(*l.goal) : std::string("end"),
+                     l.expect_reject ? " expect-reject" : "");
+}
+
+}  // namespace bolter::goals
