@@ -1,47 +1,24 @@
 #include "bolter/console/commands.hpp"
 
-#include <cerrno>
-#include <cmath>
-#include <cstdlib>
-#include <sstream>
+#include <fmt/format.h>
 
 namespace bolter::console {
 
 namespace {
 
-constexpr std::string_view kCommandNames =
-    "move, pose, jog, stop, hold, estop, status, wait, wait-done, wait-services, help, quit";
+constexpr std::string_view kConsoleCommands = "status, wait, wait-done, wait-services, help, quit";
 
-std::vector<std::string> split_words(std::string_view line) {
-  std::vector<std::string> words;
-  std::istringstream in{std::string(line)};
-  for (std::string w; in >> w;) words.push_back(w);
-  return words;
-}
-
-// A finite number written in full (no trailing characters), or an error.
 bool parse_number(const std::string& word, double& out, std::string& error, std::string_view what) {
-  errno = 0;
-  char* end = nullptr;
-  const double v = std::strtod(word.c_str(), &end);
-  if (word.empty() || end != word.c_str() + word.size() || errno == ERANGE) {
-    error = std::string(what) + ": '" + word + "' is not a number";
-    return false;
-  }
-  if (!std::isfinite(v)) {
-    error = std::string(what) + ": '" + word + "' is not a finite number";
-    return false;
-  }
-  out = v;
-  return true;
+  const auto v = goals::parse_number(word, what, error);
+  if (v) out = *v;
+  return v.has_value();
 }
 
 }  // namespace
 
-ParseResult parse_command(std::string_view raw) {
+ParseResult parse_command(std::string_view raw, goals::JointNames joints) {
   ParseResult r;
-  std::string_view line = raw.substr(0, raw.find('#'));
-  const std::vector<std::string> w = split_words(line);
+  const std::vector<std::string> w = goals::split_words(raw);
   if (w.empty()) return r;
   Command c;
   {
@@ -55,64 +32,16 @@ ParseResult parse_command(std::string_view raw) {
     r.error = std::move(msg);
     return r;
   };
-  // Trailing "duration S" of move/pose.
-  auto take_duration = [&](std::size_t first_optional) -> bool {
-    if (w.size() == first_optional) return true;
-    if (w.size() != first_optional + 2 || w[first_optional] != "duration") {
-      r.error = name + ": unexpected '" + w[first_optional] + "' (optional: duration SECONDS)";
-      return false;
-    }
-    if (!parse_number(w[first_optional + 1], c.duration, r.error, name + " duration")) {
-      return false;
-    }
-    if (c.duration <= 0.0) {
-      r.error = name + " duration: must be > 0 s";
-      return false;
-    }
-    return true;
-  };
-
-  if (name == "move") {
-    c.kind = CommandKind::kMove;
-    std::size_t numbers = 0;
-    while (numbers < n && w[1 + numbers] != "duration") ++numbers;
-    if (numbers != 6) {
-      return fail("move needs six positions (m, joints 1..6), got " + std::to_string(numbers));
-    }
-    for (std::size_t i = 0; i < 6; ++i) {
-      if (!parse_number(w[1 + i], c.targets[i], r.error, "move joint " + std::to_string(i + 1))) {
-        return r;
-      }
-    }
-    if (!take_duration(7)) return r;
-  } else if (name == "pose") {
-    c.kind = CommandKind::kPose;
-    if (n < 1) return fail("pose needs a pose name");
-    c.pose = w[1];
-    if (c.pose.size() > 63) return fail("pose: names are at most 63 characters");
-    if (!take_duration(2)) return r;
-  } else if (name == "jog") {
-    c.kind = CommandKind::kJog;
-    if (n < 2 || n > 3) return fail("jog needs JOINT VELOCITY [SECONDS]");
-    c.joint = w[1];
-    if (!parse_number(w[2], c.velocity, r.error, "jog velocity")) return r;
-    if (c.velocity == 0.0) return fail("jog velocity: must not be 0 (m/s, signed)");
-    if (n == 3) {
-      if (!parse_number(w[3], c.seconds, r.error, "jog seconds")) return r;
-      if (c.seconds <= 0.0) return fail("jog seconds: must be > 0 (omit it to jog to the limit)");
-    }
-  } else if (name == "stop" || name == "hold" || name == "status" || name == "help" ||
-             name == "quit" || name == "exit") {
-    if (n != 0) return fail(name + " takes no arguments");
-    c.kind = name == "stop"     ? CommandKind::kStop
-             : name == "hold"   ? CommandKind::kHold
-             : name == "status" ? CommandKind::kStatus
-             : name == "help"   ? CommandKind::kHelp
-                                : CommandKind::kQuit;
-  } else if (name == "estop") {
-    c.kind = CommandKind::kEstop;
-    if (n != 1 || (w[1] != "on" && w[1] != "off")) return fail("estop needs on or off");
-    c.engage = w[1] == "on";
+  if (goals::is_goal_command(name)) {
+    goals::GoalResult g = goals::parse(std::span<const std::string>(w), joints);
+    if (!g.goal) return fail(std::move(g.error));
+    c.kind = CommandKind::kGoal;
+    c.goal = *g.goal;
+  } else if (name == "status" || name == "help" || name == "quit" || name == "exit") {
+    if (n != 0) return fail(fmt::format("{} takes no arguments, got '{}'", name, w[1]));
+    c.kind = name == "status" ? CommandKind::kStatus
+             : name == "help" ? CommandKind::kHelp
+                              : CommandKind::kQuit;
   } else if (name == "wait") {
     c.kind = CommandKind::kWait;
     if (n != 1) return fail("wait needs SECONDS");
@@ -141,20 +70,22 @@ ParseResult parse_command(std::string_view raw) {
       c.services.push_back(w[i]);
     }
   } else {
-    return fail("unknown command '" + name + "' (commands: " + std::string(kCommandNames) + ")");
+    return fail(fmt::format("unknown command '{}' (commands: {}, {})", name, goals::goal_commands(),
+                            kConsoleCommands));
   }
   r.command = c;
   return r;
 }
 
-ParsedFile parse_commands(std::string_view text, const std::string& name) {
+ParsedFile parse_commands(std::string_view text, const std::string& name,
+                          goals::JointNames joints) {
   ParsedFile out;
   int line_no = 0;
   std::size_t pos = 0;
   while (pos <= text.size()) {
     const std::size_t end = std::min(text.find('\n', pos), text.size());
     ++line_no;
-    ParseResult r = parse_command(text.substr(pos, end - pos));
+    ParseResult r = parse_command(text.substr(pos, end - pos), joints);
     if (!r.error.empty()) {
       out.errors.push_back(name + ":" + std::to_string(line_no) + ": " + r.error);
     } else if (r.command) {
@@ -167,19 +98,15 @@ ParsedFile parse_commands(std::string_view text, const std::string& name) {
   return out;
 }
 
-std::string_view help_text() {
-  return R"(commands (one per line, # starts a comment):
-  move X1 X2 X3 X4 X5 X6 [duration S]   move all six joints to these positions (m)
-  pose NAME [duration S]                move to a named pose of the parameter file
-  jog JOINT VELOCITY [SECONDS]          jog one joint (1..6 or its name) at VELOCITY m/s
-  stop | hold                           controlled stop, then hold
-  estop on|off                          engage / release the networked emergency stop
-  status                                joint states, references, tracking errors, health
+std::string help_text() {
+  return fmt::format(R"(commands (one per line, # starts a comment):
+{}  status                                joint states, references, tracking errors, health
   wait SECONDS                          pause
   wait-done [TIMEOUT_S]                 wait until the last goal completed or stopped
   wait-services NAME... [timeout S]     until a heartbeat of each named service is heard
   help | quit | exit
-)";
+)",
+                     goals::help_text());
 }
 
 }  // namespace bolter::console

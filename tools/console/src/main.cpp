@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "bolter/console/commands.hpp"
+#include "bolter/goals/goals.hpp"
 
 namespace {
 
@@ -55,22 +56,6 @@ std::int64_t realtime_ns() {
   timespec ts{};
   clock_gettime(CLOCK_REALTIME, &ts);
   return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
-}
-
-const char* state_name(msg::GoalState s) {
-  switch (s) {
-    case msg::GOAL_ACCEPTED:
-      return "accepted";
-    case msg::GOAL_REJECTED:
-      return "rejected";
-    case msg::GOAL_ACTIVE:
-      return "active";
-    case msg::GOAL_COMPLETED:
-      return "completed";
-    case msg::GOAL_STOPPED:
-      return "stopped";
-  }
-  return "?";
 }
 
 const char* mode_name(msg::ControllerMode m) {
@@ -194,52 +179,12 @@ class Session {
     heartbeat_reader_ = {};
   }
 
-  // Resolves what can be checked before anything is sent: joint names.
-  std::string check(const bc::Command& c) const {
-    if (c.kind != bc::CommandKind::kJog) return {};
-    if (resolve_joint(c.joint) == 0) {
-      if (!params_) {
-        return "jog: joint '" + c.joint + "' is not 1..6 (joint names need --params FILE)";
-      }
-      std::string names;
-      for (const auto& j : params_->joints) names += (names.empty() ? "" : ", ") + j.name;
-      return "jog: unknown joint '" + c.joint + "' (1..6 or " + names + ")";
-    }
-    return {};
-  }
-
   // Runs one command; returns an exit status (kExitOk to go on).
   int run(const bc::Command& c) {
     switch (c.kind) {
-      case bc::CommandKind::kMove:
-      case bc::CommandKind::kPose:
-      case bc::CommandKind::kJog:
-      case bc::CommandKind::kStop:
-      case bc::CommandKind::kHold:
-        return send_goal(c);
-      case bc::CommandKind::kEstop: {
-        msg::EmergencyStop e;
-        e.header().seq(++estop_seq_);
-        e.header().stamp_ns(realtime_ns());
-        e.engaged(c.engage);
-        e.source(source_);
-        // A stop sent to nobody is worse than none: wait until a reader (the plant's valve
-        // driver, the planner) is matched, and say so when none is.
-        const auto timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
-            std::chrono::duration<double>(opt_.timeout_s));
-        const bool heard = estop_writer_.wait_for_matched(1, timeout);
-        estop_writer_.write(e);  // transient-local: a reader that joins later still gets it
-        if (!heard) {
-          std::cerr << fmt::format(
-              "bolter-console: emergency stop {} but no reader of bolter/emergency_stop matched "
-              "within {:g} s (is the plant emulator running with the same "
-              "--dds-vendor/--dds-domain?)\n",
-              c.engage ? "sent" : "release sent", opt_.timeout_s);
-          return kExitNoReader;
-        }
-        say(fmt::format("emergency stop {}", c.engage ? "engaged" : "released"));
-        return kExitOk;
-      }
+      case bc::CommandKind::kGoal:
+        return c.goal.kind == bolter::goals::Kind::kEstop ? send_estop(c.goal.engage)
+                                                          : send_goal(c);
       case bc::CommandKind::kStatus:
         print_status();
         return kExitOk;
@@ -266,12 +211,28 @@ class Session {
     return bt::Participant::create(popt);
   }
 
-  int resolve_joint(const std::string& j) const {
-    if (j.size() == 1 && j[0] >= '1' && j[0] <= '6') return j[0] - '0';
-    if (params_) {
-      if (auto id = params_->find_joint(j)) return *id;
+  int send_estop(bool engage) {
+    msg::EmergencyStop e;
+    e.header().seq(++estop_seq_);
+    e.header().stamp_ns(realtime_ns());
+    e.engaged(engage);
+    e.source(source_);
+    // A stop sent to nobody is worse than none: wait until a reader (the plant's valve
+    // driver, the planner) is matched, and say so when none is.
+    const auto timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
+        std::chrono::duration<double>(opt_.timeout_s));
+    const bool heard = estop_writer_.wait_for_matched(1, timeout);
+    estop_writer_.write(e);  // transient-local: a reader that joins later still gets it
+    if (!heard) {
+      std::cerr << fmt::format(
+          "bolter-console: emergency stop {} but no reader of bolter/emergency_stop matched "
+          "within {:g} s (is the plant emulator running with the same "
+          "--dds-vendor/--dds-domain?)\n",
+          engage ? "sent" : "release sent", opt_.timeout_s);
+      return kExitNoReader;
     }
-    return 0;
+    say(fmt::format("emergency stop {}", engage ? "engaged" : "released"));
+    return kExitOk;
   }
 
   void say(const std::string& line) const {
@@ -295,7 +256,7 @@ class Session {
 
   int send_goal(const bc::Command& c) {
     if (!ensure_planner()) return kExitNoAnswer;
-    msg::OperatorGoal g;
+    msg::OperatorGoal g = bolter::goals::to_message(c.goal);
     g.header().seq(++goal_seq_);
     g.header().stamp_ns(realtime_ns());
     g.header().tick(0);  // now
@@ -303,29 +264,6 @@ class Session {
     const int number = ++goals_sent_;
     g.goal_id(id);
     g.source(source_);
-    g.duration_s(c.duration);
-    switch (c.kind) {
-      case bc::CommandKind::kMove:
-        g.kind(msg::GOAL_MOVE_JOINTS);
-        g.target(c.targets);
-        break;
-      case bc::CommandKind::kPose:
-        g.kind(msg::GOAL_NAMED_POSE);
-        g.pose_name(c.pose);
-        break;
-      case bc::CommandKind::kJog:
-        g.kind(msg::GOAL_JOG);
-        g.jog_joint(static_cast<std::uint8_t>(resolve_joint(c.joint)));
-        g.jog_velocity(c.velocity);
-        g.jog_duration_s(c.seconds);
-        break;
-      case bc::CommandKind::kStop:
-        g.kind(msg::GOAL_STOP);
-        break;
-      default:
-        g.kind(msg::GOAL_HOLD);
-        break;
-    }
     goal_writer_.write(g);
     last_goal_ = id;
     last_goal_number_ = number;
@@ -418,7 +356,7 @@ class Session {
       if (end) {
         const double t = std::chrono::duration<double>(Clock::now() - sent_at_).count();
         say(fmt::format("goal {} {} at tick {} ({:.2f} s after it was sent){}", last_goal_number_,
-                        state_name(end->state()), end->header().tick(), t,
+                        bolter::goals::state_name(end->state()), end->header().tick(), t,
                         end->reason().size() ? ": " + end->reason().to_string() : ""));
         return kExitOk;
       }
@@ -550,7 +488,7 @@ class Session {
       auto it = seen_.statuses.find(last_goal_);
       if (it != seen_.statuses.end() && !it->second.empty()) {
         std::cout << fmt::format("  last goal {}: {}\n", last_goal_number_,
-                                 state_name(it->second.back().state()));
+                                 bolter::goals::state_name(it->second.back().state()));
       }
     }
     std::cout << std::flush;
@@ -635,6 +573,11 @@ int main(int argc, char** argv) {
     }
   }
 
+  // Jog by name: the parameter file's joint names in id order.
+  std::vector<std::string> joint_names;
+  if (params)
+    for (const auto& j : params->joints) joint_names.push_back(j.name);
+
   // The commands to run, all parsed before anything is sent.
   std::vector<bc::Command> commands;
   const bool interactive = words.empty() && opt.file.empty();
@@ -645,7 +588,7 @@ int main(int argc, char** argv) {
   if (!words.empty()) {
     std::string line;
     for (const auto& w : words) line += (line.empty() ? "" : " ") + w;
-    bc::ParseResult r = bc::parse_command(line);
+    bc::ParseResult r = bc::parse_command(line, joint_names);
     if (!r.error.empty()) {
       std::cerr << "bolter-console: " << r.error << "\n";
       return kExitUsage;
@@ -655,7 +598,7 @@ int main(int argc, char** argv) {
     std::ifstream in(opt.file);
     std::stringstream text;
     text << in.rdbuf();
-    bc::ParsedFile f = bc::parse_commands(text.str(), opt.file);
+    bc::ParsedFile f = bc::parse_commands(text.str(), opt.file, joint_names);
     if (!f.errors.empty()) {
       for (const auto& e : f.errors) std::cerr << e << "\n";
       std::cerr << "bolter-console: " << f.errors.size()
@@ -668,13 +611,6 @@ int main(int argc, char** argv) {
   try {
     bt::ShutdownSignal shutdown;
     Session session(opt, std::move(params));
-    for (const auto& c : commands) {
-      if (const std::string err = session.check(c); !err.empty()) {
-        std::cerr << (c.line ? fmt::format("{}:{}: ", opt.file, c.line) : "bolter-console: ") << err
-                  << "\n";
-        return kExitUsage;
-      }
-    }
     if (!interactive) {
       for (const auto& c : commands) {
         if (shutdown.requested()) return kExitUsage;
@@ -695,19 +631,14 @@ int main(int argc, char** argv) {
       if (tty) std::cout << "bolter> " << std::flush;
       if (!std::getline(std::cin, line) || shutdown.requested()) break;
       ++line_no;
-      bc::ParseResult r = bc::parse_command(line);
+      bc::ParseResult r = bc::parse_command(line, joint_names);
       int code = kExitOk;
       if (!r.error.empty()) {
         std::cerr << (tty ? "" : fmt::format("stdin:{}: ", line_no)) << r.error << "\n";
         code = kExitUsage;
       } else if (r.command) {
         if (r.command->kind == bc::CommandKind::kQuit) break;
-        if (const std::string err = session.check(*r.command); !err.empty()) {
-          std::cerr << err << "\n";
-          code = kExitUsage;
-        } else {
-          code = session.run(*r.command);
-        }
+        code = session.run(*r.command);
       }
       if (code != kExitOk && !tty) return code;
     }

@@ -26,11 +26,12 @@ std::string parse_error(std::string_view line) {
 
 TEST(Move, TakesSixPositionsAndAnOptionalDuration) {
   Command c = parse_ok("move 0.1 0.2 0.3 0.4 0.5 0.6");
-  EXPECT_EQ(c.kind, CommandKind::kMove);
-  EXPECT_THAT(c.targets, ElementsAre(0.1, 0.2, 0.3, 0.4, 0.5, 0.6));
-  EXPECT_EQ(c.duration, 0.0);
+  EXPECT_EQ(c.kind, CommandKind::kGoal);
+  EXPECT_EQ(c.goal.kind, goals::Kind::kMove);
+  EXPECT_THAT(c.goal.targets, ElementsAre(0.1, 0.2, 0.3, 0.4, 0.5, 0.6));
+  EXPECT_EQ(c.goal.duration, 0.0);
   c = parse_ok("  move 1 2 3 4 5 6   duration 2.5  # slowly");
-  EXPECT_EQ(c.duration, 2.5);
+  EXPECT_EQ(c.goal.duration, 2.5);
   EXPECT_EQ(c.text, "move 1 2 3 4 5 6 duration 2.5");
 }
 
@@ -46,16 +47,17 @@ TEST(Move, WrongCountsAndNumbersAreErrors) {
             "move joint 3: 'inf' is not a finite number");
   EXPECT_EQ(parse_error("move 1 2 3 4 5 6 duration"),
             "move: unexpected 'duration' (optional: duration SECONDS)");
-  EXPECT_EQ(parse_error("move 1 2 3 4 5 6 duration -1"), "move duration: must be > 0 s");
+  EXPECT_EQ(parse_error("move 1 2 3 4 5 6 duration -1"),
+            "move duration: must be > 0 s (omit it to move as fast as the limits allow)");
   EXPECT_EQ(parse_error("move 1 2 3 4 5 6 duration 1 extra"),
             "move: unexpected 'duration' (optional: duration SECONDS)");
 }
 
 TEST(Pose, TakesANameAndAnOptionalDuration) {
   Command c = parse_ok("pose home");
-  EXPECT_EQ(c.kind, CommandKind::kPose);
-  EXPECT_EQ(c.pose, "home");
-  EXPECT_EQ(parse_ok("pose drill duration 4").duration, 4.0);
+  EXPECT_EQ(c.goal.kind, goals::Kind::kPose);
+  EXPECT_EQ(c.goal.pose, "home");
+  EXPECT_EQ(parse_ok("pose drill duration 4").goal.duration, 4.0);
   EXPECT_EQ(parse_error("pose"), "pose needs a pose name");
   EXPECT_EQ(parse_error("pose home slowly"),
             "pose: unexpected 'slowly' (optional: duration SECONDS)");
@@ -63,34 +65,42 @@ TEST(Pose, TakesANameAndAnOptionalDuration) {
 
 TEST(Jog, TakesAJointAVelocityAndOptionalSeconds) {
   Command c = parse_ok("jog 3 -0.05");
-  EXPECT_EQ(c.kind, CommandKind::kJog);
-  EXPECT_EQ(c.joint, "3");
-  EXPECT_EQ(c.velocity, -0.05);
-  EXPECT_EQ(c.seconds, 0.0);
-  c = parse_ok("jog boom_lift 0.1 2");
-  EXPECT_EQ(c.joint, "boom_lift");
-  EXPECT_EQ(c.seconds, 2.0);
-  EXPECT_EQ(parse_error("jog 3"), "jog needs JOINT VELOCITY [SECONDS]");
+  EXPECT_EQ(c.goal.kind, goals::Kind::kJog);
+  EXPECT_EQ(c.goal.joint, 3);
+  EXPECT_EQ(c.goal.velocity, -0.05);
+  EXPECT_EQ(c.goal.jog_seconds, 0.0);
+  const std::vector<std::string> joints = {"boom_lift", "b", "c", "d", "e", "f"};
+  ParseResult r = parse_command("jog boom_lift 0.1 2", joints);
+  ASSERT_TRUE(r.command.has_value()) << r.error;
+  EXPECT_EQ(r.command->goal.joint, 1);
+  EXPECT_EQ(r.command->goal.jog_seconds, 2.0);
+  EXPECT_EQ(r.command->text, "jog boom_lift 0.1 2");
+  EXPECT_EQ(parse_ok("jog 2 0.1 for 2").goal.jog_seconds, 2.0);
+  EXPECT_EQ(parse_command("jog elbow 0.1", joints).error,
+            "jog: unknown joint 'elbow' (1..6 or boom_lift, b, c, d, e, f)");
+  EXPECT_EQ(parse_error("jog 3"), "jog needs JOINT VELOCITY [for SECONDS]");
   EXPECT_EQ(parse_error("jog 3 fast"), "jog velocity: 'fast' is not a number");
   EXPECT_EQ(parse_error("jog 3 0"), "jog velocity: must not be 0 (m/s, signed)");
   EXPECT_EQ(parse_error("jog 3 0.1 0"), "jog seconds: must be > 0 (omit it to jog to the limit)");
 }
 
 TEST(Simple, StopHoldStatusHelpQuit) {
-  EXPECT_EQ(parse_ok("stop").kind, CommandKind::kStop);
-  EXPECT_EQ(parse_ok("hold").kind, CommandKind::kHold);
+  EXPECT_EQ(parse_ok("stop").goal.kind, goals::Kind::kStop);
+  EXPECT_EQ(parse_ok("hold").goal.kind, goals::Kind::kHold);
   EXPECT_EQ(parse_ok("status").kind, CommandKind::kStatus);
   EXPECT_EQ(parse_ok("help").kind, CommandKind::kHelp);
   EXPECT_EQ(parse_ok("quit").kind, CommandKind::kQuit);
   EXPECT_EQ(parse_ok("exit").kind, CommandKind::kQuit);
-  EXPECT_EQ(parse_error("stop now"), "stop takes no arguments");
+  EXPECT_EQ(parse_error("stop now"), "stop takes no arguments, got 'now'");
+  EXPECT_EQ(parse_error("status now"), "status takes no arguments, got 'now'");
 }
 
 TEST(Simple, EstopOnOrOff) {
-  EXPECT_TRUE(parse_ok("estop on").engage);
-  EXPECT_FALSE(parse_ok("estop off").engage);
+  EXPECT_EQ(parse_ok("estop on").goal.kind, goals::Kind::kEstop);
+  EXPECT_TRUE(parse_ok("estop on").goal.engage);
+  EXPECT_FALSE(parse_ok("estop off").goal.engage);
   EXPECT_EQ(parse_error("estop"), "estop needs on or off");
-  EXPECT_EQ(parse_error("estop yes"), "estop needs on or off");
+  EXPECT_EQ(parse_error("estop yes"), "estop needs on or off, got 'yes'");
 }
 
 TEST(Waits, WaitAndWaitDone) {
@@ -161,7 +171,7 @@ TEST(Files, EveryLineIsParsedAndErrorsNameTheFileAndLine) {
 TEST(Files, AFileWithoutATrailingNewlineKeepsItsLastLine) {
   const ParsedFile f = parse_commands("stop\nhold", "x.txt");
   ASSERT_EQ(f.commands.size(), 2u);
-  EXPECT_EQ(f.commands[1].kind, CommandKind::kHold);
+  EXPECT_EQ(f.commands[1].goal.kind, goals::Kind::kHold);
 }
 
 }  // namespace

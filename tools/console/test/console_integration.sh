@@ -114,7 +114,7 @@ case "$case_name" in
     expect_err "2 malformed line(s); nothing was sent"
     run_console jog 3
     expect_rc 2
-    expect_err "jog needs JOINT VELOCITY [SECONDS]"
+    expect_err "jog needs JOINT VELOCITY [for SECONDS]"
     run_console jog elbow 0.05
     expect_rc 2
     expect_err "jog: unknown joint 'elbow' (1..6 or boom_lift, boom_swing"
