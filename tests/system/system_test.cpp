@@ -155,8 +155,8 @@ std::array<bolter::simulation::Trace, kJoints> monolithic(const bolter::config::
       bolter::planner::Goal g;
       g.id = goal_id++;
       g.kind = bolter::planner::GoalKind::kMoveJoints;
-      for (size_t j = 0; j < kJoints; ++j) g.target[j] = st.target[j];
-      g.duration_s = st.duration_s;
+      for (size_t j = 0; j < kJoints; ++j) g.target[j] = st.goal.targets[j];
+      g.duration_s = st.goal.duration;
       g.effect_tick = k + 1;
       EXPECT_TRUE(planner.submit(g).queued);
     }
@@ -362,7 +362,7 @@ TEST(NonlinearPlant, FollowsAPlannedMoveOnEveryJoint) {
       bolter::config::load_params((kSystemDir / "params/nonlinear.yaml").string()), "home");
   for (int j = 1; j <= kJoints; ++j) {
     const auto idx = static_cast<size_t>(j - 1);
-    const double target = sc.steps[0].target[idx];
+    const double target = sc.steps[0].goal.targets[idx];
     const double band = 0.02 * std::abs(target - x0[idx]);
     EXPECT_NEAR(rec.column(fmt::format("q{}", j)).back(), target, band) << "joint " << j;
   }

@@ -18,10 +18,9 @@ constexpr std::string_view kGoalCommands = "move, pose, jog, stop, hold, estop";
 constexpr std::size_t kMaxPoseName = 64;  // OperatorGoal.pose_name is a string<64>
 
 bool is_pose_name(std::string_view s) {
-  return !s.empty() && s.size() <= kMaxPoseName &&
-         std::all_of(s.begin(), s.end(), [](char c) {
-           return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.' || c == '-';
-         });
+  return !s.empty() && s.size() <= kMaxPoseName && std::all_of(s.begin(), s.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.' || c == '-';
+  });
 }
 
 struct Parser {
@@ -49,9 +48,8 @@ struct Parser {
       return fail(fmt::format("{}: unexpected '{}' (optional: duration SECONDS)", name, w[from]));
     if (!number(from + 1, fmt::format("{} duration", name), g.duration)) return false;
     if (g.duration <= 0.0)
-      return fail(
-          fmt::format("{} duration: must be > 0 s (omit it to move as fast as the limits allow)",
-                      name));
+      return fail(fmt::format(
+          "{} duration: must be > 0 s (omit it to move as fast as the limits allow)", name));
     return true;
   }
 
@@ -131,7 +129,8 @@ struct Parser {
   bool estop() {
     g.kind = Kind::kEstop;
     if (w.size() < 2) return fail("estop needs on or off");
-    if (w[1] != "on" && w[1] != "off") return fail(fmt::format("estop needs on or off, got '{}'", w[1]));
+    if (w[1] != "on" && w[1] != "off")
+      return fail(fmt::format("estop needs on or off, got '{}'", w[1]));
     if (w.size() > 2) return fail(fmt::format("estop: unexpected '{}' (estop on|off)", w[2]));
     g.engage = w[1] == "on";
     return true;
@@ -284,8 +283,7 @@ GoalResult from_message(const msg::OperatorGoal& m) {
       g.pose = m.pose_name().to_string();
       if (!is_pose_name(g.pose)) {
         std::string shown;
-        for (char c : g.pose)
-          shown += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
+        for (char c : g.pose) shown += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
         return bad("pose_name", fmt::format("'{}' is not a pose name", shown));
       }
       break;

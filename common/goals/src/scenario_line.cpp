@@ -13,8 +13,8 @@ LineResult parse_scenario_line(std::string_view text, JointNames names) {
   const auto t = parse_number(w[0], "time", error);
   if (!t) {
     // A console command file's line has no time: say how a scenario line reads.
-    r.error = fmt::format("{} (a scenario line is 'TIME GOAL', e.g. '0.5 pose home', or 'TIME end')",
-                          error);
+    r.error = fmt::format(
+        "{} (a scenario line is 'TIME GOAL', e.g. '0.5 pose home', or 'TIME end')", error);
     return r;
   }
   if (*t < 0) {

@@ -82,10 +82,9 @@ TEST(Format, WritesTheCanonicalText) {
 }
 
 TEST(Format, ParsesBackToTheSameGoal) {
-  for (const char* text :
-       {"move 0.1 0.2 0.30000000000000004 -1e-9 5 6 duration 0.25", "pose mid",
-        "pose a.b-c_9 duration 3", "jog 2 0.1", "jog roll -0.7 for 1.5", "stop", "hold",
-        "estop on", "estop off"}) {
+  for (const char* text : {"move 0.1 0.2 0.30000000000000004 -1e-9 5 6 duration 0.25", "pose mid",
+                           "pose a.b-c_9 duration 3", "jog 2 0.1", "jog roll -0.7 for 1.5", "stop",
+                           "hold", "estop on", "estop off"}) {
     const Goal g = ok(text);
     EXPECT_EQ(ok(format(g)), g) << text;
     EXPECT_EQ(format(ok(format(g))), format(g)) << text;
@@ -119,11 +118,13 @@ TEST(Errors, NameTheOffendingWord) {
   EXPECT_EQ(error_of("hold still"), "hold takes no arguments, got 'still'");
   EXPECT_EQ(error_of("estop yes"), "estop needs on or off, got 'yes'");
   EXPECT_EQ(error_of("estop on now"), "estop: unexpected 'now' (estop on|off)");
-  EXPECT_EQ(error_of("fly 1 2"), "unknown command 'fly' (goals: move, pose, jog, stop, hold, estop)");
+  EXPECT_EQ(error_of("fly 1 2"),
+            "unknown command 'fly' (goals: move, pose, jog, stop, hold, estop)");
 }
 
 TEST(Errors, SayWhatIsMissingOrOutOfRange) {
-  EXPECT_EQ(error_of("move 0.1 0.2 0.3 0.4 0.5"), "move needs six positions (m, joints 1..6), got 5");
+  EXPECT_EQ(error_of("move 0.1 0.2 0.3 0.4 0.5"),
+            "move needs six positions (m, joints 1..6), got 5");
   EXPECT_EQ(error_of("move 1 2 3 4 5 6 duration 0"),
             "move duration: must be > 0 s (omit it to move as fast as the limits allow)");
   EXPECT_EQ(error_of("pose"), "pose needs a pose name");
@@ -132,8 +133,7 @@ TEST(Errors, SayWhatIsMissingOrOutOfRange) {
   EXPECT_EQ(error_of("jog 3 0.1 for"), "jog: 'for' needs SECONDS");
   EXPECT_EQ(error_of("jog 3 0.1 0"), "jog seconds: must be > 0 (omit it to jog to the limit)");
   EXPECT_EQ(error_of("estop"), "estop needs on or off");
-  EXPECT_EQ(error_of("  # only a comment"),
-            "no goal (goals: move, pose, jog, stop, hold, estop)");
+  EXPECT_EQ(error_of("  # only a comment"), "no goal (goals: move, pose, jog, stop, hold, estop)");
 }
 
 TEST(Errors, JointNamesNeedTheParameterFile) {

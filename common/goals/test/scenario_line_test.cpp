@@ -122,7 +122,8 @@ TEST(ShippedScenarios, CanonicalTextIsAFixedPointOfEveryLine) {
       }
     }
   }
-  // The repository ships 14 scenario files (46 good lines, 32 of them goals); a test reading none would prove nothing.
+  // The repository ships 14 scenario files (46 good lines, 32 of them goals); a test reading none
+  // would prove nothing.
   EXPECT_GE(files, 14);
   EXPECT_GE(lines, 46);
   EXPECT_GE(goals, 32);

@@ -23,6 +23,7 @@
 #include <bolter/app/paths.hpp>
 #include <bolter/app/run_names.hpp>
 #include <bolter/config/params.hpp>
+#include <bolter/goals/goals.hpp>
 #include <bolter/transport/cli.hpp>
 #include <bolter/transport/transport.hpp>
 #include <chrono>
@@ -133,53 +134,14 @@ bool address_on_interface(const std::string& address, const std::string& ifname)
 
 msg::OperatorGoal make_goal(const bl::ScenarioStep& st, std::uint64_t id, std::uint64_t tick,
                             double ts, const std::string& source) {
-  msg::OperatorGoal g;
+  msg::OperatorGoal g = bolter::goals::to_message(st.goal);
   g.header().seq(id);
   g.header().tick(tick);
   g.header().stamp_ns(
       static_cast<std::int64_t>(std::llround(static_cast<double>(tick) * ts * 1e9)));
   g.goal_id(id);
-  switch (st.kind) {
-    case bl::ScenarioStep::Kind::kMove:
-      g.kind(msg::GOAL_MOVE_JOINTS);
-      for (size_t j = 0; j < 6; ++j) g.target()[j] = st.target[j];
-      break;
-    case bl::ScenarioStep::Kind::kPose:
-      g.kind(msg::GOAL_NAMED_POSE);
-      g.pose_name(st.pose);
-      break;
-    case bl::ScenarioStep::Kind::kJog:
-      g.kind(msg::GOAL_JOG);
-      g.jog_joint(static_cast<std::uint8_t>(st.jog_joint));
-      g.jog_velocity(st.jog_velocity);
-      g.jog_duration_s(st.jog_duration_s);
-      break;
-    case bl::ScenarioStep::Kind::kStop:
-      g.kind(msg::GOAL_STOP);
-      break;
-    case bl::ScenarioStep::Kind::kHold:
-      g.kind(msg::GOAL_HOLD);
-      break;
-  }
-  g.duration_s(st.duration_s);
   g.source(source.substr(0, 64));
   return g;
-}
-
-const char* goal_state_name(msg::GoalState s) {
-  switch (s) {
-    case msg::GOAL_ACCEPTED:
-      return "accepted";
-    case msg::GOAL_REJECTED:
-      return "rejected";
-    case msg::GOAL_ACTIVE:
-      return "active";
-    case msg::GOAL_COMPLETED:
-      return "completed";
-    case msg::GOAL_STOPPED:
-      return "stopped";
-  }
-  return "?";
 }
 
 class Launch {
@@ -404,7 +366,7 @@ bool Launch::publish_goal_and_wait(const bl::ScenarioStep& st, std::uint64_t tic
   }
   const bool rejected = status->state() == msg::GOAL_REJECTED;
   say(fmt::format("t={:.3f} s goal {} '{}': {}{}", static_cast<double>(tick) * ts_, id, st.text,
-                  goal_state_name(status->state()),
+                  bolter::goals::state_name(status->state()),
                   status->reason().size() == 0 ? "" : " (" + status->reason().to_string() + ")"));
   if (rejected != st.expect_reject) {
     warn(fmt::format("scenario line {}: goal {} was {} but the scenario expected it to be {}",
@@ -978,14 +940,19 @@ int main(int argc, char** argv) {
                    true);
       if (!opt.pki.empty()) opt.pki = fs::absolute(opt.pki);
     }
-    if (!opt.scenario.empty()) scenario = bl::parse_scenario_file(opt.scenario);
+    std::vector<std::string> joint_names;  // jog by name in the scenario
+    if (!dep.params.empty()) {
+      const auto params = bolter::config::load_params(dep.params.string());
+      ts = params.sample_time_s();
+      for (const auto& j : params.joints) joint_names.push_back(j.name);
+    }
+    if (!opt.scenario.empty()) scenario = bl::parse_scenario_file(opt.scenario, joint_names);
     if (opt.no_record)
       std::erase_if(dep.processes, [](const bl::ProcessSpec& p) {
         return fs::path(p.service).filename() == "bolter-recorder";
       });
     if (opt.bin_dirs.empty()) opt.bin_dirs = default_bin_dirs();
     bl::resolve_binaries(dep, opt.bin_dirs);
-    if (!dep.params.empty()) ts = bolter::config::load_params(dep.params.string()).sample_time_s();
   } catch (const bl::DeploymentError& e) {
     spdlog::error("{}", e.what());
     return 2;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 namespace bl = bolter::launcher;
+namespace bg = bolter::goals;
 using ::testing::HasSubstr;
 
 namespace {
@@ -29,26 +30,54 @@ TEST(Scenario, ParsesEveryCommandWithItsArguments) {
       "3.0 end\n",
       "s.txt");
   ASSERT_EQ(sc.steps.size(), 6u);
-  EXPECT_EQ(sc.steps[0].kind, bl::ScenarioStep::Kind::kMove);
-  EXPECT_DOUBLE_EQ(sc.steps[0].target[5], 0.6);
-  EXPECT_DOUBLE_EQ(sc.steps[0].duration_s, 1.5);
-  EXPECT_EQ(sc.steps[1].pose, "home");
-  EXPECT_EQ(sc.steps[2].jog_joint, 3);
-  EXPECT_DOUBLE_EQ(sc.steps[2].jog_velocity, -0.05);
-  EXPECT_DOUBLE_EQ(sc.steps[2].jog_duration_s, 0.2);
-  EXPECT_EQ(sc.steps[3].kind, bl::ScenarioStep::Kind::kStop);
+  EXPECT_EQ(sc.steps[0].goal.kind, bg::Kind::kMove);
+  EXPECT_DOUBLE_EQ(sc.steps[0].goal.targets[5], 0.6);
+  EXPECT_DOUBLE_EQ(sc.steps[0].goal.duration, 1.5);
+  EXPECT_EQ(sc.steps[1].goal.pose, "home");
+  EXPECT_EQ(sc.steps[2].goal.joint, 3);
+  EXPECT_DOUBLE_EQ(sc.steps[2].goal.velocity, -0.05);
+  EXPECT_DOUBLE_EQ(sc.steps[2].goal.jog_seconds, 0.2);
+  EXPECT_EQ(sc.steps[3].goal.kind, bg::Kind::kStop);
+  EXPECT_EQ(sc.steps[4].goal.kind, bg::Kind::kHold);
+  EXPECT_EQ(sc.steps[3].line, 5);
   EXPECT_TRUE(sc.steps[5].expect_reject);
   EXPECT_DOUBLE_EQ(sc.end_time_s, 3.0);
 }
 
 TEST(Scenario, BadLinesAreReportedWithFileAndLine) {
-  EXPECT_THAT(error_of("0 move 1 2 3\n1 end\n"), HasSubstr("s.txt:1: 'move' needs six"));
+  EXPECT_THAT(error_of("0 move 1 2 3\n1 end\n"), HasSubstr("s.txt:1: move needs six positions"));
   EXPECT_THAT(error_of("0 fly\n1 end\n"), HasSubstr("unknown command 'fly'"));
   EXPECT_THAT(error_of("1 hold\n0.5 hold\n2 end\n"), HasSubstr("s.txt:2: time 0.5 is earlier"));
   EXPECT_THAT(error_of("0 hold\n"), HasSubstr("missing the final"));
   EXPECT_THAT(error_of("0 end\n1 hold\n"), HasSubstr("after 'end'"));
-  EXPECT_THAT(error_of("0 jog 7 0.1\n1 end\n"), HasSubstr("not one of 1..6"));
-  EXPECT_THAT(error_of("x hold\n1 end\n"), HasSubstr("time 'x' is not a finite number"));
+  EXPECT_THAT(error_of("0 jog 7 0.1\n1 end\n"),
+              HasSubstr("s.txt:1: jog: joint '7' is not one of 1..6"));
+  EXPECT_THAT(error_of("x hold\n1 end\n"), HasSubstr("s.txt:1: time: 'x' is not a number"));
   EXPECT_THAT(error_of("0 move 1 2 3 4 5 nan\n1 end\n"), HasSubstr("'nan' is not a finite"));
   EXPECT_THAT(error_of("0 move 1 2 3 4 5 6 speed 2\n1 end\n"), HasSubstr("unexpected 'speed'"));
+}
+
+TEST(Scenario, NamesJointsWhenGivenTheParameterFilesNames) {
+  const std::vector<std::string> joints = {"boom_lift", "boom_swing", "boom_extend",
+                                           "feed",      "roll",       "tilt"};
+  const auto sc =
+      bl::parse_scenario("0 jog roll 0.1 for 1\n1 jog 2 -0.1\n2 end\n", "s.txt", joints);
+  ASSERT_EQ(sc.steps.size(), 2u);
+  EXPECT_EQ(sc.steps[0].goal.joint, 5);
+  EXPECT_EQ(sc.steps[1].goal.joint, 2);
+  EXPECT_THAT(error_of("0 jog roll 0.1\n1 end\n"),
+              HasSubstr("s.txt:1: jog: joint 'roll' is not one of 1..6 (joint names need"));
+}
+
+TEST(Scenario, ReadsTheLegacyJogFormsAndSaysHowToWriteOthers) {
+  const auto sc =
+      bl::parse_scenario("0 jog 3 -0.05 for 0.2\n0.1 jog 3 -0.05 0.2\n1 end\n", "s.txt");
+  ASSERT_EQ(sc.steps.size(), 2u);
+  EXPECT_EQ(sc.steps[0].goal, sc.steps[1].goal);
+  // A console command file is not a scenario: each line needs its time.
+  EXPECT_THAT(error_of("pose home\n1 end\n"),
+              HasSubstr("s.txt:1: time: 'pose' is not a number (a scenario line is 'TIME GOAL'"));
+  EXPECT_THAT(error_of("0 move 1 2 3 4 5 6 duration 0\n1 end\n"),
+              HasSubstr("omit it to move as fast as the limits allow"));
+  EXPECT_THAT(error_of("0 estop on\n1 end\n"), HasSubstr("s.txt:1: estop is not a scenario goal"));
 }

@@ -11,9 +11,9 @@
 namespace bolter::goals {
 
 struct ScenarioLine {
-  double time_s = 0.0;        // simulated seconds from the start of the run, >= 0
-  std::optional<Goal> goal;   // nullopt: "end"
-  bool expect_reject = false; // the planner must reject this goal
+  double time_s = 0.0;         // simulated seconds from the start of the run, >= 0
+  std::optional<Goal> goal;    // nullopt: "end"
+  bool expect_reject = false;  // the planner must reject this goal
   bool operator==(const ScenarioLine&) const = default;
 };
 

@@ -1,17 +1,10 @@
 #pragma once
-// A scenario is a list of timed operator goals, one per line:
-//
-//   # comment
-//   <time_s> move <q1> ... <q6> [duration <s>]   six joint targets, m
-//   <time_s> pose <NAME> [duration <s>]          a named pose of the planner's configuration
-//   <time_s> jog <joint 1..6> <velocity m/s> [for <s>]
-//   <time_s> stop                                controlled stop, then hold
-//   <time_s> hold                                hold the current setpoints
-//   <time_s> end                                 the run ends here (required, last line)
-//
-// Any goal line may end with "expect-reject" (the planner must reject it; the run fails if it
-// accepts). Times are simulated seconds from the start of the run, non-decreasing.
-#include <array>
+// A scenario is a list of timed operator goals, one per line: "TIME GOAL [expect-reject]",
+// closed by "TIME end" (the grammar: common/goals/README.md). Times are simulated seconds from
+// the start of the run, non-decreasing; end is the last line. A goal line ending in
+// "expect-reject" must be rejected by the planner (the run fails if it accepts it). Joints are
+// named when the deployment has a parameter file, else given by id.
+#include <bolter/goals/goals.hpp>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -25,15 +18,8 @@ class ScenarioError : public std::runtime_error {
 };
 
 struct ScenarioStep {
-  enum class Kind { kMove, kPose, kJog, kStop, kHold };
   double time_s = 0.0;
-  Kind kind = Kind::kHold;
-  std::array<double, 6> target{};  // kMove
-  std::string pose;                // kPose
-  int jog_joint = 0;               // kJog
-  double jog_velocity = 0.0;       // kJog
-  double jog_duration_s = 0.0;     // kJog, 0 = until the next goal
-  double duration_s = 0.0;         // kMove/kPose, 0 = as fast as the limits allow
+  goals::Goal goal;  // never kEstop (the launcher sends planner goals only)
   bool expect_reject = false;
   int line = 0;      // for messages
   std::string text;  // the line as written
@@ -45,7 +31,9 @@ struct Scenario {
   double end_time_s = 0.0;
 };
 
-Scenario parse_scenario(const std::string& text, const std::filesystem::path& file);
-Scenario parse_scenario_file(const std::filesystem::path& file);
+// `joints`: the joints' names in id order (jog by name); empty: ids only.
+Scenario parse_scenario(const std::string& text, const std::filesystem::path& file,
+                        goals::JointNames joints = {});
+Scenario parse_scenario_file(const std::filesystem::path& file, goals::JointNames joints = {});
 
 }  // namespace bolter::launcher
