@@ -3,7 +3,8 @@
 add_library(bolter_bag_tools STATIC src/info.cpp src/export.cpp src/compare.cpp src/replay.cpp
   src/replay_policy.cpp src/check_plan.cpp)
 target_include_directories(bolter_bag_tools PUBLIC include)
-target_link_libraries(bolter_bag_tools PUBLIC bolter_recording PRIVATE bolter::config fmt::fmt yaml-cpp)
+target_link_libraries(bolter_bag_tools PUBLIC bolter_recording PRIVATE bolter::config bolter::goals
+  fmt::fmt yaml-cpp)
 bolter_warnings(bolter_bag_tools)
 
 add_executable(bolter-bag src/main.cpp)

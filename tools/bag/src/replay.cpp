@@ -5,6 +5,7 @@
 #include <map>
 
 #include "bolter/bag/bag_tools.hpp"
+#include "bolter/goals/scenario_line.hpp"
 #include "bolter/bag/replay_policy.hpp"
 #include "bolter/recorder/sample_codec.hpp"
 
@@ -13,59 +14,24 @@ namespace msg = bolter::msg;
 
 namespace {
 
-// A goal of the recording as a scenario line. Its values come from a file, so every one is
-// checked to be what the scenario can hold (finite numbers, a plain pose name; a joint id is
-// an integer, and one out of 1..6 is the launcher's to refuse):
-// a pose name with a newline would otherwise add lines of its own to the scenario.
+// A goal of the recording as a scenario line (bolter::goals' canonical text). Its values come
+// from a file, so each is checked to be what a line can hold (goals::from_message: finite
+// numbers, a plain pose name; a joint id out of 1..6 is the launcher's to refuse): a pose name
+// with a newline would otherwise add lines of its own to the scenario.
 std::string goal_line(const BagReader& bag, const msg::OperatorGoal& g, double ts, bool rejected) {
-  const auto bad = [&](const std::string& field, const std::string& problem) {
-    return recorder::BagError(fmt::format("{}: bolter/goal goal_id {}: {}: {}", bag.file().string(),
-                                          g.goal_id(), field, problem));
+  const auto bad = [&](const std::string& problem) {
+    return recorder::BagError(
+        fmt::format("{}: bolter/goal goal_id {}: {}", bag.file().string(), g.goal_id(), problem));
   };
-  const auto finite = [&](double v, const std::string& field) {
-    if (!std::isfinite(v)) throw bad(field, fmt::format("{} is not a finite number", v));
-    return fmt::format("{:.17g}", v);
-  };
-  const double t = static_cast<double>(g.header().tick()) * ts;
-  // fmt::format, not `" " + std::string` chains: GCC 12 at -O3 reports a false -Wrestrict in
-  // those (GCC bug 105329).
-  std::string line = fmt::format("{} ", finite(t, "header.tick"));
-  switch (g.kind()) {
-    case msg::GOAL_MOVE_JOINTS:
-      line += "move";
-      for (std::size_t i = 0; i < g.target().size(); ++i)
-        line += fmt::format(" {}", finite(g.target()[i], fmt::format("target[{}]", i)));
-      if (g.duration_s() > 0)
-        line += fmt::format(" duration {}", finite(g.duration_s(), "duration_s"));
-      break;
-    case msg::GOAL_NAMED_POSE: {
-      const auto name = g.pose_name().to_string();
-      if (name.empty() || name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUV"
-                                                 "WXYZ0123456789_.-") != std::string::npos)
-        throw bad("pose_name", fmt::format("'{}' is not a pose name", printable(name, 64)));
-      line += fmt::format("pose {}", name);
-      if (g.duration_s() > 0)
-        line += fmt::format(" duration {}", finite(g.duration_s(), "duration_s"));
-      break;
-    }
-    case msg::GOAL_JOG:
-      line += fmt::format("jog {} {}", static_cast<int>(g.jog_joint()),
-                          finite(g.jog_velocity(), "jog_velocity"));
-      if (g.jog_duration_s() > 0)
-        line += fmt::format(" for {}", finite(g.jog_duration_s(), "jog_duration_s"));
-      break;
-    case msg::GOAL_STOP:
-      line += "stop";
-      break;
-    case msg::GOAL_HOLD:
-      line += "hold";
-      break;
-    default:
-      throw bad("kind", fmt::format("{} is not a goal kind", static_cast<int>(g.kind())));
-  }
-  if (rejected) line += " expect-reject";
-  line += '\n';
-  return line;
+  goals::ScenarioLine line;
+  line.time_s = static_cast<double>(g.header().tick()) * ts;
+  if (!std::isfinite(line.time_s))
+    throw bad(fmt::format("header.tick: {} is not a finite number", line.time_s));
+  goals::GoalResult r = goals::from_message(g);
+  if (!r.goal) throw bad(printable(r.error, 200));
+  line.goal = std::move(r.goal);
+  line.expect_reject = rejected;
+  return fmt::format("{}\n", goals::format(line));
 }
 
 template <class T>
@@ -124,7 +90,9 @@ ReplayPlan replay_plan(const BagReader& bag, double ts) {
                               printable(bag.file().string()), ordered.size(), plan.ticks);
   for (const auto& g : ordered)
     plan.scenario += goal_line(bag, g, ts, rejected.count(g.goal_id()) > 0);
-  plan.scenario += fmt::format("{:.17g} end\n", static_cast<double>(plan.ticks) * ts);
+  goals::ScenarioLine end;
+  end.time_s = static_cast<double>(plan.ticks) * ts;
+  plan.scenario += fmt::format("{}\n", goals::format(end));
   plan.goals = ordered.size();
   return plan;
 }

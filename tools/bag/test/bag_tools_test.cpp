@@ -173,12 +173,12 @@ TEST(ReplayPlan, TurnsTheRecordedGoalsIntoAScenarioEndingWhereTheRunEnded) {
   const auto plan = bb::replay_plan(br::BagReader(dir / "a.bag"), kTs);
   EXPECT_EQ(plan.goals, 2u);
   EXPECT_EQ(plan.ticks, 5u);
-  EXPECT_THAT(plan.scenario, HasSubstr("\n0.001 move 0.20000000000000001 0.45000000000000001 "
-                                       "0.20000000000000001 0.45000000000000001 "
-                                       "0.45000000000000001 0.30000000000000004 duration 1\n"));
-  EXPECT_THAT(plan.scenario, HasSubstr("\n0.0030000000000000001 jog 7 -0.050000000000000003 "
-                                       "expect-reject\n"));
-  EXPECT_THAT(plan.scenario, HasSubstr("\n0.0050000000000000001 end\n"));
+  // Canonical goal lines (common/goals/README.md): shortest round-trip numbers, so 0.1 + 0.2
+  // keeps its last digit; ticks 1, 3 and 5 of 1 ms.
+  EXPECT_THAT(plan.scenario,
+              HasSubstr("\n0.001 move 0.2 0.45 0.2 0.45 0.45 0.30000000000000004 duration 1\n"));
+  EXPECT_THAT(plan.scenario, HasSubstr("\n0.003 jog 7 -0.05 expect-reject\n"));
+  EXPECT_THAT(plan.scenario, HasSubstr("\n0.005 end\n"));
 }
 
 TEST(ReplayDeployment, ReplacesTheRecorderAndPinsParametersAndPaths) {
