@@ -3,9 +3,11 @@
 add_library(bolter_planner src/profile.cpp src/planner.cpp)
 add_library(bolter::planner ALIAS bolter_planner)
 target_include_directories(bolter_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(bolter_planner PUBLIC bolter::config)
+# bolter::msgs for the IDL enums only (plain data, no DDS).
+target_link_libraries(bolter_planner PUBLIC bolter::config bolter::msgs)
 bolter_warnings(bolter_planner)
 
 bolter_add_unit_test(bolter_planner_profile_test SOURCES test/profile_test.cpp
   LIBS bolter::planner)
-bolter_add_unit_test(bolter_planner_test SOURCES test/planner_test.cpp LIBS bolter::planner)
+bolter_add_unit_test(bolter_planner_test SOURCES test/planner_test.cpp
+  LIBS bolter::planner bolter::goals)

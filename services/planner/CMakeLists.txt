@@ -10,7 +10,7 @@ target_compile_definitions(bolter_planner_adapter_test PRIVATE
   BOLTER_PARAMS_DIR="${BOLTER_SOURCE_DIR}/deploy/params")
 
 add_executable(bolter-planner src/main.cpp)
-target_link_libraries(bolter-planner PRIVATE bolter_planner_adapter bolter::transport bolter::app
+target_link_libraries(bolter-planner PRIVATE bolter_planner_adapter bolter::goals bolter::transport bolter::app
   CLI11::CLI11 Threads::Threads)
 # The real-time options shared by the services (services/joint_controller), when built.
 if(TARGET bolter_service_rt)

@@ -282,8 +282,17 @@ GoalResult from_message(const msg::OperatorGoal& m) {
       g.kind = Kind::kPose;
       g.pose = m.pose_name().to_string();
       if (!is_pose_name(g.pose)) {
+        // Shown printable: the name comes from a file or the network.
         std::string shown;
-        for (char c : g.pose) shown += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
+        for (char c : g.pose) {
+          const auto u = static_cast<unsigned char>(c);
+          if (c == '\\')
+            shown += "\\\\";
+          else if (u < 0x20 || u >= 0x7F)
+            shown += fmt::format("\\x{:02x}", u);
+          else
+            shown += c;
+        }
         return bad("pose_name", fmt::format("'{}' is not a pose name", shown));
       }
       break;

@@ -176,8 +176,8 @@ TEST(Message, FieldsTextCannotHoldAreErrorsNamingTheField) {
   m.target()[2] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(from_message(m).error, "target[2]: nan is not a finite number");
   m = to_message(ok("pose home"));
-  m.pose_name("two\nlines");
-  EXPECT_EQ(from_message(m).error, "pose_name: 'two?lines' is not a pose name");
+  m.pose_name("two\nlines\\\xff");
+  EXPECT_EQ(from_message(m).error, R"(pose_name: 'two\x0alines\\\xff' is not a pose name)");
   m.pose_name("home");
   m.duration_s(-1);
   EXPECT_EQ(from_message(m).error, "duration_s: -1 is negative");

@@ -81,7 +81,7 @@ void Planner::hold_at(const JointArray& positions) {
 SubmitResult Planner::submit(const Goal& goal) {
   event_count_ = 0;
   auto reject = [&](std::string reason) {
-    GoalEvent& e = emit(goal.id, GoalState::kRejected, last_tick_);
+    GoalEvent& e = emit(goal.id, GoalState::GOAL_REJECTED, last_tick_);
     std::snprintf(e.reason.data(), e.reason.size(), "%s", reason.c_str());
     return SubmitResult{false, std::move(reason)};
   };
@@ -176,13 +176,13 @@ void Planner::set_emergency_stop(bool engaged) {
   if (!engaged) return;  // released: keep holding; new goals start from here
   // Freeze at the last published setpoint; everything running or scheduled is stopped.
   for (std::size_t i = 0; i < pending_count_; ++i) {
-    std::snprintf(emit(pending_[i].id, GoalState::kRejected, last_tick_).reason.data(), 200,
+    std::snprintf(emit(pending_[i].id, GoalState::GOAL_REJECTED, last_tick_).reason.data(), 200,
                   "emergency stop engaged before it took effect");
   }
   pending_count_ = 0;
   for (const std::uint64_t id : {motion_.goal_id, next_.goal_id, stop_goal_id_}) {
     if (id != 0) {
-      std::snprintf(emit(id, GoalState::kStopped, last_tick_).reason.data(), 200, "emergency stop");
+      std::snprintf(emit(id, GoalState::GOAL_STOPPED, last_tick_).reason.data(), 200, "emergency stop");
     }
   }
   JointArray frozen{};
@@ -374,25 +374,25 @@ bool Planner::activate(const Pending& g, std::uint64_t tick) {
       break;
   }
   if (!ok) {
-    GoalEvent& e = emit(g.id, GoalState::kRejected, tick);
+    GoalEvent& e = emit(g.id, GoalState::GOAL_REJECTED, tick);
     e.reason = rejection.reason;
     return false;  // nothing running is disturbed
   }
-  emit(g.id, GoalState::kAccepted, tick).planned_duration_s = std::max(0.0, planned_duration);
+  emit(g.id, GoalState::GOAL_ACCEPTED, tick).planned_duration_s = std::max(0.0, planned_duration);
 
   // Everything this goal supersedes reports stopped.
   if (next_.kind != Motion::Kind::kNone) {
-    format_into(emit(next_.goal_id, GoalState::kStopped, tick).reason,
+    format_into(emit(next_.goal_id, GoalState::GOAL_STOPPED, tick).reason,
                 "superseded by goal %llu before it started", static_cast<unsigned long long>(g.id));
     next_ = Motion{};
   }
   if (stop_goal_id_ != 0) {
-    format_into(emit(stop_goal_id_, GoalState::kStopped, tick).reason, "superseded by goal %llu",
+    format_into(emit(stop_goal_id_, GoalState::GOAL_STOPPED, tick).reason, "superseded by goal %llu",
                 static_cast<unsigned long long>(g.id));
     stop_goal_id_ = 0;
   }
   if (moving && !stopping) {
-    format_into(emit(motion_.goal_id, GoalState::kStopped, tick).reason, "interrupted by goal %llu",
+    format_into(emit(motion_.goal_id, GoalState::GOAL_STOPPED, tick).reason, "interrupted by goal %llu",
                 static_cast<unsigned long long>(g.id));
     motion_ = stop;
   }
@@ -401,15 +401,15 @@ bool Planner::activate(const Pending& g, std::uint64_t tick) {
   const bool is_stop = g.kind == GoalKind::kStop || g.kind == GoalKind::kHold;
   if (is_stop) {
     if (motion_.kind == Motion::Kind::kNone) {
-      emit(g.id, GoalState::kActive, tick);
-      emit(g.id, GoalState::kCompleted, tick);  // already at rest
+      emit(g.id, GoalState::GOAL_ACTIVE, tick);
+      emit(g.id, GoalState::GOAL_COMPLETED, tick);  // already at rest
     } else {
       stop_goal_id_ = g.id;
-      emit(g.id, GoalState::kActive, tick);
+      emit(g.id, GoalState::GOAL_ACTIVE, tick);
     }
   } else if (motion_.kind == Motion::Kind::kNone) {
     start_motion(planned, tick);
-    emit(g.id, GoalState::kActive, tick);
+    emit(g.id, GoalState::GOAL_ACTIVE, tick);
   } else {
     next_ = planned;  // active when the stop ends
   }
@@ -433,16 +433,16 @@ void Planner::settle(std::uint64_t tick) {
       if (next_.kind != Motion::Kind::kNone) {
         next_.origin = hold_;  // equal by construction; this makes the hand-over exact
         start_motion(next_, end);
-        emit(next_.goal_id, GoalState::kActive, end);
+        emit(next_.goal_id, GoalState::GOAL_ACTIVE, end);
         next_ = Motion{};
         continue;
       }
       if (stop_goal_id_ != 0) {
-        emit(stop_goal_id_, GoalState::kCompleted, end);
+        emit(stop_goal_id_, GoalState::GOAL_COMPLETED, end);
         stop_goal_id_ = 0;
       }
     } else {
-      emit(motion_.goal_id, GoalState::kCompleted, end);
+      emit(motion_.goal_id, GoalState::GOAL_COMPLETED, end);
     }
     motion_ = Motion{};
   }
@@ -494,22 +494,6 @@ const ArmSetpoint& Planner::step(std::uint64_t tick) {
   write_at(tick);
   last_tick_ = tick;
   return out_;
-}
-
-std::string_view to_string(GoalState s) {
-  switch (s) {
-    case GoalState::kAccepted:
-      return "accepted";
-    case GoalState::kRejected:
-      return "rejected";
-    case GoalState::kActive:
-      return "active";
-    case GoalState::kCompleted:
-      return "completed";
-    case GoalState::kStopped:
-      return "stopped";
-  }
-  return "?";
 }
 
 std::string_view to_string(PlannerMode m) {

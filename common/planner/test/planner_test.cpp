@@ -3,6 +3,8 @@
 // no allocation per tick.
 #include "bolter/planner/planner.hpp"
 
+#include <bolter/goals/goals.hpp>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -134,8 +136,8 @@ class Harness {
   std::uint64_t run_until_done(std::uint64_t goal, int max_ticks = 200000) {
     for (const auto& e : events) {
       if (e.goal_id == goal &&
-          (e.state == GoalState::kCompleted || e.state == GoalState::kStopped ||
-           e.state == GoalState::kRejected)) {
+          (e.state == GoalState::GOAL_COMPLETED || e.state == GoalState::GOAL_STOPPED ||
+           e.state == GoalState::GOAL_REJECTED)) {
         return e.tick;
       }
     }
@@ -143,8 +145,8 @@ class Harness {
       tick();
       for (const auto& e : planner.events()) {
         if (e.goal_id == goal &&
-            (e.state == GoalState::kCompleted || e.state == GoalState::kStopped ||
-             e.state == GoalState::kRejected)) {
+            (e.state == GoalState::GOAL_COMPLETED || e.state == GoalState::GOAL_STOPPED ||
+             e.state == GoalState::GOAL_REJECTED)) {
           return now;
         }
       }
@@ -168,7 +170,7 @@ class Harness {
       if (e.goal_id == goal && e.state == state) return e;
     }
     throw std::runtime_error("goal " + std::to_string(goal) + " has no event " +
-                             std::string(to_string(state)));
+                             std::string(bolter::goals::state_name(state)));
   }
 
   Planner planner;
@@ -221,16 +223,16 @@ TEST(Move, AcceptedMoveReachesTheTargetAtRest) {
   ASSERT_TRUE(h.submit(move_to(1, target)).queued);
   const auto done = h.run_until_done(1);
   ASSERT_NE(done, 0u);
-  EXPECT_THAT(h.states_of(1), ::testing::ElementsAre(GoalState::kAccepted, GoalState::kActive,
-                                                     GoalState::kCompleted));
+  EXPECT_THAT(h.states_of(1), ::testing::ElementsAre(GoalState::GOAL_ACCEPTED, GoalState::GOAL_ACTIVE,
+                                                     GoalState::GOAL_COMPLETED));
   for (std::size_t i = 0; i < target.size(); ++i) {
     EXPECT_EQ(h.last[i].position, target[i]);  // exactly, not approximately
     EXPECT_EQ(h.last[i].velocity, 0.0);
     EXPECT_EQ(h.last[i].acceleration, 0.0);
   }
   // Completed at the first tick at or after the planned duration.
-  const double planned = h.event(1, GoalState::kAccepted).planned_duration_s;
-  const auto accepted_tick = h.event(1, GoalState::kAccepted).tick;
+  const double planned = h.event(1, GoalState::GOAL_ACCEPTED).planned_duration_s;
+  const auto accepted_tick = h.event(1, GoalState::GOAL_ACCEPTED).tick;
   EXPECT_EQ(done, accepted_tick + static_cast<std::uint64_t>(std::ceil(planned / kTs - 1e-9)));
   expect_within_limits(h.history);
 }
@@ -239,7 +241,7 @@ TEST(Move, StartsAtRestFromTheHeldPosition) {
   Harness h;
   ASSERT_TRUE(h.submit(move_to(1, {0.7, 0.6, 0.3, 0.5, 0.9, 0.1})).queued);
   // Due now: anchored at the last published tick (0), whose setpoint is the start at rest.
-  EXPECT_EQ(h.event(1, GoalState::kActive).tick, 0u);
+  EXPECT_EQ(h.event(1, GoalState::GOAL_ACTIVE).tick, 0u);
   for (const auto& s : h.planner.setpoint()) {
     EXPECT_EQ(s.position, 0.5);
     EXPECT_EQ(s.velocity, 0.0);
@@ -287,13 +289,13 @@ TEST(Move, TheSlowestJointSetsTheDuration) {
   Harness h;
   ASSERT_TRUE(h.submit(move_to(1, {0.9, 0.5, 0.3, 0.5, 0.5, 0.5})).queued);
   h.tick();
-  EXPECT_NEAR(h.event(1, GoalState::kAccepted).planned_duration_s, 2.3, 1e-12);
+  EXPECT_NEAR(h.event(1, GoalState::GOAL_ACCEPTED).planned_duration_s, 2.3, 1e-12);
   // Joint 2 (V = 0.1, A = 0.5) moving 0.4 m: Tj = 0.05, Ta = 0.25, cruise 4 - 0.25 = 3.75,
   // T = 4.25 s; joint 1 moving as far is time-scaled to it.
   Harness h2;
   ASSERT_TRUE(h2.submit(move_to(1, {0.9, 0.9, 0.5, 0.5, 0.5, 0.5})).queued);
   h2.tick();
-  EXPECT_NEAR(h2.event(1, GoalState::kAccepted).planned_duration_s, 4.25, 1e-12);
+  EXPECT_NEAR(h2.event(1, GoalState::GOAL_ACCEPTED).planned_duration_s, 4.25, 1e-12);
   int slowest = 0;
   EXPECT_NEAR(h2.planner.minimum_move_duration({0.5, 0.5, 0.5, 0.5, 0.5, 0.5},
                                                {0.9, 0.9, 0.5, 0.5, 0.5, 0.5}, &slowest),
@@ -307,7 +309,7 @@ TEST(Move, ARequestedDurationStretchesTheMotion) {
   const auto done = h.run_until_done(1);
   // Anchored at tick 0, 5 s = 5000 ticks later it is there.
   EXPECT_EQ(done, 5000u);
-  EXPECT_NEAR(h.event(1, GoalState::kAccepted).planned_duration_s, 5.0, 1e-12);
+  EXPECT_NEAR(h.event(1, GoalState::GOAL_ACCEPTED).planned_duration_s, 5.0, 1e-12);
   expect_within_limits(h.history);
 }
 
@@ -326,8 +328,8 @@ TEST(Move, AMoveToWhereTheArmIsCompletesAtOnce) {
   Harness h;
   ASSERT_TRUE(h.submit(move_to(1, {0.5, 0.5, 0.5, 0.5, 0.5, 0.5})).queued);
   h.tick();
-  EXPECT_THAT(h.states_of(1), ::testing::ElementsAre(GoalState::kAccepted, GoalState::kActive,
-                                                     GoalState::kCompleted));
+  EXPECT_THAT(h.states_of(1), ::testing::ElementsAre(GoalState::GOAL_ACCEPTED, GoalState::GOAL_ACTIVE,
+                                                     GoalState::GOAL_COMPLETED));
 }
 
 TEST(Move, RandomGoalsNeverExceedTheLimits) {
@@ -359,11 +361,11 @@ TEST(Stop, AStopDeceleratesWithinTheStopDecelerationAndHolds) {
   const auto done = h.run_until_done(2);
   ASSERT_NE(done, 0u);
   EXPECT_EQ(h.planner.mode(), PlannerMode::kHolding);
-  EXPECT_THAT(h.states_of(1), ::testing::ElementsAre(GoalState::kAccepted, GoalState::kActive,
-                                                     GoalState::kStopped));
-  EXPECT_THAT(h.event(1, GoalState::kStopped).reason_view(), HasSubstr("interrupted by goal 2"));
-  EXPECT_THAT(h.states_of(2), ::testing::ElementsAre(GoalState::kAccepted, GoalState::kActive,
-                                                     GoalState::kCompleted));
+  EXPECT_THAT(h.states_of(1), ::testing::ElementsAre(GoalState::GOAL_ACCEPTED, GoalState::GOAL_ACTIVE,
+                                                     GoalState::GOAL_STOPPED));
+  EXPECT_THAT(h.event(1, GoalState::GOAL_STOPPED).reason_view(), HasSubstr("interrupted by goal 2"));
+  EXPECT_THAT(h.states_of(2), ::testing::ElementsAre(GoalState::GOAL_ACCEPTED, GoalState::GOAL_ACTIVE,
+                                                     GoalState::GOAL_COMPLETED));
   double peak_decel = 0.0;
   for (std::size_t k = from; k < h.history.size(); ++k) {
     for (int j = 0; j < kJoints; ++j) {
@@ -408,8 +410,8 @@ TEST(Stop, AStopWhileHoldingCompletesAtOnce) {
   Harness h;
   ASSERT_TRUE(h.submit(stop(9)).queued);
   h.tick();
-  EXPECT_THAT(h.states_of(9), ::testing::ElementsAre(GoalState::kAccepted, GoalState::kActive,
-                                                     GoalState::kCompleted));
+  EXPECT_THAT(h.states_of(9), ::testing::ElementsAre(GoalState::GOAL_ACCEPTED, GoalState::GOAL_ACTIVE,
+                                                     GoalState::GOAL_COMPLETED));
 }
 
 TEST(Stop, HoldIsAControlledStopToo) {
@@ -432,12 +434,12 @@ TEST(Stop, ANewGoalDuringAMotionStopsItThenRunsFromTheStop) {
   const JointArray second{0.2, 0.3, 0.8, 0.6, 0.4, 0.5};
   ASSERT_TRUE(h.submit(move_to(2, second)).queued);
   ASSERT_NE(h.run_until_done(2), 0u);
-  EXPECT_THAT(h.states_of(1), ::testing::ElementsAre(GoalState::kAccepted, GoalState::kActive,
-                                                     GoalState::kStopped));
-  EXPECT_THAT(h.states_of(2), ::testing::ElementsAre(GoalState::kAccepted, GoalState::kActive,
-                                                     GoalState::kCompleted));
+  EXPECT_THAT(h.states_of(1), ::testing::ElementsAre(GoalState::GOAL_ACCEPTED, GoalState::GOAL_ACTIVE,
+                                                     GoalState::GOAL_STOPPED));
+  EXPECT_THAT(h.states_of(2), ::testing::ElementsAre(GoalState::GOAL_ACCEPTED, GoalState::GOAL_ACTIVE,
+                                                     GoalState::GOAL_COMPLETED));
   // Active only after the stop: later than accepted.
-  EXPECT_GT(h.event(2, GoalState::kActive).tick, h.event(2, GoalState::kAccepted).tick);
+  EXPECT_GT(h.event(2, GoalState::GOAL_ACTIVE).tick, h.event(2, GoalState::GOAL_ACCEPTED).tick);
   EXPECT_EQ(positions(h.last), second);
   expect_within_limits(h.history, true);
 }
@@ -471,9 +473,9 @@ TEST(Stop, RandomInterruptionsKeepEverySampleWithinLimitsAndContinuous) {
   // Every accepted goal ended in exactly one of completed / stopped (or is the last one).
   for (std::uint64_t id = 1; id <= 150; ++id) {
     const auto s = h.states_of(id);
-    if (s.empty() || s.front() == GoalState::kRejected) continue;
+    if (s.empty() || s.front() == GoalState::GOAL_REJECTED) continue;
     const auto ends = std::count_if(s.begin(), s.end(), [](GoalState x) {
-      return x == GoalState::kCompleted || x == GoalState::kStopped;
+      return x == GoalState::GOAL_COMPLETED || x == GoalState::GOAL_STOPPED;
     });
     EXPECT_EQ(ends, 1) << "goal " << id;
   }
@@ -506,11 +508,11 @@ TEST(Jog, AJogIntoTheLimitItIsAtIsRejected) {
   EXPECT_FALSE(r.queued);
   EXPECT_EQ(r.reason,
             "joint 1 (lift) is at its upper position limit 1 m: it cannot jog further up");
-  ASSERT_TRUE(h.has(1, GoalState::kRejected));
-  EXPECT_EQ(h.event(1, GoalState::kRejected).reason_view(), r.reason);
+  ASSERT_TRUE(h.has(1, GoalState::GOAL_REJECTED));
+  EXPECT_EQ(h.event(1, GoalState::GOAL_REJECTED).reason_view(), r.reason);
   ASSERT_TRUE(h.submit(jog(2, 1, -0.1, 1.0)).queued);  // the other way is fine
   ASSERT_NE(h.run_until_done(2), 0u);
-  EXPECT_FALSE(h.has(2, GoalState::kRejected));
+  EXPECT_FALSE(h.has(2, GoalState::GOAL_REJECTED));
 }
 
 TEST(Jog, AStopEndsAJog) {
@@ -535,8 +537,8 @@ TEST(Timing, AGoalTakesEffectAtItsTick) {
   EXPECT_TRUE(h.events.empty());
   EXPECT_EQ(h.last[0].position, 0.5);
   h.tick();  // tick 101: the first setpoint it changes
-  EXPECT_EQ(h.event(1, GoalState::kAccepted).tick, 100u);
-  EXPECT_EQ(h.event(1, GoalState::kActive).tick, 100u);
+  EXPECT_EQ(h.event(1, GoalState::GOAL_ACCEPTED).tick, 100u);
+  EXPECT_EQ(h.event(1, GoalState::GOAL_ACTIVE).tick, 100u);
   EXPECT_GT(h.last[0].position, 0.5);
 }
 
@@ -554,7 +556,7 @@ TEST(Timing, SetpointsDependOnlyOnTicksNotOnWhenStepIsCalled) {
   b.submit(g);
   c.run(50);
   ASSERT_TRUE(c.submit(g).queued);
-  EXPECT_TRUE(c.has(1, GoalState::kAccepted));  // decided before tick 51 is asked for
+  EXPECT_TRUE(c.has(1, GoalState::GOAL_ACCEPTED));  // decided before tick 51 is asked for
   a.run(4000);
   b.run(4000 - 30);
   c.run(4000 - 50);
@@ -605,8 +607,8 @@ TEST(EmergencyStop, FreezesTheSetpointsAndStopsEveryGoal) {
   EXPECT_EQ(h.planner.mode(), PlannerMode::kEmergencyHold);
   EXPECT_EQ(h.last[0].position, frozen);
   EXPECT_EQ(h.last[0].velocity, 0.0);
-  EXPECT_THAT(h.event(1, GoalState::kStopped).reason_view(), HasSubstr("emergency stop"));
-  EXPECT_TRUE(h.has(2, GoalState::kRejected));
+  EXPECT_THAT(h.event(1, GoalState::GOAL_STOPPED).reason_view(), HasSubstr("emergency stop"));
+  EXPECT_TRUE(h.has(2, GoalState::GOAL_REJECTED));
   const SubmitResult r = h.submit(move_to(3, {0.2, 0.5, 0.5, 0.5, 0.5, 0.5}));
   EXPECT_FALSE(r.queued);
   EXPECT_THAT(r.reason, HasSubstr("emergency stop engaged"));
@@ -685,11 +687,11 @@ TEST(Rejection, RequestedDurationTooShortForTheLimits) {
   EXPECT_EQ(r.reason,
             "requested duration 2 s is shorter than the 4.25 s the limits allow (joint 2 (swing) "
             "is the slowest)");
-  EXPECT_EQ(h.event(1, GoalState::kRejected).reason_view(), r.reason);
+  EXPECT_EQ(h.event(1, GoalState::GOAL_REJECTED).reason_view(), r.reason);
   // Exactly the minimum is fine.
   ASSERT_TRUE(h.submit(move_to(2, {0.9, 0.9, 0.5, 0.5, 0.5, 0.5}, 4.25)).queued);
   h.tick();
-  EXPECT_TRUE(h.has(2, GoalState::kAccepted));
+  EXPECT_TRUE(h.has(2, GoalState::GOAL_ACCEPTED));
 }
 
 TEST(Rejection, ARejectedGoalDoesNotDisturbTheRunningMotion) {
@@ -703,8 +705,8 @@ TEST(Rejection, ARejectedGoalDoesNotDisturbTheRunningMotion) {
   b.submit(move_to(2, {0.1, 0.1, 0.5, 0.5, 0.5, 0.5}, 0.01));  // too short: rejected
   a.run_until_done(1);
   b.run_until_done(1);
-  ASSERT_TRUE(b.has(2, GoalState::kRejected));
-  EXPECT_EQ(b.states_of(1).back(), GoalState::kCompleted);
+  ASSERT_TRUE(b.has(2, GoalState::GOAL_REJECTED));
+  EXPECT_EQ(b.states_of(1).back(), GoalState::GOAL_COMPLETED);
   ASSERT_EQ(a.history.size(), b.history.size());
   for (std::size_t k = 0; k < a.history.size(); ++k) {
     ASSERT_EQ(positions(a.history[k].sp), positions(b.history[k].sp)) << "tick " << k;

@@ -12,6 +12,7 @@
 #include <atomic>
 #include <bolter/app/notify.hpp>
 #include <bolter/config/params.hpp>
+#include <bolter/goals/goals.hpp>
 #include <bolter/transport/cli.hpp>
 #include <bolter/transport/transport.hpp>
 #include <chrono>
@@ -44,22 +45,6 @@ std::string host_name() {
   char buf[256] = {};
   if (gethostname(buf, sizeof buf - 1) != 0) return "?";
   return buf;
-}
-
-const char* state_name(msg::GoalState s) {
-  switch (s) {
-    case msg::GOAL_ACCEPTED:
-      return "accepted";
-    case msg::GOAL_REJECTED:
-      return "rejected";
-    case msg::GOAL_ACTIVE:
-      return "active";
-    case msg::GOAL_COMPLETED:
-      return "completed";
-    case msg::GOAL_STOPPED:
-      return "stopped";
-  }
-  return "?";
 }
 
 struct Options {
@@ -165,7 +150,7 @@ int main(int argc, char** argv) {
       for (const msg::GoalStatus& s : adapter.statuses()) {
         status_writer.write(s);
         if (log) {
-          spdlog::info("goal {} {} at tick {}{}{}", s.goal_id(), state_name(s.state()),
+          spdlog::info("goal {} {} at tick {}{}{}", s.goal_id(), bolter::goals::state_name(s.state()),
                        s.header().tick(), s.reason().size() ? ": " : "", s.reason().c_str());
         }
       }

@@ -8,22 +8,6 @@ namespace {
 
 constexpr unsigned kAllJoints = (1u << planner::kJoints) - 1u;
 
-msg::GoalState to_msg(planner::GoalState s) {
-  switch (s) {
-    case planner::GoalState::kAccepted:
-      return msg::GOAL_ACCEPTED;
-    case planner::GoalState::kRejected:
-      return msg::GOAL_REJECTED;
-    case planner::GoalState::kActive:
-      return msg::GOAL_ACTIVE;
-    case planner::GoalState::kCompleted:
-      return msg::GOAL_COMPLETED;
-    case planner::GoalState::kStopped:
-      return msg::GOAL_STOPPED;
-  }
-  return msg::GOAL_REJECTED;
-}
-
 planner::GoalKind to_kind(msg::GoalKind k) {
   // Values outside the enum pass through and are rejected by the planner with their number.
   switch (k) {
@@ -63,11 +47,11 @@ void PlannerAdapter::collect_statuses() {
     s.header().tick(e.tick);
     s.header().stamp_ns(stamp_of(e.tick));
     s.goal_id(e.goal_id);
-    s.state(to_msg(e.state));
+    s.state(e.state);
     s.reason(e.reason.data());
     s.planned_duration_s(e.planned_duration_s);
-    if (e.state == planner::GoalState::kAccepted) ++counters_.goals_accepted;
-    if (e.state == planner::GoalState::kRejected) ++counters_.goals_rejected;
+    if (e.state == planner::GoalState::GOAL_ACCEPTED) ++counters_.goals_accepted;
+    if (e.state == planner::GoalState::GOAL_REJECTED) ++counters_.goals_rejected;
     statuses_.push_back(s);
   }
 }

@@ -28,7 +28,7 @@ std::string goal_line(const BagReader& bag, const msg::OperatorGoal& g, double t
   if (!std::isfinite(line.time_s))
     throw bad(fmt::format("header.tick: {} is not a finite number", line.time_s));
   goals::GoalResult r = goals::from_message(g);
-  if (!r.goal) throw bad(printable(r.error, 200));
+  if (!r.goal) throw bad(r.error);  // from_message shows the fields printable
   line.goal = std::move(r.goal);
   line.expect_reject = rejected;
   return fmt::format("{}\n", goals::format(line));

@@ -34,6 +34,7 @@
 //
 // Per tick: step(tick) evaluates closed-form profiles; it never allocates (tested).
 #include <array>
+#include <bolter/msgs.hpp>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -70,12 +71,13 @@ struct Goal {
   std::uint64_t effect_tick = 0;  // motion time origin; 0 = the last published tick
 };
 
-// Mirrors bolter::msg::GoalState.
-enum class GoalState { kAccepted, kRejected, kActive, kCompleted, kStopped };
+// The IDL's goal states (GOAL_ACCEPTED, GOAL_REJECTED, GOAL_ACTIVE, GOAL_COMPLETED,
+// GOAL_STOPPED): one model from the planner to GoalStatus, names from its generated traits.
+using GoalState = msg::GoalState;
 
 struct GoalEvent {
   std::uint64_t goal_id = 0;
-  GoalState state = GoalState::kAccepted;
+  GoalState state = GoalState::GOAL_ACCEPTED;
   std::uint64_t tick = 0;           // accepted/active: the motion's origin; completed: its end
   double planned_duration_s = 0.0;  // kAccepted: duration of the motion, s
   std::array<char, 200> reason{};   // NUL-terminated; empty for accepted/active/completed
@@ -196,7 +198,6 @@ class Planner {
   std::size_t event_count_ = 0;
 };
 
-std::string_view to_string(GoalState s);
 std::string_view to_string(PlannerMode m);
 
 }  // namespace bolter::planner
