@@ -6,14 +6,15 @@
 #     (fuzz_<name>_corpus, label fuzz-corpus), so every build and the sanitizer stage check it;
 #   -DBOLTER_FUZZ=ON with clang: fuzz_<name> is a libFuzzer binary, and fuzz_<name>_run (label
 #     fuzz) fuzzes it for BOLTER_FUZZ_SECONDS, new inputs going to the build tree.
-set(_fuzz_targets msgs_cdr params plant_yaml deployment scenario console_commands bag replay_files
-  plant_csv)
+set(_fuzz_targets msgs_cdr params plant_yaml deployment scenario console_commands goals bag
+  replay_files plant_csv)
 set(_libs_msgs_cdr bolter::transport bolter_recording)
 set(_libs_params bolter::config yaml-cpp)
 set(_libs_plant_yaml bolter::plant yaml-cpp)
 set(_libs_deployment bolter_launcher yaml-cpp)
 set(_libs_scenario bolter_launcher)
 set(_libs_console_commands bolter_console_commands)
+set(_libs_goals bolter::goals)
 set(_libs_bag bolter_bag_tools bolter::config yaml-cpp SQLite::SQLite3)
 set(_libs_replay_files bolter_bag_tools bolter_launcher yaml-cpp)
 set(_libs_plant_csv bolter_launcher)

@@ -182,7 +182,8 @@ void Planner::set_emergency_stop(bool engaged) {
   pending_count_ = 0;
   for (const std::uint64_t id : {motion_.goal_id, next_.goal_id, stop_goal_id_}) {
     if (id != 0) {
-      std::snprintf(emit(id, GoalState::GOAL_STOPPED, last_tick_).reason.data(), 200, "emergency stop");
+      std::snprintf(emit(id, GoalState::GOAL_STOPPED, last_tick_).reason.data(), 200,
+                    "emergency stop");
     }
   }
   JointArray frozen{};
@@ -387,13 +388,13 @@ bool Planner::activate(const Pending& g, std::uint64_t tick) {
     next_ = Motion{};
   }
   if (stop_goal_id_ != 0) {
-    format_into(emit(stop_goal_id_, GoalState::GOAL_STOPPED, tick).reason, "superseded by goal %llu",
-                static_cast<unsigned long long>(g.id));
+    format_into(emit(stop_goal_id_, GoalState::GOAL_STOPPED, tick).reason,
+                "superseded by goal %llu", static_cast<unsigned long long>(g.id));
     stop_goal_id_ = 0;
   }
   if (moving && !stopping) {
-    format_into(emit(motion_.goal_id, GoalState::GOAL_STOPPED, tick).reason, "interrupted by goal %llu",
-                static_cast<unsigned long long>(g.id));
+    format_into(emit(motion_.goal_id, GoalState::GOAL_STOPPED, tick).reason,
+                "interrupted by goal %llu", static_cast<unsigned long long>(g.id));
     motion_ = stop;
   }
   if (motion_.kind != Motion::Kind::kNone) motion_.goal_id = g.id;  // the stop now serves g

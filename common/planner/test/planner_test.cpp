@@ -223,8 +223,9 @@ TEST(Move, AcceptedMoveReachesTheTargetAtRest) {
   ASSERT_TRUE(h.submit(move_to(1, target)).queued);
   const auto done = h.run_until_done(1);
   ASSERT_NE(done, 0u);
-  EXPECT_THAT(h.states_of(1), ::testing::ElementsAre(GoalState::GOAL_ACCEPTED, GoalState::GOAL_ACTIVE,
-                                                     GoalState::GOAL_COMPLETED));
+  EXPECT_THAT(h.states_of(1),
+              ::testing::ElementsAre(GoalState::GOAL_ACCEPTED, GoalState::GOAL_ACTIVE,
+                                     GoalState::GOAL_COMPLETED));
   for (std::size_t i = 0; i < target.size(); ++i) {
     EXPECT_EQ(h.last[i].position, target[i]);  // exactly, not approximately
     EXPECT_EQ(h.last[i].velocity, 0.0);
@@ -328,8 +329,9 @@ TEST(Move, AMoveToWhereTheArmIsCompletesAtOnce) {
   Harness h;
   ASSERT_TRUE(h.submit(move_to(1, {0.5, 0.5, 0.5, 0.5, 0.5, 0.5})).queued);
   h.tick();
-  EXPECT_THAT(h.states_of(1), ::testing::ElementsAre(GoalState::GOAL_ACCEPTED, GoalState::GOAL_ACTIVE,
-                                                     GoalState::GOAL_COMPLETED));
+  EXPECT_THAT(h.states_of(1),
+              ::testing::ElementsAre(GoalState::GOAL_ACCEPTED, GoalState::GOAL_ACTIVE,
+                                     GoalState::GOAL_COMPLETED));
 }
 
 TEST(Move, RandomGoalsNeverExceedTheLimits) {
@@ -361,11 +363,14 @@ TEST(Stop, AStopDeceleratesWithinTheStopDecelerationAndHolds) {
   const auto done = h.run_until_done(2);
   ASSERT_NE(done, 0u);
   EXPECT_EQ(h.planner.mode(), PlannerMode::kHolding);
-  EXPECT_THAT(h.states_of(1), ::testing::ElementsAre(GoalState::GOAL_ACCEPTED, GoalState::GOAL_ACTIVE,
-                                                     GoalState::GOAL_STOPPED));
-  EXPECT_THAT(h.event(1, GoalState::GOAL_STOPPED).reason_view(), HasSubstr("interrupted by goal 2"));
-  EXPECT_THAT(h.states_of(2), ::testing::ElementsAre(GoalState::GOAL_ACCEPTED, GoalState::GOAL_ACTIVE,
-                                                     GoalState::GOAL_COMPLETED));
+  EXPECT_THAT(h.states_of(1),
+              ::testing::ElementsAre(GoalState::GOAL_ACCEPTED, GoalState::GOAL_ACTIVE,
+                                     GoalState::GOAL_STOPPED));
+  EXPECT_THAT(h.event(1, GoalState::GOAL_STOPPED).reason_view(),
+              HasSubstr("interrupted by goal 2"));
+  EXPECT_THAT(h.states_of(2),
+              ::testing::ElementsAre(GoalState::GOAL_ACCEPTED, GoalState::GOAL_ACTIVE,
+                                     GoalState::GOAL_COMPLETED));
   double peak_decel = 0.0;
   for (std::size_t k = from; k < h.history.size(); ++k) {
     for (int j = 0; j < kJoints; ++j) {
@@ -410,8 +415,9 @@ TEST(Stop, AStopWhileHoldingCompletesAtOnce) {
   Harness h;
   ASSERT_TRUE(h.submit(stop(9)).queued);
   h.tick();
-  EXPECT_THAT(h.states_of(9), ::testing::ElementsAre(GoalState::GOAL_ACCEPTED, GoalState::GOAL_ACTIVE,
-                                                     GoalState::GOAL_COMPLETED));
+  EXPECT_THAT(h.states_of(9),
+              ::testing::ElementsAre(GoalState::GOAL_ACCEPTED, GoalState::GOAL_ACTIVE,
+                                     GoalState::GOAL_COMPLETED));
 }
 
 TEST(Stop, HoldIsAControlledStopToo) {
@@ -434,10 +440,12 @@ TEST(Stop, ANewGoalDuringAMotionStopsItThenRunsFromTheStop) {
   const JointArray second{0.2, 0.3, 0.8, 0.6, 0.4, 0.5};
   ASSERT_TRUE(h.submit(move_to(2, second)).queued);
   ASSERT_NE(h.run_until_done(2), 0u);
-  EXPECT_THAT(h.states_of(1), ::testing::ElementsAre(GoalState::GOAL_ACCEPTED, GoalState::GOAL_ACTIVE,
-                                                     GoalState::GOAL_STOPPED));
-  EXPECT_THAT(h.states_of(2), ::testing::ElementsAre(GoalState::GOAL_ACCEPTED, GoalState::GOAL_ACTIVE,
-                                                     GoalState::GOAL_COMPLETED));
+  EXPECT_THAT(h.states_of(1),
+              ::testing::ElementsAre(GoalState::GOAL_ACCEPTED, GoalState::GOAL_ACTIVE,
+                                     GoalState::GOAL_STOPPED));
+  EXPECT_THAT(h.states_of(2),
+              ::testing::ElementsAre(GoalState::GOAL_ACCEPTED, GoalState::GOAL_ACTIVE,
+                                     GoalState::GOAL_COMPLETED));
   // Active only after the stop: later than accepted.
   EXPECT_GT(h.event(2, GoalState::GOAL_ACTIVE).tick, h.event(2, GoalState::GOAL_ACCEPTED).tick);
   EXPECT_EQ(positions(h.last), second);

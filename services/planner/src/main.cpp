@@ -150,8 +150,9 @@ int main(int argc, char** argv) {
       for (const msg::GoalStatus& s : adapter.statuses()) {
         status_writer.write(s);
         if (log) {
-          spdlog::info("goal {} {} at tick {}{}{}", s.goal_id(), bolter::goals::state_name(s.state()),
-                       s.header().tick(), s.reason().size() ? ": " : "", s.reason().c_str());
+          spdlog::info("goal {} {} at tick {}{}{}", s.goal_id(),
+                       bolter::goals::state_name(s.state()), s.header().tick(),
+                       s.reason().size() ? ": " : "", s.reason().c_str());
         }
       }
     };

@@ -5,8 +5,8 @@
 #include <map>
 
 #include "bolter/bag/bag_tools.hpp"
-#include "bolter/goals/scenario_line.hpp"
 #include "bolter/bag/replay_policy.hpp"
+#include "bolter/goals/scenario_line.hpp"
 #include "bolter/recorder/sample_codec.hpp"
 
 namespace bolter::bag {
