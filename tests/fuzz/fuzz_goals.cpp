@@ -22,7 +22,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       const std::string canonical = bg::format(*r.line);
       const bg::LineResult again = bg::parse_scenario_line(canonical);
       if (!again.line) bolter::fuzz::fail("goals", "a canonical line does not parse");
-      if (!(*again.line == *r.line)) bolter::fuzz::fail("goals", "a canonical line reads back changed");
+      if (!(*again.line == *r.line))
+        bolter::fuzz::fail("goals", "a canonical line reads back changed");
       if (bg::format(*again.line) != canonical) bolter::fuzz::fail("goals", "not a fixed point");
     } else if (r.error.empty() && !bg::split_words(line).empty()) {
       bolter::fuzz::fail("goals", "a line that is neither a goal nor an error");

@@ -91,49 +91,58 @@ TEST(Format, ParsesBackToTheSameGoal) {
   }
 }
 
+// A line and the exact error it must give.
+struct ErrorCase {
+  const char* text;
+  const char* error;
+};
+
 TEST(Errors, NameTheOffendingWord) {
-  EXPECT_EQ(error_of("move 0.1 0.2 x 0.4 0.5 0.6"), "move joint 3: 'x' is not a number");
-  EXPECT_EQ(error_of("move 0.1 0.2 0.3 0.4 0.5 nan"), "move joint 6: 'nan' is not a finite number");
-  EXPECT_EQ(error_of("move 1 2 3 4 5 6 speed 2"),
-            "move: unexpected 'speed' (optional: duration SECONDS)");
-  EXPECT_EQ(error_of("move 1 2 3 4 5 6 7"), "move needs six positions (m, joints 1..6), got 7");
-  EXPECT_EQ(error_of("move 1 2 3 4 5 6 duration 1 extra"),
-            "move: unexpected 'duration' (optional: duration SECONDS)");
-  EXPECT_EQ(error_of("move 1 2 3 4 5 6 duration soon"), "move duration: 'soon' is not a number");
-  EXPECT_EQ(error_of("pose home slowly"), "pose: unexpected 'slowly' (optional: duration SECONDS)");
-  EXPECT_EQ(error_of("pose ho/me"),
-            "pose: 'ho/me' is not a pose name (letters, digits, '_', '.', '-'; at most 64 "
-            "characters)");
-  EXPECT_EQ(error_of("jog 3 fast"), "jog velocity: 'fast' is not a number");
-  EXPECT_EQ(error_of("jog elbow 0.1"),
-            "jog: unknown joint 'elbow' (1..6 or boom_lift, boom_swing, boom_extend, feed, roll, "
-            "tilt)");
-  EXPECT_EQ(error_of("jog 7 0.1"),
-            "jog: unknown joint '7' (1..6 or boom_lift, boom_swing, boom_extend, feed, roll, "
-            "tilt)");
-  EXPECT_EQ(error_of("jog 3 0.1 for later"), "jog seconds: 'later' is not a number");
-  EXPECT_EQ(error_of("jog 3 0.1 for 2 more"), "jog: unexpected 'more' (optional: for SECONDS)");
-  EXPECT_EQ(error_of("jog 3 0.1 during 2"), "jog: unexpected 'during' (optional: for SECONDS)");
-  EXPECT_EQ(error_of("stop now"), "stop takes no arguments, got 'now'");
-  EXPECT_EQ(error_of("hold still"), "hold takes no arguments, got 'still'");
-  EXPECT_EQ(error_of("estop yes"), "estop needs on or off, got 'yes'");
-  EXPECT_EQ(error_of("estop on now"), "estop: unexpected 'now' (estop on|off)");
-  EXPECT_EQ(error_of("fly 1 2"),
-            "unknown command 'fly' (goals: move, pose, jog, stop, hold, estop)");
+  const ErrorCase cases[] = {
+      {"move 0.1 0.2 x 0.4 0.5 0.6", "move joint 3: 'x' is not a number"},
+      {"move 0.1 0.2 0.3 0.4 0.5 nan", "move joint 6: 'nan' is not a finite number"},
+      {"move 1 2 3 4 5 6 speed 2", "move: unexpected 'speed' (optional: duration SECONDS)"},
+      {"move 1 2 3 4 5 6 7", "move needs six positions (m, joints 1..6), got 7"},
+      {"move 1 2 3 4 5 6 duration 1 extra",
+       "move: unexpected 'duration' (optional: duration SECONDS)"},
+      {"move 1 2 3 4 5 6 duration soon", "move duration: 'soon' is not a number"},
+      {"pose home slowly", "pose: unexpected 'slowly' (optional: duration SECONDS)"},
+      {"pose ho/me",
+       "pose: 'ho/me' is not a pose name (letters, digits, '_', '.', '-'; at most 64 "
+       "characters)"},
+      {"jog 3 fast", "jog velocity: 'fast' is not a number"},
+      {"jog elbow 0.1",
+       "jog: unknown joint 'elbow' (1..6 or boom_lift, boom_swing, boom_extend, feed, roll, "
+       "tilt)"},
+      {"jog 7 0.1",
+       "jog: unknown joint '7' (1..6 or boom_lift, boom_swing, boom_extend, feed, roll, "
+       "tilt)"},
+      {"jog 3 0.1 for later", "jog seconds: 'later' is not a number"},
+      {"jog 3 0.1 for 2 more", "jog: unexpected 'more' (optional: for SECONDS)"},
+      {"jog 3 0.1 during 2", "jog: unexpected 'during' (optional: for SECONDS)"},
+      {"stop now", "stop takes no arguments, got 'now'"},
+      {"hold still", "hold takes no arguments, got 'still'"},
+      {"estop yes", "estop needs on or off, got 'yes'"},
+      {"estop on now", "estop: unexpected 'now' (estop on|off)"},
+      {"fly 1 2", "unknown command 'fly' (goals: move, pose, jog, stop, hold, estop)"},
+  };
+  for (const auto& c : cases) EXPECT_EQ(error_of(c.text), c.error) << c.text;
 }
 
 TEST(Errors, SayWhatIsMissingOrOutOfRange) {
-  EXPECT_EQ(error_of("move 0.1 0.2 0.3 0.4 0.5"),
-            "move needs six positions (m, joints 1..6), got 5");
-  EXPECT_EQ(error_of("move 1 2 3 4 5 6 duration 0"),
-            "move duration: must be > 0 s (omit it to move as fast as the limits allow)");
-  EXPECT_EQ(error_of("pose"), "pose needs a pose name");
-  EXPECT_EQ(error_of("jog 3"), "jog needs JOINT VELOCITY [for SECONDS]");
-  EXPECT_EQ(error_of("jog 3 0"), "jog velocity: must not be 0 (m/s, signed)");
-  EXPECT_EQ(error_of("jog 3 0.1 for"), "jog: 'for' needs SECONDS");
-  EXPECT_EQ(error_of("jog 3 0.1 0"), "jog seconds: must be > 0 (omit it to jog to the limit)");
-  EXPECT_EQ(error_of("estop"), "estop needs on or off");
-  EXPECT_EQ(error_of("  # only a comment"), "no goal (goals: move, pose, jog, stop, hold, estop)");
+  const ErrorCase cases[] = {
+      {"move 0.1 0.2 0.3 0.4 0.5", "move needs six positions (m, joints 1..6), got 5"},
+      {"move 1 2 3 4 5 6 duration 0",
+       "move duration: must be > 0 s (omit it to move as fast as the limits allow)"},
+      {"pose", "pose needs a pose name"},
+      {"jog 3", "jog needs JOINT VELOCITY [for SECONDS]"},
+      {"jog 3 0", "jog velocity: must not be 0 (m/s, signed)"},
+      {"jog 3 0.1 for", "jog: 'for' needs SECONDS"},
+      {"jog 3 0.1 0", "jog seconds: must be > 0 (omit it to jog to the limit)"},
+      {"estop", "estop needs on or off"},
+      {"  # only a comment", "no goal (goals: move, pose, jog, stop, hold, estop)"},
+  };
+  for (const auto& c : cases) EXPECT_EQ(error_of(c.text), c.error) << c.text;
 }
 
 TEST(Errors, JointNamesNeedTheParameterFile) {
