@@ -4,7 +4,7 @@
 Terminal 1 starts the real-time system in a named network namespace
 (`bolter-launch deploy/deployments/local-realtime.yaml --netns bolter`); terminal 2 joins it
 with `bolter-launch attach bolter -- bolter-console` and types, at the console's prompt on a real
-terminal (a pty): status, pose drill, jog boom_lift 0.05 2, stop, estop on, estop off. Then
+terminal (a pty): status, pose drill, jog boom_lift 0.05 for 2, stop, estop on, estop off. Then
 Ctrl-C in terminal 1 (SIGINT to its process group, as a terminal sends it).
 
 Asserted from the plant emulator's own recording (plant.csv: what the joints did, not what the
@@ -163,7 +163,7 @@ def main():
         fail("pose drill was not accepted", console_log)
     con.type("wait-done 60", timeout=70)
     con.type("wait 3")              # the loop's own lag behind the shaped reference settles
-    out = con.type("jog boom_lift 0.05 2")
+    out = con.type("jog boom_lift 0.05 for 2")
     if "accepted" not in out:
         fail("the jog was not accepted", console_log)
     con.type("wait 0.5")
