@@ -395,6 +395,27 @@ TEST(Launcher, RunsADeploymentWithAScenarioAndLeavesNothingBehind) {
   fs::remove_all(dir);
 }
 
+// A scenario names its joint as the console does (the deployment's parameter file): the jog
+// is accepted and moves that joint, and only that one.
+TEST(Launcher, JogsAJointByTheNameOfTheDeploymentsParameterFile) {
+  const auto dir = fresh_dir("jog-by-name");
+  const auto r =
+      launch("cyclone.yaml",
+             fmt::format("--scenario {} --run-dir {} --quiet",
+                         (kSystemDir / "scenarios/jog-by-name.txt").string(), dir.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto rec = bl::read_recording(dir / "plant.csv");
+  const auto moved = [&](int j) {
+    const auto& q = rec.column(fmt::format("q{}", j));
+    return std::abs(q.back() - q.front());
+  };
+  // 0.05 m/s for 0.2 s is at most 10 mm; the ramps and the loop's lag take some of it.
+  EXPECT_GT(moved(1), 0.002);
+  EXPECT_LT(moved(1), 0.0105);
+  for (int j = 2; j <= kJoints; ++j) EXPECT_LT(moved(j), 0.25 * moved(1)) << "joint " << j;
+  fs::remove_all(dir);
+}
+
 // The shipped composed deployment (four processes, the six controllers in one, and the
 // recorder every shipped deployment has) runs a move, reports every joint's metrics and keeps
 // its recording in --runs-dir, with runs/latest pointing at it.
@@ -499,7 +520,8 @@ TEST(Launcher, MissingBinaryIsRejectedNamingIt) {
 TEST(Launcher, MalformedScenarioAndMissingFilesAreRejected) {
   auto r = launch("cyclone.yaml", "--scenario " + (kSystemDir / "scenarios/bad-line.txt").string());
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.output, HasSubstr("bad-line.txt:1: 'move' needs six joint targets"));
+  EXPECT_THAT(r.output,
+              HasSubstr("bad-line.txt:1: move needs six positions (m, joints 1..6), got 3"));
   r = run(kLaunch + " /nonexistent/deployment.yaml");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.output, HasSubstr("/nonexistent/deployment.yaml: cannot open"));

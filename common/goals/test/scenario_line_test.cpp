@@ -2,6 +2,8 @@
 // the console's files, and the fixed point format(parse(x)) over every shipped scenario line.
 #include "bolter/goals/scenario_line.hpp"
 
+#include <bolter/config/params.hpp>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -94,6 +96,11 @@ TEST(ScenarioLine, ErrorsNameTheOffendingWordAndHowToWriteTheLine) {
 // the files that are wrong on purpose), and its canonical text is a fixed point.
 TEST(ShippedScenarios, CanonicalTextIsAFixedPointOfEveryLine) {
   const fs::path src = BOLTER_SOURCE_DIR;
+  // Scenarios may name joints as the shipped parameter file does.
+  std::vector<std::string> joints;
+  for (const auto& j : config::load_params((src / "deploy/params/joints.yaml").string()).joints)
+    joints.push_back(j.name);
+  ASSERT_EQ(joints.size(), 6u);
   std::vector<fs::path> dirs = {src / "deploy/scenarios", src / "tests/fuzz/corpus/scenario"};
   for (const auto& d : fs::directory_iterator(src / "tests"))
     if (fs::is_directory(d.path() / "scenarios")) dirs.push_back(d.path() / "scenarios");
@@ -106,7 +113,7 @@ TEST(ShippedScenarios, CanonicalTextIsAFixedPointOfEveryLine) {
       int n = 0;
       for (std::string raw; std::getline(in, raw);) {
         ++n;
-        const LineResult r = parse_scenario_line(raw);
+        const LineResult r = parse_scenario_line(raw, joints);
         const std::string where = f.path().string() + ":" + std::to_string(n);
         if (!r.line) {
           EXPECT_TRUE(r.error.empty() || wrong_on_purpose) << where << ": " << r.error;
@@ -122,11 +129,11 @@ TEST(ShippedScenarios, CanonicalTextIsAFixedPointOfEveryLine) {
       }
     }
   }
-  // The repository ships 14 scenario files (46 good lines, 32 of them goals); a test reading none
+  // The repository ships 15 scenario files (48 good lines, 33 of them goals); a test reading none
   // would prove nothing.
-  EXPECT_GE(files, 14);
-  EXPECT_GE(lines, 46);
-  EXPECT_GE(goals, 32);
+  EXPECT_GE(files, 15);
+  EXPECT_GE(lines, 48);
+  EXPECT_GE(goals, 33);
 }
 
 }  // namespace
