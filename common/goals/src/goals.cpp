@@ -23,6 +23,28 @@ bool is_pose_name(std::string_view s) {
   });
 }
 
+// Why a message's number cannot stand in a goal line (nullopt: it can).
+std::optional<std::string> number_problem(double v, bool is_duration) {
+  if (!std::isfinite(v)) return fmt::format("{} is not a finite number", v);
+  if (is_duration && v < 0) return fmt::format("{} is negative", v);
+  return std::nullopt;
+}
+
+// Text from a file or the network, shown with control and non-ASCII bytes escaped.
+std::string printable(std::string_view text) {
+  std::string out;
+  for (char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\\')
+      out += "\\\\";
+    else if (u < 0x20 || u >= 0x7F)
+      out += fmt::format("\\x{:02x}", u);
+    else
+      out += c;
+  }
+  return out;
+}
+
 struct Parser {
   std::span<const std::string> w;
   JointNames names;
@@ -257,53 +279,32 @@ msg::OperatorGoal to_message(const Goal& g) {
 
 GoalResult from_message(const msg::OperatorGoal& m) {
   GoalResult r;
-  Goal g;
   const auto bad = [&](std::string_view field, const std::string& problem) {
     r.error = fmt::format("{}: {}", field, problem);
     return r;
   };
-  const auto finite = [](double v) { return std::isfinite(v); };
-  const auto duration = [&](double v, std::string_view field) -> bool {
-    if (!finite(v)) return bad(field, fmt::format("{} is not a finite number", v)), false;
-    if (v < 0) return bad(field, fmt::format("{} is negative", v)), false;
-    return true;
-  };
+  Goal g;
   switch (m.kind()) {
     case msg::GOAL_MOVE_JOINTS:
       g.kind = Kind::kMove;
       for (std::size_t i = 0; i < g.targets.size(); ++i) {
-        if (!finite(m.target()[i]))
-          return bad(fmt::format("target[{}]", i),
-                     fmt::format("{} is not a finite number", m.target()[i]));
+        if (auto p = number_problem(m.target()[i], false))
+          return bad(fmt::format("target[{}]", i), *p);
         g.targets[i] = m.target()[i];
       }
       break;
-    case msg::GOAL_NAMED_POSE: {
+    case msg::GOAL_NAMED_POSE:
       g.kind = Kind::kPose;
       g.pose = m.pose_name().to_string();
-      if (!is_pose_name(g.pose)) {
-        // Shown printable: the name comes from a file or the network.
-        std::string shown;
-        for (char c : g.pose) {
-          const auto u = static_cast<unsigned char>(c);
-          if (c == '\\')
-            shown += "\\\\";
-          else if (u < 0x20 || u >= 0x7F)
-            shown += fmt::format("\\x{:02x}", u);
-          else
-            shown += c;
-        }
-        return bad("pose_name", fmt::format("'{}' is not a pose name", shown));
-      }
+      if (!is_pose_name(g.pose))
+        return bad("pose_name", fmt::format("'{}' is not a pose name", printable(g.pose)));
       break;
-    }
     case msg::GOAL_JOG:
       g.kind = Kind::kJog;
       g.joint = m.jog_joint();
-      if (!finite(m.jog_velocity()))
-        return bad("jog_velocity", fmt::format("{} is not a finite number", m.jog_velocity()));
+      if (auto p = number_problem(m.jog_velocity(), false)) return bad("jog_velocity", *p);
+      if (auto p = number_problem(m.jog_duration_s(), true)) return bad("jog_duration_s", *p);
       g.velocity = m.jog_velocity();
-      if (!duration(m.jog_duration_s(), "jog_duration_s")) return r;
       g.jog_seconds = m.jog_duration_s();
       break;
     case msg::GOAL_STOP:
@@ -316,7 +317,7 @@ GoalResult from_message(const msg::OperatorGoal& m) {
       return bad("kind", fmt::format("{} is not a goal kind", static_cast<int>(m.kind())));
   }
   if (g.kind == Kind::kMove || g.kind == Kind::kPose) {
-    if (!duration(m.duration_s(), "duration_s")) return r;
+    if (auto p = number_problem(m.duration_s(), true)) return bad("duration_s", *p);
     g.duration = m.duration_s();
   }
   r.goal = g;
