@@ -154,7 +154,7 @@ std::array<bolter::simulation::Trace, kJoints> monolithic(const bolter::config::
       const auto& st = sc.steps[next++];
       bolter::planner::Goal g;
       g.id = goal_id++;
-      g.kind = bolter::planner::GoalKind::kMoveJoints;
+      g.kind = bolter::planner::GoalKind::GOAL_MOVE_JOINTS;
       for (size_t j = 0; j < kJoints; ++j) g.target[j] = st.goal.targets[j];
       g.duration_s = st.goal.duration;
       g.effect_tick = k + 1;

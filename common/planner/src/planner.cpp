@@ -92,7 +92,7 @@ SubmitResult Planner::submit(const Goal& goal) {
   p.kind = goal.kind;
   p.effect_tick = goal.effect_tick;
   switch (goal.kind) {
-    case GoalKind::kNamedPose: {
+    case GoalKind::GOAL_NAMED_POSE: {
       const auto it = std::find_if(poses_.begin(), poses_.end(),
                                    [&](const config::Pose& q) { return q.name == goal.pose_name; });
       if (it == poses_.end()) {
@@ -104,8 +104,8 @@ SubmitResult Planner::submit(const Goal& goal) {
       p.target = it->position_m;
       [[fallthrough]];
     }
-    case GoalKind::kMoveJoints: {
-      if (goal.kind == GoalKind::kMoveJoints) p.target = goal.target;
+    case GoalKind::GOAL_MOVE_JOINTS: {
+      if (goal.kind == GoalKind::GOAL_MOVE_JOINTS) p.target = goal.target;
       for (int i = 1; i <= kJoints; ++i) {
         const double x = p.target[static_cast<std::size_t>(i - 1)];
         const JointLimits& l = limits_[static_cast<std::size_t>(i - 1)];
@@ -126,7 +126,7 @@ SubmitResult Planner::submit(const Goal& goal) {
       p.duration_s = goal.duration_s;
       break;
     }
-    case GoalKind::kJog: {
+    case GoalKind::GOAL_JOG: {
       if (goal.jog_joint < 1 || goal.jog_joint > kJoints) {
         return reject(format("jog joint %d is not a joint id 1..6", goal.jog_joint));
       }
@@ -151,8 +151,8 @@ SubmitResult Planner::submit(const Goal& goal) {
       p.jog_duration_s = goal.jog_duration_s;
       break;
     }
-    case GoalKind::kStop:
-    case GoalKind::kHold:
+    case GoalKind::GOAL_STOP:
+    case GoalKind::GOAL_HOLD:
       break;
     default:
       return reject(format("unknown goal kind %d", static_cast<int>(goal.kind)));
@@ -355,17 +355,17 @@ bool Planner::activate(const Pending& g, std::uint64_t tick) {
   bool ok = true;
   double planned_duration = 0.0;
   switch (g.kind) {
-    case GoalKind::kMoveJoints:
-    case GoalKind::kNamedPose:
+    case GoalKind::GOAL_MOVE_JOINTS:
+    case GoalKind::GOAL_NAMED_POSE:
       ok = plan_move(g, from, planned, rejection);
       planned_duration = planned.profile.duration();
       break;
-    case GoalKind::kJog:
+    case GoalKind::GOAL_JOG:
       ok = plan_jog(g, from, planned, rejection);
       planned_duration = planned.profile.duration();
       break;
-    case GoalKind::kStop:
-    case GoalKind::kHold:
+    case GoalKind::GOAL_STOP:
+    case GoalKind::GOAL_HOLD:
       if (stopping) {
         planned_duration =
             motion_.profile.duration() - static_cast<double>(tick - motion_.start_tick) * ts_;
@@ -399,7 +399,7 @@ bool Planner::activate(const Pending& g, std::uint64_t tick) {
   }
   if (motion_.kind != Motion::Kind::kNone) motion_.goal_id = g.id;  // the stop now serves g
 
-  const bool is_stop = g.kind == GoalKind::kStop || g.kind == GoalKind::kHold;
+  const bool is_stop = g.kind == GoalKind::GOAL_STOP || g.kind == GoalKind::GOAL_HOLD;
   if (is_stop) {
     if (motion_.kind == Motion::Kind::kNone) {
       emit(g.id, GoalState::GOAL_ACTIVE, tick);

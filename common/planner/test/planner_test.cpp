@@ -77,7 +77,7 @@ Limits limits_of(int joint) {
 Goal move_to(std::uint64_t id, JointArray target, double duration = 0.0) {
   Goal g;
   g.id = id;
-  g.kind = GoalKind::kMoveJoints;
+  g.kind = GoalKind::GOAL_MOVE_JOINTS;
   g.target = target;
   g.duration_s = duration;
   return g;
@@ -86,7 +86,7 @@ Goal move_to(std::uint64_t id, JointArray target, double duration = 0.0) {
 Goal jog(std::uint64_t id, int joint, double velocity, double duration = 0.0) {
   Goal g;
   g.id = id;
-  g.kind = GoalKind::kJog;
+  g.kind = GoalKind::GOAL_JOG;
   g.jog_joint = joint;
   g.jog_velocity = velocity;
   g.jog_duration_s = duration;
@@ -96,7 +96,7 @@ Goal jog(std::uint64_t id, int joint, double velocity, double duration = 0.0) {
 Goal stop(std::uint64_t id) {
   Goal g;
   g.id = id;
-  g.kind = GoalKind::kStop;
+  g.kind = GoalKind::GOAL_STOP;
   return g;
 }
 
@@ -318,7 +318,7 @@ TEST(Move, ANamedPoseMovesToItsPositions) {
   Harness h;
   Goal g;
   g.id = 4;
-  g.kind = GoalKind::kNamedPose;
+  g.kind = GoalKind::GOAL_NAMED_POSE;
   g.pose_name = "far";
   ASSERT_TRUE(h.submit(g).queued);
   ASSERT_NE(h.run_until_done(4), 0u);
@@ -426,7 +426,7 @@ TEST(Stop, HoldIsAControlledStopToo) {
   h.run(800);
   Goal hold;
   hold.id = 2;
-  hold.kind = GoalKind::kHold;
+  hold.kind = GoalKind::GOAL_HOLD;
   ASSERT_TRUE(h.submit(hold).queued);
   ASSERT_NE(h.run_until_done(2), 0u);
   expect_within_limits(h.history, true);
@@ -662,7 +662,7 @@ TEST(Rejection, TargetsOutsideThePositionLimits) {
 TEST(Rejection, UnknownPoseListsTheKnownOnes) {
   Goal g;
   g.id = 1;
-  g.kind = GoalKind::kNamedPose;
+  g.kind = GoalKind::GOAL_NAMED_POSE;
   g.pose_name = "hom";
   const auto r = submit_to_fresh(g);
   EXPECT_FALSE(r.queued);

@@ -8,23 +8,6 @@ namespace {
 
 constexpr unsigned kAllJoints = (1u << planner::kJoints) - 1u;
 
-planner::GoalKind to_kind(msg::GoalKind k) {
-  // Values outside the enum pass through and are rejected by the planner with their number.
-  switch (k) {
-    case msg::GOAL_MOVE_JOINTS:
-      return planner::GoalKind::kMoveJoints;
-    case msg::GOAL_NAMED_POSE:
-      return planner::GoalKind::kNamedPose;
-    case msg::GOAL_JOG:
-      return planner::GoalKind::kJog;
-    case msg::GOAL_STOP:
-      return planner::GoalKind::kStop;
-    case msg::GOAL_HOLD:
-      return planner::GoalKind::kHold;
-  }
-  return static_cast<planner::GoalKind>(static_cast<int>(k));
-}
-
 }  // namespace
 
 PlannerAdapter::PlannerAdapter(const config::Params& params)
@@ -153,7 +136,7 @@ void PlannerAdapter::on_goal(const msg::OperatorGoal& goal) {
 
   planner::Goal g;
   g.id = goal.goal_id();
-  g.kind = to_kind(goal.kind());
+  g.kind = goal.kind();  // one outside the enum is rejected by the planner with its number
   g.target = goal.target();
   g.pose_name = goal.pose_name().to_string();
   g.jog_joint = goal.jog_joint();

@@ -57,11 +57,13 @@ struct JointSetpointSample {
 };
 using ArmSetpoint = std::array<JointSetpointSample, kJoints>;
 
-enum class GoalKind { kMoveJoints, kNamedPose, kJog, kStop, kHold };
+// The IDL's goal kinds (GOAL_MOVE_JOINTS, GOAL_NAMED_POSE, GOAL_JOG, GOAL_STOP, GOAL_HOLD); a
+// value outside them is rejected with its number.
+using GoalKind = msg::GoalKind;
 
 struct Goal {
   std::uint64_t id = 0;  // non-zero, chosen by the sender
-  GoalKind kind = GoalKind::kHold;
+  GoalKind kind = GoalKind::GOAL_HOLD;
   JointArray target{};            // kMoveJoints, m
   std::string pose_name;          // kNamedPose
   int jog_joint = 0;              // kJog, 1..6
@@ -140,7 +142,7 @@ class Planner {
   };
   struct Pending {
     std::uint64_t id = 0;
-    GoalKind kind = GoalKind::kHold;
+    GoalKind kind = GoalKind::GOAL_HOLD;
     JointArray target{};
     int jog_joint = 0;
     double jog_velocity = 0.0;
