@@ -154,9 +154,9 @@ std::array<bolter::simulation::Trace, kJoints> monolithic(const bolter::config::
       const auto& st = sc.steps[next++];
       bolter::planner::Goal g;
       g.id = goal_id++;
-      g.kind = bolter::planner::GoalKind::kMoveJoints;
-      for (size_t j = 0; j < kJoints; ++j) g.target[j] = st.target[j];
-      g.duration_s = st.duration_s;
+      g.kind = bolter::planner::GoalKind::GOAL_MOVE_JOINTS;
+      for (size_t j = 0; j < kJoints; ++j) g.target[j] = st.goal.targets[j];
+      g.duration_s = st.goal.duration;
       g.effect_tick = k + 1;
       EXPECT_TRUE(planner.submit(g).queued);
     }
@@ -359,7 +359,7 @@ TEST(NonlinearPlant, FollowsAPlannedMoveOnEveryJoint) {
       bolter::config::load_params((kSystemDir / "params/nonlinear.yaml").string()), "home");
   for (int j = 1; j <= kJoints; ++j) {
     const auto idx = static_cast<size_t>(j - 1);
-    const double target = sc.steps[0].target[idx];
+    const double target = sc.steps[0].goal.targets[idx];
     const auto m = bolter::metrics::step_metrics(
         rec.column("t_s"), rec.column(fmt::format("q{}", j)), {.target = target, .start = x0[idx]});
     EXPECT_TRUE(m.settling_time_2pct_s.has_value())
@@ -391,6 +391,27 @@ TEST(Launcher, RunsADeploymentWithAScenarioAndLeavesNothingBehind) {
   for (const auto& f : shm_dds_files())
     if (!shm_before.count(f)) left.insert(f);
   EXPECT_TRUE(left.empty()) << "left in /dev/shm: " << ::testing::PrintToString(left);
+  fs::remove_all(dir);
+}
+
+// A scenario names its joint as the console does (the deployment's parameter file): the jog
+// is accepted and moves that joint, and only that one.
+TEST(Launcher, JogsAJointByTheNameOfTheDeploymentsParameterFile) {
+  const auto dir = fresh_dir("jog-by-name");
+  const auto r =
+      launch("cyclone.yaml",
+             fmt::format("--scenario {} --run-dir {} --quiet",
+                         (kSystemDir / "scenarios/jog-by-name.txt").string(), dir.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto rec = bl::read_recording(dir / "plant.csv");
+  const auto moved = [&](int j) {
+    const auto& q = rec.column(fmt::format("q{}", j));
+    return std::abs(q.back() - q.front());
+  };
+  // 0.05 m/s for 0.2 s is at most 10 mm; the ramps and the loop's lag take some of it.
+  EXPECT_GT(moved(1), 0.002);
+  EXPECT_LT(moved(1), 0.0105);
+  for (int j = 2; j <= kJoints; ++j) EXPECT_LT(moved(j), 0.25 * moved(1)) << "joint " << j;
   fs::remove_all(dir);
 }
 
@@ -498,7 +519,8 @@ TEST(Launcher, MissingBinaryIsRejectedNamingIt) {
 TEST(Launcher, MalformedScenarioAndMissingFilesAreRejected) {
   auto r = launch("cyclone.yaml", "--scenario " + (kSystemDir / "scenarios/bad-line.txt").string());
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.output, HasSubstr("bad-line.txt:1: 'move' needs six joint targets"));
+  EXPECT_THAT(r.output,
+              HasSubstr("bad-line.txt:1: move needs six positions (m, joints 1..6), got 3"));
   r = run(kLaunch + " /nonexistent/deployment.yaml");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.output, HasSubstr("/nonexistent/deployment.yaml: cannot open"));

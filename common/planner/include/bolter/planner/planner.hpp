@@ -34,6 +34,7 @@
 //
 // Per tick: step(tick) evaluates closed-form profiles; it never allocates (tested).
 #include <array>
+#include <bolter/msgs.hpp>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -56,11 +57,13 @@ struct JointSetpointSample {
 };
 using ArmSetpoint = std::array<JointSetpointSample, kJoints>;
 
-enum class GoalKind { kMoveJoints, kNamedPose, kJog, kStop, kHold };
+// The IDL's goal kinds (GOAL_MOVE_JOINTS, GOAL_NAMED_POSE, GOAL_JOG, GOAL_STOP, GOAL_HOLD); a
+// value outside them is rejected with its number.
+using GoalKind = msg::GoalKind;
 
 struct Goal {
   std::uint64_t id = 0;  // non-zero, chosen by the sender
-  GoalKind kind = GoalKind::kHold;
+  GoalKind kind = GoalKind::GOAL_HOLD;
   JointArray target{};            // kMoveJoints, m
   std::string pose_name;          // kNamedPose
   int jog_joint = 0;              // kJog, 1..6
@@ -70,12 +73,13 @@ struct Goal {
   std::uint64_t effect_tick = 0;  // motion time origin; 0 = the last published tick
 };
 
-// Mirrors bolter::msg::GoalState.
-enum class GoalState { kAccepted, kRejected, kActive, kCompleted, kStopped };
+// The IDL's goal states (GOAL_ACCEPTED, GOAL_REJECTED, GOAL_ACTIVE, GOAL_COMPLETED,
+// GOAL_STOPPED): one model from the planner to GoalStatus, names from its generated traits.
+using GoalState = msg::GoalState;
 
 struct GoalEvent {
   std::uint64_t goal_id = 0;
-  GoalState state = GoalState::kAccepted;
+  GoalState state = GoalState::GOAL_ACCEPTED;
   std::uint64_t tick = 0;           // accepted/active: the motion's origin; completed: its end
   double planned_duration_s = 0.0;  // kAccepted: duration of the motion, s
   std::array<char, 200> reason{};   // NUL-terminated; empty for accepted/active/completed
@@ -138,7 +142,7 @@ class Planner {
   };
   struct Pending {
     std::uint64_t id = 0;
-    GoalKind kind = GoalKind::kHold;
+    GoalKind kind = GoalKind::GOAL_HOLD;
     JointArray target{};
     int jog_joint = 0;
     double jog_velocity = 0.0;
@@ -196,7 +200,6 @@ class Planner {
   std::size_t event_count_ = 0;
 };
 
-std::string_view to_string(GoalState s);
 std::string_view to_string(PlannerMode m);
 
 }  // namespace bolter::planner
