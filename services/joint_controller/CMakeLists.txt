@@ -21,3 +21,17 @@ target_link_libraries(bolter-joint-controller PRIVATE bolter_joint_controller_co
   bolter_service_setup bolter_service_runtime bolter::controller fmt::fmt)
 bolter_warnings(bolter-joint-controller)
 target_link_libraries(bolter-joint-controller PRIVATE bolter::log)
+
+# Lifecycle states on ControllerStatus: real controller processes over real DDS.
+add_executable(joint_controller_lifecycle_test test/lifecycle_dds_test.cpp)
+target_include_directories(joint_controller_lifecycle_test PRIVATE
+  ${BOLTER_SOURCE_DIR}/services/recorder/test)  # process_support.hpp
+target_link_libraries(joint_controller_lifecycle_test PRIVATE bolter_service_runtime
+  bolter::transport fmt::fmt GTest::gtest GTest::gtest_main)
+target_compile_definitions(joint_controller_lifecycle_test PRIVATE
+  BOLTER_CONTROLLER_BINARY="$<TARGET_FILE:bolter-joint-controller>"
+  BOLTER_SOURCE_DIR_PATH="${BOLTER_SOURCE_DIR}")
+bolter_warnings(joint_controller_lifecycle_test)
+add_dependencies(joint_controller_lifecycle_test bolter-joint-controller)
+bolter_add_dds_test(joint_controller.lifecycle_states
+  COMMAND $<TARGET_FILE:joint_controller_lifecycle_test> LABELS system TIMEOUT 120)

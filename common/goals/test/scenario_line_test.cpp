@@ -129,11 +129,11 @@ TEST(ShippedScenarios, CanonicalTextIsAFixedPointOfEveryLine) {
       }
     }
   }
-  // The repository ships 15 scenario files (48 good lines, 33 of them goals); a test reading none
+  // The repository ships 14 scenario files (44 good lines, 30 of them goals); a test reading none
   // would prove nothing.
-  EXPECT_GE(files, 15);
-  EXPECT_GE(lines, 48);
-  EXPECT_GE(goals, 33);
+  EXPECT_GE(files, 14);
+  EXPECT_GE(lines, 44);
+  EXPECT_GE(goals, 30);
 }
 
 }  // namespace

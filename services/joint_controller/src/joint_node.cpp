@@ -130,7 +130,8 @@ void JointNode::publish_status() {
   // By the state's tick, not the law's updates: a holding controller computes nothing and must
   // still say so.
   const auto every = static_cast<std::uint64_t>(options_.status_every);
-  if (status_box_.load(snap) && snap.tick / every != last_status_block_) {
+  const bool computed = status_box_.load(snap);
+  if (computed && snap.tick / every != last_status_block_) {
     last_status_block_ = snap.tick / every;
     status_.header().seq(++status_seq_);
     status_.header().tick(snap.tick);
@@ -145,7 +146,15 @@ void JointNode::publish_status() {
   }
   if (std::chrono::steady_clock::now() >= next_beat_) {
     next_beat_ += 1s;
-    if (snap.hold)
+    if (!computed) {
+      // Configured and connected, not yet driving the valve: no command computed so far.
+      status_.header().seq(++status_seq_);
+      status_.header().stamp_ns(bs::realtime_ns());
+      status_.mode(msg::MODE_INACTIVE);
+      status_.message("configured; waiting for the first joint state and reference");
+      status_writer_.write(status_);
+      heartbeat_->beat(msg::HEALTH_OK, "configured; waiting for the first joint state");
+    } else if (snap.hold)
       heartbeat_->beat(msg::HEALTH_WARN,
                        fmt::format("holding: valve centred (tick {})", snap.tick));
     else

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <bolter/transport/transport.hpp>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -123,7 +124,7 @@ class JointNode {
   std::optional<double> held_;  // --reference hold: the first measured position
 
   // Main thread.
-  std::uint64_t last_status_block_ = 0;
+  std::uint64_t last_status_block_ = std::numeric_limits<std::uint64_t>::max();  // none yet
   std::uint64_t status_seq_ = 0;
   msg::ControllerStatus status_;
   std::chrono::steady_clock::time_point next_beat_;

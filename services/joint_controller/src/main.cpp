@@ -32,6 +32,38 @@ using namespace std::chrono_literals;
 
 namespace {
 
+// A controller whose configuration is refused says so before it exits: a FAULT status per joint
+// it was to run (with the reason) and a FATAL heartbeat, for the consoles and the recorder. It
+// waits at most a second for a status reader; nothing else depends on it being heard.
+void report_fault(bt::ParticipantOptions popts, const std::vector<int>& joint_ids,
+                  const std::string& reason) {
+  std::string service = "joint_controller.";
+  for (size_t i = 0; i < joint_ids.size(); ++i)
+    service += (i ? "+" : "") + std::to_string(joint_ids[i]);
+  try {
+    popts.name = service;
+    auto participant = bt::Participant::create(popts);
+    auto writer =
+        participant.create_writer<bolter::msg::ControllerStatus>("bolter/controller_status");
+    bs::Heartbeat heartbeat(participant, service, 1.0);
+    writer.wait_for_matched(1, 1s);
+    // The message field holds 128 characters; the log line above has the whole reason.
+    const std::string text = reason.substr(0, reason.find('\n')).substr(0, 127);
+    bolter::msg::ControllerStatus status;
+    status.mode(bolter::msg::MODE_FAULT);
+    status.header().stamp_ns(bs::realtime_ns());
+    status.message(text);
+    for (const int id : joint_ids) {
+      status.joint(static_cast<std::uint8_t>(id));
+      writer.write(status);
+    }
+    heartbeat.beat(bolter::msg::HEALTH_FATAL, text);
+    writer.wait_for_acks(500ms);
+  } catch (const std::exception& e) {
+    spdlog::warn("could not report the fault on DDS: {}", e.what());
+  }
+}
+
 int run(int argc, char** argv) {
   CLI::App app{"bolter-joint-controller: one joint's FO-PD/PD/PID position loop"};
   bolter::log::Program log_program{"bolter-joint-controller"};
@@ -101,6 +133,7 @@ int run(int argc, char** argv) {
     params = bolter::config::load_params(params_file);
   } catch (const bolter::config::ConfigError& e) {
     spdlog::error("{}", e.what());
+    report_fault(popts, joint_ids, e.what());
     return 2;
   }
   for (const auto& name : joint_names) {
@@ -132,6 +165,7 @@ int run(int argc, char** argv) {
       nodes.push_back(std::make_unique<jc::JointNode>(params.joint(id), id, force_unstable, nopts));
   } catch (const jc::ConfigureError& e) {
     spdlog::error("{}", e.what());
+    report_fault(popts, joint_ids, e.what());
     return e.exit_code();
   }
   // One joint: "joint_controller.3"; composed: "joint_controller.1+2+3".
