@@ -8,7 +8,8 @@
 #   SIGKILL.
 # Expected: every restart refuses to start, exit 2 with "<file>:L: ... kp = 0.15.5: must be a
 # number" (the file and the line the test broke); the launcher restarts it as often as the
-# policy allows (3 times, at once), then ends the run as failed naming the process. Meanwhile
+# policy allows (3 times, at once; each refusal first publishes its FAULT status, which takes up
+# to about a second: the run lasts 6 s), then ends the run as failed naming the process. Meanwhile
 # the plant holds joint 3 (JOINT_VALVE_HELD + JOINT_COMMAND_TIMEOUT on every tick from the
 # timeout after the kill to the end of its recording) and joint 3 stays where it was (< 1 mm),
 # while the other five joints are still driven (no timeout flag in that span). The command
@@ -36,7 +37,7 @@ sed -e "s|^params: .*|params: $work/joints.yaml|" \
     "$src/deploy/deployments/local-realtime.yaml" >"$work/deployment.yaml"
 grep -q "restart: on-failure" "$work/deployment.yaml" || fail "cannot add the restart policy"
 
-printf '0.0 move 0.20 0.45 0.20 0.45 0.45 0.20 duration 1\n3.0 end\n' >"$work/move.txt"
+printf '0.0 move 0.20 0.45 0.20 0.45 0.45 0.20 duration 1\n6.0 end\n' >"$work/move.txt"
 "$build/tools/launcher/bolter-launch" "$work/deployment.yaml" --scenario "$work/move.txt" \
   --run-dir "$work/run" --no-record >"$work/launch.log" 2>&1 &
 launcher=$!

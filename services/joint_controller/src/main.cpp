@@ -34,7 +34,7 @@ namespace {
 
 // A controller whose configuration is refused says so before it exits: a FAULT status per joint
 // it was to run (with the reason) and a FATAL heartbeat, for the consoles and the recorder. It
-// waits at most a second for a status reader; nothing else depends on it being heard.
+// waits at most 0.5 s for a status reader; nothing else depends on it being heard.
 void report_fault(bt::ParticipantOptions popts, const std::vector<int>& joint_ids,
                   const std::string& reason) {
   std::string service = "joint_controller.";
@@ -46,7 +46,7 @@ void report_fault(bt::ParticipantOptions popts, const std::vector<int>& joint_id
     auto writer =
         participant.create_writer<bolter::msg::ControllerStatus>("bolter/controller_status");
     bs::Heartbeat heartbeat(participant, service, 1.0);
-    writer.wait_for_matched(1, 1s);
+    writer.wait_for_matched(1, 500ms);
     // The message field holds 128 characters; the log line above has the whole reason.
     const std::string text = reason.substr(0, reason.find('\n')).substr(0, 127);
     bolter::msg::ControllerStatus status;
@@ -58,7 +58,7 @@ void report_fault(bt::ParticipantOptions popts, const std::vector<int>& joint_id
       writer.write(status);
     }
     heartbeat.beat(bolter::msg::HEALTH_FATAL, text);
-    writer.wait_for_acks(500ms);
+    writer.wait_for_acks(300ms);
   } catch (const std::exception& e) {
     spdlog::warn("could not report the fault on DDS: {}", e.what());
   }
