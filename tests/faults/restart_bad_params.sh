@@ -9,7 +9,7 @@
 # Expected: every restart refuses to start, exit 2 with "<file>:L: ... kp = 0.15.5: must be a
 # number" (the file and the line the test broke); the launcher restarts it as often as the
 # policy allows (3 times, at once; each refusal first publishes its FAULT status, which takes up
-# to about a second: the run lasts 6 s), then ends the run as failed naming the process. Meanwhile
+# to about 0.8 s: the run lasts 6 s), then ends the run as failed naming the process. Meanwhile
 # the plant holds joint 3 (JOINT_VALVE_HELD + JOINT_COMMAND_TIMEOUT on every tick from the
 # timeout after the kill to the end of its recording) and joint 3 stays where it was (< 1 mm),
 # while the other five joints are still driven (no timeout flag in that span). The command
