@@ -12,8 +12,7 @@ target_compile_definitions(bolter_planner_adapter_test PRIVATE
 add_executable(bolter-planner src/main.cpp)
 target_link_libraries(bolter-planner PRIVATE bolter_planner_adapter bolter::goals bolter::transport bolter::app
   CLI11::CLI11 Threads::Threads)
-# The real-time options shared by the services (common/service).
-target_link_libraries(bolter-planner PRIVATE bolter_service_rt)
-target_compile_definitions(bolter-planner PRIVATE BOLTER_HAVE_SERVICE_RT)
+# The service skeleton (common/service): real-time options, READY gate, heartbeat.
+target_link_libraries(bolter-planner PRIVATE bolter_service_runtime)
 bolter_warnings(bolter-planner)
 target_link_libraries(bolter-planner PRIVATE bolter::log)

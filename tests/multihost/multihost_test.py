@@ -265,7 +265,7 @@ def closed_loop(deployment, expect_vendor_a, secure=False):
                 check(c["rx_packets"] > 1000 and c["tx_packets"] > 1000,
                       f"host {n} exchanged its traffic over its link ({c})")
             a_log = open(logs[hosts[0][0]]).read()
-            check(re.search(rf"READY bolter-planner {expect_vendor_a}\b", a_log) is not None,
+            check(re.search(rf"READY planner {expect_vendor_a} domain", a_log) is not None,
                   f"the planner on host A runs on {expect_vendor_a}")
             rec = read_csv(os.path.join(work, "C", "plant.csv"))
             check(len(rec["tick"]) > 1000, f"the plant recorded {len(rec['tick'])} ticks")

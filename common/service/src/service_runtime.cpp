@@ -64,33 +64,50 @@ std::int64_t monotonic_ns() {
   return static_cast<std::int64_t>(t.tv_sec) * 1000000000 + t.tv_nsec;
 }
 
+ReadyGate::ReadyGate(std::string service, std::vector<MatchRequirement> reqs, std::string detail,
+                     std::chrono::milliseconds report_after)
+    : service_(std::move(service)),
+      reqs_(std::move(reqs)),
+      detail_(std::move(detail)),
+      report_after_(report_after),
+      t0_(std::chrono::steady_clock::now()),
+      next_report_(t0_ + report_after) {}
+
+bool ReadyGate::poll() {
+  if (ready_) return true;
+  std::string missing;
+  for (const auto& r : reqs_) {
+    const int m = r.matched();
+    if (m < r.required)
+      missing += fmt::format("{}{} {}/{}", missing.empty() ? "" : ", ", r.what, m, r.required);
+  }
+  const auto now = std::chrono::steady_clock::now();
+  if (missing.empty()) {
+    ready_ = true;
+    const double s = std::chrono::duration<double>(now - t0_).count();
+    std::cout << fmt::format("READY {}{}{} (all endpoints matched after {:.3f} s)", service_,
+                             detail_.empty() ? "" : " ", detail_, s)
+              << std::endl;
+    app::notify_ready();
+    return true;
+  }
+  if (now > next_report_) {
+    spdlog::info("{}: still waiting for peers: {}", service_, missing);
+    next_report_ += report_after_;
+  }
+  return false;
+}
+
 bool wait_until_ready(const std::string& service, const std::vector<MatchRequirement>& reqs,
                       const transport::ShutdownSignal& shutdown,
                       std::chrono::milliseconds report_after) {
-  const auto t0 = std::chrono::steady_clock::now();
-  auto next_report = t0 + report_after;
-  for (;;) {
-    std::string missing;
-    for (const auto& r : reqs) {
-      const int m = r.matched();
-      if (m < r.required)
-        missing += fmt::format("{}{} {}/{}", missing.empty() ? "" : ", ", r.what, m, r.required);
-    }
-    if (missing.empty()) {
-      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::cout << fmt::format("READY {} (all endpoints matched after {:.3f} s)", service, s)
-                << std::endl;
-      app::notify_ready();
-      return true;
-    }
-    if (std::chrono::steady_clock::now() > next_report) {
-      spdlog::info("{}: still waiting for peers: {}", service, missing);
-      next_report += report_after;
-    }
+  ReadyGate gate(service, reqs, {}, report_after);
+  while (!gate.poll()) {
     // Waiting for peers (on other computers, perhaps not up yet) is alive, not hung.
     app::watchdog().kick();
     if (shutdown.wait_for(std::chrono::milliseconds(10))) return false;
   }
+  return true;
 }
 
 Heartbeat::Heartbeat(transport::Participant& participant, std::string service, double period_s)
@@ -103,10 +120,11 @@ Heartbeat::Heartbeat(transport::Participant& participant, std::string service, d
   host_ = host;
 }
 
-void Heartbeat::beat(msg::HealthLevel level, const std::string& message) {
+void Heartbeat::beat(msg::HealthLevel level, const std::string& message, std::uint64_t tick) {
   msg::Heartbeat h;
   h.service(service_.substr(0, 64));
   h.header().seq(++seq_);
+  h.header().tick(tick);
   h.header().stamp_ns(realtime_ns());
   h.health(level);
   h.message(message.substr(0, 128));

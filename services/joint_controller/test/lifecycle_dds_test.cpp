@@ -76,7 +76,8 @@ TEST(ControllerLifecycle, ARefusedConfigurationIsPublishedAsFaultWithItsReason) 
 }
 
 TEST(ControllerLifecycle, AConnectedControllerIsInactiveUntilItComputesThenActive) {
-  auto p = bt::Participant::create({.name = "lifecycle_test", .extra_topics = bs::per_joint_topics()});
+  auto p =
+      bt::Participant::create({.name = "lifecycle_test", .extra_topics = bs::per_joint_topics()});
   Seen seen;
   auto status_reader = p.create_reader<msg::ControllerStatus>(
       "bolter/controller_status",
@@ -112,9 +113,8 @@ TEST(ControllerLifecycle, AConnectedControllerIsInactiveUntilItComputesThenActiv
     std::this_thread::sleep_for(5ms);
   }
   msg::ValveCommand command;
-  EXPECT_TRUE(eventually([&] { return commands.take(command); }, 2s))
-      << "no valve command; log:\n"
-      << c.output();
+  EXPECT_TRUE(eventually([&] { return commands.take(command); }, 2s)) << "no valve command; log:\n"
+                                                                      << c.output();
   EXPECT_TRUE(eventually([&] { return seen.any(1, msg::MODE_ACTIVE); }, 3s)) << c.output();
   c.signal(SIGTERM);
   EXPECT_EQ(c.wait(), 0) << c.output();

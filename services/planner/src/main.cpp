@@ -1,7 +1,6 @@
 // bolter-planner: the setpoint planner service. Wiring only: parameters, transport endpoints,
 // the PlannerAdapter (planner_adapter.hpp) and the heartbeat. See README.md for topics, options
 // and the timing contract.
-#include <unistd.h>
 #include <bolter/log/log.hpp>
 
 // GCC 12 reports a false -Wnull-dereference inside CLI11's inline string helpers.
@@ -25,9 +24,8 @@
 #include <vector>
 
 #include "bolter/planner_service/planner_adapter.hpp"
-#ifdef BOLTER_HAVE_SERVICE_RT
 #include "bolter/services/rt_options.hpp"
-#endif
+#include "bolter/services/service_runtime.hpp"
 
 namespace {
 
@@ -35,17 +33,7 @@ namespace bt = bolter::transport;
 namespace msg = bolter::msg;
 using namespace std::chrono_literals;
 
-std::int64_t realtime_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
-}
-
-std::string host_name() {
-  char buf[256] = {};
-  if (gethostname(buf, sizeof buf - 1) != 0) return "?";
-  return buf;
-}
+using bolter::services::realtime_ns;
 
 struct Options {
   std::string params;
@@ -55,9 +43,7 @@ struct Options {
   std::vector<double> initial_positions;
   double heartbeat_period_s = 0.2;
   bool quiet = false;
-#ifdef BOLTER_HAVE_SERVICE_RT
   bolter::services::RtOptions rt;
-#endif
 };
 
 }  // namespace
@@ -85,9 +71,7 @@ int main(int argc, char** argv) {
   app.add_option("--heartbeat-period", opt.heartbeat_period_s, "Heartbeat period, s")
       ->check(CLI::Range(0.01, 10.0));
   app.add_flag("--quiet", opt.quiet, "Do not log goal statuses on stderr");
-#ifdef BOLTER_HAVE_SERVICE_RT
   bolter::services::add_rt_options(app, opt.rt);
-#endif
   if (auto rc = bolter::log::parse(app, log_program, argc, argv)) return *rc;
   bolter::log::init(log_program);
 
@@ -128,16 +112,14 @@ int main(int argc, char** argv) {
   }
 
   bt::ShutdownSignal shutdown;  // before any thread
-#ifdef BOLTER_HAVE_SERVICE_RT
   spdlog::info("{}", bolter::services::describe(bolter::services::apply_rt_options(opt.rt)));
-#endif
 
   try {
     if (opt.transport.name == "bolter") opt.transport.name = "planner";
     bt::Participant participant = bt::Participant::create(opt.transport);
     auto setpoint_writer = participant.create_writer<msg::JointSetpoint>("bolter/setpoint");
     auto status_writer = participant.create_writer<msg::GoalStatus>("bolter/goal_status");
-    auto heartbeat_writer = participant.create_writer<msg::Heartbeat>("bolter/heartbeat");
+    bolter::services::Heartbeat heartbeat(participant, "planner", opt.heartbeat_period_s);
 
     // One lock serializes the adapter between the state, goal and e-stop callbacks. It is
     // contended only while a goal or an e-stop is being decided (microseconds, rarely).
@@ -215,39 +197,28 @@ int main(int argc, char** argv) {
     }
 
     // READY once the peers this service cannot work without are matched: the plant's states
-    // in and a consumer of the setpoints (the shaper). Self-clocked, there are none.
-    bool ready = false;
-    auto check_ready = [&] {
-      if (ready) return;
-      if (!opt.self_clock &&
-          (state_reader.status().matched < 1 || setpoint_writer.status().matched < 1)) {
-        return;
-      }
-      ready = true;
-      std::printf("READY bolter-planner %s domain %d%s\n",
-                  std::string(bt::to_string(participant.vendor())).c_str(), participant.domain(),
-                  opt.self_clock ? " (self-clocked)" : "");
-      std::fflush(stdout);
-      bolter::app::notify_ready();
-    };
-
-    msg::Heartbeat hb;
-    hb.service("planner");
-    hb.vendor(std::string(bt::to_string(participant.vendor())));
-    hb.host(host_name());
-    hb.pid(static_cast<std::uint32_t>(getpid()));
-    hb.period_s(opt.heartbeat_period_s);
-    std::uint64_t hb_seq = 0;
+    // in and a consumer of the setpoints (the shaper). Self-clocked, there are none. It beats
+    // its heartbeat (health WARN) while it waits.
+    std::vector<bolter::services::MatchRequirement> needs;
+    if (!opt.self_clock) {
+      needs.push_back(bolter::services::requirement(state_reader, 1, "bolter/joint_state writers"));
+      needs.push_back(bolter::services::requirement(setpoint_writer, 1, "bolter/setpoint readers"));
+    }
+    bolter::services::ReadyGate ready(
+        "planner", std::move(needs),
+        fmt::format("{} domain {}{}", bt::to_string(participant.vendor()), participant.domain(),
+                    opt.self_clock ? " self-clocked" : ""));
     auto next_hb = std::chrono::steady_clock::now();
     const auto hb_period = std::chrono::duration<double>(opt.heartbeat_period_s);
 
     while (!shutdown.wait_for(20ms)) {
       bolter::app::watchdog().kick();
-      check_ready();
+      ready.poll();
       if (std::chrono::steady_clock::now() < next_hb) continue;
       next_hb += std::chrono::duration_cast<std::chrono::steady_clock::duration>(hb_period);
       std::string message;
       msg::HealthLevel level = msg::HEALTH_OK;
+      std::uint64_t tick = 0;
       {
         std::lock_guard lock(mutex);
         const auto& p = adapter.planner();
@@ -265,13 +236,9 @@ int main(int argc, char** argv) {
                     std::to_string(c.goals_accepted) + " rejected " +
                     std::to_string(c.goals_rejected);
         }
-        hb.header().tick(adapter.setpoint_tick());
+        tick = adapter.setpoint_tick();
       }
-      hb.header().seq(++hb_seq);
-      hb.header().stamp_ns(realtime_ns());
-      hb.health(level);
-      hb.message(message.substr(0, 127));
-      heartbeat_writer.write(hb);
+      heartbeat.beat(level, message, tick);
     }
 
     clock_run = false;

@@ -36,7 +36,7 @@ start_planner() {
     >"$work/planner.out" 2>"$work/planner.err" &
   planner_pid=$!
   i=0
-  until grep -q '^READY bolter-planner' "$work/planner.out" 2>/dev/null; do
+  until grep -q '^READY planner' "$work/planner.out" 2>/dev/null; do
     i=$((i + 1))
     [ $i -gt 150 ] && fail "the planner printed no READY within 15 s"
     kill -0 "$planner_pid" 2>/dev/null || fail "the planner exited before READY"

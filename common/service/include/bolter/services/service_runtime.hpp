@@ -24,6 +24,28 @@ MatchRequirement requirement(const E& endpoint, int required, std::string what) 
   return {std::move(what), [&endpoint] { return endpoint.status().matched; }, required};
 }
 
+// The READY gate of a service that keeps working while it waits (the planner beats its heartbeat
+// meanwhile): poll() from the main loop; the first time every requirement holds it prints
+// "READY <service>[ <detail>] (all endpoints matched after S s)" on stdout, tells systemd READY=1
+// (bolter/app/notify.hpp) and returns true, as every later call does. While not ready, every
+// `report_after` it logs what is still missing.
+class ReadyGate {
+ public:
+  ReadyGate(std::string service, std::vector<MatchRequirement> reqs, std::string detail = {},
+            std::chrono::milliseconds report_after = std::chrono::seconds(5));
+  bool poll();
+  bool ready() const { return ready_; }
+
+ private:
+  std::string service_;
+  std::vector<MatchRequirement> reqs_;
+  std::string detail_;
+  std::chrono::milliseconds report_after_;
+  std::chrono::steady_clock::time_point t0_;
+  std::chrono::steady_clock::time_point next_report_;
+  bool ready_ = false;
+};
+
 // Waits (polling every 10 ms, keeping systemd's watchdog up) until every requirement holds, then
 // prints "READY <service> ..." on stdout, tells systemd READY=1 (bolter/app/notify.hpp) and
 // returns true; false if the shutdown signal arrived first.
@@ -36,7 +58,8 @@ bool wait_until_ready(const std::string& service, const std::vector<MatchRequire
 class Heartbeat {
  public:
   Heartbeat(transport::Participant& participant, std::string service, double period_s);
-  void beat(msg::HealthLevel level, const std::string& message);
+  // `tick`: the service's current tick, for consoles that line heartbeats up with the loop.
+  void beat(msg::HealthLevel level, const std::string& message, std::uint64_t tick = 0);
   double period_s() const { return period_s_; }
 
  private:
