@@ -1,7 +1,8 @@
 # bolter-planner: the setpoint planner service (a thin adapter over bolter::planner).
 add_library(bolter_planner_adapter STATIC src/planner_adapter.cpp)
 target_include_directories(bolter_planner_adapter PUBLIC include)
-target_link_libraries(bolter_planner_adapter PUBLIC bolter::planner bolter::config bolter::msgs)
+target_link_libraries(bolter_planner_adapter PUBLIC bolter::planner bolter::config bolter::msgs
+  bolter_service_headers)
 bolter_warnings(bolter_planner_adapter)
 
 bolter_add_unit_test(bolter_planner_adapter_test SOURCES test/planner_adapter_test.cpp

@@ -1,7 +1,7 @@
 # bolter-shaper: per-joint input shaping of the planner's setpoints.
 add_library(bolter_shaper_core STATIC src/shaper_core.cpp)
 target_include_directories(bolter_shaper_core PUBLIC include)
-target_link_libraries(bolter_shaper_core PUBLIC bolter::shaping)
+target_link_libraries(bolter_shaper_core PUBLIC bolter::shaping bolter_service_headers)
 bolter_warnings(bolter_shaper_core)
 
 bolter_add_unit_test(shaper_service_test

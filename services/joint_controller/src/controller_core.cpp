@@ -18,8 +18,8 @@ std::optional<Command> ControllerCore::compute(std::uint64_t tick, double refere
     ++counters_.computed;
     if (law_.saturated()) ++counters_.saturated;
   }
-  if (last_ && tick > last_->state_tick + 1)
-    counters_.missed_inputs += tick - last_->state_tick - 1;
+  counters_.missed_inputs += gate_.gap(tick);
+  gate_.answered(tick);
   last_ = c;
   pending_tick_.reset();
   return c;
@@ -36,15 +36,19 @@ std::optional<Command> ControllerCore::try_lockstep() noexcept {
 
 std::optional<Command> ControllerCore::on_state(std::uint64_t tick, double position,
                                                 bool plant_timed_out) noexcept {
-  if (last_ && tick == last_->state_tick) {  // the emulator re-sent this tick
-    ++counters_.repeated;
-    Command c = *last_;
-    c.repeated = true;
-    return c;
-  }
-  if (last_ && tick < last_->state_tick) {
-    ++counters_.stale_inputs;
-    return std::nullopt;
+  switch (gate_.classify(tick)) {
+    case services::TickArrival::kRepeat: {  // the emulator re-sent this tick
+      ++counters_.repeated;
+      Command c = *last_;
+      c.repeated = true;
+      return c;
+    }
+    case services::TickArrival::kOlder:
+      ++counters_.stale_inputs;
+      return std::nullopt;
+    case services::TickArrival::kFirst:
+    case services::TickArrival::kNext:
+      break;
   }
   if (mode_ == LoopMode::kLockstep) {
     pending_tick_ = tick;
@@ -72,7 +76,9 @@ std::optional<Command> ControllerCore::on_state(std::uint64_t tick, double posit
 }
 
 std::optional<Command> ControllerCore::on_reference(std::uint64_t tick, double position) noexcept {
-  if (last_ && tick <= last_->state_tick && mode_ == LoopMode::kLockstep) {
+  const auto arrival = gate_.classify(tick);
+  if (mode_ == LoopMode::kLockstep &&
+      (arrival == services::TickArrival::kRepeat || arrival == services::TickArrival::kOlder)) {
     ++counters_.stale_inputs;
     return std::nullopt;
   }

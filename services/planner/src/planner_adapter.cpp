@@ -82,25 +82,32 @@ bool PlannerAdapter::on_joint_state(const msg::JointState& state) {
         state.header().stamp_ns() - std::llround(static_cast<double>(tick) * ts_ * 1e9);
     planner_.initialize(tick, first_positions_);
     step_and_fill(tick);
+    gate_.answered(tick);
     return true;
   }
 
-  if (tick > state_tick_) {
-    state_tick_ = tick;
-    seen_mask_ = bit;
-    step_and_fill(tick);
-    return true;
-  }
-  if (tick == state_tick_) {
-    if ((seen_mask_ & bit) == 0) {
-      seen_mask_ |= bit;  // another joint of the tick already answered
-      return false;
-    }
-    // The same joint's state again: a re-send round; answer it once with the same setpoints.
-    seen_mask_ = bit;
-    for (auto& m : setpoints_) m.header().seq(++setpoint_seq_);
-    ++counters_.republished;
-    return true;
+  // The tick contract (services/tick_gate.hpp), per tick of six joint states: the first state of
+  // a later tick is answered; the others of the same tick are not; the same joint's state again
+  // is a re-send round, answered once with the same setpoints.
+  switch (gate_.classify(tick)) {
+    case services::TickArrival::kFirst:
+    case services::TickArrival::kNext:
+      state_tick_ = tick;
+      seen_mask_ = bit;
+      step_and_fill(tick);
+      gate_.answered(tick);
+      return true;
+    case services::TickArrival::kRepeat:
+      if ((seen_mask_ & bit) == 0) {
+        seen_mask_ |= bit;  // another joint of the tick already answered
+        return false;
+      }
+      seen_mask_ = bit;
+      for (auto& m : setpoints_) m.header().seq(++setpoint_seq_);
+      ++counters_.republished;
+      return true;
+    case services::TickArrival::kOlder:
+      break;
   }
   ++counters_.stale_states;
   return false;
@@ -112,15 +119,17 @@ void PlannerAdapter::start_self_clocked(const planner::JointArray& positions,
   planner_.initialize(0, positions);
   have_tick_ = true;
   state_tick_ = 0;
+  gate_.answered(0);
 }
 
 bool PlannerAdapter::on_self_tick(std::uint64_t tick, std::int64_t stamp_ns) {
   statuses_.clear();
-  if (!planner_.initialized() || tick <= state_tick_) return false;
+  if (!planner_.initialized() || gate_.classify(tick) != services::TickArrival::kNext) return false;
   // Keep stamps on the wall clock (the tick grid drifts from it when the host is late).
   stamp_offset_ns_ = stamp_ns - std::llround(static_cast<double>(tick) * ts_ * 1e9);
   state_tick_ = tick;
   step_and_fill(tick);
+  gate_.answered(tick);
   return true;
 }
 

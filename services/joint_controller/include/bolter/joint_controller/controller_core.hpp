@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <optional>
 
+#include "bolter/services/tick_gate.hpp"
 #include "bolter/services/tick_ring.hpp"
 
 namespace bolter::joint_controller {
@@ -85,7 +86,8 @@ class ControllerCore {
   double pending_position_ = 0.0;
   std::optional<double> fallback_reference_;  // realtime: first measured position
   bool waited_for_plant_ = false;             // realtime: held before the first law update
-  std::optional<Command> last_;
+  services::TickGate gate_;                   // the tick contract: repeat, older, gap
+  std::optional<Command> last_;               // the answer to gate_.last()
   CoreCounters counters_;
 };
 

@@ -21,6 +21,7 @@
 
 #include "bolter/config/params.hpp"
 #include "bolter/planner/planner.hpp"
+#include "bolter/services/tick_gate.hpp"
 
 namespace bolter::planner_service {
 
@@ -73,7 +74,9 @@ class PlannerAdapter {
   std::uint64_t status_seq_ = 0;
   std::uint64_t setpoint_tick_ = 0;
 
-  // The tick whose states are being seen, and which joints have reported it.
+  // The tick whose states are being seen, and which joints have reported it; gate_ judges a
+  // state's tick against the last one answered once initialised.
+  services::TickGate gate_;
   bool have_tick_ = false;
   std::uint64_t state_tick_ = 0;
   unsigned seen_mask_ = 0;

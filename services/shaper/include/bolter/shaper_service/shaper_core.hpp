@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <optional>
 
+#include "bolter/services/tick_gate.hpp"
 #include "bolter/shaping/sampled_shaper.hpp"
 
 namespace bolter::shaper_service {
@@ -51,7 +52,8 @@ class ShaperChannel {
   double push(double setpoint) noexcept { return shaper_ ? shaper_->update(setpoint) : setpoint; }
 
   std::optional<shaping::SampledShaper> shaper_;
-  std::optional<Shaped> last_;
+  services::TickGate gate_;     // the tick contract: repeat, older, gap
+  std::optional<Shaped> last_;  // the answer to gate_.last()
   ShaperCounters counters_;
   std::uint64_t max_delay_ = 0;  // the longest tap delay, samples: what a gap needs at most
 };
