@@ -1,11 +1,12 @@
 # bolter-plant-emulator: six simulated joints, lockstep or real time.
-add_library(bolter_plant_emulator_core STATIC src/engine.cpp)
+add_library(bolter_plant_emulator_core STATIC src/engine.cpp src/run_control.cpp)
 target_include_directories(bolter_plant_emulator_core PUBLIC include)
 target_link_libraries(bolter_plant_emulator_core PUBLIC bolter::plant)
 bolter_warnings(bolter_plant_emulator_core)
 
 bolter_add_unit_test(plant_emulator_test
   SOURCES test/command_intake_test.cpp test/engine_test.cpp test/round_timer_test.cpp
+    test/run_control_test.cpp
   LIBS bolter_plant_emulator_core bolter::simulation Threads::Threads)
 bolter_add_unit_test(plant_emulator_no_allocation_test SOURCES test/no_allocation_test.cpp
   LIBS bolter_plant_emulator_core bolter_allocation_counter)

@@ -20,6 +20,8 @@ std::span<const TopicInfo> topics() {
       {"bolter/heartbeat", "bolter::msg::Heartbeat", "status"},
       {"bolter/emergency_stop", "bolter::msg::EmergencyStop", "command"},
       {"bolter/run_event", "bolter::msg::RunEvent", "event"},
+      {"bolter/run_command", "bolter::msg::RunCommand", "goal"},
+      {"bolter/run_state", "bolter::msg::RunState", "goal"},
       {"bolter/arm_state", "bolter::msg::ArmState", "status"},
   };
   return table;

@@ -17,6 +17,7 @@
 #include <array>
 #include <atomic>
 #include <bolter/app/notify.hpp>
+#include <bolter/msgs.hpp>
 #include <bolter/transport/cli.hpp>
 #include <bolter/transport/transport.hpp>
 #include <chrono>
@@ -24,13 +25,13 @@
 #include <iostream>
 #include <limits>
 #include <optional>
-#include <set>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "bolter/plant_emulator/engine.hpp"
 #include "bolter/plant_emulator/round_timer.hpp"
+#include "bolter/plant_emulator/run_control.hpp"
 #include "bolter/services/concurrency.hpp"
 #include "bolter/services/joint_setup.hpp"
 #include "bolter/services/rt_options.hpp"
@@ -50,6 +51,10 @@ static_assert(pe::kCommandTimeout == msg::JOINT_COMMAND_TIMEOUT);
 static_assert(pe::kCommandInvalid == msg::JOINT_COMMAND_INVALID);
 static_assert(pe::kSpoolSaturated == msg::JOINT_SPOOL_SATURATED);
 static_assert(pe::kEmergencyStop == msg::JOINT_EMERGENCY_STOP);
+static_assert(static_cast<int>(pe::RunCommand::kResume) == msg::RUN_RESUME);
+static_assert(static_cast<int>(pe::RunCommand::kPause) == msg::RUN_PAUSE);
+static_assert(static_cast<int>(pe::RunCommand::kStepToTick) == msg::RUN_STEP_TO_TICK);
+static_assert(static_cast<int>(pe::RunCommand::kStop) == msg::RUN_STOP);
 
 namespace {
 
@@ -99,12 +104,11 @@ class Emulator {
       : o_(o),
         engine_(std::move(engine)),
         shutdown_(shutdown),
-        breakpoints_(o.breakpoints.begin(), o.breakpoints.end()),
+        control_(o.breakpoints),
         recorder_(o.record.empty() ? 0 : (o.ticks ? o.ticks + 1 : o.record_max_ticks)),
         ts_(engine_.ts_s()),
         lockstep_(o.mode == "lockstep"),
         round_timer_(o.warmup_ticks) {
-    if (o.wait_start) breakpoints_.insert(0);
     // The keyed topic is written only while someone reads it (the controllers read their own
     // per-joint topics): a write without readers still costs the middleware's bookkeeping.
     state_writer_ = p.create_writer<msg::JointState>(
@@ -118,7 +122,7 @@ class Emulator {
             p.create_writer<msg::JointState>(bs::joint_topic("bolter/joint_state", j),
                                              bt::WriterOptions{.qos = bs::hot_path_qos(o.hot_qos)});
     arm_writer_ = p.create_writer<msg::ArmState>("bolter/arm_state");
-    event_writer_ = p.create_writer<msg::RunEvent>("bolter/run_event");
+    run_state_writer_ = p.create_writer<msg::RunState>("bolter/run_state");
     for (size_t j = 0; j < pe::kJointCount; ++j) {
       cb_box_.states[j].joint(static_cast<std::uint8_t>(j + 1));
       main_box_.states[j].joint(static_cast<std::uint8_t>(j + 1));
@@ -128,15 +132,20 @@ class Emulator {
         bt::ReaderOptions<msg::ValveCommand>{
             .qos = bs::hot_path_qos(o.command_qos),
             .on_sample = [this](const msg::ValveCommand& c) { on_command(c); }});
-    event_reader_ = p.create_reader<msg::RunEvent>(
-        "bolter/run_event",
-        bt::ReaderOptions<msg::RunEvent>{.on_sample = [this](const msg::RunEvent& e) {
-          const auto kind = e.kind().to_string();
-          if (kind != "run_start" && kind != "resume") return;
-          std::uint64_t cur = resumed_.load();
-          const std::uint64_t t = e.header().tick();
-          while ((cur == kNone || t > cur) && !resumed_.compare_exchange_weak(cur, t)) {
+    run_command_reader_ = p.create_reader<msg::RunCommand>(
+        "bolter/run_command",
+        bt::ReaderOptions<msg::RunCommand>{.on_sample = [this](const msg::RunCommand& c) {
+          const auto kind = static_cast<std::size_t>(c.kind());
+          const auto& names = bolter::msgs::EnumTraits<msg::RunCommandKind>::kNames;
+          if (kind >= names.size()) {
+            spdlog::warn("run command {} of unknown kind {}: ignored", c.header().seq(), kind);
+            return;
           }
+          if (control_.apply(c.header().seq(), static_cast<pe::RunCommand>(kind), c.tick()))
+            std::cout << fmt::format("plant_emulator: run command {} {} tick {} from '{}'",
+                                     c.header().seq(), names[kind], c.tick(),
+                                     c.source().to_string())
+                      << std::endl;
         }});
     // The networked emergency stop (supplementary: on a machine the category-0 stop is
     // hard-wired): every valve centred from the next tick on, until released.
@@ -185,10 +194,11 @@ class Emulator {
 
  private:
   // ------------------------------------------------------------------ shared
-  bool is_breakpoint(std::uint64_t k) const { return breakpoints_.count(k) != 0; }
-  bool limit_reached(std::uint64_t k) const { return o_.ticks > 0 && k >= o_.ticks; }
+  bool limit_reached(std::uint64_t k) const {
+    return (o_.ticks > 0 && k >= o_.ticks) || control_.stop_requested();
+  }
 
-  // Holds at a breakpoint: tells the launcher (RunEvent "paused") and waits for its resume.
+  // Holds before tick k: tells the launcher (RunState RUN_PAUSED) and waits for its release.
   // Before announcing tick k > 0 it waits (up to 2 s) until it has observed the shaped
   // references of tick k for every joint: then the planner has published setpoint k, so a goal
   // the launcher sends now with header.tick = k is decided at once (services/planner/README.md).
@@ -209,19 +219,28 @@ class Emulator {
         if (shutdown_.wait_for(200us)) return false;
       }
     }
-    msg::RunEvent e;
-    e.header().seq(++event_seq_);
-    e.header().tick(k);
-    e.header().stamp_ns(
-        static_cast<std::int64_t>(std::llround(static_cast<double>(k) * ts_ * 1e9)));
-    e.kind("paused");
-    e.text(fmt::format("plant emulator paused before tick {}", k));
-    event_writer_.write(e);
-    for (;;) {
-      const auto r = resumed_.load();
-      if (r != kNone && r >= k) return true;
+    control_.enter_pause(k);
+    publish_run_state(msg::RUN_PAUSED, k);
+    while (!control_.released(k))
       if (shutdown_.wait_for(1ms)) return false;
-    }
+    control_.leave_pause(k);
+    if (control_.stop_requested()) return false;
+    publish_run_state(msg::RUN_RUNNING, k);
+    return true;
+  }
+
+  void publish_run_state(msg::RunPhase phase, std::uint64_t k) {
+    msg::RunState s;
+    s.header().seq(++run_state_seq_);
+    s.header().tick(k);
+    s.header().stamp_ns(
+        static_cast<std::int64_t>(std::llround(static_cast<double>(k) * ts_ * 1e9)));
+    s.phase(phase);
+    s.command_seq(control_.newest_seq());
+    const auto name = bolter::msgs::EnumTraits<msg::RunPhase>::kNames[static_cast<size_t>(phase)];
+    s.text(fmt::format("plant emulator {} at tick {}", name, k));
+    run_state_writer_.write(s);
+    std::cout << "plant_emulator: " << s.text().to_string() << std::endl;
   }
 
   // Fills the sample messages from a copy of the readings and publishes them (any thread).
@@ -308,7 +327,7 @@ class Emulator {
       done_.store(true);
       return false;
     }
-    if (o_.pace > 0 || is_breakpoint(k1)) {
+    if (o_.pace > 0 || control_.pause_before(k1)) {
       handoff_.store(k1, std::memory_order_release);
       return false;
     }
@@ -352,17 +371,17 @@ class Emulator {
       lock_.unlock();
       publish(k, copy, main_box_);
     };
-    if (is_breakpoint(0) && !pause_at(0)) return;
+    if (control_.pause_before(0) && !pause_at(0)) return;
     t0 = t_start_ns_ = bs::monotonic_ns();
     begin_and_publish(0);
     auto last_progress = progress_.load();
     auto last_change_ns = bs::monotonic_ns();
     std::int64_t last_resend_ns = last_change_ns;
-    while (!shutdown_.requested() && !done_.load()) {
+    while (!shutdown_.requested() && !done_.load() && !control_.stop_requested()) {
       bolter::app::watchdog().kick();
       const auto h = handoff_.load(std::memory_order_acquire);
       if (h != kNone) {
-        if (is_breakpoint(h)) {
+        if (control_.pause_before(h)) {
           if (!pause_at(h)) return;
           t0 = bs::monotonic_ns() - static_cast<std::int64_t>(static_cast<double>(h) * pace_ns);
         } else if (o_.pace > 0) {
@@ -426,7 +445,8 @@ class Emulator {
 
   // ------------------------------------------------------------------ real time
   void run_realtime() {
-    if (is_breakpoint(0) && !pause_at(0)) return;
+    // Real time pauses only before tick 0: a pause later would be a missed deadline.
+    if (control_.pause_before(0) && !pause_at(0)) return;
     t_start_ns_ = bs::monotonic_ns();
     const auto period_ns = static_cast<std::int64_t>(std::llround(ts_ * 1e9));
     std::array<std::uint64_t, pe::kJointCount> seen{};
@@ -481,6 +501,7 @@ class Emulator {
     lock_.lock();
     const auto ticks = engine_.tick();
     lock_.unlock();
+    publish_run_state(msg::RUN_ENDED, ticks);
     const double wall = static_cast<double>(t_end_ns_ - t_start_ns_) * 1e-9;
     std::string per_joint;
     std::uint64_t invalid = 0, timeouts = 0, missing = 0, late = 0;
@@ -536,7 +557,7 @@ class Emulator {
   const Options& o_;
   pe::Engine engine_;
   const bt::ShutdownSignal& shutdown_;
-  std::set<std::uint64_t> breakpoints_;
+  pe::RunControl control_;
   pe::Recorder recorder_;
   double ts_;
   bool lockstep_;
@@ -544,9 +565,9 @@ class Emulator {
   bt::Writer<msg::JointState> state_writer_;
   std::array<bt::Writer<msg::JointState>, pe::kJointCount> joint_writers_;
   bt::Writer<msg::ArmState> arm_writer_;
-  bt::Writer<msg::RunEvent> event_writer_;
+  bt::Writer<msg::RunState> run_state_writer_;
   bt::Reader<msg::ValveCommand> command_reader_;
-  bt::Reader<msg::RunEvent> event_reader_;
+  bt::Reader<msg::RunCommand> run_command_reader_;
   bt::Reader<msg::EmergencyStop> estop_reader_;
   bt::Reader<msg::ShapedReference> reference_reader_;
 
@@ -557,13 +578,12 @@ class Emulator {
   std::array<bs::SeqLockBox<RefSample>, pe::kJointCount> latest_ref_;
   std::atomic<std::uint64_t> progress_{0};
   std::atomic<std::uint64_t> handoff_{kNone};
-  std::atomic<std::uint64_t> resumed_{kNone};
   std::atomic<bool> done_{false};
   std::atomic<bool> estop_{false};  // bolter/emergency_stop: every valve centred while set
   std::atomic<int> keyed_state_readers_{0};
   Outbox cb_box_, main_box_;
   std::array<pe::JointReading, pe::kJointCount> cb_copy_{};
-  std::uint64_t event_seq_ = 0;
+  std::uint64_t run_state_seq_ = 0;
 
   std::uint64_t resends_ = 0, lockstep_timeouts_ = 0, duplicates_ = 0, other_tick_ = 0;
   std::uint64_t on_time_ticks_ = 0, overruns_ = 0;
@@ -603,10 +623,10 @@ int run(int argc, char** argv) {
                  "Recording capacity when --ticks is not given")
       ->check(CLI::PositiveNumber);
   app.add_option("--breakpoints", breakpoints,
-                 "Comma-separated ticks to pause before (RunEvent paused / resume), e.g. 0,1500");
+                 "Comma-separated ticks to pause before (bolter/run_command releases), e.g. 0,1500");
   app.add_option("--warmup-ticks", o.warmup_ticks,
                  "Real time: leave the first N ticks out of the on-time share and the latency");
-  app.add_flag("--wait-start", o.wait_start, "Wait for a run_start RunEvent before tick 0");
+  app.add_flag("--wait-start", o.wait_start, "Pause before tick 0 until a RUN_RESUME run command");
   app.add_option("--resend-ms", o.resend_ms, "Lockstep: re-send the state after this wait, ms")
       ->check(CLI::PositiveNumber);
   app.add_option("--lockstep-timeout-ms", o.lockstep_timeout_ms,
@@ -656,6 +676,8 @@ int run(int argc, char** argv) {
       return 2;
     }
   }
+
+  if (o.wait_start) o.breakpoints.push_back(0);
 
   bt::ShutdownSignal shutdown;
   bolter::config::Params params;

@@ -47,7 +47,9 @@ struct QosProfile {
 //  "goal"     reliable, transient-local, keep-last 8.
 //             Operator goals and their status: nothing may be lost, and a late-joining planner
 //             or console receives the recent history (up to 8 samples, oldest first); it acts on
-//             the newest one (highest header.seq / goal_id).
+//             the newest one (highest header.seq / goal_id). Run control (bolter/run_command,
+//             bolter/run_state) too: a plant emulator that starts late still receives the start,
+//             and a command sent right after another is not overwritten in the writer's history.
 //  "status"   reliable, volatile, keep-last 8.
 //             Periodic status and health (controller status, heartbeats, arm state) that should
 //             arrive, but where stale history is useless to a newcomer.
