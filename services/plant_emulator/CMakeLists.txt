@@ -1,17 +1,20 @@
 # bolter-plant-emulator: six simulated joints, lockstep or real time.
-add_library(bolter_plant_emulator_core STATIC src/engine.cpp src/run_control.cpp)
+# bolter_plant_emulator_core: engine, run control and schedulers, without DDS.
+add_library(bolter_plant_emulator_core STATIC src/engine.cpp src/run_control.cpp
+  src/scheduler.cpp)
 target_include_directories(bolter_plant_emulator_core PUBLIC include)
-target_link_libraries(bolter_plant_emulator_core PUBLIC bolter::plant)
+# bolter_joint_controller_core for bolter/services/concurrency.hpp (header only, no DDS).
+target_link_libraries(bolter_plant_emulator_core PUBLIC bolter::plant bolter_joint_controller_core)
 bolter_warnings(bolter_plant_emulator_core)
 
 bolter_add_unit_test(plant_emulator_test
   SOURCES test/command_intake_test.cpp test/engine_test.cpp test/round_timer_test.cpp
-    test/run_control_test.cpp
+    test/run_control_test.cpp test/scheduler_test.cpp
   LIBS bolter_plant_emulator_core bolter::simulation Threads::Threads)
 bolter_add_unit_test(plant_emulator_no_allocation_test SOURCES test/no_allocation_test.cpp
   LIBS bolter_plant_emulator_core bolter_allocation_counter)
 
-add_executable(bolter-plant-emulator src/main.cpp)
+add_executable(bolter-plant-emulator src/main.cpp src/emulator.cpp)
 target_link_libraries(bolter-plant-emulator PRIVATE bolter_plant_emulator_core
   bolter_service_setup bolter_service_runtime fmt::fmt Threads::Threads)
 bolter_warnings(bolter-plant-emulator)

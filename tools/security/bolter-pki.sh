@@ -173,8 +173,8 @@ PERM
   grant shaper "bolter/reference bolter/reference/* bolter/shaper_status bolter/heartbeat" \
     "bolter/setpoint"
   grant plant_emulator \
-    "bolter/joint_state bolter/joint_state/* bolter/arm_state bolter/run_event bolter/heartbeat" \
-    "bolter/valve_command bolter/reference bolter/reference/* bolter/run_event bolter/emergency_stop"
+    "bolter/joint_state bolter/joint_state/* bolter/arm_state bolter/run_state bolter/heartbeat" \
+    "bolter/valve_command bolter/reference bolter/reference/* bolter/run_command bolter/emergency_stop"
   j=1
   while [ "$j" -le "$controllers" ]; do
     grant "joint_controller.$j" "bolter/valve_command bolter/controller_status bolter/heartbeat" \
@@ -182,7 +182,7 @@ PERM
     j=$((j + 1))
   done
   grant recorder "bolter/heartbeat" "*"
-  grant console "bolter/goal bolter/emergency_stop bolter/run_event" "*"
+  grant console "bolter/goal bolter/emergency_stop bolter/run_event bolter/run_command" "*"
   for h in $hosts; do grant "monitor.$h" "" "*"; done
   [ "$intruders" = 1 ] && grant intruder "" "*"
   [ "$bench" = 1 ] && grant bench "bench_*" "bench_*"

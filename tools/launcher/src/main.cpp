@@ -83,7 +83,7 @@ struct Observed {
   std::mutex m;
   std::condition_variable cv;
   std::optional<std::uint64_t> plant_tick;  // newest ArmState tick
-  std::set<std::uint64_t> paused_at;        // RunEvent "paused" ticks from the emulator
+  std::set<std::uint64_t> paused_at;        // RunState RUN_PAUSED ticks from the emulator
   std::map<std::uint64_t, msg::GoalStatus> goal_status;  // first decisive status per goal
 };
 
@@ -255,6 +255,7 @@ class Launch {
   std::optional<double> cpu_at_tick0_;  // CPU of all processes when tick 0 was released
   std::uint64_t next_goal_id_ = 1;
   std::uint64_t next_event_seq_ = 1;
+  std::uint64_t next_run_command_seq_ = 1;
   std::set<size_t> stop_exit_reported_;
   std::vector<std::string> crashes_restarted_;  // processes that crashed and were restarted
   std::vector<std::string>
@@ -265,8 +266,9 @@ class Launch {
   std::optional<bt::Participant> participant_;
   bt::Writer<msg::OperatorGoal> goal_writer_;
   bt::Writer<msg::RunEvent> event_writer_;
+  bt::Writer<msg::RunCommand> run_command_writer_;
   bt::Reader<msg::GoalStatus> status_reader_;
-  bt::Reader<msg::RunEvent> event_reader_;
+  bt::Reader<msg::RunState> run_state_reader_;
   bt::Reader<msg::ArmState> arm_reader_;
   Observed seen_;
 };
@@ -312,9 +314,8 @@ bool Launch::start_processes() {
       {"duration_s", fmt::format("{:g}", static_cast<double>(end_tick_) * ts_)},
       {"ticks", std::to_string(end_tick_)},
   };
-  std::string bps;
-  for (auto b : breakpoints_) bps += (bps.empty() ? "" : ",") + std::to_string(b);
-  values["breakpoints"] = bps;
+  // The plant holds before tick 0; every later pause is a RUN_STEP_TO_TICK (run_scenario).
+  values["breakpoints"] = "0";
 
   sup_ = std::make_unique<bl::Supervisor>([this](const std::string& n, std::string_view line) {
     if (!opt_.quiet || line.substr(0, 5) == "READY" || line.substr(0, 7) == "SUMMARY" ||
@@ -416,24 +417,42 @@ bool Launch::publish_goal_and_wait(const bl::ScenarioStep& st, std::uint64_t tic
 }
 
 bool Launch::run_scenario() {
-  auto resume = [&](std::uint64_t tick) {
-    msg::RunEvent e;
-    e.header().seq(next_event_seq_++);
-    e.header().tick(tick);
-    e.kind(tick == 0 ? "run_start" : "resume");
-    e.text(fmt::format("resume at tick {}", tick));
-    if (tick == 0) {  // the run proper starts: what was used before is start-up
+  // Releases the pause before `from`: to run freely (RUN_RESUME) or to pause again before `to`.
+  auto release = [&](std::uint64_t from, std::optional<std::uint64_t> to) {
+    if (from == 0) {  // the run proper starts: what was used before is start-up
       double used = 0.0;
       for (size_t i = 0; i < sup_->size(); ++i) used += sup_->cpu_seconds_so_far(i);
       cpu_at_tick0_ = used;
+      msg::RunEvent e;  // the recording's marker
+      e.header().seq(next_event_seq_++);
+      e.header().tick(0);
+      e.kind("run_start");
+      e.text("run starts at tick 0");
+      event_writer_.write(e);
     }
-    event_writer_.write(e);
+    msg::RunCommand c;
+    c.header().seq(next_run_command_seq_++);
+    c.header().tick(from);
+    c.header().stamp_ns(
+        static_cast<std::int64_t>(std::llround(static_cast<double>(from) * ts_ * 1e9)));
+    c.kind(to ? msg::RUN_STEP_TO_TICK : msg::RUN_RESUME);
+    c.tick(to ? *to : from);
+    c.source("bolter-launch");
+    run_command_writer_.write(c);
   };
-  auto wait_paused = [&](std::uint64_t tick) {
+  // Waits until the plant holds before `tick`; a hold anywhere else after `after` is a failure.
+  auto wait_paused = [&](std::uint64_t tick, std::optional<std::uint64_t> after) {
     while (!interrupted() && !failed_ && !plant_finished_) {
       {
         std::lock_guard lk(seen_.m);
         if (seen_.paused_at.count(tick)) return true;
+        const auto it = after ? seen_.paused_at.upper_bound(*after) : seen_.paused_at.begin();
+        if (it != seen_.paused_at.end()) {
+          warn(fmt::format("the plant emulator paused before tick {}, not before tick {}", *it,
+                           tick));
+          failed_ = true;
+          return false;
+        }
       }
       if (stalled()) return false;
       pump(2ms);
@@ -471,16 +490,17 @@ bool Launch::run_scenario() {
     }
   }
   if (dep_.mode == bl::Mode::kLockstep && has_plant_) {
-    // The emulator pauses before publishing each breakpoint tick: goals for that tick reach the
-    // planner before it sees the tick, so lockstep scenarios are deterministic.
-    for (auto b : breakpoints_) {
-      if (!wait_paused(b)) return false;
+    // The emulator holds before each breakpoint tick: goals for that tick reach the planner
+    // before it sees the tick, so lockstep scenarios are deterministic.
+    for (size_t i = 0; i < breakpoints_.size(); ++i) {
+      const auto b = breakpoints_[i];
+      if (!wait_paused(b, i ? std::optional(breakpoints_[i - 1]) : std::nullopt)) return false;
       while (next < steps.size() && goal_tick(steps[next]) == b)
         if (!publish_goal_and_wait(steps[next++], b)) return false;
-      resume(b);
+      release(b, i + 1 < breakpoints_.size() ? std::optional(breakpoints_[i + 1]) : std::nullopt);
     }
   } else {
-    resume(0);
+    release(0, std::nullopt);
     for (; next < steps.size(); ++next) {
       if (!wait_tick(goal_tick(steps[next]))) return false;
       if (!publish_goal_and_wait(steps[next], goal_tick(steps[next]))) return false;
@@ -665,6 +685,7 @@ int Launch::run() {
     if (drives()) {
       goal_writer_ = participant_->create_writer<msg::OperatorGoal>("bolter/goal");
       event_writer_ = participant_->create_writer<msg::RunEvent>("bolter/run_event");
+      run_command_writer_ = participant_->create_writer<msg::RunCommand>("bolter/run_command");
       status_reader_ = participant_->create_reader<msg::GoalStatus>(
           "bolter/goal_status",
           bt::ReaderOptions<msg::GoalStatus>{.on_sample = [this](const msg::GoalStatus& s) {
@@ -674,12 +695,12 @@ int Launch::run() {
             std::lock_guard lk(seen_.m);
             seen_.goal_status.emplace(s.goal_id(), s);
           }});
-      event_reader_ = participant_->create_reader<msg::RunEvent>(
-          "bolter/run_event",
-          bt::ReaderOptions<msg::RunEvent>{.on_sample = [this](const msg::RunEvent& e) {
-            if (e.kind().to_string() != "paused") return;
+      run_state_reader_ = participant_->create_reader<msg::RunState>(
+          "bolter/run_state",
+          bt::ReaderOptions<msg::RunState>{.on_sample = [this](const msg::RunState& s) {
+            if (s.phase() != msg::RUN_PAUSED) return;
             std::lock_guard lk(seen_.m);
-            seen_.paused_at.insert(e.header().tick());
+            seen_.paused_at.insert(s.header().tick());
           }});
     }
   } catch (const std::exception& e) {
@@ -743,10 +764,11 @@ int Launch::run() {
     }
   }
   arm_reader_ = {};
-  event_reader_ = {};
+  run_state_reader_ = {};
   status_reader_ = {};
   goal_writer_ = {};
   event_writer_ = {};
+  run_command_writer_ = {};
   participant_.reset();
 
   // Nothing of ours may stay in /dev/shm.

@@ -22,6 +22,8 @@ namespace bolter::plant_emulator {
 
 // As idl/bolter.idl's RunCommandKind (src/main.cpp checks the values at compile time).
 enum class RunCommand : std::uint8_t { kResume = 0, kPause = 1, kStepToTick = 2, kStop = 3 };
+// As idl/bolter.idl's RunPhase.
+enum class RunPhase : std::uint8_t { kPaused = 0, kRunning = 1, kEnded = 2 };
 
 class RunControl {
  public:
