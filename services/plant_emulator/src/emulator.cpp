@@ -78,8 +78,7 @@ void Emulator::create_endpoints(bt::Participant& p) {
   command_reader_ = p.create_reader<msg::ValveCommand>(
       "bolter/valve_command",
       bt::ReaderOptions<msg::ValveCommand>{
-          .qos = bs::hot_path_qos(o_.command_qos),
-          .on_sample = [this](const msg::ValveCommand& c) {
+          .qos = bs::hot_path_qos(o_.command_qos), .on_sample = [this](const msg::ValveCommand& c) {
             scheduler_->on_command(c.joint(), {c.state_tick(), c.spool_command(), c.hold()});
           }});
   run_command_reader_ = p.create_reader<msg::RunCommand>(
@@ -93,8 +92,7 @@ void Emulator::create_endpoints(bt::Participant& p) {
         }
         if (control_.apply(c.header().seq(), static_cast<RunCommand>(kind), c.tick()))
           std::cout << fmt::format("plant_emulator: run command {} {} tick {} from '{}'",
-                                   c.header().seq(), names[kind], c.tick(),
-                                   c.source().to_string())
+                                   c.header().seq(), names[kind], c.tick(), c.source().to_string())
                     << std::endl;
       }});
   // The networked emergency stop (supplementary: on a machine the category-0 stop is

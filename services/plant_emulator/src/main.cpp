@@ -63,8 +63,9 @@ int run(int argc, char** argv) {
   app.add_option("--record-max-ticks", o.record_max_ticks,
                  "Recording capacity when --ticks is not given")
       ->check(CLI::PositiveNumber);
-  app.add_option("--breakpoints", breakpoints,
-                 "Comma-separated ticks to pause before (bolter/run_command releases), e.g. 0,1500");
+  app.add_option(
+      "--breakpoints", breakpoints,
+      "Comma-separated ticks to pause before (bolter/run_command releases), e.g. 0,1500");
   app.add_option("--warmup-ticks", o.warmup_ticks,
                  "Real time: leave the first N ticks out of the on-time share and the latency");
   app.add_flag("--wait-start", o.wait_start, "Pause before tick 0 until a RUN_RESUME run command");

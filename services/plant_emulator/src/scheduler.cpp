@@ -114,8 +114,8 @@ void LockstepScheduler::advance_missing(std::uint64_t progress, double timeout_m
     std::string missing;
     for (int j = 1; j <= kJointCount; ++j)
       if (!collector_.has(j)) missing += " " + std::to_string(j);
-    port_.warn("tick " + std::to_string(engine_.tick()) + ": no command from joint(s)" +
-               missing + " within " + std::to_string(static_cast<long long>(timeout_ms)) +
+    port_.warn("tick " + std::to_string(engine_.tick()) + ": no command from joint(s)" + missing +
+               " within " + std::to_string(static_cast<long long>(timeout_ms)) +
                " ms: advancing with their valves held");
     step_locked();
     publish_now = after_step_locked(main_copy_);
@@ -157,8 +157,8 @@ void LockstepScheduler::run() {
     }
     // At tick 0 nothing has moved yet: waiting longer for a slow peer costs nothing and keeps
     // the run deterministic (the launcher's stall detection still bounds it).
-    const double timeout_ms = settled_tick() == 0 ? std::max(o_.lockstep_timeout_ms, 10000.0)
-                                                  : o_.lockstep_timeout_ms;
+    const double timeout_ms =
+        settled_tick() == 0 ? std::max(o_.lockstep_timeout_ms, 10000.0) : o_.lockstep_timeout_ms;
     if (static_cast<double>(now - last_change_ns) > timeout_ms * 1e6) {
       advance_missing(p, timeout_ms);
       continue;
@@ -183,8 +183,7 @@ void LockstepScheduler::run() {
 // ------------------------------------------------------------------ real time
 
 void RealtimeScheduler::on_command(int joint, const ValveInput& in) {
-  if (joint >= 1 && joint <= kJointCount)
-    mailboxes_[static_cast<std::size_t>(joint - 1)].store(in);
+  if (joint >= 1 && joint <= kJointCount) mailboxes_[static_cast<std::size_t>(joint - 1)].store(in);
   round_timer_.on_command(joint, in.state_tick, monotonic_now_ns());
 }
 

@@ -92,7 +92,7 @@ TEST(RunControl, CommandsAreTakenOnceInSeqOrder) {
   pe::RunControl c({0, 10});
   EXPECT_TRUE(c.apply(5, Cmd::kResume, 0));
   EXPECT_FALSE(c.apply(5, Cmd::kResume, 10));  // the same seq again: a re-delivery
-  EXPECT_FALSE(c.apply(4, Cmd::kStop, 0));      // older
+  EXPECT_FALSE(c.apply(4, Cmd::kStop, 0));     // older
   EXPECT_FALSE(c.released(10));
   EXPECT_FALSE(c.stop_requested());
   EXPECT_EQ(c.newest_seq(), 5u);

@@ -116,8 +116,7 @@ class LockstepScheduler : public Scheduler {
 
 class RealtimeScheduler : public Scheduler {
  public:
-  RealtimeScheduler(Engine& engine, RunControl& control, PlantPort& port,
-                    const SchedulerOptions& o)
+  RealtimeScheduler(Engine& engine, RunControl& control, PlantPort& port, const SchedulerOptions& o)
       : Scheduler(engine, control, port, o), round_timer_(o.warmup_ticks) {}
   void on_command(int joint, const ValveInput& in) override;
   void run() override;
