@@ -29,6 +29,7 @@ set(_system_cases
   "shaping_reduces_overshoot_as_predicted:CompositeController.*"
   "nonlinear_plant_follows_a_move:NonlinearPlant.*"
   "launcher_runs_scenario_cleanly:Launcher.RunsADeploymentWithAScenarioAndLeavesNothingBehind"
+  "launcher_steps_to_goal_ticks:Launcher.StepsThePlantExactlyToEachGoalTick"
   "launcher_ctrl_c:Launcher.CtrlCStopsEverythingCleanly"
   "launcher_shipped_composed:Launcher.ShippedComposedDeploymentRunsAMoveAndKeepsItsRecording"
   "launcher_no_record:Launcher.NoRecordStartsNoRecorder"

@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -392,6 +393,32 @@ TEST(Launcher, RunsADeploymentWithAScenarioAndLeavesNothingBehind) {
     if (!shm_before.count(f)) left.insert(f);
   EXPECT_TRUE(left.empty()) << "left in /dev/shm: " << ::testing::PrintToString(left);
   fs::remove_all(dir);
+}
+
+// In lockstep the launcher holds the plant before tick 0 and steps it (RUN_STEP_TO_TICK) from
+// one goal tick to the next: the plant holds exactly before each of them and nowhere else.
+// two-moves.txt at Ts = 1 ms: goals at 0.0 s (tick 1: tick 0 is the initial state), 0.4 s and
+// 0.5 s, so holds before ticks 0, 1, 400 and 500, then RUN_RESUME to the end at 900.
+TEST(Launcher, StepsThePlantExactlyToEachGoalTick) {
+  const auto r =
+      launch("cyclone.yaml", "--scenario " + (kSystemDir / "scenarios/two-moves.txt").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::vector<std::uint64_t> holds;
+  const std::regex hold_re("plant emulator RUN_PAUSED at tick ([0-9]+)");
+  for (auto it = std::sregex_iterator(r.output.begin(), r.output.end(), hold_re);
+       it != std::sregex_iterator(); ++it)
+    holds.push_back(std::stoull((*it)[1].str()));
+  EXPECT_EQ(holds, (std::vector<std::uint64_t>{0, 1, 400, 500})) << r.output;
+  std::vector<std::string> commands;
+  const std::regex command_re("run command [0-9]+ (RUN_[A-Z_]+ tick [0-9]+)");
+  for (auto it = std::sregex_iterator(r.output.begin(), r.output.end(), command_re);
+       it != std::sregex_iterator(); ++it)
+    commands.push_back((*it)[1].str());
+  EXPECT_EQ(commands,
+            (std::vector<std::string>{"RUN_STEP_TO_TICK tick 1", "RUN_STEP_TO_TICK tick 400",
+                                      "RUN_STEP_TO_TICK tick 500", "RUN_RESUME tick 500"}))
+      << r.output;
+  EXPECT_THAT(r.output, HasSubstr("plant emulator RUN_ENDED at tick 900"));
 }
 
 // The shipped composed deployment (four processes, the six controllers in one, and the
