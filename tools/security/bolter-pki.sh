@@ -89,8 +89,10 @@ log "identities: $ids"
 
 # --- governance ----------------------------------------------------------------------------
 # Control topics: the closed loop's and the operator's (goal -> setpoint -> reference -> valve
-# command, joint state back). First matching rule wins.
-control_topics="bolter/goal bolter/setpoint bolter/reference* bolter/valve_command bolter/joint_state*"
+# command, joint state back) and the run control that gates the loop. (Signed only, Fast DDS's
+# plant emulator could not decode the launcher's run commands: "Error decoding encoded payload",
+# the run held before tick 0; encrypted they pass on both vendors.) First matching rule wins.
+control_topics="bolter/goal bolter/run_command bolter/run_state bolter/setpoint bolter/reference* bolter/valve_command bolter/joint_state*"
 [ "$bench" = 1 ] && control_topics="$control_topics bench_*"
 topic_rule() {  # topic_rule EXPRESSION PROTECTION
   cat <<RULE
