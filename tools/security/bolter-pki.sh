@@ -89,8 +89,10 @@ log "identities: $ids"
 
 # --- governance ----------------------------------------------------------------------------
 # Control topics: the closed loop's and the operator's (goal -> setpoint -> reference -> valve
-# command, joint state back). First matching rule wins.
-control_topics="bolter/goal bolter/setpoint bolter/reference* bolter/valve_command bolter/joint_state*"
+# command, joint state back) and the run control that gates the loop. (Signed only, Fast DDS's
+# plant emulator could not decode the launcher's run commands: "Error decoding encoded payload",
+# the run held before tick 0; encrypted they pass on both vendors.) First matching rule wins.
+control_topics="bolter/goal bolter/run_command bolter/run_state bolter/setpoint bolter/reference* bolter/valve_command bolter/joint_state*"
 [ "$bench" = 1 ] && control_topics="$control_topics bench_*"
 topic_rule() {  # topic_rule EXPRESSION PROTECTION
   cat <<RULE
@@ -173,8 +175,8 @@ PERM
   grant shaper "bolter/reference bolter/reference/* bolter/shaper_status bolter/heartbeat" \
     "bolter/setpoint"
   grant plant_emulator \
-    "bolter/joint_state bolter/joint_state/* bolter/arm_state bolter/run_event bolter/heartbeat" \
-    "bolter/valve_command bolter/reference bolter/reference/* bolter/run_event bolter/emergency_stop"
+    "bolter/joint_state bolter/joint_state/* bolter/arm_state bolter/run_state bolter/heartbeat" \
+    "bolter/valve_command bolter/reference bolter/reference/* bolter/run_command bolter/emergency_stop"
   j=1
   while [ "$j" -le "$controllers" ]; do
     grant "joint_controller.$j" "bolter/valve_command bolter/controller_status bolter/heartbeat" \
@@ -182,7 +184,7 @@ PERM
     j=$((j + 1))
   done
   grant recorder "bolter/heartbeat" "*"
-  grant console "bolter/goal bolter/emergency_stop bolter/run_event" "*"
+  grant console "bolter/goal bolter/emergency_stop bolter/run_event bolter/run_command" "*"
   for h in $hosts; do grant "monitor.$h" "" "*"; done
   [ "$intruders" = 1 ] && grant intruder "" "*"
   [ "$bench" = 1 ] && grant bench "bench_*" "bench_*"
