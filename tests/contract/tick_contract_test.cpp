@@ -25,10 +25,11 @@ const std::vector<std::uint64_t> kTicks = {0, 1, 2, 1, 2, 4};
 TEST(TickContract, TheGateClassifiesEveryBreakOfTheOrder) {
   bs::TickGate gate;
   const std::array<bs::TickArrival, 6> expected = {
-      bs::TickArrival::kFirst,  bs::TickArrival::kNext,   bs::TickArrival::kNext,
-      bs::TickArrival::kOlder,  bs::TickArrival::kRepeat, bs::TickArrival::kNext};
+      bs::TickArrival::kFirst, bs::TickArrival::kNext,   bs::TickArrival::kNext,
+      bs::TickArrival::kOlder, bs::TickArrival::kRepeat, bs::TickArrival::kNext};
   for (std::size_t i = 0; i < kTicks.size(); ++i) {
-    EXPECT_EQ(gate.classify(kTicks[i]), expected[i]) << "sample " << i << " (tick " << kTicks[i] << ")";
+    EXPECT_EQ(gate.classify(kTicks[i]), expected[i])
+        << "sample " << i << " (tick " << kTicks[i] << ")";
     if (expected[i] == bs::TickArrival::kFirst || expected[i] == bs::TickArrival::kNext) {
       EXPECT_EQ(gate.gap(kTicks[i]), kTicks[i] == 4 ? 1u : 0u);  // only tick 3 is skipped
       gate.answered(kTicks[i]);
@@ -70,7 +71,8 @@ TEST(TickContract, TheControllerRejectsTheReorderedStateAndRepeatsWithoutComputi
 TEST(TickContract, TheShaperRejectsTheReorderedSetpointAndRepeatsWithoutShaping) {
   bolter::shaper_service::ShaperChannel ch(std::nullopt);  // pass-through: the contract alone
   std::vector<bool> answered;
-  for (const auto k : kTicks) answered.push_back(ch.on_setpoint(k, 0.1 * static_cast<double>(k)).has_value());
+  for (const auto k : kTicks)
+    answered.push_back(ch.on_setpoint(k, 0.1 * static_cast<double>(k)).has_value());
   EXPECT_EQ(answered, (std::vector<bool>{true, true, true, false, true, true}));
   EXPECT_EQ(ch.counters().shaped, 4u);
   EXPECT_EQ(ch.counters().stale, 1u);
