@@ -323,7 +323,10 @@ TEST(RealTimeRun, RecordsEverySamplePublishedOnEveryTopic) {
     for (const auto& s : t.streams) {
       EXPECT_EQ(s.missing, 0u) << t.name << " writer " << s.writer_guid << " key " << s.key;
       EXPECT_EQ(s.count, s.last_seq - s.first_seq + 1) << t.name;
-      if (t.name != "bolter/heartbeat" && t.name != "bolter/shaper_status") {
+      // Heartbeats, the shaper's status and a controller's first status (MODE_INACTIVE, sent
+      // as soon as it is connected) may go out before the recorder has matched them.
+      if (t.name != "bolter/heartbeat" && t.name != "bolter/shaper_status" &&
+          t.name != "bolter/controller_status") {
         EXPECT_EQ(s.first_seq, 1u) << t.name << " lost its first samples";
       }
     }
