@@ -43,6 +43,16 @@ struct Seen {
   }
 };
 
+// Every ControllerStatus heard, in `seen`.
+bt::Reader<msg::ControllerStatus> status_reader(bt::Participant& p, Seen& seen) {
+  return p.create_reader<msg::ControllerStatus>(
+      "bolter/controller_status", bt::ReaderOptions<msg::ControllerStatus>{
+                                      .on_sample = [&seen](const msg::ControllerStatus& s) {
+                                        std::lock_guard l(seen.m);
+                                        seen.statuses.push_back(s);
+                                      }});
+}
+
 bool eventually(const std::function<bool()>& f, std::chrono::milliseconds timeout) {
   const auto end = std::chrono::steady_clock::now() + timeout;
   while (std::chrono::steady_clock::now() < end) {
@@ -55,12 +65,7 @@ bool eventually(const std::function<bool()>& f, std::chrono::milliseconds timeou
 TEST(ControllerLifecycle, ARefusedConfigurationIsPublishedAsFaultWithItsReason) {
   auto p = bt::Participant::create({.name = "lifecycle_test"});
   Seen seen;
-  auto reader = p.create_reader<msg::ControllerStatus>(
-      "bolter/controller_status",
-      bt::ReaderOptions<msg::ControllerStatus>{.on_sample = [&](const msg::ControllerStatus& s) {
-        std::lock_guard l(seen.m);
-        seen.statuses.push_back(s);
-      }});
+  auto reader = status_reader(p, seen);
   const auto dir = fresh_dir("lifecycle-fault");
   // The paper's printed gains on eq. 1 as printed: unstable, so the controller refuses (exit 3).
   Child c({kController, "--joint", "1", "--params",
@@ -79,12 +84,7 @@ TEST(ControllerLifecycle, AConnectedControllerIsInactiveUntilItComputesThenActiv
   auto p =
       bt::Participant::create({.name = "lifecycle_test", .extra_topics = bs::per_joint_topics()});
   Seen seen;
-  auto status_reader = p.create_reader<msg::ControllerStatus>(
-      "bolter/controller_status",
-      bt::ReaderOptions<msg::ControllerStatus>{.on_sample = [&](const msg::ControllerStatus& s) {
-        std::lock_guard l(seen.m);
-        seen.statuses.push_back(s);
-      }});
+  auto statuses = status_reader(p, seen);
   // The controller's defaults: per-joint hot-path topics, QoS "no-deadline" for both.
   const auto hot = bs::hot_path_qos("no-deadline");
   auto state = p.create_writer<msg::JointState>("bolter/joint_state/1", {.qos = hot});
