@@ -95,8 +95,14 @@ std::vector<SegmentMetrics> segment_metrics(const Recording& rec, const std::vec
       // The setpoint the planner holds at the end of the segment is the target.
       joint.target = std::isfinite(sp[last]) ? sp[last] : q[last];
       if (std::abs(joint.target - joint.start) < kMinStepM || n < 2) continue;
-      joint.step = metrics::step_metrics(ts, std::span<const double>(q.data() + first, n),
-                                         {.target = joint.target, .start = joint.start});
+      try {
+        joint.step = metrics::step_metrics(ts, std::span<const double>(q.data() + first, n),
+                                           {.target = joint.target, .start = joint.start});
+      } catch (const std::invalid_argument& e) {
+        // A recording is data from a file: a series the metrics refuse is bad input, named.
+        throw std::runtime_error(
+            fmt::format("recording, segment from t = {} s, joint {}: {}", seg.t0, j + 1, e.what()));
+      }
     }
     out.push_back(seg);
   }
