@@ -1,5 +1,7 @@
 #include "bolter/plant_emulator/scheduler.hpp"
 
+#include <fmt/format.h>
+
 #include <time.h>
 
 #include <algorithm>
@@ -113,10 +115,11 @@ void LockstepScheduler::advance_missing(std::uint64_t progress, double timeout_m
     ++c_.lockstep_timeouts;
     std::string missing;
     for (int j = 1; j <= kJointCount; ++j)
-      if (!collector_.has(j)) missing += " " + std::to_string(j);
-    port_.warn("tick " + std::to_string(engine_.tick()) + ": no command from joint(s)" + missing +
-               " within " + std::to_string(static_cast<long long>(timeout_ms)) +
-               " ms: advancing with their valves held");
+      if (!collector_.has(j)) missing += fmt::format(" {}", j);
+    // fmt, not a std::string + chain: GCC 12 at -O3 warns falsely on those (-Wrestrict).
+    port_.warn(fmt::format(
+        "tick {}: no command from joint(s){} within {} ms: advancing with their valves held",
+        engine_.tick(), missing, static_cast<long long>(timeout_ms)));
     step_locked();
     publish_now = after_step_locked(main_copy_);
     k1 = engine_.tick();
