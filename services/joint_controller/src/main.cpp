@@ -32,14 +32,22 @@ using namespace std::chrono_literals;
 
 namespace {
 
+// One joint: "joint_controller.3"; composed: "joint_controller.1+2+3".
+std::string service_name(const std::vector<int>& joint_ids) {
+  std::string service = "joint_controller.";
+  for (size_t i = 0; i < joint_ids.size(); ++i) {
+    if (i) service += '+';
+    service += std::to_string(joint_ids[i]);
+  }
+  return service;
+}
+
 // A controller whose configuration is refused says so before it exits: a FAULT status per joint
 // it was to run (with the reason) and a FATAL heartbeat, for the consoles and the recorder. It
 // waits at most 0.5 s for a status reader; nothing else depends on it being heard.
 void report_fault(bt::ParticipantOptions popts, const std::vector<int>& joint_ids,
                   const std::string& reason) {
-  std::string service = "joint_controller.";
-  for (size_t i = 0; i < joint_ids.size(); ++i)
-    service += (i ? "+" : "") + std::to_string(joint_ids[i]);
+  const std::string service = service_name(joint_ids);
   try {
     popts.name = service;
     auto participant = bt::Participant::create(popts);
@@ -168,10 +176,7 @@ int run(int argc, char** argv) {
     report_fault(popts, joint_ids, e.what());
     return e.exit_code();
   }
-  // One joint: "joint_controller.3"; composed: "joint_controller.1+2+3".
-  std::string service = "joint_controller.";
-  for (size_t i = 0; i < joint_ids.size(); ++i)
-    service += (i ? "+" : "") + std::to_string(joint_ids[i]);
+  const std::string service = service_name(joint_ids);
   std::cout << service << ": " << bs::describe(bs::apply_rt_options(rt)) << std::endl;
 
   try {
