@@ -1,9 +1,11 @@
-# bolter::simulation - the sampled joint loop (shaper -> discrete controller -> ZOH plant) exactly
-# as the services run it in lockstep; the reference the distributed system must reproduce. No DDS.
+# bolter::simulation - the sampled joint loop (shaper -> discrete controller -> ZOH plant) built
+# from the services' own per-tick classes (common/loop); the reference the distributed system
+# must reproduce. No DDS.
 add_library(bolter_simulation src/joint_loop.cpp)
 add_library(bolter::simulation ALIAS bolter_simulation)
 target_include_directories(bolter_simulation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(bolter_simulation PUBLIC bolter::plant bolter::controller bolter::shaping)
+target_link_libraries(bolter_simulation PUBLIC bolter::plant bolter::controller bolter::shaping
+  PRIVATE bolter::loop fmt::fmt)
 bolter_warnings(bolter_simulation)
 
 bolter_add_unit_test(simulation_test

@@ -1,23 +1,8 @@
 # bolter-joint-controller: one joint's FO-PD/PD/PID loop (run once per joint).
-# The service skeleton it links (bolter_service_*) is common/service.
-add_library(bolter_joint_controller_core STATIC src/controller_core.cpp)
-target_include_directories(bolter_joint_controller_core PUBLIC include)
-target_link_libraries(bolter_joint_controller_core PUBLIC bolter_service_headers)
-bolter_warnings(bolter_joint_controller_core)
-
-bolter_add_unit_test(joint_controller_test
-  SOURCES test/controller_core_test.cpp
-  LIBS bolter_joint_controller_core)
-# Its own binary: it replaces the global operator new to count allocations.
-bolter_add_unit_test(joint_controller_no_allocation_test
-  SOURCES test/no_allocation_test.cpp
-  LIBS bolter_joint_controller_core bolter_service_setup bolter::controller
-    bolter_allocation_counter)
-target_compile_definitions(joint_controller_no_allocation_test PRIVATE
-  BOLTER_DEFAULT_PARAMS="${BOLTER_SOURCE_DIR}/deploy/params/joints.yaml")
-
+# The service skeleton it links (bolter_service_*) is common/service; its per-tick core is
+# common/loop.
 add_executable(bolter-joint-controller src/main.cpp src/joint_node.cpp)
-target_link_libraries(bolter-joint-controller PRIVATE bolter_joint_controller_core
+target_link_libraries(bolter-joint-controller PRIVATE bolter::loop
   bolter_service_setup bolter_service_runtime bolter::controller fmt::fmt)
 bolter_warnings(bolter-joint-controller)
 target_link_libraries(bolter-joint-controller PRIVATE bolter::log)

@@ -3,8 +3,8 @@
 add_library(bolter_plant_emulator_core STATIC src/engine.cpp src/run_control.cpp
   src/scheduler.cpp)
 target_include_directories(bolter_plant_emulator_core PUBLIC include)
-# bolter_joint_controller_core for bolter/services/concurrency.hpp (header only, no DDS).
-target_link_libraries(bolter_plant_emulator_core PUBLIC bolter::plant bolter_joint_controller_core
+# bolter_service_headers for bolter/services/concurrency.hpp (header only, no DDS).
+target_link_libraries(bolter_plant_emulator_core PUBLIC bolter::plant bolter_service_headers
   PRIVATE fmt::fmt)
 bolter_warnings(bolter_plant_emulator_core)
 

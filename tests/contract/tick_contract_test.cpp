@@ -12,10 +12,10 @@
 #include <vector>
 
 #include "bolter/config/params.hpp"
-#include "bolter/joint_controller/controller_core.hpp"
+#include "bolter/loop/controller_core.hpp"
+#include "bolter/loop/shaper_channel.hpp"
 #include "bolter/planner_service/planner_adapter.hpp"
 #include "bolter/services/tick_gate.hpp"
-#include "bolter/shaper_service/shaper_core.hpp"
 
 namespace {
 
@@ -38,7 +38,7 @@ TEST(TickContract, TheGateClassifiesEveryBreakOfTheOrder) {
   EXPECT_EQ(gate.last(), 4u);
 }
 
-class CountingLaw : public bolter::joint_controller::ControlLaw {
+class CountingLaw : public bolter::loop::ControlLaw {
  public:
   double update(double r, double y) noexcept override {
     ++calls;
@@ -48,7 +48,7 @@ class CountingLaw : public bolter::joint_controller::ControlLaw {
 };
 
 TEST(TickContract, TheControllerRejectsTheReorderedStateAndRepeatsWithoutComputing) {
-  namespace jc = bolter::joint_controller;
+  namespace jc = bolter::loop;
   CountingLaw law;
   jc::ControllerCore core(law, jc::LoopMode::kRealtime, 3);
   for (std::uint64_t k = 0; k <= 4; ++k) core.on_reference(k, 0.5);  // every reference on time
@@ -69,7 +69,7 @@ TEST(TickContract, TheControllerRejectsTheReorderedStateAndRepeatsWithoutComputi
 }
 
 TEST(TickContract, TheShaperRejectsTheReorderedSetpointAndRepeatsWithoutShaping) {
-  bolter::shaper_service::ShaperChannel ch(std::nullopt);  // pass-through: the contract alone
+  bolter::loop::ShaperChannel ch(std::nullopt);  // pass-through: the contract alone
   std::vector<bool> answered;
   for (const auto k : kTicks)
     answered.push_back(ch.on_setpoint(k, 0.1 * static_cast<double>(k)).has_value());

@@ -1,58 +1,89 @@
 #include "bolter/simulation/joint_loop.hpp"
 
+#include "bolter/loop/controller_core.hpp"
+#include "bolter/loop/discrete_law.hpp"
+#include "bolter/loop/shaper_channel.hpp"
+
+#include <fmt/format.h>
+
 #include <cmath>
+#include <cstdlib>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
 namespace bolter::simulation {
 
+struct JointLoop::Parts {
+  explicit Parts(const JointLoopConfig& c) : plant(c.plant, c.ts_s) {}
+  plant::DiscreteLinearPlant plant;
+  controller::DiscreteController controller;
+  loop::DiscreteLaw law{controller};
+  std::optional<loop::ControllerCore> core;
+  std::optional<loop::ShaperChannel> channel;
+  std::optional<shaping::SampledShaper> shaper;  // the channel's, as configured
+};
+
 JointLoop::JointLoop(const JointLoopConfig& config)
-    : config_(config), plant_(config.plant, config.ts_s), ts_(config.ts_s) {
+    : config_(config), parts_(std::make_unique<Parts>(config)), ts_(config.ts_s) {
   if (!std::isfinite(config.initial_position)) {
     throw std::invalid_argument("initial_position must be finite");
   }
   if (config.controller.sample_time_s != config.ts_s) {
     throw std::invalid_argument(
-        "controller sample_time_s (" + std::to_string(config.controller.sample_time_s) +
-        " s) differs from the loop's ts_s (" + std::to_string(config.ts_s) + " s)");
+        fmt::format("controller sample_time_s ({} s) differs from the loop's ts_s ({} s)",
+                    config.controller.sample_time_s, config.ts_s));
   }
-  if (const auto r = controller_.configure(config.controller); !r) {
+  if (const auto r = parts_->controller.configure(config.controller); !r) {
     throw std::invalid_argument("controller: " + r.error);
   }
-  if (config.shaper) shaper_.emplace(*config.shaper, config.ts_s);
+  if (config.shaper) parts_->shaper.emplace(*config.shaper, config.ts_s);
   restart(config.initial_position);
+}
+
+JointLoop::JointLoop(JointLoop&&) noexcept = default;
+JointLoop& JointLoop::operator=(JointLoop&&) noexcept = default;
+JointLoop::~JointLoop() = default;
+
+double JointLoop::position() const noexcept { return parts_->plant.position(); }
+const controller::DiscreteController& JointLoop::controller() const noexcept {
+  return parts_->controller;
 }
 
 void JointLoop::restart() { restart(config_.initial_position); }
 
 void JointLoop::restart(double initial_position) {
+  auto& p = *parts_;
   y0_ = initial_position;
-  plant_.reset(initial_position);
-  controller_.activate(initial_position, 0.0);
-  if (shaper_) shaper_->reset(initial_position);
+  p.plant.reset(initial_position);
+  p.controller.deactivate();  // the law activates at its first sample, as in the service
+  // Fresh tick gates: a restarted loop starts at tick 0 like a freshly started process.
+  p.core.emplace(p.law, loop::LoopMode::kLockstep, std::numeric_limits<int>::max());
+  p.channel.emplace(p.shaper);
   tick_ = 0;
 }
 
 TickSample JointLoop::tick(double setpoint) noexcept {
+  auto& p = *parts_;
   TickSample s;
   s.tick = tick_;
   s.time_s = static_cast<double>(tick_) * ts_;
-  s.position = plant_.position();  // 1. y_k
-  if (tick_ == 0) {                // 2. the hold rule: no reference before tick 1
-    s.setpoint = y0_;
-    s.reference = y0_;
-  } else {
+  s.position = p.plant.position();  // 1. y_k
+  s.setpoint = y0_;                 // 2. tick 0: no reference, the core holds y_0
+  if (tick_ >= 1) {
     s.setpoint = setpoint;
-    if (shaper_) {
-      if (tick_ == 1) shaper_->reset(setpoint);  // the first setpoint fills the history
-      s.reference = shaper_->update(setpoint);
-    } else {
-      s.reference = setpoint;
-    }
+    // The shaper service's answer to sp_k (its first setpoint fills the history), handed to the
+    // controller as the reference of tick k.
+    const auto shaped = p.channel->on_setpoint(tick_, setpoint);
+    p.core->on_reference(tick_, shaped->position);
   }
-  s.command = controller_.update(s.reference, s.position);  // 3. u_k
-  plant_.step(s.command);                                   // 4. ZOH over [t_k, t_k+1)
-  s.next_position = plant_.position();
+  // 3. u_k: the controller's core has both inputs of tick k, so lockstep answers at once.
+  const auto command = p.core->on_state(tick_, s.position);
+  if (!command) std::abort();  // unreachable: the reference of tick k was given above
+  s.reference = command->reference;
+  s.command = command->spool;
+  p.plant.step(s.command);  // 4. ZOH over [t_k, t_k+1)
+  s.next_position = p.plant.position();
   ++tick_;
   return s;
 }

@@ -39,13 +39,13 @@ JointNode::JointNode(const config::JointConfig& joint, int joint_id, bool force_
   core_.emplace(law_, options_.mode, setup_.timeouts.input_timeout_ticks);
   // Lockstep answers from the start (the plant waits for every match before tick 0 and resends
   // states until answered); real time only once start_delivering() is called.
-  delivering_.store(options_.mode == LoopMode::kLockstep);
+  delivering_.store(options_.mode == loop::LoopMode::kLockstep);
 
   const auto& g = setup_.controller.gains;
   std::cout << fmt::format(
                    "{}: {} '{}' {} kp={:.6g} kd={:.6g} mu={:.6g} ({}), Ts={} s, "
                    "output [{}, {}], stable: {}{}",
-                   service_, options_.mode == LoopMode::kLockstep ? "lockstep" : "realtime",
+                   service_, options_.mode == loop::LoopMode::kLockstep ? "lockstep" : "realtime",
                    setup_.name, controller::type_name(g.type), g.kp, g.kd, g.mu,
                    setup_.gains_source, setup_.ts_s, setup_.controller.output_min,
                    setup_.controller.output_max, why.empty() ? "yes" : "NO (forced)",
@@ -61,7 +61,7 @@ JointNode::JointNode(const config::JointConfig& joint, int joint_id, bool force_
   status_.mu(g.mu);
 }
 
-void JointNode::emit(const std::optional<Command>& c) {
+void JointNode::emit(const std::optional<loop::Command>& c) {
   if (!c) return;
   out_.header().seq(++seq_);
   out_.header().tick(c->state_tick);

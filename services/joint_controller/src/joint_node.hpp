@@ -15,7 +15,8 @@
 
 #include "bolter/config/params.hpp"
 #include "bolter/controller/discrete_controller.hpp"
-#include "bolter/joint_controller/controller_core.hpp"
+#include "bolter/loop/controller_core.hpp"
+#include "bolter/loop/discrete_law.hpp"
 #include "bolter/services/concurrency.hpp"
 #include "bolter/services/joint_setup.hpp"
 #include "bolter/services/service_runtime.hpp"
@@ -36,7 +37,7 @@ class ConfigureError : public std::runtime_error {
 
 // What every node of one process shares (the binary's options).
 struct NodeOptions {
-  LoopMode mode = LoopMode::kLockstep;
+  loop::LoopMode mode = loop::LoopMode::kLockstep;
   bool hold_reference = false;  // --reference hold: hold the first measured position
   bool per_joint_topics = true;
   // nullopt = each topic's own catalogue profile (--hot-qos control), as in the other services.
@@ -70,7 +71,7 @@ class JointNode {
   std::string summary();
 
  private:
-  void emit(const std::optional<Command>& c);
+  void emit(const std::optional<loop::Command>& c);
 
   // What the hot path exports for the status sample (trivially copyable for SeqLockBox).
   struct StatusSnapshot {
@@ -84,29 +85,14 @@ class JointNode {
     bool hold = false;
   };
 
-  // The discrete controller as the core's law; activated at the first sample with the measured
-  // position and a zero output, exactly as simulation::JointLoop does at tick 0.
-  class DiscreteLaw final : public ControlLaw {
-   public:
-    explicit DiscreteLaw(controller::DiscreteController& c) : c_(c) {}
-    double update(double r, double y) noexcept override {
-      if (!c_.active()) c_.activate(y, 0.0);
-      return c_.update(r, y);
-    }
-    bool saturated() const noexcept override { return c_.status().saturated(); }
-
-   private:
-    controller::DiscreteController& c_;
-  };
-
   const int joint_id_;
   const std::uint8_t joint_key_;
   const std::string service_;
   const NodeOptions options_;
   services::JointSetup setup_;
   controller::DiscreteController controller_;
-  DiscreteLaw law_{controller_};
-  std::optional<ControllerCore> core_;
+  loop::DiscreteLaw law_{controller_};  // activated at the first sample, as JointLoop does
+  std::optional<loop::ControllerCore> core_;
   services::SpinFlag core_lock_;  // the state and reference callbacks may run on two threads
   services::SeqLockBox<StatusSnapshot> status_box_;
 

@@ -162,7 +162,8 @@ int run(int argc, char** argv) {
     std::cerr << "bolter-joint-controller: error: a joint is given twice" << std::endl;
     return 2;
   }
-  nopts.mode = mode_name == "lockstep" ? jc::LoopMode::kLockstep : jc::LoopMode::kRealtime;
+  nopts.mode = mode_name == "lockstep" ? bolter::loop::LoopMode::kLockstep
+                                       : bolter::loop::LoopMode::kRealtime;
   nopts.hold_reference = reference_source == "hold";
   nopts.per_joint_topics = bs::parse_topic_layout(layout_name) == bs::TopicLayout::kPerJoint;
   nopts.hot_qos = bs::hot_path_qos(qos_name);

@@ -19,15 +19,14 @@
 #include <string>
 #include <vector>
 
+#include "bolter/loop/shaper_channel.hpp"
 #include "bolter/services/concurrency.hpp"
 #include "bolter/services/joint_setup.hpp"
 #include "bolter/services/rt_options.hpp"
 #include "bolter/services/service_runtime.hpp"
-#include "bolter/shaper_service/shaper_core.hpp"
 
 namespace bs = bolter::services;
 namespace bt = bolter::transport;
-namespace ss = bolter::shaper_service;
 namespace msg = bolter::msg;
 using namespace std::chrono_literals;
 
@@ -68,7 +67,7 @@ int run(int argc, char** argv) {
 
   bt::ShutdownSignal shutdown;
   bolter::config::Params params;
-  std::array<std::optional<ss::ShaperChannel>, 6> channels;
+  std::array<std::optional<bolter::loop::ShaperChannel>, 6> channels;
   std::array<std::optional<bolter::shaping::Shaper>, 6> designs;
   try {
     params = bolter::config::load_params(params_file);

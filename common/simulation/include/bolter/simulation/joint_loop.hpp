@@ -25,10 +25,15 @@
 // that and reports times from the tick the step reaches the reference (t_k - 2 Ts), so that its
 // output can be compared with the continuous response y(t) of common/analysis directly.
 //
-// JointLoop::tick() is the per-tick step the services share; it does not allocate.
+// JointLoop is built from the classes the services run (common/loop): the shaper service's
+// ShaperChannel, the controller's ControllerCore in lockstep with its DiscreteLaw, and the
+// emulator's plant model; only the transport between them is missing. So "the distributed run
+// equals the monolithic one" tests the transport, not a second implementation of the loop.
+// JointLoop::tick() does not allocate.
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -65,6 +70,9 @@ class JointLoop {
   // Throws std::invalid_argument naming the problem (invalid plant or controller parameters,
   // ts mismatch, shaper that SampledShaper rejects).
   explicit JointLoop(const JointLoopConfig& config);
+  JointLoop(JointLoop&&) noexcept;
+  JointLoop& operator=(JointLoop&&) noexcept;
+  ~JointLoop();
 
   // Tick k = tick_index(): runs steps 1-4 above with `setpoint` as sp_k (ignored at k = 0).
   TickSample tick(double setpoint) noexcept;
@@ -74,15 +82,16 @@ class JointLoop {
   void restart(double initial_position);
 
   std::uint64_t tick_index() const noexcept { return tick_; }
-  double position() const noexcept { return plant_.position(); }
+  double position() const noexcept;
   double ts_s() const noexcept { return ts_; }
-  const controller::DiscreteController& controller() const noexcept { return controller_; }
+  const controller::DiscreteController& controller() const noexcept;
 
  private:
+  // The services' classes (common/loop), which hold references to each other: kept behind one
+  // pointer so that a JointLoop can move.
+  struct Parts;
   JointLoopConfig config_;
-  plant::DiscreteLinearPlant plant_;
-  controller::DiscreteController controller_;
-  std::optional<shaping::SampledShaper> shaper_;
+  std::unique_ptr<Parts> parts_;
   double ts_ = 0.0;
   double y0_ = 0.0;
   std::uint64_t tick_ = 0;

@@ -1,10 +1,10 @@
-#include "bolter/joint_controller/controller_core.hpp"
+#include "bolter/loop/controller_core.hpp"
 
 #include <gtest/gtest.h>
 
 #include <vector>
 
-namespace jc = bolter::joint_controller;
+namespace jc = bolter::loop;
 
 namespace {
 

@@ -1,8 +1,8 @@
-#include "bolter/shaper_service/shaper_core.hpp"
+#include "bolter/loop/shaper_channel.hpp"
 
 #include <algorithm>
 
-namespace bolter::shaper_service {
+namespace bolter::loop {
 
 std::optional<Shaped> ShaperChannel::on_setpoint(std::uint64_t tick, double setpoint) noexcept {
   switch (gate_.classify(tick)) {
@@ -38,4 +38,4 @@ std::optional<Shaped> ShaperChannel::on_setpoint(std::uint64_t tick, double setp
   return s;
 }
 
-}  // namespace bolter::shaper_service
+}  // namespace bolter::loop

@@ -8,26 +8,13 @@
 #include <atomic>
 
 #include "bolter/controller/discrete_controller.hpp"
-#include "bolter/joint_controller/controller_core.hpp"
+#include "bolter/loop/controller_core.hpp"
+#include "bolter/loop/discrete_law.hpp"
 #include "bolter/services/joint_setup.hpp"
 
 // operator new counts while g_counting is set (bolter_allocation_counter).
 using bolter::testing::g_allocations;
 using bolter::testing::g_counting;
-
-namespace {
-class Law final : public bolter::joint_controller::ControlLaw {
- public:
-  explicit Law(bolter::controller::DiscreteController& c) : c_(c) {}
-  double update(double r, double y) noexcept override {
-    if (!c_.active()) c_.activate(y, 0.0);
-    return c_.update(r, y);
-  }
-
- private:
-  bolter::controller::DiscreteController& c_;
-};
-}  // namespace
 
 TEST(ControllerUpdatePath, DoesNotAllocate) {
   const auto params = bolter::config::load_params(BOLTER_DEFAULT_PARAMS);
@@ -35,9 +22,8 @@ TEST(ControllerUpdatePath, DoesNotAllocate) {
       bolter::services::joint_setup(params.joint(1), bolter::services::WithShaper::kNo);
   bolter::controller::DiscreteController c;
   ASSERT_TRUE(c.configure(setup.controller).ok());
-  Law law(c);
-  bolter::joint_controller::ControllerCore core(law, bolter::joint_controller::LoopMode::kLockstep,
-                                                3);
+  bolter::loop::DiscreteLaw law(c);
+  bolter::loop::ControllerCore core(law, bolter::loop::LoopMode::kLockstep, 3);
   constexpr int kTicks = 2000;
   {  // The counter works: a direct call cannot be elided.
     g_counting = true;

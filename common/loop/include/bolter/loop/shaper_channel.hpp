@@ -16,7 +16,7 @@
 #include "bolter/services/tick_gate.hpp"
 #include "bolter/shaping/sampled_shaper.hpp"
 
-namespace bolter::shaper_service {
+namespace bolter::loop {
 
 struct Shaped {
   std::uint64_t tick = 0;
@@ -58,4 +58,4 @@ class ShaperChannel {
   std::uint64_t max_delay_ = 0;  // the longest tap delay, samples: what a gap needs at most
 };
 
-}  // namespace bolter::shaper_service
+}  // namespace bolter::loop

@@ -1,4 +1,4 @@
-#include "bolter/shaper_service/shaper_core.hpp"
+#include "bolter/loop/shaper_channel.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <future>
 
-namespace ss = bolter::shaper_service;
+namespace ss = bolter::loop;
 namespace sh = bolter::shaping;
 
 namespace {

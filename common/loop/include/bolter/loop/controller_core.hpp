@@ -23,7 +23,7 @@
 #include "bolter/services/tick_gate.hpp"
 #include "bolter/services/tick_ring.hpp"
 
-namespace bolter::joint_controller {
+namespace bolter::loop {
 
 // The discrete control law the core drives (an adapter over bolter::controller).
 class ControlLaw {
@@ -91,4 +91,4 @@ class ControllerCore {
   CoreCounters counters_;
 };
 
-}  // namespace bolter::joint_controller
+}  // namespace bolter::loop

@@ -1,6 +1,6 @@
-#include "bolter/joint_controller/controller_core.hpp"
+#include "bolter/loop/controller_core.hpp"
 
-namespace bolter::joint_controller {
+namespace bolter::loop {
 
 std::optional<Command> ControllerCore::compute(std::uint64_t tick, double reference,
                                                double position, bool hold) noexcept {
@@ -88,4 +88,4 @@ std::optional<Command> ControllerCore::on_reference(std::uint64_t tick, double p
   return std::nullopt;
 }
 
-}  // namespace bolter::joint_controller
+}  // namespace bolter::loop

@@ -5,7 +5,7 @@
 
 #include <atomic>
 
-#include "bolter/shaper_service/shaper_core.hpp"
+#include "bolter/loop/shaper_channel.hpp"
 
 // operator new counts while g_counting is set (bolter_allocation_counter).
 using bolter::testing::g_allocations;
@@ -14,7 +14,7 @@ using bolter::testing::g_counting;
 TEST(ShaperUpdatePath, DoesNotAllocate) {
   constexpr double kTs = 1e-3;
   const auto zvd = bolter::shaping::design_shaper(bolter::shaping::ShaperType::kZvd, 20.0, 0.2);
-  bolter::shaper_service::ShaperChannel ch(bolter::shaping::SampledShaper(zvd, kTs));
+  bolter::loop::ShaperChannel ch(bolter::shaping::SampledShaper(zvd, kTs));
   {  // The counter works: a direct call cannot be elided.
     g_counting = true;
     void* probe = ::operator new(sizeof(double));
