@@ -325,15 +325,13 @@ GoalResult from_message(const msg::OperatorGoal& m) {
 }
 
 std::string_view state_name(msg::GoalState s) {
+  // The IDL's names in lower case ("GOAL_ACCEPTED" -> "accepted"), made once.
   constexpr auto& kNames = msgs::EnumTraits<msg::GoalState>::kNames;
   static const std::array<std::string, kNames.size()> kLower = [] {
     std::array<std::string, kNames.size()> out;
-    constexpr std::string_view kPrefix = "GOAL_";
-    for (std::size_t i = 0; i < kNames.size(); ++i) {
-      std::string_view n = kNames[i];
-      if (n.starts_with(kPrefix)) n.remove_prefix(kPrefix.size());
-      for (char c : n) out[i] += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    }
+    for (std::size_t i = 0; i < kNames.size(); ++i)
+      for (char c : msgs::enum_short_name(static_cast<msg::GoalState>(i)))
+        out[i] += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     return out;
   }();
   const auto i = static_cast<std::size_t>(s);

@@ -207,3 +207,14 @@ TEST(Reflection, KeyedSamplesTakeTheirKeyFromTheInstance) {
 }
 
 }  // namespace
+
+TEST(Reflection, EnumShortNamesDropTheSharedPrefix) {
+  // idl/bolter.idl: enum ControllerMode { MODE_UNCONFIGURED, ..., MODE_FAULT } and
+  // enum HealthLevel { HEALTH_OK, HEALTH_WARN, ... }: the names without "MODE_" / "HEALTH_".
+  EXPECT_EQ(bolter::msgs::enum_short_name(bolter::msg::MODE_FAULT), "FAULT");
+  EXPECT_EQ(bolter::msgs::enum_short_name(bolter::msg::MODE_UNCONFIGURED), "UNCONFIGURED");
+  EXPECT_EQ(bolter::msgs::enum_short_name(bolter::msg::HEALTH_WARN), "WARN");
+  EXPECT_EQ(bolter::msgs::enum_short_name(bolter::msg::GOAL_STOPPED), "STOPPED");
+  // A value the IDL does not have (a newer peer's) is shown as unknown, not out of bounds.
+  EXPECT_EQ(bolter::msgs::enum_short_name(static_cast<bolter::msg::ControllerMode>(5)), "?");
+}

@@ -58,36 +58,6 @@ std::int64_t realtime_ns() {
   return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
 }
 
-const char* mode_name(msg::ControllerMode m) {
-  switch (m) {
-    case msg::MODE_UNCONFIGURED:
-      return "unconfigured";
-    case msg::MODE_INACTIVE:
-      return "inactive";
-    case msg::MODE_ACTIVE:
-      return "active";
-    case msg::MODE_HOLD:
-      return "hold";
-    case msg::MODE_FAULT:
-      return "FAULT";
-  }
-  return "?";
-}
-
-const char* health_name(msg::HealthLevel h) {
-  switch (h) {
-    case msg::HEALTH_OK:
-      return "OK";
-    case msg::HEALTH_WARN:
-      return "WARN";
-    case msg::HEALTH_ERROR:
-      return "ERROR";
-    case msg::HEALTH_FATAL:
-      return "FATAL";
-  }
-  return "?";
-}
-
 struct Options {
   std::string file;
   std::string params;
@@ -454,8 +424,8 @@ class Session {
       }
       std::string ctrl = "-";
       if (c) {
-        ctrl = fmt::format("{} {}{}{}", mode_name(c->mode()), c->controller_type().to_string(),
-                           c->saturated() ? " SATURATED" : "",
+        ctrl = fmt::format("{} {}{}{}", bolter::msgs::enum_short_name(c->mode()),
+                           c->controller_type().to_string(), c->saturated() ? " SATURATED" : "",
                            c->message().size() ? " (" + c->message().to_string() + ")" : "");
       }
       std::cout << fmt::format(
@@ -479,7 +449,7 @@ class Session {
         const double age = std::chrono::duration<double>(now - beat.at).count();
         const bool lost = age > 3.0 * beat.hb.period_s();
         std::cout << fmt::format("    {:<22} {:<5} {:<8} {:.1f} s ago{}  {}\n", name,
-                                 lost ? "LOST" : health_name(beat.hb.health()),
+                                 lost ? "LOST" : bolter::msgs::enum_short_name(beat.hb.health()),
                                  beat.hb.vendor().to_string(), age, lost ? "" : "",
                                  beat.hb.message().to_string());
       }

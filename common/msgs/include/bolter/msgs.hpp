@@ -25,6 +25,20 @@ concept IdlEnum = requires {
   EnumTraits<E>::kNames;
 };
 
+// The IDL name of an enum value without the prefix all its names share ("MODE_FAULT" -> "FAULT",
+// "HEALTH_OK" -> "OK"): what a tool prints for it. "?" for a value outside the enum.
+template <IdlEnum E>
+constexpr std::string_view enum_short_name(E value) {
+  constexpr auto& kNames = EnumTraits<E>::kNames;
+  const auto i = static_cast<std::size_t>(value);
+  if (i >= kNames.size()) return "?";
+  // The shared prefix: the first name up to its first '_', when every name starts with it.
+  std::string_view prefix = kNames[0].substr(0, kNames[0].find('_') + 1);
+  for (const std::string_view n : kNames)
+    if (!n.starts_with(prefix)) prefix = {};
+  return std::string_view(kNames[i]).substr(prefix.size());
+}
+
 template <Message T>
 constexpr std::string_view type_name() {
   return StructTraits<T>::kTypeName;
