@@ -32,6 +32,7 @@ bolter_warnings(bolter_bench_raw_cyclone)
 
 add_executable(bolter-bench-rtt
   src/main.cpp
+  src/rtt_table.cpp
   src/role.cpp
   src/ping_driver.cpp
   src/stats.cpp
