@@ -9,5 +9,8 @@ bolter_warnings(bolter_planner)
 
 bolter_add_unit_test(bolter_planner_profile_test SOURCES test/profile_test.cpp
   LIBS bolter::planner)
-bolter_add_unit_test(bolter_planner_test SOURCES test/planner_test.cpp
+bolter_add_unit_test(bolter_planner_motion_test SOURCES test/planner_motion_test.cpp
   LIBS bolter::planner bolter::goals)
+# Its own binary: it counts allocations (the global operator new of bolter_allocation_counter).
+bolter_add_unit_test(bolter_planner_goals_test SOURCES test/planner_goals_test.cpp
+  LIBS bolter::planner bolter::goals bolter_allocation_counter)
