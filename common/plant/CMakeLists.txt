@@ -18,7 +18,7 @@ bolter_add_unit_test(plant_test
   SOURCES test/hydraulic_params_test.cpp test/plant_file_test.cpp
           test/discrete_linear_plant_test.cpp test/nonlinear_cylinder_test.cpp
           test/linearization_test.cpp test/no_allocation_test.cpp
-  LIBS bolter::plant)
+  LIBS bolter::plant bolter_allocation_counter)
 target_compile_definitions(plant_test PRIVATE
   BOLTER_PLANT_PRESET_DIR="${CMAKE_CURRENT_SOURCE_DIR}/presets")
 

@@ -6,7 +6,7 @@ target_link_libraries(bolter_planner_adapter PUBLIC bolter::planner bolter::conf
 bolter_warnings(bolter_planner_adapter)
 
 bolter_add_unit_test(bolter_planner_adapter_test SOURCES test/planner_adapter_test.cpp
-  LIBS bolter_planner_adapter)
+  LIBS bolter_planner_adapter bolter_allocation_counter)
 target_compile_definitions(bolter_planner_adapter_test PRIVATE
   BOLTER_PARAMS_DIR="${BOLTER_SOURCE_DIR}/deploy/params")
 

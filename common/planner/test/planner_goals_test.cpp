@@ -243,11 +243,11 @@ TEST(RealTime, StepDoesNotAllocate) {
   Goal g4 = jog(4, 3, 0.1);
   g4.effect_tick = 4000;
   h.submit(g4);
-  bolter::testing::g_allocations = 0;
-  bolter::testing::g_counting = true;
-  for (std::uint64_t k = 1; k <= 12000; ++k) h.planner.step(k);
-  bolter::testing::g_counting = false;
-  EXPECT_EQ(bolter::testing::g_allocations.load(), 0);
+  ASSERT_TRUE(bolter::testing::counter_counts());
+  EXPECT_EQ(bolter::testing::allocations_in([&] {
+              for (std::uint64_t k = 1; k <= 12000; ++k) h.planner.step(k);
+            }),
+            0);
   EXPECT_EQ(h.planner.mode(), PlannerMode::kHolding);  // the jog reached the limit
 }
 

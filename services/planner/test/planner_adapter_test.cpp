@@ -5,23 +5,10 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cmath>
-#include <cstdlib>
-#include <new>
-#include <vector>
+#include <bolter/testing/allocation_counter.hpp>
 
-namespace {
-std::atomic<long> g_allocations{0};
-}
-// noinline: GCC would otherwise see new/free pairs after inlining and warn about a mismatch.
-__attribute__((noinline)) void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-__attribute__((noinline)) void operator delete(void* p) noexcept { std::free(p); }
-__attribute__((noinline)) void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include <cmath>
+#include <vector>
 
 namespace bolter::planner_service {
 namespace {
@@ -246,9 +233,12 @@ TEST(RealTime, TheStatePathDoesNotAllocate) {
   a.on_goal(move_goal(1, 0.9));
   msg::OperatorGoal later = move_goal(2, 0.2, 800);
   a.on_goal(later);
-  const long before = g_allocations.load();
-  for (std::uint64_t t = 11; t < 6000; ++t) feed_tick(a, t);  // includes activation and completion
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  ASSERT_TRUE(bolter::testing::counter_counts());
+  EXPECT_EQ(bolter::testing::allocations_in([&] {
+              // Includes the goal's activation and completion.
+              for (std::uint64_t t = 11; t < 6000; ++t) feed_tick(a, t);
+            }),
+            0);
   EXPECT_EQ(a.setpoints()[0].position(), 0.2);
 }
 

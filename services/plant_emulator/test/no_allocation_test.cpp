@@ -9,10 +9,6 @@
 #include "bolter/plant/hydraulic_params.hpp"
 #include "bolter/plant_emulator/engine.hpp"
 
-// operator new counts while g_counting is set (bolter_allocation_counter).
-using bolter::testing::g_allocations;
-using bolter::testing::g_counting;
-
 namespace pe = bolter::plant_emulator;
 
 TEST(EmulatorUpdatePath, DoesNotAllocate) {
@@ -26,26 +22,21 @@ TEST(EmulatorUpdatePath, DoesNotAllocate) {
                3, kTs);
   pe::Recorder rec(kTicks);
   pe::LockstepCollector col;
-  {  // The counter works: a direct call cannot be elided.
-    g_counting = true;
-    void* probe = ::operator new(sizeof(double));
-    g_counting = false;
-    ::operator delete(probe);
-    ASSERT_EQ(g_allocations.exchange(0), 1);
-  }
-  g_counting = true;
-  for (std::uint64_t k = 0; k < kTicks; ++k) {
-    col.begin(k);
-    for (int j = 1; j <= pe::kJointCount; ++j) col.offer(j, {k, 0.01, false});
-    std::array<std::optional<pe::ValveInput>, pe::kJointCount> fresh{};
-    for (int j = 1; j <= pe::kJointCount; ++j) fresh[static_cast<size_t>(j - 1)] = col.input(j);
-    pe::Recorder::Row row{};
-    row.tick = k;
-    e.advance(fresh);
-    rec.add(row);
-  }
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  ASSERT_TRUE(bolter::testing::counter_counts());
+  EXPECT_EQ(bolter::testing::allocations_in([&] {
+              for (std::uint64_t k = 0; k < kTicks; ++k) {
+                col.begin(k);
+                for (int j = 1; j <= pe::kJointCount; ++j) col.offer(j, {k, 0.01, false});
+                std::array<std::optional<pe::ValveInput>, pe::kJointCount> fresh{};
+                for (int j = 1; j <= pe::kJointCount; ++j)
+                  fresh[static_cast<size_t>(j - 1)] = col.input(j);
+                pe::Recorder::Row row{};
+                row.tick = k;
+                e.advance(fresh);
+                rec.add(row);
+              }
+            }),
+            0);
   EXPECT_EQ(rec.size(), kTicks);
   EXPECT_GT(e.readings()[1].position, 0.5);  // the nonlinear joint extended under +0.01
 }

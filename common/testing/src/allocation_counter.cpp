@@ -6,6 +6,13 @@
 namespace bolter::testing {
 std::atomic<bool> g_counting{false};
 std::atomic<long> g_allocations{0};
+
+bool counter_counts() {
+  return allocations_in([] {
+           void* probe = ::operator new(sizeof(double));
+           ::operator delete(probe);
+         }) == 1;
+}
 }  // namespace bolter::testing
 
 // Not inlinable: GCC would otherwise pair the inlined free() with operator new and warn
