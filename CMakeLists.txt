@@ -19,6 +19,7 @@ option(BOLTER_BUILD_BENCHMARKS "Build the benchmarks" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(BolterWarnings)
+include(BolterComponents)
 
 option(BOLTER_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; everything instrumented)" OFF)
 if(BOLTER_FUZZ)
