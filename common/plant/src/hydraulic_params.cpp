@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "bolter/plant/table1.hpp"
+
 namespace bolter::plant {
 namespace {
 
@@ -96,21 +98,22 @@ LinearPlant paper_plant() { return LinearPlant::from_coefficients(45.1, 1.0 / 43
 
 HydraulicCylinderParams table1_params() {
   HydraulicCylinderParams p;
-  p.stroke_m = 1.100;  // L = 1100 mm
-  p.bore_m = 0.080;    // D = 80 mm
-  p.rod_m = 0.045;     // d = 45 mm
+  p.stroke_m = table1::kStrokeM;
+  p.bore_m = table1::kBoreM;
+  p.rod_m = table1::kRodM;
   // Eq. 1's 3434e-6 m^2 is the annulus pi/4 (D^2 - d^2) evaluated with pi = 3.14 (3434.4 mm^2;
   // with the true pi it is 3436.1 mm^2), so the rod side is the working area the paper used.
   p.area = PistonArea::kAnnulus;
-  p.bulk_modulus_pa = 7.0e8;  // beta_e
-  p.mass_kg = 2000.0;         // m_t
-  // k_q from c_w = 18 mm (area gradient), dp = 1.6 MPa, rho = 860 kg/m^3 and Cd = 0.62 (not in
-  // Table 1; the usual sharp-edged value).
+  p.bulk_modulus_pa = table1::kBulkModulusPa;
+  p.mass_kg = table1::kLoadMassKg;
+  // k_q from the area gradient, the rated drop, the density and Cd = 0.62 (not in Table 1; the
+  // usual sharp-edged value).
   p.discharge_coefficient = 0.62;
-  p.area_gradient_m = 0.018;
-  p.valve_pressure_drop_pa = 1.6e6;
-  p.density_kg_m3 = 860.0;
-  p.damping_ratio = 0.4;  // xi_h, given (not derivable from Table 1: no leakage or friction data)
+  p.area_gradient_m = table1::kValveAreaGradientM;
+  p.valve_pressure_drop_pa = table1::kValveRatedPressureDropPa;
+  p.density_kg_m3 = table1::kOilDensityKgM3;
+  // Given (not derivable from Table 1: no leakage or friction data).
+  p.damping_ratio = table1::kDampingRatio;
   return p;
 }
 

@@ -5,16 +5,17 @@
 
 #include "bolter/plant/linear_plant.hpp"
 #include "bolter/plant/nonlinear_cylinder.hpp"
+#include "bolter/plant/table1.hpp"
 
 namespace bolter::plant {
 
 // Physical data of a symmetric cylinder; symmetric_cylinder_matching() fills in the rest.
 struct SymmetricCylinderDesign {
   double area_m2 = 3434e-6;
-  double stroke_m = 1.1;
-  double mass_kg = 2000.0;
-  double bulk_modulus_pa = 7e8;
-  double density_kg_m3 = 860.0;
+  double stroke_m = table1::kStrokeM;
+  double mass_kg = table1::kLoadMassKg;
+  double bulk_modulus_pa = table1::kBulkModulusPa;
+  double density_kg_m3 = table1::kOilDensityKgM3;
   double supply_pressure_pa = 16e6;
   double tank_pressure_pa = 0.0;
   double discharge_coefficient = 0.62;

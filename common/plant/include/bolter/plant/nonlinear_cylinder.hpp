@@ -27,6 +27,8 @@
 #include <array>
 #include <cstddef>
 
+#include "bolter/plant/table1.hpp"
+
 namespace bolter::plant {
 
 enum class SpoolModel { kIdeal, kFirstOrder, kSecondOrder };
@@ -34,15 +36,15 @@ enum class EndStopModel { kClamp, kStiffContact };
 
 struct NonlinearCylinderParams {
   // geometry
-  double stroke_m = 1.1;
+  double stroke_m = table1::kStrokeM;
   double area_a_m2 = 5.0265e-3;    // cap side (bore)
   double area_b_m2 = 3.4361e-3;    // rod side (annulus)
   double dead_volume_a_m3 = 5e-4;  // lines and end volume at x = 0
   double dead_volume_b_m3 = 5e-4;  // at x = L
   // fluid and load
-  double bulk_modulus_pa = 7e8;
-  double density_kg_m3 = 860.0;
-  double mass_kg = 2000.0;
+  double bulk_modulus_pa = table1::kBulkModulusPa;
+  double density_kg_m3 = table1::kOilDensityKgM3;
+  double mass_kg = table1::kLoadMassKg;
   double viscous_friction_n_s_m = 0.0;  // B
   double external_force_n = 0.0;        // constant load, positive extends
   // valve
@@ -51,7 +53,7 @@ struct NonlinearCylinderParams {
   double spool_natural_freq_rad_s = 250;    // second order
   double spool_damping = 0.7;               // second order
   double spool_max_m = 1e-3;                // x_v,max: spool travel at full command
-  double area_gradient_m = 0.018;           // w
+  double area_gradient_m = table1::kValveAreaGradientM;  // w
   double discharge_coefficient = 0.62;      // Cd
   double deadband = 0.0;                    // fraction of spool travel without flow, [0, 1)
   double leakage_m3_s_pa = 1e-12;           // G per port to P and to T (also fixes null pressures)
