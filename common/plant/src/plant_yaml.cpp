@@ -51,8 +51,8 @@ double field_value(const YAML::Node& n, const PlantField& f, Dim dim, const std:
   if (!f.contains(v)) {
     std::string interval = f.hi == detail::kInf
                                ? std::string(f.lo_closed ? ">= " : "> ") + num(f.lo)
-                               : std::string("in ") + (f.lo_closed ? "[" : "(") + num(f.lo) +
-                                     ", " + num(f.hi) + (f.hi_closed ? "]" : ")");
+                               : std::string("in ") + (f.lo_closed ? "[" : "(") + num(f.lo) + ", " +
+                                     num(f.hi) + (f.hi_closed ? "]" : ")");
     throw std::invalid_argument(where + "." + key + " must be " + interval + ", got " + num(v));
   }
   return v;
@@ -99,10 +99,9 @@ LinearPlant parse_coefficients(const YAML::Node& n) {
 LinearPlant parse_cylinder(const YAML::Node& n) {
   HydraulicCylinderParams p;
   const std::string w = "cylinder";
-  reject_unknown(n,
-                 file_keys(kCylinderFields, {"area", "total_volume", "flow_gain",
-                                             "discharge_coefficient"}),
-                 w);
+  reject_unknown(
+      n, file_keys(kCylinderFields, {"area", "total_volume", "flow_gain", "discharge_coefficient"}),
+      w);
   const auto optional = [&](std::string_view key, Dim dim, double& out) {
     const PlantField& f = plant_field(key);
     if (const YAML::Node v = n[std::string(f.file_key)]) out = field_value(v, f, dim, w);

@@ -10,41 +10,9 @@
 //
 //   joints.yaml:27: joints.3.controller.gains.mu = 2.5: must be in (0, 2)
 //
-// The schema (units in the key names; see common/config/README.md and deploy/params/joints.yaml):
-//
-//   version: 1                                   optional, the only version there is
-//   defaults / joints.N:
-//     name: STRING                               joints.N only; [a-z][a-z0-9_]*, default "jointN"
-//     sample_time_s: 0.001                       (0, 0.1]; the same for every joint (one plant
-//     tick) plant:
-//       model: linear | nonlinear                default linear
-//       preset: paper | table1 | physical | custom    default paper
-//         paper    : eq. 1 as printed (linear only)
-//         table1   : the paper's Table 1 cylinder (physical parameters built in)
-//         physical : `physical:` map, every field required
-//         custom   : `linear:` map {velocity_gain, omega_h_rad_s, zeta_h} (linear only)
-//       gain_scale: 1                            (0, 10], multiplies Kv (model mismatch studies)
-//     controller:
-//       type: fopd | pd | pid | fopid            required
-//       gains:  {kp, kd, mu, ki, lambda, derivative_filter_s}   exactly one of gains / tuning
-//       tuning: {wcg_rad_s, phase_margin_deg}    resolved by the tuner at configure time
-//       approximation: {method: oustaloup|refined_oustaloup|gl, order, band_low_rad_s,
-//                       band_high_rad_s, gl_memory}  fractional laws only (ignored otherwise)
-//       output_limits: {min: -1, max: 1}         normalised spool command, within [-1, 1]
-//       force_unstable: false                    activate even if the analysis finds it unstable
-//     shaper:
-//       type: zvd | zv | zvdd | ei | ei2 | ei3 | mzv | none     default zvd
-//       design: auto | {omega_rad_s, zeta}       default auto (identified closed-loop mode)
-//       tolerance: 0.05                          EI family residual vibration, (0, 1)
-//     limits:                                    all required except jerk_max_m_s3
-//       position_min_m, position_max_m           0 <= min < max (<= stroke when known)
-//       velocity_max_m_s, acceleration_max_m_s2, jerk_max_m_s3, stop_deceleration_m_s2   > 0
-//       (stop_deceleration_m_s2 >= acceleration_max_m_s2)
-//     timeouts:
-//       command_timeout_ticks: 3                 integer >= 1 (plant: valve held after this)
-//       input_timeout_ticks: 3                   integer >= 1 (controller: holds after this)
-//   poses:
-//     NAME: [x1, x2, x3, x4, x5, x6]             m, each within that joint's position limits
+// Every key, its type, unit, range, default and meaning: the schema (schema.hpp), whose
+// reference table is common/config/PARAMETERS.md. The member defaults below are placeholders:
+// the parser fills every default from the schema.
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -88,14 +56,13 @@ struct PhysicalParams {
   double oil_density_kg_m3 = 0.0;             // rho
 };
 
-// Table 1 of the paper (stroke 1100 mm, bore 80 mm, rod 45 mm, 2000 kg, 7e8 Pa, xi_h 0.4,
-// c_w 18 mm, 1.6 MPa, 860 kg/m^3), converted to SI. The plant library owns what they mean.
+// Table 1 of the paper (bolter/plant/table1.hpp, the schema's plant.physical defaults).
 PhysicalParams table1_physical_params();
 
 struct PlantConfig {
   PlantModel model = PlantModel::kLinear;
   PlantPreset preset = PlantPreset::kPaper;
-  double gain_scale = 1.0;
+  double gain_scale = 0.0;
   std::optional<plant::LinearPlant> linear;  // preset custom only
   std::optional<PhysicalParams> physical;    // presets table1 (built in) and physical
   // The stroke when the preset knows it (table1, physical), for the limit check.
@@ -114,8 +81,8 @@ struct ControllerConfig {
   // common/controller's own struct and defaults (the file's keys: method, order,
   // band_low_rad_s = omega_low, band_high_rad_s = omega_high, gl_memory).
   controller::FractionalApproximation approximation;
-  double output_min = -1.0;  // normalised spool command
-  double output_max = 1.0;
+  double output_min = 0.0;  // normalised spool command
+  double output_max = 0.0;
   bool force_unstable = false;
 
   const controller::ControllerGains* gains() const {
@@ -132,9 +99,9 @@ struct ShaperMode {
 };
 
 struct ShaperConfig {
-  ShaperType type = ShaperType::kZvd;
+  ShaperType type = ShaperType::kNone;
   std::optional<ShaperMode> mode;  // nullopt = design on the identified closed-loop mode (auto)
-  double tolerance = 0.05;         // EI family: residual vibration allowed, (0, 1)
+  double tolerance = 0.0;          // EI family: residual vibration allowed
 };
 
 struct JointLimits {
@@ -147,14 +114,14 @@ struct JointLimits {
 };
 
 struct Timeouts {
-  int command_timeout_ticks = 3;  // plant/valve driver holds after this many ticks without command
-  int input_timeout_ticks = 3;    // controller holds after this many ticks without state/reference
+  int command_timeout_ticks = 0;  // plant/valve driver holds after this many ticks without command
+  int input_timeout_ticks = 0;    // controller holds after this many ticks without state/reference
 };
 
 struct JointConfig {
   int id = 0;  // 1..6
   std::string name;
-  double sample_time_s = 1e-3;
+  double sample_time_s = 0.0;
   PlantConfig plant;
   ControllerConfig controller;
   ShaperConfig shaper;

@@ -49,12 +49,12 @@ struct NonlinearCylinderParams {
   double external_force_n = 0.0;        // constant load, positive extends
   // valve
   SpoolModel spool = SpoolModel::kFirstOrder;
-  double spool_time_constant_s = 0.005;     // first order
-  double spool_natural_freq_rad_s = 250;    // second order
-  double spool_damping = 0.7;               // second order
-  double spool_max_m = 1e-3;                // x_v,max: spool travel at full command
+  double spool_time_constant_s = 0.005;                  // first order
+  double spool_natural_freq_rad_s = 250;                 // second order
+  double spool_damping = 0.7;                            // second order
+  double spool_max_m = 1e-3;                             // x_v,max: spool travel at full command
   double area_gradient_m = table1::kValveAreaGradientM;  // w
-  double discharge_coefficient = 0.62;      // Cd
+  double discharge_coefficient = 0.62;                   // Cd
   double deadband = 0.0;                    // fraction of spool travel without flow, [0, 1)
   double leakage_m3_s_pa = 1e-12;           // G per port to P and to T (also fixes null pressures)
   double cross_port_leakage_m3_s_pa = 0.0;  // C_ip
