@@ -38,7 +38,8 @@ std::string range_of(const ParamInfo& p) {
       return "true \\| false";
     case ParamType::kChoice: {
       std::string out;
-      for (const auto& c : p.choices) out += (out.empty() ? "`" : " \\| `") + std::string(c.name) + "`";
+      for (const auto& c : p.choices)
+        out += (out.empty() ? "`" : " \\| `") + std::string(c.name) + "`";
       return out;
     }
     case ParamType::kText:
@@ -59,7 +60,9 @@ std::string default_of(const ParamInfo& p) {
     }
   }
   std::string note(p.default_note);
-  if (value.empty()) return p.need == Need::kRequired ? (note.empty() ? "required" : "required (" + note + ")") : note;
+  if (value.empty())
+    return p.need == Need::kRequired ? (note.empty() ? "required" : "required (" + note + ")")
+                                     : note;
   return note.empty() ? value : value + " (" + note + ")";
 }
 

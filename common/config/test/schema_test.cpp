@@ -105,8 +105,8 @@ std::string file_setting(const ParamInfo& p, const std::string& value) {
         gains += (gains.empty() ? "" : ", ") + (k == p.key ? kv : std::string(k) + ": 0.5");
       }
     }
-    joint = std::string("{controller: {type: ") + (integer_law ? "pid" : "fopid") +
-            ", gains: {" + gains + "}}}";
+    joint = std::string("{controller: {type: ") + (integer_law ? "pid" : "fopid") + ", gains: {" +
+            gains + "}}}";
   } else if (s == "controller.tuning") {
     std::string t;
     for (const char* k : {"wcg_rad_s", "phase_margin_deg"}) {
@@ -175,8 +175,8 @@ TEST(Schema, EveryOutOfRangeValueIsRefusedNamingFileKeyValueAndRange) {
     for (double v : outside) {
       const std::string value = text_of(v, integer);
       const auto issues = issues_of_file(file_setting(p, value));
-      const std::string head = "bolter_schema_test_joints.yaml:6: joints.1." + p.path() + " = " +
-                               value + ": must be ";
+      const std::string head =
+          "bolter_schema_test_joints.yaml:6: joints.1." + p.path() + " = " + value + ": must be ";
       bool found = false;
       for (const auto& i : issues) {
         if (i.find(head) == std::string::npos) continue;
@@ -188,7 +188,8 @@ TEST(Schema, EveryOutOfRangeValueIsRefusedNamingFileKeyValueAndRange) {
           EXPECT_THAT(i, HasSubstr(p.range.hi_nyquist ? "3141.59" : text_of(r.hi, integer)));
         }
       }
-      EXPECT_TRUE(found) << "no issue with " << head << "; issues: " << ::testing::PrintToString(issues);
+      EXPECT_TRUE(found) << "no issue with " << head
+                         << "; issues: " << ::testing::PrintToString(issues);
       ++checked;
     }
   }
@@ -239,7 +240,8 @@ TEST(Schema, ShippedJointsFileAgreesWithTheSchemaDefaultsAndTable1) {
     EXPECT_EQ(j.timeouts.input_timeout_ticks, param("timeouts.input_timeout_ticks").default_value);
     // "20 mm clear of both end stops of the 1.1 m stroke": Table 1's stroke.
     EXPECT_DOUBLE_EQ(j.limits.position_min_m, 0.02);
-    EXPECT_DOUBLE_EQ(j.limits.position_max_m, param("plant.physical.stroke_m").default_value - 0.02);
+    EXPECT_DOUBLE_EQ(j.limits.position_max_m,
+                     param("plant.physical.stroke_m").default_value - 0.02);
   }
 }
 

@@ -7,6 +7,7 @@
 
 #include "bolter/analysis/stability.hpp"
 #include "bolter/analysis/tuning.hpp"
+#include "bolter/config/schema.hpp"
 #include "bolter/shaping/shaper.hpp"
 #include "csv.hpp"
 #include "evaluate.hpp"
@@ -147,9 +148,8 @@ CommandResult run_tune(const TuneOptions& opt) {
   const auto plant = plant_of(joint, opt.plant);
   const double wcg = parse_finite_double(opt.wcg, "--wcg");
   const double pm = parse_finite_double(opt.pm, "--pm");
-  if (!(wcg > 0.0)) throw SpecError(fmt::format("--wcg must be > 0 rad/s, got {}", wcg));
-  if (!(pm > 0.0 && pm < 180.0))
-    throw SpecError(fmt::format("--pm must be in (0, 180) deg, got {}", pm));
+  check_param("controller.tuning.wcg_rad_s", wcg, "--wcg");
+  check_param("controller.tuning.phase_margin_deg", pm, "--pm");
   analysis::TuningResult r;
   if (opt.integer_pd) {
     if (opt.mu_max) throw SpecError("--mu-max applies to the FO-PD tuning, not --pd");
@@ -188,12 +188,11 @@ shaping::Shaper shaper_of(const ShaperOptions& opt, const std::optional<Deployed
   const auto type = parse_shaper_type(opt.type.value_or("zvd"));
   const double w = parse_finite_double(required(opt.w, "--w", "RAD_S"), "--w");
   const double zeta = parse_finite_double(required(opt.zeta, "--zeta", "Z"), "--zeta");
-  const double tol = option_number(opt.tolerance, "--v", shaping::kDefaultEiTolerance);
-  if (!(w > 0.0)) throw SpecError(fmt::format("--w must be > 0 rad/s, got {}", w));
-  if (!(zeta >= 0.0 && zeta < 1.0))
-    throw SpecError(fmt::format("--zeta must be in [0, 1), got {}", zeta));
-  if (!(tol > 0.0 && tol < 0.3))
-    throw SpecError(fmt::format("--v must be in (0, 0.3), got {}", tol));
+  const double tol =
+      option_number(opt.tolerance, "--v", config::param("shaper.tolerance").default_value);
+  check_param("shaper.design.omega_rad_s", w, "--w");
+  check_param("shaper.design.zeta", zeta, "--zeta");
+  check_param("shaper.tolerance", tol, "--v");
   return as_bad_input([&] { return shaping::design_shaper(type, w, zeta, tol); });
 }
 

@@ -16,6 +16,7 @@
 #include "bolter/analysis/step_response.hpp"
 #include "bolter/analysis/tuning.hpp"
 #include "bolter/plant/hydraulic_params.hpp"
+#include "bolter/plant/table1.hpp"
 #include "bolter/shaping/shaper.hpp"
 #include "bolter/simulation/joint_loop.hpp"
 #include "commands.hpp"
@@ -356,7 +357,12 @@ CommandResult run_paper(const PaperOptions& opt) {
              : "Table 1 does not state V_t; no volume consistent with the stroke gives 20.9 "
                "rad/s"});
     claims.push_back(
-        {"E1f", "k_q = 0.155 follows from Table 1's valve (c_w = 18 mm, Δp = 1.6 MPa, ρ = 860)",
+        {"E1f",
+         fmt::format("k_q = 0.155 follows from Table 1's valve (c_w = {:g} mm, Δp = {:g} MPa, "
+                     "ρ = {:g})",
+                     plant::table1::kValveAreaGradientM * 1e3,
+                     plant::table1::kValveRatedPressureDropPa / 1e6,
+                     plant::table1::kOilDensityKgM3),
          fmt::format("orifice equation k_q = C_d w √(Δp/ρ) with C_d = {} gives {} m²/s (K_v = {} "
                      "1/s against eq. 1's 45.1)",
                      num(t1p.discharge_coefficient, 3), num(d.flow_gain_m2_s, 4),

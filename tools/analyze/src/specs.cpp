@@ -1,13 +1,18 @@
 #include "specs.hpp"
 
+#include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <set>
+#include <sstream>
 #include <vector>
 
-#include "bolter/fractional/oustaloup.hpp"
+#include "bolter/config/params.hpp"
+#include "bolter/config/schema.hpp"
 #include "bolter/plant/hydraulic_params.hpp"
 
 namespace bolter::analyze {
@@ -131,7 +136,102 @@ void require(bool ok, const std::string& message) {
   if (!ok) throw SpecError(message);
 }
 
+// The spec keys and the parameter-file entries (common/config's schema) they stand for: the
+// names, ranges and defaults are the schema's.
+struct SpecKey {
+  std::string_view key;
+  std::string_view path;
+};
+constexpr std::array<SpecKey, 16> kSpecKeys{{
+    {"kp", "controller.gains.kp"},
+    {"kd", "controller.gains.kd"},
+    {"ki", "controller.gains.ki"},
+    {"mu", "controller.gains.mu"},
+    {"lambda", "controller.gains.lambda"},
+    {"tf", "controller.gains.derivative_filter_s"},
+    {"approx", "controller.approximation.method"},
+    {"order", "controller.approximation.order"},
+    {"wb", "controller.approximation.band_low_rad_s"},
+    {"wh", "controller.approximation.band_high_rad_s"},
+    {"memory", "controller.approximation.gl_memory"},
+    {"umin", "controller.output_limits.min"},
+    {"umax", "controller.output_limits.max"},
+    {"w", "shaper.design.omega_rad_s"},
+    {"zeta", "shaper.design.zeta"},
+    {"v", "shaper.tolerance"},
+}};
+
+const config::ParamInfo& entry(std::string_view spec_key) {
+  for (const auto& k : kSpecKeys) {
+    if (k.key == spec_key) return config::param(k.path);
+  }
+  throw std::logic_error("no schema entry for spec key " + std::string(spec_key));
+}
+
+std::string format_number(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+double checked(const KeyReader& r, std::string_view key, double v) {
+  return check_param(entry(key).path(), v, r.where(key));
+}
+
+double required_checked(const KeyReader& r, std::string_view key) {
+  return checked(r, key, r.required_number(key));
+}
+
+std::optional<double> optional_checked(const KeyReader& r, std::string_view key) {
+  const auto v = r.optional_number(key);
+  if (v) checked(r, key, *v);
+  return v;
+}
+
+std::optional<int> optional_integer_checked(const KeyReader& r, std::string_view key) {
+  const auto v = r.optional_integer(key);
+  if (v) checked(r, key, *v);
+  return v;
+}
+
+unsigned law_bit(ControllerType type) {
+  switch (type) {
+    case ControllerType::kPd:
+      return config::kPd;
+    case ControllerType::kPid:
+      return config::kPid;
+    case ControllerType::kFoPd:
+      return config::kFoPd;
+    case ControllerType::kFoPid:
+      return config::kFoPid;
+  }
+  return 0;
+}
+
+std::string choice_list(const config::ParamInfo& p, std::string_view skip = {}) {
+  std::string list;
+  for (const auto& c : p.choices) {
+    if (c.name != skip) list += (list.empty() ? "" : ", ") + std::string(c.name);
+  }
+  return list;
+}
+
 }  // namespace
+
+double check_param(std::string_view path, double v, std::string_view what) {
+  const config::ParamInfo& p = config::param(path);
+  config::Range range = p.range;
+  if (range.hi_nyquist) {
+    range.hi = std::numeric_limits<double>::infinity();
+    range.hi_nyquist = false;
+  }
+  const bool integer = p.type == config::ParamType::kInteger;
+  require(range.contains(v),
+          std::string(what) + " must be " + range.describe(integer) + ", got " +
+              (integer ? std::to_string(static_cast<long long>(v)) : format_number(v)) + " (" +
+              p.path() + ")");
+  return v;
+}
 
 double parse_finite_double(std::string_view value, std::string_view what) {
   const std::string_view v = trim(value);
@@ -149,31 +249,33 @@ double parse_finite_double(std::string_view value, std::string_view what) {
   return out;
 }
 
-std::string_view to_string(controller::ControllerType type) {
-  switch (type) {
-    case ControllerType::kPd:
-      return "pd";
-    case ControllerType::kPid:
-      return "pid";
-    case ControllerType::kFoPd:
-      return "fopd";
-    case ControllerType::kFoPid:
-      return "fopid";
-  }
-  return "?";
-}
+std::string_view to_string(controller::ControllerType type) { return config::to_string(type); }
 
 ShaperType parse_shaper_type(std::string_view name) {
-  static const std::map<std::string, ShaperType, std::less<>> kTypes = {
-      {"zv", ShaperType::kZv},  {"zvd", ShaperType::kZvd},     {"zvdd", ShaperType::kZvdd},
-      {"ei", ShaperType::kEi},  {"ei2", ShaperType::kEi2Hump}, {"ei3", ShaperType::kEi3Hump},
-      {"mzv", ShaperType::kMzv}};
-  const auto it = kTypes.find(name);
-  if (it == kTypes.end()) {
-    throw SpecError("unknown shaper type " + squote(name) +
-                    " (expected zv, zvd, zvdd, ei, ei2, ei3, mzv or auto:TYPE)");
+  const config::ParamInfo& p = config::param("shaper.type");
+  for (const auto& c : p.choices) {
+    if (c.name != name || name == "none") continue;
+    switch (static_cast<config::ShaperType>(c.value)) {
+      case config::ShaperType::kZv:
+        return ShaperType::kZv;
+      case config::ShaperType::kZvd:
+        return ShaperType::kZvd;
+      case config::ShaperType::kZvdd:
+        return ShaperType::kZvdd;
+      case config::ShaperType::kEi:
+        return ShaperType::kEi;
+      case config::ShaperType::kEi2:
+        return ShaperType::kEi2Hump;
+      case config::ShaperType::kEi3:
+        return ShaperType::kEi3Hump;
+      case config::ShaperType::kMzv:
+        return ShaperType::kMzv;
+      case config::ShaperType::kNone:
+        break;
+    }
   }
-  return it->second;
+  throw SpecError("unknown shaper type " + squote(name) + " (expected " + choice_list(p, "none") +
+                  " or auto:TYPE)");
 }
 
 ControllerSpec parse_controller_spec(std::string_view text) {
@@ -183,89 +285,65 @@ ControllerSpec parse_controller_spec(std::string_view text) {
   spec.text = std::string(text);
   auto& g = spec.gains;
 
-  std::set<std::string, std::less<>> allowed = {"kp", "kd", "umin", "umax"};
-  if (raw.type == "pd") {
-    g.type = ControllerType::kPd;
-    allowed.insert("tf");
-  } else if (raw.type == "pid") {
-    g.type = ControllerType::kPid;
-    allowed.insert({"ki", "tf"});
-  } else if (raw.type == "fopd") {
-    g.type = ControllerType::kFoPd;
-    allowed.insert({"mu", "approx", "order", "wb", "wh", "memory"});
-  } else if (raw.type == "fopid") {
-    g.type = ControllerType::kFoPid;
-    allowed.insert({"ki", "mu", "lambda", "approx", "order", "wb", "wh", "memory"});
-  } else {
+  // The type names are the schema's controller.type; a law's gains are the schema entries
+  // that law has.
+  const config::ParamInfo& types = config::param("controller.type");
+  const auto type = std::find_if(types.choices.begin(), types.choices.end(),
+                                 [&](const config::ChoiceName& c) { return c.name == raw.type; });
+  if (type == types.choices.end()) {
     throw SpecError("controller spec " + squote(text) + ": unknown controller type " +
-                    squote(raw.type) + " (expected pd, pid, fopd or fopid)");
+                    squote(raw.type) + " (expected " + choice_list(types) + ")");
+  }
+  g.type = static_cast<ControllerType>(type->value);
+  const bool fractional = g.type == ControllerType::kFoPd || g.type == ControllerType::kFoPid;
+  std::set<std::string, std::less<>> allowed = {"umin", "umax"};
+  for (const auto& k : kSpecKeys) {
+    const config::ParamInfo& p = config::param(k.path);
+    if (p.section == "controller.gains" && (p.laws & law_bit(g.type))) allowed.emplace(k.key);
+    if (fractional && p.section == "controller.approximation") allowed.emplace(k.key);
   }
   reject_unknown_keys(raw, allowed, text, kKind);
   const KeyReader r(raw, text, kKind);
 
-  g.kp = r.required_number("kp");
-  require(g.kp > 0.0, r.where("kp") + " must be > 0, got " + std::to_string(g.kp));
-  g.kd = r.required_number("kd");
-  require(g.kd >= 0.0, r.where("kd") + " must be >= 0, got " + std::to_string(g.kd));
-  if (allowed.contains("ki")) {
-    g.ki = r.required_number("ki");
-    require(g.ki >= 0.0, r.where("ki") + " must be >= 0, got " + std::to_string(g.ki));
-  }
-  if (allowed.contains("mu")) {
-    g.mu = r.required_number("mu");
-    require(g.mu > 0.0 && g.mu < 2.0,
-            r.where("mu") + " must be in (0, 2), got " + std::to_string(g.mu));
-  } else {
-    g.mu = 1.0;
-  }
-  if (allowed.contains("lambda")) {
-    g.lambda = r.required_number("lambda");
-    require(g.lambda > 0.0 && g.lambda < 2.0,
-            r.where("lambda") + " must be in (0, 2), got " + std::to_string(g.lambda));
-  } else {
-    g.lambda = 1.0;
-  }
-  if (allowed.contains("tf")) {
-    g.derivative_filter_s = r.optional_number("tf").value_or(0.0);
-    require(g.derivative_filter_s >= 0.0,
-            r.where("tf") + " must be >= 0, got " + std::to_string(g.derivative_filter_s));
+  // Gains the law has: required unless the schema gives a default; the others keep
+  // ControllerGains' neutral values (mu = lambda = 1, ki = 0).
+  for (std::string_view key : {"kp", "kd", "ki", "mu", "lambda", "tf"}) {
+    if (!allowed.contains(key)) continue;
+    const config::ParamInfo& p = entry(key);
+    const double v = p.has_default() ? optional_checked(r, key).value_or(p.default_value)
+                                     : required_checked(r, key);
+    if (key == "kp") g.kp = v;
+    if (key == "kd") g.kd = v;
+    if (key == "ki") g.ki = v;
+    if (key == "mu") g.mu = v;
+    if (key == "lambda") g.lambda = v;
+    if (key == "tf") g.derivative_filter_s = v;
   }
 
   auto& d = spec.discrete;
   if (const auto approx = r.optional_word("approx")) {
-    if (*approx == "oustaloup") {
-      d.approx = fractional::Method::kOustaloup;
-    } else if (*approx == "refined") {
-      d.approx = fractional::Method::kRefinedOustaloup;
-    } else if (*approx == "gl") {
-      d.approx = fractional::Method::kGrunwaldLetnikov;
-    } else {
+    // The schema's method names; "refined" is kept as the short form of refined_oustaloup.
+    const config::ParamInfo& methods = entry("approx");
+    const std::string name = *approx == "refined" ? "refined_oustaloup" : *approx;
+    for (const auto& c : methods.choices) {
+      if (c.name == name) d.approx = static_cast<fractional::Method>(c.value);
+    }
+    if (!d.approx) {
       throw SpecError(r.where("approx") + ": unknown approximation " + squote(*approx) +
-                      " (expected oustaloup, refined or gl)");
+                      " (expected " + choice_list(methods) + "; refined = refined_oustaloup)");
     }
   }
-  if (const auto order = r.optional_integer("order")) {
-    require(*order >= 1 && *order <= fractional::kMaxOustaloupOrder,
-            r.where("order") + " must be an integer in [1, " +
-                std::to_string(fractional::kMaxOustaloupOrder) + "], got " +
-                std::to_string(*order));
-    d.order = *order;
-  }
-  d.omega_low = r.optional_number("wb");
-  d.omega_high = r.optional_number("wh");
-  if (d.omega_low) require(*d.omega_low > 0.0, r.where("wb") + " must be > 0");
-  if (d.omega_high) require(*d.omega_high > 0.0, r.where("wh") + " must be > 0");
+  d.order = optional_integer_checked(r, "order");
+  d.omega_low = optional_checked(r, "wb");
+  d.omega_high = optional_checked(r, "wh");
   if (d.omega_low && d.omega_high) {
     require(*d.omega_high > *d.omega_low, r.where("wh") + " must be > wb (" +
                                               std::to_string(*d.omega_high) +
                                               " <= " + std::to_string(*d.omega_low) + ")");
   }
-  if (const auto memory = r.optional_integer("memory")) {
-    require(*memory >= 1, r.where("memory") + " must be an integer >= 1");
-    d.gl_memory = *memory;
-  }
-  d.u_min = r.optional_number("umin");
-  d.u_max = r.optional_number("umax");
+  d.gl_memory = optional_integer_checked(r, "memory");
+  d.u_min = optional_checked(r, "umin");
+  d.u_max = optional_checked(r, "umax");
   if (d.u_min && d.u_max) {
     require(*d.u_min < *d.u_max, r.where("umin") + " must be < umax");
   }
@@ -293,8 +371,7 @@ ShaperSpec parse_shaper_spec(std::string_view text) {
     const RawSpec raw = split_spec(rebuilt, kKind);
     reject_unknown_keys(raw, {"v"}, text, kKind);
     const KeyReader r(raw, text, kKind);
-    spec.tolerance = r.optional_number("v").value_or(spec.tolerance);
-    require(spec.tolerance > 0.0 && spec.tolerance < 0.3, r.where("v") + " must be in (0, 0.3)");
+    spec.tolerance = optional_checked(r, "v").value_or(entry("v").default_value);
     return spec;
   }
   const RawSpec raw = split_spec(body, kKind);
@@ -304,13 +381,9 @@ ShaperSpec parse_shaper_spec(std::string_view text) {
   spec.type = parse_shaper_type(raw.type);
   reject_unknown_keys(raw, {"w", "zeta", "v"}, text, kKind);
   const KeyReader r(raw, text, kKind);
-  spec.omega = r.required_number("w");
-  require(spec.omega > 0.0, r.where("w") + " must be > 0 rad/s, got " + std::to_string(spec.omega));
-  spec.zeta = r.required_number("zeta");
-  require(spec.zeta >= 0.0 && spec.zeta < 1.0,
-          r.where("zeta") + " must be in [0, 1), got " + std::to_string(spec.zeta));
-  spec.tolerance = r.optional_number("v").value_or(spec.tolerance);
-  require(spec.tolerance > 0.0 && spec.tolerance < 0.3, r.where("v") + " must be in (0, 0.3)");
+  spec.omega = required_checked(r, "w");
+  spec.zeta = required_checked(r, "zeta");
+  spec.tolerance = optional_checked(r, "v").value_or(entry("v").default_value);
   return spec;
 }
 

@@ -3,19 +3,20 @@
 // value or throws SpecError with a message that names the spec, the key and what is wrong, so
 // the CLI can print it and exit non-zero.
 //
-//   controller : "TYPE:key=value,..."   TYPE in pd | pid | fopd | fopid
-//       gains  : kp (required, > 0), kd (required, >= 0), ki (pid/fopid, required, >= 0),
-//                mu (fopd/fopid, required, in (0, 2)), lambda (fopid, required, in (0, 2)),
-//                tf (pd/pid derivative filter time constant, s, >= 0, default 0)
-//       discrete realization (used by the sampled loop only):
-//                approx = oustaloup | refined | gl (fractional laws),
-//                order (Oustaloup order N, integer in [1, 16]: fractional::kMaxOustaloupOrder),
-//                wb, wh (Oustaloup band, rad/s, 0 < wb < wh),
-//                memory (Gruenwald-Letnikov memory length in samples, integer >= 1),
-//                umin, umax (output limits, umin < umax; default unlimited)
-//                (defaults: those of common/controller's ControllerParams)
-//   shaper     : "TYPE:w=RAD_S,zeta=Z[,v=TOL]" TYPE in zv | zvd | zvdd | ei | ei2 | ei3 | mzv,
-//                w > 0, zeta in [0, 1), v = EI residual tolerance in (0, 0.3) (default 0.05);
+// The keys stand for parameter-file entries of common/config's schema, whose names, ranges and
+// defaults they use (common/config/PARAMETERS.md):
+//
+//   controller : "TYPE:key=value,..."   TYPE a controller.type (pd | pid | fopd | fopid)
+//       gains  : kp, kd, ki, mu, lambda = controller.gains.*, tf = derivative_filter_s; the
+//                gains the law has, required unless the schema has a default (tf: 0)
+//       discrete realization (used by the sampled loop only; fractional laws):
+//                approx = controller.approximation.method (refined = refined_oustaloup),
+//                order, wb = band_low_rad_s, wh = band_high_rad_s (wb < wh; the pi/Ts bound
+//                is the sampled loop's), memory = gl_memory;
+//                umin, umax = controller.output_limits (umin < umax; default unlimited)
+//                (unset: common/controller's ControllerParams defaults)
+//   shaper     : "TYPE:w=RAD_S,zeta=Z[,v=TOL]" TYPE a shaper.type other than none,
+//                w, zeta = shaper.design.{omega_rad_s, zeta}, v = shaper.tolerance;
 //                or "auto:TYPE[,v=TOL]": design TYPE on the dominant oscillatory mode
 //                identified from the closed loop it will shape.
 //   plant      : "paper" | "table1" | a YAML plant file (common/plant's schema: a `linear`,
@@ -75,6 +76,11 @@ ControllerSpec parse_controller_spec(std::string_view text);
 ShaperSpec parse_shaper_spec(std::string_view text);
 // Presets and files through common/plant (plant_from_spec); errors become SpecError.
 PlantSpec parse_plant_spec(std::string_view text);
+
+// Checks a command-line value against the parameter-file entry at `path` (common/config's schema,
+// e.g. "shaper.design.zeta"); throws SpecError naming `what`, the range and the entry. A Nyquist
+// bound is not checked (no sample time is known here). Returns v.
+double check_param(std::string_view path, double v, std::string_view what);
 
 // Parses a whole string as a finite double; throws SpecError naming `what` otherwise.
 double parse_finite_double(std::string_view value, std::string_view what);

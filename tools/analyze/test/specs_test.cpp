@@ -133,6 +133,38 @@ TEST(ControllerSpec, InvalidOustaloupBandAndOrderAreRejected) {
                     {"approx", "'pade'"});
 }
 
+// The specs check the parameter files' ranges (common/config/PARAMETERS.md) and name the entry.
+TEST(ControllerSpec, ValuesOutsideTheParameterFileRangesAreRejected) {
+  expect_spec_error([] { parse_controller_spec("pd:kp=1,kd=0.1,umin=-2"); },
+                    {"umin", "[-1, 0]", "-2", "controller.output_limits.min"});
+  expect_spec_error([] { parse_controller_spec("pd:kp=1,kd=0.1,umax=1.5"); },
+                    {"umax", "[0, 1]", "1.5", "controller.output_limits.max"});
+  expect_spec_error([] { parse_controller_spec("fopd:kp=1,kd=1,mu=0.5,memory=0"); },
+                    {"memory", "[1, 1000000]", "controller.approximation.gl_memory"});
+  expect_spec_error([] { parse_controller_spec("pid:kp=1,kd=0,ki=-1"); },
+                    {"ki", ">= 0", "controller.gains.ki"});
+  expect_spec_error([] { parse_controller_spec("pd:kp=1,kd=0.1,tf=-0.1"); },
+                    {"tf", ">= 0", "controller.gains.derivative_filter_s"});
+  expect_spec_error([] { parse_controller_spec("fopid:kp=1,kd=0.1,ki=0.1,mu=0.5,lambda=2"); },
+                    {"lambda", "(0, 2)", "controller.gains.lambda"});
+  expect_spec_error([] { parse_controller_spec("fopd:kp=1,kd=1,mu=0.5,wb=0"); },
+                    {"wb", "> 0", "band_low_rad_s"});
+  // The file's method name and its short form.
+  EXPECT_EQ(parse_controller_spec("fopd:kp=1,kd=1,mu=0.5,approx=refined_oustaloup").discrete.approx,
+            fractional::Method::kRefinedOustaloup);
+  EXPECT_EQ(parse_controller_spec("fopd:kp=1,kd=1,mu=0.5,approx=refined").discrete.approx,
+            fractional::Method::kRefinedOustaloup);
+  EXPECT_EQ(parse_controller_spec("pd:kp=1,kd=0.1").gains.derivative_filter_s, 0.0);
+}
+
+TEST(ShaperSpec, ToleranceOutsideTheParameterFileRangeIsRejected) {
+  expect_spec_error([] { parse_shaper_spec("ei:w=10,zeta=0.1,v=1"); },
+                    {"v", "(0, 1)", "shaper.tolerance"});
+  expect_spec_error([] { parse_shaper_spec("auto:ei,v=0"); }, {"v", "(0, 1)"});
+  EXPECT_DOUBLE_EQ(parse_shaper_spec("ei:w=10,zeta=0.1").tolerance, 0.05);
+  expect_spec_error([] { parse_shaper_spec("none:w=10,zeta=0.1"); }, {"unknown shaper type"});
+}
+
 TEST(ShaperSpec, ZvdKeepsTheWrittenMode) {
   const auto spec = parse_shaper_spec("zvd:w=345.8105,zeta=0.0176");
   EXPECT_EQ(spec.type, ShaperType::kZvd);

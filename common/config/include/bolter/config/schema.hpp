@@ -48,8 +48,8 @@ enum class ParamType {
   kNumber,   // finite double
   kInteger,  // whole number
   kBool,
-  kChoice,   // one of `choices`
-  kText,     // described only (name, shaper.design); parsed by its section's own code
+  kChoice,  // one of `choices`
+  kText,    // described only (name, shaper.design); parsed by its section's own code
 };
 
 enum class Need { kOptional, kRequired };
@@ -70,8 +70,8 @@ struct ParamInfo {
   std::string_view section;  // "controller.gains" ("" for the joint's top level)
   std::string_view key;      // "kp"
   ParamType type = ParamType::kNumber;
-  std::string_view unit;  // "-" for dimensionless
-  Range range;            // kNumber, kInteger
+  std::string_view unit;                                            // "-" for dimensionless
+  Range range;                                                      // kNumber, kInteger
   double default_value = std::numeric_limits<double>::quiet_NaN();  // NaN: none; choice: value
   std::string_view default_note;  // in the reference table instead of (or after) the value
   Need need = Need::kOptional;
