@@ -1,7 +1,8 @@
 # bolter::config - parameter files (YAML): a generic layered reader (src/yaml_reader.*), the
 # joint-parameter schema (src/schema*.cpp, one entry per parameter) and the file parser that
 # iterates it (src/params.cpp). No DDS.
-add_library(bolter_config src/yaml_reader.cpp src/schema.cpp src/schema_doc.cpp src/params.cpp)
+add_library(bolter_config
+  src/yaml_reader.cpp src/schema.cpp src/schema_doc.cpp src/sections.cpp src/params.cpp)
 add_library(bolter::config ALIAS bolter_config)
 target_include_directories(bolter_config PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include

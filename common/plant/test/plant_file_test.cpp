@@ -68,6 +68,17 @@ TEST(PlantFile, ErrorsNameTheProblem) {
       "cylinder: {stroke: 1 m, bore: 80 mm, rod: 90 mm, bulk_modulus: 700 MPa, "
       "mass: 2000 kg, flow_gain: 0.1, damping_ratio: 0.4}",
       "rod_m");
+  // The intervals of the parameters shared with the parameter files (plant_fields.hpp).
+  expect_error(
+      "cylinder: {stroke: 1 m, bore: 80 mm, rod: 45 mm, bulk_modulus: 700 MPa, "
+      "mass: 2000 kg, flow_gain: 0.1, damping_ratio: 12}",
+      "cylinder.damping_ratio must be in (0, 10), got 12");
+  expect_error(
+      "cylinder: {stroke: 1 m, bore: -80 mm, rod: 45 mm, bulk_modulus: 700 MPa, "
+      "mass: 2000 kg, flow_gain: 0.1, damping_ratio: 0.4}",
+      "cylinder.bore must be > 0, got -0.08");
+  expect_error("linear: {velocity_gain: 1, omega_h: 2, zeta_h: 10}",
+               "linear.zeta_h must be in (0, 10), got 10");
   try {
     (void)bp::plant_from_spec("/nonexistent/plant.yaml");
     ADD_FAILURE();
