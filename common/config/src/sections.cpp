@@ -17,11 +17,11 @@ namespace {
 using controller::ControllerGains;
 using controller::ControllerType;
 using yaml::Ctx;
+using yaml::find;
 using yaml::Found;
+using yaml::join_path;
 using yaml::Layer;
 using yaml::Layers;
-using yaml::find;
-using yaml::join_path;
 
 template <typename S>
 Layers child(Ctx& ctx, const Layers& ls, std::string_view key,
