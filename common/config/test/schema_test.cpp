@@ -14,6 +14,7 @@
 #include <string>
 
 #include "bolter/config/params.hpp"
+#include "bolter/controller/controller_params.hpp"
 #include "bolter/plant/hydraulic_params.hpp"
 
 namespace bolter::config {
@@ -243,6 +244,47 @@ TEST(Schema, ShippedJointsFileAgreesWithTheSchemaDefaultsAndTable1) {
     EXPECT_DOUBLE_EQ(j.limits.position_max_m,
                      param("plant.physical.stroke_m").default_value - 0.02);
   }
+}
+
+// The controller library checks its own preconditions; every gain a file may hold (the schema's
+// range, up to its ends) must pass them, or a valid file would fail at the controller's set-up.
+TEST(Schema, EveryGainTheSchemaAdmitsTheControllerAccepts) {
+  using controller::ControllerType;
+  const std::pair<ControllerType, unsigned> laws[] = {{ControllerType::kPd, kPd},
+                                                      {ControllerType::kPid, kPid},
+                                                      {ControllerType::kFoPd, kFoPd},
+                                                      {ControllerType::kFoPid, kFoPid}};
+  int checked = 0;
+  for (const auto& [type, bit] : laws) {
+    for (const auto& p : joint_schema()) {
+      if (p.section != "controller.gains" || !(p.laws & bit)) continue;
+      const Range r = p.range;
+      const double lo = r.lo_closed ? r.lo : r.lo + 1e-9;
+      const double hi = std::isinf(r.hi) ? 1e6 : r.hi_closed ? r.hi : r.hi - 1e-9;
+      for (double v : {lo, hi}) {
+        controller::ControllerParams cp;
+        cp.gains.type = type;
+        cp.gains.kp = 1.0;
+        cp.gains.kd = 0.1;
+        cp.gains.ki = is_fractional(type) || type == ControllerType::kPid ? 0.1 : 0.0;
+        cp.gains.mu = is_fractional(type) ? 0.5 : 1.0;
+        cp.gains.lambda = type == ControllerType::kFoPid ? 0.5 : 1.0;
+        cp.output_min = param("controller.output_limits.min").default_value;
+        cp.output_max = param("controller.output_limits.max").default_value;
+        const std::string key(p.key);
+        if (key == "kp") cp.gains.kp = v;
+        if (key == "kd") cp.gains.kd = v;
+        if (key == "ki") cp.gains.ki = v;
+        if (key == "mu") cp.gains.mu = v;
+        if (key == "lambda") cp.gains.lambda = v;
+        if (key == "derivative_filter_s") cp.gains.derivative_filter_s = v;
+        EXPECT_EQ(controller::validate(cp), "")
+            << controller::type_name(type) << " " << key << " = " << v;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_EQ(checked, 2 * (3 + 4 + 3 + 5));  // pd: kp kd tf; pid: + ki; fopd: kp kd mu; fopid
 }
 
 TEST(Schema, UnknownPathIsAnError) {
