@@ -139,165 +139,177 @@ constexpr controller::FractionalApproximation kApprox{};  // common/controller o
 using controller::ControllerGains;
 using controller::FractionalApproximation;
 
-const std::vector<schema::Field<JointConfig>> kJoint = {
-    text<JointConfig>(info("", "name", ParamType::kText, "-", {}, kNone, "jointN", Need::kOptional,
-                           "joints.N only: [a-z][a-z0-9_]*, at most 32, unique")),
-    field<&JointConfig::sample_time_s>(
-        info("", "sample_time_s", ParamType::kNumber, "s", Range{0.0, 0.1, false, true, false},
-             1e-3, "", Need::kOptional, "control period Ts, the same for every joint")),
-};
-const std::vector<schema::Field<PlantConfig>> kPlant = {
-    field<&PlantConfig::model>(
-        info("plant", "model", ParamType::kChoice, "-", {},
-             d(static_cast<int>(PlantModel::kLinear)), "", Need::kOptional,
-             "nonlinear needs physical parameters (preset table1 or physical)", kPlantModels)),
-    field<&PlantConfig::preset>(
-        info("plant", "preset", ParamType::kChoice, "-", {},
-             d(static_cast<int>(PlantPreset::kPaper)), "", Need::kOptional,
-             "paper: eq. 1 as printed; table1: Table 1 (physical may override); physical: every "
-             "physical field; custom: plant.linear",
-             kPlantPresets)),
-    field<&PlantConfig::gain_scale>(
-        info("plant", "gain_scale", ParamType::kNumber, "-", Range{0.0, 10.0, false, true, false},
-             1.0, "", Need::kOptional, "multiplies Kv (model mismatch studies)")),
-};
-const std::vector<schema::Field<plant::LinearPlant>> kLinear = {
-    shared<&plant::LinearPlant::velocity_gain>("plant.linear", "velocity_gain", Need::kRequired,
-                                               "preset custom"),
-    shared<&plant::LinearPlant::omega_h>("plant.linear", "omega_h_rad_s", Need::kRequired,
-                                         "preset custom"),
-    shared<&plant::LinearPlant::zeta_h>("plant.linear", "zeta_h", Need::kRequired, "preset custom"),
-};
 constexpr std::string_view kTable1Note = "Table 1";
-const std::vector<schema::Field<PhysicalParams>> kPhysical = {
-    shared<&PhysicalParams::stroke_m>("plant.physical", "stroke_m", Need::kOptional, kTable1Note),
-    shared<&PhysicalParams::bore_m>("plant.physical", "bore_m", Need::kOptional, kTable1Note),
-    shared<&PhysicalParams::rod_m>("plant.physical", "rod_m", Need::kOptional, kTable1Note),
-    shared<&PhysicalParams::load_mass_kg>("plant.physical", "load_mass_kg", Need::kOptional,
-                                          kTable1Note),
-    shared<&PhysicalParams::bulk_modulus_pa>("plant.physical", "bulk_modulus_pa", Need::kOptional,
+
+// Built on first use (not at static initialisation: other files' statics may ask for entries).
+struct Tables {
+  std::vector<schema::Field<JointConfig>> kJoint = {
+      text<JointConfig>(info("", "name", ParamType::kText, "-", {}, kNone, "jointN",
+                             Need::kOptional,
+                             "joints.N only: [a-z][a-z0-9_]*, at most 32, unique")),
+      field<&JointConfig::sample_time_s>(
+          info("", "sample_time_s", ParamType::kNumber, "s", Range{0.0, 0.1, false, true, false},
+               1e-3, "", Need::kOptional, "control period Ts, the same for every joint")),
+  };
+  std::vector<schema::Field<PlantConfig>> kPlant = {
+      field<&PlantConfig::model>(
+          info("plant", "model", ParamType::kChoice, "-", {},
+               d(static_cast<int>(PlantModel::kLinear)), "", Need::kOptional,
+               "nonlinear needs physical parameters (preset table1 or physical)", kPlantModels)),
+      field<&PlantConfig::preset>(
+          info("plant", "preset", ParamType::kChoice, "-", {},
+               d(static_cast<int>(PlantPreset::kPaper)), "", Need::kOptional,
+               "paper: eq. 1 as printed; table1: Table 1 (physical may override); physical: every "
+               "physical field; custom: plant.linear",
+               kPlantPresets)),
+      field<&PlantConfig::gain_scale>(
+          info("plant", "gain_scale", ParamType::kNumber, "-", Range{0.0, 10.0, false, true, false},
+               1.0, "", Need::kOptional, "multiplies Kv (model mismatch studies)")),
+  };
+  std::vector<schema::Field<plant::LinearPlant>> kLinear = {
+      shared<&plant::LinearPlant::velocity_gain>("plant.linear", "velocity_gain", Need::kRequired,
+                                                 "preset custom"),
+      shared<&plant::LinearPlant::omega_h>("plant.linear", "omega_h_rad_s", Need::kRequired,
+                                           "preset custom"),
+      shared<&plant::LinearPlant::zeta_h>("plant.linear", "zeta_h", Need::kRequired,
+                                          "preset custom"),
+  };
+  std::vector<schema::Field<PhysicalParams>> kPhysical = {
+      shared<&PhysicalParams::stroke_m>("plant.physical", "stroke_m", Need::kOptional, kTable1Note),
+      shared<&PhysicalParams::bore_m>("plant.physical", "bore_m", Need::kOptional, kTable1Note),
+      shared<&PhysicalParams::rod_m>("plant.physical", "rod_m", Need::kOptional, kTable1Note),
+      shared<&PhysicalParams::load_mass_kg>("plant.physical", "load_mass_kg", Need::kOptional,
+                                            kTable1Note),
+      shared<&PhysicalParams::bulk_modulus_pa>("plant.physical", "bulk_modulus_pa", Need::kOptional,
+                                               kTable1Note),
+      shared<&PhysicalParams::damping_ratio>("plant.physical", "damping_ratio", Need::kOptional,
                                              kTable1Note),
-    shared<&PhysicalParams::damping_ratio>("plant.physical", "damping_ratio", Need::kOptional,
-                                           kTable1Note),
-    shared<&PhysicalParams::valve_area_gradient_m>("plant.physical", "valve_area_gradient_m",
-                                                   Need::kOptional, kTable1Note),
-    shared<&PhysicalParams::valve_rated_pressure_drop_pa>(
-        "plant.physical", "valve_rated_pressure_drop_pa", Need::kOptional, kTable1Note),
-    shared<&PhysicalParams::oil_density_kg_m3>("plant.physical", "oil_density_kg_m3",
-                                               Need::kOptional, kTable1Note),
-};
-const std::vector<schema::Field<ControllerConfig>> kController = {
-    field<&ControllerConfig::type>(
-        info("controller", "type", ParamType::kChoice, "-", {}, kNone, "", Need::kRequired,
-             "control law; give gains or tuning (not both)", kControllerTypes)),
-    field<&ControllerConfig::force_unstable>(
-        info("controller", "force_unstable", ParamType::kBool, "-", {}, 0.0, "", Need::kOptional,
-             "activate gains the stability analysis finds unstable")),
-};
-const std::vector<schema::Field<ControllerGains>> kGains = {
-    field<&ControllerGains::kp>(info("controller.gains", "kp", ParamType::kNumber, "1/m",
-                                     positive(), kNone, "", Need::kRequired,
-                                     "proportional gain (valve command per m of error)")),
-    field<&ControllerGains::kd>(info("controller.gains", "kd", ParamType::kNumber, "s^mu",
-                                     non_negative(), kNone, "", Need::kRequired,
-                                     "derivative gain")),
-    field<&ControllerGains::ki>(info("controller.gains", "ki", ParamType::kNumber, "1/s^lambda",
-                                     non_negative(), kNone, "", Need::kRequired, "integral gain",
-                                     {}, kPid | kFoPid)),
-    field<&ControllerGains::mu>(info("controller.gains", "mu", ParamType::kNumber, "-",
-                                     open(0.0, 2.0), kNone, "", Need::kRequired,
-                                     "fractional derivative order", {}, kFoPd | kFoPid)),
-    field<&ControllerGains::lambda>(info("controller.gains", "lambda", ParamType::kNumber, "-",
-                                         open(0.0, 2.0), kNone, "", Need::kRequired,
-                                         "fractional integral order", {}, kFoPid)),
-    field<&ControllerGains::derivative_filter_s>(info(
-        "controller.gains", "derivative_filter_s", ParamType::kNumber, "s", non_negative(), 0.0, "",
-        Need::kOptional, "Tf of the integer derivative Kd s / (1 + Tf s)", {}, kPd | kPid)),
-};
-const std::vector<schema::Field<TuningSpec>> kTuning = {
-    field<&TuningSpec::wcg_rad_s>(info("controller.tuning", "wcg_rad_s", ParamType::kNumber,
-                                       "rad/s", below_nyquist(), kNone, "", Need::kRequired,
-                                       "gain crossover the tuner designs for (fopd, pd)")),
-    field<&TuningSpec::phase_margin_deg>(
-        info("controller.tuning", "phase_margin_deg", ParamType::kNumber, "deg", open(0.0, 180.0),
-             kNone, "", Need::kRequired, "phase margin at that crossover")),
-};
-const std::vector<schema::Field<FractionalApproximation>> kApproximation = {
-    field<&FractionalApproximation::method>(
-        info("controller.approximation", "method", ParamType::kChoice, "-", {},
-             d(static_cast<int>(kApprox.method)), "", Need::kOptional,
-             "discrete realisation of s^mu (fractional laws only)", kFractionalMethods)),
-    field<&FractionalApproximation::order>(
-        info("controller.approximation", "order", ParamType::kInteger, "-",
-             whole(1, fractional::kMaxOustaloupOrder), d(kApprox.order), "", Need::kOptional,
-             "Oustaloup order N (2N+1 zero/pole pairs)")),
-    field<&FractionalApproximation::omega_low>(
-        info("controller.approximation", "band_low_rad_s", ParamType::kNumber, "rad/s", positive(),
-             kApprox.omega_low, "", Need::kOptional, "low end of the fitting band")),
-    field<&FractionalApproximation::omega_high>(
-        info("controller.approximation", "band_high_rad_s", ParamType::kNumber, "rad/s",
-             below_nyquist(), kApprox.omega_high, "", Need::kOptional,
-             "high end of the fitting band, above band_low_rad_s")),
-    field<&FractionalApproximation::gl_memory>(
-        info("controller.approximation", "gl_memory", ParamType::kInteger, "samples", whole(1, 1e6),
-             static_cast<double>(kApprox.gl_memory), "", Need::kOptional,
-             "Gruenwald-Letnikov memory (method gl)")),
-};
-const std::vector<schema::Field<ControllerConfig>> kOutputLimits = {
-    field<&ControllerConfig::output_min>(info("controller.output_limits", "min", ParamType::kNumber,
-                                              "-", closed(-1.0, 0.0), -1.0, "", Need::kOptional,
-                                              "lowest normalised spool command")),
-    field<&ControllerConfig::output_max>(info("controller.output_limits", "max", ParamType::kNumber,
-                                              "-", closed(0.0, 1.0), 1.0, "", Need::kOptional,
-                                              "highest normalised spool command, above min")),
-};
-const std::vector<schema::Field<ShaperConfig>> kShaper = {
-    field<&ShaperConfig::type>(info(
-        "shaper", "type", ParamType::kChoice, "-", {}, d(static_cast<int>(ShaperType::kZvd)), "",
-        Need::kOptional, "input shaper of the reference (none: pass-through)", kShaperTypes)),
-    text<ShaperConfig>(info("shaper", "design", ParamType::kText, "-", {}, kNone, "auto",
-                            Need::kOptional,
-                            "auto (the identified closed-loop mode) or {omega_rad_s, zeta}")),
-    field<&ShaperConfig::tolerance>(info("shaper", "tolerance", ParamType::kNumber, "-",
-                                         open(0.0, 1.0), shaping::kDefaultEiTolerance, "",
-                                         Need::kOptional, "EI family: residual vibration allowed")),
-};
-const std::vector<schema::Field<ShaperMode>> kMode = {
-    field<&ShaperMode::omega_rad_s>(info("shaper.design", "omega_rad_s", ParamType::kNumber,
+      shared<&PhysicalParams::valve_area_gradient_m>("plant.physical", "valve_area_gradient_m",
+                                                     Need::kOptional, kTable1Note),
+      shared<&PhysicalParams::valve_rated_pressure_drop_pa>(
+          "plant.physical", "valve_rated_pressure_drop_pa", Need::kOptional, kTable1Note),
+      shared<&PhysicalParams::oil_density_kg_m3>("plant.physical", "oil_density_kg_m3",
+                                                 Need::kOptional, kTable1Note),
+  };
+  std::vector<schema::Field<ControllerConfig>> kController = {
+      field<&ControllerConfig::type>(
+          info("controller", "type", ParamType::kChoice, "-", {}, kNone, "", Need::kRequired,
+               "control law; give gains or tuning (not both)", kControllerTypes)),
+      field<&ControllerConfig::force_unstable>(
+          info("controller", "force_unstable", ParamType::kBool, "-", {}, 0.0, "", Need::kOptional,
+               "activate gains the stability analysis finds unstable")),
+  };
+  std::vector<schema::Field<ControllerGains>> kGains = {
+      field<&ControllerGains::kp>(info("controller.gains", "kp", ParamType::kNumber, "1/m",
+                                       positive(), kNone, "", Need::kRequired,
+                                       "proportional gain (valve command per m of error)")),
+      field<&ControllerGains::kd>(info("controller.gains", "kd", ParamType::kNumber, "s^mu",
+                                       non_negative(), kNone, "", Need::kRequired,
+                                       "derivative gain")),
+      field<&ControllerGains::ki>(info("controller.gains", "ki", ParamType::kNumber, "1/s^lambda",
+                                       non_negative(), kNone, "", Need::kRequired, "integral gain",
+                                       {}, kPid | kFoPid)),
+      field<&ControllerGains::mu>(info("controller.gains", "mu", ParamType::kNumber, "-",
+                                       open(0.0, 2.0), kNone, "", Need::kRequired,
+                                       "fractional derivative order", {}, kFoPd | kFoPid)),
+      field<&ControllerGains::lambda>(info("controller.gains", "lambda", ParamType::kNumber, "-",
+                                           open(0.0, 2.0), kNone, "", Need::kRequired,
+                                           "fractional integral order", {}, kFoPid)),
+      field<&ControllerGains::derivative_filter_s>(info(
+          "controller.gains", "derivative_filter_s", ParamType::kNumber, "s", non_negative(), 0.0,
+          "", Need::kOptional, "Tf of the integer derivative Kd s / (1 + Tf s)", {}, kPd | kPid)),
+  };
+  std::vector<schema::Field<TuningSpec>> kTuning = {
+      field<&TuningSpec::wcg_rad_s>(info("controller.tuning", "wcg_rad_s", ParamType::kNumber,
                                          "rad/s", below_nyquist(), kNone, "", Need::kRequired,
-                                         "natural frequency of the mode to cancel")),
-    field<&ShaperMode::zeta>(info("shaper.design", "zeta", ParamType::kNumber, "-",
-                                  Range{0.0, 1.0, true, false, false}, kNone, "", Need::kRequired,
-                                  "damping ratio of that mode")),
+                                         "gain crossover the tuner designs for (fopd, pd)")),
+      field<&TuningSpec::phase_margin_deg>(
+          info("controller.tuning", "phase_margin_deg", ParamType::kNumber, "deg", open(0.0, 180.0),
+               kNone, "", Need::kRequired, "phase margin at that crossover")),
+  };
+  std::vector<schema::Field<FractionalApproximation>> kApproximation = {
+      field<&FractionalApproximation::method>(
+          info("controller.approximation", "method", ParamType::kChoice, "-", {},
+               d(static_cast<int>(kApprox.method)), "", Need::kOptional,
+               "discrete realisation of s^mu (fractional laws only)", kFractionalMethods)),
+      field<&FractionalApproximation::order>(
+          info("controller.approximation", "order", ParamType::kInteger, "-",
+               whole(1, fractional::kMaxOustaloupOrder), d(kApprox.order), "", Need::kOptional,
+               "Oustaloup order N (2N+1 zero/pole pairs)")),
+      field<&FractionalApproximation::omega_low>(
+          info("controller.approximation", "band_low_rad_s", ParamType::kNumber, "rad/s",
+               positive(), kApprox.omega_low, "", Need::kOptional, "low end of the fitting band")),
+      field<&FractionalApproximation::omega_high>(
+          info("controller.approximation", "band_high_rad_s", ParamType::kNumber, "rad/s",
+               below_nyquist(), kApprox.omega_high, "", Need::kOptional,
+               "high end of the fitting band, above band_low_rad_s")),
+      field<&FractionalApproximation::gl_memory>(
+          info("controller.approximation", "gl_memory", ParamType::kInteger, "samples",
+               whole(1, 1e6), static_cast<double>(kApprox.gl_memory), "", Need::kOptional,
+               "Gruenwald-Letnikov memory (method gl)")),
+  };
+  std::vector<schema::Field<ControllerConfig>> kOutputLimits = {
+      field<&ControllerConfig::output_min>(
+          info("controller.output_limits", "min", ParamType::kNumber, "-", closed(-1.0, 0.0), -1.0,
+               "", Need::kOptional, "lowest normalised spool command")),
+      field<&ControllerConfig::output_max>(
+          info("controller.output_limits", "max", ParamType::kNumber, "-", closed(0.0, 1.0), 1.0,
+               "", Need::kOptional, "highest normalised spool command, above min")),
+  };
+  std::vector<schema::Field<ShaperConfig>> kShaper = {
+      field<&ShaperConfig::type>(info(
+          "shaper", "type", ParamType::kChoice, "-", {}, d(static_cast<int>(ShaperType::kZvd)), "",
+          Need::kOptional, "input shaper of the reference (none: pass-through)", kShaperTypes)),
+      text<ShaperConfig>(info("shaper", "design", ParamType::kText, "-", {}, kNone, "auto",
+                              Need::kOptional,
+                              "auto (the identified closed-loop mode) or {omega_rad_s, zeta}")),
+      field<&ShaperConfig::tolerance>(info("shaper", "tolerance", ParamType::kNumber, "-",
+                                           open(0.0, 1.0), shaping::kDefaultEiTolerance, "",
+                                           Need::kOptional,
+                                           "EI family: residual vibration allowed")),
+  };
+  std::vector<schema::Field<ShaperMode>> kMode = {
+      field<&ShaperMode::omega_rad_s>(info("shaper.design", "omega_rad_s", ParamType::kNumber,
+                                           "rad/s", below_nyquist(), kNone, "", Need::kRequired,
+                                           "natural frequency of the mode to cancel")),
+      field<&ShaperMode::zeta>(info("shaper.design", "zeta", ParamType::kNumber, "-",
+                                    Range{0.0, 1.0, true, false, false}, kNone, "", Need::kRequired,
+                                    "damping ratio of that mode")),
+  };
+  std::vector<schema::Field<JointLimits>> kLimits = {
+      field<&JointLimits::position_min_m>(
+          info("limits", "position_min_m", ParamType::kNumber, "m", non_negative(), kNone, "",
+               Need::kRequired, "lowest position (rod extension from the retracted stop)")),
+      field<&JointLimits::position_max_m>(
+          info("limits", "position_max_m", ParamType::kNumber, "m", positive(), kNone, "",
+               Need::kRequired, "highest position, above min and within the stroke")),
+      field<&JointLimits::velocity_max_m_s>(info("limits", "velocity_max_m_s", ParamType::kNumber,
+                                                 "m/s", positive(), kNone, "", Need::kRequired,
+                                                 "planner speed limit")),
+      field<&JointLimits::acceleration_max_m_s2>(
+          info("limits", "acceleration_max_m_s2", ParamType::kNumber, "m/s^2", positive(), kNone,
+               "", Need::kRequired, "planner acceleration limit")),
+      field<&JointLimits::jerk_max_m_s3>(
+          info("limits", "jerk_max_m_s3", ParamType::kNumber, "m/s^3", positive(), kNone, "none",
+               Need::kOptional, "planner jerk limit (none: the profile bounds jerk)")),
+      field<&JointLimits::stop_deceleration_m_s2>(
+          info("limits", "stop_deceleration_m_s2", ParamType::kNumber, "m/s^2", positive(), kNone,
+               "", Need::kRequired, "operator stop, at least acceleration_max_m_s2")),
+  };
+  std::vector<schema::Field<Timeouts>> kTimeouts = {
+      field<&Timeouts::command_timeout_ticks>(
+          info("timeouts", "command_timeout_ticks", ParamType::kInteger, "ticks", whole(1, 100000),
+               3.0, "", Need::kOptional, "plant holds the valve after this many silent ticks")),
+      field<&Timeouts::input_timeout_ticks>(
+          info("timeouts", "input_timeout_ticks", ParamType::kInteger, "ticks", whole(1, 100000),
+               3.0, "", Need::kOptional, "controller holds after this many ticks without inputs")),
+  };
 };
-const std::vector<schema::Field<JointLimits>> kLimits = {
-    field<&JointLimits::position_min_m>(
-        info("limits", "position_min_m", ParamType::kNumber, "m", non_negative(), kNone, "",
-             Need::kRequired, "lowest position (rod extension from the retracted stop)")),
-    field<&JointLimits::position_max_m>(info("limits", "position_max_m", ParamType::kNumber, "m",
-                                             positive(), kNone, "", Need::kRequired,
-                                             "highest position, above min and within the stroke")),
-    field<&JointLimits::velocity_max_m_s>(info("limits", "velocity_max_m_s", ParamType::kNumber,
-                                               "m/s", positive(), kNone, "", Need::kRequired,
-                                               "planner speed limit")),
-    field<&JointLimits::acceleration_max_m_s2>(
-        info("limits", "acceleration_max_m_s2", ParamType::kNumber, "m/s^2", positive(), kNone, "",
-             Need::kRequired, "planner acceleration limit")),
-    field<&JointLimits::jerk_max_m_s3>(info("limits", "jerk_max_m_s3", ParamType::kNumber, "m/s^3",
-                                            positive(), kNone, "none", Need::kOptional,
-                                            "planner jerk limit (none: the profile bounds jerk)")),
-    field<&JointLimits::stop_deceleration_m_s2>(
-        info("limits", "stop_deceleration_m_s2", ParamType::kNumber, "m/s^2", positive(), kNone, "",
-             Need::kRequired, "operator stop, at least acceleration_max_m_s2")),
-};
-const std::vector<schema::Field<Timeouts>> kTimeouts = {
-    field<&Timeouts::command_timeout_ticks>(
-        info("timeouts", "command_timeout_ticks", ParamType::kInteger, "ticks", whole(1, 100000),
-             3.0, "", Need::kOptional, "plant holds the valve after this many silent ticks")),
-    field<&Timeouts::input_timeout_ticks>(
-        info("timeouts", "input_timeout_ticks", ParamType::kInteger, "ticks", whole(1, 100000), 3.0,
-             "", Need::kOptional, "controller holds after this many ticks without inputs")),
-};
+
+const Tables& tables() {
+  static const Tables t;
+  return t;
+}
 
 template <typename S>
 void collect(std::vector<ParamInfo>& out, const std::vector<schema::Field<S>>& fields) {
@@ -307,19 +319,19 @@ void collect(std::vector<ParamInfo>& out, const std::vector<schema::Field<S>>& f
 const std::vector<ParamInfo>& all_entries() {
   static const std::vector<ParamInfo> all = [] {
     std::vector<ParamInfo> v;
-    collect(v, kJoint);
-    collect(v, kPlant);
-    collect(v, kLinear);
-    collect(v, kPhysical);
-    collect(v, kController);
-    collect(v, kGains);
-    collect(v, kTuning);
-    collect(v, kApproximation);
-    collect(v, kOutputLimits);
-    collect(v, kShaper);
-    collect(v, kMode);
-    collect(v, kLimits);
-    collect(v, kTimeouts);
+    collect(v, tables().kJoint);
+    collect(v, tables().kPlant);
+    collect(v, tables().kLinear);
+    collect(v, tables().kPhysical);
+    collect(v, tables().kController);
+    collect(v, tables().kGains);
+    collect(v, tables().kTuning);
+    collect(v, tables().kApproximation);
+    collect(v, tables().kOutputLimits);
+    collect(v, tables().kShaper);
+    collect(v, tables().kMode);
+    collect(v, tables().kLimits);
+    collect(v, tables().kTimeouts);
     return v;
   }();
   return all;
@@ -334,19 +346,21 @@ std::string num(double v) {
 }
 
 namespace schema {
-std::span<const Field<JointConfig>> joint_fields() { return kJoint; }
-std::span<const Field<PlantConfig>> plant_fields() { return kPlant; }
-std::span<const Field<plant::LinearPlant>> linear_fields() { return kLinear; }
-std::span<const Field<PhysicalParams>> physical_fields() { return kPhysical; }
-std::span<const Field<ControllerConfig>> controller_fields() { return kController; }
-std::span<const Field<ControllerGains>> gain_fields() { return kGains; }
-std::span<const Field<TuningSpec>> tuning_fields() { return kTuning; }
-std::span<const Field<FractionalApproximation>> approximation_fields() { return kApproximation; }
-std::span<const Field<ControllerConfig>> output_limit_fields() { return kOutputLimits; }
-std::span<const Field<ShaperConfig>> shaper_fields() { return kShaper; }
-std::span<const Field<ShaperMode>> mode_fields() { return kMode; }
-std::span<const Field<JointLimits>> limit_fields() { return kLimits; }
-std::span<const Field<Timeouts>> timeout_fields() { return kTimeouts; }
+std::span<const Field<JointConfig>> joint_fields() { return tables().kJoint; }
+std::span<const Field<PlantConfig>> plant_fields() { return tables().kPlant; }
+std::span<const Field<plant::LinearPlant>> linear_fields() { return tables().kLinear; }
+std::span<const Field<PhysicalParams>> physical_fields() { return tables().kPhysical; }
+std::span<const Field<ControllerConfig>> controller_fields() { return tables().kController; }
+std::span<const Field<ControllerGains>> gain_fields() { return tables().kGains; }
+std::span<const Field<TuningSpec>> tuning_fields() { return tables().kTuning; }
+std::span<const Field<FractionalApproximation>> approximation_fields() {
+  return tables().kApproximation;
+}
+std::span<const Field<ControllerConfig>> output_limit_fields() { return tables().kOutputLimits; }
+std::span<const Field<ShaperConfig>> shaper_fields() { return tables().kShaper; }
+std::span<const Field<ShaperMode>> mode_fields() { return tables().kMode; }
+std::span<const Field<JointLimits>> limit_fields() { return tables().kLimits; }
+std::span<const Field<Timeouts>> timeout_fields() { return tables().kTimeouts; }
 std::span<const ChoiceName> controller_type_choices() { return kControllerTypes; }
 }  // namespace schema
 
