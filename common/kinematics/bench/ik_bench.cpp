@@ -39,7 +39,8 @@ Row run(const bk::Boom& boom, bk::Redundancy mode, const char* name, int count) 
     bk::Extensions s{};
     for (int i = 0; i < bk::kJointCount; ++i) {
       const bk::RodLimits& l = boom.limits()[static_cast<std::size_t>(i)];
-      s[static_cast<std::size_t>(i)] = std::uniform_real_distribution<double>(l.min_m, l.max_m)(rng);
+      s[static_cast<std::size_t>(i)] =
+          std::uniform_real_distribution<double>(l.min_m, l.max_m)(rng);
     }
     s[bk::kDrillFeed] = boom.geometry().positioning_feed_extension_m;
     const bk::ToolPose t = boom.forward(s);

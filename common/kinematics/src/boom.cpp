@@ -74,12 +74,13 @@ std::string_view to_string(IkStatus s) {
   return "?";
 }
 
-Boom::Boom(Geometry geometry, const Limits& limits) : geometry_(std::move(geometry)), limits_(limits) {
+Boom::Boom(Geometry geometry, const Limits& limits)
+    : geometry_(std::move(geometry)), limits_(limits) {
   for (int i = 0; i < kJointCount; ++i) {
     const RodLimits& l = limits_[static_cast<std::size_t>(i)];
     const double stroke = geometry_.joints[static_cast<std::size_t>(i)].stroke_m;
-    if (!(std::isfinite(l.min_m) && std::isfinite(l.max_m) && l.min_m >= 0.0 &&
-          l.min_m < l.max_m && l.max_m <= stroke)) {
+    if (!(std::isfinite(l.min_m) && std::isfinite(l.max_m) && l.min_m >= 0.0 && l.min_m < l.max_m &&
+          l.max_m <= stroke)) {
       throw std::invalid_argument(std::string(joint_name(i)) + ": limits [" +
                                   std::to_string(l.min_m) + ", " + std::to_string(l.max_m) +
                                   "] m must satisfy 0 <= min < max <= the stroke of " +

@@ -47,7 +47,8 @@ class Reader {
   double number(const YAML::Node& n, const std::string& key) const {
     if (!n.IsScalar()) fail(key, "must be a number");
     double v = 0.0;
-    if (!YAML::convert<double>::decode(n, v)) fail(key, "must be a number (got '" + n.Scalar() + "')");
+    if (!YAML::convert<double>::decode(n, v))
+      fail(key, "must be a number (got '" + n.Scalar() + "')");
     if (!std::isfinite(v)) fail(key, "must be finite (got '" + n.Scalar() + "')");
     return v;
   }
@@ -84,8 +85,7 @@ class Reader {
 };
 
 CylinderTriangle read_revolute(const Reader& r, const YAML::Node& n, const std::string& w) {
-  r.only(n,
-         {"base_arm_m", "rod_arm_m", "closed_length_m", "stroke_m", "direction", "reference"},
+  r.only(n, {"base_arm_m", "rod_arm_m", "closed_length_m", "stroke_m", "direction", "reference"},
          w);
   CylinderTriangle t;
   t.base_arm_m = r.positive(n, "base_arm_m", w);
@@ -150,9 +150,8 @@ Geometry parse(const YAML::Node& root, const std::string& source) {
   for (int i = 0; i < kJointCount; ++i) {
     const std::string name(kNames[static_cast<std::size_t>(i)]);
     const YAML::Node n = r.child(joints, name, "joints");
-    g.joints[static_cast<std::size_t>(i)] = is_revolute(i)
-                                                ? read_revolute(r, n, "joints." + name)
-                                                : read_prismatic(r, n, "joints." + name);
+    g.joints[static_cast<std::size_t>(i)] = is_revolute(i) ? read_revolute(r, n, "joints." + name)
+                                                           : read_prismatic(r, n, "joints." + name);
   }
 
   const YAML::Node feed = r.child(root, "feed", "");

@@ -2,13 +2,14 @@
 // constraints (bit position, two components of the feed direction), in joint coordinates, with
 // the joints kept inside a box by projection. The step solves (J^T J + lambda I) step = -J^T r,
 // which equals -J^T (J J^T + lambda I)^-1 r: with the feed column removed it is the Newton step
-// of five joints; with all six it is the least-norm step, which settles the redundancy (roll about the feed axis is free, six joints for five
-// constraints) by moving as little as possible from the seed.
+// of five joints; with all six it is the least-norm step, which settles the redundancy (roll about
+// the feed axis is free, six joints for five constraints) by moving as little as possible from the
+// seed.
 //
 // Refusals: the solve within the position limits fails from every start -> the same solve within
-// the cylinders' full strokes: it converges -> out of limits (naming the joint), it fails -> unreachable. A
-// converged pose whose rod-space Jacobian loses rank -> singular (naming the joint whose motion
-// is lost).
+// the cylinders' full strokes: it converges -> out of limits (naming the joint), it fails ->
+// unreachable. A converged pose whose rod-space Jacobian loses rank -> singular (naming the joint
+// whose motion is lost).
 #include <Eigen/Cholesky>
 #include <Eigen/SVD>
 #include <algorithm>
@@ -34,7 +35,7 @@ struct Box {
 struct Problem {
   const Geometry* g;
   Eigen::Vector3d p_target, d_target, u, v;
-  double scale;                       // direction rows in metres: boom length
+  double scale;  // direction rows in metres: boom length
   std::array<bool, kJointCount> active{};
 };
 
@@ -76,7 +77,8 @@ Solve solve(const Problem& pr, Coordinates q, const Box& box, const IkOptions& o
   for (s.iterations = 0; s.iterations < o.max_iterations; ++s.iterations) {
     s.position_error = r.head<3>().norm();
     s.direction_error = angle_between(c.direction, pr.d_target);
-    if (s.position_error <= o.position_tolerance_m && s.direction_error <= o.direction_tolerance_rad) {
+    if (s.position_error <= o.position_tolerance_m &&
+        s.direction_error <= o.direction_tolerance_rad) {
       s.converged = true;
       break;
     }
@@ -144,14 +146,15 @@ std::string num(double v, int precision = 4) {
 IkResult Boom::inverse(const Eigen::Vector3d& position_m, const Eigen::Vector3d& direction,
                        const IkOptions& o) const {
   if (!position_m.allFinite() || !direction.allFinite() || !(direction.norm() > 1e-12)) {
-    throw std::invalid_argument("inverse kinematics: the target needs a finite position and a "
-                                "finite, non-zero direction");
+    throw std::invalid_argument(
+        "inverse kinematics: the target needs a finite position and a "
+        "finite, non-zero direction");
   }
   const Geometry& g = geometry_;
   Problem pr{&g, position_m, direction.normalized(), {}, {}, g.boom_length_m, {}};
   // u, v: an orthonormal pair across the target direction.
-  const Eigen::Vector3d helper = std::abs(pr.d_target.x()) < 0.9 ? Eigen::Vector3d::UnitX()
-                                                                  : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d helper =
+      std::abs(pr.d_target.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
   pr.u = pr.d_target.cross(helper).normalized();
   pr.v = pr.d_target.cross(pr.u);
   pr.active.fill(true);
@@ -164,8 +167,8 @@ IkResult Boom::inverse(const Eigen::Vector3d& position_m, const Eigen::Vector3d&
     if (!(feed >= fl.min_m && feed <= fl.max_m)) {
       out.status = IkStatus::kOutOfLimits;
       out.joint = kDrillFeed;
-      out.reason = "drill_feed: the positioning extension " + num(feed) + " m is outside its limits [" +
-                   num(fl.min_m) + ", " + num(fl.max_m) + "] m";
+      out.reason = "drill_feed: the positioning extension " + num(feed) +
+                   " m is outside its limits [" + num(fl.min_m) + ", " + num(fl.max_m) + "] m";
       return out;
     }
     seed[kDrillFeed] = feed;
@@ -202,7 +205,8 @@ IkResult Boom::inverse(const Eigen::Vector3d& position_m, const Eigen::Vector3d&
     if (i > seeded) {
       const std::array<int, kJointCount> bases{2, 3, 5, 7, 11, 13};
       for (std::size_t k = 0; k < kJointCount; ++k) {
-        e[k] = limits_[k].min_m + halton(i - seeded, bases[k]) * (limits_[k].max_m - limits_[k].min_m);
+        e[k] =
+            limits_[k].min_m + halton(i - seeded, bases[k]) * (limits_[k].max_m - limits_[k].min_m);
       }
     }
     Coordinates q = joint_coordinates(e);
@@ -248,10 +252,11 @@ IkResult Boom::inverse(const Eigen::Vector3d& position_m, const Eigen::Vector3d&
 
   if (!s.converged) {
     out.status = IkStatus::kUnreachable;
-    out.reason = "unreachable: no configuration within the cylinders' strokes reaches the target; "
-                 "the closest found is " +
-                 num(s.position_error) + " m from the point and " +
-                 num(s.direction_error * 180.0 / std::numbers::pi, 2) + " deg off the direction";
+    out.reason =
+        "unreachable: no configuration within the cylinders' strokes reaches the target; "
+        "the closest found is " +
+        num(s.position_error) + " m from the point and " +
+        num(s.direction_error * 180.0 / std::numbers::pi, 2) + " deg off the direction";
     return out;
   }
   if (!within_limits) {
@@ -297,10 +302,11 @@ IkResult Boom::inverse(const Eigen::Vector3d& position_m, const Eigen::Vector3d&
     svd.matrixV().col(4).cwiseAbs().maxCoeff(&k);
     out.status = IkStatus::kSingular;
     out.joint = static_cast<int>(k);
-    out.reason = "singular: at this pose the joints lose a direction of motion (sigma_min / "
-                 "sigma_max = " +
-                 num(ratio, 6) + "); " + std::string(joint_name(out.joint)) +
-                 " neither moves the bit nor turns the feed there";
+    out.reason =
+        "singular: at this pose the joints lose a direction of motion (sigma_min / "
+        "sigma_max = " +
+        num(ratio, 6) + "); " + std::string(joint_name(out.joint)) +
+        " neither moves the bit nor turns the feed there";
     return out;
   }
   out.status = IkStatus::kOk;

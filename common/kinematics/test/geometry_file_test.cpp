@@ -86,8 +86,8 @@ TEST(GeometryFile, ShippedDrillPoseHoldsTheFeedVerticalBelowTheRoof) {
 
 TEST(GeometryFile, RefusesAMissingKey) {
   expect_refused(replace(hand_geometry_yaml(), "boom: {length_m: 2.0}\n", ""), "boom", "missing");
-  expect_refused(replace(hand_geometry_yaml(), "rod_arm_m: 0.8, ", ""), "joints.boom_lift.rod_arm_m",
-                 "missing");
+  expect_refused(replace(hand_geometry_yaml(), "rod_arm_m: 0.8, ", ""),
+                 "joints.boom_lift.rod_arm_m", "missing");
   expect_refused(replace(hand_geometry_yaml(), "  drill_feed: {stroke_m: 0.8}\n", ""),
                  "joints.drill_feed", "missing");
 }
@@ -95,12 +95,14 @@ TEST(GeometryFile, RefusesAMissingKey) {
 TEST(GeometryFile, RefusesNaNAndNonNumbers) {
   expect_refused(replace(hand_geometry_yaml(), "length_m: 2.0", "length_m: .nan"), "boom.length_m",
                  "finite");
-  expect_refused(replace(hand_geometry_yaml(), "swing_pivot_m: [0, 0, 1]", "swing_pivot_m: [0, .inf, 1]"),
-                 "base.swing_pivot_m[1]", "finite");
+  expect_refused(
+      replace(hand_geometry_yaml(), "swing_pivot_m: [0, 0, 1]", "swing_pivot_m: [0, .inf, 1]"),
+      "base.swing_pivot_m[1]", "finite");
   expect_refused(replace(hand_geometry_yaml(), "length_m: 2.0", "length_m: two"), "boom.length_m",
                  "number");
-  expect_refused(replace(hand_geometry_yaml(), "lift_pivot_m: [0.5, 0, 0]", "lift_pivot_m: [0.5, 0]"),
-                 "base.lift_pivot_m", "three numbers");
+  expect_refused(
+      replace(hand_geometry_yaml(), "lift_pivot_m: [0.5, 0, 0]", "lift_pivot_m: [0.5, 0]"),
+      "base.lift_pivot_m", "three numbers");
 }
 
 TEST(GeometryFile, RefusesNegativeAndZeroLengths) {
@@ -108,8 +110,9 @@ TEST(GeometryFile, RefusesNegativeAndZeroLengths) {
                  "joints.boom_lift.rod_arm_m", "positive");
   expect_refused(replace(hand_geometry_yaml(), "length_m: 2.0", "length_m: 0"), "boom.length_m",
                  "positive");
-  expect_refused(replace(hand_geometry_yaml(), "boom_extend: {stroke_m: 0.8}", "boom_extend: {stroke_m: -1}"),
-                 "joints.boom_extend.stroke_m", "positive");
+  expect_refused(
+      replace(hand_geometry_yaml(), "boom_extend: {stroke_m: 0.8}", "boom_extend: {stroke_m: -1}"),
+      "joints.boom_extend.stroke_m", "positive");
 }
 
 TEST(GeometryFile, RefusesATriangleThatCannotClose) {
@@ -122,8 +125,9 @@ TEST(GeometryFile, RefusesATriangleThatCannotClose) {
 }
 
 TEST(GeometryFile, RefusesUnknownKeys) {
-  expect_refused(replace(hand_geometry_yaml(), "boom: {length_m: 2.0}", "boom: {length_m: 2.0, lenght_m: 2}"),
-                 "boom.lenght_m", "unknown key");
+  expect_refused(
+      replace(hand_geometry_yaml(), "boom: {length_m: 2.0}", "boom: {length_m: 2.0, lenght_m: 2}"),
+      "boom.lenght_m", "unknown key");
   expect_refused(replace(hand_geometry_yaml(), "boom_extend:", "boom_telescope:"),
                  "joints.boom_telescope", "unknown key");
   expect_refused(hand_geometry_yaml() + "tool: {}\n", "tool", "unknown key");
@@ -138,8 +142,9 @@ TEST(GeometryFile, RefusesOutOfRangeSettings) {
                  "joints.boom_lift.direction", "1 or -1");
   expect_refused(replace(hand_geometry_yaml(), "extension_m: 0.5", "extension_m: 0.9"),
                  "joints.boom_lift.reference.extension_m", "stroke");
-  expect_refused(replace(hand_geometry_yaml(), "positioning_extension_m: 0.3", "positioning_extension_m: 0.9"),
-                 "feed.positioning_extension_m", "stroke");
+  expect_refused(
+      replace(hand_geometry_yaml(), "positioning_extension_m: 0.3", "positioning_extension_m: 0.9"),
+      "feed.positioning_extension_m", "stroke");
   expect_refused(replace(hand_geometry_yaml(), "version: 1", "version: 2"), "version", "must be 1");
 }
 

@@ -54,10 +54,10 @@ struct IkOptions {
 
 struct IkResult {
   IkStatus status = IkStatus::kUnreachable;
-  Extensions extensions{};  // kOk: the solution; kOutOfLimits: what the target would need
-  std::string reason;       // empty for kOk
-  int joint = -1;           // the joint the refusal is about (out of limits, singular), or -1
-  double position_error_m = 0.0;     // of the returned extensions
+  Extensions extensions{};        // kOk: the solution; kOutOfLimits: what the target would need
+  std::string reason;             // empty for kOk
+  int joint = -1;                 // the joint the refusal is about (out of limits, singular), or -1
+  double position_error_m = 0.0;  // of the returned extensions
   double direction_error_rad = 0.0;  // of the returned extensions
   int iterations = 0;
 };

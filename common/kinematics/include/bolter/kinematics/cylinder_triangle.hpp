@@ -11,11 +11,11 @@
 namespace bolter::kinematics {
 
 struct CylinderTriangle {
-  double base_arm_m = 0.0;         // a: pivot to the cylinder's base pin
-  double rod_arm_m = 0.0;          // b: pivot to the rod-end pin
-  double closed_length_m = 0.0;    // pin-to-pin length at zero rod extension
-  double stroke_m = 0.0;           // mechanical stroke; the triangle closes over [0, stroke]
-  double direction = 1.0;          // +1: the joint angle grows with gamma; -1: it shrinks
+  double base_arm_m = 0.0;       // a: pivot to the cylinder's base pin
+  double rod_arm_m = 0.0;        // b: pivot to the rod-end pin
+  double closed_length_m = 0.0;  // pin-to-pin length at zero rod extension
+  double stroke_m = 0.0;         // mechanical stroke; the triangle closes over [0, stroke]
+  double direction = 1.0;        // +1: the joint angle grows with gamma; -1: it shrinks
   double reference_extension_m = 0.0;
   double reference_angle_rad = 0.0;  // joint angle at reference_extension_m
 

@@ -20,7 +20,8 @@ namespace bolter::kinematics {
 
 inline constexpr int kJointCount = 6;
 
-// Indices into every six-joint array: the order (and names) of deploy/params/joints.yaml's ids 1..6.
+// Indices into every six-joint array: the order (and names) of deploy/params/joints.yaml's
+// ids 1..6.
 enum JointIndex : int {
   kBoomLift = 0,    // revolute about the swung horizontal axis, cylinder-driven
   kBoomSwing = 1,   // revolute about the vertical axis, cylinder-driven
@@ -35,10 +36,10 @@ std::string_view joint_name(int index);
 bool is_revolute(int index);
 
 struct Geometry {
-  std::string source;                     // file name, for messages
+  std::string source;                      // file name, for messages
   Eigen::Vector3d swing_pivot_m{0, 0, 0};  // machine frame
   Eigen::Vector3d lift_pivot_m{0, 0, 0};   // swing frame, from the swing pivot
-  double boom_length_m = 0.0;  // lift pivot to boom tip along the boom at zero extension
+  double boom_length_m = 0.0;             // lift pivot to boom tip along the boom at zero extension
   Eigen::Vector3d bit_offset_m{0, 0, 0};  // feed frame, boom tip to bit at zero feed extension
   double positioning_feed_extension_m = 0.0;  // the feed's extension while positioning (IK)
   // Revolute joints (kBoomLift, kBoomSwing, kDrillTilt, kDrillSwing) use their triangle; the
