@@ -10,6 +10,7 @@
 #include <iostream>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "bolter/kinematics/boom.hpp"
@@ -31,7 +32,11 @@ double percentile(std::vector<double> v, double p) {
   return v[std::min(i, v.size() - 1)];
 }
 
-Row run(const bk::Boom& boom, bk::Redundancy mode, const char* name, int count) {
+// refuse: the target mirrored to behind the swing pivot (x' = 2 x_pivot - x), out of the swing's
+// reach but within the chain's length, so the whole search runs; a failure is a solve not
+// refused as unreachable.
+Row run(const bk::Boom& boom, bk::Redundancy mode, const char* name, int count,
+        bool refuse = false) {
   std::mt19937 rng(2024);
   Row row{name, {}, 0, 0.0};
   row.us.reserve(static_cast<std::size_t>(count));
@@ -43,7 +48,8 @@ Row run(const bk::Boom& boom, bk::Redundancy mode, const char* name, int count) 
           std::uniform_real_distribution<double>(l.min_m, l.max_m)(rng);
     }
     s[bk::kDrillFeed] = boom.geometry().positioning_feed_extension_m;
-    const bk::ToolPose t = boom.forward(s);
+    bk::ToolPose t = boom.forward(s);
+    if (refuse) t.position_m.x() = 2.0 * boom.geometry().swing_pivot_m.x() - t.position_m.x();
     bk::IkOptions o;
     o.redundancy = mode;
     const auto t0 = std::chrono::steady_clock::now();
@@ -51,7 +57,7 @@ Row run(const bk::Boom& boom, bk::Redundancy mode, const char* name, int count) 
     const auto t1 = std::chrono::steady_clock::now();
     row.us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
     row.iterations += r.iterations;
-    if (r.status != bk::IkStatus::kOk) ++row.failures;
+    if (r.status != (refuse ? bk::IkStatus::kUnreachable : bk::IkStatus::kOk)) ++row.failures;
   }
   row.iterations /= count;
   return row;
@@ -84,7 +90,9 @@ int main(int argc, char** argv) {
     (void)run(boom, bk::Redundancy::kFixedFeed, "warm-up", std::min(count, 1000));
     const std::vector<Row> rows = {
         run(boom, bk::Redundancy::kFixedFeed, "fixed feed (default)", count),
-        run(boom, bk::Redundancy::kLeastNormStep, "least-norm step", count)};
+        run(boom, bk::Redundancy::kLeastNormStep, "least-norm step", count),
+        run(boom, bk::Redundancy::kFixedFeed, "refusal: unreachable (behind the boom)",
+            std::max(1, count / 20), true)};
     std::ofstream f(out);
     if (!f) {
       std::cerr << "kinematics_bench: cannot write " << out << "\n";
@@ -95,13 +103,17 @@ int main(int argc, char** argv) {
       << "bench/ik_bench.cpp; RelWithDebInfo build). Targets: random rods within joints.yaml's "
       << "limits with the feed at the positioning extension, through forward kinematics, on the "
       << "shipped boom-geometry.yaml; each solve timed alone (steady_clock), seed the middle of "
-      << "the limits. Target: <= 50 us per solve.\n\n"
+      << "the limits. The refusal row: the same targets mirrored to behind the swing pivot, within "
+         "the chain's length (every start runs out, within the limits and then within the strokes; "
+         "a target beyond the chain's length is refused without a search). "
+      << std::thread::hardware_concurrency()
+      << " CPUs, shared with whatever else runs. Target: <= 50 us per solve.\n\n"
       << "| mode | solves | failures | mean iterations | median us | p99 us | max us |\n"
       << "|---|---|---|---|---|---|---|\n";
     char line[256];
     for (const Row& r : rows) {
-      std::snprintf(line, sizeof line, "| %s | %d | %d | %.1f | %.2f | %.2f | %.2f |\n",
-                    r.name.c_str(), count, r.failures, r.iterations, percentile(r.us, 0.5),
+      std::snprintf(line, sizeof line, "| %s | %zu | %d | %.1f | %.2f | %.2f | %.2f |\n",
+                    r.name.c_str(), r.us.size(), r.failures, r.iterations, percentile(r.us, 0.5),
                     percentile(r.us, 0.99), *std::max_element(r.us.begin(), r.us.end()));
       f << line;
       std::cout << line;

@@ -74,6 +74,7 @@ Solve solve(const Problem& pr, Coordinates q, const Box& box, const IkOptions& o
   evaluate(pr, q, c, r, &j);
   double cost = r.squaredNorm();
   double lambda = 1e-8;
+  int slow = 0;
   for (s.iterations = 0; s.iterations < o.max_iterations; ++s.iterations) {
     s.position_error = r.head<3>().norm();
     s.direction_error = angle_between(c.direction, pr.d_target);
@@ -106,9 +107,12 @@ Solve solve(const Problem& pr, Coordinates q, const Box& box, const IkOptions& o
     evaluate(pr, trial, c, r_trial, nullptr);
     const double cost_trial = r_trial.squaredNorm();
     if (cost_trial < cost) {
+      // Five steps in a row that gain less than 1e-6 of the cost: settled away from the target.
+      slow = cost_trial > cost * (1.0 - 1e-6) ? slow + 1 : 0;
       q = trial;
       evaluate(pr, q, c, r, &j);
       cost = cost_trial;
+      if (slow >= 5) break;
       lambda = std::max(lambda * 0.1, 1e-10);
     } else {
       evaluate(pr, q, c, r, nullptr);  // restore c for the error report
@@ -167,12 +171,26 @@ IkResult Boom::inverse(const Eigen::Vector3d& position_m, const Eigen::Vector3d&
     if (!(feed >= fl.min_m && feed <= fl.max_m)) {
       out.status = IkStatus::kOutOfLimits;
       out.joint = kDrillFeed;
-      out.reason = "drill_feed: the positioning extension " + num(feed) +
+      out.reason = "out of limits: drill_feed's positioning extension " + num(feed) +
                    " m is outside its limits [" + num(fl.min_m) + ", " + num(fl.max_m) + "] m";
       return out;
     }
     seed[kDrillFeed] = feed;
     pr.active[kDrillFeed] = false;
+  }
+
+  // Beyond the chain's longest reach from the swing pivot (triangle inequality over its links at
+  // full stroke): unreachable without a search.
+  const double reach = g.lift_pivot_m.norm() + g.boom_length_m + g.joints[kBoomExtend].stroke_m +
+                       g.bit_offset_m.norm() + g.joints[kDrillFeed].stroke_m;
+  const double distance = (position_m - g.swing_pivot_m).norm();
+  if (distance > reach) {
+    out.status = IkStatus::kUnreachable;
+    out.extensions = seed;
+    out.position_error_m = distance - reach;
+    out.reason = "unreachable: the point is " + num(distance) +
+                 " m from the swing pivot; the boom reaches at most " + num(reach) + " m";
+    return out;
   }
 
   // Boxes in joint coordinates: the limits, and the full strokes.
@@ -306,7 +324,7 @@ IkResult Boom::inverse(const Eigen::Vector3d& position_m, const Eigen::Vector3d&
         "singular: at this pose the joints lose a direction of motion (sigma_min / "
         "sigma_max = " +
         num(ratio, 6) + "); " + std::string(joint_name(out.joint)) +
-        " neither moves the bit nor turns the feed there";
+        "'s motion is the one mostly lost";
     return out;
   }
   out.status = IkStatus::kOk;

@@ -20,7 +20,11 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 
 // Writes `text` to a real file and expects load_geometry to refuse it naming the file and `key`.
 void expect_refused(const std::string& text, const std::string& key, const std::string& what) {
-  const std::string path = testing::TempDir() + "bad-geometry.yaml";
+  // One file per check: ctest runs the tests of this file in parallel processes.
+  static int serial = 0;
+  const std::string path = testing::TempDir() + "bad-geometry-" +
+                           testing::UnitTest::GetInstance()->current_test_info()->name() + "-" +
+                           std::to_string(++serial) + ".yaml";
   {
     std::ofstream out(path);
     out << text;

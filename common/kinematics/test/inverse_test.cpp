@@ -171,11 +171,15 @@ TEST(InverseKinematics, LeastNormStepMovesLessThanHoldingTheFeed) {
 
 TEST(InverseKinematics, RefusesUnreachableTargets) {
   const bk::Boom boom = bk::test::shipped_boom();
-  // 10 m ahead: the boom reaches at most 0.25 + 2.7 + 1.4 m beyond the swing pivot.
+  // 10 m ahead: the chain is at most |(0.25, 0, 0.15)| + 1.6 + 1.1 + 0.3 + 1.1 = 4.3915 m long.
   const bk::IkResult far = boom.inverse({10.3, -1.0, 2.5}, {0, 0, 1});
   EXPECT_EQ(far.status, bk::IkStatus::kUnreachable);
   EXPECT_NE(far.reason.find("unreachable"), std::string::npos) << far.reason;
-  EXPECT_GT(far.position_error_m, 5.0);
+  EXPECT_NE(far.reason.find("4.3915"), std::string::npos) << far.reason;
+  // 4 m ahead, within that length but not reachable: the search decides.
+  const bk::IkResult ahead = boom.inverse({4.3, -1.0, 1.2}, {0, 0, 1});
+  EXPECT_EQ(ahead.status, bk::IkStatus::kUnreachable) << ahead.reason;
+  EXPECT_NE(ahead.reason.find("closest"), std::string::npos) << ahead.reason;
   // Behind the machine: the swing turns at most 47 deg either way.
   const bk::IkResult behind = boom.inverse({-2.0, -1.0, 2.0}, {0, 0, 1});
   EXPECT_EQ(behind.status, bk::IkStatus::kUnreachable) << behind.reason;
