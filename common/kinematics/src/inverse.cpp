@@ -1,10 +1,10 @@
-// Numerical inverse kinematics: damped Gauss-Newton (Levenberg-Marquardt) on the five pose
-// constraints (bit position, two components of the feed direction), in joint coordinates, with
-// the joints kept inside a box by projection. The step solves (J^T J + lambda I) step = -J^T r,
-// which equals -J^T (J J^T + lambda I)^-1 r: with the feed column removed it is the Newton step
-// of five joints; with all six it is the least-norm step, which settles the redundancy (roll about
-// the feed axis is free, six joints for five constraints) by moving as little as possible from the
-// seed.
+// Numerical inverse kinematics: damped Gauss-Newton (Levenberg-Marquardt) on the pose error
+// [p - p*, l (d - d*)] (five constraints: the bit position and the feed direction, a unit
+// vector), in joint coordinates, with the joints kept inside a box by projection. The step solves
+// (J^T J + lambda I) step = -J^T r, which equals -J^T (J J^T + lambda I)^-1 r: with the feed column
+// removed it is the Newton step of five joints; with all six it is the least-norm step, which
+// settles the redundancy (roll about the feed axis is free, six joints for five constraints) by
+// moving as little as possible from the seed.
 //
 // Refusals: the solve within the position limits fails from every start -> the same solve within
 // the cylinders' full strokes: it converges -> out of limits (naming the joint), it fails ->

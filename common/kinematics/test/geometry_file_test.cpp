@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <numbers>
+#include <sstream>
 #include <string>
 
 #include "bolter/kinematics/boom.hpp"
@@ -175,4 +176,24 @@ TEST(GeometryFile, BoomRefusesLimitsOutsideTheStroke) {
   }
   l[bk::kDrillTilt] = {0.5, 0.4};  // min > max
   EXPECT_THROW(bk::Boom(bk::test::hand_geometry(), l), std::invalid_argument);
+}
+
+TEST(GeometryFile, JointLimitsRefuseAJointsFileWithOtherNames) {
+  std::ifstream in(bk::test::params_dir() + "/joints.yaml");
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = replace(buffer.str(), "name: boom_swing", "name: boom_slew");
+  const std::string path = testing::TempDir() + "joints-renamed.yaml";
+  {
+    std::ofstream out(path);
+    out << text;
+  }
+  try {
+    (void)bk::load_joint_limits(path);
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("boom_slew"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("boom_swing"), std::string::npos) << msg;
+  }
 }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -240,5 +241,6 @@ TEST(InverseKinematics, RefusesSingularTargetsNamingTheJoint) {
 TEST(InverseKinematics, RefusesAnInvalidTarget) {
   const bk::Boom boom = bk::test::hand_boom();
   EXPECT_THROW((void)boom.inverse({1, 0, 2}, {0, 0, 0}), std::invalid_argument);
-  EXPECT_THROW((void)boom.inverse({NAN, 0, 2}, {0, 0, 1}), std::invalid_argument);
+  EXPECT_THROW((void)boom.inverse({std::numeric_limits<double>::quiet_NaN(), 0, 2}, {0, 0, 1}),
+               std::invalid_argument);
 }
