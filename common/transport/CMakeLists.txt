@@ -10,12 +10,18 @@ set_target_properties(bolter_transport_cdr PROPERTIES POSITION_INDEPENDENT_CODE 
 bolter_warnings(bolter_transport_cdr)
 add_library(bolter::transport_cdr ALIAS bolter_transport_cdr)
 
+# bolter::transport_topics: the topic catalogue and the named QoS profiles (no DDS), for the
+# libraries that reason about topics and QoS without a participant (transport profiles).
+add_library(bolter_transport_topics STATIC src/catalogue.cpp src/qos.cpp)
+target_include_directories(bolter_transport_topics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+set_target_properties(bolter_transport_topics PROPERTIES POSITION_INDEPENDENT_CODE ON)
+bolter_warnings(bolter_transport_topics)
+add_library(bolter::transport_topics ALIAS bolter_transport_topics)
+
 add_library(bolter_transport
-  src/catalogue.cpp
   src/cli.cpp
   src/fault_injection.cpp
   src/participant.cpp
-  src/qos.cpp
   src/shutdown.cpp
   src/type_support.cpp
   src/vendor.cpp
@@ -23,7 +29,7 @@ add_library(bolter_transport
   src/cyclone_backend.cpp)
 target_include_directories(bolter_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(bolter_transport
-  PUBLIC bolter::msgs bolter::transport_cdr CLI11::CLI11
+  PUBLIC bolter::msgs bolter::transport_cdr bolter::transport_topics CLI11::CLI11
   PRIVATE bolter::msgs_fastdds bolter::msgs_cyclone fastcdr fastrtps CycloneDDS::ddsc Threads::Threads)
 bolter_warnings(bolter_transport)
 add_library(bolter::transport ALIAS bolter_transport)

@@ -12,46 +12,6 @@
 
 namespace bolter::services {
 
-TopicLayout parse_topic_layout(const std::string& name) {
-  if (name == "per-joint") return TopicLayout::kPerJoint;
-  if (name == "keyed") return TopicLayout::kKeyed;
-  throw std::invalid_argument("unknown topic layout '" + name + "' (per-joint | keyed)");
-}
-
-std::string joint_topic(const std::string& base, int joint) {
-  return fmt::format("{}/{}", base, joint);
-}
-
-std::vector<transport::TopicInfo> per_joint_topics() {
-  std::vector<transport::TopicInfo> t;
-  for (const char* base : {"bolter/joint_state", "bolter/reference"}) {
-    const auto& info = transport::topic_info(base);
-    for (int j = 1; j <= 6; ++j)
-      t.push_back({joint_topic(base, j), info.type_name, info.default_profile});
-  }
-  return t;
-}
-
-std::optional<transport::QosProfile> hot_path_qos(const std::string& name) {
-  if (name == "control") return std::nullopt;
-  if (name == "reliable")
-    return transport::qos_profile("control").with_reliability(transport::Reliability::kReliable);
-  if (name == "no-deadline") return transport::qos_profile("control").with_deadline(std::nullopt);
-  if (name == "reliable-no-deadline")
-    return transport::qos_profile("control")
-        .with_reliability(transport::Reliability::kReliable)
-        .with_deadline(std::nullopt);
-  std::string known;
-  for (const auto& n : hot_path_qos_names()) known += (known.empty() ? "" : " | ") + n;
-  throw std::invalid_argument("unknown hot-path QoS '" + name + "' (" + known + ")");
-}
-
-const std::vector<std::string>& hot_path_qos_names() {
-  static const std::vector<std::string> names = {"control", "no-deadline", "reliable",
-                                                 "reliable-no-deadline"};
-  return names;
-}
-
 std::int64_t realtime_ns() {
   timespec t{};
   ::clock_gettime(CLOCK_REALTIME, &t);

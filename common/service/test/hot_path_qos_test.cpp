@@ -2,7 +2,7 @@
 // its comment in service_runtime.hpp promises, and an unknown name is refused naming the known.
 #include <gtest/gtest.h>
 
-#include <bolter/services/service_runtime.hpp>
+#include <bolter/services/transport_profile.hpp>
 
 #include <chrono>
 #include <stdexcept>

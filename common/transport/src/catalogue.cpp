@@ -23,6 +23,7 @@ std::span<const TopicInfo> topics() {
       {"bolter/run_command", "bolter::msg::RunCommand", "goal"},
       {"bolter/run_state", "bolter::msg::RunState", "goal"},
       {"bolter/arm_state", "bolter::msg::ArmState", "status"},
+      {"bolter/transport_profile", "bolter::msg::TransportProfile", "command"},
   };
   return table;
 }

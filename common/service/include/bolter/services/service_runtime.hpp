@@ -4,11 +4,14 @@
 // its summary line. DDS only through bolter::transport.
 #include <chrono>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <bolter/transport/transport.hpp>
+
+#include "bolter/services/transport_profile.hpp"
 
 namespace bolter::services {
 
@@ -71,38 +74,29 @@ class Heartbeat {
   std::uint64_t seq_ = 0;
 };
 
-// Per-joint hot-path topics. The catalogue's bolter/joint_state and bolter/reference carry all
-// six joints as keyed instances, so a controller subscribed there is woken for six states and
-// six references per tick and drops ten of them. The emulator and the shaper therefore also
-// publish each joint's sample on its own topic, "bolter/joint_state/<j>" and
-// "bolter/reference/<j>" (same type and QoS profile), which the controllers subscribe to; the
-// catalogue topics stay complete for the planner, consoles and recorders.
-enum class TopicLayout { kPerJoint, kKeyed };
-TopicLayout parse_topic_layout(const std::string& name);  // "per-joint" | "keyed"
-std::string joint_topic(const std::string& base,
-                        int joint);  // joint_topic("bolter/joint_state", 3)
-// The twelve per-joint topics, for ParticipantOptions::extra_topics.
-std::vector<transport::TopicInfo> per_joint_topics();
+// Announces this process's transport profile on bolter/transport_profile and compares it with
+// every other process's announcement as it arrives (reliable, transient-local: a process that
+// starts later still sees the earlier ones, and they see it). A disagreement is logged as an
+// error per topic and setting, naming the other process and its host
+// ("shaper on host A (pid 12, profile 'lab'): topic bolter/reference/3 reliability best_effort,
+// this process reliable"), and an agreement as one info line per peer. The process keeps
+// running (common/service/README.md says why); disagreements() counts the peers that differ.
+class ProfileAnnouncer {
+ public:
+  ProfileAnnouncer(transport::Participant& participant, std::string process,
+                   const TransportProfile& profile);
+  ProfileAnnouncer(const ProfileAnnouncer&) = delete;  // the reader's callback holds `this`
+  ProfileAnnouncer& operator=(const ProfileAnnouncer&) = delete;
+  int disagreements() const;
+  const Announcement& announcement() const { return ours_; }
 
-// QoS of the hot-path endpoints (--hot-qos: the per-joint states and references, read only by
-// the controllers; --command-qos: bolter/valve_command, which recorders may read too):
-//   "control"     the catalogue's profile: best-effort, keep-last 1, 3 ms deadline;
-//   "no-deadline" the same without the deadline (the default of both options). Fast DDS re-arms a
-//                 deadline timer on its event thread for every sample written and received,
-//                 which halves the lockstep rate of the plant + six controllers loop and
-//                 raises the real-time p99 of the Fast DDS loop by about a third; in lockstep the
-//                 deadline has no meaning anyway (simulated time), and the emulator's command
-//                 timeout covers real time;
-//   "reliable"    control, reliable (Cyclone's best-effort path wakes a garbage-collector
-//                 thread per sample), with the deadline;
-//   "reliable-no-deadline"  reliable without the deadline: the raw floor loop's QoS
-//                 (tools/bench), for lockstep, where the deadline's per-sample timer
-//                 bookkeeping costs Cyclone too (measured in tools/launcher/README.md).
-// Writer and reader must agree: a writer without a deadline does not match a reader that
-// requests one, and a best-effort writer does not match a reliable reader.
-std::optional<transport::QosProfile> hot_path_qos(const std::string& name);
-// The names hot_path_qos takes, for the services' option checks.
-const std::vector<std::string>& hot_path_qos_names();
+ private:
+  struct State;
+  Announcement ours_;
+  std::shared_ptr<State> state_;
+  transport::Writer<msg::TransportProfile> writer_;
+  transport::Reader<msg::TransportProfile> reader_;
+};
 
 std::int64_t realtime_ns();
 std::int64_t monotonic_ns();

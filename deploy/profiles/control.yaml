@@ -1,0 +1,5 @@
+# Every hot-path endpoint on the catalogue's own "control" profile: best-effort, 3 ms deadline.
+name: control
+layout: per-joint
+hot_qos: control
+command_qos: control
