@@ -14,6 +14,7 @@ endforeach()
 install(TARGETS ${_bolter_install_targets} RUNTIME DESTINATION bin)
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/bolter-isolated DESTINATION libexec/bolter)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/deploy/dds ${PROJECT_SOURCE_DIR}/deploy/params
+  ${PROJECT_SOURCE_DIR}/deploy/profiles
   ${PROJECT_SOURCE_DIR}/deploy/deployments ${PROJECT_SOURCE_DIR}/deploy/scenarios
   DESTINATION share/bolter)
 install(FILES ${PROJECT_SOURCE_DIR}/services/recorder/dds/cyclonedds-recorder.xml

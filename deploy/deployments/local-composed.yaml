@@ -8,6 +8,7 @@ domain: 0
 mode: lockstep
 vendor: cyclone
 params: ../params/joints.yaml
+transport_profile: ../profiles/default.yaml
 ready_timeout_s: 20
 shutdown_timeout_s: 5
 processes:

@@ -4,6 +4,7 @@ domain: 0
 mode: lockstep
 vendor: fast
 params: ../params/joints.yaml
+transport_profile: ../profiles/default.yaml
 ready_timeout_s: 20
 shutdown_timeout_s: 5
 processes:

@@ -10,6 +10,7 @@ domain: 17
 mode: realtime
 vendor: cyclone
 params: ../params/joints.yaml
+transport_profile: ../profiles/default.yaml
 ready_timeout_s: 30
 shutdown_timeout_s: 5
 hosts:

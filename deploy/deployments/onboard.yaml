@@ -18,6 +18,7 @@ domain: 17
 mode: realtime
 vendor: cyclone
 params: ../params/joints.yaml
+transport_profile: ../profiles/default.yaml
 ready_timeout_s: 40
 shutdown_timeout_s: 5
 security: {pki: /opt/bolter/etc/pki, protection: encrypt}

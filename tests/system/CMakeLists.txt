@@ -53,3 +53,29 @@ bolter_add_dds_test(system.sd_notify
           $<TARGET_FILE:bolter-planner> $<TARGET_FILE:bolter-shaper> $<TARGET_FILE:bolter-recorder>
           ${BOLTER_SOURCE_DIR}/deploy/params/joints.yaml
   LABELS system TIMEOUT 90)
+
+# The transport profile between a real shaper and a real controller, on both vendors
+# (common/service/README.md, transport profile).
+add_executable(transport_profile_system_test transport_profile_test.cpp)
+target_include_directories(transport_profile_system_test PRIVATE
+  ${BOLTER_SOURCE_DIR}/services/recorder/test)  # process_support.hpp
+target_link_libraries(transport_profile_system_test PRIVATE fmt::fmt GTest::gtest GTest::gtest_main)
+target_compile_definitions(transport_profile_system_test PRIVATE
+  BOLTER_SOURCE_DIR_PATH="${BOLTER_SOURCE_DIR}"
+  BOLTER_SHAPER_BINARY="$<TARGET_FILE:bolter-shaper>"
+  BOLTER_CONTROLLER_BINARY="$<TARGET_FILE:bolter-joint-controller>")
+bolter_warnings(transport_profile_system_test)
+add_dependencies(transport_profile_system_test bolter-shaper bolter-joint-controller)
+foreach(entry
+    "mismatch_cyclone_fast:TransportProfile.DisagreeingHotQosIsNamedShaperCycloneControllerFast"
+    "mismatch_fast_cyclone:TransportProfile.DisagreeingHotQosIsNamedShaperFastControllerCyclone"
+    "mismatch_layout:TransportProfile.DisagreeingLayoutNamesTheMissingTopics"
+    "agreement:TransportProfile.AgreeingProfilesLogTheAgreementAndNoError"
+    "usage_conflict:TransportProfile.AFlagThatContradictsTheProfileIsAUsageErrorNamingBoth")
+  string(REPLACE ":" ";" parts "${entry}")
+  list(GET parts 0 name)
+  list(GET parts 1 filter)
+  bolter_add_dds_test(system.transport_profile_${name}
+    COMMAND $<TARGET_FILE:transport_profile_system_test> --gtest_filter=${filter}
+    LABELS system TIMEOUT 90)
+endforeach()

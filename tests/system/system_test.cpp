@@ -472,13 +472,18 @@ TEST(Launcher, ShippedComposedDeploymentRunsAMoveAndKeepsItsRecording) {
   fs::remove_all(dir);
 }
 
-// --hot-qos control / --command-qos control (the catalogue's own profile, which every service
-// offers) in every process: the controllers match the plant and the shaper and the move runs.
+// The transport profile deploy/profiles/control.yaml (the catalogue's own "control" QoS on the
+// hot path), passed by the launcher to every process: the controllers match the plant and the
+// shaper, the move runs, and every process finds every other's profile the same.
 TEST(Launcher, RunsAMoveWithTheCatalogueControlQos) {
   const auto r =
       launch("control-qos.yaml", "--scenario " + (kSystemDir / "scenarios/move.txt").string());
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("processes ready"));
+  // Every pair of processes compares both ways: e.g. the plant heard the shaper.
+  EXPECT_THAT(r.output, HasSubstr("transport profile 'control'"));
+  EXPECT_THAT(r.output, HasSubstr("agrees with shaper"));
+  EXPECT_THAT(r.output, ::testing::Not(HasSubstr("transport profile disagrees")));
   for (int j = 1; j <= kJoints; ++j)
     EXPECT_THAT(r.output, ::testing::ContainsRegex(fmt::format("move 0.20 0.45 [^\n]* {} ", j)));
 }

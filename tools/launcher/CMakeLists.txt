@@ -4,7 +4,8 @@ add_library(bolter_launcher STATIC src/deployment.cpp src/scenario.cpp src/super
                                    src/metrics.cpp src/host_config.cpp src/netns.cpp
                                    src/systemd_unit.cpp)
 target_include_directories(bolter_launcher PUBLIC include)
-target_link_libraries(bolter_launcher PUBLIC bolter::metrics bolter::goals fmt::fmt yaml-cpp)
+target_link_libraries(bolter_launcher PUBLIC bolter::metrics bolter::goals bolter::service_profile
+  fmt::fmt yaml-cpp)
 bolter_warnings(bolter_launcher)
 
 bolter_add_unit_test(launcher_test

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "bolter/services/profile_options.hpp"
 #include "bolter/services/rt_options.hpp"
 #include "bolter/services/service_runtime.hpp"
 #include "joint_node.hpp"
@@ -101,32 +102,24 @@ int run(int argc, char** argv) {
                "Activate gains even if the stability analysis finds the loop unstable");
   app.add_option("--status-every", nopts.status_every, "Publish ControllerStatus every N ticks")
       ->check(CLI::PositiveNumber);
-  std::string layout_name = "per-joint";
   std::string reference_source = "topic";
   app.add_option("--reference", reference_source,
                  "topic: follow the shaped references (default); hold: no reference input, hold "
                  "the first measured position (for benchmarks of the plant + controllers shape)")
       ->check(CLI::IsMember({"topic", "hold"}));
-  app.add_option("--topics", layout_name,
-                 "per-joint: read bolter/joint_state/<j> and bolter/reference/<j> (default); "
-                 "keyed: the catalogue topics, filtering this joint's samples")
-      ->check(CLI::IsMember({"per-joint", "keyed"}));
-  std::string qos_name = "no-deadline";
   // No deadline by default in both modes: nothing reads the deadline status, the plant counts
   // late and missing commands itself, and Fast DDS re-arms a timer per sample for it
   // (tools/launcher/README.md, Benchmark).
-  std::string command_qos_name = "no-deadline";
-  app.add_option("--hot-qos", qos_name,
-                 "QoS of the hot-path endpoints: control (best-effort) | no-deadline | reliable | "
-                 "reliable-no-deadline; the same in every process of a deployment")
-      ->check(CLI::IsMember(bs::hot_path_qos_names()));
-  app.add_option("--command-qos", command_qos_name,
-                 "QoS of bolter/valve_command: control (the catalogue's: 3 ms deadline) | "
-                 "no-deadline (default) | reliable | reliable-no-deadline; the same in the "
-                 "emulator")
-      ->check(CLI::IsMember(bs::hot_path_qos_names()));
+  bs::ProfileOptions profile_opts(app, {.topics = true, .hot_qos = true, .command_qos = true});
   if (auto rc = bolter::log::parse(app, log_program, argc, argv)) return *rc;
   bolter::log::init(log_program);
+  bs::TransportProfile profile;
+  try {
+    profile = profile_opts.resolve();
+  } catch (const bs::ProfileError& e) {
+    std::cerr << "bolter-joint-controller: error: " << e.what() << std::endl;
+    return 2;
+  }
   if (joint_ids.empty() && joint_names.empty()) {
     std::cerr << "bolter-joint-controller: error: give --joint N (1..6) or --joint-name NAME"
               << std::endl;
@@ -164,9 +157,9 @@ int run(int argc, char** argv) {
   }
   nopts.mode = mode_name == "lockstep" ? jc::LoopMode::kLockstep : jc::LoopMode::kRealtime;
   nopts.hold_reference = reference_source == "hold";
-  nopts.per_joint_topics = bs::parse_topic_layout(layout_name) == bs::TopicLayout::kPerJoint;
-  nopts.hot_qos = bs::hot_path_qos(qos_name);
-  nopts.command_qos = bs::hot_path_qos(command_qos_name);
+  nopts.per_joint_topics = profile.layout == bs::TopicLayout::kPerJoint;
+  nopts.hot_qos = bs::hot_path_qos(profile.hot_qos);
+  nopts.command_qos = bs::hot_path_qos(profile.command_qos);
   std::vector<std::unique_ptr<jc::JointNode>> nodes;
   try {
     for (const int id : joint_ids)
@@ -183,6 +176,7 @@ int run(int argc, char** argv) {
     popts.name = service;
     popts.extra_topics = bs::per_joint_topics();
     auto participant = bt::Participant::create(popts);
+    bs::ProfileAnnouncer announcer(participant, service, profile);
     std::vector<bs::MatchRequirement> reqs;
     for (auto& n : nodes) {
       n->connect(participant);

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "bolter/planner_service/planner_adapter.hpp"
+#include "bolter/services/profile_options.hpp"
 #include "bolter/services/rt_options.hpp"
 #include "bolter/services/service_runtime.hpp"
 
@@ -71,9 +72,17 @@ int main(int argc, char** argv) {
   app.add_option("--heartbeat-period", opt.heartbeat_period_s, "Heartbeat period, s")
       ->check(CLI::Range(0.01, 10.0));
   app.add_flag("--quiet", opt.quiet, "Do not log goal statuses on stderr");
+  bolter::services::ProfileOptions profile_opts(app, {});
   bolter::services::add_rt_options(app, opt.rt);
   if (auto rc = bolter::log::parse(app, log_program, argc, argv)) return *rc;
   bolter::log::init(log_program);
+  bolter::services::TransportProfile profile;
+  try {
+    profile = profile_opts.resolve();
+  } catch (const bolter::services::ProfileError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  }
 
   bolter::config::Params params;
   try {
@@ -117,6 +126,7 @@ int main(int argc, char** argv) {
   try {
     if (opt.transport.name == "bolter") opt.transport.name = "planner";
     bt::Participant participant = bt::Participant::create(opt.transport);
+    bolter::services::ProfileAnnouncer announcer(participant, "planner", profile);
     auto setpoint_writer = participant.create_writer<msg::JointSetpoint>("bolter/setpoint");
     auto status_writer = participant.create_writer<msg::GoalStatus>("bolter/goal_status");
     bolter::services::Heartbeat heartbeat(participant, "planner", opt.heartbeat_period_s);

@@ -36,7 +36,7 @@ struct Options {
   bool observe_references = true;
   bool per_joint_topics = true;
   std::string hot_qos = "no-deadline";
-  std::string command_qos = "no-deadline";  // as the controllers' default (their main.cpp)
+  std::string command_qos = "no-deadline";  // the transport profile's defaults
   std::uint64_t warmup_ticks = 0;  // real time: ticks not counted in on-time share and latency
 };
 

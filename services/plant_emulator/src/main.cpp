@@ -23,6 +23,7 @@
 
 #include "bolter/plant_emulator/engine.hpp"
 #include "bolter/services/joint_setup.hpp"
+#include "bolter/services/profile_options.hpp"
 #include "bolter/services/rt_options.hpp"
 #include "bolter/services/service_runtime.hpp"
 #include "emulator.hpp"
@@ -81,25 +82,21 @@ int run(int argc, char** argv) {
                  "bolter/joint_state (keyed) readers to wait for before READY (default 1: the "
                  "planner; with --topics keyed add the six controllers)")
       ->check(CLI::NonNegativeNumber);
-  std::string layout_name = "per-joint";
-  app.add_option("--topics", layout_name,
-                 "per-joint: also publish bolter/joint_state/<j> for the controllers (default); "
-                 "keyed: only the catalogue topic")
-      ->check(CLI::IsMember({"per-joint", "keyed"}));
   app.add_flag("!--no-observe-references", o.observe_references,
                "Do not subscribe to bolter/reference (no r/sp columns, ArmState.reference NaN)");
-  app.add_option(
-         "--command-qos", o.command_qos,
-         "QoS of bolter/valve_command: control (the catalogue's: 3 ms deadline) | no-deadline "
-         "(default) | reliable | reliable-no-deadline; the same in the controllers")
-      ->check(CLI::IsMember(bs::hot_path_qos_names()));
-  app.add_option("--hot-qos", o.hot_qos,
-                 "QoS of the hot-path endpoints: control (best-effort) | no-deadline | reliable | "
-                 "reliable-no-deadline; the same in every process of a deployment")
-      ->check(CLI::IsMember(bs::hot_path_qos_names()));
+  bs::ProfileOptions profile_opts(app, {.topics = true, .hot_qos = true, .command_qos = true});
   if (auto rc = bolter::log::parse(app, log_program, argc, argv)) return *rc;
   bolter::log::init(log_program);
-  o.per_joint_topics = layout_name == "per-joint";
+  bs::TransportProfile profile;
+  try {
+    profile = profile_opts.resolve();
+  } catch (const bs::ProfileError& e) {
+    std::cerr << "bolter-plant-emulator: error: " << e.what() << std::endl;
+    return 2;
+  }
+  o.per_joint_topics = profile.layout == bs::TopicLayout::kPerJoint;
+  o.hot_qos = profile.hot_qos;
+  o.command_qos = profile.command_qos;
 
   for (size_t pos = 0; pos < breakpoints.size();) {
     const auto comma = breakpoints.find(',', pos);
@@ -165,6 +162,7 @@ int run(int argc, char** argv) {
     popts.name = "plant_emulator";
     popts.extra_topics = bs::per_joint_topics();
     auto participant = bt::Participant::create(popts);
+    bs::ProfileAnnouncer announcer(participant, "plant_emulator", profile);
     bs::Heartbeat heartbeat(participant, "plant_emulator", 1.0);
     pe::Emulator emu(o, std::move(*engine), participant, shutdown);
     std::atomic<bool> stop_beat{false};

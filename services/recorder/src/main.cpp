@@ -29,6 +29,7 @@
 #include "bolter/recorder/idl_text.hpp"
 #include "bolter/recorder/recording_sink.hpp"
 #include "bolter/services/joint_setup.hpp"
+#include "bolter/services/profile_options.hpp"
 #include "bolter/services/service_runtime.hpp"
 
 namespace bt = bolter::transport;
@@ -192,9 +193,14 @@ int run(int argc, char** argv) {
   app.add_flag("--reliable-control", reliable_control,
                "Read the control streams reliably (matches only reliable writers, e.g. "
                "--hot-qos reliable; then a slow recorder slows the writers instead of losing)");
+  // The recorder's readers match every writer a profile may choose (recorder_qos); it
+  // announces the profile it was given like every process, and its recording keeps every
+  // process's announcement (bolter/transport_profile).
+  bs::ProfileOptions profile_opts(app, {});
   app.add_flag("--progress", progress, "Print the recorded count every second (stderr)");
   if (auto rc = bolter::log::parse(app, log_program, argc, argv)) return *rc;
   bolter::log::init(log_program);
+  const bs::TransportProfile profile = profile_opts.resolve();
   if (out_file.empty() == out_dir.empty())
     throw br::BagError("where to record: give --out FILE or --out-dir DIR");
 
@@ -235,6 +241,7 @@ int run(int argc, char** argv) {
     ::setenv("CYCLONEDDS_URI", merged.c_str(), 1);
   }
   auto participant = bt::Participant::create(popts);
+  const bs::ProfileAnnouncer announcer(participant, popts.name, profile);
   std::vector<bt::TopicInfo> chosen;
   if (topics_opt.empty()) {
     for (const auto& t : bt::topics()) chosen.push_back(t);
@@ -265,6 +272,11 @@ int run(int argc, char** argv) {
     bag.set_metadata("deployment", stored_path(deployment_file));
   }
   for (const auto& p : params_files) bag.add_file("params", stored_path(p), slurp(p));
+  if (!profile_opts.file().empty()) {
+    bag.add_file("transport_profile", stored_path(profile_opts.file()),
+                 slurp(profile_opts.file()));
+    bag.set_metadata("transport_profile", profile.name);
+  }
   if (!params_files.empty()) {
     try {
       bag.set_metadata("tunings", tunings_of(params_files.front()));

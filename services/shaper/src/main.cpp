@@ -21,6 +21,7 @@
 
 #include "bolter/services/concurrency.hpp"
 #include "bolter/services/joint_setup.hpp"
+#include "bolter/services/profile_options.hpp"
 #include "bolter/services/rt_options.hpp"
 #include "bolter/services/service_runtime.hpp"
 #include "bolter/shaper_service/shaper_core.hpp"
@@ -53,18 +54,18 @@ int run(int argc, char** argv) {
   app.add_option("--expect-readers", expect_readers,
                  "bolter/reference (keyed) readers to wait for before READY")
       ->check(CLI::NonNegativeNumber);
-  std::string layout_name = "per-joint";
-  app.add_option("--topics", layout_name,
-                 "per-joint: also publish bolter/reference/<j> for the controllers (default); "
-                 "keyed: only the catalogue topic")
-      ->check(CLI::IsMember({"per-joint", "keyed"}));
-  std::string qos_name = "no-deadline";
-  app.add_option("--hot-qos", qos_name,
-                 "QoS of the hot-path endpoints: control (best-effort) | no-deadline | reliable | "
-                 "reliable-no-deadline; the same in every process of a deployment")
-      ->check(CLI::IsMember(bs::hot_path_qos_names()));
+  // The shaper writes the per-joint references (layout, hot_qos); command_qos is not its topic
+  // but part of the profile it announces.
+  bs::ProfileOptions profile_opts(app, {.topics = true, .hot_qos = true});
   if (auto rc = bolter::log::parse(app, log_program, argc, argv)) return *rc;
   bolter::log::init(log_program);
+  bs::TransportProfile profile;
+  try {
+    profile = profile_opts.resolve();
+  } catch (const bs::ProfileError& e) {
+    std::cerr << "bolter-shaper: error: " << e.what() << std::endl;
+    return 2;
+  }
 
   bt::ShutdownSignal shutdown;
   bolter::config::Params params;
@@ -105,8 +106,9 @@ int run(int argc, char** argv) {
   try {
     popts.name = "shaper";
     popts.extra_topics = bs::per_joint_topics();
-    const bool per_joint = bs::parse_topic_layout(layout_name) == bs::TopicLayout::kPerJoint;
+    const bool per_joint = profile.layout == bs::TopicLayout::kPerJoint;
     auto participant = bt::Participant::create(popts);
+    bs::ProfileAnnouncer announcer(participant, "shaper", profile);
     // The keyed topic is written only while someone reads it (see the emulator).
     std::atomic<int> keyed_readers{0};
     auto ref_writer = participant.create_writer<msg::ShapedReference>(
@@ -120,7 +122,7 @@ int run(int argc, char** argv) {
       for (int j : joints) {
         const auto topic = bs::joint_topic("bolter/reference", j);
         joint_writers[static_cast<size_t>(j - 1)] = participant.create_writer<msg::ShapedReference>(
-            topic, bt::WriterOptions{.qos = bs::hot_path_qos(qos_name)});
+            topic, bt::WriterOptions{.qos = bs::hot_path_qos(profile.hot_qos)});
         ready_reqs.push_back(
             bs::requirement(joint_writers[static_cast<size_t>(j - 1)], 1, topic + " readers"));
       }

@@ -8,6 +8,7 @@
 #include "bolter/bag/replay_policy.hpp"
 #include "bolter/config/params.hpp"
 #include "bolter/recorder/sample_codec.hpp"
+#include "bolter/services/transport_profile.hpp"
 
 namespace bolter::bag {
 namespace {
@@ -89,6 +90,23 @@ CheckPlan plan_check(const BagReader& bag, const CheckInputs& in) {
     plan.params_file = fs::absolute(in.params);
     ts = config::load_params(in.params.string()).sample_time_s();
   }
+  // The recorded transport profile (bolter-recorder --profile), checked as strictly as the
+  // services read it, for a replay that runs what the recording ran.
+  for (const auto& f : bag.files())
+    if (f.role == "transport_profile") {
+      const auto where = fmt::format("{}: stored transport profile '{}'", bag.file().string(),
+                                     printable(f.path, 256));
+      if (f.content.size() > kMaxStoredFileBytes || !valid_utf8(f.content) ||
+          flow_nesting(f.content) > kMaxYamlNesting)
+        throw recorder::BagError(where + ": content: not a small UTF-8 YAML file");
+      try {
+        (void)services::parse_transport_profile(f.content, "transport_profile.yaml");
+      } catch (const services::ProfileError& e) {
+        throw recorder::BagError(where + ": " + e.what());
+      }
+      plan.profile_text = f.content;
+      plan.profile_file = in.work / "transport_profile.yaml";
+    }
   plan.replay = replay_plan(bag, ts);
   all_decode<msg::JointState>(bag, "bolter/joint_state");
   all_decode<msg::ValveCommand>(bag, "bolter/valve_command");
@@ -131,10 +149,12 @@ CheckPlan plan_check(const BagReader& bag, const CheckInputs& in) {
   } else {
     const auto where =
         fmt::format("{}: stored deployment '{}'", bag.file().string(), printable(dep.path, 256));
-    auto built = trusted_replay_deployment(dep.content, where, plan.params_file, rec_args);
+    auto built = trusted_replay_deployment(dep.content, where, plan.params_file, rec_args,
+                                           plan.profile_file);
     if (built.mixed_vendors) {
       rec_args.insert(rec_args.end(), mixed_args.begin(), mixed_args.end());
-      built = trusted_replay_deployment(dep.content, where, plan.params_file, rec_args);
+      built = trusted_replay_deployment(dep.content, where, plan.params_file, rec_args,
+                                        plan.profile_file);
     }
     plan.deployment = built.yaml;
   }

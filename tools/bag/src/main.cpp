@@ -219,6 +219,7 @@ int check(const br::BagReader& bag, const CheckOptions& o) {
   fs::remove_all(work / "run");
   fs::create_directories(work / "run");
   if (o.params.empty()) std::ofstream(plan.params_file) << plan.params_text;
+  if (!plan.profile_file.empty()) std::ofstream(plan.profile_file) << plan.profile_text;
   std::ofstream(work / "scenario.txt") << plan.replay.scenario;
   std::ofstream(work / "deployment.yaml") << plan.deployment;
   std::cerr << fmt::format("bolter-bag check: replaying {} goal(s) over {} ticks in {}\n",

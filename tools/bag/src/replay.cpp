@@ -109,8 +109,13 @@ std::string replay_deployment(const std::string& yaml_text, const fs::path& orig
   if (!root.IsMap() || !root["processes"] || !root["processes"].IsSequence())
     throw recorder::BagError(original_file.string() + ": not a deployment (no processes list)");
   root["params"] = fs::absolute(params).string();
-  YAML::Node processes(YAML::NodeType::Sequence);
   const auto base = original_file.parent_path();
+  if (root["transport_profile"] && root["transport_profile"].IsScalar()) {
+    const fs::path profile = root["transport_profile"].as<std::string>();
+    if (profile.is_relative())
+      root["transport_profile"] = (base / profile).lexically_normal().string();
+  }
+  YAML::Node processes(YAML::NodeType::Sequence);
   for (const auto& p : root["processes"]) {
     YAML::Node q = YAML::Clone(p);
     const auto service = q["service"] ? q["service"].as<std::string>() : std::string();

@@ -28,6 +28,7 @@ const std::map<std::string, Options>& replay_services() {
   // Every service: its parameter file, logging and the DDS vendor/domain (--dds-config names a
   // file anywhere and is left out: the replay uses the loopback configuration).
   static const Options common = {{"--params", K::kParams},
+                                 {"--profile", K::kProfile},
                                  {"--log-level", K::kName},
                                  {"--dds-vendor", K::kName},
                                  {"--dds-domain", K::kNumber}};
@@ -233,6 +234,9 @@ struct Checker {
                             "below {run_dir}/)");
         return;
       }
+      case ArgKind::kProfile:
+        if (v == "{profile}") return;
+        fail(field, "'" + v + "': the transport profile of a replay is its own ({profile})");
       case ArgKind::kParams:
         if (v == "{params}") return;
         fail(field, "'" + v + "': the parameter file of a replay is its own ({params})");
@@ -286,7 +290,8 @@ void only_keys(const Checker& c, const YAML::Node& n, const std::string& field,
 
 ReplayDeployment trusted_replay_deployment(std::string_view yaml_text, const std::string& where,
                                            const fs::path& params,
-                                           const std::vector<std::string>& recorder_args) {
+                                           const std::vector<std::string>& recorder_args,
+                                           const fs::path& profile) {
   const Checker c{where};
   if (yaml_text.size() > kMaxStoredFileBytes)
     c.fail("content",
@@ -302,8 +307,8 @@ ReplayDeployment trusted_replay_deployment(std::string_view yaml_text, const std
   }
   if (!root.IsMap()) c.fail("content", "not a deployment (expected a mapping)");
   only_keys(c, root, "",
-            {"name", "domain", "mode", "vendor", "params", "ready_timeout_s", "shutdown_timeout_s",
-             "common_args", "processes"},
+            {"name", "domain", "mode", "vendor", "params", "transport_profile", "ready_timeout_s",
+             "shutdown_timeout_s", "common_args", "processes"},
             {"hosts", "security"});
 
   YAML::Node out;
@@ -332,6 +337,14 @@ ReplayDeployment trusted_replay_deployment(std::string_view yaml_text, const std
   out["vendor"] = vendor;
   std::set<std::string> vendors = {vendor};
   out["params"] = fs::absolute(params).string();  // the replay's own; the stored one is ignored
+  if (root["transport_profile"]) {  // the stored path is ignored as the parameter file's is
+    (void)c.scalar(root["transport_profile"], "transport_profile");
+    if (profile.empty())
+      c.fail("transport_profile",
+             "the recording holds no transport profile file (record with bolter-recorder "
+             "--profile FILE)");
+    out["transport_profile"] = fs::absolute(profile).string();
+  }
   for (const char* key : {"ready_timeout_s", "shutdown_timeout_s"})
     if (root[key]) {
       const auto v = c.scalar(root[key], key);
@@ -340,6 +353,7 @@ ReplayDeployment trusted_replay_deployment(std::string_view yaml_text, const std
       out[key] = std::stod(v);
     }
   std::vector<std::string> common = {"--params", "{params}"};
+  if (root["transport_profile"]) common.insert(common.end(), {"--profile", "{profile}"});
   if (root["common_args"]) common = list_of(c, root["common_args"], "common_args");
   out["common_args"] = YAML::Node(YAML::NodeType::Sequence);
   for (const auto& a : common) out["common_args"].push_back(a);

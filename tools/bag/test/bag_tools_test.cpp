@@ -245,6 +245,29 @@ TEST(ReplayPolicy, RebuildsAStoredDeploymentFromTheAllowListOnly) {
   EXPECT_TRUE(out.mixed_vendors);
 }
 
+TEST(ReplayPolicy, AStoredTransportProfileIsReplacedByTheReplaysCopy) {
+  const auto stored = stored_with("processes:", "transport_profile: /elsewhere/x.yaml\nprocesses:");
+  const auto out = bb::trusted_replay_deployment(stored, "r.bag: stored deployment", "/w/p.yaml",
+                                                 {}, "/w/transport_profile.yaml");
+  EXPECT_THAT(out.yaml, HasSubstr("transport_profile: /w/transport_profile.yaml"));
+  EXPECT_THAT(out.yaml, Not(HasSubstr("/elsewhere/x.yaml")));
+  EXPECT_THAT(out.yaml, HasSubstr("\"{profile}\""));  // in the common args of every process
+  try {
+    bb::trusted_replay_deployment(stored, "r.bag: stored deployment", "/w/p.yaml", {});
+    ADD_FAILURE() << "accepted without a recorded profile";
+  } catch (const br::BagError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("transport_profile: the recording holds no transport profile"));
+  }
+  // A process may name the replay's profile only as {profile}.
+  const auto own = stored_with("args: [--joint", "args: [--profile, /tmp/p.yaml, --joint");
+  try {
+    bb::trusted_replay_deployment(own, "r.bag: stored deployment", "/w/p.yaml", {});
+    ADD_FAILURE() << "accepted a profile path";
+  } catch (const br::BagError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("the transport profile of a replay is its own ({profile})"));
+  }
+}
+
 TEST(ReplayPolicy, RefusesWhatARecordingMayNotNameAndNamesTheField) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {stored_with("service: bolter-plant-emulator", "service: /bin/sh"),

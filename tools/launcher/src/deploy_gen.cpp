@@ -8,6 +8,7 @@
 //   DIR/<host>/etc/dds/<host>/    cyclone.xml, fast-<identity>.xml, <identity>.env and, for a
 //                                 secured deployment, cyclone-security-<identity>.xml
 //   DIR/<host>/etc/params/        the deployment's parameter file
+//   DIR/<host>/etc/profiles/      the deployment's transport profile
 //   DIR/<host>/etc/pki/           (secured, with --pki) ca_cert.pem, the governance variant,
 //                                 permissions.p7s, identities/<id>_cert.pem and _key.pem of the
 //                                 host's own participants only; never the CA's key. Without
@@ -161,6 +162,11 @@ int main(int argc, char** argv) {
         write_file(host_dir / "systemd" / name, text);
       if (!d.params.empty())
         copy_file(d.params, host_dir / "etc" / "params" / d.params.filename(),
+                  fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read |
+                      fs::perms::others_read);
+      if (!d.transport_profile.empty())
+        copy_file(d.transport_profile,
+                  host_dir / "etc" / "profiles" / d.transport_profile.filename(),
                   fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read |
                       fs::perms::others_read);
       if (d.security) write_pki(d, h, host_dir / "etc" / "pki", pki);

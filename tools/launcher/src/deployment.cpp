@@ -212,8 +212,8 @@ Deployment parse_deployment(const std::string& yaml_text, const fs::path& file) 
   }
   if (!root.IsMap()) fail(file, "expected a mapping at the top level (name, processes, ...)");
   check_keys(file, root, "top level",
-             {"name", "domain", "mode", "vendor", "params", "ready_timeout_s", "shutdown_timeout_s",
-              "common_args", "hosts", "security", "processes"});
+             {"name", "domain", "mode", "vendor", "params", "transport_profile", "ready_timeout_s",
+              "shutdown_timeout_s", "common_args", "hosts", "security", "processes"});
 
   Deployment d;
   d.file = fs::absolute(file);
@@ -245,6 +245,17 @@ Deployment parse_deployment(const std::string& yaml_text, const fs::path& file) 
       fail(file, fmt::format("params: file '{}' does not exist{}", d.params.string(),
                              ec ? " (" + ec.message() + ")" : std::string()));
   }
+  if (root["transport_profile"]) {
+    fs::path p = scalar(file, root["transport_profile"], "transport_profile");
+    if (p.is_relative()) p = base / p;
+    d.transport_profile = p.lexically_normal();
+    // Validated now, strictly: a bad profile stops the launch before any process starts.
+    try {
+      d.profile = bolter::services::load_transport_profile(d.transport_profile);
+    } catch (const bolter::services::ProfileError& e) {
+      fail(file, fmt::format("transport_profile: {}", e.what()));
+    }
+  }
   if (root["ready_timeout_s"]) {
     d.ready_timeout_s = number(file, root["ready_timeout_s"], "ready_timeout_s");
     if (d.ready_timeout_s <= 0) fail(file, "ready_timeout_s: must be > 0");
@@ -259,6 +270,10 @@ Deployment parse_deployment(const std::string& yaml_text, const fs::path& file) 
   if (!d.params.empty()) {
     common.push_back("--params");
     common.push_back("{params}");
+  }
+  if (!d.transport_profile.empty()) {
+    common.push_back("--profile");
+    common.push_back("{profile}");
   }
   if (root["common_args"]) common = string_list(file, root["common_args"], "common_args");
 

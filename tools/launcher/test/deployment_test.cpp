@@ -102,6 +102,39 @@ TEST(Deployment, MissingParamsFileIsNamed) {
               HasSubstr("nowhere.yaml' does not exist"));
 }
 
+namespace {
+// A profile file next to kFile, for transport_profile tests.
+void write_profile(const std::string& name, const std::string& text) {
+  fs::create_directories(kFile.parent_path());
+  std::ofstream(kFile.parent_path() / name) << text;
+}
+}  // namespace
+
+TEST(Deployment, TransportProfileIsReadAndPassedToEveryProcess) {
+  write_profile("lab.yaml", "name: lab\nlayout: keyed\nhot_qos: reliable\ncommand_qos: control\n");
+  const auto d = bl::parse_deployment(
+      "transport_profile: lab.yaml\nprocesses:\n  - name: a\n    service: bolter-shaper\n    "
+      "args: [--x]\n",
+      kFile);
+  EXPECT_EQ(d.transport_profile, kFile.parent_path() / "lab.yaml");
+  EXPECT_EQ(d.profile.name, "lab");
+  EXPECT_EQ(d.profile.layout, bolter::services::TopicLayout::kKeyed);
+  EXPECT_EQ(d.profile.hot_qos, "reliable");
+  // The default common args carry it before the process's own.
+  const std::vector<std::string> expected = {"--profile", "{profile}", "--x"};
+  EXPECT_EQ(d.processes[0].args, expected);
+}
+
+TEST(Deployment, BadTransportProfileIsNamedBeforeAnythingStarts) {
+  write_profile("bad.yaml", "name: bad\nlayout: shared\nhot_qos: control\ncommand_qos: control\n");
+  const auto e = error_of("transport_profile: bad.yaml\nprocesses:\n  - service: a\n");
+  EXPECT_THAT(e, HasSubstr("transport_profile"));
+  EXPECT_THAT(e, HasSubstr("bad.yaml"));
+  EXPECT_THAT(e, HasSubstr("unknown topic layout 'shared'"));
+  EXPECT_THAT(error_of("transport_profile: none.yaml\nprocesses:\n  - service: a\n"),
+              HasSubstr("none.yaml: cannot read the transport profile"));
+}
+
 TEST(Deployment, PlaceholdersExpandAndUnknownOnesAreErrors) {
   EXPECT_EQ(bl::expand("{a}-{b}x", {{"a", "1"}, {"b", "two"}}), "1-twox");
   EXPECT_THROW(bl::expand("{nope}", {{"a", "1"}}), bl::DeploymentError);

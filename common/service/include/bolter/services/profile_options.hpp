@@ -27,6 +27,7 @@ class ProfileOptions {
   // After parsing: the profile of --profile (or the defaults) with the flags applied. Throws
   // ProfileError for an unreadable or invalid file and for a flag that contradicts it.
   TransportProfile resolve() const;
+  const std::string& file() const { return file_; }  // --profile, empty when not given
 
  private:
   std::string file_;

@@ -6,7 +6,8 @@
 // allow-list: every process a known service by its bolter-* name (the launcher resolves it in
 // its own binary directory), every argument an option that service is known to take, with a
 // value of the option's kind; a path only inside the replay's run directory ({run_dir}/...);
-// the parameter file only as {params} (the replay's own copy). Anything else is refused before
+// the parameter file only as {params} (the replay's own copy), the transport profile only as the
+// replay's own copy of the recorded one. Anything else is refused before
 // anything starts, with a message naming the field.
 #include <filesystem>
 #include <map>
@@ -23,6 +24,7 @@ enum class ArgKind {
   kName,     // [A-Za-z0-9_.-], not starting with '-' or '.', or {mode} {vendor} {name}
   kRunPath,  // {run_dir}/a/b.csv: relative inside the run directory, no '..'
   kParams,   // exactly {params}
+  kProfile,  // exactly {profile}
 };
 
 // The options `check` may pass to each service it runs (the recorder is replaced by its own).
@@ -53,9 +55,12 @@ struct ReplayDeployment {
 // The replay deployment built from an untrusted stored deployment (`where` names it in
 // messages, e.g. "run.bag: stored deployment 'a.yaml'"): only what the allow-list admits, the
 // parameter file `params`, every recorder dropped and one recording `recorder_args` added.
+// A stored deployment that names a transport_profile gets `profile` instead (the replay's copy
+// of the recorded profile; empty = the recording holds none, which is refused).
 // Throws BagError "<where>: <field>: <problem>".
 ReplayDeployment trusted_replay_deployment(std::string_view yaml_text, const std::string& where,
                                            const std::filesystem::path& params,
-                                           const std::vector<std::string>& recorder_args);
+                                           const std::vector<std::string>& recorder_args,
+                                           const std::filesystem::path& profile = {});
 
 }  // namespace bolter::bag

@@ -10,10 +10,13 @@
 //   mode: lockstep              # lockstep | realtime (passed to processes as {mode})
 //   vendor: cyclone             # default vendor: fast | cyclone
 //   params: ../params/default.yaml   # parameter file ({params}); relative to this file
+//   transport_profile: ../profiles/default.yaml   # the transport profile every process reads
+//                               # ({profile}; common/service/README.md); validated here
 //   ready_timeout_s: 20         # every process must print READY within this
 //   shutdown_timeout_s: 3       # SIGTERM, then SIGKILL after this
 //   common_args: [--params, "{params}"]   # before every process's own args (this default
-//                                        # when params is given, else none)
+//                                        # when params is given, else none; and
+//                                        # --profile "{profile}" with a transport_profile)
 //   processes:
 //     - name: plant               # unique
 //       service: bolter-plant-emulator   # binary name (searched) or a path
@@ -36,7 +39,8 @@
 //
 // Every process gets BOLTER_DDS_VENDOR=<its vendor> and BOLTER_DDS_DOMAIN=<domain> in its
 // environment (the transport's defaults for --dds-vendor / --dds-domain).
-// Placeholders in name/args/common_args: {joint} {vendor} {domain} {mode} {params} {name}
+// Placeholders in name/args/common_args: {joint} {vendor} {domain} {mode} {params} {profile}
+// {name}
 // {run_dir} {duration_s} {ticks} {breakpoints} (the last four come from the launcher at run time).
 #include <filesystem>
 #include <map>
@@ -44,6 +48,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include <bolter/services/transport_profile.hpp>
 
 namespace bolter::launcher {
 
@@ -86,6 +92,8 @@ struct Deployment {
   Mode mode = Mode::kLockstep;
   std::string vendor = "cyclone";
   std::filesystem::path params;  // absolute, empty when not given
+  std::filesystem::path transport_profile;  // absolute, empty when not given
+  bolter::services::TransportProfile profile;  // its content (the defaults when not given)
   double ready_timeout_s = 20.0;
   double shutdown_timeout_s = 3.0;
   std::vector<Host> hosts;  // empty: a single-host deployment
