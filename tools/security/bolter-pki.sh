@@ -166,24 +166,29 @@ permissions() {
      xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">
   <permissions>
 PERM
+  # Every service announces its transport profile and reads every other's
+  # (common/service/README.md); the announcement is signed like every topic but not secret.
+  profile_topic="bolter/transport_profile"
   # Who may publish what (services/README.md): goals only from the operator, setpoints only
   # from the planner, references only from the shaper, valve commands only from the joint
   # controllers, joint states only from the plant. The emergency stop (from the console) is
   # read by the planner and by the plant, which centres every valve while it is engaged.
-  grant planner "bolter/setpoint bolter/goal_status bolter/heartbeat" \
-    "bolter/goal bolter/joint_state bolter/emergency_stop"
-  grant shaper "bolter/reference bolter/reference/* bolter/shaper_status bolter/heartbeat" \
-    "bolter/setpoint"
+  grant planner "bolter/setpoint bolter/goal_status bolter/heartbeat $profile_topic" \
+    "bolter/goal bolter/joint_state bolter/emergency_stop $profile_topic"
+  grant shaper \
+    "bolter/reference bolter/reference/* bolter/shaper_status bolter/heartbeat $profile_topic" \
+    "bolter/setpoint $profile_topic"
   grant plant_emulator \
-    "bolter/joint_state bolter/joint_state/* bolter/arm_state bolter/run_state bolter/heartbeat" \
-    "bolter/valve_command bolter/reference bolter/reference/* bolter/run_command bolter/emergency_stop"
+    "bolter/joint_state bolter/joint_state/* bolter/arm_state bolter/run_state bolter/heartbeat $profile_topic" \
+    "bolter/valve_command bolter/reference bolter/reference/* bolter/run_command bolter/emergency_stop $profile_topic"
   j=1
   while [ "$j" -le "$controllers" ]; do
-    grant "joint_controller.$j" "bolter/valve_command bolter/controller_status bolter/heartbeat" \
-      "bolter/joint_state bolter/joint_state/$j bolter/reference bolter/reference/$j"
+    grant "joint_controller.$j" \
+      "bolter/valve_command bolter/controller_status bolter/heartbeat $profile_topic" \
+      "bolter/joint_state bolter/joint_state/$j bolter/reference bolter/reference/$j $profile_topic"
     j=$((j + 1))
   done
-  grant recorder "bolter/heartbeat" "*"
+  grant recorder "bolter/heartbeat $profile_topic" "*"
   grant console "bolter/goal bolter/emergency_stop bolter/run_event bolter/run_command" "*"
   for h in $hosts; do grant "monitor.$h" "" "*"; done
   [ "$intruders" = 1 ] && grant intruder "" "*"

@@ -98,6 +98,9 @@ int play(const br::BagReader& bag, bt::ParticipantOptions popts, const PlayOptio
   for (const auto& t : bag.topics()) {
     if (!o.topics.empty() && std::find(o.topics.begin(), o.topics.end(), t.name) == o.topics.end())
       continue;
+    // The recorded processes' transport profiles describe processes that are gone: played to a
+    // live system they would be compared as if they were its peers. Only when asked for.
+    if (o.topics.empty() && t.name == "bolter/transport_profile") continue;
     const auto* info = bt::find_topic(t.name);
     if (!info) {
       bool per_joint = false;

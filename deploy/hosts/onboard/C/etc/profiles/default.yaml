@@ -1,0 +1,6 @@
+# The services' defaults: per-joint hot-path topics, best-effort without a deadline
+# (common/service/README.md, transport profile).
+name: default
+layout: per-joint
+hot_qos: no-deadline
+command_qos: no-deadline
