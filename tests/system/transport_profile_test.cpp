@@ -127,8 +127,8 @@ TEST(TransportProfile, AgreeingProfilesLogTheAgreementAndNoError) {
          {"--hot-qos", "control", "--command-qos", "control"});
   EXPECT_TRUE(p.controller.wait_for_output("agrees with shaper on host " + host(), kTimeout))
       << p.logs();
-  EXPECT_TRUE(p.shaper.wait_for_output("agrees with joint_controller.1 on host " + host(),
-                                       kTimeout))
+  EXPECT_TRUE(
+      p.shaper.wait_for_output("agrees with joint_controller.1 on host " + host(), kTimeout))
       << p.logs();
   for (const auto& log : {p.shaper.output(), p.controller.output()}) {
     EXPECT_EQ(log.find("disagrees"), std::string::npos) << p.logs();

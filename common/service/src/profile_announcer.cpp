@@ -48,14 +48,12 @@ ProfileAnnouncer::ProfileAnnouncer(transport::Participant& participant, std::str
       "bolter/transport_profile",
       {.on_sample = [this, state = state_](const msg::TransportProfile& m) {
         const Announcement theirs = from_message(m);
-        if (theirs.process == ours_.process && theirs.pid == ours_.pid &&
-            theirs.host == ours_.host)
+        if (theirs.process == ours_.process && theirs.pid == ours_.pid && theirs.host == ours_.host)
           return;  // our own
-        const std::string peer =
-            fmt::format("{}@{}:{}", theirs.process, theirs.host, theirs.pid);
+        const std::string peer = fmt::format("{}@{}:{}", theirs.process, theirs.host, theirs.pid);
         const std::scoped_lock lock(state->mutex);
-        if (auto it = state->reported.find(peer); it != state->reported.end() &&
-                                                  it->second == theirs.digest)
+        if (auto it = state->reported.find(peer);
+            it != state->reported.end() && it->second == theirs.digest)
           return;  // judged already
         state->reported[peer] = theirs.digest;
         const auto diffs = compare(ours_, theirs);
@@ -70,7 +68,8 @@ ProfileAnnouncer::ProfileAnnouncer(transport::Participant& participant, std::str
             "(profile '{}'); {} setting(s) differ:",
             theirs.process, theirs.host, theirs.pid, theirs.digest, ours_.digest, ours_.profile,
             diffs.size());
-        for (const auto& d : diffs) spdlog::error("transport profile mismatch: {}", describe(theirs, d));
+        for (const auto& d : diffs)
+          spdlog::error("transport profile mismatch: {}", describe(theirs, d));
       }});
   msg::TransportProfile m;
   m.process(ours_.process.substr(0, 64));

@@ -22,8 +22,8 @@ std::string join(const std::vector<std::string>& items, const char* sep) {
 bool valid_name(const std::string& s) {
   if (s.empty() || s.size() > 64) return false;
   return std::all_of(s.begin(), s.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-           c == '_' || c == '.' || c == '-';
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+           c == '.' || c == '-';
   });
 }
 
@@ -31,8 +31,8 @@ std::string scalar(const YAML::Node& node, const std::string& key, const std::st
   const YAML::Node v = node[key];
   if (!v) throw ProfileError(fmt::format("{}: missing key '{}'", origin, key));
   if (!v.IsScalar())
-    throw ProfileError(fmt::format("{}: '{}' must be a single word, not a list or mapping", origin,
-                                   key));
+    throw ProfileError(
+        fmt::format("{}: '{}' must be a single word, not a list or mapping", origin, key));
   return v.as<std::string>();
 }
 
@@ -119,8 +119,8 @@ TransportProfile parse_transport_profile(const std::string& yaml_text, const std
   TransportProfile p;
   p.name = scalar(root, "name", origin);
   if (!valid_name(p.name))
-    throw ProfileError(fmt::format(
-        "{}: name '{}': 1 to 64 letters, digits, '_', '.' or '-'", origin, p.name));
+    throw ProfileError(
+        fmt::format("{}: name '{}': 1 to 64 letters, digits, '_', '.' or '-'", origin, p.name));
   const auto layout = scalar(root, "layout", origin);
   try {
     p.layout = parse_topic_layout(layout);
@@ -153,8 +153,8 @@ std::string to_yaml(const TransportProfile& p) {
 
 std::vector<TopicSetting> topic_settings(const TransportProfile& p) {
   const auto hot = [&](const bt::TopicInfo& t) {
-    return TopicSetting{t.name, hot_path_qos(p.hot_qos).value_or(bt::qos_profile(t.default_profile)),
-                        "hot_qos"};
+    return TopicSetting{
+        t.name, hot_path_qos(p.hot_qos).value_or(bt::qos_profile(t.default_profile)), "hot_qos"};
   };
   std::vector<TopicSetting> out;
   for (const auto& t : bt::topics()) {
@@ -195,8 +195,8 @@ std::string digest_of(const std::vector<std::string>& lines) {
   return fmt::format("{:016x}", h);
 }
 
-Announcement announcement_of(const TransportProfile& profile, std::string process,
-                             std::string host, std::uint32_t pid) {
+Announcement announcement_of(const TransportProfile& profile, std::string process, std::string host,
+                             std::uint32_t pid) {
   Announcement a{std::move(process), std::move(host), pid, profile.name, {}, {}};
   for (const auto& s : topic_settings(profile)) a.settings.push_back(settings_line(s));
   a.digest = digest_of(a.settings);
@@ -212,8 +212,8 @@ std::vector<Disagreement> compare(const Announcement& ours, const Announcement& 
       if (auto parsed = parse_line(line))
         m[parsed->first] = std::move(parsed->second);
       else
-        out.push_back({line, "announcement", std::string(side) + " line is not 'TOPIC key=value...'",
-                       ""});
+        out.push_back(
+            {line, "announcement", std::string(side) + " line is not 'TOPIC key=value...'", ""});
     }
     return m;
   };

@@ -164,8 +164,8 @@ TEST(TransportProfileCompare, HotQosDisagreementNamesTopicAndSetting) {
 TEST(TransportProfileCompare, CommandQosDeadlineDisagreement) {
   bs::TransportProfile ours, theirs;
   theirs.command_qos = "control";
-  const auto d = bs::compare(bs::announcement_of(ours, "c", "h", 1),
-                             bs::announcement_of(theirs, "e", "h", 2));
+  const auto d =
+      bs::compare(bs::announcement_of(ours, "c", "h", 1), bs::announcement_of(theirs, "e", "h", 2));
   ASSERT_EQ(d.size(), 1u);
   EXPECT_EQ(d[0].topic, "bolter/valve_command");
   EXPECT_EQ(d[0].setting, "deadline");
@@ -202,8 +202,8 @@ TEST(TransportProfileCompare, MalformedAnnouncementLineIsReported) {
   t.digest = bs::digest_of(t.settings);
   const auto d = bs::compare(bs::announcement_of(bs::TransportProfile{}, "y", "h", 1), t);
   ASSERT_FALSE(d.empty());
-  EXPECT_TRUE(std::any_of(d.begin(), d.end(),
-                          [](const auto& x) { return x.setting == "announcement"; }));
+  EXPECT_TRUE(
+      std::any_of(d.begin(), d.end(), [](const auto& x) { return x.setting == "announcement"; }));
 }
 
 namespace {

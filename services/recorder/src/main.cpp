@@ -273,8 +273,7 @@ int run(int argc, char** argv) {
   }
   for (const auto& p : params_files) bag.add_file("params", stored_path(p), slurp(p));
   if (!profile_opts.file().empty()) {
-    bag.add_file("transport_profile", stored_path(profile_opts.file()),
-                 slurp(profile_opts.file()));
+    bag.add_file("transport_profile", stored_path(profile_opts.file()), slurp(profile_opts.file()));
     bag.set_metadata("transport_profile", profile.name);
   }
   if (!params_files.empty()) {

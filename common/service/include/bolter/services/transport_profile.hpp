@@ -102,8 +102,8 @@ struct Announcement {
   std::string digest;
   std::vector<std::string> settings;
 };
-Announcement announcement_of(const TransportProfile& profile, std::string process,
-                             std::string host, std::uint32_t pid);
+Announcement announcement_of(const TransportProfile& profile, std::string process, std::string host,
+                             std::uint32_t pid);
 // 16 lower-case hex digits: FNV-1a 64 over the lines, each followed by '\n'.
 std::string digest_of(const std::vector<std::string>& lines);
 

@@ -110,12 +110,12 @@ struct CheckInputs {
   std::vector<std::string> topics = CompareOptions{}.topics;
 };
 struct CheckPlan {
-  fs::path params_file;     // what the replay's processes read ({params})
-  std::string params_text;  // the recorded parameter file, to be written to params_file; empty
-                            // when the user gave --params
+  fs::path params_file;      // what the replay's processes read ({params})
+  std::string params_text;   // the recorded parameter file, to be written to params_file; empty
+                             // when the user gave --params
   fs::path profile_file;     // the recorded transport profile, for the replay; empty: none
   std::string profile_text;  // to be written to profile_file
-  std::string deployment;   // the replay deployment (YAML)
+  std::string deployment;    // the replay deployment (YAML)
   ReplayPlan replay;
 };
 // Everything `check` takes from the recording, validated, before anything is written or

@@ -91,8 +91,8 @@ struct Deployment {
   int domain = 0;
   Mode mode = Mode::kLockstep;
   std::string vendor = "cyclone";
-  std::filesystem::path params;  // absolute, empty when not given
-  std::filesystem::path transport_profile;  // absolute, empty when not given
+  std::filesystem::path params;                // absolute, empty when not given
+  std::filesystem::path transport_profile;     // absolute, empty when not given
   bolter::services::TransportProfile profile;  // its content (the defaults when not given)
   double ready_timeout_s = 20.0;
   double shutdown_timeout_s = 3.0;
