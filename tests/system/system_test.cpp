@@ -469,6 +469,22 @@ TEST(Launcher, ShippedComposedDeploymentRunsAMoveAndKeepsItsRecording) {
   const auto bag = run_dirs[0] / "run.bag";
   EXPECT_TRUE(fs::exists(bag) && fs::file_size(bag) > 10000) << r.output;
   EXPECT_THAT(r.output, HasSubstr("recording kept: " + bag.string()));
+  // The recording keeps the deployment's transport profile and the processes' announcements,
+  // and `bolter-bag check` replays it with that profile: the replay reproduces the run.
+  const auto info = run(fmt::format("{}/tools/bag/bolter-bag info {}", kBuildDir, bag.string()));
+  EXPECT_THAT(info.output, ::testing::ContainsRegex("transport_profile: [^ ]*default.yaml"))
+      << info.output;
+  EXPECT_THAT(info.output, HasSubstr("bolter/transport_profile")) << info.output;
+  const auto work = dir / "check";
+  const auto check = run(fmt::format("{}/tools/bag/bolter-bag --no-progress check {} --work-dir {}",
+                                     kBuildDir, bag.string(), work.string()));
+  EXPECT_EQ(check.exit_code, 0) << check.output;
+  EXPECT_THAT(check.output, ::testing::Not(HasSubstr("transport profile disagrees")))
+      << check.output;
+  EXPECT_EQ(slurp(work / "transport_profile.yaml"),
+            slurp(kSourceDir / "deploy/profiles/default.yaml"));
+  EXPECT_THAT(slurp(work / "deployment.yaml"),
+              HasSubstr("transport_profile: " + (work / "transport_profile.yaml").string()));
   fs::remove_all(dir);
 }
 
