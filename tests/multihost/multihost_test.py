@@ -270,6 +270,13 @@ def closed_loop(deployment, expect_vendor_a, secure=False):
             rec = read_csv(os.path.join(work, "C", "plant.csv"))
             check(len(rec["tick"]) > 1000, f"the plant recorded {len(rec['tick'])} ticks")
             check_loop(rec, scenario)
+            # The transport profile: every process compares it with every other's, across the
+            # hosts (the controllers on B heard the shaper on A), and none disagrees.
+            all_logs = "".join(open(logs[n]).read() for n in logs)
+            check("agrees with shaper on host" in open(logs["B"]).read(),
+                  "the controllers on host B compared their transport profile with the shaper's")
+            check("transport profile disagrees" not in all_logs,
+                  "no process's transport profile disagrees with another's")
             if secure:
                 for n, _, _ in hosts:
                     cfg = os.path.join(work, n, "dds", "cyclone-security-" +

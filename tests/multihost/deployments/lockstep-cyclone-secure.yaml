@@ -5,6 +5,7 @@ domain: 17
 mode: lockstep
 vendor: cyclone
 params: ../../../deploy/params/joints.yaml
+transport_profile: ../../../deploy/profiles/default.yaml
 ready_timeout_s: 40
 shutdown_timeout_s: 5
 security: {protection: encrypt}
