@@ -469,16 +469,37 @@ TEST(Launcher, ShippedComposedDeploymentRunsAMoveAndKeepsItsRecording) {
   const auto bag = run_dirs[0] / "run.bag";
   EXPECT_TRUE(fs::exists(bag) && fs::file_size(bag) > 10000) << r.output;
   EXPECT_THAT(r.output, HasSubstr("recording kept: " + bag.string()));
+  // The recording keeps the deployment's transport profile and the processes' announcements,
+  // and `bolter-bag check` replays it with that profile: the replay reproduces the run.
+  const auto info = run(fmt::format("{}/tools/bag/bolter-bag info {}", kBuildDir, bag.string()));
+  EXPECT_THAT(info.output, ::testing::ContainsRegex("transport_profile: [^ ]*default.yaml"))
+      << info.output;
+  EXPECT_THAT(info.output, HasSubstr("bolter/transport_profile")) << info.output;
+  const auto work = dir / "check";
+  const auto check = run(fmt::format("{}/tools/bag/bolter-bag --no-progress check {} --work-dir {}",
+                                     kBuildDir, bag.string(), work.string()));
+  EXPECT_EQ(check.exit_code, 0) << check.output;
+  EXPECT_THAT(check.output, ::testing::Not(HasSubstr("transport profile disagrees")))
+      << check.output;
+  EXPECT_EQ(slurp(work / "transport_profile.yaml"),
+            slurp(kSourceDir / "deploy/profiles/default.yaml"));
+  EXPECT_THAT(slurp(work / "deployment.yaml"),
+              HasSubstr("transport_profile: " + (work / "transport_profile.yaml").string()));
   fs::remove_all(dir);
 }
 
-// --hot-qos control / --command-qos control (the catalogue's own profile, which every service
-// offers) in every process: the controllers match the plant and the shaper and the move runs.
+// The transport profile deploy/profiles/control.yaml (the catalogue's own "control" QoS on the
+// hot path), passed by the launcher to every process: the controllers match the plant and the
+// shaper, the move runs, and every process finds every other's profile the same.
 TEST(Launcher, RunsAMoveWithTheCatalogueControlQos) {
   const auto r =
       launch("control-qos.yaml", "--scenario " + (kSystemDir / "scenarios/move.txt").string());
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("processes ready"));
+  // Every pair of processes compares both ways: e.g. the plant heard the shaper.
+  EXPECT_THAT(r.output, HasSubstr("transport profile 'control'"));
+  EXPECT_THAT(r.output, HasSubstr("agrees with shaper"));
+  EXPECT_THAT(r.output, ::testing::Not(HasSubstr("transport profile disagrees")));
   for (int j = 1; j <= kJoints; ++j)
     EXPECT_THAT(r.output, ::testing::ContainsRegex(fmt::format("move 0.20 0.45 [^\n]* {} ", j)));
 }

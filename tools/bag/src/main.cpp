@@ -98,6 +98,9 @@ int play(const br::BagReader& bag, bt::ParticipantOptions popts, const PlayOptio
   for (const auto& t : bag.topics()) {
     if (!o.topics.empty() && std::find(o.topics.begin(), o.topics.end(), t.name) == o.topics.end())
       continue;
+    // The recorded processes' transport profiles describe processes that are gone: played to a
+    // live system they would be compared as if they were its peers. Only when asked for.
+    if (o.topics.empty() && t.name == "bolter/transport_profile") continue;
     const auto* info = bt::find_topic(t.name);
     if (!info) {
       bool per_joint = false;
@@ -219,6 +222,7 @@ int check(const br::BagReader& bag, const CheckOptions& o) {
   fs::remove_all(work / "run");
   fs::create_directories(work / "run");
   if (o.params.empty()) std::ofstream(plan.params_file) << plan.params_text;
+  if (!plan.profile_file.empty()) std::ofstream(plan.profile_file) << plan.profile_text;
   std::ofstream(work / "scenario.txt") << plan.replay.scenario;
   std::ofstream(work / "deployment.yaml") << plan.deployment;
   std::cerr << fmt::format("bolter-bag check: replaying {} goal(s) over {} ticks in {}\n",
