@@ -20,14 +20,14 @@ target_link_libraries(bolter_service_runtime PUBLIC bolter::transport bolter_ser
   bolter::app PRIVATE fmt::fmt spdlog::spdlog)
 bolter_warnings(bolter_service_runtime)
 
-add_library(bolter_service_setup STATIC src/joint_setup.cpp)
+add_library(bolter_service_setup STATIC src/joint_setup.cpp src/parameter_change.cpp)
 add_library(bolter::service_setup ALIAS bolter_service_setup)
 target_link_libraries(bolter_service_setup PUBLIC bolter_service_headers bolter::config bolter::plant
   bolter::controller bolter::shaping bolter::analysis bolter::simulation PRIVATE fmt::fmt)
 bolter_warnings(bolter_service_setup)
 
 bolter_add_unit_test(joint_setup_test
-  SOURCES test/joint_setup_test.cpp
+  SOURCES test/joint_setup_test.cpp test/parameter_change_test.cpp
   LIBS bolter_service_setup)
 bolter_add_unit_test(service_runtime_test
   SOURCES test/hot_path_qos_test.cpp

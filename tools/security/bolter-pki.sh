@@ -170,6 +170,7 @@ PERM
   # from the planner, references only from the shaper, valve commands only from the joint
   # controllers, joint states only from the plant. The emergency stop (from the console) is
   # read by the planner and by the plant, which centres every valve while it is engaged.
+  # Parameter changes come only from the console.
   grant planner "bolter/setpoint bolter/goal_status bolter/heartbeat" \
     "bolter/goal bolter/joint_state bolter/emergency_stop"
   grant shaper "bolter/reference bolter/reference/* bolter/shaper_status bolter/heartbeat" \
@@ -180,11 +181,11 @@ PERM
   j=1
   while [ "$j" -le "$controllers" ]; do
     grant "joint_controller.$j" "bolter/valve_command bolter/controller_status bolter/heartbeat" \
-      "bolter/joint_state bolter/joint_state/$j bolter/reference bolter/reference/$j"
+      "bolter/joint_state bolter/joint_state/$j bolter/reference bolter/reference/$j bolter/parameter_change"
     j=$((j + 1))
   done
   grant recorder "bolter/heartbeat" "*"
-  grant console "bolter/goal bolter/emergency_stop bolter/run_event bolter/run_command" "*"
+  grant console "bolter/goal bolter/emergency_stop bolter/run_event bolter/run_command bolter/parameter_change" "*"
   for h in $hosts; do grant "monitor.$h" "" "*"; done
   [ "$intruders" = 1 ] && grant intruder "" "*"
   [ "$bench" = 1 ] && grant bench "bench_*" "bench_*"

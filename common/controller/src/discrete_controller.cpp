@@ -3,9 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <type_traits>
 #include <utility>
 
 namespace bolter::controller {
+
+// adopt() swaps designs on the loop's thread: a move that could copy would allocate there.
+static_assert(std::is_nothrow_move_constructible_v<DiscreteController::Prepared> &&
+              std::is_nothrow_move_assignable_v<DiscreteController::Prepared>);
 
 DiscreteController::Design DiscreteController::make_design(const ControllerParams& p) {
   Design d;
@@ -61,24 +66,42 @@ bool DiscreteController::same_discretisation(const ControllerParams& a, const Co
 }
 
 ConfigureResult DiscreteController::configure(const ControllerParams& params) {
+  Prepared p;
+  if (auto r = prepare(params, p); !r) return r;
+  adopt(p);
+  return {};
+}
+
+ConfigureResult DiscreteController::prepare(const ControllerParams& params, Prepared& out) {
   const std::string error = validate(params);
   if (!error.empty()) return {error};
-  Design d;
   try {
-    d = make_design(params);
+    out.design_ = make_design(params);
   } catch (const std::exception& e) {
     return {e.what()};
   }
+  out.valid_ = true;
+  return {};
+}
+
+void DiscreteController::adopt(Prepared& p) noexcept {
+  if (!p.valid_) return;
+  take(p.design_);
+  // What p holds now is the replaced design (or nothing useful): never adopted twice.
+  p.valid_ = false;
+}
+
+// Swaps only (the filters' storage moves, nothing is allocated).
+void DiscreteController::take(Design& d) noexcept {
   if (!configured_ || !active_ || transfer_ == Transfer::kActivation) {
     // Nothing is running on the old design: take the new one as is (activation seeds it).
-    design_ = std::move(d);
+    std::swap(design_, d);
     configured_ = true;
-    return {};
+    return;
   }
-  pending_structural_ = !same_discretisation(design_.params, params);
-  pending_ = std::move(d);
+  pending_structural_ = !same_discretisation(design_.params, d.params);
+  std::swap(pending_, d);
   transfer_ = Transfer::kParameterChange;
-  return {};
 }
 
 void DiscreteController::activate(double /*current_measurement*/, double current_output) noexcept {

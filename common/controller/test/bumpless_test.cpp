@@ -182,3 +182,46 @@ TEST(Bumpless, ActivationTakesOverAPendingParameterChange) {
   EXPECT_NEAR(c.update(0.3, 0.0), 0.75, 1e-12);
   EXPECT_EQ(c.params().gains.type, bc::ControllerType::kFoPid);
 }
+
+TEST(Bumpless, APreparedDesignAdoptedWhileRunningActsAsConfigure) {
+  // prepare() + adopt() is configure() split across threads: the same outputs, sample for
+  // sample, for a gain change and for a structural one (mu).
+  constexpr int kChange = 300, kEnd = 600;
+  for (const auto& p : every_law()) {
+    bc::ControllerParams q = p;
+    q.gains.kp = 20.0;
+    q.gains.mu = 0.5;
+    bc::DiscreteController configured, adopted;
+    ASSERT_TRUE(configured.configure(p).ok());
+    ASSERT_TRUE(adopted.configure(p).ok());
+    configured.activate(0.0, 0.1);
+    adopted.activate(0.0, 0.1);
+    bc::DiscreteController::Prepared prepared;
+    ASSERT_TRUE(bc::DiscreteController::prepare(q, prepared).ok());
+    EXPECT_FALSE(prepared.empty());
+    EXPECT_EQ(prepared.params().gains.kp, 20.0);
+    for (int k = 0; k < kEnd; ++k) {
+      if (k == kChange) {
+        ASSERT_TRUE(configured.configure(q).ok());
+        adopted.adopt(prepared);
+      }
+      const double e = error_at(k);
+      EXPECT_EQ(configured.update(e, 0.0), adopted.update(e, 0.0)) << k;
+    }
+  }
+}
+
+TEST(Bumpless, AnInvalidDesignIsNotPreparedAndTheRunningLawStays) {
+  bc::ControllerParams p = law(bc::ControllerType::kFoPd);
+  bc::ControllerParams bad = p;
+  bad.gains.mu = 2.5;
+  bc::DiscreteController::Prepared prepared;
+  const auto r = bc::DiscreteController::prepare(bad, prepared);
+  EXPECT_FALSE(r.ok());
+  EXPECT_NE(r.error.find("mu"), std::string::npos) << r.error;
+  EXPECT_TRUE(prepared.empty());
+  bc::DiscreteController c;
+  ASSERT_TRUE(c.configure(p).ok());
+  c.adopt(prepared);  // nothing to adopt
+  EXPECT_EQ(c.params().gains.mu, p.gains.mu);
+}

@@ -68,3 +68,30 @@ TEST(NoAllocation, UpdateAndBumplessTransferDoNotAllocate) {
     }
   }
 }
+
+TEST(NoAllocation, AdoptingAPreparedDesignWhileRunningDoesNotAllocate) {
+  for (auto type : {bc::ControllerType::kPd, bc::ControllerType::kFoPd}) {
+    bc::ControllerParams p;
+    p.gains.type = type;
+    p.gains.kp = 10.0;
+    p.gains.kd = 0.1;
+    p.gains.mu = type == bc::ControllerType::kFoPd ? 0.5 : 1.0;
+    bc::DiscreteController c;
+    ASSERT_TRUE(c.configure(p).ok());
+    c.activate(0.0, 0.2);
+    for (int k = 0; k < 100; ++k) c.update(0.01 * k, 0.0);
+    bc::ControllerParams q = p;
+    q.gains.kp = 5.0;
+    if (type == bc::ControllerType::kFoPd) q.gains.mu = 0.7;  // structural: new filters
+    bc::DiscreteController::Prepared prepared;
+    ASSERT_TRUE(bc::DiscreteController::prepare(q, prepared).ok());  // allocates: off the loop
+    const long before = g_allocations.load();
+    c.adopt(prepared);
+    double u = 0.0;
+    for (int k = 0; k < 500; ++k) u += c.update(0.01 * (k % 100), 0.0);
+    EXPECT_EQ(g_allocations.load() - before, 0) << bc::type_name(type);
+    EXPECT_EQ(c.params().gains.kp, 5.0);
+    EXPECT_TRUE(prepared.empty()) << "an adopted design must not be adoptable again";
+    EXPECT_TRUE(std::isfinite(u));
+  }
+}

@@ -79,6 +79,37 @@ plant::NonlinearCylinderParams cylinder_of(const config::JointConfig& j) {
 
 }  // namespace
 
+TunedGains tuned_gains(const plant::LinearPlant& plant, controller::ControllerType type,
+                       double wcg_rad_s, double phase_margin_deg) {
+  TunedGains out;
+  analysis::TuningResult r;
+  try {
+    if (type == controller::ControllerType::kFoPd)
+      r = analysis::tune_fopd(plant, wcg_rad_s, phase_margin_deg);
+    else if (type == controller::ControllerType::kPd)
+      r = analysis::tune_pd(plant, wcg_rad_s, phase_margin_deg);
+    else {
+      out.error = fmt::format("tuning specs are supported for fopd and pd only, not {}",
+                              controller::type_name(type));
+      return out;
+    }
+  } catch (const std::invalid_argument& e) {
+    out.error = fmt::format("tuning (wcg {} rad/s, phase margin {} deg): {}", wcg_rad_s,
+                            phase_margin_deg, e.what());
+    return out;
+  }
+  if (!r.feasible) {
+    out.error = fmt::format("tuning (wcg {} rad/s, phase margin {} deg) is infeasible: {}",
+                            wcg_rad_s, phase_margin_deg, r.reason);
+    return out;
+  }
+  out.gains = r.gains;
+  out.summary = fmt::format(
+      "tuned for wcg {} rad/s, phase margin {} deg (achieved {:.3f} rad/s, {:.2f} deg)", wcg_rad_s,
+      phase_margin_deg, r.gain_crossover_rad_s, r.phase_margin_deg);
+  return out;
+}
+
 plant::LinearPlant design_plant_of(const config::JointConfig& j) {
   plant::LinearPlant p;
   if (j.plant.model == config::PlantModel::kNonlinear) {
@@ -144,27 +175,10 @@ JointSetup joint_setup(const config::JointConfig& j, WithShaper with_shaper) {
     s.gains_source = "file";
   } else {
     const auto* t = j.controller.tuning();
-    analysis::TuningResult r;
-    try {
-      if (j.controller.type == controller::ControllerType::kFoPd)
-        r = analysis::tune_fopd(s.design_plant, t->wcg_rad_s, t->phase_margin_deg);
-      else if (j.controller.type == controller::ControllerType::kPd)
-        r = analysis::tune_pd(s.design_plant, t->wcg_rad_s, t->phase_margin_deg);
-      else
-        fail(j, fmt::format("tuning specs are supported for fopd and pd only, not {}",
-                            controller::type_name(j.controller.type)));
-    } catch (const std::invalid_argument& e) {
-      fail(j, fmt::format("tuning (wcg {} rad/s, phase margin {} deg): {}", t->wcg_rad_s,
-                          t->phase_margin_deg, e.what()));
-    }
-    if (!r.feasible)
-      fail(j, fmt::format("tuning (wcg {} rad/s, phase margin {} deg) is infeasible: {}",
-                          t->wcg_rad_s, t->phase_margin_deg, r.reason));
-    cp.gains = r.gains;
-    s.gains_source = fmt::format(
-        "tuned for wcg {} rad/s, phase margin {} deg (achieved {:.3f} "
-        "rad/s, {:.2f} deg)",
-        t->wcg_rad_s, t->phase_margin_deg, r.gain_crossover_rad_s, r.phase_margin_deg);
+    auto r = tuned_gains(s.design_plant, j.controller.type, t->wcg_rad_s, t->phase_margin_deg);
+    if (!r.gains) fail(j, r.error);
+    cp.gains = *r.gains;
+    s.gains_source = std::move(r.summary);
   }
   if (const auto err = controller::validate(cp); !err.empty())
     fail(j, fmt::format("controller: {}", err));

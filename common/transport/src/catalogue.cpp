@@ -16,6 +16,7 @@ std::span<const TopicInfo> topics() {
       {"bolter/shaper_status", "bolter::msg::ShaperStatus", "command"},
       {"bolter/valve_command", "bolter::msg::ValveCommand", "control"},
       {"bolter/joint_state", "bolter::msg::JointState", "control"},
+      {"bolter/parameter_change", "bolter::msg::ParameterChange", "status"},
       {"bolter/controller_status", "bolter::msg::ControllerStatus", "status"},
       {"bolter/heartbeat", "bolter::msg::Heartbeat", "status"},
       {"bolter/emergency_stop", "bolter::msg::EmergencyStop", "command"},

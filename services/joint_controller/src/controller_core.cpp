@@ -14,6 +14,7 @@ std::optional<Command> ControllerCore::compute(std::uint64_t tick, double refere
     ++counters_.holds;
   } else {
     if (counters_.computed == 0 && waited_for_plant_) ++counters_.takeovers;
+    law_.before_update(tick);
     c.spool = law_.update(reference, position);
     ++counters_.computed;
     if (law_.saturated()) ++counters_.saturated;

@@ -1,4 +1,5 @@
 #include "joint_node.hpp"
+#include <bolter/services/parameter_change.hpp>
 #include <spdlog/spdlog.h>
 
 #include <fmt/format.h>
@@ -86,6 +87,7 @@ void JointNode::connect(bt::Participant& participant) {
   command_writer_ = participant.create_writer<msg::ValveCommand>(
       "bolter/valve_command", bt::WriterOptions{.qos = options_.command_qos});
   status_writer_ = participant.create_writer<msg::ControllerStatus>("bolter/controller_status");
+  change_reader_ = participant.create_reader<msg::ParameterChange>("bolter/parameter_change");
   heartbeat_ = std::make_unique<bs::Heartbeat>(participant, service_, 1.0);
   next_beat_ = std::chrono::steady_clock::now();
   state_reader_ = participant.create_reader<msg::JointState>(
@@ -159,6 +161,82 @@ void JointNode::publish_status() {
                        fmt::format("holding: valve centred (tick {})", snap.tick));
     else
       heartbeat_->beat(msg::HEALTH_OK, fmt::format("tick {}", snap.tick));
+  }
+}
+
+void JointNode::answer_change(std::uint64_t id, msg::ChangeResult result, std::uint64_t tick,
+                              const std::string& reason) {
+  status_.change_id(id);
+  status_.change_result(result);
+  status_.change_tick(tick);
+  status_.change_reason(reason.substr(0, 255));
+  // At once, not with the next block of ticks: the console waits for it.
+  status_.header().seq(++status_seq_);
+  status_.header().stamp_ns(bs::realtime_ns());
+  status_writer_.write(status_);
+}
+
+void JointNode::poll_parameter_changes() {
+  msg::ParameterChange m;
+  while (change_reader_.take(m)) {
+    if (m.joint() != joint_key_ || m.kind() == msg::CHANGE_SHAPER) continue;  // shaper: its own
+    bs::ChangeRequest req;
+    const auto given = [](double v) { return std::isnan(v) ? std::nullopt : std::optional(v); };
+    if (m.kind() == msg::CHANGE_TUNE) {
+      req.kind = bs::ChangeKind::kTune;
+      req.wcg_rad_s = m.wcg_rad_s();
+      req.phase_margin_deg = m.phase_margin_deg();
+    } else {
+      req.kind = bs::ChangeKind::kSetGains;
+      req.kp = given(m.kp());
+      req.kd = given(m.kd());
+      req.mu = given(m.mu());
+    }
+    auto decision = bs::evaluate_change(setup_, req);
+    controller::DiscreteController::Prepared design;
+    if (decision.accepted) {
+      if (const auto r = controller::DiscreteController::prepare(decision.params, design); !r) {
+        decision.accepted = false;
+        decision.reason = r.error;
+      }
+    }
+    if (!decision.accepted) {
+      spdlog::warn("{}: parameter change {} from '{}' refused: {}", service_, m.request_id(),
+                   m.source(), decision.reason);
+      answer_change(m.request_id(), msg::CHANGE_REFUSED, 0, decision.reason);
+      continue;
+    }
+    std::uint64_t superseded = 0;
+    core_lock_.lock();
+    if (handover_.staged) superseded = handover_.id;
+    std::swap(handover_.design, design);  // `design` now holds what was there: freed below
+    handover_.staged = true;
+    handover_.id = m.request_id();
+    handover_.at_tick = m.at_tick();
+    core_lock_.unlock();
+    if (superseded)
+      answer_change(superseded, msg::CHANGE_REFUSED, 0,
+                    fmt::format("superseded by change {} before it took effect", m.request_id()));
+    setup_.controller = decision.params;  // later changes are judged against this one
+    std::cout << fmt::format("{}: parameter change {} from '{}' accepted: {}; takes effect at {}",
+                             service_, m.request_id(), m.source(), decision.summary,
+                             m.at_tick() ? fmt::format("tick {}", m.at_tick()) : "the next tick")
+              << std::endl;
+    answer_change(m.request_id(), msg::CHANGE_PENDING, m.at_tick(), "");
+  }
+  core_lock_.lock();
+  const auto applied_id = handover_.applied_id, applied_tick = handover_.applied_tick;
+  const auto gains = controller_.params().gains;
+  core_lock_.unlock();
+  if (applied_id != reported_applied_id_) {
+    reported_applied_id_ = applied_id;
+    status_.kp(gains.kp);
+    status_.kd(gains.kd);
+    status_.mu(gains.mu);
+    std::cout << fmt::format("{}: parameter change {} in effect from tick {}", service_,
+                             applied_id, applied_tick)
+              << std::endl;
+    answer_change(applied_id, msg::CHANGE_ACCEPTED, applied_tick, "");
   }
 }
 

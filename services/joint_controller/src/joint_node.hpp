@@ -66,6 +66,9 @@ class JointNode {
   // Main thread, about every 10 ms: the status sample when its block of ticks changed, the
   // heartbeat once a second.
   void publish_status();
+  // Main thread, about every 10 ms: judges the parameter changes received for this joint (README
+  // "Parameter changes"), hands an accepted one to the loop, and answers in ControllerStatus.
+  void poll_parameter_changes();
   // The SUMMARY line.
   std::string summary();
 
@@ -84,11 +87,28 @@ class JointNode {
     bool hold = false;
   };
 
+  // A parameter change on its way from the main thread to the loop (guarded by core_lock_).
+  struct Handover {
+    controller::DiscreteController::Prepared design;  // staged; afterwards the replaced one
+    bool staged = false;
+    std::uint64_t id = 0;       // ParameterChange.request_id of the staged design
+    std::uint64_t at_tick = 0;  // takes effect at the first tick >= at_tick
+    std::uint64_t applied_id = 0, applied_tick = 0;  // the last one the loop adopted
+  };
+
   // The discrete controller as the core's law; activated at the first sample with the measured
-  // position and a zero output, exactly as simulation::JointLoop does at tick 0.
+  // position and a zero output, exactly as simulation::JointLoop does at tick 0. A staged
+  // parameter change is adopted at the tick boundary it waits for (no allocation: a swap).
   class DiscreteLaw final : public ControlLaw {
    public:
-    explicit DiscreteLaw(controller::DiscreteController& c) : c_(c) {}
+    DiscreteLaw(controller::DiscreteController& c, Handover& h) : c_(c), h_(h) {}
+    void before_update(std::uint64_t tick) noexcept override {
+      if (!h_.staged || tick < h_.at_tick) return;
+      c_.adopt(h_.design);
+      h_.staged = false;
+      h_.applied_id = h_.id;
+      h_.applied_tick = tick;
+    }
     double update(double r, double y) noexcept override {
       if (!c_.active()) c_.activate(y, 0.0);
       return c_.update(r, y);
@@ -97,7 +117,11 @@ class JointNode {
 
    private:
     controller::DiscreteController& c_;
+    Handover& h_;
   };
+
+  void answer_change(std::uint64_t id, msg::ChangeResult result, std::uint64_t tick,
+                     const std::string& reason);
 
   const int joint_id_;
   const std::uint8_t joint_key_;
@@ -105,7 +129,8 @@ class JointNode {
   const NodeOptions options_;
   services::JointSetup setup_;
   controller::DiscreteController controller_;
-  DiscreteLaw law_{controller_};
+  Handover handover_;
+  DiscreteLaw law_{controller_, handover_};
   std::optional<ControllerCore> core_;
   services::SpinFlag core_lock_;  // the state and reference callbacks may run on two threads
   services::SeqLockBox<StatusSnapshot> status_box_;
@@ -115,6 +140,7 @@ class JointNode {
   std::unique_ptr<services::Heartbeat> heartbeat_;
   transport::Reader<msg::JointState> state_reader_;
   transport::Reader<msg::ShapedReference> reference_reader_;
+  transport::Reader<msg::ParameterChange> change_reader_;  // polled by the main thread
   std::string state_topic_, reference_topic_;
 
   // Hot path: no allocation (the sample is a member), no blocking lock.
@@ -127,6 +153,7 @@ class JointNode {
   std::uint64_t last_status_block_ = std::numeric_limits<std::uint64_t>::max();  // none yet
   std::uint64_t status_seq_ = 0;
   msg::ControllerStatus status_;
+  std::uint64_t reported_applied_id_ = 0;  // the last adoption answered as CHANGE_ACCEPTED
   std::chrono::steady_clock::time_point next_beat_;
 };
 

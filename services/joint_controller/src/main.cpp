@@ -196,7 +196,10 @@ int run(int argc, char** argv) {
     // machine), heartbeat every second.
     while (!shutdown.wait_for(10ms)) {
       bolter::app::watchdog().kick();
-      for (auto& n : nodes) n->publish_status();
+      for (auto& n : nodes) {
+        n->poll_parameter_changes();
+        n->publish_status();
+      }
     }
     for (auto& n : nodes) std::cout << n->summary() << std::endl;
   } catch (const bt::Error& e) {

@@ -49,6 +49,15 @@ class DiscreteController {
   DiscreteController() = default;
 
   [[nodiscard]] ConfigureResult configure(const ControllerParams& params);
+
+  // configure() split in two for a running loop: prepare() validates and designs (allocates) on
+  // any thread; adopt() hands the design over on the loop's thread without allocating, with
+  // configure()'s bumpless transfer at the next update(). The design replaced (or a parameter
+  // change adopted before but not yet transferred) goes back into `design`, to be destroyed off
+  // the loop's thread.
+  class Prepared;
+  [[nodiscard]] static ConfigureResult prepare(const ControllerParams& params, Prepared& design);
+  void adopt(Prepared& design) noexcept;
   void activate(double current_measurement, double current_output) noexcept;
   void deactivate() noexcept { active_ = false; }
   void reset() noexcept;  // active, zero state, no bias
@@ -96,6 +105,8 @@ class DiscreteController {
   double transfer_step(double e) noexcept;  // activation or parameter change
   double finish(double v) noexcept;         // clamp, status, bookkeeping
 
+  void take(Design& d) noexcept;
+
   Design design_{};
   Design pending_{};
   bool configured_ = false;
@@ -110,6 +121,17 @@ class DiscreteController {
   double last_output_ = 0.0;
   double last_unsaturated_ = 0.0;
   ControllerStatus status_{};
+};
+
+class DiscreteController::Prepared {
+ public:
+  bool empty() const noexcept { return !valid_; }
+  const ControllerParams& params() const noexcept { return design_.params; }
+
+ private:
+  friend class DiscreteController;
+  Design design_{};
+  bool valid_ = false;
 };
 
 }  // namespace bolter::controller

@@ -53,6 +53,17 @@ struct JointSetup {
   config::Timeouts timeouts;
 };
 
+// The section 3 tuner for a controller type on a design model (fopd: analysis::tune_fopd, pd:
+// tune_pd): the gains and a summary of what was achieved, or an error naming the spec (another
+// type, an invalid or infeasible spec). Used by joint_setup and by parameter changes.
+struct TunedGains {
+  std::optional<controller::ControllerGains> gains;
+  std::string error;    // when !gains
+  std::string summary;  // "tuned for wcg .. rad/s, phase margin .. deg (achieved ..)"
+};
+TunedGains tuned_gains(const plant::LinearPlant& plant, controller::ControllerType type,
+                       double wcg_rad_s, double phase_margin_deg);
+
 // The design model of a joint (see above).
 plant::LinearPlant design_plant_of(const config::JointConfig& joint);
 

@@ -33,6 +33,9 @@ class ControlLaw {
   virtual double update(double reference, double measurement) noexcept = 0;
   // True when the last update() clamped its output.
   virtual bool saturated() const noexcept { return false; }
+  // Called before the update() of tick `tick` (the tick boundary where a parameter change
+  // waiting for this tick takes effect).
+  virtual void before_update(std::uint64_t tick) noexcept { (void)tick; }
 };
 
 enum class LoopMode { kLockstep, kRealtime };

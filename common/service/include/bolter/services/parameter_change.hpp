@@ -1,0 +1,38 @@
+#pragma once
+// A change of a running joint controller's law (bolter/parameter_change, idl/bolter.idl), judged
+// before it takes effect: the candidate gains (given, or from the section 3 tuner on the joint's
+// design model), validated as a parameter file's are, and the exact stability analysis of the
+// candidate closed loop on that model. No DDS: the controller service only adapts the message,
+// hands the prepared law to its loop thread and publishes the answer.
+#include <optional>
+#include <string>
+
+#include "bolter/controller/controller_params.hpp"
+#include "bolter/services/joint_setup.hpp"
+
+namespace bolter::services {
+
+enum class ChangeKind { kSetGains, kTune };
+
+struct ChangeRequest {
+  ChangeKind kind = ChangeKind::kSetGains;
+  // kSetGains: the new values; nullopt keeps the value in effect.
+  std::optional<double> kp, kd, mu;
+  // kTune: the section 3 spec.
+  double wcg_rad_s = 0.0;
+  double phase_margin_deg = 0.0;
+};
+
+struct ChangeDecision {
+  bool accepted = false;
+  std::string reason;                   // refused: the field, the tuner's or the instability
+  controller::ControllerParams params;  // accepted: the law to run (setup's, new gains)
+  std::string summary;                  // accepted: "kp=.. kd=.. mu=.. (source), phase margin .."
+};
+
+// Judges `request` against the law in effect (`current`: its design plant and controller).
+// Refusals name the problem: a non-finite value, a parameter out of its range, a tuning spec the
+// tuner rejects, or the candidate loop's instability (instability_reason's text).
+ChangeDecision evaluate_change(const JointSetup& current, const ChangeRequest& request);
+
+}  // namespace bolter::services

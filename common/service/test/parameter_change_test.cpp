@@ -1,0 +1,154 @@
+// Judging a change of a running joint's law: accepted or refused with the reason, against the
+// joint's design model. Expected values from closed forms: the Routh-Hurwitz bound of a PD loop on
+// eq. 1 and the tuner's own three conditions evaluated on G(jw) C(jw) directly.
+#include "bolter/services/parameter_change.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <complex>
+#include <limits>
+#include <numbers>
+
+namespace bolter::services {
+namespace {
+
+// eq. 1 with round numbers, and an FO-PD law with mu = 1 (an ideal PD: a polynomial loop).
+JointSetup joint(double kp, double kd, double mu = 1.0) {
+  JointSetup s;
+  s.id = 3;
+  s.name = "boom_extend";
+  s.design_plant.velocity_gain = 2.0;  // Kv
+  s.design_plant.omega_h = 40.0;       // wh
+  s.design_plant.zeta_h = 0.2;
+  s.controller.gains.type = controller::ControllerType::kFoPd;
+  s.controller.gains.kp = kp;
+  s.controller.gains.kd = kd;
+  s.controller.gains.mu = mu;
+  s.controller.output_min = -1.0;
+  s.controller.output_max = 1.0;
+  return s;
+}
+
+// Characteristic polynomial of 1 + kp (1 + kd s) Kv / (s (s^2/wh^2 + 2 zeta s / wh + 1)):
+//   s^3/wh^2 + (2 zeta/wh) s^2 + (1 + kp Kv kd) s + kp Kv = 0.
+// Routh: stable iff (2 zeta/wh)(1 + kp Kv kd) > kp Kv / wh^2, i.e. for kd < 1/(2 zeta wh)
+//   kp < (2 zeta / wh) / (Kv (1/wh^2 - 2 zeta kd / wh)).
+double routh_kp_limit(double kv, double wh, double zeta, double kd) {
+  return (2.0 * zeta / wh) / (kv * (1.0 / (wh * wh) - 2.0 * zeta * kd / wh));
+}
+
+ChangeRequest set(std::optional<double> kp, std::optional<double> kd = std::nullopt,
+                  std::optional<double> mu = std::nullopt) {
+  ChangeRequest r;
+  r.kind = ChangeKind::kSetGains;
+  r.kp = kp;
+  r.kd = kd;
+  r.mu = mu;
+  return r;
+}
+
+TEST(ParameterChange, GainsInsideTheRouthBoundAreAcceptedAndJustOutsideRefusedAsUnstable) {
+  const double kd = 0.005;
+  const double limit = routh_kp_limit(2.0, 40.0, 0.2, kd);  // 8.70
+  ASSERT_GT(limit, 0.0);
+  const auto current = joint(0.1 * limit, kd);
+  const auto inside = evaluate_change(current, set(0.9 * limit, kd));
+  EXPECT_TRUE(inside.accepted) << inside.reason;
+  EXPECT_DOUBLE_EQ(inside.params.gains.kp, 0.9 * limit);
+  EXPECT_DOUBLE_EQ(inside.params.gains.kd, kd);
+  const auto outside = evaluate_change(current, set(1.1 * limit, kd));
+  EXPECT_FALSE(outside.accepted);
+  EXPECT_NE(outside.reason.find("unstable"), std::string::npos) << outside.reason;
+  EXPECT_NE(outside.reason.find("right half plane"), std::string::npos) << outside.reason;
+}
+
+TEST(ParameterChange, GainsNotGivenKeepTheValuesInEffect) {
+  const auto current = joint(0.5, 0.01, 0.7);
+  const auto d = evaluate_change(current, set(0.6));
+  ASSERT_TRUE(d.accepted) << d.reason;
+  EXPECT_EQ(d.params.gains.kp, 0.6);
+  EXPECT_EQ(d.params.gains.kd, 0.01);
+  EXPECT_EQ(d.params.gains.mu, 0.7);
+  EXPECT_EQ(d.params.output_max, 1.0);  // the rest of the law is the joint's
+  EXPECT_NE(d.summary.find("kp=0.6"), std::string::npos) << d.summary;
+}
+
+TEST(ParameterChange, BadValuesAreRefusedNamingTheParameter) {
+  const auto current = joint(0.5, 0.01, 0.7);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  struct Case {
+    ChangeRequest request;
+    const char* expect;
+  };
+  const Case cases[] = {
+      {set(nan), "kp must be a finite number"},
+      {set(std::nullopt, inf), "kd must be a finite number"},
+      {set(-0.5), "kp must be > 0"},
+      {set(std::nullopt, -0.1), "kd must be >= 0"},
+      {set(std::nullopt, std::nullopt, 2.5), "gains.mu must be in (0, 2)"},
+      {set(std::nullopt), "no gain given"},
+  };
+  for (const auto& c : cases) {
+    const auto d = evaluate_change(current, c.request);
+    EXPECT_FALSE(d.accepted) << c.expect;
+    EXPECT_NE(d.reason.find(c.expect), std::string::npos) << d.reason;
+  }
+}
+
+TEST(ParameterChange, ATuneMeetsTheSpecOnTheJointsModel) {
+  const auto current = joint(0.5, 0.01, 0.7);
+  ChangeRequest r;
+  r.kind = ChangeKind::kTune;
+  r.wcg_rad_s = 8.0;
+  r.phase_margin_deg = 60.0;
+  const auto d = evaluate_change(current, r);
+  ASSERT_TRUE(d.accepted) << d.reason;
+  // Section 3's conditions, evaluated here on G(jw) C(jw): |L(j wcg)| = 1, arg L = -180 + pm.
+  const auto& g = d.params.gains;
+  const auto L = [&](double w) {
+    const std::complex<double> s(0.0, w);
+    const auto wh = 40.0;
+    const auto G = 2.0 / (s * (s * s / (wh * wh) + (2.0 * 0.2 / wh) * s + 1.0));
+    return G * g.kp * (1.0 + g.kd * std::pow(s, std::complex<double>(g.mu, 0.0)));
+  };
+  EXPECT_NEAR(std::abs(L(8.0)), 1.0, 1e-6);
+  EXPECT_NEAR(std::arg(L(8.0)) * 180.0 / std::numbers::pi, -180.0 + 60.0, 1e-4);
+  // Flat phase at the crossover (the third condition).
+  const double h = 1e-4;
+  EXPECT_NEAR((std::arg(L(8.0 + h)) - std::arg(L(8.0 - h))) / (2 * h), 0.0, 1e-5);
+  EXPECT_NE(d.summary.find("tuned for wcg 8 rad/s"), std::string::npos) << d.summary;
+}
+
+TEST(ParameterChange, AnInvalidOrInfeasibleTuneIsRefusedNamingTheSpec) {
+  const auto current = joint(0.5, 0.01, 0.7);
+  ChangeRequest r;
+  r.kind = ChangeKind::kTune;
+  r.wcg_rad_s = -1.0;
+  r.phase_margin_deg = 60.0;
+  auto d = evaluate_change(current, r);
+  EXPECT_FALSE(d.accepted);
+  EXPECT_NE(d.reason.find("tuning (wcg -1 rad/s"), std::string::npos) << d.reason;
+  r.wcg_rad_s = 8.0;
+  r.phase_margin_deg = 200.0;
+  d = evaluate_change(current, r);
+  EXPECT_FALSE(d.accepted);
+  EXPECT_NE(d.reason.find("phase margin 200"), std::string::npos) << d.reason;
+}
+
+TEST(ParameterChange, ATuneOfALawTheTunerDoesNotDesignIsRefused) {
+  auto current = joint(0.5, 0.01, 0.7);
+  current.controller.gains.type = controller::ControllerType::kPid;
+  current.controller.gains.ki = 1.0;
+  ChangeRequest r;
+  r.kind = ChangeKind::kTune;
+  r.wcg_rad_s = 8.0;
+  r.phase_margin_deg = 60.0;
+  const auto d = evaluate_change(current, r);
+  EXPECT_FALSE(d.accepted);
+  EXPECT_NE(d.reason.find("fopd and pd only, not pid"), std::string::npos) << d.reason;
+}
+
+}  // namespace
+}  // namespace bolter::services
