@@ -101,8 +101,10 @@ TEST(ParameterChange, ATuneMeetsTheSpecOnTheJointsModel) {
   const auto current = joint(0.5, 0.01, 0.7);
   ChangeRequest r;
   r.kind = ChangeKind::kTune;
-  r.wcg_rad_s = 8.0;
-  r.phase_margin_deg = 60.0;
+  // At 30 rad/s the plant's phase is -90 - atan(2 zeta r / (1 - r^2)) = -124.4 deg (r = 0.75):
+  // 70 deg of margin needs 14.4 deg of lead.
+  r.wcg_rad_s = 30.0;
+  r.phase_margin_deg = 70.0;
   const auto d = evaluate_change(current, r);
   ASSERT_TRUE(d.accepted) << d.reason;
   // Section 3's conditions, evaluated here on G(jw) C(jw): |L(j wcg)| = 1, arg L = -180 + pm.
@@ -113,12 +115,12 @@ TEST(ParameterChange, ATuneMeetsTheSpecOnTheJointsModel) {
     const auto G = 2.0 / (s * (s * s / (wh * wh) + (2.0 * 0.2 / wh) * s + 1.0));
     return G * g.kp * (1.0 + g.kd * std::pow(s, std::complex<double>(g.mu, 0.0)));
   };
-  EXPECT_NEAR(std::abs(L(8.0)), 1.0, 1e-6);
-  EXPECT_NEAR(std::arg(L(8.0)) * 180.0 / std::numbers::pi, -180.0 + 60.0, 1e-4);
+  EXPECT_NEAR(std::abs(L(30.0)), 1.0, 1e-6);
+  EXPECT_NEAR(std::arg(L(30.0)) * 180.0 / std::numbers::pi, -180.0 + 70.0, 1e-4);
   // Flat phase at the crossover (the third condition).
   const double h = 1e-4;
-  EXPECT_NEAR((std::arg(L(8.0 + h)) - std::arg(L(8.0 - h))) / (2 * h), 0.0, 1e-5);
-  EXPECT_NE(d.summary.find("tuned for wcg 8 rad/s"), std::string::npos) << d.summary;
+  EXPECT_NEAR((std::arg(L(30.0 + h)) - std::arg(L(30.0 - h))) / (2 * h), 0.0, 1e-5);
+  EXPECT_NE(d.summary.find("tuned for wcg 30 rad/s"), std::string::npos) << d.summary;
 }
 
 TEST(ParameterChange, AnInvalidOrInfeasibleTuneIsRefusedNamingTheSpec) {
@@ -130,7 +132,7 @@ TEST(ParameterChange, AnInvalidOrInfeasibleTuneIsRefusedNamingTheSpec) {
   auto d = evaluate_change(current, r);
   EXPECT_FALSE(d.accepted);
   EXPECT_NE(d.reason.find("tuning (wcg -1 rad/s"), std::string::npos) << d.reason;
-  r.wcg_rad_s = 8.0;
+  r.wcg_rad_s = 30.0;
   r.phase_margin_deg = 200.0;
   d = evaluate_change(current, r);
   EXPECT_FALSE(d.accepted);

@@ -293,6 +293,54 @@ std::map<std::uint64_t, T> per_tick(const br::BagReader& bag, const std::string&
   return out;
 }
 
+// The parameter changes the recorded controller of `joint` put into effect, by the tick they
+// took effect at (its ControllerStatus CHANGE_ACCEPTED answers), each as the recorded request
+// with at_tick set to that tick: fed before that tick's inputs, the replayed controller adopts
+// it at the same tick boundary.
+std::map<std::uint64_t, bolter::msg::ParameterChange> recorded_changes(const br::BagReader& bag,
+                                                                       int joint) {
+  std::map<std::uint64_t, std::uint64_t> accepted;  // request_id -> tick
+  if (const auto* t = bag.find_topic("bolter/controller_status")) {
+    br::SampleFilter f;
+    f.topic_ids = {t->id};
+    bag.for_each_sample(f, [&](const br::SampleView& v) {
+      bolter::msg::ControllerStatus s;
+      if (!br::decode(v.data, s))
+        throw br::BagError(bag.file().string() + ": malformed bolter/controller_status");
+      if (s.joint() == joint && s.change_result() == bolter::msg::CHANGE_ACCEPTED)
+        accepted.try_emplace(s.change_id(), s.change_tick());
+      return true;
+    });
+  }
+  std::map<std::uint64_t, bolter::msg::ParameterChange> requests;  // request_id -> request
+  if (const auto* t = bag.find_topic("bolter/parameter_change")) {
+    br::SampleFilter f;
+    f.topic_ids = {t->id};
+    bag.for_each_sample(f, [&](const br::SampleView& v) {
+      bolter::msg::ParameterChange m;
+      if (!br::decode(v.data, m))
+        throw br::BagError(bag.file().string() + ": malformed bolter/parameter_change");
+      if (m.joint() == joint) requests.try_emplace(m.request_id(), m);
+      return true;
+    });
+  }
+  std::map<std::uint64_t, bolter::msg::ParameterChange> out;
+  for (const auto& [id, tick] : accepted) {
+    const auto r = requests.find(id);
+    if (r == requests.end())
+      throw br::BagError(fmt::format(
+          "{}: joint {}'s controller took parameter change {} into effect at tick {}, but "
+          "bolter/parameter_change holds no such request (the recording is incomplete)",
+          bag.file().string(), joint, id, tick));
+    auto m = r->second;
+    m.at_tick(tick);
+    if (!out.try_emplace(tick, m).second)
+      throw br::BagError(fmt::format("{}: two parameter changes of joint {} took effect at tick {}",
+                                     bag.file().string(), joint, tick));
+  }
+  return out;
+}
+
 int check_component(const br::BagReader& bag, const ComponentOptions& o) {
   const auto meta = bag.metadata();
   if (!meta.count("mode") || meta.at("mode") != "lockstep")
@@ -301,6 +349,7 @@ int check_component(const br::BagReader& bag, const ComponentOptions& o) {
   const auto refs = per_tick<bolter::msg::ShapedReference>(bag, "bolter/reference", o.joint);
   if (states.empty())
     throw br::BagError(fmt::format("no joint state of joint {} recorded", o.joint));
+  const auto changes = recorded_changes(bag, o.joint);
   const fs::path work = o.work_dir.empty() ? fs::temp_directory_path() /
                                                  fmt::format("bolter-bag-component-{}", ::getpid())
                                            : fs::path(o.work_dir);
@@ -359,6 +408,19 @@ int check_component(const br::BagReader& bag, const ComponentOptions& o) {
                                     answers.try_emplace(c.state_tick(), c);
                                     cv.notify_all();
                                   }});
+  // Parameter changes: the recorded requests, and the replayed controller's answers.
+  auto change_writer =
+      participant.create_writer<bolter::msg::ParameterChange>("bolter/parameter_change");
+  std::map<std::uint64_t, bolter::msg::ControllerStatus> change_answers;  // by change_id
+  auto status_reader = participant.create_reader<bolter::msg::ControllerStatus>(
+      "bolter/controller_status",
+      bt::ReaderOptions<bolter::msg::ControllerStatus>{
+          .on_sample = [&](const bolter::msg::ControllerStatus& s) {
+            if (s.joint() != o.joint || s.change_id() == 0) return;
+            std::lock_guard lock(m);
+            change_answers[s.change_id()] = s;
+            cv.notify_all();
+          }});
   const auto ready_until = std::chrono::steady_clock::now() + 20s;
   while (slurp(log).find("READY") == std::string::npos) {
     if (std::chrono::steady_clock::now() > ready_until || ::waitpid(pid, nullptr, WNOHANG) == pid)
@@ -367,7 +429,9 @@ int check_component(const br::BagReader& bag, const ComponentOptions& o) {
   }
   // Our side of the matches too: a volatile sample written before its reader is matched is lost.
   if (!state_writer.wait_for_matched(1, 10s) || !ref_writer.wait_for_matched(1, 10s) ||
-      !command_reader.wait_for_matched(1, 10s))
+      !command_reader.wait_for_matched(1, 10s) ||
+      (!changes.empty() &&
+       (!change_writer.wait_for_matched(1, 10s) || !status_reader.wait_for_matched(1, 10s))))
     throw br::BagError("the controller's endpoints did not match: " + slurp(log));
   const auto show = progress_printer("replayed ticks", o.progress);
   br::BagWriter out(work / "component.bag", true);
@@ -378,6 +442,25 @@ int check_component(const br::BagReader& bag, const ComponentOptions& o) {
   std::vector<std::vector<std::byte>> keep;
   std::uint64_t n = 0;
   for (const auto& [tick, state] : states) {
+    if (const auto c = changes.find(tick); c != changes.end()) {
+      // Fed before the inputs of the tick it took effect at; the controller stages it (its
+      // CHANGE_PENDING answer) and adopts it at that tick boundary.
+      change_writer.write(c->second);
+      const auto id = c->second.request_id();
+      std::unique_lock lock(m);
+      if (!cv.wait_for(lock, std::chrono::milliseconds(o.tick_timeout_ms),
+                       [&] { return change_answers.count(id) > 0; }))
+        throw br::BagError(fmt::format("the controller did not answer parameter change {} within "
+                                       "{} ms",
+                                       id, o.tick_timeout_ms));
+      if (change_answers.at(id).change_result() == bolter::msg::CHANGE_REFUSED) {
+        std::cout << fmt::format(
+            "DIVERGED: parameter change {} took effect at tick {} in the recording; the replayed "
+            "controller refused it: {}\n",
+            id, tick, change_answers.at(id).change_reason().to_string());
+        return kExitDiverged;
+      }
+    }
     // Re-sent like the plant emulator does (a controller answers a repeated state with the same
     // command, without a second update).
     const auto give_up =
@@ -406,8 +489,9 @@ int check_component(const br::BagReader& bag, const ComponentOptions& o) {
   copt.tolerance = o.tolerance;
   const br::BagReader actual(work / "component.bag");
   const auto result = bb::compare(bag, actual, copt);
-  std::cout << fmt::format("joint_controller.{} fed {} recorded ticks of its inputs\n", o.joint,
-                           states.size())
+  std::cout << fmt::format("joint_controller.{} fed {} recorded ticks of its inputs and {} "
+                           "parameter change(s)\n",
+                           o.joint, states.size(), changes.size())
             << bb::format_compare(result, copt);
   return result.equal() ? 0 : kExitDiverged;
 }

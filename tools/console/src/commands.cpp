@@ -1,12 +1,20 @@
 #include "bolter/console/commands.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
 
 namespace bolter::console {
 
 namespace {
 
-constexpr std::string_view kConsoleCommands = "status, wait, wait-done, wait-services, help, quit";
+constexpr std::string_view kConsoleCommands =
+    "status, wait, wait-done, wait-services, set, tune, shaper, help, quit";
+constexpr const char* kShaperTypes[] = {"none", "zv", "zvd", "zvdd", "ei", "ei2", "ei3", "mzv"};
 
 bool parse_number(const std::string& word, double& out, std::string& error, std::string_view what) {
   const auto v = goals::parse_number(word, what, error);
@@ -14,7 +22,144 @@ bool parse_number(const std::string& word, double& out, std::string& error, std:
   return v.has_value();
 }
 
+bool parse_joint(const std::string& cmd, const std::string& word, goals::JointNames names,
+                 int& joint, std::string& error) {
+  if (word.size() == 1 && word[0] >= '1' && word[0] <= '6') {
+    joint = word[0] - '0';
+    return true;
+  }
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == word) {
+      joint = static_cast<int>(i) + 1;
+      return true;
+    }
+  std::string known;
+  for (const auto& n : names) known += fmt::format("{}{}", known.empty() ? "" : ", ", n);
+  error = names.empty() ? fmt::format("{}: joint '{}' is not one of 1..6 (joint names need the "
+                                      "joints' parameter file)",
+                                      cmd, word)
+                        : fmt::format("{}: unknown joint '{}' (1..6 or {})", cmd, word, known);
+  return false;
+}
+
+// set / tune / shaper: "CMD JOINT [TYPE] key=value... [auto]".
+std::string parse_change(const std::vector<std::string>& w, goals::JointNames names,
+                         ParameterChange& c) {
+  const std::string& cmd = w[0];
+  c.kind = cmd == "set"    ? ParameterChange::Kind::kSet
+           : cmd == "tune" ? ParameterChange::Kind::kTune
+                           : ParameterChange::Kind::kShaper;
+  const char* usage = c.kind == ParameterChange::Kind::kSet
+                          ? "set JOINT kp=V [kd=V] [mu=V] [at=TICK]"
+                      : c.kind == ParameterChange::Kind::kTune
+                          ? "tune JOINT wcg=RAD_S pm=DEG [at=TICK]"
+                          : "shaper JOINT TYPE [omega=RAD_S zeta=Z | auto] [at=TICK]";
+  if (w.size() < 3) return fmt::format("{}: usage: {}", cmd, usage);
+  std::string error;
+  if (!parse_joint(cmd, w[1], names, c.joint, error)) return error;
+  std::size_t i = 2;
+  std::vector<std::string> allowed = {"at"};
+  if (c.kind == ParameterChange::Kind::kSet) allowed = {"kp", "kd", "mu", "at"};
+  if (c.kind == ParameterChange::Kind::kTune) allowed = {"wcg", "pm", "at"};
+  if (c.kind == ParameterChange::Kind::kShaper) {
+    allowed = {"omega", "zeta", "at"};
+    c.shaper_type = w[2];
+    bool known = false;
+    for (const char* t : kShaperTypes) known = known || c.shaper_type == t;
+    if (!known)
+      return fmt::format("shaper: unknown type '{}' (none, zv, zvd, zvdd, ei, ei2, ei3, mzv)",
+                         c.shaper_type);
+    i = 3;
+  }
+  std::map<std::string, double> given;
+  for (; i < w.size(); ++i) {
+    if (c.kind == ParameterChange::Kind::kShaper && w[i] == "auto") {
+      c.shaper_auto = true;
+      continue;
+    }
+    const auto eq = w[i].find('=');
+    if (eq == std::string::npos)
+      return fmt::format("{}: '{}' is not KEY=VALUE (usage: {})", cmd, w[i], usage);
+    const std::string key = w[i].substr(0, eq);
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
+      return fmt::format("{}: unknown key '{}' (keys: {})", cmd, key, fmt::join(allowed, ", "));
+    if (given.count(key)) return fmt::format("{}: {} given twice", cmd, key);
+    const auto v = goals::parse_number(w[i].substr(eq + 1), fmt::format("{} {}", cmd, key), error);
+    if (!v) return error;
+    given[key] = *v;
+  }
+  auto range = [&](const char* key, bool ok, const char* rule) {
+    if (!ok) error = fmt::format("{}: {} must be {}, got {}", cmd, key, rule, given[key]);
+    return ok;
+  };
+  if (given.count("at")) {
+    const double t = given["at"];
+    if (!range("at", t >= 1 && t == std::floor(t) && t < 9e15, "a tick number >= 1"))
+      return error;
+    c.at_tick = static_cast<std::uint64_t>(t);
+  }
+  switch (c.kind) {
+    case ParameterChange::Kind::kSet:
+      if (!given.count("kp") && !given.count("kd") && !given.count("mu"))
+        return fmt::format("set: give at least one of kp, kd, mu (usage: {})", usage);
+      if (given.count("kp") && !range("kp", given["kp"] > 0, "> 0")) return error;
+      if (given.count("kd") && !range("kd", given["kd"] >= 0, ">= 0")) return error;
+      if (given.count("mu") && !range("mu", given["mu"] > 0 && given["mu"] < 2, "in (0, 2)"))
+        return error;
+      if (given.count("kp")) c.kp = given["kp"];
+      if (given.count("kd")) c.kd = given["kd"];
+      if (given.count("mu")) c.mu = given["mu"];
+      break;
+    case ParameterChange::Kind::kTune:
+      if (!given.count("wcg") || !given.count("pm"))
+        return fmt::format("tune: give both wcg and pm (usage: {})", usage);
+      if (!range("wcg", given["wcg"] > 0, "> 0 rad/s")) return error;
+      if (!range("pm", given["pm"] > 0 && given["pm"] < 180, "in (0, 180) deg")) return error;
+      c.wcg_rad_s = given["wcg"];
+      c.phase_margin_deg = given["pm"];
+      break;
+    case ParameterChange::Kind::kShaper: {
+      const bool mode = given.count("omega") || given.count("zeta");
+      if (c.shaper_type == "none") {
+        if (mode || c.shaper_auto) return "shaper: none takes no mode";
+        break;
+      }
+      if (c.shaper_auto && mode) return "shaper: give omega and zeta, or auto, not both";
+      if (!c.shaper_auto && !(given.count("omega") && given.count("zeta")))
+        return fmt::format("shaper: give omega and zeta, or auto (usage: {})", usage);
+      if (!c.shaper_auto) {
+        if (!range("omega", given["omega"] > 0, "> 0 rad/s")) return error;
+        if (!range("zeta", given["zeta"] >= 0 && given["zeta"] < 1, "in [0, 1)")) return error;
+        c.omega_rad_s = given["omega"];
+        c.zeta = given["zeta"];
+      }
+      break;
+    }
+  }
+  return "";
+}
+
 }  // namespace
+
+msg::ParameterChange to_message(const ParameterChange& c) {
+  msg::ParameterChange m;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  m.joint(static_cast<std::uint8_t>(c.joint));
+  m.kind(c.kind == ParameterChange::Kind::kSet    ? msg::CHANGE_SET_GAINS
+         : c.kind == ParameterChange::Kind::kTune ? msg::CHANGE_TUNE
+                                                  : msg::CHANGE_SHAPER);
+  m.at_tick(c.at_tick);
+  m.kp(c.kp.value_or(nan));
+  m.kd(c.kd.value_or(nan));
+  m.mu(c.mu.value_or(nan));
+  m.wcg_rad_s(c.wcg_rad_s);
+  m.phase_margin_deg(c.phase_margin_deg);
+  m.shaper_type(c.shaper_type);
+  m.shaper_auto(c.shaper_auto);
+  m.omega_rad_s(c.omega_rad_s);
+  m.zeta(c.zeta);
+  return m;
+}
 
 ParseResult parse_command(std::string_view raw, goals::JointNames joints) {
   ParseResult r;
@@ -42,6 +187,9 @@ ParseResult parse_command(std::string_view raw, goals::JointNames joints) {
     c.kind = name == "status" ? CommandKind::kStatus
              : name == "help" ? CommandKind::kHelp
                               : CommandKind::kQuit;
+  } else if (name == "set" || name == "tune" || name == "shaper") {
+    c.kind = CommandKind::kParameterChange;
+    if (auto e = parse_change(w, joints, c.change); !e.empty()) return fail(std::move(e));
   } else if (name == "wait") {
     c.kind = CommandKind::kWait;
     if (n != 1) return fail("wait needs SECONDS");
@@ -104,6 +252,14 @@ std::string help_text() {
   wait SECONDS                          pause
   wait-done [TIMEOUT_S]                 wait until the last goal completed or stopped
   wait-services NAME... [timeout S]     until a heartbeat of each named service is heard
+  set JOINT kp=V [kd=V] [mu=V] [at=TICK]
+                                        change a running joint's gains (the ones not given stay)
+  tune JOINT wcg=RAD_S pm=DEG [at=TICK] gains from the section 3 tuner on the joint's model
+  shaper JOINT TYPE [omega=RAD_S zeta=Z | auto] [at=TICK]
+                                        the joint's input shaper (TYPE none, zv, zvd, zvdd,
+                                        ei, ei2, ei3, mzv)
+                                        each waits for the answer: accepted (from tick N) or
+                                        refused with the reason (checked for stability first)
   help | quit | exit
 )",
                      goals::help_text());

@@ -113,6 +113,14 @@ struct Observed {
     Clock::time_point at;
   };
   std::map<std::string, Beat> heartbeats;
+  // The newest answer to each parameter change (ControllerStatus / ShaperStatus change_id).
+  struct ChangeAnswer {
+    msg::ChangeResult result = msg::CHANGE_NONE;
+    std::uint64_t tick = 0;
+    std::string reason;
+    double kp = 0, kd = 0, mu = 0;
+  };
+  std::map<std::uint64_t, ChangeAnswer> changes;
 };
 
 template <class T>
@@ -127,6 +135,7 @@ class Session {
   Session(const Options& opt, std::optional<bolter::config::Params> params)
       : opt_(opt), params_(std::move(params)), participant_(make_participant(opt)) {
     goal_writer_ = participant_.create_writer<msg::OperatorGoal>("bolter/goal");
+    change_writer_ = participant_.create_writer<msg::ParameterChange>("bolter/parameter_change");
     estop_writer_ = participant_.create_writer<msg::EmergencyStop>("bolter/emergency_stop");
     bt::ReaderOptions<msg::GoalStatus> so;
     so.on_sample = [this](const msg::GoalStatus& s) {
@@ -151,6 +160,13 @@ class Session {
     bt::ReaderOptions<msg::ControllerStatus> cs;
     cs.on_sample = [this](const msg::ControllerStatus& s) {
       store_keyed(seen_, seen_.controller, s);
+      if (s.change_id() == 0) return;
+      {
+        std::lock_guard lock(seen_.m);
+        seen_.changes[s.change_id()] = {s.change_result(), s.change_tick(),
+                                        s.change_reason().to_string(), s.kp(), s.kd(), s.mu()};
+      }
+      seen_.cv.notify_all();
     };
     controller_reader_ =
         participant_.create_reader<msg::ControllerStatus>("bolter/controller_status", cs);
@@ -185,6 +201,8 @@ class Session {
       case bc::CommandKind::kGoal:
         return c.goal.kind == bolter::goals::Kind::kEstop ? send_estop(c.goal.engage)
                                                           : send_goal(c);
+      case bc::CommandKind::kParameterChange:
+        return send_change(c);
       case bc::CommandKind::kStatus:
         print_status();
         return kExitOk;
@@ -301,6 +319,67 @@ class Session {
     }
     say(fmt::format("goal {} accepted: {} (planned {:.3f} s)", number, c.text,
                     decision->planned_duration_s()));
+    return kExitOk;
+  }
+
+  // set / tune / shaper: published, then the joint controller's answer in ControllerStatus
+  // (accepted from tick N, or refused with the reason). With at=TICK the validated change
+  // (pending) is the answer: it takes effect when the run reaches that tick.
+  int send_change(const bc::Command& c) {
+    if (c.change.kind == bc::ParameterChange::Kind::kShaper) {
+      std::cerr << "bolter-console: shaper changes are not answered by this system yet: the "
+                   "shaper service designs its shaper from the parameter file only\n";
+      return kExitUsage;
+    }
+    const auto timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
+        std::chrono::duration<double>(opt_.timeout_s));
+    if (!change_writer_.wait_for_matched(1, timeout) ||
+        !controller_reader_.wait_for_matched(1, timeout)) {
+      std::cerr << fmt::format(
+          "bolter-console: no joint controller matched bolter/parameter_change and "
+          "bolter/controller_status within {:g} s\n",
+          opt_.timeout_s);
+      return kExitNoAnswer;
+    }
+    msg::ParameterChange m = bc::to_message(c.change);
+    const std::uint64_t id = ++next_goal_id_;  // the same id space: unique per session
+    m.header().seq(++change_seq_);
+    m.header().stamp_ns(realtime_ns());
+    m.request_id(id);
+    m.source(source_);
+    change_writer_.write(m);
+    std::unique_lock lock(seen_.m);
+    const Clock::time_point deadline =
+        Clock::now() +
+        std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(opt_.timeout_s));
+    std::optional<Observed::ChangeAnswer> answer;
+    seen_.cv.wait_until(lock, deadline, [&] {
+      const auto it = seen_.changes.find(id);
+      if (it == seen_.changes.end()) return false;
+      const auto r = it->second.result;
+      if (r == msg::CHANGE_ACCEPTED || r == msg::CHANGE_REFUSED ||
+          (r == msg::CHANGE_PENDING && c.change.at_tick != 0)) {
+        answer = it->second;
+        return true;
+      }
+      return false;
+    });
+    lock.unlock();
+    if (!answer) {
+      std::cerr << fmt::format("bolter-console: {}: no answer from joint {}'s controller within "
+                               "{:g} s\n",
+                               c.text, c.change.joint, opt_.timeout_s);
+      return kExitNoAnswer;
+    }
+    if (answer->result == msg::CHANGE_REFUSED) {
+      std::cout << fmt::format("{}: refused: {}", c.text, answer->reason) << std::endl;
+      return kExitRejected;
+    }
+    if (answer->result == msg::CHANGE_PENDING)
+      say(fmt::format("{}: accepted, takes effect at tick {}", c.text, answer->tick));
+    else
+      say(fmt::format("{}: accepted, in effect from tick {} (kp={} kd={} mu={})", c.text,
+                      answer->tick, answer->kp, answer->kd, answer->mu));
     return kExitOk;
   }
 
@@ -498,6 +577,7 @@ class Session {
   std::optional<bolter::config::Params> params_;
   bt::Participant participant_;
   bt::Writer<msg::OperatorGoal> goal_writer_;
+  bt::Writer<msg::ParameterChange> change_writer_;
   bt::Writer<msg::EmergencyStop> estop_writer_;
   bt::Reader<msg::GoalStatus> status_reader_;
   bt::Reader<msg::JointState> state_reader_;
@@ -508,6 +588,7 @@ class Session {
   Observed seen_;
   std::string source_;
   std::uint64_t next_goal_id_ = 0;
+  std::uint64_t change_seq_ = 0;
   std::uint64_t goal_seq_ = 0;
   std::uint64_t estop_seq_ = 0;
   std::uint64_t last_goal_ = 0;

@@ -9,8 +9,14 @@
 //   wait-done [TIMEOUT_S]                 until the last goal completed or stopped
 //   wait-services NAME... [timeout S]     until a heartbeat of each named service is heard
 //                                         (e.g. before a scripted test acts on the system)
+//   set JOINT kp=V [kd=V] [mu=V] [at=TICK]              change a running joint's gains
+//   tune JOINT wcg=RAD_S pm=DEG [at=TICK]               section 3 tuner on the joint's model
+//   shaper JOINT TYPE [omega=RAD_S zeta=Z | auto] [at=TICK]   the joint's input shaper
+//                                         (published on bolter/parameter_change; the console
+//                                         waits for the controller's / shaper's answer)
 //   help | quit | exit                    (interactive)
 #include <bolter/goals/goals.hpp>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -20,6 +26,7 @@ namespace bolter::console {
 
 enum class CommandKind {
   kGoal,  // a bolter::goals goal (estop included)
+  kParameterChange,
   kStatus,
   kWait,
   kWaitDone,
@@ -28,12 +35,33 @@ enum class CommandKind {
   kQuit,
 };
 
+// set / tune / shaper: a change of a running joint (bolter/parameter_change).
+struct ParameterChange {
+  enum class Kind { kSet, kTune, kShaper };
+  Kind kind = Kind::kSet;
+  int joint = 0;                    // 1..6
+  std::optional<double> kp, kd, mu;  // set: the ones given
+  double wcg_rad_s = 0.0;           // tune
+  double phase_margin_deg = 0.0;    // tune
+  std::string shaper_type;          // shaper: "none", "zv", "zvd", ... (the parameter file's)
+  bool shaper_auto = false;         // shaper: on the closed loop's dominant mode
+  double omega_rad_s = 0.0;         // shaper, not auto
+  double zeta = 0.0;                // shaper, not auto
+  std::uint64_t at_tick = 0;        // at=TICK; 0: the next tick once accepted
+  bool operator==(const ParameterChange&) const = default;
+};
+
+// The message's fields of a change (header, request_id and source are the sender's); gains not
+// given are NaN ("keep").
+msg::ParameterChange to_message(const ParameterChange& c);
+
 struct Command {
   CommandKind kind = CommandKind::kHelp;
   goals::Goal goal;                   // kGoal, joints resolved to ids
   double seconds = 0.0;               // wait; wait-done/-services timeout
   bool has_seconds = false;           // wait-done, wait-services: a timeout was given
   std::vector<std::string> services;  // wait-services: Heartbeat.service names
+  ParameterChange change;             // kParameterChange
   int line = 0;                       // 1-based line in its file (0 for the command line)
   std::string text;                   // the command as written
 };
