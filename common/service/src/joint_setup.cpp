@@ -104,9 +104,9 @@ TunedGains tuned_gains(const plant::LinearPlant& plant, controller::ControllerTy
     return out;
   }
   out.gains = r.gains;
-  out.summary = fmt::format(
-      "tuned for wcg {} rad/s, phase margin {} deg (achieved {:.3f} rad/s, {:.2f} deg)", wcg_rad_s,
-      phase_margin_deg, r.gain_crossover_rad_s, r.phase_margin_deg);
+  out.summary =
+      fmt::format("tuned for wcg {} rad/s, phase margin {} deg (achieved {:.3f} rad/s, {:.2f} deg)",
+                  wcg_rad_s, phase_margin_deg, r.gain_crossover_rad_s, r.phase_margin_deg);
   return out;
 }
 

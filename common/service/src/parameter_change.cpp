@@ -15,8 +15,7 @@ ChangeDecision refuse(std::string reason) {
 }
 
 // A given value must be finite; nullopt keeps `current`.
-bool take(const std::optional<double>& given, const char* name, double& value,
-          std::string& error) {
+bool take(const std::optional<double>& given, const char* name, double& value, std::string& error) {
   if (!given) return true;
   if (!std::isfinite(*given)) {
     error = fmt::format("{} must be a finite number, got {}", name, *given);
@@ -47,8 +46,8 @@ ChangeDecision evaluate_change(const JointSetup& current, const ChangeRequest& r
                                 controller::type_name(gains.type)));
     source = "set";
   } else {
-    auto tuned = tuned_gains(current.design_plant, gains.type, request.wcg_rad_s,
-                             request.phase_margin_deg);
+    auto tuned =
+        tuned_gains(current.design_plant, gains.type, request.wcg_rad_s, request.phase_margin_deg);
     if (!tuned.gains) return refuse(tuned.error);
     // The tuner gives the law's gains; the filter and the other terms stay the joint's.
     gains.kp = tuned.gains->kp;
@@ -56,18 +55,17 @@ ChangeDecision evaluate_change(const JointSetup& current, const ChangeRequest& r
     gains.mu = tuned.gains->mu;
     source = std::move(tuned.summary);
   }
-  if (const auto err = controller::validate(candidate.controller); !err.empty())
-    return refuse(err);
+  if (const auto err = controller::validate(candidate.controller); !err.empty()) return refuse(err);
   const auto report = stability_of(candidate);
   if (auto why = instability_reason(candidate, report); !why.empty()) return refuse(why);
   ChangeDecision d;
   d.accepted = true;
   d.params = candidate.controller;
-  d.summary = fmt::format("kp={} kd={} mu={} ({}){}", gains.kp, gains.kd, gains.mu, source,
-                          report.margins.phase_margin_deg
-                              ? fmt::format(", phase margin {:.1f} deg",
-                                            *report.margins.phase_margin_deg)
-                              : "");
+  d.summary =
+      fmt::format("kp={} kd={} mu={} ({}){}", gains.kp, gains.kd, gains.mu, source,
+                  report.margins.phase_margin_deg
+                      ? fmt::format(", phase margin {:.1f} deg", *report.margins.phase_margin_deg)
+                      : "");
   return d;
 }
 

@@ -1,6 +1,6 @@
 #include "joint_node.hpp"
-#include <bolter/services/parameter_change.hpp>
 #include <spdlog/spdlog.h>
+#include <bolter/services/parameter_change.hpp>
 
 #include <fmt/format.h>
 
@@ -233,8 +233,8 @@ void JointNode::poll_parameter_changes() {
     status_.kp(gains.kp);
     status_.kd(gains.kd);
     status_.mu(gains.mu);
-    std::cout << fmt::format("{}: parameter change {} in effect from tick {}", service_,
-                             applied_id, applied_tick)
+    std::cout << fmt::format("{}: parameter change {} in effect from tick {}", service_, applied_id,
+                             applied_tick)
               << std::endl;
     answer_change(applied_id, msg::CHANGE_ACCEPTED, applied_tick, "");
   }

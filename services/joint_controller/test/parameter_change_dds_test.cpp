@@ -7,19 +7,20 @@
 #include <gtest/gtest.h>
 
 #include <bolter/recorder/bag.hpp>
+#include <bolter/recorder/sample_codec.hpp>
 #include <bolter/services/joint_setup.hpp>
 #include <bolter/services/service_runtime.hpp>
 #include <bolter/transport/transport.hpp>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
-#include <functional>
-#include <thread>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <map>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "bolter/config/params.hpp"
@@ -62,7 +63,9 @@ std::vector<double> offline_commands(std::uint64_t ticks,
   EXPECT_TRUE(c.configure(original).ok());
   std::vector<double> u;
   for (std::uint64_t k = 0; k < ticks; ++k) {
-    if (changed && k == switch_tick) EXPECT_TRUE(c.configure(*changed).ok());
+    if (changed && k == switch_tick) {
+      EXPECT_TRUE(c.configure(*changed).ok());
+    }
     const double y = position_at(k);
     if (k == 0) c.activate(y, 0.0);
     u.push_back(c.update(k == 0 ? y : reference_at(k), y));
@@ -83,22 +86,21 @@ class Loop {
         reference_(p.create_writer<msg::ShapedReference>("bolter/reference", {.qos = qos_})),
         change_(p.create_writer<msg::ParameterChange>("bolter/parameter_change")) {
     commands_ = p.create_reader<msg::ValveCommand>(
-        "bolter/valve_command",
-        bt::ReaderOptions<msg::ValveCommand>{.qos = qos_,
-                                             .on_sample = [this](const msg::ValveCommand& c) {
-                                               std::lock_guard l(m_);
-                                               commands_by_tick_.try_emplace(c.state_tick(),
-                                                                             c.spool_command());
-                                               cv_.notify_all();
-                                             }});
+        "bolter/valve_command", bt::ReaderOptions<msg::ValveCommand>{
+                                    .qos = qos_, .on_sample = [this](const msg::ValveCommand& c) {
+                                      std::lock_guard l(m_);
+                                      commands_by_tick_.try_emplace(c.state_tick(),
+                                                                    c.spool_command());
+                                      cv_.notify_all();
+                                    }});
     statuses_ = p.create_reader<msg::ControllerStatus>(
-        "bolter/controller_status",
-        bt::ReaderOptions<msg::ControllerStatus>{.on_sample = [this](const msg::ControllerStatus&
-                                                                         s) {
-          std::lock_guard l(m_);
-          if (s.change_id() != 0) answers_[{s.change_id(), s.change_result()}] = s;
-          cv_.notify_all();
-        }});
+        "bolter/controller_status", bt::ReaderOptions<msg::ControllerStatus>{
+                                        .on_sample = [this](const msg::ControllerStatus& s) {
+                                          std::lock_guard l(m_);
+                                          if (s.change_id() != 0)
+                                            answers_[{s.change_id(), s.change_result()}] = s;
+                                          cv_.notify_all();
+                                        }});
   }
 
   bool matched() {
@@ -171,9 +173,9 @@ msg::ParameterChange set_gains(std::uint64_t id, double kp, double kd, double mu
 }
 
 std::vector<std::string> controller_args() {
-  return {kController, "--joint",   "1",        "--mode",        "lockstep", "--params",
-          kParams,     "--topics",  "keyed",    "--hot-qos",     "reliable", "--command-qos",
-          "reliable",  "--status-every", "1000"};
+  return {kController, "--joint",       "1",        "--mode",         "lockstep",
+          "--params",  kParams,         "--topics", "keyed",          "--hot-qos",
+          "reliable",  "--command-qos", "reliable", "--status-every", "1000"};
 }
 
 constexpr std::uint64_t kTicks = 400, kSent = 100, kSwitch = 200;
@@ -185,9 +187,9 @@ std::vector<double> run_with_change(Loop& loop, const msg::ParameterChange& chan
   EXPECT_TRUE(loop.drive(0, kSent));
   loop.send(change);
   // The answer comes before the run goes on: an accepted change is staged (pending) for its tick.
-  const auto first = loop.answer(change.request_id(),
-                                 expect == msg::CHANGE_REFUSED ? msg::CHANGE_REFUSED
-                                                               : msg::CHANGE_PENDING);
+  const auto first =
+      loop.answer(change.request_id(),
+                  expect == msg::CHANGE_REFUSED ? msg::CHANGE_REFUSED : msg::CHANGE_PENDING);
   EXPECT_TRUE(first) << "no answer to the parameter change";
   if (first && reason) *reason = first->change_reason().to_string();
   EXPECT_TRUE(loop.drive(kSent, kTicks));
@@ -215,8 +217,7 @@ TEST(ParameterChangeDds, AnAcceptedChangeMidMotionTakesEffectAtItsTickWithoutABu
   const auto want = offline_commands(kTicks, setup.controller, changed, kSwitch);
   const auto old = offline_commands(kTicks, setup.controller, std::nullopt, 0);
   ASSERT_EQ(got.size(), kTicks);
-  for (std::uint64_t k = 0; k < kTicks; ++k)
-    ASSERT_NEAR(got[k], want[k], 1e-12) << "tick " << k;
+  for (std::uint64_t k = 0; k < kTicks; ++k) ASSERT_NEAR(got[k], want[k], 1e-12) << "tick " << k;
   // Bumpless: at the switching tick the command is the old law's own, and the new gains act
   // from the next tick on (the command leaves the old law's).
   EXPECT_NEAR(got[kSwitch], old[kSwitch], 1e-12);
@@ -262,7 +263,8 @@ void copy_bag(const fs::path& in, const fs::path& out,
     names[t.id] = t.name;
   }
   w.begin();
-  for (const auto& wr : r.writers()) writer_ids[wr.id] = w.add_writer(topic_ids[wr.topic_id], wr.guid);
+  for (const auto& wr : r.writers())
+    writer_ids[wr.id] = w.add_writer(topic_ids[wr.topic_id], wr.guid);
   r.for_each_sample({}, [&](const br::SampleView& v) {
     if (!drop(names[v.topic_id], v))
       w.add_sample({topic_ids[v.topic_id], writer_ids[v.writer_id], v.source_ns, v.receive_ns,
@@ -278,8 +280,8 @@ TEST(ParameterChangeDds, ARecordedChangeIsReplayedByBagCheckAndARecordingWithout
   Loop loop(p);
   const auto dir = fresh_dir("change-replay");
   const auto bag = dir / "run.bag";
-  Child recorder({kRecorder, "--out", bag.string(), "--reliable-control", "--meta",
-                  "mode=lockstep", "--topics",
+  Child recorder({kRecorder, "--out", bag.string(), "--reliable-control", "--meta", "mode=lockstep",
+                  "--topics",
                   "bolter/joint_state,bolter/reference,bolter/valve_command,"
                   "bolter/controller_status,bolter/parameter_change",
                   "--expect", "bolter/joint_state=1", "--expect", "bolter/valve_command=1",
@@ -325,9 +327,9 @@ TEST(ParameterChangeDds, ARecordedChangeIsReplayedByBagCheckAndARecordingWithout
   });
   r = check(without);
   EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_NE(r.output.find(fmt::format("FIRST DIVERGENCE: bolter/valve_command [1] tick {}",
-                                      kSent + 1)),
-            std::string::npos)
+  EXPECT_NE(
+      r.output.find(fmt::format("FIRST DIVERGENCE: bolter/valve_command [1] tick {}", kSent + 1)),
+      std::string::npos)
       << r.output;
 
   // Tampered: only the request removed. The recording then says a change took effect that it

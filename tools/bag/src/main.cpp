@@ -413,14 +413,13 @@ int check_component(const br::BagReader& bag, const ComponentOptions& o) {
       participant.create_writer<bolter::msg::ParameterChange>("bolter/parameter_change");
   std::map<std::uint64_t, bolter::msg::ControllerStatus> change_answers;  // by change_id
   auto status_reader = participant.create_reader<bolter::msg::ControllerStatus>(
-      "bolter/controller_status",
-      bt::ReaderOptions<bolter::msg::ControllerStatus>{
-          .on_sample = [&](const bolter::msg::ControllerStatus& s) {
-            if (s.joint() != o.joint || s.change_id() == 0) return;
-            std::lock_guard lock(m);
-            change_answers[s.change_id()] = s;
-            cv.notify_all();
-          }});
+      "bolter/controller_status", bt::ReaderOptions<bolter::msg::ControllerStatus>{
+                                      .on_sample = [&](const bolter::msg::ControllerStatus& s) {
+                                        if (s.joint() != o.joint || s.change_id() == 0) return;
+                                        std::lock_guard lock(m);
+                                        change_answers[s.change_id()] = s;
+                                        cv.notify_all();
+                                      }});
   const auto ready_until = std::chrono::steady_clock::now() + 20s;
   while (slurp(log).find("READY") == std::string::npos) {
     if (std::chrono::steady_clock::now() > ready_until || ::waitpid(pid, nullptr, WNOHANG) == pid)
@@ -450,9 +449,10 @@ int check_component(const br::BagReader& bag, const ComponentOptions& o) {
       std::unique_lock lock(m);
       if (!cv.wait_for(lock, std::chrono::milliseconds(o.tick_timeout_ms),
                        [&] { return change_answers.count(id) > 0; }))
-        throw br::BagError(fmt::format("the controller did not answer parameter change {} within "
-                                       "{} ms",
-                                       id, o.tick_timeout_ms));
+        throw br::BagError(
+            fmt::format("the controller did not answer parameter change {} within "
+                        "{} ms",
+                        id, o.tick_timeout_ms));
       if (change_answers.at(id).change_result() == bolter::msg::CHANGE_REFUSED) {
         std::cout << fmt::format(
             "DIVERGED: parameter change {} took effect at tick {} in the recording; the replayed "
@@ -489,9 +489,10 @@ int check_component(const br::BagReader& bag, const ComponentOptions& o) {
   copt.tolerance = o.tolerance;
   const br::BagReader actual(work / "component.bag");
   const auto result = bb::compare(bag, actual, copt);
-  std::cout << fmt::format("joint_controller.{} fed {} recorded ticks of its inputs and {} "
-                           "parameter change(s)\n",
-                           o.joint, states.size(), changes.size())
+  std::cout << fmt::format(
+                   "joint_controller.{} fed {} recorded ticks of its inputs and {} "
+                   "parameter change(s)\n",
+                   o.joint, states.size(), changes.size())
             << bb::format_compare(result, copt);
   return result.equal() ? 0 : kExitDiverged;
 }

@@ -35,9 +35,10 @@ bool parse_joint(const std::string& cmd, const std::string& word, goals::JointNa
     }
   std::string known;
   for (const auto& n : names) known += fmt::format("{}{}", known.empty() ? "" : ", ", n);
-  error = names.empty() ? fmt::format("{}: joint '{}' is not one of 1..6 (joint names need the "
-                                      "joints' parameter file)",
-                                      cmd, word)
+  error = names.empty() ? fmt::format(
+                              "{}: joint '{}' is not one of 1..6 (joint names need the "
+                              "joints' parameter file)",
+                              cmd, word)
                         : fmt::format("{}: unknown joint '{}' (1..6 or {})", cmd, word, known);
   return false;
 }
@@ -94,8 +95,7 @@ std::string parse_change(const std::vector<std::string>& w, goals::JointNames na
   };
   if (given.count("at")) {
     const double t = given["at"];
-    if (!range("at", t >= 1 && t == std::floor(t) && t < 9e15, "a tick number >= 1"))
-      return error;
+    if (!range("at", t >= 1 && t == std::floor(t) && t < 9e15, "a tick number >= 1")) return error;
     c.at_tick = static_cast<std::uint64_t>(t);
   }
   switch (c.kind) {

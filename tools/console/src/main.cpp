@@ -163,8 +163,12 @@ class Session {
       if (s.change_id() == 0) return;
       {
         std::lock_guard lock(seen_.m);
-        seen_.changes[s.change_id()] = {s.change_result(), s.change_tick(),
-                                        s.change_reason().to_string(), s.kp(), s.kd(), s.mu()};
+        seen_.changes[s.change_id()] = {s.change_result(),
+                                        s.change_tick(),
+                                        s.change_reason().to_string(),
+                                        s.kp(),
+                                        s.kd(),
+                                        s.mu()};
       }
       seen_.cv.notify_all();
     };
@@ -366,9 +370,10 @@ class Session {
     });
     lock.unlock();
     if (!answer) {
-      std::cerr << fmt::format("bolter-console: {}: no answer from joint {}'s controller within "
-                               "{:g} s\n",
-                               c.text, c.change.joint, opt_.timeout_s);
+      std::cerr << fmt::format(
+          "bolter-console: {}: no answer from joint {}'s controller within "
+          "{:g} s\n",
+          c.text, c.change.joint, opt_.timeout_s);
       return kExitNoAnswer;
     }
     if (answer->result == msg::CHANGE_REFUSED) {

@@ -5,6 +5,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <string>
+#include <vector>
+
 namespace bolter::console {
 namespace {
 
@@ -135,6 +139,88 @@ TEST(Waits, WaitServicesTakesNamesAndAnOptionalTimeout) {
             "wait-services timeout: 'soon' is not a number");
   EXPECT_EQ(parse_error("wait-services timeout 3 shaper"),
             "wait-services: 'timeout SECONDS' goes last");
+}
+
+TEST(ParameterChanges, SetTakesAJointAndTheGainsGivenTheOthersKept) {
+  Command c = parse_ok("set 3 kp=0.2 mu=0.6");
+  EXPECT_EQ(c.kind, CommandKind::kParameterChange);
+  EXPECT_EQ(c.change.kind, ParameterChange::Kind::kSet);
+  EXPECT_EQ(c.change.joint, 3);
+  EXPECT_EQ(c.change.kp, 0.2);
+  EXPECT_FALSE(c.change.kd.has_value());
+  EXPECT_EQ(c.change.mu, 0.6);
+  EXPECT_EQ(c.change.at_tick, 0u);
+  const msg::ParameterChange m = to_message(c.change);
+  EXPECT_EQ(m.kind(), msg::CHANGE_SET_GAINS);
+  EXPECT_EQ(m.joint(), 3);
+  EXPECT_EQ(m.kp(), 0.2);
+  EXPECT_TRUE(std::isnan(m.kd())) << "a gain not given is NaN on the wire: keep";
+  EXPECT_EQ(m.mu(), 0.6);
+  c = parse_ok("set 1 kd=0 at=1500");
+  EXPECT_EQ(c.change.kd, 0.0);
+  EXPECT_EQ(c.change.at_tick, 1500u);
+  EXPECT_EQ(to_message(c.change).at_tick(), 1500u);
+}
+
+TEST(ParameterChanges, JointsByNameWithTheParameterFilesNames) {
+  const std::vector<std::string> names = {"boom_lift",  "boom_swing",  "boom_extend",
+                                          "drill_tilt", "drill_swing", "drill_feed"};
+  ParseResult r = parse_command("tune boom_extend wcg=12 pm=70", names);
+  ASSERT_TRUE(r.command) << r.error;
+  EXPECT_EQ(r.command->change.joint, 3);
+  EXPECT_EQ(r.command->change.kind, ParameterChange::Kind::kTune);
+  EXPECT_EQ(r.command->change.wcg_rad_s, 12.0);
+  EXPECT_EQ(r.command->change.phase_margin_deg, 70.0);
+  EXPECT_EQ(to_message(r.command->change).kind(), msg::CHANGE_TUNE);
+  r = parse_command("set elbow kp=1", names);
+  EXPECT_THAT(r.error, HasSubstr("set: unknown joint 'elbow' (1..6 or boom_lift, "));
+  EXPECT_THAT(parse_error("set elbow kp=1"),
+              HasSubstr("joint 'elbow' is not one of 1..6 (joint names need"));
+  EXPECT_THAT(parse_error("set 7 kp=1"), HasSubstr("joint '7' is not one of 1..6"));
+}
+
+TEST(ParameterChanges, ShaperTakesATypeAndAModeOrAuto) {
+  Command c = parse_ok("shaper 2 zvd omega=20 zeta=0.15");
+  EXPECT_EQ(c.change.kind, ParameterChange::Kind::kShaper);
+  EXPECT_EQ(c.change.shaper_type, "zvd");
+  EXPECT_EQ(c.change.omega_rad_s, 20.0);
+  EXPECT_EQ(c.change.zeta, 0.15);
+  EXPECT_FALSE(c.change.shaper_auto);
+  c = parse_ok("shaper 2 ei auto");
+  EXPECT_TRUE(c.change.shaper_auto);
+  EXPECT_TRUE(to_message(c.change).shaper_auto());
+  c = parse_ok("shaper 2 none");
+  EXPECT_EQ(to_message(c.change).shaper_type(), "none");
+}
+
+TEST(ParameterChanges, BadInputIsAnErrorNamingTheProblem) {
+  EXPECT_THAT(parse_error("set 3 kp=nan"), HasSubstr("'nan' is not a"));
+  EXPECT_THAT(parse_error("set 3 kp=inf"), HasSubstr("'inf' is not a"));
+  EXPECT_EQ(parse_error("set 3 ki=1"), "set: unknown key 'ki' (keys: kp, kd, mu, at)");
+  EXPECT_EQ(parse_error("set 3 kp=1 kp=2"), "set: kp given twice");
+  EXPECT_EQ(parse_error("set 3 kp 1"),
+            "set: 'kp' is not KEY=VALUE (usage: set JOINT kp=V "
+            "[kd=V] [mu=V] [at=TICK])");
+  EXPECT_EQ(parse_error("set 3 kp=-1"), "set: kp must be > 0, got -1");
+  EXPECT_EQ(parse_error("set 3 mu=2"), "set: mu must be in (0, 2), got 2");
+  EXPECT_EQ(parse_error("set 3 at=5"),
+            "set: give at least one of kp, kd, mu (usage: set JOINT "
+            "kp=V [kd=V] [mu=V] [at=TICK])");
+  EXPECT_EQ(parse_error("set 3 kp=1 at=1.5"), "set: at must be a tick number >= 1, got 1.5");
+  EXPECT_THAT(parse_error("set 3"), HasSubstr("set: usage: set JOINT"));
+  EXPECT_EQ(parse_error("tune 3 wcg=12"),
+            "tune: give both wcg and pm (usage: tune JOINT "
+            "wcg=RAD_S pm=DEG [at=TICK])");
+  EXPECT_EQ(parse_error("tune 3 wcg=12 pm=180"), "tune: pm must be in (0, 180) deg, got 180");
+  EXPECT_EQ(parse_error("tune 3 wcg=0 pm=60"), "tune: wcg must be > 0 rad/s, got 0");
+  EXPECT_EQ(parse_error("shaper 3 zzz auto"),
+            "shaper: unknown type 'zzz' (none, zv, zvd, zvdd, ei, ei2, ei3, mzv)");
+  EXPECT_EQ(parse_error("shaper 3 zv omega=20"),
+            "shaper: give omega and zeta, or auto (usage: shaper JOINT TYPE [omega=RAD_S "
+            "zeta=Z | auto] [at=TICK])");
+  EXPECT_EQ(parse_error("shaper 3 zv auto omega=20 zeta=0.1"),
+            "shaper: give omega and zeta, or auto, not both");
+  EXPECT_EQ(parse_error("shaper 3 zv omega=20 zeta=1"), "shaper: zeta must be in [0, 1), got 1");
 }
 
 TEST(Lines, UnknownCommandsListTheKnownOnes) {
