@@ -39,7 +39,9 @@ const config::PhysicalParams& physical_of(const config::JointConfig& j) {
   return *j.plant.physical;
 }
 
-shaping::ShaperType shaper_type_of(config::ShaperType t) {
+}  // namespace
+
+shaping::ShaperType shaping_type(config::ShaperType t) {
   switch (t) {
     case config::ShaperType::kZv:
       return shaping::ShaperType::kZv;
@@ -60,6 +62,8 @@ shaping::ShaperType shaper_type_of(config::ShaperType t) {
   }
   return shaping::ShaperType::kZvd;
 }
+
+namespace {
 
 // The emulator's cylinder: common/plant's Table 1 cylinder (16 MPa supply, 1 mm spool, friction
 // for Table 1's damping ratio at mid-stroke) with the file's physical parameters on top.
@@ -149,6 +153,7 @@ JointSetup joint_setup(const config::JointConfig& j, WithShaper with_shaper) {
   s.ts_s = j.sample_time_s;
   s.model = j.plant.model;
   s.timeouts = j.timeouts;
+  s.shaper_tolerance = j.shaper.tolerance;
   try {
     s.design_plant = design_plant_of(j);
   } catch (const std::invalid_argument& e) {
@@ -189,7 +194,7 @@ JointSetup joint_setup(const config::JointConfig& j, WithShaper with_shaper) {
   } else if (j.shaper.type == config::ShaperType::kNone) {
     s.shaper_source = "none (pass-through)";
   } else {
-    const auto type = shaper_type_of(j.shaper.type);
+    const auto type = shaping_type(j.shaper.type);
     try {
       if (j.shaper.mode) {
         s.shaper = shaping::design_shaper(type, j.shaper.mode->omega_rad_s, j.shaper.mode->zeta,

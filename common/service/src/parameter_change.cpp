@@ -3,6 +3,9 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <exception>
+
+#include "bolter/analysis/mode.hpp"
 
 namespace bolter::services {
 
@@ -66,6 +69,55 @@ ChangeDecision evaluate_change(const JointSetup& current, const ChangeRequest& r
                   report.margins.phase_margin_deg
                       ? fmt::format(", phase margin {:.1f} deg", *report.margins.phase_margin_deg)
                       : "");
+  return d;
+}
+
+ShaperDecision evaluate_shaper_change(const JointSetup& setup, const ShaperRequest& request) {
+  ShaperDecision d;
+  std::optional<config::ShaperType> type;
+  std::string known;
+  for (const auto t : {config::ShaperType::kNone, config::ShaperType::kZv, config::ShaperType::kZvd,
+                       config::ShaperType::kZvdd, config::ShaperType::kEi, config::ShaperType::kEi2,
+                       config::ShaperType::kEi3, config::ShaperType::kMzv}) {
+    known += fmt::format("{}{}", known.empty() ? "" : ", ", config::to_string(t));
+    if (config::to_string(t) == request.type) type = t;
+  }
+  if (!type) {
+    d.reason = fmt::format("unknown shaper type '{}' (known: {})", request.type, known);
+    return d;
+  }
+  if (*type == config::ShaperType::kNone) {
+    d.accepted = true;
+    d.summary = "none (pass-through)";
+    return d;
+  }
+  if (!request.automatic) {
+    if (!(std::isfinite(request.omega_rad_s) && request.omega_rad_s > 0.0)) {
+      d.reason =
+          fmt::format("omega must be a finite number > 0 rad/s, got {}", request.omega_rad_s);
+      return d;
+    }
+    if (!(std::isfinite(request.zeta) && request.zeta >= 0.0 && request.zeta < 1.0)) {
+      d.reason = fmt::format("zeta must be in [0, 1), got {}", request.zeta);
+      return d;
+    }
+  }
+  try {
+    const auto t = shaping_type(*type);
+    d.shaper =
+        request.automatic
+            ? analysis::design_shaper_for_loop(setup.design_plant, setup.controller.gains, t,
+                                               setup.shaper_tolerance)
+            : shaping::design_shaper(t, request.omega_rad_s, request.zeta, setup.shaper_tolerance);
+  } catch (const std::exception& e) {
+    d.reason =
+        fmt::format("shaper {}{}: {}", request.type, request.automatic ? " auto" : "", e.what());
+    return d;
+  }
+  d.accepted = true;
+  d.summary = fmt::format("{} on w={:.4f} rad/s zeta={:.4f}{}", request.type, d.shaper->omega_rad_s,
+                          d.shaper->zeta,
+                          request.automatic ? " (auto: the closed loop's dominant mode)" : "");
   return d;
 }
 

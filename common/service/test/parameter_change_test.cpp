@@ -154,3 +154,54 @@ TEST(ParameterChange, ATuneOfALawTheTunerDoesNotDesignIsRefused) {
 
 }  // namespace
 }  // namespace bolter::services
+
+namespace bolter::services {
+namespace {
+
+TEST(ShaperChangeDecision, AnExplicitModeGivesTheClosedFormShaper) {
+  const auto current = joint(0.5, 0.01, 0.7);
+  const auto d = evaluate_shaper_change(current, {"zv", false, 20.0, 0.1});
+  ASSERT_TRUE(d.accepted) << d.reason;
+  ASSERT_TRUE(d.shaper);
+  // ZV: K = exp(-zeta pi / sqrt(1 - zeta^2)), amplitudes 1/(1+K), K/(1+K), the second impulse
+  // half a damped period later.
+  const double wd = 20.0 * std::sqrt(1.0 - 0.01);
+  const double K = std::exp(-0.1 * std::numbers::pi / std::sqrt(1.0 - 0.01));
+  ASSERT_EQ(d.shaper->impulses.size(), 2u);
+  EXPECT_NEAR(d.shaper->impulses[0].amplitude, 1.0 / (1.0 + K), 1e-12);
+  EXPECT_NEAR(d.shaper->impulses[1].amplitude, K / (1.0 + K), 1e-12);
+  EXPECT_NEAR(d.shaper->impulses[0].time_s, 0.0, 1e-15);
+  EXPECT_NEAR(d.shaper->impulses[1].time_s, std::numbers::pi / wd, 1e-12);
+}
+
+TEST(ShaperChangeDecision, NoneIsPassThroughAndAutoDesignsOnTheLoop) {
+  const auto current = joint(0.5, 0.01, 0.7);
+  auto d = evaluate_shaper_change(current, {"none", false, 0.0, 0.0});
+  EXPECT_TRUE(d.accepted) << d.reason;
+  EXPECT_FALSE(d.shaper.has_value());
+  d = evaluate_shaper_change(current, {"zvd", true, 0.0, 0.0});
+  ASSERT_TRUE(d.accepted) << d.reason;
+  ASSERT_TRUE(d.shaper);
+  EXPECT_EQ(d.shaper->impulses.size(), 3u);  // ZVD: three impulses
+  EXPECT_NE(d.summary.find("auto"), std::string::npos) << d.summary;
+}
+
+TEST(ShaperChangeDecision, BadShaperRequestsAreRefusedNamingTheProblem) {
+  const auto current = joint(0.5, 0.01, 0.7);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(evaluate_shaper_change(current, {"zzz", true, 0, 0})
+                .reason.find("unknown shaper type 'zzz' (known: none, zv, zvd"),
+            std::string::npos);
+  EXPECT_NE(evaluate_shaper_change(current, {"zv", false, nan, 0.1}).reason.find("omega must be"),
+            std::string::npos);
+  EXPECT_NE(evaluate_shaper_change(current, {"zv", false, 20.0, 1.0}).reason.find("zeta must be"),
+            std::string::npos);
+  // auto on an unstable loop: no closed-loop mode to design on.
+  const auto unstable = joint(1.1 * routh_kp_limit(2.0, 40.0, 0.2, 0.005), 0.005);
+  const auto d = evaluate_shaper_change(unstable, {"zvd", true, 0, 0});
+  EXPECT_FALSE(d.accepted);
+  EXPECT_NE(d.reason.find("shaper zvd auto: "), std::string::npos) << d.reason;
+}
+
+}  // namespace
+}  // namespace bolter::services

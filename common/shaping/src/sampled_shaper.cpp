@@ -1,5 +1,7 @@
 #include "bolter/shaping/sampled_shaper.hpp"
 
+#include <algorithm>
+
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -54,6 +56,23 @@ double SampledShaper::update(double setpoint) noexcept {
   double out = 0.0;
   for (const auto& tap : taps_) out += tap.weight * history_[(head_ - tap.delay_samples) & mask];
   return out;
+}
+
+double SampledShaper::output() const noexcept {
+  if (history_.empty()) return 0.0;
+  const std::size_t mask = history_.size() - 1;
+  double out = 0.0;
+  for (const auto& tap : taps_) out += tap.weight * history_[(head_ - tap.delay_samples) & mask];
+  return out;
+}
+
+void SampledShaper::take_history(const SampledShaper& from) noexcept {
+  if (history_.empty() || from.history_.empty()) return;
+  const std::size_t mine = history_.size() - 1, theirs = from.history_.size() - 1;
+  for (std::size_t age = 0; age < history_.size(); ++age) {
+    const std::size_t a = std::min(age, theirs);  // older than `from` remembers: its oldest
+    history_[(head_ - age) & mine] = from.history_[(from.head_ - a) & theirs];
+  }
 }
 
 std::vector<Impulse> SampledShaper::effective_impulses() const {

@@ -14,6 +14,7 @@
 #include <bolter/transport/cli.hpp>
 #include <bolter/transport/transport.hpp>
 #include <chrono>
+#include <cmath>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -21,6 +22,7 @@
 
 #include "bolter/services/concurrency.hpp"
 #include "bolter/services/joint_setup.hpp"
+#include "bolter/services/parameter_change.hpp"
 #include "bolter/services/rt_options.hpp"
 #include "bolter/services/service_runtime.hpp"
 #include "bolter/shaper_service/shaper_core.hpp"
@@ -32,6 +34,25 @@ namespace msg = bolter::msg;
 using namespace std::chrono_literals;
 
 namespace {
+
+// The design part of a ShaperStatus (type, mode, impulses).
+void describe(msg::ShaperStatus& s, const std::optional<bolter::shaping::Shaper>& design) {
+  s.amplitudes().clear();
+  s.times_s().clear();
+  s.omega_rad_s(0.0);
+  s.zeta(0.0);
+  if (!design) {
+    s.shaper_type("none");
+    return;
+  }
+  s.shaper_type(std::string(bolter::shaping::to_string(design->type)));
+  s.omega_rad_s(design->omega_rad_s);
+  s.zeta(design->zeta);
+  for (const auto& i : design->impulses) {
+    s.amplitudes().push_back(i.amplitude);
+    s.times_s().push_back(i.time_s);
+  }
+}
 
 int run(int argc, char** argv) {
   CLI::App app{"bolter-shaper: per-joint input shaping of the planned setpoints"};
@@ -70,11 +91,13 @@ int run(int argc, char** argv) {
   bolter::config::Params params;
   std::array<std::optional<ss::ShaperChannel>, 6> channels;
   std::array<std::optional<bolter::shaping::Shaper>, 6> designs;
+  std::array<bs::JointSetup, 6> setups;  // the models a shaper change is designed on
   try {
     params = bolter::config::load_params(params_file);
     for (int j : joints) {
       const auto setup = bs::joint_setup(params.joint(j));
       const auto idx = static_cast<size_t>(j - 1);
+      setups[idx] = setup;
       designs[idx] = setup.shaper;
       std::optional<bolter::shaping::SampledShaper> sampled;
       if (setup.shaper) sampled.emplace(*setup.shaper, setup.ts_s);
@@ -128,25 +151,20 @@ int run(int argc, char** argv) {
     bs::Heartbeat heartbeat(participant, "shaper", 1.0);
 
     // What it runs, per joint (transient-local: a late console still sees it).
-    for (int j : joints) {
-      const auto idx = static_cast<size_t>(j - 1);
-      msg::ShaperStatus s;
+    std::array<msg::ShaperStatus, 6> statuses;
+    std::uint64_t status_seq = 0;
+    const auto publish = [&](int j) {
+      auto& s = statuses[static_cast<size_t>(j - 1)];
       s.joint(static_cast<std::uint8_t>(j));
-      s.header().seq(static_cast<std::uint64_t>(j));
+      s.header().seq(++status_seq);
       s.header().stamp_ns(bs::realtime_ns());
-      if (designs[idx]) {
-        s.shaper_type(std::string(bolter::shaping::to_string(designs[idx]->type)));
-        s.omega_rad_s(designs[idx]->omega_rad_s);
-        s.zeta(designs[idx]->zeta);
-        for (const auto& i : designs[idx]->impulses) {
-          s.amplitudes().push_back(i.amplitude);
-          s.times_s().push_back(i.time_s);
-        }
-      } else {
-        s.shaper_type("none");
-      }
       status_writer.write(s);
+    };
+    for (int j : joints) {
+      describe(statuses[static_cast<size_t>(j - 1)], designs[static_cast<size_t>(j - 1)]);
+      publish(j);
     }
+    auto change_reader = participant.create_reader<msg::ParameterChange>("bolter/parameter_change");
 
     bs::SpinFlag lock;  // samples of different joints may arrive on different threads
     std::uint64_t seq = 0;
@@ -180,9 +198,82 @@ int run(int argc, char** argv) {
     ready_reqs.push_back(bs::requirement(reader, 1, "bolter/setpoint writers"));
     ready_reqs.push_back(bs::requirement(ref_writer, expect_readers, "bolter/reference readers"));
     if (!bs::wait_until_ready("shaper", ready_reqs, shutdown)) return 0;
-    while (!shutdown.wait_for(1s)) {
-      bolter::app::watchdog().kick();
-      heartbeat.beat(msg::HEALTH_OK, "");
+    // Main thread: shaper changes (polled every 10 ms: designed here, handed to the channel
+    // under the spin flag, taken over at a tick boundary), the heartbeat once a second.
+    std::array<std::uint64_t, 6> staged_id{}, switches_seen{};
+    std::array<std::optional<bolter::shaping::Shaper>, 6> staged_design;
+    auto next_beat = std::chrono::steady_clock::now();
+    const auto answer = [&](int j, std::uint64_t id, msg::ChangeResult r, std::uint64_t tick,
+                            const std::string& reason) {
+      auto& s = statuses[static_cast<size_t>(j - 1)];
+      s.change_id(id);
+      s.change_result(r);
+      s.change_tick(tick);
+      s.change_reason(reason.substr(0, 255));
+      publish(j);
+    };
+    while (!shutdown.wait_for(10ms)) {
+      msg::ParameterChange m;
+      while (change_reader.take(m)) {
+        const int j = m.joint();
+        if (m.kind() != msg::CHANGE_SHAPER || j < 1 || j > 6 ||
+            !channels[static_cast<size_t>(j - 1)])
+          continue;
+        const auto idx = static_cast<size_t>(j - 1);
+        auto d = bs::evaluate_shaper_change(
+            setups[idx], {m.shaper_type().to_string(), m.shaper_auto(), m.omega_rad_s(), m.zeta()});
+        std::optional<bolter::shaping::SampledShaper> next;
+        if (d.accepted && d.shaper) {
+          try {
+            next.emplace(*d.shaper, setups[idx].ts_s);
+          } catch (const std::exception& e) {
+            d.accepted = false;
+            d.reason = e.what();
+          }
+        }
+        if (!d.accepted) {
+          spdlog::warn("shaper: joint {}: change {} from '{}' refused: {}", j, m.request_id(),
+                       m.source(), d.reason);
+          answer(j, m.request_id(), msg::CHANGE_REFUSED, 0, d.reason);
+          continue;
+        }
+        // As the controllers' bumpless transfer: the difference decays in 50 ms.
+        const double decay = std::exp(-setups[idx].ts_s / 0.05);
+        lock.lock();
+        const bool superseded = channels[idx]->staged();
+        channels[idx]->stage(next, m.at_tick(), decay);  // `next`: what it replaced, freed here
+        switches_seen[idx] = channels[idx]->switches();
+        lock.unlock();
+        if (superseded)
+          answer(j, staged_id[idx], msg::CHANGE_REFUSED, 0,
+                 fmt::format("superseded by change {} before it took effect", m.request_id()));
+        staged_id[idx] = m.request_id();
+        staged_design[idx] = d.shaper;
+        std::cout << fmt::format("shaper: joint {}: change {} from '{}' accepted: {}", j,
+                                 m.request_id(), m.source(), d.summary)
+                  << std::endl;
+        answer(j, m.request_id(), msg::CHANGE_PENDING, m.at_tick(), "");
+      }
+      for (int j : joints) {
+        const auto idx = static_cast<size_t>(j - 1);
+        if (!staged_id[idx]) continue;
+        lock.lock();
+        const bool switched = channels[idx]->switches() != switches_seen[idx];
+        const auto at = channels[idx]->switched_at();
+        lock.unlock();
+        if (!switched || !at) continue;
+        describe(statuses[idx], staged_design[idx]);
+        std::cout << fmt::format("shaper: joint {}: change {} in effect from tick {}", j,
+                                 staged_id[idx], *at)
+                  << std::endl;
+        answer(j, staged_id[idx], msg::CHANGE_ACCEPTED, *at, "");
+        staged_id[idx] = 0;
+      }
+      if (std::chrono::steady_clock::now() >= next_beat) {
+        next_beat += 1s;
+        bolter::app::watchdog().kick();
+        heartbeat.beat(msg::HEALTH_OK, "");
+      }
     }
     lock.lock();
     std::string summary;

@@ -2,10 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <future>
+#include <optional>
 
 namespace ss = bolter::shaper_service;
 namespace sh = bolter::shaping;
@@ -84,4 +87,88 @@ TEST(ShaperChannel, AHugeGapCostsAtMostTheLongestDelay) {
   // The next tick follows on as usual: r[k-2] is now the held 1.0 of the gap's last tick.
   EXPECT_DOUBLE_EQ(ch.on_setpoint(kFar + 1, 0.4)->position, 0.5 * 0.4 + 0.5 * 1.0);
   EXPECT_DOUBLE_EQ(ch.on_setpoint(kFar + 2, 0.4)->position, 0.4);
+}
+
+// ---------------------------------------------------------------- shaper changes
+namespace {
+// 0.25 now and 0.75 one tick ago.
+sh::SampledShaper short_two_tap() {
+  sh::Shaper s;
+  s.type = sh::ShaperType::kZv;
+  s.omega_rad_s = 2.0;
+  s.impulses = {{0.0, 0.25}, {kTs, 0.75}};
+  return sh::SampledShaper(s, kTs);
+}
+double ramp(std::uint64_t k) { return 0.01 * static_cast<double>(k); }
+}  // namespace
+
+TEST(ShaperChange, ANewShaperTakesOverAtItsTickWithTheOldReferenceThenDecaysToItsOwn) {
+  // Old: (r[k] + r[k-2]) / 2; new: 0.25 r[k] + 0.75 r[k-1]; switched at tick 10 on a ramp, decay
+  // 0.5 per tick. At 10 the reference is the old shaper's; after it the new shaper's output of
+  // the same setpoints plus the difference at 10 times 0.5^(k-10).
+  ss::ShaperChannel ch(two_tap());
+  std::optional<sh::SampledShaper> next = short_two_tap();
+  // Before tick 1 the history holds the first setpoint (a bumpless start).
+  const auto r = [](long k) { return 0.01 * static_cast<double>(std::max(k, 1L)); };
+  const auto old_at = [&](long k) { return 0.5 * r(k) + 0.5 * r(k - 2); };
+  const auto new_at = [&](long k) { return 0.25 * r(k) + 0.75 * r(k - 1); };
+  for (std::uint64_t k = 1; k <= 30; ++k) {
+    if (k == 5) {
+      ch.stage(next, 10, 0.5);
+      EXPECT_FALSE(next.has_value()) << "the channel held no staged shaper before";
+    }
+    const auto s = ch.on_setpoint(k, ramp(k));
+    ASSERT_TRUE(s);
+    const auto t = static_cast<long>(k);
+    if (k <= 10) {
+      EXPECT_NEAR(s->position, old_at(t), 1e-15) << k;
+    } else {
+      const double b = old_at(10) - new_at(10);
+      EXPECT_NEAR(s->position, new_at(t) + b * std::pow(0.5, static_cast<double>(k - 10)), 1e-15)
+          << k;
+    }
+  }
+  EXPECT_EQ(ch.switches(), 1u);
+  EXPECT_EQ(ch.switched_at(), 10u);
+  EXPECT_FALSE(ch.staged());
+}
+
+TEST(ShaperChange, ToPassThroughAndBackWithoutAStep) {
+  ss::ShaperChannel ch(two_tap());
+  std::optional<sh::SampledShaper> none;  // pass-through
+  ch.on_setpoint(1, ramp(1));
+  ch.on_setpoint(2, ramp(2));
+  ch.stage(none, 3, 0.5);
+  const auto at3 = ch.on_setpoint(3, ramp(3));
+  EXPECT_NEAR(at3->position, 0.5 * ramp(3) + 0.5 * ramp(1), 1e-15);
+  EXPECT_FALSE(ch.active());
+  const double b = at3->position - ramp(3);
+  const auto at4 = ch.on_setpoint(4, ramp(4));
+  EXPECT_NEAR(at4->position, ramp(4) + 0.5 * b, 1e-15);
+  // Back to a shaper: it has no history from a pass-through, so it starts held at the setpoint
+  // of the switching tick (its output there is that setpoint: no step).
+  std::optional<sh::SampledShaper> again = two_tap();
+  ch.stage(again, 0, 0.5);  // the next tick
+  const auto at5 = ch.on_setpoint(5, ramp(5));
+  EXPECT_NEAR(at5->position, ramp(5) + 0.25 * b, 1e-15);
+  EXPECT_TRUE(ch.active());
+  const auto at6 = ch.on_setpoint(6, ramp(6));
+  // History held at r[5]: (r[6] + r[5]) / 2, and the bias of tick 5 (0.25 b) halved.
+  EXPECT_NEAR(at6->position, 0.5 * ramp(6) + 0.5 * ramp(5) + 0.125 * b, 1e-15);
+  EXPECT_EQ(ch.switches(), 2u);
+}
+
+TEST(ShaperChange, ALongerShaperTakesTheOldestKnownSetpointForOlderSamples) {
+  // Old: r[k] only (one tap, history of 1); new: (r[k] + r[k-2]) / 2 needs r[k-2].
+  sh::Shaper one;
+  one.type = sh::ShaperType::kZv;
+  one.omega_rad_s = 1.0;
+  one.impulses = {{0.0, 1.0}};
+  ss::ShaperChannel ch(sh::SampledShaper(one, kTs));
+  std::optional<sh::SampledShaper> next = two_tap();
+  ch.on_setpoint(1, 1.0);
+  ch.stage(next, 2, 0.0);  // decay 0: the bias lasts the switching tick only
+  EXPECT_NEAR(ch.on_setpoint(2, 2.0)->position, 2.0, 1e-15);
+  // The new history: r[2] = 2 and, older than the old one remembered, r[2] again.
+  EXPECT_NEAR(ch.on_setpoint(3, 3.0)->position, 0.5 * 3.0 + 0.5 * 2.0, 1e-15);
 }

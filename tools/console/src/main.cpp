@@ -174,6 +174,17 @@ class Session {
     };
     controller_reader_ =
         participant_.create_reader<msg::ControllerStatus>("bolter/controller_status", cs);
+    bt::ReaderOptions<msg::ShaperStatus> ss;
+    ss.on_sample = [this](const msg::ShaperStatus& s) {
+      if (s.change_id() == 0) return;
+      {
+        std::lock_guard lock(seen_.m);
+        seen_.changes[s.change_id()] = {s.change_result(), s.change_tick(),
+                                        s.change_reason().to_string()};
+      }
+      seen_.cv.notify_all();
+    };
+    shaper_reader_ = participant_.create_reader<msg::ShaperStatus>("bolter/shaper_status", ss);
     bt::ReaderOptions<msg::Heartbeat> hs;
     hs.on_sample = [this](const msg::Heartbeat& h) {
       {
@@ -196,6 +207,7 @@ class Session {
     reference_reader_ = {};
     setpoint_reader_ = {};
     controller_reader_ = {};
+    shaper_reader_ = {};
     heartbeat_reader_ = {};
   }
 
@@ -326,23 +338,20 @@ class Session {
     return kExitOk;
   }
 
-  // set / tune / shaper: published, then the joint controller's answer in ControllerStatus
-  // (accepted from tick N, or refused with the reason). With at=TICK the validated change
-  // (pending) is the answer: it takes effect when the run reaches that tick.
+  // set / tune / shaper: published, then the answer of the joint's controller (ControllerStatus)
+  // or of the shaper (ShaperStatus): accepted from tick N, or refused with the reason. With at=TICK
+  // the validated change (pending) is the answer: it takes effect when the run reaches that tick.
   int send_change(const bc::Command& c) {
-    if (c.change.kind == bc::ParameterChange::Kind::kShaper) {
-      std::cerr << "bolter-console: shaper changes are not answered by this system yet: the "
-                   "shaper service designs its shaper from the parameter file only\n";
-      return kExitUsage;
-    }
+    const bool shaper = c.change.kind == bc::ParameterChange::Kind::kShaper;
+    const char* who = shaper ? "shaper" : "joint controller";
     const auto timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
         std::chrono::duration<double>(opt_.timeout_s));
     if (!change_writer_.wait_for_matched(1, timeout) ||
-        !controller_reader_.wait_for_matched(1, timeout)) {
+        !(shaper ? shaper_reader_.wait_for_matched(1, timeout)
+                 : controller_reader_.wait_for_matched(1, timeout))) {
       std::cerr << fmt::format(
-          "bolter-console: no joint controller matched bolter/parameter_change and "
-          "bolter/controller_status within {:g} s\n",
-          opt_.timeout_s);
+          "bolter-console: no {} matched bolter/parameter_change and {} within {:g} s\n", who,
+          shaper ? "bolter/shaper_status" : "bolter/controller_status", opt_.timeout_s);
       return kExitNoAnswer;
     }
     msg::ParameterChange m = bc::to_message(c.change);
@@ -371,9 +380,8 @@ class Session {
     lock.unlock();
     if (!answer) {
       std::cerr << fmt::format(
-          "bolter-console: {}: no answer from joint {}'s controller within "
-          "{:g} s\n",
-          c.text, c.change.joint, opt_.timeout_s);
+          "bolter-console: {}: no answer from the {} of joint {} within {:g} s\n", c.text, who,
+          c.change.joint, opt_.timeout_s);
       return kExitNoAnswer;
     }
     if (answer->result == msg::CHANGE_REFUSED) {
@@ -382,6 +390,8 @@ class Session {
     }
     if (answer->result == msg::CHANGE_PENDING)
       say(fmt::format("{}: accepted, takes effect at tick {}", c.text, answer->tick));
+    else if (shaper)
+      say(fmt::format("{}: accepted, in effect from tick {}", c.text, answer->tick));
     else
       say(fmt::format("{}: accepted, in effect from tick {} (kp={} kd={} mu={})", c.text,
                       answer->tick, answer->kp, answer->kd, answer->mu));
@@ -588,6 +598,7 @@ class Session {
   bt::Reader<msg::JointState> state_reader_;
   bt::Reader<msg::ShapedReference> reference_reader_;
   bt::Reader<msg::JointSetpoint> setpoint_reader_;
+  bt::Reader<msg::ShaperStatus> shaper_reader_;
   bt::Reader<msg::ControllerStatus> controller_reader_;
   bt::Reader<msg::Heartbeat> heartbeat_reader_;
   Observed seen_;

@@ -49,7 +49,8 @@ struct JointSetup {
   controller::ControllerParams controller;
   std::string gains_source;  // "file" or the tuner's summary
   std::optional<shaping::Shaper> shaper;
-  std::string shaper_source;  // "none", "explicit", "auto (mode w = .., zeta = ..)"
+  std::string shaper_source;       // "none", "explicit", "auto (mode w = .., zeta = ..)"
+  double shaper_tolerance = 0.05;  // the file's EI tolerance (a shaper designed later uses it)
   config::Timeouts timeouts;
 };
 
@@ -63,6 +64,9 @@ struct TunedGains {
 };
 TunedGains tuned_gains(const plant::LinearPlant& plant, controller::ControllerType type,
                        double wcg_rad_s, double phase_margin_deg);
+
+// The shaping library's type of a parameter file's shaper type (kNone has none: kZvd).
+shaping::ShaperType shaping_type(config::ShaperType type);
 
 // The design model of a joint (see above).
 plant::LinearPlant design_plant_of(const config::JointConfig& joint);

@@ -35,4 +35,24 @@ struct ChangeDecision {
 // tuner rejects, or the candidate loop's instability (instability_reason's text).
 ChangeDecision evaluate_change(const JointSetup& current, const ChangeRequest& request);
 
+// CHANGE_SHAPER: the shaper service's. A type of the parameter file ("none", "zv", "zvd", ...);
+// "none" is pass-through; otherwise designed on the mode given or, automatic, on the dominant
+// oscillatory mode of the joint's continuous closed loop with the parameter file's gains
+// (analysis::design_shaper_for_loop), with the file's EI tolerance.
+struct ShaperRequest {
+  std::string type;
+  bool automatic = false;
+  double omega_rad_s = 0.0;
+  double zeta = 0.0;
+};
+
+struct ShaperDecision {
+  bool accepted = false;
+  std::string reason;                     // refused: why
+  std::optional<shaping::Shaper> shaper;  // accepted: nullopt = pass-through
+  std::string summary;                    // accepted: "zvd on w=.. rad/s zeta=.." / "none"
+};
+
+ShaperDecision evaluate_shaper_change(const JointSetup& setup, const ShaperRequest& request);
+
 }  // namespace bolter::services

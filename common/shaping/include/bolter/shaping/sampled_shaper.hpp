@@ -35,6 +35,11 @@ class SampledShaper {
   void reset(double value) noexcept;
   // One control period: pushes the newest setpoint sample, returns sum_j w_j r[k - d_j].
   double update(double setpoint) noexcept;
+  // sum_j w_j r[k - d_j] of the history as it is (the last update()'s output).
+  double output() const noexcept;
+  // Takes over another shaper's history (a shaper replacing `from` at a tick boundary): the
+  // newest samples of `from`, and its oldest where this one remembers longer. No allocation.
+  void take_history(const SampledShaper& from) noexcept;
 
   std::span<const Tap> taps() const { return taps_; }
   // The impulse train the sampled shaper realizes (taps as impulses at d_j Ts).

@@ -37,12 +37,23 @@ class ShaperChannel {
   // shaper = nullopt: pass-through (the reference is the setpoint).
   explicit ShaperChannel(std::optional<shaping::SampledShaper> shaper) noexcept
       : shaper_(std::move(shaper)) {
-    if (shaper_)
-      for (const auto& t : shaper_->taps())
-        max_delay_ = std::max<std::uint64_t>(max_delay_, t.delay_samples);
+    update_max_delay();
   }
 
   std::optional<Shaped> on_setpoint(std::uint64_t tick, double setpoint) noexcept;
+
+  // A shaper change (bolter/parameter_change), designed off the hot path: `next` (nullopt:
+  // pass-through) replaces the running shaper at the first tick >= at_tick (0: the next one).
+  // The switch is bumpless: the new shaper takes over the history of the old one, the reference
+  // of the switching tick is the old shaper's, and the difference decays by `decay` per tick
+  // (a transfer bias, as the controllers' parameter changes). Swaps only: what it replaces ends
+  // up in `next` (and a change staged before and not yet taken over is replaced).
+  void stage(std::optional<shaping::SampledShaper>& next, std::uint64_t at_tick,
+             double decay) noexcept;
+  bool staged() const noexcept { return staged_; }
+  // How many staged changes took effect, and the tick of the last one.
+  std::uint64_t switches() const noexcept { return switches_; }
+  std::optional<std::uint64_t> switched_at() const noexcept { return switched_at_; }
 
   bool active() const noexcept { return shaper_.has_value(); }
   const ShaperCounters& counters() const noexcept { return counters_; }
@@ -50,12 +61,21 @@ class ShaperChannel {
 
  private:
   double push(double setpoint) noexcept { return shaper_ ? shaper_->update(setpoint) : setpoint; }
+  double shape(std::uint64_t tick, double setpoint) noexcept;
+  void update_max_delay() noexcept;
 
   std::optional<shaping::SampledShaper> shaper_;
   services::TickGate gate_;     // the tick contract: repeat, older, gap
   std::optional<Shaped> last_;  // the answer to gate_.last()
   ShaperCounters counters_;
   std::uint64_t max_delay_ = 0;  // the longest tap delay, samples: what a gap needs at most
+  std::optional<shaping::SampledShaper> next_;  // staged
+  bool staged_ = false;
+  std::uint64_t at_tick_ = 0;
+  double decay_ = 0.0;
+  double bias_ = 0.0;  // transfer bias since the last switch
+  std::optional<std::uint64_t> switched_at_;
+  std::uint64_t switches_ = 0;
 };
 
 }  // namespace bolter::shaper_service
