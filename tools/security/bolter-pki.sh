@@ -174,7 +174,7 @@ PERM
   grant planner "bolter/setpoint bolter/goal_status bolter/heartbeat" \
     "bolter/goal bolter/joint_state bolter/emergency_stop"
   grant shaper "bolter/reference bolter/reference/* bolter/shaper_status bolter/heartbeat" \
-    "bolter/setpoint"
+    "bolter/setpoint bolter/parameter_change"
   grant plant_emulator \
     "bolter/joint_state bolter/joint_state/* bolter/arm_state bolter/run_state bolter/heartbeat" \
     "bolter/valve_command bolter/reference bolter/reference/* bolter/run_command bolter/emergency_stop"
