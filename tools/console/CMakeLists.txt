@@ -25,6 +25,12 @@ if(TARGET bolter-planner)
               ${BOLTER_SOURCE_DIR}/deploy/params/joints.yaml
       LABELS console integration TIMEOUT 90)
   endforeach()
+  # set / tune / shaper against the whole system in real time (bolter-launch, no recorder).
+  bolter_add_dds_test(console_parameter_changes
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/console_parameter_change.sh
+            $<TARGET_FILE:bolter-launch> $<TARGET_FILE:bolter-console>
+            ${BOLTER_SOURCE_DIR}/deploy/deployments/local-realtime.yaml
+    LABELS console integration TIMEOUT 180)
   # Mixed vendors: planner on Fast DDS, console on Cyclone DDS.
   bolter_add_dds_test(console_accepted_move_mixed_vendors
     COMMAND env PLANNER_VENDOR=fast CONSOLE_VENDOR=cyclone
