@@ -299,6 +299,9 @@ std::map<std::uint64_t, T> per_tick(const br::BagReader& bag, const std::string&
 // it at the same tick boundary.
 std::map<std::uint64_t, bolter::msg::ParameterChange> recorded_changes(const br::BagReader& bag,
                                                                        int joint) {
+  // A recording made before the topic existed holds none (and a ControllerStatus of that time
+  // has no answer fields to read).
+  if (!bag.find_topic("bolter/parameter_change")) return {};
   std::map<std::uint64_t, std::uint64_t> accepted;  // request_id -> tick
   if (const auto* t = bag.find_topic("bolter/controller_status")) {
     br::SampleFilter f;
