@@ -141,4 +141,51 @@ CheckPlan plan_check(const BagReader& bag, const CheckInputs& in) {
   return plan;
 }
 
+std::map<std::uint64_t, msg::ParameterChange> recorded_changes(const BagReader& bag, int joint) {
+  // A recording made before the topic existed holds none (and a ControllerStatus of that time
+  // has no answer fields to read).
+  if (!bag.find_topic("bolter/parameter_change")) return {};
+  std::map<std::uint64_t, std::uint64_t> accepted;  // request_id -> tick
+  if (const auto* t = bag.find_topic("bolter/controller_status")) {
+    recorder::SampleFilter f;
+    f.topic_ids = {t->id};
+    bag.for_each_sample(f, [&](const recorder::SampleView& v) {
+      msg::ControllerStatus s;
+      if (!recorder::decode(v.data, s))
+        throw recorder::BagError(bag.file().string() + ": malformed bolter/controller_status");
+      if (s.joint() == joint && s.change_result() == msg::CHANGE_ACCEPTED)
+        accepted.try_emplace(s.change_id(), s.change_tick());
+      return true;
+    });
+  }
+  std::map<std::uint64_t, msg::ParameterChange> requests;  // request_id -> request
+  if (const auto* t = bag.find_topic("bolter/parameter_change")) {
+    recorder::SampleFilter f;
+    f.topic_ids = {t->id};
+    bag.for_each_sample(f, [&](const recorder::SampleView& v) {
+      msg::ParameterChange m;
+      if (!recorder::decode(v.data, m))
+        throw recorder::BagError(bag.file().string() + ": malformed bolter/parameter_change");
+      if (m.joint() == joint) requests.try_emplace(m.request_id(), m);
+      return true;
+    });
+  }
+  std::map<std::uint64_t, msg::ParameterChange> out;
+  for (const auto& [id, tick] : accepted) {
+    const auto r = requests.find(id);
+    if (r == requests.end())
+      throw recorder::BagError(fmt::format(
+          "{}: joint {}'s controller took parameter change {} into effect at tick {}, but "
+          "bolter/parameter_change holds no such request (the recording is incomplete)",
+          bag.file().string(), joint, id, tick));
+    auto m = r->second;
+    m.at_tick(tick);
+    if (!out.try_emplace(tick, m).second)
+      throw recorder::BagError(
+          fmt::format("{}: two parameter changes of joint {} took effect at tick {}",
+                      bag.file().string(), joint, tick));
+  }
+  return out;
+}
+
 }  // namespace bolter::bag

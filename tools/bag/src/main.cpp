@@ -293,57 +293,6 @@ std::map<std::uint64_t, T> per_tick(const br::BagReader& bag, const std::string&
   return out;
 }
 
-// The parameter changes the recorded controller of `joint` put into effect, by the tick they
-// took effect at (its ControllerStatus CHANGE_ACCEPTED answers), each as the recorded request
-// with at_tick set to that tick: fed before that tick's inputs, the replayed controller adopts
-// it at the same tick boundary.
-std::map<std::uint64_t, bolter::msg::ParameterChange> recorded_changes(const br::BagReader& bag,
-                                                                       int joint) {
-  // A recording made before the topic existed holds none (and a ControllerStatus of that time
-  // has no answer fields to read).
-  if (!bag.find_topic("bolter/parameter_change")) return {};
-  std::map<std::uint64_t, std::uint64_t> accepted;  // request_id -> tick
-  if (const auto* t = bag.find_topic("bolter/controller_status")) {
-    br::SampleFilter f;
-    f.topic_ids = {t->id};
-    bag.for_each_sample(f, [&](const br::SampleView& v) {
-      bolter::msg::ControllerStatus s;
-      if (!br::decode(v.data, s))
-        throw br::BagError(bag.file().string() + ": malformed bolter/controller_status");
-      if (s.joint() == joint && s.change_result() == bolter::msg::CHANGE_ACCEPTED)
-        accepted.try_emplace(s.change_id(), s.change_tick());
-      return true;
-    });
-  }
-  std::map<std::uint64_t, bolter::msg::ParameterChange> requests;  // request_id -> request
-  if (const auto* t = bag.find_topic("bolter/parameter_change")) {
-    br::SampleFilter f;
-    f.topic_ids = {t->id};
-    bag.for_each_sample(f, [&](const br::SampleView& v) {
-      bolter::msg::ParameterChange m;
-      if (!br::decode(v.data, m))
-        throw br::BagError(bag.file().string() + ": malformed bolter/parameter_change");
-      if (m.joint() == joint) requests.try_emplace(m.request_id(), m);
-      return true;
-    });
-  }
-  std::map<std::uint64_t, bolter::msg::ParameterChange> out;
-  for (const auto& [id, tick] : accepted) {
-    const auto r = requests.find(id);
-    if (r == requests.end())
-      throw br::BagError(fmt::format(
-          "{}: joint {}'s controller took parameter change {} into effect at tick {}, but "
-          "bolter/parameter_change holds no such request (the recording is incomplete)",
-          bag.file().string(), joint, id, tick));
-    auto m = r->second;
-    m.at_tick(tick);
-    if (!out.try_emplace(tick, m).second)
-      throw br::BagError(fmt::format("{}: two parameter changes of joint {} took effect at tick {}",
-                                     bag.file().string(), joint, tick));
-  }
-  return out;
-}
-
 int check_component(const br::BagReader& bag, const ComponentOptions& o) {
   const auto meta = bag.metadata();
   if (!meta.count("mode") || meta.at("mode") != "lockstep")
@@ -352,7 +301,7 @@ int check_component(const br::BagReader& bag, const ComponentOptions& o) {
   const auto refs = per_tick<bolter::msg::ShapedReference>(bag, "bolter/reference", o.joint);
   if (states.empty())
     throw br::BagError(fmt::format("no joint state of joint {} recorded", o.joint));
-  const auto changes = recorded_changes(bag, o.joint);
+  const auto changes = bb::recorded_changes(bag, o.joint);
   const fs::path work = o.work_dir.empty() ? fs::temp_directory_path() /
                                                  fmt::format("bolter-bag-component-{}", ::getpid())
                                            : fs::path(o.work_dir);

@@ -6,12 +6,15 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <optional>
 #include <ostream>
 #include <set>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include <bolter/msgs.hpp>
 
 #include "bolter/recorder/bag.hpp"
 #include "bolter/recorder/bag_stats.hpp"
@@ -127,5 +130,13 @@ CheckPlan plan_check(const BagReader& bag, const CheckInputs& in);
 std::string checked_recorded_params(const BagReader& bag);
 // The same checks on a parameter file's text; `where` starts the message.
 void check_stored_params(std::string_view content, const std::string& where);
+
+// The parameter changes the recorded controller of `joint` put into effect, by the tick they
+// took effect at (its ControllerStatus CHANGE_ACCEPTED answers; none when the
+// recording has no bolter/parameter_change), each as the recorded request
+// with at_tick set to that tick: fed before that tick's inputs, the replayed controller adopts
+// it at the same tick boundary.
+// Throws BagError for a malformed sample or an answer whose request the recording lacks.
+std::map<std::uint64_t, msg::ParameterChange> recorded_changes(const BagReader& bag, int joint);
 
 }  // namespace bolter::bag
