@@ -140,7 +140,9 @@ TEST(ShaperChangeDds, AnInvalidChangeIsRefusedAndAValidOneTakesOverAtItsTickWith
     const auto want = offline.on_setpoint(k, setpoint_at(k));
     const auto old = old_only.on_setpoint(k, setpoint_at(k));
     ASSERT_NEAR(refs.at(k), want->position, 1e-12) << "tick " << k;
-    if (k == kSwitch) EXPECT_NEAR(refs.at(k), old->position, 1e-12) << "a step at the switch";
+    if (k == kSwitch) {
+      EXPECT_NEAR(refs.at(k), old->position, 1e-12) << "a step at the switch";
+    }
   }
   EXPECT_GT(std::abs(refs.at(kSwitch + 100) - old_only.last()->position), 0.0);
   shaper.signal(SIGTERM);
