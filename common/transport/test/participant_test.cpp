@@ -206,7 +206,8 @@ TEST_P(OnVendor, SamplesOfEveryLengthModuloFourArriveIntact) {
   std::set<std::size_t> residues;
   for (int len = 0; len < 4; ++len) {
     ControllerStatus s = bolter::msgs::testing::make_sample<ControllerStatus>(5, 1 + len);
-    s.message(std::string(static_cast<std::size_t>(len), 'm'));
+    // The type's last field is a string: its length sets the sample's length modulo 4.
+    s.change_reason(std::string(static_cast<std::size_t>(len), 'm'));
     std::vector<std::byte> b;
     ts.serialize(&s, b);
     residues.insert(b.size() % 4);
