@@ -16,14 +16,14 @@ launch_pid=
 fail() {
   echo "FAIL: $*"
   for f in "$work"/out "$work"/err "$work"/launch.log; do
-    [ -f "$f" ] && { echo "----- $(basename "$f")"; tail -40 "$f"; }
+    [ -f "$f" ] && { echo "----- $(basename "$f")"; grep -v "^\[planner\]" "$f" | tail -60; }
   done
   [ -n "$launch_pid" ] && kill -TERM "$launch_pid" 2>/dev/null && wait "$launch_pid"
   rm -rf "$work"
   exit 1
 }
 
-"$launch" "$deployment" --no-netns --no-record --duration 120 --quiet --runs-dir "$work" \
+"$launch" "$deployment" --no-netns --no-record --duration 120 --runs-dir "$work" \
   >"$work/launch.log" 2>&1 &
 launch_pid=$!
 
@@ -38,26 +38,37 @@ run_console() {
 run_console wait-services joint_controller.1 joint_controller.3 shaper timeout 60
 [ "$rc" -eq 0 ] || fail "the system did not come up (wait-services: $rc)"
 
-run_console set 3 kp=0.12
+# Staged for a far tick (at=): the answer is the validated change (CHANGE_PENDING), whatever the
+# real-time loop's pace on a loaded machine; the controllers' and the shaper's own tests check
+# the take-over at the tick.
+at=at=1000000000
+run_console set 3 kp=0.12 $at
 [ "$rc" -eq 0 ] || fail "set 3 kp=0.12: exit $rc"
-grep -q "^set 3 kp=0.12: accepted, in effect from tick [0-9]* (kp=0.12 kd=0.1 mu=0.5)" \
-  "$work/out" || fail "set: no acceptance with the gains in effect"
+grep -q "^set 3 kp=0.12 $at: accepted, takes effect at tick 1000000000" "$work/out" ||
+  fail "set: no acceptance"
 
-# The paper's printed gains: unstable on eq. 1, refused; the gains stay.
+# The paper's printed gains: unstable on eq. 1, refused with the reason.
 run_console set 3 kp=32 kd=0.189 mu=0.308
 [ "$rc" -eq 1 ] || fail "the unstable set: exit $rc (expected 1)"
 grep -q "refused: .*unstable closed loop" "$work/out" || fail "the refusal names no instability"
 
-run_console tune 3 wcg=12 pm=70
+run_console tune 3 wcg=12 pm=70 $at
 [ "$rc" -eq 0 ] || fail "tune 3 wcg=12 pm=70: exit $rc"
-grep -q "^tune 3 wcg=12 pm=70: accepted, in effect from tick" "$work/out" || fail "tune: no acceptance"
+grep -q "^tune 3 wcg=12 pm=70 $at: accepted, takes effect at tick" "$work/out" ||
+  fail "tune: no acceptance"
 
-run_console shaper 3 zv omega=15 zeta=0.1
+# An infeasible spec: refused by the controller's tuner, naming it.
+run_console tune 3 wcg=1 pm=30
+[ "$rc" -eq 1 ] || fail "the infeasible tune: exit $rc (expected 1)"
+grep -q "refused: tuning (wcg 1 rad/s, phase margin 30 deg) is infeasible" "$work/out" ||
+  fail "the refusal names no infeasible spec"
+
+run_console shaper 3 zv omega=15 zeta=0.1 $at
 [ "$rc" -eq 0 ] || fail "shaper 3 zv omega=15 zeta=0.1: exit $rc"
-grep -q "^shaper 3 zv omega=15 zeta=0.1: accepted, in effect from tick" "$work/out" ||
+grep -q "^shaper 3 zv omega=15 zeta=0.1 $at: accepted, takes effect at tick" "$work/out" ||
   fail "shaper: no acceptance"
 
-run_console shaper 3 zvd auto
+run_console shaper 3 zvd auto $at
 [ "$rc" -eq 0 ] || fail "shaper 3 zvd auto: exit $rc"
 
 run_console set 3 kp=nan
