@@ -180,6 +180,9 @@ void JointNode::poll_parameter_changes() {
   msg::ParameterChange m;
   while (change_reader_.take(m)) {
     if (m.joint() != joint_key_ || m.kind() == msg::CHANGE_SHAPER) continue;  // shaper: its own
+    // A sender re-sends until answered: each request id is judged once.
+    if (m.request_id() != 0 && m.request_id() == last_request_id_) continue;
+    last_request_id_ = m.request_id();
     bs::ChangeRequest req;
     const auto given = [](double v) { return std::isnan(v) ? std::nullopt : std::optional(v); };
     if (m.kind() == msg::CHANGE_TUNE) {

@@ -154,6 +154,7 @@ class JointNode {
   std::uint64_t status_seq_ = 0;
   msg::ControllerStatus status_;
   std::uint64_t reported_applied_id_ = 0;  // the last adoption answered as CHANGE_ACCEPTED
+  std::uint64_t last_request_id_ = 0;      // the last ParameterChange judged
   std::chrono::steady_clock::time_point next_beat_;
 };
 

@@ -200,7 +200,7 @@ int run(int argc, char** argv) {
     if (!bs::wait_until_ready("shaper", ready_reqs, shutdown)) return 0;
     // Main thread: shaper changes (polled every 10 ms: designed here, handed to the channel
     // under the spin flag, taken over at a tick boundary), the heartbeat once a second.
-    std::array<std::uint64_t, 6> staged_id{}, switches_seen{};
+    std::array<std::uint64_t, 6> staged_id{}, switches_seen{}, last_request{};
     std::array<std::optional<bolter::shaping::Shaper>, 6> staged_design;
     auto next_beat = std::chrono::steady_clock::now();
     const auto answer = [&](int j, std::uint64_t id, msg::ChangeResult r, std::uint64_t tick,
@@ -220,6 +220,9 @@ int run(int argc, char** argv) {
             !channels[static_cast<size_t>(j - 1)])
           continue;
         const auto idx = static_cast<size_t>(j - 1);
+        // A sender re-sends until answered: each request id is judged once.
+        if (m.request_id() != 0 && m.request_id() == last_request[idx]) continue;
+        last_request[idx] = m.request_id();
         auto d = bs::evaluate_shaper_change(
             setups[idx], {m.shaper_type().to_string(), m.shaper_auto(), m.omega_rad_s(), m.zeta()});
         std::optional<bolter::shaping::SampledShaper> next;

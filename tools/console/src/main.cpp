@@ -360,23 +360,31 @@ class Session {
     m.header().stamp_ns(realtime_ns());
     m.request_id(id);
     m.source(source_);
-    change_writer_.write(m);
     std::unique_lock lock(seen_.m);
     const Clock::time_point deadline =
         Clock::now() +
         std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(opt_.timeout_s));
     std::optional<Observed::ChangeAnswer> answer;
-    seen_.cv.wait_until(lock, deadline, [&] {
-      const auto it = seen_.changes.find(id);
-      if (it == seen_.changes.end()) return false;
-      const auto r = it->second.result;
-      if (r == msg::CHANGE_ACCEPTED || r == msg::CHANGE_REFUSED ||
-          (r == msg::CHANGE_PENDING && c.change.at_tick != 0)) {
-        answer = it->second;
-        return true;
+    // Re-sent (same request id: the services act on an id once) until the first answer: the
+    // topic is volatile, and the first reader matched may be another joint's controller.
+    while (!answer && Clock::now() < deadline) {
+      if (!seen_.changes.count(id)) {
+        lock.unlock();
+        change_writer_.write(m);
+        lock.lock();
       }
-      return false;
-    });
+      seen_.cv.wait_until(lock, std::min(deadline, Clock::now() + 500ms), [&] {
+        const auto it = seen_.changes.find(id);
+        if (it == seen_.changes.end()) return false;
+        const auto r = it->second.result;
+        if (r == msg::CHANGE_ACCEPTED || r == msg::CHANGE_REFUSED ||
+            (r == msg::CHANGE_PENDING && c.change.at_tick != 0)) {
+          answer = it->second;
+          return true;
+        }
+        return false;
+      });
+    }
     lock.unlock();
     if (!answer) {
       std::cerr << fmt::format(
