@@ -173,11 +173,12 @@ PERM
   # from the planner, references only from the shaper, valve commands only from the joint
   # controllers, joint states only from the plant. The emergency stop (from the console) is
   # read by the planner and by the plant, which centres every valve while it is engaged.
+  # Parameter changes come only from the console.
   grant planner "bolter/setpoint bolter/goal_status bolter/heartbeat $profile_topic" \
     "bolter/goal bolter/joint_state bolter/emergency_stop $profile_topic"
   grant shaper \
     "bolter/reference bolter/reference/* bolter/shaper_status bolter/heartbeat $profile_topic" \
-    "bolter/setpoint $profile_topic"
+    "bolter/setpoint bolter/parameter_change $profile_topic"
   grant plant_emulator \
     "bolter/joint_state bolter/joint_state/* bolter/arm_state bolter/run_state bolter/heartbeat $profile_topic" \
     "bolter/valve_command bolter/reference bolter/reference/* bolter/run_command bolter/emergency_stop $profile_topic"
@@ -185,11 +186,11 @@ PERM
   while [ "$j" -le "$controllers" ]; do
     grant "joint_controller.$j" \
       "bolter/valve_command bolter/controller_status bolter/heartbeat $profile_topic" \
-      "bolter/joint_state bolter/joint_state/$j bolter/reference bolter/reference/$j $profile_topic"
+      "bolter/joint_state bolter/joint_state/$j bolter/reference bolter/reference/$j bolter/parameter_change $profile_topic"
     j=$((j + 1))
   done
   grant recorder "bolter/heartbeat $profile_topic" "*"
-  grant console "bolter/goal bolter/emergency_stop bolter/run_event bolter/run_command" "*"
+  grant console "bolter/goal bolter/emergency_stop bolter/run_event bolter/run_command bolter/parameter_change" "*"
   for h in $hosts; do grant "monitor.$h" "" "*"; done
   [ "$intruders" = 1 ] && grant intruder "" "*"
   [ "$bench" = 1 ] && grant bench "bench_*" "bench_*"

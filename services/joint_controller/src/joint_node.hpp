@@ -67,6 +67,9 @@ class JointNode {
   // Main thread, about every 10 ms: the status sample when its block of ticks changed, the
   // heartbeat once a second.
   void publish_status();
+  // Main thread, about every 10 ms: judges the parameter changes received for this joint (README
+  // "Parameter changes"), hands an accepted one to the loop, and answers in ControllerStatus.
+  void poll_parameter_changes();
   // The SUMMARY line.
   std::string summary();
 
@@ -85,13 +88,18 @@ class JointNode {
     bool hold = false;
   };
 
+  void answer_change(std::uint64_t id, msg::ChangeResult result, std::uint64_t tick,
+                     const std::string& reason);
+
   const int joint_id_;
   const std::uint8_t joint_key_;
   const std::string service_;
   const NodeOptions options_;
   services::JointSetup setup_;
   controller::DiscreteController controller_;
-  loop::DiscreteLaw law_{controller_};  // activated at the first sample, as JointLoop does
+  // A parameter change on its way from the main thread to the loop (guarded by core_lock_).
+  loop::DesignHandover handover_;
+  loop::DiscreteLaw law_{controller_, &handover_};  // activated at the first sample, as JointLoop
   std::optional<loop::ControllerCore> core_;
   services::SpinFlag core_lock_;  // the state and reference callbacks may run on two threads
   services::SeqLockBox<StatusSnapshot> status_box_;
@@ -101,6 +109,7 @@ class JointNode {
   std::unique_ptr<services::Heartbeat> heartbeat_;
   transport::Reader<msg::JointState> state_reader_;
   transport::Reader<msg::ShapedReference> reference_reader_;
+  transport::Reader<msg::ParameterChange> change_reader_;  // polled by the main thread
   std::string state_topic_, reference_topic_;
 
   // Hot path: no allocation (the sample is a member), no blocking lock.
@@ -113,6 +122,8 @@ class JointNode {
   std::uint64_t last_status_block_ = std::numeric_limits<std::uint64_t>::max();  // none yet
   std::uint64_t status_seq_ = 0;
   msg::ControllerStatus status_;
+  std::uint64_t reported_applied_id_ = 0;  // the last adoption answered as CHANGE_ACCEPTED
+  std::uint64_t last_request_id_ = 0;      // the last ParameterChange judged
   std::chrono::steady_clock::time_point next_beat_;
 };
 

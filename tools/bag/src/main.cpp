@@ -305,6 +305,7 @@ int check_component(const br::BagReader& bag, const ComponentOptions& o) {
   const auto refs = per_tick<bolter::msg::ShapedReference>(bag, "bolter/reference", o.joint);
   if (states.empty())
     throw br::BagError(fmt::format("no joint state of joint {} recorded", o.joint));
+  const auto changes = bb::recorded_changes(bag, o.joint);
   const fs::path work = o.work_dir.empty() ? fs::temp_directory_path() /
                                                  fmt::format("bolter-bag-component-{}", ::getpid())
                                            : fs::path(o.work_dir);
@@ -363,6 +364,18 @@ int check_component(const br::BagReader& bag, const ComponentOptions& o) {
                                     answers.try_emplace(c.state_tick(), c);
                                     cv.notify_all();
                                   }});
+  // Parameter changes: the recorded requests, and the replayed controller's answers.
+  auto change_writer =
+      participant.create_writer<bolter::msg::ParameterChange>("bolter/parameter_change");
+  std::map<std::uint64_t, bolter::msg::ControllerStatus> change_answers;  // by change_id
+  auto status_reader = participant.create_reader<bolter::msg::ControllerStatus>(
+      "bolter/controller_status", bt::ReaderOptions<bolter::msg::ControllerStatus>{
+                                      .on_sample = [&](const bolter::msg::ControllerStatus& s) {
+                                        if (s.joint() != o.joint || s.change_id() == 0) return;
+                                        std::lock_guard lock(m);
+                                        change_answers[s.change_id()] = s;
+                                        cv.notify_all();
+                                      }});
   const auto ready_until = std::chrono::steady_clock::now() + 20s;
   while (slurp(log).find("READY") == std::string::npos) {
     if (std::chrono::steady_clock::now() > ready_until || ::waitpid(pid, nullptr, WNOHANG) == pid)
@@ -371,7 +384,9 @@ int check_component(const br::BagReader& bag, const ComponentOptions& o) {
   }
   // Our side of the matches too: a volatile sample written before its reader is matched is lost.
   if (!state_writer.wait_for_matched(1, 10s) || !ref_writer.wait_for_matched(1, 10s) ||
-      !command_reader.wait_for_matched(1, 10s))
+      !command_reader.wait_for_matched(1, 10s) ||
+      (!changes.empty() &&
+       (!change_writer.wait_for_matched(1, 10s) || !status_reader.wait_for_matched(1, 10s))))
     throw br::BagError("the controller's endpoints did not match: " + slurp(log));
   const auto show = progress_printer("replayed ticks", o.progress);
   br::BagWriter out(work / "component.bag", true);
@@ -382,6 +397,26 @@ int check_component(const br::BagReader& bag, const ComponentOptions& o) {
   std::vector<std::vector<std::byte>> keep;
   std::uint64_t n = 0;
   for (const auto& [tick, state] : states) {
+    if (const auto c = changes.find(tick); c != changes.end()) {
+      // Fed before the inputs of the tick it took effect at; the controller stages it (its
+      // CHANGE_PENDING answer) and adopts it at that tick boundary.
+      change_writer.write(c->second);
+      const auto id = c->second.request_id();
+      std::unique_lock lock(m);
+      if (!cv.wait_for(lock, std::chrono::milliseconds(o.tick_timeout_ms),
+                       [&] { return change_answers.count(id) > 0; }))
+        throw br::BagError(
+            fmt::format("the controller did not answer parameter change {} within "
+                        "{} ms",
+                        id, o.tick_timeout_ms));
+      if (change_answers.at(id).change_result() == bolter::msg::CHANGE_REFUSED) {
+        std::cout << fmt::format(
+            "DIVERGED: parameter change {} took effect at tick {} in the recording; the replayed "
+            "controller refused it: {}\n",
+            id, tick, change_answers.at(id).change_reason().to_string());
+        return kExitDiverged;
+      }
+    }
     // Re-sent like the plant emulator does (a controller answers a repeated state with the same
     // command, without a second update).
     const auto give_up =
@@ -410,8 +445,10 @@ int check_component(const br::BagReader& bag, const ComponentOptions& o) {
   copt.tolerance = o.tolerance;
   const br::BagReader actual(work / "component.bag");
   const auto result = bb::compare(bag, actual, copt);
-  std::cout << fmt::format("joint_controller.{} fed {} recorded ticks of its inputs\n", o.joint,
-                           states.size())
+  std::cout << fmt::format(
+                   "joint_controller.{} fed {} recorded ticks of its inputs and {} "
+                   "parameter change(s)\n",
+                   o.joint, states.size(), changes.size())
             << bb::format_compare(result, copt);
   return result.equal() ? 0 : kExitDiverged;
 }

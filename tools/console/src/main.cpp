@@ -83,6 +83,14 @@ struct Observed {
     Clock::time_point at;
   };
   std::map<std::string, Beat> heartbeats;
+  // The newest answer to each parameter change (ControllerStatus / ShaperStatus change_id).
+  struct ChangeAnswer {
+    msg::ChangeResult result = msg::CHANGE_NONE;
+    std::uint64_t tick = 0;
+    std::string reason;
+    double kp = 0, kd = 0, mu = 0;
+  };
+  std::map<std::uint64_t, ChangeAnswer> changes;
 };
 
 template <class T>
@@ -97,6 +105,7 @@ class Session {
   Session(const Options& opt, std::optional<bolter::config::Params> params)
       : opt_(opt), params_(std::move(params)), participant_(make_participant(opt)) {
     goal_writer_ = participant_.create_writer<msg::OperatorGoal>("bolter/goal");
+    change_writer_ = participant_.create_writer<msg::ParameterChange>("bolter/parameter_change");
     estop_writer_ = participant_.create_writer<msg::EmergencyStop>("bolter/emergency_stop");
     bt::ReaderOptions<msg::GoalStatus> so;
     so.on_sample = [this](const msg::GoalStatus& s) {
@@ -121,9 +130,31 @@ class Session {
     bt::ReaderOptions<msg::ControllerStatus> cs;
     cs.on_sample = [this](const msg::ControllerStatus& s) {
       store_keyed(seen_, seen_.controller, s);
+      if (s.change_id() == 0) return;
+      {
+        std::lock_guard lock(seen_.m);
+        seen_.changes[s.change_id()] = {s.change_result(),
+                                        s.change_tick(),
+                                        s.change_reason().to_string(),
+                                        s.kp(),
+                                        s.kd(),
+                                        s.mu()};
+      }
+      seen_.cv.notify_all();
     };
     controller_reader_ =
         participant_.create_reader<msg::ControllerStatus>("bolter/controller_status", cs);
+    bt::ReaderOptions<msg::ShaperStatus> ss;
+    ss.on_sample = [this](const msg::ShaperStatus& s) {
+      if (s.change_id() == 0) return;
+      {
+        std::lock_guard lock(seen_.m);
+        seen_.changes[s.change_id()] = {s.change_result(), s.change_tick(),
+                                        s.change_reason().to_string()};
+      }
+      seen_.cv.notify_all();
+    };
+    shaper_reader_ = participant_.create_reader<msg::ShaperStatus>("bolter/shaper_status", ss);
     bt::ReaderOptions<msg::Heartbeat> hs;
     hs.on_sample = [this](const msg::Heartbeat& h) {
       {
@@ -146,6 +177,7 @@ class Session {
     reference_reader_ = {};
     setpoint_reader_ = {};
     controller_reader_ = {};
+    shaper_reader_ = {};
     heartbeat_reader_ = {};
   }
 
@@ -155,6 +187,8 @@ class Session {
       case bc::CommandKind::kGoal:
         return c.goal.kind == bolter::goals::Kind::kEstop ? send_estop(c.goal.engage)
                                                           : send_goal(c);
+      case bc::CommandKind::kParameterChange:
+        return send_change(c);
       case bc::CommandKind::kStatus:
         print_status();
         return kExitOk;
@@ -271,6 +305,74 @@ class Session {
     }
     say(fmt::format("goal {} accepted: {} (planned {:.3f} s)", number, c.text,
                     decision->planned_duration_s()));
+    return kExitOk;
+  }
+
+  // set / tune / shaper: published, then the answer of the joint's controller (ControllerStatus)
+  // or of the shaper (ShaperStatus): accepted from tick N, or refused with the reason. With at=TICK
+  // the validated change (pending) is the answer: it takes effect when the run reaches that tick.
+  int send_change(const bc::Command& c) {
+    const bool shaper = c.change.kind == bc::ParameterChange::Kind::kShaper;
+    const char* who = shaper ? "shaper" : "joint controller";
+    const auto timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
+        std::chrono::duration<double>(opt_.timeout_s));
+    if (!change_writer_.wait_for_matched(1, timeout) ||
+        !(shaper ? shaper_reader_.wait_for_matched(1, timeout)
+                 : controller_reader_.wait_for_matched(1, timeout))) {
+      std::cerr << fmt::format(
+          "bolter-console: no {} matched bolter/parameter_change and {} within {:g} s\n", who,
+          shaper ? "bolter/shaper_status" : "bolter/controller_status", opt_.timeout_s);
+      return kExitNoAnswer;
+    }
+    msg::ParameterChange m = bc::to_message(c.change);
+    const std::uint64_t id = ++next_goal_id_;  // the same id space: unique per session
+    m.header().seq(++change_seq_);
+    m.header().stamp_ns(realtime_ns());
+    m.request_id(id);
+    m.source(source_);
+    std::unique_lock lock(seen_.m);
+    const Clock::time_point deadline =
+        Clock::now() +
+        std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(opt_.timeout_s));
+    std::optional<Observed::ChangeAnswer> answer;
+    // Re-sent (same request id: the services act on an id once) until the first answer: the
+    // topic is volatile, and the first reader matched may be another joint's controller.
+    while (!answer && Clock::now() < deadline) {
+      if (!seen_.changes.count(id)) {
+        lock.unlock();
+        change_writer_.write(m);
+        lock.lock();
+      }
+      seen_.cv.wait_until(lock, std::min(deadline, Clock::now() + 500ms), [&] {
+        const auto it = seen_.changes.find(id);
+        if (it == seen_.changes.end()) return false;
+        const auto r = it->second.result;
+        if (r == msg::CHANGE_ACCEPTED || r == msg::CHANGE_REFUSED ||
+            (r == msg::CHANGE_PENDING && c.change.at_tick != 0)) {
+          answer = it->second;
+          return true;
+        }
+        return false;
+      });
+    }
+    lock.unlock();
+    if (!answer) {
+      std::cerr << fmt::format(
+          "bolter-console: {}: no answer from the {} of joint {} within {:g} s\n", c.text, who,
+          c.change.joint, opt_.timeout_s);
+      return kExitNoAnswer;
+    }
+    if (answer->result == msg::CHANGE_REFUSED) {
+      std::cout << fmt::format("{}: refused: {}", c.text, answer->reason) << std::endl;
+      return kExitRejected;
+    }
+    if (answer->result == msg::CHANGE_PENDING)
+      say(fmt::format("{}: accepted, takes effect at tick {}", c.text, answer->tick));
+    else if (shaper)
+      say(fmt::format("{}: accepted, in effect from tick {}", c.text, answer->tick));
+    else
+      say(fmt::format("{}: accepted, in effect from tick {} (kp={} kd={} mu={})", c.text,
+                      answer->tick, answer->kp, answer->kd, answer->mu));
     return kExitOk;
   }
 
@@ -468,16 +570,19 @@ class Session {
   std::optional<bolter::config::Params> params_;
   bt::Participant participant_;
   bt::Writer<msg::OperatorGoal> goal_writer_;
+  bt::Writer<msg::ParameterChange> change_writer_;
   bt::Writer<msg::EmergencyStop> estop_writer_;
   bt::Reader<msg::GoalStatus> status_reader_;
   bt::Reader<msg::JointState> state_reader_;
   bt::Reader<msg::ShapedReference> reference_reader_;
   bt::Reader<msg::JointSetpoint> setpoint_reader_;
+  bt::Reader<msg::ShaperStatus> shaper_reader_;
   bt::Reader<msg::ControllerStatus> controller_reader_;
   bt::Reader<msg::Heartbeat> heartbeat_reader_;
   Observed seen_;
   std::string source_;
   std::uint64_t next_goal_id_ = 0;
+  std::uint64_t change_seq_ = 0;
   std::uint64_t goal_seq_ = 0;
   std::uint64_t estop_seq_ = 0;
   std::uint64_t last_goal_ = 0;
