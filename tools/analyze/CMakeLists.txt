@@ -9,11 +9,13 @@ add_library(bolter_analyze_core STATIC
   src/commands.cpp
   src/report.cpp
   src/gnuplot.cpp
-  src/csv.cpp)
+  src/csv.cpp
+  src/identify_cmd.cpp)
 target_include_directories(bolter_analyze_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(bolter_analyze_core PUBLIC
   bolter::plant bolter::controller bolter::analysis bolter::shaping bolter::metrics
-  bolter::simulation bolter_service_setup nlohmann_json::nlohmann_json fmt::fmt)
+  bolter::simulation bolter::identification bolter::config bolter_recording bolter_service_setup
+  nlohmann_json::nlohmann_json fmt::fmt)
 bolter_warnings(bolter_analyze_core)
 
 add_executable(bolter-analyze src/main.cpp)
@@ -45,3 +47,10 @@ endforeach()
 # The report computes a few dozen exact responses; give it room under the sanitizers.
 set_tests_properties(bolter_analyze_cli.paper_report PROPERTIES TIMEOUT 1200)
 target_link_libraries(bolter-analyze PRIVATE bolter::log)
+
+bolter_add_unit_test(bolter_analyze_identify_test
+  SOURCES test/identify_cmd_test.cpp
+  LIBS bolter_analyze_core)
+target_compile_definitions(bolter_analyze_identify_test PRIVATE
+  BOLTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}" BOLTER_ANALYZE_BINARY="$<TARGET_FILE:bolter-analyze>")
+add_dependencies(bolter_analyze_identify_test bolter-analyze)

@@ -26,8 +26,8 @@ plant::LinearPlant to_plant(const Params& p) {
 // The model's output for the recorded input; false if the parameters are not a valid plant.
 bool simulate(const Params& p, const Record& r, Eigen::VectorXd& out) {
   const plant::LinearPlant lp = to_plant(p);
-  if (!(std::isfinite(lp.velocity_gain) && std::isfinite(lp.omega_h) &&
-        std::isfinite(lp.zeta_h) && lp.velocity_gain > 0 && lp.omega_h > 0 && lp.zeta_h > 0)) {
+  if (!(std::isfinite(lp.velocity_gain) && std::isfinite(lp.omega_h) && std::isfinite(lp.zeta_h) &&
+        lp.velocity_gain > 0 && lp.omega_h > 0 && lp.zeta_h > 0)) {
     return false;
   }
   plant::DiscreteLinearPlant d(lp, r.sample_time_s);
@@ -243,8 +243,8 @@ Estimate identify_linear(const Record& r, const Options& o) {
   Eigen::MatrixXd others(j.rows(), 4), mode(j.rows(), 2);
   others << j.col(0), j.col(3), j.col(4), j.col(5);
   mode << j.col(1), j.col(2);
-  const Eigen::MatrixXd q = others.householderQr().householderQ() *
-                            Eigen::MatrixXd::Identity(j.rows(), 4);
+  const Eigen::MatrixXd q =
+      others.householderQr().householderQ() * Eigen::MatrixXd::Identity(j.rows(), 4);
   const Eigen::MatrixXd perp = mode - q * (q.transpose() * mode);
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(perp);
   e.mode_sensitivity = svd.singularValues().minCoeff() / (std::sqrt(n) * y_std);

@@ -130,8 +130,7 @@ TEST(IdentifyLinear, ReportsSlowInputAsNotExcitingTheMode) {
   const bi::Estimate e = bi::identify_linear(open_loop(truth, u));
   ASSERT_TRUE(e.ok) << e.message;
   EXPECT_FALSE(e.excited) << "mode sensitivity " << e.mode_sensitivity;
-  EXPECT_NE(e.message.find("does not excite the hydraulic mode"), std::string::npos)
-      << e.message;
+  EXPECT_NE(e.message.find("does not excite the hydraulic mode"), std::string::npos) << e.message;
   EXPECT_NE(bi::format_estimate(e).find("does not excite"), std::string::npos);
   // The integrator's gain is still determined by a slow input.
   EXPECT_NEAR(e.plant.velocity_gain / truth.velocity_gain, 1.0, 0.03);
@@ -183,8 +182,7 @@ TEST(IdentifyLinear, MalformedRecordsAreRejectedWithTheProblemNamed) {
     bi::identify_linear(r);
     FAIL() << "no exception";
   } catch (const std::invalid_argument& ex) {
-    EXPECT_NE(std::string(ex.what()).find("100 valve commands but 99 positions"),
-              std::string::npos)
+    EXPECT_NE(std::string(ex.what()).find("100 valve commands but 99 positions"), std::string::npos)
         << ex.what();
   }
   r.y.push_back(0.0);

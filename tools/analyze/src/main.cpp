@@ -3,12 +3,14 @@
 // messages go to stderr.
 #include <CLI/CLI.hpp>
 #include <bolter/log/log.hpp>
+#include <bolter/recorder/bag.hpp>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "commands.hpp"
+#include "identify_cmd.hpp"
 #include "specs.hpp"
 
 namespace {
@@ -120,6 +122,15 @@ int main(int argc, char** argv) {
   paper_cmd->add_option("--pm", paper.pm, "phase margin of the tuned controllers, degrees");
   paper_cmd->add_flag("--json", json_flag, "print one JSON object");
 
+  bolter::analyze::IdentifyOptions ident;
+  auto* ident_cmd = app.add_subcommand(
+      "identify", "estimate a joint's eq. 1 model (Kv, omega_h, zeta_h) from a recording");
+  ident_cmd->add_option("bag", ident.bag, "the recording (.bag)")->required();
+  ident_cmd->add_option("--joint", ident.joint, "joint id 1..6")->required();
+  ident_cmd->add_option("--ts", ident.ts,
+                        "sample time in s (default: the recorded parameter file)");
+  ident_cmd->add_flag("--json", json_flag, "print one JSON object");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -141,6 +152,8 @@ int main(int argc, char** argv) {
       result = bolter::analyze::run_tune(tune);
     } else if (*shaper_cmd) {
       result = bolter::analyze::run_shaper(shaper);
+    } else if (*ident_cmd) {
+      result = bolter::analyze::run_identify(ident);
     } else {
       result = bolter::analyze::run_paper(paper);
     }
@@ -151,6 +164,8 @@ int main(int argc, char** argv) {
     return result.exit_code;
   } catch (const bolter::analyze::SpecError& e) {
     return fail(bolter::log::parse_error_message(app, e), as_json, kExitBadInput);
+  } catch (const bolter::recorder::BagError& e) {
+    return fail(e.what(), as_json, kExitBadInput);
   } catch (const std::exception& e) {
     return fail(e.what(), as_json, kExitFailure);
   }

@@ -43,9 +43,9 @@ struct Estimate {
   std::string message;   // human-readable verdict
   plant::LinearPlant plant;
   Interval velocity_gain, omega_h, zeta_h;
-  double vaf = 0.0;            // variance accounted for, 1 - var(y - y_hat) / var(y)
-  double nrms = 0.0;           // rms(y - y_hat) / std(y)
-  double residual_rms = 0.0;   // rms(y - y_hat), m
+  double vaf = 0.0;           // variance accounted for, 1 - var(y - y_hat) / var(y)
+  double nrms = 0.0;          // rms(y - y_hat) / std(y)
+  double residual_rms = 0.0;  // rms(y - y_hat), m
   // Smallest singular value of the output's sensitivity to (ln wh, ln zeta), initial state
   // projected out, per sample and relative to std(y): how much (as a fraction of the signal's
   // spread) the output changes for a unit relative change of the worst-determined combination

@@ -1,0 +1,134 @@
+#include "identify_cmd.hpp"
+
+#include <bolter/config/params.hpp>
+#include <bolter/recorder/bag.hpp>
+#include <bolter/recorder/sample_codec.hpp>
+#include <cmath>
+#include <map>
+#include <utility>
+
+#include "specs.hpp"
+
+namespace bolter::analyze {
+namespace {
+
+struct Reading {
+  double position = 0.0;
+  double spool = 0.0;
+};
+
+double recorded_sample_time(const recorder::BagReader& bag, std::string& source) {
+  for (const auto& f : bag.files()) {
+    if (f.role != "params") continue;
+    source = f.path;
+    return config::parse_params(f.content, f.path).sample_time_s();
+  }
+  throw SpecError(bag.file().string() +
+                  ": the recording holds no parameter file; give the sample time with --ts");
+}
+
+nlohmann::json interval_json(const identification::Interval& i) {
+  return {{"value", i.value},
+          {"ci95", {i.lower, i.upper}},
+          {"relative_std_error", i.relative_std_error}};
+}
+
+}  // namespace
+
+BagRecord record_from_bag(const std::string& file, int joint, const std::optional<double>& ts) {
+  if (joint < 1 || joint > 6) {
+    throw SpecError("--joint must be 1..6, got " + std::to_string(joint));
+  }
+  const recorder::BagReader bag(file);
+  recorder::SampleFilter filter;
+  for (const auto& t : bag.topics()) {
+    if (t.type_name == "bolter::msg::JointState") filter.topic_ids.push_back(t.id);
+  }
+  if (filter.topic_ids.empty()) {
+    throw SpecError(file + ": no JointState topic in this recording");
+  }
+  std::map<std::uint64_t, Reading> by_tick;  // re-deliveries collapse by tick
+  bag.for_each_sample(filter, [&](const recorder::SampleView& v) {
+    msg::JointState s;
+    if (recorder::decode(v.data, s) && s.joint() == joint) {
+      by_tick[s.header().tick()] = {s.position(), s.spool_position()};
+    }
+    return true;
+  });
+  if (by_tick.size() < 2) {
+    throw SpecError(file + ": " + std::to_string(by_tick.size()) + " JointState samples of joint " +
+                    std::to_string(joint) + "; nothing to identify");
+  }
+  // The longest run of consecutive ticks.
+  auto best_begin = by_tick.begin(), run_begin = by_tick.begin();
+  std::size_t best_len = 1, run_len = 1, runs = 1;
+  for (auto it = std::next(by_tick.begin()), prev = by_tick.begin(); it != by_tick.end();
+       prev = it++) {
+    if (it->first == prev->first + 1) {
+      ++run_len;
+    } else {
+      ++runs;
+      run_begin = it;
+      run_len = 1;
+    }
+    if (run_len > best_len) {
+      best_len = run_len;
+      best_begin = run_begin;
+    }
+  }
+  BagRecord out;
+  out.first_tick = best_begin->first;
+  out.gaps = runs - 1;
+  if (ts) {
+    out.record.sample_time_s = *ts;
+    out.ts_source = "--ts";
+  } else {
+    out.record.sample_time_s = recorded_sample_time(bag, out.ts_source);
+  }
+  auto it = best_begin;
+  for (std::size_t k = 0; k < best_len; ++k, ++it) {
+    out.record.y.push_back(it->second.position);
+    const auto next = std::next(it);
+    out.record.u.push_back(k + 1 < best_len ? next->second.spool : 0.0);
+  }
+  return out;
+}
+
+CommandResult run_identify(const IdentifyOptions& opt) {
+  const double jv = parse_finite_double(opt.joint, "--joint");
+  const int joint = static_cast<int>(jv);
+  if (static_cast<double>(joint) != jv) {
+    throw SpecError("--joint must be an integer 1..6, got '" + opt.joint + "'");
+  }
+  std::optional<double> ts;
+  if (opt.ts) {
+    ts = parse_finite_double(*opt.ts, "--ts");
+    if (!(*ts > 0.0)) throw SpecError("--ts must be > 0 s");
+  }
+  const BagRecord br = record_from_bag(opt.bag, joint, ts);
+  const identification::Estimate e = identification::identify_linear(br.record);
+  CommandResult r;
+  r.json = {{"bag", opt.bag},
+            {"joint", joint},
+            {"samples", e.samples},
+            {"first_tick", br.first_tick},
+            {"tick_gaps", br.gaps},
+            {"sample_time_s", br.record.sample_time_s},
+            {"sample_time_from", br.ts_source},
+            {"identified", e.ok},
+            {"excited", e.excited},
+            {"message", e.message}};
+  if (!e.ok) {
+    r.json["reason"] = e.message;
+    r.exit_code = 1;
+    return r;
+  }
+  r.json["velocity_gain"] = interval_json(e.velocity_gain);
+  r.json["omega_h_rad_s"] = interval_json(e.omega_h);
+  r.json["zeta_h"] = interval_json(e.zeta_h);
+  r.json["fit"] = {{"vaf", e.vaf}, {"nrms", e.nrms}, {"residual_rms_m", e.residual_rms}};
+  r.json["mode_sensitivity"] = e.mode_sensitivity;
+  return r;
+}
+
+}  // namespace bolter::analyze

@@ -1,0 +1,133 @@
+// `bolter-analyze identify` on a real bag file: JointState samples of a closed-loop step written
+// as the lockstep emulator publishes them (position at tick k, spool_position = the command held
+// over tick k-1 -> k), with the parameter file stored in the bag as the recorder stores it. The
+// expected parameters come from that parameter file through common/config.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <bolter/config/params.hpp>
+#include <bolter/recorder/bag.hpp>
+#include <bolter/recorder/sample_codec.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "bolter/plant/discrete_linear_plant.hpp"
+#include "bolter/plant/hydraulic_params.hpp"
+#include "identify_cmd.hpp"
+
+namespace fs = std::filesystem;
+namespace ba = bolter::analyze;
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The deployed parameter file with every joint's Kv scaled by `gain_scale`.
+std::string params_with_gain_scale(double gain_scale) {
+  std::string text = slurp(fs::path(BOLTER_SOURCE_DIR) / "deploy/params/joints.yaml");
+  const std::string key = "gain_scale: 1.0";
+  const auto at = text.find(key);
+  EXPECT_NE(at, std::string::npos);
+  text.replace(at, key.size(), "gain_scale: " + std::to_string(gain_scale));
+  return text;
+}
+
+// Joint 2 under a P law stepping 0.3 -> 0.4 m at tick 100; the other joints are not recorded.
+void write_bag(const fs::path& file, const std::string& params, const bolter::plant::LinearPlant& p,
+               double ts, bool skip_tick_500) {
+  namespace br = bolter::recorder;
+  br::BagWriter w(file, true);
+  w.add_file("params", "etc/params/joints.yaml", params);
+  const auto topic = w.add_topic("bolter/joint_state", "bolter::msg::JointState", "", "q");
+  w.begin();
+  const auto writer = w.add_writer(topic, "aa");
+  bolter::plant::DiscreteLinearPlant plant(p, ts);
+  plant.reset(0.3);
+  double held = 0.0;
+  for (std::uint64_t k = 0; k < 3000; ++k) {
+    bolter::msg::JointState s;
+    s.joint(2);
+    s.header().seq(k + 1);
+    s.header().tick(k);
+    s.position(plant.position());
+    s.spool_position(held);
+    const auto bytes = br::encode(s);
+    if (!(skip_tick_500 && k == 500)) {
+      w.add_sample({topic, writer, static_cast<std::int64_t>(k), static_cast<std::int64_t>(k),
+                    k + 1, k, bytes});
+    }
+    held = 0.155 * ((k >= 100 ? 0.4 : 0.3) - plant.position());
+    plant.step(held);
+  }
+  w.commit();
+  w.finish();
+}
+
+class IdentifyCommand : public ::testing::Test {
+ protected:
+  fs::path dir_ = fs::temp_directory_path() / ("bolter-identify-" + std::to_string(::getpid()));
+  void SetUp() override { fs::create_directories(dir_); }
+  void TearDown() override { fs::remove_all(dir_); }
+};
+
+}  // namespace
+
+TEST_F(IdentifyCommand, EstimatesTheRecordedJointWithinTolerance) {
+  for (double scale : {0.8, 1.2}) {
+    SCOPED_TRACE(scale);
+    const std::string params = params_with_gain_scale(scale);
+    const auto cfg = bolter::config::parse_params(params, "joints.yaml");
+    bolter::plant::LinearPlant truth = bolter::plant::paper_plant();  // the file's preset
+    truth.velocity_gain *= cfg.joint(2).plant.gain_scale;
+    const fs::path bag = dir_ / "run.bag";
+    write_bag(bag, params, truth, cfg.sample_time_s(), false);
+
+    const auto r = ba::run_identify({bag.string(), "2", std::nullopt});
+    ASSERT_EQ(r.exit_code, 0) << r.json.dump();
+    EXPECT_EQ(r.json["sample_time_s"].get<double>(), 0.001);
+    EXPECT_TRUE(r.json["excited"].get<bool>());
+    EXPECT_NEAR(r.json["velocity_gain"]["value"].get<double>() / truth.velocity_gain, 1.0, 0.03);
+    EXPECT_NEAR(r.json["omega_h_rad_s"]["value"].get<double>() / truth.omega_h, 1.0, 0.05);
+    EXPECT_NEAR(r.json["zeta_h"]["value"].get<double>() / truth.zeta_h, 1.0, 0.05);
+  }
+}
+
+TEST_F(IdentifyCommand, BinaryPrintsOneJsonObject) {
+  const std::string params = params_with_gain_scale(0.8);
+  const fs::path bag = dir_ / "run.bag";
+  write_bag(bag, params, bolter::plant::paper_plant(), 0.001, true);
+  const std::string cmd =
+      std::string(BOLTER_ANALYZE_BINARY) + " identify " + bag.string() + " --joint 2 --json";
+  FILE* f = ::popen(cmd.c_str(), "r");
+  ASSERT_NE(f, nullptr);
+  std::string out;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, f)) out += buf;
+  ASSERT_EQ(::pclose(f), 0) << out;
+  const auto j = nlohmann::json::parse(out);
+  EXPECT_EQ(j["tick_gaps"].get<int>(), 1);  // the run after the missing tick 500 is used
+  EXPECT_EQ(j["first_tick"].get<int>(), 501);
+  EXPECT_NEAR(j["velocity_gain"]["value"].get<double>() / 45.1, 1.0, 0.03);
+}
+
+TEST_F(IdentifyCommand, UnknownJointAndMissingTopicAreClearErrors) {
+  const fs::path bag = dir_ / "run.bag";
+  write_bag(bag, params_with_gain_scale(1.0), bolter::plant::paper_plant(), 0.001, false);
+  EXPECT_THROW(ba::run_identify({bag.string(), "7", std::nullopt}), ba::SpecError);
+  try {
+    ba::run_identify({bag.string(), "3", std::nullopt});
+    FAIL() << "no exception";
+  } catch (const ba::SpecError& e) {
+    EXPECT_NE(std::string(e.what()).find("0 JointState samples of joint 3"), std::string::npos)
+        << e.what();
+  }
+}
