@@ -12,8 +12,8 @@ namespace bolter::analyze {
 
 struct IdentifyOptions {
   std::string bag;
-  std::string joint;                 // id 1..6
-  std::optional<std::string> ts;     // sample time, s; default: the recorded parameter file's
+  std::string joint;              // id 1..6
+  std::optional<std::string> ts;  // sample time, s; default: the recorded parameter file's
 };
 
 // One joint's record from a bag: y[k] = position at tick k; u[k] = the valve opening held over
@@ -22,8 +22,8 @@ struct IdentifyOptions {
 struct BagRecord {
   identification::Record record;
   std::uint64_t first_tick = 0;
-  std::size_t gaps = 0;         // missing ticks outside the run used
-  std::string ts_source;        // "--ts" or the parameter file's path in the bag
+  std::size_t gaps = 0;   // missing ticks outside the run used
+  std::string ts_source;  // "--ts" or the parameter file's path in the bag
 };
 BagRecord record_from_bag(const std::string& bag, int joint, const std::optional<double>& ts);
 

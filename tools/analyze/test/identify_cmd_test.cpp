@@ -131,3 +131,35 @@ TEST_F(IdentifyCommand, UnknownJointAndMissingTopicAreClearErrors) {
         << e.what();
   }
 }
+
+// A real recording: the golden lockstep run of bolter-launch (tests/recorder/golden/cyclone.bag:
+// the emulator's linear joints, the deployed controllers, planner and shaper, 0.15 s). The
+// expected plant is the one the parameter file stored in the bag defines, read through
+// common/config. The run's planned, shaped moves are smooth and short: they fix the model on
+// these noise-free data but do not excite the hydraulic mode by the library's criterion, and the
+// command says so.
+TEST(IdentifyGoldenRecording, MatchesTheRecordedParameterFileAndReportsWeakExcitation) {
+  const fs::path bag = fs::path(BOLTER_SOURCE_DIR) / "tests/recorder/golden/cyclone.bag";
+  std::optional<bolter::config::Params> cfg;
+  for (const auto& f : bolter::recorder::BagReader(bag).files()) {
+    if (f.role == "params") cfg = bolter::config::parse_params(f.content, f.path);
+  }
+  ASSERT_TRUE(cfg.has_value()) << "no parameter file in " << bag;
+  for (int j = 1; j <= 6; ++j) {
+    SCOPED_TRACE(j);
+    const auto& pc = cfg->joint(j).plant;
+    ASSERT_EQ(pc.model, bolter::config::PlantModel::kLinear);
+    ASSERT_EQ(pc.preset, bolter::config::PlantPreset::kPaper);
+    bolter::plant::LinearPlant truth = bolter::plant::paper_plant();
+    truth.velocity_gain *= pc.gain_scale;
+    const auto r = ba::run_identify({bag.string(), std::to_string(j), std::nullopt});
+    ASSERT_EQ(r.exit_code, 0) << r.json.dump();
+    EXPECT_EQ(r.json["tick_gaps"].get<int>(), 0);
+    EXPECT_NEAR(r.json["velocity_gain"]["value"].get<double>() / truth.velocity_gain, 1.0, 0.03);
+    EXPECT_NEAR(r.json["omega_h_rad_s"]["value"].get<double>() / truth.omega_h, 1.0, 0.05);
+    EXPECT_NEAR(r.json["zeta_h"]["value"].get<double>() / truth.zeta_h, 1.0, 0.05);
+    EXPECT_FALSE(r.json["excited"].get<bool>());
+    EXPECT_NE(r.json["message"].get<std::string>().find("does not excite the hydraulic mode"),
+              std::string::npos);
+  }
+}
