@@ -54,3 +54,15 @@ bolter_add_unit_test(bolter_analyze_identify_test
 target_compile_definitions(bolter_analyze_identify_test PRIVATE
   BOLTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}" BOLTER_ANALYZE_BINARY="$<TARGET_FILE:bolter-analyze>")
 add_dependencies(bolter_analyze_identify_test bolter-analyze)
+
+# The same on a fresh lockstep run of bolter-launch (real processes over DDS, isolated).
+add_executable(bolter_analyze_identify_launch_test test/identify_launch_test.cpp)
+target_link_libraries(bolter_analyze_identify_launch_test PRIVATE bolter_analyze_core
+  GTest::gtest GTest::gtest_main)
+target_compile_definitions(bolter_analyze_identify_launch_test PRIVATE
+  BOLTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}" BOLTER_LAUNCH_BINARY="$<TARGET_FILE:bolter-launch>")
+bolter_warnings(bolter_analyze_identify_launch_test)
+add_dependencies(bolter_analyze_identify_launch_test bolter-launch bolter-plant-emulator
+  bolter-joint-controller bolter-shaper bolter-planner bolter-recorder)
+bolter_add_dds_test(bolter_analyze.identify_launched_run
+  COMMAND $<TARGET_FILE:bolter_analyze_identify_launch_test> LABELS system TIMEOUT 180)
