@@ -1,12 +1,18 @@
 #include "identify_cmd.hpp"
 
+#include <fmt/format.h>
 #include <bolter/config/params.hpp>
 #include <bolter/recorder/bag.hpp>
 #include <bolter/recorder/sample_codec.hpp>
+
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <utility>
 
+#include "bolter/analysis/mode.hpp"
+#include "bolter/analysis/tuning.hpp"
+#include "evaluate.hpp"
 #include "specs.hpp"
 
 namespace bolter::analyze {
@@ -31,6 +37,76 @@ nlohmann::json interval_json(const identification::Interval& i) {
   return {{"value", i.value},
           {"ci95", {i.lower, i.upper}},
           {"relative_std_error", i.relative_std_error}};
+}
+
+struct RetuneSpec {
+  double wcg = 0.0;
+  double pm = 0.0;
+  std::string shaper = "zvd";
+};
+
+RetuneSpec parse_retune(const std::string& text) {
+  RetuneSpec r;
+  bool wcg = false, pm = false;
+  std::size_t at = 0;
+  while (at <= text.size()) {
+    const std::size_t end = std::min(text.find(',', at), text.size());
+    const std::string item = text.substr(at, end - at);
+    const std::size_t eq = item.find('=');
+    if (eq == std::string::npos) {
+      throw SpecError("--retune: '" + item + "' is not KEY=VALUE (keys: wcg, pm, shaper)");
+    }
+    const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
+    if (key == "wcg") {
+      r.wcg = check_param("controller.tuning.wcg_rad_s", parse_finite_double(value, "--retune wcg"),
+                          "--retune wcg");
+      wcg = true;
+    } else if (key == "pm") {
+      r.pm = check_param("controller.tuning.phase_margin_deg",
+                         parse_finite_double(value, "--retune pm"), "--retune pm");
+      pm = true;
+    } else if (key == "shaper") {
+      parse_shaper_type(value);  // throws naming the known types
+      r.shaper = value;
+    } else {
+      throw SpecError("--retune: unknown key '" + key + "' (keys: wcg, pm, shaper)");
+    }
+    at = end + 1;
+  }
+  if (!wcg || !pm) throw SpecError("--retune needs wcg=RAD_S and pm=DEG, got '" + text + "'");
+  return r;
+}
+
+// The controller and shaper designed on the identified plant, and the parameter-file lines that
+// make the joint use them (a per-joint override: plant, controller gains, shaper mode).
+nlohmann::json retune(const identification::Estimate& e, int joint, const RetuneSpec& spec,
+                      int& exit_code) {
+  const analysis::TuningResult t = analysis::tune_fopd(e.plant, spec.wcg, spec.pm);
+  nlohmann::json j = tuning_json(t);
+  j["spec"] = {{"wcg_rad_s", spec.wcg}, {"pm_deg", spec.pm}, {"shaper", spec.shaper}};
+  if (!t.feasible) {
+    exit_code = 1;
+    return j;
+  }
+  const auto mode = analysis::dominant_oscillatory_mode(e.plant, t.gains);
+  std::string shaper_line = "    shaper: {type: none}\n";
+  if (mode) {
+    j["shaper_mode"] = {{"omega_rad_s", mode->omega_n_rad_s}, {"zeta", mode->zeta}};
+    shaper_line =
+        fmt::format("    shaper: {{type: {}, design: {{omega_rad_s: {:.17g}, zeta: {:.17g}}}}}\n",
+                    spec.shaper, mode->omega_n_rad_s, mode->zeta);
+  }
+  j["params_change"] =
+      fmt::format("joints:\n  {}:\n", joint) +
+      fmt::format(
+          "    plant: {{model: linear, preset: custom, gain_scale: 1.0, linear: "
+          "{{velocity_gain: {:.17g}, omega_h_rad_s: {:.17g}, zeta_h: {:.17g}}}}}\n",
+          e.plant.velocity_gain, e.plant.omega_h, e.plant.zeta_h) +
+      fmt::format(
+          "    controller: {{type: fopd, gains: {{kp: {:.17g}, kd: {:.17g}, mu: {:.17g}}}}}\n",
+          t.gains.kp, t.gains.kd, t.gains.mu) +
+      shaper_line;
+  return j;
 }
 
 }  // namespace
@@ -128,6 +204,14 @@ CommandResult run_identify(const IdentifyOptions& opt) {
   r.json["zeta_h"] = interval_json(e.zeta_h);
   r.json["fit"] = {{"vaf", e.vaf}, {"nrms", e.nrms}, {"residual_rms_m", e.residual_rms}};
   r.json["mode_sensitivity"] = e.mode_sensitivity;
+  if (opt.retune) {
+    if (!e.excited) {
+      r.json["reason"] = "--retune refused: " + e.message;
+      r.exit_code = 1;
+      return r;
+    }
+    r.json["retune"] = retune(e, joint, parse_retune(*opt.retune), r.exit_code);
+  }
   return r;
 }
 

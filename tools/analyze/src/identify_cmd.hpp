@@ -14,6 +14,9 @@ struct IdentifyOptions {
   std::string bag;
   std::string joint;              // id 1..6
   std::optional<std::string> ts;  // sample time, s; default: the recorded parameter file's
+  // "wcg=RAD_S,pm=DEG[,shaper=TYPE]": tune an FO-PD (section 3) and a shaper (default zvd) on
+  // the identified plant and print the parameter-file change.
+  std::optional<std::string> retune;
 };
 
 // One joint's record from a bag: y[k] = position at tick k; u[k] = the valve opening held over

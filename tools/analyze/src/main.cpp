@@ -129,6 +129,8 @@ int main(int argc, char** argv) {
   ident_cmd->add_option("--joint", ident.joint, "joint id 1..6")->required();
   ident_cmd->add_option("--ts", ident.ts,
                         "sample time in s (default: the recorded parameter file)");
+  ident_cmd->add_option("--retune", ident.retune,
+                        "wcg=RAD_S,pm=DEG[,shaper=TYPE]: FO-PD and shaper on the estimate");
   ident_cmd->add_flag("--json", json_flag, "print one JSON object");
 
   try {

@@ -15,6 +15,7 @@
 #include <sstream>
 #include <string>
 
+#include "bolter/analysis/tuning.hpp"
 #include "bolter/plant/discrete_linear_plant.hpp"
 #include "bolter/plant/hydraulic_params.hpp"
 #include "identify_cmd.hpp"
@@ -91,7 +92,7 @@ TEST_F(IdentifyCommand, EstimatesTheRecordedJointWithinTolerance) {
     const fs::path bag = dir_ / "run.bag";
     write_bag(bag, params, truth, cfg.sample_time_s(), false);
 
-    const auto r = ba::run_identify({bag.string(), "2", std::nullopt});
+    const auto r = ba::run_identify({bag.string(), "2", std::nullopt, std::nullopt});
     ASSERT_EQ(r.exit_code, 0) << r.json.dump();
     EXPECT_EQ(r.json["sample_time_s"].get<double>(), 0.001);
     EXPECT_TRUE(r.json["excited"].get<bool>());
@@ -122,14 +123,48 @@ TEST_F(IdentifyCommand, BinaryPrintsOneJsonObject) {
 TEST_F(IdentifyCommand, UnknownJointAndMissingTopicAreClearErrors) {
   const fs::path bag = dir_ / "run.bag";
   write_bag(bag, params_with_gain_scale(1.0), bolter::plant::paper_plant(), 0.001, false);
-  EXPECT_THROW(ba::run_identify({bag.string(), "7", std::nullopt}), ba::SpecError);
+  EXPECT_THROW(ba::run_identify({bag.string(), "7", std::nullopt, std::nullopt}), ba::SpecError);
   try {
-    ba::run_identify({bag.string(), "3", std::nullopt});
+    ba::run_identify({bag.string(), "3", std::nullopt, std::nullopt});
     FAIL() << "no exception";
   } catch (const ba::SpecError& e) {
     EXPECT_NE(std::string(e.what()).find("0 JointState samples of joint 3"), std::string::npos)
         << e.what();
   }
+}
+
+// --retune: the printed change, spliced into the recorded parameter file, is a valid file whose
+// joint 2 has the identified plant and the gains section 3's tuning gives on the true plant.
+TEST_F(IdentifyCommand, RetunePrintsAParameterFileChangeWithTheTunedGains) {
+  const std::string params = params_with_gain_scale(0.8);
+  bolter::plant::LinearPlant truth = bolter::plant::paper_plant();
+  truth.velocity_gain *= 0.8;
+  const fs::path bag = dir_ / "run.bag";
+  write_bag(bag, params, truth, 0.001, false);
+  const auto r = ba::run_identify({bag.string(), "2", std::nullopt, "wcg=12,pm=70,shaper=zv"});
+  ASSERT_EQ(r.exit_code, 0) << r.json.dump();
+  const std::string change = r.json["retune"]["params_change"].get<std::string>();
+  const std::string head = "joints:\n  2:\n";
+  ASSERT_EQ(change.rfind(head, 0), 0u) << change;
+  std::string merged = params;
+  const std::string entry = "  2: {name: boom_swing}\n";
+  const auto at = merged.find(entry);
+  ASSERT_NE(at, std::string::npos);
+  merged.replace(at, entry.size(), "  2:\n    name: boom_swing\n" + change.substr(head.size()));
+  const auto cfg = bolter::config::parse_params(merged, "merged.yaml");
+  const auto& j2 = cfg.joint(2);
+  ASSERT_TRUE(j2.plant.linear.has_value());
+  EXPECT_NEAR(j2.plant.linear->velocity_gain / truth.velocity_gain, 1.0, 0.03);
+  EXPECT_NEAR(j2.plant.linear->omega_h / truth.omega_h, 1.0, 0.05);
+  const auto expected = bolter::analysis::tune_fopd(truth, 12.0, 70.0);
+  ASSERT_TRUE(expected.feasible);
+  ASSERT_NE(j2.controller.gains(), nullptr);
+  EXPECT_NEAR(j2.controller.gains()->kp / expected.gains.kp, 1.0, 0.03);
+  EXPECT_NEAR(j2.controller.gains()->kd / expected.gains.kd, 1.0, 0.03);
+  EXPECT_NEAR(j2.controller.gains()->mu / expected.gains.mu, 1.0, 0.03);
+  EXPECT_EQ(j2.shaper.type, bolter::config::ShaperType::kZv);
+  ASSERT_TRUE(j2.shaper.mode.has_value());
+  EXPECT_THROW(ba::run_identify({bag.string(), "2", std::nullopt, "wcg=12"}), ba::SpecError);
 }
 
 // A real recording: the golden lockstep run of bolter-launch (tests/recorder/golden/cyclone.bag:
@@ -152,7 +187,7 @@ TEST(IdentifyGoldenRecording, MatchesTheRecordedParameterFileAndReportsWeakExcit
     ASSERT_EQ(pc.preset, bolter::config::PlantPreset::kPaper);
     bolter::plant::LinearPlant truth = bolter::plant::paper_plant();
     truth.velocity_gain *= pc.gain_scale;
-    const auto r = ba::run_identify({bag.string(), std::to_string(j), std::nullopt});
+    const auto r = ba::run_identify({bag.string(), std::to_string(j), std::nullopt, std::nullopt});
     ASSERT_EQ(r.exit_code, 0) << r.json.dump();
     EXPECT_EQ(r.json["tick_gaps"].get<int>(), 0);
     EXPECT_NEAR(r.json["velocity_gain"]["value"].get<double>() / truth.velocity_gain, 1.0, 0.03);
@@ -162,4 +197,9 @@ TEST(IdentifyGoldenRecording, MatchesTheRecordedParameterFileAndReportsWeakExcit
     EXPECT_NE(r.json["message"].get<std::string>().find("does not excite the hydraulic mode"),
               std::string::npos);
   }
+  // No controller is designed on a mode the record does not determine.
+  const auto r = ba::run_identify({bag.string(), "1", std::nullopt, "wcg=12,pm=70"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.json["reason"].get<std::string>().find("--retune refused"), std::string::npos);
+  EXPECT_FALSE(r.json.contains("retune"));
 }

@@ -74,7 +74,7 @@ TEST(IdentifyLaunchedRun, EstimatesTheGainScaleOfTheRunsParameterFile) {
     ASSERT_EQ(pc.gain_scale, 0.8);
     bolter::plant::LinearPlant truth = bolter::plant::paper_plant();
     truth.velocity_gain *= pc.gain_scale;
-    const auto r = ba::run_identify({bag.string(), std::to_string(j), std::nullopt});
+    const auto r = ba::run_identify({bag.string(), std::to_string(j), std::nullopt, std::nullopt});
     ASSERT_EQ(r.exit_code, 0) << r.json.dump();
     EXPECT_GT(r.json["samples"].get<int>(), 100);
     EXPECT_NEAR(r.json["velocity_gain"]["value"].get<double>() / truth.velocity_gain, 1.0, 0.03);
