@@ -1,7 +1,8 @@
 // `bolter-analyze identify` on a fresh recording: a short lockstep run of bolter-launch (the
 // golden deployment and scenario of tests/recorder) with every joint's Kv scaled by 0.8 in its
-// parameter file. The expected plant is what that file defines, read through common/config.
-// Runs inside a private network namespace (ctest: tools/bolter-isolated).
+// parameter file and joint 4's hydraulic mode shifted. The expected plant is what that file
+// defines, read through common/config. Runs inside a private network namespace (ctest:
+// tools/bolter-isolated).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -44,6 +45,10 @@ TEST(IdentifyLaunchedRun, EstimatesTheGainScaleOfTheRunsParameterFile) {
   fs::create_directories(dir);
   std::string params = slurp(kSource / "deploy/params/joints.yaml");
   replace(params, "gain_scale: 1.0", "gain_scale: 0.8");
+  // Joint 4: a custom plant with the hydraulic mode shifted by +20 % (and the gain scaled too).
+  replace(params, "  4: {name: drill_tilt}",
+          "  4:\n    name: drill_tilt\n    plant: {preset: custom, linear: {velocity_gain: 45.1, "
+          "omega_h_rad_s: 25.08, zeta_h: 0.35}}");
   std::ofstream(dir / "joints.yaml") << params;
   std::string deployment = slurp(kSource / "tests/recorder/deployments/golden-cyclone.yaml");
   replace(deployment, "../../../deploy/params/joints.yaml", (dir / "joints.yaml").string());
@@ -70,9 +75,15 @@ TEST(IdentifyLaunchedRun, EstimatesTheGainScaleOfTheRunsParameterFile) {
   for (int j = 1; j <= 6; ++j) {
     SCOPED_TRACE(j);
     const auto& pc = cfg.joint(j).plant;
-    ASSERT_EQ(pc.preset, bolter::config::PlantPreset::kPaper);
     ASSERT_EQ(pc.gain_scale, 0.8);
     bolter::plant::LinearPlant truth = bolter::plant::paper_plant();
+    if (j == 4) {
+      ASSERT_EQ(pc.preset, bolter::config::PlantPreset::kCustom);
+      ASSERT_TRUE(pc.linear.has_value());
+      truth = *pc.linear;
+    } else {
+      ASSERT_EQ(pc.preset, bolter::config::PlantPreset::kPaper);
+    }
     truth.velocity_gain *= pc.gain_scale;
     const auto r = ba::run_identify({bag.string(), std::to_string(j), std::nullopt, std::nullopt});
     ASSERT_EQ(r.exit_code, 0) << r.json.dump();
