@@ -71,7 +71,7 @@ sed "s/command_timeout_ticks: 3 /command_timeout_ticks: $kTimeout /" "$src/deplo
 grep -q "command_timeout_ticks: $kTimeout " "$work/joints.yaml" || fail "cannot set command_timeout_ticks"
 {
   # The shipped file without its own recorder (the last entry): this one records more topics.
-  sed -e "s|^params: .*|params: $work/joints.yaml|" -e '/^  - name: recorder$/,$d' \
+  sed -e "s|^params: .*|params: $work/joints.yaml|" -e "s|^transport_profile: \(.*\)|transport_profile: $src/deploy/deployments/\1|" -e '/^  - name: recorder$/,$d' \
     "$src/deploy/deployments/local-realtime.yaml"
   cat <<EOF
   - name: recorder
@@ -164,7 +164,7 @@ if [ "$fault" = kill ] && { [ "$victim" = planner ] || [ "$victim" = shaper ]; }
   for j in 1 2 3 4 5 6; do
     grep -Eq "^    joint_controller.$j +WARN .*holding: valve centred" "$work/console.log" ||
       fail "the console does not show joint controller $j holding"
-    grep -Eq "^  $j .*hold .*holding: valve centred" "$work/console.log" ||
+    grep -Eq "^  $j .*HOLD .*holding: valve centred" "$work/console.log" ||
       fail "joint $j's controller status does not say it holds"
   done
 fi

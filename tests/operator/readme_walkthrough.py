@@ -88,10 +88,15 @@ def main():
     if open(os.path.join(work, png_name), "rb").read(8) != b"\x89PNG\r\n\x1a\n":
         fail("export --plot wrote no PNG", out)
 
+    # play publishes every recorded sample but the recorded processes' transport-profile
+    # announcements (they describe processes that are gone; tools/bag/README.md): info's count.
     played = re.search(r"SUMMARY bolter-bag play samples=(\d+)", out)
     total = re.search(r"^samples:\s+(\d+)", out, re.M)
-    if not played or not total or played.group(1) != total.group(1):
-        fail("play did not publish every recorded sample", out)
+    profiles = re.search(r"^bolter/transport_profile\s+\S+\s+(\d+)", out, re.M)
+    if not profiles:
+        fail("info lists no bolter/transport_profile announcements (every service sends one)", out)
+    if not played or not total or int(played.group(1)) != int(total.group(1)) - int(profiles.group(1)):
+        fail("play did not publish every recorded sample but the profile announcements", out)
     if "EQUAL: the replay reproduces the recording" not in out:
         fail("check did not reproduce the recording", out)
     subprocess.run(["rm", "-rf", work])
