@@ -40,19 +40,35 @@ std::string join_path(const std::string& prefix, std::string_view key) {
 }
 
 void Ctx::error(const YAML::Node& node, const std::string& path, const std::string& problem) {
-  std::string where = file_;
+  // Appended piece by piece: GCC 12 at -O3 warns falsely (-Wrestrict) on chains of
+  // `"literal" + std::string` temporaries.
+  std::string msg = file_;
   if (node.IsDefined() && node.Mark().line >= 0) {
-    where += ":" + std::to_string(node.Mark().line + 1);
+    msg += ':';
+    msg += std::to_string(node.Mark().line + 1);
   }
-  std::string what = path;
-  if (node.IsDefined() && node.IsScalar()) what += " = " + node.Scalar();
-  add(where + ": " + what + ": " + problem);
+  msg += ": ";
+  msg += path;
+  if (node.IsDefined() && node.IsScalar()) {
+    msg += " = ";
+    msg += node.Scalar();
+  }
+  msg += ": ";
+  msg += problem;
+  add(msg);
 }
 
 void Ctx::key_error(const YAML::Node& key, const std::string& path, const std::string& problem) {
-  std::string where = file_;
-  if (key.Mark().line >= 0) where += ":" + std::to_string(key.Mark().line + 1);
-  add(where + ": " + path + ": " + problem);
+  std::string msg = file_;
+  if (key.Mark().line >= 0) {
+    msg += ':';
+    msg += std::to_string(key.Mark().line + 1);
+  }
+  msg += ": ";
+  msg += path;
+  msg += ": ";
+  msg += problem;
+  add(msg);
 }
 
 void Ctx::error(const std::string& path, const std::string& problem) {
