@@ -2,37 +2,17 @@
 // global operator new while controllers of every kind run, including a parameter change.
 #include <gtest/gtest.h>
 
-#include <atomic>
+#include <bolter/testing/allocation_counter.hpp>
+
 #include <cmath>
-#include <cstdlib>
-#include <new>
 
 #include "bolter/controller/discrete_controller.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// Not inlinable: GCC would otherwise pair the inlined free() with operator new and warn
-// (-Wmismatched-new-delete) although they are the replacement pair.
-[[gnu::noinline]] void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace bc = bolter::controller;
 namespace bf = bolter::fractional;
 
 TEST(NoAllocation, UpdateAndBumplessTransferDoNotAllocate) {
-  {  // the counter sees allocations at all
-    const long b = g_allocations.load();
-    void* probe = ::operator new(sizeof(double));  // a direct call cannot be elided
-    ::operator delete(probe);
-    ASSERT_EQ(g_allocations.load() - b, 1);
-  }
+  ASSERT_TRUE(bolter::testing::counter_counts());
   for (auto type : {bc::ControllerType::kPd, bc::ControllerType::kPid, bc::ControllerType::kFoPd,
                     bc::ControllerType::kFoPid}) {
     for (auto method :
@@ -54,16 +34,16 @@ TEST(NoAllocation, UpdateAndBumplessTransferDoNotAllocate) {
       bc::ControllerParams q = p;
       q.gains.kp = 5.0;
       q.gains.mu = 0.7;  // structural: new filters are designed (and allocated) in configure()
-      const long before = g_allocations.load();
       double u = 0.0;
-      for (int k = 0; k < 2000; ++k) u += c.update(0.01 * (k % 100), 0.0);
-      const long during_run = g_allocations.load() - before;
+      const long during_run = bolter::testing::allocations_in([&] {
+        for (int k = 0; k < 2000; ++k) u += c.update(0.01 * (k % 100), 0.0);
+      });
       ASSERT_TRUE(c.configure(q).ok());
-      const long after_configure = g_allocations.load();
-      for (int k = 0; k < 2000; ++k) u += c.update(0.01 * (k % 100), 0.0);
+      const long after_configure = bolter::testing::allocations_in([&] {
+        for (int k = 0; k < 2000; ++k) u += c.update(0.01 * (k % 100), 0.0);
+      });
       EXPECT_EQ(during_run, 0) << bc::type_name(type) << " " << bf::method_name(method);
-      EXPECT_EQ(g_allocations.load() - after_configure, 0)
-          << "transfer/update allocated: " << bc::type_name(type);
+      EXPECT_EQ(after_configure, 0) << "transfer/update allocated: " << bc::type_name(type);
       EXPECT_TRUE(std::isfinite(u));
     }
   }
@@ -85,11 +65,13 @@ TEST(NoAllocation, AdoptingAPreparedDesignWhileRunningDoesNotAllocate) {
     if (type == bc::ControllerType::kFoPd) q.gains.mu = 0.7;  // structural: new filters
     bc::DiscreteController::Prepared prepared;
     ASSERT_TRUE(bc::DiscreteController::prepare(q, prepared).ok());  // allocates: off the loop
-    const long before = g_allocations.load();
-    c.adopt(prepared);
     double u = 0.0;
-    for (int k = 0; k < 500; ++k) u += c.update(0.01 * (k % 100), 0.0);
-    EXPECT_EQ(g_allocations.load() - before, 0) << bc::type_name(type);
+    EXPECT_EQ(bolter::testing::allocations_in([&] {
+                c.adopt(prepared);
+                for (int k = 0; k < 500; ++k) u += c.update(0.01 * (k % 100), 0.0);
+              }),
+              0)
+        << bc::type_name(type);
     EXPECT_EQ(c.params().gains.kp, 5.0);
     EXPECT_TRUE(prepared.empty()) << "an adopted design must not be adoptable again";
     EXPECT_TRUE(std::isfinite(u));
