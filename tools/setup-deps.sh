@@ -7,19 +7,31 @@ PKGS=(
   cyclonedds-dev cyclonedds-tools
   libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libyaml-cpp-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
-  libsqlite3-dev iproute2 util-linux gnuplot-nox python3 python3-yaml openssl
+  libsqlite3-dev libzstd-dev zlib1g-dev iproute2 util-linux gnuplot-nox python3 python3-yaml openssl
   libsystemd-dev systemd dpkg-dev file
 )
+# Node.js and npm run the third-party JavaScript clients of the tests (tests/js); a machine
+# that has them from elsewhere keeps its own.
+command -v node >/dev/null && command -v npm >/dev/null || PKGS+=(nodejs npm)
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup-deps: all ${#PKGS[@]} packages present"
-  exit 0
+else
+  echo "setup-deps: installing ${missing[*]}"
+  SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO=sudo
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
-echo "setup-deps: installing ${missing[*]}"
-SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO=sudo
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+
+# The npm packages of tests/js, exactly as its lockfile pins them; again only when the lockfile
+# changed since the last install (npm ci replaces node_modules whole).
+js="$(cd "$(dirname "$0")/.." && pwd)/tests/js"
+if ! cmp -s "$js/package-lock.json" "$js/node_modules/.package-lock.json.installed"; then
+  echo "setup-deps: npm ci in tests/js"
+  (cd "$js" && npm ci --no-audit --no-fund --loglevel=error)
+  cp "$js/package-lock.json" "$js/node_modules/.package-lock.json.installed"
+fi

@@ -1,9 +1,9 @@
 # bolter-bag: info, export (CSV, plot), play and replay checks of bolter-recorder's recordings.
 # bolter_bag_tools: everything but `play`, no DDS.
 add_library(bolter_bag_tools STATIC src/info.cpp src/export.cpp src/compare.cpp src/replay.cpp
-  src/replay_policy.cpp src/check_plan.cpp)
+  src/replay_policy.cpp src/check_plan.cpp src/export_mcap.cpp)
 target_include_directories(bolter_bag_tools PUBLIC include)
-target_link_libraries(bolter_bag_tools PUBLIC bolter_recording PRIVATE bolter::config bolter::goals
+target_link_libraries(bolter_bag_tools PUBLIC bolter_recording bolter::mcap PRIVATE bolter::config bolter::goals
   bolter::service_profile
   fmt::fmt yaml-cpp)
 bolter_warnings(bolter_bag_tools)

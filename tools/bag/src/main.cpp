@@ -2,6 +2,7 @@
 //
 //   bolter-bag info RECORDING
 //   bolter-bag export RECORDING --topic T [--fields a,b] [--key 3] [--out F.csv] [--plot F.png]
+//   bolter-bag export RECORDING --format mcap --out F.mcap [--compression zstd|none]
 //   bolter-bag play RECORDING [--rate F] [--start S] [--end S] [--topics a,b] [--loop] [--reliable]
 //   bolter-bag check RECORDING [--tolerance X] [--params F] [--deployment F] [--work-dir D]
 //
@@ -30,6 +31,7 @@
 #include <thread>
 
 #include "bolter/bag/bag_tools.hpp"
+#include "bolter/bag/export_mcap.hpp"
 #include "bolter/bag/replay_policy.hpp"
 #include "bolter/config/params.hpp"
 #include "bolter/recorder/bag_stats.hpp"
@@ -465,11 +467,16 @@ int run(int argc, char** argv) {
   auto* info = app.add_subcommand("info", "Topics, types, counts, duration, rates, missed samples");
   info->add_option("recording", file, "The recording")->required();
 
-  auto* exp = app.add_subcommand("export", "CSV of one topic, every field flattened; --plot");
+  auto* exp = app.add_subcommand(
+      "export", "CSV of one topic, every field flattened; --plot; or every topic as MCAP");
   exp->add_option("recording", file, "The recording")->required();
-  std::string topic, out_csv, plot_png, key;
+  std::string topic, out_csv, plot_png, key, format = "csv", compression = "zstd";
   std::vector<std::string> fields, plot_fields;
-  exp->add_option("--topic,-t", topic, "The topic")->required();
+  exp->add_option("--format", format, "csv (one topic) or mcap (every topic, --out required)")
+      ->check(CLI::IsMember({"csv", "mcap"}));
+  exp->add_option("--compression", compression, "MCAP chunk compression")
+      ->check(CLI::IsMember({"zstd", "none"}));
+  exp->add_option("--topic,-t", topic, "The topic (CSV)");
   exp->add_option("--fields", fields, "Only these flat fields (e.g. position,header.tick)")
       ->delimiter(',');
   exp->add_option("--key", key, "Only this instance (joint id, service name)");
@@ -539,7 +546,21 @@ int run(int argc, char** argv) {
       std::cout << bb::format_info(bag, stats);
       return 0;
     }
+    if (exp->parsed() && format == "mcap") {
+      if (out_csv.empty()) throw br::BagError("--format mcap needs --out FILE.mcap");
+      if (!topic.empty() || !fields.empty() || !key.empty() || !plot_png.empty())
+        throw br::BagError(
+            "--format mcap exports every topic whole: drop --topic, --fields, "
+            "--key and --plot");
+      bb::McapExportOptions mo;
+      mo.compression = compression == "none" ? bolter::mcap::Compression::kNone
+                                             : bolter::mcap::Compression::kZstd;
+      const auto n = bb::export_mcap(bag, out_csv, mo, progress_printer("exported", show));
+      std::cerr << fmt::format("bolter-bag: {} messages -> {}\n", n, out_csv);
+      return 0;
+    }
     if (exp->parsed()) {
+      if (topic.empty()) throw br::BagError("export needs --topic (or --format mcap)");
       bb::ExportOptions eo;
       eo.fields = fields;
       if (!key.empty()) eo.key = key;

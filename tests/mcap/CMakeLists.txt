@@ -1,0 +1,12 @@
+# MCAP files of bolter-bag read by independent readers: npm's @mcap/core and Foxglove's OMG IDL
+# deserializer (tests/js, installed by tools/setup-deps.sh). No DDS: the recordings are the
+# golden runs of tests/recorder.
+foreach(bag cyclone mixed)
+  add_test(NAME mcap.export_read_by_mcap_core_${bag}
+    COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/mcap_export_test.py $<TARGET_FILE:bolter-bag>
+            ${PROJECT_SOURCE_DIR}/tests/js/mcap_dump.mjs
+            ${PROJECT_SOURCE_DIR}/tests/recorder/golden/${bag}.bag
+            ${CMAKE_CURRENT_BINARY_DIR}/work-${bag})
+  set_tests_properties(mcap.export_read_by_mcap_core_${bag} PROPERTIES LABELS "unit;recorder"
+    TIMEOUT 120)
+endforeach()
