@@ -78,6 +78,7 @@ const messages = streamMessages.map((m) => {
   const channel = channels.get(m.channelId);
   return {
     topic: channel.topic,
+    writer_guid: channel.metadata.get("writer_guid"),
     log_time: m.logTime.toString(),
     publish_time: m.publishTime.toString(),
     sequence: m.sequence,
@@ -97,14 +98,18 @@ console.log(
       message_encoding: c.messageEncoding,
       schema_name: indexed.schemasById.get(c.schemaId)?.name,
       schema_encoding: indexed.schemasById.get(c.schemaId)?.encoding,
+      metadata: Object.fromEntries(c.metadata),
     })),
     statistics: {
       message_count: stats.messageCount.toString(),
       chunk_count: stats.chunkCount,
       metadata_count: stats.metadataCount,
-      channel_message_counts: Object.fromEntries(
-        [...stats.channelMessageCounts].map(([id, n]) => [indexed.channelsById.get(id).topic, Number(n)]),
-      ),
+      // Per topic: a topic has one channel per writer.
+      channel_message_counts: [...stats.channelMessageCounts].reduce((acc, [id, n]) => {
+        const topic = indexed.channelsById.get(id).topic;
+        acc[topic] = (acc[topic] ?? 0) + Number(n);
+        return acc;
+      }, {}),
     },
     chunk_indexes: indexed.chunkIndexes.length,
     metadata_indexes: indexed.metadataIndexes.map((m) => m.name),

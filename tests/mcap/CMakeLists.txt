@@ -10,3 +10,10 @@ foreach(bag cyclone mixed)
   set_tests_properties(mcap.export_read_by_mcap_core_${bag} PROPERTIES LABELS "unit;recorder"
     TIMEOUT 120)
 endforeach()
+
+# A run recorded into a bag and straight into MCAP by two recorders at once.
+bolter_add_dds_test(mcap.recorder_writes_mcap_equal_to_bag
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/record_mcap_test.py $<TARGET_FILE:bolter-launch>
+          ${PROJECT_SOURCE_DIR}/tests/js/mcap_dump.mjs ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/work-record
+  LABELS recorder system TIMEOUT 180)

@@ -10,33 +10,15 @@ with Python's sqlite3, not with bolter's code, and the decoded values are compar
 """
 import csv
 import io
-import json
 import re
-import sqlite3
-import subprocess
 import sys
 from pathlib import Path
 
-bag_tool, dump_script, bag, work = sys.argv[1], Path(sys.argv[2]), Path(sys.argv[3]), Path(sys.argv[4])
+from mcap_common import Bag, Checks, check_counts, node_dump, run
+
+bag_tool, dump_script, bag_path, work = sys.argv[1], sys.argv[2], Path(sys.argv[3]), Path(sys.argv[4])
 work.mkdir(parents=True, exist_ok=True)
-failures = []
-
-
-def check(ok, what):
-    if not ok:
-        failures.append(what)
-        print("FAIL:", what)
-
-
-def run(*args, **kw):
-    return subprocess.run([str(a) for a in args], capture_output=True, text=True, **kw)
-
-
-def node_dump(mcap):
-    if not (dump_script.parent / "node_modules" / "@mcap" / "core").is_dir():
-        sys.exit(f"{dump_script.parent}/node_modules is missing: tools/setup-deps.sh runs npm ci there")
-    r = run("node", dump_script, mcap)
-    return r, (json.loads(r.stdout) if r.returncode == 0 else None)
+check = Checks()
 
 
 def flatten(v, prefix=""):
@@ -63,62 +45,47 @@ def enumerators(idl):
     return index
 
 
-db = sqlite3.connect(f"file:{bag}?mode=ro", uri=True)
-topics = {tid: (name, idl) for tid, name, idl in db.execute(
-    "SELECT topics.id, topics.name, types.idl FROM topics JOIN types ON types.id = topics.type_id")}
-samples = list(db.execute(
-    "SELECT topic_id, source_ns, receive_ns, seq, data FROM samples ORDER BY id"))
-bag_counts = {}
-for s in samples:
-    bag_counts[topics[s[0]][0]] = bag_counts.get(topics[s[0]][0], 0) + 1
-bag_metadata = dict(db.execute("SELECT key, value FROM metadata"))
-bag_files = list(db.execute("SELECT role, path, content FROM files"))
-
+bag = Bag(bag_path)
 for compression in ("zstd", "none"):
-    mcap = work / f"{bag.stem}-{compression}.mcap"
-    r = run(bag_tool, "--no-progress", "export", bag, "--format", "mcap", "--out", mcap,
+    mcap = work / f"{bag_path.stem}-{compression}.mcap"
+    r = run(bag_tool, "--no-progress", "export", bag_path, "--format", "mcap", "--out", mcap,
             "--compression", compression)
     check(r.returncode == 0, f"export ({compression}) exited {r.returncode}: {r.stderr}")
-    r, d = node_dump(mcap)
+    r, d = node_dump(dump_script, mcap)
     check(d is not None, f"@mcap/core could not read the {compression} file: {r.stderr}")
     if d is None:
         continue
     where = f"{mcap.name}:"
-    # Every channel's count: the summary's statistics, the indexed reader and the stream all
-    # equal the bag's.
-    check(d["statistics"]["channel_message_counts"] == bag_counts, f"{where} statistics {d['statistics']}")
-    check(d["indexed_counts"] == bag_counts, f"{where} indexed counts {d['indexed_counts']}")
-    check(int(d["statistics"]["message_count"]) == len(samples), f"{where} message_count")
-    check(d["chunk_indexes"] == d["statistics"]["chunk_count"] >= 1, f"{where} one chunk index per chunk")
-    for c in d["channels"]:
-        check(c["message_encoding"] == "cdr" and c["schema_encoding"] == "omgidl",
-              f"{where} channel {c}")
-    # Message by message, in the bag's receive order: the same bytes and times.
+    check_counts(check, d, bag.counts, where)
+    check(int(d["statistics"]["message_count"]) == len(bag.samples), f"{where} message_count")
+    # One channel per recorded writer, named by its GUID.
+    check(sorted((c["topic"], c["metadata"].get("writer_guid")) for c in d["channels"])
+          == sorted((bag.topics[t][0], g) for t, g in bag.writers.values()),
+          f"{where} one channel per writer")
+    # Message by message, in the bag's receive order: the same writer, bytes, times, sequence.
     msgs = d["messages"]
-    check(len(msgs) == len(samples), f"{where} {len(msgs)} messages for {len(samples)} samples")
-    for i, (m, s) in enumerate(zip(msgs, samples)):
-        topic, _ = topics[s[0]]
-        same = (m["topic"] == topic and m["data_hex"] == bytes(s[4]).hex()
-                and int(m["log_time"]) == s[2] and int(m["publish_time"]) == s[1]
-                and m["sequence"] == ((s[3] or 0) & 0xFFFFFFFF))
-        if not same:
-            check(False, f"{where} message {i} differs from sample {i}: {m['topic']} vs {topic}")
+    check(len(msgs) == len(bag.samples), f"{where} {len(msgs)} messages for {len(bag.samples)} samples")
+    for i, (m, (topic, guid, src, rcv, seq, data)) in enumerate(zip(msgs, bag.samples)):
+        same = (m["topic"] == topic and m["writer_guid"] == guid and m["data_hex"] == data.hex()
+                and int(m["log_time"]) == rcv and int(m["publish_time"]) == src
+                and m["sequence"] == ((seq or 0) & 0xFFFFFFFF))
+        if not check(same, f"{where} message {i} differs from sample {i} ({topic})"):
             break
     # Metadata: the run's table and every stored file, verbatim.
-    check(d["metadata"].get("bolter.run") == bag_metadata, f"{where} bolter.run metadata")
-    for role, path, content in bag_files:
+    check(d["metadata"].get("bolter.run") == bag.metadata, f"{where} bolter.run metadata")
+    for role, path, content in bag.files:
         got = d["metadata"].get(f"bolter.file.{role}", {})
-        check(got.get("path") == path and got.get("content") == bytes(content).decode(),
+        check(got.get("path") == path and got.get("content") == content.decode(),
               f"{where} file {role}")
 
 # Decoded values against bolter-bag's CSV of each topic (zstd file's decode).
-r, d = node_dump(work / f"{bag.stem}-zstd.mcap")
-for tid, (topic, idl) in topics.items():
+r, d = node_dump(dump_script, work / f"{bag_path.stem}-zstd.mcap")
+for topic, idl in bag.topics.values():
     enum_index = enumerators(idl)
-    e = run(bag_tool, "--no-progress", "export", bag, "--topic", topic)
+    e = run(bag_tool, "--no-progress", "export", bag_path, "--topic", topic)
     rows = list(csv.DictReader(io.StringIO(e.stdout)))
     decoded = [flatten(m["decoded"]) for m in d["messages"] if m["topic"] == topic]
-    check(len(rows) == len(decoded) == bag_counts[topic], f"{topic}: {len(rows)} CSV rows")
+    check(len(rows) == len(decoded) == bag.counts[topic], f"{topic}: {len(rows)} CSV rows")
     compared = 0
     for row, dec in zip(rows, decoded):
         for name, text in row.items():
@@ -134,20 +101,18 @@ for tid, (topic, idl) in topics.items():
                 ok = got == text
             else:
                 ok = float(got) == float(text) if "." in text or "e" in text else int(got) == int(text)
-            if not ok:
-                check(False, f"{topic}: {name} decoded {got!r}, bag export {text!r}")
+            if not check(ok, f"{topic}: {name} decoded {got!r}, bag export {text!r}"):
                 break
             compared += 1
     check(compared > 0, f"{topic}: no field compared")
     print(f"{topic}: {len(decoded)} messages, {compared} values equal")
 
 # A damaged chunk is caught by the reader's CRC check (the test can fail).
-good = (work / f"{bag.stem}-none.mcap").read_bytes()
+good = (work / f"{bag_path.stem}-none.mcap").read_bytes()
 bad = bytearray(good)
 bad[len(good) // 3] ^= 0xFF
 (work / "damaged.mcap").write_bytes(bytes(bad))
-r, _ = node_dump(work / "damaged.mcap")
+r, _ = node_dump(dump_script, work / "damaged.mcap")
 check(r.returncode != 0, "a damaged MCAP file was read without an error")
 
-print(f"{len(samples)} samples of {bag.name}: {'OK' if not failures else f'{len(failures)} failures'}")
-sys.exit(1 if failures else 0)
+check.exit(f"{len(bag.samples)} samples of {bag_path.name}")

@@ -167,13 +167,12 @@ std::uint16_t Writer::add_channel(std::uint16_t schema_id, std::string_view topi
   return id;
 }
 
-void Writer::write_message(std::uint16_t channel_id, std::uint32_t sequence,
-                           std::uint64_t log_time, std::uint64_t publish_time,
-                           std::span<const std::uint8_t> data) {
+void Writer::write_message(std::uint16_t channel_id, std::uint32_t sequence, std::uint64_t log_time,
+                           std::uint64_t publish_time, std::span<const std::uint8_t> data) {
   require_open("write_message");
   if (channel_id >= channels_.size())
-    throw WriteError(fmt::format("{}: message on channel {}, which was never added",
-                                 file_.string(), channel_id));
+    throw WriteError(fmt::format("{}: message on channel {}, which was never added", file_.string(),
+                                 channel_id));
   // A chunk must hold (or follow) the Schema and Channel of each of its messages (spec "Chunk").
   auto& ch = channels_[channel_id];
   if (ch.schema_id != 0 && !schemas_[ch.schema_id - 1].in_chunk) {
@@ -186,8 +185,13 @@ void Writer::write_message(std::uint16_t channel_id, std::uint32_t sequence,
     ch.in_chunk = true;
   }
   chunk_index_[channel_id].emplace_back(log_time, chunk_.size());
-  auto rec = Record(kMessage).u16(channel_id).u32(sequence).u64(log_time).u64(publish_time)
-                 .bytes(data).finish();
+  auto rec = Record(kMessage)
+                 .u16(channel_id)
+                 .u32(sequence)
+                 .u64(log_time)
+                 .u64(publish_time)
+                 .bytes(data)
+                 .finish();
   chunk_.insert(chunk_.end(), rec.begin(), rec.end());
 
   chunk_start_ = chunk_has_messages_ ? std::min(chunk_start_, log_time) : log_time;
@@ -216,15 +220,15 @@ void Writer::flush_chunk() {
   std::vector<std::uint8_t> packed;
   if (options_.compression == Compression::kZstd) {
     packed.resize(ZSTD_compressBound(chunk_.size()));
-    const std::size_t n = ZSTD_compress(packed.data(), packed.size(), chunk_.data(),
-                                        chunk_.size(), options_.zstd_level);
+    const std::size_t n = ZSTD_compress(packed.data(), packed.size(), chunk_.data(), chunk_.size(),
+                                        options_.zstd_level);
     if (ZSTD_isError(n))
       throw WriteError(fmt::format("{}: zstd: {}", file_.string(), ZSTD_getErrorName(n)));
     packed.resize(n);
   }
-  const std::span<const std::uint8_t> records =
-      options_.compression == Compression::kZstd ? std::span<const std::uint8_t>(packed)
-                                                 : std::span<const std::uint8_t>(chunk_);
+  const std::span<const std::uint8_t> records = options_.compression == Compression::kZstd
+                                                    ? std::span<const std::uint8_t>(packed)
+                                                    : std::span<const std::uint8_t>(chunk_);
   const std::uint64_t start = chunk_has_messages_ ? chunk_start_ : 0;
   const std::uint64_t end = chunk_has_messages_ ? chunk_end_ : 0;
   Record c(kChunk);
@@ -248,12 +252,30 @@ void Writer::flush_chunk() {
   ci.u64(records.size()).u64(chunk_.size());
   chunk_indexes_.push_back(ci.finish());
   ++stats_.chunk_count;
+  discard_chunk_records();
+}
 
+void Writer::discard_chunk_records() noexcept {
   chunk_.clear();
   chunk_index_.clear();
   chunk_has_messages_ = false;
   for (auto& s : schemas_) s.in_chunk = false;
   for (auto& ch : channels_) ch.in_chunk = false;
+}
+
+void Writer::flush() {
+  require_open("flush");
+  flush_chunk();
+  out_.flush();
+  if (!out_) throw WriteError(fmt::format("{}: write failed (disk full?)", file_.string()));
+}
+
+void Writer::discard_chunk() noexcept {
+  for (const auto& [channel, entries] : chunk_index_) {
+    stats_.message_count -= entries.size();
+    stats_.channel_message_counts[channel] -= entries.size();
+  }
+  discard_chunk_records();
 }
 
 void Writer::close() {
@@ -309,7 +331,8 @@ void Writer::write_summary_and_footer() {
   // Footer: opcode, length, summary_start, summary_offset_start, then the CRC of all that.
   auto footer = Record(kFooter).u64(summary_start).u64(summary_offset_start).u32(0).finish();
   crc = crc32_update(crc, std::span(footer).first(footer.size() - 4));
-  for (int i = 0; i < 4; ++i) footer[footer.size() - 4 + i] = static_cast<std::uint8_t>(crc >> (8 * i));
+  for (int i = 0; i < 4; ++i)
+    footer[footer.size() - 4 + i] = static_cast<std::uint8_t>(crc >> (8 * i));
   append_file(footer);
   append_file(kMagic);
 }

@@ -114,10 +114,10 @@ TEST(McapWriter, ChunkDecompressesToItsRecordsWithTheStatedSizeAndCrc) {
   EXPECT_EQ(out[0], 0x03);
   const std::size_t second = out.size() - 39;
   ASSERT_EQ(out[second], 0x05);
-  EXPECT_EQ(le(out, second + 11, 4), 8u);        // sequence
-  EXPECT_EQ(le(out, second + 15, 8), 2000u);     // log_time
-  EXPECT_EQ(le(out, second + 23, 8), 1900u);     // publish_time
-  EXPECT_EQ(out[second + 31 + 4], 42);           // payload after the 4-byte CDR header
+  EXPECT_EQ(le(out, second + 11, 4), 8u);     // sequence
+  EXPECT_EQ(le(out, second + 15, 8), 2000u);  // log_time
+  EXPECT_EQ(le(out, second + 23, 8), 1900u);  // publish_time
+  EXPECT_EQ(out[second + 31 + 4], 42);        // payload after the 4-byte CDR header
   ASSERT_EQ(out[second - 39], 0x05);
 }
 
@@ -133,7 +133,7 @@ TEST(McapWriter, UncompressedChunksKeepTheirRecordsVerbatim) {
   EXPECT_GE(w.statistics().chunk_count, 3u);
   const auto b = slurp(path);
   const std::size_t c = 8 + 17 + 9;
-  EXPECT_EQ(le(b, c + 28, 4), 0u);  // compression ""
+  EXPECT_EQ(le(b, c + 28, 4), 0u);                // compression ""
   EXPECT_EQ(le(b, c + 32, 8), le(b, c + 16, 8));  // records length == uncompressed_size
 }
 

@@ -1,10 +1,10 @@
-// bolter-recorder --out FILE [--topics a,b | --exclude a,b] [--expect TOPIC=N ...]
-//                 [--deployment FILE] [--params FILE ...] [--meta KEY=VALUE ...]
+// bolter-recorder --out FILE [--format bag|mcap] [--topics a,b | --exclude a,b]
+//                 [--expect TOPIC=N ...] [--deployment FILE] [--params FILE ...] [--meta K=V ...]
 //
 // Records every topic of the catalogue (or the chosen ones) from either vendor as the
-// serialized samples, with writer GUID, source and receive time stamps, into one SQLite bag
-// (services/recorder/README.md). A thin adapter: the raw readers feed the RecordingSink, which
-// commits every --commit-ms.
+// serialized samples, with writer GUID, source and receive time stamps, into one SQLite bag or
+// one MCAP file (services/recorder/README.md). A thin adapter: the raw readers feed the
+// RecordingSink, which commits every --commit-ms.
 #include <fmt/format.h>
 #include <unistd.h>
 #include <bolter/log/log.hpp>
@@ -20,6 +20,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -27,6 +28,7 @@
 
 #include "bolter/recorder/bag.hpp"
 #include "bolter/recorder/idl_text.hpp"
+#include "bolter/recorder/mcap_store.hpp"
 #include "bolter/recorder/recording_sink.hpp"
 #include "bolter/services/joint_setup.hpp"
 #include "bolter/services/profile_options.hpp"
@@ -121,15 +123,15 @@ std::string stored_command_line(int argc, char** argv) {
 // DIR/run-<UTC>.bag, a name no earlier start of this recorder used: a recorder that systemd
 // restarts, or a service started again after a reboot, begins a new file beside the old ones
 // instead of refusing to start or replacing a recording. Milliseconds, then -2, -3, ...
-fs::path new_recording_in(const fs::path& dir) {
+fs::path new_recording_in(const fs::path& dir, const std::string& extension) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw br::BagError("--out-dir " + dir.string() + ": cannot create it: " + ec.message());
   const std::string base =
       fmt::format("run-{}", bolter::app::utc_stamp(std::chrono::system_clock::now(),
                                                    bolter::app::StampResolution::kMilliseconds));
-  fs::path file = dir / (base + ".bag");
-  for (int n = 2; fs::exists(file); ++n) file = dir / fmt::format("{}-{}.bag", base, n);
+  fs::path file = dir / (base + extension);
+  for (int n = 2; fs::exists(file); ++n) file = dir / fmt::format("{}-{}{}", base, n, extension);
   return file;
 }
 
@@ -154,10 +156,14 @@ int run(int argc, char** argv) {
   int commit_ms = 50, ready_delay_ms = 500, drain_ms = 300;
   double duration_s = 0;
   bool overwrite = false, progress = false, reliable_control = false;
-  auto* out_opt = app.add_option("--out,-o", out_file, "The recording to create (SQLite)");
+  std::string format;
+  auto* out_opt = app.add_option("--out,-o", out_file, "The recording to create");
   auto* dir_opt = app.add_option("--out-dir", out_dir,
                                  "Directory for a new recording run-<UTC>.bag on every start (a "
                                  "restarted recorder never replaces an earlier one)");
+  app.add_option("--format", format,
+                 "bag (SQLite, the default) or mcap (default: mcap when --out ends in .mcap)")
+      ->check(CLI::IsMember({"bag", "mcap"}));
   out_opt->excludes(dir_opt);
   dir_opt->excludes(out_opt);
   app.add_option("--topics", topics_opt,
@@ -258,8 +264,14 @@ int run(int argc, char** argv) {
   }
 
   // The file and its metadata first: a recording that fails later still says what it was.
-  if (!out_dir.empty()) out_file = new_recording_in(out_dir).string();
-  br::BagWriter bag(out_file, overwrite);
+  if (format.empty()) format = fs::path(out_file).extension() == ".mcap" ? "mcap" : "bag";
+  if (!out_dir.empty()) out_file = new_recording_in(out_dir, "." + format).string();
+  std::unique_ptr<br::SampleStore> store;
+  if (format == "mcap")
+    store = std::make_unique<br::McapStore>(out_file, overwrite);
+  else
+    store = std::make_unique<br::BagWriter>(out_file, overwrite);
+  br::SampleStore& bag = *store;
   bag.set_metadata("software_version", std::string(br::software_version()));
   bag.set_metadata("recorder_vendor", std::string(bt::to_string(participant.vendor())));
   bag.set_metadata("dds_domain", std::to_string(participant.domain()));

@@ -7,9 +7,9 @@
 
 namespace bolter::recorder {
 
-RecordingSink::RecordingSink(BagWriter& bag, SinkOptions options,
+RecordingSink::RecordingSink(SampleStore& store, SinkOptions options,
                              std::function<void(const SinkStats&)> on_commit)
-    : bag_(bag), options_(options), on_commit_(std::move(on_commit)) {
+    : bag_(store), options_(options), on_commit_(std::move(on_commit)) {
   if (options_.commit_period <= std::chrono::milliseconds::zero() ||
       options_.commit_period > kMaxCommitPeriod)
     throw BagError("commit period must be in (0, 100] ms, got " +

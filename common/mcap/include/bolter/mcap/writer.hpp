@@ -32,11 +32,11 @@ namespace bolter::mcap {
 enum class Compression { kNone, kZstd };
 
 struct WriterOptions {
-  std::string profile;                        // Header.profile: "" (no well-known profile)
-  std::string library;                        // Header.library: the writing program and version
+  std::string profile;  // Header.profile: "" (no well-known profile)
+  std::string library;  // Header.library: the writing program and version
   Compression compression = Compression::kZstd;
   std::size_t chunk_size = std::size_t{1} << 20;  // uncompressed record bytes that close a chunk
-  int zstd_level = 3;                         // zstd's default: fast, and a good ratio on CDR
+  int zstd_level = 3;                             // zstd's default: fast, and a good ratio on CDR
 };
 
 // The file cannot be opened or written, or a call breaks the format's rules (an unknown schema
@@ -65,8 +65,7 @@ class Writer {
   Writer& operator=(const Writer&) = delete;
 
   // Returns the new schema's id (1, 2, ...; 0 means "no schema" in a channel).
-  std::uint16_t add_schema(std::string_view name, std::string_view encoding,
-                           std::string_view data);
+  std::uint16_t add_schema(std::string_view name, std::string_view encoding, std::string_view data);
   // schema_id 0 (no schema) or an id add_schema returned. Returns the channel's id (0, 1, ...).
   std::uint16_t add_channel(std::uint16_t schema_id, std::string_view topic,
                             std::string_view message_encoding,
@@ -75,6 +74,12 @@ class Writer {
                      std::uint64_t publish_time, std::span<const std::uint8_t> data);
   // A Metadata record (name and string pairs), written to the data section outside chunks.
   void write_metadata(std::string_view name, const std::map<std::string, std::string>& entries);
+  // Writes the open chunk and hands the file's bytes to the operating system: everything
+  // written so far survives the death of the process (a reader streams it up to here).
+  void flush();
+  // Drops the messages of the open chunk (after a failed write: the file keeps what flush()
+  // wrote). Never throws.
+  void discard_chunk() noexcept;
   // Writes the open chunk, DataEnd, the summary, the summary offsets, Footer and magic.
   void close();
 
@@ -99,14 +104,15 @@ class Writer {
   void require_open(const char* call) const;
   void append_file(std::span<const std::uint8_t> bytes);
   void flush_chunk();
+  void discard_chunk_records() noexcept;
   void write_summary_and_footer();
 
   std::filesystem::path file_;
   WriterOptions options_;
   std::ofstream out_;
   bool open_ = false;
-  std::uint64_t offset_ = 0;     // bytes written so far
-  std::uint32_t data_crc_ = 0;   // running CRC32 of everything before DataEnd
+  std::uint64_t offset_ = 0;    // bytes written so far
+  std::uint32_t data_crc_ = 0;  // running CRC32 of everything before DataEnd
 
   std::vector<SchemaInfo> schemas_;    // id - 1
   std::vector<ChannelInfo> channels_;  // id

@@ -29,6 +29,8 @@
 #include <string>
 #include <vector>
 
+#include "bolter/recorder/sample_store.hpp"
+
 struct sqlite3;
 struct sqlite3_stmt;
 
@@ -43,19 +45,9 @@ class BagError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-struct SampleRow {
-  std::int64_t topic_id = 0;
-  std::int64_t writer_id = 0;
-  std::int64_t source_ns = 0;
-  std::int64_t receive_ns = 0;
-  std::optional<std::uint64_t> seq;
-  std::optional<std::uint64_t> tick;
-  std::span<const std::byte> data;
-};
-
 // One thread at a time (the connection has no mutex of its own: SQLite's serialized mode
 // locked one on every bind and step, ~20 % of the recorder's writer thread).
-class BagWriter {
+class BagWriter final : public SampleStore {
  public:
   // Creates a new bag; an existing file is an error unless overwrite (then it is replaced).
   explicit BagWriter(const std::filesystem::path& file, bool overwrite = false);
@@ -65,23 +57,24 @@ class BagWriter {
 
   const std::filesystem::path& file() const { return file_; }
   // Each of these commits at once (outside a batch).
-  void set_metadata(const std::string& key, const std::string& value);
-  void add_file(const std::string& role, const std::string& path, const std::string& content);
+  void set_metadata(const std::string& key, const std::string& value) override;
+  void add_file(const std::string& role, const std::string& path,
+                const std::string& content) override;
   std::int64_t add_topic(const std::string& name, const std::string& type_name,
-                         const std::string& idl, const std::string& qos);
+                         const std::string& idl, const std::string& qos) override;
   // May be called inside a batch.
-  std::int64_t add_writer(std::int64_t topic_id, const std::string& guid);
+  std::int64_t add_writer(std::int64_t topic_id, const std::string& guid) override;
 
-  void begin();
-  void add_sample(const SampleRow& row);  // between begin() and commit()
-  void commit();
+  void begin() override;
+  void add_sample(const SampleRow& row) override;  // between begin() and commit()
+  void commit() override;
   // Drops the open batch after a failed write (e.g. SQLITE_FULL): the file keeps exactly the
   // committed batches. Never throws.
-  void rollback() noexcept;
+  void rollback() noexcept override;
   bool in_batch() const { return in_batch_; }
 
   // Index, complete=1, checkpoint, single-file journal. The writer is unusable afterwards.
-  void finish();
+  void finish() override;
 
  private:
   void exec(const char* sql);

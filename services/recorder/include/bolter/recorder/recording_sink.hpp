@@ -40,7 +40,7 @@ struct SinkStats {
 class RecordingSink {
  public:
   // on_commit runs on the writer thread after every commit (e.g. a commit log for tests).
-  RecordingSink(BagWriter& bag, SinkOptions options,
+  RecordingSink(SampleStore& store, SinkOptions options,
                 std::function<void(const SinkStats&)> on_commit = {});
   ~RecordingSink();
   RecordingSink(const RecordingSink&) = delete;
@@ -79,7 +79,7 @@ class RecordingSink {
   void run();
   void write(const Batch& batch);
 
-  BagWriter& bag_;
+  SampleStore& bag_;
   SinkOptions options_;
   std::function<void(const SinkStats&)> on_commit_;
   struct TopicSlot {

@@ -1,7 +1,8 @@
 #pragma once
-// A recording (bag) as an MCAP file: one channel per recorded topic with its IDL as schema
-// (`omgidl`) and the samples' CDR bytes as messages (`cdr`), the run's metadata and stored files
-// as MCAP Metadata records. No DDS.
+// A recording (bag) as an MCAP file: one channel per writer of each recorded topic (metadata
+// qos, writer_guid) with the topic type's IDL as schema (`omgidl`) and the samples' CDR bytes
+// as messages (`cdr`), the run's metadata and stored files as MCAP Metadata records: the
+// layout bolter-recorder --format mcap writes (bolter/recorder/mcap_store.hpp). No DDS.
 #include <cstdint>
 #include <filesystem>
 
