@@ -13,7 +13,8 @@ bolter_add_unit_test(launcher_test
           test/metrics_test.cpp test/host_config_test.cpp test/systemd_unit_test.cpp
   LIBS bolter_launcher)
 
-add_executable(bolter-launch src/main.cpp)
+add_executable(bolter-launch src/main.cpp src/options.cpp src/isolation.cpp src/launch.cpp
+                             src/supervision.cpp src/scenario_run.cpp src/run_report.cpp)
 target_link_libraries(bolter-launch PRIVATE bolter_launcher bolter::transport bolter::config
                                             bolter::app CLI11::CLI11 fmt::fmt)
 bolter_warnings(bolter-launch)
