@@ -8,6 +8,12 @@ add_library(bolter_analyze_core STATIC
   src/evaluate.cpp
   src/commands.cpp
   src/report.cpp
+  src/report_parts.cpp
+  src/report_model.cpp
+  src/report_paper_loops.cpp
+  src/report_tuning.cpp
+  src/report_robustness.cpp
+  src/report_sampled.cpp
   src/gnuplot.cpp
   src/csv.cpp
   src/identify_cmd.cpp)
