@@ -6,7 +6,8 @@ target_link_libraries(bolter-step-source PRIVATE bolter_service_setup bolter_ser
   fmt::fmt)
 bolter_warnings(bolter-step-source)
 
-add_executable(system_test system_test.cpp)
+add_executable(system_test system_loop_test.cpp system_launcher_test.cpp
+                           system_binaries_test.cpp)
 target_link_libraries(system_test PRIVATE bolter_launcher bolter_service_setup bolter::planner
   bolter::metrics bolter::analysis bolter::simulation fmt::fmt GTest::gtest GTest::gtest_main
   GTest::gmock)
