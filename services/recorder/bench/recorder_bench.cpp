@@ -5,6 +5,7 @@
 // Rows:
 //   storage    JointState samples pushed into the RecordingSink (SQLite, WAL, 50 ms batches) as
 //              fast as one thread can: sustained samples/s until the last one is committed.
+//   storage-mcap  the same samples into an MCAP file (McapStore: a zstd chunk per batch).
 //   dds-<v>    a publisher (vendor v, reliable keep-all) writing JointState as fast as it can to
 //              a bolter-recorder process on Cyclone (--reliable-control): samples/s recorded
 //              until the publisher has every sample acknowledged, and the loss.
@@ -21,6 +22,7 @@
 #include <chrono>
 #include <fstream>
 #include <functional>
+#include <memory>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
@@ -31,6 +33,7 @@
 #include "../test/process_support.hpp"
 #include "bolter/recorder/bag.hpp"
 #include "bolter/recorder/bag_stats.hpp"
+#include "bolter/recorder/mcap_store.hpp"
 #include "bolter/recorder/recording_sink.hpp"
 #include "bolter/recorder/sample_codec.hpp"
 
@@ -71,24 +74,31 @@ void row(const std::string& name, double rate, const std::string& extra) {
   row(name, fmt::format("{:.0f}", rate), extra);
 }
 
-void storage(double seconds, const fs::path& dir) {
-  const auto file = dir / "storage.bag";
-  br::BagWriter bag(file, true);
-  br::RecordingSink sink(bag, {50ms});
+// The same samples for both formats: 1000 ticks of six joints with moving positions (so that
+// compression meets data that changes), cycled.
+void storage(double seconds, const fs::path& dir, bool mcap) {
+  const auto file = dir / (mcap ? "storage.mcap" : "storage.bag");
+  std::unique_ptr<br::SampleStore> store;
+  if (mcap)
+    store = std::make_unique<br::McapStore>(file, true);
+  else
+    store = std::make_unique<br::BagWriter>(file, true);
+  br::RecordingSink sink(*store, {50ms});
   const int topic = sink.add_topic("bolter/joint_state", "bolter::msg::JointState", "bench");
   sink.start();
   std::vector<std::vector<std::byte>> samples;
-  for (std::uint8_t j = 1; j <= 6; ++j) samples.push_back(br::encode(state(0, j)));
+  for (std::uint64_t k = 0; k < 1000; ++k)
+    for (std::uint8_t j = 1; j <= 6; ++j) samples.push_back(br::encode(state(k, j)));
   const br::Guid guid{1};
   const auto t0 = Clock::now();
   std::uint64_t n = 0;
   while (seconds_since(t0) < seconds)
     for (int i = 0; i < 1000; ++i, ++n)
-      sink.push(topic, guid, 0, static_cast<std::int64_t>(n), samples[n % 6]);
+      sink.push(topic, guid, 0, static_cast<std::int64_t>(n), samples[n % samples.size()]);
   sink.stop();  // everything committed
   const double dt = seconds_since(t0);
-  bag.finish();
-  row("storage", static_cast<double>(n) / dt,
+  store->finish();
+  row(mcap ? "storage-mcap" : "storage", static_cast<double>(n) / dt,
       fmt::format("{} samples of {} B in {:.2f} s, {:.0f} B/sample on disk", n, samples[0].size(),
                   dt, static_cast<double>(fs::file_size(file)) / static_cast<double>(n)));
 }
@@ -198,7 +208,8 @@ int main(int argc, char** argv) {
   fs::path dir;  // made after the options are parsed
   // Every row, in the default order: its name and what runs it.
   const std::vector<std::pair<std::string, std::function<void()>>> all_rows = {
-      {"storage", [&] { storage(seconds, dir); }},
+      {"storage", [&] { storage(seconds, dir, false); }},
+      {"storage-mcap", [&] { storage(seconds, dir, true); }},
       {"dds-cyclone", [&] { dds(bt::Vendor::kCyclone, false, seconds, dir); }},
       {"dds-cyclone-batched", [&] { dds(bt::Vendor::kCyclone, true, seconds, dir); }},
       {"dds-fast", [&] { dds(bt::Vendor::kFast, false, seconds, dir); }},

@@ -4,11 +4,11 @@
 # 60 s and say "not all acknowledged" if a batching writer were not flushed before waiting
 # for acknowledgements). No rate is asserted (that is the benchmark's job on a quiet machine).
 set -eu
-out=$("$1" --seconds 0.3 --rows storage,dds-cyclone,dds-cyclone-batched 2>&1) ||
+out=$("$1" --seconds 0.3 --rows storage,storage-mcap,dds-cyclone,dds-cyclone-batched 2>&1) ||
   { echo "$out"; echo "recorder bench smoke: FAIL: exit non-zero"; exit 1; }
 echo "$out"
 fail() { echo "recorder bench smoke: FAIL: $*"; exit 1; }
-for row in storage dds-cyclone dds-cyclone-batched; do
+for row in storage storage-mcap dds-cyclone dds-cyclone-batched; do
   echo "$out" | grep -Eq "^\| $row +\| +[0-9]+ \|" || fail "no rate for row $row"
 done
 for row in dds-cyclone dds-cyclone-batched; do
