@@ -5,7 +5,8 @@
 #   bolter_service_runtime READY handshake, heartbeat, the profile announcement (DDS through
 #                          bolter::transport)
 #   bolter_service_setup   a parameter-file entry -> plant model, controller, shaper (no DDS);
-#                          used by the services, bolter-analyze and the system tests
+#                          used by the services, bolter-analyze and the system tests; the
+#                          judgement and the request bookkeeping of parameter changes
 #   bolter_service_headers concurrency.hpp and tick_ring.hpp (header-only; the others link it)
 add_library(bolter_service_headers INTERFACE)
 add_library(bolter::service_headers ALIAS bolter_service_headers)
@@ -28,7 +29,8 @@ target_link_libraries(bolter_service_runtime PUBLIC bolter::transport bolter_ser
   bolter::app PRIVATE fmt::fmt spdlog::spdlog)
 bolter_warnings(bolter_service_runtime)
 
-add_library(bolter_service_setup STATIC src/joint_setup.cpp src/parameter_change.cpp)
+add_library(bolter_service_setup STATIC src/joint_setup.cpp src/parameter_change.cpp
+  src/change_book.cpp)
 add_library(bolter::service_setup ALIAS bolter_service_setup)
 target_link_libraries(bolter_service_setup PUBLIC bolter_service_headers bolter::config bolter::plant
   bolter::controller bolter::shaping bolter::analysis bolter::simulation PRIVATE fmt::fmt)
@@ -36,6 +38,9 @@ bolter_warnings(bolter_service_setup)
 
 bolter_add_unit_test(joint_setup_test
   SOURCES test/joint_setup_test.cpp test/parameter_change_test.cpp
+  LIBS bolter_service_setup)
+bolter_add_unit_test(change_book_test
+  SOURCES test/change_book_test.cpp
   LIBS bolter_service_setup)
 bolter_add_unit_test(service_runtime_test
   SOURCES test/hot_path_qos_test.cpp

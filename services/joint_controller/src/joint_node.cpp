@@ -180,9 +180,7 @@ void JointNode::poll_parameter_changes() {
   msg::ParameterChange m;
   while (change_reader_.take(m)) {
     if (m.joint() != joint_key_ || m.kind() == msg::CHANGE_SHAPER) continue;  // shaper: its own
-    // A sender re-sends until answered: each request id is judged once.
-    if (m.request_id() != 0 && m.request_id() == last_request_id_) continue;
-    last_request_id_ = m.request_id();
+    if (!book_.judge(m.request_id())) continue;  // a re-send of the request judged last
     bs::ChangeRequest req;
     const auto given = [](double v) { return std::isnan(v) ? std::nullopt : std::optional(v); };
     if (m.kind() == msg::CHANGE_TUNE) {
@@ -209,17 +207,16 @@ void JointNode::poll_parameter_changes() {
       answer_change(m.request_id(), msg::CHANGE_REFUSED, 0, decision.reason);
       continue;
     }
-    std::uint64_t superseded = 0;
     core_lock_.lock();
-    if (handover_.staged) superseded = handover_.id;
+    const bool replaced = handover_.staged;
     std::swap(handover_.design, design);  // `design` now holds what was there: freed below
     handover_.staged = true;
     handover_.id = m.request_id();
     handover_.at_tick = m.at_tick();
     core_lock_.unlock();
-    if (superseded)
+    if (const auto superseded = book_.stage(m.request_id(), replaced))
       answer_change(superseded, msg::CHANGE_REFUSED, 0,
-                    fmt::format("superseded by change {} before it took effect", m.request_id()));
+                    bs::ChangeBook::superseded_reason(m.request_id()));
     setup_.controller = decision.params;  // later changes are judged against this one
     std::cout << fmt::format("{}: parameter change {} from '{}' accepted: {}; takes effect at {}",
                              service_, m.request_id(), m.source(), decision.summary,
@@ -231,8 +228,7 @@ void JointNode::poll_parameter_changes() {
   const auto applied_id = handover_.applied_id, applied_tick = handover_.applied_tick;
   const auto gains = controller_.params().gains;
   core_lock_.unlock();
-  if (applied_id != reported_applied_id_) {
-    reported_applied_id_ = applied_id;
+  if (book_.adopted(applied_id) != 0) {
     status_.kp(gains.kp);
     status_.kd(gains.kd);
     status_.mu(gains.mu);

@@ -17,6 +17,7 @@
 #include "bolter/controller/discrete_controller.hpp"
 #include "bolter/loop/controller_core.hpp"
 #include "bolter/loop/discrete_law.hpp"
+#include "bolter/services/change_book.hpp"
 #include "bolter/services/concurrency.hpp"
 #include "bolter/services/joint_setup.hpp"
 #include "bolter/services/service_runtime.hpp"
@@ -122,8 +123,7 @@ class JointNode {
   std::uint64_t last_status_block_ = std::numeric_limits<std::uint64_t>::max();  // none yet
   std::uint64_t status_seq_ = 0;
   msg::ControllerStatus status_;
-  std::uint64_t reported_applied_id_ = 0;  // the last adoption answered as CHANGE_ACCEPTED
-  std::uint64_t last_request_id_ = 0;      // the last ParameterChange judged
+  services::ChangeBook book_;  // which request each ParameterChange answer is for
   std::chrono::steady_clock::time_point next_beat_;
 };
 

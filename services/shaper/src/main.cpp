@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "bolter/loop/shaper_channel.hpp"
+#include "bolter/services/change_book.hpp"
 #include "bolter/services/concurrency.hpp"
 #include "bolter/services/joint_setup.hpp"
 #include "bolter/services/parameter_change.hpp"
@@ -201,7 +202,8 @@ int run(int argc, char** argv) {
     if (!bs::wait_until_ready("shaper", ready_reqs, shutdown)) return 0;
     // Main thread: shaper changes (polled every 10 ms: designed here, handed to the channel
     // under the spin flag, taken over at a tick boundary), the heartbeat once a second.
-    std::array<std::uint64_t, 6> staged_id{}, switches_seen{}, last_request{};
+    std::array<bs::ChangeBook, 6> books;  // which request each answer is for, per joint
+    std::array<std::uint64_t, 6> switches_seen{};
     std::array<std::optional<bolter::shaping::Shaper>, 6> staged_design;
     auto next_beat = std::chrono::steady_clock::now();
     const auto answer = [&](int j, std::uint64_t id, msg::ChangeResult r, std::uint64_t tick,
@@ -213,6 +215,23 @@ int run(int argc, char** argv) {
       s.change_reason(reason.substr(0, 255));
       publish(j);
     };
+    // CHANGE_ACCEPTED for the staged change joint j's channel took over since last seen.
+    const auto report_switch = [&](int j) {
+      const auto idx = static_cast<size_t>(j - 1);
+      lock.lock();
+      const auto switches = channels[idx]->switches();
+      const auto at = channels[idx]->switched_at();
+      lock.unlock();
+      if (switches == switches_seen[idx]) return;
+      switches_seen[idx] = switches;
+      if (!at) return;
+      const auto id = books[idx].adopted(books[idx].pending());
+      if (!id) return;
+      describe(statuses[idx], staged_design[idx]);
+      std::cout << fmt::format("shaper: joint {}: change {} in effect from tick {}", j, id, *at)
+                << std::endl;
+      answer(j, id, msg::CHANGE_ACCEPTED, *at, "");
+    };
     while (!shutdown.wait_for(10ms)) {
       msg::ParameterChange m;
       while (change_reader.take(m)) {
@@ -221,9 +240,7 @@ int run(int argc, char** argv) {
             !channels[static_cast<size_t>(j - 1)])
           continue;
         const auto idx = static_cast<size_t>(j - 1);
-        // A sender re-sends until answered: each request id is judged once.
-        if (m.request_id() != 0 && m.request_id() == last_request[idx]) continue;
-        last_request[idx] = m.request_id();
+        if (!books[idx].judge(m.request_id())) continue;  // a re-send of the one judged last
         auto d = bs::evaluate_shaper_change(
             setups[idx], {m.shaper_type().to_string(), m.shaper_auto(), m.omega_rad_s(), m.zeta()});
         std::optional<bolter::shaping::SampledShaper> next;
@@ -243,36 +260,27 @@ int run(int argc, char** argv) {
         }
         // As the controllers' bumpless transfer: the difference decays in 50 ms.
         const double decay = std::exp(-setups[idx].ts_s / 0.05);
-        lock.lock();
-        const bool superseded = channels[idx]->staged();
+        // A change taken over meanwhile is answered first (the answer names it, not this one).
+        for (;;) {
+          report_switch(j);
+          lock.lock();
+          if (channels[idx]->switches() == switches_seen[idx]) break;
+          lock.unlock();
+        }
+        const bool replaced = channels[idx]->staged();
         channels[idx]->stage(next, m.at_tick(), decay);  // `next`: what it replaced, freed here
-        switches_seen[idx] = channels[idx]->switches();
         lock.unlock();
-        if (superseded)
-          answer(j, staged_id[idx], msg::CHANGE_REFUSED, 0,
-                 fmt::format("superseded by change {} before it took effect", m.request_id()));
-        staged_id[idx] = m.request_id();
+        if (const auto superseded = books[idx].stage(m.request_id(), replaced))
+          answer(j, superseded, msg::CHANGE_REFUSED, 0,
+                 bs::ChangeBook::superseded_reason(m.request_id()));
         staged_design[idx] = d.shaper;
         std::cout << fmt::format("shaper: joint {}: change {} from '{}' accepted: {}", j,
                                  m.request_id(), m.source(), d.summary)
                   << std::endl;
         answer(j, m.request_id(), msg::CHANGE_PENDING, m.at_tick(), "");
       }
-      for (int j : joints) {
-        const auto idx = static_cast<size_t>(j - 1);
-        if (!staged_id[idx]) continue;
-        lock.lock();
-        const bool switched = channels[idx]->switches() != switches_seen[idx];
-        const auto at = channels[idx]->switched_at();
-        lock.unlock();
-        if (!switched || !at) continue;
-        describe(statuses[idx], staged_design[idx]);
-        std::cout << fmt::format("shaper: joint {}: change {} in effect from tick {}", j,
-                                 staged_id[idx], *at)
-                  << std::endl;
-        answer(j, staged_id[idx], msg::CHANGE_ACCEPTED, *at, "");
-        staged_id[idx] = 0;
-      }
+      for (int j : joints)
+        if (books[static_cast<size_t>(j - 1)].pending()) report_switch(j);
       if (std::chrono::steady_clock::now() >= next_beat) {
         next_beat += 1s;
         bolter::app::watchdog().kick();

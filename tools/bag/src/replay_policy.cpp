@@ -364,7 +364,7 @@ ReplayDeployment trusted_replay_deployment(std::string_view yaml_text, const std
   if (procs.size() > kMaxProcesses)
     c.fail("processes", fmt::format("{} entries (at most {})", procs.size(), kMaxProcesses));
   std::size_t started = 0;
-  std::set<std::string> names = {"replay_recorder"};
+  std::set<std::string> names = {"replay_recorder", "replay_changes"};
   for (std::size_t i = 0; i < procs.size(); ++i) {
     const auto& p = procs[i];
     auto field = fmt::format("processes[{}]", i);

@@ -104,12 +104,48 @@ std::string replay_deployment(const std::string& yaml_text, const fs::path& orig
 // BagError when the recording does not hold them.
 recorder::FileRow recorded_file(const BagReader& bag, const std::string& role);
 
+// ---------------------------------------------------------------- parameter changes
+enum class ChangeTarget { kController, kShaper };
+std::string_view to_string(ChangeTarget t);
+
+// A parameter change a recorded service put into effect: its first CHANGE_ACCEPTED answer
+// (ControllerStatus for gains, ShaperStatus for CHANGE_SHAPER) gives the tick, the recorded
+// request (bolter/parameter_change, same joint and request id) the change itself; `request`
+// carries at_tick = that tick, so that a replayed service staging it before that tick adopts it
+// at the same tick boundary (both take a staged change over at the first tick >= at_tick).
+struct EffectiveChange {
+  ChangeTarget target = ChangeTarget::kController;
+  int joint = 0;
+  std::uint64_t tick = 0;
+  msg::ParameterChange request;
+};
+// "parameter change 7 of joint 3's shaper"
+std::string describe(const EffectiveChange& c);
+
+// Every change the recorded services put into effect, by tick (none when the recording has no
+// bolter/parameter_change). Throws BagError for a malformed sample, an answer whose request the
+// recording lacks, or two changes of one service and joint at one tick. Without
+// `with_requests` (a replay's recording, which holds the answers only) the requests are not
+// read: each `request` holds its id, joint and at_tick only.
+std::vector<EffectiveChange> effective_changes(const BagReader& bag, bool with_requests = true);
+
+// The controller changes of `joint` (effective_changes), by tick: check-component feeds each
+// before that tick's inputs.
+std::map<std::uint64_t, msg::ParameterChange> recorded_changes(const BagReader& bag, int joint);
+
+// The differences between the changes in effect in a recording and in its replay (matched by
+// service, joint and request id), one line each; empty when every one took effect at the same
+// tick.
+std::vector<std::string> compare_changes(const std::vector<EffectiveChange>& expected,
+                                         const std::vector<EffectiveChange>& actual);
+
 // ---------------------------------------------------------------- check's planning step
 struct CheckInputs {
   fs::path work;        // the replay's directory: params.yaml, scenario, replay.bag, run/
   fs::path params;      // --params (the user's file); empty: the recorded one
   fs::path deployment;  // --deployment (the user's file); empty: the recorded one, re-validated
   fs::path recorder_dds_config;  // the replay recorder's Cyclone file (trusted); empty: none
+  fs::path feeder;  // bolter-bag, run as `feed-changes` when the recording holds changes
   std::vector<std::string> topics = CompareOptions{}.topics;
 };
 struct CheckPlan {
@@ -120,6 +156,7 @@ struct CheckPlan {
   std::string profile_text;  // to be written to profile_file
   std::string deployment;    // the replay deployment (YAML)
   ReplayPlan replay;
+  std::vector<EffectiveChange> changes;  // the recorded ones, fed into the replay run
 };
 // Everything `check` takes from the recording, validated, before anything is written or
 // started: the mode, the parameter file (recorded, or the user's), every goal, joint state and
@@ -132,13 +169,5 @@ CheckPlan plan_check(const BagReader& bag, const CheckInputs& in);
 std::string checked_recorded_params(const BagReader& bag);
 // The same checks on a parameter file's text; `where` starts the message.
 void check_stored_params(std::string_view content, const std::string& where);
-
-// The parameter changes the recorded controller of `joint` put into effect, by the tick they
-// took effect at (its ControllerStatus CHANGE_ACCEPTED answers; none when the
-// recording has no bolter/parameter_change), each as the recorded request
-// with at_tick set to that tick: fed before that tick's inputs, the replayed controller adopts
-// it at the same tick boundary.
-// Throws BagError for a malformed sample or an answer whose request the recording lacks.
-std::map<std::uint64_t, msg::ParameterChange> recorded_changes(const BagReader& bag, int joint);
 
 }  // namespace bolter::bag

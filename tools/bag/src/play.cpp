@@ -1,0 +1,122 @@
+#include <fmt/format.h>
+#include <time.h>
+
+#include <algorithm>
+#include <bolter/transport/transport.hpp>
+#include <chrono>
+#include <iostream>
+#include <map>
+#include <thread>
+
+#include "bolter/bag/bag_tools.hpp"
+#include "bolter/bag/replay_policy.hpp"
+#include "bolter/recorder/sample_codec.hpp"
+#include "bolter/services/service_runtime.hpp"
+#include "cli_support.hpp"
+
+namespace bolter::bag::cli {
+
+namespace br = bolter::recorder;
+namespace bt = bolter::transport;
+namespace bs = bolter::services;
+namespace bb = bolter::bag;
+using namespace std::chrono_literals;
+
+int play(const br::BagReader& bag, bt::ParticipantOptions popts, const PlayOptions& o,
+         const bt::ShutdownSignal& shutdown) {
+  popts.extra_topics = bs::per_joint_topics();
+  auto participant = bt::Participant::create(popts);
+  std::map<std::int64_t, bt::RawWriter> writers;
+  std::map<std::int64_t, const br::Codec*> codecs;  // only well-formed samples are published
+  std::vector<std::int64_t> ids;
+  for (const auto& t : bag.topics()) {
+    if (!o.topics.empty() && std::find(o.topics.begin(), o.topics.end(), t.name) == o.topics.end())
+      continue;
+    // The recorded processes' transport profiles describe processes that are gone: played to a
+    // live system they would be compared as if they were its peers. Only when asked for.
+    if (o.topics.empty() && t.name == "bolter/transport_profile") continue;
+    const auto* info = bt::find_topic(t.name);
+    if (!info) {
+      bool per_joint = false;
+      for (const auto& pj : bs::per_joint_topics()) per_joint = per_joint || pj.name == t.name;
+      if (!per_joint) {
+        std::cerr << "bolter-bag play: skipping '" << bb::printable(t.name, 256)
+                  << "' (not a topic of this build)\n";
+        continue;
+      }
+    }
+    if (participant.topic_info(t.name).type_name != t.type_name) {
+      std::cerr << "bolter-bag play: skipping '" << bb::printable(t.name, 256) << "': recorded as "
+                << bb::printable(t.type_name, 256) << ", this build's topic carries "
+                << participant.topic_info(t.name).type_name << "\n";
+      continue;
+    }
+    // The topic's profile without the deadline: a paused or slowed replay is not a fault.
+    auto qos = bt::qos_profile(participant.topic_info(t.name).default_profile).with_deadline({});
+    if (o.reliable) {  // still matches best-effort readers
+      qos.reliability = bt::Reliability::kReliable;
+      qos.history = bt::History::kKeepAll;
+    }
+    writers.emplace(t.id, participant.create_raw_writer(t.name, {.qos = qos}));
+    codecs[t.id] = br::find_codec(t.type_name);
+    ids.push_back(t.id);
+  }
+  for (const auto& name : o.topics)
+    if (!bag.find_topic(name))
+      throw br::BagError("--topics: '" + name + "' is not in the recording");
+  if (writers.empty()) throw br::BagError("nothing to play (no known topic selected)");
+  std::this_thread::sleep_for(std::chrono::milliseconds(o.wait_ms));  // discovery
+  std::cout << fmt::format("READY bolter-bag play {} topics", writers.size()) << std::endl;
+
+  std::int64_t t0 = 0;
+  bag.for_each_sample({}, [&](const br::SampleView& v) {
+    t0 = v.receive_ns;
+    return false;
+  });
+  br::SampleFilter filter;
+  filter.topic_ids = ids;
+  filter.receive_from_ns = t0 + static_cast<std::int64_t>(o.start_s * 1e9);
+  if (o.end_s > 0) filter.receive_to_ns = t0 + static_cast<std::int64_t>(o.end_s * 1e9);
+  std::uint64_t total = 0;
+  bag.for_each_sample(filter, [&](const br::SampleView&) {
+    ++total;
+    return true;
+  });
+  const auto show = progress_printer("played", o.progress);
+  std::uint64_t played = 0, skipped = 0;
+  do {
+    std::optional<std::int64_t> first;
+    timespec wall0{};
+    ::clock_gettime(CLOCK_MONOTONIC, &wall0);
+    const auto wall0_ns = static_cast<std::int64_t>(wall0.tv_sec) * 1000000000 + wall0.tv_nsec;
+    std::uint64_t n = 0;
+    bag.for_each_sample(filter, [&](const br::SampleView& v) {
+      if (shutdown.requested()) return false;
+      if (!first) first = v.receive_ns;
+      // The recorded spacing, scaled by 1 / rate, on the monotonic clock.
+      const auto due =
+          wall0_ns + static_cast<std::int64_t>(static_cast<double>(v.receive_ns - *first) / o.rate);
+      const timespec ts{static_cast<time_t>(due / 1000000000), static_cast<long>(due % 1000000000)};
+      ::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+      const auto* codec = codecs.at(v.topic_id);
+      if (!codec || !codec->valid(v.data)) {
+        ++skipped;
+        return true;
+      }
+      writers.at(v.topic_id).write(v.data);
+      ++played;
+      if (show) show(++n, total);
+      return true;
+    });
+  } while (o.loop && !shutdown.requested());
+  for (auto& [id, w] : writers)
+    if (w.qos().reliability == bt::Reliability::kReliable) w.wait_for_acks(2s);
+  if (skipped > 0)
+    std::cerr << fmt::format(
+        "bolter-bag play: skipped {} malformed sample(s) (not well-formed CDR of their type)\n",
+        skipped);
+  std::cout << fmt::format("SUMMARY bolter-bag play samples={}", played) << std::endl;
+  return 0;
+}
+
+}  // namespace bolter::bag::cli
