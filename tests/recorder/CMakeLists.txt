@@ -46,3 +46,22 @@ bolter_add_dds_test(recorder.crafted_recordings
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/crafted_recordings.py
           ${PROJECT_BINARY_DIR} ${BOLTER_SOURCE_DIR}
   LABELS recorder TIMEOUT 300)
+# A run retuned at the console mid-run (controller gains and a shaper): check replays both
+# changes at their recorded ticks; without the requests, or with one altered, it fails.
+if(TARGET bolter-console)
+  find_package(SQLite3 REQUIRED)
+  add_executable(parameter_replay_test parameter_replay_test.cpp)
+  target_link_libraries(parameter_replay_test PRIVATE bolter_recording fmt::fmt SQLite::SQLite3
+    GTest::gtest GTest::gtest_main GTest::gmock)
+  target_compile_definitions(parameter_replay_test PRIVATE
+    BOLTER_BAG_BINARY="$<TARGET_FILE:bolter-bag>"
+    BOLTER_LAUNCH_BINARY="$<TARGET_FILE:bolter-launch>"
+    BOLTER_CONSOLE_BINARY="$<TARGET_FILE:bolter-console>"
+    BOLTER_SOURCE_DIR_PATH="${BOLTER_SOURCE_DIR}")
+  bolter_warnings(parameter_replay_test)
+  add_dependencies(parameter_replay_test bolter-bag bolter-recorder bolter-launch bolter-console
+    bolter-plant-emulator bolter-joint-controller bolter-shaper bolter-planner)
+  bolter_add_dds_test(recorder.replay_check_parameter_changes
+    COMMAND $<TARGET_FILE:parameter_replay_test>
+    LABELS recorder system TIMEOUT 240)
+endif()
