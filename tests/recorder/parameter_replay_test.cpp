@@ -2,7 +2,7 @@
 // joint 3's controller gains and joint 2's shaper mid-run (scenarios/retune-console.txt), the
 // recorder records the requests and the services' answers, and the check replays both changes
 // at the ticks they took effect at. The same recording without its requests is refused, and one
-// with an altered request diverges at the tick the change took effect.
+// with an altered request diverges right after the tick the change took effect.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sqlite3.h>
@@ -179,11 +179,13 @@ TEST_F(RetunedRun, DivergesAtTheChangesTickWhenTheRecordedGainIsAltered) {
   int rc = -1;
   const auto out = check(bag, rc);
   EXPECT_EQ(rc, kExitDiverged) << out;
-  // Up to the change's tick the replay runs the recorded laws on the recorded inputs; the first
-  // command computed with the altered gain (during the move, a non-zero error) is that tick's,
-  // and the joint states follow only from the next tick.
+  // Up to the change's tick T the replay runs the recorded laws on the recorded inputs. At T the
+  // controller adopts the change bumplessly (discrete_controller.hpp: that sample's output
+  // equals the old law's, the difference going into the transfer bias), so T's command is still
+  // the recorded one; from T + 1 the altered kp acts on a non-zero error (mid-move), and the
+  // joint states follow one tick after the commands.
   EXPECT_THAT(out, HasSubstr(fmt::format("FIRST DIVERGENCE: bolter/valve_command [3] tick {} ",
-                                         gains->tick)));
+                                         gains->tick + 1)));
   // The change itself still took effect at its tick: only its content differs.
   EXPECT_THAT(out, HasSubstr("parameter changes: 2 recorded, 0 different in the replay"));
 }

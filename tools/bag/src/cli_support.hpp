@@ -65,7 +65,7 @@ int check_component(const BagReader& bag, const ComponentOptions& o);
 struct FeedOptions {
   int answer_timeout_ms = 20000;
 };
-int feed_changes(const BagReader& bag, const FeedOptions& o,
-                 const transport::ShutdownSignal& shutdown);
+int feed_changes(const BagReader& bag, const transport::ParticipantOptions& popts,
+                 const FeedOptions& o, const transport::ShutdownSignal& shutdown);
 
 }  // namespace bolter::bag::cli

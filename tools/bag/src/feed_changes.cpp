@@ -41,11 +41,10 @@ struct Queue {
 
 }  // namespace
 
-int feed_changes(const BagReader& bag, const FeedOptions& o, const bt::ShutdownSignal& shutdown) {
+int feed_changes(const BagReader& bag, const bt::ParticipantOptions& popts, const FeedOptions& o,
+                 const bt::ShutdownSignal& shutdown) {
   std::map<Target, Queue> queues;
   for (auto& c : effective_changes(bag)) queues[{c.target, c.joint}].changes.push_back(c);
-  bt::ParticipantOptions popts;
-  popts.name = "bolter-bag-feed-changes";
   auto participant = bt::Participant::create(popts);
   auto writer = participant.create_writer<msg::ParameterChange>("bolter/parameter_change");
   std::mutex m;

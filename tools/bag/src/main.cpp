@@ -114,6 +114,18 @@ int run(int argc, char** argv) {
       "Inside a replay run (check starts it): send the recorded parameter changes, each for the "
       "tick it took effect at in the recording");
   fc->add_option("recording", file, "The recording (lockstep)")->required();
+  // The launcher gives every process of a run the deployment's common arguments first, before
+  // `feed-changes`: accepted here, hidden, and unused (the services judge the changes on their
+  // own parameter file and profile).
+  std::string run_params, run_profile;
+  app.add_option("--params", run_params, "A run's parameter file (feed-changes: unused)")
+      ->group("");
+  app.add_option("--profile", run_profile, "A run's transport profile (feed-changes: unused)")
+      ->group("");
+  bt::ParticipantOptions feed_popts;
+  feed_popts.name = "bolter-bag-feed-changes";
+  bt::add_transport_options(*fc, feed_popts);
+  fc->fallthrough();  // --log-level after the subcommand
   FeedOptions fo;
   fc->add_option("--answer-timeout-ms", fo.answer_timeout_ms,
                  "How long a service may take to answer a change")
@@ -186,7 +198,7 @@ int run(int argc, char** argv) {
     }
     if (fc->parsed()) {
       bt::ShutdownSignal shutdown;
-      return feed_changes(bag, fo, shutdown);
+      return feed_changes(bag, feed_popts, fo, shutdown);
     }
     if (cc->parsed()) {
       cco.progress = show;
