@@ -14,7 +14,8 @@ target_link_libraries(bolter-bag PRIVATE bolter_bag_tools bolter_recording bolte
   bolter::app bolter::config bolter::transport CLI11::CLI11 fmt::fmt)
 bolter_warnings(bolter-bag)
 
-bolter_add_unit_test(bag_tools_test SOURCES test/bag_tools_test.cpp LIBS bolter_bag_tools)
+bolter_add_unit_test(bag_tools_test SOURCES test/bag_tools_test.cpp test/changes_test.cpp
+  LIBS bolter_bag_tools fmt::fmt)
 target_compile_definitions(bag_tools_test PRIVATE
   BOLTER_BAG_BINARY="$<TARGET_FILE:bolter-bag>"
   BOLTER_RECORDER_BINARY="$<TARGET_FILE:bolter-recorder>")
