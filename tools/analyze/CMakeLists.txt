@@ -6,6 +6,7 @@ add_library(bolter_analyze_core STATIC
   src/discrete_options.cpp
   src/deployed.cpp
   src/evaluate.cpp
+  src/tracking.cpp
   src/commands.cpp
   src/report.cpp
   src/gnuplot.cpp
@@ -30,7 +31,7 @@ bolter_add_unit_test(bolter_analyze_specs_test
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(_analyze_cli_cases
   step_continuous step_sampled_matches_continuous step_unstable_has_null_metrics
-  step_sampled_divergence_is_unstable
+  step_sampled_divergence_is_unstable step_feedforward_tracking
   step_writes_csv_and_plot stability_unstable_gain stability_stable tune_fopd_roundtrip
   tune_pd_roundtrip tune_infeasible shaper_types paper_report
   joint_as_deployed_stability joint_as_deployed_step_and_shaper joint_selection_errors

@@ -42,6 +42,11 @@ constexpr std::array<ChoiceName, 4> kControllerTypes{{
     {"pid", static_cast<int>(controller::ControllerType::kPid)},
     {"fopid", static_cast<int>(controller::ControllerType::kFoPid)},
 }};
+constexpr std::array<ChoiceName, 3> kFeedForwardModes{{
+    {"none", static_cast<int>(FeedForwardMode::kNone)},
+    {"velocity", static_cast<int>(FeedForwardMode::kVelocity)},
+    {"acceleration", static_cast<int>(FeedForwardMode::kAcceleration)},
+}};
 constexpr std::array<ChoiceName, 3> kFractionalMethods{{
     {"oustaloup", static_cast<int>(fractional::Method::kOustaloup)},
     {"refined_oustaloup", static_cast<int>(fractional::Method::kRefinedOustaloup)},
@@ -198,6 +203,18 @@ struct Tables {
       field<&ControllerConfig::force_unstable>(
           info("controller", "force_unstable", ParamType::kBool, "-", {}, 0.0, "", Need::kOptional,
                "activate gains the stability analysis finds unstable")),
+      field<&ControllerConfig::feedforward>(
+          info("controller", "feedforward", ParamType::kChoice, "-", {},
+               d(static_cast<int>(FeedForwardMode::kNone)), "", Need::kOptional,
+               "reference feed-forward from the shaped reference: velocity adds v_ref / Kv, "
+               "acceleration also 2 zeta_h a_ref / (omega_h Kv) (Kv, omega_h, zeta_h of the design "
+               "model); outside the loop, so stability is unchanged",
+               kFeedForwardModes)),
+      field<&ControllerConfig::feedforward_ramp_s>(
+          info("controller", "feedforward_ramp_s", ParamType::kNumber, "s", closed(0.0, 10.0), 0.05,
+               "", Need::kOptional,
+               "the feed-forward's weight ramps 0 -> 1 over this time when it starts (bumpless: "
+               "the command moves by at most abs(u_ff) Ts / ramp per tick from it)")),
   };
   std::vector<schema::Field<ControllerGains>> kGains = {
       field<&ControllerGains::kp>(info("controller.gains", "kp", ParamType::kNumber, "1/m",

@@ -172,7 +172,8 @@ double DiscreteController::law_step(double e) noexcept {
   double integrator = integrator_ + increment;
   double v = rest + integrator;
   if (p.anti_windup == AntiWindup::kClamping &&
-      ((v > p.output_max && increment > 0.0) || (v < p.output_min && increment < 0.0))) {
+      ((v + feedforward_ > p.output_max && increment > 0.0) ||
+       (v + feedforward_ < p.output_min && increment < 0.0))) {
     integrator = integrator_;
     v = rest + integrator;
   }
@@ -228,16 +229,18 @@ double DiscreteController::finish(double v) noexcept {
   return u;
 }
 
-double DiscreteController::update(double reference, double measurement) noexcept {
+double DiscreteController::update(double reference, double measurement,
+                                  double feedforward) noexcept {
   status_.input_invalid = false;
   if (!active_) return last_output_;
   if (!std::isfinite(reference) || !std::isfinite(measurement)) {
     status_.input_invalid = true;
     return last_output_;
   }
+  feedforward_ = std::isfinite(feedforward) ? feedforward : 0.0;
   const double e = reference - measurement;
   const double v = transfer_ == Transfer::kNone ? law_step(e) : transfer_step(e);
-  return finish(v);
+  return finish(v + feedforward_);
 }
 
 std::complex<double> DiscreteController::frequency_response(double omega) const {

@@ -2,11 +2,11 @@
 
 namespace bolter::loop {
 
-std::optional<Command> ControllerCore::compute(std::uint64_t tick, double reference,
+std::optional<Command> ControllerCore::compute(std::uint64_t tick, const Reference& reference,
                                                double position, bool hold) noexcept {
   Command c;
   c.state_tick = tick;
-  c.reference = reference;
+  c.reference = reference.position;
   c.measurement = position;
   c.hold = hold;
   if (hold) {
@@ -15,7 +15,8 @@ std::optional<Command> ControllerCore::compute(std::uint64_t tick, double refere
   } else {
     if (counters_.computed == 0 && waited_for_plant_) ++counters_.takeovers;
     law_.before_update(tick);
-    c.spool = law_.update(reference, position);
+    law_.reference_derivatives(reference.velocity, reference.acceleration);
+    c.spool = law_.update(reference.position, position);
     ++counters_.computed;
     if (law_.saturated()) ++counters_.saturated;
   }
@@ -29,7 +30,7 @@ std::optional<Command> ControllerCore::compute(std::uint64_t tick, double refere
 std::optional<Command> ControllerCore::try_lockstep() noexcept {
   if (!pending_tick_) return std::nullopt;
   const auto k = *pending_tick_;
-  if (k == 0) return compute(k, pending_position_, pending_position_, false);
+  if (k == 0) return compute(k, Reference{pending_position_, 0.0, 0.0}, pending_position_, false);
   const auto r = references_.get(k);
   if (!r) return std::nullopt;
   return compute(k, *r, pending_position_, false);
@@ -68,7 +69,7 @@ std::optional<Command> ControllerCore::on_state(std::uint64_t tick, double posit
   // position, and starting the law on the fallback would make it a step of the whole tracking
   // error, derivative kick included. It holds until a reference arrives.
   if (!r) {
-    return compute(tick, *fallback_reference_, position,
+    return compute(tick, Reference{*fallback_reference_, 0.0, 0.0}, position,
                    waited_for_plant_ && counters_.computed == 0);
   }
   if (r->tick != tick) ++counters_.missed_inputs;
@@ -76,14 +77,15 @@ std::optional<Command> ControllerCore::on_state(std::uint64_t tick, double posit
   return compute(tick, r->value, position, too_old || wait_for_plant);
 }
 
-std::optional<Command> ControllerCore::on_reference(std::uint64_t tick, double position) noexcept {
+std::optional<Command> ControllerCore::on_reference(std::uint64_t tick,
+                                                    const Reference& reference) noexcept {
   const auto arrival = gate_.classify(tick);
   if (mode_ == LoopMode::kLockstep &&
       (arrival == services::TickArrival::kRepeat || arrival == services::TickArrival::kOlder)) {
     ++counters_.stale_inputs;
     return std::nullopt;
   }
-  references_.put(tick, position);
+  references_.put(tick, reference);
   if (mode_ == LoopMode::kLockstep && pending_tick_ && *pending_tick_ == tick)
     return try_lockstep();
   return std::nullopt;

@@ -4,7 +4,8 @@
 
 namespace bolter::loop {
 
-std::optional<Shaped> ShaperChannel::on_setpoint(std::uint64_t tick, double setpoint) noexcept {
+std::optional<Shaped> ShaperChannel::on_setpoint(std::uint64_t tick, double setpoint,
+                                                 double velocity, double acceleration) noexcept {
   switch (gate_.classify(tick)) {
     case services::TickArrival::kRepeat: {
       ++counters_.repeated;
@@ -17,6 +18,8 @@ std::optional<Shaped> ShaperChannel::on_setpoint(std::uint64_t tick, double setp
       return std::nullopt;
     case services::TickArrival::kFirst:
       if (shaper_) shaper_->reset(setpoint);
+      if (vel_) vel_->reset(velocity);
+      if (acc_) acc_->reset(acceleration);
       break;
     case services::TickArrival::kNext: {
       // Real-time gap: hold the last setpoint. After the longest delay's worth of held samples
@@ -24,14 +27,17 @@ std::optional<Shaped> ShaperChannel::on_setpoint(std::uint64_t tick, double setp
       const std::uint64_t gap = gate_.gap(tick);
       counters_.gap_ticks += gap;
       for (std::uint64_t k = 0; k < std::min<std::uint64_t>(gap, max_delay_); ++k)
-        push(last_->unshaped);
+        push_all(last_->unshaped, last_velocity_, last_acceleration_);
       break;
     }
   }
   Shaped s;
   s.tick = tick;
   s.unshaped = setpoint;
-  s.position = shape(tick, setpoint);
+  s.position = setpoint;
+  shape(tick, s, velocity, acceleration);
+  last_velocity_ = velocity;
+  last_acceleration_ = acceleration;
   ++counters_.shaped;
   gate_.answered(tick);
   last_ = s;
@@ -47,32 +53,48 @@ void ShaperChannel::update_max_delay() noexcept {
 
 void ShaperChannel::stage(std::optional<shaping::SampledShaper>& next, std::uint64_t at_tick,
                           double decay) noexcept {
+  // The copies for the derivatives first: what `next` ends up holding is the replaced shaper.
+  next_vel_ = next;
+  next_acc_ = next;
   std::swap(next_, next);
   staged_ = true;
   at_tick_ = at_tick;
   decay_ = decay;
 }
 
-double ShaperChannel::shape(std::uint64_t tick, double setpoint) noexcept {
+void ShaperChannel::shape(std::uint64_t tick, Shaped& s, double v, double a) noexcept {
   bias_ *= decay_;
-  const double out = push(setpoint) + bias_;
-  if (!staged_ || tick < at_tick_) return out;
+  bias_vel_ *= decay_;
+  bias_acc_ *= decay_;
+  const double setpoint = s.position;
+  s.position = push(shaper_, setpoint) + bias_;
+  s.velocity = push(vel_, v) + bias_vel_;
+  s.acceleration = push(acc_, a) + bias_acc_;
+  if (!staged_ || tick < at_tick_) return;
   // The tick boundary: the new shaper continues from the old one's history (with the setpoint
   // just pushed); a pass-through has none, so the new one starts held at this setpoint.
-  if (next_) {
-    if (shaper_)
-      next_->take_history(*shaper_);
+  const auto handover = [](std::optional<shaping::SampledShaper>& next,
+                           const std::optional<shaping::SampledShaper>& old, double x) {
+    if (!next) return x;
+    if (old)
+      next->take_history(*old);
     else
-      next_->reset(setpoint);
-  }
-  const double fresh = next_ ? next_->output() : setpoint;
+      next->reset(x);
+    return next->output();
+  };
+  const double fresh = handover(next_, shaper_, setpoint);
+  const double fresh_vel = handover(next_vel_, vel_, v);
+  const double fresh_acc = handover(next_acc_, acc_, a);
   std::swap(shaper_, next_);
+  std::swap(vel_, next_vel_);
+  std::swap(acc_, next_acc_);
   update_max_delay();
-  bias_ = out - fresh;
+  bias_ = s.position - fresh;
+  bias_vel_ = s.velocity - fresh_vel;
+  bias_acc_ = s.acceleration - fresh_acc;
   staged_ = false;
   switched_at_ = tick;
   ++switches_;
-  return out;
 }
 
 }  // namespace bolter::loop

@@ -160,3 +160,48 @@ TEST(ControllerCore, TickRingKeepsTheNewestPerSlotAndFindsTheLatest) {
   EXPECT_EQ(f->tick, 2u);
   EXPECT_FALSE(ring.latest_at_or_before(0).has_value());
 }
+
+namespace {
+// Records the reference derivatives handed over before each update.
+class DerivativeLaw : public jc::ControlLaw {
+ public:
+  void reference_derivatives(double v, double a) noexcept override {
+    velocity = v;
+    acceleration = a;
+  }
+  double update(double, double) noexcept override {
+    seen.push_back({velocity, acceleration});
+    return 0.0;
+  }
+  double velocity = -1.0, acceleration = -1.0;
+  std::vector<std::pair<double, double>> seen;
+};
+}  // namespace
+
+// The feed-forward's inputs travel with the reference of their tick (buffered in the ring when
+// the reference comes first), and a reference the core makes up (tick 0: the measured
+// position; real time before the first reference) has none.
+TEST(ControllerCore, ReferenceDerivativesReachTheLawWithTheirTick) {
+  DerivativeLaw law;
+  jc::ControllerCore core(law, jc::LoopMode::kLockstep, kTimeout);
+  core.on_state(0, 0.0);
+  core.on_reference(1, {0.01, 0.2, 3.0});
+  core.on_reference(2, {0.02, 0.4, 6.0});
+  core.on_state(1, 0.0);
+  core.on_state(2, 0.0);
+  ASSERT_EQ(law.seen.size(), 3u);
+  EXPECT_EQ(law.seen[0], std::make_pair(0.0, 0.0));
+  EXPECT_EQ(law.seen[1], std::make_pair(0.2, 3.0));
+  EXPECT_EQ(law.seen[2], std::make_pair(0.4, 6.0));
+
+  DerivativeLaw rt_law;
+  jc::ControllerCore rt(rt_law, jc::LoopMode::kRealtime, kTimeout);
+  rt.on_state(0, 0.0);  // no reference yet: the first position, no velocity
+  rt.on_reference(1, {0.01, 0.2, 3.0});
+  rt.on_state(1, 0.0);
+  rt.on_state(2, 0.0);  // a missed reference: the newest one, with its derivatives
+  ASSERT_EQ(rt_law.seen.size(), 3u);
+  EXPECT_EQ(rt_law.seen[0], std::make_pair(0.0, 0.0));
+  EXPECT_EQ(rt_law.seen[1], std::make_pair(0.2, 3.0));
+  EXPECT_EQ(rt_law.seen[2], std::make_pair(0.2, 3.0));
+}

@@ -172,3 +172,49 @@ TEST(ShaperChange, ALongerShaperTakesTheOldestKnownSetpointForOlderSamples) {
   // The new history: r[2] = 2 and, older than the old one remembered, r[2] again.
   EXPECT_NEAR(ch.on_setpoint(3, 3.0)->position, 0.5 * 3.0 + 0.5 * 2.0, 1e-15);
 }
+
+// The shaper is linear and time-invariant, so S(p)_k - S(p)_{k-1} = S(p_k - p_{k-1}): when the
+// setpoint's position advances by Ts v_k each tick, the shaped position advances by Ts times the
+// shaped velocity (same taps), exactly up to rounding. Checked on a ZVD whose impulses fall
+// between samples (split taps).
+TEST(ShaperChannel, ShapedVelocityIsTheDerivativeOfTheShapedPosition) {
+  const auto zvd = sh::design_shaper(sh::ShaperType::kZvd, 17.3, 0.21, 0.05);
+  ss::ShaperChannel ch(sh::SampledShaper(zvd, kTs));
+  double p = 0.4, prev_shaped = 0.0;
+  double max_mismatch = 0.0, max_velocity = 0.0;
+  for (std::uint64_t k = 1; k < 2000; ++k) {
+    // A planner-like profile: accelerate, cruise, decelerate, rest (piecewise in velocity).
+    const double t = static_cast<double>(k) * kTs;
+    const double v = t < 0.3   ? t / 0.3 * 0.25
+                     : t < 0.9 ? 0.25
+                     : t < 1.2 ? (1.2 - t) / 0.3 * 0.25
+                               : 0.0;
+    const double a = t < 0.3 ? 0.25 / 0.3 : t < 0.9 ? 0.0 : t < 1.2 ? -0.25 / 0.3 : 0.0;
+    if (k > 1) p += kTs * v;
+    const auto s = ch.on_setpoint(k, p, k > 1 ? v : 0.0, a);
+    ASSERT_TRUE(s.has_value());
+    if (k > 1)
+      max_mismatch =
+          std::max(max_mismatch, std::fabs(s->position - prev_shaped - kTs * s->velocity));
+    max_velocity = std::max(max_velocity, std::fabs(s->velocity));
+    prev_shaped = s->position;
+  }
+  // Rounding of sums of a few terms of size p ~ 0.5 m: a few ulps of 0.5 (1e-16 each).
+  EXPECT_LT(max_mismatch, 1e-14);
+  // The shaped velocity's amplitudes sum to 1: it reaches the cruise velocity.
+  EXPECT_NEAR(max_velocity, 0.25, 1e-12);
+}
+
+// The acceleration goes through the same taps: the shaped acceleration of a velocity ramp that
+// starts at tick 2 with slope a is a times the running sum of the tap weights (the shaper's
+// step response), so it reaches a once every tap has seen the ramp.
+TEST(ShaperChannel, ShapedAccelerationFollowsTheTapWeights) {
+  ss::ShaperChannel ch(two_tap());
+  ch.on_setpoint(1, 0.0, 0.0, 0.0);
+  const auto a2 = ch.on_setpoint(2, 0.0, 0.0, 2.0);
+  const auto a3 = ch.on_setpoint(3, 0.0, 0.0, 2.0);
+  const auto a4 = ch.on_setpoint(4, 0.0, 0.0, 2.0);
+  EXPECT_DOUBLE_EQ(a2->acceleration, 0.5 * 2.0);  // only the tap at delay 0 has seen it
+  EXPECT_DOUBLE_EQ(a3->acceleration, 0.5 * 2.0);
+  EXPECT_DOUBLE_EQ(a4->acceleration, 2.0);  // the tap at delay 2 too
+}

@@ -187,6 +187,13 @@ JointSetup joint_setup(const config::JointConfig& j, WithShaper with_shaper) {
   }
   if (const auto err = controller::validate(cp); !err.empty())
     fail(j, fmt::format("controller: {}", err));
+  if (j.controller.feedforward != config::FeedForwardMode::kNone) {
+    const auto& m = s.design_plant;
+    s.feedforward = controller::FeedForwardParams::for_plant(
+        m.velocity_gain, m.omega_h, m.zeta_h,
+        j.controller.feedforward == config::FeedForwardMode::kAcceleration,
+        j.controller.feedforward_ramp_s, j.sample_time_s);
+  }
 
   // Shaper.
   if (with_shaper == WithShaper::kNo) {
@@ -242,6 +249,7 @@ simulation::JointLoopConfig loop_config(const JointSetup& s, double initial_posi
   c.shaper = s.shaper;
   c.ts_s = s.ts_s;
   c.initial_position = initial_position;
+  c.feedforward = s.feedforward;
   return c;
 }
 

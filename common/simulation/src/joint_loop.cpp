@@ -15,10 +15,11 @@
 namespace bolter::simulation {
 
 struct JointLoop::Parts {
-  explicit Parts(const JointLoopConfig& c) : plant(c.plant, c.ts_s) {}
+  explicit Parts(const JointLoopConfig& c)
+      : plant(c.plant, c.ts_s), law(controller, nullptr, c.feedforward) {}
   plant::DiscreteLinearPlant plant;
   controller::DiscreteController controller;
-  loop::DiscreteLaw law{controller};
+  loop::DiscreteLaw law;
   std::optional<loop::ControllerCore> core;
   std::optional<loop::ShaperChannel> channel;
   std::optional<shaping::SampledShaper> shaper;  // the channel's, as configured
@@ -57,13 +58,18 @@ void JointLoop::restart(double initial_position) {
   y0_ = initial_position;
   p.plant.reset(initial_position);
   p.controller.deactivate();  // the law activates at its first sample, as in the service
+  p.law.reset_feedforward();
   // Fresh tick gates: a restarted loop starts at tick 0 like a freshly started process.
   p.core.emplace(p.law, loop::LoopMode::kLockstep, std::numeric_limits<int>::max());
   p.channel.emplace(p.shaper);
   tick_ = 0;
 }
 
-TickSample JointLoop::tick(double setpoint) noexcept {
+void JointLoop::set_feedforward_enabled(bool on, std::uint64_t at_tick) noexcept {
+  parts_->law.set_feedforward_enabled(on, at_tick);
+}
+
+TickSample JointLoop::tick(double setpoint, double velocity, double acceleration) noexcept {
   auto& p = *parts_;
   TickSample s;
   s.tick = tick_;
@@ -74,14 +80,15 @@ TickSample JointLoop::tick(double setpoint) noexcept {
     s.setpoint = setpoint;
     // The shaper service's answer to sp_k (its first setpoint fills the history), handed to the
     // controller as the reference of tick k.
-    const auto shaped = p.channel->on_setpoint(tick_, setpoint);
-    p.core->on_reference(tick_, shaped->position);
+    const auto shaped = p.channel->on_setpoint(tick_, setpoint, velocity, acceleration);
+    p.core->on_reference(tick_, {shaped->position, shaped->velocity, shaped->acceleration});
   }
   // 3. u_k: the controller's core has both inputs of tick k, so lockstep answers at once.
   const auto command = p.core->on_state(tick_, s.position);
   if (!command) std::abort();  // unreachable: the reference of tick k was given above
   s.reference = command->reference;
   s.command = command->spool;
+  s.feedforward = p.law.feedforward_command();
   p.plant.step(s.command);  // 4. ZOH over [t_k, t_k+1)
   s.next_position = p.plant.position();
   ++tick_;

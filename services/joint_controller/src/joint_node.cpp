@@ -37,7 +37,8 @@ JointNode::JointNode(const config::JointConfig& joint, int joint_id, bool force_
   }
   if (const auto r = controller_.configure(setup_.controller); !r)
     throw ConfigureError(fmt::format("joint {}: {}", joint_id, r.error), 2);
-  core_.emplace(law_, options_.mode, setup_.timeouts.input_timeout_ticks);
+  law_.emplace(controller_, &handover_, setup_.feedforward);
+  core_.emplace(*law_, options_.mode, setup_.timeouts.input_timeout_ticks);
   // Lockstep answers from the start (the plant waits for every match before tick 0 and resends
   // states until answered); real time only once start_delivering() is called.
   delivering_.store(options_.mode == loop::LoopMode::kLockstep);
@@ -45,11 +46,17 @@ JointNode::JointNode(const config::JointConfig& joint, int joint_id, bool force_
   const auto& g = setup_.controller.gains;
   std::cout << fmt::format(
                    "{}: {} '{}' {} kp={:.6g} kd={:.6g} mu={:.6g} ({}), Ts={} s, "
-                   "output [{}, {}], stable: {}{}",
+                   "output [{}, {}], feed-forward {}, stable: {}{}",
                    service_, options_.mode == loop::LoopMode::kLockstep ? "lockstep" : "realtime",
                    setup_.name, controller::type_name(g.type), g.kp, g.kd, g.mu,
                    setup_.gains_source, setup_.ts_s, setup_.controller.output_min,
-                   setup_.controller.output_max, why.empty() ? "yes" : "NO (forced)",
+                   setup_.controller.output_max,
+                   setup_.feedforward.enabled ? fmt::format("1/Kv={:.6g} acc={:.6g} ramp {} ticks",
+                                                            setup_.feedforward.velocity_gain,
+                                                            setup_.feedforward.acceleration_gain,
+                                                            setup_.feedforward.ramp_ticks)
+                                              : std::string("off"),
+                   why.empty() ? "yes" : "NO (forced)",
                    report.margins.phase_margin_deg
                        ? fmt::format(", phase margin {:.1f} deg", *report.margins.phase_margin_deg)
                        : "")
@@ -75,7 +82,7 @@ void JointNode::emit(const std::optional<loop::Command>& c) {
   if (!c->repeated) {
     const auto& k = core_->counters();
     status_box_.store({c->state_tick, k.computed, k.missed_inputs, k.holds,
-                       c->reference - c->measurement, c->spool, law_.saturated(), c->hold});
+                       c->reference - c->measurement, c->spool, law_->saturated(), c->hold});
   }
 }
 
@@ -112,7 +119,8 @@ void JointNode::connect(bt::Participant& participant) {
             .qos = options_.hot_qos, .on_sample = [this](const msg::ShapedReference& r) {
               if (r.joint() != joint_key_) return;
               core_lock_.lock();
-              const auto c = core_->on_reference(r.header().tick(), r.position());
+              const auto c = core_->on_reference(r.header().tick(),
+                                                 {r.position(), r.velocity(), r.acceleration()});
               emit(c);
               core_lock_.unlock();
             }});

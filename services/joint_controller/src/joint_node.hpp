@@ -99,7 +99,9 @@ class JointNode {
   controller::DiscreteController controller_;
   // A parameter change on its way from the main thread to the loop (guarded by core_lock_).
   loop::DesignHandover handover_;
-  loop::DiscreteLaw law_{controller_, &handover_};  // activated at the first sample, as JointLoop
+  // Activated at the first sample, as JointLoop; with the joint's feed-forward (emplaced once
+  // the setup is known).
+  std::optional<loop::DiscreteLaw> law_;
   std::optional<loop::ControllerCore> core_;
   services::SpinFlag core_lock_;  // the state and reference callbacks may run on two threads
   services::SeqLockBox<StatusSnapshot> status_box_;

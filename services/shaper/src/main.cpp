@@ -180,7 +180,8 @@ int run(int argc, char** argv) {
               if (j < 1 || j > 6 || !channels[static_cast<size_t>(j - 1)]) return;
               lock.lock();
               auto& ch = *channels[static_cast<size_t>(j - 1)];
-              const auto r = ch.on_setpoint(sp.header().tick(), sp.position());
+              const auto r = ch.on_setpoint(sp.header().tick(), sp.position(), sp.velocity(),
+                                            sp.acceleration());
               if (r) {
                 out.joint(sp.joint());
                 out.header().seq(++seq);
@@ -188,6 +189,8 @@ int run(int argc, char** argv) {
                 out.header().stamp_ns(sp.header().stamp_ns());
                 out.setpoint_seq(sp.header().seq());
                 out.position(r->position);
+                out.velocity(r->velocity);
+                out.acceleration(r->acceleration);
                 out.unshaped_position(r->unshaped);
                 out.shaping_active(ch.active());
                 if (keyed_readers.load(std::memory_order_relaxed) > 0) ref_writer.write(out);

@@ -10,9 +10,11 @@
 #include "bolter/config/schema.hpp"
 #include "bolter/shaping/shaper.hpp"
 #include "csv.hpp"
+#include "discrete_options.hpp"
 #include "evaluate.hpp"
 #include "gnuplot.hpp"
 #include "specs.hpp"
+#include "tracking.hpp"
 
 namespace bolter::analyze {
 namespace {
@@ -98,6 +100,31 @@ CommandResult run_step(const StepOptions& opt) {
   result.json["plant"] = plant.name;
   result.json["controller"] = req.controller.text;
   if (joint) describe(result.json, *joint);
+  if (opt.feedforward || opt.feedforward_acceleration || opt.ramp_velocity) {
+    if (!run.sampled)
+      throw SpecError(
+          "--feedforward needs the sampled loop: give --ts (or --params FILE --joint N)");
+    TrackingRequest t;
+    t.plant = req.plant;
+    t.controller = req.deployed_controller ? *req.deployed_controller
+                                           : to_controller_params(req.controller, run.ts_s);
+    t.shaper = run.shaper;
+    t.velocity_m_s = option_number(opt.ramp_velocity, "--ramp-velocity", 0.25);
+    // The joint's own feed-forward when its file has one; else the inverse of the plant's eq. 1
+    // with the schema's default ramp (50 ms).
+    const bool own = joint && joint->setup.feedforward.enabled;
+    const double ramp_s =
+        own ? static_cast<double>(joint->setup.feedforward.ramp_ticks) * run.ts_s : 0.05;
+    if (own && !opt.feedforward_acceleration)
+      t.feedforward = joint->setup.feedforward;
+    else
+      t.feedforward = controller::FeedForwardParams::for_plant(
+          req.plant.velocity_gain, req.plant.omega_h, req.plant.zeta_h,
+          opt.feedforward_acceleration, ramp_s, run.ts_s);
+    t.duration_s = run.duration_s + static_cast<double>(t.feedforward.ramp_ticks) * run.ts_s;
+    const auto tr = as_bad_input([&] { return run_tracking(t); });
+    result.json["tracking"] = tracking_json(t, tr);
+  }
 
   if (opt.csv) {
     std::vector<Column> cols = {{"t_s", run.time_s},
@@ -138,6 +165,9 @@ CommandResult run_stability(const StabilityOptions& opt) {
   CommandResult result;
   result.json = stability_json(report, plant.plant, ctrl.gains);
   result.json["plant"] = plant.name;
+  // controller/feed_forward.hpp: F acts on the reference, 1 + C P = 0 does not contain it.
+  result.json["feedforward"] =
+      "a reference feed-forward is outside the loop: it does not change these roots or margins";
   if (joint) describe(result.json, *joint);
   return result;
 }

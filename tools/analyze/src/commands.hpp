@@ -28,6 +28,11 @@ struct StepOptions {
   std::optional<std::string> amplitude;  // step size, m
   std::optional<std::string> csv;
   std::optional<std::string> plot;
+  // Ramp tracking with the reference feed-forward against without (tracking.hpp): velocity
+  // (1/Kv), with acceleration also 2 zh/(wh Kv); sampled loop only.
+  bool feedforward = false;
+  bool feedforward_acceleration = false;
+  std::optional<std::string> ramp_velocity;  // m/s, default 0.25
 };
 CommandResult run_step(const StepOptions& opt);
 

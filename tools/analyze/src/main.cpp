@@ -82,6 +82,13 @@ int main(int argc, char** argv) {
   step_cmd->add_option("--amplitude", step.amplitude, "step size in m (default 1)");
   step_cmd->add_option("--csv", step.csv, "write the time series to this CSV file");
   step_cmd->add_option("--plot", step.plot, "draw the response to this PNG file");
+  step_cmd->add_flag("--feedforward", step.feedforward,
+                     "also track a ramp with the velocity feed-forward 1/Kv against without "
+                     "(sampled loop; a joint's own feed-forward when its file has one)");
+  step_cmd->add_flag("--feedforward-acceleration", step.feedforward_acceleration,
+                     "the same with the acceleration term 2 zeta_h / (omega_h Kv) as well");
+  step_cmd->add_option("--ramp-velocity", step.ramp_velocity,
+                       "ramp velocity of the tracking run in m/s (default 0.25)");
   step_cmd->add_flag("--json", json_flag, "print one JSON object");
 
   bolter::analyze::StabilityOptions stab;

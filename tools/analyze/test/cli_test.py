@@ -82,6 +82,40 @@ def case_step_sampled_matches_continuous():
     check(abs(s["peak"] - c["peak"]) < 0.01, f"peaks {s['peak']} vs {c['peak']}")
 
 
+def case_step_feedforward_tracking():
+    # Eq. 1 with the paper's coefficients: Kv = 45.1. A ramp of v through the PD loop settles at
+    # the error v / (Kp Kv) (final-value theorem; the derivative term vanishes at s -> 0), with
+    # the velocity feed-forward 1/Kv at 0 (the plant's integrator makes the sensitivity 0 at DC).
+    # The record is 14 time constants of the slowest root: what is left of the transient is
+    # below e^-14 ~ 1e-6 of the error, hence the tolerances.
+    v = 0.1
+    _, plain = run("step", "--plant", "paper", "--controller", STABLE_PD, "--ts", "1e-3")
+    _, j = run("step", "--plant", "paper", "--controller", STABLE_PD, "--ts", "1e-3",
+               "--feedforward", "--ramp-velocity", str(v))
+    t = j["tracking"]
+    predicted = v / (0.3 * 45.1)
+    check(abs(t["predicted_error_without_m"] - predicted) < 1e-12 * predicted,
+          f"predicted {t['predicted_error_without_m']} vs {predicted}")
+    check(abs(t["error_without_m"] - predicted) < 1e-4 * predicted,
+          f"ramp error without feed-forward {t['error_without_m']} vs v/(Kp Kv) = {predicted}")
+    check(abs(t["error_with_m"]) < 1e-4 * predicted, f"with feed-forward {t['error_with_m']}")
+    check(abs(t["feedforward_velocity_gain"] - 1 / 45.1) < 1e-12, "gain 1/Kv")
+    check("unchanged" in t["poles"], "the poles note")
+    # The step itself has no velocity to feed forward: its figures are the same.
+    check(j["peak"] == plain["peak"] and j["settling_time_2pct_s"] == plain["settling_time_2pct_s"],
+          "step figures changed by --feedforward")
+    _, a = run("step", "--plant", "paper", "--controller", STABLE_PD, "--ts", "1e-3",
+               "--feedforward-acceleration")
+    # 2 zeta_h / (omega_h Kv) = 0.04 / 45.1 (eq. 1's s coefficient over Kv).
+    check(abs(a["tracking"]["feedforward_acceleration_gain"] - 0.04 / 45.1) < 1e-12, "acc gain")
+    proc, e = run("step", "--plant", "paper", "--controller", STABLE_PD, "--feedforward",
+                  expect_ok=False)
+    check(proc.returncode == 2 and "--ts" in e.get("error", ""),
+          f"continuous --feedforward: exit {proc.returncode}, {e.get('error')!r}")
+    _, st = run("stability", "--plant", "paper", "--controller", STABLE_PD)
+    check("does not change" in st.get("feedforward", ""), "stability notes the feed-forward")
+
+
 def case_step_unstable_has_null_metrics():
     _, j = run("step", "--plant", "paper", "--controller", PAPER_FOPD)
     require_keys(j, STEP_KEYS, "step")
@@ -414,6 +448,7 @@ CASES = {
     "step_continuous": case_step_continuous,
     "step_sampled_matches_continuous": case_step_sampled_matches_continuous,
     "step_unstable_has_null_metrics": case_step_unstable_has_null_metrics,
+    "step_feedforward_tracking": case_step_feedforward_tracking,
     "step_sampled_divergence_is_unstable": case_step_sampled_divergence_is_unstable,
     "step_writes_csv_and_plot": case_step_writes_csv_and_plot,
     "stability_unstable_gain": case_stability_unstable_gain,

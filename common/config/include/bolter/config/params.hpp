@@ -74,6 +74,9 @@ struct TuningSpec {
   double phase_margin_deg = 0.0;  // phase margin, degrees
 };
 
+// The reference feed-forward added to the law (controller/feed_forward.hpp).
+enum class FeedForwardMode { kNone, kVelocity, kAcceleration /* velocity and acceleration */ };
+
 struct ControllerConfig {
   controller::ControllerType type = controller::ControllerType::kFoPd;
   // Either explicit gains (gains.type == type) or a tuning spec for the tuner.
@@ -84,6 +87,8 @@ struct ControllerConfig {
   double output_min = 0.0;  // normalised spool command
   double output_max = 0.0;
   bool force_unstable = false;
+  FeedForwardMode feedforward = FeedForwardMode::kNone;
+  double feedforward_ramp_s = 0.0;  // the switch-on ramp (schema default)
 
   const controller::ControllerGains* gains() const {
     return std::get_if<controller::ControllerGains>(&law);

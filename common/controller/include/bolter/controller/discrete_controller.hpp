@@ -2,12 +2,15 @@
 // A discrete controller for one joint: pd, pid, fopd or fopid (gains.hpp) at a fixed sample time.
 //
 //   e_k = r_k - y_k
-//   v_k = Kp e_k + Kp Kd D_k + I_k + b_k,        u_k = clamp(v_k, output_min, output_max)
+//   v_k = Kp e_k + Kp Kd D_k + I_k + b_k + f_k,  u_k = clamp(v_k, output_min, output_max)
 //   D_k: integer  Kd-less derivative  s/(1 + Tf s)  (backward Euler or Tustin),
 //        fractional  s^mu  (refined/classic Oustaloup SOS or Gruenwald-Letnikov)
 //   I_k = I_{k-1} + Kp Ki (Ts/2) (g_k + g_{k-1}),  g = e (pid) or s^(1-lambda) e (fopid)
 //         (trapezoidal integrator in output units, so changing Ki never bumps the output)
 //   b_k = transfer bias of laws without integrator, decays by exp(-Ts / bumpless_decay_s)
+//   f_k = a feed-forward command given with the sample (feed_forward.hpp; 0 without): outside
+//         the loop, it is clamped with the rest, counts for the clamping anti-windup's test and
+//         for back-calculation, and never enters I or b (bumpless transfers ignore it)
 //
 // Lifecycle: configure(params) -> activate(measurement, current_output) -> update(r, y)...
 //   * configure() validates and designs everything (the only place that allocates). While active
@@ -62,7 +65,11 @@ class DiscreteController {
   void deactivate() noexcept { active_ = false; }
   void reset() noexcept;  // active, zero state, no bias
 
-  double update(double reference, double measurement) noexcept;
+  double update(double reference, double measurement) noexcept {
+    return update(reference, measurement, 0.0);
+  }
+  // The same with the feed-forward command f_k (non-finite: 0).
+  double update(double reference, double measurement, double feedforward) noexcept;
 
   bool configured() const noexcept { return configured_; }
   bool active() const noexcept { return active_; }
@@ -120,6 +127,7 @@ class DiscreteController {
   double last_derivative_ = 0.0;  // D_k of the last law_step
   double last_output_ = 0.0;
   double last_unsaturated_ = 0.0;
+  double feedforward_ = 0.0;  // f_k of the sample being computed
   ControllerStatus status_{};
 };
 

@@ -36,6 +36,19 @@ class ControlLaw {
   // Called before the update() of tick `tick` (the tick boundary where a parameter change
   // waiting for this tick takes effect).
   virtual void before_update(std::uint64_t tick) noexcept { (void)tick; }
+  // Called before each update() with the reference's derivatives (m/s, m/s^2) for the law's
+  // feed-forward; 0 for a reference the core made up (tick 0, the real-time fallback).
+  virtual void reference_derivatives(double velocity, double acceleration) noexcept {
+    (void)velocity;
+    (void)acceleration;
+  }
+};
+
+// A reference sample: the shaped position and its derivatives (ShapedReference).
+struct Reference {
+  double position = 0.0;
+  double velocity = 0.0;
+  double acceleration = 0.0;
 };
 
 enum class LoopMode { kLockstep, kRealtime };
@@ -70,21 +83,24 @@ class ControllerCore {
   // plant_timed_out: the state says the plant holds this valve for missing commands.
   std::optional<Command> on_state(std::uint64_t tick, double position,
                                   bool plant_timed_out = false) noexcept;
-  std::optional<Command> on_reference(std::uint64_t tick, double position) noexcept;
+  std::optional<Command> on_reference(std::uint64_t tick, double position) noexcept {
+    return on_reference(tick, Reference{position, 0.0, 0.0});
+  }
+  std::optional<Command> on_reference(std::uint64_t tick, const Reference& reference) noexcept;
 
   const CoreCounters& counters() const noexcept { return counters_; }
   const std::optional<Command>& last() const noexcept { return last_; }
   LoopMode mode() const noexcept { return mode_; }
 
  private:
-  std::optional<Command> compute(std::uint64_t tick, double reference, double position,
+  std::optional<Command> compute(std::uint64_t tick, const Reference& reference, double position,
                                  bool hold) noexcept;
   std::optional<Command> try_lockstep() noexcept;
 
   ControlLaw& law_;
   LoopMode mode_;
   int input_timeout_ticks_;
-  services::TickRing<kRingSize> references_;
+  services::TickRing<kRingSize, Reference> references_;
   std::optional<std::uint64_t> pending_tick_;  // lockstep: state waiting for its reference
   double pending_position_ = 0.0;
   std::optional<double> fallback_reference_;  // realtime: first measured position

@@ -7,9 +7,16 @@
 // design (DiscreteController::prepare, which allocates) and stages it; the law adopts it at the
 // first tick >= at_tick, before that tick's update, by swaps only (bumpless transfer). The
 // handover's owner guards it (the controller service holds its core lock around both sides).
+//
+// The reference feed-forward (controller/feed_forward.hpp) is added to the law's output from
+// the reference's derivatives the core hands over each tick. Its weight ramps in from 0 whenever
+// the law is activated (a takeover mid-motion stays bumpless) and whenever it is switched on
+// (set_feedforward_enabled, taking effect at a tick boundary like a design change), so the
+// command at the switching tick is the feedback law's plus at most |u_ff| / ramp_ticks.
 #include <cstdint>
 
 #include "bolter/controller/discrete_controller.hpp"
+#include "bolter/controller/feed_forward.hpp"
 #include "bolter/loop/controller_core.hpp"
 
 namespace bolter::loop {
@@ -24,25 +31,56 @@ struct DesignHandover {
 
 class DiscreteLaw final : public ControlLaw {
  public:
-  explicit DiscreteLaw(controller::DiscreteController& c,
-                       DesignHandover* handover = nullptr) noexcept
-      : c_(c), h_(handover) {}
+  explicit DiscreteLaw(controller::DiscreteController& c, DesignHandover* handover = nullptr,
+                       const controller::FeedForwardParams& feedforward = {}) noexcept
+      : c_(c), h_(handover), ff_(feedforward) {}
+  // Switches the feed-forward on or off at the first tick >= at_tick (ramped, header comment).
+  void set_feedforward_enabled(bool on, std::uint64_t at_tick) noexcept {
+    ff_switch_ = on;
+    ff_at_tick_ = at_tick;
+    ff_staged_ = true;
+  }
+  // Back to the configured feed-forward (a restarted loop), nothing staged.
+  void reset_feedforward() noexcept {
+    ff_ = controller::FeedForward(ff_.params());
+    ff_staged_ = false;
+  }
+  const controller::FeedForward& feedforward() const noexcept { return ff_; }
+  double feedforward_command() const noexcept { return ff_command_; }  // of the last update()
+
   void before_update(std::uint64_t tick) noexcept override {
+    if (ff_staged_ && tick >= ff_at_tick_) {
+      ff_.set_enabled(ff_switch_);
+      ff_staged_ = false;
+    }
     if (h_ == nullptr || !h_->staged || tick < h_->at_tick) return;
     c_.adopt(h_->design);
     h_->staged = false;
     h_->applied_id = h_->id;
     h_->applied_tick = tick;
   }
+  void reference_derivatives(double velocity, double acceleration) noexcept override {
+    velocity_ = velocity;
+    acceleration_ = acceleration;
+  }
   double update(double reference, double measurement) noexcept override {
-    if (!c_.active()) c_.activate(measurement, 0.0);
-    return c_.update(reference, measurement);
+    if (!c_.active()) {
+      c_.activate(measurement, 0.0);
+      ff_.restart();
+    }
+    ff_command_ = ff_.step(velocity_, acceleration_);
+    return c_.update(reference, measurement, ff_command_);
   }
   bool saturated() const noexcept override { return c_.status().saturated(); }
 
  private:
   controller::DiscreteController& c_;
   DesignHandover* h_;
+  controller::FeedForward ff_;
+  bool ff_staged_ = false, ff_switch_ = false;
+  std::uint64_t ff_at_tick_ = 0;
+  double velocity_ = 0.0, acceleration_ = 0.0;  // of the reference of the coming update()
+  double ff_command_ = 0.0;
 };
 
 }  // namespace bolter::loop

@@ -8,6 +8,10 @@
 //   - an older tick is ignored (counted);
 //   - a gap (ticks skipped, real time only) feeds the last setpoint for the missing ticks (at
 //     most the longest delay's worth), so the convolution's delays stay in ticks of the plant.
+// Position, velocity and acceleration are shaped by the same impulse train (three histories, the
+// same taps): the shaper is linear and time-invariant, so the shaped velocity is the derivative
+// of the shaped position whenever the planner's velocity is the derivative of its position, and
+// likewise for the acceleration. The feed-forward of the joint controllers uses them.
 // on_setpoint runs on the middleware's thread: no allocation, locking or I/O.
 #include <algorithm>
 #include <cstdint>
@@ -20,8 +24,10 @@ namespace bolter::loop {
 
 struct Shaped {
   std::uint64_t tick = 0;
-  double position = 0.0;  // shaped
-  double unshaped = 0.0;  // the setpoint of that tick
+  double position = 0.0;      // shaped
+  double velocity = 0.0;      // shaped, m/s
+  double acceleration = 0.0;  // shaped, m/s^2
+  double unshaped = 0.0;      // the setpoint of that tick
   bool repeated = false;
 };
 
@@ -35,19 +41,26 @@ struct ShaperCounters {
 class ShaperChannel {
  public:
   // shaper = nullopt: pass-through (the reference is the setpoint).
-  explicit ShaperChannel(std::optional<shaping::SampledShaper> shaper) noexcept
-      : shaper_(std::move(shaper)) {
+  // Copies the shaper for the velocity and acceleration histories (allocates).
+  explicit ShaperChannel(std::optional<shaping::SampledShaper> shaper)
+      : shaper_(std::move(shaper)), vel_(shaper_), acc_(shaper_) {
     update_max_delay();
   }
 
-  std::optional<Shaped> on_setpoint(std::uint64_t tick, double setpoint) noexcept;
+  std::optional<Shaped> on_setpoint(std::uint64_t tick, double setpoint) noexcept {
+    return on_setpoint(tick, setpoint, 0.0, 0.0);
+  }
+  std::optional<Shaped> on_setpoint(std::uint64_t tick, double position, double velocity,
+                                    double acceleration) noexcept;
 
   // A shaper change (bolter/parameter_change), designed off the hot path: `next` (nullopt:
   // pass-through) replaces the running shaper at the first tick >= at_tick (0: the next one).
   // The switch is bumpless: the new shaper takes over the history of the old one, the reference
   // of the switching tick is the old shaper's, and the difference decays by `decay` per tick
   // (a transfer bias, as the controllers' parameter changes). Swaps only: what it replaces ends
-  // up in `next` (and a change staged before and not yet taken over is replaced).
+  // up in `next` (and a change staged before and not yet taken over is replaced). The velocity
+  // and acceleration histories switch with it (their copies of `next` are made here: stage
+  // allocates, off the middleware's thread), with biases decaying the same way.
   void stage(std::optional<shaping::SampledShaper>& next, std::uint64_t at_tick,
              double decay) noexcept;
   bool staged() const noexcept { return staged_; }
@@ -60,20 +73,29 @@ class ShaperChannel {
   const std::optional<Shaped>& last() const noexcept { return last_; }
 
  private:
-  double push(double setpoint) noexcept { return shaper_ ? shaper_->update(setpoint) : setpoint; }
-  double shape(std::uint64_t tick, double setpoint) noexcept;
+  static double push(std::optional<shaping::SampledShaper>& s, double x) noexcept {
+    return s ? s->update(x) : x;
+  }
+  void push_all(double p, double v, double a) noexcept {
+    push(shaper_, p);
+    push(vel_, v);
+    push(acc_, a);
+  }
+  void shape(std::uint64_t tick, Shaped& s, double v, double a) noexcept;
   void update_max_delay() noexcept;
 
   std::optional<shaping::SampledShaper> shaper_;
-  services::TickGate gate_;     // the tick contract: repeat, older, gap
-  std::optional<Shaped> last_;  // the answer to gate_.last()
+  std::optional<shaping::SampledShaper> vel_, acc_;       // the same taps on the derivatives
+  double last_velocity_ = 0.0, last_acceleration_ = 0.0;  // unshaped, of the last setpoint
+  services::TickGate gate_;                               // the tick contract: repeat, older, gap
+  std::optional<Shaped> last_;                            // the answer to gate_.last()
   ShaperCounters counters_;
   std::uint64_t max_delay_ = 0;  // the longest tap delay, samples: what a gap needs at most
-  std::optional<shaping::SampledShaper> next_;  // staged
+  std::optional<shaping::SampledShaper> next_, next_vel_, next_acc_;  // staged
   bool staged_ = false;
   std::uint64_t at_tick_ = 0;
   double decay_ = 0.0;
-  double bias_ = 0.0;  // transfer bias since the last switch
+  double bias_ = 0.0, bias_vel_ = 0.0, bias_acc_ = 0.0;  // transfer biases since the last switch
   std::optional<std::uint64_t> switched_at_;
   std::uint64_t switches_ = 0;
 };

@@ -16,6 +16,9 @@
 //   controller                gains from the file, or a tuning spec resolved here by
 //                             analysis::tune_fopd (fopd) / tune_pd (pd); then checked by the exact
 //                             stability analysis (analysis::analyze_stability).
+//   feed-forward              controller.feedforward: the inverse of the design model's eq. 1
+//                             (controller/feed_forward.hpp): 1/Kv, and 2 zh/(wh Kv) for
+//                             "acceleration"; disabled (and zero) for "none".
 //   shaper                    none | a type designed on an explicit mode | "auto": designed on the
 //                             dominant oscillatory mode of the continuous closed loop
 //                             (analysis::design_shaper_for_loop).
@@ -27,6 +30,7 @@
 #include "bolter/analysis/stability.hpp"
 #include "bolter/config/params.hpp"
 #include "bolter/controller/controller_params.hpp"
+#include "bolter/controller/feed_forward.hpp"
 #include "bolter/plant/linear_plant.hpp"
 #include "bolter/plant/nonlinear_cylinder.hpp"
 #include "bolter/shaping/shaper.hpp"
@@ -47,7 +51,8 @@ struct JointSetup {
   plant::LinearPlant design_plant;                         // per unit normalised command
   std::optional<plant::NonlinearCylinderParams> cylinder;  // model nonlinear
   controller::ControllerParams controller;
-  std::string gains_source;  // "file" or the tuner's summary
+  std::string gains_source;                   // "file" or the tuner's summary
+  controller::FeedForwardParams feedforward;  // from design_plant (disabled: none)
   std::optional<shaping::Shaper> shaper;
   std::string shaper_source;       // "none", "explicit", "auto (mode w = .., zeta = ..)"
   double shaper_tolerance = 0.05;  // the file's EI tolerance (a shaper designed later uses it)

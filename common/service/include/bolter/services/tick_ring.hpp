@@ -1,6 +1,7 @@
 #pragma once
-// Values keyed by tick in a fixed ring (no allocation): slot tick % N holds the newest value for
-// a tick in that residue class. Enough for the few ticks a reference can run ahead of its state.
+// Values (trivially copyable T) keyed by tick in a fixed ring (no allocation): slot tick % N holds
+// the newest value for a tick in that residue class. Enough for the few ticks a reference can run
+// ahead of its state.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -9,14 +10,14 @@
 
 namespace bolter::services {
 
-template <std::size_t N>
+template <std::size_t N, typename T = double>
 class TickRing {
  public:
   static constexpr std::uint64_t kEmpty = std::numeric_limits<std::uint64_t>::max();
 
-  void put(std::uint64_t tick, double value) noexcept { slots_[tick % N] = {tick, value}; }
+  void put(std::uint64_t tick, const T& value) noexcept { slots_[tick % N] = {tick, value}; }
 
-  std::optional<double> get(std::uint64_t tick) const noexcept {
+  std::optional<T> get(std::uint64_t tick) const noexcept {
     const auto& s = slots_[tick % N];
     if (s.tick == tick) return s.value;
     return std::nullopt;
@@ -25,7 +26,7 @@ class TickRing {
   // The value with the largest tick <= `tick`, and that tick.
   struct Found {
     std::uint64_t tick;
-    double value;
+    T value;
   };
   std::optional<Found> latest_at_or_before(std::uint64_t tick) const noexcept {
     std::optional<Found> best;
@@ -40,7 +41,7 @@ class TickRing {
  private:
   struct Slot {
     std::uint64_t tick = kEmpty;
-    double value = 0.0;
+    T value{};
   };
   std::array<Slot, N> slots_{};
 };

@@ -13,8 +13,11 @@
 //        history is first filled with sp_1 (SampledShaper::reset, bumpless start: the planner
 //        holds the initial position until its first goal), then ref_k = update(sp_k). Without a
 //        shaper ref_k = sp_k.
-//     3. u_k   = C.update(ref_k, y_k): one update of the discrete controller (common/controller),
-//        activated at tick 0 with activate(y_0, 0) (bumpless, zero initial output).
+//     3. u_k   = C.update(ref_k, y_k) + u_ff,k: one update of the discrete controller
+//        (common/controller), activated at tick 0 with activate(y_0, 0) (bumpless, zero initial
+//        output). u_ff,k is the reference feed-forward (controller/feed_forward.hpp; 0 unless
+//        configured) from the shaped velocity and acceleration of ref_k, which the shaper derives
+//        from the setpoint's with the same impulse train (0 at k == 0, as the controller's core).
 //     4. x_{k+1} = A_d x_k + B_d u_k: the plant advanced over [t_k, t_{k+1}) with u_k held
 //        (zero-order hold; common/plant's exact discretization of eq. 1).
 //   So there is one tick from the planner to the reference and none from measurement to
@@ -39,6 +42,7 @@
 
 #include "bolter/controller/controller_params.hpp"
 #include "bolter/controller/discrete_controller.hpp"
+#include "bolter/controller/feed_forward.hpp"
 #include "bolter/plant/discrete_linear_plant.hpp"
 #include "bolter/plant/linear_plant.hpp"
 #include "bolter/shaping/sampled_shaper.hpp"
@@ -47,21 +51,23 @@
 namespace bolter::simulation {
 
 struct JointLoopConfig {
-  plant::LinearPlant plant;                 // eq. 1
-  controller::ControllerParams controller;  // its sample_time_s must equal ts_s
-  std::optional<shaping::Shaper> shaper;    // none: the reference is the setpoint
-  double ts_s = 1e-3;                       // the loop's sample time
-  double initial_position = 0.0;            // y_0, plant at rest
+  plant::LinearPlant plant;                   // eq. 1
+  controller::ControllerParams controller;    // its sample_time_s must equal ts_s
+  std::optional<shaping::Shaper> shaper;      // none: the reference is the setpoint
+  double ts_s = 1e-3;                         // the loop's sample time
+  double initial_position = 0.0;              // y_0, plant at rest
+  controller::FeedForwardParams feedforward;  // the controllers' (services::JointSetup); off
 };
 
 // What one tick computed (all at t_k, except next_position at t_{k+1}).
 struct TickSample {
   std::uint64_t tick = 0;
   double time_s = 0.0;
-  double setpoint = 0.0;   // sp_k (y_0 at k = 0)
-  double reference = 0.0;  // ref_k
-  double position = 0.0;   // y_k
-  double command = 0.0;    // u_k
+  double setpoint = 0.0;     // sp_k (y_0 at k = 0)
+  double reference = 0.0;    // ref_k
+  double feedforward = 0.0;  // u_ff,k, part of command
+  double position = 0.0;     // y_k
+  double command = 0.0;      // u_k
   double next_position = 0.0;
 };
 
@@ -75,7 +81,11 @@ class JointLoop {
   ~JointLoop();
 
   // Tick k = tick_index(): runs steps 1-4 above with `setpoint` as sp_k (ignored at k = 0).
-  TickSample tick(double setpoint) noexcept;
+  TickSample tick(double setpoint) noexcept { return tick(setpoint, 0.0, 0.0); }
+  // The same with the setpoint's velocity and acceleration (JointSetpoint), for the feed-forward.
+  TickSample tick(double setpoint, double velocity, double acceleration) noexcept;
+  // Switches the feed-forward on or off from tick at_tick on (DiscreteLaw, ramped).
+  void set_feedforward_enabled(bool on, std::uint64_t at_tick) noexcept;
 
   // Back to tick 0 with the plant at rest at y_0 (the configuration's unless given).
   void restart();
