@@ -17,9 +17,11 @@ std::optional<Shaped> ShaperChannel::on_setpoint(std::uint64_t tick, double setp
       ++counters_.stale;
       return std::nullopt;
     case services::TickArrival::kFirst:
-      if (shaper_) shaper_->reset(setpoint);
-      if (vel_) vel_->reset(velocity);
-      if (acc_) acc_->reset(acceleration);
+      if (shaper_) {
+        shaper_->reset(setpoint);
+        vel_.reset(velocity);
+        acc_.reset(acceleration);
+      }
       break;
     case services::TickArrival::kNext: {
       // Real-time gap: hold the last setpoint. After the longest delay's worth of held samples
@@ -54,8 +56,7 @@ void ShaperChannel::update_max_delay() noexcept {
 void ShaperChannel::stage(std::optional<shaping::SampledShaper>& next, std::uint64_t at_tick,
                           double decay) noexcept {
   // The copies for the derivatives first: what `next` ends up holding is the replaced shaper.
-  next_vel_ = next;
-  next_acc_ = next;
+  if (next) next_vel_ = next_acc_ = *next;
   std::swap(next_, next);
   staged_ = true;
   at_tick_ = at_tick;
@@ -67,22 +68,24 @@ void ShaperChannel::shape(std::uint64_t tick, Shaped& s, double v, double a) noe
   bias_vel_ *= decay_;
   bias_acc_ *= decay_;
   const double setpoint = s.position;
-  s.position = push(shaper_, setpoint) + bias_;
-  s.velocity = push(vel_, v) + bias_vel_;
-  s.acceleration = push(acc_, a) + bias_acc_;
+  s.position = push(setpoint) + bias_;
+  s.velocity = push_vel(v) + bias_vel_;
+  s.acceleration = push_acc(a) + bias_acc_;
   if (!staged_ || tick < at_tick_) return;
   // The tick boundary: the new shaper continues from the old one's history (with the setpoint
   // just pushed); a pass-through has none, so the new one starts held at this setpoint.
-  const auto handover = [](std::optional<shaping::SampledShaper>& next,
-                           const std::optional<shaping::SampledShaper>& old, double x) {
-    if (!next) return x;
-    if (old)
-      next->take_history(*old);
+  const bool was_shaping = shaper_.has_value();
+  const auto handover = [&](shaping::SampledShaper& next, const shaping::SampledShaper& old,
+                            double x) {
+    if (!next_) return x;
+    if (was_shaping)
+      next.take_history(old);
     else
-      next->reset(x);
-    return next->output();
+      next.reset(x);
+    return next.output();
   };
-  const double fresh = handover(next_, shaper_, setpoint);
+  const double fresh =
+      next_ ? handover(*next_, was_shaping ? *shaper_ : *next_, setpoint) : setpoint;
   const double fresh_vel = handover(next_vel_, vel_, v);
   const double fresh_acc = handover(next_acc_, acc_, a);
   std::swap(shaper_, next_);

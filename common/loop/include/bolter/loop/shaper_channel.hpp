@@ -43,7 +43,8 @@ class ShaperChannel {
   // shaper = nullopt: pass-through (the reference is the setpoint).
   // Copies the shaper for the velocity and acceleration histories (allocates).
   explicit ShaperChannel(std::optional<shaping::SampledShaper> shaper)
-      : shaper_(std::move(shaper)), vel_(shaper_), acc_(shaper_) {
+      : shaper_(std::move(shaper)) {
+    if (shaper_) vel_ = acc_ = next_vel_ = next_acc_ = *shaper_;
     update_max_delay();
   }
 
@@ -59,8 +60,9 @@ class ShaperChannel {
   // of the switching tick is the old shaper's, and the difference decays by `decay` per tick
   // (a transfer bias, as the controllers' parameter changes). Swaps only: what it replaces ends
   // up in `next` (and a change staged before and not yet taken over is replaced). The velocity
-  // and acceleration histories switch with it (their copies of `next` are made here: stage
-  // allocates, off the middleware's thread), with biases decaying the same way.
+  // and acceleration histories switch with it, with biases decaying the same way; their copies
+  // of `next` are copy-assigned into storage the channel keeps, so staging allocates only for a
+  // shaper with a longer memory than any the channel has held.
   void stage(std::optional<shaping::SampledShaper>& next, std::uint64_t at_tick,
              double decay) noexcept;
   bool staged() const noexcept { return staged_; }
@@ -73,25 +75,27 @@ class ShaperChannel {
   const std::optional<Shaped>& last() const noexcept { return last_; }
 
  private:
-  static double push(std::optional<shaping::SampledShaper>& s, double x) noexcept {
-    return s ? s->update(x) : x;
-  }
+  double push(double p) noexcept { return shaper_ ? shaper_->update(p) : p; }
+  double push_vel(double v) noexcept { return shaper_ ? vel_.update(v) : v; }
+  double push_acc(double a) noexcept { return shaper_ ? acc_.update(a) : a; }
   void push_all(double p, double v, double a) noexcept {
-    push(shaper_, p);
-    push(vel_, v);
-    push(acc_, a);
+    push(p);
+    push_vel(v);
+    push_acc(a);
   }
   void shape(std::uint64_t tick, Shaped& s, double v, double a) noexcept;
   void update_max_delay() noexcept;
 
   std::optional<shaping::SampledShaper> shaper_;
-  std::optional<shaping::SampledShaper> vel_, acc_;       // the same taps on the derivatives
+  // The same taps on the derivatives, in use while shaper_ is set (kept as storage otherwise).
+  shaping::SampledShaper vel_, acc_;
   double last_velocity_ = 0.0, last_acceleration_ = 0.0;  // unshaped, of the last setpoint
   services::TickGate gate_;                               // the tick contract: repeat, older, gap
   std::optional<Shaped> last_;                            // the answer to gate_.last()
   ShaperCounters counters_;
   std::uint64_t max_delay_ = 0;  // the longest tap delay, samples: what a gap needs at most
-  std::optional<shaping::SampledShaper> next_, next_vel_, next_acc_;  // staged
+  std::optional<shaping::SampledShaper> next_;  // staged
+  shaping::SampledShaper next_vel_, next_acc_;  // its copies, in use while next_ is set
   bool staged_ = false;
   std::uint64_t at_tick_ = 0;
   double decay_ = 0.0;
