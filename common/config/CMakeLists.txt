@@ -20,7 +20,7 @@ target_link_libraries(bolter-config-schema PRIVATE bolter::config)
 bolter_warnings(bolter-config-schema)
 
 bolter_add_unit_test(bolter_config_test
-  SOURCES test/params_test.cpp test/schema_test.cpp
+  SOURCES test/params_test.cpp test/schema_test.cpp test/load_params_test.cpp
   LIBS bolter::config bolter::plant bolter::controller)
 target_compile_definitions(bolter_config_test PRIVATE
   BOLTER_PARAMS_DIR="${BOLTER_SOURCE_DIR}/deploy/params")

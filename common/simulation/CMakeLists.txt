@@ -9,5 +9,5 @@ target_link_libraries(bolter_simulation PUBLIC bolter::plant bolter::controller 
 bolter_warnings(bolter_simulation)
 
 bolter_add_unit_test(simulation_test
-  SOURCES test/joint_loop_test.cpp test/loop_plant_test.cpp
+  SOURCES test/joint_loop_test.cpp test/loop_plant_test.cpp test/load_loop_test.cpp
   LIBS bolter::simulation bolter::analysis bolter::metrics)

@@ -20,3 +20,11 @@ target_link_libraries(bolter-plant-emulator PRIVATE bolter_plant_emulator_core
   bolter_service_setup bolter_service_runtime fmt::fmt Threads::Threads)
 bolter_warnings(bolter-plant-emulator)
 target_link_libraries(bolter-plant-emulator PRIVATE bolter::log)
+
+# A real emulator process with plant.load in its parameter file: the loaded joints drift as eq. 1's
+# load path says with the valves centred (test/load_drift_test.py derives the expectations).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+bolter_add_dds_test(plant_emulator_load_drift
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/load_drift_test.py
+          $<TARGET_FILE:bolter-plant-emulator> ${CMAKE_CURRENT_SOURCE_DIR}/test/load.yaml
+  LABELS plant TIMEOUT 90)

@@ -191,6 +191,25 @@ struct Tables {
       shared<&PhysicalParams::oil_density_kg_m3>("plant.physical", "oil_density_kg_m3",
                                                  Need::kOptional, kTable1Note),
   };
+  // plant.load: the emulated joint's external load (bolter/plant/load.hpp).
+  std::vector<schema::Field<LoadConfig>> kLoad = {
+      field<&LoadConfig::force_n>(info("plant.load", "force_n", ParamType::kNumber, "N",
+                                       closed(-1e7, 1e7), 0.0, "", Need::kOptional,
+                                       "constant force on the rod from t = 0, positive extends")),
+      field<&LoadConfig::step_time_s>(info("plant.load", "step_time_s", ParamType::kNumber, "s",
+                                           non_negative(), 0.0, "", Need::kOptional,
+                                           "plant time at which step_force_n is added")),
+      field<&LoadConfig::step_force_n>(info("plant.load", "step_force_n", ParamType::kNumber, "N",
+                                            closed(-1e7, 1e7), 0.0, "", Need::kOptional,
+                                            "force added at step_time_s, positive extends")),
+      field<&LoadConfig::payload_mass_kg>(info("plant.load", "payload_mass_kg", ParamType::kNumber,
+                                               "kg", closed(0.0, 1e6), 0.0, "", Need::kOptional,
+                                               "added to the moving mass (lowers omega_h)")),
+      field<&LoadConfig::moving_mass_kg>(
+          info("plant.load", "moving_mass_kg", ParamType::kNumber, "kg", positive(), kNone, "none",
+               Need::kOptional,
+               "m_t of the linear model with presets paper and custom, needed there with a load")),
+  };
   std::vector<schema::Field<ControllerConfig>> kController = {
       field<&ControllerConfig::type>(
           info("controller", "type", ParamType::kChoice, "-", {}, kNone, "", Need::kRequired,
@@ -323,6 +342,7 @@ const std::vector<ParamInfo>& all_entries() {
     collect(v, tables().kPlant);
     collect(v, tables().kLinear);
     collect(v, tables().kPhysical);
+    collect(v, tables().kLoad);
     collect(v, tables().kController);
     collect(v, tables().kGains);
     collect(v, tables().kTuning);
@@ -350,6 +370,7 @@ std::span<const Field<JointConfig>> joint_fields() { return tables().kJoint; }
 std::span<const Field<PlantConfig>> plant_fields() { return tables().kPlant; }
 std::span<const Field<plant::LinearPlant>> linear_fields() { return tables().kLinear; }
 std::span<const Field<PhysicalParams>> physical_fields() { return tables().kPhysical; }
+std::span<const Field<LoadConfig>> load_fields() { return tables().kLoad; }
 std::span<const Field<ControllerConfig>> controller_fields() { return tables().kController; }
 std::span<const Field<ControllerGains>> gain_fields() { return tables().kGains; }
 std::span<const Field<TuningSpec>> tuning_fields() { return tables().kTuning; }

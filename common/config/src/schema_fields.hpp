@@ -22,6 +22,7 @@ std::span<const Field<JointConfig>> joint_fields();  // sample_time_s (and name:
 std::span<const Field<PlantConfig>> plant_fields();
 std::span<const Field<plant::LinearPlant>> linear_fields();
 std::span<const Field<PhysicalParams>> physical_fields();
+std::span<const Field<LoadConfig>> load_fields();
 std::span<const Field<ControllerConfig>> controller_fields();  // type, force_unstable
 std::span<const Field<controller::ControllerGains>> gain_fields();
 std::span<const Field<TuningSpec>> tuning_fields();

@@ -33,8 +33,32 @@ Layers child(Ctx& ctx, const Layers& ls, std::string_view key,
 // The plant map: its own entries and the linear / physical sub-maps.
 std::vector<std::string_view> plant_keys() {
   auto keys = schema::keys_of(schema::plant_fields());
-  keys.insert(keys.end(), {"linear", "physical"});
+  keys.insert(keys.end(), {"linear", "physical", "load"});
   return keys;
+}
+
+// plant.load: the linear model of presets paper / custom has no moving mass to scale omega_h and
+// the load path by, so a load there needs moving_mass_kg; elsewhere moving_mass_kg is an error.
+void parse_load(Ctx& ctx, const Layers& plant, PlantConfig& p, double ts) {
+  const Layers ls = child(ctx, plant, "load", schema::load_fields());
+  schema::apply_defaults(schema::load_fields(), p.load);
+  schema::read_fields(ctx, ls, schema::load_fields(), p.load, ts);
+  const bool massless = p.model == PlantModel::kLinear &&
+                        (p.preset == PlantPreset::kPaper || p.preset == PlantPreset::kCustom);
+  const auto mass = find(ls, "moving_mass_kg");
+  if (mass && !massless) {
+    ctx.error(mass->node, mass->path,
+              "only for the linear model with preset paper or custom (the others use "
+              "plant.physical.load_mass_kg)");
+  }
+  if (massless && p.load.any() && !p.load.moving_mass_kg && !ls.present.empty()) {
+    const auto f = find(ls, "force_n")        ? find(ls, "force_n")
+                   : find(ls, "step_force_n") ? find(ls, "step_force_n")
+                                              : find(ls, "payload_mass_kg");
+    ctx.error(f->node, f->path,
+              "a load on the linear model with preset " + std::string(to_string(p.preset)) +
+                  " needs plant.load.moving_mass_kg (the moving mass m_t)");
+  }
 }
 
 PlantConfig parse_plant(Ctx& ctx, const Layers& joint, double ts) {
@@ -94,6 +118,7 @@ PlantConfig parse_plant(Ctx& ctx, const Layers& joint, double ts) {
       break;
     }
   }
+  parse_load(ctx, ls, p, ts);
   if (p.model == PlantModel::kNonlinear &&
       (p.preset == PlantPreset::kPaper || p.preset == PlantPreset::kCustom)) {
     const auto f = find(ls, "model");

@@ -160,12 +160,21 @@ JointSetup joint_setup(const config::JointConfig& j, WithShaper with_shaper) {
     fail(j, fmt::format("plant: {}", e.what()));
   }
 
+  const auto& lc = j.plant.load;
+  s.load = {lc.force_n, lc.step_time_s, lc.step_force_n, lc.payload_mass_kg};
   if (j.plant.model == config::PlantModel::kNonlinear) {
     try {
-      s.cylinder = cylinder_of(j);
+      s.cylinder = plant::with_load(cylinder_of(j), s.load);
     } catch (const std::invalid_argument& e) {
       fail(j, fmt::format("nonlinear cylinder: {}", e.what()));
     }
+  } else if (s.load.any()) {
+    if (lc.moving_mass_kg)
+      s.load_moving_mass_kg = *lc.moving_mass_kg;
+    else if (j.plant.physical)
+      s.load_moving_mass_kg = j.plant.physical->load_mass_kg;
+    else
+      fail(j, "plant.load on the linear model needs plant.load.moving_mass_kg");
   }
 
   // Controller: gains from the file or from the tuner.

@@ -24,12 +24,39 @@ JointModel JointModel::nonlinear(const plant::NonlinearCylinderParams& params, d
   return m;
 }
 
+JointModel JointModel::linear(const plant::LinearPlant& plant, double ts_s, double x0,
+                              const plant::LoadSpec& load, double moving_mass_kg) {
+  plant::validate(load);
+  const auto loaded = plant::with_payload(plant, moving_mass_kg, load.payload_mass_kg);
+  const auto path = plant::linear_load_path(loaded, moving_mass_kg + load.payload_mass_kg);
+  JointModel m;
+  plant::DiscreteLinearPlant p(loaded, ts_s);
+  p.set_load_path(path.compliance_m_s_n, path.lead_s);
+  p.reset(x0);
+  m.model_ = p;
+  m.ts_ = ts_s;
+  m.load_ = load;
+  return m;
+}
+
+JointModel JointModel::nonlinear(const plant::NonlinearCylinderParams& params, double ts_s,
+                                 double x0, const plant::LoadSpec& load) {
+  plant::validate(load);
+  JointModel m = nonlinear(params, ts_s, x0);
+  m.load_ = load;
+  m.base_force_ = params.external_force_n - load.force_n;
+  return m;
+}
+
 void JointModel::step(double spool) noexcept {
   spool_ = spool;
+  const double force = load_.force_at(static_cast<double>(steps_) * ts_);
+  ++steps_;
   if (auto* lin = std::get_if<plant::DiscreteLinearPlant>(&model_)) {
-    lin->step(spool);
+    lin->step(spool, force);
   } else {
     auto& cyl = std::get<plant::NonlinearCylinder>(model_);
+    cyl.set_external_force(base_force_ + force);
     cyl.step(spool * cyl.params().spool_max_m, ts_);
   }
 }

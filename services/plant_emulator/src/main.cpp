@@ -135,12 +135,23 @@ int run(int argc, char** argv) {
       const auto idx = static_cast<size_t>(j - 1);
       timeout_ticks[idx] = setup.timeouts.command_timeout_ticks;
       if (setup.cylinder)
-        models[idx] = pe::JointModel::nonlinear(*setup.cylinder, ts, x0[idx]);
+        models[idx] = pe::JointModel::nonlinear(*setup.cylinder, ts, x0[idx], setup.load);
+      else if (setup.load.any())
+        models[idx] = pe::JointModel::linear(setup.design_plant, ts, x0[idx], setup.load,
+                                             setup.load_moving_mass_kg);
       else
         models[idx] = pe::JointModel::linear(setup.design_plant, ts, x0[idx]);
       std::cout << fmt::format("plant_emulator: joint {} ({}): {} model, x0 = {} m", j, setup.name,
                                setup.cylinder ? "nonlinear cylinder" : "linear eq. 1", x0[idx])
                 << std::endl;
+      if (setup.load.any()) {
+        const auto& l = setup.load;
+        std::cout << fmt::format(
+                         "plant_emulator: joint {} load: force {} N, step {} N at {} s, payload "
+                         "{} kg",
+                         j, l.force_n, l.step_force_n, l.step_time_s, l.payload_mass_kg)
+                  << std::endl;
+      }
     }
     engine.emplace(std::array<pe::JointModel, pe::kJointCount>{*models[0], *models[1], *models[2],
                                                                *models[3], *models[4], *models[5]},

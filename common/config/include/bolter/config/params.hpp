@@ -59,12 +59,25 @@ struct PhysicalParams {
 // Table 1 of the paper (bolter/plant/table1.hpp, the schema's plant.physical defaults).
 PhysicalParams table1_physical_params();
 
+// The plant emulator's external load on the joint (plant.load; bolter/plant/load.hpp models it).
+struct LoadConfig {
+  double force_n = 0.0;       // constant, positive extends
+  double step_time_s = 0.0;   // when step_force_n is added
+  double step_force_n = 0.0;  // added at step_time_s
+  double payload_mass_kg = 0.0;
+  // The moving mass m_t of the linear model with presets paper / custom (the other presets and
+  // the nonlinear model know it); needed there only when a load is given.
+  std::optional<double> moving_mass_kg;
+  bool any() const { return force_n != 0.0 || step_force_n != 0.0 || payload_mass_kg != 0.0; }
+};
+
 struct PlantConfig {
   PlantModel model = PlantModel::kLinear;
   PlantPreset preset = PlantPreset::kPaper;
   double gain_scale = 0.0;
   std::optional<plant::LinearPlant> linear;  // preset custom only
   std::optional<PhysicalParams> physical;    // presets table1 (built in) and physical
+  LoadConfig load;
   // The stroke when the preset knows it (table1, physical), for the limit check.
   std::optional<double> stroke_m() const;
 };

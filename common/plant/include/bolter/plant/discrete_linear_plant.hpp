@@ -7,6 +7,12 @@
 //
 // step(u) holds u over one sample and returns x at the end of it. Deterministic, no allocation,
 // no state besides the object's.
+//
+// With a load path (load.hpp: eq. 1's load term, compliance c = K_ce/A^2, lead T = V_t/(4 beta_e
+// K_ce)) step(u, f) also holds the force f (N, positive extends) over the sample:
+//   a' = wh^2 (Kv u + c f - v) - 2 zeta wh a + wh^2 c T f'
+// The f' term of a staircase force is an impulse at each change, so a jumps by wh^2 c T (f -
+// f_prev) before the sample (exact); the held part enters through a second ZOH column Bf.
 #include <array>
 #include <cmath>
 
@@ -32,6 +38,25 @@ class DiscreteLinearPlant {
     return state_[0];
   }
 
+  // Sets the load path; throws std::invalid_argument unless both are finite and >= 0.
+  void set_load_path(double compliance_m_s_n, double lead_s);
+  double step(double u, double force_n) noexcept {
+    if (force_n != force_) {
+      state_[2] += jump_ * (force_n - force_);
+      force_ = force_n;
+    }
+    const std::array<double, 3> z = state_;
+    for (int i = 0; i < 3; ++i) {
+      const double v = ad_[3 * i] * z[0] + ad_[3 * i + 1] * z[1] + ad_[3 * i + 2] * z[2] +
+                       bd_[i] * u + bf_[i] * force_n;
+      state_[i] = std::abs(v) < 1e-200 ? 0.0 : v;
+    }
+    return state_[0];
+  }
+  // The force the next step(u, f) compares with (the force the plant has been holding); reset()
+  // keeps it, so a plant that starts loaded starts without a jump.
+  void set_force(double force_n) noexcept { force_ = force_n; }
+
   void reset(double position = 0.0) noexcept { state_ = {position, 0.0, 0.0}; }
   void set_state(const std::array<double, 3>& z) noexcept { state_ = z; }
 
@@ -50,6 +75,9 @@ class DiscreteLinearPlant {
   std::array<double, 9> ad_{};
   std::array<double, 3> bd_{};
   std::array<double, 3> state_{};
+  std::array<double, 3> bf_{};  // ZOH column of the held force
+  double jump_ = 0.0;           // wh^2 c T
+  double force_ = 0.0;
 };
 
 }  // namespace bolter::plant

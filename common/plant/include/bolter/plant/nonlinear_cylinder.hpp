@@ -103,6 +103,9 @@ class NonlinearCylinder {
   std::array<double, 2> chamber_flows(double opening_m, double pa, double pb) const noexcept;
   double opening_m(double spool) const noexcept;  // x_e
 
+  // The external force from the next step on (a load that changes during a run).
+  void set_external_force(double force_n) noexcept { p_.external_force_n = force_n; }
+
   const CylinderState& state() const noexcept { return state_; }
   double position() const noexcept { return state_.position; }
   const NonlinearCylinderParams& params() const noexcept { return p_; }

@@ -9,6 +9,9 @@
 //                             (16 MPa supply, 1 mm spool travel) with the file's physical
 //                             parameters on top and friction set for their damping ratio; the
 //                             normalised command u maps to u * spool_max_m of spool travel.
+//   load (emulator)           plant.load: a force (constant and a step) and a payload, on the
+//                             emulated plant only (plant::LoadSpec, bolter/plant/load.hpp); the
+//                             design model stays the unloaded one.
 //   design model (controller) the LinearPlant of the joint per unit of normalised command
 //                             (x gain_scale): the paper's eq. 1, Table 1, a custom one, or, for
 //                             a nonlinear joint, the cylinder's small-signal model at its rest
@@ -28,6 +31,7 @@
 #include "bolter/config/params.hpp"
 #include "bolter/controller/controller_params.hpp"
 #include "bolter/plant/linear_plant.hpp"
+#include "bolter/plant/load.hpp"
 #include "bolter/plant/nonlinear_cylinder.hpp"
 #include "bolter/shaping/shaper.hpp"
 #include "bolter/simulation/joint_loop.hpp"
@@ -45,7 +49,9 @@ struct JointSetup {
   double ts_s = 1e-3;
   config::PlantModel model = config::PlantModel::kLinear;
   plant::LinearPlant design_plant;                         // per unit normalised command
-  std::optional<plant::NonlinearCylinderParams> cylinder;  // model nonlinear
+  std::optional<plant::NonlinearCylinderParams> cylinder;  // model nonlinear, payload included
+  plant::LoadSpec load;                                    // plant.load
+  double load_moving_mass_kg = 0.0;  // linear model with a load: m_t of the load path, payload
   controller::ControllerParams controller;
   std::string gains_source;  // "file" or the tuner's summary
   std::optional<shaping::Shaper> shaper;

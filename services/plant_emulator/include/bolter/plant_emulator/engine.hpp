@@ -6,6 +6,10 @@
 //                    pressures are not modelled (reported as 0), the spool follows the command.
 //   nonlinear joint  NonlinearCylinder integrated over Ts with command u * spool_max_m; end-stop
 //                    flags when the rod is at either end of its stroke.
+//   load             plant::LoadSpec (bolter/plant/load.hpp): the force at the start of each tick
+//                    (constant plus the step from step_time_s on, t = tick x Ts) is held over
+//                    the tick; linear: eq. 1's load path (on a moving mass m_t) and the payload's
+//                    omega_h, zeta_h; nonlinear: the external force and the payload's mass.
 // advance() does not allocate; the recorder's rows are reserved up front.
 #include <array>
 #include <cstdint>
@@ -16,6 +20,7 @@
 #include <vector>
 
 #include "bolter/plant/discrete_linear_plant.hpp"
+#include "bolter/plant/load.hpp"
 #include "bolter/plant/nonlinear_cylinder.hpp"
 #include "bolter/plant_emulator/command_intake.hpp"
 
@@ -34,6 +39,12 @@ class JointModel {
  public:
   static JointModel linear(const plant::LinearPlant& plant, double ts_s, double x0);
   static JointModel nonlinear(const plant::NonlinearCylinderParams& params, double ts_s, double x0);
+  // With a load (throws std::invalid_argument for a bad load or mass). `params` of the cylinder
+  // already carry the payload and the constant force (plant::with_load).
+  static JointModel linear(const plant::LinearPlant& plant, double ts_s, double x0,
+                           const plant::LoadSpec& load, double moving_mass_kg);
+  static JointModel nonlinear(const plant::NonlinearCylinderParams& params, double ts_s, double x0,
+                              const plant::LoadSpec& load);
 
   void step(double spool) noexcept;
   JointReading reading() const noexcept;
@@ -43,6 +54,9 @@ class JointModel {
   std::variant<plant::DiscreteLinearPlant, plant::NonlinearCylinder> model_{};
   double ts_ = 0.0;
   double spool_ = 0.0;
+  plant::LoadSpec load_{};
+  double base_force_ = 0.0;  // the cylinder's own external force, below the load
+  std::uint64_t steps_ = 0;
 };
 
 class Engine {
