@@ -21,10 +21,11 @@ target_link_libraries(bolter-plant-emulator PRIVATE bolter_plant_emulator_core
 bolter_warnings(bolter-plant-emulator)
 target_link_libraries(bolter-plant-emulator PRIVATE bolter::log)
 
-# A real emulator process with plant.load in its parameter file: the loaded joints drift as eq. 1's
-# load path says with the valves centred (test/load_drift_test.py derives the expectations).
+# A real emulator with plant.load in its parameter file, started by bolter-launch with the
+# controllers: the loaded joints settle off their references by the closed-form steady-state
+# error (test/load_process_test.py derives the expectations).
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-bolter_add_dds_test(plant_emulator_load_drift
-  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/load_drift_test.py
-          $<TARGET_FILE:bolter-plant-emulator> ${CMAKE_CURRENT_SOURCE_DIR}/test/load.yaml
-  LABELS plant TIMEOUT 90)
+bolter_add_dds_test(plant_emulator_load_holds_off_reference
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/load_process_test.py
+          $<TARGET_FILE:bolter-launch> ${CMAKE_CURRENT_SOURCE_DIR}/test/load-deployment.yaml
+  LABELS plant TIMEOUT 150)

@@ -1,5 +1,5 @@
-# Plant emulator load test: linear eq. 1 joints (preset paper) with plant.load; no controller
-# runs, so every valve stays centred and a loaded joint drifts along eq. 1's load path.
+# Plant emulator load test (load-deployment.yaml): linear eq. 1 joints (preset paper) held at the
+# home pose by PD controllers, joint 1 against a constant force, joint 2 against a step of it.
 version: 1
 defaults:
   sample_time_s: 0.001
