@@ -10,7 +10,7 @@ bolter_warnings(bolter_plant_emulator_core)
 
 bolter_add_unit_test(plant_emulator_test
   SOURCES test/command_intake_test.cpp test/engine_test.cpp test/round_timer_test.cpp
-    test/run_control_test.cpp test/scheduler_test.cpp
+    test/run_control_test.cpp test/scheduler_test.cpp test/load_engine_test.cpp
   LIBS bolter_plant_emulator_core bolter::simulation Threads::Threads)
 bolter_add_unit_test(plant_emulator_no_allocation_test SOURCES test/no_allocation_test.cpp
   LIBS bolter_plant_emulator_core bolter_allocation_counter)
