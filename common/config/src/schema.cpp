@@ -194,16 +194,17 @@ struct Tables {
   // plant.load: the emulated joint's external load (bolter/plant/load.hpp).
   std::vector<schema::Field<LoadConfig>> kLoad = {
       field<&LoadConfig::force_n>(info("plant.load", "force_n", ParamType::kNumber, "N",
-                                       closed(-1e7, 1e7), 0.0, "", Need::kOptional,
+                                       open(-1e7, 1e7), 0.0, "", Need::kOptional,
                                        "constant force on the rod from t = 0, positive extends")),
       field<&LoadConfig::step_time_s>(info("plant.load", "step_time_s", ParamType::kNumber, "s",
                                            non_negative(), 0.0, "", Need::kOptional,
                                            "plant time at which step_force_n is added")),
       field<&LoadConfig::step_force_n>(info("plant.load", "step_force_n", ParamType::kNumber, "N",
-                                            closed(-1e7, 1e7), 0.0, "", Need::kOptional,
+                                            open(-1e7, 1e7), 0.0, "", Need::kOptional,
                                             "force added at step_time_s, positive extends")),
       field<&LoadConfig::payload_mass_kg>(info("plant.load", "payload_mass_kg", ParamType::kNumber,
-                                               "kg", closed(0.0, 1e6), 0.0, "", Need::kOptional,
+                                               "kg", Range{0.0, 1e6, true, false, false}, 0.0, "",
+                                               Need::kOptional,
                                                "added to the moving mass (lowers omega_h)")),
       field<&LoadConfig::moving_mass_kg>(
           info("plant.load", "moving_mass_kg", ParamType::kNumber, "kg", positive(), kNone, "none",

@@ -60,7 +60,7 @@ TEST(PlantLoad, NoLoadSectionMeansNoLoad) {
 
 TEST(PlantLoad, BadValuesAreNamedWithTheirRange) {
   EXPECT_THAT(issues_of(file_with("{preset: table1, load: {payload_mass_kg: -5}}")),
-              HasSubstr("plant.load.payload_mass_kg = -5: must be in [0, 1e+06]"));
+              HasSubstr("plant.load.payload_mass_kg = -5: must be in [0, 1e+06)"));
   EXPECT_THAT(issues_of(file_with("{preset: table1, load: {step_time_s: -1}}")),
               HasSubstr("plant.load.step_time_s = -1: must be >= 0"));
   EXPECT_THAT(issues_of(file_with("{preset: table1, load: {forse_n: 3}}")), HasSubstr("forse_n"));

@@ -92,6 +92,10 @@ std::string file_setting(const ParamInfo& p, const std::string& value) {
     joint = "{plant: {" + kv + "}}";
   } else if (s == "plant.physical") {
     joint = "{plant: {preset: table1, physical: {" + kv + "}}}";
+  } else if (s == "plant.load") {
+    // The linear paper model, which takes every plant.load key (with the moving mass a load needs).
+    const std::string mass = p.key == "moving_mass_kg" ? "" : "moving_mass_kg: 2000, ";
+    joint = "{plant: {preset: paper, load: {" + mass + kv + "}}}";
   } else if (s == "plant.linear") {
     std::string lin;
     for (const char* k : {"velocity_gain", "omega_h_rad_s", "zeta_h"}) {
