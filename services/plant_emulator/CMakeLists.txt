@@ -10,7 +10,7 @@ bolter_warnings(bolter_plant_emulator_core)
 
 bolter_add_unit_test(plant_emulator_test
   SOURCES test/command_intake_test.cpp test/engine_test.cpp test/round_timer_test.cpp
-    test/run_control_test.cpp test/scheduler_test.cpp
+    test/run_control_test.cpp test/scheduler_test.cpp test/load_engine_test.cpp
   LIBS bolter_plant_emulator_core bolter::simulation Threads::Threads)
 bolter_add_unit_test(plant_emulator_no_allocation_test SOURCES test/no_allocation_test.cpp
   LIBS bolter_plant_emulator_core bolter_allocation_counter)
@@ -20,3 +20,12 @@ target_link_libraries(bolter-plant-emulator PRIVATE bolter_plant_emulator_core
   bolter_service_setup bolter_service_runtime fmt::fmt Threads::Threads)
 bolter_warnings(bolter-plant-emulator)
 target_link_libraries(bolter-plant-emulator PRIVATE bolter::log)
+
+# A real emulator with plant.load in its parameter file, started by bolter-launch with the
+# controllers: the loaded joints settle off their references by the closed-form steady-state
+# error (test/load_process_test.py derives the expectations).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+bolter_add_dds_test(plant_emulator_load_holds_off_reference
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/load_process_test.py
+          $<TARGET_FILE:bolter-launch> ${CMAKE_CURRENT_SOURCE_DIR}/test/load-deployment.yaml
+  LABELS plant TIMEOUT 150)
