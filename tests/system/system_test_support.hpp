@@ -140,7 +140,9 @@ inline std::array<bolter::simulation::Trace, kJoints> monolithic(
   for (std::uint64_t k = 0; k < ticks; ++k) {
     if (k >= 1) sp = planner.step(k);  // sp_k, computed on the state of tick k-1
     for (size_t j = 0; j < kJoints; ++j) {
-      const auto s = loops[j].tick(k == 0 ? 0.0 : sp[j].position);
+      // The setpoint's derivatives too: a deployment with controller.feedforward uses them.
+      const auto s = k == 0 ? loops[j].tick(0.0)
+                            : loops[j].tick(sp[j].position, sp[j].velocity, sp[j].acceleration);
       traces[j].time_s.push_back(s.time_s);
       traces[j].position.push_back(s.position);
       traces[j].command.push_back(s.command);
