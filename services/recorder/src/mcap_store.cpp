@@ -45,7 +45,9 @@ void McapStore::set_metadata(const std::string& key, const std::string& value) {
 
 void McapStore::add_file(const std::string& role, const std::string& path,
                          const std::string& content) {
-  guarded([&] { w_->write_metadata("bolter.file." + role, {{"path", path}, {"content", content}}); });
+  guarded([&] {
+    w_->write_metadata("bolter.file." + role, {{"path", path}, {"content", content}});
+  });
 }
 
 std::int64_t McapStore::add_topic(const std::string& name, const std::string& type_name,
@@ -58,8 +60,8 @@ std::int64_t McapStore::add_topic(const std::string& name, const std::string& ty
 
 std::int64_t McapStore::add_writer(std::int64_t topic_id, const std::string& guid) {
   if (topic_id < 1 || static_cast<std::size_t>(topic_id) > topics_.size())
-    throw BagError(fmt::format("{}: writer {} of unknown topic id {}", w_->file().string(), guid,
-                               topic_id));
+    throw BagError(
+        fmt::format("{}: writer {} of unknown topic id {}", w_->file().string(), guid, topic_id));
   const auto& t = topics_[static_cast<std::size_t>(topic_id - 1)];
   const auto channel = guarded([&] {
     return w_->add_channel(t.schema_id, t.name, "cdr", {{"qos", t.qos}, {"writer_guid", guid}});
