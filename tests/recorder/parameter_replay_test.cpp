@@ -1,5 +1,5 @@
 // `bolter-bag check` on a lockstep run an operator retuned while it ran: bolter-console changes
-// joint 3's controller gains and joint 2's shaper mid-run (scenarios/retune-console.txt), the
+// joint 3's controller gains and joint 2's shaper mid-run (commands/retune-console.txt), the
 // recorder records the requests and the services' answers, and the check replays both changes
 // at the ticks they took effect at. The same recording without its requests is refused, and one
 // with an altered request diverges right after the tick the change took effect.
@@ -84,7 +84,7 @@ class RetunedRun : public ::testing::Test {
     const auto console =
         run(fmt::format("{} --params {} --timeout 20 --file {}", BOLTER_CONSOLE_BINARY,
                         (kSourceDir / "deploy/params/joints.yaml").string(),
-                        (kSourceDir / "tests/recorder/scenarios/retune-console.txt").string()));
+                        (kSourceDir / "tests/recorder/commands/retune-console.txt").string()));
     EXPECT_EQ(console.exit_code, 0) << console.output;
     EXPECT_EQ(launch.wait(), 0) << launch.output();
     recording_ = dir_ / "run" / "retune.bag";

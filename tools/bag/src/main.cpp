@@ -135,7 +135,7 @@ int run(int argc, char** argv) {
   fc->fallthrough();  // --log-level after the subcommand
   FeedOptions fo;
   fc->add_option("--answer-timeout-ms", fo.answer_timeout_ms,
-                 "How long a service may take to answer a change")
+                 "How long a service may take to answer a change, ms")
       ->check(CLI::PositiveNumber);
   if (auto rc = bolter::log::parse(app, log_program, argc, argv)) return *rc;
   bolter::log::init(log_program);
