@@ -8,6 +8,7 @@
 
 #include "bolter/shaping/shaper.hpp"
 #include "bolter/simulation/joint_loop.hpp"
+#include "loop_test_support.hpp"
 
 namespace bolter::simulation {
 namespace {
@@ -16,29 +17,9 @@ using controller::ControllerGains;
 using controller::ControllerType;
 using controller::FeedForwardParams;
 
-// Eq. 1 with the paper's coefficients: Kv = 45.1 (m/s per unit command), wh = sqrt(436.81) =
-// 20.9 rad/s, zh = 0.04 wh / 2 = 0.418.
-plant::LinearPlant paper_plant() {
-  return plant::LinearPlant::from_coefficients(45.1, 1.0 / 436.81, 0.04);
-}
-
-// The well-damped PD of joint_loop_test (Kp Kv = 13.53 1/s, phase margin near 90 deg).
-ControllerGains test_pd() {
-  ControllerGains g;
-  g.type = ControllerType::kPd;
-  g.kp = 0.3;
-  g.kd = 0.05;
-  return g;
-}
-
-ControllerGains test_fopd() {
-  ControllerGains g;
-  g.type = ControllerType::kFoPd;
-  g.kp = 0.5;
-  g.kd = 0.006;
-  g.mu = 1.7;
-  return g;
-}
+using test_support::paper_plant;
+using test_support::test_fopd;
+using test_support::test_pd;
 
 constexpr double kTs = 1e-3;
 

@@ -1,6 +1,7 @@
 // The sampled loop: its tick ordering (header of joint_loop.hpp), its invariants, and its
 // convergence to the exact continuous response of common/analysis as Ts -> 0.
 #include "bolter/simulation/joint_loop.hpp"
+#include "loop_test_support.hpp"
 
 #include <gtest/gtest.h>
 
@@ -18,30 +19,9 @@ namespace {
 using controller::ControllerGains;
 using controller::ControllerType;
 
-plant::LinearPlant paper_plant() {
-  return plant::LinearPlant::from_coefficients(45.1, 1.0 / 436.81, 0.04);
-}
-
-// A well-damped integer PD on eq. 1: Kp Kv = 13.5 1/s; at w = 10 rad/s the plant lags 117 deg and
-// the PD leads atan(0.5) = 27 deg, so the phase margin is near 90 deg (checked by the stability
-// analysis in each test that relies on it).
-ControllerGains test_pd() {
-  ControllerGains g;
-  g.type = ControllerType::kPd;
-  g.kp = 0.3;
-  g.kd = 0.05;
-  return g;
-}
-
-// An FO-PD with mu in (1, 2) like the flat-phase designs for this plant.
-ControllerGains test_fopd() {
-  ControllerGains g;
-  g.type = ControllerType::kFoPd;
-  g.kp = 0.5;
-  g.kd = 0.006;
-  g.mu = 1.7;
-  return g;
-}
+using test_support::paper_plant;
+using test_support::test_fopd;
+using test_support::test_pd;
 
 JointLoopConfig config(const ControllerGains& gains, double ts) {
   JointLoopConfig c;
