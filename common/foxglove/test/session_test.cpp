@@ -1,0 +1,151 @@
+// One client's session: each refusal leaves the session as it was, and the rate limit keeps a
+// subscription at or below its rate.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "bolter/foxglove/session.hpp"
+
+namespace fg = bolter::foxglove;
+using nlohmann::json;
+
+namespace {
+
+fg::ClientSession session(fg::SessionLimits limits = {}) {
+  std::vector<fg::ServerChannel> ch{
+      {1, "bolter/joint_state", "bolter::msg::JointState", "idl"},
+      {2, "bolter/valve_command", "bolter::msg::ValveCommand", "idl"}};
+  return fg::ClientSession(ch, {"bolter/goal", "bolter/emergency_stop"}, limits);
+}
+
+// The one Status error a refused frame gets, its message.
+std::string refusal(const std::vector<std::string>& replies) {
+  if (replies.size() != 1) return "(" + std::to_string(replies.size()) + " replies)";
+  const auto j = json::parse(replies[0]);
+  EXPECT_EQ(j["op"], "status");
+  EXPECT_EQ(j["level"], 2);
+  return j["message"];
+}
+
+std::vector<std::uint8_t> data_frame(std::uint32_t channel,
+                                     const std::vector<std::uint8_t>& payload) {
+  // Client Message Data: 0x01, uint32 channel id (little-endian), payload.
+  std::vector<std::uint8_t> f;
+  f.push_back(0x01);
+  for (int i = 0; i < 4; ++i) f.push_back(static_cast<std::uint8_t>(channel >> (8 * i)));
+  for (const auto b : payload) f.push_back(b);
+  return f;
+}
+
+}  // namespace
+
+TEST(FoxgloveSession, GreetsWithServerInfoThenTheAdvertisedChannels) {
+  const auto g = session().greeting("bolter-bridge", "42");
+  ASSERT_EQ(g.size(), 2u);
+  EXPECT_EQ(json::parse(g[0])["op"], "serverInfo");
+  EXPECT_EQ(json::parse(g[0])["capabilities"], json::array({"clientPublish"}));
+  EXPECT_EQ(json::parse(g[1])["channels"].size(), 2u);
+}
+
+TEST(FoxgloveSession, SubscribesAndUnsubscribes) {
+  auto s = session();
+  EXPECT_TRUE(s.on_text(R"({"op":"subscribe","subscriptions":[{"id":10,"channelId":1}]})").empty());
+  EXPECT_EQ(s.subscription_count(), 1u);
+  EXPECT_EQ(s.admit(1, 0), 10u);
+  EXPECT_FALSE(s.admit(2, 0));  // not subscribed
+  EXPECT_TRUE(s.on_text(R"({"op":"unsubscribe","subscriptionIds":[10]})").empty());
+  EXPECT_EQ(s.subscription_count(), 0u);
+  EXPECT_FALSE(s.admit(1, 1'000'000'000));
+}
+
+TEST(FoxgloveSession, RefusedSubscribeChangesNothing) {
+  auto s = session();
+  ASSERT_TRUE(s.on_text(R"({"op":"subscribe","subscriptions":[{"id":1,"channelId":1}]})").empty());
+  // The second entry names a channel never advertised: the first entry is not taken either.
+  EXPECT_EQ(
+      refusal(s.on_text(
+          R"({"op":"subscribe","subscriptions":[{"id":2,"channelId":2},{"id":3,"channelId":99}]})")),
+      "subscribe: channel 99 was never advertised");
+  EXPECT_EQ(s.subscription_count(), 1u);
+  EXPECT_EQ(refusal(s.on_text(R"({"op":"subscribe","subscriptions":[{"id":1,"channelId":2}]})")),
+            "subscribe: subscription id 1 is in use");
+  EXPECT_EQ(refusal(s.on_text(R"({"op":"subscribe","subscriptions":[{"id":5,"channelId":1}]})")),
+            "subscribe: channel 1 is subscribed already");
+  EXPECT_EQ(refusal(s.on_text(R"({"op":"unsubscribe","subscriptionIds":[1,7]})")),
+            "unsubscribe: no subscription 7");
+  EXPECT_EQ(s.subscription_count(), 1u);
+  EXPECT_EQ(refusal(s.on_text("{\"op\":")), "text message is not valid JSON");
+  EXPECT_EQ(s.subscription_count(), 1u);
+}
+
+TEST(FoxgloveSession, AFloodOfSubscriptionsStopsAtTheLimit) {
+  fg::SessionLimits l;
+  l.max_subscriptions = 1;
+  auto s = session(l);
+  ASSERT_TRUE(s.on_text(R"({"op":"subscribe","subscriptions":[{"id":1,"channelId":1}]})").empty());
+  for (int i = 2; i < 100; ++i)
+    EXPECT_EQ(refusal(s.on_text(R"({"op":"subscribe","subscriptions":[{"id":)" + std::to_string(i) +
+                                R"(,"channelId":2}]})")),
+              "subscribe: more than 1 subscriptions");
+  EXPECT_EQ(s.subscription_count(), 1u);
+}
+
+TEST(FoxgloveSession, RateLimitSendsAtMostOneSamplePerInterval) {
+  fg::SessionLimits l;
+  l.max_rate_hz = 50.0;  // interval 1e9 / 50 = 20 ms
+  auto s = session(l);
+  ASSERT_TRUE(s.on_text(R"({"op":"subscribe","subscriptions":[{"id":4,"channelId":1}]})").empty());
+  // A 1 kHz stream for one second: samples at k ms pass when >= 20 ms after the last passed
+  // one, i.e. at 0, 20, 40, ... 980 ms: 50 samples.
+  int sent = 0;
+  for (std::uint64_t k = 0; k < 1000; ++k)
+    if (s.admit(1, k * 1'000'000)) ++sent;
+  EXPECT_EQ(sent, 50);
+  fg::SessionLimits every;
+  every.max_rate_hz = 0;  // no limit
+  auto all = session(every);
+  ASSERT_TRUE(
+      all.on_text(R"({"op":"subscribe","subscriptions":[{"id":4,"channelId":1}]})").empty());
+  int n = 0;
+  for (std::uint64_t k = 0; k < 1000; ++k)
+    if (all.admit(1, k * 1'000'000)) ++n;
+  EXPECT_EQ(n, 1000);
+}
+
+TEST(FoxgloveSession, ClientsPublishOnlyOnWritableTopicsTheyAdvertised) {
+  auto s = session();
+  EXPECT_EQ(
+      refusal(s.on_text(
+          R"({"op":"advertise","channels":[{"id":1,"topic":"bolter/valve_command","encoding":"cdr"}]})")),
+      "advertise: clients may not publish to 'bolter/valve_command'");
+  EXPECT_EQ(
+      refusal(s.on_text(
+          R"({"op":"advertise","channels":[{"id":1,"topic":"bolter/goal","encoding":"json"}]})")),
+      "advertise: encoding 'json' on 'bolter/goal': this server takes cdr");
+  EXPECT_EQ(s.client_channel_count(), 0u);
+  const std::vector<std::uint8_t> goal{0, 1, 0, 0, 5};
+  EXPECT_EQ(refusal({std::get<std::string>(s.on_binary(data_frame(1, goal)))}),
+            "message data on client channel 1, which was never advertised");
+  ASSERT_TRUE(
+      s.on_text(
+           R"({"op":"advertise","channels":[{"id":1,"topic":"bolter/goal","encoding":"cdr"}]})")
+          .empty());
+  const auto frame = data_frame(1, goal);
+  const auto p = s.on_binary(frame);
+  ASSERT_TRUE(std::holds_alternative<fg::ClientSession::Publish>(p));
+  EXPECT_EQ(std::get<fg::ClientSession::Publish>(p).topic, "bolter/goal");
+  EXPECT_EQ(std::get<fg::ClientSession::Publish>(p).payload.size(), goal.size());
+  ASSERT_TRUE(s.on_text(R"({"op":"unadvertise","channelIds":[1]})").empty());
+  EXPECT_TRUE(std::holds_alternative<std::string>(s.on_binary(frame)));
+}
+
+TEST(FoxgloveSession, AServerWithoutWritableTopicsOffersNoPublishing) {
+  fg::ClientSession s({}, {});
+  EXPECT_EQ(json::parse(s.greeting("b", "1")[0])["capabilities"], json::array());
+  EXPECT_EQ(
+      refusal(s.on_text(
+          R"({"op":"advertise","channels":[{"id":1,"topic":"bolter/goal","encoding":"cdr"}]})")),
+      "advertise: clients may not publish to 'bolter/goal'");
+}
