@@ -64,9 +64,9 @@ bool Launch::start_processes() {
       {"deployment", opt_.deployment.string()},
       {"duration_s", fmt::format("{:g}", static_cast<double>(end_tick_) * ts_)},
       {"ticks", std::to_string(end_tick_)},
+      // The plant holds before tick 0; every later pause is a RUN_STEP_TO_TICK (run_scenario).
+      {"breakpoints", "0"},
   };
-  // The plant holds before tick 0; every later pause is a RUN_STEP_TO_TICK (run_scenario).
-  values["breakpoints"] = "0";
 
   sup_ = std::make_unique<bl::Supervisor>([this](const std::string& n, std::string_view line) {
     if (!opt_.quiet || line.substr(0, 5) == "READY" || line.substr(0, 7) == "SUMMARY" ||
