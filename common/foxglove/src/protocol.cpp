@@ -22,8 +22,8 @@ const json& field(const json& j, const char* name) {
   return *it;
 }
 
-std::uint32_t id_of(const json& j, const char* name) {
-  const json& v = field(j, name);
+// A JSON number as a uint32 id; `name` is the field it came from, for the message.
+std::uint32_t to_id(const json& v, const char* name) {
   if (!v.is_number_integer() && !v.is_number_unsigned())
     throw Bad{fmt::format("'{}' must be a whole number", name)};
   if (v.is_number_unsigned()) {
@@ -37,6 +37,8 @@ std::uint32_t id_of(const json& j, const char* name) {
     throw Bad{fmt::format("'{}' {} is beyond uint32", name, s)};
   return static_cast<std::uint32_t>(s);
 }
+
+std::uint32_t id_of(const json& j, const char* name) { return to_id(field(j, name), name); }
 
 std::string string_of(const json& j, const char* name) {
   const json& v = field(j, name);
@@ -52,10 +54,7 @@ const json& array_of(const json& j, const char* name) {
 
 std::vector<std::uint32_t> ids_of(const json& j, const char* name) {
   std::vector<std::uint32_t> out;
-  for (const auto& v : array_of(j, name)) {
-    const json wrapped = {{name, v}};
-    out.push_back(id_of(wrapped, name));
-  }
+  for (const auto& v : array_of(j, name)) out.push_back(to_id(v, name));
   return out;
 }
 

@@ -33,6 +33,10 @@ enum Op : std::uint8_t {
 // Spec "Magic": 0x89 'M' 'C' 'A' 'P' '0' '\r' '\n' (major version '0').
 constexpr std::array<std::uint8_t, 8> kMagic{0x89, 'M', 'C', 'A', 'P', 0x30, '\r', '\n'};
 
+void put_le(std::vector<std::uint8_t>& b, std::uint64_t v, int n) {
+  for (int i = 0; i < n; ++i) b.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+}
+
 // One record being built: opcode, a uint64 length filled in by finish(), the content
 // (spec "Serialization": little-endian integers, uint32-length-prefixed strings and maps).
 class Record {
@@ -77,7 +81,7 @@ class Record {
 
  private:
   Record& le(std::uint64_t v, int n) {
-    for (int i = 0; i < n; ++i) b_.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+    put_le(b_, v, n);
     return *this;
   }
   std::size_t begin_length() {
@@ -184,15 +188,16 @@ void Writer::write_message(std::uint16_t channel_id, std::uint32_t sequence, std
     chunk_.insert(chunk_.end(), ch.record.begin(), ch.record.end());
     ch.in_chunk = true;
   }
+  // The Message record straight into the chunk (no record of its own per message: this is the
+  // recorder's writer thread at every sample): opcode, length, channel, sequence, times, data.
   chunk_index_[channel_id].emplace_back(log_time, chunk_.size());
-  auto rec = Record(kMessage)
-                 .u16(channel_id)
-                 .u32(sequence)
-                 .u64(log_time)
-                 .u64(publish_time)
-                 .bytes(data)
-                 .finish();
-  chunk_.insert(chunk_.end(), rec.begin(), rec.end());
+  chunk_.push_back(kMessage);
+  put_le(chunk_, 2 + 4 + 8 + 8 + data.size(), 8);
+  put_le(chunk_, channel_id, 2);
+  put_le(chunk_, sequence, 4);
+  put_le(chunk_, log_time, 8);
+  put_le(chunk_, publish_time, 8);
+  chunk_.insert(chunk_.end(), data.begin(), data.end());
 
   chunk_start_ = chunk_has_messages_ ? std::min(chunk_start_, log_time) : log_time;
   chunk_end_ = chunk_has_messages_ ? std::max(chunk_end_, log_time) : log_time;
@@ -299,21 +304,25 @@ void Writer::write_summary_and_footer() {
   // Grouped by opcode (spec "Summary Section"); Channels before Statistics, as its
   // channel_message_counts requires.
   std::vector<std::tuple<std::uint8_t, std::uint64_t, std::uint64_t>> groups;
-  auto group = [&](std::uint8_t op, const auto& records) {
-    if (records.empty()) return;
+  // group(op, items, record_of): the records of one opcode, and where they stand.
+  auto group = [&](std::uint8_t op, const auto& items, auto record_of) {
+    if (items.empty()) return;
     const std::uint64_t at = offset_;
-    for (const auto& r : records) put(r);
+    for (const auto& item : items) put(record_of(item));
     groups.emplace_back(op, at, offset_ - at);
   };
-  std::vector<std::vector<std::uint8_t>> schemas, channels, metadata;
-  for (const auto& s : schemas_) schemas.push_back(s.record);
-  for (const auto& c : channels_) channels.push_back(c.record);
-  for (const auto& m : metadata_indexes_)
-    metadata.push_back(Record(kMetadataIndex).u64(m.offset).u64(m.length).str(m.name).finish());
-  group(kSchema, schemas);
-  group(kChannel, channels);
-  group(kChunkIndex, chunk_indexes_);
-  group(kMetadataIndex, metadata);
+  const auto stored = [](const auto& item) -> const std::vector<std::uint8_t>& {
+    return item.record;
+  };
+  const auto itself = [](const std::vector<std::uint8_t>& r) -> const std::vector<std::uint8_t>& {
+    return r;
+  };
+  group(kSchema, schemas_, stored);
+  group(kChannel, channels_, stored);
+  group(kChunkIndex, chunk_indexes_, itself);
+  group(kMetadataIndex, metadata_indexes_, [](const IndexEntry& m) {
+    return Record(kMetadataIndex).u64(m.offset).u64(m.length).str(m.name).finish();
+  });
   Record st(kStatistics);
   st.u64(stats_.message_count).u16(static_cast<std::uint16_t>(schemas_.size()));
   st.u32(static_cast<std::uint32_t>(channels_.size())).u32(0);  // no attachments
@@ -321,9 +330,8 @@ void Writer::write_summary_and_footer() {
   st.u64(stats_.message_start_time).u64(stats_.message_end_time);
   st.pair_list(std::vector<std::pair<std::uint16_t, std::uint64_t>>(
       stats_.channel_message_counts.begin(), stats_.channel_message_counts.end()));
-  std::vector<std::vector<std::uint8_t>> statistics;
-  statistics.push_back(st.finish());
-  group(kStatistics, statistics);
+  const std::vector<std::vector<std::uint8_t>> statistics{st.finish()};
+  group(kStatistics, statistics, itself);
 
   const std::uint64_t summary_offset_start = offset_;
   for (const auto& [op, at, length] : groups)

@@ -10,11 +10,11 @@ namespace bolter::recorder {
 
 namespace {
 
-std::unique_ptr<mcap::Writer> open_writer(const std::filesystem::path& file, bool overwrite) {
+std::unique_ptr<mcap::Writer> open_writer(const std::filesystem::path& file, bool overwrite,
+                                          mcap::WriterOptions o) {
   if (!overwrite && std::filesystem::exists(file))
     throw BagError(fmt::format("{}: exists (--overwrite replaces it)", file.string()));
-  mcap::WriterOptions o;
-  o.library = fmt::format("bolter-recorder {}", software_version());
+  if (o.library.empty()) o.library = fmt::format("bolter-recorder {}", software_version());
   try {
     return std::make_unique<mcap::Writer>(file, o);
   } catch (const mcap::WriteError& e) {
@@ -34,13 +34,18 @@ auto guarded(F&& f) {
 
 }  // namespace
 
-McapStore::McapStore(const std::filesystem::path& file, bool overwrite)
-    : w_(open_writer(file, overwrite)) {}
+McapStore::McapStore(const std::filesystem::path& file, bool overwrite, mcap::WriterOptions options)
+    : w_(open_writer(file, overwrite, std::move(options))) {}
 
 McapStore::~McapStore() = default;  // an unfinished file is closed with its summary
 
 void McapStore::set_metadata(const std::string& key, const std::string& value) {
   run_[key] = value;
+}
+
+void McapStore::add_metadata(const std::string& name,
+                             const std::map<std::string, std::string>& entries) {
+  guarded([&] { w_->write_metadata(name, entries); });
 }
 
 void McapStore::add_file(const std::string& role, const std::string& path,

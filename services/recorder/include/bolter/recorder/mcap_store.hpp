@@ -19,18 +19,16 @@
 #include <string>
 #include <vector>
 
+#include "bolter/mcap/writer.hpp"
 #include "bolter/recorder/sample_store.hpp"
-
-namespace bolter::mcap {
-class Writer;
-}
 
 namespace bolter::recorder {
 
 class McapStore final : public SampleStore {
  public:
-  // Creates the file; an existing one is an error (BagError) unless overwrite.
-  McapStore(const std::filesystem::path& file, bool overwrite);
+  // Creates the file; an existing one is an error (BagError) unless overwrite. An empty
+  // options.library is "bolter-recorder VERSION".
+  McapStore(const std::filesystem::path& file, bool overwrite, mcap::WriterOptions options = {});
   ~McapStore() override;
 
   void set_metadata(const std::string& key, const std::string& value) override;
@@ -44,6 +42,9 @@ class McapStore final : public SampleStore {
   void commit() override;
   void rollback() noexcept override;
   void finish() override;
+
+  // One more Metadata record of the caller's (bolter-bag export: "bolter.recording").
+  void add_metadata(const std::string& name, const std::map<std::string, std::string>& entries);
 
  private:
   struct Topic {

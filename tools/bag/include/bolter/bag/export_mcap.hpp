@@ -18,9 +18,10 @@ struct McapExportOptions {
 
 // Writes every sample of `bag` in receive order: log_time = receive time, publish_time = the
 // sample's source time stamp, sequence = the low 32 bits of header.seq (0 without a header).
-// Metadata records: "bolter.run" (the bag's metadata table), "bolter.recording" (its format
-// table) and one "bolter.file.ROLE" per stored file ({path, content}). Returns the number of
-// messages; throws mcap::WriteError or recorder::BagError naming the file.
+// Metadata records: "bolter.run" and "bolter.run.start" (the bag's metadata table, as the
+// recorder writes them), "bolter.recording" (the bag's format table) and one
+// "bolter.file.ROLE" per stored file ({path, content}). Returns the number of messages; throws
+// recorder::BagError naming the file.
 std::uint64_t export_mcap(const BagReader& bag, const fs::path& out,
                           const McapExportOptions& options = {}, const Progress& progress = {});
 
