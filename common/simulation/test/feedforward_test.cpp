@@ -191,11 +191,15 @@ TEST(JointLoopFeedForward, SwitchedOnWithoutRampJumpsByTheWholeFeedForward) {
   }
 }
 
-// Off by default: a loop given velocities but no feed-forward computes what the position-only
-// loop computes, bit for bit.
+// Off: a loop given velocities, with feed-forward gains configured but not enabled, computes
+// what the position-only loop computes, bit for bit (the gains are 1/Kv: were `enabled`
+// ignored, the commands would differ by 0.2/Kv after the ramp).
 TEST(JointLoopFeedForward, OffByDefaultChangesNothing) {
+  auto off = controller::FeedForwardParams::for_plant(paper_plant().velocity_gain, 20.9, 0.418,
+                                                      false, 0.0, kTs);
+  off.enabled = false;
   JointLoop a(config(test_fopd()));
-  JointLoop b(config(test_fopd()));
+  JointLoop b(config(test_fopd(), off));
   a.tick(0.0);
   b.tick(0.0);
   for (std::uint64_t k = 1; k < 2000; ++k) {

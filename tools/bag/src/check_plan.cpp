@@ -16,6 +16,8 @@ namespace {
 
 constexpr std::int64_t kMaxWritersPerTopic = 64;
 
+}  // namespace
+
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   if (!in) throw recorder::BagError(p.string() + ": cannot read");
@@ -23,8 +25,6 @@ std::string slurp(const fs::path& p) {
   ss << in.rdbuf();
   return ss.str();
 }
-
-}  // namespace
 
 void check_stored_params(std::string_view content, const std::string& where) {
   if (content.size() > kMaxStoredFileBytes)

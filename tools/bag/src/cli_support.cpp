@@ -30,14 +30,6 @@ Progress progress_printer(const std::string& what, bool enabled) {
   };
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw recorder::BagError(p.string() + ": cannot read");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 fs::path self_binary() {
   std::error_code ec;
   auto self = fs::read_symlink("/proc/self/exe", ec);

@@ -17,7 +17,7 @@ constexpr int kExitReplayFailed = 3;
 
 // Progress on stderr: rewritten in place on a terminal, one line per step otherwise.
 Progress progress_printer(const std::string& what, bool enabled);
-std::string slurp(const fs::path& p);
+using bag::slurp;  // bag_tools.hpp
 // This binary (/proc/self/exe).
 fs::path self_binary();
 // A sibling binary of the build tree (build/tools/bag -> build/<relative>) or of an installed

@@ -36,7 +36,6 @@ struct Answer {
 struct Queue {
   std::deque<EffectiveChange> changes;
   std::chrono::steady_clock::time_point sent_at{}, first_sent{};
-  bool answered = false;  // the front one: PENDING (or beyond) seen
 };
 
 }  // namespace

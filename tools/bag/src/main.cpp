@@ -139,6 +139,13 @@ int run(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   if (auto rc = bolter::log::parse(app, log_program, argc, argv)) return *rc;
   bolter::log::init(log_program);
+  // Only a replay run's feeder takes them: given to another subcommand they would be ignored.
+  if (!fc->parsed() && (!run_params.empty() || !run_profile.empty())) {
+    spdlog::error(
+        "--params and --profile before the subcommand belong to feed-changes (check "
+        "and check-component take --params after theirs)");
+    return kExitBadInput;
+  }
 
   const bool show = !no_progress;
   try {

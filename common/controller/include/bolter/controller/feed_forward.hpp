@@ -55,7 +55,10 @@ struct FeedForwardParams {
 class FeedForward {
  public:
   FeedForward() = default;
-  explicit FeedForward(const FeedForwardParams& p) noexcept : p_(p), on_(p.enabled) {}
+  explicit FeedForward(const FeedForwardParams& p) noexcept
+      : p_(p),
+        on_(p.enabled),
+        inc_(p.ramp_ticks > 1 ? 1.0 / static_cast<double>(p.ramp_ticks) : 1.0) {}
 
   // Ramp from the weight in effect towards on (1) or off (0), starting with the next sample.
   void set_enabled(bool on) noexcept { on_ = on; }
@@ -68,15 +71,16 @@ class FeedForward {
   // One sample: advances the weight by 1/ramp_ticks towards its target, returns the command.
   double step(double velocity, double acceleration) noexcept {
     const double target = on_ ? 1.0 : 0.0;
-    const double inc = p_.ramp_ticks > 1 ? 1.0 / static_cast<double>(p_.ramp_ticks) : 1.0;
-    weight_ = weight_ < target ? std::min(target, weight_ + inc) : std::max(target, weight_ - inc);
-    if (weight_ == 0.0) return 0.0;
+    weight_ =
+        weight_ < target ? std::min(target, weight_ + inc_) : std::max(target, weight_ - inc_);
+    if (weight_ == 0.0) return 0.0;  // off: a non-finite reference derivative cannot reach u
     return weight_ * (p_.velocity_gain * velocity + p_.acceleration_gain * acceleration);
   }
 
  private:
   FeedForwardParams p_;
   bool on_ = false;
+  double inc_ = 1.0;  // the weight's step per sample: 1 / ramp_ticks
   double weight_ = 0.0;
 };
 

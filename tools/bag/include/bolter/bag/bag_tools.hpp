@@ -27,6 +27,9 @@ using recorder::BagReader;
 // Progress of long work: (done, total) units.
 using Progress = std::function<void(std::uint64_t, std::uint64_t)>;
 
+// The whole file; BagError "PATH: cannot read".
+std::string slurp(const fs::path& p);
+
 // ---------------------------------------------------------------- info
 // Human-readable: file, completeness, metadata, then one row per topic (type, count, rate,
 // writers, missed samples) and the writers with gaps.
