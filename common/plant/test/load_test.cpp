@@ -154,3 +154,18 @@ TEST(CylinderLoad, LoadLowersTheLinearisedGainAsTheSquareRootOfTheMarginToSupply
     EXPECT_NEAR(m.omega_h / m0.omega_h, 1.0, 0.01) << "F = " << f;
   }
 }
+
+TEST(LinearLoad, LoadPathEqualsTheHydraulicQuantitiesItStandsFor) {
+  // A cylinder given by its physics (Merritt, ch. 5, no viscous friction): area A, total volume
+  // V_t, bulk modulus b, leakage-pressure coefficient K_ce, moving mass m. Its eq. 1 mode:
+  //   omega_h = sqrt(4 b A^2 / (V_t m)),  zeta_h = (K_ce / A) sqrt(b m / V_t).
+  // The load path must then be K_ce / A^2 and V_t / (4 b K_ce), computed here from A, V_t, b
+  // and K_ce directly (not from omega_h and zeta_h, as the code does).
+  const double area = 0.005, vt = 0.002, beta = 7e8, kce = 2e-11, m = 2000.0;
+  const double wh = std::sqrt(4.0 * beta * area * area / (vt * m));
+  const double zh = kce / area * std::sqrt(beta * m / vt);
+  const auto plant = bp::LinearPlant::from_coefficients(40.0, 1.0 / (wh * wh), 2.0 * zh / wh);
+  const auto path = bp::linear_load_path(plant, m);
+  EXPECT_NEAR(path.compliance_m_s_n, kce / (area * area), 1e-9 * kce / (area * area));
+  EXPECT_NEAR(path.lead_s, vt / (4.0 * beta * kce), 1e-9 * vt / (4.0 * beta * kce));
+}

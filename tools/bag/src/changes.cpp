@@ -57,15 +57,15 @@ std::vector<EffectiveChange> effective_changes(const BagReader& bag, bool with_r
       accepted.try_emplace(Key{ChangeTarget::kShaper, s.joint(), s.change_id()}, s.change_tick());
   });
   std::map<Key, msg::ParameterChange> requests;  // the first sample of each (re-sends repeat it)
-  each<msg::ParameterChange>(bag, "bolter/parameter_change", [&](const auto& m) {
-    const auto target =
-        m.kind() == msg::CHANGE_SHAPER ? ChangeTarget::kShaper : ChangeTarget::kController;
-    requests.try_emplace(Key{target, m.joint(), m.request_id()}, m);
-  });
+  if (with_requests)                             // the answers alone need no pass over the requests
+    each<msg::ParameterChange>(bag, "bolter/parameter_change", [&](const auto& m) {
+      const auto target =
+          m.kind() == msg::CHANGE_SHAPER ? ChangeTarget::kShaper : ChangeTarget::kController;
+      requests.try_emplace(Key{target, m.joint(), m.request_id()}, m);
+    });
   std::vector<EffectiveChange> out;
   for (const auto& [key, tick] : accepted) {
     const auto& [target, joint, id] = key;
-    const auto r = requests.find(key);
     if (!with_requests) {
       EffectiveChange c{target, joint, tick, {}};
       c.request.request_id(id);
@@ -74,6 +74,7 @@ std::vector<EffectiveChange> effective_changes(const BagReader& bag, bool with_r
       out.push_back(std::move(c));
       continue;
     }
+    const auto r = requests.find(key);
     if (r == requests.end())
       throw recorder::BagError(
           fmt::format("{}: joint {}'s {} took parameter change {} into effect at tick {}, but "
