@@ -1,6 +1,6 @@
 # Transport integration tests: every case runs its peers as separate processes in a private
 # network namespace (bolter_add_dds_test), so cases run in parallel without seeing each other.
-add_executable(bolter-transport-peer transport_peer.cpp)
+add_executable(bolter-transport-peer transport_peer.cpp backpressure_peer.cpp)
 target_link_libraries(bolter-transport-peer PRIVATE bolter::transport bolter::msgs_testing fmt::fmt)
 bolter_warnings(bolter-transport-peer)
 
@@ -22,6 +22,11 @@ bolter_add_dds_test(transport_roundtrip_raw_fast_to_cyclone
   COMMAND ${driver} ${peer} roundtrip fast cyclone raw LABELS transport TIMEOUT 60)
 bolter_add_dds_test(transport_roundtrip_raw_cyclone_to_fast
   COMMAND ${driver} ${peer} roundtrip cyclone fast raw LABELS transport TIMEOUT 60)
+# A keep-all writer blocked by a stopped reader: WriteTimeout, then the same sample again.
+bolter_add_dds_test(transport_backpressure_fast_writer_cyclone_reader
+  COMMAND ${driver} ${peer} backpressure fast cyclone LABELS transport TIMEOUT 60)
+bolter_add_dds_test(transport_backpressure_cyclone_writer_fast_reader
+  COMMAND ${driver} ${peer} backpressure cyclone fast LABELS transport TIMEOUT 60)
 bolter_add_dds_test(transport_isolation_two_groups_same_domain
   COMMAND ${driver} ${peer} isolation LABELS transport TIMEOUT 60)
 

@@ -7,6 +7,8 @@
 #   roundtrip PUB_VENDOR SUB_VENDOR [raw]   every topic/type, exact values, typed and raw
 #   late-joiner PUB_VENDOR SUB_VENDOR       transient-local history for a late reader
 #   incompatible WRITER_VENDOR READER_VENDOR  both sides report the RELIABILITY mismatch
+#   backpressure WRITER_VENDOR READER_VENDOR  a keep-all write to a stopped reader is refused
+#                                           with WriteTimeout, and succeeds again once it resumes
 #   isolation                               two groups in their own netns (same domain) do not
 #                                           see each other; a control pair sharing one netns does
 #   group PUB_VENDOR SUB_VENDOR GROUP EXPECT  (used by isolation) one pub/sub group here
@@ -117,6 +119,24 @@ case "$case_" in
     pids=""
     [ $rp = 0 ] && [ $rs = 0 ]
     exit $?
+    ;;
+  backpressure)
+    start "$peer" --dds-vendor "$2" --ready-file "$tmp/sink-ready" \
+      backpressure-sink --count-file "$tmp/count"
+    s=$last
+    start "$peer" --dds-vendor "$1" --ready-file "$tmp/writer-ready" --wait-file "$tmp/stopped" \
+      backpressure-writer --count-file "$tmp/count" --blocked-file "$tmp/blocked"
+    w=$last
+    wait_file "$tmp/sink-ready" 30 && wait_file "$tmp/writer-ready" 30 || finish 1
+    kill -STOP "$s"
+    touch "$tmp/stopped"
+    wait_file "$tmp/blocked" 30; blocked=$?
+    kill -CONT "$s"
+    wait $w; rw=$?
+    wait $s; rs=$?
+    pids=""
+    [ $blocked = 0 ] && [ $rw = 0 ] && [ $rs = 0 ]
+    finish $?
     ;;
   isolation)
     iso=$root/tools/bolter-isolated

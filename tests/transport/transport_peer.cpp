@@ -8,12 +8,16 @@
 //   incompatible                    an incompatible QoS pair is reported, naming RELIABILITY
 //   isolation-pub / isolation-sub   what a reader sees of other test groups
 //   probe                           create one reader (for the bad-input tests)
+//   backpressure-writer / -sink     a blocked keep-all write is refused, then written again
+//                                   (backpressure_peer.cpp)
 #include <fmt/core.h>
 #include <CLI/CLI.hpp>
 
 #include <bolter/msgs/testing/sample_generator.hpp>
 #include <bolter/transport/cli.hpp>
 #include <bolter/transport/transport.hpp>
+
+#include "backpressure.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -95,6 +99,22 @@ bt::QosProfile roundtrip_qos() {
 
 // ------------------------------------------------------------------ round trip
 
+// Writes a burst into a keep-all history: a reader slow to acknowledge (a loaded machine)
+// blocks the writer, and a write blocked past its blocking time is refused (WriteTimeout) without
+// being written. Writing it again is the remedy; only a reader silent for the whole delivery
+// timeout fails the test.
+template <class Write>
+void write_through_backpressure(Write&& write) {
+  const auto end = std::chrono::steady_clock::now() + kDeliveryTimeout;
+  for (;;) {
+    try {
+      return write();
+    } catch (const bt::WriteTimeout&) {
+      if (std::chrono::steady_clock::now() > end) throw;
+    }
+  }
+}
+
 int roundtrip_pub(const Common& c, std::uint32_t count, bool raw) {
   auto p = bt::Participant::create(c.dds);
   std::vector<std::function<void()>> write_all;
@@ -104,7 +124,8 @@ int roundtrip_pub(const Common& c, std::uint32_t count, bool raw) {
       auto w = std::make_shared<bt::RawWriter>(
           p.create_raw_writer(topic.name, {.qos = roundtrip_qos()}));
       write_all.push_back([w, &c, count] {
-        for (std::uint32_t i = 0; i < count; ++i) w->write(cdr(roundtrip_sample<T>(c.seed, i)));
+        for (std::uint32_t i = 0; i < count; ++i)
+          write_through_backpressure([&] { w->write(cdr(roundtrip_sample<T>(c.seed, i))); });
       });
       wait_matched.push_back([w] { return w->wait_for_matched(2, kDiscoveryTimeout); });
       wait_acks.push_back([w] { return w->wait_for_acks(kDeliveryTimeout); });
@@ -112,7 +133,8 @@ int roundtrip_pub(const Common& c, std::uint32_t count, bool raw) {
       auto w =
           std::make_shared<bt::Writer<T>>(p.create_writer<T>(topic.name, {.qos = roundtrip_qos()}));
       write_all.push_back([w, &c, count] {
-        for (std::uint32_t i = 0; i < count; ++i) w->write(roundtrip_sample<T>(c.seed, i));
+        for (std::uint32_t i = 0; i < count; ++i)
+          write_through_backpressure([&] { w->write(roundtrip_sample<T>(c.seed, i)); });
       });
       wait_matched.push_back([w] { return w->wait_for_matched(2, kDiscoveryTimeout); });
       wait_acks.push_back([w] { return w->wait_for_acks(kDeliveryTimeout); });
@@ -460,6 +482,15 @@ int main(int argc, char** argv) {
   auto* pr = app.add_subcommand("probe", "create one JointState reader");
   pr->add_option("--topic", topic)->required();
   pr->add_option("--profile", profile);
+  std::string count_file, blocked_file;
+  auto* bp_w = app.add_subcommand("backpressure-writer", "write until refused, then again");
+  bp_w->add_option("--count-file", count_file, "file to announce the samples written in")
+      ->required();
+  bp_w->add_option("--blocked-file", blocked_file, "file to create once a write was refused")
+      ->required();
+  auto* bp_s = app.add_subcommand("backpressure-sink", "receive and check every sample");
+  bp_s->add_option("--count-file", count_file, "file the writer announces its samples in")
+      ->required();
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -472,6 +503,10 @@ int main(int argc, char** argv) {
     if (*i_pub) return isolation_pub(c, group);
     if (*i_sub) return isolation_sub(c, group, expect, std::chrono::milliseconds(window_ms));
     if (*pr) return probe(c, topic, profile);
+    if (*bp_w)
+      return bt::testing::backpressure_writer(c.dds, c.ready_file, c.wait_file, blocked_file,
+                                              count_file);
+    if (*bp_s) return bt::testing::backpressure_sink(c.dds, c.ready_file, count_file);
   } catch (const std::exception& e) {
     fmt::print(stderr, "bolter-transport-peer: {}\n", e.what());
     return 1;

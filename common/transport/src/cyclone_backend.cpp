@@ -233,6 +233,9 @@ class CycloneWriter final : public WriterImpl {
       throw Error("Cyclone DDS rejected a sample of " + topic().type_name + " on '" + topic().name +
                   "' (malformed or out-of-bounds CDR)");
     const dds_return_t rc = dds_writecdr(writer_, sd);  // consumes sd's reference
+    if (rc == DDS_RETCODE_TIMEOUT)
+      throw WriteTimeout("Cyclone DDS: write on '" + topic().name +
+                         "' timed out: the writer's history is full of unacknowledged samples");
     if (rc < 0) throw Error("Cyclone DDS: write on '" + topic().name + "' failed: " + rc_text(rc));
   }
 

@@ -162,7 +162,11 @@ class FastWriter final : public WriterImpl, private dds::DataWriterListener {
 
   void write(const void* sample) override {
     type().check_bounds(sample);
-    if (!writer_->write(const_cast<void*>(sample)))
+    const ReturnCode_t rc = writer_->write(const_cast<void*>(sample), dds::HANDLE_NIL);
+    if (rc == ReturnCode_t::RETCODE_TIMEOUT)
+      throw WriteTimeout("Fast DDS: write on '" + topic().name +
+                         "' timed out: the writer's history is full of unacknowledged samples");
+    if (rc != ReturnCode_t::RETCODE_OK)
       throw Error("Fast DDS: write on '" + topic().name + "' failed");
   }
 

@@ -90,7 +90,8 @@ template <msgs::Message T>
 class Writer : public Endpoint<detail::WriterImpl> {
  public:
   Writer() = default;
-  // Throws Error if the vendor refuses the sample (e.g. a sequence longer than its bound).
+  // Throws Error if the vendor refuses the sample (e.g. a sequence longer than its bound), and
+  // WriteTimeout when a keep-all writer's history stayed full (error.hpp).
   void write(const T& sample) { impl_->write(&sample); }
   // Reliable writers: true once every matched reader acknowledged everything written.
   bool wait_for_acks(std::chrono::nanoseconds timeout) { return impl_->wait_for_acks(timeout); }
