@@ -7,6 +7,7 @@ add_library(bolter_analysis
   src/frequency_response.cpp
   src/stability.cpp
   src/tuning.cpp
+  src/tuning_integral.cpp
   src/step_response.cpp
   src/mode.cpp)
 add_library(bolter::analysis ALIAS bolter_analysis)
@@ -21,6 +22,7 @@ bolter_add_unit_test(analysis_test
   SOURCES
     test/loop_test.cpp
     test/tuning_test.cpp
+    test/tuning_integral_test.cpp
     test/stability_test.cpp
     test/step_response_test.cpp
     test/mode_test.cpp

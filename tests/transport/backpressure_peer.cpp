@@ -63,8 +63,9 @@ JointState sample(std::uint64_t seq) {
 
 }  // namespace
 
-int backpressure_writer(const ParticipantOptions& dds, const std::string& ready, const std::string& wait,
-           const std::string& blocked, const std::string& count_file) {
+int backpressure_writer(const ParticipantOptions& dds, const std::string& ready,
+                        const std::string& wait, const std::string& blocked,
+                        const std::string& count_file) {
   auto p = bt::Participant::create(dds);
   auto w = p.create_writer<JointState>("bolter/joint_state", {.qos = keep_all()});
   if (!w.wait_for_matched(1, kTimeout)) return fmt::print(stderr, "writer: no sink\n"), 1;
@@ -101,15 +102,15 @@ int backpressure_writer(const ParticipantOptions& dds, const std::string& ready,
 }
 
 int backpressure_sink(const ParticipantOptions& dds, const std::string& ready,
-         const std::string& count_file) {
+                      const std::string& count_file) {
   auto p = bt::Participant::create(dds);
   std::mutex mutex;
   std::multiset<std::uint64_t> seen;
-  auto r = p.create_reader<JointState>(
-      "bolter/joint_state", {.qos = keep_all(), .on_sample = [&](const JointState& s) {
-                               std::lock_guard lock(mutex);
-                               seen.insert(s.header().seq());
-                             }});
+  auto r = p.create_reader<JointState>("bolter/joint_state",
+                                       {.qos = keep_all(), .on_sample = [&](const JointState& s) {
+                                          std::lock_guard lock(mutex);
+                                          seen.insert(s.header().seq());
+                                        }});
   if (!r.wait_for_matched(1, kTimeout)) return fmt::print(stderr, "sink: no writer\n"), 1;
   std::ofstream(ready) << "matched\n";
   if (!wait_for_file(count_file)) return fmt::print(stderr, "sink: writer never finished\n"), 1;

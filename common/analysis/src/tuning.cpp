@@ -27,18 +27,11 @@
 #include "bolter/analysis/frequency_response.hpp"
 #include "bolter/analysis/stability.hpp"
 #include "numeric.hpp"
+#include "tuning_internal.hpp"
 
 namespace bolter::analysis {
-namespace {
 
-using std::numbers::pi;
-
-struct PlantPhase {
-  double theta_p = 0.0;   // -(arg G + pi/2)
-  double w_dtheta = 0.0;  // w dtheta_p / dw
-  double dtheta = 0.0;    // dtheta_p / dw
-  double magnitude = 0.0;
-};
+namespace detail {
 
 PlantPhase plant_phase(const LinearPlant& p, double w) {
   const double x = w / p.omega_h;
@@ -52,7 +45,7 @@ PlantPhase plant_phase(const LinearPlant& p, double w) {
   return r;
 }
 
-std::string num(double v, int precision = 4) {
+std::string num(double v, int precision) {
   std::ostringstream o;
   o.precision(precision);
   o << v;
@@ -74,6 +67,48 @@ bool loop_stable(const LinearPlant& p, const ControllerGains& g) {
   const ZeroCount c = count_rhp_zeros(characteristic_function(p, g));
   return c.zeros == 0 && !c.zero_on_contour;
 }
+
+// Achieved figures from the exact L(jw): the gain crossover nearest to w_cg, its phase
+// margin, the phase slope there, and closed-loop stability.
+void fill_achieved(const LinearPlant& p, double w_cg, TuningResult& r) {
+  auto log_mag = [&](double u) {
+    return std::log(std::abs(open_loop(p, r.gains, Complex(0.0, std::exp(u)))));
+  };
+  double wc = w_cg;
+  const double u0 = std::log(w_cg);
+  const double f0 = log_mag(u0);
+  if (f0 != 0.0) {
+    for (double span = 1e-6; span < 1.0; span *= 4.0) {
+      const double fa = log_mag(u0 - span);
+      const double fb = log_mag(u0 + span);
+      if ((fa > 0.0) != (f0 > 0.0)) {
+        wc = std::exp(detail::brent(log_mag, u0 - span, u0, fa, f0));
+        break;
+      }
+      if ((fb > 0.0) != (f0 > 0.0)) {
+        wc = std::exp(detail::brent(log_mag, u0, u0 + span, f0, fb));
+        break;
+      }
+    }
+  }
+  r.gain_crossover_rad_s = wc;
+  r.phase_margin_deg =
+      detail::wrap_deg(180.0 + detail::rad2deg(std::arg(open_loop(p, r.gains, Complex(0.0, wc)))));
+  r.phase_slope_rad_per_rad_s = phase_slope(p, r.gains, wc);
+  r.closed_loop_stable = loop_stable(p, r.gains);
+}
+
+}  // namespace detail
+
+namespace {
+
+using detail::check_spec;
+using detail::fill_achieved;
+using detail::loop_stable;
+using detail::num;
+using detail::plant_phase;
+using detail::PlantPhase;
+using std::numbers::pi;
 
 ControllerGains fopd(double kp, double kd, double mu) {
   ControllerGains g;
@@ -158,36 +193,6 @@ std::vector<Interval> to_intervals(const std::vector<double>& grid, const std::v
     }
   }
   return out;
-}
-
-// Achieved figures from the exact L(jw): the gain crossover nearest to w_cg, its phase
-// margin, the phase slope there, and closed-loop stability.
-void fill_achieved(const LinearPlant& p, double w_cg, TuningResult& r) {
-  auto log_mag = [&](double u) {
-    return std::log(std::abs(open_loop(p, r.gains, Complex(0.0, std::exp(u)))));
-  };
-  double wc = w_cg;
-  const double u0 = std::log(w_cg);
-  const double f0 = log_mag(u0);
-  if (f0 != 0.0) {
-    for (double span = 1e-6; span < 1.0; span *= 4.0) {
-      const double fa = log_mag(u0 - span);
-      const double fb = log_mag(u0 + span);
-      if ((fa > 0.0) != (f0 > 0.0)) {
-        wc = std::exp(detail::brent(log_mag, u0 - span, u0, fa, f0));
-        break;
-      }
-      if ((fb > 0.0) != (f0 > 0.0)) {
-        wc = std::exp(detail::brent(log_mag, u0, u0 + span, f0, fb));
-        break;
-      }
-    }
-  }
-  r.gain_crossover_rad_s = wc;
-  r.phase_margin_deg =
-      detail::wrap_deg(180.0 + detail::rad2deg(std::arg(open_loop(p, r.gains, Complex(0.0, wc)))));
-  r.phase_slope_rad_per_rad_s = phase_slope(p, r.gains, wc);
-  r.closed_loop_stable = loop_stable(p, r.gains);
 }
 
 }  // namespace

@@ -259,10 +259,17 @@ struct Tables {
   std::vector<schema::Field<TuningSpec>> kTuning = {
       field<&TuningSpec::wcg_rad_s>(info("controller.tuning", "wcg_rad_s", ParamType::kNumber,
                                          "rad/s", below_nyquist(), kNone, "", Need::kRequired,
-                                         "gain crossover the tuner designs for (fopd, pd)")),
+                                         "gain crossover the tuner designs for")),
       field<&TuningSpec::phase_margin_deg>(
           info("controller.tuning", "phase_margin_deg", ParamType::kNumber, "deg", open(0.0, 180.0),
                kNone, "", Need::kRequired, "phase margin at that crossover")),
+      field<&TuningSpec::integral_corner_ratio>(
+          info("controller.tuning", "integral_corner_ratio", ParamType::kNumber, "-",
+               open(1.0, kInf), 10.0, "", Need::kOptional,
+               "w_cg over the integral's corner, where |Ki (jw)^-lambda| = 1", {}, kPid | kFoPid)),
+      field<&TuningSpec::integral_order>(
+          info("controller.tuning", "integral_order", ParamType::kNumber, "-", open(0.0, 2.0), 1.0,
+               "", Need::kOptional, "lambda of the designed fopid", {}, kFoPid)),
   };
   std::vector<schema::Field<FractionalApproximation>> kApproximation = {
       field<&FractionalApproximation::method>(

@@ -145,12 +145,14 @@ unsigned law_bit(ControllerType type) {
   return 0;
 }
 
-// The gains of `type`: its own are read (required as declared), other laws' are errors.
-ControllerGains parse_gains(Ctx& ctx, const Layers& ls, ControllerType type, double ts) {
-  ControllerGains g;
-  g.type = type;
+// The fields of law `type` (gains or a tuning spec): its own are read (required as declared),
+// other laws' are errors.
+template <class S>
+S parse_law_fields(Ctx& ctx, const Layers& ls, std::span<const schema::Field<S>> fields,
+                   ControllerType type, double ts) {
+  S g{};
   const std::string type_name(to_string(type));
-  for (const auto& f : schema::gain_fields()) {
+  for (const auto& f : fields) {
     if (f.info.laws & law_bit(type)) {
       if (f.info.has_default()) f.set(g, f.info.default_value);
       schema::read_field(ctx, ls, f, g, ts, f.info.need == Need::kRequired);
@@ -158,6 +160,12 @@ ControllerGains parse_gains(Ctx& ctx, const Layers& ls, ControllerType type, dou
       ctx.error(found->node, found->path, "not a parameter of a " + type_name + " controller");
     }
   }
+  return g;
+}
+
+ControllerGains parse_gains(Ctx& ctx, const Layers& ls, ControllerType type, double ts) {
+  ControllerGains g = parse_law_fields(ctx, ls, schema::gain_fields(), type, ts);
+  g.type = type;
   return g;
 }
 
@@ -194,14 +202,9 @@ ControllerConfig parse_controller(Ctx& ctx, const Layers& joint, double ts) {
     c.law = parse_gains(ctx, gl, c.type, ts);
   } else {
     const Layers tl = child(ctx, ls, "tuning", schema::tuning_fields());
-    TuningSpec t;
-    schema::read_fields(ctx, tl, schema::tuning_fields(), t, ts);
-    if (c.type != ControllerType::kFoPd && c.type != ControllerType::kPd) {
-      // (wcg, phase margin) fix two unknowns (pd) or three with the flat-phase condition (fopd);
-      // pid and fopid have more gains than the spec has conditions.
-      ctx.error(tl.present.front().path, "the tuner designs fopd and pd only; give gains for a " +
-                                             type_name + " controller");
-    }
+    const TuningSpec t = parse_law_fields(ctx, tl, schema::tuning_fields(), c.type, ts);
+    // (wcg, phase margin) fix two unknowns (pd) or three with the flat-phase condition (fopd);
+    // the laws with an integral take Ki from the integral's corner as well (analysis/tuning.hpp).
     c.law = t;
   }
 

@@ -108,10 +108,19 @@ TEST(ControllerRules, CrossoverMustBeBelowTheNyquistFrequency) {
       HasIssue("wcg_rad_s = 3200: must be in (0, 3141.59)"));
 }
 
-TEST(ControllerRules, TheTunerDesignsOnlyFopdAndPd) {
-  EXPECT_THAT(issues_of(file_with(
-                  "\n  controller: {type: pid, tuning: {wcg_rad_s: 10, phase_margin_deg: 60}}\n")),
-              HasIssue("defaults.controller.tuning: the tuner designs fopd and pd only"));
+TEST(ControllerRules, TheIntegralsTuningKeysBelongToTheLawsWithAnIntegral) {
+  EXPECT_TRUE(issues_of(file_with("\n  controller: {type: pid, tuning: {wcg_rad_s: 10, "
+                                  "phase_margin_deg: 60, integral_corner_ratio: 8}}\n"))
+                  .empty());
+  EXPECT_TRUE(issues_of(file_with("\n  controller: {type: fopid, tuning: {wcg_rad_s: 10, "
+                                  "phase_margin_deg: 60, integral_order: 0.8}}\n"))
+                  .empty());
+  EXPECT_THAT(issues_of(file_with("\n  controller: {type: pd, tuning: {wcg_rad_s: 10, "
+                                  "phase_margin_deg: 60, integral_corner_ratio: 8}}\n")),
+              HasIssue("integral_corner_ratio = 8: not a parameter of a pd controller"));
+  EXPECT_THAT(issues_of(file_with("\n  controller: {type: pid, tuning: {wcg_rad_s: 10, "
+                                  "phase_margin_deg: 60, integral_order: 0.8}}\n")),
+              HasIssue("integral_order = 0.8: not a parameter of a pid controller"));
 }
 
 TEST(ControllerRules, ApproximationRanges) {

@@ -117,7 +117,11 @@ std::string file_setting(const ParamInfo& p, const std::string& value) {
     for (const char* k : {"wcg_rad_s", "phase_margin_deg"}) {
       t += (t.empty() ? "" : ", ") + (k == p.key ? kv : std::string(k) + ": 10");
     }
-    joint = "{controller: {tuning: {" + t + "}}}";
+    // The integral's keys belong to the laws with an integral (fopid has both).
+    const bool integral = p.key.starts_with("integral_");
+    if (integral) t += ", " + kv;
+    joint =
+        std::string("{controller: {") + (integral ? "type: fopid, " : "") + "tuning: {" + t + "}}}";
   } else if (s == "controller.approximation" || s == "controller.output_limits") {
     joint = "{controller: {" + s.substr(s.find('.') + 1) + ": {" + kv + "}}}";
   } else if (s == "shaper.design") {

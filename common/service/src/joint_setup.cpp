@@ -84,18 +84,24 @@ plant::NonlinearCylinderParams cylinder_of(const config::JointConfig& j) {
 }  // namespace
 
 TunedGains tuned_gains(const plant::LinearPlant& plant, controller::ControllerType type,
-                       double wcg_rad_s, double phase_margin_deg) {
+                       double wcg_rad_s, double phase_margin_deg,
+                       const analysis::IntegralSpec& integral) {
   TunedGains out;
   analysis::TuningResult r;
   try {
-    if (type == controller::ControllerType::kFoPd)
-      r = analysis::tune_fopd(plant, wcg_rad_s, phase_margin_deg);
-    else if (type == controller::ControllerType::kPd)
-      r = analysis::tune_pd(plant, wcg_rad_s, phase_margin_deg);
-    else {
-      out.error = fmt::format("tuning specs are supported for fopd and pd only, not {}",
-                              controller::type_name(type));
-      return out;
+    switch (type) {
+      case controller::ControllerType::kFoPd:
+        r = analysis::tune_fopd(plant, wcg_rad_s, phase_margin_deg);
+        break;
+      case controller::ControllerType::kPd:
+        r = analysis::tune_pd(plant, wcg_rad_s, phase_margin_deg);
+        break;
+      case controller::ControllerType::kFoPid:
+        r = analysis::tune_fopid(plant, wcg_rad_s, phase_margin_deg, integral);
+        break;
+      case controller::ControllerType::kPid:
+        r = analysis::tune_pid(plant, wcg_rad_s, phase_margin_deg, {integral.corner_ratio, 1.0});
+        break;
     }
   } catch (const std::invalid_argument& e) {
     out.error = fmt::format("tuning (wcg {} rad/s, phase margin {} deg): {}", wcg_rad_s,
@@ -189,7 +195,8 @@ JointSetup joint_setup(const config::JointConfig& j, WithShaper with_shaper) {
     s.gains_source = "file";
   } else {
     const auto* t = j.controller.tuning();
-    auto r = tuned_gains(s.design_plant, j.controller.type, t->wcg_rad_s, t->phase_margin_deg);
+    auto r = tuned_gains(s.design_plant, j.controller.type, t->wcg_rad_s, t->phase_margin_deg,
+                         {t->integral_corner_ratio, t->integral_order});
     if (!r.gains) fail(j, r.error);
     cp.gains = *r.gains;
     s.gains_source = std::move(r.summary);

@@ -49,13 +49,15 @@ ChangeDecision evaluate_change(const JointSetup& current, const ChangeRequest& r
                                 controller::type_name(gains.type)));
     source = "set";
   } else {
-    auto tuned =
-        tuned_gains(current.design_plant, gains.type, request.wcg_rad_s, request.phase_margin_deg);
+    // A law with an integral keeps its order; its corner is the tuner's default ratio.
+    auto tuned = tuned_gains(current.design_plant, gains.type, request.wcg_rad_s,
+                             request.phase_margin_deg, {.lambda = gains.lambda});
     if (!tuned.gains) return refuse(tuned.error);
-    // The tuner gives the law's gains; the filter and the other terms stay the joint's.
+    // The tuner gives the law's gains; the filter and the integral's order stay the joint's.
     gains.kp = tuned.gains->kp;
     gains.kd = tuned.gains->kd;
     gains.mu = tuned.gains->mu;
+    gains.ki = tuned.gains->ki;
     source = std::move(tuned.summary);
   }
   if (const auto err = controller::validate(candidate.controller); !err.empty()) return refuse(err);

@@ -139,17 +139,29 @@ TEST(ParameterChange, AnInvalidOrInfeasibleTuneIsRefusedNamingTheSpec) {
   EXPECT_NE(d.reason.find("phase margin 200"), std::string::npos) << d.reason;
 }
 
-TEST(ParameterChange, ATuneOfALawTheTunerDoesNotDesignIsRefused) {
+// A pid joint is retuned by tune_pid (its integral's corner at the default w_cg / 10): the
+// accepted gains meet the spec (tune_pid's own tests check it on the exact loop), and Ki changes
+// with the crossover: Ki = w_cg / 10 = 0.8 1/s. At 8 rad/s this design plant's phase is
+// -90 - atan2(2 zeta x, 1 - x^2) = -94.76 deg (x = 0.2), and the pid's phase constraint is
+// Kd w = tan(lead) + Ki / w: an 80 deg margin needs lead -5.24 deg, tan = -0.092, so Kd w = 0.008
+// > 0 (accepted); a 60 deg margin needs -25.24 deg, tan = -0.471, so Kd w < 0: refused with the
+// tuner's reason.
+TEST(ParameterChange, APidJointIsRetunedWithItsIntegral) {
   auto current = joint(0.5, 0.01, 0.7);
   current.controller.gains.type = controller::ControllerType::kPid;
+  current.controller.gains.mu = 1.0;
   current.controller.gains.ki = 1.0;
   ChangeRequest r;
   r.kind = ChangeKind::kTune;
   r.wcg_rad_s = 8.0;
+  r.phase_margin_deg = 80.0;
+  auto d = evaluate_change(current, r);
+  ASSERT_TRUE(d.accepted) << d.reason;
+  EXPECT_NEAR(d.params.gains.ki, 0.8, 1e-12);
   r.phase_margin_deg = 60.0;
-  const auto d = evaluate_change(current, r);
+  d = evaluate_change(current, r);
   EXPECT_FALSE(d.accepted);
-  EXPECT_NE(d.reason.find("fopd and pd only, not pid"), std::string::npos) << d.reason;
+  EXPECT_NE(d.reason.find("the plant needs no lead"), std::string::npos) << d.reason;
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "bolter/analysis/tuning.hpp"
 #include "bolter/controller/discrete_controller.hpp"
 #include "bolter/plant/discrete_linear_plant.hpp"
 #include "bolter/plant/hydraulic_params.hpp"
@@ -126,4 +127,38 @@ TEST(LoadedLoop, IntegralActionRemovesTheLoadErrorAtTheSlowClosedLoopRate) {
   const double e_end = loop.run(rest, load, tick);
   EXPECT_LT(std::abs(e_end), 1e-6 * e_p);
   EXPECT_NEAR(loop.u, -c * f / p.velocity_gain, 1e-6 * c * f / p.velocity_gain);
+}
+
+// The laws tuned with an integral (analysis::tune_fopid, tune_pid: section 3's constraints and the
+// integral's corner a decade below w_cg) have C(0) = inf, so by the final-value theorem above
+// e_ss = 0 under the constant force, where the fopd tuned to the same (w_cg, pm) settles near
+// -c F / (Kp Kv): its discrete s^mu has a small DC gain D0 (the approximation band's low edge),
+// so u_ss = Kp (1 + Kd D0) e_ss and the error is that divided by (1 + Kd D0), still more than
+// half of it. At rest only the integrator can hold the valve at u_ss = -c F / Kv. The slow mode
+// is set by Ki (w_i = 2 and 1 rad/s); after 40 s (40 or more time constants 1/w_i) the error is
+// bounded here by 1e-4 of the fopd's.
+TEST(LoadedLoop, LawsTunedWithAnIntegralLeaveNoErrorWhereTheFopdTunedAlikeDoesNot) {
+  namespace ba = bolter::analysis;
+  const bp::LinearPlant p = bp::paper_plant();
+  const double f = 1500.0, w = 20.0, pm = 45.0;
+  const double c = 2.0 * p.zeta_h / (p.omega_h * kMass);
+  const ba::TuningResult fo = ba::tune_fopd(p, w, pm);
+  ASSERT_TRUE(fo.feasible) << fo.reason;
+  const double e_fopd = -c * f / (fo.gains.kp * p.velocity_gain);
+  {
+    Loop loop(fo.gains, kTs);
+    int k = 0;
+    const double e = loop.run(10000, bp::LoadSpec{f, 0.0, 0.0, 0.0}, k);
+    EXPECT_LT(e, 0.5 * e_fopd);  // both negative: at least half the closed-form error remains
+  }
+  for (const auto& t : {ba::tune_fopid(p, w, pm, {10.0, 1.0}), ba::tune_pid(p, 10.0, 70.0, {})}) {
+    ASSERT_TRUE(t.feasible) << t.reason;
+    Loop loop(t.gains, kTs);
+    int k = 0;
+    const bp::LoadSpec load{f, 0.0, 0.0, 0.0};
+    const double e_40 = loop.run(40000, load, k);
+    EXPECT_LT(std::abs(e_40), 1e-4 * std::abs(e_fopd))
+        << bolter::controller::type_name(t.gains.type);
+    EXPECT_NEAR(loop.u, -c * f / p.velocity_gain, 1e-3 * c * f / p.velocity_gain);
+  }
 }

@@ -1,6 +1,7 @@
 #pragma once
-// Section 3's flat-phase tuning of C(s) = Kp (1 + Kd s^mu) for the plant of eq. 1, and an integer
-// PD tuned to the same (w_cg, phase margin) for comparison. Derivation: README.md next to this
+// Section 3's flat-phase tuning of C(s) = Kp (1 + Kd s^mu) for the plant of eq. 1, an integer
+// PD tuned to the same (w_cg, phase margin) for comparison, and both with an integral term
+// (fopid, pid) whose corner is one more constraint. Derivation: README.md next to this
 // library. Invalid arguments (NaN, w_cg <= 0, phase margin outside (0, 180)) throw
 // std::invalid_argument; a valid but infeasible spec returns feasible = false with a reason.
 #include <string>
@@ -60,5 +61,26 @@ struct PdTuningOptions {
 // Kd w = tan(lead + atan(w Tf)) - w Tf); phase_slope reports how far from flat it is.
 TuningResult tune_pd(const LinearPlant& plant, double omega_cg_rad_s, double phase_margin_deg,
                      const PdTuningOptions& options = {});
+
+// The integral's constraint, for the laws with one: its corner w_i = w_cg / corner_ratio is where
+// |Ki (j w_i)^-lambda| = 1, so Ki = w_i^lambda. Below w_i the integral dominates the law (a
+// constant load leaves no steady-state error), above it the proportional term does; the larger
+// the ratio, the less phase the integral takes from the margin at w_cg and the slower it acts.
+struct IntegralSpec {
+  double corner_ratio = 10.0;  // w_cg / w_i, > 1
+  double lambda = 1.0;         // integral order: fopid in (0, 2); pid 1
+};
+
+// C(s) = Kp (1 + Ki s^-lambda + Kd s^mu) with Ki from the integral's corner and (Kp, Kd, mu) from
+// section 3's three constraints, as tune_fopd; the same selection rule. Derivation in
+// tuning_integral.cpp. Gains of type kFoPid.
+TuningResult tune_fopid(const LinearPlant& plant, double omega_cg_rad_s, double phase_margin_deg,
+                        const IntegralSpec& integral, const FopdTuningOptions& options = {});
+
+// C(s) = Kp (1 + Ki / s + Kd s / (1 + Tf s)) with Ki from the integral's corner (lambda must be
+// 1) and (Kp, Kd) from |L(jw_cg)| = 1 and the phase margin (closed form, as tune_pd); the
+// phase slope says how far from flat it is. Gains of type kPid.
+TuningResult tune_pid(const LinearPlant& plant, double omega_cg_rad_s, double phase_margin_deg,
+                      const IntegralSpec& integral, const PdTuningOptions& options = {});
 
 }  // namespace bolter::analysis

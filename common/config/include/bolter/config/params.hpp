@@ -85,6 +85,9 @@ struct PlantConfig {
 struct TuningSpec {
   double wcg_rad_s = 0.0;         // gain crossover frequency, rad/s
   double phase_margin_deg = 0.0;  // phase margin, degrees
+  // pid, fopid: the integral's corner w_cg / integral_corner_ratio and order (analysis/tuning.hpp)
+  double integral_corner_ratio = 10.0;
+  double integral_order = 1.0;  // fopid's lambda; a pid's is 1
 };
 
 // The reference feed-forward added to the law (controller/feed_forward.hpp).

@@ -17,8 +17,8 @@
 //                             a nonlinear joint, the cylinder's small-signal model at its rest
 //                             point at mid-stroke (plant::linearize_numerically, x spool_max_m).
 //   controller                gains from the file, or a tuning spec resolved here by
-//                             analysis::tune_fopd (fopd) / tune_pd (pd); then checked by the exact
-//                             stability analysis (analysis::analyze_stability).
+//                             analysis::tune_fopd / tune_pd / tune_fopid / tune_pid; then checked
+//                             by the exact stability analysis (analysis::analyze_stability).
 //   feed-forward              controller.feedforward: the inverse of the design model's eq. 1
 //                             (controller/feed_forward.hpp): 1/Kv, and 2 zh/(wh Kv) for
 //                             "acceleration"; disabled (and zero) for "none".
@@ -31,6 +31,7 @@
 #include <string>
 
 #include "bolter/analysis/stability.hpp"
+#include "bolter/analysis/tuning.hpp"
 #include "bolter/config/params.hpp"
 #include "bolter/controller/controller_params.hpp"
 #include "bolter/controller/feed_forward.hpp"
@@ -65,16 +66,18 @@ struct JointSetup {
   config::Timeouts timeouts;
 };
 
-// The section 3 tuner for a controller type on a design model (fopd: analysis::tune_fopd, pd:
-// tune_pd): the gains and a summary of what was achieved, or an error naming the spec (another
-// type, an invalid or infeasible spec). Used by joint_setup and by parameter changes.
+// The section 3 tuner for a controller type on a design model (analysis::tune_fopd, tune_pd,
+// tune_fopid, tune_pid; `integral` for the last two): the gains and a summary of what was achieved,
+// or an error naming the spec (another type, an invalid or infeasible spec). Used by joint_setup
+// and by parameter changes.
 struct TunedGains {
   std::optional<controller::ControllerGains> gains;
   std::string error;    // when !gains
   std::string summary;  // "tuned for wcg .. rad/s, phase margin .. deg (achieved ..)"
 };
 TunedGains tuned_gains(const plant::LinearPlant& plant, controller::ControllerType type,
-                       double wcg_rad_s, double phase_margin_deg);
+                       double wcg_rad_s, double phase_margin_deg,
+                       const analysis::IntegralSpec& integral = {});
 
 // The shaping library's type of a parameter file's shaper type (kNone has none: kZvd).
 shaping::ShaperType shaping_type(config::ShaperType type);
