@@ -10,7 +10,7 @@ configure_file(src/idl_source.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/idl_source.cpp 
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${BOLTER_IDL_FILE})
 
 add_library(bolter_recording STATIC src/bag.cpp src/sample_codec.cpp src/idl_text.cpp
-  src/recording_sink.cpp src/bag_stats.cpp src/mcap_store.cpp
+  src/recording_sink.cpp src/bag_stats.cpp src/mcap_store.cpp src/recording.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/idl_source.cpp)
 target_include_directories(bolter_recording PUBLIC include)
 target_link_libraries(bolter_recording PUBLIC bolter::msgs bolter::transport_cdr SQLite::SQLite3 Threads::Threads

@@ -1,13 +1,13 @@
 # Fuzz targets: the deserialization of every topic type, every configuration and parameter
 # parser, whole recordings through the bag tools, the files a recording stores for a replay,
-# the plant's CSV and a Foxglove WebSocket client's frames. Each target is one
+# the plant's CSV, a Foxglove WebSocket client's frames and MCAP files. Each target is one
 # LLVMFuzzerTestOneInput in fuzz_<name>.cpp with its kept corpus in corpus/<name>/.
 #   normal builds (any compiler): fuzz_<name>_replay runs the kept corpus as a ctest
 #     (fuzz_<name>_corpus, label fuzz-corpus), so every build and the sanitizer stage check it;
 #   -DBOLTER_FUZZ=ON with clang: fuzz_<name> is a libFuzzer binary, and fuzz_<name>_run (label
 #     fuzz) fuzzes it for BOLTER_FUZZ_SECONDS, new inputs going to the build tree.
 set(_fuzz_targets msgs_cdr params plant_yaml deployment scenario console_commands goals bag
-  replay_files plant_csv foxglove)
+  replay_files plant_csv foxglove mcap_reader)
 set(_libs_msgs_cdr bolter::transport bolter_recording)
 set(_libs_params bolter::config yaml-cpp)
 set(_libs_plant_yaml bolter::plant yaml-cpp)
@@ -19,6 +19,7 @@ set(_libs_bag bolter_bag_tools bolter::config yaml-cpp SQLite::SQLite3)
 set(_libs_replay_files bolter_bag_tools bolter_launcher yaml-cpp)
 set(_libs_plant_csv bolter_launcher)
 set(_libs_foxglove bolter::foxglove nlohmann_json::nlohmann_json)
+set(_libs_mcap_reader bolter::mcap)
 find_package(SQLite3 REQUIRED)
 set(BOLTER_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzz_<name>_run ctest fuzzes")
 

@@ -262,7 +262,9 @@ BagReader::BagReader(const fs::path& file) : file_(file) {
     std::array<char, 16> magic{};
     in.read(magic.data(), magic.size());
     if (std::string(magic.data(), 15) != "SQLite format 3")
-      throw BagError(file.string() + ": not a bolter recording (not an SQLite database)");
+      throw BagError(
+          file.string() +
+          ": not a bolter recording (not an SQLite database, no MCAP magic at offset 0)");
   }
   // Without a -wal file beside it (a finished recording, or any file from elsewhere) the file is
   // opened immutable: SQLite then creates no -shm or -wal file next to it and rolls back no

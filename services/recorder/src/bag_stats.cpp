@@ -38,7 +38,7 @@ StreamStats stream_of(const std::string& guid, const std::string& key,
 
 }  // namespace
 
-BagStats analyze(const BagReader& bag,
+BagStats analyze(const Recording& bag,
                  const std::function<void(std::uint64_t, std::uint64_t)>& progress) {
   BagStats out;
   const auto total = static_cast<std::uint64_t>(bag.sample_count());

@@ -13,7 +13,7 @@ namespace {
 
 // Every sample of `topic`, decoded; a malformed one is refused naming its row.
 template <class T, class F>
-void each(const BagReader& bag, const std::string& topic, F&& f) {
+void each(const Recording& bag, const std::string& topic, F&& f) {
   const auto* t = bag.find_topic(topic);
   if (!t) return;
   recorder::SampleFilter filter;
@@ -41,7 +41,7 @@ std::string describe(const EffectiveChange& c) {
                      to_string(c.target));
 }
 
-std::vector<EffectiveChange> effective_changes(const BagReader& bag, bool with_requests) {
+std::vector<EffectiveChange> effective_changes(const Recording& bag, bool with_requests) {
   // A recording made before the topic existed holds none (and a status of that time has no
   // answer fields to read).
   if (with_requests && !bag.find_topic("bolter/parameter_change")) return {};
@@ -97,7 +97,7 @@ std::vector<EffectiveChange> effective_changes(const BagReader& bag, bool with_r
   return out;
 }
 
-std::map<std::uint64_t, msg::ParameterChange> recorded_changes(const BagReader& bag, int joint) {
+std::map<std::uint64_t, msg::ParameterChange> recorded_changes(const Recording& bag, int joint) {
   std::map<std::uint64_t, msg::ParameterChange> out;
   for (const auto& c : effective_changes(bag))
     if (c.target == ChangeTarget::kController && c.joint == joint) out.emplace(c.tick, c.request);

@@ -31,7 +31,7 @@ namespace {
 constexpr auto kResendPeriod = 100ms;  // re-send an unanswered tick
 
 template <class T>
-std::map<std::uint64_t, T> per_tick(const br::BagReader& bag, const std::string& topic, int joint) {
+std::map<std::uint64_t, T> per_tick(const br::Recording& bag, const std::string& topic, int joint) {
   std::map<std::uint64_t, T> out;
   const auto* t = bag.find_topic(topic);
   if (!t)
@@ -54,7 +54,7 @@ std::map<std::uint64_t, T> per_tick(const br::BagReader& bag, const std::string&
 // Feeds one joint controller process, in lockstep, the recorded inputs of its joint (the shaped
 // reference and the joint state of every tick, tick 0 without a reference as in the system) and
 // compares the valve command it answers for each tick with the recorded one.
-int check_component(const br::BagReader& bag, const ComponentOptions& o) {
+int check_component(const br::Recording& bag, const ComponentOptions& o) {
   const auto meta = bag.metadata();
   if (!meta.count("mode") || meta.at("mode") != "lockstep")
     throw br::BagError(bag.file().string() + ": a one-component replay needs a lockstep recording");

@@ -41,7 +41,7 @@ void check_stored_params(std::string_view content, const std::string& where) {
   }
 }
 
-std::string checked_recorded_params(const BagReader& bag) {
+std::string checked_recorded_params(const Recording& bag) {
   const auto f = recorded_file(bag, "params");
   check_stored_params(f.content, fmt::format("{}: stored parameter file '{}'", bag.file().string(),
                                              printable(f.path, 256)));
@@ -53,7 +53,7 @@ namespace {
 // Every sample of the compared topics decodes: a malformed one is reported now, not after the
 // replay ran.
 template <class T>
-void all_decode(const BagReader& bag, const std::string& topic) {
+void all_decode(const Recording& bag, const std::string& topic) {
   const auto* t = bag.find_topic(topic);
   if (!t) return;
   recorder::SampleFilter f;
@@ -87,7 +87,7 @@ std::string with_change_feeder(const std::string& yaml, const fs::path& feeder,
 
 }  // namespace
 
-CheckPlan plan_check(const BagReader& bag, const CheckInputs& in) {
+CheckPlan plan_check(const Recording& bag, const CheckInputs& in) {
   const auto meta = bag.metadata();
   const auto mode_it = meta.find("mode");
   const std::string mode = mode_it != meta.end() ? mode_it->second : "";

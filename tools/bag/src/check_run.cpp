@@ -14,7 +14,7 @@ namespace bolter::bag::cli {
 namespace br = bolter::recorder;
 namespace bb = bolter::bag;
 
-int check(const br::BagReader& bag, const CheckOptions& o) {
+int check(const br::Recording& bag, const CheckOptions& o) {
   const fs::path work = o.work_dir.empty() ? fs::temp_directory_path() /
                                                  fmt::format("bolter-bag-check-{}", ::getpid())
                                            : fs::path(o.work_dir);

@@ -35,7 +35,7 @@ struct PlayOptions {
   int wait_ms = 1500;
   bool progress = true;
 };
-int play(const BagReader& bag, transport::ParticipantOptions popts, const PlayOptions& o,
+int play(const Recording& bag, transport::ParticipantOptions popts, const PlayOptions& o,
          const transport::ShutdownSignal& shutdown);
 
 // ---------------------------------------------------------------- check
@@ -45,7 +45,7 @@ struct CheckOptions {
   bool keep = false;
   bool progress = true;
 };
-int check(const BagReader& bag, const CheckOptions& o);
+int check(const Recording& bag, const CheckOptions& o);
 
 // ---------------------------------------------------------------- one component
 struct ComponentOptions {
@@ -55,7 +55,7 @@ struct ComponentOptions {
   int tick_timeout_ms = 2000;
   bool progress = true;
 };
-int check_component(const BagReader& bag, const ComponentOptions& o);
+int check_component(const Recording& bag, const ComponentOptions& o);
 
 // ---------------------------------------------------------------- feed-changes (DDS)
 // Inside a replay run (check adds it to the replay deployment): the recording's parameter
@@ -65,7 +65,7 @@ int check_component(const BagReader& bag, const ComponentOptions& o);
 struct FeedOptions {
   int answer_timeout_ms = 20000;
 };
-int feed_changes(const BagReader& bag, const transport::ParticipantOptions& popts,
+int feed_changes(const Recording& bag, const transport::ParticipantOptions& popts,
                  const FeedOptions& o, const transport::ShutdownSignal& shutdown);
 
 }  // namespace bolter::bag::cli

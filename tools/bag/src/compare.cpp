@@ -20,7 +20,7 @@ struct Indexed {
   std::map<SampleKey, std::vector<std::byte>> samples;  // the first sample of each (key, tick)
 };
 
-Indexed index(const BagReader& bag, const std::vector<std::string>& topics,
+Indexed index(const Recording& bag, const std::vector<std::string>& topics,
               const std::optional<std::string>& only_key) {
   Indexed out;
   for (std::size_t order = 0; order < topics.size(); ++order) {
@@ -51,7 +51,7 @@ std::string describe_key(const std::string& topic, const std::string& key) {
 
 }  // namespace
 
-CompareResult compare(const BagReader& expected, const BagReader& actual,
+CompareResult compare(const Recording& expected, const Recording& actual,
                       const CompareOptions& options, const Progress& progress) {
   CompareResult r;
   const auto want = index(expected, options.topics, options.key);

@@ -19,7 +19,7 @@ std::string csv_cell(const std::string& s) {
   return q + "\"";
 }
 
-std::int64_t first_receive_ns(const BagReader& bag) {
+std::int64_t first_receive_ns(const Recording& bag) {
   std::int64_t t0 = 0;
   bag.for_each_sample({}, [&](const recorder::SampleView& v) {
     t0 = v.receive_ns;
@@ -30,7 +30,7 @@ std::int64_t first_receive_ns(const BagReader& bag) {
 
 }  // namespace
 
-std::uint64_t export_csv(const BagReader& bag, const std::string& topic, std::ostream& out,
+std::uint64_t export_csv(const Recording& bag, const std::string& topic, std::ostream& out,
                          const ExportOptions& options, const Progress& progress) {
   const auto* t = bag.find_topic(topic);
   if (!t) {

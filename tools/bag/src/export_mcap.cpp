@@ -10,7 +10,7 @@
 
 namespace bolter::bag {
 
-std::uint64_t export_mcap(const BagReader& bag, const fs::path& out,
+std::uint64_t export_mcap(const Recording& bag, const fs::path& out,
                           const McapExportOptions& options, const Progress& progress) {
   // The recorder's own MCAP layout (recorder::McapStore), fed from the bag: the mapping of
   // topics, writers, samples, metadata and files to MCAP is declared there once.

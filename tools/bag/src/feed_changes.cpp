@@ -40,7 +40,7 @@ struct Queue {
 
 }  // namespace
 
-int feed_changes(const BagReader& bag, const bt::ParticipantOptions& popts, const FeedOptions& o,
+int feed_changes(const Recording& bag, const bt::ParticipantOptions& popts, const FeedOptions& o,
                  const bt::ShutdownSignal& shutdown) {
   std::map<Target, Queue> queues;
   for (auto& c : effective_changes(bag)) queues[{c.target, c.joint}].changes.push_back(c);

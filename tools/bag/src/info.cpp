@@ -7,7 +7,7 @@ namespace bolter::bag {
 
 // Every text of the recording is shown through printable(): a recording from elsewhere may hold
 // terminal control sequences or bytes that are not UTF-8.
-std::string format_info(const BagReader& bag, const recorder::BagStats& stats) {
+std::string format_info(const Recording& bag, const recorder::BagStats& stats) {
   std::string out;
   const auto meta = bag.metadata();
   auto get = [&](const std::string& k) {

@@ -149,7 +149,9 @@ int run(int argc, char** argv) {
 
   const bool show = !no_progress;
   try {
-    const br::BagReader bag(file);
+    // The one place that knows the formats: the content decides (bag or MCAP).
+    const auto recording = br::open_recording(file);
+    const br::Recording& bag = *recording;
     if (info->parsed()) {
       const auto stats = br::analyze(bag, progress_printer("reading", show));
       std::cout << bb::format_info(bag, stats);

@@ -22,7 +22,7 @@ namespace bs = bolter::services;
 namespace bb = bolter::bag;
 using namespace std::chrono_literals;
 
-int play(const br::BagReader& bag, bt::ParticipantOptions popts, const PlayOptions& o,
+int play(const br::Recording& bag, bt::ParticipantOptions popts, const PlayOptions& o,
          const bt::ShutdownSignal& shutdown) {
   popts.extra_topics = bs::per_joint_topics();
   auto participant = bt::Participant::create(popts);

@@ -18,7 +18,7 @@ namespace {
 // from a file, so each is checked to be what a line can hold (goals::from_message: finite
 // numbers, a plain pose name; a joint id out of 1..6 is the launcher's to refuse): a pose name
 // with a newline would otherwise add lines of its own to the scenario.
-std::string goal_line(const BagReader& bag, const msg::OperatorGoal& g, double ts, bool rejected) {
+std::string goal_line(const Recording& bag, const msg::OperatorGoal& g, double ts, bool rejected) {
   const auto bad = [&](const std::string& problem) {
     return recorder::BagError(
         fmt::format("{}: bolter/goal goal_id {}: {}", bag.file().string(), g.goal_id(), problem));
@@ -35,7 +35,7 @@ std::string goal_line(const BagReader& bag, const msg::OperatorGoal& g, double t
 }
 
 template <class T>
-std::vector<T> samples_of(const BagReader& bag, const std::string& topic) {
+std::vector<T> samples_of(const Recording& bag, const std::string& topic) {
   std::vector<T> out;
   const auto* t = bag.find_topic(topic);
   if (!t) return out;
@@ -54,7 +54,7 @@ std::vector<T> samples_of(const BagReader& bag, const std::string& topic) {
 
 }  // namespace
 
-recorder::FileRow recorded_file(const BagReader& bag, const std::string& role) {
+recorder::FileRow recorded_file(const Recording& bag, const std::string& role) {
   for (auto& f : bag.files())
     if (f.role == role) return f;
   throw recorder::BagError(bag.file().string() + ": the recording holds no " + role +
@@ -62,7 +62,7 @@ recorder::FileRow recorded_file(const BagReader& bag, const std::string& role) {
                            role + ")");
 }
 
-ReplayPlan replay_plan(const BagReader& bag, double ts) {
+ReplayPlan replay_plan(const Recording& bag, double ts) {
   ReplayPlan plan;
   if (!bag.find_topic("bolter/joint_state"))
     throw recorder::BagError(bag.file().string() + ": no bolter/joint_state recorded");

@@ -29,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "bolter/recorder/recording.hpp"
 #include "bolter/recorder/sample_store.hpp"
 
 struct sqlite3;
@@ -38,12 +39,6 @@ namespace bolter::recorder {
 
 inline constexpr const char* kBagFormat = "bolter-bag";
 inline constexpr int kBagFormatVersion = 1;
-
-// Every failure to create, write or read a bag; the message names the file and the problem.
-class BagError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 // One thread at a time (the connection has no mutex of its own: SQLite's serialized mode
 // locked one on every bind and step, ~20 % of the recorder's writer thread).
@@ -86,65 +81,27 @@ class BagWriter final : public SampleStore {
   bool finished_ = false;
 };
 
-struct TopicRow {
-  std::int64_t id = 0;
-  std::string name;
-  std::string type_name;
-  std::string qos;
-  std::string idl;
-};
-
-struct WriterRow {
-  std::int64_t id = 0;
-  std::int64_t topic_id = 0;
-  std::string guid;
-};
-
-struct FileRow {
-  std::string role;  // "deployment", "params", ...
-  std::string path;
-  std::string content;
-};
-
-// One stored sample as read back (data valid during the callback only).
-struct SampleView {
-  std::int64_t id = 0;
-  std::int64_t topic_id = 0;
-  std::int64_t writer_id = 0;
-  std::int64_t source_ns = 0;
-  std::int64_t receive_ns = 0;
-  std::optional<std::uint64_t> seq;
-  std::optional<std::uint64_t> tick;
-  std::span<const std::byte> data;
-};
-
-struct SampleFilter {
-  std::vector<std::int64_t> topic_ids;  // empty = all
-  std::optional<std::int64_t> receive_from_ns;
-  std::optional<std::int64_t> receive_to_ns;
-};
-
-class BagReader {
+class BagReader final : public Recording {
  public:
   // Opens read-only and validates: a missing, empty, non-SQLite, foreign (no bolter_bag table or
   // another format), newer-version, truncated or corrupt file throws BagError saying which.
   explicit BagReader(const std::filesystem::path& file);
-  ~BagReader();
+  ~BagReader() override;
   BagReader(const BagReader&) = delete;
   BagReader& operator=(const BagReader&) = delete;
 
-  const std::filesystem::path& file() const { return file_; }
-  std::map<std::string, std::string> format_info() const;  // the bolter_bag table
-  bool complete() const;                                   // finish() ran (false after a crash)
-  std::map<std::string, std::string> metadata() const;
-  std::vector<FileRow> files() const;
-  std::vector<TopicRow> topics() const;
-  const TopicRow* find_topic(const std::string& name) const;
-  std::vector<WriterRow> writers() const;
-  std::int64_t sample_count() const;
+  const std::filesystem::path& file() const override { return file_; }
+  std::map<std::string, std::string> format_info() const override;  // the bolter_bag table
+  bool complete() const override;  // finish() ran (false after a crash)
+  std::map<std::string, std::string> metadata() const override;
+  std::vector<FileRow> files() const override;
+  std::vector<TopicRow> topics() const override;
+  const TopicRow* find_topic(const std::string& name) const override;
+  std::vector<WriterRow> writers() const override;
+  std::int64_t sample_count() const override;
   // In receive (insertion) order; return false from f to stop.
   void for_each_sample(const SampleFilter& filter,
-                       const std::function<bool(const SampleView&)>& f) const;
+                       const std::function<bool(const SampleView&)>& f) const override;
 
  private:
   std::filesystem::path file_;

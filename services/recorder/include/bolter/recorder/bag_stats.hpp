@@ -60,7 +60,7 @@ struct BagStats {
 };
 
 // Reads every sample once; progress(done, total) is called every few thousand samples.
-BagStats analyze(const BagReader& bag,
+BagStats analyze(const Recording& bag,
                  const std::function<void(std::uint64_t, std::uint64_t)>& progress = {});
 
 }  // namespace bolter::recorder

@@ -22,7 +22,7 @@
 namespace bolter::bag {
 
 namespace fs = std::filesystem;
-using recorder::BagReader;
+using recorder::Recording;
 
 // Progress of long work: (done, total) units.
 using Progress = std::function<void(std::uint64_t, std::uint64_t)>;
@@ -33,7 +33,7 @@ std::string slurp(const fs::path& p);
 // ---------------------------------------------------------------- info
 // Human-readable: file, completeness, metadata, then one row per topic (type, count, rate,
 // writers, missed samples) and the writers with gaps.
-std::string format_info(const BagReader& bag, const recorder::BagStats& stats);
+std::string format_info(const Recording& bag, const recorder::BagStats& stats);
 
 // ---------------------------------------------------------------- export
 struct ExportOptions {
@@ -42,7 +42,7 @@ struct ExportOptions {
 };
 // CSV: receive_s (from the first sample of the bag), source_ns, writer, then the fields.
 // Returns the number of rows; throws BagError for an unknown topic, type or field.
-std::uint64_t export_csv(const BagReader& bag, const std::string& topic, std::ostream& out,
+std::uint64_t export_csv(const Recording& bag, const std::string& topic, std::ostream& out,
                          const ExportOptions& options = {}, const Progress& progress = {});
 // Writes a gnuplot script plotting `fields` of the CSV against receive_s and runs gnuplot to
 // make `png`; throws BagError if gnuplot is missing or fails.
@@ -81,7 +81,7 @@ struct CompareResult {
   bool equal() const { return divergent_values == 0 && missing == 0 && extra == 0; }
 };
 
-CompareResult compare(const BagReader& expected, const BagReader& actual,
+CompareResult compare(const Recording& expected, const Recording& actual,
                       const CompareOptions& options, const Progress& progress = {});
 std::string format_compare(const CompareResult& r, const CompareOptions& options);
 
@@ -94,7 +94,7 @@ struct ReplayPlan {
 // The recorded operator goals (bolter/goal, de-duplicated by goal_id, at their header.tick)
 // as a launcher scenario ("expect-reject" when the recording shows the planner rejected it),
 // ending where the recorded run ended. ts = the parameter file's sample time.
-ReplayPlan replay_plan(const BagReader& bag, double ts);
+ReplayPlan replay_plan(const Recording& bag, double ts);
 
 // The recorded deployment rewritten for a replay: parameters from `params`, service paths made
 // absolute (relative to the original file's folder), any recorder replaced by one that records
@@ -105,7 +105,7 @@ std::string replay_deployment(const std::string& yaml_text, const fs::path& orig
 
 // The recording's deployment file (role "deployment") and first parameter file; throws
 // BagError when the recording does not hold them.
-recorder::FileRow recorded_file(const BagReader& bag, const std::string& role);
+recorder::FileRow recorded_file(const Recording& bag, const std::string& role);
 
 // ---------------------------------------------------------------- parameter changes
 enum class ChangeTarget { kController, kShaper };
@@ -130,11 +130,11 @@ std::string describe(const EffectiveChange& c);
 // recording lacks, or two changes of one service and joint at one tick. Without
 // `with_requests` (a replay's recording, which holds the answers only) the requests are not
 // read: each `request` holds its id, joint and at_tick only.
-std::vector<EffectiveChange> effective_changes(const BagReader& bag, bool with_requests = true);
+std::vector<EffectiveChange> effective_changes(const Recording& bag, bool with_requests = true);
 
 // The controller changes of `joint` (effective_changes), by tick: check-component feeds each
 // before that tick's inputs.
-std::map<std::uint64_t, msg::ParameterChange> recorded_changes(const BagReader& bag, int joint);
+std::map<std::uint64_t, msg::ParameterChange> recorded_changes(const Recording& bag, int joint);
 
 // The differences between the changes in effect in a recording and in its replay (matched by
 // service, joint and request id), one line each; empty when every one took effect at the same
@@ -166,10 +166,10 @@ struct CheckPlan {
 // valve command decoded, the deployment (the user's, or the recorded one rebuilt through
 // replay_policy.hpp). Throws BagError (or config::ConfigError for a bad --params) naming the
 // field.
-CheckPlan plan_check(const BagReader& bag, const CheckInputs& in);
+CheckPlan plan_check(const Recording& bag, const CheckInputs& in);
 // The recorded parameter file's content, checked (size, UTF-8, nesting, the parameter schema);
 // throws BagError naming the file and the problem.
-std::string checked_recorded_params(const BagReader& bag);
+std::string checked_recorded_params(const Recording& bag);
 // The same checks on a parameter file's text; `where` starts the message.
 void check_stored_params(std::string_view content, const std::string& where);
 

@@ -22,7 +22,7 @@ struct McapExportOptions {
 // recorder writes them), "bolter.recording" (the bag's format table) and one
 // "bolter.file.ROLE" per stored file ({path, content}). Returns the number of messages; throws
 // recorder::BagError naming the file.
-std::uint64_t export_mcap(const BagReader& bag, const fs::path& out,
+std::uint64_t export_mcap(const Recording& bag, const fs::path& out,
                           const McapExportOptions& options = {}, const Progress& progress = {});
 
 }  // namespace bolter::bag
