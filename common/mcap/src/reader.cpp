@@ -13,6 +13,7 @@
 #include <cerrno>
 #include <cstring>
 #include <limits>
+#include <set>
 
 #include "record_cursor.hpp"
 
@@ -145,7 +146,8 @@ void Reader::take_schema(Cursor& c) {
   const auto d = c.bytes32("data");
   s.data.assign(d.begin(), d.end());
   if (s.id == 0) c.fail("schema id 0 (reserved for \"no schema\")");
-  if (schemas_.size() >= limits_.max_records) c.fail("more schemas than the reader's limit");
+  if (!schemas_.count(s.id) && schemas_.size() >= limits_.max_records)
+    c.fail("more schemas than the reader's limit");
   schemas_[s.id] = std::move(s);
 }
 
@@ -156,7 +158,8 @@ void Reader::take_channel(Cursor& c) {
   ch.topic = c.str("topic");
   ch.message_encoding = c.str("message_encoding");
   ch.metadata = c.str_map("metadata");
-  if (channels_.size() >= limits_.max_records) c.fail("more channels than the reader's limit");
+  if (!channels_.count(ch.id) && channels_.size() >= limits_.max_records)
+    c.fail("more channels than the reader's limit");
   channels_[ch.id] = std::move(ch);
 }
 
@@ -193,6 +196,7 @@ Attachment parse_attachment(Cursor& c) {
 void Reader::read_summary(std::uint64_t begin, std::uint64_t end) {
   bool counted = false;
   std::vector<std::pair<std::uint64_t, bool>> indexed_records;  // (offset, is attachment)
+  std::set<std::uint64_t> chunk_offsets;
   for (std::uint64_t pos = begin; pos < end;) {
     auto [op, c] = detail::record_at(file_.first(end), pos, name_, limits_);
     pos = c.record_end();
@@ -212,8 +216,9 @@ void Reader::read_summary(std::uint64_t begin, std::uint64_t end) {
         if (ref.offset < kMagic.size() || ref.offset > begin || length > begin - ref.offset)
           c.fail(fmt::format("chunk [{}, +{}) is not inside the data section (before {})",
                              ref.offset, length, begin));
-        if (chunks_.size() >= limits_.max_records) c.fail("more chunks than the reader's limit");
-        chunks_.push_back(ref);
+        if (!chunk_offsets.insert(ref.offset).second)
+          c.fail(fmt::format("a second index of the chunk at offset {}", ref.offset));
+        add_chunk(ref.offset, ref.start, ref.end);
         break;
       }
       case Op::kMetadataIndex:
@@ -252,7 +257,8 @@ void Reader::read_summary(std::uint64_t begin, std::uint64_t end) {
   const std::uint64_t data_end = begin - std::min<std::uint64_t>(begin, kRecordHead + 4);
   if (data_end >= kMagic.size() && file_[data_end] == Op::kDataEnd) {
     auto [op, c] = detail::record_at(file_.first(begin), data_end, name_, limits_);
-    if (op == Op::kDataEnd && c.remaining() >= 4) check_data_crc(data_end, c.u32("data_crc"));
+    if (op == Op::kDataEnd && c.remaining() == 4 && c.record_end() == begin)
+      check_data_crc(data_end, c.u32("data_crc"));
   }
   if (!counted) {  // no Statistics record: count the messages chunk by chunk
     for (const auto& ch : chunks_) index_chunk(ch.offset, /*take_records=*/false);
@@ -269,7 +275,7 @@ void Reader::check_data_crc(std::uint64_t data_end_offset, std::uint32_t crc) co
                     name_, data_end_offset, crc, got));
 }
 
-// Spec "Reading: streaming": the records one after another from the Header on, until Data End,
+// Spec "Data Section": the records one after another from the Header on, until Data End,
 // a Footer or the end of the file.
 void Reader::scan() {
   std::uint64_t pos = kMagic.size();
@@ -295,8 +301,7 @@ void Reader::scan() {
         ++message_count_;
         break;
       case Op::kChunk: {
-        if (chunks_.size() >= limits_.max_records) c.fail("more chunks than the reader's limit");
-        chunks_.push_back({at, 0, 0, false});
+        add_chunk(at, 0, 0);
         index_chunk(at, /*take_records=*/true);
         break;
       }
@@ -359,6 +364,25 @@ std::vector<std::uint8_t> Reader::chunk_records(std::uint64_t offset) const {
     c.fail(fmt::format("uncompressed_crc 0x{:08x}, the records give 0x{:08x} (corrupt)", crc,
                        crc32_of(out)));
   return out;
+}
+
+// A chunk to read: its uncompressed_size counted against the limit of all chunks together.
+void Reader::add_chunk(std::uint64_t offset, std::uint64_t start, std::uint64_t end) {
+  auto [op, c] = detail::record_at(file_, offset, name_, limits_);
+  if (op != Op::kChunk)
+    throw ReadError(fmt::format("{}: a chunk index names offset {}, which holds opcode 0x{:02x}",
+                                name_, offset, static_cast<unsigned>(op)));
+  if (chunks_.size() >= limits_.max_records) c.fail("more chunks than the reader's limit");
+  c.u64("message_start_time");
+  c.u64("message_end_time");
+  const auto size = c.u64("uncompressed_size");
+  if (size > limits_.max_total_uncompressed - total_uncompressed_)
+    c.fail(
+        fmt::format("the chunks claim more than {} uncompressed bytes together, the reader's "
+                    "limit",
+                    limits_.max_total_uncompressed));
+  total_uncompressed_ += size;
+  chunks_.push_back({offset, start, end, false});
 }
 
 // The structure pass over one chunk: its Message records counted; in the scan (take_records)

@@ -301,3 +301,23 @@ TEST(McapReader, MessageOnAnUndeclaredChannelIsAnError) {
   const Bytes f = cat({kMagic, header(), chunk(message(7, 1, 5, Bytes{1}))});
   EXPECT_NE(error_of(f).find("channel 7"), std::string::npos) << error_of(f);
 }
+
+TEST(McapReader, ChunksClaimingMoreThanTheTotalLimitTogetherAreRefused) {
+  // Two uncompressed chunks of one Message record each: 9 + 22 + 40 = 71 bytes of records
+  // apiece, 142 together. A total limit of 100 takes the first and refuses the second.
+  const Bytes recs = cat({schema(1), channel(1, 1, "x")});
+  const Bytes m = message(1, 1, 1, Bytes(40, 7));
+  ASSERT_EQ(m.size(), 71u);
+  const Bytes f = cat({kMagic, header(), recs, chunk(m), chunk(m)});
+  bm::ReaderLimits limits;
+  limits.max_total_uncompressed = 100;
+  std::string e = "no error";
+  try {
+    bm::Reader r(f, "two.mcap", limits);
+  } catch (const bm::ReadError& err) {
+    e = err.what();
+  }
+  EXPECT_NE(e.find("more than 100 uncompressed bytes together"), std::string::npos) << e;
+  limits.max_total_uncompressed = 142;  // exactly both
+  EXPECT_EQ(bm::Reader(f, "two.mcap", limits).message_count(), 2u);
+}

@@ -1,6 +1,8 @@
 # One lockstep run on Cyclone DDS recorded twice, into a bag and straight into MCAP
 # (bolter-recorder --format mcap, chosen by the .mcap name), so that tests/mcap compares the
-# two files sample by sample.
+# two files sample by sample. Both store this deployment (repository-relative, as the launcher
+# runs from the root in the tests) and the parameter file, so that `bolter-bag check` replays
+# either.
 name: record-bag-and-mcap
 domain: 0
 mode: lockstep
@@ -28,12 +30,14 @@ processes:
   - name: recorder_bag
     service: bolter-recorder
     args: [--out, "{run_dir}/run.bag", --name, recorder_bag, --meta, "mode={mode}",
+           --deployment, tests/mcap/deployments/record-both.yaml,
            --topics, "bolter/goal,bolter/goal_status,bolter/joint_state,bolter/valve_command",
            --dds-config, services/recorder/dds/cyclonedds-recorder.xml,
            --expect, bolter/joint_state=1, --expect, bolter/valve_command=6]
   - name: recorder_mcap
     service: bolter-recorder
     args: [--out, "{run_dir}/run.mcap", --name, recorder_mcap, --meta, "mode={mode}",
+           --deployment, tests/mcap/deployments/record-both.yaml,
            --topics, "bolter/goal,bolter/goal_status,bolter/joint_state,bolter/valve_command",
            --dds-config, services/recorder/dds/cyclonedds-recorder.xml,
            --expect, bolter/joint_state=1, --expect, bolter/valve_command=6]

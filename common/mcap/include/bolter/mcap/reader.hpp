@@ -13,11 +13,13 @@
 //              (spec "Summary Section"); messages are yielded in log-time order (chunks by
 //              message_start_time; a run of chunks whose time ranges overlap is read together
 //              and its messages stably sorted by log_time, so equal times keep file order).
+//              Messages outside chunks are not indexed (spec "Use of chunk records"): not read.
 //   scan     - no summary (a recorder killed before its clean stop writes none): the data
-//              section is read record by record from the Header on (spec "Reading: streaming"),
-//              messages are yielded in file order. A last record cut by the end of the file is
-//              not committed data: the scan stops before it and truncated_at() says where.
-// Unknown opcodes are skipped in both (spec "Records": readers skip unknown records).
+//              section is read record by record from the Header to its Data End (spec "Data
+//              Section"), messages are yielded in file order. A last record cut by the end of the
+//              file is not committed data: the scan stops before it and truncated_at() says where.
+// Unknown opcodes (spec "Records": 0x80-0xFF are private, others reserved) are skipped in
+// both, and unknown fields at the end of a known record (records may be extended) ignored.
 // Compression: "" and "zstd"; "lz4" and others are refused by name.
 #include <cstddef>
 #include <cstdint>
@@ -47,7 +49,10 @@ class ReadError : public std::runtime_error {
 struct ReaderLimits {
   std::uint64_t max_chunk_uncompressed = std::uint64_t{256} << 20;  // the writer closes at 1 MiB
   std::uint64_t max_overlap_bytes = std::uint64_t{1} << 30;  // chunks read together (indexed)
-  std::size_t max_records = std::size_t{1} << 24;            // schemas + channels + metadata ...
+  // The sum of every chunk's uncompressed_size (a small file of highly compressed chunks must
+  // not cost hours of decompression).
+  std::uint64_t max_total_uncompressed = std::uint64_t{64} << 30;
+  std::size_t max_records = std::size_t{1} << 24;  // schemas + channels + metadata ...
 };
 
 struct Schema {
@@ -125,6 +130,7 @@ class Reader {
   void check_data_crc(std::uint64_t data_end_offset, std::uint32_t crc) const;
   std::vector<std::uint8_t> chunk_records(std::uint64_t offset) const;
   void index_chunk(std::uint64_t offset, bool take_records);
+  void add_chunk(std::uint64_t offset, std::uint64_t start, std::uint64_t end);
   void take_schema(detail::Cursor& c);
   void take_channel(detail::Cursor& c);
 
@@ -142,6 +148,7 @@ class Reader {
   std::vector<Attachment> attachments_;
   std::vector<ChunkRef> chunks_;
   std::uint64_t message_count_ = 0;
+  std::uint64_t total_uncompressed_ = 0;
 };
 
 }  // namespace bolter::mcap
