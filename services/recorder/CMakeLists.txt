@@ -38,7 +38,7 @@ bolter_warnings(recorder_dds_test)
 add_dependencies(recorder_dds_test bolter-recorder bolter-launch bolter-plant-emulator
   bolter-joint-controller bolter-shaper bolter-planner)
 bolter_add_dds_test(recorder.sigkill_leaves_committed_batches
-  COMMAND $<TARGET_FILE:recorder_dds_test> --gtest_filter=RecorderKilledWithSigkill.*
+  COMMAND $<TARGET_FILE:recorder_dds_test> --gtest_filter=Formats/RecorderKilledWithSigkill.*
   LABELS recorder TIMEOUT 120)
 bolter_add_dds_test(recorder.writer_identity_both_vendors
   COMMAND $<TARGET_FILE:recorder_dds_test> --gtest_filter=Vendors/RecorderOnVendor.*

@@ -197,7 +197,10 @@ TEST_P(McapRoundTrip, WritersFileReadsBackInFileAndLogTimeOrder) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Compressions, McapRoundTrip,
-                         ::testing::Values(bm::Compression::kZstd, bm::Compression::kNone));
+                         ::testing::Values(bm::Compression::kZstd, bm::Compression::kNone),
+                         [](const ::testing::TestParamInfo<bm::Compression>& p) {
+                           return p.param == bm::Compression::kZstd ? "zstd" : "none";
+                         });
 
 TEST(McapReader, FileWithoutSummaryIsScannedUpToItsLastFlush) {
   const auto path = temp("killed.mcap");

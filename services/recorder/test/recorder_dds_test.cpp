@@ -13,6 +13,7 @@
 
 #include "bolter/recorder/bag.hpp"
 #include "bolter/recorder/bag_stats.hpp"
+#include "bolter/recorder/recording.hpp"
 #include "bolter/recorder/sample_codec.hpp"
 #include "process_support.hpp"
 
@@ -72,14 +73,18 @@ std::uint64_t last_committed(const fs::path& log) {
 }  // namespace
 
 // ---------------------------------------------------------------- crash safety
-TEST(RecorderKilledWithSigkill, LeavesAReadableFileWithEverythingUpToItsLastCommit) {
+// Both formats (the recorder picks MCAP by the .mcap name): the bag through SQLite's WAL, the
+// MCAP file through bolter::mcap::Reader's scan of a file without summary.
+class RecorderKilledWithSigkill : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(RecorderKilledWithSigkill, LeavesAReadableFileWithEverythingUpToItsLastCommit) {
   constexpr int kCommitMs = 50;
   constexpr double kRateHz = 1000.0;
   // The bound: a killed recorder loses at most 100 ms of data.
   constexpr double kMaxLossS = 0.100;
   constexpr auto kKillAfter = 1500ms + 17ms;  // mid-batch
-  const auto dir = fresh_dir("sigkill");
-  const auto bag = dir / "killed.bag";
+  const auto dir = fresh_dir("sigkill" + GetParam());
+  const auto bag = dir / ("killed" + GetParam());
   Child rec(
       {kRecorder, "--out", bag.string(), "--topics", kTopic, "--expect", std::string(kTopic) + "=1",
        "--commit-ms", std::to_string(kCommitMs), "--commit-log", (dir / "commits.log").string()},
@@ -100,7 +105,8 @@ TEST(RecorderKilledWithSigkill, LeavesAReadableFileWithEverythingUpToItsLastComm
   const auto committed = last_committed(dir / "commits.log");
   ASSERT_GT(committed, 0u) << "the recorder committed nothing in " << kKillAfter.count() << " ms";
 
-  br::BagReader r(bag);  // no exception: readable
+  const auto recording = br::open_recording(bag);  // no exception: readable
+  const br::Recording& r = *recording;
   EXPECT_FALSE(r.complete()) << "a killed recorder never finished the file";
   const auto stats = br::analyze(r);
   const auto* t = &stats.topics.at(0);
@@ -126,6 +132,11 @@ TEST(RecorderKilledWithSigkill, LeavesAReadableFileWithEverythingUpToItsLastComm
                            committed, t->count);
   fs::remove_all(dir);
 }
+
+INSTANTIATE_TEST_SUITE_P(Formats, RecorderKilledWithSigkill, ::testing::Values(".bag", ".mcap"),
+                         [](const ::testing::TestParamInfo<std::string>& p) {
+                           return p.param.substr(1);
+                         });
 
 // ---------------------------------------------------------------- identity and time stamps
 class RecorderOnVendor : public ::testing::TestWithParam<bt::Vendor> {};
