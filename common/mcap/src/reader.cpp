@@ -414,21 +414,22 @@ void Reader::for_each_message(const std::function<bool(const Message&)>& f, Orde
   std::vector<std::vector<std::uint8_t>> held;
   std::vector<Message> batch;
   std::uint64_t held_bytes = 0;
+  auto add_message = [&](detail::Cursor& c) {
+    Message m;  // spec "Message"
+    m.channel_id = c.u16("channel_id");
+    m.sequence = c.u32("sequence");
+    m.log_time = c.u64("log_time");
+    m.publish_time = c.u64("publish_time");
+    m.data = c.rest();
+    if (!channels_.count(m.channel_id))
+      c.fail(fmt::format("message on channel {}, which no Channel record declares", m.channel_id));
+    batch.push_back(m);
+  };
   auto add_records = [&](std::span<const std::uint8_t> recs, std::uint64_t chunk_offset) {
     for (std::uint64_t pos = 0; pos < recs.size();) {
       auto [op, c] = detail::record_at(recs, pos, name_, limits_, chunk_offset);
       pos = c.record_end();
-      if (op != Op::kMessage) continue;
-      Message m;  // spec "Message"
-      m.channel_id = c.u16("channel_id");
-      m.sequence = c.u32("sequence");
-      m.log_time = c.u64("log_time");
-      m.publish_time = c.u64("publish_time");
-      m.data = c.rest();
-      if (!channels_.count(m.channel_id))
-        c.fail(
-            fmt::format("message on channel {}, which no Channel record declares", m.channel_id));
-      batch.push_back(m);
+      if (op == Op::kMessage) add_message(c);
     }
   };
   auto emit = [&]() {
@@ -446,8 +447,8 @@ void Reader::for_each_message(const std::function<bool(const Message&)>& f, Orde
   for (std::size_t i = 0; i < order.size(); ++i) {
     const auto& ch = order[i];
     if (ch.loose_message) {
-      const auto rec = detail::record_at(file_, ch.offset, name_, limits_).second.whole();
-      add_records(rec, 0);
+      auto c = detail::record_at(file_, ch.offset, name_, limits_).second;
+      add_message(c);
     } else {
       held.push_back(chunk_records(ch.offset));
       held_bytes += held.back().size();

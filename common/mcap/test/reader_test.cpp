@@ -324,3 +324,24 @@ TEST(McapReader, ChunksClaimingMoreThanTheTotalLimitTogetherAreRefused) {
   limits.max_total_uncompressed = 142;  // exactly both
   EXPECT_EQ(bm::Reader(f, "two.mcap", limits).message_count(), 2u);
 }
+
+TEST(McapReader, MessagesOutsideChunksAreReadInFileOrderAndNamedByTheirFileOffset) {
+  // Spec "Use of chunk records": Schema, Channel and Message records may stand in the data
+  // section itself. A loose message, then a chunked one: both, in that order.
+  const Bytes defs = cat({kMagic, header(), schema(1), channel(2, 1, "x")});
+  const Bytes f = cat({defs, message(2, 1, 50, Bytes{9}), chunk(message(2, 2, 10, Bytes{8}))});
+  const bm::Reader r(f, "loose.mcap");
+  ASSERT_EQ(r.message_count(), 2u);
+  const auto all = read_all(r, bm::Reader::Order::kLogTime);  // scanned: file order
+  ASSERT_EQ(all.size(), 2u);
+  EXPECT_EQ(all[0].seq, 1u);
+  EXPECT_EQ(all[1].seq, 2u);
+  // A loose message on an undeclared channel: its own offset in the file (right after defs).
+  const Bytes bad = cat({defs, message(5, 1, 50, Bytes{9})});
+  const auto e = error_of(bad);
+  EXPECT_NE(e.find("Message record at offset " + std::to_string(defs.size()) +
+                   ": message on "
+                   "channel 5"),
+            std::string::npos)
+      << e;
+}
