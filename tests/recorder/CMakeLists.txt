@@ -65,3 +65,21 @@ if(TARGET bolter-console)
     COMMAND $<TARGET_FILE:parameter_replay_test>
     LABELS recorder system TIMEOUT 240)
 endif()
+# A run whose feed-forward is switched on and whose load steps at the console mid-run: both
+# accepted, check replays both at their recorded ticks (EQUAL); bad values refused with the reason.
+if(TARGET bolter-console)
+  add_executable(feedforward_load_replay_test feedforward_load_replay_test.cpp)
+  target_link_libraries(feedforward_load_replay_test PRIVATE bolter_recording fmt::fmt
+    GTest::gtest GTest::gtest_main GTest::gmock)
+  target_compile_definitions(feedforward_load_replay_test PRIVATE
+    BOLTER_BAG_BINARY="$<TARGET_FILE:bolter-bag>"
+    BOLTER_LAUNCH_BINARY="$<TARGET_FILE:bolter-launch>"
+    BOLTER_CONSOLE_BINARY="$<TARGET_FILE:bolter-console>"
+    BOLTER_SOURCE_DIR_PATH="${BOLTER_SOURCE_DIR}")
+  bolter_warnings(feedforward_load_replay_test)
+  add_dependencies(feedforward_load_replay_test bolter-bag bolter-recorder bolter-launch
+    bolter-console bolter-plant-emulator bolter-joint-controller bolter-shaper bolter-planner)
+  bolter_add_dds_test(recorder.replay_check_feedforward_and_load_changes
+    COMMAND $<TARGET_FILE:feedforward_load_replay_test>
+    LABELS recorder system TIMEOUT 240)
+endif()

@@ -2,7 +2,7 @@
 # live joint states, tracking errors and controller health).
 add_library(bolter_console_commands STATIC src/commands.cpp)
 target_include_directories(bolter_console_commands PUBLIC include)
-target_link_libraries(bolter_console_commands PUBLIC bolter::goals PRIVATE fmt::fmt)
+target_link_libraries(bolter_console_commands PUBLIC bolter::goals PRIVATE bolter::controller fmt::fmt)
 bolter_warnings(bolter_console_commands)
 
 bolter_add_unit_test(bolter_console_commands_test SOURCES test/commands_test.cpp

@@ -43,9 +43,11 @@ constexpr std::array<ChoiceName, 4> kControllerTypes{{
     {"fopid", static_cast<int>(controller::ControllerType::kFoPid)},
 }};
 constexpr std::array<ChoiceName, 3> kFeedForwardModes{{
-    {"none", static_cast<int>(FeedForwardMode::kNone)},
-    {"velocity", static_cast<int>(FeedForwardMode::kVelocity)},
-    {"acceleration", static_cast<int>(FeedForwardMode::kAcceleration)},
+    {controller::mode_name(FeedForwardMode::kNone), static_cast<int>(FeedForwardMode::kNone)},
+    {controller::mode_name(FeedForwardMode::kVelocity),
+     static_cast<int>(FeedForwardMode::kVelocity)},
+    {controller::mode_name(FeedForwardMode::kAcceleration),
+     static_cast<int>(FeedForwardMode::kAcceleration)},
 }};
 constexpr std::array<ChoiceName, 3> kFractionalMethods{{
     {"oustaloup", static_cast<int>(fractional::Method::kOustaloup)},

@@ -168,12 +168,14 @@ JointSetup joint_setup(const config::JointConfig& j, WithShaper with_shaper) {
     } catch (const std::invalid_argument& e) {
       fail(j, fmt::format("nonlinear cylinder: {}", e.what()));
     }
-  } else if (s.load.any()) {
+  } else {
+    // Known even without a load: the emulator builds the load path then, so that a running
+    // plant can take a CHANGE_LOAD.
     if (lc.moving_mass_kg)
       s.load_moving_mass_kg = *lc.moving_mass_kg;
     else if (j.plant.physical)
       s.load_moving_mass_kg = j.plant.physical->load_mass_kg;
-    else
+    else if (s.load.any())
       fail(j, "plant.load on the linear model needs plant.load.moving_mass_kg");
   }
 
@@ -196,11 +198,10 @@ JointSetup joint_setup(const config::JointConfig& j, WithShaper with_shaper) {
   }
   if (const auto err = controller::validate(cp); !err.empty())
     fail(j, fmt::format("controller: {}", err));
-  if (j.controller.feedforward != config::FeedForwardMode::kNone) {
+  {  // the gains always: a running controller may switch the feed-forward on (CHANGE_FEEDFORWARD)
     const auto& m = s.design_plant;
     s.feedforward = controller::FeedForwardParams::for_plant(
-        m.velocity_gain, m.omega_h, m.zeta_h,
-        j.controller.feedforward == config::FeedForwardMode::kAcceleration,
+        m.velocity_gain, m.omega_h, m.zeta_h, j.controller.feedforward,
         j.controller.feedforward_ramp_s, j.sample_time_s);
   }
 

@@ -6,6 +6,7 @@
 #include <exception>
 
 #include "bolter/analysis/mode.hpp"
+#include "bolter/config/schema.hpp"
 
 namespace bolter::services {
 
@@ -118,6 +119,47 @@ ShaperDecision evaluate_shaper_change(const JointSetup& setup, const ShaperReque
   d.summary = fmt::format("{} on w={:.4f} rad/s zeta={:.4f}{}", request.type, d.shaper->omega_rad_s,
                           d.shaper->zeta,
                           request.automatic ? " (auto: the closed loop's dominant mode)" : "");
+  return d;
+}
+
+FeedForwardDecision evaluate_feedforward_change(const JointSetup& setup, const std::string& mode) {
+  FeedForwardDecision d;
+  const auto& entry = config::param("controller.feedforward");
+  std::string known;
+  for (const auto& c : entry.choices)
+    known += fmt::format("{}{}", known.empty() ? "" : ", ", c.name);
+  const auto m = controller::parse_feedforward_mode(mode);
+  if (!m) {
+    d.reason = fmt::format("unknown feed-forward mode '{}' (known: {})", mode, known);
+    return d;
+  }
+  const auto& ff = setup.feedforward;
+  d.accepted = true;
+  d.mode = *m;
+  d.summary = *m == controller::FeedForwardMode::kNone
+                  ? fmt::format("none (ramped out over {} ticks)", ff.ramp_ticks)
+                  : fmt::format("{} (1/Kv={:.6g}{}, ramped over {} ticks)", mode, ff.velocity_gain,
+                                *m == controller::FeedForwardMode::kAcceleration
+                                    ? fmt::format(" acc={:.6g}", ff.acceleration_gain)
+                                    : std::string(),
+                                ff.ramp_ticks);
+  return d;
+}
+
+LoadDecision evaluate_load_change(double force_n) {
+  LoadDecision d;
+  const auto& entry = config::param("plant.load.force_n");
+  if (!std::isfinite(force_n)) {
+    d.reason = fmt::format("force_n must be a finite number, got {}", force_n);
+    return d;
+  }
+  if (!entry.range.contains(force_n)) {
+    d.reason = fmt::format("force_n must be {} N, got {}", entry.range.describe(), force_n);
+    return d;
+  }
+  d.accepted = true;
+  d.force_n = force_n;
+  d.summary = fmt::format("force {} N", force_n);
   return d;
 }
 

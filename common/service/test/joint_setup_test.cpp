@@ -47,8 +47,8 @@ TEST(JointSetup, AnOmittedApproximationIsTheControllerLibrarysDefault) {
 // 2 zh / (wh Kv) = 0.04 / 45.1 = 8.869e-4; the ramp 0.02 s at Ts = 1 ms is 20 ticks.
 TEST(JointSetup, FeedForwardIsTheInverseOfTheDesignModelAndOffByDefault) {
   const auto off = config::parse_params(kFileWithoutApproximation, "joints.yaml");
-  EXPECT_FALSE(joint_setup(off.joint(1), WithShaper::kNo).feedforward.enabled);
-  EXPECT_FALSE(loop_config(joint_setup(off.joint(1), WithShaper::kNo), 0.0).feedforward.enabled);
+  EXPECT_FALSE(joint_setup(off.joint(1), WithShaper::kNo).feedforward.enabled());
+  EXPECT_FALSE(loop_config(joint_setup(off.joint(1), WithShaper::kNo), 0.0).feedforward.enabled());
 
   std::string text = kFileWithoutApproximation;
   text +=
@@ -56,11 +56,14 @@ TEST(JointSetup, FeedForwardIsTheInverseOfTheDesignModelAndOffByDefault) {
       "  3: {controller: {feedforward: acceleration, feedforward_ramp_s: 0.02}}\n";
   const auto on = config::parse_params(text, "joints.yaml");
   const auto v = joint_setup(on.joint(2), WithShaper::kNo).feedforward;
-  EXPECT_TRUE(v.enabled);
+  EXPECT_TRUE(v.enabled());
   EXPECT_NEAR(v.velocity_gain, 1.0 / 45.1, 1e-12);
-  EXPECT_EQ(v.acceleration_gain, 0.0);
+  // Both gains always (a running controller may switch the mode); the mode says which act.
+  EXPECT_EQ(v.mode, controller::FeedForwardMode::kVelocity);
+  EXPECT_NEAR(v.acceleration_gain, 0.04 / 45.1, 1e-12);
   EXPECT_EQ(v.ramp_ticks, 50u);  // the schema's default 0.05 s
   const auto a = joint_setup(on.joint(3), WithShaper::kNo).feedforward;
+  EXPECT_EQ(a.mode, controller::FeedForwardMode::kAcceleration);
   EXPECT_NEAR(a.acceleration_gain, 0.04 / 45.1, 1e-12);
   EXPECT_EQ(a.ramp_ticks, 20u);
   EXPECT_EQ(loop_config(joint_setup(on.joint(3), WithShaper::kNo), 0.0).feedforward.ramp_ticks,

@@ -3,6 +3,7 @@
 // eq. 1 and the tuner's own three conditions evaluated on G(jw) C(jw) directly.
 #include "bolter/services/parameter_change.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -201,6 +202,41 @@ TEST(ShaperChangeDecision, BadShaperRequestsAreRefusedNamingTheProblem) {
   const auto d = evaluate_shaper_change(unstable, {"zvd", true, 0, 0});
   EXPECT_FALSE(d.accepted);
   EXPECT_NE(d.reason.find("shaper zvd auto: "), std::string::npos) << d.reason;
+}
+
+// CHANGE_FEEDFORWARD: the schema's modes, with the joint's own gains (1/Kv = 0.5 here, Kv = 2).
+TEST(FeedForwardChangeDecision, TheSchemasModesAreAcceptedOthersRefusedNamingThem) {
+  auto current = joint(0.5, 0.01, 0.7);
+  current.feedforward = controller::FeedForwardParams::for_plant(
+      2.0, 40.0, 0.2, controller::FeedForwardMode::kNone, 0.05, 1e-3);
+  for (const auto m : {controller::FeedForwardMode::kNone, controller::FeedForwardMode::kVelocity,
+                       controller::FeedForwardMode::kAcceleration}) {
+    const auto d = evaluate_feedforward_change(current, std::string(controller::mode_name(m)));
+    ASSERT_TRUE(d.accepted) << d.reason;
+    EXPECT_EQ(d.mode, m);
+  }
+  EXPECT_NE(evaluate_feedforward_change(current, "velocity").summary.find("1/Kv=0.5"),
+            std::string::npos);
+  for (const std::string bad : {"jerk", "", "Velocity"})
+    EXPECT_EQ(
+        evaluate_feedforward_change(current, bad).reason,
+        fmt::format("unknown feed-forward mode '{}' (known: none, velocity, acceleration)", bad));
+}
+
+// CHANGE_LOAD: finite and inside plant.load.force_n's schema range, the open (-1e7, 1e7) N.
+TEST(LoadChangeDecision, NonFiniteOrOutOfRangeForcesAreRefusedNamingTheValue) {
+  EXPECT_TRUE(evaluate_load_change(-5000.0).accepted);
+  EXPECT_EQ(evaluate_load_change(-5000.0).force_n, -5000.0);
+  EXPECT_TRUE(evaluate_load_change(9.99e6).accepted);
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(evaluate_load_change(std::nan("")).reason, "force_n must be a finite number, got nan");
+  EXPECT_EQ(evaluate_load_change(-inf).reason, "force_n must be a finite number, got -inf");
+  for (const double out : {1e7, -1e7, 2e7}) {
+    const auto d = evaluate_load_change(out);
+    EXPECT_FALSE(d.accepted);
+    EXPECT_NE(d.reason.find("force_n must be"), std::string::npos) << d.reason;
+    EXPECT_NE(d.reason.find(fmt::format("got {}", out)), std::string::npos) << d.reason;
+  }
 }
 
 }  // namespace

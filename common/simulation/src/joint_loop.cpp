@@ -65,8 +65,9 @@ void JointLoop::restart(double initial_position) {
   tick_ = 0;
 }
 
-void JointLoop::set_feedforward_enabled(bool on, std::uint64_t at_tick) noexcept {
-  parts_->law.set_feedforward_enabled(on, at_tick);
+void JointLoop::set_feedforward_mode(controller::FeedForwardMode mode,
+                                     std::uint64_t at_tick) noexcept {
+  parts_->law.set_feedforward_mode(mode, at_tick);
 }
 
 TickSample JointLoop::tick(double setpoint, double velocity, double acceleration) noexcept {

@@ -35,7 +35,8 @@ JointLoopConfig config(const ControllerGains& gains, const FeedForwardParams& ff
 
 FeedForwardParams velocity_ff(std::uint64_t ramp_ticks) {
   const auto p = paper_plant();
-  auto ff = FeedForwardParams::for_plant(p.velocity_gain, p.omega_h, p.zeta_h, false, 0.0, kTs);
+  auto ff = FeedForwardParams::for_plant(p.velocity_gain, p.omega_h, p.zeta_h,
+                                         controller::FeedForwardMode::kVelocity, 0.0, kTs);
   ff.ramp_ticks = ramp_ticks;
   return ff;
 }
@@ -140,10 +141,10 @@ TEST(JointLoopFeedForward, SwitchedOnMidMoveIsBumpless) {
   const std::uint64_t n = 50;
   const std::uint64_t on_tick = 3000;
   auto ff = velocity_ff(n);
-  ff.enabled = false;
+  ff.mode = controller::FeedForwardMode::kNone;
   JointLoop off(config(test_pd(), ff));
   JointLoop on(config(test_pd(), ff));
-  on.set_feedforward_enabled(true, on_tick);
+  on.set_feedforward_mode(controller::FeedForwardMode::kVelocity, on_tick);
   off.tick(0.0);
   on.tick(0.0);
   TickSample a_prev{}, b_prev{};
@@ -175,10 +176,10 @@ TEST(JointLoopFeedForward, SwitchedOnMidMoveIsBumpless) {
 TEST(JointLoopFeedForward, SwitchedOnWithoutRampJumpsByTheWholeFeedForward) {
   const double v = 0.25;
   auto ff = velocity_ff(0);
-  ff.enabled = false;
+  ff.mode = controller::FeedForwardMode::kNone;
   JointLoop off(config(test_pd(), ff));
   JointLoop on(config(test_pd(), ff));
-  on.set_feedforward_enabled(true, 2000);
+  on.set_feedforward_mode(controller::FeedForwardMode::kVelocity, 2000);
   off.tick(0.0);
   on.tick(0.0);
   for (std::uint64_t k = 1; k <= 2000; ++k) {
@@ -191,13 +192,13 @@ TEST(JointLoopFeedForward, SwitchedOnWithoutRampJumpsByTheWholeFeedForward) {
   }
 }
 
-// Off: a loop given velocities, with feed-forward gains configured but not enabled, computes
-// what the position-only loop computes, bit for bit (the gains are 1/Kv: were `enabled`
+// Off: a loop given velocities, with feed-forward gains configured but not on (mode none), computes
+// what the position-only loop computes, bit for bit (the gains are 1/Kv: were the mode
 // ignored, the commands would differ by 0.2/Kv after the ramp).
 TEST(JointLoopFeedForward, OffByDefaultChangesNothing) {
-  auto off = controller::FeedForwardParams::for_plant(paper_plant().velocity_gain, 20.9, 0.418,
-                                                      false, 0.0, kTs);
-  off.enabled = false;
+  auto off = controller::FeedForwardParams::for_plant(
+      paper_plant().velocity_gain, 20.9, 0.418, controller::FeedForwardMode::kVelocity, 0.0, kTs);
+  off.mode = controller::FeedForwardMode::kNone;
   JointLoop a(config(test_fopd()));
   JointLoop b(config(test_fopd(), off));
   a.tick(0.0);
@@ -206,6 +207,109 @@ TEST(JointLoopFeedForward, OffByDefaultChangesNothing) {
     const double sp = 0.2 * static_cast<double>(k) * kTs;
     EXPECT_EQ(a.tick(sp).command, b.tick(sp, 0.2, 0.0).command);
   }
+}
+
+// A running loop switched between modes (the controller service's CHANGE_FEEDFORWARD reaches the
+// same DiscreteLaw::before_update through its FeedForwardHandover) under a reference of constant
+// acceleration a from rest: sp = a t^2 / 2, velocity a t, acceleration a, t = i Ts.
+//
+// Closed forms of the sampled loop (derived here, the continuous ones in feed_forward.hpp). The
+// velocity term is held over each sample: u_ff(t) = a t_k / Kv on [t_k, t_k + Ts), the ramp
+// a t / Kv minus a sawtooth of mean a Ts / (2 Kv) (its zero-mean part, of period Ts, gives the
+// same value at every sample instant once settled: a constant). Through eq. 1,
+// x = Kv / (s D(s)) u with D(0) = 1, D'(0) = 2 zh / wh, the ramp gives a t^2/2 - (2 zh/wh) a t
+// + const and the mean -a Ts t / 2 + const, so at the samples R - P u_ff = (2 zh/wh + Ts/2) a t
+// + const: a ramp of that slope, which the loop follows with the error slope / (C_d(1) Kv)
+// (PdRampErrorWithoutFeedForwardIsVOverKpKv; constants vanish through S, S(1) = 0). The
+// acceleration term adds the constant 2 zh a / (wh Kv), whose response is (2 zh/wh) a t + const:
+//   velocity:      e_ss = (2 zh/wh + Ts/2) a / (Kp Kv)
+//   acceleration:  e_ss = (Ts/2) a / (Kp Kv)
+// Paper plant (2 zh/wh = 0.04 s, Kv = 45.1), Kp = 0.3, Ts = 1 ms, a = 0.01 m/s^2:
+// 29.93 um and 0.3695 um. The PD loop's transient decays below e^-50 within 10 s (above).
+namespace {
+constexpr double kAcc = 0.01;  // m/s^2
+double accel_error(double two_zeta_over_wh, double ts) {
+  return (two_zeta_over_wh + ts / 2.0) * kAcc / (test_pd().kp * paper_plant().velocity_gain);
+}
+// Ticks 0 (hold) and 1 (the planner's hold at 0), then i = 0, 1, ... of the accelerating ramp.
+TickSample accel_tick(JointLoop& loop, std::uint64_t k) {
+  if (k == 0) return loop.tick(0.0);
+  if (k == 1) return loop.tick(0.0, 0.0, 0.0);
+  const double t = static_cast<double>(k - 2) * kTs;
+  return loop.tick(0.5 * kAcc * t * t, kAcc * t, kAcc);
+}
+}  // namespace
+
+// Velocity -> acceleration at tick T with a ramp of N ticks: up to T both loops are the same;
+// at T only the acceleration term's weight moves, by 1/N, so the command differs by exactly one
+// increment of it, g_a a / N (g_a = 2 zh / (wh Kv)), and by that more on each tick of the ramp;
+// afterwards the whole g_a a. Ten seconds on, each tracks with its closed-form error.
+TEST(JointLoopFeedForward, SwitchedToAccelerationMidMoveMovesOneIncrementAndTracksItsClosedForm) {
+  const std::uint64_t n = 50, on_tick = 3000, end = on_tick + 10000;
+  auto ff = velocity_ff(n);                              // mode velocity; both gains (for_plant)
+  const double ga = 0.04 / paper_plant().velocity_gain;  // 2 zh / (wh Kv)
+  ASSERT_NEAR(ff.acceleration_gain, ga, 1e-15);
+  JointLoop vel(config(test_pd(), ff));
+  JointLoop acc(config(test_pd(), ff));
+  acc.set_feedforward_mode(controller::FeedForwardMode::kAcceleration, on_tick);
+  const double step = ga * kAcc / static_cast<double>(n);
+  TickSample a{}, b{};
+  for (std::uint64_t k = 0; k <= end; ++k) {
+    const auto a_prev = a, b_prev = b;
+    a = accel_tick(vel, k);
+    b = accel_tick(acc, k);
+    if (k < on_tick) {
+      ASSERT_EQ(a.command, b.command) << "tick " << k;
+    } else if (k == on_tick) {
+      EXPECT_NEAR(b.command - a.command, step, 1e-15);
+      EXPECT_LE(std::fabs(b.command - b_prev.command),
+                std::fabs(a.command - a_prev.command) + step + 1e-15);
+    } else if (k < on_tick + n) {
+      EXPECT_NEAR((b.feedforward - a.feedforward) - (b_prev.feedforward - a_prev.feedforward), step,
+                  1e-15)
+          << "tick " << k;
+    } else {
+      ASSERT_NEAR(b.feedforward - a.feedforward, ga * kAcc, 1e-15) << "tick " << k;
+    }
+  }
+  EXPECT_NEAR(a.reference - a.position, accel_error(0.04, kTs), 1e-12);
+  EXPECT_NEAR(b.reference - b.position, accel_error(0.0, kTs), 1e-12);
+}
+
+// Off again (velocity -> none) mid-ramp: at T the command drops by one velocity increment,
+// v_T / (Kv N), and the loop returns to the ramp error without feed-forward, v / (Kp Kv)
+// (PdRampErrorWithoutFeedForwardIsVOverKpKv), where it had tracked with none (PdRampError...
+// Vanishes). Then on once more straight to acceleration: on a ramp (a = 0) the acceleration term
+// adds nothing, so the error returns to 0.
+TEST(JointLoopFeedForward, SwitchedOffMidMoveRampsOutToTheFeedbackOnlyError) {
+  const double v = 0.25;
+  const std::uint64_t n = 50, off_tick = 3000, on_tick = 13000, end = 23000;
+  JointLoop on(config(test_pd(), velocity_ff(n)));
+  JointLoop off(config(test_pd(), velocity_ff(n)));
+  off.set_feedforward_mode(controller::FeedForwardMode::kNone, off_tick);
+  on.tick(0.0);
+  off.tick(0.0);
+  const double increment = v / paper_plant().velocity_gain / static_cast<double>(n);
+  double e_off = 0.0;
+  for (std::uint64_t k = 1; k <= end; ++k) {
+    if (k == on_tick + 1) off.set_feedforward_mode(controller::FeedForwardMode::kAcceleration, k);
+    const double sp = k == 1 ? 0.0 : v * static_cast<double>(k - 2) * kTs;
+    const double vel = k == 1 ? 0.0 : v;
+    const auto a = on.tick(sp, vel, 0.0);
+    const auto b = off.tick(sp, vel, 0.0);
+    if (k < off_tick) {
+      ASSERT_EQ(a.command, b.command) << "tick " << k;
+    }
+    if (k == off_tick) {
+      EXPECT_NEAR(b.command - a.command, -increment, 1e-15);
+    }
+    if (k == on_tick) e_off = b.reference - b.position;
+    if (k == end) {
+      EXPECT_LT(std::fabs(a.reference - a.position), 1e-6);
+      EXPECT_LT(std::fabs(b.reference - b.position), 1e-6);
+    }
+  }
+  EXPECT_NEAR(e_off, v / (test_pd().kp * paper_plant().velocity_gain), 1e-9);
 }
 
 }  // namespace

@@ -18,6 +18,7 @@ std::span<const TopicInfo> topics() {
       {"bolter/joint_state", "bolter::msg::JointState", "control"},
       {"bolter/parameter_change", "bolter::msg::ParameterChange", "status"},
       {"bolter/controller_status", "bolter::msg::ControllerStatus", "status"},
+      {"bolter/plant_status", "bolter::msg::PlantStatus", "status"},
       {"bolter/heartbeat", "bolter::msg::Heartbeat", "status"},
       {"bolter/emergency_stop", "bolter::msg::EmergencyStop", "command"},
       {"bolter/run_event", "bolter::msg::RunEvent", "event"},

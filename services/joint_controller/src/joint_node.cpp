@@ -37,7 +37,7 @@ JointNode::JointNode(const config::JointConfig& joint, int joint_id, bool force_
   }
   if (const auto r = controller_.configure(setup_.controller); !r)
     throw ConfigureError(fmt::format("joint {}: {}", joint_id, r.error), 2);
-  law_.emplace(controller_, &handover_, setup_.feedforward);
+  law_.emplace(controller_, &handover_, setup_.feedforward, &ff_handover_);
   core_.emplace(*law_, options_.mode, setup_.timeouts.input_timeout_ticks);
   // Lockstep answers from the start (the plant waits for every match before tick 0 and resends
   // states until answered); real time only once start_delivering() is called.
@@ -51,11 +51,10 @@ JointNode::JointNode(const config::JointConfig& joint, int joint_id, bool force_
                    setup_.name, controller::type_name(g.type), g.kp, g.kd, g.mu,
                    setup_.gains_source, setup_.ts_s, setup_.controller.output_min,
                    setup_.controller.output_max,
-                   setup_.feedforward.enabled ? fmt::format("1/Kv={:.6g} acc={:.6g} ramp {} ticks",
-                                                            setup_.feedforward.velocity_gain,
-                                                            setup_.feedforward.acceleration_gain,
-                                                            setup_.feedforward.ramp_ticks)
-                                              : std::string("off"),
+                   fmt::format("{} (1/Kv={:.6g} acc={:.6g} ramp {} ticks)",
+                               controller::mode_name(setup_.feedforward.mode),
+                               setup_.feedforward.velocity_gain,
+                               setup_.feedforward.acceleration_gain, setup_.feedforward.ramp_ticks),
                    why.empty() ? "yes" : "NO (forced)",
                    report.margins.phase_margin_deg
                        ? fmt::format(", phase margin {:.1f} deg", *report.margins.phase_margin_deg)
@@ -187,7 +186,13 @@ void JointNode::answer_change(std::uint64_t id, msg::ChangeResult result, std::u
 void JointNode::poll_parameter_changes() {
   msg::ParameterChange m;
   while (change_reader_.take(m)) {
-    if (m.joint() != joint_key_ || m.kind() == msg::CHANGE_SHAPER) continue;  // shaper: its own
+    // Shaper and load changes are the shaper's and the plant emulator's.
+    if (m.joint() != joint_key_ || m.kind() == msg::CHANGE_SHAPER || m.kind() == msg::CHANGE_LOAD)
+      continue;
+    if (m.kind() == msg::CHANGE_FEEDFORWARD) {
+      judge_feedforward(m);
+      continue;
+    }
     if (!book_.judge(m.request_id())) continue;  // a re-send of the request judged last
     bs::ChangeRequest req;
     const auto given = [](double v) { return std::isnan(v) ? std::nullopt : std::optional(v); };
@@ -235,7 +240,14 @@ void JointNode::poll_parameter_changes() {
   core_lock_.lock();
   const auto applied_id = handover_.applied_id, applied_tick = handover_.applied_tick;
   const auto gains = controller_.params().gains;
+  const auto ff_id = ff_handover_.applied_id, ff_tick = ff_handover_.applied_tick;
   core_lock_.unlock();
+  if (ff_book_.adopted(ff_id) != 0) {
+    std::cout << fmt::format("{}: feed-forward change {} in effect from tick {}", service_, ff_id,
+                             ff_tick)
+              << std::endl;
+    answer_change(ff_id, msg::CHANGE_ACCEPTED, ff_tick, "");
+  }
   if (book_.adopted(applied_id) != 0) {
     status_.kp(gains.kp);
     status_.kd(gains.kd);
@@ -245,6 +257,34 @@ void JointNode::poll_parameter_changes() {
               << std::endl;
     answer_change(applied_id, msg::CHANGE_ACCEPTED, applied_tick, "");
   }
+}
+
+// CHANGE_FEEDFORWARD: judged here, staged for the law's before_update (its own handover and
+// book: a gain change and a feed-forward switch may be staged at once).
+void JointNode::judge_feedforward(const msg::ParameterChange& m) {
+  if (!ff_book_.judge(m.request_id())) return;
+  const auto d = bs::evaluate_feedforward_change(setup_, m.feedforward().to_string());
+  if (!d.accepted) {
+    spdlog::warn("{}: feed-forward change {} from '{}' refused: {}", service_, m.request_id(),
+                 m.source(), d.reason);
+    answer_change(m.request_id(), msg::CHANGE_REFUSED, 0, d.reason);
+    return;
+  }
+  core_lock_.lock();
+  const bool replaced = ff_handover_.staged;
+  ff_handover_.mode = d.mode;
+  ff_handover_.staged = true;
+  ff_handover_.id = m.request_id();
+  ff_handover_.at_tick = m.at_tick();
+  core_lock_.unlock();
+  if (const auto superseded = ff_book_.stage(m.request_id(), replaced))
+    answer_change(superseded, msg::CHANGE_REFUSED, 0,
+                  bs::ChangeBook::superseded_reason(m.request_id()));
+  std::cout << fmt::format("{}: feed-forward change {} from '{}' accepted: {}; takes effect at {}",
+                           service_, m.request_id(), m.source(), d.summary,
+                           m.at_tick() ? fmt::format("tick {}", m.at_tick()) : "the next tick")
+            << std::endl;
+  answer_change(m.request_id(), msg::CHANGE_PENDING, m.at_tick(), "");
 }
 
 std::string JointNode::summary() {

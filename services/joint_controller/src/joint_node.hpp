@@ -91,6 +91,7 @@ class JointNode {
 
   void answer_change(std::uint64_t id, msg::ChangeResult result, std::uint64_t tick,
                      const std::string& reason);
+  void judge_feedforward(const msg::ParameterChange& m);
 
   const int joint_id_;
   const std::uint8_t joint_key_;
@@ -100,6 +101,7 @@ class JointNode {
   controller::DiscreteController controller_;
   // A parameter change on its way from the main thread to the loop (guarded by core_lock_).
   loop::DesignHandover handover_;
+  loop::FeedForwardHandover ff_handover_;  // a feed-forward switch, the same way
   // Activated at the first sample, as JointLoop; with the joint's feed-forward (emplaced once
   // the setup is known).
   std::optional<loop::DiscreteLaw> law_;
@@ -125,7 +127,8 @@ class JointNode {
   std::uint64_t last_status_block_ = std::numeric_limits<std::uint64_t>::max();  // none yet
   std::uint64_t status_seq_ = 0;
   msg::ControllerStatus status_;
-  services::ChangeBook book_;  // which request each ParameterChange answer is for
+  services::ChangeBook book_;     // which request each ParameterChange answer is for (gains)
+  services::ChangeBook ff_book_;  // ... (feed-forward switches)
   std::chrono::steady_clock::time_point next_beat_;
 };
 

@@ -10,6 +10,7 @@
 #include <iostream>
 
 #include "bolter/services/joint_setup.hpp"
+#include "bolter/services/parameter_change.hpp"
 #include "bolter/services/service_runtime.hpp"
 
 namespace bolter::plant_emulator {
@@ -56,6 +57,8 @@ Emulator::Emulator(const Options& o, Engine engine, bt::Participant& p,
   for (size_t j = 0; j < kJointCount; ++j) {
     cb_box_.states[j].joint(static_cast<std::uint8_t>(j + 1));
     main_box_.states[j].joint(static_cast<std::uint8_t>(j + 1));
+    plant_status_[j].joint(static_cast<std::uint8_t>(j + 1));
+    plant_status_[j].force_n(engine_.joints_force_n(static_cast<int>(j + 1)));
   }
   create_endpoints(p);
 }
@@ -74,6 +77,8 @@ void Emulator::create_endpoints(bt::Participant& p) {
           p.create_writer<msg::JointState>(bs::joint_topic("bolter/joint_state", j),
                                            bt::WriterOptions{.qos = bs::hot_path_qos(o_.hot_qos)});
   arm_writer_ = p.create_writer<msg::ArmState>("bolter/arm_state");
+  change_reader_ = p.create_reader<msg::ParameterChange>("bolter/parameter_change");
+  plant_status_writer_ = p.create_writer<msg::PlantStatus>("bolter/plant_status");
   run_state_writer_ = p.create_writer<msg::RunState>("bolter/run_state");
   command_reader_ = p.create_reader<msg::ValveCommand>(
       "bolter/valve_command",
@@ -137,6 +142,66 @@ int Emulator::run() {
   // before it, which is start-up, not stepping; the floor loops measure from tick 0 too).
   const auto t_start = scheduler_->start_ns() ? scheduler_->start_ns() : t_begin;
   return finish(t_end - t_start);
+}
+
+void Emulator::answer_load(int joint, std::uint64_t id, msg::ChangeResult result,
+                           std::uint64_t tick, const std::string& reason) {
+  auto& s = plant_status_[static_cast<size_t>(joint - 1)];
+  s.header().seq(++plant_status_seq_);
+  s.header().tick(tick);
+  s.header().stamp_ns(bs::realtime_ns());
+  s.change_id(id);
+  s.change_result(result);
+  s.change_tick(tick);
+  s.change_reason(reason.substr(0, 255));
+  plant_status_writer_.write(s);
+}
+
+void Emulator::poll_load_changes() {
+  msg::ParameterChange m;
+  while (change_reader_.take(m)) {
+    if (m.kind() != msg::CHANGE_LOAD) continue;  // the controllers' and the shaper's
+    const int j = m.joint();
+    if (j < 1 || j > kJointCount) {
+      spdlog::warn("load change {} from '{}' for joint {}: ignored (joints are 1..6)",
+                   m.request_id(), m.source(), j);
+      continue;
+    }
+    auto& book = load_books_[static_cast<size_t>(j - 1)];
+    if (!book.judge(m.request_id())) continue;  // a re-send of the request judged last
+    auto d = bs::evaluate_load_change(m.force_n());
+    if (d.accepted && !engine_.takes_load(j)) {
+      d.accepted = false;
+      d.reason = fmt::format(
+          "joint {}'s linear model has no load path (give plant.load.moving_mass_kg)", j);
+    }
+    if (!d.accepted) {
+      spdlog::warn("plant_emulator: load change {} from '{}' for joint {} refused: {}",
+                   m.request_id(), m.source(), j, d.reason);
+      answer_load(j, m.request_id(), msg::CHANGE_REFUSED, 0, d.reason);
+      continue;
+    }
+    const auto replaced = engine_.stage_load(j, {m.request_id(), d.force_n, m.at_tick()});
+    if (const auto superseded = book.stage(m.request_id(), replaced != 0))
+      answer_load(j, superseded, msg::CHANGE_REFUSED, 0,
+                  bs::ChangeBook::superseded_reason(m.request_id()));
+    std::cout << fmt::format(
+                     "plant_emulator: load change {} from '{}' for joint {} accepted: {}; takes "
+                     "effect at {}",
+                     m.request_id(), m.source(), j, d.summary,
+                     m.at_tick() ? fmt::format("tick {}", m.at_tick()) : "the next tick")
+              << std::endl;
+    answer_load(j, m.request_id(), msg::CHANGE_PENDING, m.at_tick(), "");
+  }
+  for (int j = 1; j <= kJointCount; ++j) {
+    const auto a = engine_.applied_load(j);
+    if (load_books_[static_cast<size_t>(j - 1)].adopted(a.id) == 0) continue;
+    plant_status_[static_cast<size_t>(j - 1)].force_n(a.force_n);
+    std::cout << fmt::format("plant_emulator: load change {} for joint {} in effect from tick {}",
+                             a.id, j, a.tick)
+              << std::endl;
+    answer_load(j, a.id, msg::CHANGE_ACCEPTED, a.tick, "");
+  }
 }
 
 std::int64_t Emulator::lockstep_stamp(std::uint64_t k) const {

@@ -14,6 +14,7 @@
 #include "bolter/plant_emulator/engine.hpp"
 #include "bolter/plant_emulator/run_control.hpp"
 #include "bolter/plant_emulator/scheduler.hpp"
+#include "bolter/services/change_book.hpp"
 #include "bolter/services/concurrency.hpp"
 
 namespace bolter::plant_emulator {
@@ -46,6 +47,9 @@ class Emulator final : public PlantPort {
            const transport::ShutdownSignal& shutdown);
 
   bool wait_ready();
+  // One thread, about every 10 ms: judges the CHANGE_LOAD requests received (README "Load
+  // changes"), stages the accepted ones in the engine and answers on bolter/plant_status.
+  void poll_load_changes();
   // Runs the scheduler to the end; prints the summary, writes the recording. Exit status.
   int run();
 
@@ -76,6 +80,8 @@ class Emulator final : public PlantPort {
   void create_endpoints(transport::Participant& p);
   std::int64_t lockstep_stamp(std::uint64_t k) const;
   int finish(std::int64_t wall_ns);
+  void answer_load(int joint, std::uint64_t id, msg::ChangeResult result, std::uint64_t tick,
+                   const std::string& reason);
 
   const Options& o_;
   Engine engine_;
@@ -94,6 +100,8 @@ class Emulator final : public PlantPort {
   transport::Reader<msg::RunCommand> run_command_reader_;
   transport::Reader<msg::EmergencyStop> estop_reader_;
   transport::Reader<msg::ShapedReference> reference_reader_;
+  transport::Reader<msg::ParameterChange> change_reader_;  // polled by poll_load_changes()
+  transport::Writer<msg::PlantStatus> plant_status_writer_;
 
   std::array<std::array<services::SeqLockBox<RefSample>, kRefRing>, kJointCount> refs_;
   std::array<services::SeqLockBox<RefSample>, kJointCount> latest_ref_;
@@ -101,6 +109,10 @@ class Emulator final : public PlantPort {
   std::atomic<int> keyed_state_readers_{0};
   Outbox cb_box_, main_box_;
   std::uint64_t run_state_seq_ = 0;
+  // poll_load_changes()'s: per joint, the answer sample and the request bookkeeping.
+  std::array<msg::PlantStatus, kJointCount> plant_status_;
+  std::array<services::ChangeBook, kJointCount> load_books_;
+  std::uint64_t plant_status_seq_ = 0;
 };
 
 }  // namespace bolter::plant_emulator

@@ -21,6 +21,7 @@ JointModel JointModel::nonlinear(const plant::NonlinearCylinderParams& params, d
   p.initial_position_m = x0;
   m.model_.emplace<plant::NonlinearCylinder>(p);
   m.ts_ = ts_s;
+  m.takes_load_ = true;
   return m;
 }
 
@@ -36,6 +37,7 @@ JointModel JointModel::linear(const plant::LinearPlant& plant, double ts_s, doub
   m.model_ = p;
   m.ts_ = ts_s;
   m.load_ = load;
+  m.takes_load_ = true;
   return m;
 }
 
@@ -101,7 +103,45 @@ Engine::Engine(std::array<JointModel, kJointCount> joints,
 Engine::Engine(std::array<JointModel, kJointCount> joints, int command_timeout_ticks, double ts_s)
     : Engine(std::move(joints), filled(command_timeout_ticks), ts_s) {}
 
+std::uint64_t Engine::stage_load(int joint, const LoadChange& c) noexcept {
+  const auto j = static_cast<std::size_t>(joint - 1);
+  auto& s = *loads_;
+  s.lock.lock();
+  const auto replaced = s.is_staged[j] ? s.staged[j].id : 0;
+  s.staged[j] = c;
+  s.is_staged[j] = true;
+  s.any.store(true, std::memory_order_release);
+  s.lock.unlock();
+  return replaced;
+}
+
+LoadApplied Engine::applied_load(int joint) const noexcept {
+  LoadApplied a;
+  loads_->applied[static_cast<std::size_t>(joint - 1)].load(a);
+  return a;
+}
+
+// Before stepping from tick_: every staged change due at it (only when one is staged).
+void Engine::take_over_loads() noexcept {
+  auto& s = *loads_;
+  s.lock.lock();
+  bool left = false;
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    if (!s.is_staged[j]) continue;
+    if (tick_ < s.staged[j].at_tick) {
+      left = true;
+      continue;
+    }
+    joints_[j].set_force(s.staged[j].force_n);
+    s.applied[j].store({s.staged[j].id, tick_, s.staged[j].force_n});
+    s.is_staged[j] = false;
+  }
+  s.any.store(left, std::memory_order_release);
+  s.lock.unlock();
+}
+
 void Engine::advance(const std::array<std::optional<ValveInput>, kJointCount>& fresh) noexcept {
+  if (loads_->any.load(std::memory_order_acquire)) take_over_loads();
   for (std::size_t j = 0; j < kJointCount; ++j) {
     decisions_[j] = guards_[j].decide(fresh[j]);
     if (estop_) {

@@ -136,7 +136,7 @@ int run(int argc, char** argv) {
       timeout_ticks[idx] = setup.timeouts.command_timeout_ticks;
       if (setup.cylinder)
         models[idx] = pe::JointModel::nonlinear(*setup.cylinder, ts, x0[idx], setup.load);
-      else if (setup.load.any())
+      else if (setup.load_moving_mass_kg > 0.0)  // with the load path (CHANGE_LOAD acts)
         models[idx] = pe::JointModel::linear(setup.design_plant, ts, x0[idx], setup.load,
                                              setup.load_moving_mass_kg);
       else
@@ -177,8 +177,15 @@ int run(int argc, char** argv) {
     bs::Heartbeat heartbeat(participant, "plant_emulator", 1.0);
     pe::Emulator emu(o, std::move(*engine), participant, shutdown);
     std::atomic<bool> stop_beat{false};
+    // The heartbeat once a second; the load changes every 10 ms.
     std::thread beat([&] {
-      while (!stop_beat.load() && !shutdown.wait_for(1s)) heartbeat.beat(msg::HEALTH_OK, "");
+      auto next_beat = std::chrono::steady_clock::now() + 1s;
+      while (!stop_beat.load() && !shutdown.wait_for(10ms)) {
+        emu.poll_load_changes();
+        if (std::chrono::steady_clock::now() < next_beat) continue;
+        next_beat += 1s;
+        heartbeat.beat(msg::HEALTH_OK, "");
+      }
     });
     int rc = 0;
     if (emu.wait_ready()) rc = emu.run();

@@ -112,7 +112,7 @@ CommandResult run_step(const StepOptions& opt) {
     t.velocity_m_s = option_number(opt.ramp_velocity, "--ramp-velocity", 0.25);
     // The joint's own feed-forward when its file has one; else the inverse of the plant's eq. 1
     // with the schema's default ramp (50 ms).
-    const bool own = joint && joint->setup.feedforward.enabled;
+    const bool own = joint && joint->setup.feedforward.enabled();
     const double ramp_s =
         own ? static_cast<double>(joint->setup.feedforward.ramp_ticks) * run.ts_s : 0.05;
     if (own && !opt.feedforward_acceleration)
@@ -120,7 +120,9 @@ CommandResult run_step(const StepOptions& opt) {
     else
       t.feedforward = controller::FeedForwardParams::for_plant(
           req.plant.velocity_gain, req.plant.omega_h, req.plant.zeta_h,
-          opt.feedforward_acceleration, ramp_s, run.ts_s);
+          opt.feedforward_acceleration ? controller::FeedForwardMode::kAcceleration
+                                       : controller::FeedForwardMode::kVelocity,
+          ramp_s, run.ts_s);
     t.duration_s = run.duration_s + static_cast<double>(t.feedforward.ramp_ticks) * run.ts_s;
     const auto tr = as_bad_input([&] { return run_tracking(t); });
     result.json["tracking"] = tracking_json(t, tr);

@@ -57,7 +57,10 @@ nlohmann::json tracking_json(const TrackingRequest& r, const TrackingRun& run) {
   j["ramp_velocity_m_s"] = r.velocity_m_s;
   j["ramp_duration_s"] = r.duration_s;
   j["feedforward_velocity_gain"] = r.feedforward.velocity_gain;
-  j["feedforward_acceleration_gain"] = r.feedforward.acceleration_gain;
+  j["feedforward_acceleration_gain"] =
+      r.feedforward.mode == controller::FeedForwardMode::kAcceleration
+          ? r.feedforward.acceleration_gain
+          : 0.0;
   j["feedforward_ramp_ticks"] = r.feedforward.ramp_ticks;
   j["predicted_error_without_m"] = run.predicted_error_m;
   j["error_without_m"] = run.error_without_m;

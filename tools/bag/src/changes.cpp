@@ -32,8 +32,18 @@ using Key = std::tuple<ChangeTarget, int, std::uint64_t>;  // target, joint, req
 
 }  // namespace
 
+ChangeTarget target_of(msg::ParameterChangeKind kind) {
+  return kind == msg::CHANGE_SHAPER ? ChangeTarget::kShaper
+         : kind == msg::CHANGE_LOAD ? ChangeTarget::kPlant
+                                    : ChangeTarget::kController;
+}
+
+namespace {}  // namespace
+
 std::string_view to_string(ChangeTarget t) {
-  return t == ChangeTarget::kController ? "controller" : "shaper";
+  return t == ChangeTarget::kController ? "controller"
+         : t == ChangeTarget::kShaper   ? "shaper"
+                                        : "plant";
 }
 
 std::string describe(const EffectiveChange& c) {
@@ -56,12 +66,14 @@ std::vector<EffectiveChange> effective_changes(const BagReader& bag, bool with_r
     if (s.change_id() != 0 && s.change_result() == msg::CHANGE_ACCEPTED)
       accepted.try_emplace(Key{ChangeTarget::kShaper, s.joint(), s.change_id()}, s.change_tick());
   });
+  each<msg::PlantStatus>(bag, "bolter/plant_status", [&](const auto& s) {
+    if (s.change_id() != 0 && s.change_result() == msg::CHANGE_ACCEPTED)
+      accepted.try_emplace(Key{ChangeTarget::kPlant, s.joint(), s.change_id()}, s.change_tick());
+  });
   std::map<Key, msg::ParameterChange> requests;  // the first sample of each (re-sends repeat it)
   if (with_requests)                             // the answers alone need no pass over the requests
     each<msg::ParameterChange>(bag, "bolter/parameter_change", [&](const auto& m) {
-      const auto target =
-          m.kind() == msg::CHANGE_SHAPER ? ChangeTarget::kShaper : ChangeTarget::kController;
-      requests.try_emplace(Key{target, m.joint(), m.request_id()}, m);
+      requests.try_emplace(Key{target_of(m.kind()), m.joint(), m.request_id()}, m);
     });
   std::vector<EffectiveChange> out;
   for (const auto& [key, tick] : accepted) {

@@ -140,7 +140,8 @@ CheckPlan plan_check(const BagReader& bag, const CheckInputs& in) {
                                        "--meta",
                                        "mode={mode}"};
   // The services' answers too: check compares the ticks the changes took effect at.
-  if (!plan.changes.empty()) rec_args[4] += ",bolter/controller_status,bolter/shaper_status";
+  if (!plan.changes.empty())
+    rec_args[4] += ",bolter/controller_status,bolter/shaper_status,bolter/plant_status";
   // A larger socket receive buffer: a recorder starved of CPU must not drop what it compares.
   if (!in.recorder_dds_config.empty())
     rec_args.insert(rec_args.end(),

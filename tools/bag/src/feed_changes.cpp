@@ -69,6 +69,12 @@ int feed_changes(const BagReader& bag, const bt::ParticipantOptions& popts, cons
         note(ChangeTarget::kShaper, s.joint(), s.change_id(), s.change_result(), s.change_tick(),
              s.change_reason().to_string());
       }});
+  auto plant_reader = participant.create_reader<msg::PlantStatus>(
+      "bolter/plant_status",
+      bt::ReaderOptions<msg::PlantStatus>{.on_sample = [&](const msg::PlantStatus& s) {
+        note(ChangeTarget::kPlant, s.joint(), s.change_id(), s.change_result(), s.change_tick(),
+             s.change_reason().to_string());
+      }});
   const auto answer_of = [&](const EffectiveChange& c) -> std::optional<Answer> {
     std::lock_guard lock(m);
     const auto it = answers.find(Key{c.target, c.joint, c.request.request_id()});

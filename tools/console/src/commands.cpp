@@ -8,12 +8,14 @@
 #include <limits>
 #include <map>
 
+#include "bolter/controller/feed_forward.hpp"
+
 namespace bolter::console {
 
 namespace {
 
 constexpr std::string_view kConsoleCommands =
-    "status, wait, wait-done, wait-services, set, tune, shaper, help, quit";
+    "status, wait, wait-done, wait-services, set, tune, shaper, feedforward, load, help, quit";
 constexpr const char* kShaperTypes[] = {"none", "zv", "zvd", "zvdd", "ei", "ei2", "ei3", "mzv"};
 
 bool parse_number(const std::string& word, double& out, std::string& error, std::string_view what) {
@@ -43,18 +45,23 @@ bool parse_joint(const std::string& cmd, const std::string& word, goals::JointNa
   return false;
 }
 
-// set / tune / shaper: "CMD JOINT [TYPE] key=value... [auto]".
+// set / tune / shaper / feedforward / load: "CMD JOINT [TYPE|MODE|FORCE_N] key=value... [auto]".
 std::string parse_change(const std::vector<std::string>& w, goals::JointNames names,
                          ParameterChange& c) {
   const std::string& cmd = w[0];
-  c.kind = cmd == "set"    ? ParameterChange::Kind::kSet
-           : cmd == "tune" ? ParameterChange::Kind::kTune
-                           : ParameterChange::Kind::kShaper;
-  const char* usage = c.kind == ParameterChange::Kind::kSet
-                          ? "set JOINT kp=V [kd=V] [mu=V] [at=TICK]"
-                      : c.kind == ParameterChange::Kind::kTune
-                          ? "tune JOINT wcg=RAD_S pm=DEG [at=TICK]"
-                          : "shaper JOINT TYPE [omega=RAD_S zeta=Z | auto] [at=TICK]";
+  c.kind = cmd == "set"           ? ParameterChange::Kind::kSet
+           : cmd == "tune"        ? ParameterChange::Kind::kTune
+           : cmd == "feedforward" ? ParameterChange::Kind::kFeedForward
+           : cmd == "load"        ? ParameterChange::Kind::kLoad
+                                  : ParameterChange::Kind::kShaper;
+  const char* usage =
+      c.kind == ParameterChange::Kind::kSet    ? "set JOINT kp=V [kd=V] [mu=V] [at=TICK]"
+      : c.kind == ParameterChange::Kind::kTune ? "tune JOINT wcg=RAD_S pm=DEG [at=TICK]"
+      : c.kind == ParameterChange::Kind::kFeedForward
+          ? "feedforward JOINT none|velocity|acceleration [at=TICK]"
+      : c.kind == ParameterChange::Kind::kLoad
+          ? "load JOINT FORCE_N [at=TICK]"
+          : "shaper JOINT TYPE [omega=RAD_S zeta=Z | auto] [at=TICK]";
   if (w.size() < 3) return fmt::format("{}: usage: {}", cmd, usage);
   std::string error;
   if (!parse_joint(cmd, w[1], names, c.joint, error)) return error;
@@ -70,6 +77,20 @@ std::string parse_change(const std::vector<std::string>& w, goals::JointNames na
     if (!known)
       return fmt::format("shaper: unknown type '{}' (none, zv, zvd, zvdd, ei, ei2, ei3, mzv)",
                          c.shaper_type);
+    i = 3;
+  }
+  if (c.kind == ParameterChange::Kind::kFeedForward) {
+    c.feedforward = w[2];
+    if (!controller::parse_feedforward_mode(c.feedforward))
+      return fmt::format("feedforward: unknown mode '{}' ({})", c.feedforward,
+                         fmt::join(controller::kFeedForwardModeNames, ", "));
+    i = 3;
+  }
+  if (c.kind == ParameterChange::Kind::kLoad) {
+    // The service checks the range (the parameter file's); a number is all the grammar asks.
+    const auto v = goals::parse_number(w[2], "load FORCE_N", error);
+    if (!v) return error;
+    c.force_n = *v;
     i = 3;
   }
   std::map<std::string, double> given;
@@ -135,6 +156,9 @@ std::string parse_change(const std::vector<std::string>& w, goals::JointNames na
       }
       break;
     }
+    case ParameterChange::Kind::kFeedForward:
+    case ParameterChange::Kind::kLoad:
+      break;
   }
   return "";
 }
@@ -145,9 +169,11 @@ msg::ParameterChange to_message(const ParameterChange& c) {
   msg::ParameterChange m;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   m.joint(static_cast<std::uint8_t>(c.joint));
-  m.kind(c.kind == ParameterChange::Kind::kSet    ? msg::CHANGE_SET_GAINS
-         : c.kind == ParameterChange::Kind::kTune ? msg::CHANGE_TUNE
-                                                  : msg::CHANGE_SHAPER);
+  m.kind(c.kind == ParameterChange::Kind::kSet           ? msg::CHANGE_SET_GAINS
+         : c.kind == ParameterChange::Kind::kTune        ? msg::CHANGE_TUNE
+         : c.kind == ParameterChange::Kind::kFeedForward ? msg::CHANGE_FEEDFORWARD
+         : c.kind == ParameterChange::Kind::kLoad        ? msg::CHANGE_LOAD
+                                                         : msg::CHANGE_SHAPER);
   m.at_tick(c.at_tick);
   m.kp(c.kp.value_or(nan));
   m.kd(c.kd.value_or(nan));
@@ -158,6 +184,8 @@ msg::ParameterChange to_message(const ParameterChange& c) {
   m.shaper_auto(c.shaper_auto);
   m.omega_rad_s(c.omega_rad_s);
   m.zeta(c.zeta);
+  m.feedforward(c.feedforward);
+  m.force_n(c.force_n);
   return m;
 }
 
@@ -187,7 +215,8 @@ ParseResult parse_command(std::string_view raw, goals::JointNames joints) {
     c.kind = name == "status" ? CommandKind::kStatus
              : name == "help" ? CommandKind::kHelp
                               : CommandKind::kQuit;
-  } else if (name == "set" || name == "tune" || name == "shaper") {
+  } else if (name == "set" || name == "tune" || name == "shaper" || name == "feedforward" ||
+             name == "load") {
     c.kind = CommandKind::kParameterChange;
     if (auto e = parse_change(w, joints, c.change); !e.empty()) return fail(std::move(e));
   } else if (name == "wait") {
@@ -258,6 +287,11 @@ std::string help_text() {
   shaper JOINT TYPE [omega=RAD_S zeta=Z | auto] [at=TICK]
                                         the joint's input shaper (TYPE none, zv, zvd, zvdd,
                                         ei, ei2, ei3, mzv)
+  feedforward JOINT none|velocity|acceleration [at=TICK]
+                                        the joint controller's reference feed-forward
+                                        (ramped in or out over controller.feedforward_ramp_s)
+  load JOINT FORCE_N [at=TICK]          the plant emulator's constant force on the joint
+                                        (N, positive extends; replaces the file's load force)
                                         each waits for the answer: accepted (from tick N) or
                                         refused with the reason (checked for stability first)
   help | quit | exit

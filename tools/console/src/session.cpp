@@ -72,6 +72,18 @@ Session::Session(const Options& opt, std::optional<bolter::config::Params> param
     seen_.cv.notify_all();
   };
   shaper_reader_ = participant_.create_reader<msg::ShaperStatus>("bolter/shaper_status", ss);
+  bt::ReaderOptions<msg::PlantStatus> ps;
+  ps.on_sample = [this](const msg::PlantStatus& s) {
+    if (s.change_id() == 0) return;
+    {
+      std::lock_guard lock(seen_.m);
+      seen_.changes[s.change_id()] = {s.change_result(), s.change_tick(),
+                                      s.change_reason().to_string()};
+      seen_.changes[s.change_id()].force_n = s.force_n();
+    }
+    seen_.cv.notify_all();
+  };
+  plant_reader_ = participant_.create_reader<msg::PlantStatus>("bolter/plant_status", ps);
   bt::ReaderOptions<msg::Heartbeat> hs;
   hs.on_sample = [this](const msg::Heartbeat& h) {
     {
@@ -95,6 +107,7 @@ Session::~Session() {
   setpoint_reader_ = {};
   controller_reader_ = {};
   shaper_reader_ = {};
+  plant_reader_ = {};
   heartbeat_reader_ = {};
 }
 
@@ -223,16 +236,22 @@ int Session::send_goal(const bc::Command& c) {
 }
 
 int Session::send_change(const bc::Command& c) {
-  const bool shaper = c.change.kind == bc::ParameterChange::Kind::kShaper;
-  const char* who = shaper ? "shaper" : "joint controller";
+  using Kind = bc::ParameterChange::Kind;
+  const bool shaper = c.change.kind == Kind::kShaper;
+  const bool plant = c.change.kind == Kind::kLoad;
+  const char* who = shaper ? "shaper" : plant ? "plant emulator" : "joint controller";
   const auto timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
       std::chrono::duration<double>(opt_.timeout_s));
   if (!change_writer_.wait_for_matched(1, timeout) ||
-      !(shaper ? shaper_reader_.wait_for_matched(1, timeout)
-               : controller_reader_.wait_for_matched(1, timeout))) {
+      !(shaper  ? shaper_reader_.wait_for_matched(1, timeout)
+        : plant ? plant_reader_.wait_for_matched(1, timeout)
+                : controller_reader_.wait_for_matched(1, timeout))) {
     std::cerr << fmt::format(
         "bolter-console: no {} matched bolter/parameter_change and {} within {:g} s\n", who,
-        shaper ? "bolter/shaper_status" : "bolter/controller_status", opt_.timeout_s);
+        shaper  ? "bolter/shaper_status"
+        : plant ? "bolter/plant_status"
+                : "bolter/controller_status",
+        opt_.timeout_s);
     return kExitNoAnswer;
   }
   msg::ParameterChange m = bc::to_message(c.change);
@@ -279,8 +298,11 @@ int Session::send_change(const bc::Command& c) {
   }
   if (answer->result == msg::CHANGE_PENDING)
     say(fmt::format("{}: accepted, takes effect at tick {}", c.text, answer->tick));
-  else if (shaper)
+  else if (shaper || c.change.kind == Kind::kFeedForward)
     say(fmt::format("{}: accepted, in effect from tick {}", c.text, answer->tick));
+  else if (plant)
+    say(fmt::format("{}: accepted, in effect from tick {} (force {} N)", c.text, answer->tick,
+                    answer->force_n));
   else
     say(fmt::format("{}: accepted, in effect from tick {} (kp={} kd={} mu={})", c.text,
                     answer->tick, answer->kp, answer->kd, answer->mu));

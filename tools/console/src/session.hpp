@@ -65,6 +65,7 @@ struct Observed {
     std::uint64_t tick = 0;
     std::string reason;
     double kp = 0, kd = 0, mu = 0;
+    double force_n = 0;  // a load change's (PlantStatus)
   };
   std::map<std::uint64_t, ChangeAnswer> changes;
 };
@@ -119,6 +120,7 @@ class Session {
   bt::Reader<msg::ShapedReference> reference_reader_;
   bt::Reader<msg::JointSetpoint> setpoint_reader_;
   bt::Reader<msg::ShaperStatus> shaper_reader_;
+  bt::Reader<msg::PlantStatus> plant_reader_;
   bt::Reader<msg::ControllerStatus> controller_reader_;
   bt::Reader<msg::Heartbeat> heartbeat_reader_;
   Observed seen_;

@@ -193,6 +193,40 @@ TEST(ParameterChanges, ShaperTakesATypeAndAModeOrAuto) {
   EXPECT_EQ(to_message(c.change).shaper_type(), "none");
 }
 
+TEST(ParameterChanges, FeedForwardTakesAModeAndLoadAForce) {
+  Command c = parse_ok("feedforward 3 velocity at=1500");
+  EXPECT_EQ(c.kind, CommandKind::kParameterChange);
+  EXPECT_EQ(c.change.kind, ParameterChange::Kind::kFeedForward);
+  EXPECT_EQ(c.change.joint, 3);
+  msg::ParameterChange m = to_message(c.change);
+  EXPECT_EQ(m.kind(), msg::CHANGE_FEEDFORWARD);
+  EXPECT_EQ(m.feedforward(), "velocity");
+  EXPECT_EQ(m.at_tick(), 1500u);
+  EXPECT_EQ(to_message(parse_ok("feedforward 1 none").change).feedforward(), "none");
+  c = parse_ok("load 1 -5000");
+  EXPECT_EQ(c.change.kind, ParameterChange::Kind::kLoad);
+  m = to_message(c.change);
+  EXPECT_EQ(m.kind(), msg::CHANGE_LOAD);
+  EXPECT_EQ(m.joint(), 1);
+  EXPECT_EQ(m.force_n(), -5000.0);
+  EXPECT_EQ(m.at_tick(), 0u);
+  EXPECT_EQ(to_message(parse_ok("load 2 1.5e3 at=20").change).force_n(), 1500.0);
+}
+
+TEST(ParameterChanges, BadFeedForwardAndLoadInputIsAnErrorNamingTheProblem) {
+  EXPECT_EQ(parse_error("feedforward 3 jerk"),
+            "feedforward: unknown mode 'jerk' (none, velocity, acceleration)");
+  EXPECT_EQ(parse_error("feedforward 3"),
+            "feedforward: usage: feedforward JOINT none|velocity|acceleration [at=TICK]");
+  EXPECT_EQ(parse_error("load 1"), "load: usage: load JOINT FORCE_N [at=TICK]");
+  EXPECT_THAT(parse_error("load 1 nan"), HasSubstr("'nan' is not a"));
+  EXPECT_THAT(parse_error("load 1 inf"), HasSubstr("'inf' is not a"));
+  EXPECT_EQ(parse_error("load 1 100 kp=2"), "load: unknown key 'kp' (keys: at)");
+  EXPECT_EQ(parse_error("feedforward 3 velocity at=0"),
+            "feedforward: at must be a tick number >= 1, got 0");
+  EXPECT_THAT(parse_error("load 9 100"), HasSubstr("joint '9' is not one of 1..6"));
+}
+
 TEST(ParameterChanges, BadInputIsAnErrorNamingTheProblem) {
   EXPECT_THAT(parse_error("set 3 kp=nan"), HasSubstr("'nan' is not a"));
   EXPECT_THAT(parse_error("set 3 kp=inf"), HasSubstr("'inf' is not a"));

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "bolter/controller/controller_params.hpp"
+#include "bolter/controller/feed_forward.hpp"
 #include "bolter/controller/gains.hpp"
 #include "bolter/plant/linear_plant.hpp"
 
@@ -87,8 +88,8 @@ struct TuningSpec {
   double phase_margin_deg = 0.0;  // phase margin, degrees
 };
 
-// The reference feed-forward added to the law (controller/feed_forward.hpp).
-enum class FeedForwardMode { kNone, kVelocity, kAcceleration /* velocity and acceleration */ };
+// The reference feed-forward added to the law (controller/feed_forward.hpp declares the modes).
+using FeedForwardMode = controller::FeedForwardMode;
 
 struct ControllerConfig {
   controller::ControllerType type = controller::ControllerType::kFoPd;

@@ -10,9 +10,11 @@
 //
 // The reference feed-forward (controller/feed_forward.hpp) is added to the law's output from
 // the reference's derivatives the core hands over each tick. Its weight ramps in from 0 whenever
-// the law is activated (a takeover mid-motion stays bumpless) and whenever it is switched on
-// (set_feedforward_enabled, taking effect at a tick boundary like a design change), so the
-// command at the switching tick is the feedback law's plus at most |u_ff| / ramp_ticks.
+// the law is activated (a takeover mid-motion stays bumpless) and whenever its mode is switched
+// (set_feedforward_mode, taking effect at a tick boundary like a design change), so the command
+// at the switching tick differs from the unswitched law's by at most one ramp increment of the
+// terms switched (feed_forward.hpp). A FeedForwardHandover carries a switch from another thread
+// (the controller service's CHANGE_FEEDFORWARD), as DesignHandover carries a design.
 #include <cstdint>
 
 #include "bolter/controller/discrete_controller.hpp"
@@ -29,29 +31,43 @@ struct DesignHandover {
   std::uint64_t applied_id = 0, applied_tick = 0;  // the last one adopted
 };
 
+struct FeedForwardHandover {
+  controller::FeedForwardMode mode = controller::FeedForwardMode::kNone;  // staged
+  bool staged = false;
+  std::uint64_t id = 0;                            // the request id of the staged switch
+  std::uint64_t at_tick = 0;                       // takes effect at the first tick >= at_tick
+  std::uint64_t applied_id = 0, applied_tick = 0;  // the last one adopted
+};
+
 class DiscreteLaw final : public ControlLaw {
  public:
   explicit DiscreteLaw(controller::DiscreteController& c, DesignHandover* handover = nullptr,
-                       const controller::FeedForwardParams& feedforward = {}) noexcept
-      : c_(c), h_(handover), ff_(feedforward) {}
-  // Switches the feed-forward on or off at the first tick >= at_tick (ramped, header comment).
-  void set_feedforward_enabled(bool on, std::uint64_t at_tick) noexcept {
-    ff_switch_ = on;
-    ff_at_tick_ = at_tick;
-    ff_staged_ = true;
+                       const controller::FeedForwardParams& feedforward = {},
+                       FeedForwardHandover* ff_handover = nullptr) noexcept
+      : c_(c), h_(handover), ff_(feedforward), ffh_(ff_handover ? ff_handover : &own_ffh_) {}
+  DiscreteLaw(const DiscreteLaw&) = delete;  // ffh_ may point into itself
+  DiscreteLaw& operator=(const DiscreteLaw&) = delete;
+  // Switches the feed-forward's mode at the first tick >= at_tick (ramped, header comment),
+  // through the law's own handover (one thread; the service uses the one it passed instead).
+  void set_feedforward_mode(controller::FeedForwardMode mode, std::uint64_t at_tick) noexcept {
+    own_ffh_.mode = mode;
+    own_ffh_.at_tick = at_tick;
+    own_ffh_.staged = true;
   }
   // Back to the configured feed-forward (a restarted loop), nothing staged.
   void reset_feedforward() noexcept {
     ff_ = controller::FeedForward(ff_.params());
-    ff_staged_ = false;
+    ffh_->staged = false;
   }
   const controller::FeedForward& feedforward() const noexcept { return ff_; }
   double feedforward_command() const noexcept { return ff_command_; }  // of the last update()
 
   void before_update(std::uint64_t tick) noexcept override {
-    if (ff_staged_ && tick >= ff_at_tick_) {
-      ff_.set_enabled(ff_switch_);
-      ff_staged_ = false;
+    if (ffh_->staged && tick >= ffh_->at_tick) {
+      ff_.set_mode(ffh_->mode);
+      ffh_->staged = false;
+      ffh_->applied_id = ffh_->id;
+      ffh_->applied_tick = tick;
     }
     if (h_ == nullptr || !h_->staged || tick < h_->at_tick) return;
     c_.adopt(h_->design);
@@ -77,8 +93,8 @@ class DiscreteLaw final : public ControlLaw {
   controller::DiscreteController& c_;
   DesignHandover* h_;
   controller::FeedForward ff_;
-  bool ff_staged_ = false, ff_switch_ = false;
-  std::uint64_t ff_at_tick_ = 0;
+  FeedForwardHandover own_ffh_;
+  FeedForwardHandover* ffh_;
   double velocity_ = 0.0, acceleration_ = 0.0;  // of the reference of the coming update()
   double ff_command_ = 0.0;
 };

@@ -20,8 +20,8 @@
 //                             analysis::tune_fopd (fopd) / tune_pd (pd); then checked by the exact
 //                             stability analysis (analysis::analyze_stability).
 //   feed-forward              controller.feedforward: the inverse of the design model's eq. 1
-//                             (controller/feed_forward.hpp): 1/Kv, and 2 zh/(wh Kv) for
-//                             "acceleration"; disabled (and zero) for "none".
+//                             (controller/feed_forward.hpp): 1/Kv and 2 zh/(wh Kv) always (a
+//                             running controller may switch the mode), the file's mode on.
 //   shaper                    none | a type designed on an explicit mode | "auto": designed on the
 //                             dominant oscillatory mode of the continuous closed loop
 //                             (analysis::design_shaper_for_loop).
@@ -55,10 +55,10 @@ struct JointSetup {
   plant::LinearPlant design_plant;                         // per unit normalised command
   std::optional<plant::NonlinearCylinderParams> cylinder;  // model nonlinear, payload included
   plant::LoadSpec load;                                    // plant.load
-  double load_moving_mass_kg = 0.0;  // linear model with a load: m_t of the load path, payload
+  double load_moving_mass_kg = 0.0;  // linear model: m_t of the load path, payload (0: unknown)
   controller::ControllerParams controller;
   std::string gains_source;                   // "file" or the tuner's summary
-  controller::FeedForwardParams feedforward;  // from design_plant (disabled: none)
+  controller::FeedForwardParams feedforward;  // from design_plant, the file's mode
   std::optional<shaping::Shaper> shaper;
   std::string shaper_source;       // "none", "explicit", "auto (mode w = .., zeta = ..)"
   double shaper_tolerance = 0.05;  // the file's EI tolerance (a shaper designed later uses it)

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "bolter/controller/controller_params.hpp"
+#include "bolter/controller/feed_forward.hpp"
 #include "bolter/services/joint_setup.hpp"
 
 namespace bolter::services {
@@ -54,5 +55,27 @@ struct ShaperDecision {
 };
 
 ShaperDecision evaluate_shaper_change(const JointSetup& setup, const ShaperRequest& request);
+
+// CHANGE_FEEDFORWARD: the controller's. A mode of the schema's controller.feedforward ("none",
+// "velocity", "acceleration"); the gains are the joint's (JointSetup::feedforward, from its
+// design model), so the closed loop's poles and its stability do not change (feed_forward.hpp).
+struct FeedForwardDecision {
+  bool accepted = false;
+  std::string reason;  // refused: the unknown mode and the known ones
+  controller::FeedForwardMode mode = controller::FeedForwardMode::kNone;
+  std::string summary;  // accepted: "velocity (1/Kv=.., ramp .. ticks)"
+};
+FeedForwardDecision evaluate_feedforward_change(const JointSetup& setup, const std::string& mode);
+
+// CHANGE_LOAD: the plant emulator's. The constant force (N, extending positive) from the change's
+// tick on, replacing the parameter file's force and step; checked against the schema's
+// plant.load.force_n range.
+struct LoadDecision {
+  bool accepted = false;
+  std::string reason;  // refused: non-finite or out of range
+  double force_n = 0.0;
+  std::string summary;  // accepted: "force -5000 N"
+};
+LoadDecision evaluate_load_change(double force_n);
 
 }  // namespace bolter::services

@@ -84,8 +84,8 @@ class JointLoop {
   TickSample tick(double setpoint) noexcept { return tick(setpoint, 0.0, 0.0); }
   // The same with the setpoint's velocity and acceleration (JointSetpoint), for the feed-forward.
   TickSample tick(double setpoint, double velocity, double acceleration) noexcept;
-  // Switches the feed-forward on or off from tick at_tick on (DiscreteLaw, ramped).
-  void set_feedforward_enabled(bool on, std::uint64_t at_tick) noexcept;
+  // Switches the feed-forward's mode from tick at_tick on (DiscreteLaw, ramped).
+  void set_feedforward_mode(controller::FeedForwardMode mode, std::uint64_t at_tick) noexcept;
 
   // Back to tick 0 with the plant at rest at y_0 (the configuration's unless given).
   void restart();

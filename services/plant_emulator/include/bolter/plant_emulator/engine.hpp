@@ -10,10 +10,16 @@
 //                    (constant plus the step from step_time_s on, t = tick x Ts) is held over
 //                    the tick; linear: eq. 1's load path (on a moving mass m_t) and the payload's
 //                    omega_h, zeta_h; nonlinear: the external force and the payload's mass.
+//   load change      stage_load() (any thread; CHANGE_LOAD of bolter/parameter_change): from the
+//                    first tick >= at_tick the joint's constant force is force_n, the file's
+//                    force and step replaced; taken over at the start of that tick's advance().
+//                    A linear joint takes one only with a load path (a moving mass m_t known).
 // advance() does not allocate; the recorder's rows are reserved up front.
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <cstdio>
+#include <memory>
 #include <optional>
 #include <string>
 #include <variant>
@@ -23,6 +29,7 @@
 #include "bolter/plant/load.hpp"
 #include "bolter/plant/nonlinear_cylinder.hpp"
 #include "bolter/plant_emulator/command_intake.hpp"
+#include "bolter/services/concurrency.hpp"
 
 namespace bolter::plant_emulator {
 
@@ -48,6 +55,14 @@ class JointModel {
 
   void step(double spool) noexcept;
   JointReading reading() const noexcept;
+  // Whether set_force acts: a nonlinear cylinder, or a linear model built with a load path.
+  bool takes_load() const noexcept { return takes_load_; }
+  // The constant force from the next step on (N, positive extends), without the file's step.
+  void set_force(double force_n) noexcept {
+    load_.force_n = force_n;
+    load_.step_force_n = 0.0;
+  }
+  double force_n() const noexcept { return load_.force_n; }
 
  private:
   JointModel() = default;
@@ -57,6 +72,19 @@ class JointModel {
   plant::LoadSpec load_{};
   double base_force_ = 0.0;  // the cylinder's own external force, below the load
   std::uint64_t steps_ = 0;
+  bool takes_load_ = false;
+};
+
+// A load change on its way from another thread to advance(), and the last one taken over.
+struct LoadChange {
+  std::uint64_t id = 0;  // the request id
+  double force_n = 0.0;
+  std::uint64_t at_tick = 0;  // taken over at the first tick >= at_tick
+};
+struct LoadApplied {
+  std::uint64_t id = 0;  // 0: none yet
+  std::uint64_t tick = 0;
+  double force_n = 0.0;
 };
 
 class Engine {
@@ -89,7 +117,30 @@ class Engine {
   bool emergency_stop() const noexcept { return estop_; }
   std::uint64_t emergency_stop_ticks() const noexcept { return estop_ticks_; }
 
+  // Load changes (header). takes_load is fixed at construction (any thread may ask).
+  bool takes_load(int joint) const noexcept {
+    return joints_[static_cast<std::size_t>(joint - 1)].takes_load();
+  }
+  // The constant force of `joint` (the advancing thread's, or before the run).
+  double joints_force_n(int joint) const noexcept {
+    return joints_[static_cast<std::size_t>(joint - 1)].force_n();
+  }
+  // Any thread: stages `c` for `joint`; returns the id of a staged change it replaced before
+  // that one took effect (0: none).
+  std::uint64_t stage_load(int joint, const LoadChange& c) noexcept;
+  // Any thread: the change of `joint` advance() took over last.
+  LoadApplied applied_load(int joint) const noexcept;
+
  private:
+  struct LoadStage {
+    services::SpinFlag lock;
+    std::array<LoadChange, kJointCount> staged{};
+    std::array<bool, kJointCount> is_staged{};
+    std::atomic<bool> any{false};
+    std::array<services::SeqLockBox<LoadApplied>, kJointCount> applied;
+  };
+  void take_over_loads() noexcept;
+
   std::array<JointModel, kJointCount> joints_;
   std::array<ValveGuard, kJointCount> guards_;
   std::array<JointReading, kJointCount> readings_{};
@@ -98,6 +149,7 @@ class Engine {
   std::uint64_t tick_ = 0;
   bool estop_ = false;
   std::uint64_t estop_ticks_ = 0;
+  std::unique_ptr<LoadStage> loads_ = std::make_unique<LoadStage>();  // the engine moves
 };
 
 // Per-tick rows: tick, t_s, then per joint q v u r sp f (see services/plant_emulator/README.md).

@@ -108,11 +108,14 @@ std::string replay_deployment(const std::string& yaml_text, const fs::path& orig
 recorder::FileRow recorded_file(const BagReader& bag, const std::string& role);
 
 // ---------------------------------------------------------------- parameter changes
-enum class ChangeTarget { kController, kShaper };
+enum class ChangeTarget { kController, kShaper, kPlant };
 std::string_view to_string(ChangeTarget t);
+// The service a change of `kind` goes to.
+ChangeTarget target_of(msg::ParameterChangeKind kind);
 
 // A parameter change a recorded service put into effect: its first CHANGE_ACCEPTED answer
-// (ControllerStatus for gains, ShaperStatus for CHANGE_SHAPER) gives the tick, the recorded
+// (ControllerStatus for gains and feed-forward, ShaperStatus for CHANGE_SHAPER, PlantStatus for
+// CHANGE_LOAD) gives the tick, the recorded
 // request (bolter/parameter_change, same joint and request id) the change itself; `request`
 // carries at_tick = that tick, so that a replayed service staging it before that tick adopts it
 // at the same tick boundary (both take a staged change over at the first tick >= at_tick).

@@ -12,8 +12,12 @@
 //   set JOINT kp=V [kd=V] [mu=V] [at=TICK]              change a running joint's gains
 //   tune JOINT wcg=RAD_S pm=DEG [at=TICK]               section 3 tuner on the joint's model
 //   shaper JOINT TYPE [omega=RAD_S zeta=Z | auto] [at=TICK]   the joint's input shaper
+//   feedforward JOINT MODE [at=TICK]      the controller's feed-forward: none, velocity,
+//                                         acceleration (ramped in or out)
+//   load JOINT FORCE_N [at=TICK]          the plant emulator's constant force on the joint
+//                                         (N, extending positive)
 //                                         (published on bolter/parameter_change; the console
-//                                         waits for the controller's / shaper's answer)
+//                                         waits for the controller's / shaper's / plant's answer)
 //   help | quit | exit                    (interactive)
 #include <bolter/goals/goals.hpp>
 #include <cstdint>
@@ -37,7 +41,7 @@ enum class CommandKind {
 
 // set / tune / shaper: a change of a running joint (bolter/parameter_change).
 struct ParameterChange {
-  enum class Kind { kSet, kTune, kShaper };
+  enum class Kind { kSet, kTune, kShaper, kFeedForward, kLoad };
   Kind kind = Kind::kSet;
   int joint = 0;                     // 1..6
   std::optional<double> kp, kd, mu;  // set: the ones given
@@ -47,6 +51,8 @@ struct ParameterChange {
   bool shaper_auto = false;          // shaper: on the closed loop's dominant mode
   double omega_rad_s = 0.0;          // shaper, not auto
   double zeta = 0.0;                 // shaper, not auto
+  std::string feedforward;           // feedforward: "none", "velocity", "acceleration"
+  double force_n = 0.0;              // load: N, extending positive
   std::uint64_t at_tick = 0;         // at=TICK; 0: the next tick once accepted
   bool operator==(const ParameterChange&) const = default;
 };
