@@ -168,7 +168,16 @@ void Emulator::poll_load_changes() {
       continue;
     }
     auto& book = load_books_[static_cast<size_t>(j - 1)];
-    if (!book.judge(m.request_id())) continue;  // a re-send of the request judged last
+    auto& status = plant_status_[static_cast<size_t>(j - 1)];
+    if (!book.judge(m.request_id())) {
+      // A re-send of the request judged last: its sender may have missed the answer (the topic
+      // is volatile and answers are written once), so it is written again.
+      if (status.change_id() == m.request_id()) {
+        status.header().seq(++plant_status_seq_);
+        plant_status_writer_.write(status);
+      }
+      continue;
+    }
     auto d = bs::evaluate_load_change(m.force_n());
     if (d.accepted && !engine_.takes_load(j)) {
       d.accepted = false;

@@ -97,10 +97,15 @@ class FeedForward {
   double step(double velocity, double acceleration) noexcept {
     toward(wv_, mode_ != FeedForwardMode::kNone);
     toward(wa_, mode_ == FeedForwardMode::kAcceleration);
-    // A term at weight 0 is left out: a non-finite reference derivative cannot reach u.
+    // A term at weight 0 is left out: a non-finite reference derivative cannot reach u. Equal
+    // weights (off, on, ramping both) scale the sum, as one weight over both terms does.
     double u = 0.0;
-    if (wv_ != 0.0) u += wv_ * p_.velocity_gain * velocity;
-    if (wa_ != 0.0) u += wa_ * p_.acceleration_gain * acceleration;
+    if (wv_ == wa_) {
+      if (wv_ != 0.0) u = wv_ * (p_.velocity_gain * velocity + p_.acceleration_gain * acceleration);
+    } else {
+      if (wv_ != 0.0) u += wv_ * (p_.velocity_gain * velocity);
+      if (wa_ != 0.0) u += wa_ * (p_.acceleration_gain * acceleration);
+    }
     return u;
   }
 
