@@ -24,7 +24,8 @@ const std::string kBag = BOLTER_BAG_BINARY;
 const fs::path kSourceDir = BOLTER_SOURCE_DIR_PATH;
 constexpr int kExitRejected = 1;  // bolter-console: the service refused
 constexpr int kExitUsage = 2;     // bolter-console: a malformed command
-// ffload-console.txt: the ticks asked for; the run ends at 8.0 s (scenarios/ffload.txt) = tick 8000.
+// ffload-console.txt: the ticks asked for; the run ends at 8.0 s (scenarios/ffload.txt) = tick
+// 8000.
 constexpr std::uint64_t kFeedForwardAt = 1500, kLoadAt = 1800, kEndTick = 8000;
 
 struct Answer {
@@ -46,8 +47,8 @@ std::optional<Answer> answer(const fs::path& file, const std::string& topic, int
   bag.for_each_sample(f, [&](const br::SampleView& v) {
     Status s;
     if (br::decode(v.data, s) && s.joint() == joint && s.change_result() == result)
-      out = Answer{s.change_id(), s.change_tick(), s.change_result(),
-                   s.change_reason().to_string()};
+      out =
+          Answer{s.change_id(), s.change_tick(), s.change_result(), s.change_reason().to_string()};
     return !out;
   });
   return out;
@@ -83,9 +84,9 @@ class ChangedRun : public ::testing::Test {
     ASSERT_TRUE(launch.wait_for_output("[recorder] READY", 60s)) << launch.output();
     const auto console = fmt::format("{} --params {} --timeout 20", BOLTER_CONSOLE_BINARY,
                                      (dir_ / "joints.yaml").string());
-    const auto good = run(fmt::format(
-        "{} --file {}", console,
-        (kSourceDir / "tests/recorder/commands/ffload-console.txt").string()));
+    const auto good =
+        run(fmt::format("{} --file {}", console,
+                        (kSourceDir / "tests/recorder/commands/ffload-console.txt").string()));
     EXPECT_EQ(good.exit_code, 0) << good.output;
     good_output_ = good.output;
     // While the run goes on: values the services refuse, and one the console's grammar does.
