@@ -153,3 +153,71 @@ TEST(CompareChanges, NamesEveryChangeAtAnotherTickMissingOrExtra) {
                   "parameter change 7 of joint 5's controller: in effect from tick 10 in the "
                   "replay only"));
 }
+
+// A feed-forward switch is the controller's (answered in ControllerStatus), a load change the
+// plant emulator's (PlantStatus): joint 1's load request 9 (the same joint and id as the
+// controller's feed-forward request 9, from another numbering) accepted at tick 70, the
+// feed-forward at tick 50. Each is matched with its own request and target.
+TEST(EffectiveChanges, FeedForwardIsTheControllersAndLoadThePlantEmulators) {
+  const auto file =
+      fs::temp_directory_path() / fmt::format("bolter-changes-ffload-{}.bag", ::getpid());
+  {
+    br::BagWriter w(file, true);
+    w.set_metadata("mode", "lockstep");
+    const auto tp = w.add_topic("bolter/parameter_change", "bolter::msg::ParameterChange", "", "q");
+    const auto tc =
+        w.add_topic("bolter/controller_status", "bolter::msg::ControllerStatus", "", "q");
+    const auto tpl = w.add_topic("bolter/plant_status", "bolter::msg::PlantStatus", "", "q");
+    w.begin();
+    const auto console = w.add_writer(tp, "aa");
+    const auto ctl = w.add_writer(tc, "bb");
+    const auto plant = w.add_writer(tpl, "cc");
+    std::vector<std::vector<std::byte>> keep;
+    std::int64_t seq = 0;
+    const auto add = [&](std::int64_t topic, std::int64_t writer, std::vector<std::byte> bytes) {
+      keep.push_back(std::move(bytes));
+      ++seq;
+      w.add_sample({topic, writer, seq, seq, static_cast<std::uint64_t>(seq), 0, keep.back()});
+    };
+    msg::ParameterChange ff;
+    ff.request_id(9);
+    ff.joint(1);
+    ff.kind(msg::CHANGE_FEEDFORWARD);
+    ff.feedforward("velocity");
+    add(tp, console, br::encode(ff));
+    msg::ParameterChange load;
+    load.request_id(9);
+    load.joint(1);
+    load.kind(msg::CHANGE_LOAD);
+    load.force_n(-5000.0);
+    add(tp, console, br::encode(load));
+    msg::ControllerStatus cs;
+    cs.joint(1);
+    cs.change_id(9);
+    cs.change_result(msg::CHANGE_ACCEPTED);
+    cs.change_tick(50);
+    add(tc, ctl, br::encode(cs));
+    msg::PlantStatus ps;
+    ps.joint(1);
+    ps.change_id(9);
+    ps.change_result(msg::CHANGE_ACCEPTED);
+    ps.change_tick(70);
+    ps.force_n(-5000.0);
+    add(tpl, plant, br::encode(ps));
+    w.commit();
+    w.finish();
+  }
+  const auto changes = bb::effective_changes(br::BagReader(file));
+  ASSERT_EQ(changes.size(), 2u);
+  EXPECT_EQ(changes[0].target, bb::ChangeTarget::kController);
+  EXPECT_EQ(changes[0].tick, 50u);
+  EXPECT_EQ(changes[0].request.kind(), msg::CHANGE_FEEDFORWARD);
+  EXPECT_EQ(changes[0].request.feedforward().to_string(), "velocity");
+  EXPECT_EQ(changes[1].target, bb::ChangeTarget::kPlant);
+  EXPECT_EQ(changes[1].tick, 70u);
+  EXPECT_EQ(changes[1].request.kind(), msg::CHANGE_LOAD);
+  EXPECT_EQ(changes[1].request.force_n(), -5000.0);
+  EXPECT_EQ(changes[1].request.at_tick(), 70u);
+  EXPECT_EQ(bb::describe(changes[1]), "parameter change 9 of joint 1's plant");
+  fs::remove(file);
+}
