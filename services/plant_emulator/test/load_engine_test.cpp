@@ -103,7 +103,7 @@ std::array<pe::JointModel, pe::kJointCount> loaded_joints(const pl::LoadSpec& fi
 // steady-state error follows the force in effect (final-value theorem, load_loop_test.cpp and
 // load.hpp): e_ss = -c F / (Kp Kv), c = K_ce/A^2 = 2 zeta_h / (omega_h m_t); paper plant
 // (Kv = 45.1, omega_h = 20.9, zeta_h = 0.418), m_t = 2000 kg, Kp = 0.2:
-//   file's F = 1500 N -> e_ss = -3.33 mm;  the change's F = -2500 N -> e_ss = +5.55 mm.
+//   file's F = 1500 N -> e_ss = -3.33 mm;  the change's F = -2500 N -> e_ss = +5.54 mm.
 // Were the file's step (+4000 N at 6 s) still acting, the error at 14 s would be -c 1500/(Kp Kv)
 // instead. The closed loop's slowest mode decays faster than exp(-5 t) (load_process_test.py):
 // 2.9 s after each force change its transient is below 1e-5 of e_ss, after 8 s below 1e-6.
