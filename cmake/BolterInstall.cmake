@@ -3,7 +3,7 @@
 # deploy/ tree), PREFIX/libexec/bolter; the configuration the units read goes to /etc/bolter
 # (PREFIX/etc/bolter for a prefix other than /usr), the units to PREFIX/lib/systemd/system.
 set(BOLTER_INSTALL_PROGRAMS bolter-planner bolter-shaper bolter-joint-controller
-  bolter-plant-emulator bolter-recorder bolter-launch bolter-console bolter-bag bolter-analyze
+  bolter-plant-emulator bolter-recorder bolter-bridge bolter-launch bolter-console bolter-bag bolter-analyze
   bolter-deploy-gen)
 set(_bolter_install_targets "")
 foreach(t ${BOLTER_INSTALL_PROGRAMS})

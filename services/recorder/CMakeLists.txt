@@ -3,17 +3,10 @@
 # no DDS; shared with tools/bag.
 find_package(SQLite3 REQUIRED)
 
-# The IDL text and the software version go into every recording.
-set(BOLTER_RECORDER_GIT_DESCRIBE ${BOLTER_GIT_REVISION})
-file(READ ${BOLTER_IDL_FILE} BOLTER_RECORDER_IDL_TEXT)
-configure_file(src/idl_source.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/idl_source.cpp @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${BOLTER_IDL_FILE})
-
-add_library(bolter_recording STATIC src/bag.cpp src/sample_codec.cpp src/idl_text.cpp
-  src/recording_sink.cpp src/bag_stats.cpp src/mcap_store.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/idl_source.cpp)
+add_library(bolter_recording STATIC src/bag.cpp src/sample_codec.cpp
+  src/recording_sink.cpp src/bag_stats.cpp src/mcap_store.cpp)
 target_include_directories(bolter_recording PUBLIC include)
-target_link_libraries(bolter_recording PUBLIC bolter::msgs bolter::transport_cdr SQLite::SQLite3 Threads::Threads
+target_link_libraries(bolter_recording PUBLIC bolter::msgs bolter::msgs_idl bolter::transport_cdr SQLite::SQLite3 Threads::Threads
   bolter::mcap
   PRIVATE fmt::fmt)
 bolter_warnings(bolter_recording)

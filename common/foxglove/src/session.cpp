@@ -47,7 +47,7 @@ std::vector<std::string> ClientSession::apply(const Subscribe& s) {
   if (subscriptions_.size() + s.subscriptions.size() > limits_.max_subscriptions)
     return {error(fmt::format("subscribe: more than {} subscriptions", limits_.max_subscriptions))};
   for (const auto& [id, channel] : s.subscriptions) {
-    subscriptions_[id] = {channel, std::nullopt};
+    subscriptions_[id] = {channel, {}};
     subscription_of_[channel] = id;
   }
   return {};
@@ -105,14 +105,19 @@ std::variant<ClientSession::Publish, std::string> ClientSession::on_binary(
   return Publish{it->second.topic, d.payload};
 }
 
-std::optional<std::uint32_t> ClientSession::admit(std::uint32_t channel_id, std::uint64_t now_ns) {
+std::optional<std::uint32_t> ClientSession::admit(std::uint32_t channel_id, std::uint64_t now_ns,
+                                                  std::string_view instance) {
   const auto s = subscription_of_.find(channel_id);
   if (s == subscription_of_.end()) return std::nullopt;
-  auto& sub = subscriptions_.at(s->second);
-  if (sub.last_sent_ns && now_ns >= *sub.last_sent_ns &&
-      now_ns - *sub.last_sent_ns < min_interval_ns_)
+  auto& last = subscriptions_.at(s->second).last_sent_ns;
+  auto it = last.find(instance);
+  if (it == last.end() && last.size() >= kMaxInstances) it = last.find(std::string_view{});
+  if (it != last.end() && now_ns >= it->second && now_ns - it->second < min_interval_ns_)
     return std::nullopt;
-  sub.last_sent_ns = now_ns;
+  if (it == last.end())
+    last.emplace(last.size() >= kMaxInstances ? std::string{} : std::string(instance), now_ns);
+  else
+    it->second = now_ns;
   return s->second;
 }
 

@@ -2,6 +2,8 @@
 // subscription at or below its rate.
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -112,6 +114,30 @@ TEST(FoxgloveSession, RateLimitSendsAtMostOneSamplePerInterval) {
   for (std::uint64_t k = 0; k < 1000; ++k)
     if (all.admit(1, k * 1'000'000)) ++n;
   EXPECT_EQ(n, 1000);
+}
+
+TEST(FoxgloveSession, RateLimitHoldsPerInstanceOfAKeyedTopic) {
+  fg::SessionLimits l;
+  l.max_rate_hz = 50.0;  // interval 20 ms
+  auto s = session(l);
+  ASSERT_TRUE(s.on_text(R"({"op":"subscribe","subscriptions":[{"id":4,"channelId":1}]})").empty());
+  // Six joints written one after the other every 1 ms for one second: each joint's samples
+  // pass at 0, 20, ... 980 ms as a single stream's would (50 each), 6 * 50 = 300 in all; with
+  // one limit for the whole subscription only 50 would pass, all of joint 1.
+  std::map<char, int> per_joint;
+  for (std::uint64_t k = 0; k < 1000; ++k)
+    for (char joint = 1; joint <= 6; ++joint)
+      if (s.admit(1, k * 1'000'000, std::string_view(&joint, 1))) ++per_joint[joint];
+  ASSERT_EQ(per_joint.size(), 6u);
+  for (const auto& [joint, n] : per_joint) EXPECT_EQ(n, 50) << "joint " << int{joint};
+  // Keys beyond kMaxInstances share one limit: of 100 keys at one instant the first 64 pass
+  // on their own and one more opens the shared limit, which refuses the other 35.
+  auto t = session(l);
+  ASSERT_TRUE(t.on_text(R"({"op":"subscribe","subscriptions":[{"id":4,"channelId":1}]})").empty());
+  int passed = 0;
+  for (int key = 0; key < 100; ++key)
+    if (t.admit(1, 0, std::to_string(key))) ++passed;
+  EXPECT_EQ(passed, static_cast<int>(fg::ClientSession::kMaxInstances) + 1);
 }
 
 TEST(FoxgloveSession, ClientsPublishOnlyOnWritableTopicsTheyAdvertised) {

@@ -26,8 +26,8 @@
 #include <thread>
 #include <vector>
 
+#include "bolter/msgs/idl_text.hpp"
 #include "bolter/recorder/bag.hpp"
-#include "bolter/recorder/idl_text.hpp"
 #include "bolter/recorder/mcap_store.hpp"
 #include "bolter/recorder/recording_sink.hpp"
 #include "bolter/services/joint_setup.hpp"
@@ -272,7 +272,7 @@ int run(int argc, char** argv) {
   else
     store = std::make_unique<br::BagWriter>(out_file, overwrite);
   br::SampleStore& bag = *store;
-  bag.set_metadata("software_version", std::string(br::software_version()));
+  bag.set_metadata("software_version", std::string(bolter::msgs::software_version()));
   bag.set_metadata("recorder_vendor", std::string(bt::to_string(participant.vendor())));
   bag.set_metadata("dds_domain", std::to_string(participant.domain()));
   bag.set_metadata("host", hostname());

@@ -3,8 +3,8 @@
 #include <fmt/format.h>
 
 #include "bolter/mcap/writer.hpp"
+#include "bolter/msgs/idl_text.hpp"
 #include "bolter/recorder/bag.hpp"
-#include "bolter/recorder/idl_text.hpp"
 
 namespace bolter::recorder {
 
@@ -14,7 +14,7 @@ std::unique_ptr<mcap::Writer> open_writer(const std::filesystem::path& file, boo
                                           mcap::WriterOptions o) {
   if (!overwrite && std::filesystem::exists(file))
     throw BagError(fmt::format("{}: exists (--overwrite replaces it)", file.string()));
-  if (o.library.empty()) o.library = fmt::format("bolter-recorder {}", software_version());
+  if (o.library.empty()) o.library = fmt::format("bolter-recorder {}", msgs::software_version());
   try {
     return std::make_unique<mcap::Writer>(file, o);
   } catch (const mcap::WriteError& e) {

@@ -1,6 +1,6 @@
 #include "bolter/recorder/recording_sink.hpp"
 
-#include "bolter/recorder/idl_text.hpp"
+#include "bolter/msgs/idl_text.hpp"
 #include "bolter/recorder/sample_codec.hpp"
 
 #include <utility>
@@ -25,7 +25,7 @@ RecordingSink::~RecordingSink() {
 
 int RecordingSink::add_topic(const std::string& name, const std::string& type_name,
                              const std::string& qos) {
-  const auto id = bag_.add_topic(name, type_name, idl_definition(type_name), qos);
+  const auto id = bag_.add_topic(name, type_name, msgs::idl_definition(type_name), qos);
   topics_.push_back({id, find_codec(type_name), {}});
   stats_.per_topic.push_back(0);
   return static_cast<int>(topics_.size() - 1);

@@ -9,8 +9,8 @@
 #include <fstream>
 #include <thread>
 
+#include "bolter/msgs/idl_text.hpp"
 #include "bolter/recorder/bag.hpp"
-#include "bolter/recorder/idl_text.hpp"
 #include "bolter/recorder/recording_sink.hpp"
 #include "bolter/recorder/sample_codec.hpp"
 
@@ -69,8 +69,9 @@ TEST(Bag, StoresSamplesMetadataFilesAndTypesAndReadsThemBack) {
     br::BagWriter w(file);
     w.set_metadata("software_version", "v1");
     w.add_file("params", "/x/joints.yaml", "defaults: {}\n");
-    const auto t = w.add_topic("bolter/joint_state", "bolter::msg::JointState",
-                               br::idl_definition("bolter::msg::JointState"), "best_effort");
+    const auto t =
+        w.add_topic("bolter/joint_state", "bolter::msg::JointState",
+                    bolter::msgs::idl_definition("bolter::msg::JointState"), "best_effort");
     w.begin();
     const auto wid = w.add_writer(t, "00ff");
     w.add_sample({t, wid, 10, 20, 1, 0, s1});
@@ -234,14 +235,14 @@ TEST(SampleCodec, MalformedBytesAndUnknownTypesAreRefused) {
 }
 
 TEST(IdlText, EveryRecordedTypeCarriesItsDefinitionAndWhatItUses) {
-  const auto idl = br::idl_definition("bolter::msg::GoalStatus");
+  const auto idl = bolter::msgs::idl_definition("bolter::msg::GoalStatus");
   EXPECT_THAT(idl, HasSubstr("struct GoalStatus"));
   EXPECT_THAT(idl, HasSubstr("struct SampleHeader"));
   EXPECT_THAT(idl, HasSubstr("enum GoalState"));
   EXPECT_THAT(idl, ::testing::Not(HasSubstr("struct JointState")));
   EXPECT_THAT(idl, HasSubstr("module bolter { module msg {"));
-  EXPECT_EQ(br::idl_definition("bolter::msg::NoSuchType"), "");
-  EXPECT_FALSE(br::software_version().empty());
+  EXPECT_EQ(bolter::msgs::idl_definition("bolter::msg::NoSuchType"), "");
+  EXPECT_FALSE(bolter::msgs::software_version().empty());
 }
 
 TEST(RecordingSink, CommitsWithinItsPeriodAndEverythingOnStop) {

@@ -5,7 +5,7 @@
 #include <map>
 #include <string>
 
-#include "bolter/recorder/idl_text.hpp"
+#include "bolter/msgs/idl_text.hpp"
 #include "bolter/recorder/mcap_store.hpp"
 
 namespace bolter::bag {
@@ -15,7 +15,7 @@ std::uint64_t export_mcap(const BagReader& bag, const fs::path& out,
   // The recorder's own MCAP layout (recorder::McapStore), fed from the bag: the mapping of
   // topics, writers, samples, metadata and files to MCAP is declared there once.
   mcap::WriterOptions wo;
-  wo.library = fmt::format("bolter-bag {}", recorder::software_version());
+  wo.library = fmt::format("bolter-bag {}", msgs::software_version());
   wo.compression = options.compression;
   wo.chunk_size = options.chunk_size;
   recorder::McapStore store(out, /*overwrite=*/true, wo);

@@ -52,8 +52,14 @@ class ClientSession {
   std::variant<Publish, std::string> on_binary(std::span<const std::uint8_t> frame);
 
   // The subscription to send a sample of `channel_id` at `now_ns` to, or nothing (not
-  // subscribed, or a sample went to it less than 1 / max_rate_hz ago).
-  std::optional<std::uint32_t> admit(std::uint32_t channel_id, std::uint64_t now_ns);
+  // subscribed, or a sample of the same instance went to it less than 1 / max_rate_hz ago).
+  // `instance`: the sample's key (the bytes of its @key member; empty for a topic without
+  // one), so that every joint of a keyed topic reaches the client at the rate, not only the
+  // one that happens to be written first. At most kMaxInstances keys are told apart per
+  // subscription; samples of further keys share one limit.
+  std::optional<std::uint32_t> admit(std::uint32_t channel_id, std::uint64_t now_ns,
+                                     std::string_view instance = {});
+  static constexpr std::size_t kMaxInstances = 64;
 
   std::size_t subscription_count() const { return subscriptions_.size(); }
   std::size_t client_channel_count() const { return client_channels_.size(); }
@@ -61,7 +67,7 @@ class ClientSession {
  private:
   struct Subscription {
     std::uint32_t channel_id = 0;
-    std::optional<std::uint64_t> last_sent_ns;
+    std::map<std::string, std::uint64_t, std::less<>> last_sent_ns;  // by instance
   };
   std::vector<std::string> apply(const Subscribe& s);
   std::vector<std::string> apply(const Unsubscribe& u);

@@ -1,11 +1,12 @@
 #pragma once
-// The IDL the messages were generated from (idl/bolter.idl, embedded at build time), so that a
-// recording carries the definition of every type it holds and stays readable by humans and
-// other tools when the IDL changes.
+// The IDL the messages were generated from (idl/bolter.idl, embedded at build time): the one
+// declaration of "the schema of a topic" (the `omgidl` text of its type), which a recording
+// carries for every type it holds (so it stays readable when the IDL changes) and the Foxglove
+// bridge advertises with every channel.
 #include <string>
 #include <string_view>
 
-namespace bolter::recorder {
+namespace bolter::msgs {
 
 // The whole IDL file of this build.
 std::string_view idl_source();
@@ -17,4 +18,4 @@ std::string idl_definition(std::string_view type_name);
 // This build's `git describe --always --dirty` (taken when CMake configured the build).
 std::string_view software_version();
 
-}  // namespace bolter::recorder
+}  // namespace bolter::msgs

@@ -1,10 +1,10 @@
-#include "bolter/recorder/idl_text.hpp"
+#include "bolter/msgs/idl_text.hpp"
 
 #include <regex>
 #include <set>
 #include <vector>
 
-namespace bolter::recorder {
+namespace bolter::msgs {
 namespace generated {
 extern const std::string_view kIdlSource;
 extern const std::string_view kSoftwareVersion;
@@ -80,4 +80,4 @@ std::string idl_definition(std::string_view type_name) {
   return out + "\n";
 }
 
-}  // namespace bolter::recorder
+}  // namespace bolter::msgs

@@ -1,0 +1,275 @@
+// bolter-bridge [--listen HOST:PORT] [--token-file FILE] [--rate-hz HZ] [--queue N]
+//
+// Serves every topic of the catalogue to Foxglove (or any client of the Foxglove WebSocket
+// protocol, subprotocol foxglove.websocket.v1) and forwards what clients publish on
+// bolter/goal and bolter/emergency_stop (services/bridge/README.md). A thin adapter: one
+// participant, a raw reader per topic whose samples go to the WebSocket server (ws_server.hpp),
+// which judges every client frame with bolter::foxglove::ClientSession.
+#include <fmt/format.h>
+
+#include <bolter/app/notify.hpp>
+#include <bolter/foxglove/protocol.hpp>
+#include <bolter/log/log.hpp>
+#include <bolter/msgs.hpp>
+#include <bolter/msgs/idl_text.hpp>
+#include <bolter/transport/cdr.hpp>
+#include <bolter/transport/cli.hpp>
+#include <bolter/transport/transport.hpp>
+#include <boost/asio/ip/address.hpp>
+#include <charconv>
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bolter/services/service_runtime.hpp"
+#include "ws_server.hpp"
+
+namespace bt = bolter::transport;
+namespace bs = bolter::services;
+namespace bb = bolter::bridge;
+namespace fg = bolter::foxglove;
+using namespace std::chrono_literals;
+
+namespace {
+
+constexpr auto kIdlePoll = 1ms;
+constexpr double kHeartbeatPeriodS = 1.0;  // as the other services
+// The topics a client may publish on. Who may move the machine is the planner's to decide
+// (the goal's `source` says who sent it); the bridge forwards.
+const std::set<std::string> kWritable = {"bolter/goal", "bolter/emergency_stop"};
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// HOST:PORT, HOST an IPv4 address, "localhost" or [IPv6].
+std::pair<std::string, std::uint16_t> parse_listen(const std::string& s) {
+  const auto colon = s.rfind(':');
+  const auto bad = [&](const std::string& why) {
+    return UsageError(
+        fmt::format("--listen '{}': {} (expected HOST:PORT, e.g. 127.0.0.1:8765)", s, why));
+  };
+  if (colon == std::string::npos) throw bad("no port");
+  std::string host = s.substr(0, colon);
+  const std::string port = s.substr(colon + 1);
+  if (host.size() >= 2 && host.front() == '[' && host.back() == ']')
+    host = host.substr(1, host.size() - 2);
+  if (host == "localhost") host = "127.0.0.1";
+  unsigned value = 0;
+  const auto [end, err] = std::from_chars(port.data(), port.data() + port.size(), value);
+  if (port.empty() || err != std::errc{} || end != port.data() + port.size() || value > 65535)
+    throw bad(fmt::format("'{}' is not a port number 0..65535", port));
+  boost::system::error_code ec;
+  boost::asio::ip::make_address(host, ec);
+  if (ec) throw bad(fmt::format("'{}' is not an IP address", host));
+  return {host, static_cast<std::uint16_t>(value)};
+}
+
+bool is_loopback(const std::string& host) {
+  boost::system::error_code ec;
+  const auto a = boost::asio::ip::make_address(host, ec);
+  return !ec && a.is_loopback();
+}
+
+// The token: the file's first line without surrounding white space; at least 16 characters.
+std::string read_token(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw UsageError(fmt::format("--token-file {}: cannot read it", file));
+  std::string line;
+  std::getline(in, line);
+  const auto first = line.find_first_not_of(" \t\r");
+  const auto last = line.find_last_not_of(" \t\r");
+  const std::string token =
+      first == std::string::npos ? std::string{} : line.substr(first, last - first + 1);
+  if (token.size() < 16)
+    throw UsageError(fmt::format(
+        "--token-file {}: the token (its first line) must have at least 16 characters, it has {}",
+        file, token.size()));
+  if (token.find_first_of("&# ") != std::string::npos)
+    throw UsageError(fmt::format(
+        "--token-file {}: the token must not contain '&', '#' or spaces (it goes in a URL)", file));
+  return token;
+}
+
+// The bridge's reader QoS: the topic's profile, matching every writer the system may use on it
+// (control streams best-effort, no deadline); a sample the bridge misses is one a client at
+// 50 Hz would not have been sent.
+bt::QosProfile bridge_qos(const bt::TopicInfo& topic) {
+  bt::QosProfile q = bt::qos_profile(topic.default_profile);
+  if (topic.default_profile == "control") q.reliability = bt::Reliability::kBestEffort;
+  q.deadline.reset();
+  q.name = "bridge(" + topic.default_profile + ")";
+  return q;
+}
+
+// What is wrong with a client's payload for `topic`, checked by the transport's decoder against
+// the IDL's bounds before it goes on the network.
+template <class T>
+std::optional<std::string> check_payload(const std::string& topic,
+                                         std::span<const std::uint8_t> payload) {
+  T sample;
+  if (bt::decode_cdr({reinterpret_cast<const std::byte*>(payload.data()), payload.size()}, sample))
+    return std::nullopt;
+  return fmt::format("{}: {} bytes are not a valid CDR (XCDR1) {}", topic, payload.size(),
+                     bt::topic_info(topic).type_name);
+}
+
+// Where a sample's key is, for the per-instance rate limit: every keyed type of bolter.idl has
+// its @key member first, a uint8 joint or a bounded string (read off the type's IDL text, the
+// schema the channel advertises). Anything else is treated as one instance.
+enum class KeyKind { kNone, kUint8, kString };
+
+KeyKind key_kind(const std::string& idl, const std::string& type_name) {
+  const std::string name = type_name.substr(type_name.rfind(':') + 1);
+  const std::regex first_member(
+      fmt::format(R"(struct\s+{}\s*\{{\s*@key\s+(uint8|string)\b)", name));
+  std::smatch m;
+  if (!std::regex_search(idl, m, first_member)) return KeyKind::kNone;
+  return m[1] == "uint8" ? KeyKind::kUint8 : KeyKind::kString;
+}
+
+// The key's bytes in an XCDR1 sample (4-byte encapsulation header, then the first member).
+std::string_view key_of(KeyKind kind, std::span<const std::byte> cdr) {
+  const auto* p = reinterpret_cast<const char*>(cdr.data());
+  if (kind == KeyKind::kUint8 && cdr.size() > 4) return {p + 4, 1};
+  if (kind == KeyKind::kString && cdr.size() >= 8) {
+    const auto b = [&](std::size_t i) { return static_cast<std::uint32_t>(cdr[i]); };
+    const bool little = cdr[1] == std::byte{1};
+    const std::uint32_t n = little ? b(4) | b(5) << 8 | b(6) << 16 | b(7) << 24
+                                   : b(7) | b(6) << 8 | b(5) << 16 | b(4) << 24;
+    return {p + 8, std::min<std::size_t>(n, cdr.size() - 8)};
+  }
+  return {};
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"bolter-bridge: the system's topics over the Foxglove WebSocket protocol"};
+  bolter::log::Program log_program{"bolter-bridge"};
+  bolter::log::add_options(app, log_program);
+  bt::ParticipantOptions popts;
+  popts.name = "bridge";
+  bt::add_transport_options(app, popts);
+  std::string listen = "127.0.0.1:8765", token_file;
+  double rate_hz = 50.0;
+  std::size_t queue = 256;
+  app.add_option("--listen", listen,
+                 "HOST:PORT to serve on (default 127.0.0.1:8765; port 0: any free port). An "
+                 "address other than loopback needs --token-file");
+  app.add_option("--token-file", token_file,
+                 "File whose first line is the token a client must give (ws://HOST:PORT/"
+                 "?token=...) to publish goals and emergency stops; without it a client is "
+                 "read-only")
+      ->check(CLI::ExistingFile);
+  app.add_option("--rate-hz", rate_hz,
+                 "Most samples per second sent to one subscription (default 50; 0: every sample)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--queue", queue,
+                 "Frames queued per client before its oldest sample is dropped (default 256)")
+      ->check(CLI::Range(std::size_t{8}, std::size_t{1} << 20));
+  app.add_option("--name", popts.name, "This bridge's name: its heartbeat's service");
+  if (auto rc = bolter::log::parse(app, log_program, argc, argv)) return *rc;
+  bolter::log::init(log_program);
+
+  bb::ServerOptions so;
+  std::tie(so.host, so.port) = parse_listen(listen);
+  if (!token_file.empty()) so.token = read_token(token_file);
+  if (!so.token && !is_loopback(so.host))
+    throw UsageError(fmt::format(
+        "--listen {}: an address other than loopback needs --token-file FILE (the token a "
+        "client must give to publish goals and emergency stops)",
+        listen));
+  so.limits.max_rate_hz = rate_hz;
+  so.max_queued_frames = queue;
+  so.writable_topics = kWritable;
+  const auto catalogue = bt::topics();
+  for (std::size_t i = 0; i < catalogue.size(); ++i) {
+    const auto& t = catalogue[i];
+    // The schema of a topic: its type's IDL text, the same a recording carries.
+    so.channels.push_back({static_cast<std::uint32_t>(i + 1), t.name, t.type_name,
+                           bolter::msgs::idl_definition(t.type_name)});
+    if (so.channels.back().schema.empty())
+      throw std::runtime_error(
+          fmt::format("{}: no IDL definition of {} in this build", t.name, t.type_name));
+  }
+
+  std::vector<KeyKind> keys;
+  for (std::size_t i = 0; i < catalogue.size(); ++i)
+    keys.push_back(key_kind(so.channels[i].schema, catalogue[i].type_name));
+
+  bt::ShutdownSignal shutdown;
+  auto participant = bt::Participant::create(popts);
+  std::vector<bt::RawReader> readers;
+  for (const auto& t : catalogue)
+    readers.push_back(participant.create_raw_reader(t.name, {.qos = bridge_qos(t)}));
+  // Client publishes arrive on the server's thread; the writers are used there only.
+  std::map<std::string, bt::RawWriter> writers;
+  for (const auto& topic : kWritable) writers.emplace(topic, participant.create_raw_writer(topic));
+
+  const auto publish = [&](const std::string& topic,
+                           std::span<const std::uint8_t> payload) -> std::optional<std::string> {
+    const auto it = writers.find(topic);
+    if (it == writers.end()) return fmt::format("{}: clients may not publish here", topic);
+    auto error = topic == "bolter/goal" ? check_payload<bolter::msg::OperatorGoal>(topic, payload)
+                                        : check_payload<bolter::msg::EmergencyStop>(topic, payload);
+    if (error) return error;
+    try {
+      it->second.write({reinterpret_cast<const std::byte*>(payload.data()), payload.size()});
+    } catch (const std::exception& e) {
+      return fmt::format("{}: not published: {}", topic, e.what());
+    }
+    spdlog::info("client published {} bytes on {}", payload.size(), topic);
+    return std::nullopt;
+  };
+  bb::Server server(so, publish);
+  std::cout << fmt::format("READY bridge listen={}:{} channels={} token={}", so.host, server.port(),
+                           so.channels.size(), so.token ? "yes" : "no")
+            << std::endl;
+  bolter::app::notify_ready();
+
+  bs::Heartbeat heartbeat(participant, popts.name, kHeartbeatPeriodS);
+  auto next_beat = std::chrono::steady_clock::now();
+  while (!shutdown.requested()) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < readers.size(); ++i)
+      n += readers[i].take_each([&](std::span<const std::byte> cdr, const bt::RawSampleInfo&) {
+        server.broadcast(static_cast<std::uint32_t>(i + 1),
+                         static_cast<std::uint64_t>(bs::realtime_ns()), cdr, key_of(keys[i], cdr));
+      });
+    bolter::app::watchdog().kick();
+    if (const auto now = std::chrono::steady_clock::now(); now >= next_beat) {
+      const auto s = server.stats();
+      heartbeat.beat(bolter::msg::HEALTH_OK,
+                     fmt::format("{} clients, {} samples sent, {} dropped, {} refused", s.clients,
+                                 s.sent, s.dropped, s.refused));
+      next_beat += std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+          std::chrono::duration<double>(kHeartbeatPeriodS));
+    }
+    if (n == 0) shutdown.wait_for(kIdlePoll);
+  }
+  const auto s = server.stats();
+  std::cout << fmt::format(
+                   "SUMMARY bridge connections={} sent={} dropped={} refused={} published={}",
+                   s.connections, s.sent, s.dropped, s.refused, s.published)
+            << std::endl;
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const UsageError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+}

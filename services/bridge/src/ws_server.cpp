@@ -1,0 +1,387 @@
+#include "ws_server.hpp"
+
+#include <fmt/format.h>
+
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/post.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
+#include <boost/beast/websocket.hpp>
+#include <deque>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+namespace bolter::bridge {
+
+namespace asio = boost::asio;
+namespace beast = boost::beast;
+namespace http = beast::http;
+namespace websocket = beast::websocket;
+using tcp = asio::ip::tcp;
+
+bool constant_time_equal(std::string_view a, std::string_view b) {
+  // Every byte of the longer one is looked at whatever the contents; the lengths are compared
+  // in the same pass.
+  const std::size_t n = std::max(a.size(), b.size());
+  unsigned char diff = a.size() == b.size() ? 0 : 1;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto x = static_cast<unsigned char>(i < a.size() ? a[i] : 0);
+    const auto y = static_cast<unsigned char>(i < b.size() ? b[i] : 0);
+    diff |= static_cast<unsigned char>(x ^ y);
+  }
+  return diff == 0;
+}
+
+namespace {
+
+constexpr auto kShutdownGrace = std::chrono::milliseconds(200);
+
+// The value of `key` in the query of a request target ("/?token=abc&x=1"), percent-decoding
+// not applied (a token is printable ASCII without '&'); nothing when absent.
+std::optional<std::string> query_value(std::string_view target, std::string_view key) {
+  const auto q = target.find('?');
+  if (q == std::string_view::npos) return std::nullopt;
+  std::string_view rest = target.substr(q + 1);
+  while (!rest.empty()) {
+    const auto amp = rest.find('&');
+    const std::string_view pair = rest.substr(0, amp);
+    const auto eq = pair.find('=');
+    if (pair.substr(0, eq) == key)
+      return std::string(eq == std::string_view::npos ? std::string_view{} : pair.substr(eq + 1));
+    if (amp == std::string_view::npos) break;
+    rest = rest.substr(amp + 1);
+  }
+  return std::nullopt;
+}
+
+// True when the comma-separated Sec-WebSocket-Protocol list offers `wanted`.
+bool offers(std::string_view list, std::string_view wanted) {
+  while (!list.empty()) {
+    const auto comma = list.find(',');
+    std::string_view item = list.substr(0, comma);
+    while (!item.empty() && item.front() == ' ') item.remove_prefix(1);
+    while (!item.empty() && item.back() == ' ') item.remove_suffix(1);
+    if (item == wanted) return true;
+    if (comma == std::string_view::npos) break;
+    list = list.substr(comma + 1);
+  }
+  return false;
+}
+
+struct Frame {
+  bool binary = false;
+  std::string text;
+  std::vector<std::uint8_t> bytes;
+};
+
+}  // namespace
+
+class Connection;
+
+struct Server::Impl : std::enable_shared_from_this<Server::Impl> {
+  ServerOptions opt;
+  Publish publish;
+  asio::io_context ioc{1};
+  tcp::acceptor acceptor{ioc};
+  std::thread thread;
+  mutable std::mutex clients_mutex;
+  std::vector<std::shared_ptr<Connection>> clients;
+  std::atomic<std::uint64_t> connections{0}, sent{0}, dropped{0}, refused{0}, published{0};
+  std::uint64_t next_session = 0;
+
+  void do_accept();
+  void remove(const Connection* c) {
+    const std::lock_guard lock(clients_mutex);
+    std::erase_if(clients, [&](const auto& p) { return p.get() == c; });
+  }
+};
+
+class Connection : public std::enable_shared_from_this<Connection> {
+ public:
+  Connection(tcp::socket socket, std::shared_ptr<Server::Impl> server)
+      : ws_(std::move(socket)),
+        server_(std::move(server)),
+        session_(server_->opt.channels, server_->opt.writable_topics, server_->opt.limits) {}
+
+  void start() { read_request(); }
+
+  // Shutdown: the socket closed, every operation on it ends.
+  void abort() {
+    close();
+    beast::error_code ignored;
+    beast::get_lowest_layer(ws_).socket().close(ignored);
+  }
+
+  // From the DDS loop: queue a sample when the session admits it.
+  void offer(std::uint32_t channel_id, std::uint64_t receive_ns, std::span<const std::byte> cdr,
+             std::string_view instance) {
+    bool post = false;
+    {
+      const std::lock_guard lock(mutex_);
+      if (!open_) return;
+      const auto sub = session_.admit(channel_id, receive_ns, instance);
+      if (!sub) return;
+      Frame f;
+      f.binary = true;
+      foxglove::message_data(*sub, receive_ns,
+                             {reinterpret_cast<const std::uint8_t*>(cdr.data()), cdr.size()},
+                             f.bytes);
+      push_locked(std::move(f));
+      ++server_->sent;
+      post = !kick_posted_;
+      kick_posted_ = true;
+    }
+    if (post) asio::post(ws_.get_executor(), [self = shared_from_this()] { self->kick(); });
+  }
+
+ private:
+  // The oldest sample goes when the queue is full (an oldest status or advertisement only when
+  // there is no sample to drop: a client that floods refusals without reading loses answers).
+  void push_locked(Frame f) {
+    if (queue_.size() >= server_->opt.max_queued_frames) {
+      auto it = std::find_if(queue_.begin(), queue_.end(), [](const Frame& q) { return q.binary; });
+      if (it == queue_.end()) it = queue_.begin();
+      queue_.erase(it);
+      ++server_->dropped;
+    }
+    queue_.push_back(std::move(f));
+  }
+  void push_text(std::string text) {
+    Frame f;
+    f.text = std::move(text);
+    push_locked(std::move(f));
+  }
+
+  void read_request() {
+    beast::get_lowest_layer(ws_).expires_after(std::chrono::seconds(10));
+    parser_.emplace();
+    parser_->body_limit(4096);
+    http::async_read(beast::get_lowest_layer(ws_), buffer_, *parser_,
+                     [self = shared_from_this()](beast::error_code ec, std::size_t) {
+                       if (!ec) self->on_request();
+                     });
+  }
+
+  void reject(http::status status, std::string why) {
+    auto res = std::make_shared<http::response<http::string_body>>(status, 11);
+    res->set(http::field::server, server_->opt.server_name);
+    res->set(http::field::content_type, "text/plain");
+    res->body() = why + "\n";
+    res->prepare_payload();
+    res->keep_alive(false);
+    http::async_write(beast::get_lowest_layer(ws_), *res,
+                      [self = shared_from_this(), res](beast::error_code, std::size_t) {
+                        beast::error_code ignored;
+                        beast::get_lowest_layer(self->ws_).socket().shutdown(
+                            tcp::socket::shutdown_send, ignored);
+                      });
+  }
+
+  void on_request() {
+    const auto& req = parser_->get();
+    if (!websocket::is_upgrade(req))
+      return reject(http::status::bad_request,
+                    "bolter-bridge speaks the Foxglove WebSocket protocol: connect with a "
+                    "WebSocket client (subprotocol foxglove.websocket.v1)");
+    const auto protocols = req[http::field::sec_websocket_protocol];
+    if (!offers(std::string_view(protocols.data(), protocols.size()), foxglove::kSubprotocol))
+      return reject(http::status::bad_request,
+                    fmt::format("the WebSocket upgrade must offer the subprotocol {}",
+                                foxglove::kSubprotocol));
+    const auto& opt = server_->opt;
+    if (opt.token) {
+      const auto given =
+          query_value(std::string_view(req.target().data(), req.target().size()), "token");
+      if (given && !constant_time_equal(*given, *opt.token))
+        return reject(http::status::unauthorized, "the token given with ?token= is not valid");
+      if (!given)  // read-only: the session offers no topic to publish on
+        session_ = foxglove::ClientSession(opt.channels, {}, opt.limits);
+    }
+    beast::get_lowest_layer(ws_).expires_never();
+    ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
+    ws_.set_option(
+        websocket::stream_base::decorator([name = opt.server_name](websocket::response_type& res) {
+          res.set(http::field::server, name);
+          res.set(http::field::sec_websocket_protocol, std::string(foxglove::kSubprotocol));
+        }));
+    ws_.read_message_max(opt.max_frame_bytes);
+    ws_.async_accept(req, [self = shared_from_this()](beast::error_code ec) {
+      if (!ec) self->on_accept();
+    });
+  }
+
+  void on_accept() {
+    buffer_.clear();
+    {
+      const std::lock_guard lock(mutex_);
+      const auto id = fmt::format("bolter-bridge-{}", ++server_->next_session);
+      for (auto& text : session_.greeting(server_->opt.server_name, id)) push_text(std::move(text));
+      open_ = true;
+    }
+    {
+      const std::lock_guard lock(server_->clients_mutex);
+      server_->clients.push_back(shared_from_this());
+    }
+    ++server_->connections;
+    kick();
+    read_frame();
+  }
+
+  void read_frame() {
+    ws_.async_read(buffer_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
+      if (ec) return self->close();
+      self->on_frame();
+      self->read_frame();
+    });
+  }
+
+  void on_frame() {
+    const auto data = buffer_.cdata();
+    const std::span<const std::uint8_t> bytes(static_cast<const std::uint8_t*>(data.data()),
+                                              data.size());
+    std::optional<foxglove::ClientSession::Publish> publish;
+    {
+      const std::lock_guard lock(mutex_);
+      if (ws_.got_text()) {
+        auto errors = session_.on_text(
+            std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+        server_->refused += errors.size();
+        for (auto& e : errors) push_text(std::move(e));
+      } else {
+        auto r = session_.on_binary(bytes);
+        if (auto* p = std::get_if<foxglove::ClientSession::Publish>(&r)) {
+          publish = *p;
+        } else {
+          ++server_->refused;
+          push_text(std::move(std::get<std::string>(r)));
+        }
+      }
+    }
+    if (publish) {
+      if (auto error = server_->publish(publish->topic, publish->payload)) {
+        ++server_->refused;
+        const std::lock_guard lock(mutex_);
+        push_text(foxglove::status(foxglove::Level::kError, *error));
+      } else {
+        ++server_->published;
+      }
+    }
+    buffer_.consume(buffer_.size());
+    kick();
+  }
+
+  void kick() {
+    {
+      const std::lock_guard lock(mutex_);
+      kick_posted_ = false;
+      if (writing_ || queue_.empty() || !open_) return;
+      current_ = std::move(queue_.front());
+      queue_.pop_front();
+      writing_ = true;
+    }
+    ws_.binary(current_.binary);
+    const auto buf = current_.binary ? asio::buffer(current_.bytes) : asio::buffer(current_.text);
+    ws_.async_write(buf, [self = shared_from_this()](beast::error_code ec, std::size_t) {
+      if (ec) return self->close();
+      {
+        const std::lock_guard lock(self->mutex_);
+        self->writing_ = false;
+      }
+      self->kick();
+    });
+  }
+
+  // The client is gone (or broke the protocol's framing): forget it. What was queued for it is
+  // freed with it; the DDS loop no longer sees it.
+  void close() {
+    {
+      const std::lock_guard lock(mutex_);
+      if (!open_) return;
+      open_ = false;
+      queue_.clear();
+    }
+    server_->remove(this);
+  }
+
+  websocket::stream<beast::tcp_stream> ws_;
+  std::shared_ptr<Server::Impl> server_;
+  beast::flat_buffer buffer_;
+  std::optional<http::request_parser<http::string_body>> parser_;
+  std::mutex mutex_;  // session_, queue_, open_, writing_, kick_posted_
+  foxglove::ClientSession session_;
+  std::deque<Frame> queue_;
+  Frame current_;
+  bool open_ = false, writing_ = false, kick_posted_ = false;
+};
+
+void Server::Impl::do_accept() {
+  acceptor.async_accept([self = shared_from_this()](beast::error_code ec, tcp::socket socket) {
+    if (!ec) std::make_shared<Connection>(std::move(socket), self)->start();
+    if (self->acceptor.is_open()) self->do_accept();
+  });
+}
+
+Server::Server(ServerOptions options, Publish publish) : impl_(std::make_shared<Impl>()) {
+  impl_->opt = std::move(options);
+  impl_->publish = std::move(publish);
+  beast::error_code ec;
+  const auto address = asio::ip::make_address(impl_->opt.host, ec);
+  if (ec) throw std::runtime_error(fmt::format("'{}' is not an IP address", impl_->opt.host));
+  const tcp::endpoint ep(address, impl_->opt.port);
+  const auto where = fmt::format("{}:{}", impl_->opt.host, impl_->opt.port);
+  auto& a = impl_->acceptor;
+  if (a.open(ep.protocol(), ec); ec)
+    throw std::runtime_error(fmt::format("cannot open a socket for {}: {}", where, ec.message()));
+  a.set_option(asio::socket_base::reuse_address(true), ec);
+  if (a.bind(ep, ec); ec)
+    throw std::runtime_error(fmt::format("cannot listen on {}: {}", where, ec.message()));
+  if (a.listen(asio::socket_base::max_listen_connections, ec); ec)
+    throw std::runtime_error(fmt::format("cannot listen on {}: {}", where, ec.message()));
+  impl_->do_accept();
+  impl_->thread = std::thread([impl = impl_] { impl->ioc.run(); });
+}
+
+// Every socket closed on the I/O thread, so that the operations on them end and free their
+// connections; whatever has not ended after kShutdownGrace is abandoned with the thread.
+Server::~Server() {
+  asio::post(impl_->ioc, [impl = impl_] {
+    beast::error_code ignored;
+    impl->acceptor.close(ignored);
+    std::vector<std::shared_ptr<Connection>> clients;
+    {
+      const std::lock_guard lock(impl->clients_mutex);
+      clients.swap(impl->clients);
+    }
+    for (const auto& c : clients) c->abort();
+    auto timer = std::make_shared<asio::steady_timer>(impl->ioc, kShutdownGrace);
+    timer->async_wait([impl, timer](beast::error_code) { impl->ioc.stop(); });
+  });
+  impl_->thread.join();
+}
+
+std::uint16_t Server::port() const { return impl_->acceptor.local_endpoint().port(); }
+
+void Server::broadcast(std::uint32_t channel_id, std::uint64_t receive_ns,
+                       std::span<const std::byte> cdr, std::string_view instance) {
+  // The I/O thread takes this lock only to add or remove a client, never while it writes.
+  const std::lock_guard lock(impl_->clients_mutex);
+  for (const auto& c : impl_->clients) c->offer(channel_id, receive_ns, cdr, instance);
+}
+
+ServerStats Server::stats() const {
+  ServerStats s;
+  {
+    const std::lock_guard lock(impl_->clients_mutex);
+    s.clients = impl_->clients.size();
+  }
+  s.connections = impl_->connections;
+  s.sent = impl_->sent;
+  s.dropped = impl_->dropped;
+  s.refused = impl_->refused;
+  s.published = impl_->published;
+  return s;
+}
+
+}  // namespace bolter::bridge

@@ -1,0 +1,80 @@
+#pragma once
+// The bridge's WebSocket server (Boost.Beast, one I/O thread): accepts clients that ask for the
+// subprotocol foxglove.websocket.v1, gives each one a bolter::foxglove::ClientSession, and sends
+// it the samples its subscriptions admit through a bounded queue. No DDS: the service hands
+// samples in with broadcast() and takes client publishes through the Publish callback.
+//
+// Threads: broadcast() is called from the DDS loop and never waits for a client: it locks one
+// client at a time for as long as admit() and a queue push take, and a client whose queue is
+// full loses its oldest sample (counted in Stats::dropped). Everything else, the Publish
+// callback included, runs on the I/O thread.
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <set>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "bolter/foxglove/protocol.hpp"
+#include "bolter/foxglove/session.hpp"
+
+namespace bolter::bridge {
+
+struct ServerOptions {
+  std::string host = "127.0.0.1";
+  std::uint16_t port = 8765;  // 0: any free port (port() says which)
+  // When set, a client must present it (`?token=...` on the upgrade request) to publish; without
+  // a token it is read-only, and with a wrong one its upgrade is refused (HTTP 401).
+  std::optional<std::string> token;
+  std::string server_name = "bolter-bridge";
+  std::vector<foxglove::ServerChannel> channels;
+  std::set<std::string> writable_topics;
+  foxglove::SessionLimits limits;
+  std::size_t max_queued_frames = 256;    // per client; beyond it the oldest sample is dropped
+  std::size_t max_frame_bytes = 1 << 20;  // a larger frame closes the connection (code 1009)
+};
+
+struct ServerStats {
+  std::size_t clients = 0;
+  std::uint64_t connections = 0;  // accepted since start
+  std::uint64_t sent = 0;         // message data frames queued for clients
+  std::uint64_t dropped = 0;      // samples dropped from a full client queue
+  std::uint64_t refused = 0;      // client frames answered with an error status
+  std::uint64_t published = 0;    // client messages handed to the Publish callback and accepted
+};
+
+class Server {
+ public:
+  // Writes one client message to `topic`; returns what is wrong with it (sent back to the
+  // client as an error status) or nothing when it was published.
+  using Publish =
+      std::function<std::optional<std::string>(const std::string&, std::span<const std::uint8_t>)>;
+
+  // Binds and listens (throws std::runtime_error naming the address when it cannot), then
+  // serves on its own thread until destroyed.
+  Server(ServerOptions options, Publish publish);
+  ~Server();
+  Server(const Server&) = delete;
+  Server& operator=(const Server&) = delete;
+
+  std::uint16_t port() const;
+  // A sample of channel `channel_id`, received at `receive_ns`, to every client subscribed
+  // (`instance`: its key, for the per-instance rate limit; ClientSession::admit).
+  void broadcast(std::uint32_t channel_id, std::uint64_t receive_ns, std::span<const std::byte> cdr,
+                 std::string_view instance = {});
+  ServerStats stats() const;
+
+  struct Impl;
+
+ private:
+  std::shared_ptr<Impl> impl_;
+};
+
+// Equal in time independent of where `a` and `b` differ (a token must not leak by timing).
+bool constant_time_equal(std::string_view a, std::string_view b);
+
+}  // namespace bolter::bridge
