@@ -8,7 +8,7 @@ PKGS=(
   libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libyaml-cpp-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
   libsqlite3-dev libzstd-dev zlib1g-dev iproute2 util-linux gnuplot-nox python3 python3-yaml openssl
-  libsystemd-dev systemd dpkg-dev file
+  libsystemd-dev systemd dpkg-dev file libboost-dev
 )
 # Node.js and npm run the third-party JavaScript clients of the tests (tests/js); a machine
 # that has them from elsewhere keeps its own.

@@ -14,6 +14,6 @@ set_source_files_properties(src/ws_server.cpp PROPERTIES COMPILE_OPTIONS -Wno-nu
 
 add_executable(bolter-bridge src/main.cpp)
 target_link_libraries(bolter-bridge PRIVATE bolter_bridge_server bolter::msgs_idl
-  bolter_service_runtime bolter::transport bolter::transport_cdr bolter::log CLI11::CLI11
+  bolter_service_runtime bolter_service_setup bolter::transport bolter::transport_cdr bolter::log CLI11::CLI11
   fmt::fmt)
 bolter_warnings(bolter-bridge)

@@ -8,8 +8,10 @@
 // object: {serverInfo, channels, jointStates, receiveNs, goalStatuses}; exits 1 on a timeout.
 import { parseIDL } from "@foxglove/omgidl-parser";
 import { MessageReader, MessageWriter } from "@foxglove/omgidl-serialization";
-import { FoxgloveClient } from "@foxglove/ws-protocol";
+import wsProtocol from "@foxglove/ws-protocol";  // CommonJS: its exports through the default
 import WebSocket from "ws";
+
+const { FoxgloveClient } = wsProtocol;
 
 const [url, samplesArg, goalIdArg] = process.argv.slice(2);
 const wanted = Number(samplesArg);

@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "bolter/services/profile_options.hpp"
 #include "bolter/services/service_runtime.hpp"
 #include "ws_server.hpp"
 
@@ -173,8 +174,16 @@ int run(int argc, char** argv) {
                  "Frames queued per client before its oldest sample is dropped (default 256)")
       ->check(CLI::Range(std::size_t{8}, std::size_t{1} << 20));
   app.add_option("--name", popts.name, "This bridge's name: its heartbeat's service");
+  std::string params_file;
+  app.add_option("--params", params_file,
+                 "The deployment's parameter file, given to every service by bolter-launch "
+                 "(the bridge reads no parameter from it)")
+      ->check(CLI::ExistingFile);
+  // Announced like every process's (bolter/transport_profile); the bridge's readers match any.
+  bs::ProfileOptions profile_opts(app, {});
   if (auto rc = bolter::log::parse(app, log_program, argc, argv)) return *rc;
   bolter::log::init(log_program);
+  const bs::TransportProfile profile = profile_opts.resolve();
 
   bb::ServerOptions so;
   std::tie(so.host, so.port) = parse_listen(listen);
@@ -204,6 +213,7 @@ int run(int argc, char** argv) {
 
   bt::ShutdownSignal shutdown;
   auto participant = bt::Participant::create(popts);
+  const bs::ProfileAnnouncer announcer(participant, popts.name, profile);
   std::vector<bt::RawReader> readers;
   for (const auto& t : catalogue)
     readers.push_back(participant.create_raw_reader(t.name, {.qos = bridge_qos(t)}));

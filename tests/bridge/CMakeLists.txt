@@ -1,0 +1,15 @@
+# bolter-bridge against npm's Foxglove WebSocket client (tests/js, installed by
+# tools/setup-deps.sh): the shipped local-bridge.yaml in real time, live samples against the
+# recorder's bag and a goal published through the bridge; bad input and the token.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+bolter_add_dds_test(bridge.live_samples_equal_the_recording_and_goal_accepted
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bridge_live_test.py
+          ${PROJECT_BINARY_DIR}/bin/bolter-launch ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/work-live
+  LABELS bridge system TIMEOUT 180)
+foreach(case bad_input token)
+  bolter_add_dds_test(bridge.${case}
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bridge_bad_input_test.py ${case}
+            ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work-${case}
+    LABELS bridge TIMEOUT 180)
+endforeach()

@@ -1,0 +1,135 @@
+#!/usr/bin/env python3
+"""Bad input against a running bolter-bridge (tests/js/bridge_bad_input.mjs), and its security
+model (tests/js/bridge_token.mjs).
+
+  bad_input: deploy/deployments/local-bridge.yaml in real time without its recorder; one raw
+    WebSocket client sends malformed JSON, an oversized text frame, a binary frame of an unknown
+    opcode, a subscribe to an unknown channel, an unsubscribe of an unknown id, a client channel
+    on a topic clients may not write, data on a channel never advertised, a goal that is not
+    CDR and a flood of 300 subscribes; each is answered by error statuses (level 2), that
+    client stays connected and can still subscribe, a second client keeps receiving joint
+    states all along, and the system run ends cleanly (the bridge never went down).
+  token: bolter-bridge alone. A non-loopback address without --token-file is a usage error
+    naming it; with one, a client without a token is read-only (no clientPublish, advertising
+    bolter/goal refused), a wrong token is refused at the upgrade (HTTP 401), the right token
+    may publish.
+
+  bridge_bad_input_test.py CASE BUILD_DIR SOURCE_DIR WORK_DIR
+"""
+import json
+import shutil
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+case, build, source, work = sys.argv[1], Path(sys.argv[2]), Path(sys.argv[3]), Path(sys.argv[4])
+shutil.rmtree(work, ignore_errors=True)
+work.mkdir(parents=True)
+js = source / "tests/js"
+failures = []
+
+
+def check(ok, what):
+    if not ok:
+        failures.append(what)
+        print("FAIL:", what)
+    return ok
+
+
+def finish():
+    print(f"bridge {case}: {'OK' if not failures else f'{len(failures)} failures'}")
+    sys.exit(1 if failures else 0)
+
+
+def wait_line(proc, prefix, lines, timeout=60):
+    ready = threading.Event()
+
+    def pump():
+        for line in proc.stdout:
+            lines.append(line)
+            if prefix in line:
+                ready.set()
+    threading.Thread(target=pump, daemon=True).start()
+    return ready.wait(timeout)
+
+
+def node(script, *args):
+    r = subprocess.run(["node", js / script, *map(str, args)], capture_output=True, text=True,
+                       timeout=90)
+    check(r.returncode == 0, f"{script} failed ({r.returncode}): {r.stderr[-2000:]}")
+    return json.loads(r.stdout) if r.returncode == 0 else None
+
+
+def bad_input():
+    lines = []
+    system = subprocess.Popen(
+        [build / "bin/bolter-launch", source / "deploy/deployments/local-bridge.yaml",
+         "--duration", "40", "--no-record", "--run-dir", work / "run", "--quiet"],
+        cwd=source, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    if not check(wait_line(system, "READY bridge", lines), f"no READY: {''.join(lines)[-3000:]}"):
+        system.kill()
+        return
+    time.sleep(2)
+    out = node("bridge_bad_input.mjs", "ws://127.0.0.1:8765")
+    system.terminate()  # the run need not go to its end: SIGTERM is its clean stop
+    rc = system.wait(timeout=60)
+    check(rc in (0, 130, 143), f"the system run failed ({rc}): {''.join(lines)[-3000:]}")
+    check(not any("ended unexpectedly" in l for l in lines), f"a process died: {''.join(lines)[-3000:]}")
+    if out is None:
+        return
+    for c in out["cases"]:
+        errors = [s for s in c["statuses"] if s["level"] == 2]
+        want = 299 if c["name"] == "a flood of subscribes" else 1
+        check(len(errors) == want and len(c["statuses"]) == want,
+              f"{c['name']}: {len(errors)} error statuses of {len(c['statuses'])}, {want} wanted: "
+              f"{c['statuses'][:3]}")
+        check(c["open"], f"{c['name']}: the connection was closed")
+        print(f"  {c['name']}: {c['statuses'][0]['message'] if c['statuses'] else '-'}")
+    a = out["afterwards"]
+    check(a["open"] and a["statuses"] == [] and a["binaries"] > 0,
+          f"after the bad input a good subscribe: {a}")
+    w = out["watcher"]
+    # The watcher subscribed to bolter/joint_state before the bad input began and kept getting
+    # samples during it and after it (50 Hz per joint: dozens in the last second alone).
+    check(not w["closed"] and w["during"] > w["before"] and w["after"] - w["during"] >= 50,
+          f"the second client's joint states: {w}")
+
+
+def token():
+    bridge = build / "bin/bolter-bridge"
+    r = subprocess.run([bridge, "--listen", "0.0.0.0:8766"], capture_output=True, text=True,
+                       timeout=30)
+    check(r.returncode == 2 and "needs --token-file" in r.stderr,
+          f"non-loopback without a token: rc {r.returncode}, {r.stderr[-500:]}")
+    short = work / "short"
+    short.write_text("abc\n")
+    r = subprocess.run([bridge, "--listen", "0.0.0.0:8766", "--token-file", short],
+                       capture_output=True, text=True, timeout=30)
+    check(r.returncode == 2 and "at least 16 characters" in r.stderr,
+          f"a short token: rc {r.returncode}, {r.stderr[-500:]}")
+    secret = "k3Yq9-bolter-bridge-token-0123456789"
+    (work / "token").write_text(secret + "\n")
+    lines = []
+    proc = subprocess.Popen([bridge, "--listen", "0.0.0.0:8766", "--token-file", work / "token"],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        if not check(wait_line(proc, "READY bridge", lines), f"no READY: {lines}"):
+            return
+        anon = node("bridge_token.mjs", "ws://127.0.0.1:8766/")
+        check(anon and "clientPublish" not in anon["capabilities"] and
+              [s["level"] for s in anon["statuses"]] == [2],
+              f"without a token: {anon}")
+        wrong = node("bridge_token.mjs", f"ws://127.0.0.1:8766/?token={secret[:-1]}X")
+        check(wrong == {"httpStatus": 401}, f"a wrong token: {wrong}")
+        right = node("bridge_token.mjs", f"ws://127.0.0.1:8766/?token={secret}")
+        check(right and "clientPublish" in right["capabilities"] and right["statuses"] == [],
+              f"the right token: {right}")
+    finally:
+        proc.terminate()
+        proc.wait(timeout=30)
+
+
+{"bad_input": bad_input, "token": token}[case]()
+finish()

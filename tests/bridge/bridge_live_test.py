@@ -1,0 +1,154 @@
+#!/usr/bin/env python3
+"""The shipped deploy/deployments/local-bridge.yaml in real time (plant, controllers, shaper,
+planner, recorder and bolter-bridge) with npm's Foxglove WebSocket client connected to the
+bridge (tests/js/bridge_live.mjs):
+
+  - every bolter/joint_state sample the client decoded (Foxglove's OMG IDL deserializer, from the
+    schema the bridge advertised) equals, field by field, the plant's sample of the same
+    (joint, tick) in the recorder's bag, decoded here from the bag's bytes with struct after the
+    IDL's XCDR1 layout (not bolter's code, not Foxglove's);
+  - each joint's samples reach the client at most 50 times a second (consecutive receive time
+    stamps of one joint at least 1/50 s apart: the per-instance rate limit) and every joint
+    reaches it;
+  - a GOAL_NAMED_POSE published by the client (clientPublish on bolter/goal) is ACCEPTED by the
+    planner: bolter/goal_status for its goal id, heard through the bridge and in the bag.
+
+  bridge_live_test.py BOLTER_LAUNCH SOURCE_DIR WORK_DIR
+"""
+import json
+import shutil
+import sqlite3
+import struct
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+launch, source, work = sys.argv[1], Path(sys.argv[2]), Path(sys.argv[3])
+shutil.rmtree(work, ignore_errors=True)
+work.mkdir(parents=True)
+failures = []
+SAMPLES = 300
+GOAL_ID = 7_000_001
+RATE_HZ = 50.0  # the bridge's default --rate-hz
+
+
+def check(ok, what):
+    if not ok:
+        failures.append(what)
+        print("FAIL:", what)
+    return ok
+
+
+def finish():
+    print(f"bridge_live: {'OK' if not failures else f'{len(failures)} failures'}")
+    sys.exit(1 if failures else 0)
+
+
+js = source / "tests/js"
+if not (js / "node_modules/@foxglove/ws-protocol").is_dir():
+    sys.exit(f"{js}/node_modules is missing: tools/setup-deps.sh runs npm ci there")
+
+system = subprocess.Popen(
+    [launch, source / "deploy/deployments/local-bridge.yaml", "--duration", "25", "--runs-dir",
+     work / "runs", "--run-dir", work / "run", "--quiet"], cwd=source, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+lines, ready = [], threading.Event()
+
+
+def pump():
+    for line in system.stdout:
+        lines.append(line)
+        if line.startswith("READY bridge") or " READY bridge" in line:
+            ready.set()
+
+
+threading.Thread(target=pump, daemon=True).start()
+# The bridge prints READY as soon as it listens; the system is running when every process has.
+deadline = time.monotonic() + 60
+while not ready.is_set() and time.monotonic() < deadline and system.poll() is None:
+    time.sleep(0.1)
+if not check(ready.is_set(), f"no READY from the bridge: {''.join(lines)[-3000:]}"):
+    system.kill()
+    finish()
+time.sleep(2)  # the plant's first ticks
+
+client = subprocess.run(["node", js / "bridge_live.mjs", "ws://127.0.0.1:8765", str(SAMPLES),
+                         str(GOAL_ID)], capture_output=True, text=True, timeout=60)
+out = json.loads(client.stdout) if client.stdout.strip() else {}
+check(client.returncode == 0, f"the client failed ({client.returncode}): {client.stderr[-2000:]}")
+rc = system.wait(timeout=120)
+check(rc == 0, f"the system run failed ({rc}): {''.join(lines)[-3000:]}")
+if failures:
+    finish()
+
+# What the bridge offers: every catalogue topic as a CDR channel with its OMG IDL schema, and
+# client publish.
+check("clientPublish" in out["serverInfo"]["capabilities"], f"serverInfo {out['serverInfo']}")
+topics = {c["topic"] for c in out["channels"]}
+check({"bolter/joint_state", "bolter/goal", "bolter/goal_status", "bolter/valve_command",
+       "bolter/heartbeat"} <= topics, f"advertised topics {sorted(topics)}")
+check(all(c["encoding"] == "cdr" and c["schemaEncoding"] == "omgidl" for c in out["channels"]),
+      "a channel is not cdr/omgidl")
+
+# The plant's joint states in the bag. XCDR1 little endian, after the 4-byte encapsulation:
+# uint8 joint @0, pad to 8; SampleHeader {uint64 seq, int64 stamp_ns, uint64 tick} @8..32;
+# 5 doubles position, velocity, pressure_a, pressure_b, spool_position @32..72; uint32
+# status_flags @72 (idl/bolter.idl, struct JointState).
+db = sqlite3.connect(f"file:{work / 'runs/latest/run.bag'}?mode=ro", uri=True)
+bag = {}
+for (data,) in db.execute("SELECT data FROM samples JOIN topics ON topics.id = samples.topic_id "
+                          "WHERE topics.name = 'bolter/joint_state'"):
+    data = bytes(data)
+    assert data[:2] == b"\x00\x01", "little-endian XCDR1"
+    joint, = struct.unpack_from("<B", data, 4)
+    seq, stamp, tick = struct.unpack_from("<QqQ", data, 4 + 8)
+    pos, vel, pa, pb, spool = struct.unpack_from("<5d", data, 4 + 32)
+    flags, = struct.unpack_from("<I", data, 4 + 72)
+    bag[(joint, tick)] = {"joint": joint, "header": {"seq": seq, "stamp_ns": stamp, "tick": tick},
+                          "position": pos, "velocity": vel, "pressure_a": pa, "pressure_b": pb,
+                          "spool_position": spool, "status_flags": flags}
+check(len(bag) > 6 * 10000, f"too few joint states in the bag: {len(bag)}")
+
+decoded = out["jointStates"]
+check(len(decoded) == SAMPLES, f"{len(decoded)} joint states decoded, {SAMPLES} wanted")
+mismatches = 0
+for m in decoded:
+    # JSON carries the 64-bit integers as strings (bigint), the doubles as shortest round-trip
+    # decimals: the same doubles.
+    got = {"joint": m["joint"], "header": {k: int(v) for k, v in m["header"].items()},
+           "position": m["position"], "velocity": m["velocity"], "pressure_a": m["pressure_a"],
+           "pressure_b": m["pressure_b"], "spool_position": m["spool_position"],
+           "status_flags": m["status_flags"]}
+    want = bag.get((got["joint"], got["header"]["tick"]))
+    if want != got:
+        mismatches += 1
+        if mismatches <= 3:
+            print(f"  bridge {got}\n  bag    {want}")
+check(mismatches == 0, f"{mismatches} of {len(decoded)} decoded joint states differ from the bag")
+
+# Rate: per joint, consecutive receive stamps >= 1/RATE_HZ apart; every joint present.
+by_joint = {}
+for m, t in zip(decoded, out["receiveNs"]):
+    by_joint.setdefault(m["joint"], []).append(int(t))
+check(sorted(by_joint) == [1, 2, 3, 4, 5, 6], f"joints heard: {sorted(by_joint)}")
+min_gap = min((b - a for ts in by_joint.values() for a, b in zip(ts, ts[1:])), default=None)
+check(min_gap is not None and min_gap >= 1e9 / RATE_HZ,
+      f"two samples of one joint {min_gap} ns apart, less than 1/{RATE_HZ} s")
+
+# The goal: ACCEPTED through the bridge, and the planner's status in the bag says the same.
+statuses = [s for s in out["goalStatuses"] if int(s["goal_id"]) == GOAL_ID]
+check(statuses and statuses[0]["state"] == 0,  # GOAL_ACCEPTED: first member of enum GoalState
+      f"goal {GOAL_ID}: statuses {statuses}")
+bag_states = []
+for (data,) in db.execute("SELECT data FROM samples JOIN topics ON topics.id = samples.topic_id "
+                          "WHERE topics.name = 'bolter/goal_status'"):
+    data = bytes(data)
+    # SampleHeader @0..24, uint64 goal_id @24, enum (uint32) state @32.
+    goal_id, state = struct.unpack_from("<QI", data, 4 + 24)
+    if goal_id == GOAL_ID:
+        bag_states.append(state)
+check(bag_states[:1] == [0], f"goal {GOAL_ID} in the bag: states {bag_states}")
+print(f"{len(decoded)} joint states equal to the bag's, joints {sorted(by_joint)}, "
+      f"min gap {min_gap / 1e6:.1f} ms; goal statuses {[s['state'] for s in statuses]}")
+finish()
