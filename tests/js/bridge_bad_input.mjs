@@ -83,8 +83,9 @@ let binaries = 0;
 ws.on("message", (d, isBinary) => { if (isBinary) binaries += 1; });
 const ok = await probe([text({ op: "subscribe", subscriptions: [{ id: 1, channelId: channel("bolter/joint_state") }] })], 1);
 await sleep(500);
-console.log(JSON.stringify({ cases, afterwards: { open: ws.readyState === WebSocket.OPEN, statuses: ok, binaries },
-                             watcher: { before, during, after, closed: watcher.closed } }));
+const result = { cases, afterwards: { open: ws.readyState === WebSocket.OPEN, statuses: ok, binaries },
+                 watcher: { before, during, after, closed: watcher.closed } };
 ws.close();
 fox.close();
-process.exit(0);
+// stdout is a pipe: exit only once the write is done.
+process.stdout.write(JSON.stringify(result) + "\n", () => process.exit(0));

@@ -18,10 +18,17 @@ const wanted = Number(samplesArg);
 const goalId = BigInt(goalIdArg);
 const out = { serverInfo: null, channels: [], jointStates: [], receiveNs: [], goalStatuses: [],
               statuses: [] };
+// stdout is a pipe: process.exit() right after a large write would cut it short.
+let done = false;
+const emit = (code) => {
+  if (done) return;
+  done = true;
+  process.stdout.write(JSON.stringify(out, (_, v) => (typeof v === "bigint" ? v.toString() : v)) + "\n",
+                       () => process.exit(code));
+};
 const fail = (why) => {
   console.error(`bridge_live: ${why}`);
-  console.log(JSON.stringify(out, (_, v) => (typeof v === "bigint" ? v.toString() : v)));
-  process.exit(1);
+  emit(1);
 };
 const timer = setTimeout(() => fail("timed out"), 20000);
 
@@ -77,9 +84,8 @@ client.on("message", ({ subscriptionId, timestamp, data }) => {
     out.goalStatuses.push(msg);
     if (goalSent && BigInt(msg.goal_id) === goalId) {
       clearTimeout(timer);
-      console.log(JSON.stringify(out, (_, v) => (typeof v === "bigint" ? v.toString() : v)));
       client.close();
-      process.exit(0);
+      emit(0);
     }
   }
 });

@@ -6,7 +6,7 @@
 import WebSocket from "ws";
 
 const url = process.argv[2];
-const print = (o) => { console.log(JSON.stringify(o)); process.exit(0); };
+const print = (o) => process.stdout.write(JSON.stringify(o) + "\n", () => process.exit(0));
 setTimeout(() => { console.error("bridge_token: timed out"); process.exit(1); }, 10000);
 const ws = new WebSocket(url, ["foxglove.websocket.v1"]);
 ws.on("unexpected-response", (_, res) => print({ httpStatus: res.statusCode }));
