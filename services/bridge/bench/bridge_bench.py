@@ -1,0 +1,75 @@
+#!/usr/bin/env python3
+"""What bolter-bridge costs the loop: the whole loop at 1 kHz on the wall clock
+(rt-full-cyclone.yaml) beside the same with the bridge (rt-full-cyclone-bridge.yaml) and 0, 1
+or 4 clients subscribed to every channel (tests/js/bridge_subscriber.mjs). CPU per tick: the
+launcher's user+sys of all processes over the plant's ticks; "added" is the bridge row's total
+(bridge included) against the no-bridge row's (target <= 5 %). Rows run interleaved. Prints a
+Markdown table (run-bench.sh writes it to RESULTS.md). Runs inside tools/bolter-isolated.
+
+  bridge_bench.py BUILD_DIR SOURCE_DIR SECONDS REPEATS
+"""
+import json
+import re
+import statistics
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+build, source, seconds, repeats = Path(sys.argv[1]), Path(sys.argv[2]), float(sys.argv[3]), int(sys.argv[4])
+here = Path(__file__).resolve().parent
+ROWS = [("no bridge", "rt-full-cyclone.yaml", None), ("bridge, 0 clients", "rt-full-cyclone-bridge.yaml", 0),
+        ("bridge, 1 client", "rt-full-cyclone-bridge.yaml", 1), ("bridge, 4 clients", "rt-full-cyclone-bridge.yaml", 4)]
+
+
+def one_run(deployment, clients):
+    lines, ready = [], threading.Event()
+    system = subprocess.Popen(
+        [build / "bin/bolter-launch", here / deployment, "--duration", str(seconds), "--quiet"],
+        cwd=source, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+
+    def pump():
+        for line in system.stdout:
+            lines.append(line)
+            if "READY bridge" in line:
+                ready.set()
+    threading.Thread(target=pump, daemon=True).start()
+    subs = []
+    if clients:
+        if not ready.wait(60):
+            system.kill()
+            sys.exit(f"no READY from the bridge: {''.join(lines)[-2000:]}")
+        subs = [subprocess.Popen(["node", source / "tests/js/bridge_subscriber.mjs", "ws://127.0.0.1:8765",
+                                  str(seconds)], stdout=subprocess.PIPE, text=True) for _ in range(clients)]
+    rc = system.wait()
+    for s in subs:
+        s.wait()
+    time.sleep(0.2)
+    text = "".join(lines)
+    if rc != 0:
+        sys.exit(f"{deployment} failed ({rc}): {text[-2000:]}")
+    ticks = int(re.search(r"SUMMARY plant_emulator mode=realtime ticks=(\d+)", text).group(1))
+    m = re.search(r"CPU \(user\+sys\) of all processes: ([0-9.]+) s \((.*)\)", text)
+    per = dict((n, float(v)) for n, v in (p.rsplit(" ", 1) for p in m.group(2).split(", ")))
+    total, bridge = float(m.group(1)), per.get("bridge", 0.0)
+    got = [json.loads(s.stdout.read()) for s in subs]
+    rate = statistics.mean(g["messages"] for g in got) / seconds if got else 0
+    return {"ticks": ticks, "total": total * 1e6 / ticks, "bridge": bridge * 1e6 / ticks, "rate": rate}
+
+
+results = {name: [] for name, _, _ in ROWS}
+for _ in range(repeats):
+    for name, deployment, clients in ROWS:
+        results[name].append(one_run(deployment, clients))
+
+med = lambda name, key: statistics.median(r[key] for r in results[name])
+base = med("no bridge", "total")
+print(f"real time, 1 kHz, {seconds:g} s per run, {repeats} runs per row (medians); every process on Cyclone DDS\n")
+print("| row               | ticks | CPU us/tick, all | of it the bridge | added vs no bridge (<= 5 %) | samples/s per client |")
+print("|-------------------|-------|------------------|------------------|-----------------------------|----------------------|")
+for name, _, clients in ROWS:
+    total = med(name, "total")
+    added = "-" if clients is None else f"{100 * (total - base) / base:+.1f} % {'PASS' if total <= 1.05 * base else 'MISS'}"
+    print(f"| {name:17} | {int(med(name, 'ticks')):5} | {total:16.1f} | {med(name, 'bridge'):16.1f} | "
+          f"{added:27} | {med(name, 'rate'):20.0f} |")

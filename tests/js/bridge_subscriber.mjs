@@ -1,0 +1,19 @@
+// node bridge_subscriber.mjs URL SECONDS
+//
+// A Foxglove WebSocket client (npm's @foxglove/ws-protocol over `ws`) that subscribes to every
+// channel a bolter-bridge advertises, as a Foxglove layout showing everything would, and
+// counts what it receives for SECONDS. Prints {messages, bytes, channels} (services/bridge/bench).
+import wsProtocol from "@foxglove/ws-protocol";  // CommonJS: its exports through the default
+import WebSocket from "ws";
+
+const { FoxgloveClient } = wsProtocol;
+const [url, seconds] = process.argv.slice(2);
+const client = new FoxgloveClient({ ws: new WebSocket(url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]) });
+let messages = 0, bytes = 0, channels = 0;
+client.on("error", (e) => { console.error(`bridge_subscriber: ${e}`); process.exit(1); });
+client.on("advertise", (chs) => { for (const c of chs) { client.subscribe(c.id); ++channels; } });
+client.on("message", ({ data }) => { ++messages; bytes += data.byteLength; });
+setTimeout(() => {
+  client.close();
+  process.stdout.write(JSON.stringify({ messages, bytes, channels }) + "\n", () => process.exit(0));
+}, Number(seconds) * 1000);
