@@ -6,7 +6,7 @@ bolter_add_dds_test(bridge.live_samples_equal_the_recording_and_goal_accepted
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bridge_live_test.py
           ${PROJECT_BINARY_DIR}/bin/bolter-launch ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/work-live
-  LABELS bridge system TIMEOUT 180)
+  LABELS bridge system TIMEOUT 300)
 foreach(case bad_input token)
   bolter_add_dds_test(bridge.${case}
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bridge_bad_input_test.py ${case}

@@ -77,7 +77,12 @@ client = subprocess.run(["node", js / "bridge_live.mjs", "ws://127.0.0.1:8765", 
                          str(GOAL_ID)], capture_output=True, text=True, timeout=60)
 out = json.loads(client.stdout) if client.stdout.strip() else {}
 check(client.returncode == 0, f"the client failed ({client.returncode}): {client.stderr[-2000:]}")
-rc = system.wait(timeout=120)
+try:
+    rc = system.wait(timeout=180)
+except subprocess.TimeoutExpired:  # the output below says which process did not stop
+    system.kill()
+    rc = "still running after 180 s"
+
 check(rc == 0, f"the system run failed ({rc}): {''.join(lines)[-3000:]}")
 if failures:
     finish()

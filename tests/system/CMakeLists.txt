@@ -19,7 +19,7 @@ target_compile_definitions(system_test PRIVATE
 bolter_warnings(system_test)
 # The launched binaries must exist when ctest runs this.
 add_dependencies(system_test bolter-launch bolter-plant-emulator bolter-joint-controller
-  bolter-shaper bolter-planner bolter-step-source bolter-recorder bolter-bag)
+  bolter-shaper bolter-planner bolter-step-source bolter-recorder bolter-bag bolter-bridge)
 
 set(_system_cases
   "distributed_equals_monolithic_cyclone:DistributedEqualsMonolithic.OnCyclone"

@@ -16,7 +16,8 @@ TEST(Binaries, HelpWorksAndBadOptionsFailWithAClearMessage) {
       {kLaunch, (kSystemDir / "deployments/cyclone.yaml").string()},
       {kBuildDir + "/tests/system/bolter-step-source", "--params " + params},
       {kBuildDir + "/services/planner/bolter-planner", "--params " + params},
-      {kBuildDir + "/services/recorder/bolter-recorder", "--out /nonexistent/smoke.bag"}};
+      {kBuildDir + "/services/recorder/bolter-recorder", "--out /nonexistent/smoke.bag"},
+      {kBuildDir + "/services/bridge/bolter-bridge", ""}};
   for (const auto& [b, required] : bins) {
     auto r = run(b + " --help");
     EXPECT_EQ(r.exit_code, 0) << b << ": " << r.output;

@@ -37,7 +37,7 @@ done
 ok "Depends (dpkg-shlibdeps): $depends"
 contents=$(dpkg-deb -c "$deb" | awk '{print $6}' | sed 's|^\./|/|')
 for f in /usr/bin/bolter-launch /usr/bin/bolter-planner /usr/bin/bolter-shaper \
-  /usr/bin/bolter-joint-controller /usr/bin/bolter-plant-emulator /usr/bin/bolter-recorder \
+  /usr/bin/bolter-joint-controller /usr/bin/bolter-plant-emulator /usr/bin/bolter-recorder /usr/bin/bolter-bridge \
   /usr/bin/bolter-console /usr/bin/bolter-bag /usr/bin/bolter-analyze /usr/bin/bolter-deploy-gen \
   /usr/libexec/bolter/bolter-isolated /usr/share/bolter/dds/cyclonedds-loopback.xml \
   /usr/share/bolter/dds/cyclonedds-recorder.xml /usr/share/bolter/deployments/system.yaml \
