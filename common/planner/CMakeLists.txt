@@ -1,10 +1,10 @@
 # bolter::planner - synchronized, jerk-limited point-to-point motions, jog and stop for the six
 # joints, evaluated per tick without allocation. No DDS.
-add_library(bolter_planner src/profile.cpp src/planner.cpp)
+add_library(bolter_planner src/profile.cpp src/planner.cpp src/authority.cpp)
 add_library(bolter::planner ALIAS bolter_planner)
 target_include_directories(bolter_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # bolter::msgs for the IDL enums only (plain data, no DDS).
-target_link_libraries(bolter_planner PUBLIC bolter::config bolter::msgs)
+target_link_libraries(bolter_planner PUBLIC bolter::config bolter::msgs PRIVATE fmt::fmt)
 bolter_warnings(bolter_planner)
 
 bolter_add_unit_test(bolter_planner_profile_test SOURCES test/profile_test.cpp
@@ -14,3 +14,6 @@ bolter_add_unit_test(bolter_planner_motion_test SOURCES test/planner_motion_test
 # Its own binary: it counts allocations (the global operator new of bolter_allocation_counter).
 bolter_add_unit_test(bolter_planner_goals_test SOURCES test/planner_goals_test.cpp
   LIBS bolter::planner bolter::goals bolter_allocation_counter)
+# Command authority (authority.hpp): grant, refusal, release, keep-alive lapse, implicit grant.
+bolter_add_unit_test(bolter_planner_authority_test SOURCES test/authority_test.cpp
+  LIBS bolter::planner)

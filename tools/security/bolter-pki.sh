@@ -173,9 +173,10 @@ PERM
   # from the planner, references only from the shaper, valve commands only from the joint
   # controllers, joint states only from the plant. The emergency stop (from the console) is
   # read by the planner and by the plant, which centres every valve while it is engaged.
-  # Parameter changes come only from the console.
-  grant planner "bolter/setpoint bolter/goal_status bolter/heartbeat $profile_topic" \
-    "bolter/goal bolter/joint_state bolter/emergency_stop $profile_topic"
+  # Parameter changes and authority requests come only from the console; the planner answers
+  # the requests on bolter/authority_state (common/planner authority.hpp).
+  grant planner "bolter/setpoint bolter/goal_status bolter/authority_state bolter/heartbeat $profile_topic" \
+    "bolter/goal bolter/authority_request bolter/joint_state bolter/emergency_stop $profile_topic"
   grant shaper \
     "bolter/reference bolter/reference/* bolter/shaper_status bolter/heartbeat $profile_topic" \
     "bolter/setpoint bolter/parameter_change $profile_topic"
@@ -190,7 +191,7 @@ PERM
     j=$((j + 1))
   done
   grant recorder "bolter/heartbeat $profile_topic" "*"
-  grant console "bolter/goal bolter/emergency_stop bolter/run_event bolter/run_command bolter/parameter_change" "*"
+  grant console "bolter/goal bolter/authority_request bolter/emergency_stop bolter/run_event bolter/run_command bolter/parameter_change" "*"
   for h in $hosts; do grant "monitor.$h" "" "*"; done
   [ "$intruders" = 1 ] && grant intruder "" "*"
   [ "$bench" = 1 ] && grant bench "bench_*" "bench_*"

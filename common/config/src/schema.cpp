@@ -341,6 +341,14 @@ struct Tables {
           info("timeouts", "input_timeout_ticks", ParamType::kInteger, "ticks", whole(1, 100000),
                3.0, "", Need::kOptional, "controller holds after this many ticks without inputs")),
   };
+  // The top-level planner: section (not per joint).
+  std::vector<schema::Field<PlannerConfig>> kPlanner = {
+      field<&PlannerConfig::authority_timeout_s>(
+          info("planner", "authority_timeout_s", ParamType::kNumber, "s",
+               Range{0.0, 3600.0, false, true, false}, 5.0, "", Need::kOptional,
+               "a station's command authority lapses after this long without a keep-alive (counted "
+               "in plant ticks: round(value / Ts), at least 1)")),
+  };
 };
 
 const Tables& tables() {
@@ -400,6 +408,7 @@ std::span<const Field<ShaperConfig>> shaper_fields() { return tables().kShaper; 
 std::span<const Field<ShaperMode>> mode_fields() { return tables().kMode; }
 std::span<const Field<JointLimits>> limit_fields() { return tables().kLimits; }
 std::span<const Field<Timeouts>> timeout_fields() { return tables().kTimeouts; }
+std::span<const Field<PlannerConfig>> planner_fields() { return tables().kPlanner; }
 std::span<const ChoiceName> controller_type_choices() { return kControllerTypes; }
 }  // namespace schema
 
@@ -431,6 +440,15 @@ std::string_view ParamInfo::choice_name(int value) const {
 }
 
 std::span<const ParamInfo> joint_schema() { return all_entries(); }
+
+std::span<const ParamInfo> planner_schema() {
+  static const std::vector<ParamInfo> entries = [] {
+    std::vector<ParamInfo> v;
+    collect(v, tables().kPlanner);
+    return v;
+  }();
+  return entries;
+}
 
 const ParamInfo& param(std::string_view path) {
   for (const auto& p : all_entries()) {

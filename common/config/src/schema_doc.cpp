@@ -88,10 +88,16 @@ std::string schema_markdown() {
          "`sample_time_s`.\n\n"
          "| key | type | unit | range | default | description |\n"
          "|---|---|---|---|---|---|\n";
-  for (const auto& p : joint_schema()) {
+  auto row = [&out](const ParamInfo& p) {
     out << "| `" << p.path() << "` | " << type_of(p) << " | " << p.unit << " | " << range_of(p)
         << " | " << default_of(p) << " | " << p.doc << laws_of(p.laws) << " |\n";
-  }
+  };
+  for (const auto& p : joint_schema()) row(p);
+  out << "\n## Planner\n\n"
+         "The file's top-level `planner:` section (not per joint), read by bolter-planner.\n\n"
+         "| key | type | unit | range | default | description |\n"
+         "|---|---|---|---|---|---|\n";
+  for (const auto& p : planner_schema()) row(p);
   return out.str();
 }
 

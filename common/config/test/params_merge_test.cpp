@@ -247,3 +247,28 @@ TEST(FileRules, OnlyVersionOneExists) {
 
 }  // namespace
 }  // namespace bolter::config
+
+namespace bolter::config {
+namespace {
+
+// The top-level planner: section (not per joint).
+TEST(PlannerSection, TheAuthorityTimeoutDefaultsToTheSchemasValue) {
+  const Params p = parse_params(valid_file(), kFile);
+  EXPECT_EQ(p.planner.authority_timeout_s, 5.0);  // PARAMETERS.md: default 5
+}
+
+TEST(PlannerSection, IsReadFromTheTopLevel) {
+  const Params p = parse_params(valid_file("planner:\n  authority_timeout_s: 2.5\n"), kFile);
+  EXPECT_EQ(p.planner.authority_timeout_s, 2.5);
+}
+
+TEST(PlannerSection, BadValuesAndKeysAreNamed) {
+  EXPECT_THAT(issues_of(valid_file("planner:\n  authority_timeout_s: 0\n")),
+              HasIssue("planner.authority_timeout_s = 0: must be in (0, 3600]"));
+  EXPECT_THAT(issues_of(valid_file("planner:\n  authority_timeout: 3\n")),
+              HasIssue("authority_timeout"));
+  EXPECT_THAT(issues_of(valid_file("planner: 3\n")), HasIssue("planner = 3: must be a mapping"));
+}
+
+}  // namespace
+}  // namespace bolter::config

@@ -11,6 +11,8 @@ std::span<const TopicInfo> topics() {
   static const std::vector<TopicInfo> table = {
       {"bolter/goal", "bolter::msg::OperatorGoal", "goal"},
       {"bolter/goal_status", "bolter::msg::GoalStatus", "goal"},
+      {"bolter/authority_request", "bolter::msg::AuthorityRequest", "status"},
+      {"bolter/authority_state", "bolter::msg::AuthorityState", "command"},
       {"bolter/setpoint", "bolter::msg::JointSetpoint", "control"},
       {"bolter/reference", "bolter::msg::ShapedReference", "control"},
       {"bolter/shaper_status", "bolter::msg::ShaperStatus", "command"},

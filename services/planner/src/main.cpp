@@ -129,6 +129,8 @@ int main(int argc, char** argv) {
     bolter::services::ProfileAnnouncer announcer(participant, "planner", profile);
     auto setpoint_writer = participant.create_writer<msg::JointSetpoint>("bolter/setpoint");
     auto status_writer = participant.create_writer<msg::GoalStatus>("bolter/goal_status");
+    auto authority_writer =
+        participant.create_writer<msg::AuthorityState>("bolter/authority_state");
     bolter::services::Heartbeat heartbeat(participant, "planner", opt.heartbeat_period_s);
 
     // One lock serializes the adapter between the state, goal and e-stop callbacks. It is
@@ -148,6 +150,18 @@ int main(int argc, char** argv) {
         }
       }
     };
+    // Called with the lock held, after each call into the adapter (a decision is rare).
+    auto publish_authority = [&] {
+      if (!adapter.authority_changed()) return;
+      const msg::AuthorityState& a = adapter.authority_state();
+      authority_writer.write(a);
+      if (log) {
+        spdlog::info("command authority at tick {}: {} ({}); holder {}", a.header().tick(),
+                     bolter::planner::to_string(adapter.authority().last().decision),
+                     a.reason().c_str(), a.holder().size() ? a.holder().c_str() : "none");
+      }
+    };
+    authority_writer.write(adapter.authority_state());  // transient-local: nobody holds it yet
     auto publish_setpoints = [&] {
       for (const msg::JointSetpoint& sp : adapter.setpoints()) setpoint_writer.write(sp);
     };
@@ -156,6 +170,7 @@ int main(int argc, char** argv) {
     goal_opts.on_sample = [&](const msg::OperatorGoal& g) {
       std::lock_guard lock(mutex);
       adapter.on_goal(g);
+      publish_authority();  // an implicit grant before the goal's status
       publish_statuses();
     };
     auto goal_reader = participant.create_reader<msg::OperatorGoal>("bolter/goal", goal_opts);
@@ -173,6 +188,15 @@ int main(int argc, char** argv) {
     auto estop_reader =
         participant.create_reader<msg::EmergencyStop>("bolter/emergency_stop", estop_opts);
 
+    bt::ReaderOptions<msg::AuthorityRequest> authority_opts;
+    authority_opts.on_sample = [&](const msg::AuthorityRequest& r) {
+      std::lock_guard lock(mutex);
+      adapter.on_authority_request(r);
+      publish_authority();
+    };
+    auto authority_reader = participant.create_reader<msg::AuthorityRequest>(
+        "bolter/authority_request", authority_opts);
+
     bt::Reader<msg::JointState> state_reader;
     if (!opt.self_clock) {
       bt::ReaderOptions<msg::JointState> state_opts;
@@ -181,6 +205,7 @@ int main(int argc, char** argv) {
       state_opts.on_sample = [&](const msg::JointState& s) {
         std::lock_guard lock(mutex);
         if (adapter.on_joint_state(s)) publish_setpoints();
+        publish_authority();  // a lapse
         if (!adapter.statuses().empty()) publish_statuses();
       };
       state_reader = participant.create_reader<msg::JointState>("bolter/joint_state", state_opts);
@@ -201,6 +226,7 @@ int main(int argc, char** argv) {
           std::this_thread::sleep_until(next);
           std::lock_guard lock(mutex);
           if (adapter.on_self_tick(tick, realtime_ns())) publish_setpoints();
+          publish_authority();
           if (!adapter.statuses().empty()) publish_statuses();
         }
       });
@@ -269,6 +295,7 @@ int main(int argc, char** argv) {
     state_reader = {};
     goal_reader = {};
     estop_reader = {};
+    authority_reader = {};
   } catch (const bt::Error& e) {
     spdlog::error("{}", e.what());
     return 1;

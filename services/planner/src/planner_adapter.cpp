@@ -8,11 +8,44 @@ namespace {
 
 constexpr unsigned kAllJoints = (1u << planner::kJoints) - 1u;
 
+msg::AuthorityDecision to_msg(planner::AuthorityDecision d) {
+  switch (d) {
+    case planner::AuthorityDecision::kNone:
+      return msg::AUTHORITY_NO_DECISION;
+    case planner::AuthorityDecision::kGranted:
+      return msg::AUTHORITY_GRANTED;
+    case planner::AuthorityDecision::kRefused:
+      return msg::AUTHORITY_REFUSED;
+    case planner::AuthorityDecision::kReleased:
+      return msg::AUTHORITY_RELEASED;
+    case planner::AuthorityDecision::kLapsed:
+      return msg::AUTHORITY_LAPSED;
+  }
+  return msg::AUTHORITY_NO_DECISION;
+}
+
+planner::AuthorityAction from_msg(msg::AuthorityAction a) {
+  switch (a) {
+    case msg::AUTHORITY_REQUEST:
+      return planner::AuthorityAction::kRequest;
+    case msg::AUTHORITY_RELEASE:
+      return planner::AuthorityAction::kRelease;
+    case msg::AUTHORITY_KEEPALIVE:
+      return planner::AuthorityAction::kKeepAlive;
+  }
+  return static_cast<planner::AuthorityAction>(a);  // refused by the arbiter with its number
+}
+
 }  // namespace
 
 PlannerAdapter::PlannerAdapter(const config::Params& params)
-    : planner_(params), ts_(params.sample_time_s()) {
-  statuses_.reserve(planner::Planner::kMaxEvents);
+    : planner_(params),
+      ts_(params.sample_time_s()),
+      authority_(planner::CommandAuthority::timeout_ticks_of(params.planner.authority_timeout_s,
+                                                             params.sample_time_s())) {
+  statuses_.reserve(planner::Planner::kMaxEvents + 1);  // + a goal refused for authority
+  fill_authority_state();
+  authority_state_.reason("nobody holds command authority");
   for (int j = 0; j < planner::kJoints; ++j) {
     setpoints_[static_cast<std::size_t>(j)].joint(static_cast<std::uint8_t>(j + 1));
   }
@@ -20,6 +53,24 @@ PlannerAdapter::PlannerAdapter(const config::Params& params)
 
 std::int64_t PlannerAdapter::stamp_of(std::uint64_t tick) const {
   return stamp_offset_ns_ + std::llround(static_cast<double>(tick) * ts_ * 1e9);
+}
+
+void PlannerAdapter::fill_authority_state() {
+  msg::AuthorityState& m = authority_state_;
+  const planner::AuthorityEvent& e = authority_.last();
+  m.header().seq(++authority_seq_);
+  m.header().tick(setpoint_tick_);
+  m.header().stamp_ns(stamp_of(setpoint_tick_));
+  m.holder(authority_.holder());
+  m.since_tick(authority_.held() ? authority_.since_tick() : 0);
+  m.since_stamp_ns(authority_.held() ? stamp_of(authority_.since_tick()) : 0);
+  m.timeout_ticks(authority_.timeout_ticks());
+  m.timeout_s(static_cast<double>(authority_.timeout_ticks()) * ts_);
+  m.decision(to_msg(e.decision));
+  m.decision_station(e.station);
+  m.decision_request_id(e.request_id);
+  m.reason(e.reason);
+  authority_changed_ = true;
 }
 
 void PlannerAdapter::collect_statuses() {
@@ -41,6 +92,10 @@ void PlannerAdapter::collect_statuses() {
 
 void PlannerAdapter::step_and_fill(std::uint64_t state_tick) {
   const std::uint64_t tick = state_tick + 1;
+  if (authority_.tick(tick)) {  // a lapse (rare): the only work here that allocates
+    setpoint_tick_ = tick;
+    fill_authority_state();
+  }
   const planner::ArmSetpoint& sp = planner_.step(tick);
   collect_statuses();
   const std::uint64_t goal = planner_.active_goal_id();
@@ -60,6 +115,7 @@ void PlannerAdapter::step_and_fill(std::uint64_t state_tick) {
 
 bool PlannerAdapter::on_joint_state(const msg::JointState& state) {
   statuses_.clear();
+  authority_changed_ = false;
   const int joint = state.joint();
   if (joint < 1 || joint > planner::kJoints || !std::isfinite(state.position())) {
     ++counters_.invalid_states;
@@ -124,6 +180,7 @@ void PlannerAdapter::start_self_clocked(const planner::JointArray& positions,
 
 bool PlannerAdapter::on_self_tick(std::uint64_t tick, std::int64_t stamp_ns) {
   statuses_.clear();
+  authority_changed_ = false;
   if (!planner_.initialized() || gate_.classify(tick) != services::TickArrival::kNext) return false;
   // Keep stamps on the wall clock (the tick grid drifts from it when the host is late).
   stamp_offset_ns_ = stamp_ns - std::llround(static_cast<double>(tick) * ts_ * 1e9);
@@ -135,6 +192,7 @@ bool PlannerAdapter::on_self_tick(std::uint64_t tick, std::int64_t stamp_ns) {
 
 void PlannerAdapter::on_goal(const msg::OperatorGoal& goal) {
   statuses_.clear();
+  authority_changed_ = false;
   const std::string source = goal.source().to_string();
   auto [it, inserted] = last_goal_id_.try_emplace(source, 0);
   if (!inserted && goal.goal_id() <= it->second) {
@@ -142,6 +200,23 @@ void PlannerAdapter::on_goal(const msg::OperatorGoal& goal) {
     return;
   }
   it->second = goal.goal_id();
+
+  const planner::GoalAuthority verdict = authority_.goal(source, goal.goal_id(), setpoint_tick_);
+  if (verdict.granted) fill_authority_state();
+  if (!verdict.allowed) {
+    msg::GoalStatus s;
+    s.header().seq(++status_seq_);
+    s.header().tick(setpoint_tick_);
+    s.header().stamp_ns(stamp_of(setpoint_tick_));
+    s.goal_id(goal.goal_id());
+    s.state(msg::GOAL_REJECTED);
+    s.reason(verdict.reason);
+    s.planned_duration_s(0.0);
+    ++counters_.goals_rejected;
+    ++counters_.goals_without_authority;
+    statuses_.push_back(s);
+    return;
+  }
 
   planner::Goal g;
   g.id = goal.goal_id();
@@ -158,9 +233,20 @@ void PlannerAdapter::on_goal(const msg::OperatorGoal& goal) {
 }
 
 void PlannerAdapter::on_emergency_stop(const msg::EmergencyStop& stop) {
+  // Every station's stop, whoever holds command authority (its source is not asked).
   statuses_.clear();
+  authority_changed_ = false;
   planner_.set_emergency_stop(stop.engaged());
   collect_statuses();
+}
+
+void PlannerAdapter::on_authority_request(const msg::AuthorityRequest& request) {
+  statuses_.clear();
+  authority_changed_ = false;
+  if (authority_.request(request.station().to_string(), from_msg(request.action()),
+                         request.request_id(), setpoint_tick_)) {
+    fill_authority_state();
+  }
 }
 
 }  // namespace bolter::planner_service

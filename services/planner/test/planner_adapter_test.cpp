@@ -235,11 +235,101 @@ TEST(RealTime, TheStatePathDoesNotAllocate) {
   a.on_goal(later);
   ASSERT_TRUE(bolter::testing::counter_counts());
   EXPECT_EQ(bolter::testing::allocations_in([&] {
-              // Includes the goal's activation and completion.
+              // Includes the goal's activation and completion, and the lapse of the implicit
+              // grant of goal 1 (setpoint tick 11 + 5000 ticks of the 5 s timeout at 1 ms).
               for (std::uint64_t t = 11; t < 6000; ++t) feed_tick(a, t);
             }),
             0);
   EXPECT_EQ(a.setpoints()[0].position(), 0.2);
+  EXPECT_EQ(a.authority().last().decision, planner::AuthorityDecision::kLapsed);
+}
+
+// Authority: the adapter's use of bolter::planner::CommandAuthority (tested on its own in
+// common/planner), at the planner's tick: the setpoint tick (state k -> k + 1).
+msg::AuthorityRequest authority_request(const char* station, msg::AuthorityAction action,
+                                        std::uint64_t id) {
+  msg::AuthorityRequest r;
+  r.station(station);
+  r.action(action);
+  r.request_id(id);
+  return r;
+}
+
+TEST(Authority, TheFirstStateSaysNobodyHoldsIt) {
+  PlannerAdapter a(params());
+  EXPECT_EQ(a.authority_state().holder().to_string(), "");
+  EXPECT_EQ(a.authority_state().decision(), msg::AUTHORITY_NO_DECISION);
+  // joints.yaml: Ts = 1 ms, planner.authority_timeout_s the schema's 5 s: 5 / 0.001 ticks.
+  EXPECT_EQ(a.authority_state().timeout_ticks(), 5000u);
+}
+
+TEST(Authority, AGoalFromAStationWithoutAuthorityIsRejectedNamingTheHolder) {
+  PlannerAdapter a(params());
+  feed_tick(a, 10);
+  a.on_authority_request(authority_request("console-a", msg::AUTHORITY_REQUEST, 1));
+  ASSERT_TRUE(a.authority_changed());
+  EXPECT_EQ(a.authority_state().holder().to_string(), "console-a");
+  EXPECT_EQ(a.authority_state().decision(), msg::AUTHORITY_GRANTED);
+  EXPECT_EQ(a.authority_state().decision_request_id(), 1u);
+  EXPECT_EQ(a.authority_state().since_tick(), 11u);  // the setpoint tick of state 10
+  a.on_goal(move_goal(1, 0.7, 0, "console-b"));
+  ASSERT_EQ(states(a), (std::vector<msg::GoalState>{msg::GOAL_REJECTED}));
+  EXPECT_EQ(a.statuses()[0].reason().to_string(),
+            "station 'console-b' has no command authority; 'console-a' holds it");
+  EXPECT_FALSE(a.authority_changed());
+  EXPECT_EQ(a.counters().goals_without_authority, 1u);
+  a.on_goal(move_goal(1, 0.7, 0, "console-a"));
+  EXPECT_EQ(states(a), (std::vector<msg::GoalState>{msg::GOAL_ACCEPTED, msg::GOAL_ACTIVE}));
+}
+
+TEST(Authority, AGoalWhenNobodyHoldsItGrantsItsStationAuthority) {
+  PlannerAdapter a(params());
+  feed_tick(a, 10);
+  a.on_goal(move_goal(1, 0.7, 0, "bolter-launch:demo.txt"));
+  EXPECT_EQ(states(a), (std::vector<msg::GoalState>{msg::GOAL_ACCEPTED, msg::GOAL_ACTIVE}));
+  ASSERT_TRUE(a.authority_changed());
+  EXPECT_EQ(a.authority_state().holder().to_string(), "bolter-launch:demo.txt");
+  EXPECT_EQ(a.authority_state().decision_request_id(), 0u);
+}
+
+// Any station's emergency stop, although another holds authority: the holder's motion stops
+// and the setpoints freeze, and authority stays where it was.
+TEST(Authority, EveryStationsEmergencyStopIsObeyed) {
+  PlannerAdapter a(params());
+  feed_tick(a, 10);
+  a.on_goal(move_goal(1, 0.9, 0, "console-a"));
+  for (std::uint64_t t = 11; t < 300; ++t) feed_tick(a, t);
+  const double frozen = a.setpoints()[0].position();
+  ASSERT_GT(std::abs(a.setpoints()[0].velocity()), 0.0);  // moving
+  msg::EmergencyStop e;
+  e.engaged(true);
+  e.source("console-b");
+  a.on_emergency_stop(e);
+  ASSERT_EQ(states(a), (std::vector<msg::GoalState>{msg::GOAL_STOPPED}));
+  feed_tick(a, 300);
+  EXPECT_EQ(a.setpoints()[0].position(), frozen);
+  EXPECT_EQ(a.setpoints()[0].velocity(), 0.0);
+  EXPECT_EQ(a.authority_state().holder().to_string(), "console-a");
+}
+
+// planner.authority_timeout_s = 0.2 at Ts = 1 ms: N = 200 ticks. Granted at setpoint tick 11
+// (state 10), the hold lapses on the tick path at setpoint tick 11 + 200 = 211, i.e. on state 210.
+TEST(Authority, ALapseIsPublishedOnTheTickPathAtTheTimeout) {
+  config::Params p = params();
+  ASSERT_EQ(p.sample_time_s(), 1e-3);
+  p.planner.authority_timeout_s = 0.2;
+  PlannerAdapter a(p);
+  feed_tick(a, 10);
+  a.on_authority_request(authority_request("console-a", msg::AUTHORITY_REQUEST, 1));
+  for (std::uint64_t t = 11; t < 210; ++t) {
+    feed_tick(a, t);
+    ASSERT_FALSE(a.authority_changed()) << t;
+  }
+  ASSERT_TRUE(a.on_joint_state(state(1, 210, 0.5)));
+  ASSERT_TRUE(a.authority_changed());
+  EXPECT_EQ(a.authority_state().decision(), msg::AUTHORITY_LAPSED);
+  EXPECT_EQ(a.authority_state().header().tick(), 211u);
+  EXPECT_EQ(a.authority_state().holder().to_string(), "");
 }
 
 TEST(SelfClock, TicksFromTheGivenPositions) {

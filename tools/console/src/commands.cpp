@@ -13,7 +13,7 @@ namespace bolter::console {
 namespace {
 
 constexpr std::string_view kConsoleCommands =
-    "status, wait, wait-done, wait-services, set, tune, shaper, help, quit";
+    "status, wait, wait-done, wait-services, set, tune, shaper, authority, help, quit";
 constexpr const char* kShaperTypes[] = {"none", "zv", "zvd", "zvdd", "ei", "ei2", "ei3", "mzv"};
 
 bool parse_number(const std::string& word, double& out, std::string& error, std::string_view what) {
@@ -190,6 +190,23 @@ ParseResult parse_command(std::string_view raw, goals::JointNames joints) {
   } else if (name == "set" || name == "tune" || name == "shaper") {
     c.kind = CommandKind::kParameterChange;
     if (auto e = parse_change(w, joints, c.change); !e.empty()) return fail(std::move(e));
+  } else if (name == "authority") {
+    c.kind = CommandKind::kAuthority;
+    if (n != 1) {
+      return fail(n == 0 ? "authority: usage: authority request|release|status"
+                         : fmt::format("authority takes one word (request, release, status), got "
+                                       "{} words",
+                                       n));
+    }
+    if (w[1] == "request") {
+      c.authority = AuthorityOp::kRequest;
+    } else if (w[1] == "release") {
+      c.authority = AuthorityOp::kRelease;
+    } else if (w[1] == "status") {
+      c.authority = AuthorityOp::kStatus;
+    } else {
+      return fail(fmt::format("authority: unknown action '{}' (request, release, status)", w[1]));
+    }
   } else if (name == "wait") {
     c.kind = CommandKind::kWait;
     if (n != 1) return fail("wait needs SECONDS");
@@ -260,6 +277,12 @@ std::string help_text() {
                                         ei, ei2, ei3, mzv)
                                         each waits for the answer: accepted (from tick N) or
                                         refused with the reason (checked for stability first)
+  authority request                     take command authority (refused while another station
+                                        holds it); kept alive while this console runs
+  authority release                     give it up (also done when the console exits)
+  authority status                      who holds command authority, since when, and the last
+                                        decision; goals from a station without it are rejected
+                                        (with none held, a goal takes it); estop always works
   help | quit | exit
 )",
                      goals::help_text());

@@ -81,14 +81,33 @@ Session::Session(const Options& opt, std::optional<bolter::config::Params> param
     seen_.cv.notify_all();
   };
   heartbeat_reader_ = participant_.create_reader<msg::Heartbeat>("bolter/heartbeat", hs);
+  authority_writer_ = participant_.create_writer<msg::AuthorityRequest>("bolter/authority_request");
+  bt::ReaderOptions<msg::AuthorityState> as;
+  as.on_sample = [this](const msg::AuthorityState& a) {
+    {
+      std::lock_guard lock(seen_.m);
+      seen_.authority = a;
+      if (a.decision_request_id() != 0)
+        seen_.authority_answers[{a.decision_station().to_string(), a.decision_request_id()}] = a;
+    }
+    seen_.cv.notify_all();
+  };
+  authority_reader_ = participant_.create_reader<msg::AuthorityState>("bolter/authority_state", as);
   // Ids above every earlier session's (the planner ignores ids it has seen from a source,
   // and status history of other sessions must not match ours).
   next_goal_id_ = static_cast<std::uint64_t>(realtime_ns() / 1000);
+  authority_id_ = next_goal_id_;  // increasing across sessions of one station name, too
   source_ = opt.source.empty() ? fmt::format("bolter-console:{}", getpid()) : opt.source;
+  keepalive_thread_ = std::thread([this] { keepalive_loop(); });
 }
 
 Session::~Session() {
+  release_on_exit();
+  keepalive_run_ = false;
+  seen_.cv.notify_all();
+  if (keepalive_thread_.joinable()) keepalive_thread_.join();
   // Readers first: no callback may run into a half-destroyed session.
+  authority_reader_ = {};
   status_reader_ = {};
   state_reader_ = {};
   reference_reader_ = {};
@@ -114,6 +133,8 @@ int Session::run(const bc::Command& c) {
       return wait_done(c.has_seconds ? c.seconds : opt_.done_timeout_s);
     case bc::CommandKind::kWaitServices:
       return wait_services(c.services, c.has_seconds ? c.seconds : opt_.timeout_s);
+    case bc::CommandKind::kAuthority:
+      return authority(c.authority);
     case bc::CommandKind::kHelp:
       std::cout << bc::help_text();
       return kExitOk;
@@ -217,6 +238,7 @@ int Session::send_goal(const bc::Command& c) {
               << std::endl;
     return kExitRejected;
   }
+  goal_accepted_ = true;
   say(fmt::format("goal {} accepted: {} (planned {:.3f} s)", number, c.text,
                   decision->planned_duration_s()));
   return kExitOk;

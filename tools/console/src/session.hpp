@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <bolter/config/params.hpp>
 #include <bolter/transport/transport.hpp>
 #include <chrono>
@@ -13,6 +14,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "bolter/console/commands.hpp"
@@ -67,6 +69,9 @@ struct Observed {
     double kp = 0, kd = 0, mu = 0;
   };
   std::map<std::uint64_t, ChangeAnswer> changes;
+  std::optional<msg::AuthorityState> authority;  // the newest bolter/authority_state
+  // Each answer to a request, by (station, request id): a newer decision may follow at once.
+  std::map<std::pair<std::string, std::uint64_t>, msg::AuthorityState> authority_answers;
 };
 
 template <class T>
@@ -101,6 +106,19 @@ class Session {
   int wait_done(double timeout_s);
   void pause(std::chrono::duration<double> d);
 
+  // Command authority (authority.cpp). request/release: sent (re-sent with the same id) until
+  // the planner's AuthorityState answers that id; status: the holder and the newest decision.
+  int authority(bc::AuthorityOp op);
+  // Sends one AuthorityRequest; returns its id.
+  std::uint64_t send_authority(msg::AuthorityAction action);
+  // Waits for the answer to request `id` (re-sending `action` every 0.5 s).
+  std::optional<msg::AuthorityState> await_authority(msg::AuthorityAction action, std::uint64_t id,
+                                                     double timeout_s);
+  std::string describe_authority() const;  // with seen_.m held
+  // While this console holds authority: a KEEPALIVE every fifth of the planner's timeout.
+  void keepalive_loop();
+  // At exit: a hold this console has is released (else it would last until its timeout).
+  void release_on_exit();
   // Display (status_display.cpp).
   std::string joint_name(int j) const;
   // One compact line: positions (or setpoints when no plant runs) and the largest error.
@@ -114,6 +132,13 @@ class Session {
   bt::Writer<msg::OperatorGoal> goal_writer_;
   bt::Writer<msg::ParameterChange> change_writer_;
   bt::Writer<msg::EmergencyStop> estop_writer_;
+  bt::Writer<msg::AuthorityRequest> authority_writer_;
+  bt::Reader<msg::AuthorityState> authority_reader_;
+  std::mutex authority_write_m_;  // the main thread and the keep-alive thread write
+  std::atomic<std::uint64_t> authority_id_{0};
+  std::uint64_t authority_seq_ = 0;  // with authority_write_m_
+  std::atomic<bool> keepalive_run_{true};
+  std::thread keepalive_thread_;
   bt::Reader<msg::GoalStatus> status_reader_;
   bt::Reader<msg::JointState> state_reader_;
   bt::Reader<msg::ShapedReference> reference_reader_;
@@ -131,6 +156,7 @@ class Session {
   int goals_sent_ = 0;
   int last_goal_number_ = 0;
   bool planner_matched_ = false;
+  bool goal_accepted_ = false;  // a goal of ours was accepted: it may have granted us authority
   Clock::time_point sent_at_{};
 };
 

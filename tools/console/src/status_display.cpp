@@ -116,6 +116,7 @@ void Session::print_status() {
                                beat.hb.message().to_string());
     }
   }
+  std::cout << "  " << describe_authority() << "\n";
   if (last_goal_ != 0) {
     auto it = seen_.statuses.find(last_goal_);
     if (it != seen_.statuses.end() && !it->second.empty()) {

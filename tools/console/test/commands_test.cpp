@@ -223,6 +223,23 @@ TEST(ParameterChanges, BadInputIsAnErrorNamingTheProblem) {
   EXPECT_EQ(parse_error("shaper 3 zv omega=20 zeta=1"), "shaper: zeta must be in [0, 1), got 1");
 }
 
+TEST(Authority, RequestReleaseStatus) {
+  EXPECT_EQ(parse_ok("authority request").kind, CommandKind::kAuthority);
+  EXPECT_EQ(parse_ok("authority request").authority, AuthorityOp::kRequest);
+  EXPECT_EQ(parse_ok("authority release").authority, AuthorityOp::kRelease);
+  EXPECT_EQ(parse_ok("  authority   status # who").authority, AuthorityOp::kStatus);
+  EXPECT_THAT(help_text(), HasSubstr("authority request"));
+}
+
+TEST(Authority, BadInputIsAnErrorNamingTheProblem) {
+  EXPECT_EQ(parse_error("authority"), "authority: usage: authority request|release|status");
+  EXPECT_EQ(parse_error("authority take"),
+            "authority: unknown action 'take' (request, release, status)");
+  EXPECT_EQ(parse_error("authority request now"),
+            "authority takes one word (request, release, status), got 2 words");
+  EXPECT_THAT(parse_error("authorty request"), HasSubstr("authority, help"));
+}
+
 TEST(Lines, UnknownCommandsListTheKnownOnes) {
   EXPECT_THAT(parse_error("mvoe 1 2 3"),
               HasSubstr("unknown command 'mvoe' (commands: move, pose, jog, stop"));

@@ -2,7 +2,8 @@
 // Per-joint parameter files (deploy/params/*.yaml): schema, units, ranges and validation.
 //
 // A parameter file holds `defaults:` (applied to every joint), `joints:` (per-joint overrides
-// keyed by joint id 1..6) and `poses:` (named six-joint targets). Each joint's settings are its
+// keyed by joint id 1..6), `poses:` (named six-joint targets) and `planner:` (the planner's own
+// settings, not per joint). Each joint's settings are its
 // overrides layered over the defaults, key by key (maps merge, scalars and lists replace).
 // Validation is strict: unknown keys, wrong types, out-of-range or non-finite values, missing
 // required settings and inconsistent combinations are all errors, and every error names the
@@ -152,10 +153,18 @@ struct Pose {
   std::array<double, kJointCount> position_m{};
 };
 
+// The planner's settings (the file's top-level `planner:`), not per joint.
+struct PlannerConfig {
+  // A station's command authority lapses after this long without a keep-alive, counted in
+  // plant ticks: round(authority_timeout_s / sample_time_s), at least one (planner/authority.hpp).
+  double authority_timeout_s = 0.0;
+};
+
 struct Params {
   std::string source;  // file name (or the name given to parse_params)
   std::array<JointConfig, kJointCount> joints;
   std::vector<Pose> poses;  // in file order
+  PlannerConfig planner;
 
   double sample_time_s() const { return joints[0].sample_time_s; }
   // id in 1..6; throws std::out_of_range otherwise.

@@ -11,6 +11,12 @@
 // Goals: per source (OperatorGoal.source), a goal_id at or below the highest one already
 // taken is a duplicate (transient-local history, re-delivery) and is ignored. header.tick is
 // the goal's effect tick (planner.hpp), 0 = now.
+//
+// Command authority (bolter/planner/authority.hpp): after the duplicate check, a goal from a
+// station (OperatorGoal.source) that does not hold authority is rejected with the reason; one
+// sent when nobody holds it grants its station authority. Requests (bolter/authority_request)
+// and lapses are decided at setpoint_tick(), the planner's tick, so a lockstep run decides them
+// on its ticks. The emergency stop is not a goal: it is obeyed from every station.
 #include <array>
 #include <bolter/msgs.hpp>
 #include <cstdint>
@@ -20,6 +26,7 @@
 #include <vector>
 
 #include "bolter/config/params.hpp"
+#include "bolter/planner/authority.hpp"
 #include "bolter/planner/planner.hpp"
 #include "bolter/services/tick_gate.hpp"
 
@@ -33,6 +40,7 @@ struct AdapterCounters {
   std::uint64_t duplicate_goals = 0;  // goal ids already taken from that source
   std::uint64_t goals_accepted = 0;
   std::uint64_t goals_rejected = 0;
+  std::uint64_t goals_without_authority = 0;  // of goals_rejected: the station had no authority
 };
 
 class PlannerAdapter {
@@ -49,6 +57,14 @@ class PlannerAdapter {
   // bolter/goal and bolter/emergency_stop. Statuses to publish are in statuses().
   void on_goal(const msg::OperatorGoal& goal);
   void on_emergency_stop(const msg::EmergencyStop& stop);
+  // bolter/authority_request: decided at setpoint_tick().
+  void on_authority_request(const msg::AuthorityRequest& request);
+
+  // bolter/authority_state: the current state (its first value before any decision), and
+  // whether the last call changed it (publish it then).
+  const msg::AuthorityState& authority_state() const { return authority_state_; }
+  bool authority_changed() const { return authority_changed_; }
+  const planner::CommandAuthority& authority() const { return authority_; }
 
   // Outputs of the last call (setpoints: of the last call that returned true).
   std::span<const msg::JointSetpoint> setpoints() const { return setpoints_; }
@@ -65,6 +81,7 @@ class PlannerAdapter {
   void step_and_fill(std::uint64_t state_tick);
   void collect_statuses();
   std::int64_t stamp_of(std::uint64_t tick) const;
+  void fill_authority_state();
 
   planner::Planner planner_;
   double ts_;
@@ -85,6 +102,10 @@ class PlannerAdapter {
   std::int64_t stamp_offset_ns_ = 0;
 
   std::map<std::string, std::uint64_t> last_goal_id_;  // per source
+  planner::CommandAuthority authority_;
+  msg::AuthorityState authority_state_;
+  std::uint64_t authority_seq_ = 0;
+  bool authority_changed_ = false;
   AdapterCounters counters_;
 };
 

@@ -14,6 +14,9 @@
 //   shaper JOINT TYPE [omega=RAD_S zeta=Z | auto] [at=TICK]   the joint's input shaper
 //                                         (published on bolter/parameter_change; the console
 //                                         waits for the controller's / shaper's answer)
+//   authority request|release|status      command authority (bolter/authority_request and
+//                                         bolter/authority_state): take it, give it up, or show
+//                                         who holds it; the console keeps a hold alive
 //   help | quit | exit                    (interactive)
 #include <bolter/goals/goals.hpp>
 #include <cstdint>
@@ -31,6 +34,7 @@ enum class CommandKind {
   kWait,
   kWaitDone,
   kWaitServices,
+  kAuthority,
   kHelp,
   kQuit,
 };
@@ -55,15 +59,19 @@ struct ParameterChange {
 // given are NaN ("keep").
 msg::ParameterChange to_message(const ParameterChange& c);
 
+// authority request | release | status.
+enum class AuthorityOp { kRequest, kRelease, kStatus };
+
 struct Command {
   CommandKind kind = CommandKind::kHelp;
-  goals::Goal goal;                   // kGoal, joints resolved to ids
-  double seconds = 0.0;               // wait; wait-done/-services timeout
-  bool has_seconds = false;           // wait-done, wait-services: a timeout was given
-  std::vector<std::string> services;  // wait-services: Heartbeat.service names
-  ParameterChange change;             // kParameterChange
-  int line = 0;                       // 1-based line in its file (0 for the command line)
-  std::string text;                   // the command as written
+  AuthorityOp authority = AuthorityOp::kStatus;  // kAuthority
+  goals::Goal goal;                              // kGoal, joints resolved to ids
+  double seconds = 0.0;                          // wait; wait-done/-services timeout
+  bool has_seconds = false;                      // wait-done, wait-services: a timeout was given
+  std::vector<std::string> services;             // wait-services: Heartbeat.service names
+  ParameterChange change;                        // kParameterChange
+  int line = 0;      // 1-based line in its file (0 for the command line)
+  std::string text;  // the command as written
 };
 
 // Either a command or an error message (no file/line prefix); a blank or comment line gives
