@@ -15,11 +15,17 @@ bolter_add_dds_test(operator.host_loopback
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/host_loopback.py
           ${PROJECT_BINARY_DIR} ${BOLTER_SOURCE_DIR}
   LABELS system operator TIMEOUT 180)
+# Command authority: two consoles on the live system, one in command at a time; the other's
+# emergency stop obeyed (common/planner authority.hpp).
+bolter_add_dds_test(operator.two_console_authority
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/two_console_authority.py
+          ${PROJECT_BINARY_DIR} ${BOLTER_SOURCE_DIR}
+  LABELS system operator TIMEOUT 240)
 set_tests_properties(operator.two_terminal_session operator.readme_walkthrough
-  operator.host_loopback PROPERTIES RUN_SERIAL TRUE)
+  operator.host_loopback operator.two_console_authority PROPERTIES RUN_SERIAL TRUE)
 # The session runs at 1 kHz on the wall clock and asserts what the joints did meanwhile (the
 # pose held, the jog cut short): label "timing", which the sanitizer stage leaves out.
-set_tests_properties(operator.two_terminal_session
+set_tests_properties(operator.two_terminal_session operator.two_console_authority
   PROPERTIES LABELS "dds;system;operator;timing")
 # Every installed program's --version, --help (units and defaults), and its answer to an
 # unknown option; parser only, no DDS.

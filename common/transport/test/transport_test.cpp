@@ -310,14 +310,19 @@ TEST(Catalogue, ProfilesFollowTheIdlComments) {
   for (const char* control :
        {"bolter/setpoint", "bolter/reference", "bolter/valve_command", "bolter/joint_state"})
     EXPECT_EQ(bt::topic_info(control).default_profile, "control") << control;
-  for (const char* latched :
-       {"bolter/goal", "bolter/goal_status", "bolter/shaper_status", "bolter/emergency_stop"}) {
+  for (const char* latched : {"bolter/goal", "bolter/goal_status", "bolter/shaper_status",
+                              "bolter/emergency_stop", "bolter/authority_state"}) {
     const bt::QosProfile& p = bt::qos_profile(bt::topic_info(latched).default_profile);
     EXPECT_EQ(p.reliability, bt::Reliability::kReliable) << latched;
     EXPECT_EQ(p.durability, bt::Durability::kTransientLocal) << latched;
   }
   EXPECT_EQ(bt::qos_profile(bt::topic_info("bolter/controller_status").default_profile).reliability,
             bt::Reliability::kReliable);
+  // Authority requests: reliable, volatile (a planner that starts later never acts on one).
+  const bt::QosProfile& request =
+      bt::qos_profile(bt::topic_info("bolter/authority_request").default_profile);
+  EXPECT_EQ(request.reliability, bt::Reliability::kReliable);
+  EXPECT_EQ(request.durability, bt::Durability::kVolatile);
 }
 
 TEST(Catalogue, UnknownTopicNamesItAndTheKnownOnes) {

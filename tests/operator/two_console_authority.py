@@ -1,0 +1,237 @@
+#!/usr/bin/env python3
+"""Command authority with two real consoles against the running real-time system.
+
+Terminal 1 starts the system (`bolter-launch deploy/deployments/local-realtime.yaml --netns
+bolter-authority`); consoles A and B join it (`bolter-launch attach ... -- bolter-console
+--source console-a|console-b`) on ptys, typed at like people:
+
+  A  pose drill                accepted: nobody held authority, A is granted it with its goal
+  B  authority status          shows A holding it
+  B  pose home                 rejected, the reason naming A
+  B  authority request         refused, naming A
+  A  wait-done; wait 6         longer than the planner's 5 s timeout: A's console keeps its
+  B  pose home                 hold alive, so B is still rejected
+  A  authority release
+  B  authority request         granted
+  B  pose home; wait-done      B moves the arm
+  A  pose drill                rejected, the reason naming B
+  B  authority release; A authority request (granted); A pose drill (accepted)
+  B  estop on                  B has no authority, yet the stop is obeyed; estop off
+  A  wait-done                 A's goal ended "stopped" by the emergency stop
+
+Asserted from the plant emulator's recording (plant.csv: what the joints did): the joints held
+the drill pose, then the home pose (B's move), and then never reached the drill pose again (A's
+refused goal did not move the arm, its accepted one was cut by the stop); A's last move was
+under way when every valve was held by the emergency stop, and while it was held no joint moved.
+
+Usage: two_console_authority.py BUILD_DIR SOURCE_DIR   (root; ctest runs it isolated)
+"""
+import csv
+import os
+import pty
+import re
+import select
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "multihost"))
+import netns_lab  # noqa: E402  (private mount namespace: tmpfs /run/netns and /dev/shm)
+from user_shell import interrupt, user_env  # noqa: E402
+
+import yaml  # noqa: E402
+
+NETNS = "bolter-authority"
+PROMPT = "bolter> "
+# JointState/plant.csv flags (idl/bolter.idl): 4 valve held, 64 emergency stop.
+VALVE_HELD, EMERGENCY_STOP = 4, 64
+RUNNING = []
+LOGS = []
+
+
+def fail(msg):
+    for proc in RUNNING:
+        try:
+            if isinstance(proc, subprocess.Popen):
+                interrupt(proc)
+            else:
+                os.kill(proc, signal.SIGKILL)
+                os.waitpid(proc, 0)
+        except (ProcessLookupError, ChildProcessError):
+            pass
+    for path in LOGS:
+        try:
+            with open(path) as f:
+                sys.stderr.write(f"--- {path} (last lines)\n" + "".join(f.readlines()[-30:]))
+        except OSError:
+            pass
+    sys.exit(f"two_console_authority: FAIL: {msg}")
+
+
+class Console:
+    """bolter-console on a pty."""
+
+    def __init__(self, argv, log, env):
+        self.log = open(log, "w")
+        LOGS.append(log)
+        self.out = ""
+        self.pid, self.fd = pty.fork()
+        if self.pid == 0:
+            os.execvpe(argv[0], argv, env)
+        RUNNING.append(self.pid)
+
+    def read_until(self, pattern, timeout, since=0):
+        deadline = time.monotonic() + timeout
+        while not re.search(pattern, self.out[since:]):
+            left = deadline - time.monotonic()
+            if left <= 0:
+                return False
+            r, _, _ = select.select([self.fd], [], [], min(left, 0.2))
+            if r:
+                try:
+                    data = os.read(self.fd, 4096).decode(errors="replace")
+                except OSError:
+                    return bool(re.search(pattern, self.out[since:]))
+                self.out += data
+                self.log.write(data)
+                self.log.flush()
+        return True
+
+    def type(self, line, timeout=30.0):
+        start = len(self.out)
+        os.write(self.fd, (line + "\n").encode())
+        if not self.read_until(r"(?s)" + re.escape(line) + r".*" + re.escape(PROMPT), timeout,
+                               since=start):
+            fail(f"{self.log.name}: no prompt after '{line}'")
+        return self.out[start:]
+
+    def expect(self, line, pattern, timeout=30.0):
+        out = self.type(line, timeout)
+        if not re.search(pattern, out):
+            fail(f"{self.log.name}: '{line}' printed {out!r}, expected /{pattern}/")
+        return out
+
+    def close(self):
+        os.write(self.fd, b"quit\n")
+        _, status = os.waitpid(self.pid, 0)
+        RUNNING.remove(self.pid)
+        return os.waitstatus_to_exitcode(status)
+
+
+def main():
+    build, src = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
+    netns_lab.private_mounts()
+    work = tempfile.mkdtemp(prefix="bolter-authority-")
+    launch_log = os.path.join(work, "terminal1.log")
+    LOGS.append(launch_log)
+    params = yaml.safe_load(open(os.path.join(src, "deploy/params/joints.yaml")))
+    drill, home = params["poses"]["drill"], params["poses"]["home"]
+    env = user_env(build)
+
+    t1 = subprocess.Popen(
+        [os.path.join(build, "bin", "bolter-launch"),
+         os.path.join(src, "deploy/deployments/local-realtime.yaml"), "--netns", NETNS,
+         "--run-dir", os.path.join(work, "run"), "--runs-dir", os.path.join(work, "runs")],
+        stdout=open(launch_log, "w"), stderr=subprocess.STDOUT, env=env,
+        start_new_session=True, cwd=work)
+    RUNNING.append(t1)
+    deadline = time.monotonic() + 60
+    while "live system: running until Ctrl-C" not in open(launch_log).read():
+        if t1.poll() is not None or time.monotonic() > deadline:
+            fail("terminal 1's system never became live")
+        time.sleep(0.1)
+
+    attach = [os.path.join(build, "bin", "bolter-launch"), "attach", NETNS, "--",
+              "bolter-console"]
+    a = Console(attach + ["--source", "console-a"], os.path.join(work, "console-a.log"), env)
+    b = Console(attach + ["--source", "console-b"], os.path.join(work, "console-b.log"), env)
+    for con in (a, b):
+        if not con.read_until(re.escape(PROMPT), 30):
+            fail(f"{con.log.name}: no prompt")
+        con.type("wait-services plant_emulator planner shaper joint_controller.1 timeout 20")
+
+    no_authority = r"rejected: station 'console-b' has no command authority; 'console-a' holds it"
+    a.expect("pose drill", r"goal \d+ accepted: pose drill")
+    b.expect("authority status", r"command authority: 'console-a' holds it since tick \d+")
+    b.expect("pose home", no_authority)
+    b.expect("authority request", r"authority request refused: .*'console-a' holds it")
+    a.type("wait-done 60", timeout=70)
+    # 6 s > the planner's 5 s timeout (planner.authority_timeout_s): A's keep-alives hold it.
+    a.type("wait 6", timeout=20)
+    b.expect("pose home", no_authority)
+    a.expect("authority release", r"command authority released by 'console-a'")
+    b.expect("authority request", r"command authority granted to 'console-b'")
+    b.expect("pose home", r"goal \d+ accepted: pose home")
+    b.expect("wait-done 60", r"completed", timeout=70)
+    b.type("wait 2")  # the loop's lag behind the reference settles at home
+    a.expect("pose drill",
+             r"rejected: station 'console-a' has no command authority; 'console-b' holds it")
+    b.expect("authority release", r"released")
+    a.expect("authority request", r"command authority granted to 'console-a'")
+    a.expect("pose drill", r"goal \d+ accepted: pose drill")
+    a.type("wait 0.5")
+    b.expect("estop on", r"emergency stop engaged")
+    b.type("wait 1.5")
+    a.expect("wait-done 10", r"stopped")
+    b.expect("estop off", r"emergency stop released")
+    b.type("wait 0.5")
+    for con in (a, b):
+        rc = con.close()
+        if rc != 0:
+            fail(f"{con.log.name}: the console exited {rc}")
+
+    os.killpg(t1.pid, signal.SIGINT)
+    try:
+        rc = t1.wait(timeout=30)
+    except subprocess.TimeoutExpired:
+        fail("terminal 1 did not stop within 30 s of Ctrl-C")
+    RUNNING.remove(t1)
+    if rc != 130:
+        fail(f"terminal 1 exited {rc} after Ctrl-C (want 130)")
+    with open(os.path.join(work, "run", "plant.csv")) as f:
+        rows = [{k: float(v) for k, v in r.items()} for r in csv.DictReader(f)]
+    check_motion(rows, drill, home)
+    subprocess.run(["rm", "-rf", work])
+    print("two_console_authority: OK (A moved, B refused naming A, A kept its hold past the "
+          "timeout, B moved after A released, A refused naming B, B's e-stop stopped A's move)")
+
+
+def held_at(rows, pose, start=0):
+    """The first index from `start` of 50 ticks with every joint within 2 mm of `pose`."""
+    near = [all(abs(r[f"q{j}"] - pose[j - 1]) < 2e-3 for j in range(1, 7)) for r in rows]
+    return next((i for i in range(start, len(rows) - 50) if all(near[i:i + 50])), None)
+
+
+def check_motion(rows, drill, home):
+    d = held_at(rows, drill)
+    if d is None:
+        fail("the joints never held the drill pose (console A's first goal)")
+    h = held_at(rows, home, d)
+    if h is None:
+        fail("the joints never held the home pose after the drill pose (console B's goal)")
+    if held_at(rows, drill, h) is not None:
+        fail("the joints reached the drill pose again after home: a refused goal moved the arm "
+             "or the emergency stop did not cut console A's last move")
+    held = [all(int(r[f"f{j}"]) & VALVE_HELD and int(r[f"f{j}"]) & EMERGENCY_STOP and
+                r[f"u{j}"] == 0 for j in range(1, 7)) for r in rows]
+    e0 = next((i for i in range(h, len(rows)) if held[i]), None)
+    if e0 is None:
+        fail("no tick after the home pose had every valve held by the emergency stop")
+    e1 = next((i for i in range(e0, len(rows)) if not held[i]), len(rows))
+    # A's move was under way: some joint faster than 10 mm/s in the 200 ticks before the stop.
+    speed = max(abs(rows[i][f"v{j}"]) for i in range(max(h, e0 - 200), e0) for j in range(1, 7))
+    if speed < 0.01:
+        fail(f"console A's last move was not under way before the stop (max speed {speed} m/s)")
+    if e1 - e0 < 1000:
+        fail(f"the emergency stop held every valve for only {e1 - e0} ticks (about 1.5 s typed)")
+    ref = rows[e0 + 50]  # the first ticks coast the motion out
+    worst = max(abs(r[f"q{j}"] - ref[f"q{j}"]) for r in rows[e0 + 50:e1] for j in range(1, 7))
+    if worst > 5e-4:
+        fail(f"a joint moved {worst * 1e3:.2f} mm while the emergency stop held")
+
+
+if __name__ == "__main__":
+    main()
