@@ -100,9 +100,9 @@ bool CommandAuthority::request(const std::string& station, AuthorityAction actio
       }
       return true;
     case AuthorityAction::kKeepAlive:
-      if (mine) {
+      if (mine) {  // (a lapse just now would have made it not the holder's)
         refreshed_ = t;
-        return lapsed;  // nothing new to publish unless someone's hold just lapsed
+        return false;  // nothing to publish
       }
       decide(AuthorityDecision::kRefused, station, request_id, t,
              fmt::format("keep-alive of station '{}' refused: it has no command authority; {}{}",

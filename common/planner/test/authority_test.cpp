@@ -143,6 +143,17 @@ TEST(Authority, AKeepAliveFromAStationWithoutAuthorityIsRefused) {
   EXPECT_EQ(a.holder(), "console-a");
 }
 
+// A keep-alive that comes too late (500 ticks after the grant at 0) does not revive the hold:
+// refused, and the reason says the hold lapsed.
+TEST(Authority, AKeepAliveAfterTheLapseIsRefused) {
+  CommandAuthority a(kTimeout);
+  a.request("console-a", A::kRequest, 1, 0);
+  ASSERT_TRUE(a.request("console-a", A::kKeepAlive, 2, 500));
+  EXPECT_EQ(a.last().decision, D::kRefused);
+  EXPECT_FALSE(a.held());
+  EXPECT_NE(a.last().reason.find("lapsed"), std::string::npos) << a.last().reason;
+}
+
 TEST(Authority, RepeatedRequestIdsOfAStationAreIgnored) {
   CommandAuthority a(kTimeout);
   a.request("console-a", A::kRequest, 5, 10);
