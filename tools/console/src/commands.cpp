@@ -15,7 +15,8 @@ namespace bolter::console {
 namespace {
 
 constexpr std::string_view kConsoleCommands =
-    "status, wait, wait-done, wait-services, set, tune, shaper, feedforward, load, help, quit";
+    "status, wait, wait-done, wait-services, set, tune, shaper, feedforward, load, authority, "
+    "help, quit";
 constexpr const char* kShaperTypes[] = {"none", "zv", "zvd", "zvdd", "ei", "ei2", "ei3", "mzv"};
 
 bool parse_number(const std::string& word, double& out, std::string& error, std::string_view what) {
@@ -219,6 +220,23 @@ ParseResult parse_command(std::string_view raw, goals::JointNames joints) {
              name == "load") {
     c.kind = CommandKind::kParameterChange;
     if (auto e = parse_change(w, joints, c.change); !e.empty()) return fail(std::move(e));
+  } else if (name == "authority") {
+    c.kind = CommandKind::kAuthority;
+    if (n != 1) {
+      return fail(n == 0 ? "authority: usage: authority request|release|status"
+                         : fmt::format("authority takes one word (request, release, status), got "
+                                       "{} words",
+                                       n));
+    }
+    if (w[1] == "request") {
+      c.authority = AuthorityOp::kRequest;
+    } else if (w[1] == "release") {
+      c.authority = AuthorityOp::kRelease;
+    } else if (w[1] == "status") {
+      c.authority = AuthorityOp::kStatus;
+    } else {
+      return fail(fmt::format("authority: unknown action '{}' (request, release, status)", w[1]));
+    }
   } else if (name == "wait") {
     c.kind = CommandKind::kWait;
     if (n != 1) return fail("wait needs SECONDS");
@@ -294,6 +312,12 @@ std::string help_text() {
                                         (N, positive extends; replaces the file's load force)
                                         each waits for the answer: accepted (from tick N) or
                                         refused with the reason (checked for stability first)
+  authority request                     take command authority (refused while another station
+                                        holds it); kept alive while this console runs
+  authority release                     give it up (also done when the console exits)
+  authority status                      who holds command authority, since when, and the last
+                                        decision; goals from a station without it are rejected
+                                        (with none held, a goal takes it); estop always works
   help | quit | exit
 )",
                      goals::help_text());
