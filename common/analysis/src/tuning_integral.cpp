@@ -51,7 +51,8 @@ void check_integral(const IntegralSpec& s, bool fractional, const char* who) {
     throw std::invalid_argument(std::string(who) + ": integral corner ratio must be > 1, got " +
                                 detail::num(s.corner_ratio));
   if (fractional && !(s.lambda > 0.0 && s.lambda < 2.0))
-    throw std::invalid_argument(std::string(who) + ": integral order lambda must be in (0, 2), got " +
+    throw std::invalid_argument(std::string(who) +
+                                ": integral order lambda must be in (0, 2), got " +
                                 detail::num(s.lambda));
   if (!fractional && s.lambda != 1.0)
     throw std::invalid_argument(std::string(who) + ": a pid's integral order is 1, got lambda = " +

@@ -42,8 +42,10 @@ struct Spec {
 
 // The paper plant (wh = 20.9 rad/s): crossovers below and at the resonance, integral corners a
 // decade and a half-decade below, integer and fractional integral orders.
-const std::vector<Spec> kSpecs = {{15.0, 60.0, 10.0, 1.0}, {20.0, 45.0, 10.0, 1.0},
-                                  {20.0, 45.0, 5.0, 0.8},  {20.0, 60.0, 10.0, 1.2},
+const std::vector<Spec> kSpecs = {{15.0, 60.0, 10.0, 1.0},
+                                  {20.0, 45.0, 10.0, 1.0},
+                                  {20.0, 45.0, 5.0, 0.8},
+                                  {20.0, 60.0, 10.0, 1.2},
                                   {30.0, 45.0, 10.0, 0.9}};
 
 TEST(TuneFopid, MeetsTheThreeConstraintsAndTheIntegralCornerOnTheExactLoop) {
@@ -126,15 +128,25 @@ TEST(TuneIntegral, RefusesABadIntegralSpecNamingIt) {
     }
     return std::string("no error");
   };
-  EXPECT_NE(message([&] { tune_fopid(p, 20.0, 45.0, {1.0, 1.0}); }).find("corner ratio"),
+  EXPECT_NE(message([&] {
+              tune_fopid(p, 20.0, 45.0, {1.0, 1.0});
+            }).find("corner ratio"),
             std::string::npos);
-  EXPECT_NE(message([&] { tune_fopid(p, 20.0, 45.0, {std::nan(""), 1.0}); }).find("corner ratio"),
+  EXPECT_NE(message([&] {
+              tune_fopid(p, 20.0, 45.0, {std::nan(""), 1.0});
+            }).find("corner ratio"),
             std::string::npos);
-  EXPECT_NE(message([&] { tune_fopid(p, 20.0, 45.0, {10.0, 2.0}); }).find("lambda"),
+  EXPECT_NE(message([&] {
+              tune_fopid(p, 20.0, 45.0, {10.0, 2.0});
+            }).find("lambda"),
             std::string::npos);
-  EXPECT_NE(message([&] { tune_pid(p, 20.0, 45.0, {10.0, 0.5}); }).find("use fopid"),
+  EXPECT_NE(message([&] {
+              tune_pid(p, 20.0, 45.0, {10.0, 0.5});
+            }).find("use fopid"),
             std::string::npos);
-  EXPECT_NE(message([&] { tune_pid(p, -1.0, 45.0, {10.0, 1.0}); }).find("crossover"),
+  EXPECT_NE(message([&] {
+              tune_pid(p, -1.0, 45.0, {10.0, 1.0});
+            }).find("crossover"),
             std::string::npos);
 }
 
