@@ -42,6 +42,20 @@ inline controller::ControllerGains pd(double kp, double kd, double tf = 0.0) {
 inline controller::ControllerGains paper_fopd() { return fopd(32.0, 0.189, 0.308); }
 inline controller::ControllerGains paper_pd() { return pd(32.0, 0.189); }
 
+// The exact loop L(jw) = C(jw) G(jw) from the contract headers.
+inline Cx exact_l(const plant::LinearPlant& p, const controller::ControllerGains& g, double w) {
+  return g.evaluate(Cx(0.0, w)) * p.evaluate(Cx(0.0, w));
+}
+
+// w d(arg L)/dw, central difference with relative step 1e-5: truncation (1e-5)^2 / 6 times
+// w^3 arg''', below 1e-7 even through a zeta = 0.1 resonance; rounding ~ 1e-16 / 1e-5;
+// arg of the ratio so no branch jump.
+inline double log_slope_fd(const plant::LinearPlant& p, const controller::ControllerGains& g,
+                           double w) {
+  const double h = 1e-5 * w;
+  return w * std::arg(exact_l(p, g, w + h) / exact_l(p, g, w - h)) / (2.0 * h);
+}
+
 // Roots of sum_k c[k] x^k (c[k] for k = 0..n), by Eigen's companion-matrix eigenvalues, each
 // polished by a few Newton steps on the polynomial.
 inline std::vector<Cx> polynomial_roots(const std::vector<double>& c) {

@@ -18,15 +18,8 @@ namespace {
 using std::numbers::pi;
 using test::Cx;
 
-Cx exact_l(const LinearPlant& p, const ControllerGains& g, double w) {
-  return g.evaluate(Cx(0.0, w)) * p.evaluate(Cx(0.0, w));
-}
-
-// w d(arg L)/dw by a central difference (tuning_test.cpp says why 1e-5 is accurate to 1e-7).
-double log_slope_fd(const LinearPlant& p, const ControllerGains& g, double w) {
-  const double h = 1e-5 * w;
-  return w * std::arg(exact_l(p, g, w + h) / exact_l(p, g, w - h)) / (2.0 * h);
-}
+using test::exact_l;
+using test::log_slope_fd;
 
 // arg L + pi - pm as an angle difference (0 when the phase margin is met).
 double margin_error(const Cx& l, double pm_deg) {

@@ -18,17 +18,8 @@ namespace {
 using std::numbers::pi;
 using test::Cx;
 
-Cx exact_l(const LinearPlant& p, const ControllerGains& g, double w) {
-  return g.evaluate(Cx(0.0, w)) * p.evaluate(Cx(0.0, w));
-}
-
-// w d(arg L)/dw, central difference with relative step 1e-5: truncation (1e-5)^2 / 6 times
-// w^3 arg''', below 1e-7 even through a zeta = 0.1 resonance; rounding ~ 1e-16 / 1e-5;
-// arg of the ratio so no branch jump.
-double log_slope_fd(const LinearPlant& p, const ControllerGains& g, double w) {
-  const double h = 1e-5 * w;
-  return w * std::arg(exact_l(p, g, w + h) / exact_l(p, g, w - h)) / (2.0 * h);
-}
+using test::exact_l;
+using test::log_slope_fd;
 
 struct Spec {
   double w;
