@@ -87,7 +87,7 @@ def network_intruder():
                 for n in logs:
                     pids += started_pids(logs[n])
                 a_log = open(logs["A"]).read()
-                m = re.search(r"goals (\d+) accepted", a_log)
+                m = re.search(r"goals (\d+) accepted / (\d+) rejected", a_log)
                 check(m is not None, "the planner reported its goal counters")
                 check("p" in started, "the intruder ran during the run")
                 started["p"].wait(timeout=INTRUDER_S + 30)
@@ -104,8 +104,12 @@ def network_intruder():
                     check("goal_readers=0" in intruder_log and "command_readers=0" in
                           intruder_log, "secured: the intruder never matched a reader")
                 else:
-                    check(accepted > 1, f"unsecured: the planner accepted the intruder's goals "
-                          f"too ({accepted} accepted)")
+                    # Unsecured, the intruder's goals reach the planner, which judges them:
+                    # command authority (the operator's, taken with its goal) rejects those
+                    # that come while the operator holds it, and accepts any after it lapsed.
+                    judged = accepted + int(m.group(2))
+                    check(judged > 1, f"unsecured: the planner received the intruder's goals "
+                          f"too ({accepted} accepted, {m.group(2)} rejected)")
             finally:
                 check_clean(lab, pids, shm_before)
 

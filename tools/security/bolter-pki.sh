@@ -174,15 +174,16 @@ PERM
   # controllers, joint states only from the plant. The emergency stop (from the console) is
   # read by the planner and by the plant, which centres every valve while it is engaged.
   # Parameter changes and authority requests come only from the console; the planner answers
-  # the requests on bolter/authority_state (common/planner authority.hpp).
+  # the requests on bolter/authority_state (common/planner authority.hpp), the plant emulator
+  # its load changes on bolter/plant_status.
   grant planner "bolter/setpoint bolter/goal_status bolter/authority_state bolter/heartbeat $profile_topic" \
     "bolter/goal bolter/authority_request bolter/joint_state bolter/emergency_stop $profile_topic"
   grant shaper \
     "bolter/reference bolter/reference/* bolter/shaper_status bolter/heartbeat $profile_topic" \
     "bolter/setpoint bolter/parameter_change $profile_topic"
   grant plant_emulator \
-    "bolter/joint_state bolter/joint_state/* bolter/arm_state bolter/run_state bolter/heartbeat $profile_topic" \
-    "bolter/valve_command bolter/reference bolter/reference/* bolter/run_command bolter/emergency_stop $profile_topic"
+    "bolter/joint_state bolter/joint_state/* bolter/arm_state bolter/run_state bolter/plant_status bolter/heartbeat $profile_topic" \
+    "bolter/valve_command bolter/reference bolter/reference/* bolter/run_command bolter/emergency_stop bolter/parameter_change $profile_topic"
   j=1
   while [ "$j" -le "$controllers" ]; do
     grant "joint_controller.$j" \
