@@ -219,6 +219,9 @@ def near(rows, pose, tol, start=0):
                  if all(abs(rows[i][f"q{j}"] - pose[j - 1]) < tol for j in range(1, 7))), None)
 
 
+COAST_TICKS = 800  # 0.8 s at Ts = 1 ms (check_motion derives it)
+
+
 def check_motion(rows, drill, home):
     d = near(rows, drill, 0.01)
     if d is None:
@@ -242,12 +245,17 @@ def check_motion(rows, drill, home):
     if speed < 0.01:
         fail(f"console A's last move was not under way before the stop (joint 1 at most "
              f"{speed:.4f} m/s)")
-    if e1 - e0 < 500:
+    if e1 - e0 < COAST_TICKS + 400:
         fail(f"the emergency stop held every valve for only {e1 - e0} ticks (5 s typed)")
-    # The first 300 ticks coast the motion out: a centred valve stops a cylinder moving at
-    # 40 mm/s through its lightly damped hydraulic mode within a few of its periods.
-    ref = rows[e0 + 300]
-    worst = max(abs(r[f"q{j}"] - ref[f"q{j}"]) for r in rows[e0 + 300:e1] for j in range(1, 7))
+    # The first COAST_TICKS coast the motion out. With the valve centred, eq. 1's velocity obeys
+    # v'' + 2 zeta wh v' + wh^2 v = 0 (paper plant: wh = 20.9 rad/s, zeta = 0.418), so |v(t)| <=
+    # v0 e^(-zeta wh t) / sqrt(1 - zeta^2), and the way still to go after t is at most
+    # v0 e^(-zeta wh t) / (zeta wh sqrt(1 - zeta^2)). A stop at the limit speed v0 = 0.25 m/s:
+    # 2.3 mm left after 0.3 s, 0.03 mm after 0.8 s; twice that bounds the motion measured from
+    # the row at 0.8 s on (0.06 mm), well under the 0.5 mm allowed.
+    ref = rows[e0 + COAST_TICKS]
+    worst = max(abs(r[f"q{j}"] - ref[f"q{j}"]) for r in rows[e0 + COAST_TICKS:e1]
+                for j in range(1, 7))
     if worst > 5e-4:
         fail(f"a joint moved {worst * 1e3:.2f} mm while the emergency stop held")
 
