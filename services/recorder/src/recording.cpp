@@ -119,9 +119,10 @@ class McapRecording final : public Recording {
                         "not hold",
                         file_.string(), cid, ch.topic, ch.schema_id));
       const std::string type = s->second.name;
-      const auto meta = [&](const char* k) {
-        const auto it = ch.metadata.find(k);
-        return it == ch.metadata.end() ? std::string() : it->second;
+      // (The metadata by reference: Clang 14 cannot capture a structured binding.)
+      const auto meta = [&md = ch.metadata](const char* k) {
+        const auto it = md.find(k);
+        return it == md.end() ? std::string() : it->second;
       };
       const TopicRow* t = find_topic(ch.topic);
       if (t && t->type_name != type)
