@@ -22,10 +22,9 @@ namespace bolter::mcap {
 namespace {
 
 using detail::Cursor;
+using detail::kMagic;
 using detail::Op;
 
-// Spec "Magic".
-constexpr std::array<std::uint8_t, 8> kMagic{0x89, 'M', 'C', 'A', 'P', 0x30, '\r', '\n'};
 // Spec "Footer": opcode, uint64 length 20, summary_start, summary_offset_start, summary_crc.
 constexpr std::uint64_t kFooterRecord = 1 + 8 + 8 + 8 + 4;
 constexpr std::uint64_t kRecordHead = 1 + 8;  // opcode, uint64 length (spec "Records")

@@ -14,27 +14,9 @@
 #include <utility>
 
 #include "bolter/mcap/reader.hpp"
+#include "opcodes.hpp"
 
 namespace bolter::mcap::detail {
-
-// Opcodes (spec "Records").
-enum Op : std::uint8_t {
-  kHeader = 0x01,
-  kFooter = 0x02,
-  kSchema = 0x03,
-  kChannel = 0x04,
-  kMessage = 0x05,
-  kChunk = 0x06,
-  kMessageIndex = 0x07,
-  kChunkIndex = 0x08,
-  kAttachment = 0x09,
-  kAttachmentIndex = 0x0A,
-  kStatistics = 0x0B,
-  kMetadata = 0x0C,
-  kMetadataIndex = 0x0D,
-  kSummaryOffset = 0x0E,
-  kDataEnd = 0x0F,
-};
 
 inline const char* op_name(std::uint8_t op) {
   static constexpr const char* kNames[] = {

@@ -9,29 +9,13 @@
 #include <cstring>
 #include <limits>
 
+#include "opcodes.hpp"
+
 namespace bolter::mcap {
 
 namespace {
 
-// Opcodes (spec "Records").
-enum Op : std::uint8_t {
-  kHeader = 0x01,
-  kFooter = 0x02,
-  kSchema = 0x03,
-  kChannel = 0x04,
-  kMessage = 0x05,
-  kChunk = 0x06,
-  kMessageIndex = 0x07,
-  kChunkIndex = 0x08,
-  kStatistics = 0x0B,
-  kMetadata = 0x0C,
-  kMetadataIndex = 0x0D,
-  kSummaryOffset = 0x0E,
-  kDataEnd = 0x0F,
-};
-
-// Spec "Magic": 0x89 'M' 'C' 'A' 'P' '0' '\r' '\n' (major version '0').
-constexpr std::array<std::uint8_t, 8> kMagic{0x89, 'M', 'C', 'A', 'P', 0x30, '\r', '\n'};
+using namespace detail;  // the opcodes and the magic
 
 void put_le(std::vector<std::uint8_t>& b, std::uint64_t v, int n) {
   for (int i = 0; i < n; ++i) b.push_back(static_cast<std::uint8_t>(v >> (8 * i)));

@@ -1,0 +1,30 @@
+#pragma once
+// The MCAP record opcodes and the magic, for the writer and the reader (internal).
+#include <array>
+#include <cstdint>
+
+namespace bolter::mcap::detail {
+
+// Opcodes (spec "Records").
+enum Op : std::uint8_t {
+  kHeader = 0x01,
+  kFooter = 0x02,
+  kSchema = 0x03,
+  kChannel = 0x04,
+  kMessage = 0x05,
+  kChunk = 0x06,
+  kMessageIndex = 0x07,
+  kChunkIndex = 0x08,
+  kAttachment = 0x09,
+  kAttachmentIndex = 0x0A,
+  kStatistics = 0x0B,
+  kMetadata = 0x0C,
+  kMetadataIndex = 0x0D,
+  kSummaryOffset = 0x0E,
+  kDataEnd = 0x0F,
+};
+
+// Spec "Magic": 0x89 'M' 'C' 'A' 'P' '0' '\r' '\n' (major version '0').
+constexpr std::array<std::uint8_t, 8> kMagic{0x89, 'M', 'C', 'A', 'P', 0x30, '\r', '\n'};
+
+}  // namespace bolter::mcap::detail
