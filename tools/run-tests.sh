@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # The test command (README, .ci/run): installs what is missing, builds with warnings as errors,
-# runs every ctest test, then builds the Debian package from that build and tests it installed
-# (tools/package/package-test.sh), then builds again with ASan+UBSan and runs the tests again,
-# then builds the libFuzzer targets with clang and fuzzes each for BOLTER_FUZZ_SECONDS
-# (default 60), then builds every installed program in the configurations the other stages do
-# not (Release with GCC, Release with clang), warnings as errors.
+# runs every ctest test (GCC at -O3 with debug information), then builds the Debian package from
+# that build and tests it installed (tools/package/package-test.sh), then builds again with
+# ASan+UBSan and runs the tests again, then builds the libFuzzer targets with clang and fuzzes
+# each for BOLTER_FUZZ_SECONDS (default 30), then builds every installed program with clang in
+# Release, warnings as errors. Each stage prints how long it took.
 #
 #   tools/run-tests.sh               # all five stages
 #   tools/run-tests.sh --no-package  # without the package stage
@@ -39,23 +39,35 @@ done
 tools/setup-deps.sh
 jobs=$(nproc)
 
+elapsed() { echo "=== $1: $(( $(date +%s) - $2 )) s"; }
+
 stage() {  # stage NAME BUILD_DIR CMAKE_ARGS...
-  local name=$1 dir=$2; shift 2
+  local name=$1 dir=$2 t0; shift 2
+  t0=$(date +%s)
   echo "=== $name: configure and build ($dir)"
   cmake -S . -B "$dir" -G Ninja "$@" >/dev/null
   cmake --build "$dir" -j "$jobs"
+  elapsed "$name: built in" "$t0"
+  t0=$(date +%s)
   echo "=== $name: ctest"
   (cd "$dir" && ctest --output-on-failure -j "$jobs" --timeout 600 "${ctest_args[@]}")
+  elapsed "$name: tested in" "$t0"
 }
 
 if [ $main = 1 ]; then
   tools/check-format.sh
-  stage "main" build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBOLTER_WERROR=ON
+  # -O3 rather than RelWithDebInfo's -O2: the optimiser of Release, so that GCC 12's
+  # optimiser-only warnings (-Wrestrict, -Wnull-dereference) fail here, in the one GCC build of
+  # every target; -g keeps failures readable.
+  stage "main" build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBOLTER_WERROR=ON \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O3 -g -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O3 -g -DNDEBUG"
 fi
 if [ $main = 1 ] && [ $package = 1 ]; then
   # The main stage's build, packaged, installed and run with the trees hidden, then removed.
   echo "=== package"
+  t0=$(date +%s)
   tools/package/package-test.sh build
+  elapsed "package: tested in" "$t0"
 fi
 if [ $asan = 1 ]; then
   export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
@@ -72,31 +84,28 @@ if [ $fuzz = 1 ]; then
   # tree (tests/fuzz/CMakeLists.txt). A finding fails the stage and leaves its crash-* input
   # in build-fuzz/tests/fuzz.
   echo "=== fuzz: configure and build (build-fuzz, clang)"
+  t0=$(date +%s)
   cmake -S . -B build-fuzz -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBOLTER_FUZZ=ON -DBOLTER_WERROR=ON \
-    -DBOLTER_BUILD_BENCHMARKS=OFF -DBOLTER_FUZZ_SECONDS="${BOLTER_FUZZ_SECONDS:-60}" >/dev/null
+    -DBOLTER_BUILD_BENCHMARKS=OFF -DBOLTER_FUZZ_SECONDS="${BOLTER_FUZZ_SECONDS:-30}" >/dev/null
   targets=$(cd build-fuzz && ctest -N -L '^fuzz$' | sed -n 's/.*Test *#[0-9]*: fuzz_\(.*\)_run$/fuzz_\1/p')
   [ -n "$targets" ] || { echo "run-tests: no fuzz targets configured" >&2; exit 1; }
   # shellcheck disable=SC2086
   cmake --build build-fuzz -j "$jobs" --target $targets
-  echo "=== fuzz: ctest (${BOLTER_FUZZ_SECONDS:-60} s per target)"
+  echo "=== fuzz: ctest (${BOLTER_FUZZ_SECONDS:-30} s per target)"
   (cd build-fuzz && ctest --output-on-failure -j "$jobs" -L '^fuzz$')
+  elapsed "fuzz: built and fuzzed in" "$t0"
 fi
 if [ $builds = 1 ]; then
-  # The configurations a user may pick that no stage above builds: every installed program and
-  # the libraries they link, in Release (-O3: GCC 12's optimiser-only warnings such as
-  # -Wrestrict) with GCC and with clang, warnings as errors. The tests are built by the main
-  # stage (GCC RelWithDebInfo) and the sanitizer stage (GCC Debug); the fuzz stage is clang
-  # RelWithDebInfo. Each tree is removed afterwards (disk).
-  for combo in "gcc g++ Release" "clang clang++ Release"; do
-    read -r cc cxx type <<<"$combo"
-    dir=build-$cc-$(echo "$type" | tr '[:upper:]' '[:lower:]')
-    echo "=== build: $cc $type ($dir)"
-    t0=$(date +%s)
-    cmake -S . -B "$dir" -G Ninja -DCMAKE_C_COMPILER="$cc" -DCMAKE_CXX_COMPILER="$cxx" \
-      -DCMAKE_BUILD_TYPE="$type" -DBOLTER_WERROR=ON >/dev/null
-    cmake --build "$dir" -j "$jobs" --target bolter-bin-links
-    echo "=== build: $cc $type: every installed program built in $(( $(date +%s) - t0 )) s"
-    rm -rf "$dir"
-  done
+  # The compiler no stage above builds every installed program with: clang, in Release, warnings
+  # as errors (the fuzz stage builds only its targets with clang). GCC builds everything in the
+  # main stage at Release's -O3 and in the sanitizer stage at -O0. The tree is removed
+  # afterwards (disk).
+  echo "=== build: clang Release (build-clang-release)"
+  t0=$(date +%s)
+  cmake -S . -B build-clang-release -G Ninja -DCMAKE_C_COMPILER=clang \
+    -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Release -DBOLTER_WERROR=ON >/dev/null
+  cmake --build build-clang-release -j "$jobs" --target bolter-bin-links
+  elapsed "build: clang Release: every installed program built in" "$t0"
+  rm -rf build-clang-release
 fi

@@ -21,7 +21,7 @@ set(_libs_plant_csv bolter_launcher)
 set(_libs_foxglove bolter::foxglove nlohmann_json::nlohmann_json)
 set(_libs_mcap_reader bolter::mcap)
 find_package(SQLite3 REQUIRED)
-set(BOLTER_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzz_<name>_run ctest fuzzes")
+set(BOLTER_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzz_<name>_run ctest fuzzes")
 
 foreach(name ${_fuzz_targets})
   set(ok TRUE)

@@ -25,136 +25,41 @@ within 10 mm of the drill pose, then within 20 mm of the home pose (B's move), a
 within 10 mm of the drill pose again (A's refused goal did not move the arm, its accepted one
 was cut by the stop); A's last move was under way (joint 1 extending) when every valve was held
 by the emergency stop, and while it was held no joint moved more than 0.5 mm once the first
-300 ticks had coasted the motion out.
+0.8 s had coasted the motion out.
 
 Usage: two_console_authority.py BUILD_DIR SOURCE_DIR   (root; ctest runs it isolated)
 """
-import csv
 import os
-import pty
 import re
-import select
-import signal
 import subprocess
 import sys
 import tempfile
-import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "multihost"))
 import netns_lab  # noqa: E402  (private mount namespace: tmpfs /run/netns and /dev/shm)
-from user_shell import interrupt, user_env  # noqa: E402
+from live_session import EMERGENCY_STOP, VALVE_HELD, LiveSession, read_plant  # noqa: E402
 
 import yaml  # noqa: E402
 
-NETNS = "bolter-authority"
-PROMPT = "bolter> "
-# JointState/plant.csv flags (idl/bolter.idl): 4 valve held, 64 emergency stop.
-VALVE_HELD, EMERGENCY_STOP = 4, 64
-RUNNING = []
-LOGS = []
+SESSION = None
 
 
 def fail(msg):
-    for proc in RUNNING:
-        try:
-            if isinstance(proc, subprocess.Popen):
-                interrupt(proc)
-            else:
-                os.kill(proc, signal.SIGKILL)
-                os.waitpid(proc, 0)
-        except (ProcessLookupError, ChildProcessError):
-            pass
-    for path in LOGS:
-        try:
-            with open(path) as f:
-                sys.stderr.write(f"--- {path} (last lines)\n" + "".join(f.readlines()[-30:]))
-        except OSError:
-            pass
-    sys.exit(f"two_console_authority: FAIL: {msg}")
-
-
-class Console:
-    """bolter-console on a pty."""
-
-    def __init__(self, argv, log, env):
-        self.log = open(log, "w")
-        LOGS.append(log)
-        self.out = ""
-        self.pid, self.fd = pty.fork()
-        if self.pid == 0:
-            os.execvpe(argv[0], argv, env)
-        RUNNING.append(self.pid)
-
-    def read_until(self, pattern, timeout, since=0):
-        deadline = time.monotonic() + timeout
-        while not re.search(pattern, self.out[since:]):
-            left = deadline - time.monotonic()
-            if left <= 0:
-                return False
-            r, _, _ = select.select([self.fd], [], [], min(left, 0.2))
-            if r:
-                try:
-                    data = os.read(self.fd, 4096).decode(errors="replace")
-                except OSError:
-                    return bool(re.search(pattern, self.out[since:]))
-                self.out += data
-                self.log.write(data)
-                self.log.flush()
-        return True
-
-    def type(self, line, timeout=30.0):
-        start = len(self.out)
-        os.write(self.fd, (line + "\n").encode())
-        if not self.read_until(r"(?s)" + re.escape(line) + r".*" + re.escape(PROMPT), timeout,
-                               since=start):
-            fail(f"{self.log.name}: no prompt after '{line}'")
-        return self.out[start:]
-
-    def expect(self, line, pattern, timeout=30.0):
-        out = self.type(line, timeout)
-        if not re.search(pattern, out):
-            fail(f"{self.log.name}: '{line}' printed {out!r}, expected /{pattern}/")
-        return out
-
-    def close(self):
-        os.write(self.fd, b"quit\n")
-        _, status = os.waitpid(self.pid, 0)
-        RUNNING.remove(self.pid)
-        return os.waitstatus_to_exitcode(status)
+    SESSION.fail(msg)
 
 
 def main():
+    global SESSION
     build, src = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
     netns_lab.private_mounts()
     work = tempfile.mkdtemp(prefix="bolter-authority-")
-    launch_log = os.path.join(work, "terminal1.log")
-    LOGS.append(launch_log)
     params = yaml.safe_load(open(os.path.join(src, "deploy/params/joints.yaml")))
     drill, home = params["poses"]["drill"], params["poses"]["home"]
-    env = user_env(build)
-
-    t1 = subprocess.Popen(
-        [os.path.join(build, "bin", "bolter-launch"),
-         os.path.join(src, "deploy/deployments/local-realtime.yaml"), "--netns", NETNS,
-         "--run-dir", os.path.join(work, "run"), "--runs-dir", os.path.join(work, "runs")],
-        stdout=open(launch_log, "w"), stderr=subprocess.STDOUT, env=env,
-        start_new_session=True, cwd=work)
-    RUNNING.append(t1)
-    deadline = time.monotonic() + 60
-    while "live system: running until Ctrl-C" not in open(launch_log).read():
-        if t1.poll() is not None or time.monotonic() > deadline:
-            fail("terminal 1's system never became live")
-        time.sleep(0.1)
-
-    attach = [os.path.join(build, "bin", "bolter-launch"), "attach", NETNS, "--",
-              "bolter-console"]
-    a = Console(attach + ["--source", "console-a"], os.path.join(work, "console-a.log"), env)
-    b = Console(attach + ["--source", "console-b"], os.path.join(work, "console-b.log"), env)
-    for con in (a, b):
-        if not con.read_until(re.escape(PROMPT), 30):
-            fail(f"{con.log.name}: no prompt")
-        con.type("wait-services plant_emulator planner shaper joint_controller.1 timeout 20")
+    SESSION = LiveSession("two_console_authority", build, "bolter-authority")
+    SESSION.start_system(src, work)
+    a = SESSION.console(["--source", "console-a"], os.path.join(work, "console-a.log"))
+    b = SESSION.console(["--source", "console-b"], os.path.join(work, "console-b.log"))
 
     no_authority = r"rejected: station 'console-b' has no command authority; 'console-a' holds it"
     a.expect("pose drill", r"goal \d+ accepted: pose drill")
@@ -191,21 +96,12 @@ def main():
     a.expect("wait-done 10", r"stopped")
     b.expect("estop off", r"emergency stop released")
     b.type("wait 0.5")
-    for con in (a, b):
-        rc = con.close()
-        if rc != 0:
-            fail(f"{con.log.name}: the console exited {rc}")
-
-    os.killpg(t1.pid, signal.SIGINT)
-    try:
-        rc = t1.wait(timeout=30)
-    except subprocess.TimeoutExpired:
-        fail("terminal 1 did not stop within 30 s of Ctrl-C")
-    RUNNING.remove(t1)
+    a.close()
+    b.close()
+    rc = SESSION.ctrl_c()
     if rc != 130:
         fail(f"terminal 1 exited {rc} after Ctrl-C (want 130)")
-    with open(os.path.join(work, "run", "plant.csv")) as f:
-        rows = [{k: float(v) for k, v in r.items()} for r in csv.DictReader(f)]
+    rows = read_plant(os.path.join(work, "run", "plant.csv"))
     check_motion(rows, drill, home)
     subprocess.run(["rm", "-rf", work])
     print("two_console_authority: OK (A moved, B refused naming A, A kept its hold past the "
