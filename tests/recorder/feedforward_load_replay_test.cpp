@@ -8,9 +8,7 @@
 
 #include <bolter/msgs.hpp>
 
-#include "../../services/recorder/test/process_support.hpp"
-#include "bolter/recorder/bag.hpp"
-#include "bolter/recorder/sample_codec.hpp"
+#include "changed_run.hpp"
 
 namespace br = bolter::recorder;
 namespace msg = bolter::msg;
@@ -28,32 +26,6 @@ constexpr int kExitUsage = 2;     // bolter-console: a malformed command
 // 8000.
 constexpr std::uint64_t kFeedForwardAt = 1500, kLoadAt = 1800, kEndTick = 8000;
 
-struct Answer {
-  std::uint64_t id = 0, tick = 0;
-  msg::ChangeResult result = msg::CHANGE_NONE;
-  std::string reason;
-};
-
-// The first answer of `joint` with `result` on a status topic, read straight from the rows.
-template <class Status>
-std::optional<Answer> answer(const fs::path& file, const std::string& topic, int joint,
-                             msg::ChangeResult result) {
-  const br::BagReader bag(file);
-  const auto* t = bag.find_topic(topic);
-  if (!t) return std::nullopt;
-  br::SampleFilter f;
-  f.topic_ids = {t->id};
-  std::optional<Answer> out;
-  bag.for_each_sample(f, [&](const br::SampleView& v) {
-    Status s;
-    if (br::decode(v.data, s) && s.joint() == joint && s.change_result() == result)
-      out =
-          Answer{s.change_id(), s.change_tick(), s.change_result(), s.change_reason().to_string()};
-    return !out;
-  });
-  return out;
-}
-
 class ChangedRun : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -67,17 +39,8 @@ class ChangedRun : public ::testing::Test {
     params.replace(at, joint1.size(),
                    "  1: {name: boom_lift, plant: {load: {moving_mass_kg: 2000.0}}}");
     std::ofstream(dir_ / "joints.yaml") << params;
-    auto yaml = slurp(kSourceDir / "tests/recorder/deployments/ffload.yaml");
-    for (const std::string rel : {"tests/recorder/deployments/ffload.yaml",
-                                  "services/recorder/dds/cyclonedds-recorder.xml"}) {
-      const auto pos = yaml.find(rel);
-      ASSERT_NE(pos, std::string::npos) << rel;
-      yaml.replace(pos, rel.size(), (kSourceDir / rel).string());
-    }
-    const std::string rel_params = "../../../deploy/params/joints.yaml";
-    yaml.replace(yaml.find(rel_params), rel_params.size(), (dir_ / "joints.yaml").string());
-    std::ofstream(dir_ / "ffload.yaml") << yaml;
-    Child launch({BOLTER_LAUNCH_BINARY, (dir_ / "ffload.yaml").string(), "--scenario",
+    const auto deployment = relocated_deployment(kSourceDir, "ffload", dir_ / "joints.yaml", dir_);
+    Child launch({BOLTER_LAUNCH_BINARY, deployment.string(), "--scenario",
                   (kSourceDir / "tests/recorder/scenarios/ffload.txt").string(), "--run-dir",
                   (dir_ / "run").string(), "--quiet"},
                  dir_ / "launch.log");
@@ -110,13 +73,13 @@ TEST_F(ChangedRun, BothChangesAcceptedAndInEffectMidRun) {
   EXPECT_THAT(good_output_, HasSubstr("feedforward 3 velocity at=1500: accepted"));
   EXPECT_THAT(good_output_, HasSubstr("load 1 -5000 at=1800: accepted"));
   // The services take a change over at the first tick >= its at_tick, before the run ends.
-  const auto ff = answer<msg::ControllerStatus>(recording_, "bolter/controller_status", 3,
-                                                msg::CHANGE_ACCEPTED);
+  const auto ff = first_change_answer<msg::ControllerStatus>(recording_, "bolter/controller_status",
+                                                             3, msg::CHANGE_ACCEPTED);
   ASSERT_TRUE(ff);
   EXPECT_GE(ff->tick, kFeedForwardAt);
   EXPECT_LT(ff->tick, kEndTick);
-  const auto load =
-      answer<msg::PlantStatus>(recording_, "bolter/plant_status", 1, msg::CHANGE_ACCEPTED);
+  const auto load = first_change_answer<msg::PlantStatus>(recording_, "bolter/plant_status", 1,
+                                                          msg::CHANGE_ACCEPTED);
   ASSERT_TRUE(load);
   EXPECT_GE(load->tick, kLoadAt);
   EXPECT_LT(load->tick, kEndTick);
@@ -143,8 +106,8 @@ TEST_F(ChangedRun, RefusesBadValuesNamingTheReason) {
   EXPECT_THAT(unknown_mode_.output,
               HasSubstr("feedforward: unknown mode 'jerk' (none, velocity, acceleration)"));
   // The plant's refusals are recorded as such.
-  const auto refused =
-      answer<msg::PlantStatus>(recording_, "bolter/plant_status", 1, msg::CHANGE_REFUSED);
+  const auto refused = first_change_answer<msg::PlantStatus>(recording_, "bolter/plant_status", 1,
+                                                             msg::CHANGE_REFUSED);
   ASSERT_TRUE(refused);
   EXPECT_THAT(refused->reason, HasSubstr("force_n must be"));
 }

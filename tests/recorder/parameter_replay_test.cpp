@@ -9,9 +9,7 @@
 
 #include <bolter/msgs.hpp>
 
-#include "../../services/recorder/test/process_support.hpp"
-#include "bolter/recorder/bag.hpp"
-#include "bolter/recorder/sample_codec.hpp"
+#include "changed_run.hpp"
 
 namespace br = bolter::recorder;
 namespace msg = bolter::msg;
@@ -38,45 +36,20 @@ void sql(const fs::path& bag, const std::string& statement) {
   sqlite3_close(db);
 }
 
-struct Accepted {
-  std::uint64_t id = 0, tick = 0;
-};
-
-// The first CHANGE_ACCEPTED answer of `joint` on a status topic, read straight from the rows.
+// The first CHANGE_ACCEPTED answer of `joint` on a status topic.
 template <class Status>
-std::optional<Accepted> accepted(const fs::path& file, const std::string& topic, int joint) {
-  const br::BagReader bag(file);
-  const auto* t = bag.find_topic(topic);
-  if (!t) return std::nullopt;
-  br::SampleFilter f;
-  f.topic_ids = {t->id};
-  std::optional<Accepted> out;
-  bag.for_each_sample(f, [&](const br::SampleView& v) {
-    Status s;
-    if (br::decode(v.data, s) && s.joint() == joint && s.change_result() == msg::CHANGE_ACCEPTED)
-      out = Accepted{s.change_id(), s.change_tick()};
-    return !out;
-  });
-  return out;
+std::optional<ChangeAnswer> accepted(const fs::path& file, const std::string& topic, int joint) {
+  return first_change_answer<Status>(file, topic, joint, msg::CHANGE_ACCEPTED);
 }
 
 class RetunedRun : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = fresh_dir("retune");
-    auto yaml = slurp(kSourceDir / "tests/recorder/deployments/retune.yaml");
-    for (const std::string rel : {"tests/recorder/deployments/retune.yaml",
-                                  "services/recorder/dds/cyclonedds-recorder.xml"}) {
-      const auto pos = yaml.find(rel);
-      ASSERT_NE(pos, std::string::npos) << rel;
-      yaml.replace(pos, rel.size(), (kSourceDir / rel).string());
-    }
-    const std::string params = "../../../deploy/params/joints.yaml";
-    yaml.replace(yaml.find(params), params.size(),
-                 (kSourceDir / "deploy/params/joints.yaml").string());
-    std::ofstream(dir_ / "retune.yaml") << yaml;
+    const auto deployment =
+        relocated_deployment(kSourceDir, "retune", kSourceDir / "deploy/params/joints.yaml", dir_);
     // The launcher runs the system in this (isolated) network namespace: the console joins it.
-    Child launch({BOLTER_LAUNCH_BINARY, (dir_ / "retune.yaml").string(), "--scenario",
+    Child launch({BOLTER_LAUNCH_BINARY, deployment.string(), "--scenario",
                   (kSourceDir / "tests/recorder/scenarios/retune.txt").string(), "--run-dir",
                   (dir_ / "run").string(), "--quiet"},
                  dir_ / "launch.log");
