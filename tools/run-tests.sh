@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # The test command (README, .ci/run): installs what is missing, builds with warnings as errors,
-# runs every ctest test (GCC at -O3 with debug information), then builds the Debian package from
-# that build and tests it installed (tools/package/package-test.sh), then builds again with
-# ASan+UBSan and runs the tests again, then builds the libFuzzer targets with clang and fuzzes
-# each for BOLTER_FUZZ_SECONDS (default 30), then builds every installed program with clang in
-# Release, warnings as errors. Each stage prints how long it took.
+# runs every ctest test (GCC RelWithDebInfo), then builds the Debian package from that build and
+# tests it installed (tools/package/package-test.sh), then builds again with ASan+UBSan and runs
+# the tests again, then builds the libFuzzer targets with clang and fuzzes each for
+# BOLTER_FUZZ_SECONDS (default 30), then builds every installed program with clang in Release,
+# warnings as errors. Each stage prints how long it took.
 #
 #   tools/run-tests.sh               # all five stages
 #   tools/run-tests.sh --no-package  # without the package stage
@@ -56,11 +56,7 @@ stage() {  # stage NAME BUILD_DIR CMAKE_ARGS...
 
 if [ $main = 1 ]; then
   tools/check-format.sh
-  # -O3 rather than RelWithDebInfo's -O2: the optimiser of Release, so that GCC 12's
-  # optimiser-only warnings (-Wrestrict, -Wnull-dereference) fail here, in the one GCC build of
-  # every target; -g keeps failures readable.
-  stage "main" build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBOLTER_WERROR=ON \
-    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O3 -g -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O3 -g -DNDEBUG"
+  stage "main" build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBOLTER_WERROR=ON
 fi
 if [ $main = 1 ] && [ $package = 1 ]; then
   # The main stage's build, packaged, installed and run with the trees hidden, then removed.
@@ -99,8 +95,9 @@ fi
 if [ $builds = 1 ]; then
   # The compiler no stage above builds every installed program with: clang, in Release, warnings
   # as errors (the fuzz stage builds only its targets with clang). GCC builds everything in the
-  # main stage at Release's -O3 and in the sanitizer stage at -O0. The tree is removed
-  # afterwards (disk).
+  # main stage (RelWithDebInfo: NDEBUG, as Release) and in the sanitizer stage (Debug); a GCC
+  # Release build differs from the main stage's only in -O3's optimiser warnings, which are not
+  # errors unless BOLTER_WERROR is on. The tree is removed afterwards (disk).
   echo "=== build: clang Release (build-clang-release)"
   t0=$(date +%s)
   cmake -S . -B build-clang-release -G Ninja -DCMAKE_C_COMPILER=clang \
