@@ -15,6 +15,8 @@ add_library(bolter_analyze_core STATIC
   src/report_tuning.cpp
   src/report_robustness.cpp
   src/report_sampled.cpp
+  src/report_load.cpp
+  src/load_tables.cpp
   src/gnuplot.cpp
   src/csv.cpp
   src/identify_cmd.cpp)

@@ -18,6 +18,10 @@ struct JointLoop::Parts {
   explicit Parts(const JointLoopConfig& c)
       : plant(c.plant, c.ts_s), law(controller, nullptr, c.feedforward) {}
   plant::DiscreteLinearPlant plant;
+  std::optional<plant::NonlinearCylinder> cylinder;
+  std::optional<plant::NonlinearCylinderParams> cylinder_params;  // with the load's payload
+  bool loaded = false;                                            // eq. 1 with its load path
+  double base_force = 0.0;  // the cylinder's own external force, the load's excluded
   controller::DiscreteController controller;
   loop::DiscreteLaw law;
   std::optional<loop::ControllerCore> core;
@@ -39,14 +43,42 @@ JointLoop::JointLoop(const JointLoopConfig& config)
     throw std::invalid_argument("controller: " + r.error);
   }
   if (config.shaper) parts_->shaper.emplace(*config.shaper, config.ts_s);
+  set_up_load(config);
   restart(config.initial_position);
+}
+
+// The emulator's JointModel: the payload in the plant's mass, the force applied per tick.
+void JointLoop::set_up_load(const JointLoopConfig& config) {
+  auto& p = *parts_;
+  plant::validate(config.load);
+  if (config.cylinder) {
+    p.cylinder_params = plant::with_load(*config.cylinder, config.load);
+    p.base_force = p.cylinder_params->external_force_n - config.load.force_n;
+    p.cylinder.emplace(*p.cylinder_params);  // validates
+    return;
+  }
+  if (!config.load.any()) return;
+  if (!(config.load_moving_mass_kg > 0.0)) {
+    throw std::invalid_argument(
+        fmt::format("a load on eq. 1 needs load_moving_mass_kg > 0 (its load path), got {}",
+                    config.load_moving_mass_kg));
+  }
+  const double mass = config.load_moving_mass_kg + config.load.payload_mass_kg;
+  const auto loaded =
+      plant::with_payload(config.plant, config.load_moving_mass_kg, config.load.payload_mass_kg);
+  const auto path = plant::linear_load_path(loaded, mass);
+  p.plant = plant::DiscreteLinearPlant(loaded, config.ts_s);
+  p.plant.set_load_path(path.compliance_m_s_n, path.lead_s);
+  p.loaded = true;
 }
 
 JointLoop::JointLoop(JointLoop&&) noexcept = default;
 JointLoop& JointLoop::operator=(JointLoop&&) noexcept = default;
 JointLoop::~JointLoop() = default;
 
-double JointLoop::position() const noexcept { return parts_->plant.position(); }
+double JointLoop::position() const noexcept {
+  return parts_->cylinder ? parts_->cylinder->position() : parts_->plant.position();
+}
 const controller::DiscreteController& JointLoop::controller() const noexcept {
   return parts_->controller;
 }
@@ -57,6 +89,12 @@ void JointLoop::restart(double initial_position) {
   auto& p = *parts_;
   y0_ = initial_position;
   p.plant.reset(initial_position);
+  p.plant.set_force(0.0);  // a loaded run starts with the load's first change, as the emulator's
+  if (p.cylinder) {
+    auto c = *p.cylinder_params;
+    c.initial_position_m = initial_position;
+    p.cylinder.emplace(c);  // at rest, the equilibrium of its own force (NonlinearCylinder::reset)
+  }
   p.controller.deactivate();  // the law activates at its first sample, as in the service
   p.law.reset_feedforward();
   // Fresh tick gates: a restarted loop starts at tick 0 like a freshly started process.
@@ -75,8 +113,8 @@ TickSample JointLoop::tick(double setpoint, double velocity, double acceleration
   TickSample s;
   s.tick = tick_;
   s.time_s = static_cast<double>(tick_) * ts_;
-  s.position = p.plant.position();  // 1. y_k
-  s.setpoint = y0_;                 // 2. tick 0: no reference, the core holds y_0
+  s.position = position();  // 1. y_k
+  s.setpoint = y0_;         // 2. tick 0: no reference, the core holds y_0
   if (tick_ >= 1) {
     s.setpoint = setpoint;
     // The shaper service's answer to sp_k (its first setpoint fills the history), handed to the
@@ -90,8 +128,16 @@ TickSample JointLoop::tick(double setpoint, double velocity, double acceleration
   s.reference = command->reference;
   s.command = command->spool;
   s.feedforward = p.law.feedforward_command();
-  p.plant.step(s.command);  // 4. ZOH over [t_k, t_k+1)
-  s.next_position = p.plant.position();
+  // 4. ZOH over [t_k, t_k+1) (the emulator's JointModel::step)
+  if (p.cylinder) {
+    p.cylinder->set_external_force(p.base_force + config_.load.force_at(s.time_s));
+    p.cylinder->step(s.command * p.cylinder_params->spool_max_m, ts_);
+  } else if (p.loaded) {
+    p.plant.step(s.command, config_.load.force_at(s.time_s));
+  } else {
+    p.plant.step(s.command);
+  }
+  s.next_position = position();
   ++tick_;
   return s;
 }

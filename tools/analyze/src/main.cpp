@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "identify_cmd.hpp"
+#include "load_tables.hpp"
 #include "specs.hpp"
 
 namespace {
@@ -129,6 +130,15 @@ int main(int argc, char** argv) {
   paper_cmd->add_option("--pm", paper.pm, "phase margin of the tuned controllers, degrees");
   paper_cmd->add_flag("--json", json_flag, "print one JSON object");
 
+  bolter::analyze::BenchLoadOptions bench_load;
+  auto* bench_load_cmd = app.add_subcommand(
+      "bench-load",
+      "run the load-robustness grid and write its tables (tools/bench/LOAD-RESULTS.md)");
+  bench_load_cmd->add_option("--out", bench_load.out, "the Markdown file to write")->required();
+  bench_load_cmd->add_option("--wcg", bench_load.wcg, "gain crossover of the tuned laws, rad/s");
+  bench_load_cmd->add_option("--pm", bench_load.pm, "phase margin of the tuned laws, degrees");
+  bench_load_cmd->add_flag("--json", json_flag, "print one JSON object");
+
   bolter::analyze::IdentifyOptions ident;
   auto* ident_cmd = app.add_subcommand(
       "identify", "estimate a joint's eq. 1 model (Kv, omega_h, zeta_h) from a recording");
@@ -161,6 +171,8 @@ int main(int argc, char** argv) {
       result = bolter::analyze::run_tune(tune);
     } else if (*shaper_cmd) {
       result = bolter::analyze::run_shaper(shaper);
+    } else if (*bench_load_cmd) {
+      result = bolter::analyze::run_bench_load(bench_load);
     } else if (*ident_cmd) {
       result = bolter::analyze::run_identify(ident);
     } else {

@@ -51,6 +51,7 @@ CommandResult run_paper(const PaperOptions& opt) {
   if (tuned.feasible()) {
     robustness_section(r, tuned);
     sampled_section(r, tuned);
+    load_section(r, tuned, wcg, pm);
   }
   json& tuning = tuned.tuning;
 

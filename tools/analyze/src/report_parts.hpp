@@ -179,4 +179,8 @@ void robustness_section(Report& rep, Tuned& t);
 // Section 4: the tuned loops sampled at the services' 1 kHz (both tunings feasible).
 void sampled_section(Report& rep, const Tuned& t);
 
+// Section 5: the load-robustness grid at (wcg, pm), its summary and the verdict on the paper's
+// load claim (claim L); adds "load_robustness" to t.tuning.
+void load_section(Report& rep, Tuned& t, double wcg, double pm);
+
 }  // namespace bolter::analyze::paper_report

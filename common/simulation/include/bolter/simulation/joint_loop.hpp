@@ -19,7 +19,10 @@
 //        configured) from the shaped velocity and acceleration of ref_k, which the shaper derives
 //        from the setpoint's with the same impulse train (0 at k == 0, as the controller's core).
 //     4. x_{k+1} = A_d x_k + B_d u_k: the plant advanced over [t_k, t_{k+1}) with u_k held
-//        (zero-order hold; common/plant's exact discretization of eq. 1).
+//        (zero-order hold; common/plant's exact discretization of eq. 1). With a load, the force
+//        F(t_k) of plant::LoadSpec is held over the same interval (eq. 1's load path); with a
+//        nonlinear cylinder instead of eq. 1, the cylinder is integrated over the interval with
+//        the opening u_k x spool_max_m and the external force F(t_k), as the plant emulator does.
 //   So there is one tick from the planner to the reference and none from measurement to
 //   command; the command computed from y_k acts during [t_k, t_{k+1}).
 //
@@ -45,6 +48,8 @@
 #include "bolter/controller/feed_forward.hpp"
 #include "bolter/plant/discrete_linear_plant.hpp"
 #include "bolter/plant/linear_plant.hpp"
+#include "bolter/plant/load.hpp"
+#include "bolter/plant/nonlinear_cylinder.hpp"
 #include "bolter/shaping/sampled_shaper.hpp"
 #include "bolter/shaping/shaper.hpp"
 
@@ -57,6 +62,14 @@ struct JointLoopConfig {
   double ts_s = 1e-3;                         // the loop's sample time
   double initial_position = 0.0;              // y_0, plant at rest
   controller::FeedForwardParams feedforward;  // the controllers' (services::JointSetup); off
+  // The plant emulator's models (services/plant_emulator, JointModel): a cylinder replaces eq. 1
+  // (u is then the normalised command, opening u x spool_max_m, and `plant` is unused); a load
+  // adds its payload to the moving mass (plant::with_payload on eq. 1, plant::with_load on the
+  // cylinder) and its force on the rod. On eq. 1 a load needs the moving mass m_t of its load
+  // path (plant::linear_load_path), payload excluded.
+  std::optional<plant::NonlinearCylinderParams> cylinder;
+  plant::LoadSpec load;
+  double load_moving_mass_kg = 0.0;
 };
 
 // What one tick computed (all at t_k, except next_position at t_{k+1}).
@@ -100,6 +113,7 @@ class JointLoop {
   // The services' classes (common/loop), which hold references to each other: kept behind one
   // pointer so that a JointLoop can move.
   struct Parts;
+  void set_up_load(const JointLoopConfig& config);
   JointLoopConfig config_;
   std::unique_ptr<Parts> parts_;
   double ts_ = 0.0;

@@ -1,0 +1,72 @@
+// Section 5 of the paper report: load robustness, computed from the load-robustness grid
+// (common/simulation, load_robustness.hpp; tools/bench/LOAD-RESULTS.md is the whole grid).
+#include <cmath>
+
+#include "load_tables.hpp"
+#include "report_parts.hpp"
+
+namespace bolter::analyze::paper_report {
+
+void load_section(Report& rep, Tuned& tuned, double wcg, double pm) {
+  auto& md = rep.md;
+  md << "## 5. Load robustness: payload, plant gain and a constant load\n\n"
+     << "The paper says the composite controller (FO-PD^μ by section 3 plus a ZVD) keeps the "
+        "manipulator fast, stable and precise while the external load changes, and that the flat "
+        "phase makes the overshoot insensitive to the plant gain. The laws PD, FO-PD^μ and "
+        "FO-PI^λD^μ, each with and without the ZVD and the feed-forward, run a planned move on "
+        "eq. 1 and on the nonlinear cylinder with the payload × 0.5–1.5 and the gain × 0.7–1.3, "
+        "and hold position under a constant load (`bench-load` writes every case: "
+        "tools/bench/LOAD-RESULTS.md).\n\n";
+  simulation::LoadGridSpec spec;
+  spec.wcg_rad_s = wcg;
+  spec.phase_margin_deg = pm;
+  simulation::LoadGrid grid;
+  try {
+    grid = simulation::run_load_grid(spec);
+  } catch (const std::invalid_argument& e) {
+    md << "The grid cannot be run at this spec: " << e.what() << "\n\n";
+    rep.claims.push_back({"L", "the composite controller stays fast, stable and precise under load",
+                          fmt::format("grid not run: {}", e.what()), "cannot be reproduced",
+                          "every law must be tunable to the spec"});
+    return;
+  }
+  const simulation::LoadClaimThresholds t;
+  const auto f = simulation::summarize_load_claim(grid);
+  const auto v = simulation::judge_load_claim(f, t);
+  md << load_setup_markdown(grid) << load_summary_markdown(grid) << load_verdict_markdown(v, t);
+  md << fmt::format(
+      "So: over gain × 0.7–1.3 the composite's overshoot moves by {:.3g} points (PD + ZVD: "
+      "{:.3g}); "
+      "without a shaper FO-PD's moves by {:.3g} against PD's {:.3g}. A constant load of {} N "
+      "leaves "
+      "PD up to {:.3g} mm and FO-PD^μ up to {:.3g} mm off the setpoint, FO-PI^λD^μ {:.3g} mm: only "
+      "the integral removes it. The planned move is smooth (C², jerk-limited), so with the ZVD "
+      "every law's overshoot stays far below the 2 % band and the move barely tells the laws "
+      "apart; section 3's steps are the sharper test of the flat phase.\n\n",
+      f.composite_spread_pts, f.pd_zvd_spread_pts, f.fopd_spread_pts, f.pd_spread_pts,
+      spec.load_force_n, f.pd_worst_load_error_m * 1e3, f.composite_worst_load_error_m * 1e3,
+      f.integral_worst_load_error_m * 1e3);
+  rep.claims.push_back(
+      {"L",
+       "the composite controller (FO-PD^μ + ZVD) stays fast, stable and precise while the load "
+       "changes; the flat phase makes the overshoot insensitive to the plant gain",
+       fmt::format("spread FO-PD+ZVD {:.4g} points, PD+ZVD {:.4g} points, FO-PD {:.4g} points, PD "
+                   "{:.4g} points; settled {}; settling worst {:.4g} s, nominal {:.4g} s; final "
+                   "error {:.4g} mm; load error FO-PD {:.4g} mm, PD {:.4g} mm, FO-PID {:.4g} mm; "
+                   "move {:.4g} mm",
+                   f.composite_spread_pts, f.pd_zvd_spread_pts, f.fopd_spread_pts, f.pd_spread_pts,
+                   f.composite_all_settled ? "yes" : "no", f.composite_worst_settling_s,
+                   f.composite_nominal_settling_s, f.composite_worst_final_error_m * 1e3,
+                   f.composite_worst_load_error_m * 1e3, f.pd_worst_load_error_m * 1e3,
+                   f.integral_worst_load_error_m * 1e3, f.move_m * 1e3),
+       v.verdict, v.why});
+  tuned.tuning["load_robustness"] = {
+      {"verdict", v.verdict},
+      {"composite_spread_pts", f.composite_spread_pts},
+      {"pd_zvd_spread_pts", f.pd_zvd_spread_pts},
+      {"composite_worst_load_error_m", f.composite_worst_load_error_m},
+      {"pd_worst_load_error_m", f.pd_worst_load_error_m},
+      {"integral_worst_load_error_m", f.integral_worst_load_error_m}};
+}
+
+}  // namespace bolter::analyze::paper_report
