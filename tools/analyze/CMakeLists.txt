@@ -41,12 +41,13 @@ set(_analyze_cli_cases
   step_continuous step_sampled_matches_continuous step_unstable_has_null_metrics
   step_sampled_divergence_is_unstable step_feedforward_tracking
   step_writes_csv_and_plot stability_unstable_gain stability_stable tune_fopd_roundtrip
-  tune_pd_roundtrip tune_infeasible shaper_types paper_report
+  tune_pd_roundtrip tune_infeasible shaper_types paper_report bench_load
   joint_as_deployed_stability joint_as_deployed_step_and_shaper joint_selection_errors
   bad_input_bad_number bad_input_unknown_key bad_input_mu_out_of_range bad_input_missing_kp
   bad_input_unknown_plant_file bad_input_nan_wcg bad_input_nan_gain bad_input_nan_ts
   bad_input_negative_ts bad_input_bad_shaper bad_input_bad_zeta bad_input_unknown_shaper
-  bad_input_unknown_option bad_input_pm_out_of_range bad_input_auto_on_unstable)
+  bad_input_unknown_option bad_input_pm_out_of_range bad_input_auto_on_unstable
+  bad_input_bench_load_pm)
 foreach(_case ${_analyze_cli_cases})
   add_test(NAME bolter_analyze_cli.${_case}
     COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test/cli_test.py

@@ -57,7 +57,7 @@ std::string load_setup_markdown(const LoadGrid& g) {
       "φ_m = {} deg (FO-PI^λD^μ: integral corner ω_cg/{}, λ = {}); the ZVD is designed on each "
       "nominal closed loop's dominant oscillatory mode; the feed-forward is the velocity term "
       "1/K_v "
-      "of the nominal plant. The plant is eq. 1 per unit valve command (K_v = {:.4g} m/s, "
+      "of the nominal plant. The plant is eq. 1 per unit valve command (K_v = {:.4g} m/s per unit, "
       "ω_h = {:.4g} rad/s, ζ_h = {:.4g}) or the paper-equivalent nonlinear cylinder whose "
       "small-signal model it is (m_t = {} kg, 1 mm spool); valve command limited to ±1. "
       "Payload: moving mass × s, so on eq. 1 ω_h/√s and ζ_h·√s (K_v unchanged), on the cylinder "

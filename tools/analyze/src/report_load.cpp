@@ -1,5 +1,6 @@
 // Section 5 of the paper report: load robustness, computed from the load-robustness grid
 // (common/simulation, load_robustness.hpp; tools/bench/LOAD-RESULTS.md is the whole grid).
+#include <algorithm>
 #include <cmath>
 
 #include "load_tables.hpp"
@@ -34,18 +35,28 @@ void load_section(Report& rep, Tuned& tuned, double wcg, double pm) {
   const auto f = simulation::summarize_load_claim(grid);
   const auto v = simulation::judge_load_claim(f, t);
   md << load_setup_markdown(grid) << load_summary_markdown(grid) << load_verdict_markdown(v, t);
+  // The error under the constant load on the cylinder, whose leakage (the K_ce of eq. 1's load
+  // path) is far smaller than eq. 1's K_ce = 2 zeta_h A^2 / (omega_h m_t) implies.
+  double pd_cyl = 0.0, fo_cyl = 0.0;
+  for (const auto& r : grid.results) {
+    if (r.c.plant != simulation::PlantKind::kNonlinear) continue;
+    if (r.c.law == simulation::Law::kPd) pd_cyl = std::max(pd_cyl, std::abs(r.m.load_error_m));
+    if (r.c.law == simulation::Law::kFoPd) fo_cyl = std::max(fo_cyl, std::abs(r.m.load_error_m));
+  }
   md << fmt::format(
       "So: over gain × 0.7–1.3 the composite's overshoot moves by {:.3g} points (PD + ZVD: "
       "{:.3g}); "
       "without a shaper FO-PD's moves by {:.3g} against PD's {:.3g}. A constant load of {} N "
       "leaves "
-      "PD up to {:.3g} mm and FO-PD^μ up to {:.3g} mm off the setpoint, FO-PI^λD^μ {:.3g} mm: only "
-      "the integral removes it. The planned move is smooth (C², jerk-limited), so with the ZVD "
-      "every law's overshoot stays far below the 2 % band and the move barely tells the laws "
-      "apart; section 3's steps are the sharper test of the flat phase.\n\n",
+      "PD up to {:.3g} mm and FO-PD^μ up to {:.3g} mm off the setpoint on eq. 1 (on the cylinder, "
+      "whose leakage is far below the K_ce that eq. 1's damping implies, {:.3g} and {:.3g} mm); "
+      "FO-PI^λD^μ at most {:.3g} mm: only the integral removes it. The planned move is smooth (C², "
+      "jerk-limited), so with the ZVD every law's overshoot stays far below the 2 % band and the "
+      "move barely tells the laws apart; section 3's steps are the sharper test of the flat "
+      "phase.\n\n",
       f.composite_spread_pts, f.pd_zvd_spread_pts, f.fopd_spread_pts, f.pd_spread_pts,
       spec.load_force_n, f.pd_worst_load_error_m * 1e3, f.composite_worst_load_error_m * 1e3,
-      f.integral_worst_load_error_m * 1e3);
+      pd_cyl * 1e3, fo_cyl * 1e3, f.integral_worst_load_error_m * 1e3);
   rep.claims.push_back(
       {"L",
        "the composite controller (FO-PD^μ + ZVD) stays fast, stable and precise while the load "

@@ -7,6 +7,7 @@ checks invariants of the result (never numbers copied from an earlier run).
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -260,6 +261,10 @@ def case_paper_report():
         with open(report) as f:
             text = f.read()
         check("Summary of claims" in text, "report has its summary")
+        check("## 5. Load robustness" in text, "report has its load-robustness section")
+        check(j["tuning"]["load_robustness"]["verdict"] in ("holds", "holds in part",
+                                                            "does not hold"),
+              "the load section's verdict is in the JSON")
         check(len(j["plots"]) >= 5, "several plots")
         for p in j["plots"]:
             with open(os.path.join(d, p), "rb") as f:
@@ -278,6 +283,30 @@ def case_paper_report():
                   f"the summary table lacks claim {c['id']} with its verdict")
 
 
+def case_bench_load():
+    with tempfile.TemporaryDirectory() as d:
+        out = os.path.join(d, "load.md")
+        _, j = run("bench-load", "--out", out)
+        with open(out) as f:
+            text = f.read()
+        # 3 laws x 2 shapers x 2 feed-forwards x 2 plants x 3 payloads x 3 gains.
+        check(j["cases"] == 216, f"216 cases, got {j['cases']}")
+        rows = [l for l in text.splitlines() if l.startswith("| PD |") or
+                l.startswith("| FO-PD^μ |") or l.startswith("| FO-PI^λD^μ |")]
+        grid = text.split("## Every case", 1)[1]
+        check(grid.count("\n| ") == 216 + 1, "one row per case below the header")
+        check(len(rows) > 216, "summary rows as well as the grid")
+        check(f"**{j['verdict']}**" in text, "the file states the verdict")
+        # PD's error under load on eq. 1 at gain x 0.7 is the worst: -F c / (Kp Kv 0.7) with
+        # c = 2 zh / (wh m_t) (eq. 1's load path), Kv = 45.1e-3 per unit command, F = 1500 N.
+        wh = math.sqrt(436.81)
+        c = 2 * (0.04 * wh / 2) / (wh * 2000.0)
+        kp = float(re.search(r"\| PD \| ([0-9.e+-]+) \|", text).group(1))
+        want = 1500.0 * c / (kp * 45.1e-3 * 0.7)
+        check(abs(j["pd_worst_load_error_m"] - want) < 1e-3 * want,
+              f"PD's worst load error {j['pd_worst_load_error_m']} vs closed form {want}")
+
+
 BAD_INPUT = {
     "bad_number": (["stability", "--controller", "fopd:kp=abc,kd=0.189,mu=0.308"], "kp"),
     "unknown_key": (["stability", "--controller", "fopd:kp=32,kd=0.189,mu=0.3,foo=1"], "foo"),
@@ -294,6 +323,7 @@ BAD_INPUT = {
     "unknown_shaper": (["shaper", "--type", "foo", "--w", "10", "--zeta", "0.1"], "foo"),
     "unknown_option": (["stability", "--controller", STABLE_PD, "--bogus"], "bogus"),
     "pm_out_of_range": (["tune", "--wcg", "10", "--pm", "200"], "--pm"),
+    "bench_load_pm": (["bench-load", "--out", os.devnull, "--pm", "200"], "--pm"),
     "auto_on_unstable": (["step", "--controller", PAPER_FOPD, "--shaper", "auto:zvd"], "stable"),
 }
 
@@ -458,6 +488,7 @@ CASES = {
     "tune_infeasible": case_tune_infeasible,
     "shaper_types": case_shaper_types,
     "paper_report": case_paper_report,
+    "bench_load": case_bench_load,
     "joint_as_deployed_stability": case_joint_as_deployed_stability,
     "joint_as_deployed_step_and_shaper": case_joint_as_deployed_step_and_shaper,
     "joint_selection_errors": case_joint_selection_errors,

@@ -70,6 +70,34 @@ def pd_step_peak(kp, kd, t_end=0.3, dt=1e-5):
     return peak
 
 
+def load_claim_verdict(text):
+    """Claim L: the rule of common/simulation/load_claim.hpp applied to the printed figures."""
+    if text.startswith("grid not run"):
+        return "cannot be reproduced"
+
+    def fig(label):
+        m = re.search(re.escape(label) + r" ([0-9.e+-]+)", text)
+        assert m, ("L", label, text)
+        return float(m.group(1))
+
+    spread_fo, spread_pd_zvd = fig("spread FO-PD+ZVD"), fig("PD+ZVD")
+    spread_fo_bare, spread_pd = fig("points, FO-PD"), fig("points, PD")
+    settled = "settled yes" in text
+    worst, nominal = fig("settling worst"), fig("nominal")
+    final_error, load_error = fig("final error"), fig("load error FO-PD")
+    band = 0.02 * fig("move")
+    stable = settled
+    fast = stable and worst <= 1.25 * nominal
+    precise = stable and abs(final_error) <= band and abs(load_error) <= band
+    insensitive = spread_fo <= max(0.5, 0.5 * spread_pd_zvd)
+    flat = spread_fo_bare < 0.5 * spread_pd or (spread_fo_bare <= 0.5 and spread_pd <= 0.5)
+    if stable and fast and precise and insensitive and flat:
+        return "holds"
+    if not stable or not insensitive:
+        return "does not hold"
+    return "holds in part"
+
+
 def expected(claims):
     by = {c["id"]: c for c in claims}
     want = {}
@@ -146,6 +174,8 @@ def expected(claims):
     if "R" in by:
         spreads = [float(x) for x in re.findall(r"spread ([0-9.e+-]+) points", computed("R"))]
         want["R"] = "holds" if spreads[0] < 0.5 * spreads[1] else "does not hold"
+    if "L" in by:
+        want["L"] = load_claim_verdict(computed("L"))
     unknown = set(by) - set(want)
     assert not unknown, f"claims {sorted(unknown)} have no expectation in paper_claims.py"
     return want
