@@ -80,7 +80,7 @@ def load_claim_verdict(text):
         assert m, ("L", label, text)
         return float(m.group(1))
 
-    spread_fo, spread_pd_zvd = fig("spread FO-PD+ZVD"), fig("PD+ZVD")
+    spread_fo, spread_pd_zvd = fig("spread FO-PD+ZVD"), fig("points, PD+ZVD")
     spread_fo_bare, spread_pd = fig("points, FO-PD"), fig("points, PD")
     settled = "settled yes" in text
     worst, nominal = fig("settling worst"), fig("nominal")
