@@ -43,6 +43,38 @@ void load_section(Report& rep, Tuned& tuned, double wcg, double pm) {
     if (r.c.law == simulation::Law::kPd) pd_cyl = std::max(pd_cyl, std::abs(r.m.load_error_m));
     if (r.c.law == simulation::Law::kFoPd) fo_cyl = std::max(fo_cyl, std::abs(r.m.load_error_m));
   }
+  // What the payload does at the nominal gain: the range of overshoot and settling time over the
+  // payload scales and both plants, the composite against PD without a shaper.
+  struct Range {
+    double lo = 1e300, hi = -1e300;
+    void add(double v) { lo = std::min(lo, v), hi = std::max(hi, v); }
+  };
+  Range fo_os, fo_ts, pd_os, pd_ts;
+  for (const auto& r : grid.results) {
+    if (r.c.gain_scale != 1.0 || r.c.feedforward || !r.m.settling_time_s) continue;
+    if (r.c.law == simulation::Law::kFoPd && r.c.zvd) {
+      fo_os.add(r.m.overshoot_pct);
+      fo_ts.add(*r.m.settling_time_s);
+    } else if (r.c.law == simulation::Law::kPd && !r.c.zvd) {
+      pd_os.add(r.m.overshoot_pct);
+      pd_ts.add(*r.m.settling_time_s);
+    }
+  }
+  if (fo_os.hi >= fo_os.lo && pd_os.hi >= pd_os.lo) {
+    const double heaviest =
+        *std::max_element(spec.payload_scales.begin(), spec.payload_scales.end());
+    const double wh_min = grid.nominal.omega_h / std::sqrt(heaviest);
+    md << fmt::format(
+        "Payload × {}–{} at the nominal gain: the composite's overshoot stays within {:.3f}–{:.3f} "
+        "% and its settling time within {:.3f}–{:.3f} s on both plants (PD without a shaper: "
+        "{:.3f}–{:.3f} %, {:.3f}–{:.3f} s). The heaviest payload lowers eq. 1's ω_h to {:.3g} "
+        "rad/s ({} the crossover ω_cg = {} rad/s); {}.\n\n",
+        spec.payload_scales.front(), spec.payload_scales.back(), fo_os.lo, fo_os.hi, fo_ts.lo,
+        fo_ts.hi, pd_os.lo, pd_os.hi, pd_ts.lo, pd_ts.hi, wh_min,
+        wh_min > spec.wcg_rad_s ? "still above" : "at or below", spec.wcg_rad_s,
+        std::max(fo_os.hi, pd_os.hi) < 2.0 ? "neither law's overshoot reaches the 2 % band"
+                                           : "the overshoot reaches the 2 % band");
+  }
   md << fmt::format(
       "So: over gain × 0.7–1.3 the composite's overshoot moves by {:.3g} points (PD + ZVD: "
       "{:.3g}); "
