@@ -9,9 +9,12 @@ PKGS=(
   libcli11-dev libyaml-cpp-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
   libsqlite3-dev libzstd-dev zlib1g-dev iproute2 util-linux gnuplot-nox python3 python3-yaml openssl
   libsystemd-dev systemd dpkg-dev file libboost-dev
+  chromium
 )
-# Node.js and npm run the third-party JavaScript clients of the tests (tests/js); a machine
-# that has them from elsewhere keeps its own.
+# Debian's Chromium is the browser the web HMI's test drives headless (tests/bridge,
+# puppeteer-core). Node.js and npm run the third-party JavaScript clients of the tests
+# (tests/js) and bundle the web HMI (services/bridge/web); a machine that has them from
+# elsewhere keeps its own.
 command -v node >/dev/null && command -v npm >/dev/null || PKGS+=(nodejs npm)
 missing=()
 for p in "${PKGS[@]}"; do
@@ -27,11 +30,14 @@ else
   $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-# The npm packages of tests/js, exactly as its lockfile pins them; again only when the lockfile
-# changed since the last install (npm ci replaces node_modules whole).
-js="$(cd "$(dirname "$0")/.." && pwd)/tests/js"
-if ! cmp -s "$js/package-lock.json" "$js/node_modules/.package-lock.json.installed"; then
-  echo "setup-deps: npm ci in tests/js"
-  (cd "$js" && npm ci --no-audit --no-fund --loglevel=error)
-  cp "$js/package-lock.json" "$js/node_modules/.package-lock.json.installed"
-fi
+# The npm packages of tests/js and of the web HMI (services/bridge/web), exactly as their
+# lockfiles pin them; again only when a lockfile changed since the last install (npm ci
+# replaces node_modules whole).
+root="$(cd "$(dirname "$0")/.." && pwd)"
+for js in "$root/tests/js" "$root/services/bridge/web"; do
+  if ! cmp -s "$js/package-lock.json" "$js/node_modules/.package-lock.json.installed"; then
+    echo "setup-deps: npm ci in ${js#"$root"/}"
+    (cd "$js" && npm ci --no-audit --no-fund --loglevel=error)
+    cp "$js/package-lock.json" "$js/node_modules/.package-lock.json.installed"
+  fi
+done

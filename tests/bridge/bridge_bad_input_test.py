@@ -13,6 +13,13 @@ model (tests/js/bridge_token.mjs).
     naming it; with one, a client without a token is read-only (no clientPublish, advertising
     bolter/goal refused), a wrong token is refused at the upgrade (HTTP 401), the right token
     may publish.
+  http: bolter-bridge alone with --web-root (a directory with a symlink out of it) and the
+    shipped parameter file. Plain HTTP on the WebSocket's port: "/" is index.html as text/html,
+    /config.json holds the parameter file's poses and joint limits (read here with PyYAML),
+    /bolter.idl the IDL file; "..", %2e%2e, a backslash and an absolute-form target are 400,
+    the symlink out of the root and a missing file 404, POST 405; a WebSocket client is still
+    served on the same port; a --web-root that is not a directory is a usage error naming it;
+    without --web-root the bridge of the build tree serves the HMI built into BUILD_DIR/web.
 
   bridge_bad_input_test.py CASE BUILD_DIR SOURCE_DIR WORK_DIR
 """
@@ -131,5 +138,95 @@ def token():
         proc.wait(timeout=30)
 
 
-{"bad_input": bad_input, "token": token}[case]()
+def http():
+    import http.client
+    import yaml
+    bridge = build / "bin/bolter-bridge"
+    root = work / "root"
+    (root / "js").mkdir(parents=True)
+    (root / "index.html").write_text("<!doctype html><title>t</title>")
+    (root / "js/app.js").write_text("let a = 1;")
+    (work / "secret.txt").write_text("secret")
+    (root / "leak.txt").symlink_to(work / "secret.txt")
+    r = subprocess.run([bridge, "--listen", "127.0.0.1:0", "--web-root", work / "nope"],
+                       capture_output=True, text=True, timeout=30)
+    check(r.returncode == 2 and "--web-root" in r.stderr and "not a directory" in r.stderr,
+          f"a missing --web-root: rc {r.returncode}, {r.stderr[-500:]}")
+
+    def get(port, target, method="GET"):
+        c = http.client.HTTPConnection("127.0.0.1", port, timeout=30)
+        c.putrequest(method, target, skip_host=False, skip_accept_encoding=True)
+        c.endheaders()
+        res = c.getresponse()
+        body = res.read()
+        c.close()
+        return res.status, res.getheader("Content-Type"), body, res.getheader("Content-Length")
+
+    def serve(*args):
+        lines = []
+        proc = subprocess.Popen([bridge, "--listen", "127.0.0.1:0", *args], stdout=subprocess.PIPE,
+                                stderr=subprocess.STDOUT, text=True)
+        if not wait_line(proc, "READY bridge", lines):
+            proc.kill()
+            check(False, f"no READY: {lines}")
+            return proc, None
+        ready = next(line for line in lines if "READY bridge" in line)
+        return proc, int(ready.split("listen=")[1].split()[0].rsplit(":", 1)[1])
+
+    params = source / "deploy/params/joints.yaml"
+    proc, port = serve("--web-root", root, "--params", params)
+    try:
+        if port is None:
+            return
+        for target in ["/", "/?token=abc", "/index.html"]:
+            st, ct, body, _ = get(port, target)
+            check((st, ct, body) == (200, "text/html; charset=utf-8",
+                                     b"<!doctype html><title>t</title>"), f"GET {target}: {st} {ct} {body[:80]}")
+        st, ct, body, _ = get(port, "/js/app.js")
+        check((st, ct, body) == (200, "text/javascript; charset=utf-8", b"let a = 1;"),
+              f"GET /js/app.js: {st} {ct} {body[:80]}")
+        st, _, body, length = get(port, "/index.html", "HEAD")
+        check(st == 200 and body == b"" and length == "31", f"HEAD: {st} {length} {body[:80]}")
+        # The poses and limits as the parameter file says (PyYAML, not bolter's parser).
+        st, ct, body, _ = get(port, "/config.json")
+        cfg = json.loads(body) if st == 200 else {}
+        want = yaml.safe_load(params.read_text())
+        check(ct == "application/json" and
+              {p["name"]: p["position_m"] for p in cfg.get("poses", [])} == want["poses"],
+              f"/config.json poses: {st} {cfg.get('poses')}")
+        lim = want["defaults"]["limits"]
+        check([(j["id"], j["name"], j["position_min_m"], j["position_max_m"]) for j in cfg.get("joints", [])]
+              == [(i, want["joints"][i]["name"], lim["position_min_m"], lim["position_max_m"])
+                  for i in range(1, 7)], f"/config.json joints: {cfg.get('joints')}")
+        st, _, body, _ = get(port, "/bolter.idl")
+        check(st == 200 and body == (source / "idl/bolter.idl").read_bytes(), f"/bolter.idl: {st}")
+        for target, want_status in [("/../secret.txt", 400), ("/js/../../secret.txt", 400),
+                                    ("/%2e%2e/secret.txt", 400), ("/..%5csecret.txt", 400),
+                                    ("http://127.0.0.1/index.html", 400), ("/leak.txt", 404),
+                                    ("/missing.html", 404), ("/js", 404)]:
+            st, _, body, _ = get(port, target)
+            check(st == want_status and b"secret" not in body.replace(b"secret.txt", b""),
+                  f"GET {target}: {st} (want {want_status}) {body[:120]}")
+        st, _, _, _ = get(port, "/", "POST")
+        check(st == 405, f"POST /: {st}")
+        ws = node("bridge_token.mjs", f"ws://127.0.0.1:{port}/")
+        check(ws and "clientPublish" in ws["capabilities"], f"WebSocket on the same port: {ws}")
+    finally:
+        proc.terminate()
+        proc.wait(timeout=30)
+    built = build / "web/index.html"
+    if built.is_file():  # the HMI of this build tree (CMake builds it when node was found)
+        proc, port = serve()
+        try:
+            if port is not None:
+                st, ct, body, _ = get(port, "/")
+                check(st == 200 and body == built.read_bytes(), f"the build's HMI: {st} {body[:80]}")
+                st, ct, _, _ = get(port, "/hmi.js")
+                check(st == 200 and ct.startswith("text/javascript"), f"the build's hmi.js: {st} {ct}")
+        finally:
+            proc.terminate()
+            proc.wait(timeout=30)
+
+
+{"bad_input": bad_input, "token": token, "http": http}[case]()
 finish()

@@ -31,6 +31,7 @@ Layout layout_of(const fs::path& executable) {
     l.data_dir = prefix / "share" / "bolter";
     l.libexec_dir = prefix / "libexec" / "bolter";
     l.recorder_dds_config = l.data_dir / "dds" / "cyclonedds-recorder.xml";
+    l.web_dir = l.data_dir / "web";
     return l;
   }
   // Build tree: the nearest parent with the marker CMake wrote.
@@ -49,6 +50,7 @@ Layout layout_of(const fs::path& executable) {
       l.data_dir = fs::path(src) / "deploy";
       l.libexec_dir = fs::path(src) / "tools";
       l.recorder_dds_config = fs::path(src) / "services/recorder/dds/cyclonedds-recorder.xml";
+      l.web_dir = p / "web";
       return l;
     }
     if (p == p.root_path()) break;

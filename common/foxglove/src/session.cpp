@@ -47,7 +47,7 @@ std::vector<std::string> ClientSession::apply(const Subscribe& s) {
   if (subscriptions_.size() + s.subscriptions.size() > limits_.max_subscriptions)
     return {error(fmt::format("subscribe: more than {} subscriptions", limits_.max_subscriptions))};
   for (const auto& [id, channel] : s.subscriptions) {
-    subscriptions_[id] = {channel, {}};
+    subscriptions_[id] = {channel, channels_.at(channel).every_sample, {}};
     subscription_of_[channel] = id;
   }
   return {};
@@ -109,7 +109,9 @@ std::optional<std::uint32_t> ClientSession::admit(std::uint32_t channel_id, std:
                                                   std::string_view instance) {
   const auto s = subscription_of_.find(channel_id);
   if (s == subscription_of_.end()) return std::nullopt;
-  auto& last = subscriptions_.at(s->second).last_sent_ns;
+  auto& sub = subscriptions_.at(s->second);
+  if (sub.every_sample) return s->second;
+  auto& last = sub.last_sent_ns;
   auto it = last.find(instance);
   if (it == last.end() && last.size() >= kMaxInstances) it = last.find(std::string_view{});
   if (it != last.end() && now_ns >= it->second && now_ns - it->second < min_interval_ns_)

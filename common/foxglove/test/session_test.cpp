@@ -116,6 +116,28 @@ TEST(FoxgloveSession, RateLimitSendsAtMostOneSamplePerInterval) {
   EXPECT_EQ(n, 1000);
 }
 
+TEST(FoxgloveSession, AnEverySampleChannelIsNotRateLimited) {
+  // Goal statuses ACCEPTED and ACTIVE of one goal 1 ms apart: with the 50 Hz limit the second
+  // would be refused (1 ms < 20 ms); a channel marked every_sample passes all 1000 of a 1 kHz
+  // second, while the limited channel beside it in the same session still passes 50.
+  std::vector<fg::ServerChannel> ch{
+      {1, "bolter/goal_status", "bolter::msg::GoalStatus", "idl", true},
+      {2, "bolter/joint_state", "bolter::msg::JointState", "idl"}};
+  fg::SessionLimits l;
+  l.max_rate_hz = 50.0;
+  fg::ClientSession s(ch, {}, l);
+  ASSERT_TRUE(s.on_text(R"({"op":"subscribe","subscriptions":[{"id":4,"channelId":1},)"
+                        R"({"id":5,"channelId":2}]})")
+                  .empty());
+  int events = 0, stream = 0;
+  for (std::uint64_t k = 0; k < 1000; ++k) {
+    if (s.admit(1, k * 1'000'000)) ++events;
+    if (s.admit(2, k * 1'000'000)) ++stream;
+  }
+  EXPECT_EQ(events, 1000);
+  EXPECT_EQ(stream, 50);
+}
+
 TEST(FoxgloveSession, RateLimitHoldsPerInstanceOfAKeyedTopic) {
   fg::SessionLimits l;
   l.max_rate_hz = 50.0;  // interval 20 ms

@@ -1,8 +1,10 @@
 // bolter-bridge [--listen HOST:PORT] [--token-file FILE] [--rate-hz HZ] [--queue N]
+//               [--web-root DIR]
 //
 // Serves every topic of the catalogue to Foxglove (or any client of the Foxglove WebSocket
-// protocol, subprotocol foxglove.websocket.v1) and forwards what clients publish on
-// bolter/goal and bolter/emergency_stop (services/bridge/README.md). A thin adapter: one
+// protocol, subprotocol foxglove.websocket.v1), forwards what clients publish on bolter/goal,
+// bolter/emergency_stop and bolter/authority_request, and serves the web HMI's files over
+// plain HTTP on the same port (services/bridge/README.md). A thin adapter: one
 // participant, a raw reader per topic whose samples go to the WebSocket server (ws_server.hpp),
 // which judges every client frame with bolter::foxglove::ClientSession.
 #include <fmt/format.h>
@@ -29,6 +31,7 @@
 
 #include "bolter/services/profile_options.hpp"
 #include "bolter/services/service_runtime.hpp"
+#include "hmi_config.hpp"
 #include "ws_server.hpp"
 
 namespace bt = bolter::transport;
@@ -43,7 +46,8 @@ constexpr auto kIdlePoll = 1ms;
 constexpr double kHeartbeatPeriodS = 1.0;  // as the other services
 // The topics a client may publish on. Who may move the machine is the planner's to decide
 // (the goal's `source` says who sent it); the bridge forwards.
-const std::set<std::string> kWritable = {"bolter/goal", "bolter/emergency_stop"};
+const std::set<std::string> kWritable = {"bolter/goal", "bolter/emergency_stop",
+                                         "bolter/authority_request"};
 
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -177,8 +181,12 @@ int run(int argc, char** argv) {
   std::string params_file;
   app.add_option("--params", params_file,
                  "The deployment's parameter file, given to every service by bolter-launch "
-                 "(the bridge reads no parameter from it)")
+                 "(the web HMI's joint names, limits and named poses)")
       ->check(CLI::ExistingFile);
+  std::string web_root;
+  app.add_option("--web-root", web_root,
+                 "Directory of the web HMI served over HTTP on the same port (default: the one "
+                 "installed with the binaries)");
   // Announced like every process's (bolter/transport_profile); the bridge's readers match any.
   bs::ProfileOptions profile_opts(app, {});
   if (auto rc = bolter::log::parse(app, log_program, argc, argv)) return *rc;
@@ -196,12 +204,21 @@ int run(int argc, char** argv) {
   so.limits.max_rate_hz = rate_hz;
   so.max_queued_frames = queue;
   so.writable_topics = kWritable;
+  try {
+    so.site = bb::hmi_site(web_root, params_file);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
   const auto catalogue = bt::topics();
   for (std::size_t i = 0; i < catalogue.size(); ++i) {
     const auto& t = catalogue[i];
-    // The schema of a topic: its type's IDL text, the same a recording carries.
+    // The schema of a topic: its type's IDL text, the same a recording carries. Goals,
+    // commands and events (a goal status, an authority decision, an e-stop) are few and none
+    // may be missed: not rate-limited (streams and statuses are).
     so.channels.push_back({static_cast<std::uint32_t>(i + 1), t.name, t.type_name,
-                           bolter::msgs::idl_definition(t.type_name)});
+                           bolter::msgs::idl_definition(t.type_name),
+                           t.default_profile == "goal" || t.default_profile == "command" ||
+                               t.default_profile == "event"});
     if (so.channels.back().schema.empty())
       throw std::runtime_error(
           fmt::format("{}: no IDL definition of {} in this build", t.name, t.type_name));
@@ -226,7 +243,9 @@ int run(int argc, char** argv) {
     const auto it = writers.find(topic);
     if (it == writers.end()) return fmt::format("{}: clients may not publish here", topic);
     auto error = topic == "bolter/goal" ? check_payload<bolter::msg::OperatorGoal>(topic, payload)
-                                        : check_payload<bolter::msg::EmergencyStop>(topic, payload);
+                 : topic == "bolter/emergency_stop"
+                     ? check_payload<bolter::msg::EmergencyStop>(topic, payload)
+                     : check_payload<bolter::msg::AuthorityRequest>(topic, payload);
     if (error) return error;
     try {
       it->second.write({reinterpret_cast<const std::byte*>(payload.data()), payload.size()});
@@ -237,8 +256,9 @@ int run(int argc, char** argv) {
     return std::nullopt;
   };
   bb::Server server(so, publish);
-  std::cout << fmt::format("READY bridge listen={}:{} channels={} token={}", so.host, server.port(),
-                           so.channels.size(), so.token ? "yes" : "no")
+  std::cout << fmt::format("READY bridge listen={}:{} channels={} token={} web={}", so.host,
+                           server.port(), so.channels.size(), so.token ? "yes" : "no",
+                           so.site.root.empty() ? "none" : so.site.root.string())
             << std::endl;
   bolter::app::notify_ready();
 

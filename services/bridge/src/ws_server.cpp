@@ -179,12 +179,34 @@ class Connection : public std::enable_shared_from_this<Connection> {
                       });
   }
 
+  // A plain HTTP request: the web HMI's files (StaticSite), then the connection is closed.
+  void serve_file(const http::request<http::string_body>& req) {
+    const auto method = req.method_string();
+    const auto target = req.target();
+    const StaticReply r = server_->opt.site.get(std::string_view(method.data(), method.size()),
+                                                std::string_view(target.data(), target.size()));
+    auto res = std::make_shared<http::response<http::string_body>>(
+        static_cast<http::status>(r.status), 11);
+    res->set(http::field::server, server_->opt.server_name);
+    res->set(http::field::content_type, r.content_type);
+    res->set(http::field::cache_control, "no-cache");
+    res->set("X-Content-Type-Options", "nosniff");
+    if (r.status == 405) res->set(http::field::allow, "GET, HEAD");
+    res->body() = r.body;
+    res->prepare_payload();
+    if (req.method() == http::verb::head) res->body().clear();  // Content-Length stays
+    res->keep_alive(false);
+    http::async_write(beast::get_lowest_layer(ws_), *res,
+                      [self = shared_from_this(), res](beast::error_code, std::size_t) {
+                        beast::error_code ignored;
+                        beast::get_lowest_layer(self->ws_).socket().shutdown(
+                            tcp::socket::shutdown_send, ignored);
+                      });
+  }
+
   void on_request() {
     const auto& req = parser_->get();
-    if (!websocket::is_upgrade(req))
-      return reject(http::status::bad_request,
-                    "bolter-bridge speaks the Foxglove WebSocket protocol: connect with a "
-                    "WebSocket client (subprotocol foxglove.websocket.v1)");
+    if (!websocket::is_upgrade(req)) return serve_file(req);
     const auto protocols = req[http::field::sec_websocket_protocol];
     if (!offers(std::string_view(protocols.data(), protocols.size()), foxglove::kSubprotocol))
       return reject(http::status::bad_request,

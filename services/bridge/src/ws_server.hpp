@@ -1,6 +1,7 @@
 #pragma once
 // The bridge's WebSocket server (Boost.Beast, one I/O thread): accepts clients that ask for the
-// subprotocol foxglove.websocket.v1, gives each one a bolter::foxglove::ClientSession, and sends
+// subprotocol foxglove.websocket.v1 (and answers a plain HTTP GET from a StaticSite: the web
+// HMI), gives each one a bolter::foxglove::ClientSession, and sends
 // it the samples its subscriptions admit through a bounded queue. No DDS: the service hands
 // samples in with broadcast() and takes client publishes through the Publish callback.
 //
@@ -21,6 +22,7 @@
 
 #include "bolter/foxglove/protocol.hpp"
 #include "bolter/foxglove/session.hpp"
+#include "static_files.hpp"
 
 namespace bolter::bridge {
 
@@ -36,6 +38,9 @@ struct ServerOptions {
   foxglove::SessionLimits limits;
   std::size_t max_queued_frames = 256;    // per client; beyond it the oldest sample is dropped
   std::size_t max_frame_bytes = 1 << 20;  // a larger frame closes the connection (code 1009)
+  // What a plain HTTP request (no WebSocket upgrade) gets: the web HMI (static_files.hpp). Its
+  // files are served without a token (they hold none); the WebSocket behind them asks for it.
+  StaticSite site;
 };
 
 struct ServerStats {

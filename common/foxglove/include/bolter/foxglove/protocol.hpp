@@ -24,6 +24,9 @@ struct ServerChannel {
   std::string topic;
   std::string schema_name;  // "bolter::msg::JointState"
   std::string schema;       // the IDL text defining it
+  // Every sample to every subscriber, never rate-limited (SessionLimits::max_rate_hz): events
+  // such as goal statuses, of which a client must not miss one.
+  bool every_sample = false;
 };
 
 // ---------------------------------------------------------------- client -> server

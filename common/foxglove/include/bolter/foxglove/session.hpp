@@ -52,7 +52,8 @@ class ClientSession {
   std::variant<Publish, std::string> on_binary(std::span<const std::uint8_t> frame);
 
   // The subscription to send a sample of `channel_id` at `now_ns` to, or nothing (not
-  // subscribed, or a sample of the same instance went to it less than 1 / max_rate_hz ago).
+  // subscribed, or a sample of the same instance went to it less than 1 / max_rate_hz ago;
+  // a channel marked every_sample is not limited).
   // `instance`: the sample's key (the bytes of its @key member; empty for a topic without
   // one), so that every joint of a keyed topic reaches the client at the rate, not only the
   // one that happens to be written first. At most kMaxInstances keys are told apart per
@@ -67,6 +68,7 @@ class ClientSession {
  private:
   struct Subscription {
     std::uint32_t channel_id = 0;
+    bool every_sample = false;  // its channel's (ServerChannel::every_sample)
     std::map<std::string, std::uint64_t, std::less<>> last_sent_ns;  // by instance
   };
   std::vector<std::string> apply(const Subscribe& s);

@@ -1,0 +1,368 @@
+// bolter's web operator HMI: a Foxglove WebSocket client (npm's @foxglove/ws-protocol) of the
+// bolter-bridge that served this page. Every sample is decoded with the schema the bridge
+// advertises for its channel (Foxglove's OMG IDL parser and CDR reader); goals, emergency stops
+// and authority requests are encoded from the same schemas. Enum and status-bit names come
+// from the IDL the bridge serves (/bolter.idl), the joints' names, limits and named poses from
+// its /config.json (the deployment's parameter file): nothing of the message model is written
+// here a second time.
+//
+// URL: http://HOST:PORT/[?token=TOKEN][&station=NAME]. The token (a bridge listening beyond
+// loopback) is needed to publish; the station is this HMI's name as command authority and goal
+// source (default: "hmi-" and four random letters, kept for the browser tab).
+import { parseIDL } from "@foxglove/omgidl-parser";
+import { MessageReader, MessageWriter } from "@foxglove/omgidl-serialization";
+import { FoxgloveClient } from "@foxglove/ws-protocol";
+
+import { el, fmtMm, jointPanels, renderHeartbeats } from "./view.js";
+
+const params = new URLSearchParams(location.search);
+const station = params.get("station") || sessionStorage.getItem("bolter-station") ||
+  `hmi-${Math.random().toString(36).slice(2, 6)}`;
+sessionStorage.setItem("bolter-station", station);
+const token = params.get("token");
+
+const SUBSCRIBED = ["bolter/joint_state", "bolter/reference", "bolter/setpoint",
+  "bolter/controller_status", "bolter/valve_command", "bolter/heartbeat", "bolter/goal_status",
+  "bolter/authority_state", "bolter/emergency_stop"];
+const PUBLISHED = ["bolter/goal", "bolter/emergency_stop", "bolter/authority_request"];
+
+// What the page knows: the newest sample per topic (and joint), and this station's goals.
+const state = {
+  connected: false, canPublish: false, joints: new Map(), heartbeats: new Map(),
+  authority: null, estop: null, goals: new Map(), lastGoalId: null, config: null,
+  names: { enums: new Map(), flags: [] },
+};
+const readers = new Map();  // subscription id -> {topic, reader}
+const writers = new Map();  // topic -> {channel, writer}
+let client = null, seq = 0n, lastTick = 0n;
+// Ids chosen by this page, increasing across reloads of the same station (the planner ignores
+// an authority request id at or below the highest it took from a station).
+let nextId = BigInt(Date.now()) * 1000n;
+
+function joint(id) {
+  if (!state.joints.has(id)) state.joints.set(id, {});
+  return state.joints.get(id);
+}
+
+// ---------------------------------------------------------------- names from the IDL
+async function loadNames() {
+  const idl = await (await fetch("bolter.idl")).text();
+  for (const def of parseIDL(idl)) {
+    const consts = def.definitions.filter((d) => d.isConstant);
+    if (def.name === "bolter::msg") {
+      state.names.flags = consts.filter((c) => c.name.startsWith("JOINT_"))
+        .map((c) => ({ bit: Number(c.value), name: c.name.slice(6).toLowerCase() }));
+    } else if (def.aggregatedKind === "module" && consts.length) {
+      state.names.enums.set(def.name.split("::").pop(),
+        new Map(consts.map((c) => [Number(c.value), c.name])));
+    }
+  }
+}
+// The name of value `v` of enum `type` without its prefix ("MODE_ACTIVE" -> "active").
+export function enumName(type, v) {
+  const n = state.names.enums.get(type)?.get(Number(v));
+  return n ? n.replace(/^[A-Z]+_/, "").toLowerCase() : String(v);
+}
+function flagNames(flags) {
+  return state.names.flags.filter((f) => flags & f.bit).map((f) => f.name);
+}
+
+// ---------------------------------------------------------------- connection
+function connect() {
+  const ws = new URL(location.href);
+  ws.protocol = location.protocol === "https:" ? "wss:" : "ws:";
+  ws.pathname = "/";
+  ws.search = token ? `?token=${encodeURIComponent(token)}` : "";
+  ws.hash = "";
+  client = new FoxgloveClient({
+    ws: new WebSocket(ws.toString(), [FoxgloveClient.SUPPORTED_SUBPROTOCOL]),
+  });
+  client.on("open", () => { state.connected = true; });
+  client.on("close", () => {
+    state.connected = false;
+    readers.clear();
+    writers.clear();
+    setTimeout(connect, 1000);
+  });
+  client.on("error", (e) => console.warn("bridge:", e));
+  client.on("serverInfo", (info) => {
+    state.canPublish = (info.capabilities || []).includes("clientPublish");
+  });
+  client.on("status", (s) => console.warn(`bridge status ${s.level}: ${s.message}`));
+  client.on("advertise", onAdvertise);
+  client.on("message", onMessage);
+}
+
+function onAdvertise(channels) {
+  for (const ch of channels) {
+    if (ch.encoding !== "cdr" || ch.schemaEncoding !== "omgidl") continue;
+    const defs = parseIDL(ch.schema);
+    if (SUBSCRIBED.includes(ch.topic))
+      readers.set(client.subscribe(ch.id), { topic: ch.topic, reader: new MessageReader(ch.schemaName, defs) });
+    if (PUBLISHED.includes(ch.topic) && state.canPublish) {
+      const channel = client.advertise({ topic: ch.topic, encoding: "cdr", schemaName: ch.schemaName });
+      writers.set(ch.topic, { channel, writer: new MessageWriter(ch.schemaName, defs) });
+    }
+  }
+}
+
+function onMessage({ subscriptionId, data }) {
+  const sub = readers.get(subscriptionId);
+  if (!sub) return;
+  const m = sub.reader.readMessage(data);
+  switch (sub.topic) {
+    case "bolter/joint_state": joint(m.joint).state = m; lastTick = BigInt(m.header.tick); break;
+    case "bolter/reference": joint(m.joint).reference = m; break;
+    case "bolter/setpoint": joint(m.joint).setpoint = m; break;
+    case "bolter/controller_status": joint(m.joint).status = m; break;
+    case "bolter/valve_command": joint(m.joint).valve = m; break;
+    case "bolter/heartbeat": state.heartbeats.set(m.service, { m, seen: performance.now() }); break;
+    case "bolter/authority_state": onAuthority(m); break;
+    case "bolter/emergency_stop": state.estop = m; break;
+    case "bolter/goal_status":
+      if (state.goals.has(String(m.goal_id))) state.goals.get(String(m.goal_id)).status = m;
+      break;
+  }
+}
+
+// ---------------------------------------------------------------- publishing
+function header() {
+  return { seq: ++seq, stamp_ns: BigInt(Date.now()) * 1000000n, tick: lastTick };
+}
+function publish(topic, msg) {
+  const w = writers.get(topic);
+  if (!w) {
+    showGoal(null, token || !state.connected ? "not connected to the bridge"
+      : "this HMI may not publish: open it with ?token=TOKEN (the bridge listens beyond loopback)");
+    return false;
+  }
+  client.sendMessage(w.channel, w.writer.writeMessage(msg));
+  return true;
+}
+
+const KIND = { move: 0, pose: 1, jog: 2, stop: 3, hold: 4 };  // enum GoalKind, in IDL order
+function sendGoal(kind, fields, label) {
+  const goalId = ++nextId;
+  const goal = {
+    header: header(), goal_id: goalId, kind: KIND[kind], target: [0, 0, 0, 0, 0, 0],
+    pose_name: "", jog_joint: 0, jog_velocity: 0, jog_duration_s: 0, duration_s: 0,
+    source: station, ...fields,
+  };
+  state.goals.set(String(goalId), { label, status: null });
+  state.lastGoalId = String(goalId);
+  if (!publish("bolter/goal", goal)) state.lastGoalId = null;
+}
+
+// Authority: the request is re-sent with the same id until the planner answers (the topic is
+// volatile: a request before the planner matched is lost), as the console does.
+let pendingAuthority = null;
+function sendAuthority(action) {
+  const ids = { request: 0, release: 1, keepalive: 2 };  // enum AuthorityAction, in IDL order
+  const id = action === "keepalive" ? ++nextId : pendingAuthority?.action === action
+    ? pendingAuthority.id : ++nextId;
+  if (action !== "keepalive") pendingAuthority = { action, id, until: performance.now() + 5000 };
+  publish("bolter/authority_request",
+    { header: header(), station, action: ids[action], request_id: id });
+}
+function onAuthority(m) {
+  state.authority = m;
+  if (pendingAuthority && m.decision_station === station &&
+      BigInt(m.decision_request_id) === pendingAuthority.id) pendingAuthority = null;
+}
+let nextKeepAlive = 0;
+setInterval(() => {
+  const now = performance.now();
+  if (pendingAuthority) {
+    if (now > pendingAuthority.until) pendingAuthority = null;
+    else sendAuthority(pendingAuthority.action);
+  }
+  // The holder's keep-alive, a fifth of the timeout: four may be lost before the hold lapses.
+  const a = state.authority;
+  if (a && a.holder === station && now >= nextKeepAlive) {
+    sendAuthority("keepalive");
+    nextKeepAlive = now + Math.max(50, (a.timeout_s * 1000) / 5);
+  }
+}, 500);
+
+function estop(engaged) {
+  publish("bolter/emergency_stop", { header: header(), engaged, source: station });
+}
+
+// ---------------------------------------------------------------- controls
+function showGoal(id, text) {
+  const box = el("goal-status");
+  box.dataset.goalId = id ?? "";
+  box.dataset.state = id ? box.dataset.state : "error";
+  box.className = id ? box.className : "rejected";
+  box.textContent = text;
+}
+
+function buildControls(config) {
+  el("station").textContent = station;
+  jointPanels(el("joints"), config.joints);
+  const poses = el("poses");
+  for (const p of config.poses) {
+    const b = document.createElement("button");
+    b.textContent = p.name;
+    b.dataset.pose = p.name;
+    b.onclick = () => sendGoal("pose", { pose_name: p.name }, `pose ${p.name}`);
+    poses.appendChild(b);
+  }
+  if (!config.poses.length) poses.append("the bridge was given no parameter file: no named poses");
+  const targets = el("targets");
+  for (let j = 1; j <= 6; j++) {
+    const input = document.createElement("input");
+    input.id = `target-${j}`;
+    input.type = "number";
+    input.step = "0.001";
+    const lim = config.joints[j - 1];
+    if (lim) { input.min = lim.position_min_m; input.max = lim.position_max_m; }
+    targets.insertBefore(input, el("targets-copy"));
+  }
+  el("targets-copy").onclick = () => {
+    for (let j = 1; j <= 6; j++) {
+      const s = state.joints.get(j)?.state;
+      if (s) el(`target-${j}`).value = s.position.toFixed(3);
+    }
+  };
+  el("targets-move").onclick = () => {
+    const target = [];
+    for (let j = 1; j <= 6; j++) {
+      const v = el(`target-${j}`).value.trim();
+      const x = Number(v);
+      if (v === "" || !Number.isFinite(x)) return showGoal(null, `joint ${j}: '${v}' is not a number`);
+      target.push(x);
+    }
+    sendGoal("move", { target }, `move ${target.join(" ")}`);
+  };
+  // Jog while held: a jog goal on press, a stop on release (or when the pointer leaves or is
+  // cancelled), so that letting go stops the joint within the stop deceleration.
+  const jog = el("jog");
+  for (let j = 1; j <= 6; j++) {
+    for (const sign of [-1, 1]) {
+      const b = document.createElement("button");
+      b.id = `jog-${j}-${sign > 0 ? "plus" : "minus"}`;
+      b.textContent = `${j} ${sign > 0 ? "+" : "−"}`;
+      let held = false;
+      const release = () => {
+        if (!held) return;
+        held = false;
+        sendGoal("stop", {}, "stop (jog released)");
+      };
+      b.addEventListener("pointerdown", (e) => {
+        b.setPointerCapture?.(e.pointerId);
+        held = true;
+        const v = sign * Math.abs(Number(el("jog-speed").value) || 0.05);
+        sendGoal("jog", { jog_joint: j, jog_velocity: v }, `jog ${j} ${v} m/s`);
+      });
+      for (const ev of ["pointerup", "pointercancel", "lostpointercapture"]) b.addEventListener(ev, release);
+      b.addEventListener("contextmenu", (e) => e.preventDefault());
+      jog.insertBefore(b, jog.querySelector(".speed"));
+    }
+  }
+  el("stop").onclick = () => sendGoal("stop", {}, "stop");
+  el("estop").onclick = () => estop(true);
+  el("estop-release").onclick = () => estop(false);
+  el("authority-request").onclick = () => sendAuthority("request");
+  el("authority-release").onclick = () => sendAuthority("release");
+}
+
+// ---------------------------------------------------------------- rendering, 10 times a second
+function render() {
+  const conn = el("conn");
+  conn.textContent = state.connected ? (state.canPublish ? "connected" : "connected, read-only") : "disconnected";
+  conn.className = `badge ${state.connected ? (state.canPublish ? "ok" : "warn") : "bad"}`;
+  const faults = [];
+  for (const [id, j] of state.joints) {
+    const panel = document.getElementById(`j${id}`);
+    if (!panel) continue;
+    const set = (field, msg, value, text, cls = "") => {
+      const d = panel.querySelector(`[data-field=${field}]`);
+      if (!msg) return;
+      d.textContent = text;
+      d.dataset.tick = String(msg.header.tick);
+      d.dataset.value = String(value);
+      d.className = cls;
+    };
+    set("position", j.state, j.state?.position, fmtMm(j.state?.position));
+    set("reference", j.reference, j.reference?.position, fmtMm(j.reference?.position));
+    set("setpoint", j.setpoint, j.setpoint?.position, fmtMm(j.setpoint?.position));
+    set("error", j.status, j.status?.tracking_error, fmtMm(j.status?.tracking_error));
+    set("mode", j.status, j.status?.mode, enumName("ControllerMode", j.status?.mode));
+    const sat = Boolean(j.status?.saturated);
+    set("valve", j.valve, j.valve?.spool_command,
+      j.valve ? `${j.valve.hold ? "hold " : ""}${(j.valve.spool_command * 100).toFixed(1)} %${sat ? " SAT" : ""}` : "",
+      sat ? "sat" : "");
+    const flags = j.state ? flagNames(j.state.status_flags) : [];
+    panel.querySelector(".flags").textContent = flags.join(" ");
+    // Facts of a healthy arm (an end stop, a centred or saturated valve) are shown, not faults.
+    const facts = ["valve_held", "at_lower_stop", "at_upper_stop", "spool_saturated"];
+    for (const f of flags) if (!facts.includes(f)) faults.push(`joint ${id}: ${f}`);
+    if (j.status && enumName("ControllerMode", j.status.mode) === "fault")
+      faults.push(`joint ${id} controller: ${j.status.message}`);
+  }
+  faults.push(...renderHeartbeats(el("services"), state.heartbeats, enumName));
+  const list = el("faults");
+  list.replaceChildren(...(faults.length ? faults : ["none"]).map((f) => {
+    const li = document.createElement("li");
+    li.textContent = f;
+    if (!faults.length) li.className = "none";
+    return li;
+  }));
+  renderAuthority();
+  const e = state.estop;
+  const es = el("estop-state");
+  es.textContent = e ? (e.engaged ? `E-STOP ENGAGED (${e.source})` : "e-stop released") : "e-stop: not heard";
+  es.className = `badge ${e?.engaged ? "bad" : e ? "ok" : ""}`;
+  es.dataset.engaged = e ? String(e.engaged) : "";
+  renderGoal();
+}
+
+function renderAuthority() {
+  const a = state.authority;
+  const box = el("authority");
+  if (!a) return;
+  const mine = a.holder === station;
+  box.textContent = a.holder ? `in command: ${a.holder}${mine ? " (this HMI)" : ""}` : "nobody in command";
+  box.className = `badge ${mine ? "ok" : a.holder ? "warn" : ""}`;
+  box.dataset.holder = a.holder;
+  const decision = enumName("AuthorityDecision", a.decision);
+  if (a.decision_station === station && a.reason) box.title = `${decision}: ${a.reason}`;
+  box.dataset.decision = a.decision_station === station ? decision : "";
+  box.dataset.reason = a.decision_station === station ? a.reason : "";
+  el("authority-request").disabled = mine;
+  el("authority-release").disabled = !mine;
+}
+
+function renderGoal() {
+  const id = state.lastGoalId;
+  if (!id) return;
+  const g = state.goals.get(id);
+  const box = el("goal-status");
+  box.dataset.goalId = id;
+  if (!g.status) {
+    box.textContent = `${g.label}: sent (goal ${id})`;
+    box.dataset.state = "sent";
+    box.className = "";
+    return;
+  }
+  const s = enumName("GoalState", g.status.state);
+  box.dataset.state = s;
+  box.dataset.tick = String(g.status.header.tick);
+  box.dataset.reason = g.status.reason;
+  box.className = s === "rejected" ? "rejected" : "accepted";
+  box.textContent = `${g.label}: ${s.toUpperCase()}${g.status.reason ? ` — ${g.status.reason}` : ""}` +
+    (s === "accepted" ? ` (${g.status.planned_duration_s.toFixed(1)} s)` : "");
+}
+
+async function main() {
+  const [config] = await Promise.all([(await fetch("config.json")).json(), loadNames()]);
+  state.config = config;
+  buildControls(config);
+  connect();
+  setInterval(render, 100);
+}
+main().catch((e) => { document.body.textContent = `bolter HMI failed to start: ${e}`; });
+
+// For tests and the browser console: what the page knows.
+window.bolterHmi = { state, station };

@@ -1,0 +1,258 @@
+#!/usr/bin/env python3
+"""The web HMI in Debian's Chromium (headless, puppeteer-core: tests/js/hmi_browser.mjs)
+against the shipped deploy/deployments/local-bridge.yaml in real time, two pages as stations
+"hmi-a" and "hmi-b". Compared with the system's own records, read here without bolter's code or
+Foxglove's (the recorder's bag with struct after the IDL's XCDR1 layout; the plant emulator's
+plant.csv):
+
+  - live: every value A's six joint panels showed (position, reference, setpoint, tracking
+    error, controller mode, valve command), with the tick it showed it for, equals the sample of
+    the same (joint, tick) in the bag, and the text shown is that value formatted (mm, 0.1 mm);
+  - refused: with A in command, B's "drill" is shown REJECTED with the planner's reason, the
+    same string as the bag's GoalStatus for that goal, naming A;
+  - pose: A's "drill" completes, and 2000 ticks (2 s) later every joint is within POSE_TOL of the
+    drill pose of deploy/params/joints.yaml (plant.csv);
+  - jog: holding "1 +" moves joint 1 out (plant.csv, at least 20 mm), letting go stops it (the
+    stop goal completes and the setpoint rests);
+  - estop: B's EMERGENCY STOP (B without authority) holds every valve: from the first tick it
+    shows on A, every joint of plant.csv is valve-held by the emergency stop with a zero spool
+    command to the end of the run, and A shows it on all six panels;
+  - screenshots of both pages, 1280x800 PNG, are kept in SHOT_DIR (BUILD/Testing/hmi).
+
+  hmi_browser_test.py BUILD_DIR SOURCE_DIR WORK_DIR SHOT_DIR
+"""
+import csv
+import json
+import os
+import re
+import shutil
+import signal
+import sqlite3
+import struct
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import yaml
+
+build, source, work, shots = map(Path, sys.argv[1:5])
+shutil.rmtree(work, ignore_errors=True)
+work.mkdir(parents=True)
+shutil.rmtree(shots, ignore_errors=True)
+js = source / "tests/js"
+failures = []
+# After the motion ends (GOAL_COMPLETED: the setpoint is at the pose) the loop's error decays:
+# the dominant closed-loop pole is about the velocity loop gain K = kp * Kv = 0.155 * 45.1 =
+# 7.0 1/s (deploy/params/joints.yaml, eq. 1), and the largest error, at the limit speed 0.25 m/s,
+# is v / K = 36 mm; 2 s later it is 36 mm * e^(-14) < 0.01 mm. The fractional derivative's slow
+# tail and a loaded host (late ticks, held commands) are what the tolerance is for.
+POSE_TOL = 0.002
+SETTLE_TICKS = 2000
+
+
+def check(ok, what):
+    if not ok:
+        failures.append(what)
+        print("FAIL:", what)
+    return ok
+
+
+def finish():
+    print(f"hmi_browser: {'OK' if not failures else f'{len(failures)} failures'}")
+    sys.exit(1 if failures else 0)
+
+
+chromium = os.environ.get("BOLTER_CHROMIUM", "/usr/bin/chromium")
+for need, why in [(Path(chromium), "Debian's chromium (tools/setup-deps.sh installs it)"),
+                  (js / "node_modules/puppeteer-core", "tests/js/node_modules (tools/setup-deps.sh)"),
+                  (build / "web/index.html", "the web HMI in the build tree (node at configure time)")]:
+    if not need.exists():
+        sys.exit(f"{need} is missing: {why}")
+
+system = subprocess.Popen(
+    [build / "bin/bolter-launch", source / "deploy/deployments/local-bridge.yaml", "--duration",
+     "900", "--runs-dir", work / "runs", "--run-dir", work / "run", "--quiet"], cwd=source,
+    stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
+lines, ready = [], threading.Event()
+
+
+def pump():
+    for line in system.stdout:
+        lines.append(line)
+        if "READY bridge" in line:
+            ready.set()
+
+
+threading.Thread(target=pump, daemon=True).start()
+if not check(ready.wait(120), f"no READY from the bridge: {''.join(lines)[-3000:]}"):
+    system.kill()
+    finish()
+t0 = time.monotonic()
+client = subprocess.run(["node", js / "hmi_browser.mjs", "http://127.0.0.1:8765", shots],
+                        capture_output=True, text=True, timeout=900)
+browser_s = time.monotonic() - t0
+out = json.loads(client.stdout) if client.returncode == 0 and client.stdout.strip() else {}
+check(client.returncode == 0, f"the browser run failed ({client.returncode}): {client.stderr[-4000:]}")
+os.killpg(system.pid, signal.SIGINT)
+try:
+    rc = system.wait(timeout=180)
+except subprocess.TimeoutExpired:
+    system.kill()
+    rc = "still running 180 s after SIGINT"
+check(rc == 130, f"the system did not stop cleanly on SIGINT ({rc}): {''.join(lines)[-3000:]}")
+if failures:
+    finish()
+
+# ---------------------------------------------------------------- the records
+idl = (source / "idl/bolter.idl").read_text()
+
+
+def enum_names(name):
+    body = re.search(r"enum\s+" + name + r"\s*\{([^}]*)\}", idl).group(1)
+    body = re.sub(r"//[^\n]*", "", body)
+    return [re.sub(r"^[A-Z]+_", "", n.strip()).lower() for n in body.split(",") if n.strip()]
+
+
+MODES, GOAL_STATES = enum_names("ControllerMode"), enum_names("GoalState")
+db = sqlite3.connect(f"file:{work / 'runs/latest/run.bag'}?mode=ro", uri=True)
+
+
+def samples(topic):
+    for (data,) in db.execute("SELECT data FROM samples JOIN topics ON topics.id = "
+                              "samples.topic_id WHERE topics.name = ?", (topic,)):
+        data = bytes(data)
+        assert data[:2] == b"\x00\x01", "little-endian XCDR1"
+        yield data[4:]
+
+
+def keyed(topic, decode):
+    """{(joint, tick): [decoded, ...]}. Every keyed type: uint8 joint @0, SampleHeader @8..32
+    {seq, stamp_ns, tick} (idl/bolter.idl)."""
+    table = {}
+    for d in samples(topic):
+        joint, = struct.unpack_from("<B", d, 0)
+        tick, = struct.unpack_from("<Q", d, 24)
+        table.setdefault((joint, tick), []).append(decode(d))
+    return table
+
+
+def controller_status(d):
+    # mode u32 @32; string<32> controller_type: u32 length (with NUL) @36, chars @40; then
+    # doubles kp, kd, mu, tracking_error, command aligned to 8; boolean saturated.
+    mode, n = struct.unpack_from("<II", d, 32)
+    at = (40 + n + 7) // 8 * 8
+    kp, kd, mu, err, cmd = struct.unpack_from("<5d", d, at)
+    sat, = struct.unpack_from("<?", d, at + 40)
+    return {"mode": MODES[mode], "error": err, "saturated": sat}
+
+
+bag = {
+    "position": keyed("bolter/joint_state", lambda d: struct.unpack_from("<d", d, 32)[0]),
+    # ShapedReference: setpoint_seq u64 @32, position @40.
+    "reference": keyed("bolter/reference", lambda d: struct.unpack_from("<d", d, 40)[0]),
+    # JointSetpoint: goal_id u64 @32, position @40.
+    "setpoint": keyed("bolter/setpoint", lambda d: struct.unpack_from("<d", d, 40)[0]),
+    "status": keyed("bolter/controller_status", controller_status),
+    # ValveCommand: state_tick u64 @32, spool_command @40, hold @48.
+    "valve": keyed("bolter/valve_command", lambda d: struct.unpack_from("<d?", d, 40)),
+}
+check(len(bag["position"]) > 6 * 10000, f"too few joint states in the bag: {len(bag['position'])}")
+
+
+def mm(x):
+    return f"{x * 1000 + 0.0:.1f} mm"  # + 0.0: -0.0 is "0.0" in JavaScript's toFixed
+
+
+def check_panels(panels, where):
+    """Every value shown equals the bag's sample of the same (joint, tick); its text is it."""
+    bad = []
+    for j, f in panels.items():
+        j = int(j)
+        for field in ["position", "reference", "setpoint"]:
+            shown = f[field]
+            got = bag[field].get((j, int(shown["tick"])), [])
+            if not any(float(shown["value"]) == v and shown["text"] == mm(v) for v in got):
+                bad.append(f"joint {j} {field} {shown} vs bag {got[:2]}")
+        err, mode = f["error"], f["mode"]
+        got = bag["status"].get((j, int(err["tick"])), [])
+        if not any(float(err["value"]) == s["error"] and err["text"] == mm(s["error"]) and
+                   mode["text"] == s["mode"] for s in got):
+            bad.append(f"joint {j} controller {err} {mode} vs bag {got[:2]}")
+        valve = f["valve"]
+        got = bag["valve"].get((j, int(valve["tick"])), [])
+        if not any(float(valve["value"]) == u and f"{u * 100 + 0.0:.1f} %" in valve["text"] and
+                   valve["text"].startswith("hold ") == hold for u, hold in got):
+            bad.append(f"joint {j} valve {valve} vs bag {got[:2]}")
+    check(not bad, f"{where}: {len(bad)} shown values differ from the bag: {bad[:4]}")
+
+
+for k, snap in enumerate(out["live"]):
+    check_panels(snap, f"live snapshot {k}")
+check(len(out["live"]) == 20, f"{len(out['live'])} live snapshots")
+ticks = [int(s["1"]["position"]["tick"]) for s in out["live"]]
+check(ticks == sorted(ticks) and len(set(ticks)) == 20, f"live ticks not increasing: {ticks}")
+
+# The planner's goal statuses: header @0..24, goal_id u64 @24, state u32 @32, string<256>
+# reason: u32 length (with NUL) @36, chars @40.
+statuses = {}
+for d in samples("bolter/goal_status"):
+    goal_id, state, n = struct.unpack_from("<QII", d, 24)
+    statuses.setdefault(goal_id, []).append((GOAL_STATES[state], d[40:40 + n - 1].decode()))
+
+r = out["refused"]
+want = statuses.get(int(r["id"]), [])
+check(r["state"] == "rejected" and want == [("rejected", r["reason"])] and
+      "'hmi-b' has no command authority; 'hmi-a' holds it" in r["reason"],
+      f"B's refused goal: shown {r}, bag {want}")
+
+# ---------------------------------------------------------------- what the joints did
+with open(work / "run/plant.csv") as f:
+    rows = {int(row["tick"]): row for row in csv.DictReader(f)}
+drill = yaml.safe_load((source / "deploy/params/joints.yaml").read_text())["poses"]["drill"]
+pose = out["pose"]
+check(pose["goal"]["state"] == "completed" and
+      [s for s, _ in statuses.get(int(pose["goal"]["id"]), [])] == ["accepted", "active", "completed"],
+      f"A's drill goal: shown {pose['goal']}, bag {statuses.get(int(pose['goal']['id']))}")
+check_panels(pose["panels"], "after the pose")
+settled = int(pose["goal"]["tick"]) + SETTLE_TICKS
+row = rows.get(settled)
+if check(row is not None, f"plant.csv has no tick {settled}"):
+    off = [abs(float(row[f"q{j}"]) - drill[j - 1]) for j in range(1, 7)]
+    check(max(off) < POSE_TOL, f"{SETTLE_TICKS} ticks after the drill goal completed the joints "
+          f"are {[f'{o * 1e3:.2f}' for o in off]} mm off the pose (tolerance {POSE_TOL * 1e3} mm)")
+    print(f"drill pose: largest offset {max(off) * 1e3:.3f} mm at tick {settled}")
+
+jog = out["jog"]
+check(jog["goal"]["state"] in ("accepted", "active") and jog["stop"]["state"] == "completed",
+      f"jog: goal {jog['goal']}, stop {jog['stop']}")
+q0 = float(rows[int(jog["before"]["position"]["tick"])]["q1"])
+q1 = float(rows[int(jog["after"]["position"]["tick"])]["q1"])
+check(q1 - q0 > 0.02, f"jog 1 +: joint 1 moved {(q1 - q0) * 1e3:.1f} mm, want more than 20")
+check(jog["settled"]["setpoint"]["value"] == jog["after"]["setpoint"]["value"],
+      f"after the jog's stop the setpoint moved: {jog['settled']['setpoint']} {jog['after']['setpoint']}")
+
+# The e-stop: JointState / plant.csv flags 4 valve held, 64 emergency stop (idl/bolter.idl).
+VALVE_HELD, EMERGENCY_STOP = 4, 64
+shown_tick = min(int(f["position"]["tick"]) for f in out["estop"]["panels"].values())
+held = [t for t, row in rows.items() if all(
+    int(row[f"f{j}"]) & (VALVE_HELD | EMERGENCY_STOP) == VALVE_HELD | EMERGENCY_STOP and
+    float(row[f"u{j}"]) == 0 for j in range(1, 7))]
+first = min(held, default=None)
+last = max(rows)
+check(first is not None and first <= shown_tick and
+      len([t for t in held if t >= first]) == last - first + 1,
+      f"e-stop: first tick with every valve held {first}, shown at {shown_tick}, "
+      f"{len(held)} held ticks up to {last}")
+check(all("emergency_stop" in f["flags"] and "valve_held" in f["flags"]
+          for f in out["estop"]["panels"].values()) and "hmi-b" in out["estop"]["badge"],
+      f"e-stop on A's panels: {out['estop']}")
+
+for name in ["hmi-a.png", "hmi-b.png"]:
+    png = (shots / name).read_bytes() if (shots / name).is_file() else b""
+    # PNG signature, then the IHDR chunk: width, height (big-endian) at bytes 16..24.
+    size = struct.unpack(">II", png[16:24]) if png[:8] == b"\x89PNG\r\n\x1a\n" else None
+    check(size == (1280, 800), f"{shots / name}: {size}")
+print(f"browser part {browser_s:.1f} s; screenshots in {shots}")
+finish()

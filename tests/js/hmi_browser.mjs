@@ -1,0 +1,147 @@
+// node hmi_browser.mjs HTTP_URL SHOT_DIR
+//
+// Drives the web HMI served by a running bolter-bridge in Debian's Chromium, headless, through
+// puppeteer-core, as two operator stations "hmi-a" and "hmi-b" (two pages):
+//   live     20 snapshots of what A's six joint panels show (text, tick and value of position,
+//            reference, setpoint, tracking error, controller mode, valve), each after the shown
+//            tick of joint 1 moved on;
+//   refused  A takes command (its "Take command" button, the planner's AuthorityState names it
+//            the holder); B clicks the pose "drill" and shows the planner's rejection;
+//   pose     A clicks "drill": its goal status goes to completed; then A's panels once their
+//            ticks are 2000 past the completion;
+//   jog      A holds "1 +" down for a while, then lets go (the stop goal);
+//   estop    B (no authority) presses EMERGENCY STOP: A shows every joint's emergency_stop bit.
+// Screenshots of both pages into SHOT_DIR (hmi-a.png, hmi-b.png). Prints one JSON object with
+// what the pages showed; the caller compares it with the system's recording. Every wait is on a
+// condition of the page, with generous timeouts (a loaded host): no fixed sleeps.
+import { mkdirSync } from "node:fs";
+import puppeteer from "puppeteer-core";
+
+const [base, shotDir] = process.argv.slice(2);
+const WAIT = { timeout: 120000, polling: 100 };
+const out = { station: {}, live: [], refused: null, pose: null, jog: null, estop: null };
+mkdirSync(shotDir, { recursive: true });
+
+const browser = await puppeteer.launch({
+  executablePath: process.env.BOLTER_CHROMIUM || "/usr/bin/chromium",
+  headless: true,
+  // --no-sandbox: the test runs as root, where Chromium's sandbox refuses to start.
+  args: ["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", "--no-first-run",
+         "--disable-background-timer-throttling", "--disable-renderer-backgrounding",
+         "--disable-backgrounding-occluded-windows"],
+  protocolTimeout: 240000,
+});
+const fail = async (why) => {
+  console.error(`hmi_browser: ${why}`);
+  await browser.close().catch(() => {});
+  process.exit(1);
+};
+
+async function open(station) {
+  const page = await browser.newPage();
+  page.setDefaultTimeout(WAIT.timeout);
+  page.on("pageerror", (e) => console.error(`[${station}] page error: ${e}`));
+  page.on("console", (m) => { if (m.type() === "error") console.error(`[${station}] ${m.text()}`); });
+  await page.setViewport({ width: 1280, height: 800 });
+  await page.goto(`${base}/?station=${station}`, { waitUntil: "load" });
+  // Connected with publish rights, and every joint panel showing a position.
+  await page.waitForFunction(() => {
+    const conn = document.getElementById("conn")?.textContent;
+    const shown = [1, 2, 3, 4, 5, 6].every((j) =>
+      document.querySelector(`#j${j} [data-field=position]`)?.dataset.tick);
+    return conn === "connected" && shown;
+  }, WAIT);
+  out.station[station] = await page.evaluate(() => window.bolterHmi.station);
+  return page;
+}
+
+// What the six panels show now.
+const panels = (page) => page.evaluate(() => {
+  const joints = {};
+  for (let j = 1; j <= 6; j++) {
+    const f = {};
+    for (const d of document.querySelectorAll(`#j${j} [data-field]`))
+      f[d.dataset.field] = { text: d.textContent, tick: d.dataset.tick ?? null, value: d.dataset.value ?? null };
+    f.flags = document.querySelector(`#j${j} .flags`).textContent;
+    joints[j] = f;
+  }
+  return joints;
+});
+const goalBox = (page) => page.evaluate(() => {
+  const b = document.getElementById("goal-status");
+  return { id: b.dataset.goalId, state: b.dataset.state, reason: b.dataset.reason ?? "",
+           tick: b.dataset.tick ?? null, text: b.textContent };
+});
+const shownTick = (page, j = 1) => page.evaluate((jj) =>
+  Number(document.querySelector(`#j${jj} [data-field=position]`).dataset.tick), j);
+const waitTickPast = (page, t) => page.waitForFunction((tt) =>
+  Number(document.querySelector("#j1 [data-field=position]").dataset.tick) > tt, WAIT, t);
+const waitGoal = (page, states) => page.waitForFunction((ss) => {
+  const b = document.getElementById("goal-status");
+  return ss.includes(b.dataset.state);
+}, WAIT, states);
+
+try {
+  const a = await open("hmi-a");
+  // live: 20 snapshots, each after joint 1's shown tick moved on.
+  for (let k = 0; k < 20; k++) {
+    const t = await shownTick(a);
+    await waitTickPast(a, t);
+    out.live.push(await panels(a));
+  }
+
+  // refused: A in command, B's goal rejected with the planner's reason.
+  await a.click("#authority-request");
+  await a.waitForFunction(() => document.getElementById("authority").dataset.holder === "hmi-a", WAIT);
+  const b = await open("hmi-b");
+  await b.click('button[data-pose="drill"]');
+  await waitGoal(b, ["rejected"]);
+  out.refused = await goalBox(b);
+  await b.screenshot({ path: `${shotDir}/hmi-b.png` });
+
+  // pose: A's drill goal completes; then its panels 2000 ticks later.
+  await a.click('button[data-pose="drill"]');
+  await waitGoal(a, ["completed", "rejected", "stopped"]);
+  const done = await goalBox(a);
+  await waitTickPast(a, Number(done.tick) + 2000);
+  out.pose = { goal: done, panels: await panels(a) };
+
+  // jog: "1 +" held until the shown setpoint of joint 1 has risen 20 mm, then let go.
+  const before = await panels(a);
+  const jog = await a.$("#jog-1-plus");
+  const box = await jog.boundingBox();
+  await a.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await a.mouse.down();
+  await waitGoal(a, ["active", "accepted", "rejected"]);
+  const jogGoal = await goalBox(a);
+  if (jogGoal.state !== "rejected") {
+    await a.waitForFunction((s0) =>
+      Number(document.querySelector("#j1 [data-field=setpoint]").dataset.value) > s0 + 0.02,
+    WAIT, Number(before[1].setpoint.value));
+  }
+  await a.mouse.up();
+  await a.waitForFunction((id) => {
+    const b = document.getElementById("goal-status");
+    return b.dataset.goalId !== id && ["completed", "rejected", "stopped"].includes(b.dataset.state);
+  }, WAIT, jogGoal.id);
+  const stop = await goalBox(a);
+  // Stopped: the shown setpoint of joint 1 unchanged over 500 ticks.
+  const t0 = await shownTick(a);
+  await waitTickPast(a, t0 + 200);
+  const p0 = await panels(a);
+  await waitTickPast(a, t0 + 700);
+  out.jog = { before: before[1], goal: jogGoal, stop, after: (await panels(a))[1], settled: p0[1] };
+
+  // estop: from B, which has no authority.
+  await b.click("#estop");
+  await a.waitForFunction(() => [1, 2, 3, 4, 5, 6].every((j) =>
+    document.querySelector(`#j${j} .flags`).textContent.includes("emergency_stop")), WAIT);
+  await a.waitForFunction(() => document.getElementById("estop-state").dataset.engaged === "true", WAIT);
+  out.estop = { panels: await panels(a), badge: await a.$eval("#estop-state", (e) => e.textContent),
+                faults: await a.$eval("#faults", (e) => e.textContent) };
+  await a.screenshot({ path: `${shotDir}/hmi-a.png` });
+} catch (e) {
+  await fail(`${e.stack || e}\n${JSON.stringify(out).slice(0, 3000)}`);
+}
+await browser.close();
+process.stdout.write(JSON.stringify(out) + "\n", () => process.exit(0));
