@@ -18,7 +18,8 @@ model (tests/js/bridge_token.mjs).
     /config.json holds the parameter file's poses and joint limits (read here with PyYAML),
     /bolter.idl the IDL file; "..", %2e%2e, a backslash and an absolute-form target are 400,
     the symlink out of the root and a missing file 404, POST 405; a WebSocket client is still
-    served on the same port; a --web-root that is not a directory is a usage error naming it;
+    served on the same port (also with ?rate_hz=10; a rate that is not a number > 0 is refused
+    at the upgrade, HTTP 400); a --web-root that is not a directory is a usage error naming it;
     without --web-root the bridge of the build tree serves the HMI built into BUILD_DIR/web.
 
   bridge_bad_input_test.py CASE BUILD_DIR SOURCE_DIR WORK_DIR
@@ -209,8 +210,11 @@ def http():
                   f"GET {target}: {st} (want {want_status}) {body[:120]}")
         st, _, _, _ = get(port, "/", "POST")
         check(st == 405, f"POST /: {st}")
-        ws = node("bridge_token.mjs", f"ws://127.0.0.1:{port}/")
+        ws = node("bridge_token.mjs", f"ws://127.0.0.1:{port}/?rate_hz=10")
         check(ws and "clientPublish" in ws["capabilities"], f"WebSocket on the same port: {ws}")
+        for bad in ["abc", "0", "-5", "", "nan"]:
+            ws = node("bridge_token.mjs", f"ws://127.0.0.1:{port}/?rate_hz={bad}")
+            check(ws == {"httpStatus": 400}, f"?rate_hz={bad}: {ws}")
     finally:
         proc.terminate()
         proc.wait(timeout=30)

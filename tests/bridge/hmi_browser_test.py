@@ -43,11 +43,14 @@ work.mkdir(parents=True)
 shutil.rmtree(shots, ignore_errors=True)
 js = source / "tests/js"
 failures = []
-# After the motion ends (GOAL_COMPLETED: the setpoint is at the pose) the loop's error decays:
-# the dominant closed-loop pole is about the velocity loop gain K = kp * Kv = 0.155 * 45.1 =
-# 7.0 1/s (deploy/params/joints.yaml, eq. 1), and the largest error, at the limit speed 0.25 m/s,
-# is v / K = 36 mm; 2 s later it is 36 mm * e^(-14) < 0.01 mm. The fractional derivative's slow
-# tail and a loaded host (late ticks, held commands) are what the tolerance is for.
+# After the motion ends (GOAL_COMPLETED: the setpoint is at the pose) the loop's error decays.
+# An integer-order estimate: the dominant closed-loop pole is about the velocity loop gain
+# K = kp * Kv = 0.155 * 45.1 = 7.0 1/s (deploy/params/joints.yaml, eq. 1); the largest error, at
+# the limit speed 0.25 m/s, is v / K = 36 mm, and 2 s later 36 mm * e^(-14) < 0.01 mm. The
+# fractional derivative (mu = 0.5) adds a tail that decays as a power of t rather than
+# exponentially, so the estimate is low: 0.74 mm was measured 2 s after completion on a loaded
+# host. The tolerance is 2 mm: above that tail, a fifth of the 10 mm the two-console test allows
+# for "at the pose", and far below the 800 mm of the move.
 POSE_TOL = 0.002
 SETTLE_TICKS = 2000
 

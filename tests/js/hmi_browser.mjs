@@ -31,8 +31,13 @@ const browser = await puppeteer.launch({
          "--disable-backgrounding-occluded-windows"],
   protocolTimeout: 240000,
 });
+const stage = (name) => {
+  out.stage = name;
+  console.error(`hmi_browser: ${(performance.now() / 1000).toFixed(1)} s: ${name}`);
+};
 const fail = async (why) => {
-  console.error(`hmi_browser: ${why}`);
+  console.error(`hmi_browser: ${JSON.stringify(out).slice(0, 1500)}`);
+  console.error(`hmi_browser: failed at stage '${out.stage}': ${why}`);
   await browser.close().catch(() => {});
   process.exit(1);
 };
@@ -82,7 +87,9 @@ const waitGoal = (page, states) => page.waitForFunction((ss) => {
 }, WAIT, states);
 
 try {
+  stage("open A");
   const a = await open("hmi-a");
+  stage("live");
   // live: 20 snapshots, each after joint 1's shown tick moved on.
   for (let k = 0; k < 20; k++) {
     const t = await shownTick(a);
@@ -90,22 +97,29 @@ try {
     out.live.push(await panels(a));
   }
 
+  stage("refused");
   // refused: A in command, B's goal rejected with the planner's reason.
   await a.click("#authority-request");
   await a.waitForFunction(() => document.getElementById("authority").dataset.holder === "hmi-a", WAIT);
   const b = await open("hmi-b");
+  await b.bringToFront();
   await b.click('button[data-pose="drill"]');
   await waitGoal(b, ["rejected"]);
   out.refused = await goalBox(b);
   await b.screenshot({ path: `${shotDir}/hmi-b.png` });
 
+  stage("pose");
   // pose: A's drill goal completes; then its panels 2000 ticks later.
+  // A page in the background draws no frames, and puppeteer's click waits for one: the page
+  // acted on comes to the front first.
+  await a.bringToFront();
   await a.click('button[data-pose="drill"]');
   await waitGoal(a, ["completed", "rejected", "stopped"]);
   const done = await goalBox(a);
   await waitTickPast(a, Number(done.tick) + 2000);
   out.pose = { goal: done, panels: await panels(a) };
 
+  stage("jog");
   // jog: "1 +" held until the shown setpoint of joint 1 has risen 20 mm, then let go.
   const before = await panels(a);
   const jog = await a.$("#jog-1-plus");
@@ -132,8 +146,11 @@ try {
   await waitTickPast(a, t0 + 700);
   out.jog = { before: before[1], goal: jogGoal, stop, after: (await panels(a))[1], settled: p0[1] };
 
+  stage("estop");
   // estop: from B, which has no authority.
+  await b.bringToFront();
   await b.click("#estop");
+  await a.bringToFront();
   await a.waitForFunction(() => [1, 2, 3, 4, 5, 6].every((j) =>
     document.querySelector(`#j${j} .flags`).textContent.includes("emergency_stop")), WAIT);
   await a.waitForFunction(() => document.getElementById("estop-state").dataset.engaged === "true", WAIT);
@@ -141,7 +158,7 @@ try {
                 faults: await a.$eval("#faults", (e) => e.textContent) };
   await a.screenshot({ path: `${shotDir}/hmi-a.png` });
 } catch (e) {
-  await fail(`${e.stack || e}\n${JSON.stringify(out).slice(0, 3000)}`);
+  await fail(e.stack || e);
 }
 await browser.close();
 process.stdout.write(JSON.stringify(out) + "\n", () => process.exit(0));

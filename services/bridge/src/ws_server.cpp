@@ -8,6 +8,8 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
+#include <charconv>
+#include <cmath>
 #include <deque>
 #include <mutex>
 #include <stdexcept>
@@ -213,14 +215,28 @@ class Connection : public std::enable_shared_from_this<Connection> {
                     fmt::format("the WebSocket upgrade must offer the subprotocol {}",
                                 foxglove::kSubprotocol));
     const auto& opt = server_->opt;
+    const std::string_view target(req.target().data(), req.target().size());
+    std::set<std::string> writable = opt.writable_topics;
+    auto limits = opt.limits;
     if (opt.token) {
-      const auto given =
-          query_value(std::string_view(req.target().data(), req.target().size()), "token");
+      const auto given = query_value(target, "token");
       if (given && !constant_time_equal(*given, *opt.token))
         return reject(http::status::unauthorized, "the token given with ?token= is not valid");
-      if (!given)  // read-only: the session offers no topic to publish on
-        session_ = foxglove::ClientSession(opt.channels, {}, opt.limits);
+      if (!given) writable.clear();  // read-only: the session offers no topic to publish on
     }
+    // ?rate_hz=R: a client that shows fewer samples (the web HMI) asks for fewer; never more
+    // than the server's limit.
+    if (const auto rate = query_value(target, "rate_hz")) {
+      double hz = 0;
+      const auto [end, err] = std::from_chars(rate->data(), rate->data() + rate->size(), hz);
+      if (rate->empty() || err != std::errc{} || end != rate->data() + rate->size() ||
+          !(hz > 0) || !std::isfinite(hz))
+        return reject(http::status::bad_request,
+                      fmt::format("?rate_hz='{}' is not a number of samples per second > 0",
+                                  rate->substr(0, 40)));
+      if (limits.max_rate_hz == 0 || hz < limits.max_rate_hz) limits.max_rate_hz = hz;
+    }
+    session_ = foxglove::ClientSession(opt.channels, std::move(writable), limits);
     beast::get_lowest_layer(ws_).expires_never();
     ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
     ws_.set_option(

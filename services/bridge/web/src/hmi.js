@@ -72,7 +72,11 @@ function connect() {
   const ws = new URL(location.href);
   ws.protocol = location.protocol === "https:" ? "wss:" : "ws:";
   ws.pathname = "/";
-  ws.search = token ? `?token=${encodeURIComponent(token)}` : "";
+  // Ten samples a second per joint and topic: what the panels show (render() runs at 10 Hz);
+  // more would only cost a panel PC's CPU. Events (goal status, authority, e-stop) are never
+  // limited by the bridge.
+  // The token as given: the bridge compares it undecoded (it has no '&', '#' or space).
+  ws.search = `?rate_hz=10${token ? `&token=${token}` : ""}`;
   ws.hash = "";
   client = new FoxgloveClient({
     ws: new WebSocket(ws.toString(), [FoxgloveClient.SUPPORTED_SUBPROTOCOL]),
@@ -132,8 +136,8 @@ function header() {
 function publish(topic, msg) {
   const w = writers.get(topic);
   if (!w) {
-    showGoal(null, token || !state.connected ? "not connected to the bridge"
-      : "this HMI may not publish: open it with ?token=TOKEN (the bridge listens beyond loopback)");
+    showGoal(null, !state.connected ? "not connected to the bridge"
+      : "this HMI is read-only: the bridge asks for a token (open it with ?token=TOKEN)");
     return false;
   }
   client.sendMessage(w.channel, w.writer.writeMessage(msg));

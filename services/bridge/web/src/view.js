@@ -17,7 +17,11 @@ export function jointPanels(root, joints) {
     panel.className = "joint";
     panel.id = `j${id}`;
     const h = document.createElement("h3");
-    h.innerHTML = `<span>${id} ${info ? info.name : ""}</span><span class="flags"></span>`;
+    const name = document.createElement("span");
+    name.textContent = `${id} ${info ? info.name : ""}`;
+    const flags = document.createElement("span");
+    flags.className = "flags";
+    h.append(name, flags);
     const dl = document.createElement("dl");
     for (const [field, label] of FIELDS) {
       const dt = document.createElement("dt");
