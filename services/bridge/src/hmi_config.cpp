@@ -14,9 +14,10 @@ namespace bolter::bridge {
 namespace fs = std::filesystem;
 
 std::string hmi_config_json(const std::string& params_file) {
-  nlohmann::json j = {{"params", params_file.empty() ? "" : fs::path(params_file).filename().string()},
-                      {"joints", nlohmann::json::array()},
-                      {"poses", nlohmann::json::array()}};
+  nlohmann::json j = {
+      {"params", params_file.empty() ? "" : fs::path(params_file).filename().string()},
+      {"joints", nlohmann::json::array()},
+      {"poses", nlohmann::json::array()}};
   if (params_file.empty()) return j.dump();
   const auto params = config::load_params(params_file);
   for (const auto& joint : params.joints)
@@ -43,9 +44,10 @@ StaticSite hmi_site(const std::string& web_root, const std::string& params_file)
       if (fs::is_regular_file(dir / "index.html", ec))
         site.root = dir;
       else
-        spdlog::warn("no web HMI at {} (built only when node was found at configure time): "
-                     "HTTP requests get 404",
-                     dir.string());
+        spdlog::warn(
+            "no web HMI at {} (built only when node was found at configure time): "
+            "HTTP requests get 404",
+            dir.string());
     } catch (const app::LayoutError& e) {
       spdlog::warn("no web HMI: {}", e.what());
     }

@@ -17,7 +17,8 @@ std::string hmi_config_json(const std::string& params_file);
 
 // The site the bridge serves: `web_root`, or when empty the HMI installed with the binaries
 // (bolter::app::self().web_dir; left empty, with a warning, when there is none), /config.json
-// and /bolter.idl (the whole IDL of this build). Throws std::invalid_argument when a `web_root` given is not a directory.
+// and /bolter.idl (the whole IDL of this build). Throws std::invalid_argument when a `web_root`
+// given is not a directory.
 StaticSite hmi_site(const std::string& web_root, const std::string& params_file);
 
 }  // namespace bolter::bridge

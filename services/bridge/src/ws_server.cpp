@@ -229,8 +229,8 @@ class Connection : public std::enable_shared_from_this<Connection> {
     if (const auto rate = query_value(target, "rate_hz")) {
       double hz = 0;
       const auto [end, err] = std::from_chars(rate->data(), rate->data() + rate->size(), hz);
-      if (rate->empty() || err != std::errc{} || end != rate->data() + rate->size() ||
-          !(hz > 0) || !std::isfinite(hz))
+      if (rate->empty() || err != std::errc{} || end != rate->data() + rate->size() || !(hz > 0) ||
+          !std::isfinite(hz))
         return reject(http::status::bad_request,
                       fmt::format("?rate_hz='{}' is not a number of samples per second > 0",
                                   rate->substr(0, 40)));

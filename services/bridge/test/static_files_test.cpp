@@ -88,8 +88,8 @@ TEST_F(Site, AbsoluteFormsBackslashesNulAndBadEscapesAreRefused) {
     EXPECT_EQ(site.get("GET", target).status, 400) << target;
   const auto abs = site.get("GET", (t.path / "secret.txt").string().substr(1));
   EXPECT_EQ(abs.status, 400);
-  for (const char* target : {"/..\\secret.txt", "/%5c..%5csecret.txt", "/index.html%00.js",
-                             "/%zz", "/%4", "/%"})
+  for (const char* target :
+       {"/..\\secret.txt", "/%5c..%5csecret.txt", "/index.html%00.js", "/%zz", "/%4", "/%"})
     EXPECT_EQ(site.get("GET", target).status, 400) << target;
 }
 
