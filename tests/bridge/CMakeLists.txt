@@ -13,3 +13,19 @@ foreach(case bad_input token)
             ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work-${case}
     LABELS bridge TIMEOUT 180)
 endforeach()
+
+# A reader on a topic only while a client subscribes: seen as the matched count of a writer in
+# another process (bolter-bridge-probe), of the other vendor both ways round and of the same.
+add_executable(bolter-bridge-probe bridge_probe.cpp)
+target_link_libraries(bolter-bridge-probe PRIVATE bolter::transport fmt::fmt)
+bolter_warnings(bolter-bridge-probe)
+foreach(pair "cyclone;fast" "fast;cyclone" "cyclone;cyclone")
+  list(GET pair 0 bridge_vendor)
+  list(GET pair 1 probe_vendor)
+  bolter_add_dds_test(
+    bridge.readers_only_while_subscribed_${bridge_vendor}_bridge_${probe_vendor}_writer
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bridge_readers_test.py
+            ${bridge_vendor} ${probe_vendor} $<TARGET_FILE:bolter-bridge-probe>
+            ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+    LABELS bridge TIMEOUT 120)
+endforeach()

@@ -262,6 +262,7 @@ class CycloneReader final : public ReaderImpl {
         participant_(std::move(participant)),
         tracker_(r.on_status),
         on_sample_(r.on_sample),
+        on_raw_sample_(r.on_raw_sample),
         scratch_(r.type->create(), r.type->destroy) {
     Qos qos;
     apply(r.qos, qos.q);
@@ -321,6 +322,12 @@ class CycloneReader final : public ReaderImpl {
   }
 
   std::size_t take_serialized_each(std::size_t max, const RawVisitor& each) override {
+    return take_raw(reader_, max, each);
+  }
+
+ private:
+  // take_serialized_each on `reader` (the listener's argument before reader_ is set).
+  std::size_t take_raw(dds_entity_t reader, std::size_t max, const RawVisitor& each) {
     constexpr std::size_t kBatch = 64;
     tracker_.clear_pending();
     std::array<ddsi_serdata*, kBatch> sds{};
@@ -328,7 +335,7 @@ class CycloneReader final : public ReaderImpl {
     std::size_t n = 0;
     while (n < max) {
       const auto want = static_cast<std::uint32_t>(std::min(kBatch, max - n));
-      const dds_return_t k = dds_takecdr(reader_, sds.data(), want, infos.data(), DDS_ANY_STATE);
+      const dds_return_t k = dds_takecdr(reader, sds.data(), want, infos.data(), DDS_ANY_STATE);
       if (k <= 0) break;
       // Every serdata taken is unref'd, also when `each` throws.
       std::size_t next = 0;
@@ -344,7 +351,7 @@ class CycloneReader final : public ReaderImpl {
         if (infos[next].valid_data) {  // dispose/unregister: key only, skipped
           RawSampleInfo info;
           info.source_timestamp_ns = infos[next].source_timestamp;
-          info.writer_guid = writer_guid(infos[next].publication_handle);
+          info.writer_guid = writer_guid(reader, infos[next].publication_handle);
           with_bytes(sds[next], [&](const std::byte* data, std::size_t size) {
             each(std::span<const std::byte>(data, size), info);
             return true;
@@ -359,7 +366,6 @@ class CycloneReader final : public ReaderImpl {
     return n;
   }
 
- private:
   // Takes serdatas until one is a valid sample that `consume` accepts. Invalid samples
   // (dispose/unregister) carry only a key in XCDR2 and are skipped; every serdata is unref'd.
   template <class F>
@@ -380,11 +386,11 @@ class CycloneReader final : public ReaderImpl {
 
   // Cyclone's sample info names the writer by a local handle; its GUID comes from the matched
   // publication data (looked up once per writer, cached).
-  std::array<std::uint8_t, 16> writer_guid(dds_instance_handle_t handle) {
+  std::array<std::uint8_t, 16> writer_guid(dds_entity_t reader, dds_instance_handle_t handle) {
     std::lock_guard lock(guid_mutex_);
     if (const auto it = guids_.find(handle); it != guids_.end()) return it->second;
     std::array<std::uint8_t, 16> guid{};
-    if (dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader_, handle)) {
+    if (dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, handle)) {
       std::memcpy(guid.data(), ep->key.v, guid.size());
       dds_builtintopic_free_endpoint(ep);
       guids_.emplace(handle, guid);  // only cached when known (a writer may match late)
@@ -395,6 +401,11 @@ class CycloneReader final : public ReaderImpl {
   // Runs on Cyclone's listener thread (and once at construction); `reader` is passed in because
   // the listener may fire before dds_create_reader has returned.
   void on_data_available(dds_entity_t reader) {
+    if (on_raw_sample_) {
+      std::lock_guard lock(drain_mutex_);
+      take_raw(reader, SIZE_MAX, on_raw_sample_);
+      return;
+    }
     if (!on_sample_) {
       tracker_.data_available();
       return;
@@ -410,9 +421,10 @@ class CycloneReader final : public ReaderImpl {
   std::shared_ptr<CycloneParticipant> participant_;
   StatusTracker tracker_;
   SampleCallback on_sample_;
+  RawSampleCallback on_raw_sample_;
   std::mutex guid_mutex_;  // guards guids_
   std::unordered_map<dds_instance_handle_t, std::array<std::uint8_t, 16>> guids_;
-  std::mutex drain_mutex_;                          // guards scratch_
+  std::mutex drain_mutex_;                          // guards scratch_, serialises listener takes
   std::unique_ptr<void, void (*)(void*)> scratch_;  // listener-thread sample for on_sample
   dds_entity_t reader_ = 0;
 };

@@ -213,6 +213,7 @@ class FastReader final : public ReaderImpl, private dds::DataReaderListener {
         subscriber_(subscriber),
         tracker_(r.on_status),
         on_sample_(r.on_sample),
+        on_raw_sample_(r.on_raw_sample),
         scratch_(r.type->create(), r.type->destroy) {
     dds::DataReaderQos qos = subscriber->get_default_datareader_qos();
     apply(r.qos, qos);
@@ -247,16 +248,20 @@ class FastReader final : public ReaderImpl, private dds::DataReaderListener {
     if (!take_next(reader_, scratch_.get(), &si)) return false;
     tracker_.found_sample();
     type().serialize(scratch_.get(), out);
-    if (info != nullptr) {
-      const auto& guid = si.sample_identity.writer_guid();
-      std::memcpy(info->writer_guid.data(), guid.guidPrefix.value, 12);
-      std::memcpy(info->writer_guid.data() + 12, guid.entityId.value, 4);
-      info->source_timestamp_ns = static_cast<std::int64_t>(si.source_timestamp.to_ns());
-    }
+    if (info != nullptr) *info = raw_info(si);
     return true;
   }
 
  private:
+  static RawSampleInfo raw_info(const dds::SampleInfo& si) {
+    RawSampleInfo info;
+    const auto& guid = si.sample_identity.writer_guid();
+    std::memcpy(info.writer_guid.data(), guid.guidPrefix.value, 12);
+    std::memcpy(info.writer_guid.data() + 12, guid.entityId.value, 4);
+    info.source_timestamp_ns = static_cast<std::int64_t>(si.source_timestamp.to_ns());
+    return info;
+  }
+
   static bool take_next(dds::DataReader* reader, void* sample, dds::SampleInfo* out = nullptr) {
     dds::SampleInfo info;
     while (reader->take_next_sample(sample, &info) == ReturnCode_t::RETCODE_OK)
@@ -268,6 +273,16 @@ class FastReader final : public ReaderImpl, private dds::DataReaderListener {
   }
 
   void on_data_available(dds::DataReader* reader) override {
+    if (on_raw_sample_) {  // Fast DDS hands out typed samples only: serialise each again
+      std::lock_guard lock(scratch_mutex_);
+      thread_local std::vector<std::byte> bytes;
+      dds::SampleInfo si;
+      while (take_next(reader, scratch_.get(), &si)) {
+        type().serialize(scratch_.get(), bytes);
+        on_raw_sample_(bytes, raw_info(si));
+      }
+      return;
+    }
     if (!on_sample_) {
       tracker_.data_available();
       return;
@@ -295,6 +310,7 @@ class FastReader final : public ReaderImpl, private dds::DataReaderListener {
   dds::Subscriber* subscriber_;
   StatusTracker tracker_;
   SampleCallback on_sample_;
+  RawSampleCallback on_raw_sample_;
   std::mutex scratch_mutex_;
   std::unique_ptr<void, void (*)(void*)> scratch_;
   dds::DataReader* reader_ = nullptr;

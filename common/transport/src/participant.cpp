@@ -90,9 +90,20 @@ RawWriter Participant::create_raw_writer(std::string_view topic, const EndpointO
       request(topic, {}, options.profile, options.qos, options.on_status, {}, nullptr)));
 }
 
-RawReader Participant::create_raw_reader(std::string_view topic, const EndpointOptions& options) {
-  return RawReader(impl_->create_reader(
-      request(topic, {}, options.profile, options.qos, options.on_status, {}, nullptr)));
+RawReader Participant::create_raw_reader(std::string_view topic, const RawReaderOptions& options) {
+  detail::EndpointRequest r =
+      request(topic, {}, options.profile, options.qos, options.on_status, {}, nullptr);
+  r.on_raw_sample = options.on_sample;
+  // Listener readers lose BOLTER_FAULT_DROP's share, typed or raw alike.
+  if (r.on_raw_sample)
+    if (const auto fraction = drop_fraction(drop_rules_, r.topic.name); fraction && *fraction > 0) {
+      auto filter = std::make_shared<DropFilter>(*fraction, std::hash<std::string>{}(r.topic.name));
+      r.on_raw_sample = [filter, inner = std::move(r.on_raw_sample)](std::span<const std::byte> cdr,
+                                                                     const RawSampleInfo& info) {
+        if (!filter->drop()) inner(cdr, info);
+      };
+    }
+  return RawReader(impl_->create_reader(r));
 }
 
 }  // namespace bolter::transport

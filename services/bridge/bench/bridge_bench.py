@@ -1,9 +1,12 @@
 #!/usr/bin/env python3
 """What bolter-bridge costs the loop: the whole loop at 1 kHz on the wall clock
 (rt-full-cyclone.yaml) beside the same with the bridge (rt-full-cyclone-bridge.yaml) and 0, 1
-or 4 clients subscribed to every channel (tests/js/bridge_subscriber.mjs). CPU per tick: the
+or 4 clients (tests/js/bridge_subscriber.mjs) subscribed to every channel, as a layout showing
+everything, or to bolter/joint_state only, as a plot of the joints. CPU per tick: the
 launcher's user+sys of all processes over the plant's ticks; "added" is the bridge row's total
-(bridge included) against the no-bridge row's (target <= 5 %). Rows run interleaved. Prints a
+(bridge included) against the no-bridge row's (target <= 5 %); "added outside the bridge" is
+what the other processes spend more (their writers sending to the bridge's readers), in
+us/tick. Rows run interleaved. Prints a
 Markdown table (run-bench.sh writes it to RESULTS.md). Runs inside tools/bolter-isolated.
 
   bridge_bench.py BUILD_DIR SOURCE_DIR SECONDS REPEATS
@@ -19,11 +22,15 @@ from pathlib import Path
 
 build, source, seconds, repeats = Path(sys.argv[1]), Path(sys.argv[2]), float(sys.argv[3]), int(sys.argv[4])
 here = Path(__file__).resolve().parent
-ROWS = [("no bridge", "rt-full-cyclone.yaml", None), ("bridge, 0 clients", "rt-full-cyclone-bridge.yaml", 0),
-        ("bridge, 1 client", "rt-full-cyclone-bridge.yaml", 1), ("bridge, 4 clients", "rt-full-cyclone-bridge.yaml", 4)]
+BRIDGE = "rt-full-cyclone-bridge.yaml"
+JOINTS = "bolter/joint_state"
+# name, deployment, clients, the topics they subscribe to (None: every channel)
+ROWS = [("no bridge", "rt-full-cyclone.yaml", None, None), ("bridge, 0 clients", BRIDGE, 0, None),
+        ("1 client, all", BRIDGE, 1, None), ("4 clients, all", BRIDGE, 4, None),
+        ("1 client, joints", BRIDGE, 1, JOINTS), ("4 clients, joints", BRIDGE, 4, JOINTS)]
 
 
-def one_run(deployment, clients):
+def one_run(deployment, clients, topics):
     lines, ready = [], threading.Event()
     system = subprocess.Popen(
         [build / "bin/bolter-launch", here / deployment, "--duration", str(seconds), "--quiet"],
@@ -41,7 +48,8 @@ def one_run(deployment, clients):
             system.kill()
             sys.exit(f"no READY from the bridge: {''.join(lines)[-2000:]}")
         subs = [subprocess.Popen(["node", source / "tests/js/bridge_subscriber.mjs", "ws://127.0.0.1:8765",
-                                  str(seconds)], stdout=subprocess.PIPE, text=True) for _ in range(clients)]
+                                  str(seconds)] + ([topics] if topics else []), stdout=subprocess.PIPE, text=True)
+                for _ in range(clients)]
     rc = system.wait()
     for s in subs:
         s.wait()
@@ -58,18 +66,19 @@ def one_run(deployment, clients):
     return {"ticks": ticks, "total": total * 1e6 / ticks, "bridge": bridge * 1e6 / ticks, "rate": rate}
 
 
-results = {name: [] for name, _, _ in ROWS}
+results = {name: [] for name, _, _, _ in ROWS}
 for _ in range(repeats):
-    for name, deployment, clients in ROWS:
-        results[name].append(one_run(deployment, clients))
+    for name, deployment, clients, topics in ROWS:
+        results[name].append(one_run(deployment, clients, topics))
 
 med = lambda name, key: statistics.median(r[key] for r in results[name])
 base = med("no bridge", "total")
 print(f"real time, 1 kHz, {seconds:g} s per run, {repeats} runs per row (medians); every process on Cyclone DDS\n")
-print("| row               | ticks | CPU us/tick, all | of it the bridge | added vs no bridge (<= 5 %) | samples/s per client |")
-print("|-------------------|-------|------------------|------------------|-----------------------------|----------------------|")
-for name, _, clients in ROWS:
+print("| row               | ticks | CPU us/tick, all | of it the bridge | added outside the bridge | added vs no bridge (<= 5 %) | samples/s per client |")
+print("|-------------------|-------|------------------|------------------|--------------------------|-----------------------------|----------------------|")
+for name, _, clients, _ in ROWS:
     total = med(name, "total")
     added = "-" if clients is None else f"{100 * (total - base) / base:+.1f} % {'PASS' if total <= 1.05 * base else 'MISS'}"
-    print(f"| {name:17} | {int(med(name, 'ticks')):5} | {total:16.1f} | {med(name, 'bridge'):16.1f} | "
+    outside = "-" if clients is None else f"{total - med(name, 'bridge') - base:+.1f}"
+    print(f"| {name:17} | {int(med(name, 'ticks')):5} | {total:16.1f} | {med(name, 'bridge'):16.1f} | {outside:>24} | "
           f"{added:27} | {med(name, 'rate'):20.0f} |")

@@ -3,10 +3,12 @@
 // Serves every topic of the catalogue to Foxglove (or any client of the Foxglove WebSocket
 // protocol, subprotocol foxglove.websocket.v1) and forwards what clients publish on
 // bolter/goal and bolter/emergency_stop (services/bridge/README.md). A thin adapter: one
-// participant, a raw reader per topic whose samples go to the WebSocket server (ws_server.hpp),
-// which judges every client frame with bolter::foxglove::ClientSession.
+// participant, a raw reader per topic that a client subscribes to, whose samples go from the
+// DDS listener to the WebSocket server (ws_server.hpp), which judges every client frame with
+// bolter::foxglove::ClientSession.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <bolter/app/notify.hpp>
 #include <bolter/foxglove/protocol.hpp>
 #include <bolter/log/log.hpp>
@@ -18,13 +20,16 @@
 #include <boost/asio/ip/address.hpp>
 #include <charconv>
 #include <chrono>
+#include <condition_variable>
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <mutex>
 #include <regex>
 #include <set>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bolter/services/profile_options.hpp"
@@ -39,7 +44,10 @@ using namespace std::chrono_literals;
 
 namespace {
 
-constexpr auto kIdlePoll = 1ms;
+// The loop sleeps until a client's subscriptions change; it looks at the shutdown flag (which a
+// signal handler sets: it cannot notify a condition variable) and the heartbeat's time this
+// often. Samples do not wait for it: the readers' listeners hand them to the server.
+constexpr auto kLoopPeriod = 100ms;
 constexpr double kHeartbeatPeriodS = 1.0;  // as the other services
 // The topics a client may publish on. Who may move the machine is the planner's to decide
 // (the goal's `source` says who sent it); the bridge forwards.
@@ -196,6 +204,16 @@ int run(int argc, char** argv) {
   so.limits.max_rate_hz = rate_hz;
   so.max_queued_frames = queue;
   so.writable_topics = kWritable;
+  std::mutex wake_mutex;
+  std::condition_variable wake;
+  bool subscriptions_changed = false;  // guarded by wake_mutex
+  so.on_subscriptions_changed = [&] {
+    {
+      const std::lock_guard lock(wake_mutex);
+      subscriptions_changed = true;
+    }
+    wake.notify_one();
+  };
   const auto catalogue = bt::topics();
   for (std::size_t i = 0; i < catalogue.size(); ++i) {
     const auto& t = catalogue[i];
@@ -214,9 +232,6 @@ int run(int argc, char** argv) {
   bt::ShutdownSignal shutdown;
   auto participant = bt::Participant::create(popts);
   const bs::ProfileAnnouncer announcer(participant, popts.name, profile);
-  std::vector<bt::RawReader> readers;
-  for (const auto& t : catalogue)
-    readers.push_back(participant.create_raw_reader(t.name, {.qos = bridge_qos(t)}));
   // Client publishes arrive on the server's thread; the writers are used there only.
   std::map<std::string, bt::RawWriter> writers;
   for (const auto& topic : kWritable) writers.emplace(topic, participant.create_raw_writer(topic));
@@ -237,6 +252,38 @@ int run(int argc, char** argv) {
     return std::nullopt;
   };
   bb::Server server(so, publish);
+  // A topic's reader exists while at least one client subscribes to its channel (the channels
+  // are advertised from the catalogue and the IDL, without one): a topic nobody watches costs
+  // neither the bridge nor its writers anything. Declared after the server, which the
+  // listeners use, so that they are deleted first.
+  std::vector<bt::RawReader> readers(catalogue.size());
+  const auto update_readers = [&] {
+    std::vector<bool> wanted(catalogue.size(), false);
+    for (const std::uint32_t id : server.subscribed_channels())
+      if (id >= 1 && id <= catalogue.size()) wanted[id - 1] = true;
+    for (std::size_t i = 0; i < catalogue.size(); ++i) {
+      const auto& t = catalogue[i];
+      if (wanted[i] == static_cast<bool>(readers[i])) continue;
+      if (!wanted[i]) {
+        readers[i] = {};  // waits for a listener call that is running
+        spdlog::info("{}: no client subscribes, reader deleted", t.name);
+        continue;
+      }
+      const auto channel = static_cast<std::uint32_t>(i + 1);
+      const auto on_sample = [&server, channel, key = keys[i]](std::span<const std::byte> cdr,
+                                                               const bt::RawSampleInfo&) {
+        server.broadcast(channel, static_cast<std::uint64_t>(bs::realtime_ns()), cdr,
+                         key_of(key, cdr));
+      };
+      try {
+        readers[i] =
+            participant.create_raw_reader(t.name, {.qos = bridge_qos(t), .on_sample = on_sample});
+        spdlog::info("{}: subscribed, reader created", t.name);
+      } catch (const std::exception& e) {
+        spdlog::error("{}: cannot create the reader a client subscribed to: {}", t.name, e.what());
+      }
+    }
+  };
   std::cout << fmt::format("READY bridge listen={}:{} channels={} token={}", so.host, server.port(),
                            so.channels.size(), so.token ? "yes" : "no")
             << std::endl;
@@ -245,22 +292,24 @@ int run(int argc, char** argv) {
   bs::Heartbeat heartbeat(participant, popts.name, kHeartbeatPeriodS);
   auto next_beat = std::chrono::steady_clock::now();
   while (!shutdown.requested()) {
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < readers.size(); ++i)
-      n += readers[i].take_each([&](std::span<const std::byte> cdr, const bt::RawSampleInfo&) {
-        server.broadcast(static_cast<std::uint32_t>(i + 1),
-                         static_cast<std::uint64_t>(bs::realtime_ns()), cdr, key_of(keys[i], cdr));
-      });
+    bool changed = false;
+    {
+      std::unique_lock lock(wake_mutex);
+      wake.wait_for(lock, kLoopPeriod, [&] { return subscriptions_changed; });
+      changed = std::exchange(subscriptions_changed, false);
+    }
+    if (changed) update_readers();
     bolter::app::watchdog().kick();
     if (const auto now = std::chrono::steady_clock::now(); now >= next_beat) {
       const auto s = server.stats();
+      const auto n = std::count_if(readers.begin(), readers.end(),
+                                   [](const bt::RawReader& r) { return static_cast<bool>(r); });
       heartbeat.beat(bolter::msg::HEALTH_OK,
-                     fmt::format("{} clients, {} samples sent, {} dropped, {} refused", s.clients,
-                                 s.sent, s.dropped, s.refused));
+                     fmt::format("{} clients, {} readers, {} samples sent, {} dropped, {} refused",
+                                 s.clients, n, s.sent, s.dropped, s.refused));
       next_beat += std::chrono::duration_cast<std::chrono::steady_clock::duration>(
           std::chrono::duration<double>(kHeartbeatPeriodS));
     }
-    if (n == 0) shutdown.wait_for(kIdlePoll);
   }
   const auto s = server.stats();
   std::cout << fmt::format(

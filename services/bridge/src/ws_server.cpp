@@ -96,6 +96,9 @@ struct Server::Impl : std::enable_shared_from_this<Server::Impl> {
     const std::lock_guard lock(clients_mutex);
     std::erase_if(clients, [&](const auto& p) { return p.get() == c; });
   }
+  void subscriptions_changed() const {
+    if (opt.on_subscriptions_changed) opt.on_subscriptions_changed();
+  }
 };
 
 class Connection : public std::enable_shared_from_this<Connection> {
@@ -242,6 +245,7 @@ class Connection : public std::enable_shared_from_this<Connection> {
     const std::span<const std::uint8_t> bytes(static_cast<const std::uint8_t*>(data.data()),
                                               data.size());
     std::optional<foxglove::ClientSession::Publish> publish;
+    bool subscriptions_may_change = false;
     {
       const std::lock_guard lock(mutex_);
       if (ws_.got_text()) {
@@ -249,6 +253,7 @@ class Connection : public std::enable_shared_from_this<Connection> {
             std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
         server_->refused += errors.size();
         for (auto& e : errors) push_text(std::move(e));
+        subscriptions_may_change = true;
       } else {
         auto r = session_.on_binary(bytes);
         if (auto* p = std::get_if<foxglove::ClientSession::Publish>(&r)) {
@@ -269,6 +274,7 @@ class Connection : public std::enable_shared_from_this<Connection> {
       }
     }
     buffer_.consume(buffer_.size());
+    if (subscriptions_may_change) server_->subscriptions_changed();
     kick();
   }
 
@@ -303,8 +309,19 @@ class Connection : public std::enable_shared_from_this<Connection> {
       queue_.clear();
     }
     server_->remove(this);
+    server_->subscriptions_changed();
   }
 
+ public:
+  // The channels this client subscribes to, added to `out` (a flag per channel id).
+  void subscribed(std::vector<bool>& out) {
+    const std::lock_guard lock(mutex_);
+    if (!open_) return;
+    for (std::uint32_t id = 0; id < out.size(); ++id)
+      if (session_.subscribes_to(id)) out[id] = true;
+  }
+
+ private:
   websocket::stream<beast::tcp_stream> ws_;
   std::shared_ptr<Server::Impl> server_;
   beast::flat_buffer buffer_;
@@ -368,6 +385,20 @@ void Server::broadcast(std::uint32_t channel_id, std::uint64_t receive_ns,
   // The I/O thread takes this lock only to add or remove a client, never while it writes.
   const std::lock_guard lock(impl_->clients_mutex);
   for (const auto& c : impl_->clients) c->offer(channel_id, receive_ns, cdr, instance);
+}
+
+std::vector<std::uint32_t> Server::subscribed_channels() const {
+  std::uint32_t max_id = 0;
+  for (const auto& c : impl_->opt.channels) max_id = std::max(max_id, c.id);
+  std::vector<bool> subscribed(max_id + 1, false);
+  {
+    const std::lock_guard lock(impl_->clients_mutex);
+    for (const auto& c : impl_->clients) c->subscribed(subscribed);
+  }
+  std::vector<std::uint32_t> ids;
+  for (std::uint32_t id = 0; id < subscribed.size(); ++id)
+    if (subscribed[id]) ids.push_back(id);
+  return ids;
 }
 
 ServerStats Server::stats() const {

@@ -4,10 +4,10 @@
 // it the samples its subscriptions admit through a bounded queue. No DDS: the service hands
 // samples in with broadcast() and takes client publishes through the Publish callback.
 //
-// Threads: broadcast() is called from the DDS loop and never waits for a client: it locks one
-// client at a time for as long as admit() and a queue push take, and a client whose queue is
-// full loses its oldest sample (counted in Stats::dropped). Everything else, the Publish
-// callback included, runs on the I/O thread.
+// Threads: broadcast() is called from DDS listener threads (several at once) and never waits for
+// a client: it locks one client at a time for as long as admit() and a queue push take, and a
+// client whose queue is full loses its oldest sample (counted in Stats::dropped). Everything
+// else, the Publish and subscription callbacks included, runs on the I/O thread.
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -36,6 +36,9 @@ struct ServerOptions {
   foxglove::SessionLimits limits;
   std::size_t max_queued_frames = 256;    // per client; beyond it the oldest sample is dropped
   std::size_t max_frame_bytes = 1 << 20;  // a larger frame closes the connection (code 1009)
+  // Called on the I/O thread after a client's text frame (which may subscribe or unsubscribe)
+  // and after a client is gone: the moments subscribed_channels() may change. Must not block.
+  std::function<void()> on_subscriptions_changed;
 };
 
 struct ServerStats {
@@ -67,6 +70,8 @@ class Server {
   void broadcast(std::uint32_t channel_id, std::uint64_t receive_ns, std::span<const std::byte> cdr,
                  std::string_view instance = {});
   ServerStats stats() const;
+  // The channels at least one client subscribes to (ascending ids).
+  std::vector<std::uint32_t> subscribed_channels() const;
 
   struct Impl;
 

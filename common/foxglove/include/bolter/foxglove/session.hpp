@@ -62,6 +62,9 @@ class ClientSession {
   static constexpr std::size_t kMaxInstances = 64;
 
   std::size_t subscription_count() const { return subscriptions_.size(); }
+  bool subscribes_to(std::uint32_t channel_id) const {
+    return subscription_of_.contains(channel_id);
+  }
   std::size_t client_channel_count() const { return client_channels_.size(); }
 
  private:

@@ -65,6 +65,17 @@ struct ReaderOptions {
   std::function<void(const T&)> on_sample{};
 };
 
+struct RawReaderOptions {
+  std::string profile{};  // empty = the topic's default profile
+  std::optional<QosProfile> qos{};
+  StatusCallback on_status{};
+  // Listener-driven delivery, as ReaderOptions::on_sample: called with every valid sample's
+  // bytes and info from a middleware thread as soon as it arrives (the bytes are valid during
+  // the call only, without a copy on Cyclone). It may write to other writers; it must not block
+  // or destroy this reader. Empty = poll with take()/take_each().
+  RawSampleCallback on_sample{};
+};
+
 // Methods shared by writers and readers.
 template <class Impl>
 class Endpoint {
@@ -195,7 +206,7 @@ class Participant {
 
   // Raw endpoints take their type from the topic's catalogue entry.
   RawWriter create_raw_writer(std::string_view topic, const EndpointOptions& options = {});
-  RawReader create_raw_reader(std::string_view topic, const EndpointOptions& options = {});
+  RawReader create_raw_reader(std::string_view topic, const RawReaderOptions& options = {});
 
   // The topic entry this participant uses for `name` (catalogue or extra_topics); throws Error.
   const TopicInfo& topic_info(std::string_view name) const;

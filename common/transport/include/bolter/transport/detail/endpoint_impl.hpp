@@ -25,6 +25,10 @@ struct RawSampleInfo {
   std::int64_t source_timestamp_ns = 0;        // the writer's CLOCK_REALTIME at write
 };
 
+// Called with a raw sample's bytes (XCDR1 with the encapsulation header, valid during the call
+// only) and what the middleware tells about it.
+using RawSampleCallback = std::function<void(std::span<const std::byte>, const RawSampleInfo&)>;
+
 }  // namespace bolter::transport
 
 namespace bolter::transport::detail {
@@ -96,7 +100,7 @@ class ReaderImpl : public EndpointImpl {
   // Calls each(bytes, info) for up to `max` valid samples waiting; the bytes are valid during
   // the call only. Returns how many. Backends that can hand out many samples per middleware
   // call without copying override this (Cyclone); the default takes them one by one.
-  using RawVisitor = std::function<void(std::span<const std::byte>, const RawSampleInfo&)>;
+  using RawVisitor = RawSampleCallback;
   virtual std::size_t take_serialized_each(std::size_t max, const RawVisitor& each) {
     thread_local std::vector<std::byte> bytes;
     RawSampleInfo info;
@@ -117,6 +121,8 @@ struct EndpointRequest {
   const TypeSupport* type;
   StatusCallback on_status;
   SampleCallback on_sample;  // readers only; empty = poll with take()
+  // Raw readers only, instead of on_sample: every valid sample's bytes from a middleware thread.
+  RawSampleCallback on_raw_sample{};
 };
 
 class ParticipantImpl {
