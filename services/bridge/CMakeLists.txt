@@ -18,9 +18,10 @@ target_link_libraries(bolter-bridge PRIVATE bolter_bridge_server bolter::msgs_id
   fmt::fmt)
 bolter_warnings(bolter-bridge)
 
-# The benchmark's smoke test: every row once, 3 s each, into the build tree (bench/run-bench.sh
+# The benchmark's smoke test: the no-bridge row and four clients on every channel (every reader
+# created, every sample path taken), once, 3 s each, into the build tree (bench/run-bench.sh
 # writes bench/RESULTS.md from a full run).
 bolter_add_dds_test(bridge.bench_smoke
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench/run-bench.sh -b ${PROJECT_BINARY_DIR} -t 3 -n 1
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench/run-bench.sh -b ${PROJECT_BINARY_DIR} -t 3 -n 1 -r 3
           -o ${CMAKE_CURRENT_BINARY_DIR}/bench-smoke.md
   LABELS bridge bench-smoke TIMEOUT 180)

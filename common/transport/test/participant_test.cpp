@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <atomic>
 #include <cstdlib>
 #include <filesystem>
@@ -162,6 +163,60 @@ TEST_P(OnVendor, DeliversTypedAndRawSamplesWithListenerAndPolling) {
   std::lock_guard lock(mutex);  // acked by the listener's reader too, so already delivered
   ASSERT_EQ(heard.size(), 1u);
   EXPECT_EQ(heard.front(), cdr(sample));
+}
+
+// A raw reader with on_sample: every sample from the listener, as the bytes the writer's sample
+// serialises to (the round trip through the other participant must not change a byte), with
+// the writer's GUID; also the transient-local history a late reader is created into.
+TEST_P(OnVendor, RawListenerGetsEverySampleAsItsBytes) {
+  auto pub = make("pub");
+  auto sub = make("sub");
+  const auto cdr = [](const JointState& s) {
+    std::vector<std::byte> b;
+    bt::detail::type_support<JointState>().serialize(&s, b);
+    return b;
+  };
+  std::mutex mutex;
+  std::vector<std::vector<std::byte>> heard;
+  std::set<std::array<std::uint8_t, 16>> writers;
+  const auto collect = [&](std::span<const std::byte> bytes, const bt::RawSampleInfo& info) {
+    std::lock_guard lock(mutex);
+    heard.emplace_back(bytes.begin(), bytes.end());
+    writers.insert(info.writer_guid);
+  };
+  // History first: a transient-local keep-last-1 writer ("command") holds its last sample.
+  const bt::QosProfile latched = bt::qos_profile("command");
+  auto history = pub.create_writer<JointState>("bolter/joint_state", {.qos = latched});
+  const JointState old = bolter::msgs::testing::make_sample<JointState>(7, 1);
+  history.write(old);
+  auto reader = sub.create_raw_reader("bolter/joint_state",
+                                      {.qos = latched.with_depth(16), .on_sample = collect});
+  ASSERT_TRUE(history.wait_for_matched(1, kMatchTimeout));
+  ASSERT_TRUE(history.wait_for_acks(kMatchTimeout));
+  std::vector<JointState> written;
+  for (std::uint8_t joint = 1; joint <= 6; ++joint) {
+    written.push_back(bolter::msgs::testing::make_sample<JointState>(100 + joint, joint));
+    history.write(written.back());
+    ASSERT_TRUE(history.wait_for_acks(kMatchTimeout));  // keep-last 1: one at a time
+  }
+  for (const auto end = std::chrono::steady_clock::now() + kMatchTimeout;
+       std::chrono::steady_clock::now() < end; std::this_thread::sleep_for(10ms)) {
+    std::lock_guard lock(mutex);
+    if (heard.size() >= 7) break;
+  }
+  std::lock_guard lock(mutex);
+  ASSERT_EQ(heard.size(), 7u);
+  written.insert(written.begin(), old);
+  for (std::size_t i = 0; i < written.size(); ++i) {
+    JointState decoded;  // the bytes may carry up to 3 bytes of RTPS padding (Cyclone)
+    ASSERT_TRUE(bt::detail::type_support<JointState>().deserialize(heard[i].data(), heard[i].size(),
+                                                                   &decoded));
+    EXPECT_EQ(cdr(decoded), cdr(written[i])) << "sample " << i;
+  }
+  ASSERT_EQ(writers.size(), 1u);
+  EXPECT_NE(*writers.begin(), (std::array<std::uint8_t, 16>{}));
+  std::vector<std::byte> bytes;
+  EXPECT_FALSE(reader.take(bytes));  // the listener took them all
 }
 
 TEST_P(OnVendor, RawWriterFeedsTypedReaders) {

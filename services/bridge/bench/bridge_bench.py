@@ -9,7 +9,9 @@ what the other processes spend more (their writers sending to the bridge's reade
 us/tick. Rows run interleaved. Prints a
 Markdown table (run-bench.sh writes it to RESULTS.md). Runs inside tools/bolter-isolated.
 
-  bridge_bench.py BUILD_DIR SOURCE_DIR SECONDS REPEATS
+  bridge_bench.py BUILD_DIR SOURCE_DIR SECONDS REPEATS [ROWS]
+    ROWS: the rows to run, by number from 0, comma-separated (default: all; row 0, no bridge,
+    always runs: the others are measured against it)
 """
 import json
 import re
@@ -28,6 +30,8 @@ JOINTS = "bolter/joint_state"
 ROWS = [("no bridge", "rt-full-cyclone.yaml", None, None), ("bridge, 0 clients", BRIDGE, 0, None),
         ("1 client, all", BRIDGE, 1, None), ("4 clients, all", BRIDGE, 4, None),
         ("1 client, joints", BRIDGE, 1, JOINTS), ("4 clients, joints", BRIDGE, 4, JOINTS)]
+if len(sys.argv) > 5:
+    ROWS = [r for i, r in enumerate(ROWS) if i == 0 or str(i) in sys.argv[5].split(",")]
 
 
 def one_run(deployment, clients, topics):
@@ -63,6 +67,9 @@ def one_run(deployment, clients, topics):
     total, bridge = float(m.group(1)), per.get("bridge", 0.0)
     got = [json.loads(s.stdout.read()) for s in subs]
     rate = statistics.mean(g["messages"] for g in got) / seconds if got else 0
+    # Each process's share, on stderr (not in RESULTS.md): where an added cost goes.
+    print(f"{deployment} clients={clients} topics={topics or 'all'}: " + ", ".join(
+        f"{n} {v * 1e6 / ticks:.0f}" for n, v in sorted(per.items())) + " us/tick", file=sys.stderr)
     return {"ticks": ticks, "total": total * 1e6 / ticks, "bridge": bridge * 1e6 / ticks, "rate": rate}
 
 
@@ -73,7 +80,8 @@ for _ in range(repeats):
 
 med = lambda name, key: statistics.median(r[key] for r in results[name])
 base = med("no bridge", "total")
-print(f"real time, 1 kHz, {seconds:g} s per run, {repeats} runs per row (medians); every process on Cyclone DDS\n")
+print(f"real time, 1 kHz, {seconds:g} s per run, {repeats} runs per row (medians); every process on Cyclone DDS; "
+      "the CPU of a run includes its processes' start (the shorter the run, the larger its share)\n")
 print("| row               | ticks | CPU us/tick, all | of it the bridge | added outside the bridge | added vs no bridge (<= 5 %) | samples/s per client |")
 print("|-------------------|-------|------------------|------------------|--------------------------|-----------------------------|----------------------|")
 for name, _, clients, _ in ROWS:
