@@ -21,10 +21,11 @@ bolter_warnings(bolter-bridge)
 bolter_add_unit_test(bolter_bridge_static_files_test SOURCES test/static_files_test.cpp
   LIBS bolter_bridge_server)
 
-# The benchmark's smoke test: every row once, 3 s each, into the build tree (bench/run-bench.sh
+# The benchmark's smoke test: the no-bridge row and four clients on every channel (every reader
+# created, every sample path taken), once, 3 s each, into the build tree (bench/run-bench.sh
 # writes bench/RESULTS.md from a full run).
 bolter_add_dds_test(bridge.bench_smoke
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench/run-bench.sh -b ${PROJECT_BINARY_DIR} -t 3 -n 1
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench/run-bench.sh -b ${PROJECT_BINARY_DIR} -t 3 -n 1 -r 3
           -o ${CMAKE_CURRENT_BINARY_DIR}/bench-smoke.md
   LABELS bridge bench-smoke TIMEOUT 180)
 
