@@ -10,7 +10,7 @@ bolter_warnings(bolter_controller)
 
 bolter_add_unit_test(controller_test
   SOURCES test/params_test.cpp test/frequency_response_test.cpp test/time_response_test.cpp
-          test/bumpless_test.cpp test/no_allocation_test.cpp
+          test/bumpless_test.cpp test/no_allocation_test.cpp test/deadband_test.cpp
   LIBS bolter::controller bolter_allocation_counter)
 
 if(BOLTER_BUILD_BENCHMARKS)

@@ -10,5 +10,5 @@ bolter_warnings(bolter_simulation)
 
 bolter_add_unit_test(simulation_test
   SOURCES test/joint_loop_test.cpp test/loop_plant_test.cpp test/feedforward_test.cpp
-          test/load_loop_test.cpp
+          test/load_loop_test.cpp test/deadband_loop_test.cpp
   LIBS bolter::simulation bolter::analysis bolter::metrics)

@@ -237,6 +237,16 @@ struct Tables {
                "", Need::kOptional,
                "the feed-forward's weight ramps 0 -> 1 over this time when it starts (bumpless: "
                "the command moves by at most abs(u_ff) Ts / ramp per tick from it)")),
+      field<&ControllerConfig::deadband_jump>(info(
+          "controller", "deadband_jump", ParamType::kNumber, "-",
+          Range{0.0, 1.0, true, false, false}, 0.0, "", Need::kOptional,
+          "dead-band compensation: J sat(e / deadband_window_m) added to the normalised command, "
+          "J the valve's spool overlap (fraction of travel); 0 = off")),
+      field<&ControllerConfig::deadband_window_m>(
+          info("controller", "deadband_window_m", ParamType::kNumber, "m", positive(), 1e-4, "",
+               Need::kOptional,
+               "error over which the compensation ramps from 0 to J; the small-error gain becomes "
+               "kp + J / window, which must stay stable")),
   };
   std::vector<schema::Field<ControllerGains>> kGains = {
       field<&ControllerGains::kp>(info("controller.gains", "kp", ParamType::kNumber, "1/m",

@@ -68,6 +68,16 @@ std::string validate(const ControllerParams& p) {
   if (!(std::isfinite(p.bumpless_decay_s) && p.bumpless_decay_s >= 0.0)) {
     return "bumpless_decay_s must be finite and >= 0, got " + num(p.bumpless_decay_s);
   }
+  if (!(std::isfinite(p.deadband_jump) && p.deadband_jump >= 0.0)) {
+    return "deadband_jump must be finite and >= 0, got " + num(p.deadband_jump);
+  }
+  if (std::isfinite(p.output_max) && p.deadband_jump >= p.output_max) {
+    return "deadband_jump must be below output_max (" + num(p.output_max) + "), got " +
+           num(p.deadband_jump);
+  }
+  if (!(std::isfinite(p.deadband_window_m) && p.deadband_window_m > 0.0)) {
+    return "deadband_window_m must be finite and > 0, got " + num(p.deadband_window_m);
+  }
   if (is_fractional(g.type)) {
     const FractionalApproximation& a = p.approximation;
     if (a.method == fractional::Method::kGrunwaldLetnikov) {

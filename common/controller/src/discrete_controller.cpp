@@ -153,6 +153,11 @@ double DiscreteController::integral_input_step(Design& d, double e) noexcept {
   return d.params.gains.type == ControllerType::kFoPid ? d.integral_part.step(e) : e;
 }
 
+double DiscreteController::deadband_step(const ControllerParams& p, double e) noexcept {
+  if (p.deadband_jump == 0.0) return 0.0;
+  return p.deadband_jump * std::clamp(e / p.deadband_window_m, -1.0, 1.0);
+}
+
 double DiscreteController::law_step(double e) noexcept {
   const ControllerParams& p = design_.params;
   const ControllerGains& g = p.gains;
@@ -168,7 +173,7 @@ double DiscreteController::law_step(double e) noexcept {
       increment += p.sample_time_s / p.tracking_time_s * (last_output_ - last_unsaturated_);
     }
   }
-  const double rest = g.kp * e + g.kp * g.kd * d + bias_;
+  const double rest = g.kp * e + g.kp * g.kd * d + bias_ + deadband_step(p, e);
   double integrator = integrator_ + increment;
   double v = rest + integrator;
   if (p.anti_windup == AntiWindup::kClamping &&
@@ -206,7 +211,7 @@ double DiscreteController::transfer_step(double e) noexcept {
   transfer_ = Transfer::kNone;
   last_derivative_ = d;
   const ControllerGains& g = design_.params.gains;
-  const double raw = g.kp * e + g.kp * g.kd * d;
+  const double raw = g.kp * e + g.kp * g.kd * d + deadband_step(design_.params, e);
   if (has_integral(g)) {
     integrator_ = target - raw;
     bias_ = 0.0;

@@ -190,6 +190,8 @@ JointSetup joint_setup(const config::JointConfig& j, WithShaper with_shaper) {
   cp.sample_time_s = j.sample_time_s;
   cp.output_min = j.controller.output_min;
   cp.output_max = j.controller.output_max;
+  cp.deadband_jump = j.controller.deadband_jump;
+  cp.deadband_window_m = j.controller.deadband_window_m;
   cp.anti_windup = controller::AntiWindup::kClamping;
   cp.approximation = j.controller.approximation;
   if (const auto* g = j.controller.gains()) {

@@ -107,6 +107,8 @@ struct ControllerConfig {
   bool force_unstable = false;
   FeedForwardMode feedforward = FeedForwardMode::kNone;
   double feedforward_ramp_s = 0.0;  // the switch-on ramp (schema default)
+  double deadband_jump = 0.0;       // dead-band compensation J, normalised command (0: off)
+  double deadband_window_m = 0.0;   // its error window e_w (schema default)
 
   const controller::ControllerGains* gains() const {
     return std::get_if<controller::ControllerGains>(&law);

@@ -53,6 +53,12 @@ struct ControllerParams {
   // Laws without an integrator absorb an activation / parameter-change bump in a bias that decays
   // with this time constant (0: the bias lasts one sample).
   double bumpless_decay_s = 0.05;
+  // Dead-band compensation for a valve with spool overlap (discrete_controller.hpp): the jump
+  // c_k = deadband_jump sat(e_k / deadband_window_m) added to the command, outside I and b.
+  // deadband_jump is in output units (the overlap as a fraction of spool travel for a normalised
+  // command); 0 switches it off.
+  double deadband_jump = 0.0;
+  double deadband_window_m = 1e-4;
 };
 
 // Empty string when valid, else a message naming the offending field (e.g. "gains.mu must be in

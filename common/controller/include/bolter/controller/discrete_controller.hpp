@@ -2,7 +2,7 @@
 // A discrete controller for one joint: pd, pid, fopd or fopid (gains.hpp) at a fixed sample time.
 //
 //   e_k = r_k - y_k
-//   v_k = Kp e_k + Kp Kd D_k + I_k + b_k + f_k,  u_k = clamp(v_k, output_min, output_max)
+//   v_k = Kp e_k + Kp Kd D_k + I_k + b_k + c_k + f_k,  u_k = clamp(v_k, output_min, output_max)
 //   D_k: integer  Kd-less derivative  s/(1 + Tf s)  (backward Euler or Tustin),
 //        fractional  s^mu  (refined/classic Oustaloup SOS or Gruenwald-Letnikov)
 //   I_k = I_{k-1} + Kp Ki (Ts/2) (g_k + g_{k-1}),  g = e (pid) or s^(1-lambda) e (fopid)
@@ -11,6 +11,17 @@
 //   f_k = a feed-forward command given with the sample (feed_forward.hpp; 0 without): outside
 //         the loop, it is clamped with the rest, counts for the clamping anti-windup's test and
 //         for back-calculation, and never enters I or b (bumpless transfers ignore it)
+//   c_k = J sat(e_k / e_w): dead-band compensation (J = deadband_jump, e_w = deadband_window_m;
+//         J = 0: off). Outside the window it adds +-J, the valve's overlap, so the opening is
+//         Kp e beyond the overlap; inside it ramps linearly through zero, a continuous map of e,
+//         so a noisy error near zero moves the command by at most J/e_w per metre of noise and
+//         cannot make it chatter between +-J. Part of the law for bumpless transfers: switching
+//         it on or off (a parameter change) leaves that sample's output unchanged, the jump
+//         going into I (integral laws) or b. Against a valve with overlap db (output units) and
+//         J = db, a loop at rest stalls only where the opening is zero: inside the window
+//         |(Kp + J/e_w) e| <= db, i.e. |e| <= e_w db / (db + Kp e_w) < e_w, against |e| <= db/Kp
+//         without compensation. The ramp raises the small-error loop gain to Kp + J/e_w: choose
+//         e_w so that this gain is still stable on the design model.
 //
 // Lifecycle: configure(params) -> activate(measurement, current_output) -> update(r, y)...
 //   * configure() validates and designs everything (the only place that allocates). While active
@@ -108,6 +119,7 @@ class DiscreteController {
   void seed(Design& d, double e) noexcept;
   double derivative_step(Design& d, double e) noexcept;
   double integral_input_step(Design& d, double e) noexcept;
+  static double deadband_step(const ControllerParams& p, double e) noexcept;  // c_k
   double law_step(double e) noexcept;       // one ordinary sample with design_
   double transfer_step(double e) noexcept;  // activation or parameter change
   double finish(double v) noexcept;         // clamp, status, bookkeeping
