@@ -29,9 +29,9 @@ bp::NonlinearCylinderParams overlapped_cylinder() {
 }
 
 struct Outcome {
-  double error_m = 0.0;     // r - y at the end
-  double velocity = 0.0;    // m/s at the end
-  double max_step = 0.0;    // largest |u_k - u_{k-1}| over the last second
+  double error_m = 0.0;   // r - y at the end
+  double velocity = 0.0;  // m/s at the end
+  double max_step = 0.0;  // largest |u_k - u_{k-1}| over the last second
   double last_command = 0.0;
 };
 
@@ -87,7 +87,7 @@ Outcome run(double jump, double window_m, double kd, double seconds) {
 // 2 zeta_h omega_h = 17.5 1/s, so the loop still settles.
 TEST(DeadbandLoop, CompensationShrinksTheFinalPositioningErrorToTheWindowBound) {
   constexpr double kWindow = 2.5e-4;
-  const double stall_without = kOverlap / kKp;                                  // 1 mm
+  const double stall_without = kOverlap / kKp;                                // 1 mm
   const double stall_with = kWindow * kOverlap / (kOverlap + kKp * kWindow);  // 0.2 mm
   const Outcome off = run(0.0, kWindow, 0.0, 8.0);
   const Outcome on = run(kOverlap, kWindow, 0.0, 8.0);

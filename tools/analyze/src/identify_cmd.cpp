@@ -12,6 +12,7 @@
 
 #include "bolter/analysis/mode.hpp"
 #include "bolter/analysis/tuning.hpp"
+#include "bolter/identification/deadband.hpp"
 #include "evaluate.hpp"
 #include "specs.hpp"
 
@@ -37,6 +38,27 @@ nlohmann::json interval_json(const identification::Interval& i) {
   return {{"value", i.value},
           {"ci95", {i.lower, i.upper}},
           {"relative_std_error", i.relative_std_error}};
+}
+
+// The valve's dead band bracketed from the same record (identification/deadband.hpp), in the
+// recorded command's unit (the normalised spool position), with the lower bracket corrected by
+// the linear estimate's Kv (0 when there is none: no correction).
+nlohmann::json deadband_json(const identification::Record& record, double velocity_gain) {
+  identification::DeadbandOptions o;
+  o.velocity_gain = velocity_gain;
+  if (record.y.size() * record.sample_time_s < 3.0 * o.window_s + record.sample_time_s) {
+    return {{"determined", false}, {"message", "the record is shorter than three windows"}};
+  }
+  const identification::DeadbandEstimate d = identification::estimate_deadband(record, o);
+  nlohmann::json j = {{"determined", d.determined},
+                      {"value", d.value},
+                      {"lower", d.lower},
+                      {"onsets", d.onsets},
+                      {"rest_windows", d.rest_windows},
+                      {"message", d.message}};
+  // JSON has no infinity: an unknown upper bracket is null.
+  j["upper"] = std::isfinite(d.upper) ? nlohmann::json(d.upper) : nlohmann::json(nullptr);
+  return j;
 }
 
 struct RetuneSpec {
@@ -194,6 +216,7 @@ CommandResult run_identify(const IdentifyOptions& opt) {
             {"identified", e.ok},
             {"excited", e.excited},
             {"message", e.message}};
+  r.json["deadband"] = deadband_json(br.record, e.ok ? e.velocity_gain.value : 0.0);
   if (!e.ok) {
     r.json["reason"] = e.message;
     r.exit_code = 1;

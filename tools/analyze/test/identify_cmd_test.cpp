@@ -16,8 +16,10 @@
 #include <string>
 
 #include "bolter/analysis/tuning.hpp"
+#include "bolter/plant/cylinder_presets.hpp"
 #include "bolter/plant/discrete_linear_plant.hpp"
 #include "bolter/plant/hydraulic_params.hpp"
+#include "bolter/plant/nonlinear_cylinder.hpp"
 #include "identify_cmd.hpp"
 
 namespace fs = std::filesystem;
@@ -73,6 +75,36 @@ void write_bag(const fs::path& file, const std::string& params, const bolter::pl
   w.finish();
 }
 
+// Joint 1 as the nonlinear emulator reports it: the `paper` emulator preset with a spool overlap
+// of `overlap` (fraction of travel), swept open-loop 0 -> +0.1 -> -0.1 -> 0 at 0.02 per s;
+// spool_position at tick k is the cylinder's normalised spool after the step into k.
+void write_nonlinear_bag(const fs::path& file, const std::string& params, double overlap) {
+  namespace br = bolter::recorder;
+  br::BagWriter w(file, true);
+  w.add_file("params", "etc/params/joints.yaml", params);
+  const auto topic = w.add_topic("bolter/joint_state", "bolter::msg::JointState", "", "q");
+  w.begin();
+  const auto writer = w.add_writer(topic, "aa");
+  auto p = bolter::plant::paper_equivalent_cylinder();
+  p.deadband = overlap;
+  bolter::plant::NonlinearCylinder cyl(p);
+  for (std::uint64_t k = 0; k < 20000; ++k) {
+    bolter::msg::JointState s;
+    s.joint(1);
+    s.header().seq(k + 1);
+    s.header().tick(k);
+    s.position(cyl.position());
+    s.spool_position(cyl.state().spool);
+    w.add_sample({topic, writer, static_cast<std::int64_t>(k), static_cast<std::int64_t>(k), k + 1,
+                  k, br::encode(s)});
+    const double a = 0.02 * 1e-3 * static_cast<double>(k);
+    const double u = a < 0.1 ? a : a < 0.3 ? 0.2 - a : a - 0.4;
+    cyl.step(u * p.spool_max_m, 1e-3);
+  }
+  w.commit();
+  w.finish();
+}
+
 class IdentifyCommand : public ::testing::Test {
  protected:
   fs::path dir_ = fs::temp_directory_path() / ("bolter-identify-" + std::to_string(::getpid()));
@@ -118,6 +150,27 @@ TEST_F(IdentifyCommand, BinaryPrintsOneJsonObject) {
   EXPECT_EQ(j["tick_gaps"].get<int>(), 1);  // the run after the missing tick 500 is used
   EXPECT_EQ(j["first_tick"].get<int>(), 501);
   EXPECT_NEAR(j["velocity_gain"]["value"].get<double>() / 45.1, 1.0, 0.03);
+}
+
+// The dead band of a recorded nonlinear joint: the bracket contains the emulator's overlap and is
+// within the bounds common/identification's deadband_test derives for this sweep (ideal spool:
+// tau = 0; upper - db <= rho (2 zeta_h/omega_h + H'/2 + Ts) + 2 v_rest/Kv' = 3.3e-3,
+// db - lower <= 2 H' rho + 2 v_rest/Kv' = 8.4e-3, Kv' = 0.0475 m/s per unit command; the text
+// output carries the same object).
+TEST_F(IdentifyCommand, ReportsTheDeadBandOfANonlinearJointWithItsBracket) {
+  const fs::path bag = dir_ / "nonlinear.bag";
+  constexpr double kOverlap = 0.05;
+  write_nonlinear_bag(bag, params_with_gain_scale(1.0), kOverlap);
+  const auto r = ba::run_identify({bag.string(), "1", std::nullopt, std::nullopt});
+  const auto& d = r.json["deadband"];
+  ASSERT_TRUE(d["determined"].get<bool>()) << r.json.dump();
+  RecordProperty("deadband", d.dump());
+  const double lower = d["lower"].get<double>(), upper = d["upper"].get<double>();
+  EXPECT_LE(lower, kOverlap);
+  EXPECT_GE(upper, kOverlap);
+  EXPECT_LE(upper - kOverlap, 3.3e-3);
+  EXPECT_LE(kOverlap - lower, 8.4e-3 + 1e-3);  // + the correction with the estimated Kv
+  EXPECT_NEAR(d["value"].get<double>(), kOverlap, 0.5 * (upper - lower));
 }
 
 TEST_F(IdentifyCommand, UnknownJointAndMissingTopicAreClearErrors) {

@@ -32,7 +32,7 @@ struct DeadbandEstimate {
   std::string message;
   double value = 0.0;  // (lower + upper) / 2, in the record's command unit
   double lower = 0.0;
-  double upper = 0.0;          // infinity without an onset
+  double upper = 0.0;            // infinity without an onset
   std::size_t rest_windows = 0;  // rest windows under a non-zero command of one sign
   std::size_t onsets = 0;        // onsets of motion explained by a command in their direction
 };
