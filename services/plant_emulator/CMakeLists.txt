@@ -4,16 +4,22 @@ add_library(bolter_plant_emulator_core STATIC src/engine.cpp src/run_control.cpp
   src/scheduler.cpp)
 target_include_directories(bolter_plant_emulator_core PUBLIC include)
 # bolter_service_headers for bolter/services/concurrency.hpp (header only, no DDS).
-target_link_libraries(bolter_plant_emulator_core PUBLIC bolter::plant bolter_service_headers
+target_link_libraries(bolter_plant_emulator_core PUBLIC bolter::plant bolter::kinematics
+  bolter_service_headers
   PRIVATE fmt::fmt)
 bolter_warnings(bolter_plant_emulator_core)
 
 bolter_add_unit_test(plant_emulator_test
   SOURCES test/command_intake_test.cpp test/engine_test.cpp test/round_timer_test.cpp
     test/run_control_test.cpp test/scheduler_test.cpp test/load_engine_test.cpp
+    test/gravity_engine_test.cpp
   LIBS bolter_plant_emulator_core bolter::simulation Threads::Threads)
+target_compile_definitions(plant_emulator_test PRIVATE
+  BOLTER_PARAMS_DIR="${BOLTER_SOURCE_DIR}/deploy/params")
 bolter_add_unit_test(plant_emulator_no_allocation_test SOURCES test/no_allocation_test.cpp
   LIBS bolter_plant_emulator_core bolter_allocation_counter)
+target_compile_definitions(plant_emulator_no_allocation_test PRIVATE
+  BOLTER_PARAMS_DIR="${BOLTER_SOURCE_DIR}/deploy/params")
 
 add_executable(bolter-plant-emulator src/main.cpp src/emulator.cpp)
 target_link_libraries(bolter-plant-emulator PRIVATE bolter_plant_emulator_core

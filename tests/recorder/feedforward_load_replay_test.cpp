@@ -92,6 +92,7 @@ class ChangedRun : public ::testing::Test {
     // While the run goes on: values the services refuse, and one the console's grammar does.
     out_of_range_ = run(fmt::format("{} load 1 2e7", console));
     no_load_path_ = run(fmt::format("{} load 2 -100", console));
+    no_payload_ = run(fmt::format("{} load 1 -5000 payload=100", console));
     unknown_mode_ = run(fmt::format("{} feedforward 3 jerk", console));
     EXPECT_EQ(launch.wait(), 0) << launch.output();
     recording_ = dir_ / "run" / "ffload.bag";
@@ -101,7 +102,7 @@ class ChangedRun : public ::testing::Test {
 
   static inline fs::path dir_, recording_;
   static inline std::string good_output_;
-  static inline RunResult out_of_range_, no_load_path_, unknown_mode_;
+  static inline RunResult out_of_range_, no_load_path_, no_payload_, unknown_mode_;
 };
 
 }  // namespace
@@ -139,6 +140,10 @@ TEST_F(ChangedRun, RefusesBadValuesNamingTheReason) {
   EXPECT_THAT(no_load_path_.output,
               HasSubstr("refused: joint 2's linear model has no load path (give "
                         "plant.load.moving_mass_kg)"));
+  // The payload travels in the message: joint 1's linear model cannot take a new mass.
+  EXPECT_EQ(no_payload_.exit_code, kExitRejected) << no_payload_.output;
+  EXPECT_THAT(no_payload_.output,
+              HasSubstr("refused: joint 1's linear model takes no payload change"));
   EXPECT_EQ(unknown_mode_.exit_code, kExitUsage) << unknown_mode_.output;
   EXPECT_THAT(unknown_mode_.output,
               HasSubstr("feedforward: unknown mode 'jerk' (none, velocity, acceleration)"));

@@ -148,7 +148,7 @@ FeedForwardDecision evaluate_feedforward_change(const JointSetup& setup, const s
   return d;
 }
 
-LoadDecision evaluate_load_change(double force_n) {
+LoadDecision evaluate_load_change(double force_n, double payload_kg) {
   LoadDecision d;
   const auto& entry = config::param("plant.load.force_n");
   if (!std::isfinite(force_n)) {
@@ -159,9 +159,19 @@ LoadDecision evaluate_load_change(double force_n) {
     d.reason = fmt::format("force_n must be {} N, got {}", entry.range.describe(), force_n);
     return d;
   }
+  if (!std::isnan(payload_kg)) {
+    const auto& mass = config::param("plant.load.payload_mass_kg");
+    if (!(std::isfinite(payload_kg) && mass.range.contains(payload_kg))) {
+      d.reason =
+          fmt::format("payload_mass_kg must be {} kg, got {}", mass.range.describe(), payload_kg);
+      return d;
+    }
+    d.payload_kg = payload_kg;
+  }
   d.accepted = true;
   d.force_n = force_n;
-  d.summary = fmt::format("force {} N", force_n);
+  d.summary = d.payload_kg ? fmt::format("force {} N, payload {} kg", force_n, *d.payload_kg)
+                           : fmt::format("force {} N", force_n);
   return d;
 }
 

@@ -165,6 +165,23 @@ TEST(ParameterChange, APidJointIsRetunedWithItsIntegral) {
   EXPECT_NE(d.reason.find("the plant needs no lead"), std::string::npos) << d.reason;
 }
 
+// The payload of CHANGE_LOAD: NaN keeps the one in effect; a value must be inside
+// plant.load.payload_mass_kg's schema range [0, 1e6) kg.
+TEST(LoadChangeDecision, APayloadIsKeptWhenNaNAndRefusedOutOfRange) {
+  EXPECT_FALSE(evaluate_load_change(100.0).payload_kg.has_value());
+  const auto d = evaluate_load_change(100.0, 300.0);
+  ASSERT_TRUE(d.accepted);
+  EXPECT_EQ(d.payload_kg, 300.0);
+  EXPECT_EQ(d.summary, "force 100 N, payload 300 kg");
+  EXPECT_TRUE(evaluate_load_change(0.0, 0.0).accepted);
+  for (const double bad : {-1.0, 1e6, std::numeric_limits<double>::infinity()}) {
+    const auto r = evaluate_load_change(0.0, bad);
+    EXPECT_FALSE(r.accepted);
+    EXPECT_NE(r.reason.find("payload_mass_kg must be"), std::string::npos) << r.reason;
+    EXPECT_NE(r.reason.find(fmt::format("got {}", bad)), std::string::npos) << r.reason;
+  }
+}
+
 }  // namespace
 }  // namespace bolter::services
 

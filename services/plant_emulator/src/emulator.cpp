@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <limits>
 
 #include "bolter/services/joint_setup.hpp"
 #include "bolter/services/parameter_change.hpp"
@@ -59,6 +60,7 @@ Emulator::Emulator(const Options& o, Engine engine, bt::Participant& p,
     main_box_.states[j].joint(static_cast<std::uint8_t>(j + 1));
     plant_status_[j].joint(static_cast<std::uint8_t>(j + 1));
     plant_status_[j].force_n(engine_.joints_force_n(static_cast<int>(j + 1)));
+    plant_status_[j].payload_mass_kg(engine_.joints_payload_kg(static_cast<int>(j + 1)));
   }
   create_endpoints(p);
 }
@@ -178,11 +180,18 @@ void Emulator::poll_load_changes() {
       }
       continue;
     }
-    auto d = bs::evaluate_load_change(m.force_n());
+    auto d = bs::evaluate_load_change(m.force_n(), m.payload_mass_kg());
     if (d.accepted && !engine_.takes_load(j)) {
       d.accepted = false;
       d.reason = fmt::format(
           "joint {}'s linear model has no load path (give plant.load.moving_mass_kg)", j);
+    }
+    if (d.accepted && d.payload_kg && !engine_.takes_payload(j)) {
+      d.accepted = false;
+      d.reason = fmt::format(
+          "joint {}'s linear model takes no payload change (its omega_h, zeta_h are fixed at "
+          "start; the nonlinear cylinder takes one)",
+          j);
     }
     if (!d.accepted) {
       spdlog::warn("plant_emulator: load change {} from '{}' for joint {} refused: {}",
@@ -190,7 +199,9 @@ void Emulator::poll_load_changes() {
       answer_load(j, m.request_id(), msg::CHANGE_REFUSED, 0, d.reason);
       continue;
     }
-    const auto replaced = engine_.stage_load(j, {m.request_id(), d.force_n, m.at_tick()});
+    const auto replaced =
+        engine_.stage_load(j, {m.request_id(), d.force_n, m.at_tick(),
+                               d.payload_kg.value_or(std::numeric_limits<double>::quiet_NaN())});
     if (const auto superseded = book.stage(m.request_id(), replaced != 0))
       answer_load(j, superseded, msg::CHANGE_REFUSED, 0,
                   bs::ChangeBook::superseded_reason(m.request_id()));
@@ -206,6 +217,7 @@ void Emulator::poll_load_changes() {
     const auto a = engine_.applied_load(j);
     if (load_books_[static_cast<size_t>(j - 1)].adopted(a.id) == 0) continue;
     plant_status_[static_cast<size_t>(j - 1)].force_n(a.force_n);
+    plant_status_[static_cast<size_t>(j - 1)].payload_mass_kg(a.payload_kg);
     std::cout << fmt::format("plant_emulator: load change {} for joint {} in effect from tick {}",
                              a.id, j, a.tick)
               << std::endl;

@@ -1,6 +1,8 @@
 #include "bolter/plant_emulator/engine.hpp"
 
+#include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 
 namespace bolter::plant_emulator {
@@ -47,12 +49,20 @@ JointModel JointModel::nonlinear(const plant::NonlinearCylinderParams& params, d
   JointModel m = nonlinear(params, ts_s, x0);
   m.load_ = load;
   m.base_force_ = params.external_force_n - load.force_n;
+  m.base_mass_ = params.mass_kg - load.payload_mass_kg;
   return m;
+}
+
+void JointModel::set_payload(double payload_kg) noexcept {
+  auto* cyl = std::get_if<plant::NonlinearCylinder>(&model_);
+  if (!cyl || !(payload_kg >= 0.0)) return;
+  load_.payload_mass_kg = payload_kg;
+  cyl->set_mass(base_mass_ + payload_kg);
 }
 
 void JointModel::step(double spool) noexcept {
   spool_ = spool;
-  const double force = load_.force_at(static_cast<double>(steps_) * ts_);
+  const double force = load_.force_at(static_cast<double>(steps_) * ts_) + gravity_force_;
   ++steps_;
   if (auto* lin = std::get_if<plant::DiscreteLinearPlant>(&model_)) {
     lin->step(spool, force);
@@ -133,15 +143,47 @@ void Engine::take_over_loads() noexcept {
       continue;
     }
     joints_[j].set_force(s.staged[j].force_n);
-    s.applied[j].store({s.staged[j].id, tick_, s.staged[j].force_n});
+    if (std::isfinite(s.staged[j].payload_kg)) joints_[j].set_payload(s.staged[j].payload_kg);
+    s.applied[j].store({s.staged[j].id, tick_, s.staged[j].force_n, joints_[j].payload_kg()});
     s.is_staged[j] = false;
   }
   s.any.store(left, std::memory_order_release);
   s.lock.unlock();
 }
 
+void Engine::set_gravity(GravityLoad gravity) {
+  // Validates the mass and g (throws) at the current positions.
+  apply_gravity_at(gravity, readings_);
+  gravity_ = std::move(gravity);
+  apply_gravity();
+}
+
+// The rod forces at the positions of tick_ (clamped into the strokes, where the kinematics is
+// defined; the emulated rods stay within them).
+std::array<double, kJointCount> Engine::apply_gravity_at(
+    const GravityLoad& g, const std::array<JointReading, kJointCount>& readings) {
+  kinematics::Extensions s{};
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    const double stroke = g.boom.geometry().joints[j].stroke_m;
+    s[j] = std::clamp(readings[j].position, 0.0, stroke);
+  }
+  return kinematics::gravity_rod_forces(g.boom, s, g.bit_mass_kg, g.gravity_m_s2);
+}
+
+void Engine::apply_gravity() noexcept {
+  if (!gravity_) return;
+  std::array<double, kJointCount> f{};
+  try {
+    f = apply_gravity_at(*gravity_, readings_);
+  } catch (...) {
+    return;  // validated in set_gravity(): not reached
+  }
+  for (std::size_t j = 0; j < kJointCount; ++j) joints_[j].set_gravity_force(f[j]);
+}
+
 void Engine::advance(const std::array<std::optional<ValveInput>, kJointCount>& fresh) noexcept {
   if (loads_->any.load(std::memory_order_acquire)) take_over_loads();
+  apply_gravity();
   for (std::size_t j = 0; j < kJointCount; ++j) {
     decisions_[j] = guards_[j].decide(fresh[j]);
     if (estop_) {

@@ -5,6 +5,7 @@
 #include <bolter/testing/allocation_counter.hpp>
 
 #include <atomic>
+#include <string>
 
 #include "bolter/plant/hydraulic_params.hpp"
 #include "bolter/plant_emulator/engine.hpp"
@@ -39,4 +40,25 @@ TEST(EmulatorUpdatePath, DoesNotAllocate) {
             0);
   EXPECT_EQ(rec.size(), kTicks);
   EXPECT_GT(e.readings()[1].position, 0.5);  // the nonlinear joint extended under +0.01
+}
+
+// The same with gravity through the boom's geometry: the forward kinematics and Jacobian are
+// fixed-size (Eigen), so the gravity forces of each tick allocate nothing either.
+TEST(EmulatorUpdatePath, WithGravityDoesNotAllocate) {
+  constexpr double kTs = 1e-3;
+  const std::string dir = BOLTER_PARAMS_DIR;
+  bolter::kinematics::Boom boom(bolter::kinematics::load_geometry(dir + "/boom-geometry.yaml"),
+                                bolter::kinematics::load_joint_limits(dir + "/joints.yaml"));
+  bolter::plant::NonlinearCylinderParams cyl;
+  const auto mid = boom.middle();
+  auto joint = [&](int j) { return pe::JointModel::nonlinear(cyl, kTs, mid[j]); };
+  pe::Engine e({joint(0), joint(1), joint(2), joint(3), joint(4), joint(5)}, 3, kTs);
+  e.set_gravity({boom, 300.0});
+  const std::array<std::optional<pe::ValveInput>, pe::kJointCount> none{};
+  ASSERT_TRUE(bolter::testing::counter_counts());
+  EXPECT_EQ(bolter::testing::allocations_in([&] {
+              for (int k = 0; k < 200; ++k) e.advance(none);
+            }),
+            0);
+  EXPECT_NE(e.gravity_force_n(1), 0.0);  // the lift carries the weight
 }

@@ -61,7 +61,7 @@ std::string parse_change(const std::vector<std::string>& w, goals::JointNames na
       : c.kind == ParameterChange::Kind::kFeedForward
           ? "feedforward JOINT none|velocity|acceleration [at=TICK]"
       : c.kind == ParameterChange::Kind::kLoad
-          ? "load JOINT FORCE_N [at=TICK]"
+          ? "load JOINT FORCE_N [payload=KG] [at=TICK]"
           : "shaper JOINT TYPE [omega=RAD_S zeta=Z | auto] [at=TICK]";
   if (w.size() < 3) return fmt::format("{}: usage: {}", cmd, usage);
   std::string error;
@@ -70,6 +70,7 @@ std::string parse_change(const std::vector<std::string>& w, goals::JointNames na
   std::vector<std::string> allowed = {"at"};
   if (c.kind == ParameterChange::Kind::kSet) allowed = {"kp", "kd", "mu", "at"};
   if (c.kind == ParameterChange::Kind::kTune) allowed = {"wcg", "pm", "at"};
+  if (c.kind == ParameterChange::Kind::kLoad) allowed = {"payload", "at"};
   if (c.kind == ParameterChange::Kind::kShaper) {
     allowed = {"omega", "zeta", "at"};
     c.shaper_type = w[2];
@@ -157,8 +158,13 @@ std::string parse_change(const std::vector<std::string>& w, goals::JointNames na
       }
       break;
     }
-    case ParameterChange::Kind::kFeedForward:
     case ParameterChange::Kind::kLoad:
+      // The range is the service's (the parameter file's); a mass is never negative.
+      if (given.count("payload") && !range("payload", given["payload"] >= 0, ">= 0 kg"))
+        return error;
+      if (given.count("payload")) c.payload_kg = given["payload"];
+      break;
+    case ParameterChange::Kind::kFeedForward:
       break;
   }
   return "";
@@ -187,6 +193,7 @@ msg::ParameterChange to_message(const ParameterChange& c) {
   m.zeta(c.zeta);
   m.feedforward(c.feedforward);
   m.force_n(c.force_n);
+  m.payload_mass_kg(c.payload_kg.value_or(nan));
   return m;
 }
 
@@ -308,8 +315,10 @@ std::string help_text() {
   feedforward JOINT none|velocity|acceleration [at=TICK]
                                         the joint controller's reference feed-forward
                                         (ramped in or out over controller.feedforward_ramp_s)
-  load JOINT FORCE_N [at=TICK]          the plant emulator's constant force on the joint
+  load JOINT FORCE_N [payload=KG] [at=TICK]
+                                        the plant emulator's constant force on the joint
                                         (N, positive extends; replaces the file's load force)
+                                        and payload (kg; nonlinear joints; default: keep)
                                         each waits for the answer: accepted (from tick N) or
                                         refused with the reason (checked for stability first)
   authority request                     take command authority (refused while another station

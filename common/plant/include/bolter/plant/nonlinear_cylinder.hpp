@@ -105,6 +105,14 @@ class NonlinearCylinder {
 
   // The external force from the next step on (a load that changes during a run).
   void set_external_force(double force_n) noexcept { p_.external_force_n = force_n; }
+  // The moving mass from the next step on (a payload that changes during a run); a mass that is
+  // not finite and > 0 is ignored (the caller validates).
+  void set_mass(double mass_kg) noexcept {
+    if (mass_kg > 0.0 && mass_kg < 1e300) {
+      p_.mass_kg = mass_kg;
+      inv_mass_ = 1.0 / mass_kg;
+    }
+  }
 
   const CylinderState& state() const noexcept { return state_; }
   double position() const noexcept { return state_.position; }

@@ -4,6 +4,7 @@
 // design model), validated as a parameter file's are, and the exact stability analysis of the
 // candidate closed loop on that model. No DDS: the controller service only adapts the message,
 // hands the prepared law to its loop thread and publishes the answer.
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -68,14 +69,17 @@ struct FeedForwardDecision {
 FeedForwardDecision evaluate_feedforward_change(const JointSetup& setup, const std::string& mode);
 
 // CHANGE_LOAD: the plant emulator's. The constant force (N, extending positive) from the change's
-// tick on, replacing the parameter file's force and step; checked against the schema's
-// plant.load.force_n range.
+// tick on, replacing the parameter file's force and step, and optionally the payload (kg, NaN:
+// keep), replacing the file's; checked against the schema's plant.load.force_n and
+// plant.load.payload_mass_kg ranges.
 struct LoadDecision {
   bool accepted = false;
   std::string reason;  // refused: non-finite or out of range
   double force_n = 0.0;
-  std::string summary;  // accepted: "force -5000 N"
+  std::optional<double> payload_kg;  // nullopt: keep the payload in effect
+  std::string summary;               // accepted: "force -5000 N" [", payload 300 kg"]
 };
-LoadDecision evaluate_load_change(double force_n);
+LoadDecision evaluate_load_change(double force_n,
+                                  double payload_kg = std::numeric_limits<double>::quiet_NaN());
 
 }  // namespace bolter::services

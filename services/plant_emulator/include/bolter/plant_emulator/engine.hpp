@@ -14,17 +14,25 @@
 //                    first tick >= at_tick the joint's constant force is force_n, the file's
 //                    force and step replaced; taken over at the start of that tick's advance().
 //                    A linear joint takes one only with a load path (a moving mass m_t known).
+//                    A payload in the change (finite) replaces the joint's payload: nonlinear
+//                    joints only (the linear model's omega_h, zeta_h would need a new ZOH).
+//   gravity          set_gravity() (before the run; off by default): a point mass at the drill
+//                    bit on the boom's geometry (bolter/kinematics/gravity.hpp); at the start of
+//                    each advance() the rod forces J_p^T (0, 0, -m g) at the positions of tick k
+//                    are added to each joint's load and held over the tick.
 // advance() does not allocate; the recorder's rows are reserved up front.
 #include <array>
 #include <atomic>
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
 #include <variant>
 #include <vector>
 
+#include "bolter/kinematics/gravity.hpp"
 #include "bolter/plant/discrete_linear_plant.hpp"
 #include "bolter/plant/load.hpp"
 #include "bolter/plant/nonlinear_cylinder.hpp"
@@ -63,6 +71,16 @@ class JointModel {
     load_.step_force_n = 0.0;
   }
   double force_n() const noexcept { return load_.force_n; }
+  // Added to the load from the next step on (gravity through the boom's geometry), N.
+  void set_gravity_force(double force_n) noexcept { gravity_force_ = force_n; }
+  double gravity_force_n() const noexcept { return gravity_force_; }
+  // Whether set_payload acts: a nonlinear cylinder.
+  bool takes_payload() const noexcept {
+    return std::holds_alternative<plant::NonlinearCylinder>(model_);
+  }
+  // The payload (kg, >= 0) on the moving mass from the next step on (nonlinear cylinder).
+  void set_payload(double payload_kg) noexcept;
+  double payload_kg() const noexcept { return load_.payload_mass_kg; }
 
  private:
   JointModel() = default;
@@ -71,6 +89,8 @@ class JointModel {
   double spool_ = 0.0;
   plant::LoadSpec load_{};
   double base_force_ = 0.0;  // the cylinder's own external force, below the load
+  double base_mass_ = 0.0;   // the cylinder's own moving mass, below the payload
+  double gravity_force_ = 0.0;
   std::uint64_t steps_ = 0;
   bool takes_load_ = false;
 };
@@ -80,11 +100,20 @@ struct LoadChange {
   std::uint64_t id = 0;  // the request id
   double force_n = 0.0;
   std::uint64_t at_tick = 0;  // taken over at the first tick >= at_tick
+  double payload_kg = std::numeric_limits<double>::quiet_NaN();  // NaN: keep
 };
 struct LoadApplied {
   std::uint64_t id = 0;  // 0: none yet
   std::uint64_t tick = 0;
   double force_n = 0.0;
+  double payload_kg = 0.0;  // in effect from tick
+};
+
+// Gravity on a point mass at the bit (set_gravity).
+struct GravityLoad {
+  kinematics::Boom boom;
+  double bit_mass_kg = 0.0;
+  double gravity_m_s2 = kinematics::kStandardGravityM_S2;
 };
 
 class Engine {
@@ -130,6 +159,20 @@ class Engine {
   std::uint64_t stage_load(int joint, const LoadChange& c) noexcept;
   // Any thread: the change of `joint` advance() took over last.
   LoadApplied applied_load(int joint) const noexcept;
+  double joints_payload_kg(int joint) const noexcept {
+    return joints_[static_cast<std::size_t>(joint - 1)].payload_kg();
+  }
+  bool takes_payload(int joint) const noexcept {
+    return joints_[static_cast<std::size_t>(joint - 1)].takes_payload();
+  }
+
+  // Gravity through the boom's geometry (header), before the run. Throws std::invalid_argument
+  // for a bad mass or g.
+  void set_gravity(GravityLoad gravity);
+  // The gravity force each joint's rod carries over the last tick (0 without gravity).
+  double gravity_force_n(int joint) const noexcept {
+    return joints_[static_cast<std::size_t>(joint - 1)].gravity_force_n();
+  }
 
  private:
   struct LoadStage {
@@ -140,6 +183,9 @@ class Engine {
     std::array<services::SeqLockBox<LoadApplied>, kJointCount> applied;
   };
   void take_over_loads() noexcept;
+  void apply_gravity() noexcept;
+  static std::array<double, kJointCount> apply_gravity_at(
+      const GravityLoad& g, const std::array<JointReading, kJointCount>& readings);
 
   std::array<JointModel, kJointCount> joints_;
   std::array<ValveGuard, kJointCount> guards_;
@@ -150,6 +196,7 @@ class Engine {
   bool estop_ = false;
   std::uint64_t estop_ticks_ = 0;
   std::unique_ptr<LoadStage> loads_ = std::make_unique<LoadStage>();  // the engine moves
+  std::optional<GravityLoad> gravity_;
 };
 
 // Per-tick rows: tick, t_s, then per joint q v u r sp f (see services/plant_emulator/README.md).

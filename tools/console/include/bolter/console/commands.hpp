@@ -57,6 +57,7 @@ struct ParameterChange {
   double zeta = 0.0;                 // shaper, not auto
   std::string feedforward;           // feedforward: "none", "velocity", "acceleration"
   double force_n = 0.0;              // load: N, extending positive
+  std::optional<double> payload_kg;  // load: payload=KG; nullopt keeps the one in effect
   std::uint64_t at_tick = 0;         // at=TICK; 0: the next tick once accepted
   bool operator==(const ParameterChange&) const = default;
 };
