@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <stdexcept>
 #include <utility>
 
 #include "bolter/analysis/mode.hpp"
@@ -46,10 +47,12 @@ nlohmann::json interval_json(const identification::Interval& i) {
 nlohmann::json deadband_json(const identification::Record& record, double velocity_gain) {
   identification::DeadbandOptions o;
   o.velocity_gain = velocity_gain;
-  if (record.y.size() * record.sample_time_s < 3.0 * o.window_s + record.sample_time_s) {
-    return {{"determined", false}, {"message", "the record is shorter than three windows"}};
+  identification::DeadbandEstimate d;
+  try {
+    d = identification::estimate_deadband(record, o);
+  } catch (const std::invalid_argument& e) {  // too short a record for its windows
+    return {{"determined", false}, {"message", e.what()}};
   }
-  const identification::DeadbandEstimate d = identification::estimate_deadband(record, o);
   nlohmann::json j = {{"determined", d.determined},
                       {"value", d.value},
                       {"lower", d.lower},
