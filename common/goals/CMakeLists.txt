@@ -7,5 +7,6 @@ target_link_libraries(bolter_goals PUBLIC bolter::msgs PRIVATE fmt::fmt)
 bolter_warnings(bolter_goals)
 
 bolter_add_unit_test(bolter_goals_test SOURCES test/goals_test.cpp test/scenario_line_test.cpp
+  test/tool_goals_test.cpp
   LIBS bolter::goals bolter::config)
 target_compile_definitions(bolter_goals_test PRIVATE BOLTER_SOURCE_DIR="${BOLTER_SOURCE_DIR}")

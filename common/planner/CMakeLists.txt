@@ -1,10 +1,12 @@
 # bolter::planner - synchronized, jerk-limited point-to-point motions, jog and stop for the six
 # joints, evaluated per tick without allocation. No DDS.
-add_library(bolter_planner src/profile.cpp src/planner.cpp src/authority.cpp)
+add_library(bolter_planner src/profile.cpp src/planner.cpp src/authority.cpp src/tool_path.cpp
+  src/tool_goals.cpp)
 add_library(bolter::planner ALIAS bolter_planner)
 target_include_directories(bolter_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # bolter::msgs for the IDL enums only (plain data, no DDS).
-target_link_libraries(bolter_planner PUBLIC bolter::config bolter::msgs PRIVATE fmt::fmt)
+target_link_libraries(bolter_planner PUBLIC bolter::config bolter::msgs bolter::kinematics
+  PRIVATE fmt::fmt)
 bolter_warnings(bolter_planner)
 
 bolter_add_unit_test(bolter_planner_profile_test SOURCES test/profile_test.cpp

@@ -14,7 +14,8 @@ namespace bolter::goals {
 
 namespace {
 
-constexpr std::string_view kGoalCommands = "move, pose, jog, stop, hold, estop";
+constexpr std::string_view kGoalCommands =
+    "move, pose, jog, stop, hold, estop, drill-at, approach, retract";
 constexpr std::size_t kMaxPoseName = 64;  // OperatorGoal.pose_name is a string<64>
 
 bool is_pose_name(std::string_view s) {
@@ -29,6 +30,8 @@ std::optional<std::string> number_problem(double v, bool is_duration) {
   if (is_duration && v < 0) return fmt::format("{} is negative", v);
   return std::nullopt;
 }
+
+bool has_duration(Kind k) { return k == Kind::kMove || k == Kind::kPose || k == Kind::kToolPose; }
 
 // Text from a file or the network, shown with control and non-ASCII bytes escaped.
 std::string printable(std::string_view text) {
@@ -158,6 +161,40 @@ struct Parser {
     return true;
   }
 
+  // drill-at X Y Z [DX DY DZ] [duration S]: machine frame, m; the direction defaults to up.
+  bool drill_at() {
+    g.kind = Kind::kToolPose;
+    std::size_t numbers = 0;
+    while (1 + numbers < w.size() && w[1 + numbers] != "duration") ++numbers;
+    if (numbers != 3 && numbers != 6)
+      return fail(fmt::format(
+          "drill-at needs X Y Z [DX DY DZ] (m, machine frame; the feed direction defaults to "
+          "0 0 1, up), got {} numbers",
+          numbers));
+    static constexpr std::array<std::string_view, 6> kWhat{"x", "y", "z", "dx", "dy", "dz"};
+    for (std::size_t i = 0; i < numbers; ++i) {
+      double& out = i < 3 ? g.tool_position[i] : g.tool_direction[i - 3];
+      if (!number(1 + i, fmt::format("drill-at {}", kWhat[i]), out)) return false;
+    }
+    if (g.tool_direction == std::array<double, 3>{0.0, 0.0, 0.0})
+      return fail("drill-at: the feed direction 0 0 0 has no direction");
+    return duration_tail(1 + numbers);
+  }
+
+  // approach D / retract D: D > 0 m along the feed axis, into / out of the hole.
+  bool feed(bool into) {
+    g.kind = Kind::kFeed;
+    if (w.size() != 2)
+      return fail(fmt::format("{} needs one DISTANCE (m along the feed axis, > 0)", w[0]));
+    double d = 0.0;
+    if (!number(1, fmt::format("{} distance", w[0]), d)) return false;
+    if (d <= 0.0)
+      return fail(fmt::format("{} distance: must be > 0 m ({} moves {} the hole)", w[0], w[0],
+                              into ? "into" : "out of"));
+    g.feed = into ? d : -d;
+    return true;
+  }
+
   bool run() {
     if (w.empty()) return fail(fmt::format("no goal (goals: {})", kGoalCommands));
     const std::string& c = w[0];
@@ -167,6 +204,9 @@ struct Parser {
     if (c == "stop") return no_arguments(Kind::kStop);
     if (c == "hold") return no_arguments(Kind::kHold);
     if (c == "estop") return estop();
+    if (c == "drill-at") return drill_at();
+    if (c == "approach") return feed(true);
+    if (c == "retract") return feed(false);
     return fail(fmt::format("unknown command '{}' (goals: {})", c, kGoalCommands));
   }
 };
@@ -198,7 +238,7 @@ std::optional<double> parse_number(const std::string& word, std::string_view wha
 
 bool is_goal_command(std::string_view word) {
   return word == "move" || word == "pose" || word == "jog" || word == "stop" || word == "hold" ||
-         word == "estop";
+         word == "estop" || word == "drill-at" || word == "approach" || word == "retract";
 }
 
 std::string_view goal_commands() { return kGoalCommands; }
@@ -243,6 +283,15 @@ std::string format(const Goal& g) {
     case Kind::kEstop:
       out = g.engage ? "estop on" : "estop off";
       break;
+    case Kind::kToolPose:
+      out = "drill-at";
+      for (double v : g.tool_position) out += fmt::format(" {}", v);
+      for (double v : g.tool_direction) out += fmt::format(" {}", v);
+      duration();
+      break;
+    case Kind::kFeed:
+      out = fmt::format("{} {}", g.feed > 0.0 ? "approach" : "retract", std::abs(g.feed));
+      break;
   }
   return out;
 }
@@ -270,10 +319,27 @@ msg::OperatorGoal to_message(const Goal& g) {
     case Kind::kHold:
       m.kind(msg::GOAL_HOLD);
       break;
+    case Kind::kToolPose: {
+      m.kind(msg::GOAL_TOOL_POSE);
+      std::array<double, 6> t{};
+      for (std::size_t i = 0; i < 3; ++i) {
+        t[i] = g.tool_position[i];
+        t[3 + i] = g.tool_direction[i];
+      }
+      m.target(t);
+      break;
+    }
+    case Kind::kFeed: {
+      m.kind(msg::GOAL_FEED);
+      std::array<double, 6> t{};
+      t[0] = g.feed;
+      m.target(t);
+      break;
+    }
     case Kind::kEstop:
       throw std::invalid_argument("estop is an EmergencyStop, not an OperatorGoal");
   }
-  m.duration_s(g.kind == Kind::kMove || g.kind == Kind::kPose ? g.duration : 0.0);
+  m.duration_s(has_duration(g.kind) ? g.duration : 0.0);
   return m;
 }
 
@@ -313,10 +379,26 @@ GoalResult from_message(const msg::OperatorGoal& m) {
     case msg::GOAL_HOLD:
       g.kind = Kind::kHold;
       break;
+    case msg::GOAL_TOOL_POSE:
+      g.kind = Kind::kToolPose;
+      for (std::size_t i = 0; i < 6; ++i) {
+        if (auto p = number_problem(m.target()[i], false))
+          return bad(fmt::format("target[{}]", i), *p);
+        (i < 3 ? g.tool_position[i] : g.tool_direction[i - 3]) = m.target()[i];
+      }
+      if (g.tool_direction == std::array<double, 3>{0.0, 0.0, 0.0})
+        return bad("target[3..5]", "the feed direction 0 0 0 has no direction");
+      break;
+    case msg::GOAL_FEED:
+      g.kind = Kind::kFeed;
+      if (auto p = number_problem(m.target()[0], false)) return bad("target[0]", *p);
+      if (m.target()[0] == 0.0) return bad("target[0]", "a feed distance of 0 m moves nothing");
+      g.feed = m.target()[0];
+      break;
     default:
       return bad("kind", fmt::format("{} is not a goal kind", static_cast<int>(m.kind())));
   }
-  if (g.kind == Kind::kMove || g.kind == Kind::kPose) {
+  if (has_duration(g.kind)) {
     if (auto p = number_problem(m.duration_s(), true)) return bad("duration_s", *p);
     g.duration = m.duration_s();
   }
@@ -344,6 +426,9 @@ std::string_view help_text() {
   jog JOINT VELOCITY [for SECONDS]      jog one joint (1..6 or its name) at VELOCITY m/s
   stop | hold                           controlled stop, then hold / hold where it is
   estop on|off                          engage / release the networked emergency stop
+  drill-at X Y Z [DX DY DZ] [duration S] the bit to X Y Z (m, machine frame), feed along DX DY DZ
+                                        (default 0 0 1: up), feed retracted; straight if it can
+  approach D | retract D                the bit D m into / out of the hole along the feed axis
 )";
 }
 

@@ -124,7 +124,9 @@ TEST(Errors, NameTheOffendingWord) {
       {"hold still", "hold takes no arguments, got 'still'"},
       {"estop yes", "estop needs on or off, got 'yes'"},
       {"estop on now", "estop: unexpected 'now' (estop on|off)"},
-      {"fly 1 2", "unknown command 'fly' (goals: move, pose, jog, stop, hold, estop)"},
+      {"fly 1 2",
+       "unknown command 'fly' (goals: move, pose, jog, stop, hold, estop, drill-at, approach, "
+       "retract)"},
   };
   for (const auto& c : cases) EXPECT_EQ(error_of(c.text), c.error) << c.text;
 }
@@ -140,7 +142,8 @@ TEST(Errors, SayWhatIsMissingOrOutOfRange) {
       {"jog 3 0.1 for", "jog: 'for' needs SECONDS"},
       {"jog 3 0.1 0", "jog seconds: must be > 0 (omit it to jog to the limit)"},
       {"estop", "estop needs on or off"},
-      {"  # only a comment", "no goal (goals: move, pose, jog, stop, hold, estop)"},
+      {"  # only a comment",
+       "no goal (goals: move, pose, jog, stop, hold, estop, drill-at, approach, retract)"},
   };
   for (const auto& c : cases) EXPECT_EQ(error_of(c.text), c.error) << c.text;
 }

@@ -85,7 +85,9 @@ TEST(ScenarioLine, ErrorsNameTheOffendingWordAndHowToWriteTheLine) {
   EXPECT_EQ(error_of("-1 hold"), "time: '-1' is negative");
   EXPECT_THAT(error_of("inf hold"), HasSubstr("time: 'inf' is not a finite number"));
   EXPECT_EQ(error_of("2.5"), "nothing after the time '2.5' (expected 'TIME GOAL' or 'TIME end')");
-  EXPECT_EQ(error_of("0 fly"), "unknown command 'fly' (goals: move, pose, jog, stop, hold, estop)");
+  EXPECT_EQ(error_of("0 fly"),
+            "unknown command 'fly' (goals: move, pose, jog, stop, hold, estop, drill-at, approach, "
+            "retract)");
   EXPECT_EQ(error_of("0 move 1 2 3 4 5 6 duration 0"),
             "move duration: must be > 0 s (omit it to move as fast as the limits allow)");
   EXPECT_EQ(error_of("0 jog 3 0.1 for 0"),

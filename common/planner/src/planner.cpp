@@ -39,7 +39,8 @@ __attribute__((format(printf, 2, 3))) void format_into(std::array<char, 200>& ou
 
 }  // namespace
 
-Planner::Planner(const config::Params& params) : poses_(params.poses), ts_(params.sample_time_s()) {
+Planner::Planner(const config::Params& params, std::optional<kinematics::Boom> boom)
+    : boom_(std::move(boom)), poses_(params.poses), ts_(params.sample_time_s()) {
   for (int i = 0; i < kJoints; ++i) {
     const config::JointConfig& j = params.joints[static_cast<std::size_t>(i)];
     JointLimits& l = limits_[static_cast<std::size_t>(i)];
@@ -69,6 +70,7 @@ void Planner::initialize(std::uint64_t tick, const JointArray& measured_position
   last_tick_ = tick;
   motion_ = Motion{};
   next_ = Motion{};
+  measurement_ = Measurement{};
 }
 
 void Planner::hold_at(const JointArray& positions) {
@@ -154,6 +156,10 @@ SubmitResult Planner::submit(const Goal& goal) {
     case GoalKind::GOAL_STOP:
     case GoalKind::GOAL_HOLD:
       break;
+    case GoalKind::GOAL_TOOL_POSE:
+    case GoalKind::GOAL_FEED:
+      if (std::string why = validate_tool(goal, p); !why.empty()) return reject(std::move(why));
+      break;
     default:
       return reject(format("unknown goal kind %d", static_cast<int>(goal.kind)));
   }
@@ -180,7 +186,8 @@ void Planner::set_emergency_stop(bool engaged) {
                   "emergency stop engaged before it took effect");
   }
   pending_count_ = 0;
-  for (const std::uint64_t id : {motion_.goal_id, next_.goal_id, stop_goal_id_}) {
+  for (const std::uint64_t id :
+       {motion_.goal_id, next_.goal_id, stop_goal_id_, measurement_.goal_id}) {
     if (id != 0) {
       std::snprintf(emit(id, GoalState::GOAL_STOPPED, last_tick_).reason.data(), 200,
                     "emergency stop");
@@ -191,6 +198,7 @@ void Planner::set_emergency_stop(bool engaged) {
   motion_ = Motion{};
   next_ = Motion{};
   stop_goal_id_ = 0;
+  measurement_ = Measurement{};
   hold_at(frozen);
   if (initialized()) mode_ = PlannerMode::kEmergencyHold;
 }
@@ -209,6 +217,7 @@ GoalEvent& Planner::emit(std::uint64_t goal_id, GoalState state, std::uint64_t t
 
 JointArray Planner::positions_of(const Motion& m, const ProfileState& u) const {
   const double s = std::clamp(u.position, 0.0, 1.0);
+  if (m.path >= 0) return paths_[static_cast<std::size_t>(m.path)].at(s);
   JointArray x{};
   for (std::size_t i = 0; i < x.size(); ++i) x[i] = m.origin[i] + m.delta[i] * s;
   return x;
@@ -216,6 +225,17 @@ JointArray Planner::positions_of(const Motion& m, const ProfileState& u) const {
 
 void Planner::write_output(const Motion& m, const ProfileState& u) {
   const double s = std::clamp(u.position, 0.0, 1.0);
+  if (m.path >= 0) {
+    // Chain rule along the path: q' = q_u u', q'' = q_uu u'^2 + q_u u''.
+    const ToolPath& p = paths_[static_cast<std::size_t>(m.path)];
+    const JointArray q = p.at(s), q1 = p.d_du(s), q2 = p.d2_du2(s);
+    for (std::size_t i = 0; i < out_.size(); ++i) {
+      out_[i].position = q[i];
+      out_[i].velocity = q1[i] * u.velocity;
+      out_[i].acceleration = q2[i] * u.velocity * u.velocity + q1[i] * u.acceleration;
+    }
+    return;
+  }
   for (std::size_t i = 0; i < out_.size(); ++i) {
     out_[i].position = m.origin[i] + m.delta[i] * s;
     out_[i].velocity = m.delta[i] * u.velocity;
@@ -352,6 +372,7 @@ bool Planner::activate(const Pending& g, std::uint64_t tick) {
 
   Motion planned;
   GoalEvent rejection;
+  GoalEvent note;
   bool ok = true;
   double planned_duration = 0.0;
   switch (g.kind) {
@@ -363,6 +384,16 @@ bool Planner::activate(const Pending& g, std::uint64_t tick) {
     case GoalKind::GOAL_JOG:
       ok = plan_jog(g, from, planned, rejection);
       planned_duration = planned.profile.duration();
+      break;
+    case GoalKind::GOAL_TOOL_POSE:
+      ok = plan_tool(g, from, planned, rejection, note);
+      planned_duration = planned.profile.duration();
+      break;
+    case GoalKind::GOAL_FEED:
+      ok = plan_feed(g, from, planned, rejection, note);
+      planned_duration = planned.profile.duration();
+      break;
+    default:
       break;
     case GoalKind::GOAL_STOP:
     case GoalKind::GOAL_HOLD:
@@ -379,7 +410,10 @@ bool Planner::activate(const Pending& g, std::uint64_t tick) {
     e.reason = rejection.reason;
     return false;  // nothing running is disturbed
   }
-  emit(g.id, GoalState::GOAL_ACCEPTED, tick).planned_duration_s = std::max(0.0, planned_duration);
+  if (measurement_.goal_id != 0) finish_measurement(tick);  // measured when superseded
+  GoalEvent& accepted = emit(g.id, GoalState::GOAL_ACCEPTED, tick);
+  accepted.planned_duration_s = std::max(0.0, planned_duration);
+  accepted.reason = note.reason;
 
   // Everything this goal supersedes reports stopped.
   if (next_.kind != Motion::Kind::kNone) {
@@ -442,6 +476,11 @@ void Planner::settle(std::uint64_t tick) {
         emit(stop_goal_id_, GoalState::GOAL_COMPLETED, end);
         stop_goal_id_ = 0;
       }
+    } else if (motion_.tool) {
+      // Completed once settled, with the bit's measured error (finish_measurement).
+      measurement_ = {motion_.goal_id,
+                      end + static_cast<std::uint64_t>(std::llround(kSettleS / ts_)),
+                      motion_.tool_target, motion_.tool_direction};
     } else {
       emit(motion_.goal_id, GoalState::GOAL_COMPLETED, end);
     }
@@ -492,6 +531,7 @@ const ArmSetpoint& Planner::step(std::uint64_t tick) {
   }
   pending_count_ = kept;
   settle(tick);
+  if (measurement_.goal_id != 0 && tick >= measurement_.due) finish_measurement(tick);
   write_at(tick);
   last_tick_ = tick;
   return out_;

@@ -38,6 +38,7 @@ using bolter::services::realtime_ns;
 
 struct Options {
   std::string params;
+  std::string geometry;
   bt::ParticipantOptions transport;
   bool self_clock = false;
   std::string initial_pose;
@@ -59,6 +60,10 @@ int main(int argc, char** argv) {
   bolter::log::add_options(app, log_program);
   app.add_option("--params", opt.params, "Parameter file (deploy/params/joints.yaml)")
       ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--geometry", opt.geometry,
+                 "Boom geometry file (deploy/params/boom-geometry.yaml): enables tool-space goals "
+                 "(drill-at, approach, retract)")
       ->check(CLI::ExistingFile);
   bt::add_transport_options(app, opt.transport);
   app.add_flag("--self-clock", opt.self_clock,
@@ -90,6 +95,16 @@ int main(int argc, char** argv) {
   } catch (const bolter::config::ConfigError& e) {
     spdlog::error("invalid parameter file:\n{}", e.what());
     return 2;
+  }
+  std::optional<bolter::kinematics::Boom> boom;
+  if (!opt.geometry.empty()) {
+    try {
+      boom.emplace(bolter::kinematics::load_geometry(opt.geometry),
+                   bolter::kinematics::load_joint_limits(opt.params));
+    } catch (const std::exception& e) {
+      spdlog::error("--geometry {}: {}", opt.geometry, e.what());
+      return 2;
+    }
   }
   bolter::planner::JointArray start{};
   if (opt.self_clock) {
@@ -136,7 +151,7 @@ int main(int argc, char** argv) {
     // One lock serializes the adapter between the state, goal and e-stop callbacks. It is
     // contended only while a goal or an e-stop is being decided (microseconds, rarely).
     std::mutex mutex;
-    bolter::planner_service::PlannerAdapter adapter(params);
+    bolter::planner_service::PlannerAdapter adapter(params, std::move(boom));
     const bool log = !opt.quiet;
 
     // Called with the lock held. Statuses are few (a goal's life is about four of them).

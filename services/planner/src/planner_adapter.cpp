@@ -38,8 +38,8 @@ planner::AuthorityAction from_msg(msg::AuthorityAction a) {
 
 }  // namespace
 
-PlannerAdapter::PlannerAdapter(const config::Params& params)
-    : planner_(params),
+PlannerAdapter::PlannerAdapter(const config::Params& params, std::optional<kinematics::Boom> boom)
+    : planner_(params, std::move(boom)),
       ts_(params.sample_time_s()),
       authority_(planner::CommandAuthority::timeout_ticks_of(params.planner.authority_timeout_s,
                                                              params.sample_time_s())) {
@@ -137,6 +137,7 @@ bool PlannerAdapter::on_joint_state(const msg::JointState& state) {
     stamp_offset_ns_ =
         state.header().stamp_ns() - std::llround(static_cast<double>(tick) * ts_ * 1e9);
     planner_.initialize(tick, first_positions_);
+    latest_positions_ = first_positions_;
     step_and_fill(tick);
     gate_.answered(tick);
     return true;
@@ -148,12 +149,15 @@ bool PlannerAdapter::on_joint_state(const msg::JointState& state) {
   switch (gate_.classify(tick)) {
     case services::TickArrival::kFirst:
     case services::TickArrival::kNext:
+      planner_.observe(latest_positions_);
+      latest_positions_[static_cast<std::size_t>(joint - 1)] = state.position();
       state_tick_ = tick;
       seen_mask_ = bit;
       step_and_fill(tick);
       gate_.answered(tick);
       return true;
     case services::TickArrival::kRepeat:
+      latest_positions_[static_cast<std::size_t>(joint - 1)] = state.position();
       if ((seen_mask_ & bit) == 0) {
         seen_mask_ |= bit;  // another joint of the tick already answered
         return false;
@@ -228,6 +232,11 @@ void PlannerAdapter::on_goal(const msg::OperatorGoal& goal) {
   g.jog_duration_s = goal.jog_duration_s();
   g.duration_s = goal.duration_s();
   g.effect_tick = goal.header().tick();
+  for (std::size_t i = 0; i < 3; ++i) {  // idl/bolter.idl: target[] carries the tool pose
+    g.tool_position[i] = goal.target()[i];
+    g.tool_direction[i] = goal.target()[3 + i];
+  }
+  g.feed_distance = goal.target()[0];
   planner_.submit(g);
   collect_statuses();
 }

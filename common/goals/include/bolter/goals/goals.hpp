@@ -16,17 +16,20 @@
 
 namespace bolter::goals {
 
-enum class Kind { kMove, kPose, kJog, kStop, kHold, kEstop };
+enum class Kind { kMove, kPose, kJog, kStop, kHold, kEstop, kToolPose, kFeed };
 
 struct Goal {
   Kind kind = Kind::kHold;
-  std::array<double, 6> targets{};  // kMove: joint targets, m
-  std::string pose;                 // kPose: a pose of the planner's parameter file
-  int joint = 0;                    // kJog: joint id 1..6
-  double velocity = 0.0;            // kJog: m/s, signed, not 0
-  double jog_seconds = 0.0;         // kJog: 0 = until the next goal (or the joint's limit)
-  double duration = 0.0;            // kMove/kPose: 0 = as fast as the limits allow
-  bool engage = false;              // kEstop: on (true) / off
+  std::array<double, 6> targets{};        // kMove: joint targets, m
+  std::string pose;                       // kPose: a pose of the planner's parameter file
+  int joint = 0;                          // kJog: joint id 1..6
+  double velocity = 0.0;                  // kJog: m/s, signed, not 0
+  double jog_seconds = 0.0;               // kJog: 0 = until the next goal (or the joint's limit)
+  double duration = 0.0;                  // kMove/kPose: 0 = as fast as the limits allow
+  bool engage = false;                    // kEstop: on (true) / off
+  std::array<double, 3> tool_position{};  // kToolPose: the bit, machine frame, m
+  std::array<double, 3> tool_direction{0.0, 0.0, 1.0};  // kToolPose: the feed axis (not 0)
+  double feed = 0.0;  // kFeed: m along the feed axis, not 0 (+ approach, - retract)
   bool operator==(const Goal&) const = default;
 };
 
@@ -39,9 +42,9 @@ struct GoalResult {
   std::string error;
 };
 
-// The goal commands: move, pose, jog, stop, hold, estop.
+// The goal commands: move, pose, jog, stop, hold, estop, drill-at, approach, retract.
 bool is_goal_command(std::string_view word);
-std::string_view goal_commands();  // "move, pose, jog, stop, hold, estop"
+std::string_view goal_commands();  // "move, pose, jog, stop, hold, estop, drill-at, ..."
 
 // One goal from its words (`words[0]` is the command).
 GoalResult parse(std::span<const std::string> words, JointNames names = {});

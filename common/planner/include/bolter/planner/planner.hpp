@@ -37,13 +37,16 @@
 #include <bolter/msgs.hpp>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "bolter/config/params.hpp"
+#include "bolter/kinematics/boom.hpp"
 #include "bolter/planner/profile.hpp"
+#include "bolter/planner/tool_path.hpp"
 
 namespace bolter::planner {
 
@@ -71,6 +74,9 @@ struct Goal {
   double jog_duration_s = 0.0;    // kJog, 0 = to the limit (until the next goal)
   double duration_s = 0.0;        // kMoveJoints / kNamedPose: 0 = as fast as the limits allow
   std::uint64_t effect_tick = 0;  // motion time origin; 0 = the last published tick
+  std::array<double, 3> tool_position{};   // GOAL_TOOL_POSE: the bit, machine frame, m
+  std::array<double, 3> tool_direction{};  // GOAL_TOOL_POSE: the feed axis (any length)
+  double feed_distance = 0.0;              // GOAL_FEED: m along the feed axis, signed
 };
 
 // The IDL's goal states (GOAL_ACCEPTED, GOAL_REJECTED, GOAL_ACTIVE, GOAL_COMPLETED,
@@ -98,7 +104,20 @@ class Planner {
   static constexpr std::size_t kMaxPending = 16;
   static constexpr std::size_t kMaxEvents = 2 * kMaxPending + 8;
 
-  explicit Planner(const config::Params& params);
+  // Without a boom, tool-space goals (GOAL_TOOL_POSE, GOAL_FEED) are rejected.
+  explicit Planner(const config::Params& params,
+                   std::optional<kinematics::Boom> boom = std::nullopt);
+  // Tool-space goals: the drill bit's pose. A GOAL_TOOL_POSE target is solved through the IK
+  // (seeded from where the motion starts, the feed at the geometry's positioning extension);
+  // an unreachable, out-of-limit or singular target is rejected with the IK's reason. The
+  // motion is the straight line of tool_path.hpp when every grid point solves, else the joint
+  // space line to the IK's solution; the accepted status's reason says which and why. GOAL_FEED
+  // moves drill_feed alone (the bit moves along the feed axis, one to one). A tool-space goal
+  // completes kSettleS after its motion ends, its status reason giving the bit's positioning
+  // error from the measured rods (observe()) through the forward kinematics.
+  static constexpr double kSettleS = 0.5;
+  // The measured rod extensions of a complete plant tick (the adapter: before step()).
+  void observe(const JointArray& measured_positions);
 
   // Starts holding at the measured positions of plant tick `tick` (the first state seen).
   void initialize(std::uint64_t tick, const JointArray& measured_positions);
@@ -149,6 +168,9 @@ class Planner {
     double jog_duration_s = 0.0;
     double duration_s = 0.0;
     std::uint64_t effect_tick = 0;
+    std::array<double, 3> tool_position{};
+    std::array<double, 3> tool_direction{};
+    double feed_distance = 0.0;
   };
   // A motion along x = origin + delta * u(t), u from profile, t = (tick - start_tick) Ts.
   struct Motion {
@@ -159,7 +181,18 @@ class Planner {
     JerkProfile profile;
     ProfileLimits stop_limits{};  // u-space limits a stop of this motion uses
     std::uint64_t start_tick = 0;
-    JointArray end{};  // positions at the end (exact target for moves)
+    JointArray end{};   // positions at the end (exact target for moves)
+    int path = -1;      // index into paths_: the rods follow that tool path along u
+    bool tool = false;  // a tool-space goal: measured when it settles
+    Eigen::Vector3d tool_target{0, 0, 0};
+    Eigen::Vector3d tool_direction{0, 0, 1};
+  };
+  // A tool-space goal whose motion ended: completed with the measured bit error at `due`.
+  struct Measurement {
+    std::uint64_t goal_id = 0;
+    std::uint64_t due = 0;
+    Eigen::Vector3d target{0, 0, 0};
+    Eigen::Vector3d direction{0, 0, 1};
   };
 
   JointArray positions_of(const Motion& m, const ProfileState& u) const;
@@ -168,6 +201,13 @@ class Planner {
   Motion stop_of(const Motion& m, std::uint64_t tick) const;
   bool plan_move(const Pending& g, const JointArray& from, Motion& out, GoalEvent& rejection);
   bool plan_jog(const Pending& g, const JointArray& from, Motion& out, GoalEvent& rejection);
+  // Tool-space goals (tool_goals.cpp); `note` is the accepted status's reason.
+  bool plan_tool(const Pending& g, const JointArray& from, Motion& out, GoalEvent& rejection,
+                 GoalEvent& note);
+  bool plan_feed(const Pending& g, const JointArray& from, Motion& out, GoalEvent& rejection,
+                 GoalEvent& note);
+  std::string validate_tool(const Goal& goal, Pending& p) const;
+  void finish_measurement(std::uint64_t tick);
   bool activate(const Pending& g, std::uint64_t anchor);
   // Completes (and hands over) every motion that ends at or before `tick`.
   void settle(std::uint64_t tick);
@@ -177,6 +217,12 @@ class Planner {
   void hold_at(const JointArray& positions);
   GoalEvent& emit(std::uint64_t goal_id, GoalState state, std::uint64_t tick);
   std::string joint_label(int id) const;
+
+  std::optional<kinematics::Boom> boom_;
+  std::array<ToolPath, 2> paths_{};  // the running motion's and the newly planned one's
+  JointArray observed_{};
+  bool have_observed_ = false;
+  Measurement measurement_;  // goal_id 0: none
 
   std::array<JointLimits, kJoints> limits_{};
   std::array<std::string, kJoints> names_{};

@@ -45,7 +45,9 @@ struct AdapterCounters {
 
 class PlannerAdapter {
  public:
-  explicit PlannerAdapter(const config::Params& params);
+  // Without a boom (no geometry file) tool-space goals are rejected by the planner.
+  explicit PlannerAdapter(const config::Params& params,
+                          std::optional<kinematics::Boom> boom = std::nullopt);
 
   // bolter/joint_state. True when setpoints() holds a set to publish now.
   bool on_joint_state(const msg::JointState& state);
@@ -98,6 +100,9 @@ class PlannerAdapter {
   std::uint64_t state_tick_ = 0;
   unsigned seen_mask_ = 0;
   planner::JointArray first_positions_{};
+  // The newest measured position per joint: at the first state of tick k it holds tick k-1's
+  // (complete in lockstep), which the planner measures tool-space goals with.
+  planner::JointArray latest_positions_{};
   // stamp_ns - tick * Ts of the plant's states: simulated (0) in lockstep, the epoch in real time.
   std::int64_t stamp_offset_ns_ = 0;
 
