@@ -19,3 +19,9 @@ bolter_add_unit_test(bolter_planner_goals_test SOURCES test/planner_goals_test.c
 # Command authority (authority.hpp): grant, refusal, release, keep-alive lapse, implicit grant.
 bolter_add_unit_test(bolter_planner_authority_test SOURCES test/authority_test.cpp
   LIBS bolter::planner)
+# Tool-space goals on the shipped boom: the straight line, the joint-space fallback, refusals,
+# approach/retract, the measured bit error.
+bolter_add_unit_test(bolter_planner_tool_goals_test SOURCES test/tool_goals_test.cpp
+  LIBS bolter::planner)
+target_compile_definitions(bolter_planner_tool_goals_test PRIVATE
+  BOLTER_PARAMS_DIR="${BOLTER_SOURCE_DIR}/deploy/params")
