@@ -80,3 +80,10 @@ foreach(entry
     COMMAND $<TARGET_FILE:transport_profile_system_test> --gtest_filter=${filter}
     LABELS system TIMEOUT 90)
 endforeach()
+
+# A bolting plan (deploy/plans/roof-3x3.yaml) in a lockstep run: every hole within 2 mm and
+# 0.2 deg at the bit, recorded, and its replay check EQUAL (bolting_plan_test.py).
+bolter_add_dds_test(system.bolting_plan
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bolting_plan_test.py
+          ${PROJECT_BINARY_DIR} ${BOLTER_SOURCE_DIR}
+  LABELS system TIMEOUT 600)

@@ -9,9 +9,9 @@ bolter_add_unit_test(bolter_console_commands_test SOURCES test/commands_test.cpp
   LIBS bolter_console_commands)
 
 add_executable(bolter-console src/main.cpp src/session.cpp src/status_display.cpp
-  src/authority.cpp)
+  src/authority.cpp src/plan.cpp)
 target_link_libraries(bolter-console PRIVATE bolter_console_commands bolter::transport
-  bolter::config CLI11::CLI11 fmt::fmt Threads::Threads)
+  bolter::config bolter::bolting CLI11::CLI11 fmt::fmt Threads::Threads)
 bolter_warnings(bolter-console)
 target_link_libraries(bolter-console PRIVATE bolter::app)
 

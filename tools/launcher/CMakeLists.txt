@@ -16,7 +16,8 @@ bolter_add_unit_test(launcher_test
 add_executable(bolter-launch src/main.cpp src/options.cpp src/isolation.cpp src/launch.cpp
                              src/supervision.cpp src/scenario_run.cpp src/run_report.cpp)
 target_link_libraries(bolter-launch PRIVATE bolter_launcher bolter::transport bolter::config
-                                            bolter::app CLI11::CLI11 fmt::fmt)
+                                            bolter::app bolter::bolting bolter::planner CLI11::CLI11
+                                            fmt::fmt)
 bolter_warnings(bolter-launch)
 
 # bolter-deploy-gen: per-host DDS configurations and systemd units from a deployment file.

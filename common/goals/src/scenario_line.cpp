@@ -30,6 +30,21 @@ LineResult parse_scenario_line(std::string_view text, JointNames names) {
     l.expect_reject = true;
     w.pop_back();
   }
+  if (w[1] == "plan" || w[1] == "confirm") {
+    const bool plan = w[1] == "plan";
+    if (l.expect_reject || w.size() != (plan ? 3u : 2u)) {
+      r.error = plan ? std::string("plan needs one FILE (a bolting plan, common/bolting)")
+                     : fmt::format("confirm takes no arguments, got '{}'",
+                                   w.size() > 2 ? w[2] : std::string("expect-reject"));
+      return r;
+    }
+    if (plan)
+      l.plan = w[2];
+    else
+      l.confirm = true;
+    r.line = l;
+    return r;
+  }
   if (w[1] == "end") {
     if (w.size() > 2 || l.expect_reject) {
       r.error = fmt::format("end takes no arguments, got '{}'",
@@ -50,6 +65,8 @@ LineResult parse_scenario_line(std::string_view text, JointNames names) {
 }
 
 std::string format(const ScenarioLine& l) {
+  if (!l.plan.empty()) return fmt::format("{} plan {}", l.time_s, l.plan);
+  if (l.confirm) return fmt::format("{} confirm", l.time_s);
   return fmt::format("{} {}{}", l.time_s, l.goal ? format(*l.goal) : std::string("end"),
                      l.expect_reject ? " expect-reject" : "");
 }

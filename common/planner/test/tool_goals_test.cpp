@@ -222,9 +222,9 @@ TEST_F(ToolGoals, CompletesOnceSettledWithTheMeasuredBitError) {
       }
   }
   EXPECT_EQ(reason, "bit error 1.000 mm 0.0000 deg");
-  // kSettleS = 0.5 s (500 ticks of 1 ms) after the motion's end tick, the first tick the planner
-  // holds (its setpoint is the target).
-  EXPECT_EQ(completed_at, motion_end + 500);
+  // kSettleS (1.5 s = 1500 ticks of 1 ms) after the motion's end tick, the first tick the
+  // planner holds (its setpoint is the target).
+  EXPECT_EQ(completed_at, motion_end + 1500);
 }
 
 }  // namespace

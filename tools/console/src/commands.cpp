@@ -16,7 +16,7 @@ namespace {
 
 constexpr std::string_view kConsoleCommands =
     "status, wait, wait-done, wait-services, set, tune, shaper, feedforward, load, authority, "
-    "help, quit";
+    "plan, confirm, help, quit";
 constexpr const char* kShaperTypes[] = {"none", "zv", "zvd", "zvdd", "ei", "ei2", "ei3", "mzv"};
 
 bool parse_number(const std::string& word, double& out, std::string& error, std::string_view what) {
@@ -264,6 +264,14 @@ ParseResult parse_command(std::string_view raw, goals::JointNames joints) {
       if (w[i] == "timeout") return fail("wait-services: 'timeout SECONDS' goes last");
       c.services.push_back(w[i]);
     }
+  } else if (name == "plan") {
+    if (n != 1)
+      return fail("plan needs one FILE (a bolting plan, e.g. deploy/plans/roof-3x3.yaml)");
+    c.kind = CommandKind::kPlan;
+    c.file = w[1];
+  } else if (name == "confirm") {
+    if (n != 0) return fail(fmt::format("confirm takes no arguments, got '{}'", w[1]));
+    c.kind = CommandKind::kConfirm;
   } else {
     return fail(fmt::format("unknown command '{}' (commands: {}, {})", name, goals::goal_commands(),
                             kConsoleCommands));
@@ -318,6 +326,11 @@ std::string help_text() {
   authority status                      who holds command authority, since when, and the last
                                         decision; goals from a station without it are rejected
                                         (with none held, a goal takes it); estop always works
+  plan FILE                             a bolting plan, hole by hole: each hole is positioned
+                                        at its standoff, then waits for confirm (needs
+                                        --geometry; every hole is checked before anything moves)
+  confirm                               drill the positioned hole (approach, retract), then
+                                        position the next
   help | quit | exit
 )",
                      goals::help_text());

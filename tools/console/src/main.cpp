@@ -53,6 +53,10 @@ int main(int argc, char** argv) {
                  "Parameter file, for joint names (jog by name, status table)")
       ->check(CLI::ExistingFile)
       ->capture_default_str();
+  app.add_option("--geometry", opt.geometry,
+                 "Boom geometry file (deploy/params/boom-geometry.yaml): bolting plans' holes are "
+                 "checked through its inverse kinematics")
+      ->check(CLI::ExistingFile);
   bt::add_transport_options(app, opt.transport);
   app.add_option("--timeout", opt.timeout_s,
                  "Seconds to wait for the planner to match and to decide each goal")

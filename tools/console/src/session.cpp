@@ -148,6 +148,10 @@ int Session::run(const bc::Command& c) {
       return wait_services(c.services, c.has_seconds ? c.seconds : opt_.timeout_s);
     case bc::CommandKind::kAuthority:
       return authority(c.authority);
+    case bc::CommandKind::kPlan:
+      return start_plan(c.file);
+    case bc::CommandKind::kConfirm:
+      return confirm_plan();
     case bc::CommandKind::kHelp:
       std::cout << bc::help_text();
       return kExitOk;
@@ -252,8 +256,10 @@ int Session::send_goal(const bc::Command& c) {
     return kExitRejected;
   }
   goal_accepted_ = true;
-  say(fmt::format("goal {} accepted: {} (planned {:.3f} s)", number, c.text,
-                  decision->planned_duration_s()));
+  // A tool-space goal's accepted reason is the path the planner chose (straight or joint space).
+  say(fmt::format("goal {} accepted: {} (planned {:.3f} s){}", number, c.text,
+                  decision->planned_duration_s(),
+                  decision->reason().size() ? ": " + decision->reason().to_string() : ""));
   return kExitOk;
 }
 

@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "bolter/bolting/runner.hpp"
 #include "bolter/console/commands.hpp"
 
 namespace bolter::console_cli {
@@ -39,6 +40,7 @@ std::int64_t realtime_ns();
 struct Options {
   std::string file;
   std::string params;
+  std::string geometry;  // the boom's geometry: bolting plans are checked through its IK
   bt::ParticipantOptions transport;
   double timeout_s = 5.0;         // planner match and goal decision
   double done_timeout_s = 120.0;  // wait-done without its own timeout
@@ -105,6 +107,11 @@ class Session {
   // heartbeat is volatile: a newcomer hears each service within one of its periods).
   int wait_services(const std::vector<std::string>& names, double timeout_s);
   int wait_done(double timeout_s);
+  // Bolting plans (plan.cpp): read and check the plan, then drive it to its next confirmation
+  // point (or its end); confirm drives it on.
+  int start_plan(const std::string& file);
+  int confirm_plan();
+  int drive_plan();
   void pause(std::chrono::duration<double> d);
 
   // Command authority (authority.cpp). request/release: sent (re-sent with the same id) until
@@ -149,6 +156,7 @@ class Session {
   bt::Reader<msg::ControllerStatus> controller_reader_;
   bt::Reader<msg::Heartbeat> heartbeat_reader_;
   Observed seen_;
+  std::optional<bolter::bolting::PlanRunner> plan_;
   std::string source_;
   std::uint64_t next_goal_id_ = 0;
   std::uint64_t change_seq_ = 0;

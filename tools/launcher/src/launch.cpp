@@ -69,7 +69,8 @@ int Launch::run() {
   if (scenario_) {
     end_tick_ = to_tick(scenario_->end_time_s);
     if (dep_.mode == bl::Mode::kLockstep)
-      for (const auto& st : scenario_->steps) breakpoints_.push_back(goal_tick(st));
+      for (const auto& st : scenario_->steps)
+        if (!st.confirm) breakpoints_.push_back(goal_tick(st));  // a plan answers its confirms
   } else if (opt_.duration_s > 0) {
     end_tick_ = to_tick(opt_.duration_s);
   }
@@ -112,10 +113,11 @@ int Launch::run() {
       status_reader_ = participant_->create_reader<msg::GoalStatus>(
           "bolter/goal_status",
           bt::ReaderOptions<msg::GoalStatus>{.on_sample = [this](const msg::GoalStatus& s) {
-            if (s.state() != msg::GOAL_ACCEPTED && s.state() != msg::GOAL_REJECTED &&
-                s.state() != msg::GOAL_ACTIVE)
-              return;
             std::lock_guard lk(seen_.m);
+            if (s.state() == msg::GOAL_COMPLETED || s.state() == msg::GOAL_STOPPED) {
+              seen_.goal_end.emplace(s.goal_id(), s);
+              return;
+            }
             seen_.goal_status.emplace(s.goal_id(), s);
           }});
       run_state_reader_ = participant_->create_reader<msg::RunState>(

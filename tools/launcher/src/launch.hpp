@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "bolter/bolting/plan.hpp"
 #include "bolter/launcher/deployment.hpp"
 #include "bolter/launcher/scenario.hpp"
 #include "bolter/launcher/supervisor.hpp"
@@ -50,6 +51,7 @@ struct Observed {
   std::optional<std::uint64_t> plant_tick;  // newest ArmState tick
   std::set<std::uint64_t> paused_at;        // RunState RUN_PAUSED ticks from the emulator
   std::map<std::uint64_t, msg::GoalStatus> goal_status;  // first decisive status per goal
+  std::map<std::uint64_t, msg::GoalStatus> goal_end;     // completed or stopped, per goal
 };
 
 class Launch {
@@ -62,6 +64,7 @@ class Launch {
         has_plant_(has_plant) {}
 
   int run();
+  void set_plan(std::optional<bolter::bolting::Plan> plan) { plan_ = std::move(plan); }
 
  private:
   bool start_processes();
@@ -98,6 +101,9 @@ class Launch {
     return std::max<std::uint64_t>(1, to_tick(st.time_s));
   }
   bool publish_goal_and_wait(const bl::ScenarioStep& st, std::uint64_t tick);
+  // The goal id publish_goal_and_wait used last.
+  std::uint64_t last_goal_id() const { return next_goal_id_ - 1; }
+  void write_event(const std::string& kind, const std::string& text, std::uint64_t tick);
   void report_metrics();
   void report_recording();
   std::string live_hint() const;
@@ -110,6 +116,7 @@ class Launch {
   Options opt_;
   bl::Deployment dep_;
   std::optional<bl::Scenario> scenario_;
+  std::optional<bolter::bolting::Plan> plan_;
   double ts_;
   bool has_plant_;  // the deployment runs a plant emulator (on this host or another)
   std::optional<bl::Host> host_;

@@ -117,6 +117,46 @@ bool check_option_combinations(const Options& opt) {
   return true;
 }
 
+namespace {
+
+// The scenario's bolting plan, every hole checked through the IK of the boom the deployment's
+// planner runs (its --geometry, relative to the working directory the processes inherit) and
+// the parameter file's limits, before anything starts.
+bolter::bolting::Plan load_checked_plan(const bl::Scenario& sc, const bl::Deployment& dep) {
+  const bl::ScenarioStep* step = nullptr;
+  for (const auto& s : sc.steps)
+    if (!s.plan.empty()) step = &s;
+  const auto where = fmt::format("{}:{}", sc.file.string(), step->line);
+  if (dep.mode != bl::Mode::kLockstep)
+    throw bl::ScenarioError(where +
+                            ": a plan line needs a lockstep deployment (bolter-console "
+                            "runs bolting plans in real time)");
+  if (dep.params.empty())
+    throw bl::ScenarioError(where + ": a plan needs the deployment's parameter file (params)");
+  std::string geometry;
+  for (const auto& p : dep.processes) {
+    if (fs::path(p.service).filename() != "bolter-planner") continue;
+    for (std::size_t i = 0; i + 1 < p.args.size(); ++i)
+      if (p.args[i] == "--geometry") geometry = p.args[i + 1];
+  }
+  if (geometry.empty())
+    throw bl::ScenarioError(where +
+                            ": a plan needs tool-space goals: the deployment's planner "
+                            "runs without --geometry FILE");
+  bolter::bolting::Plan plan;
+  try {
+    plan = bolter::bolting::load_plan(step->plan.string());
+    const bolter::kinematics::Boom boom(bolter::kinematics::load_geometry(geometry),
+                                        bolter::kinematics::load_joint_limits(dep.params.string()));
+    bolter::bolting::check(plan, boom);
+  } catch (const std::exception& e) {
+    throw bl::ScenarioError(fmt::format("{}: {}", where, e.what()));
+  }
+  return plan;
+}
+
+}  // namespace
+
 std::optional<Prepared> prepare(Options& opt) {
   // Validate everything before any process (or namespace) exists.
   Prepared out;
@@ -158,6 +198,7 @@ std::optional<Prepared> prepare(Options& opt) {
       for (const auto& j : params.joints) joint_names.push_back(j.name);
     }
     if (!opt.scenario.empty()) scenario = bl::parse_scenario_file(opt.scenario, joint_names);
+    if (scenario && scenario->has_plan()) out.plan = load_checked_plan(*scenario, dep);
     if (opt.no_record)
       std::erase_if(dep.processes, [](const bl::ProcessSpec& p) {
         return fs::path(p.service).filename() == "bolter-recorder";

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "bolter/bolting/plan.hpp"
 #include "bolter/launcher/deployment.hpp"
 #include "bolter/launcher/scenario.hpp"
 
@@ -52,6 +53,7 @@ bool check_option_combinations(const Options& opt);
 struct Prepared {
   bolter::launcher::Deployment dep;
   std::optional<bolter::launcher::Scenario> scenario;
+  std::optional<bolter::bolting::Plan> plan;  // the scenario's plan line: read and IK-checked
   double ts = 0.001;
   bool has_plant = false;
 };

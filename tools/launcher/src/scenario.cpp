@@ -24,6 +24,7 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& fi
   std::string raw;
   int line_no = 0;
   bool ended = false;
+  bool planned = false;
   double last_time = 0.0;
   while (std::getline(in, raw)) {
     ++line_no;
@@ -36,21 +37,39 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& fi
       fail(file, line_no,
            fmt::format("time {} is earlier than the previous step's {}", l.time_s, last_time));
     last_time = l.time_s;
-    if (!l.goal) {
+    if (l.is_end()) {
       sc.end_time_s = l.time_s;
       ended = true;
       continue;
     }
+    ScenarioStep st;
+    st.time_s = l.time_s;
+    st.line = line_no;
+    st.text = raw.substr(0, raw.find('#'));
+    if (!l.plan.empty()) {
+      if (planned) fail(file, line_no, "a second plan line (a scenario runs one bolting plan)");
+      planned = true;
+      const std::filesystem::path p = l.plan;
+      st.plan = (p.is_relative() ? file.parent_path() / p : p).lexically_normal();
+      sc.steps.push_back(st);
+      continue;
+    }
+    if (l.confirm) {
+      if (!planned) fail(file, line_no, "confirm before any plan line (it answers a plan)");
+      st.confirm = true;
+      sc.steps.push_back(st);
+      continue;
+    }
+    if (planned)
+      fail(file, line_no,
+           "a goal after the plan line (the plan runs to its last hole: only confirm lines and "
+           "end may follow it)");
     if (l.goal->kind == goals::Kind::kEstop)
       fail(file, line_no,
            "estop is not a scenario goal (the launcher sends planner goals; the emergency stop "
            "is bolter-console's 'estop on|off')");
-    ScenarioStep st;
-    st.time_s = l.time_s;
     st.goal = *l.goal;
     st.expect_reject = l.expect_reject;
-    st.line = line_no;
-    st.text = raw.substr(0, raw.find('#'));
     sc.steps.push_back(st);
   }
   if (!ended) fail(file, line_no, "missing the final '<time_s> end' line");

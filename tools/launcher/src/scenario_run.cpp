@@ -1,10 +1,12 @@
 // The scenario's side of a run: the start gate, breakpoints (lockstep), goals and their status.
 #include <fmt/format.h>
 
+#include <bolter/bolting/runner.hpp>
 #include <bolter/goals/goals.hpp>
 #include <bolter/log/log.hpp>
 #include <cmath>
 
+#include "bolter/planner/planner.hpp"
 #include "launch.hpp"
 
 namespace bolter::launch_cli {
@@ -62,6 +64,17 @@ bool Launch::publish_goal_and_wait(const bl::ScenarioStep& st, std::uint64_t tic
   return true;
 }
 
+void Launch::write_event(const std::string& kind, const std::string& text, std::uint64_t tick) {
+  msg::RunEvent e;
+  e.header().seq(next_event_seq_++);
+  e.header().tick(tick);
+  e.header().stamp_ns(
+      static_cast<std::int64_t>(std::llround(static_cast<double>(tick) * ts_ * 1e9)));
+  e.kind(kind.substr(0, 32));
+  e.text(text.substr(0, 256));
+  event_writer_.write(e);
+}
+
 bool Launch::run_scenario() {
   // Releases the pause before `from`: to run freely (RUN_RESUME) or to pause again before `to`.
   auto release = [&](std::uint64_t from, std::optional<std::uint64_t> to) {
@@ -116,6 +129,115 @@ bool Launch::run_scenario() {
     return false;
   };
 
+  // Pauses the plant before `to` (from the pause before `from`).
+  auto step_to = [&](std::uint64_t from, std::uint64_t to) {
+    release(from, to);
+    if (wait_paused(to, from)) return true;
+    if (plant_finished_)
+      warn(
+          fmt::format("the run ended (its end line) before the plan reached tick {}: move the "
+                      "end line later",
+                      to));
+    failed_ = true;
+    return false;
+  };
+  // A bolting plan from the pause before `tick`, hole by hole (bolting/runner.hpp): each goal
+  // at the tick the plant pauses at, its end awaited by stepping the plant (deterministic: the
+  // steps follow from the planned durations), each confirmation from the next confirm line.
+  // The pause the plan ends at, or nullopt (failed).
+  auto run_plan =
+      [&](const bl::ScenarioStep& st, std::uint64_t tick,
+          std::vector<const bl::ScenarioStep*> confirms) -> std::optional<std::uint64_t> {
+    bolter::bolting::PlanRunner runner(*plan_);
+    say(fmt::format("plan {}: {} holes, boom {}, every hole inside the workspace", st.plan.string(),
+                    plan_->holes.size(), plan_->boom));
+    std::size_t next_confirm = 0;
+    const auto settle = to_tick(bolter::planner::Planner::kSettleS);
+    while (runner.phase() != bolter::bolting::PlanRunner::Phase::kDone) {
+      if (runner.phase() == bolter::bolting::PlanRunner::Phase::kFailed) {
+        warn(runner.describe());
+        failed_ = true;
+        return std::nullopt;
+      }
+      if (runner.phase() == bolter::bolting::PlanRunner::Phase::kWaitConfirm) {
+        if (next_confirm == confirms.size()) {
+          warn(fmt::format("scenario line {}: {}, but no confirm line is left", st.line,
+                           runner.describe()));
+          failed_ = true;
+          return std::nullopt;
+        }
+        const bl::ScenarioStep& c = *confirms[next_confirm++];
+        const std::uint64_t at = std::max(tick, to_tick(c.time_s));
+        if (at > tick && !step_to(tick, at)) return std::nullopt;
+        tick = at;
+        say(fmt::format("t={:.3f} s confirm (line {}): {}", static_cast<double>(tick) * ts_, c.line,
+                        runner.describe()));
+        write_event("plan_confirm", runner.describe(), tick);
+        runner.confirm();
+        continue;
+      }
+      bl::ScenarioStep g;
+      g.goal = runner.goal();
+      g.line = st.line;
+      g.text = runner.describe();
+      if (!publish_goal_and_wait(g, tick)) return std::nullopt;
+      const auto id = last_goal_id();
+      msg::GoalStatus decided;
+      {
+        std::lock_guard lk(seen_.m);
+        decided = seen_.goal_status.at(id);
+      }
+      runner.sent();
+      if (decided.state() == msg::GOAL_REJECTED) {
+        runner.finished(false, decided.reason().to_string());
+        continue;
+      }
+      // Completed kSettleS after the motion (planner.hpp); the status may trail the pause.
+      std::uint64_t until =
+          tick + static_cast<std::uint64_t>(std::ceil(decided.planned_duration_s() / ts_ - 1e-6)) +
+          settle + 1;
+      std::optional<msg::GoalStatus> end;
+      for (int round = 0; !end && round < 200; ++round) {
+        if (!step_to(tick, until)) return std::nullopt;
+        tick = until;
+        const auto deadline = Clock::now() + std::chrono::duration<double>(opt_.goal_timeout_s);
+        while (!end && Clock::now() < deadline && !interrupted()) {
+          {
+            std::lock_guard lk(seen_.m);
+            if (auto it = seen_.goal_end.find(id); it != seen_.goal_end.end()) end = it->second;
+          }
+          if (!end) pump(2ms);
+          if (round > 0 || end) break;  // the first pause is planned to see it: wait for it
+        }
+        if (!end && round == 0)
+          warn(fmt::format("goal {} had not ended by tick {} (its planned duration plus the "
+                           "planner's settle time): stepping on",
+                           id, tick));
+        until = tick + 50;
+      }
+      if (!end) {
+        warn(fmt::format("scenario line {}: goal {} did not end: {}", st.line, id,
+                         runner.describe()));
+        failed_ = true;
+        return std::nullopt;
+      }
+      const std::string reason = end->reason().to_string();
+      say(fmt::format("t={:.3f} s goal {} {} ({})", static_cast<double>(end->header().tick()) * ts_,
+                      id, bolter::goals::state_name(end->state()), reason));
+      const bool was_positioning = runner.goal().kind == bolter::goals::Kind::kToolPose;
+      runner.finished(end->state() == msg::GOAL_COMPLETED, reason);
+      if (was_positioning && !runner.results().empty() &&
+          runner.phase() == bolter::bolting::PlanRunner::Phase::kWaitConfirm) {
+        const auto& r = runner.results().back();
+        const auto text = fmt::format("hole {} ({}): {}", r.number, r.label, reason);
+        say(fmt::format("plan {}", text));
+        write_event("plan_hole", text, tick);
+      }
+    }
+    say(fmt::format("plan {}: {} holes drilled", st.plan.string(), runner.results().size()));
+    return tick;
+  };
+
   std::vector<bl::ScenarioStep> steps =
       scenario_ ? scenario_->steps : std::vector<bl::ScenarioStep>{};
   size_t next = 0;
@@ -141,8 +263,18 @@ bool Launch::run_scenario() {
     for (size_t i = 0; i < breakpoints_.size(); ++i) {
       const auto b = breakpoints_[i];
       if (!wait_paused(b, i ? std::optional(breakpoints_[i - 1]) : std::nullopt)) return false;
-      while (next < steps.size() && goal_tick(steps[next]) == b)
+      while (next < steps.size() && goal_tick(steps[next]) == b) {
+        if (!steps[next].plan.empty()) {  // the last goal line: confirm lines and end follow
+          std::vector<const bl::ScenarioStep*> confirms;
+          for (std::size_t k = next + 1; k < steps.size(); ++k)
+            if (steps[k].confirm) confirms.push_back(&steps[k]);
+          const auto done = run_plan(steps[next], b, confirms);
+          if (!done) return false;
+          release(*done, std::nullopt);
+          return true;
+        }
         if (!publish_goal_and_wait(steps[next++], b)) return false;
+      }
       release(b, i + 1 < breakpoints_.size() ? std::optional(breakpoints_[i + 1]) : std::nullopt);
     }
   } else {

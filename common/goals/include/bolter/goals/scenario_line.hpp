@@ -1,7 +1,8 @@
 #pragma once
-// A scenario line: a goal command with a time in front, "T COMMAND [expect-reject]", or the
-// closing "T end" (common/goals/README.md). The file-level rules (non-decreasing times, end
-// last) are the scenario reader's.
+// A scenario line: a goal command with a time in front, "T COMMAND [expect-reject]", a bolting
+// plan "T plan FILE" (common/bolting), the operator's go-ahead at a plan's confirmation point
+// "T confirm", or the closing "T end" (common/goals/README.md). The file-level rules
+// (non-decreasing times, end last) are the scenario reader's.
 #include <optional>
 #include <string>
 #include <string_view>
@@ -12,8 +13,11 @@ namespace bolter::goals {
 
 struct ScenarioLine {
   double time_s = 0.0;         // simulated seconds from the start of the run, >= 0
-  std::optional<Goal> goal;    // nullopt: "end"
+  std::optional<Goal> goal;    // nullopt: "end", "plan" or "confirm"
   bool expect_reject = false;  // the planner must reject this goal
+  std::string plan;            // "plan FILE": the file as written
+  bool confirm = false;        // "confirm"
+  bool is_end() const { return !goal && plan.empty() && !confirm; }
   bool operator==(const ScenarioLine&) const = default;
 };
 
@@ -25,7 +29,8 @@ struct LineResult {
 
 LineResult parse_scenario_line(std::string_view text, JointNames names = {});
 
-// Canonical text, "T COMMAND[ expect-reject]" or "T end" (no newline).
+// Canonical text, "T COMMAND[ expect-reject]", "T plan FILE", "T confirm" or "T end" (no
+// newline).
 std::string format(const ScenarioLine& l);
 
 }  // namespace bolter::goals

@@ -115,7 +115,9 @@ class Planner {
   // moves drill_feed alone (the bit moves along the feed axis, one to one). A tool-space goal
   // completes kSettleS after its motion ends, its status reason giving the bit's positioning
   // error from the measured rods (observe()) through the forward kinematics.
-  static constexpr double kSettleS = 0.5;
+  // The shaped reference ends ~0.31 s after the setpoints (ZVD), and the loop's time constant is
+  // ~1/(kp Kv) = 0.14 s (deploy/params/joints.yaml): 1.5 s leaves it more than eight of them.
+  static constexpr double kSettleS = 1.5;
   // The measured rod extensions of a complete plant tick (the adapter: before step()).
   void observe(const JointArray& measured_positions);
 

@@ -18,6 +18,10 @@
 //                                         (N, extending positive)
 //                                         (published on bolter/parameter_change; the console
 //                                         waits for the controller's / shaper's / plant's answer)
+//   plan FILE                             a bolting plan (common/bolting), hole by hole: each
+//                                         hole positioned, then confirm drills it (needs
+//                                         --geometry); every hole checked before anything moves
+//   confirm                               the go-ahead at the plan's confirmation point
 //   authority request|release|status      command authority (bolter/authority_request and
 //                                         bolter/authority_state): take it, give it up, or show
 //                                         who holds it; the console keeps a hold alive
@@ -39,6 +43,8 @@ enum class CommandKind {
   kWaitDone,
   kWaitServices,
   kAuthority,
+  kPlan,     // plan FILE
+  kConfirm,  // the plan's go-ahead
   kHelp,
   kQuit,
 };
@@ -76,6 +82,7 @@ struct Command {
   bool has_seconds = false;                      // wait-done, wait-services: a timeout was given
   std::vector<std::string> services;             // wait-services: Heartbeat.service names
   ParameterChange change;                        // kParameterChange
+  std::string file;                              // kPlan: the bolting plan's file
   int line = 0;      // 1-based line in its file (0 for the command line)
   std::string text;  // the command as written
 };

@@ -4,6 +4,11 @@
 // the start of the run, non-decreasing; end is the last line. A goal line ending in
 // "expect-reject" must be rejected by the planner (the run fails if it accepts it). Joints are
 // named when the deployment has a parameter file, else given by id.
+//
+// Bolting plans (lockstep): "TIME plan FILE" (relative to the scenario's folder) runs the plan
+// hole by hole from TIME (common/bolting runner.hpp); each "TIME confirm" line is the operator's
+// go-ahead at the plan's next confirmation point, given when the plan reaches it or at TIME,
+// whichever is later. A plan is the scenario's last goal: only confirm lines and end follow it.
 #include <bolter/goals/goals.hpp>
 #include <filesystem>
 #include <stdexcept>
@@ -19,7 +24,9 @@ class ScenarioError : public std::runtime_error {
 
 struct ScenarioStep {
   double time_s = 0.0;
-  goals::Goal goal;  // never kEstop (the launcher sends planner goals only)
+  goals::Goal goal;            // never kEstop (the launcher sends planner goals only)
+  std::filesystem::path plan;  // a plan line: the bolting plan's file (absolute)
+  bool confirm = false;        // a confirm line
   bool expect_reject = false;
   int line = 0;      // for messages
   std::string text;  // the line as written
@@ -29,6 +36,11 @@ struct Scenario {
   std::filesystem::path file;
   std::vector<ScenarioStep> steps;
   double end_time_s = 0.0;
+  bool has_plan() const {
+    for (const auto& s : steps)
+      if (!s.plan.empty()) return true;
+    return false;
+  }
 };
 
 // `joints`: the joints' names in id order (jog by name); empty: ids only.
