@@ -55,6 +55,19 @@ TEST(ScenarioLine, EndClosesTheScenario) {
   EXPECT_EQ(error_of("1 end expect-reject"), "end takes no arguments, got 'expect-reject'");
 }
 
+TEST(ScenarioLine, PlanAndConfirmAnswerABoltingPlan) {
+  const ScenarioLine p = ok("3 plan ../plans/roof-3x3.yaml");
+  EXPECT_EQ(p.plan, "../plans/roof-3x3.yaml");
+  EXPECT_FALSE(p.is_end());
+  EXPECT_EQ(format(p), "3 plan ../plans/roof-3x3.yaml");
+  EXPECT_TRUE(ok("3.5 confirm").confirm);
+  EXPECT_EQ(format(ok("3.5 confirm")), "3.5 confirm");
+  EXPECT_TRUE(ok("9 end").is_end());
+  EXPECT_EQ(error_of("3 plan"), "plan needs one FILE (a bolting plan, common/bolting)");
+  EXPECT_EQ(error_of("3 confirm now"), "confirm takes no arguments, got 'now'");
+  EXPECT_EQ(error_of("3 confirm expect-reject"), "confirm takes no arguments, got 'expect-reject'");
+}
+
 TEST(ScenarioLine, BlankAndCommentLinesAreNothing) {
   for (const char* text : {"", "   ", "# demo", "  # indented"}) {
     const LineResult r = parse_scenario_line(text);

@@ -271,7 +271,19 @@ TEST(Authority, BadInputIsAnErrorNamingTheProblem) {
             "authority: unknown action 'take' (request, release, status)");
   EXPECT_EQ(parse_error("authority request now"),
             "authority takes one word (request, release, status), got 2 words");
-  EXPECT_THAT(parse_error("authorty request"), HasSubstr("authority, help"));
+  EXPECT_THAT(parse_error("authorty request"), HasSubstr("authority, plan, confirm, help"));
+}
+
+TEST(Plan, TakesOneFileAndConfirmTakesNothing) {
+  Command c = parse_ok("plan deploy/plans/roof-3x3.yaml");
+  EXPECT_EQ(c.kind, CommandKind::kPlan);
+  EXPECT_EQ(c.file, "deploy/plans/roof-3x3.yaml");
+  EXPECT_EQ(parse_ok("confirm").kind, CommandKind::kConfirm);
+  EXPECT_EQ(parse_error("plan"),
+            "plan needs one FILE (a bolting plan, e.g. deploy/plans/roof-3x3.yaml)");
+  EXPECT_EQ(parse_error("confirm now"), "confirm takes no arguments, got 'now'");
+  EXPECT_EQ(parse_ok("drill-at 2.3 -1 3").goal.kind, goals::Kind::kToolPose);
+  EXPECT_THAT(help_text(), HasSubstr("plan FILE"));
 }
 
 TEST(Lines, UnknownCommandsListTheKnownOnes) {

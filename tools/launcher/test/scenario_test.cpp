@@ -81,3 +81,22 @@ TEST(Scenario, ReadsTheLegacyJogFormsAndSaysHowToWriteOthers) {
               HasSubstr("omit it to move as fast as the limits allow"));
   EXPECT_THAT(error_of("0 estop on\n1 end\n"), HasSubstr("s.txt:1: estop is not a scenario goal"));
 }
+
+TEST(Scenario, APlanLineIsResolvedBesideTheScenarioAndConfirmLinesFollowIt) {
+  const auto sc = bl::parse_scenario("0 pose drill\n6 plan ../plans/p.yaml\n6 confirm\n9 end\n",
+                                     "deploy/scenarios/s.txt");
+  ASSERT_EQ(sc.steps.size(), 3u);
+  EXPECT_TRUE(sc.has_plan());
+  EXPECT_EQ(sc.steps[1].plan, std::filesystem::path("deploy/plans/p.yaml"));
+  EXPECT_TRUE(sc.steps[2].confirm);
+  EXPECT_DOUBLE_EQ(sc.end_time_s, 9.0);
+}
+
+TEST(Scenario, PlanRulesAreReportedWithFileAndLine) {
+  EXPECT_THAT(error_of("0 confirm\n1 end\n"), HasSubstr("s.txt:1: confirm before any plan line"));
+  EXPECT_THAT(error_of("0 plan a.yaml\n1 hold\n2 end\n"),
+              HasSubstr("s.txt:2: a goal after the plan line"));
+  EXPECT_THAT(error_of("0 plan a.yaml\n1 plan b.yaml\n2 end\n"),
+              HasSubstr("s.txt:2: a second plan line"));
+  EXPECT_THAT(error_of("0 plan\n1 end\n"), HasSubstr("s.txt:1: plan needs one FILE"));
+}
