@@ -210,9 +210,10 @@ bool Launch::run_scenario() {
           if (round > 0 || end) break;  // the first pause is planned to see it: wait for it
         }
         if (!end && round == 0)
-          warn(fmt::format("goal {} had not ended by tick {} (its planned duration plus the "
-                           "planner's settle time): stepping on",
-                           id, tick));
+          warn(
+              fmt::format("goal {} had not ended by tick {} (its planned duration plus the "
+                          "planner's settle time): stepping on",
+                          id, tick));
         until = tick + 50;
       }
       if (!end) {
