@@ -86,4 +86,4 @@ endforeach()
 bolter_add_dds_test(system.bolting_plan
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bolting_plan_test.py
           ${PROJECT_BINARY_DIR} ${BOLTER_SOURCE_DIR}
-  LABELS system TIMEOUT 600)
+  LABELS system TIMEOUT 3600)

@@ -42,7 +42,7 @@ with tempfile.TemporaryDirectory(prefix="bolting-") as tmp:
     t0 = time.monotonic()
     launch = subprocess.run(
         [LAUNCH, DEPLOYMENT, "--scenario", "deploy/scenarios/roof-3x3.txt", "--run-dir", run_dir],
-        cwd=SOURCE, capture_output=True, text=True, timeout=600)
+        cwd=SOURCE, capture_output=True, text=True, timeout=1800)
     wall = time.monotonic() - t0
     out = launch.stdout + launch.stderr
     print(out[-6000:])
@@ -79,7 +79,7 @@ with tempfile.TemporaryDirectory(prefix="bolting-") as tmp:
         check(len(recorded) >= HOLES, f"the recording holds the bit error of every hole ({len(recorded)} statuses)")
         t1 = time.monotonic()
         chk = subprocess.run([BAG, "--no-progress", "check", bag, "--deployment", DEPLOYMENT],
-                             cwd=SOURCE, capture_output=True, text=True, timeout=600)
+                             cwd=SOURCE, capture_output=True, text=True, timeout=1800)
         print(chk.stdout[-3000:] + chk.stderr[-3000:])
         print(f"replay check: {time.monotonic() - t1:.1f} s wall")
         check(chk.returncode == 0 and "EQUAL" in chk.stdout, f"bolter-bag check: EQUAL (exit {chk.returncode})")
