@@ -55,6 +55,19 @@ TEST(ScenarioLine, EndClosesTheScenario) {
   EXPECT_EQ(error_of("1 end expect-reject"), "end takes no arguments, got 'expect-reject'");
 }
 
+TEST(ScenarioLine, PlanAndConfirmAnswerABoltingPlan) {
+  const ScenarioLine p = ok("3 plan ../plans/roof-3x3.yaml");
+  EXPECT_EQ(p.plan, "../plans/roof-3x3.yaml");
+  EXPECT_FALSE(p.is_end());
+  EXPECT_EQ(format(p), "3 plan ../plans/roof-3x3.yaml");
+  EXPECT_TRUE(ok("3.5 confirm").confirm);
+  EXPECT_EQ(format(ok("3.5 confirm")), "3.5 confirm");
+  EXPECT_TRUE(ok("9 end").is_end());
+  EXPECT_EQ(error_of("3 plan"), "plan needs one FILE (a bolting plan, common/bolting)");
+  EXPECT_EQ(error_of("3 confirm now"), "confirm takes no arguments, got 'now'");
+  EXPECT_EQ(error_of("3 confirm expect-reject"), "confirm takes no arguments, got 'expect-reject'");
+}
+
 TEST(ScenarioLine, BlankAndCommentLinesAreNothing) {
   for (const char* text : {"", "   ", "# demo", "  # indented"}) {
     const LineResult r = parse_scenario_line(text);
@@ -85,7 +98,9 @@ TEST(ScenarioLine, ErrorsNameTheOffendingWordAndHowToWriteTheLine) {
   EXPECT_EQ(error_of("-1 hold"), "time: '-1' is negative");
   EXPECT_THAT(error_of("inf hold"), HasSubstr("time: 'inf' is not a finite number"));
   EXPECT_EQ(error_of("2.5"), "nothing after the time '2.5' (expected 'TIME GOAL' or 'TIME end')");
-  EXPECT_EQ(error_of("0 fly"), "unknown command 'fly' (goals: move, pose, jog, stop, hold, estop)");
+  EXPECT_EQ(error_of("0 fly"),
+            "unknown command 'fly' (goals: move, pose, jog, stop, hold, estop, drill-at, approach, "
+            "retract)");
   EXPECT_EQ(error_of("0 move 1 2 3 4 5 6 duration 0"),
             "move duration: must be > 0 s (omit it to move as fast as the limits allow)");
   EXPECT_EQ(error_of("0 jog 3 0.1 for 0"),
