@@ -70,8 +70,9 @@ if [ $asan = 1 ]; then
   export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
   export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$root/tools/sanitizers/lsan.supp}
   # Tests labelled "timing" assert real-time behaviour that a Debug+ASan build cannot keep up
-  # with on two cores; the main stage runs them.
-  [ ${#ctest_args[@]} -gt 0 ] || ctest_args=(-LE timing)
+  # with on two cores, and "long" ones run minutes of plant time that it would take several
+  # times as long over; the main stage runs them.
+  [ ${#ctest_args[@]} -gt 0 ] || ctest_args=(-LE "timing|long")
   stage "asan+ubsan" build-asan -DCMAKE_BUILD_TYPE=Debug -DBOLTER_SANITIZE=ON \
     -DBOLTER_WERROR=ON -DBOLTER_BUILD_BENCHMARKS=OFF
 fi

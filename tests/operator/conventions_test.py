@@ -23,7 +23,7 @@ BIN = os.path.join(BUILD, "bin")
 
 # Words that give a quantity its unit in a description.
 UNIT = re.compile(r"(\bs\b|\bms\b|\bseconds?\b|\bHz\b|rad/s|\bm\b|\bmm\b|\bdegrees?\b|\bticks?\b|"
-                  r"\bsamples?\b|\bbytes?\b|\bMiB\b|%|simulated s|per second)", re.I)
+                  r"\bsamples?\b|\bbytes?\b|\bMiB\b|\bkg\b|\bN\b|%|simulated s|per second)", re.I)
 # Numbers without a unit, each with what it is.
 PURE = {
     "--pace": "ratio of plant time to wall time",

@@ -82,8 +82,11 @@ foreach(entry
 endforeach()
 
 # A bolting plan (deploy/plans/roof-3x3.yaml) in a lockstep run: every hole within 2 mm and
-# 0.2 deg at the bit, recorded, and its replay check EQUAL (bolting_plan_test.py).
+# 0.2 deg at the bit, recorded, and its replay check EQUAL (bolting_plan_test.py). 138 s of
+# plant time run twice (the run and its replay check): about 5 min on two cores, several times
+# that in a Debug+ASan build, so label "long", which the sanitizer stage leaves out (the
+# planner's tool-space and plan code runs there in its unit tests).
 bolter_add_dds_test(system.bolting_plan
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bolting_plan_test.py
           ${PROJECT_BINARY_DIR} ${BOLTER_SOURCE_DIR}
-  LABELS system TIMEOUT 3600)
+  LABELS system long TIMEOUT 3600)
