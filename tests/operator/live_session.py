@@ -1,6 +1,7 @@
 """What the live-system operator tests share: terminal 1 running the real-time system in a named
 network namespace, consoles joined to it on ptys and typed at like people, and a fail() that
 stops them all and shows the last lines of every log."""
+import atexit
 import csv
 import os
 import pty
@@ -26,8 +27,11 @@ class LiveSession:
         self.logs = []
         self.terminal1 = None
         self.launch_log = None
+        # Whatever ends the test (a failed check, an exception in the script), nothing of the
+        # run outlives it.
+        atexit.register(self.stop_all)
 
-    def fail(self, msg):
+    def stop_all(self):
         for proc in self.running:
             try:
                 if isinstance(proc, subprocess.Popen):
@@ -37,6 +41,10 @@ class LiveSession:
                     os.waitpid(proc, 0)
             except (ProcessLookupError, ChildProcessError):
                 pass
+        self.running = []
+
+    def fail(self, msg):
+        self.stop_all()
         for path in self.logs:
             try:
                 with open(path) as f:

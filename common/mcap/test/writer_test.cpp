@@ -2,6 +2,7 @@
 // here by offsets computed from those tables (not by the writer's code). The independent reader
 // test is tests/mcap (npm's @mcap/core).
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <zlib.h>
 #include <zstd.h>
 
@@ -47,8 +48,11 @@ bm::WriterOptions options(const std::string& library,
   return o;
 }
 
+// Per process: ctest runs each case (each compression of a parameterised one) in its own
+// process, in parallel.
 fs::path temp(const std::string& name) {
-  return fs::temp_directory_path() / ("bolter_mcap_test_" + name);
+  return fs::temp_directory_path() /
+         ("bolter_mcap_test_" + std::to_string(::getpid()) + "_" + name);
 }
 
 }  // namespace
