@@ -32,23 +32,16 @@ import threading
 import time
 from pathlib import Path
 
+from verdict import Verdict  # tests/bridge
+
 case, build, source, work = sys.argv[1], Path(sys.argv[2]), Path(sys.argv[3]), Path(sys.argv[4])
 shutil.rmtree(work, ignore_errors=True)
 work.mkdir(parents=True)
 js = source / "tests/js"
-failures = []
 
 
-def check(ok, what):
-    if not ok:
-        failures.append(what)
-        print("FAIL:", what)
-    return ok
-
-
-def finish():
-    print(f"bridge {case}: {'OK' if not failures else f'{len(failures)} failures'}")
-    sys.exit(1 if failures else 0)
+VERDICT = Verdict(f"bridge {case}")
+check, finish = VERDICT.check, VERDICT.finish
 
 
 def wait_line(proc, prefix, lines, timeout=60):

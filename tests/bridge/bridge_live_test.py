@@ -25,25 +25,18 @@ import threading
 import time
 from pathlib import Path
 
+from verdict import Verdict  # tests/bridge
+
 launch, source, work = sys.argv[1], Path(sys.argv[2]), Path(sys.argv[3])
 shutil.rmtree(work, ignore_errors=True)
 work.mkdir(parents=True)
-failures = []
 SAMPLES = 300
 GOAL_ID = 7_000_001
 RATE_HZ = 50.0  # the bridge's default --rate-hz
 
 
-def check(ok, what):
-    if not ok:
-        failures.append(what)
-        print("FAIL:", what)
-    return ok
-
-
-def finish():
-    print(f"bridge_live: {'OK' if not failures else f'{len(failures)} failures'}")
-    sys.exit(1 if failures else 0)
+VERDICT = Verdict("bridge_live")
+check, finish = VERDICT.check, VERDICT.finish
 
 
 js = source / "tests/js"
@@ -84,7 +77,7 @@ except subprocess.TimeoutExpired:  # the output below says which process did not
     rc = "still running after 180 s"
 
 check(rc == 0, f"the system run failed ({rc}): {''.join(lines)[-3000:]}")
-if failures:
+if VERDICT.failures:
     finish()
 
 # What the bridge offers: every catalogue topic as a CDR channel with its OMG IDL schema, and

@@ -25,17 +25,15 @@ import threading
 import time
 from pathlib import Path
 
+from verdict import Verdict  # tests/bridge
+
 bridge_vendor, probe_vendor = sys.argv[1], sys.argv[2]
 probe_program, build, source = Path(sys.argv[3]), Path(sys.argv[4]), Path(sys.argv[5])
 TOPIC = "bolter/plant_status"
-failures = []
 
 
-def check(ok, what):
-    if not ok:
-        failures.append(what)
-        print("FAIL:", what)
-    return ok
+VERDICT = Verdict(f"bridge readers ({bridge_vendor} bridge, {probe_vendor} writer)")
+check = VERDICT.check
 
 
 class Lines:
@@ -79,9 +77,7 @@ def finish(*procs):
             except subprocess.TimeoutExpired:
                 p.proc.kill()
                 check(False, f"{p.name} did not stop on SIGTERM")
-    print(f"bridge readers ({bridge_vendor} bridge, {probe_vendor} writer): "
-          f"{'OK' if not failures else f'{len(failures)} failures'}")
-    sys.exit(1 if failures else 0)
+    VERDICT.finish()
 
 
 probe = Lines("probe", [probe_program, "--dds-vendor", probe_vendor])

@@ -37,12 +37,13 @@ from pathlib import Path
 
 import yaml
 
+from verdict import Verdict  # tests/bridge
+
 build, source, work, shots = map(Path, sys.argv[1:5])
 shutil.rmtree(work, ignore_errors=True)
 work.mkdir(parents=True)
 shutil.rmtree(shots, ignore_errors=True)
 js = source / "tests/js"
-failures = []
 # After the motion ends (GOAL_COMPLETED: the setpoint is at the pose) the loop's error decays.
 # An integer-order estimate: the dominant closed-loop pole is about the velocity loop gain
 # K = kp * Kv = 0.155 * 45.1 = 7.0 1/s (deploy/params/joints.yaml, eq. 1); the largest error, at
@@ -55,16 +56,8 @@ POSE_TOL = 0.002
 SETTLE_TICKS = 2000
 
 
-def check(ok, what):
-    if not ok:
-        failures.append(what)
-        print("FAIL:", what)
-    return ok
-
-
-def finish():
-    print(f"hmi_browser: {'OK' if not failures else f'{len(failures)} failures'}")
-    sys.exit(1 if failures else 0)
+VERDICT = Verdict("hmi_browser")
+check, finish = VERDICT.check, VERDICT.finish
 
 
 chromium = os.environ.get("BOLTER_CHROMIUM", "/usr/bin/chromium")
@@ -105,7 +98,7 @@ except subprocess.TimeoutExpired:
     system.kill()
     rc = "still running 180 s after SIGINT"
 check(rc == 130, f"the system did not stop cleanly on SIGINT ({rc}): {''.join(lines)[-3000:]}")
-if failures:
+if VERDICT.failures:
     finish()
 
 # ---------------------------------------------------------------- the records
