@@ -49,11 +49,14 @@ async function open(station) {
   page.on("console", (m) => { if (m.type() === "error") console.error(`[${station}] ${m.text()}`); });
   await page.setViewport({ width: 1280, height: 800 });
   await page.goto(`${base}/?station=${station}`, { waitUntil: "load" });
-  // Connected with publish rights, and every joint panel showing a position.
+  // Connected with publish rights, and every joint panel showing every stream: the joint state,
+  // the reference and setpoint, the controller status (error, mode; published less often than
+  // the states, so on a slow machine it comes last) and the valve command.
   await page.waitForFunction(() => {
     const conn = document.getElementById("conn")?.textContent;
     const shown = [1, 2, 3, 4, 5, 6].every((j) =>
-      document.querySelector(`#j${j} [data-field=position]`)?.dataset.tick);
+      ["position", "reference", "setpoint", "error", "valve"].every((f) =>
+        document.querySelector(`#j${j} [data-field=${f}]`)?.dataset.tick));
     return conn === "connected" && shown;
   }, WAIT);
   out.station[station] = await page.evaluate(() => window.bolterHmi.station);
