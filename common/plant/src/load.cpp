@@ -36,19 +36,26 @@ LinearLoadPath linear_load_path(const LinearPlant& plant, double moving_mass_kg)
   return path;
 }
 
-LinearPlant with_payload(const LinearPlant& plant, double moving_mass_kg, double payload_kg) {
+LinearPlant at_moving_mass(const LinearPlant& plant, double moving_mass_kg, double mass_kg) {
   validate(plant);
   if (!(std::isfinite(moving_mass_kg) && moving_mass_kg > 0.0)) {
     fail("the moving mass must be finite and > 0", moving_mass_kg);
   }
-  if (!(std::isfinite(payload_kg) && payload_kg >= 0.0)) {
-    fail("payload_mass_kg must be finite and >= 0", payload_kg);
+  if (!(std::isfinite(mass_kg) && mass_kg > 0.0)) {
+    fail("the new moving mass must be finite and > 0", mass_kg);
   }
-  const double ratio = moving_mass_kg / (moving_mass_kg + payload_kg);
+  const double ratio = moving_mass_kg / mass_kg;
   LinearPlant p = plant;
   p.omega_h = plant.omega_h * std::sqrt(ratio);
   p.zeta_h = plant.zeta_h / std::sqrt(ratio);
   return p;
+}
+
+LinearPlant with_payload(const LinearPlant& plant, double moving_mass_kg, double payload_kg) {
+  if (!(std::isfinite(payload_kg) && payload_kg >= 0.0)) {
+    fail("payload_mass_kg must be finite and >= 0", payload_kg);
+  }
+  return at_moving_mass(plant, moving_mass_kg, moving_mass_kg + payload_kg);
 }
 
 NonlinearCylinderParams with_load(NonlinearCylinderParams p, const LoadSpec& load) {

@@ -31,19 +31,6 @@ std::string plant_name(PlantKind kind) {
   return kind == PlantKind::kLinear ? "linear" : "nonlinear";
 }
 
-plant::LinearPlant at_moving_mass(const plant::LinearPlant& p, double m_t_kg, double m_kg) {
-  if (!(std::isfinite(m_kg) && m_kg > 0.0)) {
-    throw std::invalid_argument(fmt::format("moving mass must be finite and > 0, got {}", m_kg));
-  }
-  if (m_kg >= m_t_kg) return plant::with_payload(p, m_t_kg, m_kg - m_t_kg);
-  plant::validate(p);
-  const double ratio = m_t_kg / m_kg;  // > 1: lighter than m_t
-  plant::LinearPlant out = p;
-  out.omega_h = p.omega_h * std::sqrt(ratio);
-  out.zeta_h = p.zeta_h / std::sqrt(ratio);
-  return out;
-}
-
 const LoadResult& LoadGrid::at(const LoadCase& c) const {
   for (const auto& r : results) {
     if (r.c.law == c.law && r.c.zvd == c.zvd && r.c.feedforward == c.feedforward &&
@@ -113,7 +100,7 @@ JointLoopConfig case_loop(const LoadGrid& g, const TunedLaw& law, const LoadCase
   JointLoopConfig cfg;
   const double mass = c.payload_scale * g.moving_mass_kg;
   if (c.plant == PlantKind::kLinear) {
-    cfg.plant = at_moving_mass(g.nominal, g.moving_mass_kg, mass);
+    cfg.plant = plant::at_moving_mass(g.nominal, g.moving_mass_kg, mass);
     cfg.plant.velocity_gain *= c.gain_scale;
   } else {
     auto cyl = g.cylinder;

@@ -120,22 +120,22 @@ TEST(LoadGrid, FeedForwardReducesTheTrackingErrorOnEq1) {
         }
 }
 
-// The payload on eq. 1: omega_h^2 ~ 1/m, zeta_h ~ sqrt(m), Kv unchanged (load.hpp). Above m_t it
-// is plant::with_payload; below, adding the difference back as a payload gives the nominal plant.
+// The payload on eq. 1: omega_h^2 ~ 1/m, zeta_h ~ sqrt(m), Kv unchanged (load.hpp): m = 1.5 m_t
+// gives omega_h sqrt(2/3), zeta_h sqrt(1.5); m = m_t/2 gives omega_h sqrt(2), zeta_h/sqrt(2), and
+// adding the difference back as a payload gives the nominal plant.
 TEST(LoadGrid, PayloadScalesEq1AsTheMovingMass) {
   const bp::LinearPlant p = bp::LinearPlant::from_coefficients(kKv, 1.0 / 436.81, 0.04);
-  const auto heavy = bs::at_moving_mass(p, kMt, 3000.0);
-  const auto ref = bp::with_payload(p, kMt, 1000.0);
-  EXPECT_EQ(heavy.omega_h, ref.omega_h);
-  EXPECT_EQ(heavy.zeta_h, ref.zeta_h);
-  const auto light = bs::at_moving_mass(p, kMt, 1000.0);
+  const auto heavy = bp::at_moving_mass(p, kMt, 1.5 * kMt);
+  EXPECT_NEAR(heavy.omega_h, kWh * std::sqrt(2.0 / 3.0), 1e-12 * kWh);
+  EXPECT_NEAR(heavy.zeta_h, kZh * std::sqrt(1.5), 1e-12);
+  const auto light = bp::at_moving_mass(p, kMt, 1000.0);
   EXPECT_NEAR(light.omega_h, kWh * std::sqrt(2.0), 1e-12 * kWh);
   EXPECT_NEAR(light.zeta_h, kZh / std::sqrt(2.0), 1e-12);
   EXPECT_EQ(light.velocity_gain, kKv);
   const auto back = bp::with_payload(light, 1000.0, 1000.0);
   EXPECT_NEAR(back.omega_h, p.omega_h, 1e-12 * p.omega_h);
   EXPECT_NEAR(back.zeta_h, p.zeta_h, 1e-12);
-  EXPECT_THROW((void)bs::at_moving_mass(p, kMt, 0.0), std::invalid_argument);
+  EXPECT_THROW((void)bp::at_moving_mass(p, kMt, 0.0), std::invalid_argument);
 }
 
 // One tuning serves both plants because the nominal cylinder's small-signal model at mid-stroke

@@ -169,12 +169,8 @@ class Connection : public std::enable_shared_from_this<Connection> {
                      });
   }
 
-  void reject(http::status status, std::string why) {
-    auto res = std::make_shared<http::response<http::string_body>>(status, 11);
-    res->set(http::field::server, server_->opt.server_name);
-    res->set(http::field::content_type, "text/plain");
-    res->body() = why + "\n";
-    res->prepare_payload();
+  // Writes a plain HTTP response, then ends the connection (every such response closes it).
+  void write_and_close(std::shared_ptr<http::response<http::string_body>> res) {
     res->keep_alive(false);
     http::async_write(beast::get_lowest_layer(ws_), *res,
                       [self = shared_from_this(), res](beast::error_code, std::size_t) {
@@ -182,6 +178,15 @@ class Connection : public std::enable_shared_from_this<Connection> {
                         beast::get_lowest_layer(self->ws_).socket().shutdown(
                             tcp::socket::shutdown_send, ignored);
                       });
+  }
+
+  void reject(http::status status, std::string why) {
+    auto res = std::make_shared<http::response<http::string_body>>(status, 11);
+    res->set(http::field::server, server_->opt.server_name);
+    res->set(http::field::content_type, "text/plain");
+    res->body() = why + "\n";
+    res->prepare_payload();
+    write_and_close(std::move(res));
   }
 
   // A plain HTTP request: the web HMI's files (StaticSite), then the connection is closed.
@@ -200,13 +205,7 @@ class Connection : public std::enable_shared_from_this<Connection> {
     res->body() = r.body;
     res->prepare_payload();
     if (req.method() == http::verb::head) res->body().clear();  // Content-Length stays
-    res->keep_alive(false);
-    http::async_write(beast::get_lowest_layer(ws_), *res,
-                      [self = shared_from_this(), res](beast::error_code, std::size_t) {
-                        beast::error_code ignored;
-                        beast::get_lowest_layer(self->ws_).socket().shutdown(
-                            tcp::socket::shutdown_send, ignored);
-                      });
+    write_and_close(std::move(res));
   }
 
   void on_request() {

@@ -56,8 +56,10 @@ struct LinearLoadPath {
 };
 LinearLoadPath linear_load_path(const LinearPlant& plant, double moving_mass_kg);
 
-// The linear plant with a payload on a moving mass m_t: omega_h sqrt(m_t/(m_t+m)),
-// zeta_h sqrt((m_t+m)/m_t), Kv unchanged.
+// The linear plant with its moving mass m_t changed to m: omega_h sqrt(m_t/m) (the oil spring
+// on another mass), zeta_h sqrt(m/m_t), Kv unchanged.
+LinearPlant at_moving_mass(const LinearPlant& plant, double moving_mass_kg, double mass_kg);
+// The linear plant with a payload on a moving mass m_t: at_moving_mass(m_t + payload).
 LinearPlant with_payload(const LinearPlant& plant, double moving_mass_kg, double payload_kg);
 // The cylinder with the payload added to mass_kg and the constant force as external_force_n
 // (on top of what the parameters already carry).

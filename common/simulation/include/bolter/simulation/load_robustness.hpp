@@ -117,8 +117,4 @@ struct LoadGrid {
 // to (infeasible, with the tuner's reason).
 LoadGrid run_load_grid(const LoadGridSpec& spec = {});
 
-// Eq. 1 with the moving mass m_t changed to m (header): omega_h sqrt(m_t/m), zeta_h sqrt(m/m_t),
-// Kv unchanged; plant::with_payload for m >= m_t.
-plant::LinearPlant at_moving_mass(const plant::LinearPlant& p, double m_t_kg, double m_kg);
-
 }  // namespace bolter::simulation
