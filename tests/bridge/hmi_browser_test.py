@@ -154,7 +154,6 @@ bag = {
     # ValveCommand: state_tick u64 @32, spool_command @40, hold @48.
     "valve": keyed("bolter/valve_command", lambda d: struct.unpack_from("<d?", d, 40)),
 }
-check(len(bag["position"]) > 6 * 10000, f"too few joint states in the bag: {len(bag['position'])}")
 
 
 def mm(x):
@@ -206,6 +205,16 @@ check(r["state"] == "rejected" and want == [("rejected", r["reason"])] and
 # ---------------------------------------------------------------- what the joints did
 with open(work / "run/plant.csv") as f:
     rows = {int(row["tick"]): row for row in csv.DictReader(f)}
+# The bag is this run's whole record: every joint's state for every tick the plant wrote. The
+# joint states are best-effort, so a reader that falls behind may lose some; none were lost on
+# loopback, with or without ASan. The run's length in ticks depends on the host's speed (the
+# browser's steps are timed in wall-clock seconds), so no tick count is asked for.
+plant_ticks = set(rows)
+for j in range(1, 7):
+    have = {t for (joint, t) in bag["position"] if joint == j}
+    lost = len(plant_ticks - have)
+    check(have and lost <= len(plant_ticks) // 100,
+          f"joint {j}: the bag lacks {lost} of the {len(plant_ticks)} ticks of plant.csv")
 drill = yaml.safe_load((source / "deploy/params/joints.yaml").read_text())["poses"]["drill"]
 pose = out["pose"]
 check(pose["goal"]["state"] == "completed" and
