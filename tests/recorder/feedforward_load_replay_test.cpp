@@ -1,6 +1,6 @@
 // `bolter-bag check` on a lockstep run an operator changed while it ran: bolter-console switches
 // joint 3's feed-forward on (CHANGE_FEEDFORWARD, answered by its controller) and steps joint 1's
-// load (CHANGE_LOAD, answered by the plant emulator on bolter/plant_status) mid-run
+// load and payload (CHANGE_LOAD, answered by the plant emulator on bolter/plant_status) mid-run
 // (commands/ffload-console.txt); the recording replays EQUAL with both changes at their ticks.
 // Bad values are refused with the reason and change nothing.
 #include <gmock/gmock.h>
@@ -55,7 +55,7 @@ class ChangedRun : public ::testing::Test {
     // While the run goes on: values the services refuse, and one the console's grammar does.
     out_of_range_ = run(fmt::format("{} load 1 2e7", console));
     no_load_path_ = run(fmt::format("{} load 2 -100", console));
-    no_payload_ = run(fmt::format("{} load 1 -5000 payload=100", console));
+    bad_payload_ = run(fmt::format("{} load 1 -5000 payload=2e6", console));
     unknown_mode_ = run(fmt::format("{} feedforward 3 jerk", console));
     EXPECT_EQ(launch.wait(), 0) << launch.output();
     recording_ = dir_ / "run" / "ffload.bag";
@@ -65,14 +65,14 @@ class ChangedRun : public ::testing::Test {
 
   static inline fs::path dir_, recording_;
   static inline std::string good_output_;
-  static inline RunResult out_of_range_, no_load_path_, no_payload_, unknown_mode_;
+  static inline RunResult out_of_range_, no_load_path_, bad_payload_, unknown_mode_;
 };
 
 }  // namespace
 
 TEST_F(ChangedRun, BothChangesAcceptedAndInEffectMidRun) {
   EXPECT_THAT(good_output_, HasSubstr("feedforward 3 velocity at=1500: accepted"));
-  EXPECT_THAT(good_output_, HasSubstr("load 1 -5000 at=1800: accepted"));
+  EXPECT_THAT(good_output_, HasSubstr("load 1 -5000 payload=500 at=1800: accepted"));
   // The services take a change over at the first tick >= its at_tick, before the run ends.
   const auto ff = first_change_answer<msg::ControllerStatus>(recording_, "bolter/controller_status",
                                                              3, msg::CHANGE_ACCEPTED);
@@ -103,10 +103,11 @@ TEST_F(ChangedRun, RefusesBadValuesNamingTheReason) {
   EXPECT_THAT(no_load_path_.output,
               HasSubstr("refused: joint 2's linear model has no load path (give "
                         "plant.load.moving_mass_kg)"));
-  // The payload travels in the message: joint 1's linear model cannot take a new mass.
-  EXPECT_EQ(no_payload_.exit_code, kExitRejected) << no_payload_.output;
-  EXPECT_THAT(no_payload_.output,
-              HasSubstr("refused: joint 1's linear model takes no payload change"));
+  // The payload travels in the message and is judged by the plant against the schema's range
+  // of plant.load.payload_mass_kg, [0, 1e6) kg.
+  EXPECT_EQ(bad_payload_.exit_code, kExitRejected) << bad_payload_.output;
+  EXPECT_THAT(bad_payload_.output, HasSubstr("refused: payload_mass_kg must be"));
+  EXPECT_THAT(bad_payload_.output, HasSubstr("got 2000000"));
   EXPECT_EQ(unknown_mode_.exit_code, kExitUsage) << unknown_mode_.output;
   EXPECT_THAT(unknown_mode_.output,
               HasSubstr("feedforward: unknown mode 'jerk' (none, velocity, acceleration)"));

@@ -1,6 +1,6 @@
-// Parameter-file parsing: the file's structure (version, defaults, joints, poses, planner) and the
-// checks across joints. The joints' sections are sections.cpp (from the schema's entries), the
-// reading itself the generic layered reader (yaml_reader.hpp).
+// Parameter-file parsing: the file's structure (version, defaults, joints, poses, planner,
+// gravity) and the checks across joints. The joints' sections are sections.cpp (from the schema's
+// entries), the reading itself the generic layered reader (yaml_reader.hpp).
 //
 // Each joint is parsed from a stack of layers (joints.N over defaults): a key is taken from the
 // first layer that has it, a sub-map from every layer that has it, so every value, and every
@@ -77,6 +77,24 @@ void parse_poses(Ctx& ctx, const YAML::Node& poses, Params& params,
   }
 }
 
+// A top-level section read from the schema's fields (planner:, gravity:): defaults, then the
+// file's keys if it has the section.
+template <typename S>
+void read_section(Ctx& ctx, const YAML::Node& root, const std::string& name,
+                  std::span<const schema::Field<S>> fields, S& out, double ts) {
+  schema::apply_defaults(fields, out);
+  const YAML::Node n = root[name];
+  if (!n.IsDefined()) return;
+  if (!n.IsMap()) {
+    ctx.error(n, name, "must be a mapping");
+    return;
+  }
+  const auto keys = schema::keys_of(fields);
+  yaml::check_keys(ctx, n, name, std::span<const std::string_view>(keys));
+  const Layers ls{{Layer{n, name}}, {name}};
+  schema::read_fields(ctx, ls, fields, out, ts);
+}
+
 Params parse_root(Ctx& ctx, const YAML::Node& root) {
   Params params;
   params.source = ctx.file();
@@ -84,7 +102,7 @@ Params parse_root(Ctx& ctx, const YAML::Node& root) {
     ctx.error(root, "(top level)", "must be a mapping with defaults, joints and poses");
     throw ConfigError(ctx.issues());
   }
-  yaml::check_keys(ctx, root, "", {"version", "defaults", "joints", "poses", "planner"});
+  yaml::check_keys(ctx, root, "", {"version", "defaults", "joints", "poses", "planner", "gravity"});
   if (const YAML::Node v = root["version"]; v.IsDefined()) {
     yaml::as_int(ctx, Found{v, "version"}, Range{1, 1, true, true, false});
   }
@@ -158,18 +176,10 @@ Params parse_root(Ctx& ctx, const YAML::Node& root) {
     if (p.IsMap()) yaml::check_duplicates(ctx, p, "poses");
     parse_poses(ctx, p, params, limits_ok);
   }
-  schema::apply_defaults(schema::planner_fields(), params.planner);
-  if (const YAML::Node p = root["planner"]; p.IsDefined()) {
-    if (p.IsMap()) {
-      const auto keys = schema::keys_of(schema::planner_fields());
-      yaml::check_keys(ctx, p, "planner", std::span<const std::string_view>(keys));
-      const Layers ls{{Layer{p, "planner"}}, {"planner"}};
-      schema::read_fields(ctx, ls, schema::planner_fields(), params.planner,
-                          params.sample_time_s());
-    } else {
-      ctx.error(p, "planner", "must be a mapping");
-    }
-  }
+  read_section(ctx, root, "planner", schema::planner_fields(), params.planner,
+               params.sample_time_s());
+  read_section(ctx, root, "gravity", schema::gravity_fields(), params.gravity,
+               params.sample_time_s());
   if (!ctx.issues().empty()) throw ConfigError(yaml::merge_per_joint_issues(ctx.issues()));
   return params;
 }

@@ -172,6 +172,11 @@ struct Tables {
       field<&PlantConfig::gain_scale>(
           info("plant", "gain_scale", ParamType::kNumber, "-", Range{0.0, 10.0, false, true, false},
                1.0, "", Need::kOptional, "multiplies Kv (model mismatch studies)")),
+      field<&PlantConfig::valve_overlap>(
+          info("plant", "valve_overlap", ParamType::kNumber, "-",
+               Range{0.0, 1.0, true, false, false}, 0.0, "", Need::kOptional,
+               "model nonlinear only: spool overlap, the fraction of spool travel either side of "
+               "centre that passes no flow (the valve's dead band)")),
   };
   std::vector<schema::Field<plant::LinearPlant>> kLinear = {
       shared<&plant::LinearPlant::velocity_gain>("plant.linear", "velocity_gain", Need::kRequired,
@@ -368,6 +373,18 @@ struct Tables {
                "a station's command authority lapses after this long without a keep-alive (counted "
                "in plant ticks: round(value / Ts), at least 1)")),
   };
+  // The top-level gravity: section (the whole boom).
+  std::vector<schema::Field<GravityConfig>> kGravity = {
+      field<&GravityConfig::bit_mass_kg>(
+          info("gravity", "bit_mass_kg", ParamType::kNumber, "kg",
+               Range{0.0, 1e5, true, false, false}, 0.0, "", Need::kOptional,
+               "point mass at the drill bit whose weight loads each joint by the pose (the plant "
+               "emulator, with --geometry); 0 = no gravity load")),
+      field<&GravityConfig::acceleration_m_s2>(
+          info("gravity", "acceleration_m_s2", ParamType::kNumber, "m/s^2",
+               Range{0.0, 100.0, false, true, false}, 9.80665, "", Need::kOptional,
+               "gravitational acceleration g, along -z of the machine frame")),
+  };
 };
 
 const Tables& tables() {
@@ -428,6 +445,7 @@ std::span<const Field<ShaperMode>> mode_fields() { return tables().kMode; }
 std::span<const Field<JointLimits>> limit_fields() { return tables().kLimits; }
 std::span<const Field<Timeouts>> timeout_fields() { return tables().kTimeouts; }
 std::span<const Field<PlannerConfig>> planner_fields() { return tables().kPlanner; }
+std::span<const Field<GravityConfig>> gravity_fields() { return tables().kGravity; }
 std::span<const ChoiceName> controller_type_choices() { return kControllerTypes; }
 }  // namespace schema
 
@@ -460,12 +478,18 @@ std::string_view ParamInfo::choice_name(int value) const {
 
 std::span<const ParamInfo> joint_schema() { return all_entries(); }
 
+template <typename S>
+std::vector<ParamInfo> entries_of(const std::vector<schema::Field<S>>& fields) {
+  std::vector<ParamInfo> v;
+  collect(v, fields);
+  return v;
+}
 std::span<const ParamInfo> planner_schema() {
-  static const std::vector<ParamInfo> entries = [] {
-    std::vector<ParamInfo> v;
-    collect(v, tables().kPlanner);
-    return v;
-  }();
+  static const auto entries = entries_of(tables().kPlanner);
+  return entries;
+}
+std::span<const ParamInfo> gravity_schema() {
+  static const auto entries = entries_of(tables().kGravity);
   return entries;
 }
 

@@ -98,6 +98,13 @@ std::string schema_markdown() {
          "| key | type | unit | range | default | description |\n"
          "|---|---|---|---|---|---|\n";
   for (const auto& p : planner_schema()) row(p);
+  out << "\n## Gravity\n\n"
+         "The file's top-level `gravity:` section (the whole boom, not per joint), read by "
+         "bolter-plant-emulator,\nwhich needs the boom's geometry file (`--geometry`) when "
+         "bit_mass_kg is above 0.\n\n"
+         "| key | type | unit | range | default | description |\n"
+         "|---|---|---|---|---|---|\n";
+  for (const auto& p : gravity_schema()) row(p);
   return out.str();
 }
 

@@ -33,6 +33,7 @@ std::span<const Field<ShaperMode>> mode_fields();
 std::span<const Field<JointLimits>> limit_fields();
 std::span<const Field<Timeouts>> timeout_fields();
 std::span<const Field<PlannerConfig>> planner_fields();  // the top-level planner: section
+std::span<const Field<GravityConfig>> gravity_fields();  // the top-level gravity: section
 
 std::span<const ChoiceName> controller_type_choices();
 

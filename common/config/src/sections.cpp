@@ -119,6 +119,12 @@ PlantConfig parse_plant(Ctx& ctx, const Layers& joint, double ts) {
     }
   }
   parse_load(ctx, ls, p, ts);
+  if (p.model == PlantModel::kLinear && p.valve_overlap != 0.0) {
+    const auto f = find(ls, "valve_overlap");
+    ctx.error(f->node, f->path,
+              "a valve overlap needs the nonlinear model (eq. 1 has no dead band; plant.model is "
+              "linear)");
+  }
   if (p.model == PlantModel::kNonlinear &&
       (p.preset == PlantPreset::kPaper || p.preset == PlantPreset::kCustom)) {
     const auto f = find(ls, "model");

@@ -1,5 +1,6 @@
 // plant.load: the external load the plant emulator applies, read per joint with the schema's
-// units and ranges, and the moving mass the linear model of presets paper and custom needs.
+// units and ranges, and the moving mass the linear model of presets paper and custom needs;
+// plant.valve_overlap, the nonlinear cylinder's dead band.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -73,6 +74,20 @@ TEST(PlantLoad, TheLinearPaperModelNeedsTheMovingMassAndOnlyIt) {
             "");
   EXPECT_THAT(issues_of(file_with("{preset: table1, load: {force_n: 100, moving_mass_kg: 2000}}")),
               HasSubstr("plant.load.moving_mass_kg = 2000: only for the linear model"));
+}
+
+// The overlap is a property of the nonlinear cylinder's valve; eq. 1 has none to give it.
+TEST(ValveOverlap, IsReadForTheNonlinearModelAndRefusedForTheLinearOne) {
+  const Params p = parse_params(file_with("{model: nonlinear, preset: table1, valve_overlap: 0.05}",
+                                          "joints:\n  2: {plant: {valve_overlap: 0.1}}\n"),
+                                kFile);
+  EXPECT_EQ(p.joint(1).plant.valve_overlap, 0.05);
+  EXPECT_EQ(p.joint(2).plant.valve_overlap, 0.1);
+  EXPECT_EQ(parse_params(file_with("{preset: table1}"), kFile).joint(1).plant.valve_overlap, 0.0);
+  EXPECT_THAT(issues_of(file_with("{preset: table1, valve_overlap: 0.05}")),
+              HasSubstr("plant.valve_overlap = 0.05: a valve overlap needs the nonlinear model"));
+  EXPECT_THAT(issues_of(file_with("{model: nonlinear, preset: table1, valve_overlap: 1}")),
+              HasSubstr("plant.valve_overlap = 1: must be in [0, 1)"));
 }
 
 }  // namespace

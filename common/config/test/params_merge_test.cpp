@@ -270,5 +270,28 @@ TEST(PlannerSection, BadValuesAndKeysAreNamed) {
   EXPECT_THAT(issues_of(valid_file("planner: 3\n")), HasIssue("planner = 3: must be a mapping"));
 }
 
+// The top-level gravity: section (the whole boom).
+TEST(GravitySection, IsOffByDefaultWithStandardGravity) {
+  const Params p = parse_params(valid_file(), kFile);
+  EXPECT_EQ(p.gravity.bit_mass_kg, 0.0);
+  EXPECT_EQ(p.gravity.acceleration_m_s2, 9.80665);  // the standard gravity (CGPM 1901)
+}
+
+TEST(GravitySection, IsReadFromTheTopLevel) {
+  const Params p =
+      parse_params(valid_file("gravity:\n  bit_mass_kg: 80\n  acceleration_m_s2: 9.81\n"), kFile);
+  EXPECT_EQ(p.gravity.bit_mass_kg, 80.0);
+  EXPECT_EQ(p.gravity.acceleration_m_s2, 9.81);
+}
+
+TEST(GravitySection, BadValuesAndKeysAreNamed) {
+  EXPECT_THAT(issues_of(valid_file("gravity:\n  bit_mass_kg: -1\n")),
+              HasIssue("gravity.bit_mass_kg = -1: must be in [0, 100000)"));
+  EXPECT_THAT(issues_of(valid_file("gravity:\n  acceleration_m_s2: .nan\n")),
+              HasIssue("gravity.acceleration_m_s2"));
+  EXPECT_THAT(issues_of(valid_file("gravity:\n  mass: 3\n")), HasIssue("mass"));
+  EXPECT_THAT(issues_of(valid_file("gravity: [1]\n")), HasIssue("gravity"));
+}
+
 }  // namespace
 }  // namespace bolter::config

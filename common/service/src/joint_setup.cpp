@@ -78,7 +78,11 @@ plant::NonlinearCylinderParams cylinder_of(const config::JointConfig& j) {
   c.mass_kg = ph.load_mass_kg;
   c.area_gradient_m = ph.valve_area_gradient_m;
   c.initial_position_m = 0.5 * ph.stroke_m;
-  return plant::with_damping_ratio(c, ph.damping_ratio, 0.5 * ph.stroke_m);
+  // The friction is chosen on the valve without overlap (the linearisation is taken beyond the
+  // dead band either way); the overlap then removes the flow of the first db of spool travel.
+  c = plant::with_damping_ratio(c, ph.damping_ratio, 0.5 * ph.stroke_m);
+  c.deadband = j.plant.valve_overlap;
+  return c;
 }
 
 }  // namespace

@@ -77,5 +77,22 @@ TEST(JointSetup, FeedForwardIsTheInverseOfTheDesignModelAndOffByDefault) {
   }
 }
 
+// plant.valve_overlap is the emulated cylinder's dead band and nothing else: the same cylinder
+// (friction for Table 1's damping ratio, chosen beyond the dead band) with deadband set.
+TEST(JointSetup, TheValveOverlapIsTheCylindersDeadBand) {
+  std::string text = kFileWithoutApproximation;
+  text +=
+      "  plant: {model: nonlinear, preset: table1}\n"
+      "joints:\n  2: {plant: {valve_overlap: 0.05}}\n";
+  const auto params = config::parse_params(text, "joints.yaml");
+  const auto plain = joint_setup(params.joint(1), WithShaper::kNo).cylinder;
+  const auto overlapped = joint_setup(params.joint(2), WithShaper::kNo).cylinder;
+  ASSERT_TRUE(plain && overlapped);
+  EXPECT_EQ(plain->deadband, 0.0);
+  EXPECT_EQ(overlapped->deadband, 0.05);
+  EXPECT_EQ(overlapped->viscous_friction_n_s_m, plain->viscous_friction_n_s_m);
+  EXPECT_EQ(overlapped->area_gradient_m, plain->area_gradient_m);
+}
+
 }  // namespace
 }  // namespace bolter::services

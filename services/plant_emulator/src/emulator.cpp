@@ -186,13 +186,6 @@ void Emulator::poll_load_changes() {
       d.reason = fmt::format(
           "joint {}'s linear model has no load path (give plant.load.moving_mass_kg)", j);
     }
-    if (d.accepted && d.payload_kg && !engine_.takes_payload(j)) {
-      d.accepted = false;
-      d.reason = fmt::format(
-          "joint {}'s linear model takes no payload change (its omega_h, zeta_h are fixed at "
-          "start; the nonlinear cylinder takes one)",
-          j);
-    }
     if (!d.accepted) {
       spdlog::warn("plant_emulator: load change {} from '{}' for joint {} refused: {}",
                    m.request_id(), m.source(), j, d.reason);
@@ -355,6 +348,12 @@ int Emulator::finish(std::int64_t wall_ns) {
                    engine_.emergency_stop_ticks(), recorder_.size(), recorder_.dropped())
             << std::endl;
   std::cout << "plant_emulator: per joint:" << per_joint << std::endl;
+  if (engine_.has_gravity()) {
+    std::string forces;
+    for (int j = 1; j <= kJointCount; ++j)
+      forces += fmt::format(" j{}={:.17g}", j, engine_.gravity_force_n(j));
+    std::cout << "plant_emulator: gravity rod forces over the last tick, N:" << forces << std::endl;
+  }
   if (!lockstep_) {
     // The real-time figures: the share of ticks with all six commands on time and the
     // latency from publishing a tick's states to holding all six commands computed from them.

@@ -40,6 +40,8 @@ JointModel JointModel::linear(const plant::LinearPlant& plant, double ts_s, doub
   m.ts_ = ts_s;
   m.load_ = load;
   m.takes_load_ = true;
+  m.base_mass_ = moving_mass_kg;
+  m.base_plant_ = plant;
   return m;
 }
 
@@ -54,10 +56,26 @@ JointModel JointModel::nonlinear(const plant::NonlinearCylinderParams& params, d
 }
 
 void JointModel::set_payload(double payload_kg) noexcept {
-  auto* cyl = std::get_if<plant::NonlinearCylinder>(&model_);
-  if (!cyl || !(payload_kg >= 0.0)) return;
+  if (!takes_load_ || !(payload_kg >= 0.0 && std::isfinite(payload_kg))) return;
+  if (auto* cyl = std::get_if<plant::NonlinearCylinder>(&model_)) {
+    cyl->set_mass(base_mass_ + payload_kg);
+  } else {
+    auto& lin = std::get<plant::DiscreteLinearPlant>(model_);
+    const auto loaded = plant::with_payload(base_plant_, base_mass_, payload_kg);
+    const auto path = plant::linear_load_path(loaded, base_mass_ + payload_kg);
+    // The constructor and set_load_path throw only for a bad plant or path, which a finite
+    // payload >= 0 on a valid plant and mass does not give; stepping goes on as it was if so.
+    try {
+      plant::DiscreteLinearPlant next(loaded, lin.sample_time());
+      next.set_load_path(path.compliance_m_s_n, path.lead_s);
+      next.set_state(lin.state());
+      next.set_force(lin.force());
+      lin = next;
+    } catch (...) {
+      return;
+    }
+  }
   load_.payload_mass_kg = payload_kg;
-  cyl->set_mass(base_mass_ + payload_kg);
 }
 
 void JointModel::step(double spool) noexcept {

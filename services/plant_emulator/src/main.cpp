@@ -85,14 +85,10 @@ int run(int argc, char** argv) {
   app.add_flag("!--no-observe-references", o.observe_references,
                "Do not subscribe to bolter/reference (no r/sp columns, ArmState.reference NaN)");
   std::string geometry_file;
-  double bit_mass_kg = 0.0;
   app.add_option("--geometry", geometry_file,
-                 "Boom geometry file (deploy/params/boom-geometry.yaml): with --bit-mass-kg, "
-                 "gravity on a mass at the drill bit loads every joint by its pose")
+                 "Boom geometry file (deploy/params/boom-geometry.yaml): the parameter file's "
+                 "gravity.bit_mass_kg (kg at the drill bit) then loads every joint by its pose")
       ->check(CLI::ExistingFile);
-  app.add_option("--bit-mass-kg", bit_mass_kg,
-                 "Point mass at the drill bit, kg (needs --geometry; 0 = no gravity load)")
-      ->check(CLI::NonNegativeNumber);
   bs::ProfileOptions profile_opts(app, {.topics = true, .hot_qos = true, .command_qos = true});
   if (auto rc = bolter::log::parse(app, log_program, argc, argv)) return *rc;
   bolter::log::init(log_program);
@@ -165,11 +161,14 @@ int run(int argc, char** argv) {
     engine.emplace(std::array<pe::JointModel, pe::kJointCount>{*models[0], *models[1], *models[2],
                                                                *models[3], *models[4], *models[5]},
                    timeout_ticks, ts);
-    if (bit_mass_kg > 0.0 && geometry_file.empty()) {
-      spdlog::error("--bit-mass-kg needs --geometry (the boom's geometry file)");
+    const auto& gravity = params.gravity;
+    if (gravity.bit_mass_kg > 0.0 && geometry_file.empty()) {
+      spdlog::error(
+          "{}: gravity.bit_mass_kg = {} kg needs the boom's geometry file (--geometry FILE)",
+          params.source, gravity.bit_mass_kg);
       return 2;
     }
-    if (bit_mass_kg > 0.0) {
+    if (gravity.bit_mass_kg > 0.0) {
       bolter::kinematics::Limits limits{};
       for (int j = 1; j <= pe::kJointCount; ++j) {
         const auto& l = params.joint(j).limits;
@@ -177,9 +176,10 @@ int run(int argc, char** argv) {
       }
       engine->set_gravity(
           {bolter::kinematics::Boom(bolter::kinematics::load_geometry(geometry_file), limits),
-           bit_mass_kg});
-      std::cout << fmt::format("plant_emulator: gravity of {} kg at the bit through {}",
-                               bit_mass_kg, geometry_file)
+           gravity.bit_mass_kg, gravity.acceleration_m_s2});
+      std::cout << fmt::format(
+                       "plant_emulator: gravity of {} kg at the bit (g = {} m/s^2) through {}",
+                       gravity.bit_mass_kg, gravity.acceleration_m_s2, geometry_file)
                 << std::endl;
     }
   } catch (const bolter::config::ConfigError& e) {

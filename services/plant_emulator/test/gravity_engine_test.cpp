@@ -8,6 +8,7 @@
 
 #include "bolter/kinematics/gravity.hpp"
 #include "bolter/plant/cylinder_presets.hpp"
+#include "bolter/plant/hydraulic_params.hpp"
 #include "bolter/plant/load.hpp"
 #include "bolter/plant_emulator/engine.hpp"
 
@@ -133,4 +134,57 @@ TEST(EnginePayloadChange, AChangeWithoutAPayloadKeepsTheOneInEffect) {
   e.advance(kNoInput);
   EXPECT_EQ(e.applied_load(2).id, 2u);
   EXPECT_EQ(e.applied_load(2).payload_kg, 800.0);
+}
+
+// Eq. 1 with a load path on a moving mass m_t (load.hpp): a force step dF makes the acceleration
+// jump by wh^2 (K_ce/A^2) T dF = dF / m_t (the bare mass; c T = 1 / (wh^2 m_t)), and over one
+// tick from rest v = dF Ts / m_t to within ~zeta wh Ts (1 %). A payload m_p staged with the force
+// on a linear joint makes that dF Ts / (m_t + m_p): 2 % as for the cylinder above, where the
+// file's payload (0) would give 1.75x that.
+TEST(EnginePayloadChange, ALinearJointTakesAPayloadAtItsTick) {
+  constexpr double kMass = 2000.0, kPayload = 1500.0, kForce = 4000.0;
+  auto joint = [&] {
+    return pe::JointModel::linear(pl::paper_plant(), kTs, 0.55, pl::LoadSpec{}, kMass);
+  };
+  pe::Engine e({joint(), joint(), joint(), joint(), joint(), joint()}, 1000, kTs);
+  ASSERT_TRUE(e.takes_payload(1));
+  std::array<std::optional<pe::ValveInput>, pe::kJointCount> hold{};
+  for (auto& h : hold) h = pe::ValveInput{0, 0.0, false};
+  e.stage_load(1, {3, kForce, 5, kPayload});
+  for (int k = 0; k < 6; ++k) {
+    for (auto& h : hold) h->state_tick = e.tick();
+    e.advance(hold);
+  }
+  EXPECT_EQ(e.applied_load(1).tick, 5u);
+  EXPECT_EQ(e.applied_load(1).payload_kg, kPayload);
+  const double expected = kForce * kTs / (kMass + kPayload);
+  EXPECT_NEAR(e.readings()[0].velocity, expected, 0.02 * expected);
+  EXPECT_NEAR(e.readings()[1].velocity, 0.0, 1e-12);  // joint 2 unchanged
+}
+
+// The state (x, v, a) is physical and carried over: a payload changed while the joint moves
+// leaves position and velocity continuous. Over the first tick on the new plant the position
+// advances by v Ts to first order, as on the old one; only the acceleration's response differs.
+TEST(EnginePayloadChange, ALinearJointMovingKeepsItsStateThroughAPayloadChange) {
+  constexpr double kMass = 2000.0;
+  auto joint = [&] {
+    return pe::JointModel::linear(pl::paper_plant(), kTs, 0.2, pl::LoadSpec{}, kMass);
+  };
+  pe::Engine changed({joint(), joint(), joint(), joint(), joint(), joint()}, 1000, kTs);
+  pe::Engine same({joint(), joint(), joint(), joint(), joint(), joint()}, 1000, kTs);
+  std::array<std::optional<pe::ValveInput>, pe::kJointCount> open{};
+  for (auto& h : open) h = pe::ValveInput{0, 0.2, false};
+  changed.stage_load(1, {1, 0.0, 300, 1000.0});
+  for (int k = 0; k < 301; ++k) {
+    for (auto& h : open) h->state_tick = changed.tick();
+    changed.advance(open);
+    same.advance(open);
+  }
+  // Kv u = 45.1 * 0.2 = 9 mm/ms at steady speed; after 0.3 s the joint moves at close to it.
+  const auto& a = changed.readings()[0];
+  const auto& b = same.readings()[0];
+  ASSERT_GT(b.velocity, 0.5 * 45.1 * 0.2);
+  EXPECT_NEAR(a.position, b.position, 1e-3 * std::abs(b.velocity) * kTs);
+  EXPECT_NEAR(a.velocity, b.velocity, 0.01 * b.velocity);
+  EXPECT_NE(a.velocity, b.velocity);  // the new plant did act over the tick
 }

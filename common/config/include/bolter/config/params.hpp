@@ -2,12 +2,12 @@
 // Per-joint parameter files (deploy/params/*.yaml): schema, units, ranges and validation.
 //
 // A parameter file holds `defaults:` (applied to every joint), `joints:` (per-joint overrides
-// keyed by joint id 1..6), `poses:` (named six-joint targets) and `planner:` (the planner's own
-// settings, not per joint). Each joint's settings are its
-// overrides layered over the defaults, key by key (maps merge, scalars and lists replace).
-// Validation is strict: unknown keys, wrong types, out-of-range or non-finite values, missing
-// required settings and inconsistent combinations are all errors, and every error names the
-// file, the line, the key path where the value was written and the problem, e.g.
+// keyed by joint id 1..6), `poses:` (named six-joint targets), `planner:` (the planner's own
+// settings, not per joint) and `gravity:` (the mass at the drill bit, for the whole boom). Each
+// joint's settings are its overrides layered over the defaults, key by key (maps merge, scalars and
+// lists replace). Validation is strict: unknown keys, wrong types, out-of-range or non-finite
+// values, missing required settings and inconsistent combinations are all errors, and every error
+// names the file, the line, the key path where the value was written and the problem, e.g.
 //
 //   joints.yaml:27: joints.3.controller.gains.mu = 2.5: must be in (0, 2)
 //
@@ -80,6 +80,7 @@ struct PlantConfig {
   std::optional<plant::LinearPlant> linear;  // preset custom only
   std::optional<PhysicalParams> physical;    // presets table1 (built in) and physical
   LoadConfig load;
+  double valve_overlap = 0.0;  // the nonlinear cylinder's spool overlap, fraction of travel
   // The stroke when the preset knows it (table1, physical), for the limit check.
   std::optional<double> stroke_m() const;
 };
@@ -166,11 +167,20 @@ struct PlannerConfig {
   double authority_timeout_s = 0.0;
 };
 
+// Gravity on the boom (the file's top-level `gravity:`): a point mass at the drill bit whose
+// weight loads every joint by the boom's pose. The plant emulator applies it through the boom's
+// geometry file (bolter-plant-emulator --geometry; bolter/kinematics/gravity.hpp).
+struct GravityConfig {
+  double bit_mass_kg = 0.0;        // 0: no gravity load
+  double acceleration_m_s2 = 0.0;  // g (schema default: standard gravity)
+};
+
 struct Params {
   std::string source;  // file name (or the name given to parse_params)
   std::array<JointConfig, kJointCount> joints;
   std::vector<Pose> poses;  // in file order
   PlannerConfig planner;
+  GravityConfig gravity;
 
   double sample_time_s() const { return joints[0].sample_time_s; }
   // id in 1..6; throws std::out_of_range otherwise.

@@ -90,6 +90,8 @@ struct ParamInfo {
 std::span<const ParamInfo> joint_schema();
 // The planner's parameters (the file's top-level `planner:` section), in table order.
 std::span<const ParamInfo> planner_schema();
+// The boom's gravity load (the file's top-level `gravity:` section), in table order.
+std::span<const ParamInfo> gravity_schema();
 // The entry at `path` ("controller.gains.kp"); throws std::out_of_range when there is none.
 const ParamInfo& param(std::string_view path);
 // The reference table (common/config/PARAMETERS.md).

@@ -56,6 +56,7 @@ class DiscreteLinearPlant {
   // The force the next step(u, f) compares with (the force the plant has been holding); reset()
   // keeps it, so a plant that starts loaded starts without a jump.
   void set_force(double force_n) noexcept { force_ = force_n; }
+  double force() const noexcept { return force_; }
 
   void reset(double position = 0.0) noexcept { state_ = {position, 0.0, 0.0}; }
   void set_state(const std::array<double, 3>& z) noexcept { state_ = z; }

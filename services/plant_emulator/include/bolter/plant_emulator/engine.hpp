@@ -14,8 +14,8 @@
 //                    first tick >= at_tick the joint's constant force is force_n, the file's
 //                    force and step replaced; taken over at the start of that tick's advance().
 //                    A linear joint takes one only with a load path (a moving mass m_t known).
-//                    A payload in the change (finite) replaces the joint's payload: nonlinear
-//                    joints only (the linear model's omega_h, zeta_h would need a new ZOH).
+//                    A payload in the change (finite) replaces the joint's payload: the
+//                    cylinder's mass, or eq. 1 sampled anew at the new mass (set_payload).
 //   gravity          set_gravity() (before the run; off by default): a point mass at the drill
 //                    bit on the boom's geometry (bolter/kinematics/gravity.hpp); at the start of
 //                    each advance() the rod forces J_p^T (0, 0, -m g) at the positions of tick k
@@ -74,11 +74,13 @@ class JointModel {
   // Added to the load from the next step on (gravity through the boom's geometry), N.
   void set_gravity_force(double force_n) noexcept { gravity_force_ = force_n; }
   double gravity_force_n() const noexcept { return gravity_force_; }
-  // Whether set_payload acts: a nonlinear cylinder.
-  bool takes_payload() const noexcept {
-    return std::holds_alternative<plant::NonlinearCylinder>(model_);
-  }
-  // The payload (kg, >= 0) on the moving mass from the next step on (nonlinear cylinder).
+  // Whether set_payload acts: a nonlinear cylinder, or a linear model built with a load path
+  // (whose moving mass is known).
+  bool takes_payload() const noexcept { return takes_load_; }
+  // The payload (kg, >= 0) on the moving mass from the next step on. Nonlinear: the cylinder's
+  // mass. Linear: eq. 1 at the new mass (plant::with_payload: omega_h, zeta_h and the load path
+  // change, Kv does not), sampled anew and continued from the state (x, v, a) and held force
+  // the joint has, which are physical and so the same on either plant.
   void set_payload(double payload_kg) noexcept;
   double payload_kg() const noexcept { return load_.payload_mass_kg; }
 
@@ -88,8 +90,9 @@ class JointModel {
   double ts_ = 0.0;
   double spool_ = 0.0;
   plant::LoadSpec load_{};
-  double base_force_ = 0.0;  // the cylinder's own external force, below the load
-  double base_mass_ = 0.0;   // the cylinder's own moving mass, below the payload
+  double base_force_ = 0.0;          // the cylinder's own external force, below the load
+  double base_mass_ = 0.0;           // the moving mass below the payload (cylinder; linear: m_t)
+  plant::LinearPlant base_plant_{};  // linear: eq. 1 without the payload
   double gravity_force_ = 0.0;
   std::uint64_t steps_ = 0;
   bool takes_load_ = false;
@@ -169,6 +172,7 @@ class Engine {
   // Gravity through the boom's geometry (header), before the run. Throws std::invalid_argument
   // for a bad mass or g.
   void set_gravity(GravityLoad gravity);
+  bool has_gravity() const noexcept { return gravity_.has_value(); }
   // The gravity force each joint's rod carries over the last tick (0 without gravity).
   double gravity_force_n(int joint) const noexcept {
     return joints_[static_cast<std::size_t>(joint - 1)].gravity_force_n();
