@@ -1,8 +1,10 @@
 // bolter-bridge-probe: the other side of bridge.readers_only_while_subscribed_* (run as its own
 // DDS process by bridge_readers_test.py). A writer on bolter/plant_status (the catalogue's
-// QoS) that writes a sample every 50 ms, and a reader of bolter/heartbeat. It prints, on stdout,
-// "matched N" at start and whenever the number of readers matched with its writer changes, and
-// "heard SERVICE" once for each service whose heartbeat it receives; it runs until SIGTERM.
+// QoS) that writes a sample every 50 ms, a writer of bolter/authority_state (transient-local)
+// that writes one sample at start and no more, and a reader of bolter/heartbeat. It prints, on
+// stdout, "matched N" at start and whenever the number of readers matched with its plant_status
+// writer changes, and "heard SERVICE" once for each service whose heartbeat it receives; it runs
+// until SIGTERM.
 #include <fmt/format.h>
 
 #include <bolter/transport/transport.hpp>
@@ -39,6 +41,11 @@ int run(const bt::ParticipantOptions& popts) {
         if (e.kind == bt::StatusKind::kMatchedChanged)
           say(fmt::format("matched {}", e.status.matched));
       }});
+  auto authority = participant.create_writer<bolter::msg::AuthorityState>("bolter/authority_state");
+  bolter::msg::AuthorityState state;
+  state.holder("probe-station");
+  state.reason("written once, at the probe's start");
+  authority.write(state);
   bolter::msg::PlantStatus sample;
   sample.joint(3);
   for (std::uint64_t seq = 1; !shutdown.wait_for(50ms); ++seq) {

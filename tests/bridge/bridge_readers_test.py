@@ -9,7 +9,12 @@ bolter/plant_status and reports how many readers its writer is matched with.
   - a client (tests/js/bridge_steps.mjs) subscribes to bolter/plant_status: the writer matches
     one reader and the client receives a sample;
   - the client unsubscribes: the writer's matched count goes back to 0;
-  - it subscribes again (1, and a sample), then disconnects without unsubscribing (0).
+  - it subscribes again (1, and a sample), then disconnects without unsubscribing (0);
+  - latched: the probe wrote bolter/authority_state (transient-local) once, at its start. A
+    client that subscribes receives it (the bridge's new reader gets it from DDS); a second
+    client that subscribes while the first still does receives it too, although the reader
+    already exists and nothing new is written: only the bridge's copy of the latest sample
+    (ServerChannel::latched) can give it.
 
 A Fast DDS 2.9 writer never sees a Cyclone reader go (it mishandles Cyclone's key-only dispose
 messages, common/transport/README.md): with a Cyclone bridge and a Fast writer the deletions
@@ -110,4 +115,17 @@ if client.expect(r"^advertised \d+$", 20):
         check(client.expect(r"^done ", 10), f"{step}: the client did not end it")
         if sees_deletion:
             check(probe.expect(r"^matched 0$", 10), f"{step} ended: the bridge's reader stayed")
-finish(client, probe, bridge)
+
+url = f"ws://127.0.0.1:{ready.group(1)}"
+first = Lines("first client", ["node", source / "tests/js/bridge_steps.mjs", url], stdin=True)
+late = None
+if first.expect(r"^advertised \d+$", 20):
+    first.send("subscribe bolter/authority_state")
+    if check(first.expect(r"^message bolter/authority_state$", 10),
+             "the first client never received the authority state the probe wrote"):
+        late = Lines("late client", ["node", source / "tests/js/bridge_steps.mjs", url], stdin=True)
+        if late.expect(r"^advertised \d+$", 20):
+            late.send("subscribe bolter/authority_state")
+            check(late.expect(r"^message bolter/authority_state$", 10),
+                  "the late client never received the authority state (its reader existed)")
+finish(*[p for p in (client, first, late) if p], probe, bridge)

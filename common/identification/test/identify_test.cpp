@@ -189,7 +189,7 @@ TEST(IdentifyLinear, MalformedRecordsAreRejectedWithTheProblemNamed) {
   r.sample_time_s = 0.0;
   EXPECT_THROW(bi::identify_linear(r), std::invalid_argument);
   r.sample_time_s = kTs;
-  r.y[5] = NAN;
+  r.y[5] = std::nan("");
   EXPECT_THROW(bi::identify_linear(r), std::invalid_argument);
   bi::Record short_record{kTs, std::vector<double>(10, 1e-3), std::vector<double>(10, 0.0)};
   EXPECT_THROW(bi::identify_linear(short_record), std::invalid_argument);

@@ -233,10 +233,13 @@ int run(int argc, char** argv) {
     // The schema of a topic: its type's IDL text, the same a recording carries. Goals,
     // commands and events (a goal status, an authority decision, an e-stop) are few and none
     // may be missed: not rate-limited (streams and statuses are).
-    so.channels.push_back({static_cast<std::uint32_t>(i + 1), t.name, t.type_name,
-                           bolter::msgs::idl_definition(t.type_name),
-                           t.default_profile == "goal" || t.default_profile == "command" ||
-                               t.default_profile == "event"});
+    // A transient-local topic's latest samples are kept for clients that subscribe later.
+    so.channels.push_back(
+        {static_cast<std::uint32_t>(i + 1), t.name, t.type_name,
+         bolter::msgs::idl_definition(t.type_name),
+         t.default_profile == "goal" || t.default_profile == "command" ||
+             t.default_profile == "event",
+         bt::qos_profile(t.default_profile).durability == bt::Durability::kTransientLocal});
     if (so.channels.back().schema.empty())
       throw std::runtime_error(
           fmt::format("{}: no IDL definition of {} in this build", t.name, t.type_name));

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/post.hpp>
 #include <boost/asio/steady_timer.hpp>
@@ -11,7 +12,9 @@
 #include <charconv>
 #include <cmath>
 #include <deque>
+#include <map>
 #include <mutex>
+#include <set>
 #include <stdexcept>
 #include <thread>
 
@@ -82,9 +85,19 @@ struct Frame {
 
 class Connection;
 
+// The latest sample of one instance of a latched channel.
+struct LatchedSample {
+  std::uint64_t receive_ns = 0;
+  std::vector<std::byte> cdr;
+};
+
 struct Server::Impl : std::enable_shared_from_this<Server::Impl> {
   ServerOptions opt;
   Publish publish;
+  std::set<std::uint32_t> latched_ids;  // the channels marked latched
+  std::mutex latched_mutex;
+  // channel id -> instance key -> its latest sample
+  std::map<std::uint32_t, std::map<std::string, LatchedSample, std::less<>>> latched;
   asio::io_context ioc{1};
   tcp::acceptor acceptor{ioc};
   std::thread thread;
@@ -100,6 +113,25 @@ struct Server::Impl : std::enable_shared_from_this<Server::Impl> {
   }
   void subscriptions_changed() const {
     if (opt.on_subscriptions_changed) opt.on_subscriptions_changed();
+  }
+  void keep_latched(std::uint32_t channel_id, std::uint64_t receive_ns,
+                    std::span<const std::byte> cdr, std::string_view instance) {
+    const std::lock_guard lock(latched_mutex);
+    auto& by_instance = latched[channel_id];
+    auto it = by_instance.find(instance);
+    if (it == by_instance.end()) {
+      if (by_instance.size() >= foxglove::ClientSession::kMaxInstances) return;
+      it = by_instance.emplace(std::string(instance), LatchedSample{}).first;
+    }
+    it->second.receive_ns = receive_ns;
+    it->second.cdr.assign(cdr.begin(), cdr.end());
+  }
+  // Copies of the latched samples of `channel_id` (instance key, sample).
+  std::vector<std::pair<std::string, LatchedSample>> latched_of(std::uint32_t channel_id) {
+    const std::lock_guard lock(latched_mutex);
+    const auto it = latched.find(channel_id);
+    if (it == latched.end()) return {};
+    return {it->second.begin(), it->second.end()};
   }
 };
 
@@ -125,16 +157,7 @@ class Connection : public std::enable_shared_from_this<Connection> {
     bool post = false;
     {
       const std::lock_guard lock(mutex_);
-      if (!open_) return;
-      const auto sub = session_.admit(channel_id, receive_ns, instance);
-      if (!sub) return;
-      Frame f;
-      f.binary = true;
-      foxglove::message_data(*sub, receive_ns,
-                             {reinterpret_cast<const std::uint8_t*>(cdr.data()), cdr.size()},
-                             f.bytes);
-      push_locked(std::move(f));
-      ++server_->sent;
+      if (!open_ || !queue_sample_locked(channel_id, receive_ns, cdr, instance)) return;
       post = !kick_posted_;
       kick_posted_ = true;
     }
@@ -142,6 +165,20 @@ class Connection : public std::enable_shared_from_this<Connection> {
   }
 
  private:
+  // With mutex_ held: queues the sample if the session admits it; whether it did.
+  bool queue_sample_locked(std::uint32_t channel_id, std::uint64_t receive_ns,
+                           std::span<const std::byte> cdr, std::string_view instance) {
+    const auto sub = session_.admit(channel_id, receive_ns, instance);
+    if (!sub) return false;
+    Frame f;
+    f.binary = true;
+    foxglove::message_data(
+        *sub, receive_ns, {reinterpret_cast<const std::uint8_t*>(cdr.data()), cdr.size()}, f.bytes);
+    push_locked(std::move(f));
+    ++server_->sent;
+    return true;
+  }
+
   // The oldest sample goes when the queue is full (an oldest status or advertisement only when
   // there is no sample to drop: a client that floods refusals without reading loses answers).
   void push_locked(Frame f) {
@@ -286,11 +323,24 @@ class Connection : public std::enable_shared_from_this<Connection> {
     {
       const std::lock_guard lock(mutex_);
       if (ws_.got_text()) {
+        std::vector<std::uint32_t> before;
+        for (const auto id : server_->latched_ids)
+          if (session_.subscribes_to(id)) before.push_back(id);
         auto errors = session_.on_text(
             std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
         server_->refused += errors.size();
         for (auto& e : errors) push_text(std::move(e));
         subscriptions_may_change = true;
+        // A new subscription to a latched channel gets the latest sample of each instance,
+        // queued in the same critical section as the subscription: a sample broadcast meanwhile
+        // is kept before it is offered, so it is either among these or queued after them.
+        for (const auto id : server_->latched_ids) {
+          if (!session_.subscribes_to(id) ||
+              std::find(before.begin(), before.end(), id) != before.end())
+            continue;
+          for (const auto& [instance, s] : server_->latched_of(id))
+            queue_sample_locked(id, s.receive_ns, s.cdr, instance);
+        }
       } else {
         auto r = session_.on_binary(bytes);
         if (auto* p = std::get_if<foxglove::ClientSession::Publish>(&r)) {
@@ -380,6 +430,8 @@ void Server::Impl::do_accept() {
 Server::Server(ServerOptions options, Publish publish) : impl_(std::make_shared<Impl>()) {
   impl_->opt = std::move(options);
   impl_->publish = std::move(publish);
+  for (const auto& c : impl_->opt.channels)
+    if (c.latched) impl_->latched_ids.insert(c.id);
   beast::error_code ec;
   const auto address = asio::ip::make_address(impl_->opt.host, ec);
   if (ec) throw std::runtime_error(fmt::format("'{}' is not an IP address", impl_->opt.host));
@@ -419,6 +471,8 @@ std::uint16_t Server::port() const { return impl_->acceptor.local_endpoint().por
 
 void Server::broadcast(std::uint32_t channel_id, std::uint64_t receive_ns,
                        std::span<const std::byte> cdr, std::string_view instance) {
+  if (impl_->latched_ids.contains(channel_id))
+    impl_->keep_latched(channel_id, receive_ns, cdr, instance);
   // The I/O thread takes this lock only to add or remove a client, never while it writes.
   const std::lock_guard lock(impl_->clients_mutex);
   for (const auto& c : impl_->clients) c->offer(channel_id, receive_ns, cdr, instance);

@@ -9,6 +9,10 @@
 // a client: it locks one client at a time for as long as admit() and a queue push take, and a
 // client whose queue is full loses its oldest sample (counted in Stats::dropped). Everything
 // else, the Publish and subscription callbacks included, runs on the I/O thread.
+//
+// Latched channels (ServerChannel::latched): broadcast() also keeps a copy of the latest sample
+// of each instance (at most ClientSession::kMaxInstances per channel), and a subscription to
+// such a channel is sent those copies when it is made, before any newer sample.
 #include <atomic>
 #include <cstddef>
 #include <cstdint>

@@ -27,6 +27,11 @@ struct ServerChannel {
   // Every sample to every subscriber, never rate-limited (SessionLimits::max_rate_hz): events
   // such as goal statuses, of which a client must not miss one.
   bool every_sample = false;
+  // The latest sample of each instance is kept and sent to a new subscription at once: a topic
+  // whose DDS durability is transient-local (an e-stop, the command authority, the run's state),
+  // which a DDS reader created later would also receive. The bridge's reader may exist already
+  // when a client subscribes, so the bridge answers for it (services/bridge/src/ws_server.hpp).
+  bool latched = false;
 };
 
 // ---------------------------------------------------------------- client -> server
