@@ -1,5 +1,6 @@
-# The operator's two uses of the README, run as written: a live system joined from a second
-# terminal (two_terminal_session.py), and the recorded-run walk-through (readme_walkthrough.py).
+# The operator's uses of the README, run as written: a live system joined from a second terminal
+# (two_terminal_session.py), the recorded-run walk-through (readme_walkthrough.py) and the
+# identification of a joint (readme_identify.py).
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 bolter_add_dds_test(operator.two_terminal_session
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/two_terminal_session.py
@@ -9,6 +10,11 @@ bolter_add_dds_test(operator.readme_walkthrough
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/readme_walkthrough.py
           ${PROJECT_BINARY_DIR} ${BOLTER_SOURCE_DIR}
   LABELS system operator recorder TIMEOUT 600)
+# The README's identification and retuning of a joint from a recorded run (readme_identify.py).
+bolter_add_dds_test(operator.readme_identify
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/readme_identify.py
+          ${PROJECT_BINARY_DIR} ${BOLTER_SOURCE_DIR}
+  LABELS system operator recorder TIMEOUT 300)
 # Each runs the whole system (ten processes, real time for the session): alone, so that under
 # ASan with ctest -j2 they do not starve the other system tests.
 bolter_add_dds_test(operator.host_loopback
