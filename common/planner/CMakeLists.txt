@@ -1,7 +1,7 @@
 # bolter::planner - synchronized, jerk-limited point-to-point motions, jog and stop for the six
 # joints, evaluated per tick without allocation. No DDS.
 add_library(bolter_planner src/profile.cpp src/planner.cpp src/authority.cpp src/tool_path.cpp
-  src/tool_goals.cpp)
+  src/tool_goals.cpp src/jog.cpp)
 add_library(bolter::planner ALIAS bolter_planner)
 target_include_directories(bolter_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # bolter::msgs for the IDL enums only (plain data, no DDS).
@@ -12,6 +12,9 @@ bolter_warnings(bolter_planner)
 bolter_add_unit_test(bolter_planner_profile_test SOURCES test/profile_test.cpp
   LIBS bolter::planner)
 bolter_add_unit_test(bolter_planner_motion_test SOURCES test/planner_motion_test.cpp
+  LIBS bolter::planner bolter::goals)
+# A running jog continued by the same jog (a station's deadman renewal), or stopped first.
+bolter_add_unit_test(bolter_planner_jog_test SOURCES test/jog_test.cpp
   LIBS bolter::planner bolter::goals)
 # Its own binary: it counts allocations (the global operator new of bolter_allocation_counter).
 bolter_add_unit_test(bolter_planner_goals_test SOURCES test/planner_goals_test.cpp

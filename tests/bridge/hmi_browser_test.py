@@ -14,6 +14,9 @@ plant.csv):
     drill pose of deploy/params/joints.yaml (plant.csv);
   - jog: holding "1 +" moves joint 1 out (plant.csv, at least 20 mm), letting go stops it (the
     stop goal completes and the setpoint rests);
+  - deadman: a page that holds "1 +" and closes without letting go: its renewals continued the
+    jog (the planner's "continues jog goal"), and joint 1's setpoint rests by itself within the
+    renewed jog's time after the close;
   - estop: B's EMERGENCY STOP (B without authority) holds every valve: from the first tick it
     shows on A, every joint of plant.csv is valve-held by the emergency stop with a zero spool
     command to the end of the run, and A shows it on all six panels;
@@ -237,6 +240,37 @@ q1 = float(rows[int(jog["after"]["position"]["tick"])]["q1"])
 check(q1 - q0 > 0.02, f"jog 1 +: joint 1 moved {(q1 - q0) * 1e3:.1f} mm, want more than 20")
 check(jog["settled"]["setpoint"]["value"] == jog["after"]["setpoint"]["value"],
       f"after the jog's stop the setpoint moved: {jog['settled']['setpoint']} {jog['after']['setpoint']}")
+
+# The deadman: while "1 +" was held the HMI renewed its jog every 0.2 s (a jog of
+# JOG_RENEW_S, services/bridge/web/src/hmi.js) and the planner continued it ("continues jog
+# goal N"); after the page closed no renewal came, so the last jog ran out: planned at its
+# acceptance tick from where the joint was, a rest-to-rest profile over v D that takes at most
+# D + v / a + a / j (the jerk-limited ramps; joints.yaml's joint 1: a = 1 m/s^2 and, with no
+# jerk limit given, j = 2 a^2 / vmax = 8 m/s^3; v the HMI's 0.05 m/s).
+JOG_RENEW_S, JOG_V = 0.5, 0.05
+lim = yaml.safe_load((source / "deploy/params/joints.yaml").read_text())["defaults"]["limits"]
+a_max = lim["acceleration_max_m_s2"]
+j_max = lim.get("jerk_max_m_s3", 2 * a_max ** 2 / lim["velocity_max_m_s"])
+runs_out_s = JOG_RENEW_S + JOG_V / a_max + a_max / j_max
+dm = out["deadman"]
+pressed, closed = int(dm["pressed"]), int(dm["closed"])
+# GoalStatus: header {seq, stamp_ns, tick @16}, goal_id @24, state @32, reason @36 (above).
+renewals = []
+for d in samples("bolter/goal_status"):
+    tick, = struct.unpack_from("<Q", d, 16)
+    _, state, n = struct.unpack_from("<QII", d, 24)
+    if GOAL_STATES[state] == "accepted" and d[40:40 + n - 1].decode().startswith("continues jog"):
+        renewals.append(tick)
+late = [t for t in renewals if t >= pressed]
+check(len(late) >= 2, f"deadman: {len(late)} renewals continued the held jog (want >= 2)")
+if late:
+    rest_tick = max(late) + round(runs_out_s / 0.001) + 1
+    sp = [float(rows[t]["sp1"]) for t in range(rest_tick, closed + 2000) if t in rows]
+    check(float(rows[max(late)]["sp1"]) != float(rows[max(late) - 100]["sp1"]),
+          f"deadman: joint 1's setpoint was not jogging at the last renewal (tick {max(late)})")
+    check(len(sp) > 100 and max(sp) == min(sp),
+          f"deadman: joint 1's setpoint still moved after tick {rest_tick} ({runs_out_s:.3f} s "
+          f"after the last renewal at {max(late)}; page closed at about {closed})")
 
 # The e-stop: JointState / plant.csv flags 4 valve held, 64 emergency stop (idl/bolter.idl).
 VALVE_HELD, EMERGENCY_STOP = 4, 64

@@ -10,6 +10,7 @@
 //   pose     A clicks "drill": its goal status goes to completed; then A's panels once their
 //            ticks are 2000 past the completion;
 //   jog      A holds "1 +" down for a while, then lets go (the stop goal);
+//   deadman  a second page of A holds "1 +" and is closed while it does (no stop goal);
 //   estop    B (no authority) presses EMERGENCY STOP: A shows every joint's emergency_stop bit.
 // Screenshots of both pages into SHOT_DIR (hmi-a.png, hmi-b.png). Prints one JSON object with
 // what the pages showed; the caller compares it with the system's recording. Every wait is on a
@@ -19,7 +20,8 @@ import puppeteer from "puppeteer-core";
 
 const [base, shotDir] = process.argv.slice(2);
 const WAIT = { timeout: 120000, polling: 100 };
-const out = { station: {}, live: [], refused: null, pose: null, jog: null, estop: null };
+const out = { station: {}, live: [], refused: null, pose: null, jog: null, deadman: null,
+              estop: null };
 mkdirSync(shotDir, { recursive: true });
 
 const browser = await puppeteer.launch({
@@ -148,6 +150,25 @@ try {
   const p0 = await panels(a);
   await waitTickPast(a, t0 + 700);
   out.jog = { before: before[1], goal: jogGoal, stop, after: (await panels(a))[1], settled: p0[1] };
+
+  stage("deadman");
+  // deadman: a second page of station A holds "1 +" for 0.8 s of plant time (four renewals of
+  // the HMI's jog) and is closed with the button still down: no release, no stop goal. A then
+  // shows the panels 2000 ticks later; the caller finds in the recording that the renewals
+  // continued the jog and that the joint came to rest by itself.
+  const a2 = await open("hmi-a");
+  await a2.bringToFront();
+  const held = await a2.$("#jog-1-plus");
+  const hb = await held.boundingBox();
+  await a2.mouse.move(hb.x + hb.width / 2, hb.y + hb.height / 2);
+  await a2.mouse.down();
+  const pressed = await shownTick(a2);
+  await waitTickPast(a2, pressed + 800);
+  const closed = await shownTick(a2);
+  await a2.close();
+  await a.bringToFront();
+  await waitTickPast(a, closed + 2000);
+  out.deadman = { pressed, closed, after: (await panels(a))[1] };
 
   stage("estop");
   // estop: from B, which has no authority.

@@ -12,8 +12,6 @@ namespace bolter::planner {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-// A joint this close to a position limit counts as at it (m): far below any sensor resolution.
-constexpr double kAtLimitTolerance = 1e-9;
 // A requested duration this much (relative) below the minimum still counts as feasible, so
 // that asking for exactly the minimum duration the planner reported is accepted.
 constexpr double kDurationTolerance = 1e-9;
@@ -295,38 +293,6 @@ bool Planner::plan_move(const Pending& g, const JointArray& from, Motion& out,
   return true;
 }
 
-bool Planner::plan_jog(const Pending& g, const JointArray& from, Motion& out,
-                       GoalEvent& rejection) {
-  const std::size_t j = static_cast<std::size_t>(g.jog_joint - 1);
-  const JointLimits& l = limits_[j];
-  const double x0 = from[j];
-  const bool up = g.jog_velocity > 0.0;
-  const double limit = up ? l.position_max : l.position_min;
-  if (up ? x0 >= limit - kAtLimitTolerance : x0 <= limit + kAtLimitTolerance) {
-    format_into(rejection.reason,
-                "joint %d (%s) is at its %s position limit %g m: it cannot jog further %s",
-                g.jog_joint, names_[j].c_str(), up ? "upper" : "lower", limit, up ? "up" : "down");
-    return false;
-  }
-  double target = limit;
-  if (g.jog_duration_s > 0.0) {
-    const double x = x0 + g.jog_velocity * g.jog_duration_s;
-    target = up ? std::min(x, limit) : std::max(x, limit);
-  }
-  const double dist = std::abs(target - x0);
-  out = Motion{};
-  out.kind = Motion::Kind::kJog;
-  out.goal_id = g.id;
-  out.origin = from;
-  out.delta[j] = target - x0;
-  out.end = from;
-  out.end[j] = target;
-  const ProfileLimits u{std::abs(g.jog_velocity) / dist, l.acceleration / dist, l.jerk / dist};
-  out.profile = JerkProfile::rest_to_rest(1.0, u);
-  out.stop_limits = {u.velocity, l.stop_deceleration / dist, u.jerk};
-  return true;
-}
-
 double Planner::minimum_move_duration(const JointArray& from, const JointArray& to,
                                       int* slowest_joint) const {
   // Each joint alone needs at least its own minimum time; the shared line profile needs the
@@ -358,6 +324,7 @@ void Planner::start_motion(Motion m, std::uint64_t tick) {
 
 bool Planner::activate(const Pending& g, std::uint64_t tick) {
   settle(tick);
+  if (g.kind == GoalKind::GOAL_JOG && continue_jog(g, tick)) return true;
   const bool moving = motion_.kind != Motion::Kind::kNone;
   const bool stopping = motion_.kind == Motion::Kind::kStop;
   // Where the arm will be at rest when this goal's own motion starts.

@@ -239,25 +239,34 @@ function buildControls(config) {
     }
     sendGoal("move", { target }, `move ${target.join(" ")}`);
   };
-  // Jog while held: a jog goal on press, a stop on release (or when the pointer leaves or is
-  // cancelled), so that letting go stops the joint within the stop deceleration.
+  // Jog while held, with a deadman: on press a jog of JOG_RENEW_S, renewed every JOG_RENEW_MS
+  // while the button is held (the planner continues the same jog without a stop), and a stop
+  // on release (or when the pointer leaves or is cancelled). A page that goes silent (closed,
+  // its network gone) sends no renewal, and its joint is at rest JOG_RENEW_S plus the ramps
+  // after the last one.
+  const JOG_RENEW_S = 0.5, JOG_RENEW_MS = 200;
   const jog = el("jog");
   for (let j = 1; j <= 6; j++) {
     for (const sign of [-1, 1]) {
       const b = document.createElement("button");
       b.id = `jog-${j}-${sign > 0 ? "plus" : "minus"}`;
       b.textContent = `${j} ${sign > 0 ? "+" : "−"}`;
-      let held = false;
+      let held = false, renewal = null;
       const release = () => {
         if (!held) return;
         held = false;
+        clearInterval(renewal);
         sendGoal("stop", {}, "stop (jog released)");
       };
       b.addEventListener("pointerdown", (e) => {
         b.setPointerCapture?.(e.pointerId);
         held = true;
+        // The velocity of the press, for every renewal: the same jog continues, another stops.
         const v = sign * Math.abs(Number(el("jog-speed").value) || 0.05);
-        sendGoal("jog", { jog_joint: j, jog_velocity: v }, `jog ${j} ${v} m/s`);
+        const send = () => sendGoal("jog", { jog_joint: j, jog_velocity: v, jog_duration_s: JOG_RENEW_S },
+          `jog ${j} ${v} m/s (held)`);
+        send();
+        renewal = setInterval(send, JOG_RENEW_MS);
       });
       for (const ev of ["pointerup", "pointercancel", "lostpointercapture"]) b.addEventListener(ev, release);
       b.addEventListener("contextmenu", (e) => e.preventDefault());

@@ -16,7 +16,9 @@
 // the planner has already published, means the last published tick):
 //   move / pose  the line above, optionally stretched to a requested duration;
 //   jog          one joint at a constant velocity (|v| <= vmax) towards its position limit, or
-//                over the distance v * jog_duration_s; it brakes to rest at the limit;
+//                over the distance v * jog_duration_s; it brakes to rest at the limit. The
+//                same jog (joint and velocity) arriving while it runs continues it without a
+//                stop, on to v * jog_duration_s from where it is (a station's deadman renewal);
 //   stop / hold  the shortest jerk-limited deceleration to rest within each joint's
 //                stop_deceleration_m_s2, along the current line, then hold (hold never jumps:
 //                it is a stop; the immediate hold is the emergency stop).
@@ -188,6 +190,8 @@ class Planner {
     bool tool = false;  // a tool-space goal: measured when it settles
     Eigen::Vector3d tool_target{0, 0, 0};
     Eigen::Vector3d tool_direction{0, 0, 1};
+    int jog_joint = 0;  // a jog's joint and velocity (jog.cpp: continue_jog)
+    double jog_velocity = 0.0;
   };
   // A tool-space goal whose motion ended: completed with the measured bit error at `due`.
   struct Measurement {
@@ -202,7 +206,9 @@ class Planner {
   // A stop of `m` from its state at `tick`.
   Motion stop_of(const Motion& m, std::uint64_t tick) const;
   bool plan_move(const Pending& g, const JointArray& from, Motion& out, GoalEvent& rejection);
+  // Jogs (jog.cpp). continue_jog: a running jog continued by g without a stop, if it can be.
   bool plan_jog(const Pending& g, const JointArray& from, Motion& out, GoalEvent& rejection);
+  bool continue_jog(const Pending& g, std::uint64_t tick);
   // Tool-space goals (tool_goals.cpp); `note` is the accepted status's reason.
   bool plan_tool(const Pending& g, const JointArray& from, Motion& out, GoalEvent& rejection,
                  GoalEvent& note);
