@@ -16,8 +16,8 @@ namespace {
 constexpr double kAtLimitTolerance = 1e-9;
 // A continued jog takes over when its state at the tick equals the running one's to rounding:
 // both profiles are the same motion up to the tick (same origin, start, v, a and jerk limits).
-constexpr double kSamePosition = 1e-9;       // m
-constexpr double kSameVelocity = 1e-9;       // m/s
+constexpr double kSamePosition = 1e-9;      // m
+constexpr double kSameVelocity = 1e-9;      // m/s
 constexpr double kSameAcceleration = 1e-6;  // m/s^2
 
 }  // namespace
