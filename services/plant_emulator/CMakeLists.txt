@@ -39,5 +39,6 @@ bolter_add_dds_test(plant_emulator_load_holds_off_reference
 # where its PD law balances the weight's force along its rod (test/gravity_process_test.py).
 bolter_add_dds_test(plant_emulator_gravity_holds_each_joint_against_its_rod_force
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/gravity_process_test.py
-          $<TARGET_FILE:bolter-launch> $<TARGET_FILE:bolter-plant-emulator> ${PROJECT_SOURCE_DIR}
+          $<TARGET_FILE:bolter-launch> $<TARGET_FILE:bolter-plant-emulator>
+          $<TARGET_FILE:bolter-console> ${PROJECT_SOURCE_DIR}
   LABELS plant TIMEOUT 240)

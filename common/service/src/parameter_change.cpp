@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 
@@ -148,7 +149,7 @@ FeedForwardDecision evaluate_feedforward_change(const JointSetup& setup, const s
   return d;
 }
 
-LoadDecision evaluate_load_change(double force_n, double payload_kg) {
+LoadDecision evaluate_load_change(double force_n, double payload_kg, double bit_mass_kg) {
   LoadDecision d;
   const auto& entry = config::param("plant.load.force_n");
   if (!std::isfinite(force_n)) {
@@ -168,10 +169,22 @@ LoadDecision evaluate_load_change(double force_n, double payload_kg) {
     }
     d.payload_kg = payload_kg;
   }
+  if (!std::isnan(bit_mass_kg)) {
+    const auto& gravity = config::gravity_schema();
+    const auto it = std::find_if(gravity.begin(), gravity.end(),
+                                 [](const config::ParamInfo& p) { return p.key == "bit_mass_kg"; });
+    if (!(std::isfinite(bit_mass_kg) && it->range.contains(bit_mass_kg))) {
+      d.reason =
+          fmt::format("bit_mass_kg must be {} kg, got {}", it->range.describe(), bit_mass_kg);
+      return d;
+    }
+    d.bit_mass_kg = bit_mass_kg;
+  }
   d.accepted = true;
   d.force_n = force_n;
-  d.summary = d.payload_kg ? fmt::format("force {} N, payload {} kg", force_n, *d.payload_kg)
-                           : fmt::format("force {} N", force_n);
+  d.summary = fmt::format("force {} N", force_n);
+  if (d.payload_kg) d.summary += fmt::format(", payload {} kg", *d.payload_kg);
+  if (d.bit_mass_kg) d.summary += fmt::format(", bit mass {} kg", *d.bit_mass_kg);
   return d;
 }
 

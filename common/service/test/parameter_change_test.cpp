@@ -165,6 +165,23 @@ TEST(ParameterChange, APidJointIsRetunedWithItsIntegral) {
   EXPECT_NE(d.reason.find("the plant needs no lead"), std::string::npos) << d.reason;
 }
 
+// The mass at the bit of CHANGE_LOAD: NaN keeps it; a value must be inside gravity.bit_mass_kg's
+// schema range [0, 1e5) kg.
+TEST(LoadChangeDecision, ABitMassIsKeptWhenNaNAndRefusedOutOfRange) {
+  EXPECT_FALSE(evaluate_load_change(0.0).bit_mass_kg.has_value());
+  const auto d = evaluate_load_change(0.0, std::nan(""), 40.0);
+  ASSERT_TRUE(d.accepted) << d.reason;
+  EXPECT_EQ(d.bit_mass_kg, 40.0);
+  EXPECT_FALSE(d.payload_kg.has_value());
+  EXPECT_EQ(d.summary, "force 0 N, bit mass 40 kg");
+  for (const double bad : {-1.0, 1e5, std::numeric_limits<double>::infinity()}) {
+    const auto r = evaluate_load_change(0.0, std::nan(""), bad);
+    EXPECT_FALSE(r.accepted);
+    EXPECT_NE(r.reason.find("bit_mass_kg must be in [0, 100000) kg"), std::string::npos)
+        << r.reason;
+  }
+}
+
 // The payload of CHANGE_LOAD: NaN keeps the one in effect; a value must be inside
 // plant.load.payload_mass_kg's schema range [0, 1e6) kg.
 TEST(LoadChangeDecision, APayloadIsKeptWhenNaNAndRefusedOutOfRange) {

@@ -61,6 +61,7 @@ Emulator::Emulator(const Options& o, Engine engine, bt::Participant& p,
     plant_status_[j].joint(static_cast<std::uint8_t>(j + 1));
     plant_status_[j].force_n(engine_.joints_force_n(static_cast<int>(j + 1)));
     plant_status_[j].payload_mass_kg(engine_.joints_payload_kg(static_cast<int>(j + 1)));
+    plant_status_[j].bit_mass_kg(engine_.bit_mass_kg());
   }
   create_endpoints(p);
 }
@@ -180,11 +181,17 @@ void Emulator::poll_load_changes() {
       }
       continue;
     }
-    auto d = bs::evaluate_load_change(m.force_n(), m.payload_mass_kg());
+    auto d = bs::evaluate_load_change(m.force_n(), m.payload_mass_kg(), m.bit_mass_kg());
     if (d.accepted && !engine_.takes_load(j)) {
       d.accepted = false;
       d.reason = fmt::format(
           "joint {}'s linear model has no load path (give plant.load.moving_mass_kg)", j);
+    }
+    if (d.accepted && d.bit_mass_kg && !engine_.has_gravity()) {
+      d.accepted = false;
+      d.reason =
+          "a mass at the bit needs the boom's geometry: this emulator runs without "
+          "--geometry";
     }
     if (!d.accepted) {
       spdlog::warn("plant_emulator: load change {} from '{}' for joint {} refused: {}",
@@ -194,7 +201,8 @@ void Emulator::poll_load_changes() {
     }
     const auto replaced =
         engine_.stage_load(j, {m.request_id(), d.force_n, m.at_tick(),
-                               d.payload_kg.value_or(std::numeric_limits<double>::quiet_NaN())});
+                               d.payload_kg.value_or(std::numeric_limits<double>::quiet_NaN()),
+                               d.bit_mass_kg.value_or(std::numeric_limits<double>::quiet_NaN())});
     if (const auto superseded = book.stage(m.request_id(), replaced != 0))
       answer_load(j, superseded, msg::CHANGE_REFUSED, 0,
                   bs::ChangeBook::superseded_reason(m.request_id()));
@@ -211,6 +219,7 @@ void Emulator::poll_load_changes() {
     if (load_books_[static_cast<size_t>(j - 1)].adopted(a.id) == 0) continue;
     plant_status_[static_cast<size_t>(j - 1)].force_n(a.force_n);
     plant_status_[static_cast<size_t>(j - 1)].payload_mass_kg(a.payload_kg);
+    for (auto& s : plant_status_) s.bit_mass_kg(a.bit_mass_kg);  // the whole boom's
     std::cout << fmt::format("plant_emulator: load change {} for joint {} in effect from tick {}",
                              a.id, j, a.tick)
               << std::endl;

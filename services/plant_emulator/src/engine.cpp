@@ -162,7 +162,10 @@ void Engine::take_over_loads() noexcept {
     }
     joints_[j].set_force(s.staged[j].force_n);
     if (std::isfinite(s.staged[j].payload_kg)) joints_[j].set_payload(s.staged[j].payload_kg);
-    s.applied[j].store({s.staged[j].id, tick_, s.staged[j].force_n, joints_[j].payload_kg()});
+    if (gravity_ && s.staged[j].bit_mass_kg >= 0.0 && std::isfinite(s.staged[j].bit_mass_kg))
+      gravity_->bit_mass_kg = s.staged[j].bit_mass_kg;
+    s.applied[j].store(
+        {s.staged[j].id, tick_, s.staged[j].force_n, joints_[j].payload_kg(), bit_mass_kg()});
     s.is_staged[j] = false;
   }
   s.any.store(left, std::memory_order_release);

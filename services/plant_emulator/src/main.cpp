@@ -168,7 +168,9 @@ int run(int argc, char** argv) {
           params.source, gravity.bit_mass_kg);
       return 2;
     }
-    if (gravity.bit_mass_kg > 0.0) {
+    // With the geometry the engine carries gravity even at 0 kg, so that a load change can
+    // put a mass at the bit on a running system.
+    if (!geometry_file.empty()) {
       bolter::kinematics::Limits limits{};
       for (int j = 1; j <= pe::kJointCount; ++j) {
         const auto& l = params.joint(j).limits;

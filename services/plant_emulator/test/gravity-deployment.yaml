@@ -1,7 +1,7 @@
 # Plant emulator gravity test (gravity_process_test.py): the emulator with the boom's geometry
 # and gravity.bit_mass_kg of gravity.yaml, the six controllers, the shaper and the step source
-# holding the drill pose (amplitude 0), lockstep as fast as possible. Run from the source tree
-# (the geometry path is relative to it).
+# holding the drill pose (amplitude 0), lockstep paced at real time (so that a console can change
+# the bit's mass while it runs). Run from the source tree (the geometry path is relative to it).
 name: test-plant-gravity
 domain: 0
 mode: lockstep
@@ -13,7 +13,7 @@ processes:
   - name: plant_emulator
     service: bolter-plant-emulator
     args: [--mode, "{mode}", --ticks, "{ticks}", --breakpoints, "{breakpoints}",
-           --initial-pose, drill, --geometry, deploy/params/boom-geometry.yaml,
+           --initial-pose, drill, --geometry, deploy/params/boom-geometry.yaml, --pace, "1.0",
            --record, "{run_dir}/plant.csv"]
   - name: joint_controller.{joint}
     service: bolter-joint-controller

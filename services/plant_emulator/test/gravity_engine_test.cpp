@@ -188,3 +188,24 @@ TEST(EnginePayloadChange, ALinearJointMovingKeepsItsStateThroughAPayloadChange) 
   EXPECT_NEAR(a.velocity, b.velocity, 0.01 * b.velocity);
   EXPECT_NE(a.velocity, b.velocity);  // the new plant did act over the tick
 }
+
+// A load change with a bit mass replaces the boom's (from its tick on): the rod forces are the
+// weight's, linear in the mass at the pose (F = J_p^T (0, 0, -m g)), so at the next tick's
+// pose they are the library's for the new mass.
+TEST(EngineGravity, ALoadChangeReplacesTheMassAtTheBit) {
+  const bk::Boom boom = shipped_boom();
+  pe::Engine e = six_cylinders(boom);
+  e.set_gravity({boom, kBitMass});
+  e.stage_load(3, {9, 0.0, 2, std::nan(""), 2 * kBitMass});
+  e.advance(kNoInput);
+  e.advance(kNoInput);
+  EXPECT_EQ(e.bit_mass_kg(), kBitMass);  // staged for tick 2
+  bk::Extensions s{};
+  for (int j = 0; j < pe::kJointCount; ++j) s[j] = e.readings()[j].position;
+  e.advance(kNoInput);
+  EXPECT_EQ(e.bit_mass_kg(), 2 * kBitMass);
+  EXPECT_EQ(e.applied_load(3).bit_mass_kg, 2 * kBitMass);
+  const bk::Extensions expected = bk::gravity_rod_forces(boom, s, 2 * kBitMass);
+  for (int j = 1; j <= pe::kJointCount; ++j)
+    EXPECT_DOUBLE_EQ(e.gravity_force_n(j), expected[j - 1]) << "joint " << j;
+}

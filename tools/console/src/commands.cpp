@@ -61,7 +61,7 @@ std::string parse_change(const std::vector<std::string>& w, goals::JointNames na
       : c.kind == ParameterChange::Kind::kFeedForward
           ? "feedforward JOINT none|velocity|acceleration [at=TICK]"
       : c.kind == ParameterChange::Kind::kLoad
-          ? "load JOINT FORCE_N [payload=KG] [at=TICK]"
+          ? "load JOINT FORCE_N [payload=KG] [bit=KG] [at=TICK]"
           : "shaper JOINT TYPE [omega=RAD_S zeta=Z | auto] [at=TICK]";
   if (w.size() < 3) return fmt::format("{}: usage: {}", cmd, usage);
   std::string error;
@@ -70,7 +70,7 @@ std::string parse_change(const std::vector<std::string>& w, goals::JointNames na
   std::vector<std::string> allowed = {"at"};
   if (c.kind == ParameterChange::Kind::kSet) allowed = {"kp", "kd", "mu", "at"};
   if (c.kind == ParameterChange::Kind::kTune) allowed = {"wcg", "pm", "at"};
-  if (c.kind == ParameterChange::Kind::kLoad) allowed = {"payload", "at"};
+  if (c.kind == ParameterChange::Kind::kLoad) allowed = {"payload", "bit", "at"};
   if (c.kind == ParameterChange::Kind::kShaper) {
     allowed = {"omega", "zeta", "at"};
     c.shaper_type = w[2];
@@ -163,6 +163,8 @@ std::string parse_change(const std::vector<std::string>& w, goals::JointNames na
       if (given.count("payload") && !range("payload", given["payload"] >= 0, ">= 0 kg"))
         return error;
       if (given.count("payload")) c.payload_kg = given["payload"];
+      if (given.count("bit") && !range("bit", given["bit"] >= 0, ">= 0 kg")) return error;
+      if (given.count("bit")) c.bit_mass_kg = given["bit"];
       break;
     case ParameterChange::Kind::kFeedForward:
       break;
@@ -194,6 +196,7 @@ msg::ParameterChange to_message(const ParameterChange& c) {
   m.feedforward(c.feedforward);
   m.force_n(c.force_n);
   m.payload_mass_kg(c.payload_kg.value_or(nan));
+  m.bit_mass_kg(c.bit_mass_kg.value_or(nan));
   return m;
 }
 
@@ -323,10 +326,12 @@ std::string help_text() {
   feedforward JOINT none|velocity|acceleration [at=TICK]
                                         the joint controller's reference feed-forward
                                         (ramped in or out over controller.feedforward_ramp_s)
-  load JOINT FORCE_N [payload=KG] [at=TICK]
+  load JOINT FORCE_N [payload=KG] [bit=KG] [at=TICK]
                                         the plant emulator's constant force on the joint
-                                        (N, positive extends; replaces the file's load force)
-                                        and payload (kg; nonlinear joints; default: keep)
+                                        (N, positive extends; replaces the file's load force),
+                                        its payload (kg; default: keep) and the mass at the
+                                        drill bit (kg, the whole boom's gravity load; the
+                                        emulator needs --geometry; default: keep)
                                         each waits for the answer: accepted (from tick N) or
                                         refused with the reason (checked for stability first)
   authority request                     take command authority (refused while another station

@@ -216,6 +216,10 @@ TEST(ParameterChanges, FeedForwardTakesAModeAndLoadAForce) {
   EXPECT_EQ(m.payload_mass_kg(), 350.0);
   EXPECT_EQ(m.force_n(), -100.0);
   EXPECT_EQ(m.at_tick(), 20u);
+  EXPECT_TRUE(std::isnan(m.bit_mass_kg()));  // not given: keep the mass at the bit
+  m = to_message(parse_ok("load 1 0 bit=40 at=1000").change);
+  EXPECT_EQ(m.bit_mass_kg(), 40.0);
+  EXPECT_TRUE(std::isnan(m.payload_mass_kg()));
 }
 
 TEST(ParameterChanges, BadFeedForwardAndLoadInputIsAnErrorNamingTheProblem) {
@@ -223,11 +227,13 @@ TEST(ParameterChanges, BadFeedForwardAndLoadInputIsAnErrorNamingTheProblem) {
             "feedforward: unknown mode 'jerk' (none, velocity, acceleration)");
   EXPECT_EQ(parse_error("feedforward 3"),
             "feedforward: usage: feedforward JOINT none|velocity|acceleration [at=TICK]");
-  EXPECT_EQ(parse_error("load 1"), "load: usage: load JOINT FORCE_N [payload=KG] [at=TICK]");
+  EXPECT_EQ(parse_error("load 1"),
+            "load: usage: load JOINT FORCE_N [payload=KG] [bit=KG] [at=TICK]");
   EXPECT_THAT(parse_error("load 1 nan"), HasSubstr("'nan' is not a"));
   EXPECT_THAT(parse_error("load 1 inf"), HasSubstr("'inf' is not a"));
-  EXPECT_EQ(parse_error("load 1 100 kp=2"), "load: unknown key 'kp' (keys: payload, at)");
+  EXPECT_EQ(parse_error("load 1 100 kp=2"), "load: unknown key 'kp' (keys: payload, bit, at)");
   EXPECT_EQ(parse_error("load 1 100 payload=-1"), "load: payload must be >= 0 kg, got -1");
+  EXPECT_EQ(parse_error("load 1 100 bit=-1"), "load: bit must be >= 0 kg, got -1");
   EXPECT_EQ(parse_error("feedforward 3 velocity at=0"),
             "feedforward: at must be a tick number >= 1, got 0");
   EXPECT_THAT(parse_error("load 9 100"), HasSubstr("joint '9' is not one of 1..6"));

@@ -76,10 +76,13 @@ struct LoadDecision {
   bool accepted = false;
   std::string reason;  // refused: non-finite or out of range
   double force_n = 0.0;
-  std::optional<double> payload_kg;  // nullopt: keep the payload in effect
-  std::string summary;               // accepted: "force -5000 N" [", payload 300 kg"]
+  std::optional<double> payload_kg;   // nullopt: keep the payload in effect
+  std::optional<double> bit_mass_kg;  // nullopt: keep the mass at the bit in effect
+  // accepted: "force -5000 N" [", payload 300 kg"] [", bit mass 50 kg"]
+  std::string summary;
 };
 LoadDecision evaluate_load_change(double force_n,
-                                  double payload_kg = std::numeric_limits<double>::quiet_NaN());
+                                  double payload_kg = std::numeric_limits<double>::quiet_NaN(),
+                                  double bit_mass_kg = std::numeric_limits<double>::quiet_NaN());
 
 }  // namespace bolter::services

@@ -17,7 +17,8 @@
 //                    A payload in the change (finite) replaces the joint's payload: the
 //                    cylinder's mass, or eq. 1 sampled anew at the new mass (set_payload).
 //   gravity          set_gravity() (before the run; off by default): a point mass at the drill
-//                    bit on the boom's geometry (bolter/kinematics/gravity.hpp); at the start of
+//                    bit on the boom's geometry (bolter/kinematics/gravity.hpp), whose mass a
+//                    load change of any joint may replace (bit_mass_kg); at the start of
 //                    each advance() the rod forces J_p^T (0, 0, -m g) at the positions of tick k
 //                    are added to each joint's load and held over the tick.
 // advance() does not allocate; the recorder's rows are reserved up front.
@@ -103,13 +104,15 @@ struct LoadChange {
   std::uint64_t id = 0;  // the request id
   double force_n = 0.0;
   std::uint64_t at_tick = 0;  // taken over at the first tick >= at_tick
-  double payload_kg = std::numeric_limits<double>::quiet_NaN();  // NaN: keep
+  double payload_kg = std::numeric_limits<double>::quiet_NaN();   // NaN: keep
+  double bit_mass_kg = std::numeric_limits<double>::quiet_NaN();  // the boom's; NaN: keep
 };
 struct LoadApplied {
   std::uint64_t id = 0;  // 0: none yet
   std::uint64_t tick = 0;
   double force_n = 0.0;
-  double payload_kg = 0.0;  // in effect from tick
+  double payload_kg = 0.0;   // in effect from tick
+  double bit_mass_kg = 0.0;  // the boom's, in effect from tick (0 without gravity)
 };
 
 // Gravity on a point mass at the bit (set_gravity).
@@ -173,6 +176,7 @@ class Engine {
   // for a bad mass or g.
   void set_gravity(GravityLoad gravity);
   bool has_gravity() const noexcept { return gravity_.has_value(); }
+  double bit_mass_kg() const noexcept { return gravity_ ? gravity_->bit_mass_kg : 0.0; }
   // The gravity force each joint's rod carries over the last tick (0 without gravity).
   double gravity_force_n(int joint) const noexcept {
     return joints_[static_cast<std::size_t>(joint - 1)].gravity_force_n();

@@ -53,18 +53,19 @@ enum class CommandKind {
 struct ParameterChange {
   enum class Kind { kSet, kTune, kShaper, kFeedForward, kLoad };
   Kind kind = Kind::kSet;
-  int joint = 0;                     // 1..6
-  std::optional<double> kp, kd, mu;  // set: the ones given
-  double wcg_rad_s = 0.0;            // tune
-  double phase_margin_deg = 0.0;     // tune
-  std::string shaper_type;           // shaper: "none", "zv", "zvd", ... (the parameter file's)
-  bool shaper_auto = false;          // shaper: on the closed loop's dominant mode
-  double omega_rad_s = 0.0;          // shaper, not auto
-  double zeta = 0.0;                 // shaper, not auto
-  std::string feedforward;           // feedforward: "none", "velocity", "acceleration"
-  double force_n = 0.0;              // load: N, extending positive
-  std::optional<double> payload_kg;  // load: payload=KG; nullopt keeps the one in effect
-  std::uint64_t at_tick = 0;         // at=TICK; 0: the next tick once accepted
+  int joint = 0;                      // 1..6
+  std::optional<double> kp, kd, mu;   // set: the ones given
+  double wcg_rad_s = 0.0;             // tune
+  double phase_margin_deg = 0.0;      // tune
+  std::string shaper_type;            // shaper: "none", "zv", "zvd", ... (the parameter file's)
+  bool shaper_auto = false;           // shaper: on the closed loop's dominant mode
+  double omega_rad_s = 0.0;           // shaper, not auto
+  double zeta = 0.0;                  // shaper, not auto
+  std::string feedforward;            // feedforward: "none", "velocity", "acceleration"
+  double force_n = 0.0;               // load: N, extending positive
+  std::optional<double> payload_kg;   // load: payload=KG; nullopt keeps the one in effect
+  std::optional<double> bit_mass_kg;  // load: bit=KG (the whole boom's); nullopt keeps it
+  std::uint64_t at_tick = 0;          // at=TICK; 0: the next tick once accepted
   bool operator==(const ParameterChange&) const = default;
 };
 
