@@ -243,34 +243,49 @@ check(jog["settled"]["setpoint"]["value"] == jog["after"]["setpoint"]["value"],
 
 # The deadman: while "1 +" was held the HMI renewed its jog every 0.2 s (a jog of
 # JOG_RENEW_S, services/bridge/web/src/hmi.js) and the planner continued it ("continues jog
-# goal N"); after the page closed no renewal came, so the last jog ran out: planned at its
-# acceptance tick from where the joint was, a rest-to-rest profile over v D that takes at most
-# D + v / a + a / j (the jerk-limited ramps; joints.yaml's joint 1: a = 1 m/s^2 and, with no
-# jerk limit given, j = 2 a^2 / vmax = 8 m/s^3; v the HMI's 0.05 m/s).
+# goal N"); after the page closed no renewal came, so the last jog ran out. Every goal accepted
+# from the press on is one of those renewals (nothing else sends goals in this stage). The last
+# one, accepted at tick T, is planned from where the joint is then: continued, it ends within
+# D + v / a + a / j of T (a rest-to-rest profile over v D with its jerk-limited ramps); a
+# renewal that came late (a loaded host), after the jog had begun to brake, stops it first,
+# within v / a_stop + a_stop / j more. joints.yaml's joint 1: a = 1 m/s^2, a_stop = 2 m/s^2
+# and, with no jerk limit given, j = 2 a^2 / vmax = 8 m/s^3; v the HMI's 0.05 m/s.
 JOG_RENEW_S, JOG_V = 0.5, 0.05
 lim = yaml.safe_load((source / "deploy/params/joints.yaml").read_text())["defaults"]["limits"]
-a_max = lim["acceleration_max_m_s2"]
+a_max, a_stop = lim["acceleration_max_m_s2"], lim["stop_deceleration_m_s2"]
 j_max = lim.get("jerk_max_m_s3", 2 * a_max ** 2 / lim["velocity_max_m_s"])
-runs_out_s = JOG_RENEW_S + JOG_V / a_max + a_max / j_max
+runs_out_s = JOG_RENEW_S + JOG_V / a_max + a_max / j_max + JOG_V / a_stop + a_stop / j_max
 dm = out["deadman"]
 pressed, closed = int(dm["pressed"]), int(dm["closed"])
 # GoalStatus: header {seq, stamp_ns, tick @16}, goal_id @24, state @32, reason @36 (above).
-renewals = []
+accepted, continued = [], 0
 for d in samples("bolter/goal_status"):
     tick, = struct.unpack_from("<Q", d, 16)
     _, state, n = struct.unpack_from("<QII", d, 24)
-    if GOAL_STATES[state] == "accepted" and d[40:40 + n - 1].decode().startswith("continues jog"):
-        renewals.append(tick)
-late = [t for t in renewals if t >= pressed]
-check(len(late) >= 2, f"deadman: {len(late)} renewals continued the held jog (want >= 2)")
-if late:
-    rest_tick = max(late) + round(runs_out_s / 0.001) + 1
-    sp = [float(rows[t]["sp1"]) for t in range(rest_tick, closed + 2000) if t in rows]
-    check(float(rows[max(late)]["sp1"]) != float(rows[max(late) - 100]["sp1"]),
-          f"deadman: joint 1's setpoint was not jogging at the last renewal (tick {max(late)})")
+    if GOAL_STATES[state] == "accepted" and tick >= pressed:
+        accepted.append(tick)
+        continued += d[40:40 + n - 1].decode().startswith("continues jog goal")
+check(continued >= 2, f"deadman: {continued} of {len(accepted)} renewals continued the held jog "
+      f"(want >= 2)")
+# The planner's setpoints of joint 1 as published (the bag; plant.csv's sp columns are what the
+# emulator observed in time, NaN for a tick whose setpoint came late).
+sp1 = {t: v[0] for (j, t), v in bag["setpoint"].items() if j == 1}
+
+
+def sp_near(t):
+    """Joint 1's setpoint of the first published tick at or after t."""
+    return next(sp1[k] for k in range(t, t + 1000) if k in sp1)
+
+
+if accepted:
+    rest_tick = max(accepted) + round(runs_out_s / 0.001) + 1
+    sp = [sp1[t] for t in range(rest_tick, closed + 2000) if t in sp1]
+    check(sp_near(closed) - sp_near(pressed) > 0.5 * JOG_V * 0.8,
+          f"deadman: joint 1's setpoint did not jog while held (ticks {pressed}..{closed})")
     check(len(sp) > 100 and max(sp) == min(sp),
           f"deadman: joint 1's setpoint still moved after tick {rest_tick} ({runs_out_s:.3f} s "
-          f"after the last renewal at {max(late)}; page closed at about {closed})")
+          f"after the last renewal at {max(accepted)}; page closed at about {closed}; "
+          f"renewals at {accepted})")
 
 # The e-stop: JointState / plant.csv flags 4 valve held, 64 emergency stop (idl/bolter.idl).
 VALVE_HELD, EMERGENCY_STOP = 4, 64
