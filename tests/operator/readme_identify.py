@@ -18,13 +18,11 @@ Usage: readme_identify.py BUILD_DIR SOURCE_DIR   (root; ctest runs it isolated)
 import json
 import math
 import os
-import re
 import subprocess
 import sys
-import tempfile
 
 import yaml
-from user_shell import user_env
+from user_shell import readme_block, run_in_checkout
 
 
 def fail(msg, out=""):
@@ -34,21 +32,12 @@ def fail(msg, out=""):
 
 def main():
     build, src = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
-    readme = open(os.path.join(src, "README.md")).read()
-    m = re.search(r"<!-- identify:begin -->\s*```sh\n(.*?)```\s*<!-- identify:end -->", readme,
-                  re.S)
-    if not m:
+    commands = readme_block(src, "identify")
+    if commands is None:
         fail("README.md has no identify block")
-    commands = [l for l in m.group(1).splitlines() if l.strip() and not l.lstrip().startswith("#")]
-    work = tempfile.mkdtemp(prefix="bolter-identify-")
-    os.symlink(os.path.join(src, "deploy"), os.path.join(work, "deploy"))
-    os.symlink(build, os.path.join(work, "build"))
-    script = "set -e\n" + "".join(f"echo '+ {c}'\n{c}\n" for c in commands)
-    r = subprocess.run(["bash", "-c", script], cwd=work, env=user_env(), capture_output=True,
-                       text=True, timeout=600)
-    out = r.stdout + r.stderr
-    if r.returncode != 0:
-        fail(f"a command of the block failed (exit {r.returncode})", out)
+    work, rc, out = run_in_checkout(build, src, commands, timeout=600)
+    if rc != 0:
+        fail(f"a command of the block failed (exit {rc})", out)
     if "excited: true" not in out:
         fail("the plain identify does not say the record excites the mode", out)
     d = json.load(open(os.path.join(work, "retune.json")))

@@ -21,10 +21,9 @@ import os
 import re
 import subprocess
 import sys
-import tempfile
 
 import yaml
-from user_shell import user_env
+from user_shell import readme_block, run_in_checkout
 
 
 def fail(msg, out=""):
@@ -34,24 +33,14 @@ def fail(msg, out=""):
 
 def main():
     build, src = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
-    readme = open(os.path.join(src, "README.md")).read()
-    m = re.search(r"<!-- walkthrough:begin -->\s*```sh\n(.*?)```\s*<!-- walkthrough:end -->",
-                  readme, re.S)
-    if not m:
+    commands = readme_block(src, "walkthrough")
+    if commands is None:
         fail("README.md has no walk-through block")
-    commands = [l for l in m.group(1).splitlines() if l.strip() and not l.lstrip().startswith("#")]
     if len(commands) < 5:
         fail(f"the walk-through has {len(commands)} commands, expected run/info/export/play/check")
-    work = tempfile.mkdtemp(prefix="bolter-walkthrough-")
-    os.symlink(os.path.join(src, "deploy"), os.path.join(work, "deploy"))
-    os.symlink(build, os.path.join(work, "build"))
-    env = user_env()  # PATH as the user's: the README's own `export PATH=...` line sets it
-    script = "set -e\n" + "".join(f"echo '+ {c}'\n{c}\n" for c in commands)
-    r = subprocess.run(["bash", "-c", script], cwd=work, env=env, capture_output=True,
-                       text=True, timeout=900)
-    out = r.stdout + r.stderr
-    if r.returncode != 0:
-        fail(f"a walk-through command failed (exit {r.returncode})", out)
+    work, rc, out = run_in_checkout(build, src, commands, timeout=900)
+    if rc != 0:
+        fail(f"a walk-through command failed (exit {rc})", out)
 
     runs = os.path.join(work, "runs")
     latest = os.readlink(os.path.join(runs, "latest"))

@@ -153,6 +153,8 @@ function sendGoal(kind, fields, label) {
     source: station, ...fields,
   };
   state.goals.set(String(goalId), { label, status: null });
+  // Only the newest goal's status is shown: older ones go (a held jog sends five a second).
+  while (state.goals.size > 64) state.goals.delete(state.goals.keys().next().value);
   state.lastGoalId = String(goalId);
   if (!publish("bolter/goal", goal)) state.lastGoalId = null;
 }
