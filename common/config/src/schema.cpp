@@ -494,10 +494,12 @@ std::span<const ParamInfo> gravity_schema() {
 }
 
 const ParamInfo& param(std::string_view path) {
-  for (const auto& p : all_entries()) {
-    if (p.path() == path) return p;
+  for (const auto entries : {joint_schema(), planner_schema(), gravity_schema()}) {
+    for (const auto& p : entries) {
+      if (p.path() == path) return p;
+    }
   }
-  throw std::out_of_range("no joint parameter " + std::string(path));
+  throw std::out_of_range("no parameter " + std::string(path));
 }
 
 std::string_view to_string(PlantModel v) {

@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <cmath>
 #include <exception>
 
@@ -170,12 +169,10 @@ LoadDecision evaluate_load_change(double force_n, double payload_kg, double bit_
     d.payload_kg = payload_kg;
   }
   if (!std::isnan(bit_mass_kg)) {
-    const auto& gravity = config::gravity_schema();
-    const auto it = std::find_if(gravity.begin(), gravity.end(),
-                                 [](const config::ParamInfo& p) { return p.key == "bit_mass_kg"; });
-    if (!(std::isfinite(bit_mass_kg) && it->range.contains(bit_mass_kg))) {
+    const auto& mass = config::param("gravity.bit_mass_kg");
+    if (!(std::isfinite(bit_mass_kg) && mass.range.contains(bit_mass_kg))) {
       d.reason =
-          fmt::format("bit_mass_kg must be {} kg, got {}", it->range.describe(), bit_mass_kg);
+          fmt::format("bit_mass_kg must be {} kg, got {}", mass.range.describe(), bit_mass_kg);
       return d;
     }
     d.bit_mass_kg = bit_mass_kg;

@@ -323,9 +323,9 @@ class Connection : public std::enable_shared_from_this<Connection> {
     {
       const std::lock_guard lock(mutex_);
       if (ws_.got_text()) {
-        std::vector<std::uint32_t> before;
+        std::vector<std::uint32_t> unsubscribed;  // latched channels this client had not
         for (const auto id : server_->latched_ids)
-          if (session_.subscribes_to(id)) before.push_back(id);
+          if (!session_.subscribes_to(id)) unsubscribed.push_back(id);
         auto errors = session_.on_text(
             std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
         server_->refused += errors.size();
@@ -334,10 +334,8 @@ class Connection : public std::enable_shared_from_this<Connection> {
         // A new subscription to a latched channel gets the latest sample of each instance,
         // queued in the same critical section as the subscription: a sample broadcast meanwhile
         // is kept before it is offered, so it is either among these or queued after them.
-        for (const auto id : server_->latched_ids) {
-          if (!session_.subscribes_to(id) ||
-              std::find(before.begin(), before.end(), id) != before.end())
-            continue;
+        for (const auto id : unsubscribed) {
+          if (!session_.subscribes_to(id)) continue;
           for (const auto& [instance, s] : server_->latched_of(id))
             queue_sample_locked(id, s.receive_ns, s.cdr, instance);
         }

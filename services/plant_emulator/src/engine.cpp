@@ -27,14 +27,25 @@ JointModel JointModel::nonlinear(const plant::NonlinearCylinderParams& params, d
   return m;
 }
 
+namespace {
+// Eq. 1 with its load path for `payload_kg` on the moving mass m_t of `plant`, sampled at Ts.
+// Throws std::invalid_argument for a bad plant, mass or payload.
+plant::DiscreteLinearPlant sampled_with_payload(const plant::LinearPlant& plant,
+                                                double moving_mass_kg, double payload_kg,
+                                                double ts_s) {
+  const auto loaded = plant::with_payload(plant, moving_mass_kg, payload_kg);
+  const auto path = plant::linear_load_path(loaded, moving_mass_kg + payload_kg);
+  plant::DiscreteLinearPlant p(loaded, ts_s);
+  p.set_load_path(path.compliance_m_s_n, path.lead_s);
+  return p;
+}
+}  // namespace
+
 JointModel JointModel::linear(const plant::LinearPlant& plant, double ts_s, double x0,
                               const plant::LoadSpec& load, double moving_mass_kg) {
   plant::validate(load);
-  const auto loaded = plant::with_payload(plant, moving_mass_kg, load.payload_mass_kg);
-  const auto path = plant::linear_load_path(loaded, moving_mass_kg + load.payload_mass_kg);
   JointModel m;
-  plant::DiscreteLinearPlant p(loaded, ts_s);
-  p.set_load_path(path.compliance_m_s_n, path.lead_s);
+  auto p = sampled_with_payload(plant, moving_mass_kg, load.payload_mass_kg, ts_s);
   p.reset(x0);
   m.model_ = p;
   m.ts_ = ts_s;
@@ -61,13 +72,10 @@ void JointModel::set_payload(double payload_kg) noexcept {
     cyl->set_mass(base_mass_ + payload_kg);
   } else {
     auto& lin = std::get<plant::DiscreteLinearPlant>(model_);
-    const auto loaded = plant::with_payload(base_plant_, base_mass_, payload_kg);
-    const auto path = plant::linear_load_path(loaded, base_mass_ + payload_kg);
-    // The constructor and set_load_path throw only for a bad plant or path, which a finite
-    // payload >= 0 on a valid plant and mass does not give; stepping goes on as it was if so.
+    // It throws only for a bad plant, mass or payload, which the joint's own plant and mass and
+    // a finite payload >= 0 do not give; stepping goes on as it was if so.
     try {
-      plant::DiscreteLinearPlant next(loaded, lin.sample_time());
-      next.set_load_path(path.compliance_m_s_n, path.lead_s);
+      auto next = sampled_with_payload(base_plant_, base_mass_, payload_kg, lin.sample_time());
       next.set_state(lin.state());
       next.set_force(lin.force());
       lin = next;

@@ -102,7 +102,7 @@ TEST(EnginePayloadChange, APayloadTakesEffectAtItsTick) {
   p.spool = pl::SpoolModel::kIdeal;
   auto joint = [&] { return pe::JointModel::nonlinear(p, kTs, 0.55, pl::LoadSpec{}); };
   pe::Engine e({joint(), joint(), joint(), joint(), joint(), joint()}, 1000, kTs);
-  ASSERT_TRUE(e.takes_payload(1));
+  ASSERT_TRUE(e.takes_load(1));
   std::array<std::optional<pe::ValveInput>, pe::kJointCount> hold{};
   const double rest_spool = e.readings()[0].spool;
   for (auto& h : hold) h = pe::ValveInput{0, rest_spool, false};
@@ -147,7 +147,7 @@ TEST(EnginePayloadChange, ALinearJointTakesAPayloadAtItsTick) {
     return pe::JointModel::linear(pl::paper_plant(), kTs, 0.55, pl::LoadSpec{}, kMass);
   };
   pe::Engine e({joint(), joint(), joint(), joint(), joint(), joint()}, 1000, kTs);
-  ASSERT_TRUE(e.takes_payload(1));
+  ASSERT_TRUE(e.takes_load(1));
   std::array<std::optional<pe::ValveInput>, pe::kJointCount> hold{};
   for (auto& h : hold) h = pe::ValveInput{0, 0.0, false};
   e.stage_load(1, {3, kForce, 5, kPayload});

@@ -92,7 +92,9 @@ std::span<const ParamInfo> joint_schema();
 std::span<const ParamInfo> planner_schema();
 // The boom's gravity load (the file's top-level `gravity:` section), in table order.
 std::span<const ParamInfo> gravity_schema();
-// The entry at `path` ("controller.gains.kp"); throws std::out_of_range when there is none.
+// The entry at `path` ("controller.gains.kp", "planner.authority_timeout_s",
+// "gravity.bit_mass_kg"): a joint parameter or one of a top-level section; throws std::out_of_range
+// when there is none.
 const ParamInfo& param(std::string_view path);
 // The reference table (common/config/PARAMETERS.md).
 std::string schema_markdown();

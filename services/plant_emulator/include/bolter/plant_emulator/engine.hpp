@@ -64,7 +64,8 @@ class JointModel {
 
   void step(double spool) noexcept;
   JointReading reading() const noexcept;
-  // Whether set_force acts: a nonlinear cylinder, or a linear model built with a load path.
+  // Whether set_force and set_payload act: a nonlinear cylinder, or a linear model built with a
+  // load path (whose moving mass is known).
   bool takes_load() const noexcept { return takes_load_; }
   // The constant force from the next step on (N, positive extends), without the file's step.
   void set_force(double force_n) noexcept {
@@ -75,9 +76,6 @@ class JointModel {
   // Added to the load from the next step on (gravity through the boom's geometry), N.
   void set_gravity_force(double force_n) noexcept { gravity_force_ = force_n; }
   double gravity_force_n() const noexcept { return gravity_force_; }
-  // Whether set_payload acts: a nonlinear cylinder, or a linear model built with a load path
-  // (whose moving mass is known).
-  bool takes_payload() const noexcept { return takes_load_; }
   // The payload (kg, >= 0) on the moving mass from the next step on. Nonlinear: the cylinder's
   // mass. Linear: eq. 1 at the new mass (plant::with_payload: omega_h, zeta_h and the load path
   // change, Kv does not), sampled anew and continued from the state (x, v, a) and held force
@@ -167,9 +165,6 @@ class Engine {
   LoadApplied applied_load(int joint) const noexcept;
   double joints_payload_kg(int joint) const noexcept {
     return joints_[static_cast<std::size_t>(joint - 1)].payload_kg();
-  }
-  bool takes_payload(int joint) const noexcept {
-    return joints_[static_cast<std::size_t>(joint - 1)].takes_payload();
   }
 
   // Gravity through the boom's geometry (header), before the run. Throws std::invalid_argument
