@@ -29,11 +29,15 @@ if(BOLTER_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(BOLTER_ASAN=1)
 endif()
 
 if(BOLTER_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # One spelling for "built with ASan" under both compilers (GCC defines __SANITIZE_ADDRESS__,
+  # clang only answers __has_feature(address_sanitizer)).
+  add_compile_definitions(BOLTER_ASAN=1)
 endif()
 
 find_package(fastcdr REQUIRED)

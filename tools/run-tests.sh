@@ -66,7 +66,9 @@ if [ $asan = 1 ]; then
   # Statistics{Reader,Writer}Impl through a base of another size, which clang's ASan reports on
   # every Fast DDS endpoint deleted. In our own code, deleting a polymorphic object through a
   # base without a virtual destructor is a compile error instead (-Wall's
-  # -Wdelete-non-virtual-dtor and -Wnon-virtual-dtor, warnings as errors).
+  # -Wdelete-non-virtual-dtor and -Wnon-virtual-dtor, warnings as errors). The transport sets
+  # the same default in every program linking it (fast_backend.cpp, __asan_default_options);
+  # here it also covers what does not.
   export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:new_delete_type_mismatch=0}
   export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
   export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$root/tools/sanitizers/lsan.supp}

@@ -154,7 +154,7 @@ TEST_P(PlayOnVendor, RepublishesEverySampleForARecorderOnTheOtherVendor) {
   EXPECT_EQ(ps.samples, gs.samples);
   const double want_s = gs.duration_s() / kRate, slack_s = 0.05 + 0.2 * want_s;
   EXPECT_GE(ps.duration_s(), want_s - slack_s);
-#if !defined(__SANITIZE_ADDRESS__)
+#if !defined(BOLTER_ASAN)
   EXPECT_LE(ps.duration_s(), want_s + slack_s);
 #endif
   fs::remove_all(dir);

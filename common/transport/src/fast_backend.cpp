@@ -392,7 +392,7 @@ std::shared_ptr<ParticipantImpl> make_fast_participant(const BackendOptions& opt
 
 }  // namespace bolter::transport::detail
 
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(BOLTER_ASAN)
 // Debian's libfastrtps 2.9 deletes its statistics readers (StatisticsReaderImpl, 64 bytes)
 // through RTPSReader* with a sized delete of 56 bytes, which ASan reports as
 // new-delete-type-mismatch in every process that deletes a Fast DDS participant. The bug is
