@@ -26,6 +26,16 @@ LineResult parse_scenario_line(std::string_view text, JointNames names) {
     r.error = fmt::format("nothing after the time '{}' (expected 'TIME GOAL' or 'TIME end')", w[0]);
     return r;
   }
+  if (w[1].size() > 1 && w[1].back() == ':') {
+    // Which arms exist is the deployment's (the launcher checks the name against it).
+    l.arm = w[1].substr(0, w[1].size() - 1);
+    w.erase(w.begin() + 1);
+    if (w.size() < 2 || w[1] == "end" || w[1] == "plan" || w[1] == "confirm") {
+      r.error = fmt::format(
+          "'{}:' needs a goal after it (an arm's goal, e.g. '1.0 {}: pose drill')", l.arm, l.arm);
+      return r;
+    }
+  }
   if (w.back() == "expect-reject") {
     l.expect_reject = true;
     w.pop_back();
@@ -67,7 +77,8 @@ LineResult parse_scenario_line(std::string_view text, JointNames names) {
 std::string format(const ScenarioLine& l) {
   if (!l.plan.empty()) return fmt::format("{} plan {}", l.time_s, l.plan);
   if (l.confirm) return fmt::format("{} confirm", l.time_s);
-  return fmt::format("{} {}{}", l.time_s, l.goal ? format(*l.goal) : std::string("end"),
+  return fmt::format("{} {}{}{}", l.time_s, l.arm.empty() ? "" : l.arm + ": ",
+                     l.goal ? format(*l.goal) : std::string("end"),
                      l.expect_reject ? " expect-reject" : "");
 }
 

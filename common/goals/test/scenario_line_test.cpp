@@ -68,6 +68,18 @@ TEST(ScenarioLine, PlanAndConfirmAnswerABoltingPlan) {
   EXPECT_EQ(error_of("3 confirm expect-reject"), "confirm takes no arguments, got 'expect-reject'");
 }
 
+TEST(ScenarioLine, MayNameTheArmItsGoalIsFor) {
+  const ScenarioLine l = ok("1.5 left: pose drill expect-reject");
+  EXPECT_EQ(l.arm, "left");
+  ASSERT_TRUE(l.goal.has_value());
+  EXPECT_EQ(l.goal->pose, "drill");
+  EXPECT_TRUE(l.expect_reject);
+  EXPECT_EQ(format(l), "1.5 left: pose drill expect-reject");
+  EXPECT_EQ(ok("1.5 pose drill").arm, "");  // every arm
+  EXPECT_THAT(error_of("2 left:"), HasSubstr("'left:' needs a goal after it"));
+  EXPECT_THAT(error_of("2 left: end"), HasSubstr("'left:' needs a goal after it"));
+}
+
 TEST(ScenarioLine, BlankAndCommentLinesAreNothing) {
   for (const char* text : {"", "   ", "# demo", "  # indented"}) {
     const LineResult r = parse_scenario_line(text);

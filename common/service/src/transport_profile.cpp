@@ -74,7 +74,7 @@ std::vector<bt::TopicInfo> per_joint_topics() {
   for (const char* base : {"bolter/joint_state", "bolter/reference"}) {
     const auto& info = bt::topic_info(base);
     for (int j = 1; j <= 6; ++j)
-      t.push_back({joint_topic(base, j), info.type_name, info.default_profile});
+      t.push_back({joint_topic(base, j), info.type_name, info.default_profile, info.per_arm});
   }
   return t;
 }

@@ -1,3 +1,4 @@
+#include <bolter/transport/catalogue.hpp>
 #include <bolter/transport/cli.hpp>
 
 #include <CLI/CLI.hpp>
@@ -29,6 +30,14 @@ void add_transport_options(CLI::App& app, ParticipantOptions& options) {
          },
          "DDS domain id 0..232 (default: $BOLTER_DDS_DOMAIN, else 0)")
       ->envname(std::string(kDomainEnv));
+  app.add_option_function<std::string>(
+      "--arm",
+      [&options](const std::string& arm) {
+        if (const auto error = arm_name_error(arm)) throw CLI::ValidationError("--arm", *error);
+        options.arm = arm;
+      },
+      "The boom this process serves on a machine with several: its per-arm topics are named "
+      "bolter/ARM/... (default: none, a one-boom machine's plain names)");
   app.add_option("--dds-config", options.config_file,
                  "vendor configuration file (Fast DDS XML profiles or Cyclone DDS XML)")
       ->check(CLI::ExistingFile);

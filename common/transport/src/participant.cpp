@@ -32,6 +32,9 @@ Participant Participant::create(const ParticipantOptions& options) {
   p.vendor_ = options.vendor ? *options.vendor : default_vendor();
   p.domain_ = options.domain ? parse_domain(std::to_string(*options.domain)) : default_domain();
   check_config_file(options.config_file);
+  if (!options.arm.empty())
+    if (const auto error = arm_name_error(options.arm)) throw Error("participant arm: " + *error);
+  p.arm_ = options.arm;
   for (const TopicInfo& t : options.extra_topics) {
     if (find_topic(t.name) != nullptr || find_in(p.extra_topics_, t.name) != nullptr)
       throw Error("extra topic '" + t.name + "' is already defined");
@@ -53,9 +56,23 @@ Participant Participant::create(const ParticipantOptions& options) {
   return p;
 }
 
-const TopicInfo& Participant::topic_info(std::string_view name) const {
-  if (const TopicInfo* t = find_in(extra_topics_, name)) return *t;
-  return transport::topic_info(name);
+TopicInfo Participant::topic_info(std::string_view name) const {
+  // A plain name is this participant's arm's; a full one ("bolter/left/goal") any arm's.
+  const TopicInfo* plain = find_in(extra_topics_, name);
+  if (plain == nullptr) plain = find_topic(name);
+  if (plain != nullptr) {
+    TopicInfo t = *plain;
+    t.name = arm_topic(arm_, t);
+    return t;
+  }
+  if (const auto split = split_arm_topic(name))
+    if (const TopicInfo* extra = find_in(extra_topics_, split->second); extra && extra->per_arm) {
+      TopicInfo t = *extra;
+      t.name = std::string(name);
+      return t;
+    }
+  if (auto t = resolve_topic(name)) return *t;
+  return transport::topic_info(name);  // throws, listing the known topics
 }
 
 detail::EndpointRequest Participant::request(std::string_view topic, std::string_view type_name,
@@ -65,7 +82,7 @@ detail::EndpointRequest Participant::request(std::string_view topic, std::string
                                              detail::SampleCallback on_sample,
                                              const detail::TypeSupport* type) const {
   if (!impl_) throw Error("participant was moved from");
-  const TopicInfo& info = topic_info(topic);
+  const TopicInfo info = topic_info(topic);
   if (!type_name.empty() && info.type_name != type_name)
     throw Error("topic '" + info.name + "' carries " + info.type_name + ", not " +
                 std::string(type_name));

@@ -113,6 +113,45 @@ TEST_P(OnVendor, MissingOrInvalidConfigFileIsAnErrorNamingIt) {
   std::filesystem::remove(bad);
 }
 
+// Two booms: a participant of arm "left" writes its arm's copy of a per-arm topic, which a
+// participant of no arm reads by the full name and one of arm "right" never matches; the
+// emergency stop is the machine's, the same topic for every arm.
+TEST_P(OnVendor, AnArmsParticipantWritesItsArmsCopyOfPerArmTopics) {
+  auto left = bt::Participant::create({.vendor = GetParam(), .name = "left", .arm = "left"});
+  auto right = bt::Participant::create({.vendor = GetParam(), .name = "right", .arm = "right"});
+  auto machine = make("machine");
+  const bt::QosProfile reliable = bt::qos_profile("status");
+  EXPECT_EQ(left.topic_info("bolter/joint_state").name, "bolter/left/joint_state");
+  EXPECT_EQ(left.topic_info("bolter/emergency_stop").name, "bolter/emergency_stop");
+  EXPECT_EQ(machine.topic_info("bolter/right/goal").type_name, "bolter::msg::OperatorGoal");
+
+  auto by_full_name =
+      machine.create_reader<JointState>("bolter/left/joint_state", {.qos = reliable});
+  auto other_arm = right.create_reader<JointState>("bolter/joint_state", {.qos = reliable});
+  auto writer = left.create_writer<JointState>("bolter/joint_state", {.qos = reliable});
+  ASSERT_TRUE(writer.wait_for_matched(1, kMatchTimeout));
+  ASSERT_TRUE(by_full_name.wait_for_matched(1, kMatchTimeout));
+  const JointState sample = bolter::msgs::testing::make_sample<JointState>(5, 2);
+  writer.write(sample);
+  ASSERT_TRUE(writer.wait_for_acks(kMatchTimeout));
+  ASSERT_TRUE(by_full_name.wait_for_data(kMatchTimeout));
+  JointState got;
+  EXPECT_TRUE(by_full_name.take(got));
+  // Discovery had the time of a reliable delivery to the other reader: it matched nothing.
+  EXPECT_EQ(writer.status().matched, 1);
+  EXPECT_EQ(other_arm.status().matched, 0);
+  EXPECT_FALSE(other_arm.take(got));
+
+  auto stop_reader = right.create_reader<bolter::msg::EmergencyStop>("bolter/emergency_stop");
+  auto stop_writer = left.create_writer<bolter::msg::EmergencyStop>("bolter/emergency_stop");
+  EXPECT_TRUE(stop_writer.wait_for_matched(1, kMatchTimeout));
+
+  expect_error([&] { bt::Participant::create({.vendor = GetParam(), .arm = "Left"}); },
+               {"participant arm", "'Left'"});
+  expect_error([&] { machine.create_reader<JointState>("bolter/left/emergency_stop"); },
+               {"unknown topic 'bolter/left/emergency_stop'"});
+}
+
 // A writer and a reader in two participants of this process (local discovery).
 TEST_P(OnVendor, DeliversTypedAndRawSamplesWithListenerAndPolling) {
   auto pub = make("pub");

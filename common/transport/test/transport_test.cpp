@@ -304,6 +304,41 @@ TEST(Catalogue, NamesAreUniqueAndProfilesExist) {
   }
 }
 
+TEST(Catalogue, PerArmTopicsAreNamedUnderTheArmAndTheMachinesAreNot) {
+  // What stops or paces every boom at once, or names its sender in the sample, is the machine's
+  // (catalogue.cpp); everything else exists once per arm.
+  const std::set<std::string> machine = {"bolter/emergency_stop", "bolter/run_command",
+                                         "bolter/run_event", "bolter/heartbeat",
+                                         "bolter/transport_profile"};
+  for (const bt::TopicInfo& t : bt::topics()) {
+    EXPECT_EQ(t.per_arm, !machine.contains(t.name)) << t.name;
+    const std::string left = bt::arm_topic("left", t);
+    EXPECT_EQ(left, t.per_arm ? "bolter/left/" + t.name.substr(7) : t.name);
+    EXPECT_EQ(bt::arm_topic("", t), t.name);
+    const auto resolved = bt::resolve_topic(left);
+    ASSERT_TRUE(resolved) << left;
+    EXPECT_EQ(resolved->name, left);
+    EXPECT_EQ(resolved->type_name, t.type_name);
+    EXPECT_EQ(resolved->default_profile, t.default_profile);
+  }
+  const auto split = bt::split_arm_topic("bolter/left/joint_state/3");
+  ASSERT_TRUE(split);
+  EXPECT_EQ(split->first, "left");
+  EXPECT_EQ(split->second, "bolter/joint_state/3");
+  EXPECT_FALSE(bt::split_arm_topic("bolter/joint_state"));
+  EXPECT_FALSE(bt::resolve_topic("bolter/left/emergency_stop"));  // the machine's
+  EXPECT_FALSE(bt::resolve_topic("bolter/Left/goal"));            // not an arm's name
+  EXPECT_FALSE(bt::resolve_topic("bolter/left/nope"));
+}
+
+TEST(Catalogue, AnArmsNameIsShortLowerCaseAndNotATopics) {
+  EXPECT_FALSE(bt::arm_name_error("left"));
+  EXPECT_FALSE(bt::arm_name_error("boom_2"));
+  for (const char* bad : {"", "Left", "2nd", "a-b", "a/b", "abcdefghijklmnopq", "goal"})
+    EXPECT_TRUE(bt::arm_name_error(bad)) << bad;
+  EXPECT_THROW(bt::arm_topic("Left", bt::topic_info("bolter/goal")), bt::Error);
+}
+
 TEST(Catalogue, ProfilesFollowTheIdlComments) {
   // idl/bolter.idl: setpoints, references, valve commands and joint states are control streams;
   // the goal is reliable and transient-local; the emergency stop transient-local.

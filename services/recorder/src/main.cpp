@@ -21,6 +21,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -149,7 +150,7 @@ int run(int argc, char** argv) {
   popts.name = "recorder";
   bt::add_transport_options(app, popts);
   std::string out_file, out_dir;
-  std::vector<std::string> topics_opt, exclude, expect, params_files, meta;
+  std::vector<std::string> topics_opt, exclude, expect, params_files, meta, arms;
   std::string deployment_file, commit_log;
   // READY waits 500 ms past the matches by default: a writer may learn of our reader later than
   // we of it, also within one vendor (seen under ASan: a replay's first valve command missed).
@@ -170,6 +171,12 @@ int run(int argc, char** argv) {
                  "Topics to record (default: every catalogue topic; per-joint topics such as "
                  "bolter/joint_state/3 may be named too)")
       ->delimiter(',');
+  app.add_option("--arms", arms,
+                 "The machine's booms, e.g. left,right: every per-arm topic is recorded once per "
+                 "arm (bolter/ARM/...), with the machine's topics (default: this process's --arm, "
+                 "or a one-boom machine's plain names)")
+      ->delimiter(',')
+      ->check([](const std::string& arm) { return bt::arm_name_error(arm).value_or(""); });
   app.add_option("--exclude", exclude, "Topics not to record")->delimiter(',');
   app.add_option("--expect", expect,
                  "TOPIC=N: print READY only once N writers of TOPIC are matched (repeatable)");
@@ -249,10 +256,22 @@ int run(int argc, char** argv) {
   auto participant = bt::Participant::create(popts);
   const bs::ProfileAnnouncer announcer(participant, popts.name, profile);
   std::vector<bt::TopicInfo> chosen;
+  if (!arms.empty() && !popts.arm.empty())
+    throw br::BagError("--arms records every arm's topics; it does not go with --arm");
+  if (std::set<std::string>(arms.begin(), arms.end()).size() != arms.size())
+    throw br::BagError("--arms names an arm twice");
+  // Under the names they have on the wire: an arm's copies of the per-arm topics.
+  const auto add = [&](const std::string& name) {
+    if (arms.empty()) return chosen.push_back(participant.topic_info(name));
+    const bt::TopicInfo plain = participant.topic_info(name);
+    if (!plain.per_arm || name != plain.name) return chosen.push_back(plain);
+    for (const auto& arm : arms)
+      chosen.push_back(participant.topic_info(bt::arm_topic(arm, plain)));
+  };
   if (topics_opt.empty()) {
-    for (const auto& t : bt::topics()) chosen.push_back(t);
+    for (const auto& t : bt::topics()) add(t.name);
   } else {
-    for (const auto& name : topics_opt) chosen.push_back(participant.topic_info(name));
+    for (const auto& name : topics_opt) add(name);
   }
   std::erase_if(chosen, [&](const bt::TopicInfo& t) {
     return std::find(exclude.begin(), exclude.end(), t.name) != exclude.end();

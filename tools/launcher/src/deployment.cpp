@@ -5,6 +5,8 @@
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include <bolter/transport/catalogue.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -97,12 +99,56 @@ std::vector<std::string> string_list(const fs::path& file, const YAML::Node& n,
   return out;
 }
 
-// Replaces {joint} and {name} early (they define the process identity); the rest stays.
-std::string substitute_joint(std::string s, int joint) {
-  const std::string key = "{joint}";
-  for (auto pos = s.find(key); pos != std::string::npos; pos = s.find(key, pos))
-    s.replace(pos, key.size(), std::to_string(joint));
+// Replaces {joint} and {arm} early (they define the process identity); the rest stays.
+std::string substitute(std::string s, const std::string& key, const std::string& value) {
+  for (auto pos = s.find(key); pos != std::string::npos; pos = s.find(key, pos + value.size()))
+    s.replace(pos, key.size(), value);
   return s;
+}
+
+std::vector<Arm> parse_arms(const fs::path& file, const YAML::Node& n, const fs::path& params) {
+  if (!n.IsSequence() || n.size() == 0)
+    fail(file, "arms: expected a non-empty list of booms (name, params)");
+  std::vector<Arm> arms;
+  for (size_t i = 0; i < n.size(); ++i) {
+    const auto where = fmt::format("arms[{}]", i);
+    if (!n[i].IsMap()) fail(file, fmt::format("{}: expected a mapping (name, params)", where));
+    check_keys(file, n[i], where, {"name", "params"});
+    if (!n[i]["name"]) fail(file, fmt::format("{}: missing 'name'", where));
+    Arm a{scalar(file, n[i]["name"], where + ": name"), params};
+    if (const auto error = bolter::transport::arm_name_error(a.name))
+      fail(file, fmt::format("{}: {}", where, *error));
+    for (const auto& other : arms)
+      if (other.name == a.name) fail(file, fmt::format("{}: duplicate arm '{}'", where, a.name));
+    if (n[i]["params"]) {
+      const fs::path p = scalar(file, n[i]["params"], where + ": params");
+      a.params = (p.is_relative() ? file.parent_path() / p : p).lexically_normal();
+      std::error_code ec;
+      if (!fs::is_regular_file(a.params, ec))
+        fail(file, fmt::format("{}: params: file '{}' does not exist", where, a.params.string()));
+    }
+    arms.push_back(std::move(a));
+  }
+  return arms;
+}
+
+// A process entry's `arms`: "all" or a list of the deployment's arm names.
+std::vector<const Arm*> process_arms(const fs::path& file, const YAML::Node& n,
+                                     const std::vector<Arm>& arms, const std::string& where) {
+  if (arms.empty())
+    fail(file, fmt::format("{}: arms given but the deployment has no 'arms' section", where));
+  std::vector<const Arm*> out;
+  if (n.IsScalar() && n.as<std::string>() == "all") {
+    for (const auto& a : arms) out.push_back(&a);
+    return out;
+  }
+  for (const auto& name : string_list(file, n, where + ": arms (all, or a list of names)")) {
+    const auto it =
+        std::find_if(arms.begin(), arms.end(), [&](const Arm& a) { return a.name == name; });
+    if (it == arms.end()) fail(file, fmt::format("{}: arms: unknown arm '{}'", where, name));
+    out.push_back(&*it);
+  }
+  return out;
 }
 
 std::vector<Host> parse_hosts(const fs::path& file, const YAML::Node& n,
@@ -213,7 +259,7 @@ Deployment parse_deployment(const std::string& yaml_text, const fs::path& file) 
   if (!root.IsMap()) fail(file, "expected a mapping at the top level (name, processes, ...)");
   check_keys(file, root, "top level",
              {"name", "domain", "mode", "vendor", "params", "transport_profile", "ready_timeout_s",
-              "shutdown_timeout_s", "common_args", "hosts", "security", "processes"});
+              "shutdown_timeout_s", "common_args", "hosts", "security", "arms", "processes"});
 
   Deployment d;
   d.file = fs::absolute(file);
@@ -278,6 +324,11 @@ Deployment parse_deployment(const std::string& yaml_text, const fs::path& file) 
   if (root["common_args"]) common = string_list(file, root["common_args"], "common_args");
 
   if (root["hosts"]) d.hosts = parse_hosts(file, root["hosts"], d.vendor);
+  if (root["arms"]) {
+    // One boom per onboard computer set: the generated per-host files carry one parameter file.
+    if (!d.hosts.empty()) fail(file, "arms: a deployment with a 'hosts' section runs one boom");
+    d.arms = parse_arms(d.file, root["arms"], d.params);
+  }
   if (const auto sec = root["security"]) {
     if (!sec.IsMap()) fail(file, "security: expected a mapping (pki, protection)");
     check_keys(file, sec, "security", {"pki", "protection"});
@@ -305,8 +356,9 @@ Deployment parse_deployment(const std::string& yaml_text, const fs::path& file) 
       fail(file, fmt::format("{}: expected a mapping (name, service, args, ...)", where0));
     const auto label = p["name"] && p["name"].IsScalar() ? p["name"].as<std::string>() : where0;
     const auto where = fmt::format("process '{}'", label);
-    check_keys(file, p, where,
-               {"name", "service", "args", "vendor", "wait_ready", "restart", "joints", "host"});
+    check_keys(
+        file, p, where,
+        {"name", "service", "args", "vendor", "wait_ready", "restart", "joints", "arms", "host"});
     if (!p["service"]) fail(file, fmt::format("{}: missing 'service' (the binary to run)", where));
 
     ProcessSpec spec;
@@ -366,21 +418,37 @@ Deployment parse_deployment(const std::string& yaml_text, const fs::path& file) 
       joints.emplace_back(std::nullopt);
     }
 
-    spec.name_pattern = spec.name;
-    spec.arg_patterns = args;
-    for (const auto& j : joints) {
-      ProcessSpec inst = spec;
-      inst.joint = j;
-      if (j) {
-        inst.name = substitute_joint(spec.name, *j);
-        inst.args.clear();
-        for (const auto& a : args) inst.args.push_back(substitute_joint(a, *j));
-      } else {
-        inst.args = args;
+    std::vector<const Arm*> arms = {nullptr};
+    if (p["arms"]) {
+      arms = process_arms(file, p["arms"], d.arms, where);
+      if (spec.name.find("{arm}") == std::string::npos)
+        fail(file, fmt::format("{}: a per-arm entry needs '{{arm}}' in its name", where));
+    }
+    spec.params = d.params;
+    for (const Arm* arm : arms) {
+      ProcessSpec per_arm = spec;
+      std::vector<std::string> arm_args = args;
+      if (arm) {
+        per_arm.arm = arm->name;
+        per_arm.params = arm->params;
+        per_arm.name = substitute(spec.name, "{arm}", arm->name);
+        for (auto& a : arm_args) a = substitute(a, "{arm}", arm->name);
+        arm_args.insert(arm_args.end(), {"--arm", arm->name});
       }
-      if (!names.insert(inst.name).second)
-        fail(file, fmt::format("{}: duplicate process name '{}'", where, inst.name));
-      d.processes.push_back(std::move(inst));
+      per_arm.name_pattern = per_arm.name;
+      per_arm.arg_patterns = arm_args;
+      for (const auto& j : joints) {
+        ProcessSpec inst = per_arm;
+        inst.joint = j;
+        inst.args = arm_args;
+        if (j) {
+          inst.name = substitute(per_arm.name, "{joint}", std::to_string(*j));
+          for (auto& a : inst.args) a = substitute(a, "{joint}", std::to_string(*j));
+        }
+        if (!names.insert(inst.name).second)
+          fail(file, fmt::format("{}: duplicate process name '{}'", where, inst.name));
+        d.processes.push_back(std::move(inst));
+      }
     }
   }
   return d;

@@ -304,6 +304,7 @@ std::map<std::string, std::string> systemd_units(const Deployment& d, const Host
     v["vendor"] = p.vendor;
     v["name"] = p.name;
     v["joint"] = joint;
+    v["arm"] = p.arm;
     std::string line = systemd_word((layout.bin_dir / fs::path(p.service).filename()).string());
     for (const auto& a : args) {
       // The instance specifier goes in after quoting (which would escape its '%').

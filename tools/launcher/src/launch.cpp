@@ -98,21 +98,28 @@ int Launch::run() {
     po.domain = dep_.domain;
     po.name = "bolter-launch";
     participant_ = bt::Participant::create(po);
-    arm_reader_ = participant_->create_reader<msg::ArmState>(
-        "bolter/arm_state",
-        bt::ReaderOptions<msg::ArmState>{.on_sample = [this](const msg::ArmState& a) {
-          std::lock_guard lk(seen_.m);
-          if (!seen_.plant_tick || a.header().tick() > *seen_.plant_tick)
-            seen_.plant_tick = a.header().tick();
-        }});
-    // Another host's launcher only watches (its identity may not publish).
-    if (drives()) {
-      goal_writer_ = participant_->create_writer<msg::OperatorGoal>("bolter/goal");
-      event_writer_ = participant_->create_writer<msg::RunEvent>("bolter/run_event");
-      run_command_writer_ = participant_->create_writer<msg::RunCommand>("bolter/run_command");
-      status_reader_ = participant_->create_reader<msg::GoalStatus>(
-          "bolter/goal_status",
+    std::vector<std::string> arm_names;
+    for (const auto& a : dep_.arms) arm_names.push_back(a.name);
+    if (arm_names.empty()) arm_names.emplace_back();  // one boom: the plain names
+    seen_.arms = arm_names.size();
+    arms_.resize(arm_names.size());
+    for (std::size_t i = 0; i < arm_names.size(); ++i) {
+      ArmLink& link = arms_[i];
+      link.arm = arm_names[i];
+      link.arm_reader = participant_->create_reader<msg::ArmState>(
+          link.topic("bolter/arm_state"),
+          bt::ReaderOptions<msg::ArmState>{
+              .on_sample = [this, arm = link.arm](const msg::ArmState& a) {
+                std::lock_guard lk(seen_.m);
+                seen_.saw_tick(arm, a.header().tick());
+              }});
+      // Another host's launcher only watches (its identity may not publish).
+      if (!drives()) continue;
+      link.goal_writer = participant_->create_writer<msg::OperatorGoal>(link.topic("bolter/goal"));
+      link.status_reader = participant_->create_reader<msg::GoalStatus>(
+          link.topic("bolter/goal_status"),
           bt::ReaderOptions<msg::GoalStatus>{.on_sample = [this](const msg::GoalStatus& s) {
+            // Goal ids are the launcher's, unique over every arm.
             std::lock_guard lk(seen_.m);
             if (s.state() == msg::GOAL_COMPLETED || s.state() == msg::GOAL_STOPPED) {
               seen_.goal_end.emplace(s.goal_id(), s);
@@ -120,13 +127,18 @@ int Launch::run() {
             }
             seen_.goal_status.emplace(s.goal_id(), s);
           }});
-      run_state_reader_ = participant_->create_reader<msg::RunState>(
-          "bolter/run_state",
-          bt::ReaderOptions<msg::RunState>{.on_sample = [this](const msg::RunState& s) {
-            if (s.phase() != msg::RUN_PAUSED) return;
-            std::lock_guard lk(seen_.m);
-            seen_.paused_at.insert(s.header().tick());
-          }});
+      link.run_state_reader = participant_->create_reader<msg::RunState>(
+          link.topic("bolter/run_state"),
+          bt::ReaderOptions<msg::RunState>{
+              .on_sample = [this, arm = link.arm](const msg::RunState& s) {
+                if (s.phase() != msg::RUN_PAUSED) return;
+                std::lock_guard lk(seen_.m);
+                seen_.saw_pause(arm, s.header().tick());
+              }});
+    }
+    if (drives()) {
+      event_writer_ = participant_->create_writer<msg::RunEvent>("bolter/run_event");
+      run_command_writer_ = participant_->create_writer<msg::RunCommand>("bolter/run_command");
     }
   } catch (const std::exception& e) {
     warn(fmt::format("cannot start the launcher's DDS participant: {}", e.what()));
@@ -188,10 +200,7 @@ int Launch::run() {
       failed_ = true;
     }
   }
-  arm_reader_ = {};
-  run_state_reader_ = {};
-  status_reader_ = {};
-  goal_writer_ = {};
+  arms_.clear();
   event_writer_ = {};
   run_command_writer_ = {};
   participant_.reset();
@@ -218,6 +227,21 @@ int Launch::run() {
   const bool success = ok && !failed_;
   say(success ? "OK" : "FAILED");
   return success ? 0 : 1;
+}
+
+void Observed::saw_tick(const std::string& arm, std::uint64_t tick) {
+  auto& t = tick_of[arm];
+  t = std::max(t, tick);
+  if (tick_of.size() < arms) return;
+  std::uint64_t least = t;
+  for (const auto& [name, k] : tick_of) least = std::min(least, k);
+  plant_tick = least;
+}
+
+void Observed::saw_pause(const std::string& arm, std::uint64_t tick) {
+  auto& by = paused_by[tick];
+  by.insert(arm);
+  if (by.size() == arms) paused_at.insert(tick);
 }
 
 }  // namespace bolter::launch_cli

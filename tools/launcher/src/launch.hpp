@@ -44,14 +44,34 @@ void warn(const std::string& s);
 
 double seconds_since(Clock::time_point t0);
 
-// What the launcher's own participant sees of the running system.
+// What the launcher's own participant sees of the running system. With several booms (each
+// with its own plant emulator), the plant's tick is the slowest arm's and a pause counts once
+// every arm's plant holds there.
 struct Observed {
   std::mutex m;
   std::condition_variable cv;
-  std::optional<std::uint64_t> plant_tick;  // newest ArmState tick
-  std::set<std::uint64_t> paused_at;        // RunState RUN_PAUSED ticks from the emulator
-  std::map<std::uint64_t, msg::GoalStatus> goal_status;  // first decisive status per goal
-  std::map<std::uint64_t, msg::GoalStatus> goal_end;     // completed or stopped, per goal
+  std::size_t arms = 1;
+  std::optional<std::uint64_t> plant_tick;       // newest ArmState tick (the least over the arms)
+  std::set<std::uint64_t> paused_at;             // RunState RUN_PAUSED ticks, every arm's plant
+  std::map<std::string, std::uint64_t> tick_of;  // per arm
+  std::map<std::uint64_t, std::set<std::string>> paused_by;    // tick -> arms paused there
+  void saw_tick(const std::string& arm, std::uint64_t tick);   // with m held
+  void saw_pause(const std::string& arm, std::uint64_t tick);  // with m held
+  std::map<std::uint64_t, msg::GoalStatus> goal_status;        // first decisive status per goal
+  std::map<std::uint64_t, msg::GoalStatus> goal_end;           // completed or stopped, per goal
+};
+
+// One boom's endpoints (its per-arm topics; a one-boom machine's under the plain names): its
+// goals and their status, its plant's pauses and ticks.
+struct ArmLink {
+  std::string arm;  // empty: a one-boom machine
+  bt::Writer<msg::OperatorGoal> goal_writer;
+  bt::Reader<msg::GoalStatus> status_reader;
+  bt::Reader<msg::RunState> run_state_reader;
+  bt::Reader<msg::ArmState> arm_reader;
+  std::string topic(const std::string& plain) const {
+    return bt::arm_topic(arm, bt::topic_info(plain));
+  }
 };
 
 class Launch {
@@ -100,11 +120,15 @@ class Launch {
   std::uint64_t goal_tick(const bl::ScenarioStep& st) const {
     return std::max<std::uint64_t>(1, to_tick(st.time_s));
   }
+  // The step's goal to its arm, or to every arm when it names none; each one's status awaited.
   bool publish_goal_and_wait(const bl::ScenarioStep& st, std::uint64_t tick);
+  bool publish_one_goal_and_wait(const bl::ScenarioStep& st, std::uint64_t tick, ArmLink& arm);
   // The goal id publish_goal_and_wait used last.
   std::uint64_t last_goal_id() const { return next_goal_id_ - 1; }
   void write_event(const std::string& kind, const std::string& text, std::uint64_t tick);
   void report_metrics();
+  void report_metrics_of(const std::string& arm, const std::filesystem::path& csv,
+                         const std::filesystem::path& plot);
   void report_recording();
   std::string live_hint() const;
   bool write_dds_files();
@@ -126,7 +150,8 @@ class Launch {
   Clock::time_point launched_;
   bool failed_ = false;
   bool plant_finished_ = false;
-  size_t plant_index_ = SIZE_MAX;
+  std::set<size_t> plant_indices_;  // the plant emulators (one per arm, or one)
+  std::size_t plants_finished_ = 0;
   std::uint64_t end_tick_ = 0;
   std::vector<std::uint64_t> breakpoints_;
   std::optional<double> cpu_at_tick0_;  // CPU of all processes when tick 0 was released
@@ -141,12 +166,9 @@ class Launch {
   Clock::time_point stall_since_ = Clock::now();
 
   std::optional<bt::Participant> participant_;
-  bt::Writer<msg::OperatorGoal> goal_writer_;
   bt::Writer<msg::RunEvent> event_writer_;
   bt::Writer<msg::RunCommand> run_command_writer_;
-  bt::Reader<msg::GoalStatus> status_reader_;
-  bt::Reader<msg::RunState> run_state_reader_;
-  bt::Reader<msg::ArmState> arm_reader_;
+  std::vector<ArmLink> arms_;
   Observed seen_;
 };
 

@@ -197,7 +197,12 @@ std::optional<Prepared> prepare(Options& opt) {
       ts = params.sample_time_s();
       for (const auto& j : params.joints) joint_names.push_back(j.name);
     }
-    if (!opt.scenario.empty()) scenario = bl::parse_scenario_file(opt.scenario, joint_names);
+    if (!opt.scenario.empty()) {
+      scenario = bl::parse_scenario_file(opt.scenario, joint_names);
+      std::vector<std::string> arms;
+      for (const auto& a : dep.arms) arms.push_back(a.name);
+      bl::check_arms(*scenario, arms);
+    }
     if (scenario && scenario->has_plan()) out.plan = load_checked_plan(*scenario, dep);
     if (opt.no_record)
       std::erase_if(dep.processes, [](const bl::ProcessSpec& p) {

@@ -47,10 +47,23 @@ void Launch::report_recording() {
 }
 
 void Launch::report_metrics() {
-  const auto csv = opt_.run_dir / "plant.csv";
+  // One boom's plant records plant.csv; each of several booms' plant-ARM.csv.
+  if (dep_.arms.empty()) return report_metrics_of("", opt_.run_dir / "plant.csv", opt_.plot);
+  for (const auto& arm : dep_.arms) {
+    fs::path plot = opt_.plot;
+    if (!plot.empty())
+      plot.replace_filename(plot.stem().string() + "-" + arm.name + plot.extension().string());
+    report_metrics_of(arm.name, opt_.run_dir / fmt::format("plant-{}.csv", arm.name), plot);
+  }
+}
+
+void Launch::report_metrics_of(const std::string& arm, const fs::path& csv, const fs::path& plot) {
   std::error_code ec;
   if (!fs::exists(csv, ec)) {
-    say("no recording (the plant emulator was not given --record {run_dir}/plant.csv): no metrics");
+    say(
+        fmt::format("no recording (the plant emulator was not given --record {{run_dir}}/{}): "
+                    "no metrics",
+                    csv.filename().string()));
     return;
   }
   try {
@@ -59,10 +72,12 @@ void Launch::report_metrics() {
     std::vector<std::string> labels;
     if (scenario_) {
       for (const auto& st : scenario_->steps) {
-        // The command without its time (the table has a time column).
+        if (!st.arm.empty() && st.arm != arm) continue;
+        // The command without its time (the table has a time column) and its arm.
         auto cmd = st.text.substr(st.text.find_first_not_of(" \t"));
         cmd = cmd.substr(cmd.find_first_of(" \t"));
         cmd = cmd.substr(cmd.find_first_not_of(" \t"));
+        if (!st.arm.empty()) cmd = cmd.substr(cmd.find_first_not_of(" \t", st.arm.size() + 1));
         if (!starts.empty() && std::abs(starts.back() - st.time_s) < 0.5 * ts_) {
           labels.back() += "; " + cmd;
           continue;
@@ -76,15 +91,16 @@ void Launch::report_metrics() {
       labels.push_back("whole run");
     }
     say(
-        fmt::format("per-joint metrics ({} ticks recorded; target = the planner's final setpoint "
-                    "of each segment, settling band 2 %):",
-                    rec.rows));
+        fmt::format("per-joint metrics{} ({} ticks recorded; target = the planner's final "
+                    "setpoint of each segment, settling band 2 %):",
+                    arm.empty() ? "" : ", arm " + arm, rec.rows));
     std::cout << bl::format_metrics(bl::segment_metrics(rec, starts, labels)) << std::flush;
-    if (!opt_.plot.empty()) {
-      fs::create_directories(fs::absolute(opt_.plot).parent_path());
-      bl::plot_recording(csv, opt_.plot,
-                         fmt::format("bolter: {} ({})", dep_.name, bl::to_string(dep_.mode)));
-      say(fmt::format("plot written to {}", opt_.plot.string()));
+    if (!plot.empty()) {
+      fs::create_directories(fs::absolute(plot).parent_path());
+      bl::plot_recording(csv, plot,
+                         fmt::format("bolter: {}{} ({})", dep_.name,
+                                     arm.empty() ? "" : ", arm " + arm, bl::to_string(dep_.mode)));
+      say(fmt::format("plot written to {}", plot.string()));
     }
   } catch (const std::exception& e) {
     warn(fmt::format("metrics: {}", e.what()));

@@ -1,8 +1,10 @@
 #include "bolter/launcher/scenario.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <bolter/goals/scenario_line.hpp>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -70,6 +72,7 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& fi
            "is bolter-console's 'estop on|off')");
     st.goal = *l.goal;
     st.expect_reject = l.expect_reject;
+    st.arm = l.arm;
     sc.steps.push_back(st);
   }
   if (!ended) fail(file, line_no, "missing the final '<time_s> end' line");
@@ -82,6 +85,22 @@ Scenario parse_scenario_file(const std::filesystem::path& file, goals::JointName
   std::stringstream ss;
   ss << in.rdbuf();
   return parse_scenario(ss.str(), file, joints);
+}
+
+void check_arms(const Scenario& sc, const std::vector<std::string>& arms) {
+  const std::string known = fmt::format("{}", fmt::join(arms, ", "));
+  for (const auto& st : sc.steps) {
+    if (!st.plan.empty() && arms.size() > 1)
+      fail(sc.file, st.line,
+           fmt::format("a bolting plan runs on a one-boom deployment; this one has {} ({})",
+                       arms.size(), known));
+    if (st.arm.empty() || std::find(arms.begin(), arms.end(), st.arm) != arms.end()) continue;
+    fail(sc.file, st.line,
+         arms.empty() ? fmt::format("'{}:': the deployment has one boom (no 'arms' section); "
+                                    "its goals name no arm",
+                                    st.arm)
+                      : fmt::format("'{}:' is not an arm of the deployment ({})", st.arm, known));
+  }
 }
 
 }  // namespace bolter::launcher

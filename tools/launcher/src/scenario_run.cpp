@@ -30,9 +30,17 @@ msg::OperatorGoal make_goal(const bl::ScenarioStep& st, std::uint64_t id, std::u
 }  // namespace
 
 bool Launch::publish_goal_and_wait(const bl::ScenarioStep& st, std::uint64_t tick) {
+  for (ArmLink& arm : arms_)
+    if (st.arm.empty() || st.arm == arm.arm)
+      if (!publish_one_goal_and_wait(st, tick, arm)) return false;
+  return true;
+}
+
+bool Launch::publish_one_goal_and_wait(const bl::ScenarioStep& st, std::uint64_t tick,
+                                       ArmLink& arm) {
   const auto id = next_goal_id_++;
   const auto source = fmt::format("bolter-launch:{}", opt_.scenario.filename().string());
-  goal_writer_.write(make_goal(st, id, tick, ts_, source));
+  arm.goal_writer.write(make_goal(st, id, tick, ts_, source));
   const auto deadline = Clock::now() + std::chrono::duration<double>(opt_.goal_timeout_s);
   std::optional<msg::GoalStatus> status;
   while (!status && Clock::now() < deadline && !interrupted()) {
@@ -45,14 +53,16 @@ bool Launch::publish_goal_and_wait(const bl::ScenarioStep& st, std::uint64_t tic
   if (!status) {
     warn(
         fmt::format("scenario line {}: no goal status for goal {} within {:.1f} s (is the planner "
-                    "running? bolter/goal readers {}, bolter/goal_status writers {}): {}",
-                    st.line, id, opt_.goal_timeout_s, goal_writer_.status().matched,
-                    status_reader_.status().matched, st.text));
+                    "running? {} readers {}, {} writers {}): {}",
+                    st.line, id, opt_.goal_timeout_s, arm.topic("bolter/goal"),
+                    arm.goal_writer.status().matched, arm.topic("bolter/goal_status"),
+                    arm.status_reader.status().matched, st.text));
     failed_ = true;
     return false;
   }
   const bool rejected = status->state() == msg::GOAL_REJECTED;
-  say(fmt::format("t={:.3f} s goal {} '{}': {}{}", static_cast<double>(tick) * ts_, id, st.text,
+  say(fmt::format("t={:.3f} s goal {}{} '{}': {}{}", static_cast<double>(tick) * ts_, id,
+                  arm.arm.empty() || !st.arm.empty() ? "" : " (" + arm.arm + ")", st.text,
                   bolter::goals::state_name(status->state()),
                   status->reason().size() == 0 ? "" : " (" + status->reason().to_string() + ")"));
   if (rejected != st.expect_reject) {
@@ -245,18 +255,21 @@ bool Launch::run_scenario() {
   // Goals need the planner's side matched with ours (its READY only covers its loop topics).
   if (!steps.empty()) {
     const auto deadline = Clock::now() + std::chrono::duration<double>(dep_.ready_timeout_s);
-    while (goal_writer_.status().matched < 1 || status_reader_.status().matched < 1) {
-      if (interrupted() || failed_) return false;
-      if (Clock::now() > deadline) {
-        warn(fmt::format(
-            "no planner matched on bolter/goal ({} readers) and bolter/goal_status "
-            "({} writers) within {:.1f} s",
-            goal_writer_.status().matched, status_reader_.status().matched, dep_.ready_timeout_s));
-        failed_ = true;
-        return false;
+    for (const ArmLink& arm : arms_)
+      while (arm.goal_writer.status().matched < 1 || arm.status_reader.status().matched < 1) {
+        if (interrupted() || failed_) return false;
+        if (Clock::now() > deadline) {
+          warn(
+              fmt::format("no planner matched on {} ({} readers) and {} ({} writers) within "
+                          "{:.1f} s",
+                          arm.topic("bolter/goal"), arm.goal_writer.status().matched,
+                          arm.topic("bolter/goal_status"), arm.status_reader.status().matched,
+                          dep_.ready_timeout_s));
+          failed_ = true;
+          return false;
+        }
+        pump(5ms);
       }
-      pump(5ms);
-    }
   }
   if (dep_.mode == bl::Mode::kLockstep && has_plant_) {
     // The emulator holds before each breakpoint tick: goals for that tick reach the planner

@@ -2,6 +2,8 @@
 // restarts, the plant's end), and the end of the run.
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include <bolter/log/log.hpp>
 #include <iostream>
 
@@ -27,9 +29,10 @@ void Launch::pump(std::chrono::milliseconds timeout) {
   for (const auto& ev : sup_->poll(timeout)) {
     const auto& name = sup_->name(ev.index);
     if (ev.kind == bl::ChildEvent::Kind::kExited) {
-      const bool is_plant = ev.index == plant_index_;
+      const bool is_plant = plant_indices_.contains(ev.index);
       if (is_plant && ev.exit_code == 0) {
-        plant_finished_ = true;
+        // Every arm's plant ends at the same tick; the run has ended when the last one has.
+        plant_finished_ = ++plants_finished_ == plant_indices_.size();
         say(fmt::format("{} finished (exit 0)", name));
       } else {
         // A crash the restart policy answers is reported and the run goes on (the safe state
@@ -79,6 +82,8 @@ bool Launch::start_processes() {
     v["vendor"] = p.vendor;
     v["name"] = p.name;
     v["joint"] = p.joint ? std::to_string(*p.joint) : "";
+    v["arm"] = p.arm;
+    v["params"] = p.params.string();
     bl::ChildSpec c;
     c.name = p.name;
     c.binary = p.binary;
@@ -96,7 +101,7 @@ bool Launch::start_processes() {
     try {
       const auto i = sup_->start(std::move(c));
       if (p.service == "bolter-plant-emulator" || p.binary.filename() == "bolter-plant-emulator")
-        plant_index_ = i;
+        plant_indices_.insert(i);
     } catch (const std::exception& e) {
       warn(e.what());
       return false;
@@ -133,13 +138,14 @@ bool Launch::wait_ready() {
 }
 
 bool Launch::remote_plant_ended() {
-  if (plant_index_ != SIZE_MAX || !has_plant_ || end_tick_ == 0) return false;
+  if (!plant_indices_.empty() || !has_plant_ || end_tick_ == 0) return false;
   {
     std::lock_guard lk(seen_.m);
     if (!seen_.plant_tick || *seen_.plant_tick + kArmStateEvery < end_tick_) return false;
   }
   if (!near_end_since_) near_end_since_ = Clock::now();
-  if (arm_reader_.status().matched == 0) {
+  if (std::all_of(arms_.begin(), arms_.end(),
+                  [](const ArmLink& a) { return a.arm_reader.status().matched == 0; })) {
     say("the plant emulator reached the end and left");
     return true;
   }

@@ -1,5 +1,6 @@
 #pragma once
-// A scenario line: a goal command with a time in front, "T COMMAND [expect-reject]", a bolting
+// A scenario line: a goal command with a time in front, "T [ARM:] COMMAND [expect-reject]"
+// (ARM: the boom it is for on a machine with several; without it, every boom), a bolting
 // plan "T plan FILE" (common/bolting), the operator's go-ahead at a plan's confirmation point
 // "T confirm", or the closing "T end" (common/goals/README.md). The file-level rules
 // (non-decreasing times, end last) are the scenario reader's.
@@ -13,6 +14,7 @@ namespace bolter::goals {
 
 struct ScenarioLine {
   double time_s = 0.0;         // simulated seconds from the start of the run, >= 0
+  std::string arm;             // "left:": the boom the goal is for; empty: every boom
   std::optional<Goal> goal;    // nullopt: "end", "plan" or "confirm"
   bool expect_reject = false;  // the planner must reject this goal
   std::string plan;            // "plan FILE": the file as written
@@ -29,8 +31,8 @@ struct LineResult {
 
 LineResult parse_scenario_line(std::string_view text, JointNames names = {});
 
-// Canonical text, "T COMMAND[ expect-reject]", "T plan FILE", "T confirm" or "T end" (no
-// newline).
+// Canonical text, "T [ARM: ]COMMAND[ expect-reject]", "T plan FILE", "T confirm" or "T end"
+// (no newline).
 std::string format(const ScenarioLine& l);
 
 }  // namespace bolter::goals

@@ -7,9 +7,11 @@
 //   w.wait_for_matched(1, 2s);
 //   w.write(state);
 //
-// Topics must be in the catalogue (catalogue.hpp) or in ParticipantOptions::extra_topics, with
-// the type the catalogue names; anything else throws Error. Writers and readers keep their
-// participant alive; destroying the last handle deletes the DDS entities.
+// Topics must be in the catalogue (catalogue.hpp) or in ParticipantOptions::extra_topics (or be
+// an arm's copy of a per-arm one, "bolter/left/goal"), with the type the catalogue names;
+// anything else throws Error. A participant of an arm (ParticipantOptions::arm) names per-arm
+// topics as that arm does: its create_writer("bolter/goal") writes "bolter/left/goal". Writers and
+// readers keep their participant alive; destroying the last handle deletes the DDS entities.
 #pragma once
 
 #include <chrono>
@@ -43,6 +45,9 @@ struct ParticipantOptions {
   std::string config_file{};
   // Topics beyond the catalogue (tests, benchmarks); each names an IDL type and a profile.
   std::vector<TopicInfo> extra_topics{};
+  // The boom this participant belongs to (catalogue.hpp, arm_topic()); empty: a one-boom
+  // machine, or a process that addresses every arm's topics by their full names.
+  std::string arm{};
 };
 
 // Per-endpoint options. qos, when set, replaces the profile entirely.
@@ -208,8 +213,10 @@ class Participant {
   RawWriter create_raw_writer(std::string_view topic, const EndpointOptions& options = {});
   RawReader create_raw_reader(std::string_view topic, const RawReaderOptions& options = {});
 
-  // The topic entry this participant uses for `name` (catalogue or extra_topics); throws Error.
-  const TopicInfo& topic_info(std::string_view name) const;
+  // The topic entry this participant uses for `name` (catalogue or extra_topics, an arm's copy
+  // of a per-arm one), under the name it has on the wire; throws Error.
+  TopicInfo topic_info(std::string_view name) const;
+  const std::string& arm() const { return arm_; }
 
  private:
   Participant() = default;
@@ -224,6 +231,7 @@ class Participant {
   Vendor vendor_ = Vendor::kCyclone;
   int domain_ = 0;
   std::vector<TopicInfo> extra_topics_;
+  std::string arm_;
   std::vector<DropRule> drop_rules_;  // BOLTER_FAULT_DROP (fault_injection.hpp), usually none
 };
 

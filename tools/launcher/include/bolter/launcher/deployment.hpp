@@ -25,7 +25,17 @@
 //       wait_ready: true          # default true
 //       restart: never            # never | on-failure | always (supervision policy)
 //       joints: [1, 2, 3]         # optional: one process per joint, {joint} substituted
+//       arms: all                 # optional, with an arms section: one process per arm (all,
+//                                 # or a list of names), {arm} substituted, {params} its own
 //       host: B                   # with a hosts section: the onboard computer it runs on
+//
+// A machine with several booms (catalogue.hpp, arms): an `arms` list names each boom and its
+// parameter file; a per-arm process gets the arm's name as {arm} (its name must hold it) and
+// runs with --arm ARM (its per-arm topics bolter/ARM/...), which the launcher adds.
+//
+//   arms:
+//     - {name: right, params: ../params/joints.yaml}
+//     - {name: left, params: ../params/joints-left.yaml}   # params: default the top-level's
 //
 // Several onboard computers (deploy/README.md): a `hosts` list names each computer, its address
 // and network interface, its default vendor, and which one is the console host (its launcher
@@ -39,8 +49,8 @@
 //
 // Every process gets BOLTER_DDS_VENDOR=<its vendor> and BOLTER_DDS_DOMAIN=<domain> in its
 // environment (the transport's defaults for --dds-vendor / --dds-domain).
-// Placeholders in name/args/common_args: {joint} {vendor} {domain} {mode} {params} {profile}
-// {name}
+// Placeholders in name/args/common_args: {joint} {arm} {vendor} {domain} {mode} {params}
+// {profile} {name}
 // {run_dir} {duration_s} {ticks} {breakpoints} (the last four come from the launcher at run time).
 #include <filesystem>
 #include <map>
@@ -68,12 +78,20 @@ struct ProcessSpec {
   std::vector<std::string> args;  // common_args + args, placeholders not yet expanded
   std::string vendor;             // "fast" | "cyclone"
   std::optional<int> joint;       // set for per-joint expansions
+  std::string arm;                // set for per-arm expansions (and --arm ARM in args)
+  std::filesystem::path params;   // the parameter file of {params}: its arm's, or the top-level
   std::string host;               // with a hosts section: the host it runs on
   // Per-joint entries: name and args before {joint} substitution (systemd templates).
   std::string name_pattern;
   std::vector<std::string> arg_patterns;
   bool wait_ready = true;
   RestartPolicy restart = RestartPolicy::kNever;
+};
+
+// One boom of a machine with several.
+struct Arm {
+  std::string name;              // catalogue.hpp's arm_name_error() accepts it
+  std::filesystem::path params;  // absolute; the deployment's when the entry names none
 };
 
 // One onboard computer of a multi-host deployment.
@@ -97,6 +115,7 @@ struct Deployment {
   double ready_timeout_s = 20.0;
   double shutdown_timeout_s = 3.0;
   std::vector<Host> hosts;  // empty: a single-host deployment
+  std::vector<Arm> arms;    // empty: a one-boom machine (plain topic names)
   // DDS Security (tools/security): every participant authenticates with its identity (the
   // process name; the launcher is "console" or "monitor.<host>"), under the governance variant
   // `protection` (encrypt: control topics encrypted; sign: authenticated, in clear).

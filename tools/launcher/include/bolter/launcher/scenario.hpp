@@ -28,6 +28,7 @@ struct ScenarioStep {
   std::filesystem::path plan;  // a plan line: the bolting plan's file (absolute)
   bool confirm = false;        // a confirm line
   bool expect_reject = false;
+  std::string arm;   // "ARM:" before the goal: that boom's; empty: every boom's
   int line = 0;      // for messages
   std::string text;  // the line as written
 };
@@ -47,5 +48,10 @@ struct Scenario {
 Scenario parse_scenario(const std::string& text, const std::filesystem::path& file,
                         goals::JointNames joints = {});
 Scenario parse_scenario_file(const std::filesystem::path& file, goals::JointNames joints = {});
+
+// Every arm a step names is one of `arms` (the deployment's; empty: a one-boom machine, where a
+// step names none), and a bolting plan runs on a one-boom machine; throws ScenarioError naming
+// the line.
+void check_arms(const Scenario& sc, const std::vector<std::string>& arms);
 
 }  // namespace bolter::launcher

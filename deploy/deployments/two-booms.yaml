@@ -1,0 +1,40 @@
+# The machine's two booms on this host, every process on Cyclone DDS, lockstep paced at real
+# time: per boom a plant emulator, six joint controllers, a shaper and a planner, each started
+# with --arm ARM (their per-arm topics are bolter/ARM/...: common/transport/README.md); one
+# recorder for both.
+#   bolter-launch deploy/deployments/two-booms.yaml --scenario deploy/scenarios/two-booms.txt
+name: two-booms
+domain: 0
+mode: lockstep
+vendor: cyclone
+params: ../params/joints.yaml
+transport_profile: ../profiles/default.yaml
+ready_timeout_s: 30
+shutdown_timeout_s: 5
+# Both booms carry the same cylinders (joints.yaml); each entry may name its own file.
+arms:
+  - {name: right}
+  - {name: left}
+processes:
+  - name: "{arm}.plant_emulator"
+    service: bolter-plant-emulator
+    arms: all
+    args: [--mode, "{mode}", --pace, "1.0", --ticks, "{ticks}", --breakpoints, "{breakpoints}",
+           --record, "{run_dir}/plant-{arm}.csv"]
+  - name: "{arm}.joint_controller.{joint}"
+    service: bolter-joint-controller
+    arms: all
+    joints: [1, 2, 3, 4, 5, 6]
+    args: [--joint, "{joint}", --mode, "{mode}"]
+  - name: "{arm}.shaper"
+    service: bolter-shaper
+    arms: all
+  - name: "{arm}.planner"
+    service: bolter-planner
+    arms: all
+    args: [--quiet]
+  - name: recorder
+    service: bolter-recorder
+    args: [--out, "{record_dir}/run.bag", --deployment, "{deployment}", --meta, "mode={mode}",
+           --arms, "right,left", --expect, bolter/right/joint_state=1,
+           --expect, bolter/left/joint_state=1]
