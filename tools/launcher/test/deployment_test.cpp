@@ -164,3 +164,54 @@ TEST(Deployment, BinariesAreFoundTwoLevelsDownOrReportedMissing) {
   }
   fs::remove_all(root);
 }
+
+TEST(Deployment, PerArmEntriesExpandIntoOneProcessPerArmWithItsArmAndParams) {
+  fs::create_directories(kFile.parent_path());
+  std::ofstream(kFile.parent_path() / "both.yaml") << "x: 1\n";
+  std::ofstream(kFile.parent_path() / "left.yaml") << "x: 2\n";
+  const auto d = bl::parse_deployment(R"(
+params: both.yaml
+arms:
+  - {name: right}
+  - {name: left, params: left.yaml}
+processes:
+  - {name: "{arm}.plant", service: p, arms: all, args: [--record, "plant-{arm}.csv"]}
+  - {name: "{arm}.c.{joint}", service: c, arms: [left], joints: [1, 2], args: [--joint, "{joint}"]}
+  - {name: recorder, service: r}
+)",
+                                      kFile);
+  ASSERT_EQ(d.arms.size(), 2u);
+  EXPECT_EQ(d.arms[0].params, kFile.parent_path() / "both.yaml");  // the top-level's
+  EXPECT_EQ(d.arms[1].params, kFile.parent_path() / "left.yaml");
+  // right.plant, left.plant, left.c.1, left.c.2, recorder: each per-arm one told its arm.
+  ASSERT_EQ(d.processes.size(), 5u);
+  EXPECT_EQ(d.processes[0].name, "right.plant");
+  EXPECT_EQ(d.processes[0].arm, "right");
+  EXPECT_EQ(d.processes[0].params, kFile.parent_path() / "both.yaml");
+  const std::vector<std::string> plant_args = {"--params",        "{params}", "--record",
+                                               "plant-right.csv", "--arm",    "right"};
+  EXPECT_EQ(d.processes[0].args, plant_args);
+  EXPECT_EQ(d.processes[1].name, "left.plant");
+  EXPECT_EQ(d.processes[1].params, kFile.parent_path() / "left.yaml");
+  EXPECT_EQ(d.processes[3].name, "left.c.2");
+  const std::vector<std::string> c_args = {"--params", "{params}", "--joint", "2", "--arm", "left"};
+  EXPECT_EQ(d.processes[3].args, c_args);
+  EXPECT_EQ(d.processes[4].arm, "");  // the machine's: its own topics name the arms
+  EXPECT_EQ(d.processes[4].params, kFile.parent_path() / "both.yaml");
+}
+
+TEST(Deployment, ArmsAreNamedCheckedAndKnown) {
+  const std::string procs = "processes:\n  - {name: \"{arm}.p\", service: p, arms: all}\n";
+  EXPECT_THAT(error_of(procs), HasSubstr("arms given but the deployment has no 'arms' section"));
+  EXPECT_THAT(error_of("arms: []\n" + procs), HasSubstr("arms: expected a non-empty list"));
+  EXPECT_THAT(error_of("arms: [{name: Left}]\n" + procs), HasSubstr("arms[0]: an arm's name"));
+  EXPECT_THAT(error_of("arms: [{name: a}, {name: a}]\n" + procs), HasSubstr("duplicate arm 'a'"));
+  EXPECT_THAT(error_of("arms: [{name: a, params: nowhere.yaml}]\n" + procs),
+              HasSubstr("nowhere.yaml' does not exist"));
+  EXPECT_THAT(error_of("arms: [{name: a, side: left}]\n" + procs), HasSubstr("unknown key 'side'"));
+  EXPECT_THAT(error_of("arms: [{name: a}]\nprocesses:\n  - {name: p, service: p, arms: all}\n"),
+              HasSubstr("needs '{arm}' in its name"));
+  EXPECT_THAT(
+      error_of("arms: [{name: a}]\nprocesses:\n  - {name: \"{arm}.p\", service: p, arms: [b]}\n"),
+      HasSubstr("unknown arm 'b'"));
+}

@@ -100,3 +100,25 @@ TEST(Scenario, PlanRulesAreReportedWithFileAndLine) {
               HasSubstr("s.txt:2: a second plan line"));
   EXPECT_THAT(error_of("0 plan\n1 end\n"), HasSubstr("s.txt:1: plan needs one FILE"));
 }
+
+TEST(Scenario, ArmsTheStepsNameAreTheDeployments) {
+  const auto sc = bl::parse_scenario("0 pose home\n1 left: pose drill\n2 end\n", "s.txt");
+  EXPECT_EQ(sc.steps[0].arm, "");  // every arm
+  EXPECT_EQ(sc.steps[1].arm, "left");
+  EXPECT_NO_THROW(bl::check_arms(sc, {"right", "left"}));
+  const auto error = [&](const bl::Scenario& s, const std::vector<std::string>& arms) {
+    try {
+      bl::check_arms(s, arms);
+    } catch (const bl::ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_THAT(error(sc, {"right"}), HasSubstr("s.txt:2: 'left:' is not an arm of the deployment "
+                                              "(right)"));
+  EXPECT_THAT(error(sc, {}), HasSubstr("s.txt:2: 'left:': the deployment has one boom"));
+  const auto planned = bl::parse_scenario("0 plan p.yaml\n1 confirm\n2 end\n", "s.txt");
+  EXPECT_NO_THROW(bl::check_arms(planned, {}));
+  EXPECT_THAT(error(planned, {"right", "left"}),
+              HasSubstr("s.txt:1: a bolting plan runs on a one-boom deployment"));
+}
