@@ -127,9 +127,28 @@ CheckPlan plan_check(const Recording& bag, const CheckInputs& in) {
       plan.profile_file = in.work / "transport_profile.yaml";
     }
   plan.replay = replay_plan(bag, ts);
-  all_decode<msg::JointState>(bag, "bolter/joint_state");
-  all_decode<msg::ValveCommand>(bag, "bolter/valve_command");
+  // A recording of several booms: every per-arm topic once per arm (bolter/ARM/...).
+  const auto arms = recorded_arms(bag);
+  for (const auto& t : arm_topics({"bolter/joint_state"}, arms))
+    all_decode<msg::JointState>(bag, t);
+  for (const auto& t : arm_topics({"bolter/valve_command"}, arms))
+    all_decode<msg::ValveCommand>(bag, t);
   plan.changes = effective_changes(bag);
+  // The changes of several booms' recordings are not staged by the replay (feed-changes sends
+  // the plain topic's): refused rather than replayed without them.
+  for (const auto& t : arm_topics({"bolter/parameter_change"}, arms)) {
+    const auto* row = arms.empty() ? nullptr : bag.find_topic(t);
+    if (row == nullptr) continue;
+    recorder::SampleFilter f;
+    f.topic_ids = {row->id};
+    bool any = false;
+    bag.for_each_sample(f, [&](const recorder::SampleView&) { return !(any = true); });
+    if (any)
+      throw recorder::BagError(bag.file().string() + ": " + t +
+                               ": check replays no parameter changes of a recording of several "
+                               "booms");
+  }
+  plan.compare_topics = arm_topics(in.topics, arms);
 
   std::vector<std::string> rec_args = {"--out",
                                        (in.work / "replay.bag").string(),
@@ -139,6 +158,11 @@ CheckPlan plan_check(const Recording& bag, const CheckInputs& in) {
                                        "bolter/valve_command",
                                        "--meta",
                                        "mode={mode}"};
+  if (!arms.empty()) {
+    std::string list;
+    for (const auto& a : arms) list += (list.empty() ? "" : ",") + a;
+    rec_args.insert(rec_args.end(), {"--arms", list});
+  }
   // The services' answers too: check compares the ticks the changes took effect at.
   if (!plan.changes.empty())
     rec_args[4] += ",bolter/controller_status,bolter/shaper_status,bolter/plant_status";
@@ -149,7 +173,7 @@ CheckPlan plan_check(const Recording& bag, const CheckInputs& in) {
   // READY once as many writers are matched as the recording had.
   std::map<std::int64_t, std::int64_t> writers_per_topic;
   for (const auto& w : bag.writers()) ++writers_per_topic[w.topic_id];
-  for (const auto& name : in.topics)
+  for (const auto& name : plan.compare_topics)
     if (const auto* t = bag.find_topic(name)) {
       const auto n = writers_per_topic[t->id];
       if (n > kMaxWritersPerTopic)

@@ -29,6 +29,7 @@ int check(const br::Recording& bag, const CheckOptions& o) {
   const auto plan = bb::plan_check(bag, in);
   bb::CompareOptions copt;
   copt.tolerance = o.tolerance;
+  copt.topics = plan.compare_topics;
   fs::remove_all(work / "run");
   fs::create_directories(work / "run");
   if (o.params.empty()) std::ofstream(plan.params_file) << plan.params_text;

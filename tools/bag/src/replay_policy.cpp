@@ -8,6 +8,7 @@
 #include <set>
 
 #include "bolter/recorder/bag.hpp"
+#include "bolter/transport/catalogue.hpp"
 
 namespace bolter::bag {
 namespace fs = std::filesystem;
@@ -218,7 +219,7 @@ struct Checker {
         }
       }
       case ArgKind::kName:
-        if (v.size() <= 64 && is_name(v, {"mode", "vendor", "name", "joint"})) return;
+        if (v.size() <= 64 && is_name(v, {"mode", "vendor", "name", "joint", "arm"})) return;
         fail(field, "'" + v + "' is not a name (letters, digits, '_', '.', '-')");
       case ArgKind::kRunPath: {
         const std::string prefix = "{run_dir}/";
@@ -228,7 +229,7 @@ struct Checker {
         const fs::path rel = v.substr(prefix.size());
         if (rel.empty()) fail(field, "'" + v + "' names no file");
         for (const auto& part : rel)
-          if (!is_name(part.string(), {"joint", "name"}))
+          if (!is_name(part.string(), {"joint", "name", "arm"}))
             fail(field, "'" + v + "': '" + part.string() +
                             "' is not a plain file or directory name (a replay writes only " +
                             "below {run_dir}/)");
@@ -308,7 +309,7 @@ ReplayDeployment trusted_replay_deployment(std::string_view yaml_text, const std
   if (!root.IsMap()) c.fail("content", "not a deployment (expected a mapping)");
   only_keys(c, root, "",
             {"name", "domain", "mode", "vendor", "params", "transport_profile", "ready_timeout_s",
-             "shutdown_timeout_s", "common_args", "processes"},
+             "shutdown_timeout_s", "common_args", "arms", "processes"},
             {"hosts", "security"});
 
   YAML::Node out;
@@ -358,6 +359,29 @@ ReplayDeployment trusted_replay_deployment(std::string_view yaml_text, const std
   out["common_args"] = YAML::Node(YAML::NodeType::Sequence);
   for (const auto& a : common) out["common_args"].push_back(a);
 
+  // The booms: names only. Every arm replays with the recording's one parameter file, so an
+  // arm's own file (which the recording does not hold) is refused rather than replaced.
+  std::vector<std::string> arms;
+  if (root["arms"]) {
+    if (!root["arms"].IsSequence() || root["arms"].size() == 0 || root["arms"].size() > 16)
+      c.fail("arms", "expected a list of 1 to 16 booms");
+    for (std::size_t i = 0; i < root["arms"].size(); ++i) {
+      const auto& a = root["arms"][i];
+      const auto field = fmt::format("arms[{}]", i);
+      if (!a.IsMap()) c.fail(field, "expected a mapping (name)");
+      only_keys(c, a, field, {"name"}, {"params"});
+      if (!a["name"]) c.fail(field + ".name", "missing");
+      const auto name = c.scalar(a["name"], field + ".name");
+      if (const auto error = transport::arm_name_error(name)) c.fail(field + ".name", *error);
+      if (std::find(arms.begin(), arms.end(), name) != arms.end())
+        c.fail(field + ".name", "a second arm called '" + name + "'");
+      arms.push_back(name);
+      YAML::Node q;
+      q["name"] = name;
+      out["arms"].push_back(q);
+    }
+  }
+
   const auto procs = root["processes"];
   if (!procs || !procs.IsSequence() || procs.size() == 0)
     c.fail("processes", "expected a non-empty list of processes");
@@ -369,7 +393,8 @@ ReplayDeployment trusted_replay_deployment(std::string_view yaml_text, const std
     const auto& p = procs[i];
     auto field = fmt::format("processes[{}]", i);
     if (!p.IsMap()) c.fail(field, "expected a mapping (name, service, args, ...)");
-    only_keys(c, p, field, {"name", "service", "args", "vendor", "wait_ready", "restart", "joints"},
+    only_keys(c, p, field,
+              {"name", "service", "args", "vendor", "wait_ready", "restart", "joints", "arms"},
               {"host"});
     if (!p["service"]) c.fail(field + ".service", "missing");
     const auto service = c.scalar(p["service"], field + ".service");
@@ -384,9 +409,9 @@ ReplayDeployment trusted_replay_deployment(std::string_view yaml_text, const std
     }
     YAML::Node q;
     const auto name = p["name"] ? c.scalar(p["name"], field + ".name") : service;
-    if (name.size() > 64 || !c.is_name(name, {"joint"}))
-      c.fail(field + ".name",
-             "'" + name + "' is not a process name (letters, digits, '_', '.', " + "'-', {joint})");
+    if (name.size() > 64 || !c.is_name(name, {"joint", "arm"}))
+      c.fail(field + ".name", "'" + name + "' is not a process name (letters, digits, '_', '.', " +
+                                  "'-', {joint}, {arm})");
     field = fmt::format("processes[{}] '{}'", i, name);
     q["name"] = name;
     q["service"] = service;
@@ -414,22 +439,42 @@ ReplayDeployment trusted_replay_deployment(std::string_view yaml_text, const std
     }
     // The launcher's own rules for names, checked here so that it refuses nothing later.
     std::vector<std::string> instances = {name};
+    const auto substitute = [](std::string s, const std::string& key, const std::string& value) {
+      for (auto pos = s.find(key); pos != std::string::npos; pos = s.find(key, pos + value.size()))
+        s.replace(pos, key.size(), value);
+      return s;
+    };
+    if (p["arms"]) {
+      if (arms.empty()) c.fail(field + ".arms", "the deployment has no arms section");
+      std::vector<std::string> chosen = arms;
+      if (!p["arms"].IsScalar() || c.scalar(p["arms"], field + ".arms") != "all")
+        chosen = list_of(c, p["arms"], field + ".arms");
+      if (chosen.empty()) c.fail(field + ".arms", "an empty list");
+      for (const auto& a : chosen)
+        if (std::find(arms.begin(), arms.end(), a) == arms.end())
+          c.fail(field + ".arms", "'" + a + "' is not one of the deployment's arms");
+      if (name.find("{arm}") == std::string::npos)
+        c.fail(field + ".name", "a per-arm entry needs {arm} in its name");
+      q["arms"] = YAML::Node(YAML::NodeType::Sequence);
+      for (const auto& a : chosen) q["arms"].push_back(a);
+      instances.clear();
+      for (const auto& a : chosen) instances.push_back(substitute(name, "{arm}", a));
+    }
     if (p["joints"]) {
       const auto joints = list_of(c, p["joints"], field + ".joints");
       if (joints.empty()) c.fail(field + ".joints", "an empty list");
       if (name.find("{joint}") == std::string::npos)
         c.fail(field + ".name", "a per-joint entry needs {joint} in its name");
       q["joints"] = YAML::Node(YAML::NodeType::Sequence);
-      instances.clear();
+      std::vector<std::string> per_joint;
       for (std::size_t j = 0; j < joints.size(); ++j) {
         if (joints[j].size() != 1 || joints[j][0] < '1' || joints[j][0] > '6')
           c.fail(fmt::format("{}.joints[{}]", field, j), "'" + joints[j] + "' is not a joint 1..6");
         q["joints"].push_back(joints[j][0] - '0');
-        auto inst = name;
-        for (auto pos = inst.find("{joint}"); pos != std::string::npos; pos = inst.find("{joint}"))
-          inst.replace(pos, 7, joints[j]);
-        instances.push_back(inst);
+        for (const auto& inst : instances)
+          per_joint.push_back(substitute(inst, "{joint}", joints[j]));
       }
+      instances = per_joint;
     }
     for (const auto& inst : instances)
       if (!names.insert(inst).second)

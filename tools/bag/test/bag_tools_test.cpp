@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
 
 #include <fstream>
 #include <sstream>
@@ -181,6 +182,56 @@ TEST(ReplayPlan, TurnsTheRecordedGoalsIntoAScenarioEndingWhereTheRunEnded) {
   EXPECT_THAT(plan.scenario, HasSubstr("\n0.005 end\n"));
 }
 
+TEST(ReplayPlan, ARecordingOfTwoBoomsReplaysEachArmsGoalsInTheirOrder) {
+  TempDir dir;
+  {
+    br::BagWriter w(dir / "two.bag");
+    w.set_metadata("mode", "lockstep");
+    w.begin();
+    std::vector<std::vector<std::byte>> keep;
+    std::int64_t n = 0;
+    // Goal 1 to the left boom, goal 2 to the right one, both at tick 1; 4 ticks of states each.
+    for (const std::string arm : {"right", "left"}) {
+      const auto ts =
+          w.add_topic("bolter/" + arm + "/joint_state", "bolter::msg::JointState", "", "q");
+      const auto tg = w.add_topic("bolter/" + arm + "/goal", "bolter::msg::OperatorGoal", "", "q");
+      const auto plant = w.add_writer(ts, arm + "-plant");
+      const auto launcher = w.add_writer(tg, arm + "-launcher");
+      const auto add = [&](std::int64_t topic, std::int64_t writer, std::uint64_t tick,
+                           std::vector<std::byte> bytes) {
+        keep.push_back(std::move(bytes));
+        ++n;
+        w.add_sample({topic, writer, n, n, static_cast<std::uint64_t>(n), tick, keep.back()});
+      };
+      msg::OperatorGoal g;
+      g.header().tick(1);
+      g.goal_id(arm == "left" ? 1 : 2);
+      g.kind(msg::GOAL_NAMED_POSE);
+      g.pose_name(arm == "left" ? "drill" : "home");
+      add(tg, launcher, 1, br::encode(g));
+      for (std::uint64_t k = 0; k < 4; ++k) {
+        msg::JointState s;
+        s.joint(1);
+        s.header().tick(k);
+        add(ts, plant, k, br::encode(s));
+      }
+    }
+    w.commit();
+    w.finish();
+  }
+  const br::BagReader bag(dir / "two.bag");
+  EXPECT_EQ(bb::recorded_arms(bag), (std::vector<std::string>{"left", "right"}));
+  EXPECT_EQ(bb::arm_topics({"bolter/joint_state", "bolter/emergency_stop"}, {"left", "right"}),
+            (std::vector<std::string>{"bolter/left/joint_state", "bolter/right/joint_state",
+                                      "bolter/emergency_stop"}));
+  const auto plan = bb::replay_plan(bag, kTs);
+  EXPECT_EQ(plan.goals, 2u);
+  EXPECT_EQ(plan.ticks, 4u);
+  // By goal id (the order the launcher sent them in), each line naming its arm.
+  EXPECT_THAT(plan.scenario, HasSubstr("\n0.001 left: pose drill\n0.001 right: pose home\n"));
+  EXPECT_THAT(plan.scenario, HasSubstr("\n0.004 end\n"));
+}
+
 TEST(ReplayDeployment, ReplacesTheRecorderAndPinsParametersAndPaths) {
   const std::string yaml = R"(name: x
 mode: lockstep
@@ -302,6 +353,55 @@ TEST(ReplayPolicy, RefusesWhatARecordingMayNotNameAndNamesTheField) {
       ADD_FAILURE() << "accepted:\n" << yaml;
     } catch (const br::BagError& e) {
       EXPECT_THAT(e.what(), HasSubstr("r.bag: stored deployment: ")) << yaml;
+      EXPECT_THAT(e.what(), HasSubstr(expected)) << yaml;
+    }
+  }
+}
+
+TEST(ReplayPolicy, AStoredDeploymentOfTwoBoomsKeepsItsArmsAndPerArmEntries) {
+  const std::string stored = R"(name: two
+mode: lockstep
+arms: [{name: right}, {name: left}]
+processes:
+  - name: "{arm}.plant"
+    service: bolter-plant-emulator
+    arms: all
+    args: [--record, "{run_dir}/plant-{arm}.csv"]
+  - name: "{arm}.c.{joint}"
+    service: bolter-joint-controller
+    arms: [left]
+    joints: [1, 2]
+)";
+  const auto out = bb::trusted_replay_deployment(stored, "r.bag: stored deployment", "/w/p.yaml",
+                                                 {"--out", "/w/replay.bag"});
+  const YAML::Node root = YAML::Load(out.yaml);
+  ASSERT_EQ(root["arms"].size(), 2u);
+  EXPECT_EQ(root["arms"][1]["name"].as<std::string>(), "left");
+  EXPECT_EQ(root["processes"][0]["arms"].size(), 2u);  // "all", spelled out
+  EXPECT_EQ(root["processes"][1]["arms"][0].as<std::string>(), "left");
+  EXPECT_THAT(out.yaml, HasSubstr("\"{run_dir}/plant-{arm}.csv\""));
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"arms: [{name: Right}]\nprocesses: [{service: bolter-shaper}]",
+       "arms[0].name: an arm's name"},
+      {"arms: [{name: a, params: /x.yaml}]\nprocesses: [{service: bolter-shaper}]",
+       "arms[0].params: not taken from a recording"},
+      {"arms: [{name: a}, {name: a}]\nprocesses: [{service: bolter-shaper}]",
+       "a second arm called 'a'"},
+      {"processes: [{name: \"{arm}.s\", service: bolter-shaper, arms: all}]",
+       "processes[0] '{arm}.s'.arms: the deployment has no arms section"},
+      {"arms: [{name: a}]\nprocesses: [{name: \"{arm}.s\", service: bolter-shaper, arms: [b]}]",
+       "'b' is not one of the deployment's arms"},
+      {"arms: [{name: a}]\nprocesses: [{name: s, service: bolter-shaper, arms: all}]",
+       "a per-arm entry needs {arm} in its name"},
+      {"arms: [{name: a}, {name: b}]\nprocesses:\n  - {name: \"{arm}.s\", service: "
+       "bolter-shaper, arms: all}\n  - {name: a.s, service: bolter-shaper}",
+       "a second process called 'a.s'"},
+  };
+  for (const auto& [yaml, expected] : cases) {
+    try {
+      bb::trusted_replay_deployment(yaml, "r.bag: stored deployment", "/w/p.yaml", {});
+      ADD_FAILURE() << "accepted:\n" << yaml;
+    } catch (const br::BagError& e) {
       EXPECT_THAT(e.what(), HasSubstr(expected)) << yaml;
     }
   }

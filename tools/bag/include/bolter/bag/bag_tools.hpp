@@ -93,8 +93,17 @@ struct ReplayPlan {
 };
 // The recorded operator goals (bolter/goal, de-duplicated by goal_id, at their header.tick)
 // as a launcher scenario ("expect-reject" when the recording shows the planner rejected it),
-// ending where the recorded run ended. ts = the parameter file's sample time.
+// ending where the recorded run ended. ts = the parameter file's sample time. A recording of
+// several booms: every arm's goals ("T ARM: GOAL"), in the order of their goal ids (the
+// launcher numbers them in the order it sends them, which the replay's launcher repeats).
 ReplayPlan replay_plan(const Recording& bag, double ts);
+
+// The booms a recording holds, from its topics' names (bolter/ARM/joint_state; catalogue.hpp),
+// sorted; empty: a one-boom recording.
+std::vector<std::string> recorded_arms(const Recording& bag);
+// `topics` (plain names) as the recording of `arms` names them: each per-arm one once per arm.
+std::vector<std::string> arm_topics(const std::vector<std::string>& topics,
+                                    const std::vector<std::string>& arms);
 
 // The recorded deployment rewritten for a replay: parameters from `params`, service paths made
 // absolute (relative to the original file's folder), any recorder replaced by one that records
@@ -162,7 +171,8 @@ struct CheckPlan {
   std::string profile_text;  // to be written to profile_file
   std::string deployment;    // the replay deployment (YAML)
   ReplayPlan replay;
-  std::vector<EffectiveChange> changes;  // the recorded ones, fed into the replay run
+  std::vector<EffectiveChange> changes;     // the recorded ones, fed into the replay run
+  std::vector<std::string> compare_topics;  // CheckInputs::topics under the recording's names
 };
 // Everything `check` takes from the recording, validated, before anything is written or
 // started: the mode, the parameter file (recorded, or the user's), every goal, joint state and
