@@ -1,0 +1,122 @@
+#!/usr/bin/env python3
+"""The machine's two booms in one lockstep run: the shipped deploy/deployments/two-booms.yaml
+with deploy/scenarios/two-booms.txt (a plant, six controllers, a shaper and a planner per boom,
+each on its arm's topics bolter/ARM/..., and one recorder), recorded, and its replay checked.
+
+Expected positions come from the files, not the code: the named poses of the parameter file
+(deploy/params/joints.yaml) and the scenario's own move targets. Checked, per boom, from the
+recording's joint states (bolter/right/joint_state, bolter/left/joint_state):
+  * every tick of the run recorded for each of the six joints;
+  * each boom at the target of its own goals once they settled (2 mm, the scenario leaving each 5 s), and never at the other's:
+    the right boom's drill_swing (joint 5: 0.55 m in both its poses) never leaves 0.55 m
+    while the left boom's goes to the scenario's 0.80 m; a goal without an arm reaches both;
+  * bolter-bag check replays both booms' goals into a fresh lockstep system: EQUAL.
+Usage: two_booms_test.py BUILD_DIR SOURCE_DIR
+"""
+import csv
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+import yaml
+
+BUILD, SOURCE = sys.argv[1], sys.argv[2]
+LAUNCH = os.path.join(BUILD, "tools/launcher/bolter-launch")
+BAG = os.path.join(BUILD, "tools/bag/bolter-bag")
+DEPLOYMENT = "deploy/deployments/two-booms.yaml"
+SCENARIO = "deploy/scenarios/two-booms.txt"
+TS = 0.001  # joints.yaml's sample time
+TOL_M = 2e-3  # the positioning tolerance the machine is held to (at the bit, for its holes)
+
+failures = []
+
+
+def check(cond, what):
+    print(("ok   " if cond else "FAIL ") + what)
+    if not cond:
+        failures.append(what)
+
+
+with open(os.path.join(SOURCE, "deploy/params/joints.yaml")) as f:
+    poses = yaml.safe_load(f)["poses"]
+# The scenario's lines: (time, arm or None, the targets its goal moves to).
+goals = []
+with open(os.path.join(SOURCE, SCENARIO)) as f:
+    for line in f:
+        words = line.split("#")[0].split()
+        if not words or words[1] == "end":
+            if words:
+                end_s = float(words[0])
+            continue
+        arm = words[1][:-1] if words[1].endswith(":") else None
+        cmd = words[2:] if arm else words[1:]
+        target = poses[cmd[1]] if cmd[0] == "pose" else [float(x) for x in cmd[1:7]]
+        goals.append((float(words[0]), arm, target))
+print("scenario goals:", goals)
+
+with tempfile.TemporaryDirectory(prefix="two-booms-") as tmp:
+    run_dir, runs = os.path.join(tmp, "run"), os.path.join(tmp, "runs")
+    t0 = time.monotonic()
+    launch = subprocess.run([LAUNCH, DEPLOYMENT, "--scenario", SCENARIO, "--run-dir", run_dir,
+                             "--runs-dir", runs, "--quiet"],
+                            cwd=SOURCE, capture_output=True, text=True, timeout=600)
+    print(launch.stdout[-4000:], launch.stderr[-3000:])
+    print(f"lockstep run of both booms: {time.monotonic() - t0:.1f} s wall")
+    check(launch.returncode == 0, f"bolter-launch exits 0 (got {launch.returncode})")
+    bags = [os.path.join(runs, d, "run.bag") for d in os.listdir(runs) if d != "latest"] \
+        if os.path.isdir(runs) else []
+    check(len(bags) == 1 and os.path.exists(bags[0]), f"one recording: {bags}")
+    if not bags:
+        sys.exit(1)
+    bag = bags[0]
+    ticks = round(end_s / TS)
+
+    position = {}  # (arm, joint) -> list indexed by tick
+    for arm in ("right", "left"):
+        out = os.path.join(tmp, f"{arm}.csv")
+        exp = subprocess.run([BAG, "--no-progress", "export", bag, "--topic",
+                              f"bolter/{arm}/joint_state", "--out", out],
+                             capture_output=True, text=True, timeout=300)
+        check(exp.returncode == 0, f"export of bolter/{arm}/joint_state: {exp.stderr.strip()[-300:]}")
+        for j in range(1, 7):
+            position[(arm, j)] = [None] * ticks
+        with open(out, newline="") as f:
+            for row in csv.DictReader(f):
+                k, j = int(row["header.tick"]), int(row["joint"])
+                if k < ticks:
+                    position[(arm, j)][k] = float(row["position"])
+        for j in range(1, 7):
+            missing = sum(p is None for p in position[(arm, j)])
+            check(missing == 0, f"{arm} joint {j}: every one of {ticks} ticks recorded ({missing} missing)")
+
+    def at(arm, t_s):
+        return [position[(arm, j)][min(ticks - 1, round(t_s / TS))] or 0.0 for j in range(1, 7)]
+
+    # Each goal's target, just before the next goal of the same arm (or the end): settled there.
+    for arm in ("right", "left"):
+        own = [(t, target) for (t, a, target) in goals if a in (None, arm)]
+        for i, (t, target) in enumerate(own):
+            until = own[i + 1][0] if i + 1 < len(own) else end_s
+            got = at(arm, until - 0.01)
+            err = max(abs(g - w) for g, w in zip(got, target))
+            check(err <= TOL_M, f"{arm}: the goal of t={t} s reached by t={until - 0.01:.2f} s "
+                                f"(largest error {err * 1e3:.3f} mm; at {got})")
+    right5 = max(abs(p - 0.55) for p in position[("right", 5)])
+    left5 = max(position[("left", 5)])
+    check(right5 <= TOL_M, f"the right boom's joint 5 stays at 0.55 m (largest departure {right5 * 1e3:.3f} mm)")
+    check(abs(left5 - 0.80) <= TOL_M, f"the left boom's joint 5 goes to 0.80 m (highest {left5:.4f} m)")
+
+    t1 = time.monotonic()
+    replay = subprocess.run([BAG, "--no-progress", "check", bag, "--work-dir", os.path.join(tmp, "check")],
+                            cwd=SOURCE, capture_output=True, text=True, timeout=900)
+    print(replay.stdout[-2000:], replay.stderr[-2000:])
+    print(f"replay check: {time.monotonic() - t1:.1f} s wall")
+    check(replay.returncode == 0 and "EQUAL" in replay.stdout,
+          f"bolter-bag check replays both booms EQUAL (exit {replay.returncode})")
+    check("bolter/left/joint_state" in replay.stdout and "bolter/right/valve_command" in replay.stdout,
+          "the replay compares both booms' states and commands")
+
+print(f"{len(failures)} failure(s)" if failures else "all checks passed")
+sys.exit(1 if failures else 0)
