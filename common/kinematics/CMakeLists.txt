@@ -6,7 +6,8 @@ add_library(bolter_kinematics
   src/geometry_yaml.cpp
   src/boom.cpp
   src/inverse.cpp
-  src/gravity.cpp)
+  src/gravity.cpp
+  src/clearance.cpp)
 add_library(bolter::kinematics ALIAS bolter_kinematics)
 target_include_directories(bolter_kinematics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(bolter_kinematics PUBLIC Eigen3::Eigen PRIVATE bolter::config yaml-cpp)
@@ -14,7 +15,8 @@ bolter_warnings(bolter_kinematics)
 
 bolter_add_unit_test(kinematics_test
   SOURCES test/cylinder_triangle_test.cpp test/geometry_file_test.cpp test/forward_test.cpp
-          test/inverse_test.cpp test/gravity_test.cpp test/test_geometry.cpp
+          test/inverse_test.cpp test/gravity_test.cpp test/clearance_test.cpp
+          test/test_geometry.cpp
   LIBS bolter::kinematics)
 target_compile_definitions(kinematics_test PRIVATE
   BOLTER_PARAMS_DIR="${BOLTER_SOURCE_DIR}/deploy/params")

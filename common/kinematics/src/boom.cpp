@@ -46,6 +46,8 @@ void chain(const Geometry& g, const Coordinates& q, ChainPose& out) {
   const Eigen::Vector3d p = p2 + r4 * (g.bit_offset_m + ez * q[kDrillFeed]);
   out.position = p;
   out.direction = d;
+  out.lift_pivot = p1;
+  out.boom_tip = p2;
 
   auto revolute = [&](int j, const Eigen::Vector3d& axis, const Eigen::Vector3d& through) {
     out.jacobian.col(j) << axis.cross(p - through), axis.cross(d);

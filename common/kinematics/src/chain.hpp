@@ -14,6 +14,8 @@ using Coordinates = std::array<double, kJointCount>;
 struct ChainPose {
   Eigen::Vector3d position;
   Eigen::Vector3d direction;
+  Eigen::Vector3d lift_pivot;  // the chain's points before the bit, machine frame
+  Eigen::Vector3d boom_tip;
   Eigen::Matrix<double, 6, kJointCount> jacobian;  // rows: position, direction; columns: q
 };
 
