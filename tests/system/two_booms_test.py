@@ -10,7 +10,9 @@ recording's joint states (bolter/right/joint_state, bolter/left/joint_state):
   * each boom at the target of its own goals once they settled (2 mm, the scenario leaving each 5 s), and never at the other's:
     the right boom's drill_swing (joint 5: 0.55 m in both its poses) never leaves 0.55 m
     while the left boom's goes to the scenario's 0.80 m; a goal without an arm reaches both;
-  * bolter-bag check replays both booms' goals into a fresh lockstep system: EQUAL.
+  * bolter-bag check replays both booms' goals into a fresh lockstep system: EQUAL;
+  * live, bolter-console --arm left moves the left boom to its drill pose and the right one
+    stays at home; each boom's services report under their arm's name.
 Usage: two_booms_test.py BUILD_DIR SOURCE_DIR
 """
 import csv
@@ -117,6 +119,60 @@ with tempfile.TemporaryDirectory(prefix="two-booms-") as tmp:
           f"bolter-bag check replays both booms EQUAL (exit {replay.returncode})")
     check("bolter/left/joint_state" in replay.stdout and "bolter/right/valve_command" in replay.stdout,
           "the replay compares both booms' states and commands")
+
+# Live: the console commands one boom by name (--arm), the other stays where it was.
+CONSOLE = os.path.join(BUILD, "tools/console/bolter-console")
+
+
+def status_positions(text):
+    """The position column of the console's status table, joints 1..6."""
+    out = {}
+    for line in text.splitlines():
+        w = line.split()
+        if len(w) > 3 and w[0] in "123456" and len(w[0]) == 1:
+            out[int(w[0])] = float(w[2])
+    return [out.get(j) for j in range(1, 7)]
+
+
+live = subprocess.Popen([LAUNCH, DEPLOYMENT, "--no-record", "--quiet"], cwd=SOURCE,
+                        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+try:
+    seen = ""
+    deadline = time.monotonic() + 120
+    while "live system" not in seen and time.monotonic() < deadline:
+        line = live.stdout.readline()
+        if not line:
+            break
+        seen += line
+    check("live system" in seen, "the two booms run live")
+    with tempfile.NamedTemporaryFile("w", suffix=".txt", delete=False) as f:
+        # Completed when the setpoints arrive; the arm follows the shaped reference, which ends
+        # ~0.31 s later, within the loop's time constant of 0.14 s: 3 s is more than enough.
+        f.write("pose drill\nwait-done\nwait 3\nstatus\n")
+        commands = f.name
+    left = subprocess.run([CONSOLE, "--arm", "left", "--file", commands],
+                          cwd=SOURCE, capture_output=True, text=True, timeout=120)
+    os.unlink(commands)
+    print(left.stdout[-1500:], left.stderr[-800:])
+    check(left.returncode == 0, f"bolter-console --arm left: pose drill completes (exit {left.returncode})")
+    got = status_positions(left.stdout)
+    check(all(g is not None and abs(g - w) <= TOL_M for g, w in zip(got, poses["drill"])),
+          f"the left boom is at its drill pose: {got}")
+    right = subprocess.run([CONSOLE, "--arm", "right", "status"], cwd=SOURCE, capture_output=True,
+                           text=True, timeout=60)
+    print(right.stdout[-2500:], right.stderr[-800:])
+    got = status_positions(right.stdout)
+    check(right.returncode == 0 and all(g is not None and abs(g - w) <= 1e-3
+                                        for g, w in zip(got, poses["home"])),
+          f"the right boom stayed at home: {got}")
+    check("left.planner" in left.stdout and "right.planner" in left.stdout,
+          "each boom's services report under their arm's name")
+finally:
+    live.send_signal(2)
+    try:
+        live.wait(timeout=30)
+    except subprocess.TimeoutExpired:
+        live.kill()
 
 print(f"{len(failures)} failure(s)" if failures else "all checks passed")
 sys.exit(1 if failures else 0)

@@ -39,7 +39,7 @@ struct ProfileAnnouncer::State {
 
 ProfileAnnouncer::ProfileAnnouncer(transport::Participant& participant, std::string process,
                                    const TransportProfile& profile)
-    : ours_(announcement_of(profile, std::move(process), hostname(),
+    : ours_(announcement_of(profile, arm_qualified(participant, std::move(process)), hostname(),
                             static_cast<std::uint32_t>(::getpid()))),
       state_(std::make_shared<State>()) {
   writer_ = participant.create_writer<msg::TransportProfile>("bolter/transport_profile");

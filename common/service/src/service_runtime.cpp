@@ -70,9 +70,13 @@ bool wait_until_ready(const std::string& service, const std::vector<MatchRequire
   return true;
 }
 
+std::string arm_qualified(const transport::Participant& participant, std::string name) {
+  return participant.arm().empty() ? name : participant.arm() + "." + name;
+}
+
 Heartbeat::Heartbeat(transport::Participant& participant, std::string service, double period_s)
     : writer_(participant.create_writer<msg::Heartbeat>("bolter/heartbeat")),
-      service_(std::move(service)),
+      service_(arm_qualified(participant, std::move(service))),
       vendor_(transport::to_string(participant.vendor())),
       period_s_(period_s) {
   char host[256] = {};

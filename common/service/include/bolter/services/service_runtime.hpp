@@ -57,7 +57,13 @@ bool wait_until_ready(const std::string& service, const std::vector<MatchRequire
                       const transport::ShutdownSignal& shutdown,
                       std::chrono::milliseconds report_after = std::chrono::seconds(5));
 
-// Heartbeat publisher for the main thread (call beat() every period_s).
+// A process's name on the machine's topics that name their sender (bolter/heartbeat,
+// bolter/transport_profile): with an arm (ParticipantOptions::arm), "ARM.NAME", so that the
+// two booms' shapers are two instances.
+std::string arm_qualified(const transport::Participant& participant, std::string name);
+
+// Heartbeat publisher for the main thread (call beat() every period_s); its service name is
+// arm_qualified.
 class Heartbeat {
  public:
   Heartbeat(transport::Participant& participant, std::string service, double period_s);
