@@ -1,6 +1,6 @@
 # bolter::planner - synchronized, jerk-limited point-to-point motions, jog and stop for the six
 # joints, evaluated per tick without allocation. No DDS.
-add_library(bolter_planner src/profile.cpp src/planner.cpp src/authority.cpp src/tool_path.cpp
+add_library(bolter_planner src/profile.cpp src/planner.cpp src/planned_path.cpp src/authority.cpp src/tool_path.cpp
   src/tool_goals.cpp src/jog.cpp)
 add_library(bolter::planner ALIAS bolter_planner)
 target_include_directories(bolter_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -27,4 +27,9 @@ bolter_add_unit_test(bolter_planner_authority_test SOURCES test/authority_test.c
 bolter_add_unit_test(bolter_planner_tool_goals_test SOURCES test/tool_goals_test.cpp
   LIBS bolter::planner)
 target_compile_definitions(bolter_planner_tool_goals_test PRIVATE
+  BOLTER_PARAMS_DIR="${BOLTER_SOURCE_DIR}/deploy/params")
+# The planned path ahead (planned_path.cpp) against the setpoints a copy of the planner steps to.
+bolter_add_unit_test(bolter_planner_planned_path_test SOURCES test/planned_path_test.cpp
+  LIBS bolter::planner bolter::goals)
+target_compile_definitions(bolter_planner_planned_path_test PRIVATE
   BOLTER_PARAMS_DIR="${BOLTER_SOURCE_DIR}/deploy/params")

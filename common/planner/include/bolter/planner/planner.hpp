@@ -149,6 +149,13 @@ class Planner {
   std::uint64_t last_tick() const { return last_tick_; }
   double sample_time_s() const { return ts_; }
 
+  // Where the setpoints will be at `tick` (>= last_tick()) if no goal other than those
+  // accepted arrives: along the running motion, then the one its stop hands over to, then at
+  // rest at the end (planned_path.cpp). Goals still pending (a later effect tick) are not in
+  // it. planned_end_tick(): the first tick from which the path is at rest.
+  JointArray planned_at(std::uint64_t tick) const;
+  std::uint64_t planned_end_tick() const;
+
   // Minimum duration of a move from `from` to `to` within the limits (0 if no joint moves),
   // and the joint (1..6) whose limits set it (0 if none).
   double minimum_move_duration(const JointArray& from, const JointArray& to,
