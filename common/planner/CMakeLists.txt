@@ -1,6 +1,7 @@
 # bolter::planner - synchronized, jerk-limited point-to-point motions, jog and stop for the six
 # joints, evaluated per tick without allocation. No DDS.
-add_library(bolter_planner src/profile.cpp src/planner.cpp src/planned_path.cpp src/authority.cpp src/tool_path.cpp
+add_library(bolter_planner src/profile.cpp src/planner.cpp src/planned_path.cpp src/clearance.cpp
+  src/authority.cpp src/tool_path.cpp
   src/tool_goals.cpp src/jog.cpp)
 add_library(bolter::planner ALIAS bolter_planner)
 target_include_directories(bolter_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -32,4 +33,9 @@ target_compile_definitions(bolter_planner_tool_goals_test PRIVATE
 bolter_add_unit_test(bolter_planner_planned_path_test SOURCES test/planned_path_test.cpp
   LIBS bolter::planner bolter::goals)
 target_compile_definitions(bolter_planner_planned_path_test PRIVATE
+  BOLTER_PARAMS_DIR="${BOLTER_SOURCE_DIR}/deploy/params")
+# Two booms' closest approach along their paths, and the planner's path check.
+bolter_add_unit_test(bolter_planner_clearance_test SOURCES test/clearance_test.cpp
+  LIBS bolter::planner bolter::goals)
+target_compile_definitions(bolter_planner_clearance_test PRIVATE
   BOLTER_PARAMS_DIR="${BOLTER_SOURCE_DIR}/deploy/params")

@@ -372,6 +372,18 @@ bool Planner::activate(const Pending& g, std::uint64_t tick) {
       }
       break;
   }
+  const bool makes_motion = g.kind != GoalKind::GOAL_STOP && g.kind != GoalKind::GOAL_HOLD;
+  if (ok && makes_motion && path_check_) {
+    // The path this goal makes: what runs now, to rest (its stop), then its own motion.
+    const Motion first = stopping ? motion_ : moving ? stop : Motion{};
+    Motion then = planned;
+    then.start_tick = first.kind == Motion::Kind::kNone ? tick : end_tick(first);
+    const auto path = [&](std::uint64_t k) { return path_through(first, then, k); };
+    if (auto why = path_check_(path, tick, end_tick(then))) {
+      format_into(rejection.reason, "%s", why->c_str());
+      ok = false;
+    }
+  }
   if (!ok) {
     GoalEvent& e = emit(g.id, GoalState::GOAL_REJECTED, tick);
     e.reason = rejection.reason;

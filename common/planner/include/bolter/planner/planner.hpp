@@ -39,6 +39,7 @@
 #include <bolter/msgs.hpp>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -156,6 +157,14 @@ class Planner {
   JointArray planned_at(std::uint64_t tick) const;
   std::uint64_t planned_end_tick() const;
 
+  // A check of every motion a goal would make before it is accepted: given the path (rod
+  // extensions at a tick, from the goal's tick until it is at rest, through the stop of what
+  // runs now) and its first and last ticks, what is wrong with it (the goal is rejected with
+  // that reason), or nothing. The clearance to a machine's other boom (clearance.hpp).
+  using PathCheck = std::function<std::optional<std::string>(
+      const std::function<JointArray(std::uint64_t)>& path, std::uint64_t from, std::uint64_t to)>;
+  void set_path_check(PathCheck check) { path_check_ = std::move(check); }
+
   // Minimum duration of a move from `from` to `to` within the limits (0 if no joint moves),
   // and the joint (1..6) whose limits set it (0 if none).
   double minimum_move_duration(const JointArray& from, const JointArray& to,
@@ -209,6 +218,9 @@ class Planner {
   };
 
   JointArray positions_of(const Motion& m, const ProfileState& u) const;
+  // The path along `first` (kind kNone: none) until its end, then along `then` from its
+  // start_tick, then at rest at its end (planned_path.cpp).
+  JointArray path_through(const Motion& first, const Motion& then, std::uint64_t tick) const;
   void write_output(const Motion& m, const ProfileState& u);
   // A stop of `m` from its state at `tick`.
   Motion stop_of(const Motion& m, std::uint64_t tick) const;
@@ -233,6 +245,7 @@ class Planner {
   GoalEvent& emit(std::uint64_t goal_id, GoalState state, std::uint64_t tick);
   std::string joint_label(int id) const;
 
+  PathCheck path_check_;
   std::optional<kinematics::Boom> boom_;
   std::array<ToolPath, 2> paths_{};  // the running motion's and the newly planned one's
   JointArray observed_{};
