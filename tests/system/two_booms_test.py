@@ -10,6 +10,8 @@ recording's joint states (bolter/right/joint_state, bolter/left/joint_state):
   * each boom at the target of its own goals once they settled (2 mm, the scenario leaving each 5 s), and never at the other's:
     the right boom's drill_swing (joint 5: 0.55 m in both its poses) never leaves 0.55 m
     while the left boom's goes to the scenario's 0.80 m; a goal without an arm reaches both;
+  * the one planner of both booms rejects the goal that would swing the left boom into the
+    right one (closer than the deployment's 0.5 m clearance), with the reason;
   * bolter-bag check replays both booms' goals into a fresh lockstep system: EQUAL;
   * live, bolter-console --arm left moves the left boom to its drill pose and the right one
     stays at home; each boom's services report under their arm's name.
@@ -52,6 +54,8 @@ with open(os.path.join(SOURCE, SCENARIO)) as f:
             if words:
                 end_s = float(words[0])
             continue
+        if words[-1] == "expect-reject":  # refused: the boom holds where it was
+            continue
         arm = words[1][:-1] if words[1].endswith(":") else None
         cmd = words[2:] if arm else words[1:]
         target = poses[cmd[1]] if cmd[0] == "pose" else [float(x) for x in cmd[1:7]]
@@ -67,6 +71,9 @@ with tempfile.TemporaryDirectory(prefix="two-booms-") as tmp:
     print(launch.stdout[-4000:], launch.stderr[-3000:])
     print(f"lockstep run of both booms: {time.monotonic() - t0:.1f} s wall")
     check(launch.returncode == 0, f"bolter-launch exits 0 (got {launch.returncode})")
+    # The one planner of both booms refuses the left boom's swing into the right one's path.
+    check("rejected (the booms would come" in launch.stdout and "clearance 0.500 m" in launch.stdout,
+          "the goal that would bring the booms within the clearance is rejected, with the reason")
     bags = [os.path.join(runs, d, "run.bag") for d in os.listdir(runs) if d != "latest"] \
         if os.path.isdir(runs) else []
     check(len(bags) == 1 and os.path.exists(bags[0]), f"one recording: {bags}")

@@ -4,7 +4,7 @@ add_library(bolter_bag_tools STATIC src/info.cpp src/export.cpp src/compare.cpp 
   src/replay_policy.cpp src/check_plan.cpp src/changes.cpp src/export_mcap.cpp)
 target_include_directories(bolter_bag_tools PUBLIC include)
 target_link_libraries(bolter_bag_tools PUBLIC bolter_recording bolter::mcap PRIVATE bolter::config bolter::goals
-  bolter::service_profile
+  bolter::service_profile bolter::kinematics
   fmt::fmt yaml-cpp)
 bolter_warnings(bolter_bag_tools)
 

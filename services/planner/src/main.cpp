@@ -8,17 +8,24 @@
 #pragma GCC diagnostic ignored "-Wnull-dereference"
 #include <CLI/CLI.hpp>
 #pragma GCC diagnostic pop
+#include <fmt/ranges.h>
+#include <algorithm>
 #include <atomic>
 #include <bolter/app/notify.hpp>
 #include <bolter/config/params.hpp>
 #include <bolter/goals/goals.hpp>
+#include <bolter/planner/clearance.hpp>
 #include <bolter/transport/cli.hpp>
 #include <bolter/transport/transport.hpp>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <functional>
 #include <iostream>
+#include <memory>
 #include <mutex>
+#include <optional>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -45,6 +52,8 @@ struct Options {
   std::vector<double> initial_positions;
   double heartbeat_period_s = 0.2;
   bool quiet = false;
+  std::vector<std::string> arms;  // several booms in this one process (--arms)
+  double clearance_m = 0.0;       // 0: no check between the booms
   bolter::services::RtOptions rt;
 };
 
@@ -77,6 +86,18 @@ int main(int argc, char** argv) {
   app.add_option("--heartbeat-period", opt.heartbeat_period_s, "Heartbeat period, s")
       ->check(CLI::Range(0.01, 10.0));
   app.add_flag("--quiet", opt.quiet, "Do not log goal statuses on stderr");
+  app.add_option("--arms", opt.arms,
+                 "Plan for the machine's two booms in this one process, e.g. right,left (each on "
+                 "its arm's topics bolter/ARM/...), so that every goal is decided knowing both "
+                 "booms' planned paths; the --geometry file is the first arm's, the second is its "
+                 "mirror image in y = 0")
+      ->delimiter(',')
+      ->check([](const std::string& arm) { return bt::arm_name_error(arm).value_or(""); });
+  app.add_option("--clearance", opt.clearance_m,
+                 "With --arms and --geometry: refuse a goal whose path would bring the booms' "
+                 "links (their axes) closer than this, m (covers the links' half-widths and a "
+                 "margin; default 0: no check)")
+      ->check(CLI::Range(0.0, 5.0));
   bolter::services::ProfileOptions profile_opts(app, {});
   bolter::services::add_rt_options(app, opt.rt);
   if (auto rc = bolter::log::parse(app, log_program, argc, argv)) return *rc;
@@ -135,6 +156,30 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  // One boom (the plain topics, or its arm's with --arm), or the machine's booms (--arms): one
+  // planner each, on its arm's topics, all decided under one lock.
+  if (!opt.arms.empty() && !opt.transport.arm.empty()) {
+    spdlog::error("--arms plans for every arm named; it does not go with --arm");
+    return 2;
+  }
+  if (std::set<std::string>(opt.arms.begin(), opt.arms.end()).size() != opt.arms.size()) {
+    spdlog::error("--arms names an arm twice");
+    return 2;
+  }
+  if (opt.clearance_m > 0.0 && (opt.arms.size() != 2 || !boom)) {
+    spdlog::error("--clearance needs --arms with the two booms' names and --geometry");
+    return 2;
+  }
+  if (opt.self_clock && !opt.arms.empty()) {
+    spdlog::error("--self-clock plans for one boom (no --arms)");
+    return 2;
+  }
+  std::vector<std::string> arms = opt.arms;
+  if (arms.empty()) arms.emplace_back();  // the participant's own (plain names, or --arm's)
+  std::vector<std::optional<bolter::kinematics::Boom>> booms(arms.size(), boom);
+  if (boom && arms.size() == 2)
+    booms[1].emplace(bolter::kinematics::mirrored(boom->geometry()), boom->limits());
+
   bt::ShutdownSignal shutdown;  // before any thread
   spdlog::info("{}", bolter::services::describe(bolter::services::apply_rt_options(opt.rt)));
 
@@ -142,59 +187,144 @@ int main(int argc, char** argv) {
     if (opt.transport.name == "bolter") opt.transport.name = "planner";
     bt::Participant participant = bt::Participant::create(opt.transport);
     bolter::services::ProfileAnnouncer announcer(participant, "planner", profile);
-    auto setpoint_writer = participant.create_writer<msg::JointSetpoint>("bolter/setpoint");
-    auto status_writer = participant.create_writer<msg::GoalStatus>("bolter/goal_status");
-    auto authority_writer =
-        participant.create_writer<msg::AuthorityState>("bolter/authority_state");
-    bolter::services::Heartbeat heartbeat(participant, "planner", opt.heartbeat_period_s);
-
-    // One lock serializes the adapter between the state, goal and e-stop callbacks. It is
+    const bool log = !opt.quiet;
+    // One lock serializes every adapter between the state, goal and e-stop callbacks. It is
     // contended only while a goal or an e-stop is being decided (microseconds, rarely).
     std::mutex mutex;
-    bolter::planner_service::PlannerAdapter adapter(params, std::move(boom));
-    const bool log = !opt.quiet;
 
-    // Called with the lock held. Statuses are few (a goal's life is about four of them).
-    auto publish_statuses = [&] {
-      for (const msg::GoalStatus& s : adapter.statuses()) {
-        status_writer.write(s);
-        if (log) {
-          spdlog::info("goal {} {} at tick {}{}{}", s.goal_id(),
-                       bolter::goals::state_name(s.state()), s.header().tick(),
-                       s.reason().size() ? ": " : "", s.reason().c_str());
+    // One boom's planner and its endpoints (callbacks run with the lock held).
+    struct ArmPlanner {
+      std::string arm;
+      bolter::planner_service::PlannerAdapter adapter;
+      bt::Writer<msg::JointSetpoint> setpoint_writer;
+      bt::Writer<msg::GoalStatus> status_writer;
+      bt::Writer<msg::AuthorityState> authority_writer;
+      std::optional<bolter::services::Heartbeat> heartbeat;
+      bt::Reader<msg::OperatorGoal> goal_reader;
+      bt::Reader<msg::AuthorityRequest> authority_reader;
+      bt::Reader<msg::JointState> state_reader;
+      std::string topic(const char* plain) const {
+        return bt::arm_topic(arm, bt::topic_info(plain));
+      }
+      // Statuses are few (a goal's life is about four of them).
+      void publish_statuses(bool log) {
+        for (const msg::GoalStatus& st : adapter.statuses()) {
+          status_writer.write(st);
+          if (log)
+            spdlog::info("{}goal {} {} at tick {}{}{}", arm.empty() ? "" : arm + ": ", st.goal_id(),
+                         bolter::goals::state_name(st.state()), st.header().tick(),
+                         st.reason().size() ? ": " : "", st.reason().c_str());
         }
       }
-    };
-    // Called with the lock held, after each call into the adapter (a decision is rare).
-    auto publish_authority = [&] {
-      if (!adapter.authority_changed()) return;
-      const msg::AuthorityState& a = adapter.authority_state();
-      authority_writer.write(a);
-      if (log) {
-        spdlog::info("command authority at tick {}: {} ({}); holder {}", a.header().tick(),
-                     bolter::planner::to_string(adapter.authority().last().decision),
-                     a.reason().c_str(), a.holder().size() ? a.holder().c_str() : "none");
+      // After each call into the adapter (a decision is rare).
+      void publish_authority(bool log) {
+        if (!adapter.authority_changed()) return;
+        const msg::AuthorityState& a = adapter.authority_state();
+        authority_writer.write(a);
+        if (log)
+          spdlog::info("{}command authority at tick {}: {} ({}); holder {}",
+                       arm.empty() ? "" : arm + ": ", a.header().tick(),
+                       bolter::planner::to_string(adapter.authority().last().decision),
+                       a.reason().c_str(), a.holder().size() ? a.holder().c_str() : "none");
+      }
+      void publish_setpoints() {
+        for (const msg::JointSetpoint& sp : adapter.setpoints()) setpoint_writer.write(sp);
       }
     };
-    authority_writer.write(adapter.authority_state());  // transient-local: nobody holds it yet
-    auto publish_setpoints = [&] {
-      for (const msg::JointSetpoint& sp : adapter.setpoints()) setpoint_writer.write(sp);
-    };
+    std::vector<std::unique_ptr<ArmPlanner>> planners;
+    for (std::size_t i = 0; i < arms.size(); ++i) {
+      auto a = std::make_unique<ArmPlanner>(
+          ArmPlanner{arms[i],
+                     bolter::planner_service::PlannerAdapter(params, booms[i]),
+                     {},
+                     {},
+                     {},
+                     std::nullopt,
+                     {},
+                     {},
+                     {}});
+      a->setpoint_writer =
+          participant.create_writer<msg::JointSetpoint>(a->topic("bolter/setpoint"));
+      a->status_writer = participant.create_writer<msg::GoalStatus>(a->topic("bolter/goal_status"));
+      a->authority_writer =
+          participant.create_writer<msg::AuthorityState>(a->topic("bolter/authority_state"));
+      a->heartbeat.emplace(participant, a->arm.empty() ? "planner" : a->arm + ".planner",
+                           opt.heartbeat_period_s);
+      planners.push_back(std::move(a));
+    }
+    // The booms' clearance: each goal's path against the other boom's planned path, sampled
+    // every 10 ms over both until the later one is at rest.
+    if (opt.clearance_m > 0.0) {
+      for (std::size_t i = 0; i < 2; ++i) {
+        ArmPlanner& self = *planners[i];
+        const ArmPlanner& other = *planners[1 - i];
+        const auto* own_boom = &*booms[i];
+        const auto* other_boom = &*booms[1 - i];
+        const double ts = params.sample_time_s();
+        self.adapter.set_path_check(
+            [&self, &other, own_boom, other_boom, clearance = opt.clearance_m, ts](
+                const std::function<bolter::planner::JointArray(std::uint64_t)>& path,
+                std::uint64_t from, std::uint64_t to) -> std::optional<std::string> {
+              const auto& op = other.adapter.planner();
+              const std::uint64_t until = std::max(to, op.planned_end_tick());
+              const auto a = bolter::planner::closest_approach(
+                  {own_boom, path},
+                  {other_boom, [&op](std::uint64_t k) { return op.planned_at(k); }}, from, until,
+                  10);
+              if (a.distance_m >= clearance) return std::nullopt;
+              return fmt::format(
+                  "the booms would come {:.3f} m apart (clearance {:.3f} m) {:.2f} s after the "
+                  "goal's start: the {} boom's {} and the {} boom's {}",
+                  std::max(0.0, a.distance_m), clearance, static_cast<double>(a.tick - from) * ts,
+                  self.arm, bolter::kinematics::link_name(a.link_a), other.arm,
+                  bolter::kinematics::link_name(a.link_b));
+            });
+      }
+    }
+    for (auto& a : planners) a->authority_writer.write(a->adapter.authority_state());
 
-    bt::ReaderOptions<msg::OperatorGoal> goal_opts;
-    goal_opts.on_sample = [&](const msg::OperatorGoal& g) {
-      std::lock_guard lock(mutex);
-      adapter.on_goal(g);
-      publish_authority();  // an implicit grant before the goal's status
-      publish_statuses();
-    };
-    auto goal_reader = participant.create_reader<msg::OperatorGoal>("bolter/goal", goal_opts);
+    for (auto& a : planners) {
+      ArmPlanner& p = *a;  // owned by `planners`, which outlives every reader below
+      bt::ReaderOptions<msg::OperatorGoal> goal_opts;
+      goal_opts.on_sample = [&mutex, &p, log](const msg::OperatorGoal& g) {
+        std::lock_guard lock(mutex);
+        p.adapter.on_goal(g);
+        p.publish_authority(log);  // an implicit grant before the goal's status
+        p.publish_statuses(log);
+      };
+      p.goal_reader =
+          participant.create_reader<msg::OperatorGoal>(p.topic("bolter/goal"), goal_opts);
+      bt::ReaderOptions<msg::AuthorityRequest> authority_opts;
+      authority_opts.on_sample = [&mutex, &p, log](const msg::AuthorityRequest& r) {
+        std::lock_guard lock(mutex);
+        p.adapter.on_authority_request(r);
+        p.publish_authority(log);
+      };
+      p.authority_reader = participant.create_reader<msg::AuthorityRequest>(
+          p.topic("bolter/authority_request"), authority_opts);
+      if (!opt.self_clock) {
+        bt::ReaderOptions<msg::JointState> state_opts;
+        // The update path: no allocation (statuses_ is reserved), no I/O unless a goal changes
+        // state at this tick.
+        state_opts.on_sample = [&mutex, &p, log](const msg::JointState& st) {
+          std::lock_guard lock(mutex);
+          if (p.adapter.on_joint_state(st)) p.publish_setpoints();
+          p.publish_authority(log);  // a lapse
+          if (!p.adapter.statuses().empty()) p.publish_statuses(log);
+        };
+        p.state_reader =
+            participant.create_reader<msg::JointState>(p.topic("bolter/joint_state"), state_opts);
+      }
+    }
 
+    // The emergency stop is the machine's: every boom's planner obeys it.
     bt::ReaderOptions<msg::EmergencyStop> estop_opts;
     estop_opts.on_sample = [&](const msg::EmergencyStop& e) {
       std::lock_guard lock(mutex);
-      adapter.on_emergency_stop(e);
-      publish_statuses();
+      for (auto& a : planners) {
+        a->adapter.on_emergency_stop(e);
+        a->publish_statuses(log);
+      }
       if (log) {
         spdlog::warn("emergency stop {} by {}", e.engaged() ? "engaged" : "released",
                      e.source().c_str());
@@ -203,35 +333,13 @@ int main(int argc, char** argv) {
     auto estop_reader =
         participant.create_reader<msg::EmergencyStop>("bolter/emergency_stop", estop_opts);
 
-    bt::ReaderOptions<msg::AuthorityRequest> authority_opts;
-    authority_opts.on_sample = [&](const msg::AuthorityRequest& r) {
-      std::lock_guard lock(mutex);
-      adapter.on_authority_request(r);
-      publish_authority();
-    };
-    auto authority_reader = participant.create_reader<msg::AuthorityRequest>(
-        "bolter/authority_request", authority_opts);
-
-    bt::Reader<msg::JointState> state_reader;
-    if (!opt.self_clock) {
-      bt::ReaderOptions<msg::JointState> state_opts;
-      // The update path: no allocation (statuses_ is reserved), no I/O unless a goal changes
-      // state at this tick.
-      state_opts.on_sample = [&](const msg::JointState& s) {
-        std::lock_guard lock(mutex);
-        if (adapter.on_joint_state(s)) publish_setpoints();
-        publish_authority();  // a lapse
-        if (!adapter.statuses().empty()) publish_statuses();
-      };
-      state_reader = participant.create_reader<msg::JointState>("bolter/joint_state", state_opts);
-    }
-
     std::thread clock_thread;
     std::atomic<bool> clock_run{true};
     if (opt.self_clock) {
+      ArmPlanner& p = *planners.front();
       {
         std::lock_guard lock(mutex);
-        adapter.start_self_clocked(start, realtime_ns());
+        p.adapter.start_self_clocked(start, realtime_ns());
       }
       clock_thread = std::thread([&] {
         const auto period = std::chrono::nanoseconds(std::llround(params.sample_time_s() * 1e9));
@@ -240,25 +348,29 @@ int main(int argc, char** argv) {
           next += period;
           std::this_thread::sleep_until(next);
           std::lock_guard lock(mutex);
-          if (adapter.on_self_tick(tick, realtime_ns())) publish_setpoints();
-          publish_authority();
-          if (!adapter.statuses().empty()) publish_statuses();
+          if (p.adapter.on_self_tick(tick, realtime_ns())) p.publish_setpoints();
+          p.publish_authority(log);
+          if (!p.adapter.statuses().empty()) p.publish_statuses(log);
         }
       });
     }
 
-    // READY once the peers this service cannot work without are matched: the plant's states
-    // in and a consumer of the setpoints (the shaper). Self-clocked, there are none. It beats
-    // its heartbeat (health WARN) while it waits.
+    // READY once the peers this service cannot work without are matched: each boom's plant
+    // states in and a consumer of its setpoints (its shaper). Self-clocked, there are none. It
+    // beats its heartbeat (health WARN) while it waits.
     std::vector<bolter::services::MatchRequirement> needs;
-    if (!opt.self_clock) {
-      needs.push_back(bolter::services::requirement(state_reader, 1, "bolter/joint_state writers"));
-      needs.push_back(bolter::services::requirement(setpoint_writer, 1, "bolter/setpoint readers"));
-    }
+    if (!opt.self_clock)
+      for (const auto& a : planners) {
+        needs.push_back(bolter::services::requirement(a->state_reader, 1,
+                                                      a->topic("bolter/joint_state") + " writers"));
+        needs.push_back(bolter::services::requirement(a->setpoint_writer, 1,
+                                                      a->topic("bolter/setpoint") + " readers"));
+      }
     bolter::services::ReadyGate ready(
         "planner", std::move(needs),
-        fmt::format("{} domain {}{}", bt::to_string(participant.vendor()), participant.domain(),
-                    opt.self_clock ? " self-clocked" : ""));
+        fmt::format("{} domain {}{}{}", bt::to_string(participant.vendor()), participant.domain(),
+                    opt.self_clock ? " self-clocked" : "",
+                    opt.arms.empty() ? "" : fmt::format(" arms {}", fmt::join(opt.arms, ","))));
     auto next_hb = std::chrono::steady_clock::now();
     const auto hb_period = std::chrono::duration<double>(opt.heartbeat_period_s);
 
@@ -267,50 +379,57 @@ int main(int argc, char** argv) {
       ready.poll();
       if (std::chrono::steady_clock::now() < next_hb) continue;
       next_hb += std::chrono::duration_cast<std::chrono::steady_clock::duration>(hb_period);
-      std::string message;
-      msg::HealthLevel level = msg::HEALTH_OK;
-      std::uint64_t tick = 0;
-      {
-        std::lock_guard lock(mutex);
-        const auto& p = adapter.planner();
-        const auto& c = adapter.counters();
-        if (adapter.emergency_stop()) {
-          level = msg::HEALTH_WARN;
-          message = "emergency stop engaged";
-        } else if (!adapter.initialized()) {
-          level = msg::HEALTH_WARN;
-          message = "waiting for the plant's first complete state";
-        } else {
-          message = std::string(bolter::planner::to_string(p.mode())) + " tick " +
-                    std::to_string(adapter.setpoint_tick()) + " goal " +
-                    std::to_string(p.active_goal_id()) + " accepted " +
-                    std::to_string(c.goals_accepted) + " rejected " +
-                    std::to_string(c.goals_rejected);
+      for (auto& a : planners) {
+        std::string message;
+        msg::HealthLevel level = msg::HEALTH_OK;
+        std::uint64_t tick = 0;
+        {
+          std::lock_guard lock(mutex);
+          const auto& p = a->adapter.planner();
+          const auto& c = a->adapter.counters();
+          if (a->adapter.emergency_stop()) {
+            level = msg::HEALTH_WARN;
+            message = "emergency stop engaged";
+          } else if (!a->adapter.initialized()) {
+            level = msg::HEALTH_WARN;
+            message = "waiting for the plant's first complete state";
+          } else {
+            message = std::string(bolter::planner::to_string(p.mode())) + " tick " +
+                      std::to_string(a->adapter.setpoint_tick()) + " goal " +
+                      std::to_string(p.active_goal_id()) + " accepted " +
+                      std::to_string(c.goals_accepted) + " rejected " +
+                      std::to_string(c.goals_rejected);
+          }
+          tick = a->adapter.setpoint_tick();
         }
-        tick = adapter.setpoint_tick();
+        a->heartbeat->beat(level, message, tick);
       }
-      heartbeat.beat(level, message, tick);
     }
 
     clock_run = false;
     if (clock_thread.joinable()) clock_thread.join();
-    const auto c = adapter.counters();
-    std::fprintf(stderr,
-                 "bolter-planner: shutting down (signal %d): %llu ticks, %llu re-published, %llu "
-                 "stale and %llu invalid states, goals %llu accepted / %llu rejected / %llu "
-                 "duplicate\n",
-                 shutdown.signal_number(), static_cast<unsigned long long>(c.ticks),
-                 static_cast<unsigned long long>(c.republished),
-                 static_cast<unsigned long long>(c.stale_states),
-                 static_cast<unsigned long long>(c.invalid_states),
-                 static_cast<unsigned long long>(c.goals_accepted),
-                 static_cast<unsigned long long>(c.goals_rejected),
-                 static_cast<unsigned long long>(c.duplicate_goals));
-    // Readers first, so no callback runs while the writers and the adapter go away.
-    state_reader = {};
-    goal_reader = {};
+    for (const auto& a : planners) {
+      const auto c = a->adapter.counters();
+      std::fprintf(stderr,
+                   "bolter-planner: %sshutting down (signal %d): %llu ticks, %llu re-published, "
+                   "%llu stale and %llu invalid states, goals %llu accepted / %llu rejected / "
+                   "%llu duplicate\n",
+                   a->arm.empty() ? "" : (a->arm + ": ").c_str(), shutdown.signal_number(),
+                   static_cast<unsigned long long>(c.ticks),
+                   static_cast<unsigned long long>(c.republished),
+                   static_cast<unsigned long long>(c.stale_states),
+                   static_cast<unsigned long long>(c.invalid_states),
+                   static_cast<unsigned long long>(c.goals_accepted),
+                   static_cast<unsigned long long>(c.goals_rejected),
+                   static_cast<unsigned long long>(c.duplicate_goals));
+    }
+    // Readers first, so no callback runs while the writers and the adapters go away.
     estop_reader = {};
-    authority_reader = {};
+    for (auto& a : planners) {
+      a->state_reader = {};
+      a->goal_reader = {};
+      a->authority_reader = {};
+    }
   } catch (const bt::Error& e) {
     spdlog::error("{}", e.what());
     return 1;

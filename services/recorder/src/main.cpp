@@ -196,6 +196,10 @@ int run(int argc, char** argv) {
   app.add_option("--params", params_files,
                  "Parameter file(s) to store; the first one's resolved tunings are stored too")
       ->check(CLI::ExistingFile);
+  std::string geometry_file;
+  app.add_option("--geometry", geometry_file,
+                 "The boom geometry file to store (bolter-bag check replays with it)")
+      ->check(CLI::ExistingFile);
   app.add_option("--meta", meta, "KEY=VALUE run metadata to store (repeatable)");
   app.add_option("--commit-log", commit_log,
                  "Append 'committed <samples>' after every commit to this file (tests)");
@@ -303,6 +307,8 @@ int run(int argc, char** argv) {
     bag.set_metadata("deployment", stored_path(deployment_file));
   }
   for (const auto& p : params_files) bag.add_file("params", stored_path(p), slurp(p));
+  if (!geometry_file.empty())
+    bag.add_file("geometry", stored_path(geometry_file), slurp(geometry_file));
   if (!profile_opts.file().empty()) {
     bag.add_file("transport_profile", stored_path(profile_opts.file()), slurp(profile_opts.file()));
     bag.set_metadata("transport_profile", profile.name);

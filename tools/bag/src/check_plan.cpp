@@ -8,6 +8,7 @@
 #include "bolter/bag/bag_tools.hpp"
 #include "bolter/bag/replay_policy.hpp"
 #include "bolter/config/params.hpp"
+#include "bolter/kinematics/geometry.hpp"
 #include "bolter/recorder/sample_codec.hpp"
 #include "bolter/services/transport_profile.hpp"
 
@@ -126,6 +127,22 @@ CheckPlan plan_check(const Recording& bag, const CheckInputs& in) {
       plan.profile_text = f.content;
       plan.profile_file = in.work / "transport_profile.yaml";
     }
+  // The recorded geometry (bolter-recorder --geometry), checked as the services read it.
+  for (const auto& f : bag.files())
+    if (f.role == "geometry") {
+      const auto where =
+          fmt::format("{}: stored geometry file '{}'", bag.file().string(), printable(f.path, 256));
+      if (f.content.size() > kMaxStoredFileBytes || !valid_utf8(f.content) ||
+          flow_nesting(f.content) > kMaxYamlNesting)
+        throw recorder::BagError(where + ": content: not a small UTF-8 YAML file");
+      try {
+        (void)kinematics::parse_geometry(f.content, "geometry.yaml");
+      } catch (const std::exception& e) {
+        throw recorder::BagError(where + ": " + e.what());
+      }
+      plan.geometry_text = f.content;
+      plan.geometry_file = in.work / "geometry.yaml";
+    }
   plan.replay = replay_plan(bag, ts);
   // A recording of several booms: every per-arm topic once per arm (bolter/ARM/...).
   const auto arms = recorded_arms(bag);
@@ -197,11 +214,11 @@ CheckPlan plan_check(const Recording& bag, const CheckInputs& in) {
     const auto where =
         fmt::format("{}: stored deployment '{}'", bag.file().string(), printable(dep.path, 256));
     auto built = trusted_replay_deployment(dep.content, where, plan.params_file, rec_args,
-                                           plan.profile_file);
+                                           plan.profile_file, plan.geometry_file);
     if (built.mixed_vendors) {
       rec_args.insert(rec_args.end(), mixed_args.begin(), mixed_args.end());
       built = trusted_replay_deployment(dep.content, where, plan.params_file, rec_args,
-                                        plan.profile_file);
+                                        plan.profile_file, plan.geometry_file);
     }
     plan.deployment = built.yaml;
   }

@@ -34,6 +34,7 @@ int check(const br::Recording& bag, const CheckOptions& o) {
   fs::create_directories(work / "run");
   if (o.params.empty()) std::ofstream(plan.params_file) << plan.params_text;
   if (!plan.profile_file.empty()) std::ofstream(plan.profile_file) << plan.profile_text;
+  if (!plan.geometry_file.empty()) std::ofstream(plan.geometry_file) << plan.geometry_text;
   std::ofstream(work / "scenario.txt") << plan.replay.scenario;
   std::ofstream(work / "deployment.yaml") << plan.deployment;
   std::cerr << fmt::format(

@@ -50,6 +50,7 @@ const std::map<std::string, Options>& replay_services() {
                                       {"--resend-ms", K::kNumber},
                                       {"--lockstep-timeout-ms", K::kNumber},
                                       {"--arm-state-every", K::kNumber},
+                                      {"--geometry", K::kGeometry},
                                       {"--expect-readers", K::kNumber},
                                       {"--no-observe-references", K::kFlag},
                                       {"--command-qos", K::kName}},
@@ -65,6 +66,9 @@ const std::map<std::string, Options>& replay_services() {
       {"bolter-shaper",
        with({{"--joints", K::kNumbers}, {"--expect-readers", K::kNumber}}, {&common, &rt, &qos})},
       {"bolter-planner", with({{"--self-clock", K::kFlag},
+                               {"--geometry", K::kGeometry},
+                               {"--arms", K::kArms},
+                               {"--clearance", K::kNumber},
                                {"--initial-pose", K::kName},
                                {"--heartbeat-period", K::kNumber},
                                {"--quiet", K::kFlag}},
@@ -241,6 +245,21 @@ struct Checker {
       case ArgKind::kParams:
         if (v == "{params}") return;
         fail(field, "'" + v + "': the parameter file of a replay is its own ({params})");
+      case ArgKind::kGeometry:
+        if (v == "{geometry}") return;
+        fail(field, "'" + v + "': the geometry file of a replay is its own ({geometry})");
+      case ArgKind::kArms: {
+        if (v == "{arm}") return;
+        std::size_t pos = 0;
+        for (;;) {
+          const auto comma = v.find(',', pos);
+          const auto part = v.substr(pos, comma == std::string::npos ? comma : comma - pos);
+          if (const auto error = transport::arm_name_error(part))
+            fail(field, "'" + printable(v, 64) + "': " + *error);
+          if (comma == std::string::npos) return;
+          pos = comma + 1;
+        }
+      }
     }
   }
 
@@ -292,7 +311,7 @@ void only_keys(const Checker& c, const YAML::Node& n, const std::string& field,
 ReplayDeployment trusted_replay_deployment(std::string_view yaml_text, const std::string& where,
                                            const fs::path& params,
                                            const std::vector<std::string>& recorder_args,
-                                           const fs::path& profile) {
+                                           const fs::path& profile, const fs::path& geometry) {
   const Checker c{where};
   if (yaml_text.size() > kMaxStoredFileBytes)
     c.fail("content",
@@ -308,8 +327,8 @@ ReplayDeployment trusted_replay_deployment(std::string_view yaml_text, const std
   }
   if (!root.IsMap()) c.fail("content", "not a deployment (expected a mapping)");
   only_keys(c, root, "",
-            {"name", "domain", "mode", "vendor", "params", "transport_profile", "ready_timeout_s",
-             "shutdown_timeout_s", "common_args", "arms", "processes"},
+            {"name", "domain", "mode", "vendor", "params", "geometry", "transport_profile",
+             "ready_timeout_s", "shutdown_timeout_s", "common_args", "arms", "processes"},
             {"hosts", "security"});
 
   YAML::Node out;
@@ -345,6 +364,13 @@ ReplayDeployment trusted_replay_deployment(std::string_view yaml_text, const std
              "the recording holds no transport profile file (record with bolter-recorder "
              "--profile FILE)");
     out["transport_profile"] = fs::absolute(profile).string();
+  }
+  if (root["geometry"]) {  // the stored path is ignored as the parameter file's is
+    (void)c.scalar(root["geometry"], "geometry");
+    if (geometry.empty())
+      c.fail("geometry",
+             "the recording holds no geometry file (record with bolter-recorder --geometry FILE)");
+    out["geometry"] = fs::absolute(geometry).string();
   }
   for (const char* key : {"ready_timeout_s", "shutdown_timeout_s"})
     if (root[key]) {

@@ -160,10 +160,11 @@ int main(int argc, char** argv) {
       }
       for (const auto& [name, text] : bl::systemd_units(d, h, layout))
         write_file(host_dir / "systemd" / name, text);
-      if (!d.params.empty())
-        copy_file(d.params, host_dir / "etc" / "params" / d.params.filename(),
-                  fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read |
-                      fs::perms::others_read);
+      for (const auto& file : {d.params, d.geometry})
+        if (!file.empty())
+          copy_file(file, host_dir / "etc" / "params" / file.filename(),
+                    fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read |
+                        fs::perms::others_read);
       if (!d.transport_profile.empty())
         copy_file(d.transport_profile,
                   host_dir / "etc" / "profiles" / d.transport_profile.filename(),

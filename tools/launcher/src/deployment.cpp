@@ -258,8 +258,9 @@ Deployment parse_deployment(const std::string& yaml_text, const fs::path& file) 
   }
   if (!root.IsMap()) fail(file, "expected a mapping at the top level (name, processes, ...)");
   check_keys(file, root, "top level",
-             {"name", "domain", "mode", "vendor", "params", "transport_profile", "ready_timeout_s",
-              "shutdown_timeout_s", "common_args", "hosts", "security", "arms", "processes"});
+             {"name", "domain", "mode", "vendor", "params", "geometry", "transport_profile",
+              "ready_timeout_s", "shutdown_timeout_s", "common_args", "hosts", "security", "arms",
+              "processes"});
 
   Deployment d;
   d.file = fs::absolute(file);
@@ -290,6 +291,13 @@ Deployment parse_deployment(const std::string& yaml_text, const fs::path& file) 
     if (!fs::exists(d.params, ec))
       fail(file, fmt::format("params: file '{}' does not exist{}", d.params.string(),
                              ec ? " (" + ec.message() + ")" : std::string()));
+  }
+  if (root["geometry"]) {
+    const fs::path p = scalar(file, root["geometry"], "geometry");
+    d.geometry = (p.is_relative() ? base / p : p).lexically_normal();
+    std::error_code ec;
+    if (!fs::is_regular_file(d.geometry, ec))
+      fail(file, fmt::format("geometry: file '{}' does not exist", d.geometry.string()));
   }
   if (root["transport_profile"]) {
     fs::path p = scalar(file, root["transport_profile"], "transport_profile");

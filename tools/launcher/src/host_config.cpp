@@ -289,6 +289,7 @@ std::map<std::string, std::string> systemd_units(const Deployment& d, const Host
       {"domain", std::to_string(d.domain)},
       {"mode", to_string(d.mode)},
       {"params", d.params.empty() ? "" : (etc / "params" / d.params.filename()).string()},
+      {"geometry", d.geometry.empty() ? "" : (etc / "params" / d.geometry.filename()).string()},
       {"profile", d.transport_profile.empty()
                       ? ""
                       : (etc / "profiles" / d.transport_profile.filename()).string()},

@@ -61,6 +61,7 @@ bool Launch::start_processes() {
       {"domain", std::to_string(dep_.domain)},
       {"mode", bl::to_string(dep_.mode)},
       {"params", dep_.params.string()},
+      {"geometry", dep_.geometry.string()},
       {"profile", dep_.transport_profile.string()},
       {"run_dir", opt_.run_dir.string()},
       {"record_dir", opt_.record_dir.string()},

@@ -75,6 +75,10 @@ class PlannerAdapter {
   bool initialized() const { return planner_.initialized(); }
   bool emergency_stop() const { return planner_.emergency_stop(); }
   const planner::Planner& planner() const { return planner_; }
+  // A check of every motion-making goal's path (planner.hpp; the clearance to the other boom).
+  void set_path_check(planner::Planner::PathCheck check) {
+    planner_.set_path_check(std::move(check));
+  }
   const AdapterCounters& counters() const { return counters_; }
   // The tick of the last setpoints computed (0 before any).
   std::uint64_t setpoint_tick() const { return setpoint_tick_; }

@@ -164,12 +164,14 @@ struct CheckInputs {
   std::vector<std::string> topics = CompareOptions{}.topics;
 };
 struct CheckPlan {
-  fs::path params_file;      // what the replay's processes read ({params})
-  std::string params_text;   // the recorded parameter file, to be written to params_file; empty
-                             // when the user gave --params
-  fs::path profile_file;     // the recorded transport profile, for the replay; empty: none
-  std::string profile_text;  // to be written to profile_file
-  std::string deployment;    // the replay deployment (YAML)
+  fs::path params_file;       // what the replay's processes read ({params})
+  std::string params_text;    // the recorded parameter file, to be written to params_file; empty
+                              // when the user gave --params
+  fs::path profile_file;      // the recorded transport profile, for the replay; empty: none
+  std::string profile_text;   // to be written to profile_file
+  fs::path geometry_file;     // the recorded boom geometry, for the replay; empty: none
+  std::string geometry_text;  // to be written to geometry_file
+  std::string deployment;     // the replay deployment (YAML)
   ReplayPlan replay;
   std::vector<EffectiveChange> changes;     // the recorded ones, fed into the replay run
   std::vector<std::string> compare_topics;  // CheckInputs::topics under the recording's names

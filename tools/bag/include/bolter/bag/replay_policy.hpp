@@ -18,13 +18,15 @@
 namespace bolter::bag {
 
 enum class ArgKind {
-  kFlag,     // no value
-  kNumber,   // 0, 12, 0.5, 1e-3, or {joint} {ticks} {duration_s} {domain}
-  kNumbers,  // comma-separated numbers ("1,2,3", "0,1500"), or {breakpoints} {joint}
-  kName,     // [A-Za-z0-9_.-], not starting with '-' or '.', or {mode} {vendor} {name}
-  kRunPath,  // {run_dir}/a/b.csv: relative inside the run directory, no '..'
-  kParams,   // exactly {params}
-  kProfile,  // exactly {profile}
+  kFlag,      // no value
+  kNumber,    // 0, 12, 0.5, 1e-3, or {joint} {ticks} {duration_s} {domain}
+  kNumbers,   // comma-separated numbers ("1,2,3", "0,1500"), or {breakpoints} {joint}
+  kName,      // [A-Za-z0-9_.-], not starting with '-' or '.', or {mode} {vendor} {name}
+  kRunPath,   // {run_dir}/a/b.csv: relative inside the run directory, no '..'
+  kParams,    // exactly {params}
+  kProfile,   // exactly {profile}
+  kGeometry,  // exactly {geometry}
+  kArms,      // comma-separated arm names (catalogue.hpp's rule), or {arm}
 };
 
 // The options `check` may pass to each service it runs (the recorder is replaced by its own).
@@ -56,11 +58,13 @@ struct ReplayDeployment {
 // messages, e.g. "run.bag: stored deployment 'a.yaml'"): only what the allow-list admits, the
 // parameter file `params`, every recorder dropped and one recording `recorder_args` added.
 // A stored deployment that names a transport_profile gets `profile` instead (the replay's copy
-// of the recorded profile; empty = the recording holds none, which is refused).
+// of the recorded profile; empty = the recording holds none, which is refused), and one that
+// names a geometry gets `geometry` (the replay's copy of the recorded geometry file) likewise.
 // Throws BagError "<where>: <field>: <problem>".
 ReplayDeployment trusted_replay_deployment(std::string_view yaml_text, const std::string& where,
                                            const std::filesystem::path& params,
                                            const std::vector<std::string>& recorder_args,
-                                           const std::filesystem::path& profile = {});
+                                           const std::filesystem::path& profile = {},
+                                           const std::filesystem::path& geometry = {});
 
 }  // namespace bolter::bag

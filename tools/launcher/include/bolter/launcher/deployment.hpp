@@ -10,6 +10,8 @@
 //   mode: lockstep              # lockstep | realtime (passed to processes as {mode})
 //   vendor: cyclone             # default vendor: fast | cyclone
 //   params: ../params/default.yaml   # parameter file ({params}); relative to this file
+//   geometry: ../params/boom-geometry.yaml   # the boom's geometry ({geometry}); relative to
+//                               # this file; the recorder stores it for replays
 //   transport_profile: ../profiles/default.yaml   # the transport profile every process reads
 //                               # ({profile}; common/service/README.md); validated here
 //   ready_timeout_s: 20         # every process must print READY within this
@@ -50,7 +52,7 @@
 // Every process gets BOLTER_DDS_VENDOR=<its vendor> and BOLTER_DDS_DOMAIN=<domain> in its
 // environment (the transport's defaults for --dds-vendor / --dds-domain).
 // Placeholders in name/args/common_args: {joint} {arm} {vendor} {domain} {mode} {params}
-// {profile} {name}
+// {geometry} {profile} {name}
 // {run_dir} {duration_s} {ticks} {breakpoints} (the last four come from the launcher at run time).
 #include <filesystem>
 #include <map>
@@ -110,6 +112,7 @@ struct Deployment {
   Mode mode = Mode::kLockstep;
   std::string vendor = "cyclone";
   std::filesystem::path params;                // absolute, empty when not given
+  std::filesystem::path geometry;              // absolute, empty when not given
   std::filesystem::path transport_profile;     // absolute, empty when not given
   bolter::services::TransportProfile profile;  // its content (the defaults when not given)
   double ready_timeout_s = 20.0;
