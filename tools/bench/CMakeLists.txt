@@ -86,5 +86,11 @@ if(TARGET bolter-plant-emulator AND TARGET bolter-joint-controller)
     TIMEOUT 180)
   # Its SCHED_FIFO rows would take the CPUs from the real-time tests beside it: alone.
   set_tests_properties(launcher_bench_smoke PROPERTIES RUN_SERIAL TRUE)
+  # One boom against two (tools/launcher/bench/booms-bench.sh), briefly; 21 processes: alone.
+  bolter_add_dds_test(booms_bench_smoke
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/booms-bench-smoke-test.sh ${CMAKE_BINARY_DIR}
+    LABELS bench-smoke
+    TIMEOUT 180)
+  set_tests_properties(booms_bench_smoke PROPERTIES RUN_SERIAL TRUE)
 endif()
 endif()
