@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "test_geometry.hpp"
@@ -21,7 +22,7 @@ bk::Segment seg(Vector3d a, Vector3d b) { return {std::move(a), std::move(b)}; }
 // Independent of the closed form: the least distance over a grid of both parameters, then
 // refined around the best cell (the squared distance is convex in (s, t)).
 double brute_force(const bk::Segment& p, const bk::Segment& q) {
-  double best = INFINITY, bs = 0, bt = 0, step = 1.0 / 200;
+  double best = std::numeric_limits<double>::infinity(), bs = 0, bt = 0, step = 1.0 / 200;
   for (int round = 0; round < 4; ++round) {
     const double s0 = bs, t0 = bt, span = round == 0 ? 0.5 : step * 2;
     for (int i = -100; i <= 100; ++i)
@@ -146,7 +147,7 @@ TEST(Separation, ABoomAndItsMirrorStraightAheadAreTwicePivotsOffsetApart) {
   const bk::Extensions in = {0.8, 0.2, 0.9, 0.4, 0.55, 0.3};
   const auto closer = bk::separation(bk::links(right, in), bk::links(left, in));
   EXPECT_LT(closer.distance_m, 2.0);
-  double nearest_y = -INFINITY;
+  double nearest_y = -std::numeric_limits<double>::infinity();
   for (const auto& link : bk::links(right, in))
     nearest_y = std::max({nearest_y, link.a.y(), link.b.y()});
   ASSERT_LT(nearest_y, 0.0) << "the right boom stays right of the centre plane";

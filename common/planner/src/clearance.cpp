@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace bolter::planner {
 
@@ -17,7 +18,7 @@ double farthest_end_move(const kinematics::Links& before, const kinematics::Link
 Approach closest_approach(const BoomPath& a, const BoomPath& b, std::uint64_t from,
                           std::uint64_t to, std::uint64_t step) {
   step = std::max<std::uint64_t>(1, step);
-  Approach best{INFINITY, from, 0, 0};
+  Approach best{std::numeric_limits<double>::infinity(), from, 0, 0};
   kinematics::Links prev_a{}, prev_b{};
   double move_a = 0.0, move_b = 0.0;  // the largest move between two samples so far
   std::vector<std::pair<std::uint64_t, kinematics::Separation>> samples;

@@ -5,6 +5,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "planner_test_support.hpp"
 
 namespace bolter::planner {
@@ -46,7 +48,7 @@ TEST(ClosestApproach, SampledIsALowerBoundOfTheSeparationAtEveryTick) {
   };
   const BoomPath a{&right, swinging}, b{&left, [&](std::uint64_t) { return at_rest; }};
   const Approach sampled = closest_approach(a, b, 0, 2000, 50);
-  double dense = INFINITY;
+  double dense = std::numeric_limits<double>::infinity();
   for (std::uint64_t k = 0; k <= 2000; ++k)
     dense = std::min(
         dense, bk::separation(bk::links(right, swinging(k)), bk::links(left, at_rest)).distance_m);
