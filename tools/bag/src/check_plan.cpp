@@ -2,7 +2,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <fstream>
+#include <functional>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "bolter/bag/bag_tools.hpp"
@@ -68,6 +70,29 @@ void all_decode(const Recording& bag, const std::string& topic) {
   });
 }
 
+// The content of the recording's file of `role`, if it holds one: small UTF-8 YAML that
+// `parse` (the services' own reader, which throws naming the problem) accepts; a BagError
+// naming the stored file otherwise.
+std::optional<std::string> stored_file(const Recording& bag, const std::string& role,
+                                       const std::string& what,
+                                       const std::function<void(const std::string&)>& parse) {
+  for (const auto& f : bag.files()) {
+    if (f.role != role) continue;
+    const auto where =
+        fmt::format("{}: stored {} '{}'", bag.file().string(), what, printable(f.path, 256));
+    if (f.content.size() > kMaxStoredFileBytes || !valid_utf8(f.content) ||
+        flow_nesting(f.content) > kMaxYamlNesting)
+      throw recorder::BagError(where + ": content: not a small UTF-8 YAML file");
+    try {
+      parse(f.content);
+    } catch (const std::exception& e) {
+      throw recorder::BagError(where + ": " + e.what());
+    }
+    return f.content;
+  }
+  return std::nullopt;
+}
+
 // The deployment with one more process: `bolter-bag feed-changes RECORDING`, which sends the
 // recorded parameter changes into the replay run (this binary, trusted: not from the recording).
 std::string with_change_feeder(const std::string& yaml, const fs::path& feeder,
@@ -110,39 +135,21 @@ CheckPlan plan_check(const Recording& bag, const CheckInputs& in) {
     plan.params_file = fs::absolute(in.params);
     ts = config::load_params(in.params.string()).sample_time_s();
   }
-  // The recorded transport profile (bolter-recorder --profile), checked as strictly as the
-  // services read it, for a replay that runs what the recording ran.
-  for (const auto& f : bag.files())
-    if (f.role == "transport_profile") {
-      const auto where = fmt::format("{}: stored transport profile '{}'", bag.file().string(),
-                                     printable(f.path, 256));
-      if (f.content.size() > kMaxStoredFileBytes || !valid_utf8(f.content) ||
-          flow_nesting(f.content) > kMaxYamlNesting)
-        throw recorder::BagError(where + ": content: not a small UTF-8 YAML file");
-      try {
-        (void)services::parse_transport_profile(f.content, "transport_profile.yaml");
-      } catch (const services::ProfileError& e) {
-        throw recorder::BagError(where + ": " + e.what());
-      }
-      plan.profile_text = f.content;
-      plan.profile_file = in.work / "transport_profile.yaml";
-    }
-  // The recorded geometry (bolter-recorder --geometry), checked as the services read it.
-  for (const auto& f : bag.files())
-    if (f.role == "geometry") {
-      const auto where =
-          fmt::format("{}: stored geometry file '{}'", bag.file().string(), printable(f.path, 256));
-      if (f.content.size() > kMaxStoredFileBytes || !valid_utf8(f.content) ||
-          flow_nesting(f.content) > kMaxYamlNesting)
-        throw recorder::BagError(where + ": content: not a small UTF-8 YAML file");
-      try {
-        (void)kinematics::parse_geometry(f.content, "geometry.yaml");
-      } catch (const std::exception& e) {
-        throw recorder::BagError(where + ": " + e.what());
-      }
-      plan.geometry_text = f.content;
-      plan.geometry_file = in.work / "geometry.yaml";
-    }
+  // The recorded transport profile (bolter-recorder --profile) and boom geometry (--geometry),
+  // each checked as strictly as the services read it, for a replay that runs what the
+  // recording ran.
+  if (auto text = stored_file(bag, "transport_profile", "transport profile", [](const auto& t) {
+        (void)services::parse_transport_profile(t, "transport_profile.yaml");
+      })) {
+    plan.profile_text = std::move(*text);
+    plan.profile_file = in.work / "transport_profile.yaml";
+  }
+  if (auto text = stored_file(bag, "geometry", "geometry file", [](const auto& t) {
+        (void)kinematics::parse_geometry(t, "geometry.yaml");
+      })) {
+    plan.geometry_text = std::move(*text);
+    plan.geometry_file = in.work / "geometry.yaml";
+  }
   plan.replay = replay_plan(bag, ts);
   // A recording of several booms: every per-arm topic once per arm (bolter/ARM/...).
   const auto arms = recorded_arms(bag);
