@@ -86,10 +86,15 @@ const shownTick = (page, j = 1) => page.evaluate((jj) =>
   Number(document.querySelector(`#j${jj} [data-field=position]`).dataset.tick), j);
 const waitTickPast = (page, t) => page.waitForFunction((tt) =>
   Number(document.querySelector("#j1 [data-field=position]").dataset.tick) > tt, WAIT, t);
-const waitGoal = (page, states) => page.waitForFunction((ss) => {
+// Waits until the goal box shows one of `states` and returns what it shows then, read in the
+// same evaluation: a held jog's renewal (every 0.2 s) replaces the box's goal with a newer one
+// that is only "sent", so a second read could see that one instead.
+const waitGoal = async (page, states) => (await page.waitForFunction((ss) => {
   const b = document.getElementById("goal-status");
-  return ss.includes(b.dataset.state);
-}, WAIT, states);
+  return ss.includes(b.dataset.state) &&
+    { id: b.dataset.goalId, state: b.dataset.state, reason: b.dataset.reason ?? "",
+      tick: b.dataset.tick ?? null, text: b.textContent };
+}, WAIT, states)).jsonValue();
 
 try {
   stage("open A");
@@ -109,8 +114,7 @@ try {
   const b = await open("hmi-b");
   await b.bringToFront();
   await b.click('button[data-pose="drill"]');
-  await waitGoal(b, ["rejected"]);
-  out.refused = await goalBox(b);
+  out.refused = await waitGoal(b, ["rejected"]);
   await b.screenshot({ path: `${shotDir}/hmi-b.png` });
 
   stage("pose");
@@ -119,8 +123,7 @@ try {
   // acted on comes to the front first.
   await a.bringToFront();
   await a.click('button[data-pose="drill"]');
-  await waitGoal(a, ["completed", "rejected", "stopped"]);
-  const done = await goalBox(a);
+  const done = await waitGoal(a, ["completed", "rejected", "stopped"]);
   await waitTickPast(a, Number(done.tick) + 2000);
   out.pose = { goal: done, panels: await panels(a) };
 
@@ -131,8 +134,7 @@ try {
   const box = await jog.boundingBox();
   await a.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
   await a.mouse.down();
-  await waitGoal(a, ["active", "accepted", "rejected"]);
-  const jogGoal = await goalBox(a);
+  const jogGoal = await waitGoal(a, ["active", "accepted", "rejected"]);
   if (jogGoal.state !== "rejected") {
     await a.waitForFunction((s0) =>
       Number(document.querySelector("#j1 [data-field=setpoint]").dataset.value) > s0 + 0.02,
