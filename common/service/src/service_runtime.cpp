@@ -70,8 +70,12 @@ bool wait_until_ready(const std::string& service, const std::vector<MatchRequire
   return true;
 }
 
+std::string arm_qualified(const std::string& arm, std::string name) {
+  return arm.empty() ? name : arm + "." + name;
+}
+
 std::string arm_qualified(const transport::Participant& participant, std::string name) {
-  return participant.arm().empty() ? name : participant.arm() + "." + name;
+  return arm_qualified(participant.arm(), std::move(name));
 }
 
 Heartbeat::Heartbeat(transport::Participant& participant, std::string service, double period_s)

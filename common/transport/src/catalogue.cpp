@@ -77,6 +77,10 @@ std::string arm_topic(std::string_view arm, const TopicInfo& topic) {
   return std::string(kRoot) + std::string(arm) + "/" + topic.name.substr(kRoot.size());
 }
 
+std::string arm_topic(std::string_view arm, std::string_view plain_name) {
+  return arm_topic(arm, topic_info(plain_name));
+}
+
 std::optional<std::pair<std::string, std::string>> split_arm_topic(std::string_view name) {
   if (!name.starts_with(kRoot)) return std::nullopt;
   const std::string_view rest = name.substr(kRoot.size());

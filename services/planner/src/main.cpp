@@ -203,9 +203,7 @@ int main(int argc, char** argv) {
       bt::Reader<msg::OperatorGoal> goal_reader;
       bt::Reader<msg::AuthorityRequest> authority_reader;
       bt::Reader<msg::JointState> state_reader;
-      std::string topic(const char* plain) const {
-        return bt::arm_topic(arm, bt::topic_info(plain));
-      }
+      std::string topic(const char* plain) const { return bt::arm_topic(arm, plain); }
       // Statuses are few (a goal's life is about four of them).
       void publish_statuses(bool log) {
         for (const msg::GoalStatus& st : adapter.statuses()) {
@@ -248,7 +246,7 @@ int main(int argc, char** argv) {
       a->status_writer = participant.create_writer<msg::GoalStatus>(a->topic("bolter/goal_status"));
       a->authority_writer =
           participant.create_writer<msg::AuthorityState>(a->topic("bolter/authority_state"));
-      a->heartbeat.emplace(participant, a->arm.empty() ? "planner" : a->arm + ".planner",
+      a->heartbeat.emplace(participant, bolter::services::arm_qualified(a->arm, "planner"),
                            opt.heartbeat_period_s);
       planners.push_back(std::move(a));
     }

@@ -99,9 +99,7 @@ ReplayPlan replay_plan(const Recording& bag, double ts) {
   std::map<std::uint64_t, std::pair<std::string, msg::OperatorGoal>> goals;
   std::map<std::uint64_t, bool> rejected;
   for (const auto& arm : arms) {
-    const auto topic = [&](const char* plain) {
-      return transport::arm_topic(arm, transport::topic_info(plain));
-    };
+    const auto topic = [&](const char* plain) { return transport::arm_topic(arm, plain); };
     const auto states_topic = topic("bolter/joint_state");
     if (!bag.find_topic(states_topic))
       throw recorder::BagError(bag.file().string() + ": no " + states_topic + " recorded");

@@ -69,9 +69,7 @@ struct ArmLink {
   bt::Reader<msg::GoalStatus> status_reader;
   bt::Reader<msg::RunState> run_state_reader;
   bt::Reader<msg::ArmState> arm_reader;
-  std::string topic(const std::string& plain) const {
-    return bt::arm_topic(arm, bt::topic_info(plain));
-  }
+  std::string topic(const std::string& plain) const { return bt::arm_topic(arm, plain); }
 };
 
 class Launch {

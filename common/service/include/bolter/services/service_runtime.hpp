@@ -61,6 +61,7 @@ bool wait_until_ready(const std::string& service, const std::vector<MatchRequire
 // bolter/transport_profile): with an arm (ParticipantOptions::arm), "ARM.NAME", so that the
 // two booms' shapers are two instances.
 std::string arm_qualified(const transport::Participant& participant, std::string name);
+std::string arm_qualified(const std::string& arm, std::string name);  // "" = no arm
 
 // Heartbeat publisher for the main thread (call beat() every period_s); its service name is
 // arm_qualified.

@@ -37,6 +37,8 @@ const TopicInfo& topic_info(std::string_view name);
 std::optional<std::string> arm_name_error(std::string_view arm);
 // `topic` as arm `arm` names it: itself when the arm is empty or the topic is the machine's.
 std::string arm_topic(std::string_view arm, const TopicInfo& topic);
+// The same for a catalogue topic by its plain name (topic_info: throws Error when unknown).
+std::string arm_topic(std::string_view arm, std::string_view plain_name);
 // Splits an arm's copy of a topic ("bolter/left/goal") into the arm and the plain name
 // ("bolter/goal"); nothing when `name` has no valid arm segment. Whether the plain name is a
 // per-arm topic is the caller's to check.
