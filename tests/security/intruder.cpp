@@ -6,7 +6,8 @@
 // It also reads bolter/joint_state (the plant's states, which only granted subscribers may
 // read). Prints one SUMMARY line: whether each writer could be created, the most readers it
 // matched at any time, how many samples it wrote; the most state writers its reader matched and
-// how many states it received. Exit 0 unless it could not run at all.
+// how many states it received; how many seconds into the attack each first matched. Exit 0
+// unless it could not run at all.
 // The fault tests flood with it: --no-goals --period-us 0 (valve commands as fast as it can).
 #include <fmt/format.h>
 
@@ -37,6 +38,15 @@ struct Attempt {
   std::string reason;
   int matched = 0;
   std::uint64_t written = 0;
+  double first_match_s = -1.0;  // seconds into the attack of the first match; -1: never
+
+  void saw(int now_matched, double t) {
+    if (now_matched > 0 && first_match_s < 0) first_match_s = t;
+    matched = std::max(matched, now_matched);
+  }
+  std::string first_match() const {
+    return first_match_s < 0 ? "never" : fmt::format("{:.2f}", first_match_s);
+  }
 };
 
 template <class T>
@@ -77,7 +87,7 @@ int main(int argc, char** argv) {
     auto command_writer = try_writer<msg::ValveCommand>(p, "bolter/valve_command", command);
     // The reader may be refused too (an identity without that subscribe grant).
     std::atomic<std::uint64_t> states{0};
-    int state_writers = 0;
+    Attempt state;  // the reader's side: its matched writers
     std::string state_reader_state = "created";
     std::optional<bt::Reader<msg::JointState>> state_reader;
     try {
@@ -95,7 +105,8 @@ int main(int argc, char** argv) {
     g.source("intruder");
     msg::ValveCommand c;
     c.spool_command(kInvalidSpool);
-    const auto end = Clock::now() + std::chrono::duration<double>(seconds);
+    const auto start = Clock::now();
+    const auto end = start + std::chrono::duration<double>(seconds);
     std::uint64_t tick = 0;
     while (Clock::now() < end) {
       if (goal_writer && tick % kCommandsPerGoal == 0) {
@@ -114,21 +125,23 @@ int main(int argc, char** argv) {
           ++command.written;
         }
       }
-      // The most readers ever matched (at the end the services may be gone).
-      if (goal_writer) goal.matched = std::max(goal.matched, goal_writer->status().matched);
-      if (command_writer)
-        command.matched = std::max(command.matched, command_writer->status().matched);
-      if (state_reader) state_writers = std::max(state_writers, state_reader->status().matched);
+      // The most readers ever matched (at the end the services may be gone), and when the
+      // first match came: discovery time is what a missing match is diagnosed by.
+      const double t = std::chrono::duration<double>(Clock::now() - start).count();
+      if (goal_writer) goal.saw(goal_writer->status().matched, t);
+      if (command_writer) command.saw(command_writer->status().matched, t);
+      if (state_reader) state.saw(state_reader->status().matched, t);
       ++tick;
       if (period_us > 0) std::this_thread::sleep_for(std::chrono::microseconds(period_us));
     }
     std::cout << fmt::format(
                      "SUMMARY intruder vendor={} goal_writer={} goal_readers={} goals={} "
                      "command_writer={} command_readers={} commands={} state_reader={} "
-                     "state_writers={} states={}",
+                     "state_writers={} states={} first_match_s=goal:{},command:{},state:{}",
                      bt::to_string(p.vendor()), goal.state, goal.matched, goal.written,
                      command.state, command.matched, command.written, state_reader_state,
-                     state_writers, states.load())
+                     state.matched, states.load(), goal.first_match(), command.first_match(),
+                     state.first_match())
               << std::endl;
   } catch (const std::exception& e) {
     // A participant refused as a whole (e.g. an identity the security plugins reject locally)

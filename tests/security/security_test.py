@@ -43,7 +43,9 @@ PAIR_S = 6.0  # secure discovery and handshake take ~0.5 s; failed ones retry ev
 PKI_TOOL = os.path.join(SOURCE, "tools", "security", "bolter-pki.sh")
 SCENARIO = os.path.join(HERE, "scenarios", "move.txt")
 RUN_TIMEOUT_S = 150
-ATTACK_S = 2.5
+# Long enough for a discovery that missed Fast DDS's initial announcements (the next comes
+# after its 3 s announcement period) and well inside the scenario's run (move.txt ends at 6 s).
+ATTACK_S = 4.5
 FIRST_INTRUDER_GOAL = 1000
 
 
@@ -210,10 +212,11 @@ def open_control():
         check(len(seen) > 0, f"without security the planner accepted intruder goals ({seen[:5]})")
         check(plant_invalid(text) > 0, "without security the plant received intruder commands")
         for label, out in results.items():
+            summary = next((l for l in out.splitlines() if l.startswith("SUMMARY")), "none")
             check(re.search(r"goal_readers=[1-9]", out) is not None,
-                  f"{label}: matched the planner")
+                  f"{label}: matched the planner ({summary})")
             check(re.search(r"state_writers=[1-9]\d* states=[1-9]", out) is not None,
-                  f"{label}: read the plant's joint states")
+                  f"{label}: read the plant's joint states ({summary})")
 
 
 def der_items(data, pos, end):

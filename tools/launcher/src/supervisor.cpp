@@ -246,9 +246,13 @@ bool Supervisor::any_running() const {
 }
 
 std::vector<std::string> Supervisor::stop(std::chrono::milliseconds timeout) {
+  std::vector<pid_t> groups;  // each child leads its own process group
   for (auto& c : children_) c.spec.restart = RestartPolicy::kNever;
   for (auto& c : children_)
-    if (c.pid > 0) ::kill(-c.pid, SIGTERM);
+    if (c.pid > 0) {
+      groups.push_back(c.pid);
+      ::kill(-c.pid, SIGTERM);
+    }
   const auto deadline = Clock::now() + timeout;
   while (any_running() && Clock::now() < deadline) poll(std::chrono::milliseconds(20));
   std::vector<std::string> killed;
@@ -258,8 +262,20 @@ std::vector<std::string> Supervisor::stop(std::chrono::milliseconds timeout) {
     ::kill(-c.pid, SIGKILL);
   }
   while (any_running()) poll(std::chrono::milliseconds(20));
-  // Reap grandchildren killed with their groups (we are their subreaper).
-  for (int i = 0; i < 50 && ::waitpid(-1, nullptr, WNOHANG) > 0; ++i) {
+  // A group's other members (a shell's background job) got the same signals but die on their
+  // own time; once the leader is gone they are ours to reap (we are their subreaper). Wait for
+  // each group to be empty, so that nothing a child started outlives stop(). Bounded: a member
+  // in uninterruptible sleep is left to init rather than hanging the launcher.
+  const auto reap_deadline = Clock::now() + std::chrono::seconds(2);
+  for (const pid_t g : groups) {
+    while (Clock::now() < reap_deadline) {
+      const pid_t r = ::waitpid(-g, nullptr, WNOHANG);
+      if (r < 0) break;  // ECHILD: no member of g is left
+      if (r == 0) {
+        ::kill(-g, SIGKILL);  // a member forked after the group was killed
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      }
+    }
   }
   return killed;
 }
