@@ -10,7 +10,7 @@ add_library(bolter_kinematics
   src/clearance.cpp)
 add_library(bolter::kinematics ALIAS bolter_kinematics)
 target_include_directories(bolter_kinematics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(bolter_kinematics PUBLIC Eigen3::Eigen PRIVATE bolter::config yaml-cpp)
+target_link_libraries(bolter_kinematics PUBLIC Eigen3::Eigen bolter::config PRIVATE yaml-cpp)
 bolter_warnings(bolter_kinematics)
 
 bolter_add_unit_test(kinematics_test

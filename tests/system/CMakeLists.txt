@@ -91,6 +91,17 @@ bolter_add_dds_test(system.bolting_plan
           ${PROJECT_BINARY_DIR} ${BOLTER_SOURCE_DIR}
   LABELS system long TIMEOUT 3600)
 
+# Both booms drilling their halves of the roof side by side (deploy/scenarios/two-booms-roof.txt,
+# 2 x 9 holes) in one lockstep run: every hole within 2 mm and 0.2 deg at the bit, the booms
+# never closer than the planner's clearance over the recorded run, and the replay check EQUAL
+# (two_booms_bolting_test.py). 140 s of plant time for 19 processes, run twice: about 5 min on
+# two cores; "long" like system.bolting_plan, and alone (RUN_SERIAL) like system.two_booms.
+bolter_add_dds_test(system.two_booms_bolting
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/two_booms_bolting_test.py
+          ${PROJECT_BINARY_DIR} ${BOLTER_SOURCE_DIR}
+  LABELS system long TIMEOUT 3600)
+set_tests_properties(system.two_booms_bolting PROPERTIES RUN_SERIAL TRUE)
+
 # The machine's two booms (deploy/deployments/two-booms.yaml, 19 processes) in one lockstep run:
 # each boom at its own goals' targets and never at the other's, every tick recorded, and the
 # replay check EQUAL (two_booms_test.py). 11 s of plant time, run twice; alone, so that its 19

@@ -112,9 +112,9 @@ Plan parse_plan(std::string_view yaml_text, const std::string& source) {
     r.fail(root["version"], "plan.version: only version 1 is known");
   Plan p;
   p.source = source;
-  // One boom is deployed: the right one (boom-geometry.yaml). The key names it so that a
-  // two-boom plan can assign holes to booms.
-  p.boom = r.word(root, "boom", "plan", {"right"});
+  // The boom that drills it: the right one (boom-geometry.yaml) or the left (its mirror
+  // image). On a two-boom machine the launcher holds it against the arm the plan is run on.
+  p.boom = r.word(root, "boom", "plan", {"right", "left"});
 
   const YAML::Node road = r.child(root, "roadway", "plan");
   r.only(road, {"width_m", "height_m"}, "roadway");

@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <bolter/kinematics/clearance.hpp>
 #include <cmath>
 #include <numbers>
 
@@ -108,8 +109,8 @@ TEST(PlanFile, MalformedLinesAreRefusedNamingTheLine) {
   EXPECT_EQ(error_of(kHead + "holes:\n  - {along_m: .nan, across_m: -1}\n"),
             "p.yaml:7: holes[0].along_m: must be finite");
   EXPECT_EQ(error_of(kHead), "p.yaml:1: plan: no holes (give a pattern, a holes list or both)");
-  EXPECT_THAT(error_of("version: 1\nboom: left\n"),
-              HasSubstr("p.yaml:2: plan.boom: 'left' is not one of right"));
+  EXPECT_THAT(error_of("version: 1\nboom: middle\n"),
+              HasSubstr("p.yaml:2: plan.boom: 'middle' is not one of left, right"));
   EXPECT_THAT(error_of(kHead + "holes: [\n"), HasSubstr("p.yaml:"));
   EXPECT_THAT(error_of(kHead + "pattern:\n  rows: {count: 2.5, first_along_m: 2, spacing_m: 1}\n"),
               HasSubstr("p.yaml:7: pattern.rows.count: must be a whole number"));
@@ -126,6 +127,34 @@ TEST(PlanCheck, TheExamplePlanIsInsideTheWorkspace) {
     EXPECT_LT((at.position_m - p.holes[i].standoff_m).norm(), 1e-6) << i;
     EXPECT_LT((at.direction - p.holes[i].direction_m).norm(), 1e-6) << i;
   }
+}
+
+TEST(PlanCheck, TheLeftBoomsPlanIsTheRightOnesMirrorImageAndInsideTheMirroredBoomsWorkspace) {
+  // roof-3x3-left.yaml is roof-3x3.yaml reflected in the roadway's centreline (the machine on
+  // it, heading 0): hole by hole, the same collar and axis with y negated.
+  const Plan right = load_plan(kSource + "/deploy/plans/roof-3x3.yaml");
+  const Plan left = load_plan(kSource + "/deploy/plans/roof-3x3-left.yaml");
+  EXPECT_EQ(left.boom, "left");
+  ASSERT_EQ(left.holes.size(), right.holes.size());
+  const Eigen::Vector3d flip(1.0, -1.0, 1.0);
+  for (std::size_t i = 0; i < left.holes.size(); ++i) {
+    EXPECT_LT((left.holes[i].collar_m - right.holes[i].collar_m.cwiseProduct(flip)).norm(), 1e-12)
+        << i;
+    EXPECT_LT((left.holes[i].direction_m - right.holes[i].direction_m.cwiseProduct(flip)).norm(),
+              1e-12)
+        << i;
+    EXPECT_EQ(left.holes[i].rib_hole, right.holes[i].rib_hole) << i;
+  }
+  // The left boom is the shipped geometry's mirror image (the planner's second boom).
+  const kinematics::Boom right_boom = shipped_boom();
+  const kinematics::Boom left_boom(kinematics::mirrored(right_boom.geometry()),
+                                   right_boom.limits());
+  const auto rods = check(left, left_boom);
+  ASSERT_EQ(rods.size(), left.holes.size());
+  for (std::size_t i = 0; i < rods.size(); ++i)
+    EXPECT_LT((left_boom.forward(rods[i]).position_m - left.holes[i].standoff_m).norm(), 1e-6) << i;
+  // Not inside the right boom's: its first hole is across the machine.
+  EXPECT_THROW(check(left, right_boom), PlanError);
 }
 
 TEST(PlanCheck, AHoleOutsideTheWorkspaceIsRefusedNamingItsLine) {

@@ -30,9 +30,11 @@ LineResult parse_scenario_line(std::string_view text, JointNames names) {
     // Which arms exist is the deployment's (the launcher checks the name against it).
     l.arm = w[1].substr(0, w[1].size() - 1);
     w.erase(w.begin() + 1);
-    if (w.size() < 2 || w[1] == "end" || w[1] == "plan" || w[1] == "confirm") {
+    if (w.size() < 2 || w[1] == "end") {
       r.error = fmt::format(
-          "'{}:' needs a goal after it (an arm's goal, e.g. '1.0 {}: pose drill')", l.arm, l.arm);
+          "'{}:' needs a goal, plan or confirm after it (e.g. '1.0 {}: pose drill'; end is "
+          "every boom's)",
+          l.arm, l.arm);
       return r;
     }
   }
@@ -75,10 +77,10 @@ LineResult parse_scenario_line(std::string_view text, JointNames names) {
 }
 
 std::string format(const ScenarioLine& l) {
-  if (!l.plan.empty()) return fmt::format("{} plan {}", l.time_s, l.plan);
-  if (l.confirm) return fmt::format("{} confirm", l.time_s);
-  return fmt::format("{} {}{}{}", l.time_s, l.arm.empty() ? "" : l.arm + ": ",
-                     l.goal ? format(*l.goal) : std::string("end"),
+  const std::string arm = l.arm.empty() ? "" : l.arm + ": ";
+  if (!l.plan.empty()) return fmt::format("{} {}plan {}", l.time_s, arm, l.plan);
+  if (l.confirm) return fmt::format("{} {}confirm", l.time_s, arm);
+  return fmt::format("{} {}{}{}", l.time_s, arm, l.goal ? format(*l.goal) : std::string("end"),
                      l.expect_reject ? " expect-reject" : "");
 }
 

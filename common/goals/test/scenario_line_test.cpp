@@ -76,8 +76,20 @@ TEST(ScenarioLine, MayNameTheArmItsGoalIsFor) {
   EXPECT_TRUE(l.expect_reject);
   EXPECT_EQ(format(l), "1.5 left: pose drill expect-reject");
   EXPECT_EQ(ok("1.5 pose drill").arm, "");  // every arm
-  EXPECT_THAT(error_of("2 left:"), HasSubstr("'left:' needs a goal after it"));
-  EXPECT_THAT(error_of("2 left: end"), HasSubstr("'left:' needs a goal after it"));
+  EXPECT_THAT(error_of("2 left:"), HasSubstr("'left:' needs a goal, plan or confirm after it"));
+  EXPECT_THAT(error_of("2 left: end"), HasSubstr("end is every boom's"));
+}
+
+TEST(ScenarioLine, APlanAndItsConfirmationsMayNameTheirArm) {
+  const ScenarioLine p = ok("6 left: plan ../plans/roof-3x3-left.yaml");
+  EXPECT_EQ(p.arm, "left");
+  EXPECT_EQ(p.plan, "../plans/roof-3x3-left.yaml");
+  EXPECT_EQ(format(p), "6 left: plan ../plans/roof-3x3-left.yaml");
+  const ScenarioLine c = ok("7.5 right: confirm");
+  EXPECT_EQ(c.arm, "right");
+  EXPECT_TRUE(c.confirm);
+  EXPECT_EQ(format(c), "7.5 right: confirm");
+  EXPECT_EQ(error_of("6 left: plan"), "plan needs one FILE (a bolting plan, common/bolting)");
 }
 
 TEST(ScenarioLine, BlankAndCommentLinesAreNothing) {

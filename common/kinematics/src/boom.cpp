@@ -123,7 +123,10 @@ Extensions Boom::middle() const {
 }
 
 Limits load_joint_limits(const std::string& joints_yaml_path) {
-  const config::Params p = config::load_params(joints_yaml_path);
+  return joint_limits(config::load_params(joints_yaml_path), joints_yaml_path);
+}
+
+Limits joint_limits(const config::Params& p, const std::string& joints_yaml_path) {
   Limits l{};
   for (int i = 0; i < kJointCount; ++i) {
     const config::JointConfig& j = p.joint(i + 1);

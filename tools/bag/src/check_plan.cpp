@@ -13,6 +13,7 @@
 #include "bolter/kinematics/geometry.hpp"
 #include "bolter/recorder/sample_codec.hpp"
 #include "bolter/services/transport_profile.hpp"
+#include "recorded.hpp"
 
 namespace bolter::bag {
 namespace {
@@ -44,6 +45,26 @@ void check_stored_params(std::string_view content, const std::string& where) {
   }
 }
 
+std::optional<std::string> stored_file(const Recording& bag, const std::string& role,
+                                       const std::string& what,
+                                       const std::function<void(const std::string&)>& parse) {
+  for (const auto& f : bag.files()) {
+    if (f.role != role) continue;
+    const auto where =
+        fmt::format("{}: stored {} '{}'", bag.file().string(), what, printable(f.path, 256));
+    if (f.content.size() > kMaxStoredFileBytes || !valid_utf8(f.content) ||
+        flow_nesting(f.content) > kMaxYamlNesting)
+      throw recorder::BagError(where + ": content: not a small UTF-8 YAML file");
+    try {
+      parse(f.content);
+    } catch (const std::exception& e) {
+      throw recorder::BagError(where + ": " + e.what());
+    }
+    return f.content;
+  }
+  return std::nullopt;
+}
+
 std::string checked_recorded_params(const Recording& bag) {
   const auto f = recorded_file(bag, "params");
   check_stored_params(f.content, fmt::format("{}: stored parameter file '{}'", bag.file().string(),
@@ -68,29 +89,6 @@ void all_decode(const Recording& bag, const std::string& topic) {
                                            bag.file().string(), topic, v.id, t->type_name));
     return true;
   });
-}
-
-// The content of the recording's file of `role`, if it holds one: small UTF-8 YAML that
-// `parse` (the services' own reader, which throws naming the problem) accepts; a BagError
-// naming the stored file otherwise.
-std::optional<std::string> stored_file(const Recording& bag, const std::string& role,
-                                       const std::string& what,
-                                       const std::function<void(const std::string&)>& parse) {
-  for (const auto& f : bag.files()) {
-    if (f.role != role) continue;
-    const auto where =
-        fmt::format("{}: stored {} '{}'", bag.file().string(), what, printable(f.path, 256));
-    if (f.content.size() > kMaxStoredFileBytes || !valid_utf8(f.content) ||
-        flow_nesting(f.content) > kMaxYamlNesting)
-      throw recorder::BagError(where + ": content: not a small UTF-8 YAML file");
-    try {
-      parse(f.content);
-    } catch (const std::exception& e) {
-      throw recorder::BagError(where + ": " + e.what());
-    }
-    return f.content;
-  }
-  return std::nullopt;
 }
 
 // The deployment with one more process: `bolter-bag feed-changes RECORDING`, which sends the

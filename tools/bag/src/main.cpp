@@ -6,10 +6,12 @@
 //   bolter-bag play RECORDING [--rate F] [--start S] [--end S] [--topics a,b] [--loop] [--reliable]
 //   bolter-bag check RECORDING [--tolerance X] [--params F] [--deployment F] [--work-dir D]
 //   bolter-bag check-component RECORDING --joint J [--tolerance X] [--params F]
+//   bolter-bag clearance RECORDING [--at-least M]   (a two-boom recording)
 //   bolter-bag feed-changes RECORDING   (inside check's replay run)
 //
-// Exit status: 0 ok / equal; 1 check diverged; 2 bad input (unreadable, foreign, truncated file;
-// bad option); 3 the replay run failed. See tools/bag/README.md.
+// Exit status: 0 ok / equal; 1 check diverged (clearance: closer than --at-least); 2 bad input
+// (unreadable, foreign, truncated file; bad option); 3 the replay run failed. See
+// tools/bag/README.md.
 #include <fmt/format.h>
 #include <unistd.h>
 #include <bolter/log/log.hpp>
@@ -116,6 +118,16 @@ int run(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   cc->add_option("--controller", cco.controller, "bolter-joint-controller binary");
   cc->add_option("--work-dir", cco.work_dir, "Keep the controller log and its commands here");
+  auto* cl = app.add_subcommand(
+      "clearance",
+      "How close a two-boom recording's booms came: the least distance between their links");
+  cl->add_option("recording", file, "The recording (both booms' joint states and the geometry)")
+      ->required();
+  double at_least_m = 0.0;
+  cl->add_option("--at-least", at_least_m,
+                 "Exit 1 when the booms came closer than this, m (e.g. the planner's "
+                 "--clearance)")
+      ->check(CLI::NonNegativeNumber);
   auto* fc = app.add_subcommand(
       "feed-changes",
       "Inside a replay run (check starts it): send the recorded parameter changes, each for the "
@@ -225,6 +237,13 @@ int run(int argc, char** argv) {
       po.progress = show;
       if (po.end_s > 0 && po.end_s <= po.start_s) throw br::BagError("--end must be after --start");
       return play(bag, popts, po, shutdown);
+    }
+    if (cl->parsed()) {
+      const auto r = bb::recorded_clearance(bag, progress_printer("ticks", show));
+      std::cout << bb::format_clearance(r);
+      if (r.least_m >= at_least_m) return 0;
+      std::cout << fmt::format("closer than {} m\n", at_least_m);
+      return kExitDiverged;
     }
     if (fc->parsed()) {
       bt::ShutdownSignal shutdown;

@@ -10,6 +10,7 @@
 #include "bolter/bag/replay_policy.hpp"
 #include "bolter/goals/scenario_line.hpp"
 #include "bolter/recorder/sample_codec.hpp"
+#include "recorded.hpp"
 
 namespace bolter::bag {
 namespace msg = bolter::msg;
@@ -36,24 +37,6 @@ std::string goal_line(const Recording& bag, const msg::OperatorGoal& g, double t
   line.expect_reject = rejected;
   line.arm = arm;
   return fmt::format("{}\n", goals::format(line));
-}
-
-template <class T>
-std::vector<T> samples_of(const Recording& bag, const std::string& topic) {
-  std::vector<T> out;
-  const auto* t = bag.find_topic(topic);
-  if (!t) return out;
-  recorder::SampleFilter f;
-  f.topic_ids = {t->id};
-  bag.for_each_sample(f, [&](const recorder::SampleView& v) {
-    T s;
-    if (!recorder::decode(v.data, s))
-      throw recorder::BagError(fmt::format("{}: {}: sample {} (row id) is not a well-formed {}",
-                                           bag.file().string(), topic, v.id, t->type_name));
-    out.push_back(std::move(s));
-    return true;
-  });
-  return out;
 }
 
 }  // namespace
@@ -153,11 +136,11 @@ std::string replay_deployment(const std::string& yaml_text, const fs::path& orig
     throw recorder::BagError(original_file.string() + ": not a deployment (no processes list)");
   root["params"] = fs::absolute(params).string();
   const auto base = original_file.parent_path();
-  if (root["transport_profile"] && root["transport_profile"].IsScalar()) {
-    const fs::path profile = root["transport_profile"].as<std::string>();
-    if (profile.is_relative())
-      root["transport_profile"] = (base / profile).lexically_normal().string();
-  }
+  for (const char* key : {"transport_profile", "geometry"})  // the files it names, as given
+    if (root[key] && root[key].IsScalar()) {
+      const fs::path file = root[key].as<std::string>();
+      if (file.is_relative()) root[key] = (base / file).lexically_normal().string();
+    }
   YAML::Node processes(YAML::NodeType::Sequence);
   for (const auto& p : root["processes"]) {
     YAML::Node q = YAML::Clone(p);

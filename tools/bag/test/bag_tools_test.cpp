@@ -236,6 +236,8 @@ TEST(ReplayDeployment, ReplacesTheRecorderAndPinsParametersAndPaths) {
   const std::string yaml = R"(name: x
 mode: lockstep
 params: ../params/joints.yaml
+geometry: ../params/boom-geometry.yaml
+transport_profile: /etc/bolter/profile.yaml
 processes:
   - name: plant_emulator
     service: bolter-plant-emulator
@@ -250,6 +252,9 @@ processes:
       bb::replay_deployment(yaml, "/deploy/d/x.yaml", "/tmp/p.yaml", {"--out", "/tmp/new.bag"});
   EXPECT_THAT(out, HasSubstr("params: /tmp/p.yaml"));
   EXPECT_THAT(out, HasSubstr("/deploy/bin/helper"));
+  // The files it names, relative to its folder, as they were for the run it describes.
+  EXPECT_THAT(out, HasSubstr("geometry: /deploy/params/boom-geometry.yaml"));
+  EXPECT_THAT(out, HasSubstr("transport_profile: /etc/bolter/profile.yaml"));
   EXPECT_THAT(out, HasSubstr("/tmp/new.bag"));
   EXPECT_THAT(out, Not(HasSubstr("old.bag")));
   EXPECT_THAT(out, HasSubstr("\"{mode}\""));

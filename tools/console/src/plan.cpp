@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <bolter/kinematics/boom.hpp>
+#include <bolter/kinematics/clearance.hpp>
 #include <iostream>
 
 #include "session.hpp"
@@ -26,7 +27,15 @@ int Session::start_plan(const std::string& file) {
   }
   try {
     bolter::bolting::Plan plan = bolter::bolting::load_plan(file);
-    const bolter::kinematics::Boom boom(bolter::kinematics::load_geometry(opt_.geometry),
+    const std::string& arm = opt_.transport.arm;
+    if (!arm.empty() && arm != plan.boom)
+      throw std::invalid_argument(fmt::format(
+          "{}: the plan is for the {} boom (its 'boom' key); this console commands '{}'", file,
+          plan.boom, arm));
+    // --geometry is the right boom's; the left one is its mirror image (plan.hpp).
+    auto geometry = bolter::kinematics::load_geometry(opt_.geometry);
+    if (plan.boom == "left") geometry = bolter::kinematics::mirrored(geometry);
+    const bolter::kinematics::Boom boom(geometry,
                                         bolter::kinematics::load_joint_limits(opt_.params));
     bolter::bolting::check(plan, boom);
     say(fmt::format("plan {}: {} holes, boom {}, every hole inside the workspace", file,

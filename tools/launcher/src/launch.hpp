@@ -82,7 +82,7 @@ class Launch {
         has_plant_(has_plant) {}
 
   int run();
-  void set_plan(std::optional<bolter::bolting::Plan> plan) { plan_ = std::move(plan); }
+  void set_plans(std::map<std::string, bolter::bolting::Plan> plans) { plans_ = std::move(plans); }
 
  private:
   bool start_processes();
@@ -138,7 +138,7 @@ class Launch {
   Options opt_;
   bl::Deployment dep_;
   std::optional<bl::Scenario> scenario_;
-  std::optional<bolter::bolting::Plan> plan_;
+  std::map<std::string, bolter::bolting::Plan> plans_;  // by arm ("": the one boom's)
   double ts_;
   bool has_plant_;  // the deployment runs a plant emulator (on this host or another)
   std::optional<bl::Host> host_;

@@ -54,6 +54,6 @@ int main(int argc, char** argv) {
 
   if (!lc::make_run_dirs(opt, dep)) return 2;
   lc::Launch launch(opt, std::move(dep), std::move(scenario), prepared->ts, prepared->has_plant);
-  launch.set_plan(std::move(prepared->plan));
+  launch.set_plans(std::move(prepared->plans));
   return launch.run();
 }

@@ -2,6 +2,7 @@
 
 #include <arpa/inet.h>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <ifaddrs.h>
 #include <netinet/in.h>
 #include <stdlib.h>
@@ -10,6 +11,7 @@
 #include <algorithm>
 #include <bolter/app/run_names.hpp>
 #include <bolter/config/params.hpp>
+#include <bolter/kinematics/clearance.hpp>
 #include <bolter/log/log.hpp>
 #include <bolter/transport/cli.hpp>
 #include <chrono>
@@ -119,40 +121,63 @@ bool check_option_combinations(const Options& opt) {
 
 namespace {
 
-// The scenario's bolting plan, every hole checked through the IK of the boom the deployment's
-// planner runs (its --geometry, relative to the working directory the processes inherit) and
-// the parameter file's limits, before anything starts.
-bolter::bolting::Plan load_checked_plan(const bl::Scenario& sc, const bl::Deployment& dep) {
-  const bl::ScenarioStep* step = nullptr;
-  for (const auto& s : sc.steps)
-    if (!s.plan.empty()) step = &s;
-  const auto where = fmt::format("{}:{}", sc.file.string(), step->line);
-  if (dep.mode != bl::Mode::kLockstep)
-    throw bl::ScenarioError(where +
-                            ": a plan line needs a lockstep deployment (bolter-console "
-                            "runs bolting plans in real time)");
-  if (dep.params.empty())
-    throw bl::ScenarioError(where + ": a plan needs the deployment's parameter file (params)");
-  std::string geometry;
-  for (const auto& p : dep.processes) {
-    if (fs::path(p.service).filename() != "bolter-planner") continue;
-    for (std::size_t i = 0; i + 1 < p.args.size(); ++i)
-      if (p.args[i] == "--geometry") geometry = p.args[i + 1];
+// The scenario's bolting plans, every hole checked through the IK of the boom the deployment's
+// planner runs for its arm (the planner's --geometry, relative to the working directory the
+// processes inherit, for its first arm; the mirror image for the second) and the parameter
+// file's limits, before anything starts.
+std::map<std::string, bolter::bolting::Plan> load_checked_plans(const bl::Scenario& sc,
+                                                                const bl::Deployment& dep) {
+  std::map<std::string, bolter::bolting::Plan> plans;
+  for (const auto& step : sc.steps) {
+    if (step.plan.empty()) continue;
+    const auto where = fmt::format("{}:{}", sc.file.string(), step.line);
+    if (dep.mode != bl::Mode::kLockstep)
+      throw bl::ScenarioError(where +
+                              ": a plan line needs a lockstep deployment (bolter-console "
+                              "runs bolting plans in real time)");
+    if (dep.params.empty())
+      throw bl::ScenarioError(where + ": a plan needs the deployment's parameter file (params)");
+    std::string geometry;
+    std::vector<std::string> planner_arms;
+    for (const auto& p : dep.processes) {
+      if (fs::path(p.service).filename() != "bolter-planner") continue;
+      for (std::size_t i = 0; i + 1 < p.args.size(); ++i) {
+        if (p.args[i] == "--geometry")
+          geometry = p.args[i + 1] == "{geometry}" ? dep.geometry.string() : p.args[i + 1];
+        if (p.args[i] == "--arms")  // CLI11's list: "a,b" and repeated options alike
+          for (std::size_t at = 0, comma = 0; comma != std::string::npos; at = comma + 1) {
+            comma = p.args[i + 1].find(',', at);
+            planner_arms.push_back(p.args[i + 1].substr(at, comma - at));
+          }
+      }
+    }
+    if (geometry.empty())
+      throw bl::ScenarioError(where +
+                              ": a plan needs tool-space goals: the deployment's planner "
+                              "runs without --geometry FILE");
+    const auto index = std::find(planner_arms.begin(), planner_arms.end(), step.arm);
+    if (!step.arm.empty() && index == planner_arms.end())
+      throw bl::ScenarioError(fmt::format("{}: no planner runs boom '{}' (--arms {})", where,
+                                          step.arm, fmt::join(planner_arms, ",")));
+    try {
+      bolter::bolting::Plan plan = bolter::bolting::load_plan(step.plan.string());
+      if (!step.arm.empty() && plan.boom != step.arm)
+        throw bl::ScenarioError(
+            fmt::format("the plan is for the {} boom (its 'boom' key), the "
+                        "line runs it on '{}'",
+                        plan.boom, step.arm));
+      auto g = bolter::kinematics::load_geometry(geometry);
+      if (index != planner_arms.end() && index != planner_arms.begin())
+        g = bolter::kinematics::mirrored(g);  // the planner's second boom (services/planner)
+      const bolter::kinematics::Boom boom(
+          g, bolter::kinematics::load_joint_limits(dep.params.string()));
+      bolter::bolting::check(plan, boom);
+      plans.emplace(step.arm, std::move(plan));
+    } catch (const std::exception& e) {
+      throw bl::ScenarioError(fmt::format("{}: {}", where, e.what()));
+    }
   }
-  if (geometry.empty())
-    throw bl::ScenarioError(where +
-                            ": a plan needs tool-space goals: the deployment's planner "
-                            "runs without --geometry FILE");
-  bolter::bolting::Plan plan;
-  try {
-    plan = bolter::bolting::load_plan(step->plan.string());
-    const bolter::kinematics::Boom boom(bolter::kinematics::load_geometry(geometry),
-                                        bolter::kinematics::load_joint_limits(dep.params.string()));
-    bolter::bolting::check(plan, boom);
-  } catch (const std::exception& e) {
-    throw bl::ScenarioError(fmt::format("{}: {}", where, e.what()));
-  }
-  return plan;
+  return plans;
 }
 
 }  // namespace
@@ -203,7 +228,7 @@ std::optional<Prepared> prepare(Options& opt) {
       for (const auto& a : dep.arms) arms.push_back(a.name);
       bl::check_arms(*scenario, arms);
     }
-    if (scenario && scenario->has_plan()) out.plan = load_checked_plan(*scenario, dep);
+    if (scenario && scenario->has_plan()) out.plans = load_checked_plans(*scenario, dep);
     if (opt.no_record)
       std::erase_if(dep.processes, [](const bl::ProcessSpec& p) {
         return fs::path(p.service).filename() == "bolter-recorder";

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -53,7 +54,8 @@ bool check_option_combinations(const Options& opt);
 struct Prepared {
   bolter::launcher::Deployment dep;
   std::optional<bolter::launcher::Scenario> scenario;
-  std::optional<bolter::bolting::Plan> plan;  // the scenario's plan line: read and IK-checked
+  // The scenario's plans by arm ("": a one-boom machine's), each read and IK-checked.
+  std::map<std::string, bolter::bolting::Plan> plans;
   double ts = 0.001;
   bool has_plant = false;
 };

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 namespace bolter::launcher {
@@ -26,7 +27,8 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& fi
   std::string raw;
   int line_no = 0;
   bool ended = false;
-  bool planned = false;
+  bool planned = false;             // a plan line has been read: only plans, confirms, end follow
+  std::set<std::string> plan_arms;  // the arms with a plan ("": the one boom)
   double last_time = 0.0;
   while (std::getline(in, raw)) {
     ++line_no;
@@ -48,8 +50,15 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& fi
     st.time_s = l.time_s;
     st.line = line_no;
     st.text = raw.substr(0, raw.find('#'));
+    st.arm = l.arm;
     if (!l.plan.empty()) {
-      if (planned) fail(file, line_no, "a second plan line (a scenario runs one bolting plan)");
+      if (!plan_arms.insert(l.arm).second)
+        fail(file, line_no,
+             l.arm.empty() ? std::string("a second plan line (a scenario runs one bolting plan "
+                                         "per boom)")
+                           : fmt::format("a second plan line for '{}' (a scenario runs one "
+                                         "bolting plan per boom)",
+                                         l.arm));
       planned = true;
       const std::filesystem::path p = l.plan;
       st.plan = (p.is_relative() ? file.parent_path() / p : p).lexically_normal();
@@ -57,7 +66,12 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& fi
       continue;
     }
     if (l.confirm) {
-      if (!planned) fail(file, line_no, "confirm before any plan line (it answers a plan)");
+      if (!plan_arms.count(l.arm))
+        fail(file, line_no,
+             l.arm.empty() ? std::string("confirm before any plan line (it answers a plan)")
+                           : fmt::format("'{}: confirm' before a '{}: plan' line (it answers "
+                                         "that boom's plan)",
+                                         l.arm, l.arm));
       st.confirm = true;
       sc.steps.push_back(st);
       continue;
@@ -72,7 +86,6 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& fi
            "is bolter-console's 'estop on|off')");
     st.goal = *l.goal;
     st.expect_reject = l.expect_reject;
-    st.arm = l.arm;
     sc.steps.push_back(st);
   }
   if (!ended) fail(file, line_no, "missing the final '<time_s> end' line");
@@ -90,10 +103,12 @@ Scenario parse_scenario_file(const std::filesystem::path& file, goals::JointName
 void check_arms(const Scenario& sc, const std::vector<std::string>& arms) {
   const std::string known = fmt::format("{}", fmt::join(arms, ", "));
   for (const auto& st : sc.steps) {
-    if (!st.plan.empty() && arms.size() > 1)
+    // (A confirm line answers a plan of its own arm: the parser has checked that.)
+    if (!st.plan.empty() && st.arm.empty() && arms.size() > 1)
       fail(sc.file, st.line,
-           fmt::format("a bolting plan runs on a one-boom deployment; this one has {} ({})",
-                       arms.size(), known));
+           fmt::format("a plan line names its boom on a machine with several ({}): "
+                       "'{} {}: plan FILE'",
+                       known, st.time_s, arms.front()));
     if (st.arm.empty() || std::find(arms.begin(), arms.end(), st.arm) != arms.end()) continue;
     fail(sc.file, st.line,
          arms.empty() ? fmt::format("'{}:': the deployment has one boom (no 'arms' section); "

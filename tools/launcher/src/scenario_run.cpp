@@ -5,6 +5,7 @@
 #include <bolter/goals/goals.hpp>
 #include <bolter/log/log.hpp>
 #include <cmath>
+#include <limits>
 
 #include "bolter/planner/planner.hpp"
 #include "launch.hpp"
@@ -151,102 +152,167 @@ bool Launch::run_scenario() {
     failed_ = true;
     return false;
   };
-  // A bolting plan from the pause before `tick`, hole by hole (bolting/runner.hpp): each goal
-  // at the tick the plant pauses at, its end awaited by stepping the plant (deterministic: the
-  // steps follow from the planned durations), each confirmation from the next confirm line.
-  // The pause the plan ends at, or nullopt (failed).
-  auto run_plan =
-      [&](const bl::ScenarioStep& st, std::uint64_t tick,
-          std::vector<const bl::ScenarioStep*> confirms) -> std::optional<std::uint64_t> {
-    bolter::bolting::PlanRunner runner(*plan_);
-    say(fmt::format("plan {}: {} holes, boom {}, every hole inside the workspace", st.plan.string(),
-                    plan_->holes.size(), plan_->boom));
-    std::size_t next_confirm = 0;
+  // The scenario's bolting plans from the pause before `tick`, each hole by hole on its boom
+  // (bolting/runner.hpp), the booms' plans side by side: each goal sent at the tick the plant
+  // pauses at, its end awaited by stepping the plant to the earliest tick any plan acts at next
+  // (deterministic: the steps follow from the planned durations), each confirmation from that
+  // boom's next confirm line. The pause the plans end at, or nullopt (failed).
+  auto run_plans = [&](std::uint64_t tick) -> std::optional<std::uint64_t> {
+    struct Lane {
+      Lane(const bl::ScenarioStep* plan_line, ArmLink* link, const bolter::bolting::Plan& plan,
+           std::uint64_t start_tick)
+          : line(plan_line), arm(link), runner(plan), start(start_tick) {}
+      const bl::ScenarioStep* line = nullptr;  // the plan line
+      ArmLink* arm = nullptr;
+      bolter::bolting::PlanRunner runner;
+      std::vector<const bl::ScenarioStep*> confirms;  // this boom's confirm lines, in order
+      std::size_t next_confirm = 0;
+      std::uint64_t start = 0;                  // the plan line's tick
+      std::optional<std::uint64_t> confirm_at;  // the pending confirmation's tick
+      std::uint64_t goal = 0;                   // the goal awaited (kWaitGoal)
+      std::uint64_t until = 0;                  // the pause its end is looked for at
+      int rounds = 0;
+      bool started = false, reported = false;
+      std::string name() const { return arm->arm.empty() ? "" : arm->arm + " "; }
+    };
+    std::vector<Lane> lanes;
+    for (const auto& st : scenario_->steps) {
+      if (st.plan.empty()) continue;
+      ArmLink* link = &arms_.front();
+      for (ArmLink& a : arms_)
+        if (a.arm == st.arm) link = &a;
+      Lane l(&st, link, plans_.at(st.arm), goal_tick(st));
+      for (const auto& c : scenario_->steps)
+        if (c.confirm && c.arm == st.arm) l.confirms.push_back(&c);
+      lanes.push_back(std::move(l));
+    }
+    using Phase = bolter::bolting::PlanRunner::Phase;
     const auto settle = to_tick(bolter::planner::Planner::kSettleS);
-    while (runner.phase() != bolter::bolting::PlanRunner::Phase::kDone) {
-      if (runner.phase() == bolter::bolting::PlanRunner::Phase::kFailed) {
-        warn(runner.describe());
-        failed_ = true;
-        return std::nullopt;
-      }
-      if (runner.phase() == bolter::bolting::PlanRunner::Phase::kWaitConfirm) {
-        if (next_confirm == confirms.size()) {
-          warn(fmt::format("scenario line {}: {}, but no confirm line is left", st.line,
+    for (;;) {
+      bool acted = false, all_done = true;
+      for (Lane& l : lanes) {
+        auto& runner = l.runner;
+        if (runner.phase() == Phase::kFailed) {
+          warn(fmt::format("{}plan (scenario line {}): {}", l.name(), l.line->line,
                            runner.describe()));
           failed_ = true;
           return std::nullopt;
         }
-        const bl::ScenarioStep& c = *confirms[next_confirm++];
-        const std::uint64_t at = std::max(tick, to_tick(c.time_s));
-        if (at > tick && !step_to(tick, at)) return std::nullopt;
-        tick = at;
-        say(fmt::format("t={:.3f} s confirm (line {}): {}", static_cast<double>(tick) * ts_, c.line,
-                        runner.describe()));
-        write_event("plan_confirm", runner.describe(), tick);
-        runner.confirm();
-        continue;
-      }
-      bl::ScenarioStep g;
-      g.goal = runner.goal();
-      g.line = st.line;
-      g.text = runner.describe();
-      if (!publish_goal_and_wait(g, tick)) return std::nullopt;
-      const auto id = last_goal_id();
-      msg::GoalStatus decided;
-      {
-        std::lock_guard lk(seen_.m);
-        decided = seen_.goal_status.at(id);
-      }
-      runner.sent();
-      if (decided.state() == msg::GOAL_REJECTED) {
-        runner.finished(false, decided.reason().to_string());
-        continue;
-      }
-      // Completed kSettleS after the motion (planner.hpp); the status may trail the pause.
-      std::uint64_t until =
-          tick + static_cast<std::uint64_t>(std::ceil(decided.planned_duration_s() / ts_ - 1e-6)) +
-          settle + 1;
-      std::optional<msg::GoalStatus> end;
-      for (int round = 0; !end && round < 200; ++round) {
-        if (!step_to(tick, until)) return std::nullopt;
-        tick = until;
-        const auto deadline = Clock::now() + std::chrono::duration<double>(opt_.goal_timeout_s);
-        while (!end && Clock::now() < deadline && !interrupted()) {
+        if (runner.phase() == Phase::kDone) {
+          if (!l.reported)
+            say(fmt::format("plan {}: {} holes drilled", l.line->plan.string(),
+                            runner.results().size()));
+          l.reported = true;
+          continue;
+        }
+        all_done = false;
+        if (tick < l.start) continue;
+        if (!l.started)
+          say(fmt::format("plan {}: {} holes, boom {}, every hole inside the workspace",
+                          l.line->plan.string(), runner.plan().holes.size(), runner.plan().boom));
+        l.started = true;
+        if (runner.phase() == Phase::kWaitConfirm) {
+          if (!l.confirm_at) {
+            if (l.next_confirm == l.confirms.size()) {
+              warn(fmt::format("scenario line {}: {}{}, but no confirm line is left", l.line->line,
+                               l.name(), runner.describe()));
+              failed_ = true;
+              return std::nullopt;
+            }
+            l.confirm_at = std::max(tick, to_tick(l.confirms[l.next_confirm]->time_s));
+          }
+          if (*l.confirm_at != tick) continue;
+          say(fmt::format("t={:.3f} s {}confirm (line {}): {}", static_cast<double>(tick) * ts_,
+                          l.name(), l.confirms[l.next_confirm]->line, runner.describe()));
+          write_event("plan_confirm", l.name() + runner.describe(), tick);
+          runner.confirm();
+          l.confirm_at.reset();
+          ++l.next_confirm;
+          acted = true;
+          continue;
+        }
+        if (runner.phase() == Phase::kSend) {
+          bl::ScenarioStep g;
+          g.goal = runner.goal();
+          g.line = l.line->line;
+          g.text = runner.describe();
+          if (!publish_one_goal_and_wait(g, tick, *l.arm)) return std::nullopt;
+          l.goal = last_goal_id();
+          msg::GoalStatus decided;
           {
             std::lock_guard lk(seen_.m);
-            if (auto it = seen_.goal_end.find(id); it != seen_.goal_end.end()) end = it->second;
+            decided = seen_.goal_status.at(l.goal);
           }
-          if (!end) pump(2ms);
-          if (round > 0 || end) break;  // the first pause is planned to see it: wait for it
+          runner.sent();
+          acted = true;
+          if (decided.state() == msg::GOAL_REJECTED) {
+            runner.finished(false, decided.reason().to_string());
+            continue;
+          }
+          // Completed kSettleS after the motion (planner.hpp); the status may trail the pause.
+          l.until =
+              tick +
+              static_cast<std::uint64_t>(std::ceil(decided.planned_duration_s() / ts_ - 1e-6)) +
+              settle + 1;
+          l.rounds = 0;
+          continue;
         }
-        if (!end && round == 0)
-          warn(
-              fmt::format("goal {} had not ended by tick {} (its planned duration plus the "
-                          "planner's settle time): stepping on",
-                          id, tick));
-        until = tick + 50;
+        if (tick != l.until) continue;  // kWaitGoal: looked for at the planned pause
+        std::optional<msg::GoalStatus> end;
+        const auto deadline = Clock::now() + std::chrono::duration<double>(opt_.goal_timeout_s);
+        while (!end && !interrupted()) {
+          {
+            std::lock_guard lk(seen_.m);
+            if (auto it = seen_.goal_end.find(l.goal); it != seen_.goal_end.end()) end = it->second;
+          }
+          // The first pause is planned to see it: wait for it; later ones look once.
+          if (end || l.rounds > 0 || Clock::now() > deadline) break;
+          pump(2ms);
+        }
+        if (!end) {
+          if (l.rounds == 0)
+            warn(
+                fmt::format("goal {} had not ended by tick {} (its planned duration plus the "
+                            "planner's settle time): stepping on",
+                            l.goal, tick));
+          if (++l.rounds == 200) {
+            warn(fmt::format("scenario line {}: goal {} did not end: {}{}", l.line->line, l.goal,
+                             l.name(), runner.describe()));
+            failed_ = true;
+            return std::nullopt;
+          }
+          l.until = tick + 50;
+          continue;
+        }
+        const std::string reason = end->reason().to_string();
+        say(fmt::format("t={:.3f} s goal {} {} ({})",
+                        static_cast<double>(end->header().tick()) * ts_, l.goal,
+                        bolter::goals::state_name(end->state()), reason));
+        const bool was_positioning = runner.goal().kind == bolter::goals::Kind::kToolPose;
+        runner.finished(end->state() == msg::GOAL_COMPLETED, reason);
+        acted = true;
+        if (was_positioning && !runner.results().empty() && runner.phase() == Phase::kWaitConfirm) {
+          const auto& r = runner.results().back();
+          const auto text = fmt::format("{}hole {} ({}): {}", l.name(), r.number, r.label, reason);
+          say(fmt::format("plan {}", text));
+          write_event("plan_hole", text, tick);
+        }
       }
-      if (!end) {
-        warn(fmt::format("scenario line {}: goal {} did not end: {}", st.line, id,
-                         runner.describe()));
-        failed_ = true;
-        return std::nullopt;
+      if (all_done) return tick;
+      if (acted) continue;  // a plan moved on at this tick: every plan acts here again
+      std::uint64_t next = std::numeric_limits<std::uint64_t>::max();
+      for (const Lane& l : lanes) {
+        if (l.runner.phase() == Phase::kDone) continue;
+        if (tick < l.start)
+          next = std::min(next, l.start);
+        else if (l.runner.phase() == Phase::kWaitConfirm && l.confirm_at)
+          next = std::min(next, *l.confirm_at);
+        else if (l.runner.phase() == Phase::kWaitGoal)
+          next = std::min(next, l.until);
       }
-      const std::string reason = end->reason().to_string();
-      say(fmt::format("t={:.3f} s goal {} {} ({})", static_cast<double>(end->header().tick()) * ts_,
-                      id, bolter::goals::state_name(end->state()), reason));
-      const bool was_positioning = runner.goal().kind == bolter::goals::Kind::kToolPose;
-      runner.finished(end->state() == msg::GOAL_COMPLETED, reason);
-      if (was_positioning && !runner.results().empty() &&
-          runner.phase() == bolter::bolting::PlanRunner::Phase::kWaitConfirm) {
-        const auto& r = runner.results().back();
-        const auto text = fmt::format("hole {} ({}): {}", r.number, r.label, reason);
-        say(fmt::format("plan {}", text));
-        write_event("plan_hole", text, tick);
-      }
+      if (!step_to(tick, next)) return std::nullopt;
+      tick = next;
     }
-    say(fmt::format("plan {}: {} holes drilled", st.plan.string(), runner.results().size()));
-    return tick;
   };
 
   std::vector<bl::ScenarioStep> steps =
@@ -278,11 +344,8 @@ bool Launch::run_scenario() {
       const auto b = breakpoints_[i];
       if (!wait_paused(b, i ? std::optional(breakpoints_[i - 1]) : std::nullopt)) return false;
       while (next < steps.size() && goal_tick(steps[next]) == b) {
-        if (!steps[next].plan.empty()) {  // the last goal line: confirm lines and end follow
-          std::vector<const bl::ScenarioStep*> confirms;
-          for (std::size_t k = next + 1; k < steps.size(); ++k)
-            if (steps[k].confirm) confirms.push_back(&steps[k]);
-          const auto done = run_plan(steps[next], b, confirms);
+        if (!steps[next].plan.empty()) {  // only plan, confirm and end lines follow
+          const auto done = run_plans(b);
           if (!done) return false;
           release(*done, std::nullopt);
           return true;

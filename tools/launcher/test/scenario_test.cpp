@@ -99,6 +99,25 @@ TEST(Scenario, PlanRulesAreReportedWithFileAndLine) {
   EXPECT_THAT(error_of("0 plan a.yaml\n1 plan b.yaml\n2 end\n"),
               HasSubstr("s.txt:2: a second plan line"));
   EXPECT_THAT(error_of("0 plan\n1 end\n"), HasSubstr("s.txt:1: plan needs one FILE"));
+  EXPECT_THAT(error_of("0 left: plan a.yaml\n1 left: plan b.yaml\n2 end\n"),
+              HasSubstr("s.txt:2: a second plan line for 'left'"));
+  EXPECT_THAT(error_of("0 left: plan a.yaml\n1 right: confirm\n2 end\n"),
+              HasSubstr("s.txt:2: 'right: confirm' before a 'right: plan' line"));
+}
+
+TEST(Scenario, EachBoomRunsItsOwnPlanWithItsOwnConfirmations) {
+  const auto sc = bl::parse_scenario(
+      "0 pose drill\n6 right: plan r.yaml\n6 left: plan l.yaml\n6 left: confirm\n"
+      "7 right: confirm\n9 end\n",
+      "deploy/scenarios/s.txt");
+  ASSERT_EQ(sc.steps.size(), 5u);
+  EXPECT_EQ(sc.steps[1].arm, "right");
+  EXPECT_EQ(sc.steps[1].plan, std::filesystem::path("deploy/scenarios/r.yaml"));
+  EXPECT_EQ(sc.steps[2].arm, "left");
+  EXPECT_TRUE(sc.steps[3].confirm);
+  EXPECT_EQ(sc.steps[3].arm, "left");
+  EXPECT_EQ(sc.steps[4].arm, "right");
+  EXPECT_NO_THROW(bl::check_arms(sc, {"right", "left"}));
 }
 
 TEST(Scenario, ArmsTheStepsNameAreTheDeployments) {
@@ -120,5 +139,6 @@ TEST(Scenario, ArmsTheStepsNameAreTheDeployments) {
   const auto planned = bl::parse_scenario("0 plan p.yaml\n1 confirm\n2 end\n", "s.txt");
   EXPECT_NO_THROW(bl::check_arms(planned, {}));
   EXPECT_THAT(error(planned, {"right", "left"}),
-              HasSubstr("s.txt:1: a bolting plan runs on a one-boom deployment"));
+              HasSubstr("s.txt:1: a plan line names its boom on a machine with "
+                        "several (right, left): '0 right: plan FILE'"));
 }

@@ -46,7 +46,7 @@ struct Hole {
 
 struct Plan {
   std::string source;  // the file
-  std::string boom;    // "right": the boom of deploy/params/boom-geometry.yaml
+  std::string boom;    // "right": the boom of deploy/params/boom-geometry.yaml; "left": its mirror
   double width_m = 0.0;
   double height_m = 0.0;
   double along_m = 0.0, across_m = 0.0, heading_deg = 0.0;  // machine in roadway

@@ -1,8 +1,8 @@
 #pragma once
 // A scenario line: a goal command with a time in front, "T [ARM:] COMMAND [expect-reject]"
 // (ARM: the boom it is for on a machine with several; without it, every boom), a bolting
-// plan "T plan FILE" (common/bolting), the operator's go-ahead at a plan's confirmation point
-// "T confirm", or the closing "T end" (common/goals/README.md). The file-level rules
+// plan "T [ARM:] plan FILE" (common/bolting), the operator's go-ahead at a plan's confirmation
+// point "T [ARM:] confirm", or the closing "T end" (common/goals/README.md). The file-level rules
 // (non-decreasing times, end last) are the scenario reader's.
 #include <optional>
 #include <string>
@@ -31,8 +31,8 @@ struct LineResult {
 
 LineResult parse_scenario_line(std::string_view text, JointNames names = {});
 
-// Canonical text, "T [ARM: ]COMMAND[ expect-reject]", "T plan FILE", "T confirm" or "T end"
-// (no newline).
+// Canonical text, "T [ARM: ]COMMAND[ expect-reject]", "T [ARM: ]plan FILE",
+// "T [ARM: ]confirm" or "T end" (no newline).
 std::string format(const ScenarioLine& l);
 
 }  // namespace bolter::goals

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "bolter/config/params.hpp"
 #include "bolter/kinematics/geometry.hpp"
 
 namespace bolter::kinematics {
@@ -88,7 +89,9 @@ class Boom {
   Limits limits_;
 };
 
-// The limits of deploy/params/joints.yaml (position_min_m, position_max_m per joint).
+// The limits of deploy/params/joints.yaml (position_min_m, position_max_m per joint): of a
+// parameter file read already (`source` names it in errors), or of the file at a path.
+Limits joint_limits(const config::Params& params, const std::string& source);
 Limits load_joint_limits(const std::string& joints_yaml_path);
 
 }  // namespace bolter::kinematics

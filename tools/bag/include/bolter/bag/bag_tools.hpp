@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <map>
 #include <optional>
 #include <ostream>
@@ -105,8 +106,9 @@ std::vector<std::string> recorded_arms(const Recording& bag);
 std::vector<std::string> arm_topics(const std::vector<std::string>& topics,
                                     const std::vector<std::string>& arms);
 
-// The recorded deployment rewritten for a replay: parameters from `params`, service paths made
-// absolute (relative to the original file's folder), any recorder replaced by one that records
+// The recorded deployment rewritten for a replay: parameters from `params`, service paths and
+// the geometry and transport profile files made absolute (relative to the original file's
+// folder), any recorder replaced by one that records
 // `recorder_args`. Throws BagError naming the problem.
 std::string replay_deployment(const std::string& yaml_text, const fs::path& original_file,
                               const fs::path& params,
@@ -115,6 +117,24 @@ std::string replay_deployment(const std::string& yaml_text, const fs::path& orig
 // The recording's deployment file (role "deployment") and first parameter file; throws
 // BagError when the recording does not hold them.
 recorder::FileRow recorded_file(const Recording& bag, const std::string& role);
+
+// ---------------------------------------------------------------- clearance
+// How close a two-boom recording's booms came: at every tick both booms' six joint states are
+// recorded for, each boom's links (common/kinematics clearance.hpp) through the recorded
+// geometry (one boom's; the other is its mirror image, as the planner has it) and the least
+// distance between the two booms' links. BagError when the recording holds no two booms, no
+// geometry or parameter file, or no tick with both booms' every joint.
+struct ClearanceResult {
+  std::vector<std::string> arms;  // the two booms, sorted
+  std::uint64_t ticks = 0;        // ticks compared
+  double least_m = std::numeric_limits<double>::infinity();
+  std::uint64_t tick = 0;  // where the least distance was
+  int link_a = 0;          // arms[0]'s closest link (kinematics::LinkIndex)
+  int link_b = 0;          // and arms[1]'s
+  double sample_time_s = 0.0;
+};
+ClearanceResult recorded_clearance(const Recording& bag, const Progress& progress = {});
+std::string format_clearance(const ClearanceResult& r);  // one line
 
 // ---------------------------------------------------------------- parameter changes
 enum class ChangeTarget { kController, kShaper, kPlant };

@@ -5,10 +5,11 @@
 // "expect-reject" must be rejected by the planner (the run fails if it accepts it). Joints are
 // named when the deployment has a parameter file, else given by id.
 //
-// Bolting plans (lockstep): "TIME plan FILE" (relative to the scenario's folder) runs the plan
-// hole by hole from TIME (common/bolting runner.hpp); each "TIME confirm" line is the operator's
-// go-ahead at the plan's next confirmation point, given when the plan reaches it or at TIME,
-// whichever is later. A plan is the scenario's last goal: only confirm lines and end follow it.
+// Bolting plans (lockstep): "TIME [ARM:] plan FILE" (relative to the scenario's folder) runs
+// the plan hole by hole from TIME (common/bolting runner.hpp); each "TIME [ARM:] confirm" line
+// is the operator's go-ahead at that plan's next confirmation point, given when the plan reaches
+// it or at TIME, whichever is later. One plan per boom; the booms' plans run side by side. Plans
+// are the scenario's last goals: only plan, confirm and end lines follow the first.
 #include <bolter/goals/goals.hpp>
 #include <filesystem>
 #include <stdexcept>
@@ -28,7 +29,7 @@ struct ScenarioStep {
   std::filesystem::path plan;  // a plan line: the bolting plan's file (absolute)
   bool confirm = false;        // a confirm line
   bool expect_reject = false;
-  std::string arm;   // "ARM:" before the goal: that boom's; empty: every boom's
+  std::string arm;   // "ARM:" before the goal, plan or confirm: that boom's; empty: every boom's
   int line = 0;      // for messages
   std::string text;  // the line as written
 };
@@ -50,8 +51,8 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& fi
 Scenario parse_scenario_file(const std::filesystem::path& file, goals::JointNames joints = {});
 
 // Every arm a step names is one of `arms` (the deployment's; empty: a one-boom machine, where a
-// step names none), and a bolting plan runs on a one-boom machine; throws ScenarioError naming
-// the line.
+// step names none), and on a machine with several booms every plan and confirm line names its
+// boom; throws ScenarioError naming the line.
 void check_arms(const Scenario& sc, const std::vector<std::string>& arms);
 
 }  // namespace bolter::launcher
