@@ -30,7 +30,7 @@ fail() { echo "recorder_disk_full: FAIL: $*" >&2; tail -n 40 "$work/launch.log" 
 
 mkdir -p "$work/disk"
 mount -t tmpfs -o size=8m tmpfs "$work/disk" || fail "cannot mount a tmpfs (needs root)"
-sed -e "s|^params: .*|params: $src/deploy/params/joints.yaml|" -e "s|^transport_profile: \(.*\)|transport_profile: $src/deploy/deployments/\1|" \
+sed -e "s|^params: .*|params: $src/deploy/params/joints.yaml|" -e "s|^transport_profile: \(.*\)|transport_profile: $src/deploy/deployments/\1|" -e "s|^geometry: \([^ ]*\).*|geometry: $src/deploy/deployments/\1|" \
     -e "s|--expect, bolter/valve_command=6\]|--expect, bolter/valve_command=6, --commit-log, $work/commits.log]|" \
     "$src/deploy/deployments/local-realtime.yaml" >"$work/deployment.yaml"
 grep -q -- "--commit-log" "$work/deployment.yaml" || fail "cannot give the recorder a commit log"

@@ -32,7 +32,7 @@ sed "s/command_timeout_ticks: 3 /command_timeout_ticks: $kTimeout /" "$src/deplo
 grep -q "command_timeout_ticks: $kTimeout " "$work/joints.yaml" || fail "cannot set command_timeout_ticks"
 line=$(grep -n '^      kp: 0.155 ' "$work/joints.yaml" | head -n 1 | cut -d: -f1)
 [ -n "$line" ] || fail "deploy/params/joints.yaml has no default 'kp: 0.155' line to break"
-sed -e "s|^params: .*|params: $work/joints.yaml|" -e "s|^transport_profile: \(.*\)|transport_profile: $src/deploy/deployments/\1|" \
+sed -e "s|^params: .*|params: $work/joints.yaml|" -e "s|^transport_profile: \(.*\)|transport_profile: $src/deploy/deployments/\1|" -e "s|^geometry: \([^ ]*\).*|geometry: $src/deploy/deployments/\1|" \
     -e 's|^    args: \[--joint, "{joint}", --mode, "{mode}"\]|&\n    restart: on-failure|' \
     "$src/deploy/deployments/local-realtime.yaml" >"$work/deployment.yaml"
 grep -q "restart: on-failure" "$work/deployment.yaml" || fail "cannot add the restart policy"

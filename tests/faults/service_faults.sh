@@ -71,7 +71,7 @@ sed "s/command_timeout_ticks: 3 /command_timeout_ticks: $kTimeout /" "$src/deplo
 grep -q "command_timeout_ticks: $kTimeout " "$work/joints.yaml" || fail "cannot set command_timeout_ticks"
 {
   # The shipped file without its own recorder (the last entry): this one records more topics.
-  sed -e "s|^params: .*|params: $work/joints.yaml|" -e "s|^transport_profile: \(.*\)|transport_profile: $src/deploy/deployments/\1|" -e '/^  - name: recorder$/,$d' \
+  sed -e "s|^params: .*|params: $work/joints.yaml|" -e "s|^transport_profile: \(.*\)|transport_profile: $src/deploy/deployments/\1|" -e "s|^geometry: \([^ ]*\).*|geometry: $src/deploy/deployments/\1|" -e '/^  - name: recorder$/,$d' \
     "$src/deploy/deployments/local-realtime.yaml"
   cat <<EOF
   - name: recorder

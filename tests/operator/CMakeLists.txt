@@ -27,12 +27,18 @@ bolter_add_dds_test(operator.two_console_authority
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/two_console_authority.py
           ${PROJECT_BINARY_DIR} ${BOLTER_SOURCE_DIR}
   LABELS system operator TIMEOUT 240)
+# The README's bolting plan typed at the console of the live system (console_bolting_plan.py).
+bolter_add_dds_test(operator.console_bolting_plan
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/console_bolting_plan.py
+          ${PROJECT_BINARY_DIR} ${BOLTER_SOURCE_DIR}
+  LABELS system operator TIMEOUT 400)
 set_tests_properties(operator.two_terminal_session operator.readme_walkthrough
-  operator.host_loopback operator.two_console_authority PROPERTIES RUN_SERIAL TRUE)
+  operator.host_loopback operator.two_console_authority operator.console_bolting_plan
+  PROPERTIES RUN_SERIAL TRUE)
 # The session runs at 1 kHz on the wall clock and asserts what the joints did meanwhile (the
 # pose held, the jog cut short): label "timing", which the sanitizer stage leaves out.
 set_tests_properties(operator.two_terminal_session operator.two_console_authority
-  PROPERTIES LABELS "dds;system;operator;timing")
+  operator.console_bolting_plan PROPERTIES LABELS "dds;system;operator;timing")
 # Every installed program's --version, --help (units and defaults), and its answer to an
 # unknown option; parser only, no DDS.
 add_test(NAME operator.command_line_conventions

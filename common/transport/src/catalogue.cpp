@@ -31,6 +31,7 @@ std::span<const TopicInfo> topics() {
       {"bolter/run_command", "bolter::msg::RunCommand", "goal"},
       {"bolter/run_state", "bolter::msg::RunState", "goal", true},
       {"bolter/arm_state", "bolter::msg::ArmState", "status", true},
+      {"bolter/tool_state", "bolter::msg::ToolState", "status", true},
       {"bolter/transport_profile", "bolter::msg::TransportProfile", "command"},
   };
   return table;

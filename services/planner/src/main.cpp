@@ -54,6 +54,7 @@ struct Options {
   bool quiet = false;
   std::vector<std::string> arms;  // several booms in this one process (--arms)
   double clearance_m = 0.0;       // 0: no check between the booms
+  double tool_state_rate_hz = 50.0;  // bolter/tool_state with --geometry; 0: none
   bolter::services::RtOptions rt;
 };
 
@@ -98,6 +99,11 @@ int main(int argc, char** argv) {
                  "links (their axes) closer than this, m (covers the links' half-widths and a "
                  "margin; default 0: no check)")
       ->check(CLI::Range(0.0, 5.0));
+  app.add_option("--tool-state-rate", opt.tool_state_rate_hz,
+                 "With --geometry: publish the drill bit's pose (bolter/tool_state, from the "
+                 "measured joint positions) at this rate, Hz (0: not at all)")
+      ->check(CLI::Range(0.0, 1000.0))
+      ->capture_default_str();
   bolter::services::ProfileOptions profile_opts(app, {});
   bolter::services::add_rt_options(app, opt.rt);
   if (auto rc = bolter::log::parse(app, log_program, argc, argv)) return *rc;
@@ -199,6 +205,7 @@ int main(int argc, char** argv) {
       bt::Writer<msg::JointSetpoint> setpoint_writer;
       bt::Writer<msg::GoalStatus> status_writer;
       bt::Writer<msg::AuthorityState> authority_writer;
+      std::optional<bt::Writer<msg::ToolState>> tool_writer;  // with a boom
       std::optional<bolter::services::Heartbeat> heartbeat;
       bt::Reader<msg::OperatorGoal> goal_reader;
       bt::Reader<msg::AuthorityRequest> authority_reader;
@@ -227,6 +234,7 @@ int main(int argc, char** argv) {
       }
       void publish_setpoints() {
         for (const msg::JointSetpoint& sp : adapter.setpoints()) setpoint_writer.write(sp);
+        if (tool_writer && adapter.tool_state()) tool_writer->write(*adapter.tool_state());
       }
     };
     std::vector<std::unique_ptr<ArmPlanner>> planners;
@@ -238,6 +246,7 @@ int main(int argc, char** argv) {
                      {},
                      {},
                      std::nullopt,
+                     std::nullopt,
                      {},
                      {},
                      {}});
@@ -246,6 +255,12 @@ int main(int argc, char** argv) {
       a->status_writer = participant.create_writer<msg::GoalStatus>(a->topic("bolter/goal_status"));
       a->authority_writer =
           participant.create_writer<msg::AuthorityState>(a->topic("bolter/authority_state"));
+      if (booms[i] && opt.tool_state_rate_hz > 0.0) {
+        a->tool_writer = participant.create_writer<msg::ToolState>(a->topic("bolter/tool_state"));
+        a->adapter.set_tool_state_period(std::max<std::uint64_t>(
+            1, static_cast<std::uint64_t>(
+                   std::llround(1.0 / (opt.tool_state_rate_hz * params.sample_time_s())))));
+      }
       a->heartbeat.emplace(participant, bolter::services::arm_qualified(a->arm, "planner"),
                            opt.heartbeat_period_s);
       planners.push_back(std::move(a));

@@ -113,9 +113,25 @@ void PlannerAdapter::step_and_fill(std::uint64_t state_tick) {
   ++counters_.ticks;
 }
 
+void PlannerAdapter::fill_tool_state(std::uint64_t tick) {
+  const auto& boom = planner_.boom();
+  if (tool_period_ == 0 || !boom || tick % tool_period_ != 0) return;
+  const kinematics::ToolPose pose = boom->forward(latest_positions_);
+  msg::ToolState t;
+  t.header().seq(++tool_seq_);
+  t.header().tick(tick);
+  t.header().stamp_ns(stamp_of(tick));
+  for (int i = 0; i < 3; ++i) {
+    t.position()[static_cast<std::size_t>(i)] = pose.position_m[i];
+    t.direction()[static_cast<std::size_t>(i)] = pose.direction[i];
+  }
+  tool_state_ = t;
+}
+
 bool PlannerAdapter::on_joint_state(const msg::JointState& state) {
   statuses_.clear();
   authority_changed_ = false;
+  tool_state_.reset();
   const int joint = state.joint();
   if (joint < 1 || joint > planner::kJoints || !std::isfinite(state.position())) {
     ++counters_.invalid_states;
@@ -149,6 +165,8 @@ bool PlannerAdapter::on_joint_state(const msg::JointState& state) {
   switch (gate_.classify(tick)) {
     case services::TickArrival::kFirst:
     case services::TickArrival::kNext:
+      // latest_positions_ holds the previous tick's six states (all of them in lockstep).
+      if (state_tick_ + 1 == tick) fill_tool_state(state_tick_);
       planner_.observe(latest_positions_);
       latest_positions_[static_cast<std::size_t>(joint - 1)] = state.position();
       state_tick_ = tick;

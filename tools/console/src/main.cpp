@@ -46,17 +46,20 @@ int main(int argc, char** argv) {
   // for joint names when --params is not given.
   try {
     opt.params = (bolter::app::self().data_dir / "params" / "joints.yaml").string();
+    opt.geometry = (bolter::app::self().data_dir / "params" / "boom-geometry.yaml").string();
   } catch (const bolter::app::LayoutError&) {
     opt.params.clear();  // neither installed nor in a build tree: no names unless --params
+    opt.geometry.clear();
   }
   app.add_option("--params", opt.params,
                  "Parameter file, for joint names (jog by name, status table)")
       ->check(CLI::ExistingFile)
       ->capture_default_str();
   app.add_option("--geometry", opt.geometry,
-                 "Boom geometry file (deploy/params/boom-geometry.yaml): bolting plans' holes are "
-                 "checked through its inverse kinematics")
-      ->check(CLI::ExistingFile);
+                 "Boom geometry file (the right boom's; the left one is its mirror image): "
+                 "bolting plans' holes are checked through its inverse kinematics")
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
   bt::add_transport_options(app, opt.transport);
   app.add_option("--timeout", opt.timeout_s,
                  "Seconds to wait for the planner to match and to decide each goal")

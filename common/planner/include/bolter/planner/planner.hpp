@@ -142,6 +142,7 @@ class Planner {
   // k). A tick at or before the last one returns the last setpoint again with no events.
   const ArmSetpoint& step(std::uint64_t tick);
   const ArmSetpoint& setpoint() const { return out_; }
+  const std::optional<kinematics::Boom>& boom() const { return boom_; }
   // Events of the last call to submit, set_emergency_stop or step, in order.
   std::span<const GoalEvent> events() const { return {events_.data(), event_count_}; }
   // Goal the current setpoints serve (0 = none / holding).

@@ -21,6 +21,7 @@
 #include <bolter/msgs.hpp>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -70,6 +71,12 @@ class PlannerAdapter {
 
   // Outputs of the last call (setpoints: of the last call that returned true).
   std::span<const msg::JointSetpoint> setpoints() const { return setpoints_; }
+  // bolter/tool_state: with a boom, the bit's pose of every tick that is a multiple of
+  // `period_ticks` (0: none), from the measured positions through the forward kinematics. Set
+  // by on_joint_state when it answers the tick after such a tick (whose six states it then
+  // holds), empty otherwise.
+  void set_tool_state_period(std::uint64_t period_ticks) { tool_period_ = period_ticks; }
+  const std::optional<msg::ToolState>& tool_state() const { return tool_state_; }
   std::span<const msg::GoalStatus> statuses() const { return statuses_; }
 
   bool initialized() const { return planner_.initialized(); }
@@ -116,6 +123,10 @@ class PlannerAdapter {
   std::uint64_t authority_seq_ = 0;
   bool authority_changed_ = false;
   AdapterCounters counters_;
+  std::uint64_t tool_period_ = 0;
+  std::optional<msg::ToolState> tool_state_;
+  std::uint64_t tool_seq_ = 0;
+  void fill_tool_state(std::uint64_t tick);  // of latest_positions_, at `tick`
 };
 
 }  // namespace bolter::planner_service
