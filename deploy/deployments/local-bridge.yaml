@@ -9,6 +9,7 @@ domain: 0
 mode: realtime
 vendor: cyclone
 params: ../params/joints.yaml
+geometry: ../params/boom-geometry.yaml   # the boom's: the bit's pose (bolter/tool_state), drill-at
 transport_profile: ../profiles/default.yaml
 ready_timeout_s: 20
 shutdown_timeout_s: 5
@@ -25,12 +26,13 @@ processes:
     service: bolter-shaper
   - name: planner
     service: bolter-planner
-    args: [--quiet]
+    args: [--quiet, --geometry, "{geometry}"]
   # Every run is recorded: {record_dir} is runs/<name>-<UTC time>/ (bolter-launch --runs-dir,
   # --no-record); bolter-bag info | export | play | check read it.
   - name: recorder
     service: bolter-recorder
-    args: [--out, "{record_dir}/run.bag", --deployment, "{deployment}", --meta, "mode={mode}",
+    args: [--out, "{record_dir}/run.bag", --deployment, "{deployment}", --geometry, "{geometry}",
+           --meta, "mode={mode}",
            --expect, bolter/joint_state=1, --expect, bolter/valve_command=6]
   # Loopback only and no token: every local client may publish goals and emergency stops
   # (services/bridge/README.md, security).

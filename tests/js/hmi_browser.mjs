@@ -9,6 +9,8 @@
 //            the holder); B clicks the pose "drill" and shows the planner's rejection;
 //   pose     A clicks "drill": its goal status goes to completed; then A's panels once their
 //            ticks are 2000 past the completion;
+//   drill    the drill bit's pose A shows; A's "Drill at" 50 mm below it: the goal's end, and
+//            the bit A shows 2000 ticks later;
 //   jog      A holds "1 +" down for a while, then lets go (the stop goal);
 //   deadman  a second page of A holds "1 +" and is closed while it does (no stop goal);
 //   estop    B (no authority) presses EMERGENCY STOP: A shows every joint's emergency_stop bit.
@@ -20,8 +22,8 @@ import puppeteer from "puppeteer-core";
 
 const [base, shotDir] = process.argv.slice(2);
 const WAIT = { timeout: 120000, polling: 100 };
-const out = { station: {}, live: [], refused: null, pose: null, jog: null, deadman: null,
-              estop: null };
+const out = { station: {}, live: [], refused: null, pose: null, drill: null, jog: null,
+              deadman: null, estop: null };
 mkdirSync(shotDir, { recursive: true });
 
 const browser = await puppeteer.launch({
@@ -126,6 +128,33 @@ try {
   const done = await waitGoal(a, ["completed", "rejected", "stopped"]);
   await waitTickPast(a, Number(done.tick) + 2000);
   out.pose = { goal: done, panels: await panels(a) };
+
+  stage("drill");
+  // drill: the bit's pose as shown (bolter/tool_state), then "Drill at" 50 mm below it with the
+  // feed as it is (the inputs filled by "Current", z edited): the goal's end, and the bit shown
+  // once its tick is 2000 past that.
+  const tool = () => a.evaluate(() => {
+    const t = document.getElementById("tool");
+    return { tick: t.dataset.tick, value: t.dataset.value, text: t.textContent };
+  });
+  await a.waitForFunction(() => document.getElementById("tool").dataset.tick, WAIT);
+  const shownTool = await tool();
+  await a.click("#drill-copy");
+  const z = Number(await a.$eval("#drill-z", (e) => e.value));
+  await a.$eval("#drill-z", (e, v) => { e.value = v; }, (z - 0.05).toFixed(3));
+  const target = await a.evaluate(() => ["x", "y", "z", "dx", "dy", "dz"].map((n) =>
+    Number(document.getElementById(`drill-${n}`).value)));
+  const previous = (await goalBox(a)).id;  // the pose's goal, completed: wait for the new one
+  await a.click("#drill-at");
+  const drilled = await (await a.waitForFunction((prev, ss) => {
+    const b = document.getElementById("goal-status");
+    return b.dataset.goalId !== prev && ss.includes(b.dataset.state) &&
+      { id: b.dataset.goalId, state: b.dataset.state, reason: b.dataset.reason ?? "",
+        tick: b.dataset.tick ?? null, text: b.textContent };
+  }, WAIT, previous, ["completed", "rejected", "stopped"])).jsonValue();
+  await a.waitForFunction((tt) => Number(document.getElementById("tool").dataset.tick) > tt,
+    WAIT, Number(drilled.tick) + 2000);
+  out.drill = { shown: shownTool, target, goal: drilled, after: await tool() };
 
   stage("jog");
   // jog: "1 +" held until the shown setpoint of joint 1 has risen 20 mm, then let go.

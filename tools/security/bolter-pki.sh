@@ -176,7 +176,7 @@ PERM
   # Parameter changes and authority requests come only from the console; the planner answers
   # the requests on bolter/authority_state (common/planner authority.hpp), the plant emulator
   # its load changes on bolter/plant_status.
-  grant planner "bolter/setpoint bolter/goal_status bolter/authority_state bolter/heartbeat $profile_topic" \
+  grant planner "bolter/setpoint bolter/goal_status bolter/authority_state bolter/tool_state bolter/heartbeat $profile_topic" \
     "bolter/goal bolter/authority_request bolter/joint_state bolter/emergency_stop $profile_topic"
   grant shaper \
     "bolter/reference bolter/reference/* bolter/shaper_status bolter/heartbeat $profile_topic" \

@@ -52,8 +52,8 @@ struct Options {
   std::vector<double> initial_positions;
   double heartbeat_period_s = 0.2;
   bool quiet = false;
-  std::vector<std::string> arms;  // several booms in this one process (--arms)
-  double clearance_m = 0.0;       // 0: no check between the booms
+  std::vector<std::string> arms;     // several booms in this one process (--arms)
+  double clearance_m = 0.0;          // 0: no check between the booms
   double tool_state_rate_hz = 50.0;  // bolter/tool_state with --geometry; 0: none
   bolter::services::RtOptions rt;
 };

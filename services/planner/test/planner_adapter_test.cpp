@@ -244,6 +244,76 @@ TEST(RealTime, TheStatePathDoesNotAllocate) {
   EXPECT_EQ(a.authority().last().decision, planner::AuthorityDecision::kLapsed);
 }
 
+kinematics::Boom shipped_boom() {
+  return kinematics::Boom(kinematics::load_geometry(BOLTER_PARAMS_DIR "/boom-geometry.yaml"),
+                          kinematics::load_joint_limits(BOLTER_PARAMS_DIR "/joints.yaml"));
+}
+
+// Six different rods per tick, inside every joint's limits, so that each tick's pose differs.
+void feed_rods(PlannerAdapter& a, std::uint64_t tick, std::vector<msg::ToolState>* seen) {
+  for (int j = 1; j <= 6; ++j) {
+    a.on_joint_state(state(j, tick, 0.3 + 0.05 * j + 1e-4 * static_cast<double>(tick)));
+    if (a.tool_state()) seen->push_back(*a.tool_state());
+  }
+}
+
+TEST(ToolState, TheBitsPoseOfEveryPeriodsTickIsTheForwardKinematicsOfItsSixStates) {
+  const kinematics::Boom boom = shipped_boom();
+  PlannerAdapter a(params(), boom);
+  a.set_tool_state_period(20);
+  std::vector<msg::ToolState> seen;
+  for (std::uint64_t t = 0; t <= 45; ++t) feed_rods(a, t, &seen);
+  // Ticks 0, 20 and 40, each published on the first state of the tick after it (when its six
+  // states are in), stamped on the plant's clock; 45 has no successor yet, 60 is not reached.
+  ASSERT_EQ(seen.size(), 3u);
+  for (std::size_t i = 0; i < seen.size(); ++i) {
+    const std::uint64_t tick = 20 * i;
+    EXPECT_EQ(seen[i].header().tick(), tick);
+    EXPECT_EQ(seen[i].header().stamp_ns(), kEpochNs + static_cast<std::int64_t>(tick) * 1'000'000);
+    EXPECT_EQ(seen[i].header().seq(), i + 1);
+    kinematics::Extensions rods{};
+    for (int j = 1; j <= 6; ++j)
+      rods[static_cast<std::size_t>(j - 1)] = 0.3 + 0.05 * j + 1e-4 * static_cast<double>(tick);
+    const kinematics::ToolPose expected = boom.forward(rods);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_DOUBLE_EQ(seen[i].position()[static_cast<std::size_t>(k)], expected.position_m[k]);
+      EXPECT_DOUBLE_EQ(seen[i].direction()[static_cast<std::size_t>(k)], expected.direction[k]);
+    }
+  }
+}
+
+TEST(ToolState, NoneWithoutABoomOrAPeriodOrForATickFollowedByAGap) {
+  std::vector<msg::ToolState> seen;
+  PlannerAdapter no_boom(params());
+  no_boom.set_tool_state_period(1);
+  for (std::uint64_t t = 0; t < 10; ++t) feed_rods(no_boom, t, &seen);
+  PlannerAdapter no_period(params(), shipped_boom());
+  for (std::uint64_t t = 0; t < 10; ++t) feed_rods(no_period, t, &seen);
+  EXPECT_TRUE(seen.empty());
+  // Real time: tick 21 never arrives, so tick 20's six states are not known to be complete
+  // when tick 22 comes; no pose for it.
+  PlannerAdapter gap(params(), shipped_boom());
+  gap.set_tool_state_period(20);
+  for (std::uint64_t t = 0; t <= 20; ++t) feed_rods(gap, t, &seen);
+  for (std::uint64_t t = 22; t <= 25; ++t) feed_rods(gap, t, &seen);
+  ASSERT_EQ(seen.size(), 1u);
+  EXPECT_EQ(seen[0].header().tick(), 0u);
+}
+
+TEST(ToolState, ThePoseOnTheStatePathDoesNotAllocate) {
+  PlannerAdapter a(params(), shipped_boom());
+  a.set_tool_state_period(1);
+  std::vector<msg::ToolState> seen;
+  seen.reserve(1000);
+  feed_rods(a, 0, &seen);
+  ASSERT_TRUE(bolter::testing::counter_counts());
+  EXPECT_EQ(bolter::testing::allocations_in([&] {
+              for (std::uint64_t t = 1; t < 500; ++t) feed_rods(a, t, &seen);
+            }),
+            0);
+  EXPECT_EQ(seen.size(), 499u);
+}
+
 // Authority: the adapter's use of bolter::planner::CommandAuthority (tested on its own in
 // common/planner), at the planner's tick: the setpoint tick (state k -> k + 1).
 msg::AuthorityRequest authority_request(const char* station, msg::AuthorityAction action,

@@ -23,13 +23,13 @@ const token = params.get("token");
 
 const SUBSCRIBED = ["bolter/joint_state", "bolter/reference", "bolter/setpoint",
   "bolter/controller_status", "bolter/valve_command", "bolter/heartbeat", "bolter/goal_status",
-  "bolter/authority_state", "bolter/emergency_stop"];
+  "bolter/authority_state", "bolter/emergency_stop", "bolter/tool_state"];
 const PUBLISHED = ["bolter/goal", "bolter/emergency_stop", "bolter/authority_request"];
 
 // What the page knows: the newest sample per topic (and joint), and this station's goals.
 const state = {
   connected: false, canPublish: false, joints: new Map(), heartbeats: new Map(),
-  authority: null, estop: null, goals: new Map(), lastGoalId: null, config: null,
+  authority: null, estop: null, tool: null, goals: new Map(), lastGoalId: null, config: null,
   names: { enums: new Map(), flags: [] },
 };
 const readers = new Map();  // subscription id -> {topic, reader}
@@ -123,6 +123,7 @@ function onMessage({ subscriptionId, data }) {
     case "bolter/heartbeat": state.heartbeats.set(m.service, { m, seen: performance.now() }); break;
     case "bolter/authority_state": onAuthority(m); break;
     case "bolter/emergency_stop": state.estop = m; break;
+    case "bolter/tool_state": state.tool = m; break;
     case "bolter/goal_status":
       if (state.goals.has(String(m.goal_id))) state.goals.get(String(m.goal_id)).status = m;
       break;
@@ -144,7 +145,8 @@ function publish(topic, msg) {
   return true;
 }
 
-const KIND = { move: 0, pose: 1, jog: 2, stop: 3, hold: 4 };  // enum GoalKind, in IDL order
+// enum GoalKind, in IDL order
+const KIND = { move: 0, pose: 1, jog: 2, stop: 3, hold: 4, tool_pose: 5, feed: 6 };
 function sendGoal(kind, fields, label) {
   const goalId = ++nextId;
   const goal = {
@@ -241,6 +243,38 @@ function buildControls(config) {
     }
     sendGoal("move", { target }, `move ${target.join(" ")}`);
   };
+  // The bit to a point with the feed along a direction (machine frame, m; the planner's
+  // drill-at: a straight line where it can, the feed retracted), from typed numbers.
+  const DRILL = ["x", "y", "z", "dx", "dy", "dz"];
+  const drill = el("drill");
+  DRILL.forEach((name, i) => {
+    const input = document.createElement("input");
+    input.id = `drill-${name}`;
+    input.type = "number";
+    input.step = "0.001";
+    input.title = name;
+    input.placeholder = name;
+    if (i === 5) input.value = "1";  // up: a roof hole
+    else if (i > 2) input.value = "0";
+    drill.insertBefore(input, el("drill-copy"));
+  });
+  el("drill-copy").onclick = () => {
+    if (!state.tool) return;
+    DRILL.forEach((name, i) => {
+      const v = i < 3 ? state.tool.position[i] : state.tool.direction[i - 3];
+      el(`drill-${name}`).value = v.toFixed(3);
+    });
+  };
+  el("drill-at").onclick = () => {
+    const target = [];
+    for (const name of DRILL) {
+      const v = el(`drill-${name}`).value.trim();
+      const x = Number(v);
+      if (v === "" || !Number.isFinite(x)) return showGoal(null, `${name}: '${v}' is not a number`);
+      target.push(x);
+    }
+    sendGoal("tool_pose", { target }, `drill-at ${target.join(" ")}`);
+  };
   // Jog while held, with a deadman: on press a jog of JOG_RENEW_S, renewed every JOG_RENEW_MS
   // while the button is held (the planner continues the same jog without a stop), and a stop
   // on release (or when the pointer leaves or is cancelled). A page that goes silent (closed,
@@ -324,6 +358,15 @@ function render() {
     if (!faults.length) li.className = "none";
     return li;
   }));
+  const t = state.tool;
+  if (t) {
+    const tool = el("tool");
+    const [x, y, z] = t.position, [dx, dy, dz] = t.direction;
+    tool.textContent = `x ${x.toFixed(3)}  y ${y.toFixed(3)}  z ${z.toFixed(3)} m   feed ` +
+      `${dx.toFixed(3)} ${dy.toFixed(3)} ${dz.toFixed(3)}`;
+    tool.dataset.tick = String(t.header.tick);
+    tool.dataset.value = JSON.stringify([...t.position, ...t.direction]);
+  }
   renderAuthority();
   const e = state.estop;
   const es = el("estop-state");
