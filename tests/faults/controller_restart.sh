@@ -52,7 +52,7 @@ grep -q "command_timeout_ticks: $kTimeout " "$work/joints.yaml" || fail "cannot 
 grep -q "kp: $kKp " "$work/joints.yaml" || fail "deploy/params/joints.yaml no longer has kp $kKp: update kKp"
 # The shipped real-time deployment, with its parameter file replaced and the controllers
 # restarted by the supervisor.
-sed -e "s|^params: .*|params: $work/joints.yaml|" -e "s|^transport_profile: \(.*\)|transport_profile: $src/deploy/deployments/\1|" \
+sed -e "s|^params: .*|params: $work/joints.yaml|" -e "s|^transport_profile: \(.*\)|transport_profile: $src/deploy/deployments/\1|" -e "s|^geometry: \([^ ]*\).*|geometry: $src/deploy/deployments/\1|" \
     -e 's|^    args: \[--joint, "{joint}", --mode, "{mode}"\]|&\n    restart: always|' \
     "$src/deploy/deployments/local-realtime.yaml" >"$work/deployment.yaml"
 grep -q "restart: always" "$work/deployment.yaml" || fail "cannot add the restart policy"

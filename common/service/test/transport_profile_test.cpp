@@ -86,12 +86,12 @@ TEST(TransportProfileFile, ShippedProfilesParse) {
 
 TEST(TransportProfileSettings, PerJointLayoutHasTheTwelveJointTopicsWithTheHotQos) {
   const auto a = bs::announcement_of(bs::parse_transport_profile(kLab, "p"), "x", "h", 1);
-  // 19 catalogue topics (idl/bolter.idl names them: arm_state, authority_request,
+  // 20 catalogue topics (idl/bolter.idl names them: arm_state, authority_request,
   // authority_state, controller_status, emergency_stop, goal, goal_status, heartbeat,
   // joint_state, parameter_change, plant_status, reference, run_command, run_event, run_state,
-  // setpoint, shaper_status, transport_profile, valve_command) + 6 per-joint states + 6 per-joint
-  // references.
-  EXPECT_EQ(a.settings.size(), 31u);
+  // setpoint, shaper_status, tool_state, transport_profile, valve_command) + 6 per-joint states
+  // + 6 per-joint references.
+  EXPECT_EQ(a.settings.size(), 32u);
   EXPECT_TRUE(std::is_sorted(a.settings.begin(), a.settings.end()));
   ASSERT_NE(line_of(a, "bolter/reference/3"), nullptr);
   // hot_qos reliable: control (best-effort, volatile, keep-last 1, 3 ms) made reliable.
@@ -116,7 +116,7 @@ TEST(TransportProfileSettings, KeyedLayoutPutsTheHotQosOnTheKeyedTopics) {
   bs::TransportProfile p;
   p.layout = bs::TopicLayout::kKeyed;
   const auto a = bs::announcement_of(p, "x", "h", 1);
-  EXPECT_EQ(a.settings.size(), 19u);  // the catalogue topics alone (above)
+  EXPECT_EQ(a.settings.size(), 20u);  // the catalogue topics alone (above)
   EXPECT_EQ(line_of(a, "bolter/joint_state/1"), nullptr);
   EXPECT_EQ(*line_of(a, "bolter/joint_state"),
             "bolter/joint_state reliability=best_effort durability=volatile history=keep_last(1) "
