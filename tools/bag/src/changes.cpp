@@ -6,27 +6,11 @@
 
 #include "bolter/bag/bag_tools.hpp"
 #include "bolter/recorder/sample_codec.hpp"
+#include "recorded.hpp"
 
 namespace bolter::bag {
 
 namespace {
-
-// Every sample of `topic`, decoded; a malformed one is refused naming its row.
-template <class T, class F>
-void each(const Recording& bag, const std::string& topic, F&& f) {
-  const auto* t = bag.find_topic(topic);
-  if (!t) return;
-  recorder::SampleFilter filter;
-  filter.topic_ids = {t->id};
-  bag.for_each_sample(filter, [&](const recorder::SampleView& v) {
-    T s;
-    if (!recorder::decode(v.data, s))
-      throw recorder::BagError(fmt::format("{}: {}: sample {} (row id) is not a well-formed {}",
-                                           bag.file().string(), topic, v.id, t->type_name));
-    f(s);
-    return true;
-  });
-}
 
 using Key = std::tuple<ChangeTarget, int, std::uint64_t>;  // target, joint, request id
 
@@ -57,22 +41,22 @@ std::vector<EffectiveChange> effective_changes(const Recording& bag, bool with_r
   if (with_requests && !bag.find_topic("bolter/parameter_change")) return {};
   // The first CHANGE_ACCEPTED answer of each request: status samples repeat the last answer.
   std::map<Key, std::uint64_t> accepted;
-  each<msg::ControllerStatus>(bag, "bolter/controller_status", [&](const auto& s) {
+  for_each_decoded<msg::ControllerStatus>(bag, "bolter/controller_status", [&](const auto& s) {
     if (s.change_id() != 0 && s.change_result() == msg::CHANGE_ACCEPTED)
       accepted.try_emplace(Key{ChangeTarget::kController, s.joint(), s.change_id()},
                            s.change_tick());
   });
-  each<msg::ShaperStatus>(bag, "bolter/shaper_status", [&](const auto& s) {
+  for_each_decoded<msg::ShaperStatus>(bag, "bolter/shaper_status", [&](const auto& s) {
     if (s.change_id() != 0 && s.change_result() == msg::CHANGE_ACCEPTED)
       accepted.try_emplace(Key{ChangeTarget::kShaper, s.joint(), s.change_id()}, s.change_tick());
   });
-  each<msg::PlantStatus>(bag, "bolter/plant_status", [&](const auto& s) {
+  for_each_decoded<msg::PlantStatus>(bag, "bolter/plant_status", [&](const auto& s) {
     if (s.change_id() != 0 && s.change_result() == msg::CHANGE_ACCEPTED)
       accepted.try_emplace(Key{ChangeTarget::kPlant, s.joint(), s.change_id()}, s.change_tick());
   });
   std::map<Key, msg::ParameterChange> requests;  // the first sample of each (re-sends repeat it)
   if (with_requests)                             // the answers alone need no pass over the requests
-    each<msg::ParameterChange>(bag, "bolter/parameter_change", [&](const auto& m) {
+    for_each_decoded<msg::ParameterChange>(bag, "bolter/parameter_change", [&](const auto& m) {
       requests.try_emplace(Key{target_of(m.kind()), m.joint(), m.request_id()}, m);
     });
   std::vector<EffectiveChange> out;

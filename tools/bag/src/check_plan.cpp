@@ -78,17 +78,7 @@ namespace {
 // replay ran.
 template <class T>
 void all_decode(const Recording& bag, const std::string& topic) {
-  const auto* t = bag.find_topic(topic);
-  if (!t) return;
-  recorder::SampleFilter f;
-  f.topic_ids = {t->id};
-  T s;
-  bag.for_each_sample(f, [&](const recorder::SampleView& v) {
-    if (!recorder::decode(v.data, s))
-      throw recorder::BagError(fmt::format("{}: {}: sample {} (row id) is not a well-formed {}",
-                                           bag.file().string(), topic, v.id, t->type_name));
-    return true;
-  });
+  for_each_decoded<T>(bag, topic, [](const T&) {});
 }
 
 // The deployment with one more process: `bolter-bag feed-changes RECORDING`, which sends the

@@ -13,22 +13,29 @@
 
 namespace bolter::bag {
 
-// Every sample of `topic` (none when it is not recorded); BagError for one that does not decode.
-template <class T>
-std::vector<T> samples_of(const recorder::Recording& bag, const std::string& topic) {
-  std::vector<T> out;
+// Every sample of `topic` decoded, in the recording's order, to f(const T&) (none when the
+// topic is not recorded); BagError naming the row for one that does not decode.
+template <class T, class F>
+void for_each_decoded(const recorder::Recording& bag, const std::string& topic, F&& f) {
   const auto* t = bag.find_topic(topic);
-  if (!t) return out;
-  recorder::SampleFilter f;
-  f.topic_ids = {t->id};
-  bag.for_each_sample(f, [&](const recorder::SampleView& v) {
-    T s;
+  if (!t) return;
+  recorder::SampleFilter filter;
+  filter.topic_ids = {t->id};
+  bag.for_each_sample(filter, [&](const recorder::SampleView& v) {
+    T s;  // fresh: nothing of the previous sample carries over
     if (!recorder::decode(v.data, s))
       throw recorder::BagError(fmt::format("{}: {}: sample {} (row id) is not a well-formed {}",
                                            bag.file().string(), topic, v.id, t->type_name));
-    out.push_back(std::move(s));
+    f(static_cast<const T&>(s));
     return true;
   });
+}
+
+// Every sample of `topic`, decoded (for_each_decoded).
+template <class T>
+std::vector<T> samples_of(const recorder::Recording& bag, const std::string& topic) {
+  std::vector<T> out;
+  for_each_decoded<T>(bag, topic, [&](const T& s) { out.push_back(s); });
   return out;
 }
 
