@@ -18,45 +18,34 @@ import re
 import subprocess
 import sys
 import tempfile
-import time
+
+from run_checks import Checks, launch, replay_check
 
 BUILD, SOURCE = sys.argv[1], sys.argv[2]
-LAUNCH = os.path.join(BUILD, "tools/launcher/bolter-launch")
 BAG = os.path.join(BUILD, "tools/bag/bolter-bag")
 DEPLOYMENT = "tests/system/deployments/bolting.yaml"
 HOLES = 9  # deploy/plans/roof-3x3.yaml: 3 rows x 3 holes
 MAX_MM, MAX_DEG = 2.0, 0.2  # the requirement's positioning tolerance at the bit
 HOLE_LINE = re.compile(r"plan hole (\d+) \((row \d hole \d)\): bit error ([0-9.]+) mm ([0-9.]+) deg")
 
-failures = []
-
-
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what)
-    if not cond:
-        failures.append(what)
+CHECKS = Checks("bolting plan")
+check = CHECKS.check
 
 
 with tempfile.TemporaryDirectory(prefix="bolting-") as tmp:
     run_dir = os.path.join(tmp, "run")
-    t0 = time.monotonic()
-    launch = subprocess.run(
-        [LAUNCH, DEPLOYMENT, "--scenario", "deploy/scenarios/roof-3x3.txt", "--run-dir", run_dir],
-        cwd=SOURCE, capture_output=True, text=True, timeout=1800)
-    wall = time.monotonic() - t0
-    out = launch.stdout + launch.stderr
-    print(out[-6000:])
-    print(f"lockstep run of the plan: {wall:.1f} s wall")
-    check(launch.returncode == 0, f"bolter-launch exits 0 (got {launch.returncode})")
+    run = launch(BUILD, SOURCE, [DEPLOYMENT, "--scenario", "deploy/scenarios/roof-3x3.txt",
+                                 "--run-dir", run_dir], "lockstep run of the plan")
+    check(run.returncode == 0, f"bolter-launch exits 0 (got {run.returncode})")
 
     holes = {int(m.group(1)): (m.group(2), float(m.group(3)), float(m.group(4)))
-             for m in HOLE_LINE.finditer(launch.stdout)}
+             for m in HOLE_LINE.finditer(run.stdout)}
     check(sorted(holes) == list(range(1, HOLES + 1)), f"all {HOLES} holes reported: {sorted(holes)}")
     for n, (label, mm, deg) in sorted(holes.items()):
         check(mm <= MAX_MM and deg <= MAX_DEG,
               f"hole {n} ({label}): bit error {mm} mm <= {MAX_MM}, {deg} deg <= {MAX_DEG}")
-    check(f"{HOLES} holes drilled" in launch.stdout, "the plan ran to its end")
-    check(launch.stdout.count("approach 0.9") >= HOLES and launch.stdout.count("retract 0.9") >= HOLES,
+    check(f"{HOLES} holes drilled" in run.stdout, "the plan ran to its end")
+    check(run.stdout.count("approach 0.9") >= HOLES and run.stdout.count("retract 0.9") >= HOLES,
           "each hole approached and retracted by standoff + depth (0.9 m)")
 
     bag = os.path.join(run_dir, "bolting.bag")
@@ -77,14 +66,6 @@ with tempfile.TemporaryDirectory(prefix="bolting-") as tmp:
         # 9 positioning goals plus 18 feed moves report a bit error; the positioning ones are
         # the plan's holes (the feed's are along the hole).
         check(len(recorded) >= HOLES, f"the recording holds the bit error of every hole ({len(recorded)} statuses)")
-        t1 = time.monotonic()
-        chk = subprocess.run([BAG, "--no-progress", "check", bag, "--deployment", DEPLOYMENT],
-                             cwd=SOURCE, capture_output=True, text=True, timeout=1800)
-        print(chk.stdout[-3000:] + chk.stderr[-3000:])
-        print(f"replay check: {time.monotonic() - t1:.1f} s wall")
-        check(chk.returncode == 0 and "EQUAL" in chk.stdout, f"bolter-bag check: EQUAL (exit {chk.returncode})")
+        replay_check(CHECKS, BUILD, SOURCE, bag, "--deployment", DEPLOYMENT)
 
-if failures:
-    print(f"{len(failures)} check(s) failed")
-    sys.exit(1)
-print("bolting plan: all checks passed")
+CHECKS.finish()

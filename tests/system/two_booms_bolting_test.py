@@ -24,10 +24,10 @@ import re
 import subprocess
 import sys
 import tempfile
-import time
+
+from run_checks import Checks, launch, replay_check
 
 BUILD, SOURCE = sys.argv[1], sys.argv[2]
-LAUNCH = os.path.join(BUILD, "tools/launcher/bolter-launch")
 BAG = os.path.join(BUILD, "tools/bag/bolter-bag")
 DEPLOYMENT = "tests/system/deployments/two-booms-bolting.yaml"
 SCENARIO = "deploy/scenarios/two-booms-roof.txt"
@@ -39,28 +39,18 @@ LAST_HOLES_APART_M = 1.0  # the plans' last holes: across -0.5 and +0.5 m, verti
 HOLE_LINE = re.compile(r"plan (right|left) hole (\d+) \((row \d hole \d)\): "
                        r"bit error ([0-9.]+) mm ([0-9.]+) deg")
 
-failures = []
-
-
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what)
-    if not cond:
-        failures.append(what)
+CHECKS = Checks("two booms bolting")
+check = CHECKS.check
 
 
 with tempfile.TemporaryDirectory(prefix="two-booms-bolting-") as tmp:
     run_dir = os.path.join(tmp, "run")
-    t0 = time.monotonic()
-    launch = subprocess.run([LAUNCH, DEPLOYMENT, "--scenario", SCENARIO, "--run-dir", run_dir],
-                            cwd=SOURCE, capture_output=True, text=True, timeout=1800)
-    wall = time.monotonic() - t0
-    out = launch.stdout + launch.stderr
-    print(out[-8000:])
-    print(f"lockstep run of both plans: {wall:.1f} s wall")
-    check(launch.returncode == 0, f"bolter-launch exits 0 (got {launch.returncode})")
+    run = launch(BUILD, SOURCE, [DEPLOYMENT, "--scenario", SCENARIO, "--run-dir", run_dir],
+                 "lockstep run of both plans", tail=8000)
+    check(run.returncode == 0, f"bolter-launch exits 0 (got {run.returncode})")
 
     holes = {(m.group(1), int(m.group(2))): (m.group(3), float(m.group(4)), float(m.group(5)))
-             for m in HOLE_LINE.finditer(launch.stdout)}
+             for m in HOLE_LINE.finditer(run.stdout)}
     for arm in ARMS:
         got = sorted(n for a, n in holes if a == arm)
         check(got == list(range(1, HOLES + 1)), f"{arm} boom: all {HOLES} holes reported: {got}")
@@ -68,17 +58,17 @@ with tempfile.TemporaryDirectory(prefix="two-booms-bolting-") as tmp:
         check(mm <= MAX_MM and deg <= MAX_DEG,
               f"{arm} hole {n} ({label}): bit error {mm} mm <= {MAX_MM}, {deg} deg <= {MAX_DEG}")
     for plan in ("roof-3x3.yaml", "roof-3x3-left.yaml"):
-        check(f"plan deploy/plans/{plan}: {HOLES} holes drilled" in launch.stdout,
+        check(f"plan deploy/plans/{plan}: {HOLES} holes drilled" in run.stdout,
               f"{plan} ran to its end")
     for arm in ARMS:
         approaches = len(re.findall(rf"goal \d+ \({arm}\) 'hole \d/9 [^']*: approach 0\.9'",
-                                    launch.stdout))
+                                    run.stdout))
         retracts = len(re.findall(rf"goal \d+ \({arm}\) 'hole \d/9 [^']*: retract 0\.9'",
-                                  launch.stdout))
+                                  run.stdout))
         check(approaches == HOLES and retracts == HOLES,
               f"{arm} boom: each hole approached and retracted by standoff + depth "
               f"({approaches} approaches, {retracts} retracts)")
-    check(re.search(r"': rejected", launch.stdout) is None,
+    check(re.search(r"': rejected", run.stdout) is None,
           "the planner rejected no goal of either plan")
 
     bag = os.path.join(run_dir, "run.bag")
@@ -95,16 +85,7 @@ with tempfile.TemporaryDirectory(prefix="two-booms-bolting-") as tmp:
             check(CLEARANCE_M <= least <= LAST_HOLES_APART_M + 2 * MAX_MM / 1000,
                   f"the least distance {least} m is within [{CLEARANCE_M}, "
                   f"{LAST_HOLES_APART_M + 2 * MAX_MM / 1000}] m")
-        t1 = time.monotonic()
         # The recorded deployment, parameter file and geometry: the recording alone is the test.
-        chk = subprocess.run([BAG, "--no-progress", "check", bag],
-                             cwd=SOURCE, capture_output=True, text=True, timeout=1800)
-        print(chk.stdout[-3000:] + chk.stderr[-3000:])
-        print(f"replay check: {time.monotonic() - t1:.1f} s wall")
-        check(chk.returncode == 0 and "EQUAL" in chk.stdout,
-              f"bolter-bag check: EQUAL (exit {chk.returncode})")
+        replay_check(CHECKS, BUILD, SOURCE, bag)
 
-if failures:
-    print(f"{len(failures)} check(s) failed")
-    sys.exit(1)
-print("two booms bolting: all checks passed")
+CHECKS.finish()

@@ -25,6 +25,7 @@ import tempfile
 import time
 
 import yaml
+from run_checks import Checks
 
 BUILD, SOURCE = sys.argv[1], sys.argv[2]
 LAUNCH = os.path.join(BUILD, "tools/launcher/bolter-launch")
@@ -34,13 +35,8 @@ SCENARIO = "deploy/scenarios/two-booms.txt"
 TS = 0.001  # joints.yaml's sample time
 TOL_M = 2e-3  # the positioning tolerance the machine is held to (at the bit, for its holes)
 
-failures = []
-
-
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what)
-    if not cond:
-        failures.append(what)
+CHECKS = Checks("two booms")
+check = CHECKS.check
 
 
 with open(os.path.join(SOURCE, "deploy/params/joints.yaml")) as f:
@@ -137,7 +133,7 @@ def status_positions(text):
     for line in text.splitlines():
         w = line.split()
         if len(w) > 3 and w[0] in "123456" and len(w[0]) == 1:
-            out[int(w[0])] = float(w[2])
+            out[int(w[0])] = None if w[2] == "-" else float(w[2])  # "-": none heard yet
     return [out.get(j) for j in range(1, 7)]
 
 
@@ -165,8 +161,13 @@ try:
     got = status_positions(left.stdout)
     check(all(g is not None and abs(g - w) <= TOL_M for g, w in zip(got, poses["drill"])),
           f"the left boom is at its drill pose: {got}")
-    right = subprocess.run([CONSOLE, "--arm", "right", "status"], cwd=SOURCE, capture_output=True,
-                           text=True, timeout=60)
+    # A console that has just joined shows what it has heard: first its boom's plant.
+    with tempfile.NamedTemporaryFile("w", suffix=".txt", delete=False) as f:
+        f.write("wait-services right.plant_emulator right.planner timeout 20\nwait 0.5\nstatus\n")
+        commands = f.name
+    right = subprocess.run([CONSOLE, "--arm", "right", "--file", commands], cwd=SOURCE,
+                           capture_output=True, text=True, timeout=60)
+    os.unlink(commands)
     print(right.stdout[-2500:], right.stderr[-800:])
     got = status_positions(right.stdout)
     check(right.returncode == 0 and all(g is not None and abs(g - w) <= 1e-3
@@ -181,5 +182,4 @@ finally:
     except subprocess.TimeoutExpired:
         live.kill()
 
-print(f"{len(failures)} failure(s)" if failures else "all checks passed")
-sys.exit(1 if failures else 0)
+CHECKS.finish()

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "chain.hpp"
 
@@ -83,6 +85,14 @@ Geometry mirrored(const Geometry& g) {
     t.reference_angle_rad = -t.reference_angle_rad;
   }
   return m;
+}
+
+Geometry boom_geometry(const Geometry& first, std::size_t index) {
+  if (index > 1)
+    throw std::invalid_argument("boom " + std::to_string(index) +
+                                ": a machine has two booms (0: the geometry file's, 1: its mirror "
+                                "image)");
+  return index == 0 ? first : mirrored(first);
 }
 
 }  // namespace bolter::kinematics

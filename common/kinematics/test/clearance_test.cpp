@@ -153,3 +153,15 @@ TEST(Separation, ABoomAndItsMirrorStraightAheadAreTwicePivotsOffsetApart) {
   ASSERT_LT(nearest_y, 0.0) << "the right boom stays right of the centre plane";
   EXPECT_NEAR(closer.distance_m, -2.0 * nearest_y, 1e-9);
 }
+
+TEST(BoomGeometry, TheFirstBoomIsTheFilesAndTheSecondItsMirrorImage) {
+  const bk::Boom right = bk::test::shipped_boom();
+  const bk::Extensions s = right.middle();
+  const bk::Boom first(bk::boom_geometry(right.geometry(), 0), right.limits());
+  const bk::Boom second(bk::boom_geometry(right.geometry(), 1), right.limits());
+  // The first poses exactly as the file's boom; the second as its reflection in y = 0.
+  EXPECT_EQ(first.forward(s).position_m, right.forward(s).position_m);
+  const Vector3d p = right.forward(s).position_m;
+  EXPECT_LT((second.forward(s).position_m - Vector3d(p.x(), -p.y(), p.z())).norm(), 1e-12);
+  EXPECT_THROW((void)bk::boom_geometry(right.geometry(), 2), std::invalid_argument);
+}

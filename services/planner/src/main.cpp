@@ -183,8 +183,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> arms = opt.arms;
   if (arms.empty()) arms.emplace_back();  // the participant's own (plain names, or --arm's)
   std::vector<std::optional<bolter::kinematics::Boom>> booms(arms.size(), boom);
-  if (boom && arms.size() == 2)
-    booms[1].emplace(bolter::kinematics::mirrored(boom->geometry()), boom->limits());
+  for (std::size_t i = 1; boom && i < arms.size(); ++i)
+    booms[i].emplace(bolter::kinematics::boom_geometry(boom->geometry(), i), boom->limits());
 
   bt::ShutdownSignal shutdown;  // before any thread
   spdlog::info("{}", bolter::services::describe(bolter::services::apply_rt_options(opt.rt)));

@@ -68,7 +68,8 @@ ClearanceResult recorded_clearance(const Recording& bag, const Progress& progres
   // Which one does not matter here: reflecting both booms in y = 0 swaps the two
   // assignments and keeps every distance.
   const kinematics::Geometry g = kinematics::parse_geometry(*geometry_text, "geometry.yaml");
-  const kinematics::Boom first(g, limits), second(kinematics::mirrored(g), limits);
+  const kinematics::Boom first(kinematics::boom_geometry(g, 0), limits),
+      second(kinematics::boom_geometry(g, 1), limits);
   const auto a = poses(bag, transport::arm_topic(r.arms[0], "bolter/joint_state"));
   const auto b = poses(bag, transport::arm_topic(r.arms[1], "bolter/joint_state"));
   std::uint64_t done = 0;

@@ -127,6 +127,21 @@ namespace {
 // file's limits, before anything starts.
 std::map<std::string, bolter::bolting::Plan> load_checked_plans(const bl::Scenario& sc,
                                                                 const bl::Deployment& dep) {
+  // The planner's geometry and the booms it plans for, in its --arms order.
+  std::string geometry;
+  std::vector<std::string> planner_arms;
+  for (const auto& p : dep.processes) {
+    if (fs::path(p.service).filename() != "bolter-planner") continue;
+    for (std::size_t i = 0; i + 1 < p.args.size(); ++i) {
+      if (p.args[i] == "--geometry")
+        geometry = p.args[i + 1] == "{geometry}" ? dep.geometry.string() : p.args[i + 1];
+      if (p.args[i] == "--arms")  // CLI11's list: "a,b" and repeated options alike
+        for (std::size_t at = 0, comma = 0; comma != std::string::npos; at = comma + 1) {
+          comma = p.args[i + 1].find(',', at);
+          planner_arms.push_back(p.args[i + 1].substr(at, comma - at));
+        }
+    }
+  }
   std::map<std::string, bolter::bolting::Plan> plans;
   for (const auto& step : sc.steps) {
     if (step.plan.empty()) continue;
@@ -137,20 +152,6 @@ std::map<std::string, bolter::bolting::Plan> load_checked_plans(const bl::Scenar
                               "runs bolting plans in real time)");
     if (dep.params.empty())
       throw bl::ScenarioError(where + ": a plan needs the deployment's parameter file (params)");
-    std::string geometry;
-    std::vector<std::string> planner_arms;
-    for (const auto& p : dep.processes) {
-      if (fs::path(p.service).filename() != "bolter-planner") continue;
-      for (std::size_t i = 0; i + 1 < p.args.size(); ++i) {
-        if (p.args[i] == "--geometry")
-          geometry = p.args[i + 1] == "{geometry}" ? dep.geometry.string() : p.args[i + 1];
-        if (p.args[i] == "--arms")  // CLI11's list: "a,b" and repeated options alike
-          for (std::size_t at = 0, comma = 0; comma != std::string::npos; at = comma + 1) {
-            comma = p.args[i + 1].find(',', at);
-            planner_arms.push_back(p.args[i + 1].substr(at, comma - at));
-          }
-      }
-    }
     if (geometry.empty())
       throw bl::ScenarioError(where +
                               ": a plan needs tool-space goals: the deployment's planner "
@@ -166,11 +167,12 @@ std::map<std::string, bolter::bolting::Plan> load_checked_plans(const bl::Scenar
             fmt::format("the plan is for the {} boom (its 'boom' key), the "
                         "line runs it on '{}'",
                         plan.boom, step.arm));
-      auto g = bolter::kinematics::load_geometry(geometry);
-      if (index != planner_arms.end() && index != planner_arms.begin())
-        g = bolter::kinematics::mirrored(g);  // the planner's second boom (services/planner)
+      const auto boom_index =
+          step.arm.empty() ? 0 : static_cast<std::size_t>(index - planner_arms.begin());
       const bolter::kinematics::Boom boom(
-          g, bolter::kinematics::load_joint_limits(dep.params.string()));
+          bolter::kinematics::boom_geometry(bolter::kinematics::load_geometry(geometry),
+                                            boom_index),
+          bolter::kinematics::load_joint_limits(dep.params.string()));
       bolter::bolting::check(plan, boom);
       plans.emplace(step.arm, std::move(plan));
     } catch (const std::exception& e) {

@@ -27,8 +27,8 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& fi
   std::string raw;
   int line_no = 0;
   bool ended = false;
-  bool planned = false;             // a plan line has been read: only plans, confirms, end follow
-  std::set<std::string> plan_arms;  // the arms with a plan ("": the one boom)
+  // The arms with a plan ("": the one boom); after the first, only plans, confirms, end follow.
+  std::set<std::string> plan_arms;
   double last_time = 0.0;
   while (std::getline(in, raw)) {
     ++line_no;
@@ -59,7 +59,6 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& fi
                            : fmt::format("a second plan line for '{}' (a scenario runs one "
                                          "bolting plan per boom)",
                                          l.arm));
-      planned = true;
       const std::filesystem::path p = l.plan;
       st.plan = (p.is_relative() ? file.parent_path() / p : p).lexically_normal();
       sc.steps.push_back(st);
@@ -76,7 +75,7 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& fi
       sc.steps.push_back(st);
       continue;
     }
-    if (planned)
+    if (!plan_arms.empty())
       fail(file, line_no,
            "a goal after the plan line (the plan runs to its last hole: only confirm lines and "
            "end may follow it)");

@@ -63,6 +63,12 @@ export function enumName(type, v) {
   const n = state.names.enums.get(type)?.get(Number(v));
   return n ? n.replace(/^[A-Z]+_/, "").toLowerCase() : String(v);
 }
+// The value of enum `type`'s constant `name` (its IDL name, "GOAL_TOOL_POSE"): what a message
+// written here carries, from the IDL the bridge serves rather than a copy of its order.
+function enumValue(type, name) {
+  for (const [v, n] of state.names.enums.get(type) ?? []) if (n === name) return v;
+  throw new Error(`${type} has no ${name} in the bridge's IDL`);
+}
 function flagNames(flags) {
   return state.names.flags.filter((f) => flags & f.bit).map((f) => f.name);
 }
@@ -145,12 +151,14 @@ function publish(topic, msg) {
   return true;
 }
 
-// enum GoalKind, in IDL order
-const KIND = { move: 0, pose: 1, jog: 2, stop: 3, hold: 4, tool_pose: 5, feed: 6 };
+// The goal kinds this page sends, by their GoalKind constants.
+const KIND = { move: "GOAL_MOVE_JOINTS", pose: "GOAL_NAMED_POSE", jog: "GOAL_JOG",
+  stop: "GOAL_STOP", tool_pose: "GOAL_TOOL_POSE" };
 function sendGoal(kind, fields, label) {
   const goalId = ++nextId;
   const goal = {
-    header: header(), goal_id: goalId, kind: KIND[kind], target: [0, 0, 0, 0, 0, 0],
+    header: header(), goal_id: goalId, kind: enumValue("GoalKind", KIND[kind]),
+    target: [0, 0, 0, 0, 0, 0],
     pose_name: "", jog_joint: 0, jog_velocity: 0, jog_duration_s: 0, duration_s: 0,
     source: station, ...fields,
   };
@@ -165,12 +173,14 @@ function sendGoal(kind, fields, label) {
 // volatile: a request before the planner matched is lost), as the console does.
 let pendingAuthority = null;
 function sendAuthority(action) {
-  const ids = { request: 0, release: 1, keepalive: 2 };  // enum AuthorityAction, in IDL order
+  const ids = { request: "AUTHORITY_REQUEST", release: "AUTHORITY_RELEASE",
+    keepalive: "AUTHORITY_KEEPALIVE" };  // AuthorityAction constants
   const id = action === "keepalive" ? ++nextId : pendingAuthority?.action === action
     ? pendingAuthority.id : ++nextId;
   if (action !== "keepalive") pendingAuthority = { action, id, until: performance.now() + 5000 };
   publish("bolter/authority_request",
-    { header: header(), station, action: ids[action], request_id: id });
+    { header: header(), station, action: enumValue("AuthorityAction", ids[action]),
+      request_id: id });
 }
 function onAuthority(m) {
   state.authority = m;

@@ -41,4 +41,9 @@ Separation separation(const Links& a, const Links& b);
 // axis) turning the other way. forward(mirrored) is forward(geometry) reflected.
 Geometry mirrored(const Geometry& g);
 
+// A machine's boom by its place in the machine's list of booms (the planner's --arms order):
+// the first (0) is the geometry file's boom, the second (1) its mirror image. Throws
+// std::invalid_argument for another index: a machine has two booms.
+Geometry boom_geometry(const Geometry& first, std::size_t index);
+
 }  // namespace bolter::kinematics
