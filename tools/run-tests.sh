@@ -73,12 +73,12 @@ if [ $asan = 1 ]; then
   export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
   export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$root/tools/sanitizers/lsan.supp}
   # Tests labelled "timing" assert real-time behaviour that a Debug+ASan build cannot keep up
-  # with on two cores, and "long" ones run minutes of plant time that it would take several
-  # times as long over; the main stage runs them.
+  # with on two cores, "long" ones run minutes of plant time that it would take several times
+  # as long over, and "heavy" ones run a whole two-boom machine alone; the main stage runs them.
   # Built with clang, so that every target is also compiled by the second compiler with
   # warnings as errors (clang's diagnostics do not depend on the optimisation level, unlike
   # GCC's: the main stage's GCC build covers those); the fuzz stage uses clang too.
-  [ ${#ctest_args[@]} -gt 0 ] || ctest_args=(-LE "timing|long")
+  [ ${#ctest_args[@]} -gt 0 ] || ctest_args=(-LE "timing|long|heavy")
   stage "asan+ubsan (clang)" build-asan -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
     -DCMAKE_BUILD_TYPE=Debug -DBOLTER_SANITIZE=ON -DBOLTER_WERROR=ON -DBOLTER_BUILD_BENCHMARKS=OFF
 fi

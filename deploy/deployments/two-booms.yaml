@@ -9,7 +9,7 @@ domain: 0
 mode: lockstep
 vendor: cyclone
 params: ../params/joints.yaml
-geometry: ../params/boom-geometry.yaml   # the right boom's; the left one is its mirror image
+geometry: ../params/boom-geometry.yaml   # both booms' (its `booms:`: the left the right's mirror)
 transport_profile: ../profiles/default.yaml
 ready_timeout_s: 30
 shutdown_timeout_s: 5

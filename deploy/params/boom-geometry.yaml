@@ -1,7 +1,8 @@
 # Kinematic geometry of the bolter's boom (bolter::kinematics, see common/kinematics/README.md).
-# A typical two-boom roof bolter in a roadway 5 m wide and 3.5 m high; this file is the RIGHT boom
-# (the one the six joints of joints.yaml drive). The left boom is its mirror image in the plane
-# y = 0. Lengths in metres, angles in degrees.
+# A typical two-boom roof bolter in a roadway 5 m wide and 3.5 m high. The file describes one boom
+# (the one the six joints of joints.yaml drive) as the RIGHT boom; `booms:` at the end places the
+# machine's booms, the left one the right's mirror image in the plane y = 0. Lengths in metres,
+# angles in degrees.
 #
 # Machine frame: origin on the floor on the carrier's centreline, below the front edge of its
 # deck; x forward (towards the face), y left, z up. Roadway: ribs at y = +-2.5 m, roof at z = 3.5 m
@@ -82,3 +83,11 @@ joints:
                                                       # -25 / +31.5 deg at the limits
   drill_feed:
     stroke_m: 1.10         # joints.yaml / Table 1; the rod extension is the bit's travel (1:1)
+
+# The machine's booms, by the names their arms run under (a deployment's `arms`, a plan's `boom`,
+# the planner's --arms): each a copy of the boom above, `mirror: true` reflected in y = 0, and
+# `swing_pivot_m: [x, y, z]` (machine frame) if its bracket sits elsewhere than that (mirrored)
+# boom's. A one-boom deployment (no arm names) runs the first.
+booms:
+  right: {}              # the boom described above
+  left: {mirror: true}   # assumption: the two booms' brackets symmetric about the centreline

@@ -7,7 +7,7 @@
 # front edge of the deck, on the carrier's centreline).
 version: 1
 description: 3 x 3 roof pattern, left half of a 5 m x 3.5 m roadway, one set-up
-boom: left             # the left boom: the right one's mirror image (boom-geometry.yaml)
+boom: left             # boom-geometry.yaml's left boom (the right one's mirror image)
 
 roadway:
   width_m: 5.0         # the requirement's roadway: 5 m wide,

@@ -7,7 +7,7 @@
 # front edge of the deck, on the carrier's centreline).
 version: 1
 description: 3 x 3 roof pattern, right half of a 5 m x 3.5 m roadway, one set-up
-boom: right            # the boom of boom-geometry.yaml (the left boom is its mirror image)
+boom: right            # boom-geometry.yaml's right boom
 
 roadway:
   width_m: 5.0         # the requirement's roadway: 5 m wide,

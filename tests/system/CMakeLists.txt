@@ -105,9 +105,12 @@ set_tests_properties(system.two_booms_bolting PROPERTIES RUN_SERIAL TRUE)
 # The machine's two booms (deploy/deployments/two-booms.yaml, 19 processes) in one lockstep run:
 # each boom at its own goals' targets and never at the other's, every tick recorded, and the
 # replay check EQUAL (two_booms_test.py). 11 s of plant time, run twice; alone, so that its 19
-# processes do not starve another test (nor it them) on two cores.
+# processes do not starve another test (nor it them) on two cores. Labelled "heavy": a
+# Debug+ASan build of 19 processes takes three and a half minutes alone over it, so the
+# sanitizer stage leaves it out (the multi-arm planner, recorder, replay and launcher code runs
+# there in their unit tests, and every binary in the single-boom system tests).
 bolter_add_dds_test(system.two_booms
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/two_booms_test.py
           ${PROJECT_BINARY_DIR} ${BOLTER_SOURCE_DIR}
-  LABELS system TIMEOUT 900)
+  LABELS system heavy TIMEOUT 900)
 set_tests_properties(system.two_booms PROPERTIES RUN_SERIAL TRUE)

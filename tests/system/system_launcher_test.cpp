@@ -214,3 +214,62 @@ TEST(Launcher, MalformedScenarioAndMissingFilesAreRejected) {
   EXPECT_THAT(r.output, HasSubstr("--run-dir '/proc/bolter-no-such/run': cannot create it"));
   EXPECT_THAT(r.output, ::testing::Not(HasSubstr("started")));
 }
+
+// A scenario's bolting plans are checked before anything starts, through the boom that drills
+// each: the geometry file's boom of the line's arm. Refused, naming the scenario line: a plan for
+// the other boom, and the shipped left plan on a machine whose left boom is mounted 3 m further
+// back (its `booms:` placement; the plan's holes are out of that boom's reach, though in the
+// mirror image's, which system.two_booms_bolting drills).
+TEST(Launcher, MalformedPlansAreRefusedNamingTheLineBeforeAnythingStarts) {
+  const auto dir = fresh_dir("bad-plans");
+  const auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  };
+  const auto deploy = kSourceDir / "deploy";
+  std::string geometry = slurp(deploy / "params/boom-geometry.yaml");
+  const std::string left = "left: {mirror: true}";
+  ASSERT_NE(geometry.find(left), std::string::npos) << "the shipped file places its left boom";
+  const std::string setback = write(
+      "setback.yaml", geometry.replace(geometry.find(left), left.size(),
+                                       "left: {mirror: true, swing_pivot_m: [-2.70, 1.00, 1.20]}"));
+  std::string dep = slurp(kSystemDir / "deployments/two-booms-bolting.yaml");
+  for (const std::string key : {"params: ", "geometry: ", "transport_profile: "}) {
+    const auto at = dep.find("\n" + key) + 1 + key.size();
+    const auto end = dep.find_first_of(" \n", at);
+    const fs::path file =
+        fs::weakly_canonical(kSystemDir / "deployments" / dep.substr(at, end - at));
+    dep.replace(at, end - at, key == "geometry: " ? setback : file.string());
+  }
+  const std::string setback_dep = write("setback-booms.yaml", dep);
+  const auto plan = [&](const std::string& f) { return (deploy / "plans" / f).string(); };
+
+  auto r =
+      launch("two-booms-bolting.yaml",
+             "--scenario " + write("swapped.txt", fmt::format("0 pose drill\n6 right: plan {}\n"
+                                                              "6 right: confirm\n20 end\n",
+                                                              plan("roof-3x3-left.yaml"))));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("swapped.txt:2: the plan is for the left boom (its 'boom' key), "
+                                  "the line runs it on the right boom"));
+  EXPECT_THAT(r.output, ::testing::Not(HasSubstr("started")));
+
+  r = run(fmt::format("{} {} --scenario {}", kLaunch, setback_dep,
+                      write("setback.txt", fmt::format("0 pose drill\n6 left: plan {}\n"
+                                                       "6 left: confirm\n20 end\n",
+                                                       plan("roof-3x3-left.yaml")))));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, ::testing::ContainsRegex(
+                            "setback.txt:2: .*roof-3x3-left.yaml:[0-9]+: hole 1 \\(row 1 hole 1\\) "
+                            "is outside the workspace"));
+  EXPECT_THAT(r.output, ::testing::Not(HasSubstr("started")));
+  // The right boom of that machine is where it was: its plan passes (--check: validated, nothing
+  // started).
+  r = run(fmt::format("{} {} --check --scenario {}", kLaunch, setback_dep,
+                      write("right.txt", fmt::format("0 pose drill\n6 right: plan {}\n"
+                                                     "6 right: confirm\n20 end\n",
+                                                     plan("roof-3x3.yaml")))));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("scenario valid"));
+  fs::remove_all(dir);
+}

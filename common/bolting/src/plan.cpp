@@ -112,8 +112,9 @@ Plan parse_plan(std::string_view yaml_text, const std::string& source) {
     r.fail(root["version"], "plan.version: only version 1 is known");
   Plan p;
   p.source = source;
-  // The boom that drills it: the right one (boom-geometry.yaml) or the left (its mirror
-  // image). On a two-boom machine the launcher holds it against the arm the plan is run on.
+  // The boom that drills it, right or left: the machine geometry file's boom of that name
+  // (boom-geometry.yaml's `booms:`). The console and the launcher hold it against the boom they
+  // run the plan on.
   p.boom = r.word(root, "boom", "plan", {"right", "left"});
 
   const YAML::Node road = r.child(root, "roadway", "plan");

@@ -145,7 +145,7 @@ TEST(PlanCheck, TheLeftBoomsPlanIsTheRightOnesMirrorImageAndInsideTheMirroredBoo
         << i;
     EXPECT_EQ(left.holes[i].rib_hole, right.holes[i].rib_hole) << i;
   }
-  // The left boom is the shipped geometry's mirror image (the planner's second boom).
+  // The left boom: the shipped geometry file's left boom is its right one's mirror image.
   const kinematics::Boom right_boom = shipped_boom();
   const kinematics::Boom left_boom(kinematics::mirrored(right_boom.geometry()),
                                    right_boom.limits());

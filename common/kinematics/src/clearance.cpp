@@ -87,12 +87,25 @@ Geometry mirrored(const Geometry& g) {
   return m;
 }
 
-Geometry boom_geometry(const Geometry& first, std::size_t index) {
-  if (index > 1)
-    throw std::invalid_argument("boom " + std::to_string(index) +
-                                ": a machine has two booms (0: the geometry file's, 1: its mirror "
-                                "image)");
-  return index == 0 ? first : mirrored(first);
+Geometry boom_geometry(const Geometry& file, std::string_view name) {
+  const auto& booms = file.booms;
+  const auto it = name.empty()
+                      ? booms.begin()
+                      : std::find_if(booms.begin(), booms.end(),
+                                     [&](const BoomPlacement& b) { return b.name == name; });
+  if (it == booms.end())
+    throw GeometryError(file.source + ": no boom '" + std::string(name) +
+                        "' (booms: " + boom_names(file) + ")");
+  Geometry g = it->mirror ? mirrored(file) : file;
+  if (it->swing_pivot_m) g.swing_pivot_m = *it->swing_pivot_m;
+  g.booms.clear();
+  return g;
+}
+
+std::string boom_names(const Geometry& file) {
+  std::string out;
+  for (const auto& b : file.booms) out += (out.empty() ? "" : ", ") + b.name;
+  return out.empty() ? "none" : out;
 }
 
 }  // namespace bolter::kinematics

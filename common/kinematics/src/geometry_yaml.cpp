@@ -2,6 +2,7 @@
 // every mounting triangle closed over its cylinder's whole stroke. Errors name the file and key.
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -128,9 +129,49 @@ CylinderTriangle read_prismatic(const Reader& r, const YAML::Node& n, const std:
   return t;
 }
 
+// A boom's name as an arm's: 1..16 of [a-z0-9_], a letter first (common/transport's rule for
+// the topic segment bolter/ARM/..., which this library cannot include: it has no DDS).
+bool is_boom_name(const std::string& n) {
+  if (n.empty() || n.size() > 16 || n[0] < 'a' || n[0] > 'z') return false;
+  return std::all_of(n.begin(), n.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+  });
+}
+
+std::vector<BoomPlacement> read_booms(const Reader& r, const YAML::Node& booms) {
+  if (!booms) return {{"right", false, std::nullopt}, {"left", true, std::nullopt}};
+  if (!booms.IsMap() || booms.size() == 0)
+    r.fail("booms", "must be a mapping of at least one boom name to its placement");
+  std::vector<BoomPlacement> out;
+  for (const auto& kv : booms) {
+    const std::string name = kv.first.IsScalar() ? kv.first.as<std::string>() : std::string{};
+    if (!is_boom_name(name))
+      r.fail("booms",
+             "'" + name + "' is not a boom's name (1..16 of a-z, 0-9 and _, a letter first)");
+    const std::string w = "booms." + name;
+    for (const auto& b : out)
+      if (b.name == name) r.fail(w, "named twice");
+    BoomPlacement p{name, false, std::nullopt};
+    const YAML::Node n = kv.second;
+    if (n.IsNull()) {
+      out.push_back(std::move(p));
+      continue;
+    }
+    r.only(n, {"mirror", "swing_pivot_m"}, w);
+    if (const YAML::Node m = n["mirror"]) {
+      if (!m.IsScalar() || (m.Scalar() != "true" && m.Scalar() != "false"))
+        r.fail(w + ".mirror", "must be true or false");
+      p.mirror = m.Scalar() == "true";
+    }
+    if (n["swing_pivot_m"]) p.swing_pivot_m = r.vector(n, "swing_pivot_m", w);
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
 Geometry parse(const YAML::Node& root, const std::string& source) {
   const Reader r(source);
-  r.only(root, {"version", "description", "base", "boom", "feed", "joints"}, "");
+  r.only(root, {"version", "description", "base", "boom", "feed", "joints", "booms"}, "");
   if (r.number(root, "version", "") != 1.0) r.fail("version", "must be 1");
   Geometry g;
   g.source = source;
@@ -163,6 +204,7 @@ Geometry parse(const YAML::Node& root, const std::string& source) {
     r.fail("feed.positioning_extension_m",
            "must be within drill_feed's stroke [0, " + Reader::fmt(feed_stroke) + "]");
   }
+  g.booms = read_booms(r, root["booms"]);
   return g;
 }
 

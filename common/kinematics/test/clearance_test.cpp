@@ -19,20 +19,23 @@ namespace {
 
 bk::Segment seg(Vector3d a, Vector3d b) { return {std::move(a), std::move(b)}; }
 
-// Independent of the closed form: the least distance over a grid of both parameters, then
-// refined around the best cell (the squared distance is convex in (s, t)).
+// Independent of the closed form: the least distance over a grid of both parameters, refined
+// around the best cell again and again (the squared distance is convex in (s, t), so the
+// minimum stays inside the two cells around the best point). Eight rounds of 41 x 41 points
+// shrink the cell from 1/40 to 1/40 * 0.1^7 = 2.5e-9 of the segments' parameters.
 double brute_force(const bk::Segment& p, const bk::Segment& q) {
-  double best = std::numeric_limits<double>::infinity(), bs = 0, bt = 0, step = 1.0 / 200;
-  for (int round = 0; round < 4; ++round) {
-    const double s0 = bs, t0 = bt, span = round == 0 ? 0.5 : step * 2;
-    for (int i = -100; i <= 100; ++i)
-      for (int j = -100; j <= 100; ++j) {
-        const double s = std::clamp((round == 0 ? 0.5 : s0) + span * i / 100.0, 0.0, 1.0);
-        const double t = std::clamp((round == 0 ? 0.5 : t0) + span * j / 100.0, 0.0, 1.0);
+  constexpr int kHalf = 20;
+  double best = std::numeric_limits<double>::infinity(), bs = 0.5, bt = 0.5, span = 0.5;
+  for (int round = 0; round < 8; ++round) {
+    const double s0 = bs, t0 = bt;
+    for (int i = -kHalf; i <= kHalf; ++i)
+      for (int j = -kHalf; j <= kHalf; ++j) {
+        const double s = std::clamp(s0 + span * i / kHalf, 0.0, 1.0);
+        const double t = std::clamp(t0 + span * j / kHalf, 0.0, 1.0);
         const double d = ((p.a + s * (p.b - p.a)) - (q.a + t * (q.b - q.a))).norm();
         if (d < best) best = d, bs = s, bt = t;
       }
-    step = span / 100.0;
+    span = 2 * span / kHalf;  // two cells of this round's grid either side of the best point
   }
   return best;
 }
@@ -154,14 +157,50 @@ TEST(Separation, ABoomAndItsMirrorStraightAheadAreTwicePivotsOffsetApart) {
   EXPECT_NEAR(closer.distance_m, -2.0 * nearest_y, 1e-9);
 }
 
-TEST(BoomGeometry, TheFirstBoomIsTheFilesAndTheSecondItsMirrorImage) {
-  const bk::Boom right = bk::test::shipped_boom();
-  const bk::Extensions s = right.middle();
-  const bk::Boom first(bk::boom_geometry(right.geometry(), 0), right.limits());
-  const bk::Boom second(bk::boom_geometry(right.geometry(), 1), right.limits());
-  // The first poses exactly as the file's boom; the second as its reflection in y = 0.
-  EXPECT_EQ(first.forward(s).position_m, right.forward(s).position_m);
-  const Vector3d p = right.forward(s).position_m;
-  EXPECT_LT((second.forward(s).position_m - Vector3d(p.x(), -p.y(), p.z())).norm(), 1e-12);
-  EXPECT_THROW((void)bk::boom_geometry(right.geometry(), 2), std::invalid_argument);
+TEST(BoomGeometry, EachBoomIsTheFilesBoomPlacedAsItsEntrySays) {
+  // The shipped file has no booms: its right boom is the file's own, its left the mirror image.
+  const bk::Boom file = bk::test::shipped_boom();
+  const bk::Geometry& g = file.geometry();
+  const bk::Extensions s = file.middle();
+  const bk::Boom right(bk::boom_geometry(g, "right"), file.limits());
+  const bk::Boom left(bk::boom_geometry(g, "left"), file.limits());
+  const bk::Boom first(bk::boom_geometry(g, ""), file.limits());  // a one-boom machine's
+  const Vector3d p = file.forward(s).position_m;
+  EXPECT_EQ(right.forward(s).position_m, p);
+  EXPECT_EQ(first.forward(s).position_m, p);
+  EXPECT_LT((left.forward(s).position_m - Vector3d(p.x(), -p.y(), p.z())).norm(), 1e-12);
+  EXPECT_TRUE(bk::boom_geometry(g, "left").booms.empty());
+  try {
+    (void)bk::boom_geometry(g, "centre");
+    ADD_FAILURE() << "a boom the file does not have";
+  } catch (const bk::GeometryError& e) {
+    EXPECT_NE(std::string(e.what()).find("no boom 'centre' (booms: right, left)"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(BoomGeometry, ABoomsOwnSwingPivotMovesItsWholeChainByTheOffset) {
+  // A machine whose left boom is mounted 0.4 m further back and 0.1 m higher than the right's
+  // mirror image: the chain from the swing pivot on is the same rigid chain, so every pose of
+  // the left boom is the mirror image's translated by that offset, and the feed direction is
+  // the mirror image's.
+  bk::Geometry g = bk::test::shipped_boom().geometry();
+  const Vector3d mirror_pivot(g.swing_pivot_m.x(), -g.swing_pivot_m.y(), g.swing_pivot_m.z());
+  const Vector3d offset(-0.4, 0.0, 0.1);
+  g.booms = {{"right", false, std::nullopt}, {"left", true, mirror_pivot + offset}};
+  const bk::Limits limits = bk::test::shipped_boom().limits();
+  const bk::Boom mirror(bk::mirrored(g), limits), left(bk::boom_geometry(g, "left"), limits);
+  std::mt19937 rng(11);
+  for (int n = 0; n < 20; ++n) {
+    bk::Extensions s{};
+    for (int j = 0; j < bk::kJointCount; ++j) {
+      const auto& l = limits[static_cast<std::size_t>(j)];
+      s[static_cast<std::size_t>(j)] =
+          std::uniform_real_distribution<double>(l.min_m, l.max_m)(rng);
+    }
+    const bk::ToolPose m = mirror.forward(s), q = left.forward(s);
+    EXPECT_LT((q.position_m - (m.position_m + offset)).norm(), 1e-12) << n;
+    EXPECT_LT((q.direction - m.direction).norm(), 1e-12) << n;
+  }
 }

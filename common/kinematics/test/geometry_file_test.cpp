@@ -197,3 +197,44 @@ TEST(GeometryFile, JointLimitsRefuseAJointsFileWithOtherNames) {
     EXPECT_NE(msg.find("boom_swing"), std::string::npos) << msg;
   }
 }
+
+TEST(GeometryFile, WithoutBoomsTheMachineHasTheRightBoomAndItsMirrorImage) {
+  const bk::Geometry g = bk::test::hand_geometry();
+  ASSERT_EQ(g.booms.size(), 2u);
+  EXPECT_EQ(g.booms[0].name, "right");
+  EXPECT_FALSE(g.booms[0].mirror);
+  EXPECT_EQ(g.booms[1].name, "left");
+  EXPECT_TRUE(g.booms[1].mirror);
+  EXPECT_FALSE(g.booms[0].swing_pivot_m || g.booms[1].swing_pivot_m);
+}
+
+TEST(GeometryFile, BoomsAreReadInTheirOrderWithTheirPlacements) {
+  const bk::Geometry g = bk::parse_geometry(
+      hand_geometry_yaml() +
+          "booms:\n  front: ~\n  rear: {mirror: true, swing_pivot_m: [-0.5, 1.25, 1.0]}\n"
+          "  spare: {mirror: false}\n",
+      "machine.yaml");
+  ASSERT_EQ(g.booms.size(), 3u);
+  EXPECT_EQ(g.booms[0].name, "front");
+  EXPECT_FALSE(g.booms[0].mirror);
+  EXPECT_EQ(g.booms[1].name, "rear");
+  EXPECT_TRUE(g.booms[1].mirror);
+  ASSERT_TRUE(g.booms[1].swing_pivot_m);
+  EXPECT_EQ(*g.booms[1].swing_pivot_m, Eigen::Vector3d(-0.5, 1.25, 1.0));
+  EXPECT_EQ(g.booms[2].name, "spare");
+  EXPECT_FALSE(g.booms[2].mirror);
+}
+
+TEST(GeometryFile, RefusesBadBooms) {
+  const std::string y = hand_geometry_yaml();
+  expect_refused(y + "booms: {}\n", "booms", "at least one boom");
+  expect_refused(y + "booms: [right, left]\n", "booms", "mapping");
+  expect_refused(y + "booms: {Right: {}}\n", "booms", "not a boom's name");
+  expect_refused(y + "booms: {right: {}, right: {mirror: true}}\n", "booms.right", "twice");
+  expect_refused(y + "booms: {left: {mirror: yes}}\n", "booms.left.mirror", "true or false");
+  expect_refused(y + "booms: {left: {mirrored: true}}\n", "booms.left.mirrored", "unknown key");
+  expect_refused(y + "booms: {left: {swing_pivot_m: [0, 1]}}\n", "booms.left.swing_pivot_m",
+                 "three numbers");
+  expect_refused(y + "booms: {left: {swing_pivot_m: [0, .nan, 1]}}\n",
+                 "booms.left.swing_pivot_m[1]", "finite");
+}

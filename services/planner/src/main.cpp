@@ -90,8 +90,7 @@ int main(int argc, char** argv) {
   app.add_option("--arms", opt.arms,
                  "Plan for the machine's two booms in this one process, e.g. right,left (each on "
                  "its arm's topics bolter/ARM/...), so that every goal is decided knowing both "
-                 "booms' planned paths; the --geometry file is the first arm's, the second is its "
-                 "mirror image in y = 0")
+                 "booms' planned paths; each arm's boom is the --geometry file's boom of its name")
       ->delimiter(',')
       ->check([](const std::string& arm) { return bt::arm_name_error(arm).value_or(""); });
   app.add_option("--clearance", opt.clearance_m,
@@ -123,11 +122,13 @@ int main(int argc, char** argv) {
     spdlog::error("invalid parameter file:\n{}", e.what());
     return 2;
   }
-  std::optional<bolter::kinematics::Boom> boom;
+  // The machine's geometry file: each boom planned for is its boom of the arm's name.
+  std::optional<bolter::kinematics::Geometry> geometry;
+  bolter::kinematics::Limits limits{};
   if (!opt.geometry.empty()) {
     try {
-      boom.emplace(bolter::kinematics::load_geometry(opt.geometry),
-                   bolter::kinematics::load_joint_limits(opt.params));
+      geometry = bolter::kinematics::load_geometry(opt.geometry);
+      limits = bolter::kinematics::load_joint_limits(opt.params);
     } catch (const std::exception& e) {
       spdlog::error("--geometry {}: {}", opt.geometry, e.what());
       return 2;
@@ -172,7 +173,7 @@ int main(int argc, char** argv) {
     spdlog::error("--arms names an arm twice");
     return 2;
   }
-  if (opt.clearance_m > 0.0 && (opt.arms.size() != 2 || !boom)) {
+  if (opt.clearance_m > 0.0 && (opt.arms.size() != 2 || !geometry)) {
     spdlog::error("--clearance needs --arms with the two booms' names and --geometry");
     return 2;
   }
@@ -182,9 +183,16 @@ int main(int argc, char** argv) {
   }
   std::vector<std::string> arms = opt.arms;
   if (arms.empty()) arms.emplace_back();  // the participant's own (plain names, or --arm's)
-  std::vector<std::optional<bolter::kinematics::Boom>> booms(arms.size(), boom);
-  for (std::size_t i = 1; boom && i < arms.size(); ++i)
-    booms[i].emplace(bolter::kinematics::boom_geometry(boom->geometry(), i), boom->limits());
+  std::vector<std::optional<bolter::kinematics::Boom>> booms(arms.size());
+  for (std::size_t i = 0; geometry && i < arms.size(); ++i) {
+    const std::string& name = arms[i].empty() ? opt.transport.arm : arms[i];
+    try {
+      booms[i].emplace(bolter::kinematics::boom_geometry(*geometry, name), limits);
+    } catch (const std::exception& e) {
+      spdlog::error("--geometry {}: {}", opt.geometry, e.what());
+      return 2;
+    }
+  }
 
   bt::ShutdownSignal shutdown;  // before any thread
   spdlog::info("{}", bolter::services::describe(bolter::services::apply_rt_options(opt.rt)));

@@ -176,9 +176,11 @@ int run(int argc, char** argv) {
         const auto& l = params.joint(j).limits;
         limits[static_cast<size_t>(j - 1)] = {l.position_min_m, l.position_max_m};
       }
-      engine->set_gravity(
-          {bolter::kinematics::Boom(bolter::kinematics::load_geometry(geometry_file), limits),
-           gravity.bit_mass_kg, gravity.acceleration_m_s2});
+      engine->set_gravity({bolter::kinematics::Boom(
+                               bolter::kinematics::boom_geometry(
+                                   bolter::kinematics::load_geometry(geometry_file), popts.arm),
+                               limits),
+                           gravity.bit_mass_kg, gravity.acceleration_m_s2});
       std::cout << fmt::format(
                        "plant_emulator: gravity of {} kg at the bit (g = {} m/s^2) through {}",
                        gravity.bit_mass_kg, gravity.acceleration_m_s2, geometry_file)

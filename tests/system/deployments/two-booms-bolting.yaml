@@ -6,7 +6,7 @@ domain: 0
 mode: lockstep
 vendor: cyclone
 params: ../../../deploy/params/joints.yaml
-geometry: ../../../deploy/params/boom-geometry.yaml   # the right boom's; the left is its mirror
+geometry: ../../../deploy/params/boom-geometry.yaml   # both booms' (its `booms:`)
 transport_profile: ../../../deploy/profiles/default.yaml
 ready_timeout_s: 30
 shutdown_timeout_s: 5

@@ -64,12 +64,10 @@ ClearanceResult recorded_clearance(const Recording& bag, const Progress& progres
   const config::Params params = config::parse_params(params_text, "params.yaml");
   r.sample_time_s = params.sample_time_s();
   const kinematics::Limits limits = kinematics::joint_limits(params, "params.yaml");
-  // The planner's convention: the geometry file is one boom's, the other is its mirror image.
-  // Which one does not matter here: reflecting both booms in y = 0 swaps the two
-  // assignments and keeps every distance.
+  // Each recorded arm's boom is the geometry file's boom of its name, as the planner's.
   const kinematics::Geometry g = kinematics::parse_geometry(*geometry_text, "geometry.yaml");
-  const kinematics::Boom first(kinematics::boom_geometry(g, 0), limits),
-      second(kinematics::boom_geometry(g, 1), limits);
+  const kinematics::Boom first(kinematics::boom_geometry(g, r.arms[0]), limits),
+      second(kinematics::boom_geometry(g, r.arms[1]), limits);
   const auto a = poses(bag, transport::arm_topic(r.arms[0], "bolter/joint_state"));
   const auto b = poses(bag, transport::arm_topic(r.arms[1], "bolter/joint_state"));
   std::uint64_t done = 0;

@@ -56,8 +56,9 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile)
       ->capture_default_str();
   app.add_option("--geometry", opt.geometry,
-                 "Boom geometry file (the right boom's; the left one is its mirror image): "
-                 "bolting plans' holes are checked through its inverse kinematics")
+                 "The machine's boom geometry file: bolting plans' holes are checked through "
+                 "the inverse kinematics of its boom of --arm's name (without --arm: its "
+                 "first boom)")
       ->check(CLI::ExistingFile)
       ->capture_default_str();
   bt::add_transport_options(app, opt.transport);

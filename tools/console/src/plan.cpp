@@ -6,7 +6,6 @@
 #include <fmt/format.h>
 
 #include <bolter/kinematics/boom.hpp>
-#include <bolter/kinematics/clearance.hpp>
 #include <iostream>
 
 #include "session.hpp"
@@ -27,15 +26,16 @@ int Session::start_plan(const std::string& file) {
   }
   try {
     bolter::bolting::Plan plan = bolter::bolting::load_plan(file);
-    const std::string& arm = opt_.transport.arm;
-    if (!arm.empty() && arm != plan.boom)
+    // The boom this console commands: its --arm's, or a one-boom machine's (the geometry's
+    // first boom); its geometry is the geometry file's boom of that name.
+    const auto geometry = bolter::kinematics::load_geometry(opt_.geometry);
+    std::string arm = opt_.transport.arm;
+    if (arm.empty() && !geometry.booms.empty()) arm = geometry.booms.front().name;
+    if (arm != plan.boom)
       throw std::invalid_argument(fmt::format(
-          "{}: the plan is for the {} boom (its 'boom' key); this console commands '{}'", file,
-          plan.boom, arm));
-    // --geometry is the right boom's; the left one is its mirror image (plan.hpp).
-    auto geometry = bolter::kinematics::load_geometry(opt_.geometry);
-    if (plan.boom == "left") geometry = bolter::kinematics::mirrored(geometry);
-    const bolter::kinematics::Boom boom(geometry,
+          "{}: the plan is for the {} boom (its 'boom' key); this console commands the {} boom",
+          file, plan.boom, arm));
+    const bolter::kinematics::Boom boom(bolter::kinematics::boom_geometry(geometry, arm),
                                         bolter::kinematics::load_joint_limits(opt_.params));
     bolter::bolting::check(plan, boom);
     say(fmt::format("plan {}: {} holes, boom {}, every hole inside the workspace", file,

@@ -121,20 +121,20 @@ bool check_option_combinations(const Options& opt) {
 
 namespace {
 
-// The scenario's bolting plans, every hole checked through the IK of the boom the deployment's
-// planner runs for its arm (the planner's --geometry, relative to the working directory the
-// processes inherit, for its first arm; the mirror image for the second) and the parameter
-// file's limits, before anything starts.
+// The scenario's bolting plans, every hole checked through the IK of the boom that drills it
+// (the geometry file's boom of that name: the planner's --geometry, relative to the working
+// directory the processes inherit) and the parameter file's limits, before anything starts.
 std::map<std::string, bolter::bolting::Plan> load_checked_plans(const bl::Scenario& sc,
                                                                 const bl::Deployment& dep) {
-  // The planner's geometry and the booms it plans for, in its --arms order.
-  std::string geometry;
+  // The planner's geometry and the booms it plans for: its --arms, or its one --arm.
+  std::string geometry, planner_arm;
   std::vector<std::string> planner_arms;
   for (const auto& p : dep.processes) {
     if (fs::path(p.service).filename() != "bolter-planner") continue;
     for (std::size_t i = 0; i + 1 < p.args.size(); ++i) {
       if (p.args[i] == "--geometry")
         geometry = p.args[i + 1] == "{geometry}" ? dep.geometry.string() : p.args[i + 1];
+      if (p.args[i] == "--arm") planner_arm = p.args[i + 1];
       if (p.args[i] == "--arms")  // CLI11's list: "a,b" and repeated options alike
         for (std::size_t at = 0, comma = 0; comma != std::string::npos; at = comma + 1) {
           comma = p.args[i + 1].find(',', at);
@@ -156,22 +156,23 @@ std::map<std::string, bolter::bolting::Plan> load_checked_plans(const bl::Scenar
       throw bl::ScenarioError(where +
                               ": a plan needs tool-space goals: the deployment's planner "
                               "runs without --geometry FILE");
-    const auto index = std::find(planner_arms.begin(), planner_arms.end(), step.arm);
-    if (!step.arm.empty() && index == planner_arms.end())
+    if (!step.arm.empty() &&
+        std::find(planner_arms.begin(), planner_arms.end(), step.arm) == planner_arms.end())
       throw bl::ScenarioError(fmt::format("{}: no planner runs boom '{}' (--arms {})", where,
                                           step.arm, fmt::join(planner_arms, ",")));
     try {
       bolter::bolting::Plan plan = bolter::bolting::load_plan(step.plan.string());
-      if (!step.arm.empty() && plan.boom != step.arm)
-        throw bl::ScenarioError(
-            fmt::format("the plan is for the {} boom (its 'boom' key), the "
-                        "line runs it on '{}'",
-                        plan.boom, step.arm));
-      const auto boom_index =
-          step.arm.empty() ? 0 : static_cast<std::size_t>(index - planner_arms.begin());
+      const auto file = bolter::kinematics::load_geometry(geometry);
+      // The boom that drills it: the line's arm, or a one-boom machine's (the planner's --arm,
+      // or the geometry's first boom). A plan names the boom it was drawn up for.
+      std::string name = step.arm.empty() ? planner_arm : step.arm;
+      if (name.empty() && !file.booms.empty()) name = file.booms.front().name;
+      if (plan.boom != name)
+        throw bl::ScenarioError(fmt::format(
+            "the plan is for the {} boom (its 'boom' key), the line runs it on the {} boom",
+            plan.boom, name));
       const bolter::kinematics::Boom boom(
-          bolter::kinematics::boom_geometry(bolter::kinematics::load_geometry(geometry),
-                                            boom_index),
+          bolter::kinematics::boom_geometry(file, name),
           bolter::kinematics::load_joint_limits(dep.params.string()));
       bolter::bolting::check(plan, boom);
       plans.emplace(step.arm, std::move(plan));

@@ -46,7 +46,8 @@ struct Hole {
 
 struct Plan {
   std::string source;  // the file
-  std::string boom;    // "right": the boom of deploy/params/boom-geometry.yaml; "left": its mirror
+  std::string boom;    // "right" or "left": the geometry file's boom of that name (kinematics::
+                       // boom_geometry: the shipped machine's left boom is the right's mirror)
   double width_m = 0.0;
   double height_m = 0.0;
   double along_m = 0.0, across_m = 0.0, heading_deg = 0.0;  // machine in roadway

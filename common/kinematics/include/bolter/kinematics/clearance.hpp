@@ -3,8 +3,9 @@
 // and the least distance between two such sets. The distance is between the links' axes; a
 // clearance compared with it covers the links' half-widths and a margin. No DDS.
 //
-// A machine's second boom is the first one's mirror image in its vertical centre plane (y = 0):
-// mirrored() turns one geometry into the other.
+// A machine's booms are copies of its geometry file's boom, each placed as the file's `booms:`
+// says (geometry.hpp's boom_geometry()); the shipped machine's left boom is the right one's
+// mirror image in its vertical centre plane (y = 0): mirrored().
 #include <Eigen/Core>
 #include <array>
 #include <string_view>
@@ -40,10 +41,5 @@ Separation separation(const Links& a, const Links& b);
 // about axes in that plane's normal direction (boom_swing about z, drill_swing about the boom
 // axis) turning the other way. forward(mirrored) is forward(geometry) reflected.
 Geometry mirrored(const Geometry& g);
-
-// A machine's boom by its place in the machine's list of booms (the planner's --arms order):
-// the first (0) is the geometry file's boom, the second (1) its mirror image. Throws
-// std::invalid_argument for another index: a machine has two booms.
-Geometry boom_geometry(const Geometry& first, std::size_t index);
 
 }  // namespace bolter::kinematics

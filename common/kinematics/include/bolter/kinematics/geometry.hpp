@@ -10,9 +10,11 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "bolter/kinematics/cylinder_triangle.hpp"
 
@@ -35,6 +37,17 @@ enum JointIndex : int {
 std::string_view joint_name(int index);
 bool is_revolute(int index);
 
+// One of the machine's booms (the file's `booms:`): a copy of the file's boom, by the name the
+// deployment's arm runs under (and a bolting plan's `boom` names). `mirror`: the copy is the
+// file's boom reflected in the machine's centre plane y = 0 (kinematics::mirrored);
+// `swing_pivot_m`: where this boom's swing pivot is (machine frame), if not where the (mirrored)
+// file's boom has it: a machine whose booms are mounted staggered or off-centre.
+struct BoomPlacement {
+  std::string name;
+  bool mirror = false;
+  std::optional<Eigen::Vector3d> swing_pivot_m;
+};
+
 struct Geometry {
   std::string source;                      // file name, for messages
   Eigen::Vector3d swing_pivot_m{0, 0, 0};  // machine frame
@@ -45,6 +58,9 @@ struct Geometry {
   // Revolute joints (kBoomLift, kBoomSwing, kDrillTilt, kDrillSwing) use their triangle; the
   // prismatic joints use only triangle.stroke_m.
   std::array<CylinderTriangle, kJointCount> joints{};
+  // The machine's booms, in the file's order; without `booms:` in the file, the right boom (this
+  // one) and the left (its mirror image). A geometry placed by boom_geometry() has none.
+  std::vector<BoomPlacement> booms;
 };
 
 // A geometry file that cannot be used; the message names the file and the key.
@@ -55,5 +71,13 @@ class GeometryError : public std::invalid_argument {
 
 Geometry load_geometry(const std::string& path);
 Geometry parse_geometry(std::string_view yaml_text, const std::string& source);
+
+// The geometry of the machine's boom `name` (one of `file.booms`): the file's boom placed as
+// that entry says (clearance.hpp's mirrored(), then its own swing pivot). An empty name is the
+// first boom: a one-boom deployment's arm has no name. Throws GeometryError naming the booms the
+// file has when it has no boom of that name.
+Geometry boom_geometry(const Geometry& file, std::string_view name);
+// The names of `file.booms`, "right, left": for messages.
+std::string boom_names(const Geometry& file);
 
 }  // namespace bolter::kinematics

@@ -121,7 +121,7 @@ recorder::FileRow recorded_file(const Recording& bag, const std::string& role);
 // ---------------------------------------------------------------- clearance
 // How close a two-boom recording's booms came: at every tick both booms' six joint states are
 // recorded for, each boom's links (common/kinematics clearance.hpp) through the recorded
-// geometry (one boom's; the other is its mirror image, as the planner has it) and the least
+// geometry file's booms of the recorded arms' names (as the planner has them) and the least
 // distance between the two booms' links. BagError when the recording holds no two booms, no
 // geometry or parameter file, or no tick with both booms' every joint.
 struct ClearanceResult {
