@@ -13,7 +13,11 @@ bridge (tests/js/bridge_live.mjs):
   - a GOAL_NAMED_POSE published by the client (clientPublish on bolter/goal) is ACCEPTED by the
     planner: bolter/goal_status for its goal id, heard through the bridge and in the bag.
 
-  bridge_live_test.py BOLTER_LAUNCH SOURCE_DIR WORK_DIR
+With DEPLOYMENT and ARM (deploy/deployments/two-booms-bridge.yaml, a bridge with --arms), the
+same for that boom's copies of the topics (bolter/ARM/joint_state, bolter/ARM/goal, ...), and
+the bridge advertises every boom's copy of every per-arm topic and the machine's topics once.
+
+  bridge_live_test.py BOLTER_LAUNCH SOURCE_DIR WORK_DIR [DEPLOYMENT ARM]
 """
 import json
 import shutil
@@ -28,6 +32,10 @@ from pathlib import Path
 from verdict import Verdict  # tests/bridge
 
 launch, source, work = sys.argv[1], Path(sys.argv[2]), Path(sys.argv[3])
+DEPLOYMENT, ARM = (sys.argv[4], sys.argv[5]) if len(sys.argv) > 5 else (
+    "deploy/deployments/local-bridge.yaml", "")
+ARMS = ("right", "left") if ARM else ()  # two-booms-bridge.yaml's arms
+PREFIX = f"bolter/{ARM}/" if ARM else "bolter/"  # the boom's copies of the per-arm topics
 shutil.rmtree(work, ignore_errors=True)
 work.mkdir(parents=True)
 SAMPLES = 300
@@ -44,7 +52,7 @@ if not (js / "node_modules/@foxglove/ws-protocol").is_dir():
     sys.exit(f"{js}/node_modules is missing: tools/setup-deps.sh runs npm ci there")
 
 system = subprocess.Popen(
-    [launch, source / "deploy/deployments/local-bridge.yaml", "--duration", "25", "--runs-dir",
+    [launch, source / DEPLOYMENT, "--duration", "25", "--runs-dir",
      work / "runs", "--run-dir", work / "run", "--quiet"], cwd=source, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
 lines, ready = [], threading.Event()
 
@@ -67,7 +75,8 @@ if not check(ready.is_set(), f"no READY from the bridge: {''.join(lines)[-3000:]
 time.sleep(2)  # the plant's first ticks
 
 client = subprocess.run(["node", js / "bridge_live.mjs", "ws://127.0.0.1:8765", str(SAMPLES),
-                         str(GOAL_ID)], capture_output=True, text=True, timeout=60)
+                         str(GOAL_ID)] + ([ARM] if ARM else []), capture_output=True, text=True,
+                        timeout=60)
 out = json.loads(client.stdout) if client.stdout.strip() else {}
 check(client.returncode == 0, f"the client failed ({client.returncode}): {client.stderr[-2000:]}")
 try:
@@ -83,9 +92,14 @@ if VERDICT.failures:
 # What the bridge offers: every catalogue topic as a CDR channel with its OMG IDL schema, and
 # client publish.
 check("clientPublish" in out["serverInfo"]["capabilities"], f"serverInfo {out['serverInfo']}")
-topics = {c["topic"] for c in out["channels"]}
-check({"bolter/joint_state", "bolter/goal", "bolter/goal_status", "bolter/valve_command",
-       "bolter/heartbeat"} <= topics, f"advertised topics {sorted(topics)}")
+topics = [c["topic"] for c in out["channels"]]
+check(len(set(topics)) == len(topics), f"a topic advertised twice: {sorted(topics)}")
+per_arm = ("joint_state", "goal", "goal_status", "valve_command", "tool_state")
+for prefix in [f"bolter/{a}/" for a in ARMS] or ["bolter/"]:
+    check({prefix + t for t in per_arm} <= set(topics), f"{prefix}*: advertised {sorted(topics)}")
+check({"bolter/heartbeat", "bolter/emergency_stop"} <= set(topics), f"advertised {sorted(topics)}")
+if ARMS:  # the per-arm topics only under their arms' names
+    check(not {"bolter/" + t for t in per_arm} & set(topics), f"plain per-arm names: {topics}")
 check(all(c["encoding"] == "cdr" and c["schemaEncoding"] == "omgidl" for c in out["channels"]),
       "a channel is not cdr/omgidl")
 
@@ -96,7 +110,7 @@ check(all(c["encoding"] == "cdr" and c["schemaEncoding"] == "omgidl" for c in ou
 db = sqlite3.connect(f"file:{work / 'runs/latest/run.bag'}?mode=ro", uri=True)
 bag = {}
 for (data,) in db.execute("SELECT data FROM samples JOIN topics ON topics.id = samples.topic_id "
-                          "WHERE topics.name = 'bolter/joint_state'"):
+                          "WHERE topics.name = ?", (PREFIX + "joint_state",)):
     data = bytes(data)
     assert data[:2] == b"\x00\x01", "little-endian XCDR1"
     joint, = struct.unpack_from("<B", data, 4)
@@ -140,7 +154,7 @@ check(statuses and statuses[0]["state"] == 0,  # GOAL_ACCEPTED: first member of 
       f"goal {GOAL_ID}: statuses {statuses}")
 bag_states = []
 for (data,) in db.execute("SELECT data FROM samples JOIN topics ON topics.id = samples.topic_id "
-                          "WHERE topics.name = 'bolter/goal_status'"):
+                          "WHERE topics.name = ?", (PREFIX + "goal_status",)):
     data = bytes(data)
     # SampleHeader @0..24, uint64 goal_id @24, enum (uint32) state @32.
     goal_id, state = struct.unpack_from("<QI", data, 4 + 24)

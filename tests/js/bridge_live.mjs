@@ -1,11 +1,13 @@
-// node bridge_live.mjs URL SAMPLES GOAL_ID
+// node bridge_live.mjs URL SAMPLES GOAL_ID [ARM]
 //
 // A Foxglove WebSocket client (npm's @foxglove/ws-protocol over `ws`) against a running
 // bolter-bridge: takes the channels it advertises, subscribes to bolter/joint_state and
 // bolter/goal_status, decodes SAMPLES joint states with Foxglove's OMG IDL deserializer from the
 // advertised schema, then advertises bolter/goal and publishes a GOAL_NAMED_POSE "drill" with
-// id GOAL_ID, encoded from the same schema, and waits for its goal status. Prints one JSON
-// object: {serverInfo, channels, jointStates, receiveNs, goalStatuses}; exits 1 on a timeout.
+// id GOAL_ID, encoded from the same schema, and waits for its goal status. With ARM, the boom's
+// copies of those topics instead (bolter/ARM/joint_state, ...: a bridge with --arms). Prints one
+// JSON object: {serverInfo, channels, jointStates, receiveNs, goalStatuses}; exits 1 on a
+// timeout.
 import { parseIDL } from "@foxglove/omgidl-parser";
 import { MessageReader, MessageWriter } from "@foxglove/omgidl-serialization";
 import wsProtocol from "@foxglove/ws-protocol";  // CommonJS: its exports through the default
@@ -13,7 +15,9 @@ import WebSocket from "ws";
 
 const { FoxgloveClient } = wsProtocol;
 
-const [url, samplesArg, goalIdArg] = process.argv.slice(2);
+const [url, samplesArg, goalIdArg, arm] = process.argv.slice(2);
+const topic = (name) => (arm ? `bolter/${arm}/${name}` : `bolter/${name}`);
+const JOINT_STATE = topic("joint_state"), GOAL_STATUS = topic("goal_status"), GOAL = topic("goal");
 const wanted = Number(samplesArg);
 const goalId = BigInt(goalIdArg);
 const out = { serverInfo: null, channels: [], jointStates: [], receiveNs: [], goalStatuses: [],
@@ -47,14 +51,14 @@ client.on("advertise", (channels) => {
   for (const ch of channels) {
     if (ch.schemaEncoding !== "omgidl" || ch.encoding !== "cdr") fail(`channel ${ch.topic}: ${ch.encoding}/${ch.schemaEncoding}`);
     const defs = parseIDL(ch.schema);
-    if (ch.topic === "bolter/joint_state" || ch.topic === "bolter/goal_status")
+    if (ch.topic === JOINT_STATE || ch.topic === GOAL_STATUS)
       readers.set(client.subscribe(ch.id), { topic: ch.topic, reader: new MessageReader(ch.schemaName, defs) });
-    if (ch.topic === "bolter/goal") goalWriter = new MessageWriter(ch.schemaName, defs);
+    if (ch.topic === GOAL) goalWriter = new MessageWriter(ch.schemaName, defs);
   }
 });
 
 function publishGoal() {
-  goalChannel = client.advertise({ topic: "bolter/goal", encoding: "cdr", schemaName: "bolter::msg::OperatorGoal" });
+  goalChannel = client.advertise({ topic: GOAL, encoding: "cdr", schemaName: "bolter::msg::OperatorGoal" });
   const goal = {
     header: { seq: 1n, stamp_ns: BigInt(Date.now()) * 1000000n, tick: lastTick },
     goal_id: goalId,
@@ -73,7 +77,7 @@ client.on("message", ({ subscriptionId, timestamp, data }) => {
   const sub = readers.get(subscriptionId);
   if (!sub) fail(`data for unknown subscription ${subscriptionId}`);
   const msg = sub.reader.readMessage(data);
-  if (sub.topic === "bolter/joint_state") {
+  if (sub.topic === JOINT_STATE) {
     lastTick = BigInt(msg.header.tick);
     if (out.jointStates.length < wanted) {
       out.jointStates.push(msg);

@@ -13,11 +13,12 @@ namespace bolter::bridge {
 
 namespace fs = std::filesystem;
 
-std::string hmi_config_json(const std::string& params_file) {
+std::string hmi_config_json(const std::string& params_file, const std::vector<std::string>& arms) {
   nlohmann::json j = {
       {"params", params_file.empty() ? "" : fs::path(params_file).filename().string()},
       {"joints", nlohmann::json::array()},
-      {"poses", nlohmann::json::array()}};
+      {"poses", nlohmann::json::array()},
+      {"arms", arms}};
   if (params_file.empty()) return j.dump();
   const auto params = config::load_params(params_file);
   for (const auto& joint : params.joints)
@@ -31,7 +32,8 @@ std::string hmi_config_json(const std::string& params_file) {
   return j.dump();
 }
 
-StaticSite hmi_site(const std::string& web_root, const std::string& params_file) {
+StaticSite hmi_site(const std::string& web_root, const std::string& params_file,
+                    const std::vector<std::string>& arms) {
   StaticSite site;
   std::error_code ec;
   if (!web_root.empty()) {
@@ -52,7 +54,7 @@ StaticSite hmi_site(const std::string& web_root, const std::string& params_file)
       spdlog::warn("no web HMI: {}", e.what());
     }
   }
-  site.generated["/config.json"] = hmi_config_json(params_file);
+  site.generated["/config.json"] = hmi_config_json(params_file, arms);
   // The whole IDL: the HMI names status bits and enum values by its constants (a channel's
   // schema carries its types, not the module's constants).
   site.generated["/bolter.idl"] = std::string(msgs::idl_source());

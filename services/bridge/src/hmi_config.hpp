@@ -4,21 +4,25 @@
 // to every service by bolter-launch), so that the HMI's pose buttons are the poses the planner
 // knows and nothing is declared twice. No DDS.
 #include <string>
+#include <vector>
 
 #include "static_files.hpp"
 
 namespace bolter::bridge {
 
 // The HMI's configuration as JSON: {"params": FILE, "joints": [{"id", "name", "position_min_m",
-// "position_max_m", "velocity_max_m_s"}], "poses": [{"name", "position_m": [6]}]}; without a
-// parameter file ("") joints and poses are empty lists. Throws bolter::config::ConfigError
-// naming what is wrong with the file.
-std::string hmi_config_json(const std::string& params_file);
+// "position_max_m", "velocity_max_m_s"}], "poses": [{"name", "position_m": [6]}], "arms":
+// [NAME...]}; without a parameter file ("") joints and poses are empty lists. `arms`: the booms
+// whose per-arm topics the bridge serves as bolter/ARM/... (--arms), empty for one boom under
+// the plain names. Throws bolter::config::ConfigError naming what is wrong with the file.
+std::string hmi_config_json(const std::string& params_file,
+                            const std::vector<std::string>& arms = {});
 
 // The site the bridge serves: `web_root`, or when empty the HMI installed with the binaries
 // (bolter::app::self().web_dir; left empty, with a warning, when there is none), /config.json
 // and /bolter.idl (the whole IDL of this build). Throws std::invalid_argument when a `web_root`
 // given is not a directory.
-StaticSite hmi_site(const std::string& web_root, const std::string& params_file);
+StaticSite hmi_site(const std::string& web_root, const std::string& params_file,
+                    const std::vector<std::string>& arms = {});
 
 }  // namespace bolter::bridge

@@ -1,7 +1,8 @@
 // bolter-bridge [--listen HOST:PORT] [--token-file FILE] [--rate-hz HZ] [--queue N]
-//               [--web-root DIR]
+//               [--web-root DIR] [--arms A,B | --arm A]
 //
-// Serves every topic of the catalogue to Foxglove (or any client of the Foxglove WebSocket
+// Serves every topic of the catalogue (with --arms, every boom's copy of the per-arm ones under
+// its name on the wire, bolter/ARM/...) to Foxglove (or any client of the Foxglove WebSocket
 // protocol, subprotocol foxglove.websocket.v1), forwards what clients publish on bolter/goal,
 // bolter/emergency_stop and bolter/authority_request, and serves the web HMI's files over
 // plain HTTP on the same port (services/bridge/README.md). A thin adapter: one participant, a
@@ -52,10 +53,36 @@ namespace {
 // often. Samples do not wait for it: the readers' listeners hand them to the server.
 constexpr auto kLoopPeriod = 100ms;
 constexpr double kHeartbeatPeriodS = 1.0;  // as the other services
-// The topics a client may publish on. Who may move the machine is the planner's to decide
-// (the goal's `source` says who sent it); the bridge forwards.
+// The topics a client may publish on (by their plain names: with --arms, every boom's copy of
+// the per-arm ones). Who may move the machine is the planner's to decide (the goal's `source`
+// says who sent it); the bridge forwards.
 const std::set<std::string> kWritable = {"bolter/goal", "bolter/emergency_stop",
                                          "bolter/authority_request"};
+
+// The topics the bridge serves: the catalogue under its plain names (one boom: the participant
+// puts them on its --arm's topics), or with `arms` the machine's topics and each arm's copy of
+// every per-arm topic, under its name on the wire, in the catalogue's order, arm by arm.
+std::vector<bt::TopicInfo> served_topics(const std::vector<std::string>& arms) {
+  std::vector<bt::TopicInfo> out;
+  for (const auto& t : bt::topics()) {
+    if (arms.empty() || !t.per_arm) {
+      out.push_back(t);
+      continue;
+    }
+    for (const auto& arm : arms) {
+      bt::TopicInfo copy = t;
+      copy.name = bt::arm_topic(arm, t);
+      out.push_back(std::move(copy));
+    }
+  }
+  return out;
+}
+
+// The plain name of a served topic ("bolter/left/goal" -> "bolter/goal").
+std::string plain_name(const std::string& topic) {
+  const auto split = bt::split_arm_topic(topic);
+  return split ? split->second : topic;
+}
 
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -186,6 +213,13 @@ int run(int argc, char** argv) {
                  "Frames queued per client before its oldest sample is dropped (default 256)")
       ->check(CLI::Range(std::size_t{8}, std::size_t{1} << 20));
   app.add_option("--name", popts.name, "This bridge's name: its heartbeat's service");
+  std::vector<std::string> arms;
+  app.add_option("--arms", arms,
+                 "The machine's booms, e.g. right,left: every per-arm topic is served once per "
+                 "arm under its name on the wire (bolter/ARM/...), with the machine's topics; "
+                 "clients may publish on each arm's goal and authority request")
+      ->delimiter(',')
+      ->check([](const std::string& arm) { return bt::arm_name_error(arm).value_or(""); });
   std::string params_file;
   app.add_option("--params", params_file,
                  "The deployment's parameter file, given to every service by bolter-launch "
@@ -200,6 +234,10 @@ int run(int argc, char** argv) {
   if (auto rc = bolter::log::parse(app, log_program, argc, argv)) return *rc;
   bolter::log::init(log_program);
   const bs::TransportProfile profile = profile_opts.resolve();
+  if (!arms.empty() && !popts.arm.empty())
+    throw UsageError("--arms serves every arm's topics; it does not go with --arm");
+  if (std::set<std::string>(arms.begin(), arms.end()).size() != arms.size())
+    throw UsageError("--arms names an arm twice");
 
   bb::ServerOptions so;
   std::tie(so.host, so.port) = parse_listen(listen);
@@ -211,9 +249,11 @@ int run(int argc, char** argv) {
         listen));
   so.limits.max_rate_hz = rate_hz;
   so.max_queued_frames = queue;
-  so.writable_topics = kWritable;
+  const auto catalogue = served_topics(arms);
+  for (const auto& t : catalogue)
+    if (kWritable.count(plain_name(t.name))) so.writable_topics.insert(t.name);
   try {
-    so.site = bb::hmi_site(web_root, params_file);
+    so.site = bb::hmi_site(web_root, params_file, arms);
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
@@ -227,7 +267,6 @@ int run(int argc, char** argv) {
     }
     wake.notify_one();
   };
-  const auto catalogue = bt::topics();
   for (std::size_t i = 0; i < catalogue.size(); ++i) {
     const auto& t = catalogue[i];
     // The schema of a topic: its type's IDL text, the same a recording carries. Goals,
@@ -254,14 +293,16 @@ int run(int argc, char** argv) {
   const bs::ProfileAnnouncer announcer(participant, popts.name, profile);
   // Client publishes arrive on the server's thread; the writers are used there only.
   std::map<std::string, bt::RawWriter> writers;
-  for (const auto& topic : kWritable) writers.emplace(topic, participant.create_raw_writer(topic));
+  for (const auto& topic : so.writable_topics)
+    writers.emplace(topic, participant.create_raw_writer(topic));
 
   const auto publish = [&](const std::string& topic,
                            std::span<const std::uint8_t> payload) -> std::optional<std::string> {
     const auto it = writers.find(topic);
     if (it == writers.end()) return fmt::format("{}: clients may not publish here", topic);
-    auto error = topic == "bolter/goal" ? check_payload<bolter::msg::OperatorGoal>(topic, payload)
-                 : topic == "bolter/emergency_stop"
+    const std::string plain = plain_name(topic);
+    auto error = plain == "bolter/goal" ? check_payload<bolter::msg::OperatorGoal>(topic, payload)
+                 : plain == "bolter/emergency_stop"
                      ? check_payload<bolter::msg::EmergencyStop>(topic, payload)
                      : check_payload<bolter::msg::AuthorityRequest>(topic, payload);
     if (error) return error;
