@@ -19,7 +19,8 @@ model (tests/js/bridge_token.mjs).
     /bolter.idl the IDL file; "..", %2e%2e, a backslash and an absolute-form target are 400,
     the symlink out of the root and a missing file 404, POST 405; a WebSocket client is still
     served on the same port (also with ?rate_hz=10; a rate that is not a number > 0 is refused
-    at the upgrade, HTTP 400); a --web-root that is not a directory is a usage error naming it;
+    at the upgrade, HTTP 400); a --web-root that is not a directory is a usage error naming it,
+    and so are --arms naming an arm twice, an arm's invalid name, and --arms with --arm;
     without --web-root the bridge of the build tree serves the HMI built into BUILD_DIR/web.
 
   bridge_bad_input_test.py CASE BUILD_DIR SOURCE_DIR WORK_DIR
@@ -146,6 +147,14 @@ def http():
                        capture_output=True, text=True, timeout=30)
     check(r.returncode == 2 and "--web-root" in r.stderr and "not a directory" in r.stderr,
           f"a missing --web-root: rc {r.returncode}, {r.stderr[-500:]}")
+    # --arms: valid arm names, each once, and not with --arm.
+    for args, says in ((["--arms", "right,right"], "names an arm twice"),
+                       (["--arms", "right", "--arm", "left"], "does not go with --arm"),
+                       (["--arms", "Right"], "--arms")):
+        r = subprocess.run([bridge, "--listen", "127.0.0.1:0", *args], capture_output=True,
+                           text=True, timeout=30)
+        check(r.returncode == 2 and says in r.stderr,
+              f"{' '.join(args)}: rc {r.returncode}, {r.stderr[-500:]}")
 
     def get(port, target, method="GET"):
         c = http.client.HTTPConnection("127.0.0.1", port, timeout=30)
