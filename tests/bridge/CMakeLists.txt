@@ -8,12 +8,18 @@ bolter_add_dds_test(bridge.live_samples_equal_the_recording_and_goal_accepted
           ${CMAKE_CURRENT_BINARY_DIR}/work-live
   LABELS bridge system TIMEOUT 300)
 # Both booms' topics through one bridge (--arms right,left; deploy/deployments/two-booms-bridge.yaml):
-# the left boom's live joint states against the bag and its goal accepted. Alone, like
+# the left boom's live joint states against the bag and its goal accepted, and (with the HMI
+# built) the left boom's HMI page in Chromium (screenshot in Testing/hmi-two-booms). Alone, like
 # system.two_booms (19 processes); "heavy": the sanitizer stage leaves it out.
+set(_hmi_shots)
+if(TARGET bolter-hmi)
+  set(_hmi_shots ${PROJECT_BINARY_DIR}/Testing/hmi-two-booms)
+endif()
 bolter_add_dds_test(bridge.two_booms_left_boom_live_and_goal_accepted
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bridge_live_test.py
           ${PROJECT_BINARY_DIR}/bin/bolter-launch ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/work-two-booms deploy/deployments/two-booms-bridge.yaml left
+          ${_hmi_shots}
   LABELS bridge system heavy TIMEOUT 300)
 set_tests_properties(bridge.two_booms_left_boom_live_and_goal_accepted PROPERTIES RUN_SERIAL TRUE)
 foreach(case bad_input token http)

@@ -16,11 +16,19 @@ bridge (tests/js/bridge_live.mjs):
 With DEPLOYMENT and ARM (deploy/deployments/two-booms-bridge.yaml, a bridge with --arms), the
 same for that boom's copies of the topics (bolter/ARM/joint_state, bolter/ARM/goal, ...), and
 the bridge advertises every boom's copy of every per-arm topic and the machine's topics once.
+With SHOT_DIR too, the web HMI of that boom in Chromium (tests/js/hmi_boom.mjs, ?arm=ARM): its
+boom buttons name both booms with ARM the page's; it takes command of ARM and its "drill"
+completes; 2000 ticks later every joint position it shows is the bag's bolter/ARM/joint_state
+sample of that (joint, tick), within 2 mm of joints.yaml's drill pose, and not the other boom's
+(at home); the bit it shows is the bag's bolter/ARM/tool_state of its tick, on the boom's side
+of the machine (y > 0 for the left boom: its swing pivot is at y = +1.0 m, the feed straight
+ahead in the drill pose). Screenshot SHOT_DIR/hmi-ARM.png.
 
-  bridge_live_test.py BOLTER_LAUNCH SOURCE_DIR WORK_DIR [DEPLOYMENT ARM]
+  bridge_live_test.py BOLTER_LAUNCH SOURCE_DIR WORK_DIR [DEPLOYMENT ARM [SHOT_DIR]]
 """
 import json
 import shutil
+import signal
 import sqlite3
 import struct
 import subprocess
@@ -29,12 +37,16 @@ import threading
 import time
 from pathlib import Path
 
+import yaml
+
 from verdict import Verdict  # tests/bridge
 
 launch, source, work = sys.argv[1], Path(sys.argv[2]), Path(sys.argv[3])
 DEPLOYMENT, ARM = (sys.argv[4], sys.argv[5]) if len(sys.argv) > 5 else (
     "deploy/deployments/local-bridge.yaml", "")
 ARMS = ("right", "left") if ARM else ()  # two-booms-bridge.yaml's arms
+SHOTS = Path(sys.argv[6]) if len(sys.argv) > 6 else None
+POSE_TOL = 2e-3  # m, 2 s after the drill pose's goal completed (hmi_browser_test.py derives it)
 PREFIX = f"bolter/{ARM}/" if ARM else "bolter/"  # the boom's copies of the per-arm topics
 shutil.rmtree(work, ignore_errors=True)
 work.mkdir(parents=True)
@@ -52,7 +64,7 @@ if not (js / "node_modules/@foxglove/ws-protocol").is_dir():
     sys.exit(f"{js}/node_modules is missing: tools/setup-deps.sh runs npm ci there")
 
 system = subprocess.Popen(
-    [launch, source / DEPLOYMENT, "--duration", "25", "--runs-dir",
+    [launch, source / DEPLOYMENT, "--duration", "60" if SHOTS else "25", "--runs-dir",
      work / "runs", "--run-dir", work / "run", "--quiet"], cwd=source, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
 lines, ready = [], threading.Event()
 
@@ -79,13 +91,28 @@ client = subprocess.run(["node", js / "bridge_live.mjs", "ws://127.0.0.1:8765", 
                         timeout=60)
 out = json.loads(client.stdout) if client.stdout.strip() else {}
 check(client.returncode == 0, f"the client failed ({client.returncode}): {client.stderr[-2000:]}")
+hmi = {}
+if SHOTS:
+    t0 = time.monotonic()
+    try:
+        page = subprocess.run(["node", js / "hmi_boom.mjs", "http://127.0.0.1:8765", ARM, SHOTS],
+                              capture_output=True, text=True, timeout=150)
+        check(page.returncode == 0,
+              f"the HMI page failed ({page.returncode}): {page.stderr[-2000:]}")
+        hmi = json.loads(page.stdout) if page.stdout.strip() else {}
+    except subprocess.TimeoutExpired as e:
+        check(False, f"the HMI page timed out: {(e.stderr or b'').decode()[-2000:]}")
+    print(f"the HMI page took {time.monotonic() - t0:.1f} s")
+    # Seen what it needed: the run ends now, as on Ctrl-C (exit 130, everything stopped, the
+    # recording closed), not at the end of its duration.
+    system.send_signal(signal.SIGINT)
 try:
     rc = system.wait(timeout=180)
 except subprocess.TimeoutExpired:  # the output below says which process did not stop
     system.kill()
     rc = "still running after 180 s"
 
-check(rc == 0, f"the system run failed ({rc}): {''.join(lines)[-3000:]}")
+check(rc == (130 if SHOTS else 0), f"the system run failed ({rc}): {''.join(lines)[-3000:]}")
 if VERDICT.failures:
     finish()
 
@@ -163,4 +190,48 @@ for (data,) in db.execute("SELECT data FROM samples JOIN topics ON topics.id = s
 check(bag_states[:1] == [0], f"goal {GOAL_ID} in the bag: states {bag_states}")
 print(f"{len(decoded)} joint states equal to the bag's, joints {sorted(by_joint)}, "
       f"min gap {min_gap / 1e6:.1f} ms; goal statuses {[s['state'] for s in statuses]}")
+
+if SHOTS and hmi:
+    other = next(a for a in ARMS if a != ARM)
+    check(hmi["arm"] == ARM and hmi["booms"] == list(ARMS) and hmi["active"] == [ARM],
+          f"boom buttons {hmi['booms']}, active {hmi['active']}, page's arm {hmi['arm']}")
+    check(hmi["authority"] == f"hmi-{ARM}", f"{ARM}'s holder {hmi['authority']}")
+    check(hmi["goal"]["state"] == "completed", f"the HMI's drill: {hmi['goal']}")
+
+    def states(topic):
+        out = {}
+        for (data,) in db.execute("SELECT data FROM samples JOIN topics ON topics.id = "
+                                  "samples.topic_id WHERE topics.name = ?", (topic,)):
+            data = bytes(data)
+            joint, = struct.unpack_from("<B", data, 4)
+            tick, = struct.unpack_from("<Q", data, 4 + 24)
+            pos, = struct.unpack_from("<d", data, 4 + 32)
+            out[(joint, tick)] = pos
+        return out
+    own, others = states(PREFIX + "joint_state"), states(f"bolter/{other}/joint_state")
+    with open(source / "deploy/params/joints.yaml") as f:
+        drill = yaml.safe_load(f)["poses"]["drill"]
+    differs = 0
+    for j in range(1, 7):
+        shown = hmi["panels"][str(j)]["position"]
+        key = (j, int(shown["tick"]))
+        check(own.get(key) == float(shown["value"]),
+              f"joint {j} at tick {key[1]}: HMI {shown['value']}, bag {own.get(key)}")
+        check(abs(float(shown["value"]) - drill[j - 1]) < POSE_TOL,
+              f"joint {j}: {shown['value']} m, drill pose {drill[j - 1]} m")
+        differs += key in others and others[key] != own.get(key)
+    check(differs > 0, f"the {ARM} boom's panels show the {other} boom's positions")
+    tools = {}
+    for (data,) in db.execute("SELECT data FROM samples JOIN topics ON topics.id = "
+                              "samples.topic_id WHERE topics.name = ?", (PREFIX + "tool_state",)):
+        data = bytes(data)
+        # SampleHeader {seq, stamp_ns, tick} @0..24, position double[3] @24, direction @48.
+        tick, = struct.unpack_from("<Q", data, 4 + 16)
+        tools[tick] = list(struct.unpack_from("<6d", data, 4 + 24))
+    shown_tool = json.loads(hmi["tool"]["value"])
+    check(tools.get(int(hmi["tool"]["tick"])) == shown_tool,
+          f"bit shown {shown_tool} at tick {hmi['tool']['tick']}, bag "
+          f"{tools.get(int(hmi['tool']['tick']))}")
+    check((shown_tool[1] > 0) == (ARM == "left"), f"the {ARM} boom's bit at y = {shown_tool[1]}")
+    print(f"HMI of the {ARM} boom: drill completed, bit at {[round(v, 4) for v in shown_tool]}")
 finish()

@@ -18,23 +18,16 @@
 // what the pages showed; the caller compares it with the system's recording. Every wait is on a
 // condition of the page, with generous timeouts (a loaded host): no fixed sleeps.
 import { mkdirSync } from "node:fs";
-import puppeteer from "puppeteer-core";
+
+import { goalBox, launchBrowser, openPage, panels, shownTick, toolShown, waitGoal, waitTickPast,
+  WAIT } from "./hmi_page.mjs";
 
 const [base, shotDir] = process.argv.slice(2);
-const WAIT = { timeout: 120000, polling: 100 };
 const out = { station: {}, live: [], refused: null, pose: null, drill: null, jog: null,
               deadman: null, estop: null };
 mkdirSync(shotDir, { recursive: true });
 
-const browser = await puppeteer.launch({
-  executablePath: process.env.BOLTER_CHROMIUM || "/usr/bin/chromium",
-  headless: true,
-  // --no-sandbox: the test runs as root, where Chromium's sandbox refuses to start.
-  args: ["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", "--no-first-run",
-         "--disable-background-timer-throttling", "--disable-renderer-backgrounding",
-         "--disable-backgrounding-occluded-windows"],
-  protocolTimeout: 240000,
-});
+const browser = await launchBrowser();
 const stage = (name) => {
   out.stage = name;
   console.error(`hmi_browser: ${(performance.now() / 1000).toFixed(1)} s: ${name}`);
@@ -45,58 +38,11 @@ const fail = async (why) => {
   await browser.close().catch(() => {});
   process.exit(1);
 };
-
 async function open(station) {
-  const page = await browser.newPage();
-  page.setDefaultTimeout(WAIT.timeout);
-  page.on("pageerror", (e) => console.error(`[${station}] page error: ${e}`));
-  page.on("console", (m) => { if (m.type() === "error") console.error(`[${station}] ${m.text()}`); });
-  await page.setViewport({ width: 1280, height: 800 });
-  await page.goto(`${base}/?station=${station}`, { waitUntil: "load" });
-  // Connected with publish rights, and every joint panel showing every stream: the joint state,
-  // the reference and setpoint, the controller status (error, mode; published less often than
-  // the states, so on a slow machine it comes last) and the valve command.
-  await page.waitForFunction(() => {
-    const conn = document.getElementById("conn")?.textContent;
-    const shown = [1, 2, 3, 4, 5, 6].every((j) =>
-      ["position", "reference", "setpoint", "error", "valve"].every((f) =>
-        document.querySelector(`#j${j} [data-field=${f}]`)?.dataset.tick));
-    return conn === "connected" && shown;
-  }, WAIT);
+  const page = await openPage(browser, `${base}/?station=${station}`, station);
   out.station[station] = await page.evaluate(() => window.bolterHmi.station);
   return page;
 }
-
-// What the six panels show now.
-const panels = (page) => page.evaluate(() => {
-  const joints = {};
-  for (let j = 1; j <= 6; j++) {
-    const f = {};
-    for (const d of document.querySelectorAll(`#j${j} [data-field]`))
-      f[d.dataset.field] = { text: d.textContent, tick: d.dataset.tick ?? null, value: d.dataset.value ?? null };
-    f.flags = document.querySelector(`#j${j} .flags`).textContent;
-    joints[j] = f;
-  }
-  return joints;
-});
-const goalBox = (page) => page.evaluate(() => {
-  const b = document.getElementById("goal-status");
-  return { id: b.dataset.goalId, state: b.dataset.state, reason: b.dataset.reason ?? "",
-           tick: b.dataset.tick ?? null, text: b.textContent };
-});
-const shownTick = (page, j = 1) => page.evaluate((jj) =>
-  Number(document.querySelector(`#j${jj} [data-field=position]`).dataset.tick), j);
-const waitTickPast = (page, t) => page.waitForFunction((tt) =>
-  Number(document.querySelector("#j1 [data-field=position]").dataset.tick) > tt, WAIT, t);
-// Waits until the goal box shows one of `states` and returns what it shows then, read in the
-// same evaluation: a held jog's renewal (every 0.2 s) replaces the box's goal with a newer one
-// that is only "sent", so a second read could see that one instead.
-const waitGoal = async (page, states) => (await page.waitForFunction((ss) => {
-  const b = document.getElementById("goal-status");
-  return ss.includes(b.dataset.state) &&
-    { id: b.dataset.goalId, state: b.dataset.state, reason: b.dataset.reason ?? "",
-      tick: b.dataset.tick ?? null, text: b.textContent };
-}, WAIT, states)).jsonValue();
 
 try {
   stage("open A");
@@ -133,10 +79,7 @@ try {
   // drill: the bit's pose as shown (bolter/tool_state), then "Drill at" 50 mm below it with the
   // feed as it is (the inputs filled by "Current", z edited): the goal's end, and the bit shown
   // once its tick is 2000 past that.
-  const tool = () => a.evaluate(() => {
-    const t = document.getElementById("tool");
-    return { tick: t.dataset.tick, value: t.dataset.value, text: t.textContent };
-  });
+  const tool = () => toolShown(a);
   await a.waitForFunction(() => document.getElementById("tool").dataset.tick, WAIT);
   const shownTool = await tool();
   await a.click("#drill-copy");

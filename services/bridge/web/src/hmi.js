@@ -6,9 +6,12 @@
 // its /config.json (the deployment's parameter file): nothing of the message model is written
 // here a second time.
 //
-// URL: http://HOST:PORT/[?token=TOKEN][&station=NAME]. The token (a bridge listening beyond
-// loopback) is needed to publish; the station is this HMI's name as command authority and goal
-// source (default: "hmi-" and four random letters, kept for the browser tab).
+// URL: http://HOST:PORT/[?token=TOKEN][&station=NAME][&arm=BOOM]. The token (a bridge listening
+// beyond loopback) is needed to publish; the station is this HMI's name as command authority and
+// goal source (default: "hmi-" and four random letters, kept for the browser tab). On a machine
+// with several booms (a bridge with --arms: config.json's arms) the page commands one of them,
+// `arm` (default: the first), chosen with the boom buttons in its header: its per-arm topics
+// (bolter/ARM/joint_state, .../goal, .../authority_request, ...) stand for the plain names below.
 import { parseIDL } from "@foxglove/omgidl-parser";
 import { MessageReader, MessageWriter } from "@foxglove/omgidl-serialization";
 import { FoxgloveClient } from "@foxglove/ws-protocol";
@@ -34,7 +37,7 @@ const state = {
 };
 const readers = new Map();  // subscription id -> {topic, reader}
 const writers = new Map();  // topic -> {channel, writer}
-let client = null, seq = 0n, lastTick = 0n;
+let client = null, seq = 0n, lastTick = 0n, arm = "";
 // Ids chosen by this page, increasing across reloads of the same station (the planner ignores
 // an authority request id at or below the highest it took from a station).
 let nextId = BigInt(Date.now()) * 1000n;
@@ -103,16 +106,47 @@ function connect() {
   client.on("message", onMessage);
 }
 
+// The plain name a channel stands for on this page: a machine topic's own, this page's boom's
+// copy of a per-arm topic its plain name ("bolter/left/goal" -> "bolter/goal"), and null for
+// another boom's copy.
+function plainTopic(topic) {
+  const m = /^bolter\/([a-z][a-z0-9_]{0,15})\/(.+)$/.exec(topic);
+  if (!m || !state.config.arms.includes(m[1])) return topic;
+  return m[1] === arm ? `bolter/${m[2]}` : null;
+}
+
 function onAdvertise(channels) {
   for (const ch of channels) {
     if (ch.encoding !== "cdr" || ch.schemaEncoding !== "omgidl") continue;
+    const topic = plainTopic(ch.topic);
+    if (topic === null) continue;
     const defs = parseIDL(ch.schema);
-    if (SUBSCRIBED.includes(ch.topic))
-      readers.set(client.subscribe(ch.id), { topic: ch.topic, reader: new MessageReader(ch.schemaName, defs) });
-    if (PUBLISHED.includes(ch.topic) && state.canPublish) {
+    if (SUBSCRIBED.includes(topic))
+      readers.set(client.subscribe(ch.id), { topic, reader: new MessageReader(ch.schemaName, defs) });
+    if (PUBLISHED.includes(topic) && state.canPublish) {
       const channel = client.advertise({ topic: ch.topic, encoding: "cdr", schemaName: ch.schemaName });
-      writers.set(ch.topic, { channel, writer: new MessageWriter(ch.schemaName, defs) });
+      writers.set(topic, { channel, writer: new MessageWriter(ch.schemaName, defs) });
     }
+  }
+}
+
+// The boom buttons: another boom is another page (this URL with its arm), whose subscriptions,
+// goals and authority are that boom's.
+function buildBooms(arms) {
+  const box = el("booms");
+  box.hidden = arms.length === 0;
+  for (const a of arms) {
+    const b = document.createElement("button");
+    b.className = `small${a === arm ? " active" : ""}`;
+    b.dataset.arm = a;
+    b.textContent = `${a} boom`;
+    b.onclick = () => {
+      if (a === arm) return;
+      const url = new URL(location.href);
+      url.searchParams.set("arm", a);
+      location.assign(url.toString());
+    };
+    box.appendChild(b);
   }
 }
 
@@ -426,6 +460,13 @@ function renderGoal() {
 async function main() {
   const [config] = await Promise.all([(await fetch("config.json")).json(), loadNames()]);
   state.config = config;
+  config.arms ??= [];
+  const asked = params.get("arm");
+  if (asked && !config.arms.includes(asked))
+    throw new Error(`?arm=${asked}: this bridge serves the booms ${config.arms.join(", ") || "(one, unnamed)"}`);
+  arm = asked || (config.arms[0] ?? "");
+  if (arm) document.title = `bolter HMI: ${arm} boom`;
+  buildBooms(config.arms);
   buildControls(config);
   connect();
   setInterval(render, 100);
@@ -433,4 +474,4 @@ async function main() {
 main().catch((e) => { document.body.textContent = `bolter HMI failed to start: ${e}`; });
 
 // For tests and the browser console: what the page knows.
-window.bolterHmi = { state, station };
+window.bolterHmi = { state, station, arm: () => arm };
