@@ -16,6 +16,7 @@ install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/bolter-isolated DESTINATION libexec
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/deploy/dds ${PROJECT_SOURCE_DIR}/deploy/params
   ${PROJECT_SOURCE_DIR}/deploy/profiles
   ${PROJECT_SOURCE_DIR}/deploy/deployments ${PROJECT_SOURCE_DIR}/deploy/scenarios
+  ${PROJECT_SOURCE_DIR}/deploy/plans
   DESTINATION share/bolter)
 install(FILES ${PROJECT_SOURCE_DIR}/services/recorder/dds/cyclonedds-recorder.xml
   DESTINATION share/bolter/dds)

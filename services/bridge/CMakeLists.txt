@@ -12,14 +12,19 @@ bolter_warnings(bolter_bridge_server)
 # pointer is the calling thread's, set by io_context::run. Only this warning, only this file.
 set_source_files_properties(src/ws_server.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
 
-add_executable(bolter-bridge src/main.cpp src/hmi_config.cpp)
-target_link_libraries(bolter-bridge PRIVATE bolter_bridge_server bolter::msgs_idl
+add_executable(bolter-bridge src/main.cpp src/hmi_config.cpp src/hmi_plans.cpp)
+target_link_libraries(bolter-bridge PRIVATE bolter_bridge_server bolter::msgs_idl bolter::bolting
   bolter_service_runtime bolter_service_setup bolter::transport bolter::transport_cdr bolter::log CLI11::CLI11
   bolter::config bolter::app nlohmann_json::nlohmann_json fmt::fmt)
 bolter_warnings(bolter-bridge)
 
 bolter_add_unit_test(bolter_bridge_static_files_test SOURCES test/static_files_test.cpp
   LIBS bolter_bridge_server)
+bolter_add_unit_test(bolter_bridge_hmi_plans_test SOURCES test/hmi_plans_test.cpp src/hmi_plans.cpp
+  LIBS bolter::bolting bolter::msgs nlohmann_json::nlohmann_json fmt::fmt)
+target_include_directories(bolter_bridge_hmi_plans_test PRIVATE src)
+target_compile_definitions(bolter_bridge_hmi_plans_test PRIVATE
+  BOLTER_SOURCE_DIR_PATH="${BOLTER_SOURCE_DIR}")
 
 # The benchmark's smoke test: the no-bridge row and four clients on every channel (every reader
 # created, every sample path taken), once, 3 s each, into the build tree (bench/run-bench.sh

@@ -15,6 +15,11 @@ plant.csv):
   - drill bit: the pose A shows (bolter/tool_state) is the bag's sample of that tick; A's
     "Drill at" 50 mm below it completes reporting the bit's error (the bag's status), and 2000
     ticks later A shows the bit within POSE_TOL of the target;
+  - plan: A offers the bridge's plan for its boom (deploy/plans/roof-3x3.yaml, 9 holes); its
+    "Position" of hole 1 completes (the bag's statuses) with the planner's "bit error P mm A deg"
+    within 2 mm and 0.2 deg, shown as the bag has it; "Drill" then drills it: approach and retract
+    complete, and the feed (joint 6, plant.csv) went in by standoff + depth (0.5 + 0.4 m) and
+    out again; hole 1 is shown done and hole 2 is next;
   - jog: holding "1 +" moves joint 1 out (plant.csv, at least 20 mm), letting go stops it (the
     stop goal completes and the setpoint rests);
   - deadman: a page that holds "1 +" and closes without letting go: its renewals continued the
@@ -262,6 +267,42 @@ off = sum((after[i] - drill_at["target"][i]) ** 2 for i in range(3)) ** 0.5
 check(off <= POSE_TOL, f"drill-at: the bit shown {off * 1e3:.2f} mm from the target "
       f"{drill_at['target'][:3]} 2000 ticks after the goal ended")
 print(f"drill-at from the HMI: {goal['reason']}; 2000 ticks later {off * 1e3:.3f} mm off")
+
+# The plan: roof-3x3.yaml's hole 1 positioned and drilled from the HMI.
+p = out["plan"]
+check(p["offered"]["file"] == "roof-3x3.yaml (9 holes)" and
+      p["offered"]["holes"] == [str(n) for n in range(1, 10)], f"plan offered: {p['offered']}")
+ends = {}  # goal id -> (state, reason, tick) of its last status
+for d in samples("bolter/goal_status"):
+    goal_id, state, n = struct.unpack_from("<QII", d, 24)
+    tick, = struct.unpack_from("<Q", d, 16)
+    ends[goal_id] = (GOAL_STATES[state], d[40:40 + n - 1].decode(), tick)
+starts = {}
+for d in samples("bolter/goal_status"):
+    goal_id, state = struct.unpack_from("<QI", d, 24)
+    if goal_id not in starts:
+        starts[goal_id] = struct.unpack_from("<Q", d, 16)[0]
+position = ends.get(int(p["ids"].get("position", 0)))
+check(position and position[0] == "completed" and p["positioned"]["phase"] == "positioned" and
+      p["positioned"]["message"] == position[1],
+      f"hole 1 positioned: shown {p['positioned']}, bag {position}")
+err = re.search(r"bit error ([0-9.]+) mm ([0-9.]+) deg", position[1] if position else "")
+check(err and float(err.group(1)) <= 2.0 and float(err.group(2)) <= 0.2,
+      f"hole 1's bit error: {position}")
+for what in ("approach", "retract"):
+    e = ends.get(int(p["ids"].get(what, 0)))
+    check(e and e[0] == "completed", f"hole 1 {what}: bag {e}")
+check(p["drilled"] and "1" in p["drilled"]["done"].split(",") and p["drilled"]["hole"] == "2",
+      f"hole 1 drilled, hole 2 next: {p['drilled']}")
+if p["ids"].get("approach") and p["ids"].get("retract"):
+    t0 = starts[int(p["ids"]["approach"])]
+    t1 = ends[int(p["ids"]["retract"])][2]
+    feed = [float(rows[t]["q6"]) for t in range(t0, t1 + 1) if t in rows]
+    travel = max(feed) - feed[0]
+    # Standoff + depth of roof-3x3.yaml: 0.5 + 0.4 m; within 2 mm (the loop's error at rest).
+    check(abs(travel - 0.9) < 2e-3 and abs(feed[-1] - feed[0]) < 2e-3,
+          f"the feed went in {travel:.4f} m and back to {feed[-1] - feed[0]:+.4f} m")
+    print(f"plan hole 1 from the HMI: {position[1]}; feed in {travel * 1e3:.1f} mm and back")
 
 jog = out["jog"]
 check(jog["goal"]["state"] in ("accepted", "active") and jog["stop"]["state"] == "completed",

@@ -11,6 +11,7 @@
 //            ticks are 2000 past the completion;
 //   drill    the drill bit's pose A shows; A's "Drill at" 50 mm below it: the goal's end, and
 //            the bit A shows 2000 ticks later;
+//   plan     the bolting plan A offers; hole 1 positioned ("Position") and drilled ("Drill");
 //   jog      A holds "1 +" down for a while, then lets go (the stop goal);
 //   deadman  a second page of A holds "1 +" and is closed while it does (no stop goal);
 //   estop    B (no authority) presses EMERGENCY STOP: A shows every joint's emergency_stop bit.
@@ -98,6 +99,32 @@ try {
   await a.waitForFunction((tt) => Number(document.getElementById("tool").dataset.tick) > tt,
     WAIT, Number(drilled.tick) + 2000);
   out.drill = { shown: shownTool, target, goal: drilled, after: await tool() };
+
+  stage("plan");
+  // plan: the bolting plan the bridge offers (its plans directory), hole 1 positioned at its
+  // standoff ("Position": the plan runner's drill-at), then drilled ("Drill": approach, retract).
+  await a.waitForFunction(() => !document.getElementById("plan-row").hidden, WAIT);
+  const offered = await a.evaluate(() => ({
+    file: document.getElementById("plan-select").selectedOptions[0]?.textContent,
+    holes: [...document.querySelectorAll("#holes button")].map((b) => b.dataset.hole),
+  }));
+  const planBox = (phases) => a.waitForFunction((ps) => {
+    const d = document.getElementById("plan-status").dataset;
+    return (ps.includes(d.phase) || /rejected|stopped/.test(d.message)) &&
+      { ...d, text: document.getElementById("plan-status").textContent };
+  }, WAIT, phases).then((h) => h.jsonValue());
+  await a.click("#plan-position");
+  const positioned = await planBox(["positioned"]);
+  let holeDrilled = null;
+  if (positioned.phase === "positioned") {
+    await a.click("#plan-drill");
+    holeDrilled = await a.waitForFunction(() => {
+      const d = document.getElementById("plan-status").dataset;
+      return (d.done.split(",").includes("1") || /rejected|stopped/.test(d.message)) && { ...d };
+    }, WAIT).then((h) => h.jsonValue());
+  }
+  out.plan = { offered, positioned, drilled: holeDrilled,
+               ids: await a.evaluate(() => ({ ...window.bolterHmi.plan.ids })) };
 
   stage("jog");
   // jog: "1 +" held until the shown setpoint of joint 1 has risen 20 mm, then let go.

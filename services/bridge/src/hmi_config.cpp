@@ -1,5 +1,7 @@
 #include "hmi_config.hpp"
 
+#include "hmi_plans.hpp"
+
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -32,8 +34,7 @@ std::string hmi_config_json(const std::string& params_file, const std::vector<st
   return j.dump();
 }
 
-StaticSite hmi_site(const std::string& web_root, const std::string& params_file,
-                    const std::vector<std::string>& arms) {
+StaticSite hmi_site(const std::string& web_root, const HmiInputs& in) {
   StaticSite site;
   std::error_code ec;
   if (!web_root.empty()) {
@@ -54,7 +55,13 @@ StaticSite hmi_site(const std::string& web_root, const std::string& params_file,
       spdlog::warn("no web HMI: {}", e.what());
     }
   }
-  site.generated["/config.json"] = hmi_config_json(params_file, arms);
+  nlohmann::json config = nlohmann::json::parse(hmi_config_json(in.params_file, in.arms));
+  config["plans"] = hmi_plans(in.plans_dir, in.geometry_file, in.params_file, in.arms);
+  for (const auto& p : config["plans"])
+    if (p.contains("error"))
+      spdlog::warn("plan {} not offered to the HMI: {}", p["file"].get<std::string>(),
+                   p["error"].get<std::string>());
+  site.generated["/config.json"] = config.dump();
   // The whole IDL: the HMI names status bits and enum values by its constants (a channel's
   // schema carries its types, not the module's constants).
   site.generated["/bolter.idl"] = std::string(msgs::idl_source());

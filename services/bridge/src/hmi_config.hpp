@@ -18,11 +18,19 @@ namespace bolter::bridge {
 std::string hmi_config_json(const std::string& params_file,
                             const std::vector<std::string>& arms = {});
 
+// What the HMI is given besides the parameter file: the booms (--arms) and the bolting plans it
+// offers (hmi_plans.hpp: the plans directory, checked through the geometry file's booms).
+struct HmiInputs {
+  std::string params_file;
+  std::vector<std::string> arms;
+  std::string plans_dir;
+  std::string geometry_file;
+};
+
 // The site the bridge serves: `web_root`, or when empty the HMI installed with the binaries
 // (bolter::app::self().web_dir; left empty, with a warning, when there is none), /config.json
-// and /bolter.idl (the whole IDL of this build). Throws std::invalid_argument when a `web_root`
-// given is not a directory.
-StaticSite hmi_site(const std::string& web_root, const std::string& params_file,
-                    const std::vector<std::string>& arms = {});
+// (with "plans") and /bolter.idl (the whole IDL of this build). Throws std::invalid_argument
+// when a `web_root` or plans directory given is not a directory.
+StaticSite hmi_site(const std::string& web_root, const HmiInputs& inputs);
 
 }  // namespace bolter::bridge

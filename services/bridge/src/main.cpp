@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <bolter/app/notify.hpp>
+#include <bolter/app/paths.hpp>
 #include <bolter/foxglove/protocol.hpp>
 #include <bolter/log/log.hpp>
 #include <bolter/msgs.hpp>
@@ -225,6 +226,21 @@ int run(int argc, char** argv) {
                  "The deployment's parameter file, given to every service by bolter-launch "
                  "(the web HMI's joint names, limits and named poses)")
       ->check(CLI::ExistingFile);
+  // The installed (or source tree's) plans and geometry, as the console defaults to them.
+  std::string plans_dir, geometry_file;
+  try {
+    plans_dir = (bolter::app::self().data_dir / "plans").string();
+    geometry_file = (bolter::app::self().data_dir / "params" / "boom-geometry.yaml").string();
+  } catch (const bolter::app::LayoutError&) {
+  }
+  app.add_option("--plans", plans_dir,
+                 "Directory of the bolting plans the web HMI offers (every *.yaml, each checked "
+                 "through its boom's inverse kinematics; '' for none)")
+      ->capture_default_str();
+  app.add_option("--geometry", geometry_file,
+                 "The machine's boom geometry file: the plans' holes are checked through the IK "
+                 "of its boom of each plan's 'boom'")
+      ->capture_default_str();
   std::string web_root;
   app.add_option("--web-root", web_root,
                  "Directory of the web HMI served over HTTP on the same port (default: the one "
@@ -253,7 +269,7 @@ int run(int argc, char** argv) {
   for (const auto& t : catalogue)
     if (kWritable.count(plain_name(t.name))) so.writable_topics.insert(t.name);
   try {
-    so.site = bb::hmi_site(web_root, params_file, arms);
+    so.site = bb::hmi_site(web_root, {params_file, arms, plans_dir, geometry_file});
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }

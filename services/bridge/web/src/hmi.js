@@ -166,6 +166,7 @@ function onMessage({ subscriptionId, data }) {
     case "bolter/tool_state": state.tool = m; break;
     case "bolter/goal_status":
       if (state.goals.has(String(m.goal_id))) state.goals.get(String(m.goal_id)).status = m;
+      onPlanStatus(String(m.goal_id), m);
       break;
   }
 }
@@ -189,9 +190,13 @@ function publish(topic, msg) {
 const KIND = { move: "GOAL_MOVE_JOINTS", pose: "GOAL_NAMED_POSE", jog: "GOAL_JOG",
   stop: "GOAL_STOP", tool_pose: "GOAL_TOOL_POSE" };
 function sendGoal(kind, fields, label) {
+  return sendGoalKind(enumValue("GoalKind", KIND[kind]), fields, label);
+}
+// A goal of GoalKind value `kind`; its id, or null when it could not be sent.
+function sendGoalKind(kind, fields, label) {
   const goalId = ++nextId;
   const goal = {
-    header: header(), goal_id: goalId, kind: enumValue("GoalKind", KIND[kind]),
+    header: header(), goal_id: goalId, kind,
     target: [0, 0, 0, 0, 0, 0],
     pose_name: "", jog_joint: 0, jog_velocity: 0, jog_duration_s: 0, duration_s: 0,
     source: station, ...fields,
@@ -200,7 +205,116 @@ function sendGoal(kind, fields, label) {
   // Only the newest goal's status is shown: older ones go (a held jog sends five a second).
   while (state.goals.size > 64) state.goals.delete(state.goals.keys().next().value);
   state.lastGoalId = String(goalId);
-  if (!publish("bolter/goal", goal)) state.lastGoalId = null;
+  if (!publish("bolter/goal", goal)) {
+    state.lastGoalId = null;
+    return null;
+  }
+  return String(goalId);
+}
+
+// ---------------------------------------------------------------- bolting plans
+// The plans the bridge offers this page's boom (config.json's plans: read and checked through
+// the boom's inverse kinematics by the bridge, each hole with the goals the plan runner sends
+// for it). The operator picks a hole and positions the bit at its standoff (the runner's
+// drill-at); the planner's completed status gives the bit's positioning error, and Drill is
+// the confirmation: the runner's approach, then its retract once the approach completed. A
+// goal that is rejected or stopped (by another goal, a stop) ends the hole's run.
+const plan = { list: [], current: null, hole: null, phase: "idle", step: null, ids: {},
+  done: new Set(), message: "" };
+function buildPlans(plans) {
+  plan.list = plans.filter((p) => !p.error && p.arm === arm);
+  el("plan-row").hidden = plan.list.length === 0;
+  const select = el("plan-select");
+  plan.list.forEach((p, i) => {
+    const o = document.createElement("option");
+    o.value = String(i);
+    o.textContent = `${p.file} (${p.holes.length} holes)`;
+    select.appendChild(o);
+  });
+  select.onchange = () => selectPlan(Number(select.value));
+  el("plan-position").onclick = () => planSend("position");
+  el("plan-drill").onclick = () => planSend("approach");
+  if (plan.list.length) selectPlan(0);
+}
+function selectPlan(i) {
+  plan.current = plan.list[i];
+  plan.done.clear();
+  const holes = el("holes");
+  holes.replaceChildren(...plan.current.holes.map((h) => {
+    const b = document.createElement("button");
+    b.className = "small";
+    b.dataset.hole = String(h.number);
+    b.textContent = String(h.number);
+    b.title = h.label;
+    b.onclick = () => selectHole(h.number);
+    return b;
+  }));
+  selectHole(plan.current.holes[0].number);
+}
+function selectHole(n) {
+  plan.hole = plan.current.holes.find((h) => h.number === n);
+  plan.phase = "idle";
+  plan.message = "";
+}
+function planSend(what) {
+  const h = plan.hole;
+  if (!h) return;
+  const goal = what === "position" ? h.position : what === "approach" ? h.drill[0] : h.drill[1];
+  const id = sendGoalKind(goal.kind, { target: goal.target },
+    `hole ${h.number} (${h.label}): ${goal.text}`);
+  if (id === null) return;
+  plan.ids[what] = id;
+  plan.step = { what, id };
+  plan.phase = what === "position" ? "positioning" : what === "approach" ? "approaching" : "retracting";
+}
+// A goal status of this page's: the plan's next step when it is its current goal's end.
+function onPlanStatus(id, m) {
+  if (!plan.step || plan.step.id !== id) return;
+  const s = enumName("GoalState", m.state);
+  if (s === "rejected" || s === "stopped") {
+    plan.message = `${plan.step.what} ${s}: ${m.reason}`;
+    plan.phase = "idle";
+    plan.step = null;
+    return;
+  }
+  if (s !== "completed") return;
+  const what = plan.step.what;
+  plan.step = null;
+  if (what === "position") {
+    plan.phase = "positioned";  // the confirmation point
+    plan.message = m.reason;
+  } else if (what === "approach") {
+    planSend("retract");
+  } else {
+    plan.done.add(plan.hole.number);
+    const next = plan.current.holes.find((h) => !plan.done.has(h.number));
+    const drilled = plan.hole.number;
+    if (next) selectHole(next.number);
+    else plan.phase = "idle";
+    plan.message = `hole ${drilled} drilled`;
+  }
+}
+function renderPlan() {
+  if (!plan.hole) return;
+  for (const b of el("holes").children) {
+    const n = Number(b.dataset.hole);
+    b.classList.toggle("selected", n === plan.hole.number);
+    b.classList.toggle("done", plan.done.has(n));
+  }
+  el("plan-drill").disabled = plan.phase !== "positioned";
+  el("plan-position").disabled = plan.phase === "positioning" || plan.phase === "approaching" ||
+    plan.phase === "retracting";
+  const box = el("plan-status");
+  box.dataset.hole = String(plan.hole.number);
+  box.dataset.phase = plan.phase;
+  box.dataset.done = [...plan.done].join(",");
+  box.dataset.message = plan.message;
+  let text = `hole ${plan.hole.number} (${plan.hole.label}) ${plan.phase}`;
+  if (state.tool) {  // how far the bit is from the hole's standoff point, live
+    const d = Math.hypot(...plan.hole.standoff_m.map((v, i) => v - state.tool.position[i]));
+    text += `, bit ${(d * 1000).toFixed(1)} mm from its standoff`;
+  }
+  box.textContent = plan.message ? `${text}: ${plan.message}` : text;
 }
 
 // Authority: the request is re-sent with the same id until the planner answers (the topic is
@@ -412,6 +526,7 @@ function render() {
     tool.dataset.value = JSON.stringify([...t.position, ...t.direction]);
   }
   renderAuthority();
+  renderPlan();
   const e = state.estop;
   const es = el("estop-state");
   es.textContent = e ? (e.engaged ? `E-STOP ENGAGED (${e.source})` : "e-stop released") : "e-stop: not heard";
@@ -468,10 +583,11 @@ async function main() {
   if (arm) document.title = `bolter HMI: ${arm} boom`;
   buildBooms(config.arms);
   buildControls(config);
+  buildPlans(config.plans ?? []);
   connect();
   setInterval(render, 100);
 }
 main().catch((e) => { document.body.textContent = `bolter HMI failed to start: ${e}`; });
 
 // For tests and the browser console: what the page knows.
-window.bolterHmi = { state, station, arm: () => arm };
+window.bolterHmi = { state, station, arm: () => arm, plan };
