@@ -80,17 +80,14 @@ nlohmann::json hmi_plans(const std::string& dir, const std::string& geometry_fil
               plan.boom, only));
         arm.clear();
       } else if (std::find(arms.begin(), arms.end(), plan.boom) == arms.end()) {
-        throw std::invalid_argument(fmt::format(
-            "the plan is for the {} boom (its 'boom' key); this bridge serves {}", plan.boom,
-            fmt::join(arms, ", ")));
+        throw std::invalid_argument(
+            fmt::format("the plan is for the {} boom (its 'boom' key); this bridge serves {}",
+                        plan.boom, fmt::join(arms, ", ")));
       }
       const kinematics::Boom boom(kinematics::boom_geometry(geometry, plan.boom),
                                   kinematics::load_joint_limits(params_file));
       bolting::check(plan, boom);
-      out.push_back({{"file", name},
-                     {"boom", plan.boom},
-                     {"arm", arm},
-                     {"holes", holes(plan)}});
+      out.push_back({{"file", name}, {"boom", plan.boom}, {"arm", arm}, {"holes", holes(plan)}});
     } catch (const std::exception& e) {
       out.push_back({{"file", name}, {"error", e.what()}});
     }

@@ -48,7 +48,7 @@ TEST(HmiPlans, OneBoomIsOfferedItsPlanWithTheRunnersGoalsForEachHole) {
   const auto& right = plan(plans, "roof-3x3.yaml");
   ASSERT_FALSE(right.contains("error")) << right["error"];
   EXPECT_EQ(right["boom"], "right");
-  EXPECT_EQ(right["arm"], "");  // a one-boom machine's plain topics
+  EXPECT_EQ(right["arm"], "");           // a one-boom machine's plain topics
   ASSERT_EQ(right["holes"].size(), 9u);  // 3 rows x 3 holes
   // Hole 1, row 1's rib-side hole (roof-3x3.yaml): collar (1.95, -2.0, 3.5) m on the roof, leaning
   // 15 deg over the right rib, so the feed axis is d = (0, -sin 15, cos 15); the standoff point
@@ -81,10 +81,10 @@ TEST(HmiPlans, TwoBoomsAreOfferedEachTheirOwnPlan) {
   EXPECT_EQ(plan(plans, "roof-3x3.yaml")["arm"], "right");
   // roof-3x3-left.yaml is roof-3x3.yaml reflected in the centreline: its first standoff is y > 0.
   EXPECT_GT(left["holes"][0]["position"]["target"][1].get<double>(), 0.0);
-  EXPECT_THAT(
-      plan(hmi_plans((kDeploy / "plans").string(), kGeometry, kParams, {"front"}), "roof-3x3.yaml")
-          ["error"].get<std::string>(),
-      HasSubstr("for the right boom (its 'boom' key); this bridge serves front"));
+  EXPECT_THAT(plan(hmi_plans((kDeploy / "plans").string(), kGeometry, kParams, {"front"}),
+                   "roof-3x3.yaml")["error"]
+                  .get<std::string>(),
+              HasSubstr("for the right boom (its 'boom' key); this bridge serves front"));
 }
 
 TEST(HmiPlans, FilesThatCannotBeUsedAreListedWithTheReason) {
@@ -95,17 +95,19 @@ TEST(HmiPlans, FilesThatCannotBeUsedAreListedWithTheReason) {
   const std::string text = read.str();
   const std::string first = "first_along_m: 1.95";
   ASSERT_NE(text.find(first), std::string::npos);
-  d.write("b-far.yaml", std::string(text).replace(text.find(first), first.size(),
-                                                  "first_along_m: 4.50"));
+  d.write("b-far.yaml",
+          std::string(text).replace(text.find(first), first.size(), "first_along_m: 4.50"));
   d.write("c-notes.txt", "not a plan");
   const auto plans = hmi_plans(d.path.string(), kGeometry, kParams, {});
   ASSERT_EQ(plans.size(), 2u);  // the .txt is not a plan
-  EXPECT_THAT(plan(plans, "a-garbage.yaml")["error"].get<std::string>(), HasSubstr("a-garbage.yaml"));
+  EXPECT_THAT(plan(plans, "a-garbage.yaml")["error"].get<std::string>(),
+              HasSubstr("a-garbage.yaml"));
   EXPECT_THAT(plan(plans, "b-far.yaml")["error"].get<std::string>(),
               HasSubstr("is outside the workspace"));
   // Without the geometry nothing can be checked: nothing is offered.
-  EXPECT_THAT(hmi_plans((kDeploy / "plans").string(), "", kParams, {})[0]["error"].get<std::string>(),
-              HasSubstr("needs the boom's geometry"));
+  EXPECT_THAT(
+      hmi_plans((kDeploy / "plans").string(), "", kParams, {})[0]["error"].get<std::string>(),
+      HasSubstr("needs the boom's geometry"));
   EXPECT_TRUE(hmi_plans((d.path / "none").string(), kGeometry, kParams, {}).empty());
   EXPECT_THROW(hmi_plans((d.path / "c-notes.txt").string(), kGeometry, kParams, {}),
                std::invalid_argument);
