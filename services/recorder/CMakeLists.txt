@@ -45,6 +45,8 @@ bolter_add_dds_test(recorder.zero_loss_realtime
 bolter_add_dds_test(recorder.zero_loss_realtime_60s
   COMMAND $<TARGET_FILE:recorder_dds_test> --gtest_filter=RealTimeRun.* --realtime-seconds 60
   LABELS recorder long timing TIMEOUT 400)
+# Not beside another real-time fault run (tests/faults/CMakeLists.txt: RESOURCE_LOCK).
+set_tests_properties(recorder.zero_loss_realtime_60s PROPERTIES RESOURCE_LOCK realtime_loop)
 
 # Benchmark (prints a table; run it in a network namespace, README.md) and its smoke test.
 add_executable(bolter-recorder-bench bench/recorder_bench.cpp)

@@ -81,3 +81,16 @@ if(TARGET bolter-recorder AND TARGET bolter-bag AND NOT "launcher" IN_LIST BOLTE
   # assertions of the tests beside it (as the multihost tests).
   set_tests_properties(soak_bench_smoke PROPERTIES RUN_SERIAL TRUE)
 endif()
+
+# The real-time fault tests that are not alone (RUN_SERIAL) run one at a time with each other
+# and with the recorder's 60 s real-time run (RESOURCE_LOCK realtime_loop): two 1 kHz systems
+# side by side on two cores starve each other's references (a restart test once counted 28
+# timed-out ticks of healthy joints beside the bumpless-restart test). Beside unit tests they
+# keep time.
+foreach(t faults.controller_stalled_and_killed faults.plant_applies_each_joints_own_command_timeout
+          faults.killed_controller_restarted_bumplessly
+          faults.restart_with_malformed_params_holds_the_joint)
+  if(TEST ${t})
+    set_tests_properties(${t} PROPERTIES RESOURCE_LOCK realtime_loop)
+  endif()
+endforeach()
