@@ -39,6 +39,7 @@ from pathlib import Path
 
 import yaml
 
+from node_run import run_node  # tests/bridge
 from verdict import Verdict  # tests/bridge
 
 launch, source, work = sys.argv[1], Path(sys.argv[2]), Path(sys.argv[3])
@@ -94,14 +95,10 @@ check(client.returncode == 0, f"the client failed ({client.returncode}): {client
 hmi = {}
 if SHOTS:
     t0 = time.monotonic()
-    try:
-        page = subprocess.run(["node", js / "hmi_boom.mjs", "http://127.0.0.1:8765", ARM, SHOTS],
-                              capture_output=True, text=True, timeout=150)
-        check(page.returncode == 0,
-              f"the HMI page failed ({page.returncode}): {page.stderr[-2000:]}")
-        hmi = json.loads(page.stdout) if page.stdout.strip() else {}
-    except subprocess.TimeoutExpired as e:
-        check(False, f"the HMI page timed out: {(e.stderr or b'').decode()[-2000:]}")
+    rc_page, stdout, stderr = run_node([js / "hmi_boom.mjs", "http://127.0.0.1:8765", ARM, SHOTS],
+                                       timeout=150)
+    check(rc_page == 0, f"the HMI page failed ({rc_page}): {stderr[-2000:]}")
+    hmi = json.loads(stdout) if rc_page == 0 and stdout.strip() else {}
     print(f"the HMI page took {time.monotonic() - t0:.1f} s")
     # Seen what it needed: the run ends now, as on Ctrl-C (exit 130, everything stopped, the
     # recording closed), not at the end of its duration.

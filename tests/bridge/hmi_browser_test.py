@@ -48,6 +48,7 @@ from pathlib import Path
 
 import yaml
 
+from node_run import run_node  # tests/bridge
 from verdict import Verdict  # tests/bridge
 
 build, source, work, shots = map(Path, sys.argv[1:5])
@@ -97,11 +98,11 @@ if not check(ready.wait(120), f"no READY from the bridge: {''.join(lines)[-3000:
     system.kill()
     finish()
 t0 = time.monotonic()
-client = subprocess.run(["node", js / "hmi_browser.mjs", "http://127.0.0.1:8765", shots],
-                        capture_output=True, text=True, timeout=900)
+rc_client, stdout, stderr = run_node([js / "hmi_browser.mjs", "http://127.0.0.1:8765", shots],
+                                     timeout=900)
 browser_s = time.monotonic() - t0
-out = json.loads(client.stdout) if client.returncode == 0 and client.stdout.strip() else {}
-check(client.returncode == 0, f"the browser run failed ({client.returncode}): {client.stderr[-4000:]}")
+out = json.loads(stdout) if rc_client == 0 and stdout.strip() else {}
+check(rc_client == 0, f"the browser run failed ({rc_client}): {stderr[-4000:]}")
 os.killpg(system.pid, signal.SIGINT)
 try:
     rc = system.wait(timeout=180)
