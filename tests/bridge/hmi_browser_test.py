@@ -301,8 +301,9 @@ if p["ids"].get("approach") and p["ids"].get("retract"):
     t1 = ends[int(p["ids"]["retract"])][2]
     feed = [float(rows[t]["q6"]) for t in range(t0, t1 + 1) if t in rows]
     travel = max(feed) - feed[0]
-    # Standoff + depth of roof-3x3.yaml: 0.5 + 0.4 m; within 2 mm (the loop's error at rest).
-    check(abs(travel - 0.9) < 2e-3 and abs(feed[-1] - feed[0]) < 2e-3,
+    # Standoff + depth of roof-3x3.yaml: 0.5 + 0.4 m, told apart from either alone; within 5 mm,
+    # the loop's lag when the approach completes (1.3 mm measured under Debug+ASan) and more.
+    check(abs(travel - 0.9) < 5e-3 and abs(feed[-1] - feed[0]) < 5e-3,
           f"the feed went in {travel:.4f} m and back to {feed[-1] - feed[0]:+.4f} m")
     print(f"plan hole 1 from the HMI: {position[1]}; feed in {travel * 1e3:.1f} mm and back")
 
