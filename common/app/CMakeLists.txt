@@ -12,4 +12,4 @@ bolter_warnings(bolter_app)
 
 bolter_add_unit_test(bolter_app_test SOURCES test/paths_test.cpp test/notify_test.cpp
   test/run_names_test.cpp
-  LIBS bolter::app)
+  LIBS bolter::app bolter::test_files)

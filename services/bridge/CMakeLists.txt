@@ -19,9 +19,9 @@ target_link_libraries(bolter-bridge PRIVATE bolter_bridge_server bolter::msgs_id
 bolter_warnings(bolter-bridge)
 
 bolter_add_unit_test(bolter_bridge_static_files_test SOURCES test/static_files_test.cpp
-  LIBS bolter_bridge_server)
+  LIBS bolter_bridge_server bolter::test_files)
 bolter_add_unit_test(bolter_bridge_hmi_plans_test SOURCES test/hmi_plans_test.cpp src/hmi_plans.cpp
-  LIBS bolter::bolting bolter::msgs nlohmann_json::nlohmann_json fmt::fmt)
+  LIBS bolter::bolting bolter::msgs bolter::test_files nlohmann_json::nlohmann_json fmt::fmt)
 target_include_directories(bolter_bridge_hmi_plans_test PRIVATE src)
 target_compile_definitions(bolter_bridge_hmi_plans_test PRIVATE
   BOLTER_SOURCE_DIR_PATH="${BOLTER_SOURCE_DIR}")

@@ -242,22 +242,22 @@ TEST(Launcher, MalformedPlansAreRefusedNamingTheLineBeforeAnythingStarts) {
     dep.replace(at, end - at, key == "geometry: " ? setback : file.string());
   }
   const std::string setback_dep = write("setback-booms.yaml", dep);
-  const auto plan = [&](const std::string& f) { return (deploy / "plans" / f).string(); };
+  // A scenario file NAME that runs the shipped plan PLAN on boom ARM, from the drill pose.
+  const auto scenario = [&](const std::string& name, const std::string& arm,
+                            const std::string& plan) {
+    return write(name, fmt::format("0 pose drill\n6 {0}: plan {1}\n6 {0}: confirm\n20 end\n", arm,
+                                   (deploy / "plans" / plan).string()));
+  };
 
-  auto r =
-      launch("two-booms-bolting.yaml",
-             "--scenario " + write("swapped.txt", fmt::format("0 pose drill\n6 right: plan {}\n"
-                                                              "6 right: confirm\n20 end\n",
-                                                              plan("roof-3x3-left.yaml"))));
+  auto r = launch("two-booms-bolting.yaml",
+                  "--scenario " + scenario("swapped.txt", "right", "roof-3x3-left.yaml"));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("swapped.txt:2: the plan is for the left boom (its 'boom' key), "
                                   "the line runs it on the right boom"));
   EXPECT_THAT(r.output, ::testing::Not(HasSubstr("started")));
 
   r = run(fmt::format("{} {} --scenario {}", kLaunch, setback_dep,
-                      write("setback.txt", fmt::format("0 pose drill\n6 left: plan {}\n"
-                                                       "6 left: confirm\n20 end\n",
-                                                       plan("roof-3x3-left.yaml")))));
+                      scenario("setback.txt", "left", "roof-3x3-left.yaml")));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, ::testing::ContainsRegex(
                             "setback.txt:2: .*roof-3x3-left.yaml:[0-9]+: hole 1 \\(row 1 hole 1\\) "
@@ -266,9 +266,7 @@ TEST(Launcher, MalformedPlansAreRefusedNamingTheLineBeforeAnythingStarts) {
   // The right boom of that machine is where it was: its plan passes (--check: validated, nothing
   // started).
   r = run(fmt::format("{} {} --check --scenario {}", kLaunch, setback_dep,
-                      write("right.txt", fmt::format("0 pose drill\n6 right: plan {}\n"
-                                                     "6 right: confirm\n20 end\n",
-                                                     plan("roof-3x3.yaml")))));
+                      scenario("right.txt", "right", "roof-3x3.yaml")));
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("scenario valid"));
   fs::remove_all(dir);

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <bolter/app/paths.hpp>
+#include <bolter/testing/temp_dir.hpp>
 #include <filesystem>
 #include <fstream>
 
@@ -13,14 +14,7 @@ using bolter::app::LayoutError;
 
 namespace {
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::string t = (fs::temp_directory_path() / "bolter-app-test-XXXXXX").string();
-    path = ::mkdtemp(t.data());
-  }
-  ~TempDir() { fs::remove_all(path); }
-};
+using bolter::testing::TempDir;
 
 void touch(const fs::path& p, const std::string& text = "") {
   fs::create_directories(p.parent_path());

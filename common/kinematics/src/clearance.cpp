@@ -87,7 +87,7 @@ Geometry mirrored(const Geometry& g) {
   return m;
 }
 
-Geometry boom_geometry(const Geometry& file, std::string_view name) {
+const BoomPlacement& boom_placement(const Geometry& file, std::string_view name) {
   const auto& booms = file.booms;
   const auto it = name.empty()
                       ? booms.begin()
@@ -96,8 +96,13 @@ Geometry boom_geometry(const Geometry& file, std::string_view name) {
   if (it == booms.end())
     throw GeometryError(file.source + ": no boom '" + std::string(name) +
                         "' (booms: " + boom_names(file) + ")");
-  Geometry g = it->mirror ? mirrored(file) : file;
-  if (it->swing_pivot_m) g.swing_pivot_m = *it->swing_pivot_m;
+  return *it;
+}
+
+Geometry boom_geometry(const Geometry& file, std::string_view name) {
+  const BoomPlacement& place = boom_placement(file, name);
+  Geometry g = place.mirror ? mirrored(file) : file;
+  if (place.swing_pivot_m) g.swing_pivot_m = *place.swing_pivot_m;
   g.booms.clear();
   return g;
 }

@@ -2,6 +2,7 @@
 #include <bolter/transport/cli.hpp>
 
 #include <CLI/CLI.hpp>
+#include <set>
 
 namespace bolter::transport {
 
@@ -41,6 +42,21 @@ void add_transport_options(CLI::App& app, ParticipantOptions& options) {
   app.add_option("--dds-config", options.config_file,
                  "vendor configuration file (Fast DDS XML profiles or Cyclone DDS XML)")
       ->check(CLI::ExistingFile);
+}
+
+CLI::Option* add_arms_option(CLI::App& app, std::vector<std::string>& arms,
+                             const std::string& what) {
+  return app.add_option("--arms", arms, what)->delimiter(',')->check([](const std::string& arm) {
+    return arm_name_error(arm).value_or("");
+  });
+}
+
+std::optional<std::string> arms_error(const std::vector<std::string>& arms, std::string_view arm) {
+  if (!arms.empty() && !arm.empty())
+    return "--arms serves every arm it names in this one process; it does not go with --arm";
+  if (std::set<std::string>(arms.begin(), arms.end()).size() != arms.size())
+    return "--arms names an arm twice";
+  return std::nullopt;
 }
 
 }  // namespace bolter::transport

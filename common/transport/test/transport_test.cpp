@@ -172,6 +172,27 @@ TEST(Cli, RejectsBadValuesNamingThem) {
   EXPECT_THAT(config.error, HasSubstr("/nonexistent/bolter.xml"));
 }
 
+TEST(Cli, ArmsAreAListOfValidNamesEachOnceAndNotWithArm) {
+  CLI::App app{"test"};
+  bt::ParticipantOptions options;
+  std::vector<std::string> arms;
+  bt::add_transport_options(app, options);
+  bt::add_arms_option(app, arms, "booms");
+  app.parse(std::vector<std::string>{"left", "--arms", "right", "--arms"});  // reversed
+  EXPECT_EQ(arms, (std::vector<std::string>{"right", "left"}));
+  arms.clear();
+  app.parse(std::vector<std::string>{"right,left", "--arms"});
+  EXPECT_EQ(arms, (std::vector<std::string>{"right", "left"}));
+  EXPECT_FALSE(bt::arms_error(arms, ""));
+  EXPECT_FALSE(bt::arms_error({}, "left"));  // one boom's process
+  EXPECT_THAT(bt::arms_error({"right", "right"}, "").value_or(""), HasSubstr("names an arm twice"));
+  EXPECT_THAT(bt::arms_error({"right"}, "left").value_or(""), HasSubstr("does not go with --arm"));
+  CLI::App bad{"test"};
+  std::vector<std::string> named;
+  bt::add_arms_option(bad, named, "booms");
+  EXPECT_THROW(bad.parse(std::vector<std::string>{"Right", "--arms"}), CLI::ValidationError);
+}
+
 // ------------------------------------------------------------------ QoS profiles
 
 TEST(QosProfiles, ControlIsBestEffortNewestOnlyWithADeadline) {

@@ -8,6 +8,7 @@
 #include <bolter/goals/goals.hpp>
 #include <bolter/kinematics/boom.hpp>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 
 namespace bolter::bridge {
@@ -61,18 +62,29 @@ nlohmann::json hmi_plans(const std::string& dir, const std::string& geometry_fil
   for (const auto& e : fs::directory_iterator(dir, ec))
     if (e.path().extension() == ".yaml" && e.is_regular_file(ec)) files.push_back(e.path());
   std::sort(files.begin(), files.end());
+  // The geometry and the limits every plan is checked through, read once; when they cannot be
+  // had, every plan is listed with that reason.
+  std::optional<kinematics::Geometry> geometry;
+  kinematics::Limits limits{};
+  std::string unusable;
+  try {
+    if (geometry_file.empty() || params_file.empty())
+      throw std::invalid_argument(
+          "needs the boom's geometry and the parameter file (--geometry, --params): every "
+          "hole is checked before it is offered");
+    geometry = kinematics::load_geometry(geometry_file);
+    limits = kinematics::load_joint_limits(params_file);
+  } catch (const std::exception& e) {
+    unusable = e.what();
+  }
   for (const auto& file : files) {
     const std::string name = file.filename().string();
     try {
-      if (geometry_file.empty() || params_file.empty())
-        throw std::invalid_argument(
-            "needs the boom's geometry and the parameter file (--geometry, --params): every "
-            "hole is checked before it is offered");
+      if (!geometry) throw std::invalid_argument(unusable);
       const bolting::Plan plan = bolting::load_plan(file.string());
-      const kinematics::Geometry geometry = kinematics::load_geometry(geometry_file);
       std::string arm = plan.boom;
       if (arms.empty()) {
-        const std::string only = geometry.booms.empty() ? "" : geometry.booms.front().name;
+        const std::string& only = kinematics::boom_placement(*geometry, "").name;
         if (plan.boom != only)
           throw std::invalid_argument(fmt::format(
               "the plan is for the {} boom (its 'boom' key); this bridge's machine has one "
@@ -84,8 +96,7 @@ nlohmann::json hmi_plans(const std::string& dir, const std::string& geometry_fil
             fmt::format("the plan is for the {} boom (its 'boom' key); this bridge serves {}",
                         plan.boom, fmt::join(arms, ", ")));
       }
-      const kinematics::Boom boom(kinematics::boom_geometry(geometry, plan.boom),
-                                  kinematics::load_joint_limits(params_file));
+      const kinematics::Boom boom(kinematics::boom_geometry(*geometry, plan.boom), limits);
       bolting::check(plan, boom);
       out.push_back({{"file", name}, {"boom", plan.boom}, {"arm", arm}, {"holes", holes(plan)}});
     } catch (const std::exception& e) {

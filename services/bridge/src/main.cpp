@@ -215,12 +215,10 @@ int run(int argc, char** argv) {
       ->check(CLI::Range(std::size_t{8}, std::size_t{1} << 20));
   app.add_option("--name", popts.name, "This bridge's name: its heartbeat's service");
   std::vector<std::string> arms;
-  app.add_option("--arms", arms,
-                 "The machine's booms, e.g. right,left: every per-arm topic is served once per "
-                 "arm under its name on the wire (bolter/ARM/...), with the machine's topics; "
-                 "clients may publish on each arm's goal and authority request")
-      ->delimiter(',')
-      ->check([](const std::string& arm) { return bt::arm_name_error(arm).value_or(""); });
+  bt::add_arms_option(app, arms,
+                      "The machine's booms, e.g. right,left: every per-arm topic is served once "
+                      "per arm under its name on the wire (bolter/ARM/...), with the machine's "
+                      "topics; clients may publish on each arm's goal and authority request");
   std::string params_file;
   app.add_option("--params", params_file,
                  "The deployment's parameter file, given to every service by bolter-launch "
@@ -250,10 +248,7 @@ int run(int argc, char** argv) {
   if (auto rc = bolter::log::parse(app, log_program, argc, argv)) return *rc;
   bolter::log::init(log_program);
   const bs::TransportProfile profile = profile_opts.resolve();
-  if (!arms.empty() && !popts.arm.empty())
-    throw UsageError("--arms serves every arm's topics; it does not go with --arm");
-  if (std::set<std::string>(arms.begin(), arms.end()).size() != arms.size())
-    throw UsageError("--arms names an arm twice");
+  if (const auto error = bt::arms_error(arms, popts.arm)) throw UsageError(*error);
 
   bb::ServerOptions so;
   std::tie(so.host, so.port) = parse_listen(listen);

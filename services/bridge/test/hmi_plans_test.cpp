@@ -2,6 +2,8 @@
 // one boom and on two, and files that cannot be used, each listed with the reason.
 #include "hmi_plans.hpp"
 
+#include "bolter/testing/temp_dir.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -15,6 +17,7 @@
 
 namespace fs = std::filesystem;
 using bolter::bridge::hmi_plans;
+using bolter::testing::TempDir;
 using testing::HasSubstr;
 
 namespace {
@@ -28,18 +31,6 @@ const nlohmann::json& plan(const nlohmann::json& plans, const std::string& file)
     if (p["file"] == file) return p;
   throw std::runtime_error(file + " not listed");
 }
-
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::string t = (fs::temp_directory_path() / "bolter-plans-test-XXXXXX").string();
-    path = ::mkdtemp(t.data());
-  }
-  ~TempDir() { fs::remove_all(path); }
-  void write(const std::string& name, const std::string& text) const {
-    std::ofstream(path / name) << text;
-  }
-};
 
 }  // namespace
 
@@ -88,7 +79,7 @@ TEST(HmiPlans, TwoBoomsAreOfferedEachTheirOwnPlan) {
 }
 
 TEST(HmiPlans, FilesThatCannotBeUsedAreListedWithTheReason) {
-  TempDir d;
+  const TempDir d("bolter-plans-test");
   d.write("a-garbage.yaml", "version: 1\nboom: [right\n");
   std::ostringstream read;
   read << std::ifstream(kDeploy / "plans/roof-3x3.yaml").rdbuf();

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "bolter/testing/temp_dir.hpp"
 #include "static_files.hpp"
 
 namespace fs = std::filesystem;
@@ -15,14 +16,7 @@ using testing::HasSubstr;
 
 namespace {
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::string t = (fs::temp_directory_path() / "bolter-static-test-XXXXXX").string();
-    path = ::mkdtemp(t.data());
-  }
-  ~TempDir() { fs::remove_all(path); }
-};
+using bolter::testing::TempDir;
 
 void write(const fs::path& p, const std::string& text) {
   fs::create_directories(p.parent_path());

@@ -87,12 +87,11 @@ int main(int argc, char** argv) {
   app.add_option("--heartbeat-period", opt.heartbeat_period_s, "Heartbeat period, s")
       ->check(CLI::Range(0.01, 10.0));
   app.add_flag("--quiet", opt.quiet, "Do not log goal statuses on stderr");
-  app.add_option("--arms", opt.arms,
-                 "Plan for the machine's two booms in this one process, e.g. right,left (each on "
-                 "its arm's topics bolter/ARM/...), so that every goal is decided knowing both "
-                 "booms' planned paths; each arm's boom is the --geometry file's boom of its name")
-      ->delimiter(',')
-      ->check([](const std::string& arm) { return bt::arm_name_error(arm).value_or(""); });
+  bt::add_arms_option(app, opt.arms,
+                      "Plan for the machine's two booms in this one process, e.g. right,left "
+                      "(each on its arm's topics bolter/ARM/...), so that every goal is decided "
+                      "knowing both booms' planned paths; each arm's boom is the --geometry "
+                      "file's boom of its name");
   app.add_option("--clearance", opt.clearance_m,
                  "With --arms and --geometry: refuse a goal whose path would bring the booms' "
                  "links (their axes) closer than this, m (covers the links' half-widths and a "
@@ -165,12 +164,8 @@ int main(int argc, char** argv) {
 
   // One boom (the plain topics, or its arm's with --arm), or the machine's booms (--arms): one
   // planner each, on its arm's topics, all decided under one lock.
-  if (!opt.arms.empty() && !opt.transport.arm.empty()) {
-    spdlog::error("--arms plans for every arm named; it does not go with --arm");
-    return 2;
-  }
-  if (std::set<std::string>(opt.arms.begin(), opt.arms.end()).size() != opt.arms.size()) {
-    spdlog::error("--arms names an arm twice");
+  if (const auto error = bt::arms_error(opt.arms, opt.transport.arm)) {
+    spdlog::error("{}", *error);
     return 2;
   }
   if (opt.clearance_m > 0.0 && (opt.arms.size() != 2 || !geometry)) {

@@ -171,12 +171,10 @@ int run(int argc, char** argv) {
                  "Topics to record (default: every catalogue topic; per-joint topics such as "
                  "bolter/joint_state/3 may be named too)")
       ->delimiter(',');
-  app.add_option("--arms", arms,
-                 "The machine's booms, e.g. left,right: every per-arm topic is recorded once per "
-                 "arm (bolter/ARM/...), with the machine's topics (default: this process's --arm, "
-                 "or a one-boom machine's plain names)")
-      ->delimiter(',')
-      ->check([](const std::string& arm) { return bt::arm_name_error(arm).value_or(""); });
+  bt::add_arms_option(app, arms,
+                      "The machine's booms, e.g. left,right: every per-arm topic is recorded once "
+                      "per arm (bolter/ARM/...), with the machine's topics (default: this "
+                      "process's --arm, or a one-boom machine's plain names)");
   app.add_option("--exclude", exclude, "Topics not to record")->delimiter(',');
   app.add_option("--expect", expect,
                  "TOPIC=N: print READY only once N writers of TOPIC are matched (repeatable)");
@@ -260,10 +258,7 @@ int run(int argc, char** argv) {
   auto participant = bt::Participant::create(popts);
   const bs::ProfileAnnouncer announcer(participant, popts.name, profile);
   std::vector<bt::TopicInfo> chosen;
-  if (!arms.empty() && !popts.arm.empty())
-    throw br::BagError("--arms records every arm's topics; it does not go with --arm");
-  if (std::set<std::string>(arms.begin(), arms.end()).size() != arms.size())
-    throw br::BagError("--arms names an arm twice");
+  if (const auto error = bt::arms_error(arms, popts.arm)) throw br::BagError(*error);
   // Under the names they have on the wire: an arm's copies of the per-arm topics.
   const auto add = [&](const std::string& name) {
     if (arms.empty()) return chosen.push_back(participant.topic_info(name));

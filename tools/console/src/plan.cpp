@@ -29,8 +29,7 @@ int Session::start_plan(const std::string& file) {
     // The boom this console commands: its --arm's, or a one-boom machine's (the geometry's
     // first boom); its geometry is the geometry file's boom of that name.
     const auto geometry = bolter::kinematics::load_geometry(opt_.geometry);
-    std::string arm = opt_.transport.arm;
-    if (arm.empty() && !geometry.booms.empty()) arm = geometry.booms.front().name;
+    const std::string arm = bolter::kinematics::boom_placement(geometry, opt_.transport.arm).name;
     if (arm != plan.boom)
       throw std::invalid_argument(fmt::format(
           "{}: the plan is for the {} boom (its 'boom' key); this console commands the {} boom",

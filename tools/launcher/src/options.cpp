@@ -143,6 +143,7 @@ std::map<std::string, bolter::bolting::Plan> load_checked_plans(const bl::Scenar
     }
   }
   std::map<std::string, bolter::bolting::Plan> plans;
+  std::optional<bolter::kinematics::Geometry> file;  // read at the first plan line
   for (const auto& step : sc.steps) {
     if (step.plan.empty()) continue;
     const auto where = fmt::format("{}:{}", sc.file.string(), step.line);
@@ -162,17 +163,17 @@ std::map<std::string, bolter::bolting::Plan> load_checked_plans(const bl::Scenar
                                           step.arm, fmt::join(planner_arms, ",")));
     try {
       bolter::bolting::Plan plan = bolter::bolting::load_plan(step.plan.string());
-      const auto file = bolter::kinematics::load_geometry(geometry);
+      if (!file) file = bolter::kinematics::load_geometry(geometry);
       // The boom that drills it: the line's arm, or a one-boom machine's (the planner's --arm,
       // or the geometry's first boom). A plan names the boom it was drawn up for.
-      std::string name = step.arm.empty() ? planner_arm : step.arm;
-      if (name.empty() && !file.booms.empty()) name = file.booms.front().name;
+      const std::string name =
+          bolter::kinematics::boom_placement(*file, step.arm.empty() ? planner_arm : step.arm).name;
       if (plan.boom != name)
         throw bl::ScenarioError(fmt::format(
             "the plan is for the {} boom (its 'boom' key), the line runs it on the {} boom",
             plan.boom, name));
       const bolter::kinematics::Boom boom(
-          bolter::kinematics::boom_geometry(file, name),
+          bolter::kinematics::boom_geometry(*file, name),
           bolter::kinematics::load_joint_limits(dep.params.string()));
       bolter::bolting::check(plan, boom);
       plans.emplace(step.arm, std::move(plan));

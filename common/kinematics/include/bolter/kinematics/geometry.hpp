@@ -72,10 +72,12 @@ class GeometryError : public std::invalid_argument {
 Geometry load_geometry(const std::string& path);
 Geometry parse_geometry(std::string_view yaml_text, const std::string& source);
 
-// The geometry of the machine's boom `name` (one of `file.booms`): the file's boom placed as
-// that entry says (clearance.hpp's mirrored(), then its own swing pivot). An empty name is the
-// first boom: a one-boom deployment's arm has no name. Throws GeometryError naming the booms the
-// file has when it has no boom of that name.
+// The machine's boom `name` among `file.booms`; an empty name is the first boom (a one-boom
+// deployment's arm has no name). Throws GeometryError naming the booms the file has when it
+// has no boom of that name.
+const BoomPlacement& boom_placement(const Geometry& file, std::string_view name);
+// The geometry of that boom: the file's boom placed as its entry says (clearance.hpp's
+// mirrored(), then its own swing pivot).
 Geometry boom_geometry(const Geometry& file, std::string_view name);
 // The names of `file.booms`, "right, left": for messages.
 std::string boom_names(const Geometry& file);
