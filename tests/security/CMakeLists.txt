@@ -18,3 +18,10 @@ foreach(case secure_cyclone secure_fast open_control cross_vendor)
   # time out nor starve the other system tests.
   set_tests_properties(security.${case} PROPERTIES RUN_SERIAL TRUE)
 endforeach()
+# Both booms, each with its boom's identities: 17 secured participants, in the main stage only
+# (label heavy: the sanitizer stage leaves it out, as it does the unsecured two-boom run).
+bolter_add_dds_test(security.two_booms
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/security_test.py
+          ${PROJECT_BINARY_DIR} two_booms
+  LABELS security system heavy TIMEOUT 300)
+set_tests_properties(security.two_booms PROPERTIES RUN_SERIAL TRUE)

@@ -16,6 +16,10 @@ the plant emulator would count as invalid. Cases:
                                  vendor split avoids those pairs working
   open_control                   the same intruder against the deployment without security does
                                  get through (so the observables above can fail)
+  two_booms                      both booms secured, each with its boom's identities: the loop
+                                 works, and a left-boom controller's identity can neither command
+                                 nor read the right boom (its own boom's valve commands, the
+                                 control, do reach the left plant)
 """
 import base64
 import hashlib
@@ -60,16 +64,18 @@ def check(cond, msg):
     print(f"ok: {msg}", flush=True)
 
 
-def make_pki(work):
+def make_pki(work, arms=None):
     pki = os.path.join(work, "pki")
-    r = subprocess.run([PKI_TOOL, "--out", pki, "--test-intruders"], capture_output=True,
+    r = subprocess.run([PKI_TOOL, "--out", pki, "--test-intruders"] +
+                       (["--arms", " ".join(arms)] if arms else []), capture_output=True,
                        text=True)
     check(r.returncode == 0, f"bolter-pki.sh made the PKI ({r.stderr.strip()[-300:]})")
     return pki
 
 
-def intruder_configs(run_dir, pki, work):
-    """DDS files for the intruders, derived from the console's generated ones (same network)."""
+def intruder_configs(run_dir, pki, work, identities=()):
+    """DDS files for the intruders, derived from the console's generated ones (same network):
+    a rogue CA's identity, ours without a grant, the shaper's, and each of `identities`."""
     dds = os.path.join(run_dir, "dds")
     cyc_net = "file://" + os.path.join(dds, "cyclone.xml")
     fast_console = open(os.path.join(dds, "fast-console.xml")).read()
@@ -85,9 +91,10 @@ def intruder_configs(run_dir, pki, work):
         return text
 
     out = {}
-    for name, (ca, ident, perm, who) in {"rogue": (rogue, rogue, rogue, "intruder"),
-                                         "no_grant": (pki, pki, pki, "intruder"),
-                                         "shaper": (pki, pki, pki, "shaper")}.items():
+    chosen = {"rogue": (rogue, rogue, rogue, "intruder"),
+              "no_grant": (pki, pki, pki, "intruder"), "shaper": (pki, pki, pki, "shaper")}
+    chosen.update({who: (pki, pki, pki, who) for who in identities})
+    for name, (ca, ident, perm, who) in chosen.items():
         fast = os.path.join(work, f"fast-{name}.xml")
         open(fast, "w").write(variant(fast_console, ca, ident, perm, who))
         cyc = os.path.join(work, f"cyclone-{name}.xml")
@@ -114,11 +121,13 @@ def wait_for(log, pattern, proc, timeout=RUN_TIMEOUT_S):
     return False
 
 
-def run_attack(deployment, pki, work, intruders):
-    """Launches the deployment; once ready, runs the intruders [(label, vendor, env_name)]."""
+def run_attack(deployment, pki, work, intruders, scenario=SCENARIO):
+    """Launches the deployment; once ready, runs the intruders [(label, vendor, env_name[,
+    extra intruder arguments])]; env_name None: no DDS files, else a key of intruder_configs
+    (an identity's name gets that identity)."""
     run_dir = os.path.join(work, "run")
     log = os.path.join(work, "launch.log")
-    argv = [LAUNCH, deployment, "--run-dir", run_dir, "--scenario", SCENARIO]
+    argv = [LAUNCH, deployment, "--run-dir", run_dir, "--scenario", scenario]
     if pki:
         argv += ["--pki", pki]
     with open(log, "w") as f:
@@ -130,13 +139,15 @@ def run_attack(deployment, pki, work, intruders):
         if not intruders:
             ready = ready or None  # the caller judges readiness
         if ready:
-            configs = intruder_configs(run_dir, pki, work) if pki else {}
+            named = [i[2] for i in intruders if i[2] and "." in i[2]]
+            configs = intruder_configs(run_dir, pki, work, named) if pki else {}
             procs = []
-            for label, vendor, cfg in intruders:
+            for label, vendor, cfg, *extra in intruders:
                 env = dict(os.environ, BOLTER_DDS_VENDOR=vendor, BOLTER_DDS_DOMAIN="0")
                 if cfg:
                     env.update(configs[cfg])
-                p = subprocess.Popen([INTRUDER, "--seconds", str(ATTACK_S)], env=env,
+                p = subprocess.Popen([INTRUDER, "--seconds", str(ATTACK_S)] + (extra[0] if extra
+                                                                              else []), env=env,
                                      stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
                 procs.append((label, p))
             for label, p in procs:
@@ -155,9 +166,12 @@ def run_attack(deployment, pki, work, intruders):
     return code, text, results
 
 
-def plant_invalid(text):
-    m = re.search(r"SUMMARY plant_emulator .* invalid=(\d+) ", text)
-    check(m is not None, "the plant emulator printed its SUMMARY")
+def plant_invalid(text, arm=None, counter="invalid"):
+    """A counter of the plant emulator's SUMMARY (of the plant of `arm`, if given)."""
+    prefix = re.escape(f"[{arm}.plant_emulator] ") if arm else ""
+    m = re.search(prefix + rf"SUMMARY plant_emulator .* {counter}=(\d+) ", text)
+    check(m is not None, f"the plant emulator{' of the ' + arm + ' boom' if arm else ''} "
+          "printed its SUMMARY")
     return int(m.group(1))
 
 
@@ -217,6 +231,39 @@ def open_control():
                   f"{label}: matched the planner ({summary})")
             check(re.search(r"state_writers=[1-9]\d* states=[1-9]", out) is not None,
                   f"{label}: read the plant's joint states ({summary})")
+
+
+def two_booms():
+    deployment = os.path.join(HERE, "deployments", "secure-two-booms.yaml")
+    scenario = os.path.join(HERE, "scenarios", "two-booms.txt")
+    spy = "left.joint_controller.1"
+    with tempfile.TemporaryDirectory(prefix="bolter-security-") as work:
+        pki = make_pki(work, ["right", "left"])
+        # The left boom's first controller, its own identity: on the right boom's topics, and on
+        # its own boom's (valve commands only: the control, which its grant allows).
+        intruders = [("left-identity-on-right", "cyclone", spy, ["--arm", "right"]),
+                     ("left-identity-on-left", "cyclone", spy, ["--arm", "left", "--no-goals"])]
+        code, text, results = run_attack(deployment, pki, work, intruders, scenario)
+        check(code == 0, f"the secured two-boom deployment ran its scenario (exit {code})")
+        for arm in ("right", "left"):
+            check(re.search(rf"goal \d+ '[^'\n]* {arm}: move [^'\n]*': accepted", text) is not None,
+                  f"the operator's goal to the {arm} boom was accepted")
+        check(len(results) == len(intruders), "every intruder ran")
+        on_right, on_left = results["left-identity-on-right"], results["left-identity-on-left"]
+        check("goal_writer=refused" in on_right and "command_writer=refused" in on_right and
+              "state_reader=refused" in on_right,
+              "a left-boom identity may neither command nor read the right boom: its own "
+              "participant refused the goal and valve-command writers and the state reader")
+        check(re.search(r"command_writer=created command_readers=[1-9]\d* commands=[1-9]",
+                        on_left) is not None,
+              "the same identity wrote valve commands on its own boom, matched by its plant")
+        # The intruder's commands carry its own ticks: the plant counts one as invalid (spool 5)
+        # or, first, as for another tick than the one it waits for. (The right plant's counts
+        # prove nothing: its resends give it commands for other ticks too. There the writer
+        # was refused: nothing was sent.)
+        got = plant_invalid(text, "left") + plant_invalid(text, "left", "other_tick")
+        check(got > 0, f"the left boom's plant received them ({got} counted as invalid or for "
+              "another tick)")
 
 
 def der_items(data, pos, end):
@@ -336,7 +383,7 @@ def main():
     if os.environ.get("BOLTER_ISOLATED_NETNS") != "1":
         fail("run inside tools/bolter-isolated (ctest does)")
     cases = {"secure_cyclone": lambda: secure("cyclone"), "secure_fast": lambda: secure("fast"),
-             "open_control": open_control, "cross_vendor": cross_vendor}
+             "open_control": open_control, "cross_vendor": cross_vendor, "two_booms": two_booms}
     if CASE not in cases:
         fail(f"unknown case '{CASE}' (cases: {', '.join(cases)})")
     cases[CASE]()

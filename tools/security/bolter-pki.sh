@@ -1,6 +1,6 @@
 #!/bin/sh
-# bolter-pki.sh --out DIR [--hosts "A B C"] [--controllers N] [--days N] [--test-intruders]
-#                [--bench]
+# bolter-pki.sh --out DIR [--hosts "A B C"] [--controllers N] [--arms "right left"] [--days N]
+#                [--test-intruders] [--bench]
 #
 # Makes the DDS Security files of a bolter deployment with OpenSSL (README.md beside this):
 #   DIR/ca_cert.pem, ca_key.pem           the CA (identity CA and permissions CA), EC P-256
@@ -8,7 +8,9 @@
 #                                          plant_emulator, joint_controller.1..N, recorder
 #                                          (reads every topic, writes only its heartbeat), console (the
 #                                          operator; also the launcher that drives a scenario),
-#                                          monitor.<host> (other hosts' launchers; read only)
+#                                          monitor.<host> (other hosts' launchers; read only);
+#                                          with --arms, per arm ARM.planner, ARM.shaper,
+#                                          ARM.plant_emulator, ARM.joint_controller.1..N too
 #   DIR/governance-encrypt.p7s             control topics encrypted, the rest signed
 #   DIR/governance-sign.p7s                every topic signed (authenticated, not secret)
 #   DIR/permissions.p7s                    every identity's grant, default DENY
@@ -19,6 +21,11 @@
 # and permissions signed by it).
 # --bench adds identities/bench for tools/security/bench.sh: it may publish and subscribe the
 # round-trip benchmark's topics bench_*, which are then protected like the control topics.
+# --arms names the machine's booms (a deployment's `arms:`, whose processes are named
+# "{arm}.<service>"): each boom's identities are granted that boom's topics only
+# (bolter/ARM/..., common/transport/README.md), so that one boom's processes can neither command
+# nor read the other's loop; the planner, console, recorder and monitors (one for the machine)
+# are granted every boom's.
 # The private keys are written 0600; keep DIR off version control.
 set -eu
 set -f  # topic expressions hold "*": no filename expansion anywhere
@@ -29,6 +36,7 @@ controllers=6
 days=3650
 intruders=0
 bench=0
+arms=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --out) out=$2; shift 2 ;;
@@ -37,7 +45,8 @@ while [ $# -gt 0 ]; do
     --days) days=$2; shift 2 ;;
     --test-intruders) intruders=1; shift ;;
     --bench) bench=1; shift ;;
-    -h|--help) sed -n '2,23p' "$0"; exit 0 ;;
+    --arms) arms=$2; shift 2 ;;
+    -h|--help) sed -n '2,30p' "$0"; exit 0 ;;
     *) echo "bolter-pki: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -46,6 +55,15 @@ command -v openssl >/dev/null 2>&1 || { echo "bolter-pki: openssl is missing" >&
 case "$controllers" in ''|*[!0-9]*) echo "bolter-pki: --controllers: '$controllers' is not a number" >&2; exit 2 ;; esac
 for h in $hosts; do
   case "$h" in *[!A-Za-z0-9_-]*) echo "bolter-pki: --hosts: '$h' is not a host name" >&2; exit 2 ;; esac
+done
+# An arm's name as the transport takes it (arm_name_error): a-z first, then a-z, 0-9, '_'.
+for a in $arms; do
+  case "$a" in
+    [a-z]*) case "$a" in *[!a-z0-9_]*) bad=1 ;; *) bad=0 ;; esac ;;
+    *) bad=1 ;;
+  esac
+  [ "$bad" = 0 ] && [ ${#a} -le 16 ] ||
+    { echo "bolter-pki: --arms: '$a' is not an arm name (1 to 16 of a-z, 0-9, '_', a letter first)" >&2; exit 2; }
 done
 
 # Subject names: O and C fixed, CN = the identity. Permissions name them in RFC 2253 order.
@@ -56,6 +74,24 @@ domain_max=230  # Cyclone 0.10 rejects larger ids in the documents
 umask 077
 mkdir -p "$out/identities"
 log() { echo "bolter-pki: $*"; }
+
+# The machine's topics, one for all booms; every other topic is per arm, bolter/ARM/... on the
+# wire (the transport's catalogue, common/transport/src/catalogue.cpp).
+machine_topics="bolter/heartbeat bolter/emergency_stop bolter/run_event bolter/run_command bolter/transport_profile"
+on_arm() {  # on_arm ARM TOPIC... -> each per-arm topic (or expression) as ARM's
+  _arm=$1
+  shift
+  for _t in "$@"; do
+    _base=${_t%%/[0-9*]*}  # bolter/joint_state/3, bolter/reference/* -> their topic
+    case " $machine_topics " in
+      *" $_base "*) printf '%s\n' "$_t" ;;
+      *) case "$_t" in bolter/*) printf 'bolter/%s/%s\n' "$_arm" "${_t#bolter/}" ;; *) printf '%s\n' "$_t" ;; esac ;;
+    esac
+  done
+}
+every_arm() {  # every_arm TOPIC... -> the topics as they are and as every arm's, once each
+  { printf '%s\n' "$@"; for _a in $arms; do on_arm "$_a" "$@"; done; } | awk '!seen[$0]++'
+}
 
 # --- certificate authority -----------------------------------------------------------------
 make_ca() {  # make_ca DIR CN
@@ -82,6 +118,11 @@ ids="planner shaper plant_emulator recorder console"
 j=1
 while [ "$j" -le "$controllers" ]; do ids="$ids joint_controller.$j"; j=$((j + 1)); done
 for h in $hosts; do ids="$ids monitor.$h"; done
+for a in $arms; do
+  ids="$ids $a.planner $a.shaper $a.plant_emulator"
+  j=1
+  while [ "$j" -le "$controllers" ]; do ids="$ids $a.joint_controller.$j"; j=$((j + 1)); done
+done
 [ "$intruders" = 1 ] && ids="$ids intruder"
 [ "$bench" = 1 ] && ids="$ids bench"
 for id in $ids; do make_identity "$out" "$id" "$out/identities"; done
@@ -92,7 +133,10 @@ log "identities: $ids"
 # command, joint state back) and the run control that gates the loop. (Signed only, Fast DDS's
 # plant emulator could not decode the launcher's run commands: "Error decoding encoded payload",
 # the run held before tick 0; encrypted they pass on both vendors.) First matching rule wins.
+# Every boom's copy too ("*" matches any characters, '/' included): bolter/*/goal is
+# bolter/right/goal, never bolter/goal_status.
 control_topics="bolter/goal bolter/run_command bolter/run_state bolter/setpoint bolter/reference* bolter/valve_command bolter/joint_state*"
+control_topics="$control_topics $(on_arm '*' $control_topics | grep '^bolter/\*/' | tr '\n' ' ')"
 [ "$bench" = 1 ] && control_topics="$control_topics bench_*"
 topic_rule() {  # topic_rule EXPRESSION PROTECTION
   cat <<RULE
@@ -176,23 +220,39 @@ PERM
   # Parameter changes and authority requests come only from the console; the planner answers
   # the requests on bolter/authority_state (common/planner authority.hpp), the plant emulator
   # its load changes on bolter/plant_status.
-  grant planner "bolter/setpoint bolter/goal_status bolter/authority_state bolter/tool_state bolter/heartbeat $profile_topic" \
-    "bolter/goal bolter/authority_request bolter/joint_state bolter/emergency_stop $profile_topic"
-  grant shaper \
-    "bolter/reference bolter/reference/* bolter/shaper_status bolter/heartbeat $profile_topic" \
-    "bolter/setpoint bolter/parameter_change $profile_topic"
-  grant plant_emulator \
-    "bolter/joint_state bolter/joint_state/* bolter/arm_state bolter/run_state bolter/plant_status bolter/heartbeat $profile_topic" \
-    "bolter/valve_command bolter/reference bolter/reference/* bolter/run_command bolter/emergency_stop bolter/parameter_change $profile_topic"
-  j=1
-  while [ "$j" -le "$controllers" ]; do
-    grant "joint_controller.$j" \
-      "bolter/valve_command bolter/controller_status bolter/heartbeat $profile_topic" \
-      "bolter/joint_state bolter/joint_state/$j bolter/reference bolter/reference/$j bolter/parameter_change $profile_topic"
-    j=$((j + 1))
+  # A boom's processes: the grants below, each topic as ARM's (on_arm). The planner, console,
+  # recorder and monitors are the machine's: every boom's topics (every_arm).
+  grant_boom() {  # grant_boom PREFIX MAP: a boom's shaper, plant and controllers
+    grant "${1}shaper" \
+      "$($2 bolter/reference bolter/reference/* bolter/shaper_status bolter/heartbeat $profile_topic)" \
+      "$($2 bolter/setpoint bolter/parameter_change $profile_topic)"
+    grant "${1}plant_emulator" \
+      "$($2 bolter/joint_state bolter/joint_state/* bolter/arm_state bolter/run_state bolter/plant_status bolter/heartbeat $profile_topic)" \
+      "$($2 bolter/valve_command bolter/reference bolter/reference/* bolter/run_command bolter/emergency_stop bolter/parameter_change $profile_topic)"
+    j=1
+    while [ "$j" -le "$controllers" ]; do
+      grant "${1}joint_controller.$j" \
+        "$($2 bolter/valve_command bolter/controller_status bolter/heartbeat $profile_topic)" \
+        "$($2 bolter/joint_state bolter/joint_state/$j bolter/reference bolter/reference/$j bolter/parameter_change $profile_topic)"
+      j=$((j + 1))
+    done
+  }
+  grant_planner() {  # grant_planner IDENTITY MAP
+    grant "$1" \
+      "$($2 bolter/setpoint bolter/goal_status bolter/authority_state bolter/tool_state bolter/heartbeat $profile_topic)" \
+      "$($2 bolter/goal bolter/authority_request bolter/joint_state bolter/emergency_stop $profile_topic)"
+  }
+  same() { printf '%s\n' "$@"; }
+  grant_planner planner every_arm
+  grant_boom "" same
+  for a in $arms; do
+    # shellcheck disable=SC2317
+    this_arm() { on_arm "$a" "$@"; }
+    grant_planner "$a.planner" this_arm
+    grant_boom "$a." this_arm
   done
   grant recorder "bolter/heartbeat $profile_topic" "*"
-  grant console "bolter/goal bolter/authority_request bolter/emergency_stop bolter/run_event bolter/run_command bolter/parameter_change" "*"
+  grant console "$(every_arm bolter/goal bolter/authority_request bolter/emergency_stop bolter/run_event bolter/run_command bolter/parameter_change)" "*"
   for h in $hosts; do grant "monitor.$h" "" "*"; done
   [ "$intruders" = 1 ] && grant intruder "" "*"
   [ "$bench" = 1 ] && grant bench "bench_*" "bench_*"
