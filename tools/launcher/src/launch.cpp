@@ -185,9 +185,16 @@ int Launch::run() {
       per += fmt::format("{}{} {:.2f}", i ? ", " : "", sup_->name(i), sup_->cpu_seconds(i));
     }
     say(fmt::format("CPU (user+sys) of all processes: {:.3f} s ({})", cpu, per));
-    if (cpu_at_tick0_)
+    if (cpu_at_tick0_) {
       say(fmt::format("CPU from tick 0 to the end: {:.3f} s (start-up before it: {:.3f} s)",
                       cpu - *cpu_at_tick0_, *cpu_at_tick0_));
+      // Each process's share (a restarted one's lives added up, as in the line above).
+      std::string since;
+      for (size_t i = 0; i < sup_->size() && i < cpu_at_tick0_of_.size(); ++i)
+        since += fmt::format("{}{} {:.2f}", i ? ", " : "", sup_->name(i),
+                             std::max(0.0, sup_->cpu_seconds(i) - cpu_at_tick0_of_[i]));
+      say(fmt::format("CPU from tick 0 to the end per process: {}", since));
+    }
     if (!crashes_restarted_.empty()) {
       const std::string names = fmt::format("{}", fmt::join(crashes_restarted_, ", "));
       warn(fmt::format("{} crash(es) during the run, restarted by policy: {}",
