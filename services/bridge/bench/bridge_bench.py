@@ -3,7 +3,8 @@
 (rt-full-cyclone.yaml) beside the same with the bridge (rt-full-cyclone-bridge.yaml) and 0, 1
 or 4 clients (tests/js/bridge_subscriber.mjs) subscribed to every channel, as a layout showing
 everything, or to bolter/joint_state only, as a plot of the joints. CPU per tick: the
-launcher's user+sys of all processes over the plant's ticks; "added" is the bridge row's total
+launcher's user+sys of all processes from tick 0 to the end over the plant's ticks (the
+processes' start-up before tick 0, the bridge's checking of the plans among it, left out); "added" is the bridge row's total
 (bridge included) against the no-bridge row's (target <= 5 %); "added outside the bridge" is
 what the other processes spend more (their writers sending to the bridge's readers), in
 us/tick. Rows run interleaved. Prints a
@@ -62,9 +63,10 @@ def one_run(deployment, clients, topics):
     if rc != 0:
         sys.exit(f"{deployment} failed ({rc}): {text[-2000:]}")
     ticks = int(re.search(r"SUMMARY plant_emulator mode=realtime ticks=(\d+)", text).group(1))
-    m = re.search(r"CPU \(user\+sys\) of all processes: ([0-9.]+) s \((.*)\)", text)
-    per = dict((n, float(v)) for n, v in (p.rsplit(" ", 1) for p in m.group(2).split(", ")))
-    total, bridge = float(m.group(1)), per.get("bridge", 0.0)
+    total = float(re.search(r"CPU from tick 0 to the end: ([0-9.]+) s", text).group(1))
+    m = re.search(r"CPU from tick 0 to the end per process: (.*)", text)
+    per = dict((n, float(v)) for n, v in (p.rsplit(" ", 1) for p in m.group(1).split(", ")))
+    bridge = per.get("bridge", 0.0)
     got = [json.loads(s.stdout.read()) for s in subs]
     rate = statistics.mean(g["messages"] for g in got) / seconds if got else 0
     # Each process's share, on stderr (not in RESULTS.md): where an added cost goes.
@@ -81,7 +83,7 @@ for _ in range(repeats):
 med = lambda name, key: statistics.median(r[key] for r in results[name])
 base = med("no bridge", "total")
 print(f"real time, 1 kHz, {seconds:g} s per run, {repeats} runs per row (medians); every process on Cyclone DDS; "
-      "the CPU of a run includes its processes' start (the shorter the run, the larger its share)\n")
+      "CPU from tick 0 to the end of the run\n")
 print("| row               | ticks | CPU us/tick, all | of it the bridge | added outside the bridge | added vs no bridge (<= 5 %) | samples/s per client |")
 print("|-------------------|-------|------------------|------------------|--------------------------|-----------------------------|----------------------|")
 for name, _, clients, _ in ROWS:

@@ -6,8 +6,9 @@
 // protocol, subprotocol foxglove.websocket.v1), forwards what clients publish on bolter/goal,
 // bolter/emergency_stop and bolter/authority_request, and serves the web HMI's files over
 // plain HTTP on the same port (services/bridge/README.md). A thin adapter: one participant, a
-// raw reader per topic that a client subscribes to, whose samples go from the DDS listener to
-// the WebSocket server (ws_server.hpp), which judges every client frame with
+// raw reader per topic that a client subscribes to, whose samples go to the WebSocket server
+// (ws_server.hpp) from its DDS listener (goals, commands, events) or from this loop's polls
+// (streams and statuses, rate-limited), and which judges every client frame with
 // bolter::foxglove::ClientSession.
 #include <fmt/format.h>
 
@@ -49,10 +50,17 @@ using namespace std::chrono_literals;
 
 namespace {
 
-// The loop sleeps until a client's subscriptions change; it looks at the shutdown flag (which a
-// signal handler sets: it cannot notify a condition variable) and the heartbeat's time this
-// often. Samples do not wait for it: the readers' listeners hand them to the server.
+// The loop sleeps until a client's subscriptions change or the next poll of the stream readers
+// is due; it looks at the shutdown flag (which a signal handler sets: it cannot notify a
+// condition variable) and the heartbeat's time at least this often.
 constexpr auto kLoopPeriod = 100ms;
+// A rate-limited topic (streams and statuses: 1 kHz joint states, references, valve commands)
+// has a reader that keeps the latest sample of each instance, taken this many times per
+// --rate-hz period, rather than a listener called with every sample: a client is sent what the
+// rate limit would have let through (each instance at most --rate-hz, its samples at most a
+// quarter period old), and the bridge handles 4 x --rate-hz samples a second of each instance
+// instead of every one. Goals, commands and events keep their listener: none may be missed.
+constexpr double kPollsPerRatePeriod = 4.0;
 constexpr double kHeartbeatPeriodS = 1.0;  // as the other services
 // The topics a client may publish on (by their plain names: with --arms, every boom's copy of
 // the per-arm ones). Who may move the machine is the planner's to decide (the goal's `source`
@@ -141,10 +149,14 @@ std::string read_token(const std::string& file) {
 // The bridge's reader QoS: the topic's profile, matching every writer the system may use on it
 // (control streams best-effort, no deadline); a sample the bridge misses is one a client at
 // 50 Hz would not have been sent.
-bt::QosProfile bridge_qos(const bt::TopicInfo& topic) {
+bt::QosProfile bridge_qos(const bt::TopicInfo& topic, bool polled) {
   bt::QosProfile q = bt::qos_profile(topic.default_profile);
   if (topic.default_profile == "control") q.reliability = bt::Reliability::kBestEffort;
   q.deadline.reset();
+  if (polled) {  // the latest sample of each instance, nothing older
+    q.history = bt::History::kKeepLast;
+    q.depth = 1;
+  }
   q.name = "bridge(" + topic.default_profile + ")";
   return q;
 }
@@ -331,6 +343,9 @@ int run(int argc, char** argv) {
   // neither the bridge nor its writers anything. Declared after the server, which the
   // listeners use, so that they are deleted first.
   std::vector<bt::RawReader> readers(catalogue.size());
+  std::vector<bool> polled(catalogue.size(), false);
+  for (std::size_t i = 0; i < catalogue.size(); ++i)
+    polled[i] = rate_hz > 0 && !so.channels[i].every_sample;
   const auto update_readers = [&] {
     std::vector<bool> wanted(catalogue.size(), false);
     for (const std::uint32_t id : server.subscribed_channels())
@@ -344,14 +359,16 @@ int run(int argc, char** argv) {
         continue;
       }
       const auto channel = static_cast<std::uint32_t>(i + 1);
-      const auto on_sample = [&server, channel, key = keys[i]](std::span<const std::byte> cdr,
-                                                               const bt::RawSampleInfo&) {
-        server.broadcast(channel, static_cast<std::uint64_t>(bs::realtime_ns()), cdr,
-                         key_of(key, cdr));
-      };
+      bt::RawSampleCallback on_sample;
+      if (!polled[i])
+        on_sample = [&server, channel, key = keys[i]](std::span<const std::byte> cdr,
+                                                      const bt::RawSampleInfo&) {
+          server.broadcast(channel, static_cast<std::uint64_t>(bs::realtime_ns()), cdr,
+                           key_of(key, cdr));
+        };
       try {
-        readers[i] =
-            participant.create_raw_reader(t.name, {.qos = bridge_qos(t), .on_sample = on_sample});
+        readers[i] = participant.create_raw_reader(
+            t.name, {.qos = bridge_qos(t, polled[i]), .on_sample = std::move(on_sample)});
         spdlog::info("{}: subscribed, reader created", t.name);
       } catch (const std::exception& e) {
         spdlog::error("{}: cannot create the reader a client subscribed to: {}", t.name, e.what());
@@ -364,25 +381,50 @@ int run(int argc, char** argv) {
             << std::endl;
   bolter::app::notify_ready();
 
+  // The polled readers' samples, stamped when taken (at most a quarter rate period late).
+  const auto poll_readers = [&] {
+    const auto now = static_cast<std::uint64_t>(bs::realtime_ns());
+    for (std::size_t i = 0; i < catalogue.size(); ++i) {
+      if (!polled[i] || !readers[i]) continue;
+      const auto channel = static_cast<std::uint32_t>(i + 1);
+      readers[i].take_each([&](std::span<const std::byte> cdr, const bt::RawSampleInfo&) {
+        server.broadcast(channel, now, cdr, key_of(keys[i], cdr));
+      });
+    }
+  };
+  using Clock = std::chrono::steady_clock;
+  // Between 1 ms (a limit above 250 Hz: the loop's own rate bounds it) and kLoopPeriod.
+  const Clock::duration loop_period =
+      rate_hz > 0 ? std::clamp<Clock::duration>(
+                        std::chrono::duration_cast<Clock::duration>(
+                            std::chrono::duration<double>(1.0 / (kPollsPerRatePeriod * rate_hz))),
+                        1ms, kLoopPeriod)
+                  : Clock::duration(kLoopPeriod);
   bs::Heartbeat heartbeat(participant, popts.name, kHeartbeatPeriodS);
-  auto next_beat = std::chrono::steady_clock::now();
+  auto next_beat = Clock::now();
+  auto next_poll = Clock::now() + loop_period;
   while (!shutdown.requested()) {
     bool changed = false;
     {
       std::unique_lock lock(wake_mutex);
-      wake.wait_for(lock, kLoopPeriod, [&] { return subscriptions_changed; });
+      wake.wait_until(lock, next_poll, [&] { return subscriptions_changed; });
       changed = std::exchange(subscriptions_changed, false);
     }
     if (changed) update_readers();
+    if (const auto now = Clock::now(); now >= next_poll) {
+      poll_readers();
+      next_poll += loop_period;
+      if (next_poll < now) next_poll = now + loop_period;  // late: no burst of polls
+    }
     bolter::app::watchdog().kick();
-    if (const auto now = std::chrono::steady_clock::now(); now >= next_beat) {
+    if (const auto now = Clock::now(); now >= next_beat) {
       const auto s = server.stats();
       const auto n = std::count_if(readers.begin(), readers.end(),
                                    [](const bt::RawReader& r) { return static_cast<bool>(r); });
       heartbeat.beat(bolter::msg::HEALTH_OK,
                      fmt::format("{} clients, {} readers, {} samples sent, {} dropped, {} refused",
                                  s.clients, n, s.sent, s.dropped, s.refused));
-      next_beat += std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      next_beat += std::chrono::duration_cast<Clock::duration>(
           std::chrono::duration<double>(kHeartbeatPeriodS));
     }
   }

@@ -5,10 +5,11 @@
 // it the samples its subscriptions admit through a bounded queue. No DDS: the service hands
 // samples in with broadcast() and takes client publishes through the Publish callback.
 //
-// Threads: broadcast() is called from DDS listener threads (several at once) and never waits for
-// a client: it locks one client at a time for as long as admit() and a queue push take, and a
-// client whose queue is full loses its oldest sample (counted in Stats::dropped). Everything
-// else, the Publish and subscription callbacks included, runs on the I/O thread.
+// Threads: broadcast() is called from DDS listener threads and the service's poll loop (several
+// at once) and never waits for a client: it locks one client at a time for as long as admit()
+// and a queue push take, and a client whose queue is full loses its oldest sample (counted in
+// Stats::dropped). Everything else, the Publish and subscription callbacks included, runs on
+// the I/O thread.
 //
 // Latched channels (ServerChannel::latched): broadcast() also keeps a copy of the latest sample
 // of each instance (at most ClientSession::kMaxInstances per channel), and a subscription to
