@@ -73,9 +73,10 @@ def make_pki(work, arms=None):
     return pki
 
 
-def intruder_configs(run_dir, pki, work, identities=()):
+def intruder_configs(run_dir, pki, work, wanted=()):
     """DDS files for the intruders, derived from the console's generated ones (same network):
-    a rogue CA's identity, ours without a grant, the shaper's, and each of `identities`."""
+    a rogue CA's identity, ours without a grant, the shaper's, no security at all, and each name
+    in `wanted` that is one of the PKI's identities (it has a certificate there)."""
     dds = os.path.join(run_dir, "dds")
     cyc_net = "file://" + os.path.join(dds, "cyclone.xml")
     fast_console = open(os.path.join(dds, "fast-console.xml")).read()
@@ -93,7 +94,8 @@ def intruder_configs(run_dir, pki, work, identities=()):
     out = {}
     chosen = {"rogue": (rogue, rogue, rogue, "intruder"),
               "no_grant": (pki, pki, pki, "intruder"), "shaper": (pki, pki, pki, "shaper")}
-    chosen.update({who: (pki, pki, pki, who) for who in identities})
+    chosen.update({who: (pki, pki, pki, who) for who in wanted if who not in chosen and
+                   os.path.exists(os.path.join(pki, "identities", f"{who}_cert.pem"))})
     for name, (ca, ident, perm, who) in chosen.items():
         fast = os.path.join(work, f"fast-{name}.xml")
         open(fast, "w").write(variant(fast_console, ca, ident, perm, who))
@@ -139,8 +141,7 @@ def run_attack(deployment, pki, work, intruders, scenario=SCENARIO):
         if not intruders:
             ready = ready or None  # the caller judges readiness
         if ready:
-            named = [i[2] for i in intruders if i[2] and "." in i[2]]
-            configs = intruder_configs(run_dir, pki, work, named) if pki else {}
+            configs = intruder_configs(run_dir, pki, work, [i[2] for i in intruders]) if pki else {}
             procs = []
             for label, vendor, cfg, *extra in intruders:
                 env = dict(os.environ, BOLTER_DDS_VENDOR=vendor, BOLTER_DDS_DOMAIN="0")
@@ -166,7 +167,7 @@ def run_attack(deployment, pki, work, intruders, scenario=SCENARIO):
     return code, text, results
 
 
-def plant_invalid(text, arm=None, counter="invalid"):
+def plant_counter(text, arm=None, counter="invalid"):
     """A counter of the plant emulator's SUMMARY (of the plant of `arm`, if given)."""
     prefix = re.escape(f"[{arm}.plant_emulator] ") if arm else ""
     m = re.search(prefix + rf"SUMMARY plant_emulator .* {counter}=(\d+) ", text)
@@ -213,7 +214,7 @@ def secure(vendor):
               f"({intruder_goals_seen(text)[:5]})")
         check(re.search(r"goals 1 accepted / 0 rejected", text) is not None,
               "the planner accepted exactly the operator's one goal")
-        check(plant_invalid(text) == 0, "the plant emulator received no intruder valve command")
+        check(plant_counter(text) == 0, "the plant emulator received no intruder valve command")
 
 
 def open_control():
@@ -224,7 +225,7 @@ def open_control():
                                           ("plain-fast", "fast", None)])
         seen = intruder_goals_seen(text)
         check(len(seen) > 0, f"without security the planner accepted intruder goals ({seen[:5]})")
-        check(plant_invalid(text) > 0, "without security the plant received intruder commands")
+        check(plant_counter(text) > 0, "without security the plant received intruder commands")
         for label, out in results.items():
             summary = next((l for l in out.splitlines() if l.startswith("SUMMARY")), "none")
             check(re.search(r"goal_readers=[1-9]", out) is not None,
@@ -261,7 +262,7 @@ def two_booms():
         # or, first, as for another tick than the one it waits for. (The right plant's counts
         # prove nothing: its resends give it commands for other ticks too. There the writer
         # was refused: nothing was sent.)
-        got = plant_invalid(text, "left") + plant_invalid(text, "left", "other_tick")
+        got = plant_counter(text, "left") + plant_counter(text, "left", "other_tick")
         check(got > 0, f"the left boom's plant received them ({got} counted as invalid or for "
               "another tick)")
 

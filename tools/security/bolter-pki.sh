@@ -114,15 +114,14 @@ sign() {  # sign CA_DIR FILE.xml -> FILE.p7s
 [ -f "$out/ca_key.pem" ] || make_ca "$out" "bolter CA"
 log "CA: $out/ca_cert.pem"
 
-ids="planner shaper plant_emulator recorder console"
-j=1
-while [ "$j" -le "$controllers" ]; do ids="$ids joint_controller.$j"; j=$((j + 1)); done
-for h in $hosts; do ids="$ids monitor.$h"; done
-for a in $arms; do
-  ids="$ids $a.planner $a.shaper $a.plant_emulator"
+boom_ids() {  # boom_ids PREFIX: a boom's loop, its identities named PREFIX<service>
+  printf '%s ' "${1}planner" "${1}shaper" "${1}plant_emulator"
   j=1
-  while [ "$j" -le "$controllers" ]; do ids="$ids $a.joint_controller.$j"; j=$((j + 1)); done
-done
+  while [ "$j" -le "$controllers" ]; do printf '%s ' "${1}joint_controller.$j"; j=$((j + 1)); done
+}
+ids="$(boom_ids "")recorder console"
+for h in $hosts; do ids="$ids monitor.$h"; done
+for a in $arms; do ids="$ids $(boom_ids "$a.")"; done
 [ "$intruders" = 1 ] && ids="$ids intruder"
 [ "$bench" = 1 ] && ids="$ids bench"
 for id in $ids; do make_identity "$out" "$id" "$out/identities"; done

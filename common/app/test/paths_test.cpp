@@ -6,7 +6,6 @@
 #include <bolter/app/paths.hpp>
 #include <bolter/testing/temp_dir.hpp>
 #include <filesystem>
-#include <fstream>
 
 namespace fs = std::filesystem;
 using bolter::app::layout_of;
@@ -16,15 +15,10 @@ namespace {
 
 using bolter::testing::TempDir;
 
-void touch(const fs::path& p, const std::string& text = "") {
-  fs::create_directories(p.parent_path());
-  std::ofstream(p) << text;
-}
-
 TEST(Layout, InstalledPrefix) {
   TempDir t;
   const auto prefix = t.path / "usr";
-  touch(prefix / "bin/bolter-launch");
+  t.write("usr/bin/bolter-launch", "");
   fs::create_directories(prefix / "share/bolter");
   const auto l = layout_of(prefix / "bin/bolter-launch");
   EXPECT_TRUE(l.installed);
@@ -39,8 +33,8 @@ TEST(Layout, BuildTreeFindsTheSourceThroughTheMarker) {
   TempDir t;
   const auto src = t.path / "src", build = t.path / "b";
   fs::create_directories(src / "deploy");
-  touch(build / "bolter-source-dir", src.string() + "\n");
-  touch(build / "tools/launcher/bolter-launch");
+  t.write("b/bolter-source-dir", src.string() + "\n");
+  t.write("b/tools/launcher/bolter-launch", "");
   const auto l = layout_of(build / "tools/launcher/bolter-launch");
   EXPECT_FALSE(l.installed);
   EXPECT_EQ(l.bin_dir, build);
@@ -52,8 +46,8 @@ TEST(Layout, BuildTreeFindsTheSourceThroughTheMarker) {
 
 TEST(Layout, MarkerNamingNoSourceTreeIsAnError) {
   TempDir t;
-  touch(t.path / "b/bolter-source-dir", (t.path / "gone").string());
-  touch(t.path / "b/x/exe");
+  t.write("b/bolter-source-dir", (t.path / "gone").string());
+  t.write("b/x/exe", "");
   try {
     layout_of(t.path / "b/x/exe");
     FAIL() << "no error";
@@ -65,7 +59,7 @@ TEST(Layout, MarkerNamingNoSourceTreeIsAnError) {
 
 TEST(Layout, NeitherLayoutIsAnErrorNamingWhereItLooked) {
   TempDir t;
-  touch(t.path / "bin/exe");  // a bin/ without share/bolter beside it
+  t.write("bin/exe", "");  // a bin/ without share/bolter beside it
   try {
     layout_of(t.path / "bin/exe");
     FAIL() << "no error";

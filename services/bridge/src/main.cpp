@@ -338,14 +338,20 @@ int run(int argc, char** argv) {
     return std::nullopt;
   };
   bb::Server server(so, publish);
+  std::vector<bool> polled(catalogue.size(), false);
+  for (std::size_t i = 0; i < catalogue.size(); ++i)
+    polled[i] = rate_hz > 0 && !so.channels[i].every_sample;
+  // A sample of topic i to the server (channel i + 1), from a listener or a poll; declared
+  // before the readers, whose listeners call it.
+  const auto forward = [&server, &keys](std::size_t i, std::uint64_t stamp_ns,
+                                        std::span<const std::byte> cdr) {
+    server.broadcast(static_cast<std::uint32_t>(i + 1), stamp_ns, cdr, key_of(keys[i], cdr));
+  };
   // A topic's reader exists while at least one client subscribes to its channel (the channels
   // are advertised from the catalogue and the IDL, without one): a topic nobody watches costs
   // neither the bridge nor its writers anything. Declared after the server, which the
   // listeners use, so that they are deleted first.
   std::vector<bt::RawReader> readers(catalogue.size());
-  std::vector<bool> polled(catalogue.size(), false);
-  for (std::size_t i = 0; i < catalogue.size(); ++i)
-    polled[i] = rate_hz > 0 && !so.channels[i].every_sample;
   const auto update_readers = [&] {
     std::vector<bool> wanted(catalogue.size(), false);
     for (const std::uint32_t id : server.subscribed_channels())
@@ -358,13 +364,10 @@ int run(int argc, char** argv) {
         spdlog::info("{}: no client subscribes, reader deleted", t.name);
         continue;
       }
-      const auto channel = static_cast<std::uint32_t>(i + 1);
       bt::RawSampleCallback on_sample;
       if (!polled[i])
-        on_sample = [&server, channel, key = keys[i]](std::span<const std::byte> cdr,
-                                                      const bt::RawSampleInfo&) {
-          server.broadcast(channel, static_cast<std::uint64_t>(bs::realtime_ns()), cdr,
-                           key_of(key, cdr));
+        on_sample = [&forward, i](std::span<const std::byte> cdr, const bt::RawSampleInfo&) {
+          forward(i, static_cast<std::uint64_t>(bs::realtime_ns()), cdr);
         };
       try {
         readers[i] = participant.create_raw_reader(
@@ -386,10 +389,8 @@ int run(int argc, char** argv) {
     const auto now = static_cast<std::uint64_t>(bs::realtime_ns());
     for (std::size_t i = 0; i < catalogue.size(); ++i) {
       if (!polled[i] || !readers[i]) continue;
-      const auto channel = static_cast<std::uint32_t>(i + 1);
-      readers[i].take_each([&](std::span<const std::byte> cdr, const bt::RawSampleInfo&) {
-        server.broadcast(channel, now, cdr, key_of(keys[i], cdr));
-      });
+      readers[i].take_each(
+          [&](std::span<const std::byte> cdr, const bt::RawSampleInfo&) { forward(i, now, cdr); });
     }
   };
   using Clock = std::chrono::steady_clock;

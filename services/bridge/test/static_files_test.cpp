@@ -5,7 +5,6 @@
 #include <unistd.h>
 
 #include <filesystem>
-#include <fstream>
 
 #include "bolter/testing/temp_dir.hpp"
 #include "static_files.hpp"
@@ -18,26 +17,20 @@ namespace {
 
 using bolter::testing::TempDir;
 
-void write(const fs::path& p, const std::string& text) {
-  fs::create_directories(p.parent_path());
-  std::ofstream(p, std::ios::binary) << text;
-}
-
 // root/ holds the site; secret.txt beside it is what a traversal would reach.
 struct Site : testing::Test {
   TempDir t;
   StaticSite site;
   void SetUp() override {
     site.root = t.path / "root";
-    write(site.root / "index.html", "<h1>hmi</h1>");
-    write(site.root / "hmi.js", "let x = 1;");
-    write(site.root / "hmi.css", "body{}");
-    write(site.root / "img/logo.png", "\x89PNG");
-    write(site.root / "sub/index.html", "sub index");
-    write(site.root / "data.bin", "raw");
-    write(t.path / "secret.txt", "secret");
-    fs::create_directories(t.path / "outside");
-    write(t.path / "outside/index.html", "outside");
+    t.write("root/index.html", "<h1>hmi</h1>");
+    t.write("root/hmi.js", "let x = 1;");
+    t.write("root/hmi.css", "body{}");
+    t.write("root/img/logo.png", "\x89PNG");
+    t.write("root/sub/index.html", "sub index");
+    t.write("root/data.bin", "raw");
+    t.write("secret.txt", "secret");
+    t.write("outside/index.html", "outside");
     fs::create_symlink(t.path / "secret.txt", site.root / "leak.txt");
     fs::create_symlink(t.path / "outside", site.root / "out");
     fs::create_symlink(site.root / "hmi.js", site.root / "alias.js");  // inside: fine

@@ -60,19 +60,11 @@ done
 # us of CPU per tick of one run, from tick 0 to the end (empty when the run failed); of a pair
 # run, both systems' CPU over one system's ticks.
 per_tick() {
-  local log=$1 cpu ticks
-  grep -q "bolter-launch: OK" "$log" || return 0
-  case $log in
-    */pair.*)
-      local other=${log%.log}.b.log
-      grep -q "bolter-launch: OK" "$other" || return 0
-      cpu=$(cat "$log" "$other" | grep -o 'CPU from tick 0 to the end: [0-9.]* s' | awk '{s += $8} END {print s}')
-      ticks=$(grep -o 'run ended at tick [0-9]*' "$log" | awk '{print $5}')
-      [ -n "$cpu" ] && [ -n "$ticks" ] && awk -v c="$cpu" -v t="$ticks" 'BEGIN{printf "%.1f\n", 1e6 * c / t}'
-      return 0 ;;
-  esac
-  cpu=$(grep -o 'CPU from tick 0 to the end: [0-9.]* s' "$log" | awk '{print $8}')
-  ticks=$(grep -o 'run ended at tick [0-9]*' "$log" | awk '{print $5}')
+  local logs=("$1") log cpu ticks
+  case $1 in */pair.*) logs+=("${1%.log}.b.log") ;; esac
+  for log in "${logs[@]}"; do grep -q "bolter-launch: OK" "$log" || return 0; done
+  cpu=$(cat "${logs[@]}" | grep -o 'CPU from tick 0 to the end: [0-9.]* s' | awk '{s += $8} END {print s}')
+  ticks=$(grep -o 'run ended at tick [0-9]*' "$1" | awk '{print $5}')
   [ -n "$cpu" ] && [ -n "$ticks" ] && awk -v c="$cpu" -v t="$ticks" 'BEGIN{printf "%.1f\n", 1e6 * c / t}'
 }
 median() { grep . | sort -g | awk '{a[NR]=$1} END {if (NR == 0) {print "-"; exit} m = (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2; printf "%.1f", m}'; }

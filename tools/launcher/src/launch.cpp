@@ -178,21 +178,21 @@ int Launch::run() {
       }
     }
     say(fmt::format("stopped {} processes in {:.3f} s", sup_->size(), seconds_since(t_stop)));
-    double cpu = 0.0;
-    std::string per;
+    // All processes' CPU, and from tick 0 on (a restarted process's lives added up).
+    double cpu = 0.0, startup = 0.0;
+    std::string per, since;
     for (size_t i = 0; i < sup_->size(); ++i) {
-      cpu += sup_->cpu_seconds(i);
-      per += fmt::format("{}{} {:.2f}", i ? ", " : "", sup_->name(i), sup_->cpu_seconds(i));
+      const double used = sup_->cpu_seconds(i);
+      const double before = i < cpu_at_tick0_.size() ? cpu_at_tick0_[i] : 0.0;
+      cpu += used;
+      startup += before;
+      per += fmt::format("{}{} {:.2f}", i ? ", " : "", sup_->name(i), used);
+      since += fmt::format("{}{} {:.2f}", i ? ", " : "", sup_->name(i), used - before);
     }
     say(fmt::format("CPU (user+sys) of all processes: {:.3f} s ({})", cpu, per));
-    if (cpu_at_tick0_) {
+    if (!cpu_at_tick0_.empty()) {
       say(fmt::format("CPU from tick 0 to the end: {:.3f} s (start-up before it: {:.3f} s)",
-                      cpu - *cpu_at_tick0_, *cpu_at_tick0_));
-      // Each process's share (a restarted one's lives added up, as in the line above).
-      std::string since;
-      for (size_t i = 0; i < sup_->size() && i < cpu_at_tick0_of_.size(); ++i)
-        since += fmt::format("{}{} {:.2f}", i ? ", " : "", sup_->name(i),
-                             std::max(0.0, sup_->cpu_seconds(i) - cpu_at_tick0_of_[i]));
+                      cpu - startup, startup));
       say(fmt::format("CPU from tick 0 to the end per process: {}", since));
     }
     if (!crashes_restarted_.empty()) {

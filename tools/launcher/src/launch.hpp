@@ -152,8 +152,8 @@ class Launch {
   std::size_t plants_finished_ = 0;
   std::uint64_t end_tick_ = 0;
   std::vector<std::uint64_t> breakpoints_;
-  std::optional<double> cpu_at_tick0_;   // CPU of all processes when tick 0 was released
-  std::vector<double> cpu_at_tick0_of_;  // and of each process
+  // Each process's CPU when tick 0 was released (empty until then), in the supervisor's order.
+  std::vector<double> cpu_at_tick0_;
   std::uint64_t next_goal_id_ = 1;
   std::uint64_t next_event_seq_ = 1;
   std::uint64_t next_run_command_seq_ = 1;

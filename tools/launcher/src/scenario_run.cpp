@@ -90,13 +90,9 @@ bool Launch::run_scenario() {
   // Releases the pause before `from`: to run freely (RUN_RESUME) or to pause again before `to`.
   auto release = [&](std::uint64_t from, std::optional<std::uint64_t> to) {
     if (from == 0) {  // the run proper starts: what was used before is start-up
-      double used = 0.0;
-      cpu_at_tick0_of_.clear();
-      for (size_t i = 0; i < sup_->size(); ++i) {
-        cpu_at_tick0_of_.push_back(sup_->cpu_seconds_so_far(i));
-        used += cpu_at_tick0_of_.back();
-      }
-      cpu_at_tick0_ = used;
+      cpu_at_tick0_.clear();
+      for (size_t i = 0; i < sup_->size(); ++i)
+        cpu_at_tick0_.push_back(sup_->cpu_seconds_so_far(i));
       msg::RunEvent e;  // the recording's marker
       e.header().seq(next_event_seq_++);
       e.header().tick(0);
