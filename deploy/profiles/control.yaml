@@ -3,3 +3,4 @@ name: control
 layout: per-joint
 hot_qos: control
 command_qos: control
+view_rate_hz: 50   # live views' copies of the loop-rate streams (<topic>/view), Hz; 0: none

@@ -163,14 +163,29 @@ for m in decoded:
             print(f"  bridge {got}\n  bag    {want}")
 check(mismatches == 0, f"{mismatches} of {len(decoded)} decoded joint states differ from the bag")
 
-# Rate: per joint, consecutive receive stamps >= 1/RATE_HZ apart; every joint present.
+# Rate: the limit admits each instance's samples at RATE_HZ in the long run with half a period
+# of tolerance for a late one (common/foxglove session.hpp, the generic cell rate algorithm), so
+# any n + 1 receive stamps of one joint span at least n T - T/2 (T = 1/RATE_HZ). Every joint
+# present.
 by_joint = {}
 for m, t in zip(decoded, out["receiveNs"]):
     by_joint.setdefault(m["joint"], []).append(int(t))
 check(sorted(by_joint) == [1, 2, 3, 4, 5, 6], f"joints heard: {sorted(by_joint)}")
-min_gap = min((b - a for ts in by_joint.values() for a, b in zip(ts, ts[1:])), default=None)
-check(min_gap is not None and min_gap >= 1e9 / RATE_HZ,
-      f"two samples of one joint {min_gap} ns apart, less than 1/{RATE_HZ} s")
+T = 1e9 / RATE_HZ
+worst = min(((ts[j] - ts[i]) - ((j - i) * T - T / 2), j - i)
+            for ts in by_joint.values() for i in range(len(ts)) for j in range(i + 1, len(ts)))
+check(worst[0] >= 0, f"{worst[1] + 1} samples of one joint {worst[1] * T - T / 2 + worst[0]:.0f} "
+      f"ns apart, less than {worst[1]} x 1/{RATE_HZ} s - half a period")
+# From the joint states' view topic (bolter/joint_state/view): the plant writes there the ticks
+# that are multiples of 1 / (view_rate_hz x sample time), 20 at the shipped 50 Hz and 1 kHz, and
+# the bridge reads it because its limit (RATE_HZ) is not above the views' rate.
+profile = yaml.safe_load((source / "deploy/profiles/default.yaml").read_text())
+sample_time = yaml.safe_load((source / "deploy/params/joints.yaml").read_text())["defaults"][
+    "sample_time_s"]
+period = round(1 / (profile["view_rate_hz"] * sample_time))
+off_view = [m["header"]["tick"] for m in decoded if int(m["header"]["tick"]) % period]
+check(RATE_HZ <= profile["view_rate_hz"] and not off_view,
+      f"joint states of ticks that are not multiples of {period}: {off_view[:5]}")
 
 # The goal: ACCEPTED through the bridge, and the planner's status in the bag says the same.
 statuses = [s for s in out["goalStatuses"] if int(s["goal_id"]) == GOAL_ID]
@@ -185,8 +200,10 @@ for (data,) in db.execute("SELECT data FROM samples JOIN topics ON topics.id = s
     if goal_id == GOAL_ID:
         bag_states.append(state)
 check(bag_states[:1] == [0], f"goal {GOAL_ID} in the bag: states {bag_states}")
-print(f"{len(decoded)} joint states equal to the bag's, joints {sorted(by_joint)}, "
-      f"min gap {min_gap / 1e6:.1f} ms; goal statuses {[s['state'] for s in statuses]}")
+gaps = [b - a for ts in by_joint.values() for a, b in zip(ts, ts[1:])]
+print(f"{len(decoded)} joint states equal to the bag's, joints {sorted(by_joint)}, ticks multiples "
+      f"of {period}, median gap {sorted(gaps)[len(gaps) // 2] / 1e6:.1f} ms; goal statuses "
+      f"{[s['state'] for s in statuses]}")
 
 if SHOTS and hmi:
     other = next(a for a in ARMS if a != ARM)

@@ -134,7 +134,9 @@ log "identities: $ids"
 # the run held before tick 0; encrypted they pass on both vendors.) First matching rule wins.
 # Every boom's copy too ("*" matches any characters, '/' included): bolter/*/goal is
 # bolter/right/goal, never bolter/goal_status.
-control_topics="bolter/goal bolter/run_command bolter/run_state bolter/setpoint bolter/reference* bolter/valve_command bolter/joint_state*"
+# The loop-rate streams' view topics (bolter/setpoint/view, ...: common/service/README.md) carry
+# the same samples, so they are protected alike.
+control_topics="bolter/goal bolter/run_command bolter/run_state bolter/setpoint bolter/setpoint/view bolter/reference* bolter/valve_command bolter/valve_command/view bolter/joint_state*"
 control_topics="$control_topics $(on_arm '*' $control_topics | grep '^bolter/\*/' | tr '\n' ' ')"
 [ "$bench" = 1 ] && control_topics="$control_topics bench_*"
 topic_rule() {  # topic_rule EXPRESSION PROTECTION
@@ -213,7 +215,7 @@ PERM
   # (common/service/README.md); the announcement is signed like every topic but not secret.
   profile_topic="bolter/transport_profile"
   # Who may publish what (services/README.md): goals only from the operator, setpoints only
-  # from the planner, references only from the shaper, valve commands only from the joint
+  # from the planner (each stream's view topic, bolter/setpoint/view, by its writer), references only from the shaper, valve commands only from the joint
   # controllers, joint states only from the plant. The emergency stop (from the console) is
   # read by the planner and by the plant, which centres every valve while it is engaged.
   # Parameter changes and authority requests come only from the console; the planner answers
@@ -231,14 +233,14 @@ PERM
     j=1
     while [ "$j" -le "$controllers" ]; do
       grant "${1}joint_controller.$j" \
-        "$($2 bolter/valve_command bolter/controller_status bolter/heartbeat $profile_topic)" \
+        "$($2 bolter/valve_command bolter/valve_command/view bolter/controller_status bolter/heartbeat $profile_topic)" \
         "$($2 bolter/joint_state bolter/joint_state/$j bolter/reference bolter/reference/$j bolter/parameter_change $profile_topic)"
       j=$((j + 1))
     done
   }
   grant_planner() {  # grant_planner IDENTITY MAP
     grant "$1" \
-      "$($2 bolter/setpoint bolter/goal_status bolter/authority_state bolter/tool_state bolter/heartbeat $profile_topic)" \
+      "$($2 bolter/setpoint bolter/setpoint/view bolter/goal_status bolter/authority_state bolter/tool_state bolter/heartbeat $profile_topic)" \
       "$($2 bolter/goal bolter/authority_request bolter/joint_state bolter/emergency_stop $profile_topic)"
   }
   same() { printf '%s\n' "$@"; }

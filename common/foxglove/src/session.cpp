@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace bolter::foxglove {
@@ -17,7 +18,7 @@ ClientSession::ClientSession(std::vector<ServerChannel> channels,
     : writable_(std::move(writable_topics)), limits_(limits) {
   for (auto& c : channels) channels_.emplace(c.id, std::move(c));
   if (limits_.max_rate_hz > 0 && std::isfinite(limits_.max_rate_hz))
-    min_interval_ns_ = static_cast<std::uint64_t>(std::llround(1e9 / limits_.max_rate_hz));
+    interval_ns_ = static_cast<std::uint64_t>(std::llround(1e9 / limits_.max_rate_hz));
 }
 
 std::vector<std::string> ClientSession::greeting(std::string_view server_name,
@@ -111,15 +112,25 @@ std::optional<std::uint32_t> ClientSession::admit(std::uint32_t channel_id, std:
   if (s == subscription_of_.end()) return std::nullopt;
   auto& sub = subscriptions_.at(s->second);
   if (sub.every_sample) return s->second;
-  auto& last = sub.last_sent_ns;
-  auto it = last.find(instance);
-  if (it == last.end() && last.size() >= kMaxInstances) it = last.find(std::string_view{});
-  if (it != last.end() && now_ns >= it->second && now_ns - it->second < min_interval_ns_)
-    return std::nullopt;
-  if (it == last.end())
-    last.emplace(last.size() >= kMaxInstances ? std::string{} : std::string(instance), now_ns);
-  else
-    it->second = now_ns;
+  // The generic cell rate algorithm (virtual scheduling; ITU-T I.371): `due` is when the next
+  // sample of the instance is due at the rate, T after the last one's due time (or after it,
+  // when it came late). A sample is admitted from due - T/2 on. Any n + 1 admitted samples of an
+  // instance then span at least n T - T/2, so the long-run rate is at most 1 / T, while a
+  // stream at exactly the rate passes whole although each sample arrives up to a poll late.
+  const std::uint64_t interval = interval_ns_;
+  const std::uint64_t tolerance = interval / 2;
+  auto& due = sub.due_ns;
+  auto it = due.find(instance);
+  if (it == due.end() && due.size() >= kMaxInstances) it = due.find(std::string_view{});
+  if (it == due.end()) {
+    due.emplace(due.size() >= kMaxInstances ? std::string{} : std::string(instance),
+                now_ns + interval);
+    return s->second;
+  }
+  // A due time further ahead than one interval and the tolerance: the clock went back.
+  const bool clock_went_back = it->second > now_ns + interval + tolerance;
+  if (!clock_went_back && now_ns + tolerance < it->second) return std::nullopt;
+  it->second = (clock_went_back ? now_ns : std::max(it->second, now_ns)) + interval;
   return s->second;
 }
 

@@ -94,17 +94,21 @@ TEST(FoxgloveSession, AFloodOfSubscriptionsStopsAtTheLimit) {
   EXPECT_EQ(s.subscription_count(), 1u);
 }
 
-TEST(FoxgloveSession, RateLimitSendsAtMostOneSamplePerInterval) {
+TEST(FoxgloveSession, RateLimitHoldsAFasterStreamToTheRate) {
   fg::SessionLimits l;
-  l.max_rate_hz = 50.0;  // interval 1e9 / 50 = 20 ms
+  l.max_rate_hz = 50.0;  // T = 1e9 / 50 = 20 ms, tolerance T/2 = 10 ms
   auto s = session(l);
   ASSERT_TRUE(s.on_text(R"({"op":"subscribe","subscriptions":[{"id":4,"channelId":1}]})").empty());
-  // A 1 kHz stream for one second: samples at k ms pass when >= 20 ms after the last passed
-  // one, i.e. at 0, 20, 40, ... 980 ms: 50 samples.
-  int sent = 0;
+  // A 1 kHz stream for one second. The first sample (0 ms) passes and the next is due at 20 ms,
+  // admitted from 10 ms on: it passes at 10 ms and the next is due at max(20, 10) + 20 = 40 ms,
+  // admitted from 30 ms; from then on one every 20 ms: 0, 10, 30, 50, ... 990 ms, i.e.
+  // 2 + (990 - 30) / 20 + 1 = 51 samples: the one-off tolerance, then the rate.
+  std::vector<std::uint64_t> passed;
   for (std::uint64_t k = 0; k < 1000; ++k)
-    if (s.admit(1, k * 1'000'000)) ++sent;
-  EXPECT_EQ(sent, 50);
+    if (s.admit(1, k * 1'000'000)) passed.push_back(k);
+  ASSERT_EQ(passed.size(), 51u);
+  EXPECT_EQ(passed[1], 10u);
+  for (std::size_t i = 2; i < passed.size(); ++i) EXPECT_EQ(passed[i] - passed[i - 1], 20u);
   fg::SessionLimits every;
   every.max_rate_hz = 0;  // no limit
   auto all = session(every);
@@ -116,10 +120,46 @@ TEST(FoxgloveSession, RateLimitSendsAtMostOneSamplePerInterval) {
   EXPECT_EQ(n, 1000);
 }
 
+TEST(FoxgloveSession, AStreamAtTheRateArrivingLatePassesWhole) {
+  fg::SessionLimits l;
+  l.max_rate_hz = 50.0;  // T = 20 ms
+  auto s = session(l);
+  ASSERT_TRUE(s.on_text(R"({"op":"subscribe","subscriptions":[{"id":4,"channelId":1}]})").empty());
+  // A 50 Hz view stream taken by polls every 5 ms: sample n written at 20 n ms reaches admit()
+  // 0 to 5 ms later (here 0, 4.9, 0, 4.9, ... ms: gaps of 15.1 and 24.9 ms). Each is admitted
+  // because it comes at most 4.9 ms before its due time (T/2 = 10 ms of tolerance) and a due
+  // time never runs ahead of the written times by more than that: all 100 of two seconds pass.
+  // A limit that wanted 20 ms between two samples would drop every second one of the 15.1 ms
+  // gaps.
+  int sent = 0;
+  for (std::uint64_t n = 0; n < 100; ++n)
+    if (s.admit(1, n * 20'000'000 + (n % 2) * 4'900'000)) ++sent;
+  EXPECT_EQ(sent, 100);
+  // The long run stays at the rate: a burst of 1000 samples within 1 ms, 1 s after, passes one.
+  int burst = 0;
+  for (std::uint64_t k = 0; k < 1000; ++k)
+    if (s.admit(1, 3'000'000'000 + k * 1'000)) ++burst;
+  EXPECT_EQ(burst, 1);
+}
+
+TEST(FoxgloveSession, AClockThatGoesBackDoesNotStopAStream) {
+  fg::SessionLimits l;
+  l.max_rate_hz = 50.0;
+  auto s = session(l);
+  ASSERT_TRUE(s.on_text(R"({"op":"subscribe","subscriptions":[{"id":4,"channelId":1}]})").empty());
+  // The stamps are the wall clock's; set back by 10 s the next due time would be 10 s away. A
+  // due time more than T + T/2 ahead of now can only come from that, and starts over.
+  EXPECT_TRUE(s.admit(1, 10'000'000'000));
+  EXPECT_TRUE(s.admit(1, 100'000'000));
+  EXPECT_FALSE(s.admit(1, 101'000'000));  // 1 ms later: the rate holds again
+  EXPECT_TRUE(s.admit(1, 120'000'000));
+}
+
 TEST(FoxgloveSession, AnEverySampleChannelIsNotRateLimited) {
   // Goal statuses ACCEPTED and ACTIVE of one goal 1 ms apart: with the 50 Hz limit the second
-  // would be refused (1 ms < 20 ms); a channel marked every_sample passes all 1000 of a 1 kHz
-  // second, while the limited channel beside it in the same session still passes 50.
+  // would be refused (due 20 ms after the first, admitted from 10 ms on); a channel marked
+  // every_sample passes all 1000 of a 1 kHz second, while the limited channel beside it in the
+  // same session still passes 51 (RateLimitHoldsAFasterStreamToTheRate).
   std::vector<fg::ServerChannel> ch{
       {1, "bolter/goal_status", "bolter::msg::GoalStatus", "idl", true},
       {2, "bolter/joint_state", "bolter::msg::JointState", "idl"}};
@@ -135,7 +175,7 @@ TEST(FoxgloveSession, AnEverySampleChannelIsNotRateLimited) {
     if (s.admit(2, k * 1'000'000)) ++stream;
   }
   EXPECT_EQ(events, 1000);
-  EXPECT_EQ(stream, 50);
+  EXPECT_EQ(stream, 51);
 }
 
 TEST(FoxgloveSession, RateLimitHoldsPerInstanceOfAKeyedTopic) {
@@ -144,16 +184,17 @@ TEST(FoxgloveSession, RateLimitHoldsPerInstanceOfAKeyedTopic) {
   auto s = session(l);
   ASSERT_TRUE(s.on_text(R"({"op":"subscribe","subscriptions":[{"id":4,"channelId":1}]})").empty());
   // Six joints written one after the other every 1 ms for one second: each joint's samples
-  // pass at 0, 20, ... 980 ms as a single stream's would (50 each), 6 * 50 = 300 in all; with
-  // one limit for the whole subscription only 50 would pass, all of joint 1.
+  // pass as a single stream's would (51 each, RateLimitHoldsAFasterStreamToTheRate), 6 * 51 in
+  // all; with one limit for the whole subscription only 51 would pass, all of joint 1.
   std::map<char, int> per_joint;
   for (std::uint64_t k = 0; k < 1000; ++k)
     for (char joint = 1; joint <= 6; ++joint)
       if (s.admit(1, k * 1'000'000, std::string_view(&joint, 1))) ++per_joint[joint];
   ASSERT_EQ(per_joint.size(), 6u);
-  for (const auto& [joint, n] : per_joint) EXPECT_EQ(n, 50) << "joint " << int{joint};
+  for (const auto& [joint, n] : per_joint) EXPECT_EQ(n, 51) << "joint " << int{joint};
   // Keys beyond kMaxInstances share one limit: of 100 keys at one instant the first 64 pass
-  // on their own and one more opens the shared limit, which refuses the other 35.
+  // on their own and one more opens the shared limit, which refuses the other 35 (due 20 ms
+  // later, admitted from 10 ms on).
   auto t = session(l);
   ASSERT_TRUE(t.on_text(R"({"op":"subscribe","subscriptions":[{"id":4,"channelId":1}]})").empty());
   int passed = 0;

@@ -4,6 +4,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -79,6 +81,26 @@ std::vector<bt::TopicInfo> per_joint_topics() {
   return t;
 }
 
+std::string view_topic(const std::string& topic) { return topic + "/view"; }
+
+bool has_view(const std::string& plain_topic) {
+  const bt::TopicInfo* t = bt::find_topic(plain_topic);
+  return t != nullptr && t->default_profile == "control";
+}
+
+std::vector<bt::TopicInfo> view_topics() {
+  std::vector<bt::TopicInfo> out;
+  for (const auto& t : bt::topics())
+    if (has_view(t.name)) out.push_back({view_topic(t.name), t.type_name, "control", t.per_arm});
+  return out;
+}
+
+bt::QosProfile view_qos() {
+  bt::QosProfile q = bt::qos_profile("control").with_deadline(std::nullopt);
+  q.name = "view";
+  return q;
+}
+
 std::optional<bt::QosProfile> hot_path_qos(const std::string& name) {
   if (name == "control") return std::nullopt;
   if (name == "reliable")
@@ -107,9 +129,11 @@ TransportProfile parse_transport_profile(const std::string& yaml_text, const std
   }
   if (!root.IsMap())
     throw ProfileError(fmt::format(
-        "{}: a transport profile is a mapping with the keys name, layout, hot_qos, command_qos",
+        "{}: a transport profile is a mapping with the keys name, layout, hot_qos, command_qos, "
+        "view_rate_hz",
         origin));
-  static const std::vector<std::string> keys = {"name", "layout", "hot_qos", "command_qos"};
+  static const std::vector<std::string> keys = {"name", "layout", "hot_qos", "command_qos",
+                                                "view_rate_hz"};
   for (const auto& kv : root) {
     const auto key = kv.first.as<std::string>();
     if (std::find(keys.begin(), keys.end(), key) == keys.end())
@@ -135,7 +159,23 @@ TransportProfile parse_transport_profile(const std::string& yaml_text, const std
       throw ProfileError(fmt::format("{}: {}: {}", origin, key, e.what()));
     }
   }
+  const auto rate = scalar(root, "view_rate_hz", origin);
+  char* end = nullptr;
+  p.view_rate_hz = std::strtod(rate.c_str(), &end);
+  if (rate.empty() || end != rate.c_str() + rate.size() || !std::isfinite(p.view_rate_hz) ||
+      p.view_rate_hz < 0.0)
+    throw ProfileError(fmt::format(
+        "{}: view_rate_hz '{}': a rate in Hz, 0 or more (0: no view topics)", origin, rate));
   return p;
+}
+
+std::uint64_t view_period_ticks(const TransportProfile& p, double sample_time_s) {
+  if (p.view_rate_hz == 0.0) return 0;
+  if (!(sample_time_s > 0.0) || p.view_rate_hz * sample_time_s > 1.0)
+    throw ProfileError(
+        fmt::format("transport profile '{}': view_rate_hz {} is above the loop's rate ({} Hz)",
+                    p.name, p.view_rate_hz, 1.0 / sample_time_s));
+  return static_cast<std::uint64_t>(std::llround(1.0 / (p.view_rate_hz * sample_time_s)));
 }
 
 TransportProfile load_transport_profile(const std::filesystem::path& file) {
@@ -147,8 +187,8 @@ TransportProfile load_transport_profile(const std::filesystem::path& file) {
 }
 
 std::string to_yaml(const TransportProfile& p) {
-  return fmt::format("name: {}\nlayout: {}\nhot_qos: {}\ncommand_qos: {}\n", p.name,
-                     to_string(p.layout), p.hot_qos, p.command_qos);
+  return fmt::format("name: {}\nlayout: {}\nhot_qos: {}\ncommand_qos: {}\nview_rate_hz: {}\n",
+                     p.name, to_string(p.layout), p.hot_qos, p.command_qos, p.view_rate_hz);
 }
 
 std::vector<TopicSetting> topic_settings(const TransportProfile& p) {
@@ -170,6 +210,9 @@ std::vector<TopicSetting> topic_settings(const TransportProfile& p) {
   }
   if (p.layout == TopicLayout::kPerJoint)
     for (const auto& t : per_joint_topics()) out.push_back(hot(t));
+  if (p.view_rate_hz > 0.0)
+    for (const auto& t : view_topics())
+      out.push_back({t.name, view_qos(), "view_rate_hz", p.view_rate_hz});
   std::sort(out.begin(), out.end(),
             [](const TopicSetting& a, const TopicSetting& b) { return a.topic < b.topic; });
   return out;
@@ -178,11 +221,12 @@ std::vector<TopicSetting> topic_settings(const TransportProfile& p) {
 std::string settings_line(const TopicSetting& s) {
   const auto& q = s.qos;
   return fmt::format(
-      "{} reliability={} durability={} history={} deadline={}", s.topic,
+      "{} reliability={} durability={} history={} deadline={}{}", s.topic,
       q.reliability == bt::Reliability::kReliable ? "reliable" : "best_effort",
       q.durability == bt::Durability::kTransientLocal ? "transient_local" : "volatile",
       q.history == bt::History::kKeepAll ? "keep_all" : fmt::format("keep_last({})", q.depth),
-      q.deadline ? fmt::format("{}ns", q.deadline->count()) : "none");
+      q.deadline ? fmt::format("{}ns", q.deadline->count()) : "none",
+      s.rate_hz ? fmt::format(" rate_hz={}", *s.rate_hz) : "");
 }
 
 std::string digest_of(const std::vector<std::string>& lines) {

@@ -15,7 +15,9 @@ namespace bs = bolter::services;
 
 namespace {
 
-const char* kLab = "name: lab\nlayout: per-joint\nhot_qos: reliable\ncommand_qos: control\n";
+const char* kLab =
+    "name: lab\nlayout: per-joint\nhot_qos: reliable\ncommand_qos: control\nview_rate_hz: 25\n";
+const char* kTail = "view_rate_hz: 50\n";  // the key after command_qos in the texts below
 
 std::string error_of(const std::string& text) {
   try {
@@ -44,6 +46,7 @@ TEST(TransportProfileFile, ReadsEveryKey) {
   EXPECT_EQ(p.layout, bs::TopicLayout::kPerJoint);
   EXPECT_EQ(p.hot_qos, "reliable");
   EXPECT_EQ(p.command_qos, "control");
+  EXPECT_EQ(p.view_rate_hz, 25.0);
   EXPECT_EQ(bs::parse_transport_profile(bs::to_yaml(p), "again"), p);
 }
 
@@ -56,20 +59,80 @@ TEST(TransportProfileFile, UnknownKeyIsNamed) {
 TEST(TransportProfileFile, MissingKeyIsNamed) {
   const auto e = error_of("name: x\nlayout: keyed\nhot_qos: control\n");
   EXPECT_TRUE(contains(e, "missing key 'command_qos'")) << e;
+  const auto v = error_of("name: x\nlayout: keyed\nhot_qos: control\ncommand_qos: control\n");
+  EXPECT_TRUE(contains(v, "missing key 'view_rate_hz'")) << v;
+}
+
+TEST(TransportProfileFile, ViewRateIsANonNegativeNumber) {
+  const std::string head = "name: x\nlayout: keyed\nhot_qos: control\ncommand_qos: control\n";
+  for (const char* bad : {"-1", "fast", "nan", "inf", "50Hz", "''"}) {
+    const auto e = error_of(head + "view_rate_hz: " + bad + "\n");
+    EXPECT_TRUE(contains(e, "view_rate_hz")) << bad << ": " << e;
+    EXPECT_TRUE(contains(e, "0 or more")) << bad << ": " << e;
+  }
+  EXPECT_EQ(bs::parse_transport_profile(head + "view_rate_hz: 0\n", "p").view_rate_hz, 0.0);
+  EXPECT_EQ(bs::parse_transport_profile(head + "view_rate_hz: 12.5\n", "p").view_rate_hz, 12.5);
+}
+
+TEST(TransportProfileViews, PeriodIsTheLoopRateOverTheViewRate) {
+  bs::TransportProfile p;                           // view_rate_hz 50
+  EXPECT_EQ(bs::view_period_ticks(p, 0.001), 20u);  // 1000 Hz / 50 Hz
+  EXPECT_EQ(bs::view_period_ticks(p, 0.002), 10u);  // 500 Hz / 50 Hz
+  p.view_rate_hz = 30.0;
+  EXPECT_EQ(bs::view_period_ticks(p, 0.001), 33u);  // 33.3 rounded: 30.3 Hz
+  p.view_rate_hz = 1000.0;
+  EXPECT_EQ(bs::view_period_ticks(p, 0.001), 1u);  // every tick
+  p.view_rate_hz = 0.0;
+  EXPECT_EQ(bs::view_period_ticks(p, 0.001), 0u);  // none
+  p.view_rate_hz = 2000.0;
+  try {
+    bs::view_period_ticks(p, 0.001);
+    ADD_FAILURE() << "a view rate above the loop's was accepted";
+  } catch (const bs::ProfileError& e) {
+    EXPECT_TRUE(contains(e.what(), "view_rate_hz 2000 is above the loop's rate (1000 Hz)"))
+        << e.what();
+  }
+}
+
+TEST(TransportProfileViews, EveryLoopRateStreamHasOneUnderItsArm) {
+  // The catalogue's topics of profile "control" (qos.hpp: setpoints, references, valve
+  // commands, joint states), nothing else; per arm as their streams are.
+  std::vector<std::string> names;
+  for (const auto& t : bs::view_topics()) {
+    names.push_back(t.name);
+    EXPECT_TRUE(t.per_arm) << t.name;
+  }
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"bolter/joint_state/view", "bolter/reference/view",
+                                             "bolter/setpoint/view", "bolter/valve_command/view"}));
+  EXPECT_TRUE(bs::has_view("bolter/valve_command"));
+  EXPECT_FALSE(bs::has_view("bolter/controller_status"));
+  EXPECT_FALSE(bs::has_view("bolter/joint_state/3"));
+  // Best-effort, volatile, keep-last 1, no deadline: a 3 ms deadline would fire between two
+  // samples of a 50 Hz view.
+  const auto q = bs::view_qos();
+  EXPECT_EQ(q.reliability, bolter::transport::Reliability::kBestEffort);
+  EXPECT_EQ(q.durability, bolter::transport::Durability::kVolatile);
+  EXPECT_EQ(q.depth, 1);
+  EXPECT_FALSE(q.deadline.has_value());
 }
 
 TEST(TransportProfileFile, BadValuesAreNamedWithTheAcceptedOnes) {
-  auto e = error_of("name: x\nlayout: shared\nhot_qos: control\ncommand_qos: control\n");
+  auto e = error_of(
+      std::string("name: x\nlayout: shared\nhot_qos: control\ncommand_qos: control\n") + kTail);
   EXPECT_TRUE(contains(e, "layout")) << e;
   EXPECT_TRUE(contains(e, "'shared'")) << e;
   EXPECT_TRUE(contains(e, "per-joint | keyed")) << e;
-  e = error_of("name: x\nlayout: keyed\nhot_qos: fastest\ncommand_qos: control\n");
+  e = error_of(std::string("name: x\nlayout: keyed\nhot_qos: fastest\ncommand_qos: control\n") +
+               kTail);
   EXPECT_TRUE(contains(e, "hot_qos")) << e;
   EXPECT_TRUE(contains(e, "'fastest'")) << e;
   EXPECT_TRUE(contains(e, "reliable-no-deadline")) << e;
   e = error_of("name: x\nlayout: keyed\nhot_qos: control\ncommand_qos: [a, b]\n");
   EXPECT_TRUE(contains(e, "'command_qos' must be a single word")) << e;
-  e = error_of("name: 'two words'\nlayout: keyed\nhot_qos: control\ncommand_qos: control\n");
+  e = error_of(
+      std::string("name: 'two words'\nlayout: keyed\nhot_qos: control\ncommand_qos: control\n") +
+      kTail);
   EXPECT_TRUE(contains(e, "name 'two words'")) << e;
   EXPECT_TRUE(contains(error_of("- a\n- b\n"), "is a mapping")) << error_of("- a\n");
   EXPECT_TRUE(contains(error_of("name: [\n"), "not valid YAML")) << error_of("name: [\n");
@@ -90,8 +153,8 @@ TEST(TransportProfileSettings, PerJointLayoutHasTheTwelveJointTopicsWithTheHotQo
   // authority_state, controller_status, emergency_stop, goal, goal_status, heartbeat,
   // joint_state, parameter_change, plant_status, reference, run_command, run_event, run_state,
   // setpoint, shaper_status, tool_state, transport_profile, valve_command) + 6 per-joint states
-  // + 6 per-joint references.
-  EXPECT_EQ(a.settings.size(), 32u);
+  // + 6 per-joint references + 4 view topics (setpoint, reference, valve_command, joint_state).
+  EXPECT_EQ(a.settings.size(), 36u);
   EXPECT_TRUE(std::is_sorted(a.settings.begin(), a.settings.end()));
   ASSERT_NE(line_of(a, "bolter/reference/3"), nullptr);
   // hot_qos reliable: control (best-effort, volatile, keep-last 1, 3 ms) made reliable.
@@ -109,6 +172,10 @@ TEST(TransportProfileSettings, PerJointLayoutHasTheTwelveJointTopicsWithTheHotQo
   EXPECT_EQ(*line_of(a, "bolter/goal"),
             "bolter/goal reliability=reliable durability=transient_local history=keep_last(8) "
             "deadline=none");
+  // A view topic: best-effort, keep-last 1, no deadline, at the profile's 25 Hz.
+  EXPECT_EQ(*line_of(a, "bolter/joint_state/view"),
+            "bolter/joint_state/view reliability=best_effort durability=volatile "
+            "history=keep_last(1) deadline=none rate_hz=25");
   EXPECT_EQ(a.digest.size(), 16u);
 }
 
@@ -116,7 +183,7 @@ TEST(TransportProfileSettings, KeyedLayoutPutsTheHotQosOnTheKeyedTopics) {
   bs::TransportProfile p;
   p.layout = bs::TopicLayout::kKeyed;
   const auto a = bs::announcement_of(p, "x", "h", 1);
-  EXPECT_EQ(a.settings.size(), 20u);  // the catalogue topics alone (above)
+  EXPECT_EQ(a.settings.size(), 24u);  // the catalogue topics and the four views (above)
   EXPECT_EQ(line_of(a, "bolter/joint_state/1"), nullptr);
   EXPECT_EQ(*line_of(a, "bolter/joint_state"),
             "bolter/joint_state reliability=best_effort durability=volatile history=keep_last(1) "
@@ -198,6 +265,28 @@ TEST(TransportProfileCompare, LayoutDisagreementNamesEachMissingTopic) {
   EXPECT_EQ(deadline, 2u);
   EXPECT_EQ(d.size(), 14u);
   EXPECT_EQ(bs::describe(t, d.front()).find("plant_emulator on host A"), 0u);
+}
+
+TEST(TransportProfileCompare, ViewRateDisagreementNamesEachViewTopic) {
+  bs::TransportProfile ours, theirs, none;  // ours at 50 Hz
+  theirs.view_rate_hz = 25.0;
+  none.view_rate_hz = 0.0;
+  const auto o = bs::announcement_of(ours, "bridge", "h", 1);
+  // At another rate: the four view topics' rate_hz differ, nothing else.
+  const auto d = bs::compare(o, bs::announcement_of(theirs, "plant_emulator", "A", 3));
+  ASSERT_EQ(d.size(), 4u);
+  for (const auto& x : d) {
+    EXPECT_EQ(x.setting, "rate_hz") << x.topic;
+    EXPECT_EQ(x.theirs, "25");
+    EXPECT_EQ(x.ours, "50");
+  }
+  // Without views: the four are absent on their side (a bridge reading them would see nothing).
+  const auto n = bs::compare(o, bs::announcement_of(none, "plant_emulator", "A", 3));
+  ASSERT_EQ(n.size(), 4u);
+  for (const auto& x : n) {
+    EXPECT_EQ(x.setting, "layout") << x.topic;
+    EXPECT_EQ(x.theirs, "absent");
+  }
 }
 
 TEST(TransportProfileCompare, MalformedAnnouncementLineIsReported) {

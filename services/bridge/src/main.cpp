@@ -54,7 +54,8 @@ namespace {
 // is due; it looks at the shutdown flag (which a signal handler sets: it cannot notify a
 // condition variable) and the heartbeat's time at least this often.
 constexpr auto kLoopPeriod = 100ms;
-// A rate-limited topic (streams and statuses: 1 kHz joint states, references, valve commands)
+// When the loop-rate streams are read at every tick (no view topics at the limit's rate), a
+// rate-limited topic (streams and statuses: 1 kHz joint states, references, valve commands)
 // has a reader that keeps the latest sample of each instance, taken this many times per
 // --rate-hz period, rather than a listener called with every sample: a client is sent what the
 // rate limit would have let through (each instance at most --rate-hz, its samples at most a
@@ -147,11 +148,14 @@ std::string read_token(const std::string& file) {
 }
 
 // The bridge's reader QoS: the topic's profile, matching every writer the system may use on it
-// (control streams best-effort, no deadline); a sample the bridge misses is one a client at
-// 50 Hz would not have been sent.
-bt::QosProfile bridge_qos(const bt::TopicInfo& topic, bool polled) {
+// (no deadline). A rate-limited topic's reader (streams, statuses) is best-effort, which every
+// writer matches: a sample the bridge misses is one a client at the limit would mostly not have
+// been sent, and a reliable reader would have each writer's samples acknowledged, a datagram
+// back to the writer, which wakes it, for every sample. Goals, commands and events stay
+// reliable (every_sample): none may be missed.
+bt::QosProfile bridge_qos(const bt::TopicInfo& topic, bool every_sample, bool polled) {
   bt::QosProfile q = bt::qos_profile(topic.default_profile);
-  if (topic.default_profile == "control") q.reliability = bt::Reliability::kBestEffort;
+  if (!every_sample) q.reliability = bt::Reliability::kBestEffort;
   q.deadline.reset();
   if (polled) {  // the latest sample of each instance, nothing older
     q.history = bt::History::kKeepLast;
@@ -261,6 +265,20 @@ int run(int argc, char** argv) {
   bolter::log::init(log_program);
   const bs::TransportProfile profile = profile_opts.resolve();
   if (const auto error = bt::arms_error(arms, popts.arm)) throw UsageError(*error);
+  // The loop-rate streams come from their view topics when those carry at least what a client
+  // may be sent (transport_profile.hpp): a sample every 1 / view_rate_hz instead of every
+  // tick. A limit above the views' rate, or none, needs every sample of the streams.
+  const bool from_views =
+      rate_hz > 0 && profile.view_rate_hz > 0 && rate_hz <= profile.view_rate_hz;
+  if (from_views)
+    spdlog::info("loop-rate streams from their view topics at {} Hz (transport profile '{}')",
+                 profile.view_rate_hz, profile.name);
+  else
+    spdlog::info(
+        "loop-rate streams: every sample (--rate-hz {}, the transport profile's "
+        "view_rate_hz {})",
+        rate_hz, profile.view_rate_hz);
+  popts.extra_topics = bs::view_topics();
 
   bb::ServerOptions so;
   std::tie(so.host, so.port) = parse_listen(listen);
@@ -271,6 +289,12 @@ int run(int argc, char** argv) {
         "client must give to publish goals and emergency stops)",
         listen));
   so.limits.max_rate_hz = rate_hz;
+  // Half a period of the limit, within 1 to 20 ms: a client at 50 Hz gets each sample at most
+  // 10 ms after the bridge did, and the I/O thread wakes 100 times a second, not per sample.
+  if (rate_hz > 0)
+    so.flush_period = std::chrono::duration_cast<std::chrono::nanoseconds>(
+        std::clamp<std::chrono::duration<double>>(std::chrono::duration<double>(0.5 / rate_hz), 1ms,
+                                                  20ms));
   so.max_queued_frames = queue;
   const auto catalogue = served_topics(arms);
   for (const auto& t : catalogue)
@@ -338,9 +362,13 @@ int run(int argc, char** argv) {
     return std::nullopt;
   };
   bb::Server server(so, publish);
+  // Polled: the rate-limited topics while the loop-rate streams come at every tick. From their
+  // views, every topic comes at a few tens of samples a second per instance at most (statuses,
+  // heartbeats, views), and a listener hands each over as it arrives: no poll wakes the bridge.
   std::vector<bool> polled(catalogue.size(), false);
   for (std::size_t i = 0; i < catalogue.size(); ++i)
-    polled[i] = rate_hz > 0 && !so.channels[i].every_sample;
+    polled[i] = !from_views && rate_hz > 0 && !so.channels[i].every_sample;
+  const bool polling = std::find(polled.begin(), polled.end(), true) != polled.end();
   // A sample of topic i to the server (channel i + 1), from a listener or a poll; declared
   // before the readers, whose listeners call it.
   const auto forward = [&server, &keys](std::size_t i, std::uint64_t stamp_ns,
@@ -369,10 +397,13 @@ int run(int argc, char** argv) {
         on_sample = [&forward, i](std::span<const std::byte> cdr, const bt::RawSampleInfo&) {
           forward(i, static_cast<std::uint64_t>(bs::realtime_ns()), cdr);
         };
+      const std::string source =
+          from_views && bs::has_view(plain_name(t.name)) ? bs::view_topic(t.name) : t.name;
       try {
         readers[i] = participant.create_raw_reader(
-            t.name, {.qos = bridge_qos(t, polled[i]), .on_sample = std::move(on_sample)});
-        spdlog::info("{}: subscribed, reader created", t.name);
+            source, {.qos = bridge_qos(t, so.channels[i].every_sample, polled[i]),
+                     .on_sample = std::move(on_sample)});
+        spdlog::info("{}: subscribed, reader of {} created", t.name, source);
       } catch (const std::exception& e) {
         spdlog::error("{}: cannot create the reader a client subscribed to: {}", t.name, e.what());
       }
@@ -396,11 +427,11 @@ int run(int argc, char** argv) {
   using Clock = std::chrono::steady_clock;
   // Between 1 ms (a limit above 250 Hz: the loop's own rate bounds it) and kLoopPeriod.
   const Clock::duration loop_period =
-      rate_hz > 0 ? std::clamp<Clock::duration>(
-                        std::chrono::duration_cast<Clock::duration>(
-                            std::chrono::duration<double>(1.0 / (kPollsPerRatePeriod * rate_hz))),
-                        1ms, kLoopPeriod)
-                  : Clock::duration(kLoopPeriod);
+      polling ? std::clamp<Clock::duration>(
+                    std::chrono::duration_cast<Clock::duration>(
+                        std::chrono::duration<double>(1.0 / (kPollsPerRatePeriod * rate_hz))),
+                    1ms, kLoopPeriod)
+              : Clock::duration(kLoopPeriod);
   bs::Heartbeat heartbeat(participant, popts.name, kHeartbeatPeriodS);
   auto next_beat = Clock::now();
   auto next_poll = Clock::now() + loop_period;

@@ -95,6 +95,7 @@ struct Server::Impl : std::enable_shared_from_this<Server::Impl> {
   ServerOptions opt;
   Publish publish;
   std::set<std::uint32_t> latched_ids;  // the channels marked latched
+  std::set<std::uint32_t> urgent_ids;   // the channels marked every_sample: written at once
   std::mutex latched_mutex;
   // channel id -> instance key -> its latest sample
   std::map<std::uint32_t, std::map<std::string, LatchedSample, std::less<>>> latched;
@@ -106,7 +107,13 @@ struct Server::Impl : std::enable_shared_from_this<Server::Impl> {
   std::atomic<std::uint64_t> connections{0}, sent{0}, dropped{0}, refused{0}, published{0};
   std::uint64_t next_session = 0;
 
+  // Runs on the I/O thread while a client is connected: every flush_period, each client's
+  // queued samples are written.
+  asio::steady_timer flush_timer{ioc};
+  bool flushing = false;  // I/O thread only
+
   void do_accept();
+  void start_flushing();
   void remove(const Connection* c) {
     const std::lock_guard lock(clients_mutex);
     std::erase_if(clients, [&](const auto& p) { return p.get() == c; });
@@ -158,6 +165,9 @@ class Connection : public std::enable_shared_from_this<Connection> {
     {
       const std::lock_guard lock(mutex_);
       if (!open_ || !queue_sample_locked(channel_id, receive_ns, cdr, instance)) return;
+      // A rate-limited sample waits for the flush (ServerOptions::flush_period).
+      if (server_->opt.flush_period.count() > 0 && !server_->urgent_ids.contains(channel_id))
+        return;
       post = !kick_posted_;
       kick_posted_ = true;
     }
@@ -302,6 +312,7 @@ class Connection : public std::enable_shared_from_this<Connection> {
       server_->clients.push_back(shared_from_this());
     }
     ++server_->connections;
+    server_->start_flushing();
     kick();
     read_frame();
   }
@@ -363,6 +374,7 @@ class Connection : public std::enable_shared_from_this<Connection> {
     kick();
   }
 
+  // Writes the queue's frames one after the other (on the I/O thread).
   void kick() {
     {
       const std::lock_guard lock(mutex_);
@@ -398,6 +410,9 @@ class Connection : public std::enable_shared_from_this<Connection> {
   }
 
  public:
+  // The flush (Server::Impl::start_flushing): writes what is queued.
+  void flush() { kick(); }
+
   // The channels this client subscribes to, added to `out` (a flag per channel id).
   void subscribed(std::vector<bool>& out) {
     const std::lock_guard lock(mutex_);
@@ -418,6 +433,23 @@ class Connection : public std::enable_shared_from_this<Connection> {
   bool open_ = false, writing_ = false, kick_posted_ = false;
 };
 
+void Server::Impl::start_flushing() {
+  if (flushing || opt.flush_period.count() == 0) return;
+  flushing = true;
+  flush_timer.expires_after(opt.flush_period);
+  flush_timer.async_wait([self = shared_from_this()](beast::error_code ec) {
+    self->flushing = false;
+    if (ec) return;  // cancelled: shutting down
+    std::vector<std::shared_ptr<Connection>> connected;
+    {
+      const std::lock_guard lock(self->clients_mutex);
+      connected = self->clients;
+    }
+    for (const auto& c : connected) c->flush();
+    if (!connected.empty()) self->start_flushing();
+  });
+}
+
 void Server::Impl::do_accept() {
   acceptor.async_accept([self = shared_from_this()](beast::error_code ec, tcp::socket socket) {
     if (!ec) std::make_shared<Connection>(std::move(socket), self)->start();
@@ -428,8 +460,10 @@ void Server::Impl::do_accept() {
 Server::Server(ServerOptions options, Publish publish) : impl_(std::make_shared<Impl>()) {
   impl_->opt = std::move(options);
   impl_->publish = std::move(publish);
-  for (const auto& c : impl_->opt.channels)
+  for (const auto& c : impl_->opt.channels) {
     if (c.latched) impl_->latched_ids.insert(c.id);
+    if (c.every_sample) impl_->urgent_ids.insert(c.id);
+  }
   beast::error_code ec;
   const auto address = asio::ip::make_address(impl_->opt.host, ec);
   if (ec) throw std::runtime_error(fmt::format("'{}' is not an IP address", impl_->opt.host));
@@ -453,6 +487,7 @@ Server::~Server() {
   asio::post(impl_->ioc, [impl = impl_] {
     beast::error_code ignored;
     impl->acceptor.close(ignored);
+    impl->flush_timer.cancel();
     std::vector<std::shared_ptr<Connection>> clients;
     {
       const std::lock_guard lock(impl->clients_mutex);

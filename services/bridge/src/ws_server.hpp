@@ -9,12 +9,13 @@
 // at once) and never waits for a client: it locks one client at a time for as long as admit()
 // and a queue push take, and a client whose queue is full loses its oldest sample (counted in
 // Stats::dropped). Everything else, the Publish and subscription callbacks included, runs on
-// the I/O thread.
+// the I/O thread, which writes a rate-limited channel's samples every flush_period.
 //
 // Latched channels (ServerChannel::latched): broadcast() also keeps a copy of the latest sample
 // of each instance (at most ClientSession::kMaxInstances per channel), and a subscription to
 // such a channel is sent those copies when it is made, before any newer sample.
 #include <atomic>
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -43,6 +44,11 @@ struct ServerOptions {
   foxglove::SessionLimits limits;
   std::size_t max_queued_frames = 256;    // per client; beyond it the oldest sample is dropped
   std::size_t max_frame_bytes = 1 << 20;  // a larger frame closes the connection (code 1009)
+  // A sample of a rate-limited channel (not every_sample) waits in its client's queue for the
+  // next flush, at most this long: the I/O thread then wakes once a period for all of them
+  // (a burst of the loop's view samples together), rather than once per sample. Samples of
+  // every_sample channels (goals, commands, events) and every reply go out at once. 0: at once.
+  std::chrono::nanoseconds flush_period{0};
   // What a plain HTTP request (no WebSocket upgrade) gets: the web HMI (static_files.hpp). Its
   // files are served without a token (they hold none); the WebSocket behind them asks for it.
   StaticSite site;

@@ -78,6 +78,7 @@ void JointNode::emit(const std::optional<loop::Command>& c) {
   out_.spool_command(c->spool);
   out_.hold(c->hold);
   command_writer_.write(out_);
+  command_view_.write(out_);
   if (!c->repeated) {
     const auto& k = core_->counters();
     status_box_.store({c->state_tick, k.computed, k.missed_inputs, k.holds,
@@ -92,6 +93,7 @@ void JointNode::connect(bt::Participant& participant) {
                                                : "bolter/reference";
   command_writer_ = participant.create_writer<msg::ValveCommand>(
       "bolter/valve_command", bt::WriterOptions{.qos = options_.command_qos});
+  command_view_ = {participant, "bolter/valve_command", options_.view_period_ticks};
   status_writer_ = participant.create_writer<msg::ControllerStatus>("bolter/controller_status");
   change_reader_ = participant.create_reader<msg::ParameterChange>("bolter/parameter_change");
   heartbeat_ = std::make_unique<bs::Heartbeat>(participant, service_, 1.0);

@@ -44,7 +44,8 @@ struct NodeOptions {
   // nullopt = each topic's own catalogue profile (--hot-qos control), as in the other services.
   std::optional<transport::QosProfile> hot_qos;
   std::optional<transport::QosProfile> command_qos;
-  int status_every = 50;  // ticks per ControllerStatus
+  int status_every = 50;                // ticks per ControllerStatus
+  std::uint64_t view_period_ticks = 0;  // bolter/valve_command/view (0: none)
 };
 
 class JointNode {
@@ -110,6 +111,7 @@ class JointNode {
   services::SeqLockBox<StatusSnapshot> status_box_;
 
   transport::Writer<msg::ValveCommand> command_writer_;
+  services::ViewWriter<msg::ValveCommand> command_view_;
   transport::Writer<msg::ControllerStatus> status_writer_;
   std::unique_ptr<services::Heartbeat> heartbeat_;
   transport::Reader<msg::JointState> state_reader_;

@@ -161,6 +161,12 @@ int run(int argc, char** argv) {
   nopts.per_joint_topics = profile.layout == bs::TopicLayout::kPerJoint;
   nopts.hot_qos = bs::hot_path_qos(profile.hot_qos);
   nopts.command_qos = bs::hot_path_qos(profile.command_qos);
+  try {
+    nopts.view_period_ticks = bs::view_period_ticks(profile, params.sample_time_s());
+  } catch (const bs::ProfileError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  }
   std::vector<std::unique_ptr<jc::JointNode>> nodes;
   try {
     for (const int id : joint_ids)
@@ -176,6 +182,7 @@ int run(int argc, char** argv) {
   try {
     popts.name = service;
     popts.extra_topics = bs::per_joint_topics();
+    for (auto& t : bs::view_topics()) popts.extra_topics.push_back(std::move(t));
     auto participant = bt::Participant::create(popts);
     bs::ProfileAnnouncer announcer(participant, service, profile);
     std::vector<bs::MatchRequirement> reqs;

@@ -121,6 +121,13 @@ int main(int argc, char** argv) {
     spdlog::error("invalid parameter file:\n{}", e.what());
     return 2;
   }
+  std::uint64_t view_period = 0;  // bolter/setpoint/view
+  try {
+    view_period = bolter::services::view_period_ticks(profile, params.sample_time_s());
+  } catch (const bolter::services::ProfileError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  }
   // The machine's geometry file: each boom planned for is its boom of the arm's name.
   std::optional<bolter::kinematics::Geometry> geometry;
   bolter::kinematics::Limits limits{};
@@ -194,6 +201,7 @@ int main(int argc, char** argv) {
 
   try {
     if (opt.transport.name == "bolter") opt.transport.name = "planner";
+    opt.transport.extra_topics = bolter::services::view_topics();
     bt::Participant participant = bt::Participant::create(opt.transport);
     bolter::services::ProfileAnnouncer announcer(participant, "planner", profile);
     const bool log = !opt.quiet;
@@ -213,6 +221,7 @@ int main(int argc, char** argv) {
       bt::Reader<msg::OperatorGoal> goal_reader;
       bt::Reader<msg::AuthorityRequest> authority_reader;
       bt::Reader<msg::JointState> state_reader;
+      bolter::services::ViewWriter<msg::JointSetpoint> setpoint_view;  // for live views
       std::string topic(const char* plain) const { return bt::arm_topic(arm, plain); }
       // Statuses are few (a goal's life is about four of them).
       void publish_statuses(bool log) {
@@ -236,7 +245,10 @@ int main(int argc, char** argv) {
                        a.reason().c_str(), a.holder().size() ? a.holder().c_str() : "none");
       }
       void publish_setpoints() {
-        for (const msg::JointSetpoint& sp : adapter.setpoints()) setpoint_writer.write(sp);
+        for (const msg::JointSetpoint& sp : adapter.setpoints()) {
+          setpoint_writer.write(sp);
+          setpoint_view.write(sp);
+        }
         if (tool_writer && adapter.tool_state()) tool_writer->write(*adapter.tool_state());
       }
     };
@@ -252,9 +264,11 @@ int main(int argc, char** argv) {
                      std::nullopt,
                      {},
                      {},
+                     {},
                      {}});
       a->setpoint_writer =
           participant.create_writer<msg::JointSetpoint>(a->topic("bolter/setpoint"));
+      a->setpoint_view = {participant, a->topic("bolter/setpoint"), view_period};
       a->status_writer = participant.create_writer<msg::GoalStatus>(a->topic("bolter/goal_status"));
       a->authority_writer =
           participant.create_writer<msg::AuthorityState>(a->topic("bolter/authority_state"));

@@ -74,6 +74,7 @@ void Emulator::create_endpoints(bt::Participant& p) {
         keyed_state_readers_.store(e.status.matched, std::memory_order_relaxed);
       }});
   keyed_state_readers_.store(state_writer_.status().matched);
+  state_view_ = {p, "bolter/joint_state", o_.view_period_ticks};
   if (o_.per_joint_topics)
     for (int j = 1; j <= kJointCount; ++j)
       joint_writers_[static_cast<size_t>(j - 1)] =
@@ -291,6 +292,7 @@ void Emulator::publish(std::uint64_t k, const Readings& rd, Publisher from) {
     m.status_flags(rd[j].flags);
     if (joint_writers_[j]) joint_writers_[j].write(m);  // the controller's topic first
     if (keyed_state_readers_.load(std::memory_order_relaxed) > 0) state_writer_.write(m);
+    state_view_.write(m);
   }
   if (o_.arm_state_every > 0 && k % static_cast<std::uint64_t>(o_.arm_state_every) == 0) {
     auto& a = box.arm;

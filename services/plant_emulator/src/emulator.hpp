@@ -16,6 +16,7 @@
 #include "bolter/plant_emulator/scheduler.hpp"
 #include "bolter/services/change_book.hpp"
 #include "bolter/services/concurrency.hpp"
+#include "bolter/services/service_runtime.hpp"
 
 namespace bolter::plant_emulator {
 
@@ -38,6 +39,7 @@ struct Options {
   bool per_joint_topics = true;
   std::string hot_qos = "no-deadline";
   std::string command_qos = "no-deadline";  // the transport profile's defaults
+  std::uint64_t view_period_ticks = 0;      // bolter/joint_state/view (0: none)
   std::uint64_t warmup_ticks = 0;  // real time: ticks not counted in on-time share and latency
 };
 
@@ -93,6 +95,7 @@ class Emulator final : public PlantPort {
   std::unique_ptr<Scheduler> scheduler_;
 
   transport::Writer<msg::JointState> state_writer_;
+  services::ViewWriter<msg::JointState> state_view_;
   std::array<transport::Writer<msg::JointState>, kJointCount> joint_writers_;
   transport::Writer<msg::ArmState> arm_writer_;
   transport::Writer<msg::RunState> run_state_writer_;

@@ -130,6 +130,7 @@ int run(int argc, char** argv) {
   try {
     params = bolter::config::load_params(o.params_file);
     ts = params.sample_time_s();
+    o.view_period_ticks = bs::view_period_ticks(profile, ts);
     if (o.duration_s > 0) o.ticks = static_cast<std::uint64_t>(std::llround(o.duration_s / ts));
     if (o.initial_pose.empty() && params.find_pose("home")) o.initial_pose = "home";
     const auto x0 = bs::initial_positions(params, o.initial_pose);
@@ -202,6 +203,7 @@ int run(int argc, char** argv) {
   try {
     popts.name = "plant_emulator";
     popts.extra_topics = bs::per_joint_topics();
+    for (auto& t : bs::view_topics()) popts.extra_topics.push_back(std::move(t));
     auto participant = bt::Participant::create(popts);
     bs::ProfileAnnouncer announcer(participant, "plant_emulator", profile);
     bs::Heartbeat heartbeat(participant, "plant_emulator", 1.0);

@@ -93,8 +93,10 @@ int run(int argc, char** argv) {
   std::array<std::optional<bolter::loop::ShaperChannel>, 6> channels;
   std::array<std::optional<bolter::shaping::Shaper>, 6> designs;
   std::array<bs::JointSetup, 6> setups;  // the models a shaper change is designed on
+  std::uint64_t view_period = 0;         // bolter/reference/view
   try {
     params = bolter::config::load_params(params_file);
+    view_period = bs::view_period_ticks(profile, params.sample_time_s());
     for (int j : joints) {
       const auto setup = bs::joint_setup(params.joint(j));
       const auto idx = static_cast<size_t>(j - 1);
@@ -129,6 +131,7 @@ int run(int argc, char** argv) {
   try {
     popts.name = "shaper";
     popts.extra_topics = bs::per_joint_topics();
+    for (auto& t : bs::view_topics()) popts.extra_topics.push_back(std::move(t));
     const bool per_joint = profile.layout == bs::TopicLayout::kPerJoint;
     auto participant = bt::Participant::create(popts);
     bs::ProfileAnnouncer announcer(participant, "shaper", profile);
@@ -139,6 +142,7 @@ int run(int argc, char** argv) {
           keyed_readers.store(e.status.matched, std::memory_order_relaxed);
         }});
     keyed_readers.store(ref_writer.status().matched);
+    bs::ViewWriter<msg::ShapedReference> ref_view(participant, "bolter/reference", view_period);
     std::array<bt::Writer<msg::ShapedReference>, 6> joint_writers;
     std::vector<bs::MatchRequirement> ready_reqs;
     if (per_joint)
@@ -195,6 +199,7 @@ int run(int argc, char** argv) {
                 out.unshaped_position(r->unshaped);
                 out.shaping_active(ch.active());
                 if (keyed_readers.load(std::memory_order_relaxed) > 0) ref_writer.write(out);
+                ref_view.write(out);
                 if (auto& w = joint_writers[static_cast<size_t>(j - 1)]) w.write(out);
               }
               lock.unlock();

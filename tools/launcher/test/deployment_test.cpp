@@ -111,7 +111,9 @@ void write_profile(const std::string& name, const std::string& text) {
 }  // namespace
 
 TEST(Deployment, TransportProfileIsReadAndPassedToEveryProcess) {
-  write_profile("lab.yaml", "name: lab\nlayout: keyed\nhot_qos: reliable\ncommand_qos: control\n");
+  write_profile(
+      "lab.yaml",
+      "name: lab\nlayout: keyed\nhot_qos: reliable\ncommand_qos: control\nview_rate_hz: 50\n");
   const auto d = bl::parse_deployment(
       "transport_profile: lab.yaml\nprocesses:\n  - name: a\n    service: bolter-shaper\n    "
       "args: [--x]\n",
@@ -126,7 +128,9 @@ TEST(Deployment, TransportProfileIsReadAndPassedToEveryProcess) {
 }
 
 TEST(Deployment, BadTransportProfileIsNamedBeforeAnythingStarts) {
-  write_profile("bad.yaml", "name: bad\nlayout: shared\nhot_qos: control\ncommand_qos: control\n");
+  write_profile(
+      "bad.yaml",
+      "name: bad\nlayout: shared\nhot_qos: control\ncommand_qos: control\nview_rate_hz: 50\n");
   const auto e = error_of("transport_profile: bad.yaml\nprocesses:\n  - service: a\n");
   EXPECT_THAT(e, HasSubstr("transport_profile"));
   EXPECT_THAT(e, HasSubstr("bad.yaml"));

@@ -52,8 +52,9 @@ class ClientSession {
   std::variant<Publish, std::string> on_binary(std::span<const std::uint8_t> frame);
 
   // The subscription to send a sample of `channel_id` at `now_ns` to, or nothing (not
-  // subscribed, or a sample of the same instance went to it less than 1 / max_rate_hz ago;
-  // a channel marked every_sample is not limited).
+  // subscribed, or the sample would take the instance above max_rate_hz: each instance's
+  // samples are admitted at most at the rate in the long run, any n + 1 of them at least
+  // n / max_rate_hz - 1 / (2 max_rate_hz) apart; a channel marked every_sample is not limited).
   // `instance`: the sample's key (the bytes of its @key member; empty for a topic without
   // one), so that every joint of a keyed topic reaches the client at the rate, not only the
   // one that happens to be written first. At most kMaxInstances keys are told apart per
@@ -72,7 +73,7 @@ class ClientSession {
   struct Subscription {
     std::uint32_t channel_id = 0;
     bool every_sample = false;  // its channel's (ServerChannel::every_sample)
-    std::map<std::string, std::uint64_t, std::less<>> last_sent_ns;  // by instance
+    std::map<std::string, std::uint64_t, std::less<>> due_ns;  // the next sample's, by instance
   };
   std::vector<std::string> apply(const Subscribe& s);
   std::vector<std::string> apply(const Unsubscribe& u);
@@ -82,7 +83,7 @@ class ClientSession {
   std::map<std::uint32_t, ServerChannel> channels_;  // by id
   std::set<std::string> writable_;
   SessionLimits limits_;
-  std::uint64_t min_interval_ns_ = 0;
+  std::uint64_t interval_ns_ = 0;
   std::map<std::uint32_t, Subscription> subscriptions_;     // by subscription id
   std::map<std::uint32_t, std::uint32_t> subscription_of_;  // channel id -> subscription id
   std::map<std::uint32_t, ClientChannel> client_channels_;  // by client channel id

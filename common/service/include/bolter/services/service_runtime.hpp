@@ -105,6 +105,29 @@ class ProfileAnnouncer {
   transport::Reader<msg::TransportProfile> reader_;
 };
 
+// The view topic of one loop-rate stream (transport_profile.hpp, view_topic): a writer that
+// passes on the samples of the ticks that are multiples of `period_ticks` (view_period_ticks;
+// 0: no view, nothing is created or written). The stream's writer writes every sample, this one
+// is handed each of them too.
+template <msgs::Message T>
+class ViewWriter {
+ public:
+  ViewWriter() = default;
+  ViewWriter(transport::Participant& participant, const std::string& topic,
+             std::uint64_t period_ticks)
+      : period_(period_ticks) {
+    if (period_ != 0)
+      writer_ = participant.create_writer<T>(view_topic(topic), {.qos = view_qos()});
+  }
+  void write(const T& sample) {
+    if (period_ != 0 && sample.header().tick() % period_ == 0) writer_.write(sample);
+  }
+
+ private:
+  std::uint64_t period_ = 0;
+  transport::Writer<T> writer_;
+};
+
 std::int64_t realtime_ns();
 std::int64_t monotonic_ns();
 

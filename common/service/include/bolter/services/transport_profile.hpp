@@ -11,6 +11,7 @@
 //   layout: per-joint        # per-joint | keyed
 //   hot_qos: no-deadline     # control | no-deadline | reliable | reliable-no-deadline
 //   command_qos: no-deadline # the same names, for bolter/valve_command
+//   view_rate_hz: 50         # the loop-rate streams' copies for live views, Hz; 0: none
 //
 // Every key is required; an unknown key, a missing key or a bad value is a ProfileError naming
 // the file, the key and the accepted values. No DDS here: the announcement on
@@ -65,11 +66,29 @@ std::vector<transport::TopicInfo> per_joint_topics();
 std::optional<transport::QosProfile> hot_path_qos(const std::string& name);
 const std::vector<std::string>& hot_path_qos_names();
 
+// View topics. A live view (the bridge, a plot) wants a loop-rate stream at a few tens of Hz,
+// but a DDS reader is sent every sample its writers write: at 1 kHz, one datagram per joint
+// and tick, each a wake-up of the reader's receive thread, and one more send for every writer.
+// So each writer of a loop-rate stream (the catalogue's topics of profile "control":
+// setpoints, references, valve commands, joint states) also writes the samples of the ticks
+// that are multiples of a period (view_period_ticks) to "<topic>/view", same type, best-effort
+// without a deadline, keep-last 1: "bolter/joint_state/view", an arm's
+// "bolter/left/joint_state/view". Readers that want every sample (controllers, planner,
+// recorder) keep reading the topic itself.
+std::string view_topic(const std::string& topic);  // view_topic("bolter/joint_state")
+// The catalogue topics that have a view topic (loop-rate streams), by plain name.
+bool has_view(const std::string& plain_topic);
+// The four view topics, for ParticipantOptions::extra_topics.
+std::vector<transport::TopicInfo> view_topics();
+// The QoS of a view topic's writers and readers.
+transport::QosProfile view_qos();
+
 struct TransportProfile {
   std::string name = "default";
   TopicLayout layout = TopicLayout::kPerJoint;
   std::string hot_qos = "no-deadline";
   std::string command_qos = "no-deadline";
+  double view_rate_hz = 50.0;  // 0: no view topics
   bool operator==(const TransportProfile&) const = default;
 };
 
@@ -78,19 +97,25 @@ TransportProfile parse_transport_profile(const std::string& yaml_text, const std
 TransportProfile load_transport_profile(const std::filesystem::path& file);
 // The profile as a file parse_transport_profile reads back (the launcher writes one per run).
 std::string to_yaml(const TransportProfile& profile);
+// The ticks between two samples of a view topic: 1 / (view_rate_hz * sample time), rounded;
+// 0 when the profile has no view topics. Throws ProfileError when view_rate_hz is above the
+// loop's rate (1 / sample_time_s).
+std::uint64_t view_period_ticks(const TransportProfile& profile, double sample_time_s);
 
 // The QoS every topic of the deployment gets under a profile: the catalogue's topics (with
 // command_qos on bolter/valve_command, and hot_qos on the keyed bolter/joint_state and
 // bolter/reference in the keyed layout) plus, in the per-joint layout, the twelve per-joint
-// topics with hot_qos. Sorted by topic name.
+// topics with hot_qos, and the view topics with their rate unless view_rate_hz is 0. Sorted by
+// topic name.
 struct TopicSetting {
   std::string topic;
   transport::QosProfile qos;
   std::string chosen_by;  // the profile key that decides it ("hot_qos", ...) or "catalogue"
+  std::optional<double> rate_hz{};  // a view topic's
 };
 std::vector<TopicSetting> topic_settings(const TransportProfile& profile);
 // "bolter/reference/3 reliability=best_effort durability=volatile history=keep_last(1)
-// deadline=none": one announcement line.
+// deadline=none" (a view topic's ends with " rate_hz=50"): one announcement line.
 std::string settings_line(const TopicSetting& setting);
 
 // One process's announcement (the fields of msg::TransportProfile).
