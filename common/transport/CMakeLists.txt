@@ -47,3 +47,10 @@ target_link_libraries(transport_participant_test PRIVATE bolter::transport bolte
 bolter_warnings(transport_participant_test)
 bolter_add_dds_test(transport_participant_test COMMAND $<TARGET_FILE:transport_participant_test>
   LABELS transport TIMEOUT 120)
+# A batching writer seen from a reader in a forked process (both vendors).
+add_executable(transport_batching_test test/batching_test.cpp)
+target_link_libraries(transport_batching_test PRIVATE bolter::transport GTest::gtest
+  GTest::gtest_main)
+bolter_warnings(transport_batching_test)
+bolter_add_dds_test(transport_batching_test COMMAND $<TARGET_FILE:transport_batching_test>
+  LABELS transport TIMEOUT 120)

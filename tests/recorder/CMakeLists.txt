@@ -2,7 +2,7 @@
 # golden/ checked against the current build, a changed gain detected, play across vendors.
 # Regenerate the golden recordings with regenerate-golden.sh (README.md).
 add_executable(replay_test replay_test.cpp)
-target_link_libraries(replay_test PRIVATE bolter_bag_tools bolter_recording fmt::fmt
+target_link_libraries(replay_test PRIVATE bolter_bag_tools bolter_recording bolter::config fmt::fmt
   GTest::gtest GTest::gtest_main GTest::gmock)
 target_compile_definitions(replay_test PRIVATE
   BOLTER_BAG_BINARY="$<TARGET_FILE:bolter-bag>"
@@ -25,6 +25,7 @@ set(_replay_cases
   "replay_check_tolerance:ReplayCheck.AcceptsTheChangedGain*"
   "replay_check_refuses:ReplayCheck.Refuses*"
   "play_across_vendors:Vendors/PlayOnVendor.*"
+  "play_views:PlayViews.*"
   "component_replay:ComponentReplay.*"
   "golden_paths:GoldenRecordings.*")
 foreach(entry ${_replay_cases})

@@ -6,11 +6,14 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 #include <regex>
+#include <set>
 
 #include "../../services/recorder/test/process_support.hpp"
 #include "bolter/bag/bag_tools.hpp"
+#include "bolter/config/params.hpp"
 #include "bolter/recorder/bag.hpp"
 
 namespace br = bolter::recorder;
@@ -161,6 +164,52 @@ TEST_P(PlayOnVendor, RepublishesEverySampleForARecorderOnTheOtherVendor) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Vendors, PlayOnVendor, ::testing::Values("cyclone", "fast"));
+
+TEST(PlayViews, WritesEachStreamsViewTopicAsItsWritersDo) {
+  // The golden run's writers put every joint state of a tick that is a multiple of
+  // P = 1 / (view_rate_hz x sample_time_s) also on bolter/joint_state/view (50 Hz of the shipped
+  // profile; the sample time is the recording's parameter file's). Played, the view topic
+  // carries exactly those samples, byte for byte, and no other.
+  const auto dir = fresh_dir("play-views");
+  Child rec(
+      {kRecorder, "--out", (dir / "views.bag").string(), "--topics", "bolter/joint_state/view",
+       "--reliable-control", "--expect", "bolter/joint_state/view=1"},
+      dir / "recorder.log");
+  const auto r = run(
+      fmt::format("{} --no-progress play {} --reliable --wait-ms 2500", kBag, kGolden.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  rec.signal(SIGTERM);
+  ASSERT_EQ(rec.wait(), 0) << rec.output();
+
+  const br::BagReader golden(kGolden), views(dir / "views.bag");
+  double sample_time_s = 0;
+  for (const auto& f : golden.files())
+    if (f.role == "params")
+      sample_time_s = bolter::config::parse_params(f.content, "p").sample_time_s();
+  ASSERT_GT(sample_time_s, 0) << "the golden recording holds its parameter file";
+  const auto period = static_cast<std::uint64_t>(std::llround(1.0 / (50.0 * sample_time_s)));
+  const auto samples_of = [](const br::BagReader& bag, const std::string& topic,
+                             std::uint64_t every) {
+    std::multiset<std::string> out;
+    const auto* t = bag.find_topic(topic);
+    if (t == nullptr) return out;
+    br::SampleFilter f;
+    f.topic_ids = {t->id};
+    bag.for_each_sample(f, [&](const br::SampleView& v) {
+      if (v.tick && *v.tick % every == 0)
+        out.emplace(reinterpret_cast<const char*>(v.data.data()), v.data.size());
+      return true;
+    });
+    return out;
+  };
+  const auto want = samples_of(golden, "bolter/joint_state", period);
+  const auto got = samples_of(views, "bolter/joint_state/view", 1);
+  EXPECT_GT(want.size(), 6u * 5u) << "the golden run spans several view periods";
+  EXPECT_EQ(got.size(), want.size());
+  EXPECT_TRUE(got == want) << "the view samples are not the golden joint states of every " << period
+                           << "th tick";
+  fs::remove_all(dir);
+}
 
 // ---------------------------------------------------------------- one component
 namespace {

@@ -177,7 +177,14 @@ class CycloneWriter final : public WriterImpl {
       : WriterImpl(r.topic, r.qos, *r.type),
         participant_(std::move(participant)),
         sertype_(sertype),
-        tracker_(r.on_status) {
+        tracker_(r.on_status),
+        batch_(r.batch) {
+    // Cyclone batches writes for every writer of the process or for none (dds_write_set_batch,
+    // pushed down to every existing writer, Internal/WriteBatch for later ones). So once a
+    // batching writer exists batching is on, and every other writer is flushed after each
+    // write (write_serialized): it sends as it did, whoever turned batching on, and a
+    // configuration with Internal/WriteBatch cannot hold back its samples either.
+    if (batch_) dds_write_set_batch(true);
     Qos qos;
     apply(r.qos, qos.q);
     Listener listener(this);
@@ -233,15 +240,18 @@ class CycloneWriter final : public WriterImpl {
       throw Error("Cyclone DDS rejected a sample of " + topic().type_name + " on '" + topic().name +
                   "' (malformed or out-of-bounds CDR)");
     const dds_return_t rc = dds_writecdr(writer_, sd);  // consumes sd's reference
+    if (!batch_) dds_write_flush(writer_);  // nothing to send unless batching is on (above)
     if (rc == DDS_RETCODE_TIMEOUT)
       throw WriteTimeout("Cyclone DDS: write on '" + topic().name +
                          "' timed out: the writer's history is full of unacknowledged samples");
     if (rc < 0) throw Error("Cyclone DDS: write on '" + topic().name + "' failed: " + rc_text(rc));
   }
 
+  void flush() override { dds_write_flush(writer_); }
+
   bool wait_for_acks(std::chrono::nanoseconds timeout) override {
-    // With Internal/WriteBatch the last samples wait in the writer until flushed; nothing
-    // written could ever be acknowledged then.
+    // A batching writer's last samples wait in it until flushed; nothing written could ever be
+    // acknowledged then.
     dds_write_flush(writer_);
     return dds_wait_for_acks(writer_, static_cast<dds_duration_t>(timeout.count())) ==
            DDS_RETCODE_OK;
@@ -251,6 +261,7 @@ class CycloneWriter final : public WriterImpl {
   std::shared_ptr<CycloneParticipant> participant_;
   const ddsi_sertype* sertype_;
   StatusTracker tracker_;
+  bool batch_;
   dds_entity_t writer_ = 0;
 };
 

@@ -103,8 +103,10 @@ detail::EndpointRequest Participant::request(std::string_view topic, std::string
 }
 
 RawWriter Participant::create_raw_writer(std::string_view topic, const EndpointOptions& options) {
-  return RawWriter(impl_->create_writer(
-      request(topic, {}, options.profile, options.qos, options.on_status, {}, nullptr)));
+  detail::EndpointRequest r =
+      request(topic, {}, options.profile, options.qos, options.on_status, {}, nullptr);
+  r.batch = options.batch;
+  return RawWriter(impl_->create_writer(r));
 }
 
 RawReader Participant::create_raw_reader(std::string_view topic, const RawReaderOptions& options) {

@@ -2,6 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <sys/socket.h>
+
 #include <algorithm>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/post.hpp>
@@ -374,16 +378,21 @@ class Connection : public std::enable_shared_from_this<Connection> {
     kick();
   }
 
-  // Writes the queue's frames one after the other (on the I/O thread).
+  // Writes the queue's frames one after the other (on the I/O thread); uncorks when it is empty.
   void kick() {
+    bool idle = false;
     {
       const std::lock_guard lock(mutex_);
       kick_posted_ = false;
-      if (writing_ || queue_.empty() || !open_) return;
-      current_ = std::move(queue_.front());
-      queue_.pop_front();
-      writing_ = true;
+      if (writing_ || !open_) return;
+      idle = queue_.empty();
+      if (!idle) {
+        current_ = std::move(queue_.front());
+        queue_.pop_front();
+        writing_ = true;
+      }
     }
+    if (idle) return cork(false);
     ws_.binary(current_.binary);
     const auto buf = current_.binary ? asio::buffer(current_.bytes) : asio::buffer(current_.text);
     ws_.async_write(buf, [self = shared_from_this()](beast::error_code ec, std::size_t) {
@@ -394,6 +403,15 @@ class Connection : public std::enable_shared_from_this<Connection> {
       }
       self->kick();
     });
+  }
+
+  // TCP_CORK on or off (I/O thread only); a failure costs segments, nothing else.
+  void cork(bool on) {
+    if (corked_ == on) return;
+    corked_ = on;
+    const int value = on ? 1 : 0;
+    auto& socket = beast::get_lowest_layer(ws_).socket();
+    ::setsockopt(socket.native_handle(), IPPROTO_TCP, TCP_CORK, &value, sizeof value);
   }
 
   // The client is gone (or broke the protocol's framing): forget it. What was queued for it is
@@ -410,8 +428,17 @@ class Connection : public std::enable_shared_from_this<Connection> {
   }
 
  public:
-  // The flush (Server::Impl::start_flushing): writes what is queued.
-  void flush() { kick(); }
+  // The flush (Server::Impl::start_flushing): writes what is queued, corked (TCP_CORK) until
+  // the queue is empty, so that the burst leaves in as few segments as it fills and wakes the
+  // client once rather than once per frame.
+  void flush() {
+    {
+      const std::lock_guard lock(mutex_);
+      if (queue_.empty() || writing_ || !open_) return;
+    }
+    cork(true);
+    kick();
+  }
 
   // The channels this client subscribes to, added to `out` (a flag per channel id).
   void subscribed(std::vector<bool>& out) {
@@ -431,6 +458,7 @@ class Connection : public std::enable_shared_from_this<Connection> {
   std::deque<Frame> queue_;
   Frame current_;
   bool open_ = false, writing_ = false, kick_posted_ = false;
+  bool corked_ = false;  // I/O thread only
 };
 
 void Server::Impl::start_flushing() {

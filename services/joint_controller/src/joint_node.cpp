@@ -93,7 +93,7 @@ void JointNode::connect(bt::Participant& participant) {
                                                : "bolter/reference";
   command_writer_ = participant.create_writer<msg::ValveCommand>(
       "bolter/valve_command", bt::WriterOptions{.qos = options_.command_qos});
-  command_view_ = {participant, "bolter/valve_command", options_.view_period_ticks};
+  command_view_ = {participant, "bolter/valve_command", options_.view_period_ticks, 1};
   status_writer_ = participant.create_writer<msg::ControllerStatus>("bolter/controller_status");
   change_reader_ = participant.create_reader<msg::ParameterChange>("bolter/parameter_change");
   heartbeat_ = std::make_unique<bs::Heartbeat>(participant, service_, 1.0);

@@ -268,7 +268,8 @@ int main(int argc, char** argv) {
                      {}});
       a->setpoint_writer =
           participant.create_writer<msg::JointSetpoint>(a->topic("bolter/setpoint"));
-      a->setpoint_view = {participant, a->topic("bolter/setpoint"), view_period};
+      a->setpoint_view = {participant, a->topic("bolter/setpoint"), view_period,
+                          static_cast<int>(a->adapter.setpoints().size())};
       a->status_writer = participant.create_writer<msg::GoalStatus>(a->topic("bolter/goal_status"));
       a->authority_writer =
           participant.create_writer<msg::AuthorityState>(a->topic("bolter/authority_state"));

@@ -74,7 +74,7 @@ void Emulator::create_endpoints(bt::Participant& p) {
         keyed_state_readers_.store(e.status.matched, std::memory_order_relaxed);
       }});
   keyed_state_readers_.store(state_writer_.status().matched);
-  state_view_ = {p, "bolter/joint_state", o_.view_period_ticks};
+  state_view_ = {p, "bolter/joint_state", o_.view_period_ticks, kJointCount};
   if (o_.per_joint_topics)
     for (int j = 1; j <= kJointCount; ++j)
       joint_writers_[static_cast<size_t>(j - 1)] =

@@ -169,7 +169,8 @@ int run(int argc, char** argv) {
   dir_opt->excludes(out_opt);
   app.add_option("--topics", topics_opt,
                  "Topics to record (default: every catalogue topic; per-joint topics such as "
-                 "bolter/joint_state/3 may be named too)")
+                 "bolter/joint_state/3 and view topics such as bolter/joint_state/view may be "
+                 "named too)")
       ->delimiter(',');
   bt::add_arms_option(app, arms,
                       "The machine's booms, e.g. left,right: every per-arm topic is recorded once "
@@ -220,7 +221,8 @@ int run(int argc, char** argv) {
     throw br::BagError("where to record: give --out FILE or --out-dir DIR");
 
   bt::ShutdownSignal shutdown;
-  popts.extra_topics = bs::per_joint_topics();
+  popts.extra_topics = bs::per_joint_topics();  // and the view topics, when named in --topics
+  for (auto& t : bs::view_topics()) popts.extra_topics.push_back(std::move(t));
   std::map<std::string, int> expected;
   for (const auto& e : expect) {
     const auto eq = e.find('=');

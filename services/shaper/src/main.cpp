@@ -142,7 +142,8 @@ int run(int argc, char** argv) {
           keyed_readers.store(e.status.matched, std::memory_order_relaxed);
         }});
     keyed_readers.store(ref_writer.status().matched);
-    bs::ViewWriter<msg::ShapedReference> ref_view(participant, "bolter/reference", view_period);
+    bs::ViewWriter<msg::ShapedReference> ref_view(participant, "bolter/reference", view_period,
+                                                  static_cast<int>(joints.size()));
     std::array<bt::Writer<msg::ShapedReference>, 6> joint_writers;
     std::vector<bs::MatchRequirement> ready_reqs;
     if (per_joint)

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "bolter/bag/bag_tools.hpp"
+#include "bolter/services/transport_profile.hpp"
 
 namespace bolter::bag::cli {
 
@@ -34,6 +35,8 @@ struct PlayOptions {
   bool reliable = false;  // every topic reliable, keep-all: a reliable reader misses nothing
   int wait_ms = 1500;
   bool progress = true;
+  // Its view_rate_hz: the loop-rate streams' view topics are played as their writers write them.
+  services::TransportProfile profile;
 };
 int play(const Recording& bag, transport::ParticipantOptions popts, const PlayOptions& o,
          const transport::ShutdownSignal& shutdown);

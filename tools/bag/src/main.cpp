@@ -27,10 +27,12 @@
 #include "bolter/bag/export_mcap.hpp"
 #include "bolter/config/params.hpp"
 #include "bolter/recorder/bag_stats.hpp"
+#include "bolter/services/profile_options.hpp"
 #include "cli_support.hpp"
 
 namespace bb = bolter::bag;
 namespace br = bolter::recorder;
+namespace bs = bolter::services;
 namespace bt = bolter::transport;
 namespace fs = std::filesystem;
 
@@ -86,6 +88,7 @@ int run(int argc, char** argv) {
                "sample; best-effort readers still match");
   pl->add_option("--wait-ms", po.wait_ms, "Discovery time before the first sample")
       ->check(CLI::NonNegativeNumber);
+  bs::ProfileOptions play_profile(*pl, {});  // view_rate_hz: the view topics played
   std::string play_netns;
   pl->add_option("--netns", play_netns,
                  "Play into this named network namespace, where a `bolter-launch --netns NAME` "
@@ -235,6 +238,7 @@ int run(int argc, char** argv) {
       }
       bt::ShutdownSignal shutdown;
       po.progress = show;
+      po.profile = play_profile.resolve();
       if (po.end_s > 0 && po.end_s <= po.start_s) throw br::BagError("--end must be after --start");
       return play(bag, popts, po, shutdown);
     }

@@ -10,6 +10,7 @@
 
 #include "bolter/bag/bag_tools.hpp"
 #include "bolter/bag/replay_policy.hpp"
+#include "bolter/config/params.hpp"
 #include "bolter/recorder/sample_codec.hpp"
 #include "bolter/services/service_runtime.hpp"
 #include "cli_support.hpp"
@@ -25,7 +26,22 @@ using namespace std::chrono_literals;
 int play(const br::Recording& bag, bt::ParticipantOptions popts, const PlayOptions& o,
          const bt::ShutdownSignal& shutdown) {
   popts.extra_topics = bs::per_joint_topics();
+  for (auto& t : bs::view_topics()) popts.extra_topics.push_back(std::move(t));
+  // The loop-rate streams' view topics (common/service/README.md), as the recorded writers
+  // wrote them: the ticks that are multiples of the profile's period at the recording's sample
+  // time (its parameter file; without one there is no period to keep and no view is played).
+  std::uint64_t view_period = 0;
+  try {
+    const auto params = bolter::config::parse_params(bb::recorded_file(bag, "params").content,
+                                                     "the recording's params.yaml");
+    view_period = bs::view_period_ticks(o.profile, params.sample_time_s());
+  } catch (const br::BagError&) {
+    std::cerr << "bolter-bag play: the recording holds no parameter file: no view topics\n";
+  } catch (const bolter::config::ConfigError& e) {
+    std::cerr << "bolter-bag play: no view topics: " << e.what() << "\n";
+  }
   auto participant = bt::Participant::create(popts);
+  std::map<std::int64_t, bt::RawWriter> views;
   std::map<std::int64_t, bt::RawWriter> writers;
   std::map<std::int64_t, const br::Codec*> codecs;  // only well-formed samples are published
   std::vector<std::int64_t> ids;
@@ -58,6 +74,11 @@ int play(const br::Recording& bag, bt::ParticipantOptions popts, const PlayOptio
       qos.history = bt::History::kKeepAll;
     }
     writers.emplace(t.id, participant.create_raw_writer(t.name, {.qos = qos}));
+    const auto split = bt::split_arm_topic(t.name);
+    if (view_period > 0 && bs::has_view(split ? split->second : t.name))
+      views.emplace(t.id, participant.create_raw_writer(
+                              bs::view_topic(t.name),
+                              {.qos = o.reliable ? qos : bs::view_qos()}));  // as its stream's
     codecs[t.id] = br::find_codec(t.type_name);
     ids.push_back(t.id);
   }
@@ -104,6 +125,9 @@ int play(const br::Recording& bag, bt::ParticipantOptions popts, const PlayOptio
         return true;
       }
       writers.at(v.topic_id).write(v.data);
+      if (const auto view = views.find(v.topic_id); view != views.end())
+        if (const auto h = codec->header(v.data); h && h->tick % view_period == 0)
+          view->second.write(v.data);
       ++played;
       if (show) show(++n, total);
       return true;

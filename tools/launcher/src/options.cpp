@@ -225,6 +225,12 @@ std::optional<Prepared> prepare(Options& opt) {
       const auto params = bolter::config::load_params(dep.params.string());
       ts = params.sample_time_s();
       for (const auto& j : params.joints) joint_names.push_back(j.name);
+      try {  // the services would each refuse it at start
+        bolter::services::view_period_ticks(dep.profile, ts);
+      } catch (const bolter::services::ProfileError& e) {
+        throw bl::DeploymentError(fmt::format("{}: {} (params {})", opt.deployment.string(),
+                                              e.what(), dep.params.string()));
+      }
     }
     if (!opt.scenario.empty()) {
       scenario = bl::parse_scenario_file(opt.scenario, joint_names);

@@ -108,23 +108,37 @@ class ProfileAnnouncer {
 // The view topic of one loop-rate stream (transport_profile.hpp, view_topic): a writer that
 // passes on the samples of the ticks that are multiples of `period_ticks` (view_period_ticks;
 // 0: no view, nothing is created or written). The stream's writer writes every sample, this one
-// is handed each of them too.
+// is handed each of them too. A tick's samples leave together (a batching writer): once the
+// `instances` the process writes per tick have been handed over (6 joints of a keyed topic, 1
+// of a joint controller's command), or with the next tick's first sample if one went missing.
 template <msgs::Message T>
 class ViewWriter {
  public:
   ViewWriter() = default;
   ViewWriter(transport::Participant& participant, const std::string& topic,
-             std::uint64_t period_ticks)
-      : period_(period_ticks) {
+             std::uint64_t period_ticks, int instances)
+      : period_(period_ticks), instances_(instances) {
     if (period_ != 0)
-      writer_ = participant.create_writer<T>(view_topic(topic), {.qos = view_qos()});
+      writer_ = participant.create_writer<T>(view_topic(topic), {.qos = view_qos(), .batch = true});
   }
   void write(const T& sample) {
-    if (period_ != 0 && sample.header().tick() % period_ == 0) writer_.write(sample);
+    const std::uint64_t tick = sample.header().tick();
+    if (period_ == 0 || tick % period_ != 0) return;
+    if (pending_ > 0 && tick != pending_tick_) flush();
+    writer_.write(sample);
+    pending_tick_ = tick;
+    if (++pending_ >= instances_) flush();
   }
 
  private:
+  void flush() {
+    writer_.flush();
+    pending_ = 0;
+  }
   std::uint64_t period_ = 0;
+  int instances_ = 1;
+  int pending_ = 0;  // written since the last flush, of pending_tick_
+  std::uint64_t pending_tick_ = 0;
   transport::Writer<T> writer_;
 };
 

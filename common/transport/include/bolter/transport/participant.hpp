@@ -55,6 +55,11 @@ struct EndpointOptions {
   std::string profile{};  // empty = the topic's default profile
   std::optional<QosProfile> qos{};
   StatusCallback on_status{};
+  // Writers: the samples written wait until flush() and then leave together, one datagram per
+  // reader for what fits in one (Cyclone's write batching); without it each sample is sent as
+  // it is written. On Fast DDS every sample is sent as written (flush() does nothing). For a
+  // writer of several instances whose readers want them together (the view topics).
+  bool batch = false;
 };
 using WriterOptions = EndpointOptions;
 
@@ -111,6 +116,8 @@ class Writer : public Endpoint<detail::WriterImpl> {
   void write(const T& sample) { impl_->write(&sample); }
   // Reliable writers: true once every matched reader acknowledged everything written.
   bool wait_for_acks(std::chrono::nanoseconds timeout) { return impl_->wait_for_acks(timeout); }
+  // A batching writer (EndpointOptions::batch): sends what was written since the last flush.
+  void flush() { impl_->flush(); }
 
  private:
   friend class Participant;
@@ -145,6 +152,7 @@ class RawWriter : public Endpoint<detail::WriterImpl> {
   RawWriter() = default;
   void write(std::span<const std::byte> cdr) { impl_->write_serialized(cdr.data(), cdr.size()); }
   bool wait_for_acks(std::chrono::nanoseconds timeout) { return impl_->wait_for_acks(timeout); }
+  void flush() { impl_->flush(); }  // a batching writer's (EndpointOptions::batch)
   const std::string& type_name() const { return impl_->topic().type_name; }
 
  private:
@@ -186,9 +194,10 @@ class Participant {
 
   template <msgs::Message T>
   Writer<T> create_writer(std::string_view topic, const WriterOptions& options = {}) {
-    return Writer<T>(
-        impl_->create_writer(request(topic, msgs::type_name<T>(), options.profile, options.qos,
-                                     options.on_status, {}, &detail::type_support<T>())));
+    detail::EndpointRequest r = request(topic, msgs::type_name<T>(), options.profile, options.qos,
+                                        options.on_status, {}, &detail::type_support<T>());
+    r.batch = options.batch;
+    return Writer<T>(impl_->create_writer(r));
   }
   template <msgs::Message T>
   Writer<T> create_writer(std::string_view topic, std::string_view profile) {

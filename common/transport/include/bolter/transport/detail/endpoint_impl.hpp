@@ -85,6 +85,8 @@ class WriterImpl : public EndpointImpl {
   virtual void write(const void* sample) = 0;
   virtual void write_serialized(const std::byte* data, std::size_t size) = 0;
   virtual bool wait_for_acks(std::chrono::nanoseconds timeout) = 0;
+  // A batching writer's samples since the last flush to the network (EndpointOptions::batch).
+  virtual void flush() {}
 };
 
 // Called with each valid sample (a pointer to the type's class) from a middleware thread.
@@ -123,6 +125,7 @@ struct EndpointRequest {
   SampleCallback on_sample;  // readers only; empty = poll with take()
   // Raw readers only, instead of on_sample: every valid sample's bytes from a middleware thread.
   RawSampleCallback on_raw_sample{};
+  bool batch = false;  // writers only: EndpointOptions::batch
 };
 
 class ParticipantImpl {
