@@ -2,6 +2,7 @@
 // What every bolter service does around its hot path: wait until its endpoints are matched and
 // print READY (the launcher's start-up handshake), publish a heartbeat, and format numbers for
 // its summary line. DDS only through bolter::transport.
+#include <atomic>
 #include <chrono>
 #include <functional>
 #include <memory>
@@ -111,6 +112,7 @@ class ProfileAnnouncer {
 // is handed each of them too. A tick's samples leave together (a batching writer): once the
 // `instances` the process writes per tick have been handed over (6 joints of a keyed topic, 1
 // of a joint controller's command), or with the next tick's first sample if one went missing.
+// Nothing is written while no reader is matched (a write costs the writer even then).
 template <msgs::Message T>
 class ViewWriter {
  public:
@@ -118,12 +120,20 @@ class ViewWriter {
   ViewWriter(transport::Participant& participant, const std::string& topic,
              std::uint64_t period_ticks, int instances)
       : period_(period_ticks), instances_(instances) {
-    if (period_ != 0)
-      writer_ = participant.create_writer<T>(view_topic(topic), {.qos = view_qos(), .batch = true});
+    if (period_ == 0) return;
+    writer_ = participant.create_writer<T>(
+        view_topic(topic), {.qos = view_qos(),
+                            .on_status =
+                                [readers = readers_](const transport::StatusEvent& e) {
+                                  readers->store(e.status.matched, std::memory_order_relaxed);
+                                },
+                            .batch = true});
+    readers_->store(writer_.status().matched, std::memory_order_relaxed);
   }
   void write(const T& sample) {
     const std::uint64_t tick = sample.header().tick();
     if (period_ == 0 || tick % period_ != 0) return;
+    if (readers_->load(std::memory_order_relaxed) == 0) return;
     if (pending_ > 0 && tick != pending_tick_) flush();
     writer_.write(sample);
     pending_tick_ = tick;
@@ -139,6 +149,8 @@ class ViewWriter {
   int instances_ = 1;
   int pending_ = 0;  // written since the last flush, of pending_tick_
   std::uint64_t pending_tick_ = 0;
+  // Shared with the writer's status callback, which outlives a move of this object.
+  std::shared_ptr<std::atomic<int>> readers_ = std::make_shared<std::atomic<int>>(0);
   transport::Writer<T> writer_;
 };
 
