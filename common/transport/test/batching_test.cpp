@@ -7,7 +7,6 @@
 // private network namespace (bolter_add_dds_test).
 #include <gtest/gtest.h>
 #include <poll.h>
-#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -32,20 +31,26 @@ bt::QosProfile stream_qos() {
   return bt::qos_profile("control").with_deadline(std::nullopt).with_depth(16);
 }
 
-// The child: a reader of bolter/joint_state that writes each sample's joint to `out`.
-[[noreturn]] void run_reader(bt::Vendor vendor, int out) {
+// The child: a reader of bolter/joint_state that writes each sample's joint to `out`, until
+// `stop` is closed; then its participant is deleted as usual (a killed Fast DDS process would
+// leave its files in /dev/shm).
+[[noreturn]] void run_reader(bt::Vendor vendor, int out, int stop) {
+  int rc = 1;
   try {
     auto p = bt::Participant::create({.vendor = vendor, .domain = 0, .name = "batch-reader"});
     auto r = p.create_reader<JointState>(
         "bolter/joint_state", {.qos = stream_qos(), .on_sample = [out](const JointState& s) {
                                  const auto joint = static_cast<char>(s.joint());
-                                 if (::write(out, &joint, 1) != 1)
-                                   ::_exit(0);  // the parent is gone
+                                 (void)!::write(out, &joint,
+                                                1);  // the parent reads until it closes `stop`
                                }});
-    std::this_thread::sleep_for(60s);  // the parent kills it long before
+    char c = 0;
+    while (::read(stop, &c, 1) > 0) {
+    }
+    rc = 0;
   } catch (...) {
   }
-  ::_exit(1);
+  ::_exit(rc);
 }
 
 // The joints the child reported within `wait`.
@@ -76,15 +81,18 @@ INSTANTIATE_TEST_SUITE_P(Vendors, Batching,
                          [](const auto& p) { return std::string(bt::to_string(p.param)); });
 
 TEST_P(Batching, ABatchingWritersSamplesLeaveWhenFlushedOtherWritersAsWritten) {
-  int fds[2];
+  int fds[2], stop[2];
   ASSERT_EQ(::pipe(fds), 0);
+  ASSERT_EQ(::pipe(stop), 0);
   const pid_t child = ::fork();
   ASSERT_GE(child, 0);
   if (child == 0) {
     ::close(fds[0]);
-    run_reader(GetParam(), fds[1]);
+    ::close(stop[1]);
+    run_reader(GetParam(), fds[1], stop[0]);
   }
   ::close(fds[1]);
+  ::close(stop[0]);
   const int in = fds[0];
   {
     auto p = bt::Participant::create({.vendor = GetParam(), .domain = 0, .name = "batch-writer"});
@@ -123,8 +131,10 @@ TEST_P(Batching, ABatchingWritersSamplesLeaveWhenFlushedOtherWritersAsWritten) {
       after.insert(j);
     for (int j = 1; j <= 3; ++j) EXPECT_EQ(after.count(j), 1u) << "joint " << j << " in all";
   }
-  ::kill(child, SIGKILL);
-  ::waitpid(child, nullptr, 0);
+  ::close(stop[1]);  // the child deletes its participant and exits
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the reader process failed";
   ::close(in);
 }
 
