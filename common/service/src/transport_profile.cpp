@@ -83,8 +83,10 @@ std::vector<bt::TopicInfo> per_joint_topics() {
 
 std::string view_topic(const std::string& topic) { return topic + "/view"; }
 
-bool has_view(const std::string& plain_topic) {
-  const bt::TopicInfo* t = bt::find_topic(plain_topic);
+bool has_view(const std::string& topic) {
+  const auto split = bt::split_arm_topic(topic);
+  const bt::TopicInfo* t = bt::find_topic(topic);
+  if (t == nullptr && split) t = bt::find_topic(split->second);
   return t != nullptr && t->default_profile == "control";
 }
 
@@ -92,6 +94,12 @@ std::vector<bt::TopicInfo> view_topics() {
   std::vector<bt::TopicInfo> out;
   for (const auto& t : bt::topics())
     if (has_view(t.name)) out.push_back({view_topic(t.name), t.type_name, "control", t.per_arm});
+  return out;
+}
+
+std::vector<bt::TopicInfo> service_topics() {
+  auto out = per_joint_topics();
+  for (auto& t : view_topics()) out.push_back(std::move(t));
   return out;
 }
 

@@ -108,6 +108,12 @@ TEST(TransportProfileViews, EveryLoopRateStreamHasOneUnderItsArm) {
   EXPECT_TRUE(bs::has_view("bolter/valve_command"));
   EXPECT_FALSE(bs::has_view("bolter/controller_status"));
   EXPECT_FALSE(bs::has_view("bolter/joint_state/3"));
+  EXPECT_TRUE(bs::has_view("bolter/left/joint_state"));  // an arm's copy
+  EXPECT_FALSE(bs::has_view("bolter/left/goal"));
+  // Every 20th tick at a period of 20, none at 0.
+  EXPECT_TRUE(bs::on_view_tick(40, 20));
+  EXPECT_FALSE(bs::on_view_tick(41, 20));
+  EXPECT_FALSE(bs::on_view_tick(0, 0));
   // Best-effort, volatile, keep-last 1, no deadline: a 3 ms deadline would fire between two
   // samples of a 50 Hz view.
   const auto q = bs::view_qos();

@@ -268,8 +268,7 @@ int run(int argc, char** argv) {
   // The loop-rate streams come from their view topics when those carry at least what a client
   // may be sent (transport_profile.hpp): a sample every 1 / view_rate_hz instead of every
   // tick. A limit above the views' rate, or none, needs every sample of the streams.
-  const bool from_views =
-      rate_hz > 0 && profile.view_rate_hz > 0 && rate_hz <= profile.view_rate_hz;
+  const bool from_views = rate_hz > 0 && rate_hz <= profile.view_rate_hz;
   if (from_views)
     spdlog::info("loop-rate streams from their view topics at {} Hz (transport profile '{}')",
                  profile.view_rate_hz, profile.name);
@@ -278,7 +277,7 @@ int run(int argc, char** argv) {
         "loop-rate streams: every sample (--rate-hz {}, the transport profile's "
         "view_rate_hz {})",
         rate_hz, profile.view_rate_hz);
-  popts.extra_topics = bs::view_topics();
+  popts.extra_topics = bs::service_topics();
 
   bb::ServerOptions so;
   std::tie(so.host, so.port) = parse_listen(listen);
@@ -398,7 +397,7 @@ int run(int argc, char** argv) {
           forward(i, static_cast<std::uint64_t>(bs::realtime_ns()), cdr);
         };
       const std::string source =
-          from_views && bs::has_view(plain_name(t.name)) ? bs::view_topic(t.name) : t.name;
+          from_views && bs::has_view(t.name) ? bs::view_topic(t.name) : t.name;
       try {
         readers[i] = participant.create_raw_reader(
             source, {.qos = bridge_qos(t, so.channels[i].every_sample, polled[i]),

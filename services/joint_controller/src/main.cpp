@@ -181,8 +181,7 @@ int run(int argc, char** argv) {
 
   try {
     popts.name = service;
-    popts.extra_topics = bs::per_joint_topics();
-    for (auto& t : bs::view_topics()) popts.extra_topics.push_back(std::move(t));
+    popts.extra_topics = bs::service_topics();
     auto participant = bt::Participant::create(popts);
     bs::ProfileAnnouncer announcer(participant, service, profile);
     std::vector<bs::MatchRequirement> reqs;

@@ -201,7 +201,7 @@ int main(int argc, char** argv) {
 
   try {
     if (opt.transport.name == "bolter") opt.transport.name = "planner";
-    opt.transport.extra_topics = bolter::services::view_topics();
+    opt.transport.extra_topics = bolter::services::service_topics();
     bt::Participant participant = bt::Participant::create(opt.transport);
     bolter::services::ProfileAnnouncer announcer(participant, "planner", profile);
     const bool log = !opt.quiet;

@@ -221,8 +221,7 @@ int run(int argc, char** argv) {
     throw br::BagError("where to record: give --out FILE or --out-dir DIR");
 
   bt::ShutdownSignal shutdown;
-  popts.extra_topics = bs::per_joint_topics();  // and the view topics, when named in --topics
-  for (auto& t : bs::view_topics()) popts.extra_topics.push_back(std::move(t));
+  popts.extra_topics = bs::service_topics();  // a view topic is recorded when named in --topics
   std::map<std::string, int> expected;
   for (const auto& e : expect) {
     const auto eq = e.find('=');

@@ -130,8 +130,7 @@ int run(int argc, char** argv) {
 
   try {
     popts.name = "shaper";
-    popts.extra_topics = bs::per_joint_topics();
-    for (auto& t : bs::view_topics()) popts.extra_topics.push_back(std::move(t));
+    popts.extra_topics = bs::service_topics();
     const bool per_joint = profile.layout == bs::TopicLayout::kPerJoint;
     auto participant = bt::Participant::create(popts);
     bs::ProfileAnnouncer announcer(participant, "shaper", profile);

@@ -106,7 +106,7 @@ int check_component(const br::Recording& bag, const ComponentOptions& o) {
   } reap{pid};
   bt::ParticipantOptions popts;
   popts.name = "bolter-bag-component";
-  popts.extra_topics = bs::per_joint_topics();
+  popts.extra_topics = bs::service_topics();
   auto participant = bt::Participant::create(popts);
   const auto qos = bs::hot_path_qos("reliable");
   auto state_writer = participant.create_writer<bolter::msg::JointState>(

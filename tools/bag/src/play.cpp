@@ -25,8 +25,7 @@ using namespace std::chrono_literals;
 
 int play(const br::Recording& bag, bt::ParticipantOptions popts, const PlayOptions& o,
          const bt::ShutdownSignal& shutdown) {
-  popts.extra_topics = bs::per_joint_topics();
-  for (auto& t : bs::view_topics()) popts.extra_topics.push_back(std::move(t));
+  popts.extra_topics = bs::service_topics();
   // The loop-rate streams' view topics (common/service/README.md), as the recorded writers
   // wrote them: the ticks that are multiples of the profile's period at the recording's sample
   // time (its parameter file; without one there is no period to keep and no view is played).
@@ -74,8 +73,7 @@ int play(const br::Recording& bag, bt::ParticipantOptions popts, const PlayOptio
       qos.history = bt::History::kKeepAll;
     }
     writers.emplace(t.id, participant.create_raw_writer(t.name, {.qos = qos}));
-    const auto split = bt::split_arm_topic(t.name);
-    if (view_period > 0 && bs::has_view(split ? split->second : t.name))
+    if (view_period > 0 && bs::has_view(t.name))
       views.emplace(t.id, participant.create_raw_writer(
                               bs::view_topic(t.name),
                               {.qos = o.reliable ? qos : bs::view_qos()}));  // as its stream's
@@ -126,7 +124,7 @@ int play(const br::Recording& bag, bt::ParticipantOptions popts, const PlayOptio
       }
       writers.at(v.topic_id).write(v.data);
       if (const auto view = views.find(v.topic_id); view != views.end())
-        if (const auto h = codec->header(v.data); h && h->tick % view_period == 0)
+        if (const auto h = codec->header(v.data); h && bs::on_view_tick(h->tick, view_period))
           view->second.write(v.data);
       ++played;
       if (show) show(++n, total);

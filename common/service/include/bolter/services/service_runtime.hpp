@@ -132,7 +132,7 @@ class ViewWriter {
   }
   void write(const T& sample) {
     const std::uint64_t tick = sample.header().tick();
-    if (period_ == 0 || tick % period_ != 0) return;
+    if (!on_view_tick(tick, period_)) return;
     if (readers_->load(std::memory_order_relaxed) == 0) return;
     if (pending_ > 0 && tick != pending_tick_) flush();
     writer_.write(sample);

@@ -76,12 +76,21 @@ const std::vector<std::string>& hot_path_qos_names();
 // "bolter/left/joint_state/view". Readers that want every sample (controllers, planner,
 // recorder) keep reading the topic itself.
 std::string view_topic(const std::string& topic);  // view_topic("bolter/joint_state")
-// The catalogue topics that have a view topic (loop-rate streams), by plain name.
-bool has_view(const std::string& plain_topic);
-// The four view topics, for ParticipantOptions::extra_topics.
+// Whether a catalogue topic, or an arm's copy of one ("bolter/left/joint_state"), has a view
+// topic (a loop-rate stream).
+bool has_view(const std::string& topic);
+// The four view topics.
 std::vector<transport::TopicInfo> view_topics();
 // The QoS of a view topic's writers and readers.
 transport::QosProfile view_qos();
+// Whether the sample of `tick` goes to the view topic (view_period_ticks; 0: none does).
+constexpr bool on_view_tick(std::uint64_t tick, std::uint64_t period_ticks) {
+  return period_ticks != 0 && tick % period_ticks == 0;
+}
+
+// The topics beyond the catalogue that a service may use, for ParticipantOptions::
+// extra_topics: the per-joint topics and the view topics.
+std::vector<transport::TopicInfo> service_topics();
 
 struct TransportProfile {
   std::string name = "default";
