@@ -96,7 +96,10 @@ int backpressure_writer(const ParticipantOptions& dds, const std::string& ready,
     }
   }
   if (!w.wait_for_acks(kTimeout)) return fmt::print(stderr, "writer: not acknowledged\n"), 1;
-  std::ofstream(count_file) << seq << "\n";
+  // Written under another name and renamed: the sink waits for the file to exist and must
+  // never read it half written (an empty file reads as N = 0).
+  std::ofstream(count_file + ".part") << seq << "\n";
+  std::filesystem::rename(count_file + ".part", count_file);
   fmt::print("writer: {} samples written, the refused one again after the sink resumed\n", seq);
   return 0;
 }
