@@ -2,14 +2,15 @@
 # bolter_bridge_server: the WebSocket server on Boost.Beast (header-only), no DDS.
 find_package(Boost 1.74 REQUIRED)
 
-add_library(bolter_bridge_server STATIC src/ws_server.cpp src/static_files.cpp)
+add_library(bolter_bridge_server STATIC src/ws_server.cpp src/outbox_stream.cpp src/static_files.cpp)
 target_include_directories(bolter_bridge_server PUBLIC src)
 target_link_libraries(bolter_bridge_server PUBLIC bolter::foxglove Boost::headers
   Threads::Threads PRIVATE fmt::fmt)
 bolter_warnings(bolter_bridge_server)
 # GCC 12 at -O2 and above reports Asio's own scheduler (scheduler.ipp, thread_info of the
 # running thread) as a potential null dereference once it is inlined into this file; the
-# pointer is the calling thread's, set by io_context::run. Only this warning, only this file.
+# pointer is the calling thread's, set by io_context::run. Only this warning, only the files
+# that run an io_context.
 set_source_files_properties(src/ws_server.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
 
 add_executable(bolter-bridge src/main.cpp src/hmi_config.cpp src/hmi_plans.cpp)
@@ -25,6 +26,16 @@ bolter_add_unit_test(bolter_bridge_hmi_plans_test SOURCES test/hmi_plans_test.cp
 target_include_directories(bolter_bridge_hmi_plans_test PRIVATE src)
 target_compile_definitions(bolter_bridge_hmi_plans_test PRIVATE
   BOLTER_SOURCE_DIR_PATH="${BOLTER_SOURCE_DIR}")
+# The WebSocket server against Beast's client role. Its server listens on loopback, so the cases
+# run as one test inside a private network namespace (tools/bolter-isolated).
+add_executable(bolter_bridge_ws_server_test test/ws_server_test.cpp)
+target_link_libraries(bolter_bridge_ws_server_test PRIVATE bolter_bridge_server GTest::gtest
+  GTest::gtest_main)
+bolter_warnings(bolter_bridge_ws_server_test)
+set_source_files_properties(test/ws_server_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
+add_test(NAME bridge.ws_server COMMAND ${BOLTER_ISOLATED}
+  $<TARGET_FILE:bolter_bridge_ws_server_test>)
+set_tests_properties(bridge.ws_server PROPERTIES TIMEOUT 60 LABELS "bridge;unit")
 
 # The benchmark's smoke test: the no-bridge row and four clients on every channel (every reader
 # created, every sample path taken), once, 3 s each, into the build tree (bench/run-bench.sh

@@ -6,8 +6,9 @@ everything, or to bolter/joint_state only, as a plot of the joints. CPU per tick
 launcher's user+sys of all processes from tick 0 to the end over the plant's ticks (the
 processes' start-up before tick 0, the bridge's checking of the plans among it, left out); "added" is the bridge row's total
 (bridge included) against the no-bridge row's (target <= 5 %); "added outside the bridge" is
-what the other processes spend more (their writers sending to the bridge's readers), in
-us/tick. Rows run interleaved. Prints a
+what the other processes spend more (their writers sending to the bridge's readers, and the
+clients' share of the two cores), in us/tick. Rows run interleaved, each paired with the
+no-bridge runs around it (below). Prints a
 Markdown table (run-bench.sh writes it to RESULTS.md). Runs inside tools/bolter-isolated.
 
   bridge_bench.py BUILD_DIR SOURCE_DIR SECONDS REPEATS [ROWS]
@@ -75,20 +76,38 @@ def one_run(deployment, clients, topics):
     return {"ticks": ticks, "total": total * 1e6 / ticks, "bridge": bridge * 1e6 / ticks, "rate": rate}
 
 
-results = {name: [] for name, _, _, _ in ROWS}
+# The machine's CPU per tick drifts by several per cent over minutes (and the first run after an
+# idle spell is low), more than the 5 % to be measured. So one warm-up run is discarded, every
+# repeat starts with a no-bridge run and one more ends the last, and each bridge run is compared
+# with the no-bridge level interpolated (linearly in run order) between the no-bridge runs
+# around it: a drift that is linear over a repeat cancels. Each figure is the median over the
+# repeats of these paired differences. (A single repeat is a smoke run: no warm-up.)
+if repeats > 1:
+    one_run(ROWS[0][1], None, None)
+bridge_rows = ROWS[1:]
+nones, runs = [], {name: [] for name, _, _, _ in bridge_rows}
 for _ in range(repeats):
-    for name, deployment, clients, topics in ROWS:
-        results[name].append(one_run(deployment, clients, topics))
+    nones.append(one_run(ROWS[0][1], None, None))
+    for name, deployment, clients, topics in bridge_rows:
+        runs[name].append(one_run(deployment, clients, topics))
+nones.append(one_run(ROWS[0][1], None, None))
+for i in range(repeats):
+    for k, (name, _, _, _) in enumerate(bridge_rows, start=1):
+        w = k / (len(bridge_rows) + 1)
+        r = runs[name][i]
+        r["base"] = (1 - w) * nones[i]["total"] + w * nones[i + 1]["total"]
+        r["added"] = 100 * (r["total"] - r["base"]) / r["base"]
+        r["outside"] = r["total"] - r["bridge"] - r["base"]
+runs[ROWS[0][0]] = nones
 
-med = lambda name, key: statistics.median(r[key] for r in results[name])
-base = med("no bridge", "total")
-print(f"real time, 1 kHz, {seconds:g} s per run, {repeats} runs per row (medians); every process on Cyclone DDS; "
-      "CPU from tick 0 to the end of the run\n")
+med = lambda name, key: statistics.median(r[key] for r in runs[name])
+print(f"real time, 1 kHz, {seconds:g} s per run, {repeats} runs per row (medians of runs paired with the "
+      "no-bridge level around them); every process on Cyclone DDS; CPU from tick 0 to the end of the run\n")
 print("| row               | ticks | CPU us/tick, all | of it the bridge | added outside the bridge | added vs no bridge (<= 5 %) | samples/s per client |")
 print("|-------------------|-------|------------------|------------------|--------------------------|-----------------------------|----------------------|")
 for name, _, clients, _ in ROWS:
     total = med(name, "total")
-    added = "-" if clients is None else f"{100 * (total - base) / base:+.1f} % {'PASS' if total <= 1.05 * base else 'MISS'}"
-    outside = "-" if clients is None else f"{total - med(name, 'bridge') - base:+.1f}"
+    added = "-" if clients is None else f"{med(name, 'added'):+.1f} % {'PASS' if med(name, 'added') <= 5 else 'MISS'}"
+    outside = "-" if clients is None else f"{med(name, 'outside'):+.1f}"
     print(f"| {name:17} | {int(med(name, 'ticks')):5} | {total:16.1f} | {med(name, 'bridge'):16.1f} | {outside:>24} | "
           f"{added:27} | {med(name, 'rate'):20.0f} |")

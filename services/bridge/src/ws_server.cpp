@@ -1,10 +1,8 @@
 #include "ws_server.hpp"
 
-#include <fmt/format.h>
+#include "outbox_stream.hpp"
 
-#include <netinet/in.h>
-#include <netinet/tcp.h>
-#include <sys/socket.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <boost/asio/ip/tcp.hpp>
@@ -46,6 +44,10 @@ bool constant_time_equal(std::string_view a, std::string_view b) {
 namespace {
 
 constexpr auto kShutdownGrace = std::chrono::milliseconds(200);
+// A client's queued frames are framed into its outbox while the outbox holds less than this; a
+// client that reads slower than it is sent to keeps the rest queued, where the oldest samples
+// give way (ServerOptions::max_queued_frames).
+constexpr std::size_t kMaxOutboxBytes = 256 * 1024;
 
 // The value of `key` in the query of a request target ("/?token=abc&x=1"), percent-decoding
 // not applied (a token is printable ASCII without '&'); nothing when absent.
@@ -151,7 +153,10 @@ class Connection : public std::enable_shared_from_this<Connection> {
   Connection(tcp::socket socket, std::shared_ptr<Server::Impl> server)
       : ws_(std::move(socket)),
         server_(std::move(server)),
-        session_(server_->opt.channels, server_->opt.writable_topics, server_->opt.limits) {}
+        session_(server_->opt.channels, server_->opt.writable_topics, server_->opt.limits) {
+    // Beast's own writes wait in the outbox too; they are sent as soon as the socket is free.
+    ws_.next_layer().on_write([this] { send(); });
+  }
 
   void start() { read_request(); }
 
@@ -305,6 +310,7 @@ class Connection : public std::enable_shared_from_this<Connection> {
 
   void on_accept() {
     buffer_.clear();
+    ws_.next_layer().upgraded();
     {
       const std::lock_guard lock(mutex_);
       const auto id = fmt::format("bolter-bridge-{}", ++server_->next_session);
@@ -378,40 +384,43 @@ class Connection : public std::enable_shared_from_this<Connection> {
     kick();
   }
 
-  // Writes the queue's frames one after the other (on the I/O thread); uncorks when it is empty.
+  // Frames what is queued into the outbox (as long as it holds less than kMaxOutboxBytes), then
+  // sends (I/O thread).
   void kick() {
-    bool idle = false;
+    std::deque<Frame> frames;
     {
       const std::lock_guard lock(mutex_);
       kick_posted_ = false;
-      if (writing_ || !open_) return;
-      idle = queue_.empty();
-      if (!idle) {
-        current_ = std::move(queue_.front());
-        queue_.pop_front();
-        writing_ = true;
+      if (!open_) return;
+      if (ws_.next_layer().outbox().size() < kMaxOutboxBytes) frames.swap(queue_);
+    }
+    auto& stream = ws_.next_layer();
+    if (!stream.closing()) {
+      for (const Frame& f : frames) {
+        if (f.binary)
+          append_frame(stream.outbox(), Opcode::kBinary, f.bytes);
+        else
+          append_frame(stream.outbox(), Opcode::kText,
+                       {reinterpret_cast<const std::uint8_t*>(f.text.data()), f.text.size()});
       }
     }
-    if (idle) return cork(false);
-    ws_.binary(current_.binary);
-    const auto buf = current_.binary ? asio::buffer(current_.bytes) : asio::buffer(current_.text);
-    ws_.async_write(buf, [self = shared_from_this()](beast::error_code ec, std::size_t) {
-      if (ec) return self->close();
-      {
-        const std::lock_guard lock(self->mutex_);
-        self->writing_ = false;
-      }
-      self->kick();
-    });
+    send();
   }
 
-  // TCP_CORK on or off (I/O thread only); a failure costs segments, nothing else.
-  void cork(bool on) {
-    if (corked_ == on) return;
-    corked_ = on;
-    const int value = on ? 1 : 0;
-    auto& socket = beast::get_lowest_layer(ws_).socket();
-    ::setsockopt(socket.native_handle(), IPPROTO_TCP, TCP_CORK, &value, sizeof value);
+  // One write of the whole outbox at a time (I/O thread); when it is done, what has been queued
+  // meanwhile goes in the next.
+  void send() {
+    if (sending_ || ws_.next_layer().empty()) return;
+    sending_ = true;
+    wire_ = ws_.next_layer().take();
+    asio::async_write(ws_.next_layer().next_layer(), asio::buffer(wire_.bytes),
+                      [self = shared_from_this()](beast::error_code ec, std::size_t) {
+                        self->sending_ = false;
+                        self->wire_.complete(ec);
+                        self->wire_.bytes.clear();
+                        if (ec) return self->close();
+                        self->kick();
+                      });
   }
 
   // The client is gone (or broke the protocol's framing): forget it. What was queued for it is
@@ -428,15 +437,13 @@ class Connection : public std::enable_shared_from_this<Connection> {
   }
 
  public:
-  // The flush (Server::Impl::start_flushing): writes what is queued, corked (TCP_CORK) until
-  // the queue is empty, so that the burst leaves in as few segments as it fills and wakes the
-  // client once rather than once per frame.
+  // The flush (Server::Impl::start_flushing): what is queued leaves in one send, so that the
+  // burst takes as few segments as it fills and wakes the client once rather than once per frame.
   void flush() {
     {
       const std::lock_guard lock(mutex_);
-      if (queue_.empty() || writing_ || !open_) return;
+      if (queue_.empty() || !open_) return;
     }
-    cork(true);
     kick();
   }
 
@@ -449,16 +456,16 @@ class Connection : public std::enable_shared_from_this<Connection> {
   }
 
  private:
-  websocket::stream<beast::tcp_stream> ws_;
+  websocket::stream<OutboxStream> ws_;
   std::shared_ptr<Server::Impl> server_;
   beast::flat_buffer buffer_;
   std::optional<http::request_parser<http::string_body>> parser_;
-  std::mutex mutex_;  // session_, queue_, open_, writing_, kick_posted_
+  std::mutex mutex_;  // session_, queue_, open_, kick_posted_
   foxglove::ClientSession session_;
   std::deque<Frame> queue_;
-  Frame current_;
-  bool open_ = false, writing_ = false, kick_posted_ = false;
-  bool corked_ = false;  // I/O thread only
+  bool open_ = false, kick_posted_ = false;
+  OutboxStream::Batch wire_;  // being sent (I/O thread only, as sending_)
+  bool sending_ = false;
 };
 
 void Server::Impl::start_flushing() {
