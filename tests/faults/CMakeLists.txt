@@ -17,6 +17,13 @@ bolter_add_dds_test(faults.plant_applies_each_joints_own_command_timeout
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/per_joint_timeout.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
   LABELS faults timing
   TIMEOUT 120)
+# A joint state of tick 0 lost at start-up in lockstep (17 processes: "heavy", main stage only).
+if(TARGET bolter-planner AND TARGET bolter-shaper AND NOT "launcher" IN_LIST BOLTER_SKIP_DIRS)
+  bolter_add_dds_test(faults.lost_tick_zero_state_is_sent_again_in_lockstep
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lost_start_state.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+    LABELS faults heavy
+    TIMEOUT 120)
+endif()
 if(TARGET bolter-console AND NOT "launcher" IN_LIST BOLTER_SKIP_DIRS)
   bolter_add_dds_test(faults.emergency_stop_holds_every_valve
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/estop.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}

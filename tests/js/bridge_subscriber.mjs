@@ -3,7 +3,8 @@
 // A Foxglove WebSocket client (npm's @foxglove/ws-protocol over `ws`) that subscribes to every
 // channel a bolter-bridge advertises, as a Foxglove layout showing everything would, or to the
 // channels of the TOPICs given (comma-separated), and counts what it receives for SECONDS.
-// Prints {messages, bytes, channels} (services/bridge/bench).
+// Prints {messages, bytes, channels, cpu_s} (services/bridge/bench); cpu_s: this process's user
+// and system CPU over the whole run.
 import wsProtocol from "@foxglove/ws-protocol";  // CommonJS: its exports through the default
 import WebSocket from "ws";
 
@@ -19,5 +20,7 @@ client.on("advertise", (chs) => {
 client.on("message", ({ data }) => { ++messages; bytes += data.byteLength; });
 setTimeout(() => {
   client.close();
-  process.stdout.write(JSON.stringify({ messages, bytes, channels }) + "\n", () => process.exit(0));
+  const { user, system } = process.cpuUsage();  // microseconds
+  const cpu_s = (user + system) / 1e6;
+  process.stdout.write(JSON.stringify({ messages, bytes, channels, cpu_s }) + "\n", () => process.exit(0));
 }, Number(seconds) * 1000);

@@ -11,9 +11,12 @@ clients' share of the two cores), in us/tick. Rows run interleaved, each paired 
 no-bridge runs around it (below). Prints a
 Markdown table (run-bench.sh writes it to RESULTS.md). Runs inside tools/bolter-isolated.
 
-  bridge_bench.py BUILD_DIR SOURCE_DIR SECONDS REPEATS [ROWS]
-    ROWS: the rows to run, by number from 0, comma-separated (default: all; row 0, no bridge,
-    always runs: the others are measured against it)
+  bridge_bench.py BUILD_DIR SOURCE_DIR SECONDS REPEATS [ROWS [CLIENTS]]
+    ROWS: the rows to run, by number from 0, comma-separated, or "all" (the default; row 0, no
+    bridge, always runs: the others are measured against it)
+    CLIENTS: the clients' scheduling, "normal" (the default: as the loop's processes) or "idle"
+    (SCHED_IDLE: the loop's processes always come first, nearer to clients on the operator's
+    computer; their share of the caches and of the cores' time still counts)
 """
 import json
 import re
@@ -28,16 +31,33 @@ build, source, seconds, repeats = Path(sys.argv[1]), Path(sys.argv[2]), float(sy
 here = Path(__file__).resolve().parent
 BRIDGE = "rt-full-cyclone-bridge.yaml"
 JOINTS = "bolter/joint_state"
-# name, deployment, clients, the topics they subscribe to (None: every channel)
-ROWS = [("no bridge", "rt-full-cyclone.yaml", None, None), ("bridge, 0 clients", BRIDGE, 0, None),
-        ("1 client, all", BRIDGE, 1, None), ("4 clients, all", BRIDGE, 4, None),
-        ("1 client, joints", BRIDGE, 1, JOINTS), ("4 clients, joints", BRIDGE, 4, JOINTS)]
-if len(sys.argv) > 5:
+NONE = "rt-full-cyclone.yaml"
+# The control row's server (tests/js/foxglove_stand_in.mjs): npm's FoxgloveServer, no bridge, sending
+# each client what the bridge sends one on every channel (about 1330 samples a second of about
+# 80 bytes at view_rate_hz 50: six joints' four streams at 50 Hz and the statuses).
+STAND_IN = ["tests/js/foxglove_stand_in.mjs", "8765", "20", "1330", "80"]
+# name, deployment, clients, the topics they subscribe to (None: every channel), their server
+ROWS = [("no bridge", NONE, None, None, None), ("bridge, 0 clients", BRIDGE, 0, None, "bridge"),
+        ("1 client, all", BRIDGE, 1, None, "bridge"), ("4 clients, all", BRIDGE, 4, None, "bridge"),
+        ("1 client, joints", BRIDGE, 1, JOINTS, "bridge"), ("4 clients, joints", BRIDGE, 4, JOINTS, "bridge"),
+        ("no bridge, 4 clients of a stand-in", NONE, 4, None, "stand-in")]
+if len(sys.argv) > 5 and sys.argv[5] != "all":
     ROWS = [r for i, r in enumerate(ROWS) if i == 0 or str(i) in sys.argv[5].split(",")]
+CLIENTS = sys.argv[6] if len(sys.argv) > 6 else "normal"
+if CLIENTS not in ("idle", "normal"):
+    sys.exit(f"bridge_bench: CLIENTS is idle or normal, not '{CLIENTS}'")
+SCHED = ["chrt", "--idle", "0"] if CLIENTS == "idle" else []
 
 
-def one_run(deployment, clients, topics):
+def one_run(deployment, clients, topics, server):
     lines, ready = [], threading.Event()
+    stand_in = None
+    if server == "stand-in":
+        stand_in = subprocess.Popen(SCHED + ["node", *[source / STAND_IN[0]], *STAND_IN[1:]], cwd=source,
+                                    stdout=subprocess.PIPE, text=True)
+        if "READY stand-in" not in stand_in.stdout.readline():
+            sys.exit("the stand-in server did not start")
+    started = "READY bridge" if server == "bridge" else "READY plant_emulator"
     system = subprocess.Popen(
         [build / "bin/bolter-launch", here / deployment, "--duration", str(seconds), "--quiet"],
         cwd=source, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
@@ -45,20 +65,23 @@ def one_run(deployment, clients, topics):
     def pump():
         for line in system.stdout:
             lines.append(line)
-            if "READY bridge" in line:
+            if started in line:
                 ready.set()
     threading.Thread(target=pump, daemon=True).start()
     subs = []
     if clients:
         if not ready.wait(60):
             system.kill()
-            sys.exit(f"no READY from the bridge: {''.join(lines)[-2000:]}")
-        subs = [subprocess.Popen(["node", source / "tests/js/bridge_subscriber.mjs", "ws://127.0.0.1:8765",
+            sys.exit(f"no '{started}': {''.join(lines)[-2000:]}")
+        subs = [subprocess.Popen(SCHED + ["node", source / "tests/js/bridge_subscriber.mjs", "ws://127.0.0.1:8765",
                                   str(seconds)] + ([topics] if topics else []), stdout=subprocess.PIPE, text=True)
                 for _ in range(clients)]
     rc = system.wait()
     for s in subs:
         s.wait()
+    if stand_in:
+        stand_in.kill()
+        stand_in.wait()
     time.sleep(0.2)
     text = "".join(lines)
     if rc != 0:
@@ -70,10 +93,13 @@ def one_run(deployment, clients, topics):
     bridge = per.get("bridge", 0.0)
     got = [json.loads(s.stdout.read()) for s in subs]
     rate = statistics.mean(g["messages"] for g in got) / seconds if got else 0
+    # The clients' own CPU (not in "all": they stand for the operator's computers), us/tick.
+    clients_cpu = sum(g["cpu_s"] for g in got) * 1e6 / ticks
     # Each process's share, on stderr (not in RESULTS.md): where an added cost goes.
-    print(f"{deployment} clients={clients} topics={topics or 'all'}: " + ", ".join(
+    print(f"{deployment} clients={clients} topics={topics or 'all'} server={server}: " + ", ".join(
         f"{n} {v * 1e6 / ticks:.0f}" for n, v in sorted(per.items())) + " us/tick", file=sys.stderr)
-    return {"ticks": ticks, "total": total * 1e6 / ticks, "bridge": bridge * 1e6 / ticks, "rate": rate}
+    return {"ticks": ticks, "total": total * 1e6 / ticks, "bridge": bridge * 1e6 / ticks, "rate": rate,
+            "clients": clients_cpu}
 
 
 # The machine's CPU per tick drifts by several per cent over minutes (and the first run after an
@@ -83,16 +109,16 @@ def one_run(deployment, clients, topics):
 # around it: a drift that is linear over a repeat cancels. Each figure is the median over the
 # repeats of these paired differences. (A single repeat is a smoke run: no warm-up.)
 if repeats > 1:
-    one_run(ROWS[0][1], None, None)
+    one_run(NONE, None, None, None)
 bridge_rows = ROWS[1:]
-nones, runs = [], {name: [] for name, _, _, _ in bridge_rows}
+nones, runs = [], {name: [] for name, *_ in bridge_rows}
 for _ in range(repeats):
-    nones.append(one_run(ROWS[0][1], None, None))
-    for name, deployment, clients, topics in bridge_rows:
-        runs[name].append(one_run(deployment, clients, topics))
-nones.append(one_run(ROWS[0][1], None, None))
+    nones.append(one_run(NONE, None, None, None))
+    for name, deployment, clients, topics, server in bridge_rows:
+        runs[name].append(one_run(deployment, clients, topics, server))
+nones.append(one_run(NONE, None, None, None))
 for i in range(repeats):
-    for k, (name, _, _, _) in enumerate(bridge_rows, start=1):
+    for k, (name, *_) in enumerate(bridge_rows, start=1):
         w = k / (len(bridge_rows) + 1)
         r = runs[name][i]
         r["base"] = (1 - w) * nones[i]["total"] + w * nones[i + 1]["total"]
@@ -102,12 +128,16 @@ runs[ROWS[0][0]] = nones
 
 med = lambda name, key: statistics.median(r[key] for r in runs[name])
 print(f"real time, 1 kHz, {seconds:g} s per run, {repeats} runs per row (medians of runs paired with the "
-      "no-bridge level around them); every process on Cyclone DDS; CPU from tick 0 to the end of the run\n")
-print("| row               | ticks | CPU us/tick, all | of it the bridge | added outside the bridge | added vs no bridge (<= 5 %) | samples/s per client |")
-print("|-------------------|-------|------------------|------------------|--------------------------|-----------------------------|----------------------|")
-for name, _, clients, _ in ROWS:
+      "no-bridge level around them); every process on Cyclone DDS; CPU from tick 0 to the end of the run; "
+      f"clients scheduled {'SCHED_IDLE' if CLIENTS == 'idle' else 'as the loop (SCHED_OTHER)'}\n")
+print("| row                                | ticks | CPU us/tick, all | of it the bridge | added outside the bridge | added vs no bridge (<= 5 %) | samples/s per client | the clients' own, us/tick |")
+print("|------------------------------------|-------|------------------|------------------|--------------------------|-----------------------------|----------------------|---------------------------|")
+for name, _, clients, _, server in ROWS:
     total = med(name, "total")
-    added = "-" if clients is None else f"{med(name, 'added'):+.1f} % {'PASS' if med(name, 'added') <= 5 else 'MISS'}"
+    added = "-"
+    if clients is not None:
+        verdict = "(control)" if server == "stand-in" else "PASS" if med(name, "added") <= 5 else "MISS"
+        added = f"{med(name, 'added'):+.1f} % {verdict}"
     outside = "-" if clients is None else f"{med(name, 'outside'):+.1f}"
-    print(f"| {name:17} | {int(med(name, 'ticks')):5} | {total:16.1f} | {med(name, 'bridge'):16.1f} | {outside:>24} | "
-          f"{added:27} | {med(name, 'rate'):20.0f} |")
+    print(f"| {name:34} | {int(med(name, 'ticks')):5} | {total:16.1f} | {med(name, 'bridge'):16.1f} | {outside:>24} | "
+          f"{added:27} | {med(name, 'rate'):20.0f} | {med(name, 'clients'):25.1f} |")

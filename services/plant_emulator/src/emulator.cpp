@@ -253,6 +253,19 @@ bool Emulator::prepare_hold(std::uint64_t k) {
   }
 }
 
+// Whether a shaper's references reach this process: asked once every process is READY.
+bool Emulator::observes_references() {
+  return o_.observe_references && reference_reader_.status().matched > 0;
+}
+
+bool Emulator::first_references_seen() {
+  for (size_t j = 0; j < kJointCount; ++j) {
+    RefSample r;
+    if (!refs_[j][1 % kRefRing].load(r) || r.tick != 1) return false;
+  }
+  return true;
+}
+
 void Emulator::run_state(RunPhase phase, std::uint64_t k) {
   msg::RunState s;
   s.header().seq(++run_state_seq_);

@@ -59,6 +59,8 @@ class Emulator final : public PlantPort {
   void stepped(std::uint64_t k, const Readings& before) override;
   bool emergency_stop() override { return estop_.load(std::memory_order_acquire); }
   bool prepare_hold(std::uint64_t k) override;
+  bool observes_references() override;
+  bool first_references_seen() override;
   void run_state(RunPhase phase, std::uint64_t k) override;
   bool wait_ns(std::int64_t ns) override;
   bool shutdown_requested() override { return shutdown_.requested(); }

@@ -44,6 +44,14 @@ bool Scheduler::hold(std::uint64_t k) {
 
 // ------------------------------------------------------------------ lockstep
 
+// Every command of the tick is held (and, leaving tick 0, tick 1's references were seen:
+// PlantPort::first_references_seen); caller holds lock_.
+bool LockstepScheduler::ready_locked() {
+  return collector_.complete() &&
+         (engine_.tick() != 0 || !wait_first_references_.load(std::memory_order_relaxed) ||
+          port_.first_references_seen());
+}
+
 // Steps with what the collector holds (missing joints = nullopt); caller holds lock_.
 void LockstepScheduler::step_locked() {
   std::array<std::optional<ValveInput>, kJointCount> fresh{};
@@ -80,7 +88,7 @@ void LockstepScheduler::on_command(int joint, const ValveInput& in) {
   if (r == LockstepCollector::Offer::kDuplicate) ++c_.duplicates;
   if (r == LockstepCollector::Offer::kOtherTick) ++c_.other_tick;
   bool publish_now = false;
-  if (r == LockstepCollector::Offer::kAccepted && collector_.complete() && !done_.load() &&
+  if (r == LockstepCollector::Offer::kAccepted && ready_locked() && !done_.load() &&
       handoff_.load() == kNone) {
     step_locked();
     publish_now = after_step_locked(cb_copy_);
@@ -106,6 +114,20 @@ void LockstepScheduler::begin_and_publish(std::uint64_t k) {
   port_.publish(k, main_copy_, Publisher::kMain);
 }
 
+// Tick 0's commands may all be held before tick 1's references are seen: then run()'s thread
+// steps once they are.
+void LockstepScheduler::step_when_ready() {
+  lock_.lock();
+  bool publish_now = false;
+  if (ready_locked() && handoff_.load() == kNone && !done_.load()) {
+    step_locked();
+    publish_now = after_step_locked(main_copy_);
+  }
+  const auto k1 = engine_.tick();
+  lock_.unlock();
+  if (publish_now) port_.publish(k1, main_copy_, Publisher::kMain);
+}
+
 // Commands missing for too long: advance with those joints held (counted by the guard).
 void LockstepScheduler::advance_missing(std::uint64_t progress, double timeout_ms) {
   lock_.lock();
@@ -117,9 +139,13 @@ void LockstepScheduler::advance_missing(std::uint64_t progress, double timeout_m
     for (int j = 1; j <= kJointCount; ++j)
       if (!collector_.has(j)) missing += fmt::format(" {}", j);
     // fmt, not a std::string + chain: GCC 12 at -O3 warns falsely on those (-Wrestrict).
-    port_.warn(fmt::format(
-        "tick {}: no command from joint(s){} within {} ms: advancing with their valves held",
-        engine_.tick(), missing, static_cast<long long>(timeout_ms)));
+    if (missing.empty())  // every command held: tick 0 without tick 1's references
+      port_.warn(fmt::format("tick 0: the references of tick 1 not seen within {} ms: advancing",
+                             static_cast<long long>(timeout_ms)));
+    else
+      port_.warn(fmt::format(
+          "tick {}: no command from joint(s){} within {} ms: advancing with their valves held",
+          engine_.tick(), missing, static_cast<long long>(timeout_ms)));
     step_locked();
     publish_now = after_step_locked(main_copy_);
     k1 = engine_.tick();
@@ -132,6 +158,7 @@ void LockstepScheduler::run() {
   const double pace_ns = o_.pace > 0 ? engine_.ts_s() * 1e9 / o_.pace : 0.0;
   if (control_.pause_before(0) && !hold(0)) return;
   std::int64_t t0 = start_ns_ = monotonic_now_ns();  // wall time of tick 0 (pacing)
+  wait_first_references_ = port_.observes_references();
   begin_and_publish(0);
   auto last_progress = progress_.load();
   auto last_change_ns = monotonic_now_ns();
@@ -151,6 +178,7 @@ void LockstepScheduler::run() {
       continue;
     }
     port_.wait_ns(o_.pace > 0 ? 50'000 : 1'000'000);
+    if (settled_tick() == 0) step_when_ready();
     const auto p = progress_.load(std::memory_order_acquire);
     const auto now = monotonic_now_ns();
     if (p != last_progress) {

@@ -51,6 +51,8 @@ class FakePort : public pe::PlantPort {
   }
   bool shutdown_requested() override { return shutdown_.load(); }
   void warn(const std::string&) override { ++warnings_; }
+  bool observes_references() override { return observes_.load(); }
+  bool first_references_seen() override { return references_seen_.load(); }
 
   // Waits (up to 10 s) until the port has seen a hold before tick k.
   bool wait_paused(std::uint64_t k) {
@@ -79,6 +81,7 @@ class FakePort : public pe::PlantPort {
   }
   std::atomic<bool> shutdown_{false};
   std::atomic<int> warnings_{0};
+  std::atomic<bool> observes_{false}, references_seen_{false};
 
  private:
   std::mutex m_;
@@ -164,6 +167,44 @@ TEST(LockstepScheduler, BreakpointsHoldInTurnAndTheRunEndsAtItsTickCount) {
   EXPECT_EQ(rig.sched.settled_tick(), 60u);
   EXPECT_EQ(rig.sched.counters().lockstep_timeouts, 0u);
   EXPECT_EQ(rig.port.warnings_.load(), 0);
+}
+
+// Tick 1's references are the answer to tick 0's state (planner, shaper). When they are
+// observed, tick 0 is left only once they have been seen, though every command of tick 0 is
+// held; meanwhile tick 0's state is re-sent (every 5 ms here) for a peer that lost it. Then the
+// run goes on as any other: no timeout, no warning.
+TEST(LockstepScheduler, TickZeroIsLeftOnlyOnceTickOnesReferencesAreSeen) {
+  auto o = Rig::slow_resend();
+  o.resend_ms = 5;
+  o.ticks = 20;
+  Rig rig({0}, o);
+  ASSERT_TRUE(rig.port.wait_paused(0));
+  rig.port.observes_ = true;  // asked as tick 0 is published, after the hold
+  rig.control.apply(1, pe::RunCommand::kResume, 0);
+  std::this_thread::sleep_for(100ms);
+  const auto waiting = rig.port.published();
+  EXPECT_EQ(rig.sched.settled_tick(), 0u);
+  ASSERT_GE(waiting.size(), 3u);  // about 20 re-sends in 100 ms; 3 leave room for a slow host
+  EXPECT_EQ(waiting, std::vector<std::uint64_t>(waiting.size(), 0));
+  rig.port.references_seen_ = true;
+  ASSERT_TRUE(rig.wait_finished());
+  auto expected = std::vector<std::uint64_t>(rig.sched.counters().resends + 1, 0);
+  for (std::uint64_t k = 1; k < 20; ++k) expected.push_back(k);
+  EXPECT_EQ(rig.port.published(), expected);  // tick 0 and its re-sends, then 1..19 once each
+  EXPECT_EQ(rig.sched.counters().lockstep_timeouts, 0u);
+  EXPECT_EQ(rig.port.warnings_.load(), 0);
+}
+
+// Without observed references (a plant without a shaper) tick 0 is left on its commands alone.
+TEST(LockstepScheduler, WithoutObservedReferencesTickZeroIsLeftOnItsCommands) {
+  auto o = Rig::slow_resend();
+  o.ticks = 20;
+  Rig rig({0}, o);
+  ASSERT_TRUE(rig.port.wait_paused(0));
+  rig.control.apply(1, pe::RunCommand::kResume, 0);  // observes_ false, references_seen_ false
+  ASSERT_TRUE(rig.wait_finished());
+  EXPECT_EQ(rig.port.published(), ticks_from_to(0, 19));
+  EXPECT_EQ(rig.sched.counters().lockstep_timeouts, 0u);
 }
 
 TEST(LockstepScheduler, PauseHoldsAtTheNextTickAndResumeGoesOn) {

@@ -42,6 +42,13 @@ class PlantPort {
   virtual bool shutdown_requested() = 0;
   virtual void kick() {}  // the process watchdog
   virtual void warn(const std::string& message) = 0;
+  // Lockstep: the shaped references of tick 1 are the answer to tick 0's state through the
+  // planner and the shaper, so when they are observed (asked on run()'s thread as tick 0 is
+  // published) tick 0 is left only once they have been seen for every joint (asked with the
+  // scheduler's lock held: loads only). Until then tick 0's re-sends repeat its state, and a
+  // state or setpoint lost at start-up, discovery's busiest moment, is sent again.
+  virtual bool observes_references() { return false; }
+  virtual bool first_references_seen() { return true; }
 };
 
 struct SchedulerOptions {
@@ -100,8 +107,10 @@ class LockstepScheduler : public Scheduler {
   std::uint64_t settled_tick() override;
 
  private:
+  bool ready_locked();
   void step_locked();
   bool after_step_locked(Readings& copy);
+  void step_when_ready();
   void begin_and_publish(std::uint64_t k);
   void advance_missing(std::uint64_t progress, double timeout_ms);
 
@@ -111,6 +120,7 @@ class LockstepScheduler : public Scheduler {
   std::atomic<std::uint64_t> progress_{0};
   std::atomic<std::uint64_t> handoff_{kNone};  // the tick run()'s thread is to publish
   std::atomic<bool> done_{false};
+  std::atomic<bool> wait_first_references_{false};
   Readings cb_copy_{}, main_copy_{};
 };
 
