@@ -84,9 +84,9 @@ std::vector<bt::TopicInfo> per_joint_topics() {
 std::string view_topic(const std::string& topic) { return topic + "/view"; }
 
 bool has_view(const std::string& topic) {
-  const auto split = bt::split_arm_topic(topic);
   const bt::TopicInfo* t = bt::find_topic(topic);
-  if (t == nullptr && split) t = bt::find_topic(split->second);
+  if (t == nullptr)
+    if (const auto split = bt::split_arm_topic(topic)) t = bt::find_topic(split->second);
   return t != nullptr && t->default_profile == "control";
 }
 

@@ -40,9 +40,9 @@ bt::QosProfile stream_qos() {
     auto p = bt::Participant::create({.vendor = vendor, .domain = 0, .name = "batch-reader"});
     auto r = p.create_reader<JointState>(
         "bolter/joint_state", {.qos = stream_qos(), .on_sample = [out](const JointState& s) {
+                                 // The parent reads until it closes `stop`.
                                  const auto joint = static_cast<char>(s.joint());
-                                 (void)!::write(out, &joint,
-                                                1);  // the parent reads until it closes `stop`
+                                 (void)!::write(out, &joint, 1);
                                }});
     char c = 0;
     while (::read(stop, &c, 1) > 0) {

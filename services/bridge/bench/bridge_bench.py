@@ -32,10 +32,11 @@ here = Path(__file__).resolve().parent
 BRIDGE = "rt-full-cyclone-bridge.yaml"
 JOINTS = "bolter/joint_state"
 NONE = "rt-full-cyclone.yaml"
+PORT = "8765"  # the bridge's --listen in rt-full-cyclone-bridge.yaml; the stand-in's too
 # The control row's server (tests/js/foxglove_stand_in.mjs): npm's FoxgloveServer, no bridge, sending
 # each client what the bridge sends one on every channel (about 1330 samples a second of about
 # 80 bytes at view_rate_hz 50: six joints' four streams at 50 Hz and the statuses).
-STAND_IN = ["tests/js/foxglove_stand_in.mjs", "8765", "20", "1330", "80"]
+STAND_IN = ["tests/js/foxglove_stand_in.mjs", PORT, "20", "1330", "80"]
 # name, deployment, clients, the topics they subscribe to (None: every channel), their server
 ROWS = [("no bridge", NONE, None, None, None), ("bridge, 0 clients", BRIDGE, 0, None, "bridge"),
         ("1 client, all", BRIDGE, 1, None, "bridge"), ("4 clients, all", BRIDGE, 4, None, "bridge"),
@@ -53,7 +54,7 @@ def one_run(deployment, clients, topics, server):
     lines, ready = [], threading.Event()
     stand_in = None
     if server == "stand-in":
-        stand_in = subprocess.Popen(SCHED + ["node", *[source / STAND_IN[0]], *STAND_IN[1:]], cwd=source,
+        stand_in = subprocess.Popen(SCHED + ["node", source / STAND_IN[0], *STAND_IN[1:]], cwd=source,
                                     stdout=subprocess.PIPE, text=True)
         if "READY stand-in" not in stand_in.stdout.readline():
             sys.exit("the stand-in server did not start")
@@ -73,7 +74,7 @@ def one_run(deployment, clients, topics, server):
         if not ready.wait(60):
             system.kill()
             sys.exit(f"no '{started}': {''.join(lines)[-2000:]}")
-        subs = [subprocess.Popen(SCHED + ["node", source / "tests/js/bridge_subscriber.mjs", "ws://127.0.0.1:8765",
+        subs = [subprocess.Popen(SCHED + ["node", source / "tests/js/bridge_subscriber.mjs", f"ws://127.0.0.1:{PORT}",
                                   str(seconds)] + ([topics] if topics else []), stdout=subprocess.PIPE, text=True)
                 for _ in range(clients)]
     rc = system.wait()

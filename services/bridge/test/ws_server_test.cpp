@@ -73,7 +73,10 @@ struct Client {
     ws.write(asio::buffer(
         std::string(R"({"op":"subscribe","subscriptions":[{"id":3,"channelId":7}]})")));
     for (auto end = std::chrono::steady_clock::now() + 5s; server.subscribed_channels().empty();) {
-      if (std::chrono::steady_clock::now() > end) ADD_FAILURE() << "the subscription never took";
+      if (std::chrono::steady_clock::now() > end) {
+        ADD_FAILURE() << "the subscription never took";
+        return;
+      }
       std::this_thread::sleep_for(2ms);
     }
   }

@@ -239,12 +239,7 @@ bool Emulator::prepare_hold(std::uint64_t k) {
   if (k == 0 || !o_.observe_references) return true;
   const auto give_up = bs::monotonic_ns() + 2'000'000'000;
   for (;;) {
-    bool all = true;
-    for (size_t j = 0; j < kJointCount; ++j) {
-      RefSample r;
-      all &= refs_[j][k % kRefRing].load(r) && r.tick == k;
-    }
-    if (all) return true;
+    if (references_seen(k)) return true;
     if (bs::monotonic_ns() > give_up) {
       spdlog::warn("pausing at tick {} without the references of that tick", k);
       return true;
@@ -258,10 +253,13 @@ bool Emulator::observes_references() {
   return o_.observe_references && reference_reader_.status().matched > 0;
 }
 
-bool Emulator::first_references_seen() {
+bool Emulator::first_references_seen() { return references_seen(1); }
+
+// Whether the shaped reference of tick k has been observed for every joint (loads only).
+bool Emulator::references_seen(std::uint64_t k) const {
   for (size_t j = 0; j < kJointCount; ++j) {
     RefSample r;
-    if (!refs_[j][1 % kRefRing].load(r) || r.tick != 1) return false;
+    if (!refs_[j][k % kRefRing].load(r) || r.tick != k) return false;
   }
   return true;
 }

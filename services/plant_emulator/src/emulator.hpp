@@ -61,6 +61,7 @@ class Emulator final : public PlantPort {
   bool prepare_hold(std::uint64_t k) override;
   bool observes_references() override;
   bool first_references_seen() override;
+  bool references_seen(std::uint64_t k) const;
   void run_state(RunPhase phase, std::uint64_t k) override;
   bool wait_ns(std::int64_t ns) override;
   bool shutdown_requested() override { return shutdown_.requested(); }

@@ -115,11 +115,11 @@ void LockstepScheduler::begin_and_publish(std::uint64_t k) {
 }
 
 // Tick 0's commands may all be held before tick 1's references are seen: then run()'s thread
-// steps once they are.
+// steps once they are (a later tick is stepped by the command that completes it).
 void LockstepScheduler::step_when_ready() {
   lock_.lock();
   bool publish_now = false;
-  if (ready_locked() && handoff_.load() == kNone && !done_.load()) {
+  if (engine_.tick() == 0 && ready_locked() && handoff_.load() == kNone && !done_.load()) {
     step_locked();
     publish_now = after_step_locked(main_copy_);
   }
@@ -178,7 +178,7 @@ void LockstepScheduler::run() {
       continue;
     }
     port_.wait_ns(o_.pace > 0 ? 50'000 : 1'000'000);
-    if (settled_tick() == 0) step_when_ready();
+    step_when_ready();
     const auto p = progress_.load(std::memory_order_acquire);
     const auto now = monotonic_now_ns();
     if (p != last_progress) {
