@@ -41,6 +41,10 @@ LineResult parse_scenario_line(std::string_view text, JointNames names) {
   if (w.back() == "expect-reject") {
     l.expect_reject = true;
     w.pop_back();
+    if (w.size() < 2) {
+      r.error = "expect-reject needs a goal before it (e.g. '0.5 pose drill expect-reject')";
+      return r;
+    }
   }
   if (w[1] == "plan" || w[1] == "confirm") {
     const bool plan = w[1] == "plan";

@@ -44,6 +44,9 @@ TEST(ScenarioLine, MayExpectARejection) {
   EXPECT_TRUE(l.expect_reject);
   EXPECT_EQ(l.goal->targets[0], 5.0);
   EXPECT_EQ(format(l), "0.08 move 5 0.45 0.2 0.45 0.45 0.2 expect-reject");
+  // The word alone, with or without an arm, is a time with nothing to reject.
+  EXPECT_THAT(error_of("0 expect-reject"), HasSubstr("expect-reject needs a goal before it"));
+  EXPECT_THAT(error_of("0 left: expect-reject"), HasSubstr("expect-reject needs a goal before it"));
 }
 
 TEST(ScenarioLine, EndClosesTheScenario) {
