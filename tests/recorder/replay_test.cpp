@@ -165,6 +165,34 @@ TEST_P(PlayOnVendor, RepublishesEverySampleForARecorderOnTheOtherVendor) {
 
 INSTANTIATE_TEST_SUITE_P(Vendors, PlayOnVendor, ::testing::Values("cyclone", "fast"));
 
+namespace {
+
+// A fresh lockstep recording of the golden scenario that also holds `topic` (the shaped
+// references, the controllers' second input; their statuses), on Cyclone.
+fs::path record_golden_with(const fs::path& dir, const std::string& topic) {
+  auto yaml = slurp(kGoldenDeployment);
+  auto replace = [&](const std::string& from, const std::string& to) {
+    const auto pos = yaml.find(from);
+    ASSERT_NE(pos, std::string::npos) << from;
+    yaml.replace(pos, from.size(), to);
+  };
+  replace("bolter/valve_command\",", "bolter/valve_command," + topic + "\",");
+  replace("tests/recorder/deployments/golden-cyclone.yaml", kGoldenDeployment.string());
+  replace("../../../deploy/params/joints.yaml",
+          (kSourceDir / "deploy/params/joints.yaml").string());
+  replace("services/recorder/dds/cyclonedds-recorder.xml",
+          (kSourceDir / "services/recorder/dds/cyclonedds-recorder.xml").string());
+  std::ofstream(dir / "deployment.yaml") << yaml;
+  const auto r = run(fmt::format("{} {} --scenario {} --run-dir {} --quiet", BOLTER_LAUNCH_BINARY,
+                                 (dir / "deployment.yaml").string(),
+                                 (kSourceDir / "tests/recorder/scenarios/golden.txt").string(),
+                                 (dir / "run").string()));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  return dir / "run" / "golden.bag";
+}
+
+}  // namespace
+
 TEST(PlayViews, WritesEachStreamsViewTopicAsItsWritersDo) {
   // The golden run's writers put every joint state of a tick that is a multiple of
   // P = 1 / (view_rate_hz x sample_time_s) also on bolter/joint_state/view (50 Hz of the shipped
@@ -211,38 +239,49 @@ TEST(PlayViews, WritesEachStreamsViewTopicAsItsWritersDo) {
   fs::remove_all(dir);
 }
 
-// ---------------------------------------------------------------- one component
-namespace {
-
-// A fresh lockstep recording of the golden scenario that also holds the shaped references (the
-// controllers' second input), on Cyclone.
-fs::path record_with_references(const fs::path& dir) {
-  auto yaml = slurp(kGoldenDeployment);
-  auto replace = [&](const std::string& from, const std::string& to) {
-    const auto pos = yaml.find(from);
-    ASSERT_NE(pos, std::string::npos) << from;
-    yaml.replace(pos, from.size(), to);
+TEST(PlayViews, WritesEveryControllerStatusToItsView) {
+  // The controllers write every status (each 50 ticks: below the view rate) to
+  // bolter/controller_status/view as well (transport_profile.hpp view_period_of). Played, the
+  // view carries exactly the recording's statuses, byte for byte.
+  const auto dir = fresh_dir("play-status-view");
+  const auto bag = record_golden_with(dir, "bolter/controller_status");
+  ASSERT_TRUE(fs::exists(bag));
+  Child rec({kRecorder, "--out", (dir / "views.bag").string(), "--topics",
+             "bolter/controller_status/view", "--reliable-control", "--expect",
+             "bolter/controller_status/view=1"},
+            dir / "recorder.log");
+  const auto r =
+      run(fmt::format("{} --no-progress play {} --reliable --wait-ms 2500", kBag, bag.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  rec.signal(SIGTERM);
+  ASSERT_EQ(rec.wait(), 0) << rec.output();
+  const auto samples_of = [](const fs::path& file, const std::string& topic) {
+    std::multiset<std::string> out;
+    const br::BagReader reader(file);
+    const auto* t = reader.find_topic(topic);
+    if (t == nullptr) return out;
+    br::SampleFilter f;
+    f.topic_ids = {t->id};
+    reader.for_each_sample(f, [&](const br::SampleView& v) {
+      out.emplace(reinterpret_cast<const char*>(v.data.data()), v.data.size());
+      return true;
+    });
+    return out;
   };
-  replace("bolter/valve_command\",", "bolter/valve_command,bolter/reference\",");
-  replace("tests/recorder/deployments/golden-cyclone.yaml", kGoldenDeployment.string());
-  replace("../../../deploy/params/joints.yaml",
-          (kSourceDir / "deploy/params/joints.yaml").string());
-  replace("services/recorder/dds/cyclonedds-recorder.xml",
-          (kSourceDir / "services/recorder/dds/cyclonedds-recorder.xml").string());
-  std::ofstream(dir / "deployment.yaml") << yaml;
-  const auto r = run(fmt::format("{} {} --scenario {} --run-dir {} --quiet", BOLTER_LAUNCH_BINARY,
-                                 (dir / "deployment.yaml").string(),
-                                 (kSourceDir / "tests/recorder/scenarios/golden.txt").string(),
-                                 (dir / "run").string()));
-  EXPECT_EQ(r.exit_code, 0) << r.output;
-  return dir / "run" / "golden.bag";
+  const auto want = samples_of(bag, "bolter/controller_status");
+  const auto got = samples_of(dir / "views.bag", "bolter/controller_status/view");
+  // A status a joint at least (each controller's main thread writes one as its state's tick
+  // enters a block of 50; the 150-tick lockstep run may pass a block between two looks).
+  EXPECT_GE(want.size(), 6u);
+  EXPECT_EQ(got.size(), want.size());
+  EXPECT_TRUE(got == want) << "the view samples are not the recorded controller statuses";
+  fs::remove_all(dir);
 }
 
-}  // namespace
-
+// ---------------------------------------------------------------- one component
 TEST(ComponentReplay, AControllerFedItsRecordedInputsRepeatsItsCommandsAndAChangedGainDoesNot) {
   const auto dir = fresh_dir("component");
-  const auto bag = record_with_references(dir);
+  const auto bag = record_golden_with(dir, "bolter/reference");
   ASSERT_TRUE(fs::exists(bag));
   {
     // Recorded from the build tree with files outside it: the bag names them by file name only,

@@ -233,7 +233,7 @@ PERM
     j=1
     while [ "$j" -le "$controllers" ]; do
       grant "${1}joint_controller.$j" \
-        "$($2 bolter/valve_command bolter/valve_command/view bolter/controller_status bolter/heartbeat $profile_topic)" \
+        "$($2 bolter/valve_command bolter/valve_command/view bolter/controller_status bolter/controller_status/view bolter/heartbeat $profile_topic)" \
         "$($2 bolter/joint_state bolter/joint_state/$j bolter/reference bolter/reference/$j bolter/parameter_change $profile_topic)"
       j=$((j + 1))
     done

@@ -83,11 +83,26 @@ std::vector<bt::TopicInfo> per_joint_topics() {
 
 std::string view_topic(const std::string& topic) { return topic + "/view"; }
 
-bool has_view(const std::string& topic) {
+namespace {
+constexpr std::string_view kStatusWithView = "bolter/controller_status";
+
+// The catalogue topic a name is, or is an arm's copy of; nullptr when neither.
+const bt::TopicInfo* catalogue_topic(const std::string& topic) {
   const bt::TopicInfo* t = bt::find_topic(topic);
   if (t == nullptr)
     if (const auto split = bt::split_arm_topic(topic)) t = bt::find_topic(split->second);
-  return t != nullptr && t->default_profile == "control";
+  return t;
+}
+}  // namespace
+
+bool has_view(const std::string& topic) {
+  const bt::TopicInfo* t = catalogue_topic(topic);
+  return t != nullptr && (t->default_profile == "control" || t->name == kStatusWithView);
+}
+
+std::uint64_t view_period_of(const std::string& topic, std::uint64_t stream_period_ticks) {
+  if (stream_period_ticks == 0 || !has_view(topic)) return 0;
+  return catalogue_topic(topic)->name == kStatusWithView ? 1 : stream_period_ticks;
 }
 
 std::vector<bt::TopicInfo> view_topics() {

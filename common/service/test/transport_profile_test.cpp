@@ -94,22 +94,31 @@ TEST(TransportProfileViews, PeriodIsTheLoopRateOverTheViewRate) {
   }
 }
 
-TEST(TransportProfileViews, EveryLoopRateStreamHasOneUnderItsArm) {
+TEST(TransportProfileViews, EveryLoopRateStreamAndTheControllersStatusHaveOneUnderTheirArm) {
   // The catalogue's topics of profile "control" (qos.hpp: setpoints, references, valve
-  // commands, joint states), nothing else; per arm as their streams are.
+  // commands, joint states) and bolter/controller_status, nothing else; per arm as their
+  // topics are.
   std::vector<std::string> names;
   for (const auto& t : bs::view_topics()) {
     names.push_back(t.name);
     EXPECT_TRUE(t.per_arm) << t.name;
   }
   std::sort(names.begin(), names.end());
-  EXPECT_EQ(names, (std::vector<std::string>{"bolter/joint_state/view", "bolter/reference/view",
+  EXPECT_EQ(names, (std::vector<std::string>{"bolter/controller_status/view",
+                                             "bolter/joint_state/view", "bolter/reference/view",
                                              "bolter/setpoint/view", "bolter/valve_command/view"}));
   EXPECT_TRUE(bs::has_view("bolter/valve_command"));
-  EXPECT_FALSE(bs::has_view("bolter/controller_status"));
+  EXPECT_TRUE(bs::has_view("bolter/left/controller_status"));
+  EXPECT_FALSE(bs::has_view("bolter/plant_status"));
   EXPECT_FALSE(bs::has_view("bolter/joint_state/3"));
   EXPECT_TRUE(bs::has_view("bolter/left/joint_state"));  // an arm's copy
   EXPECT_FALSE(bs::has_view("bolter/left/goal"));
+  // A stream's view keeps the streams' period, the statuses' view every status (they come
+  // every 50 ticks, below a 50 Hz view rate); no view at 0 or for a topic without one.
+  EXPECT_EQ(bs::view_period_of("bolter/left/joint_state", 20), 20u);
+  EXPECT_EQ(bs::view_period_of("bolter/controller_status", 20), 1u);
+  EXPECT_EQ(bs::view_period_of("bolter/controller_status", 0), 0u);
+  EXPECT_EQ(bs::view_period_of("bolter/goal", 20), 0u);
   // Every 20th tick at a period of 20, none at 0.
   EXPECT_TRUE(bs::on_view_tick(40, 20));
   EXPECT_FALSE(bs::on_view_tick(41, 20));
@@ -159,8 +168,9 @@ TEST(TransportProfileSettings, PerJointLayoutHasTheTwelveJointTopicsWithTheHotQo
   // authority_state, controller_status, emergency_stop, goal, goal_status, heartbeat,
   // joint_state, parameter_change, plant_status, reference, run_command, run_event, run_state,
   // setpoint, shaper_status, tool_state, transport_profile, valve_command) + 6 per-joint states
-  // + 6 per-joint references + 4 view topics (setpoint, reference, valve_command, joint_state).
-  EXPECT_EQ(a.settings.size(), 36u);
+  // + 6 per-joint references + 5 view topics (setpoint, reference, valve_command, joint_state,
+  // controller_status).
+  EXPECT_EQ(a.settings.size(), 37u);
   EXPECT_TRUE(std::is_sorted(a.settings.begin(), a.settings.end()));
   ASSERT_NE(line_of(a, "bolter/reference/3"), nullptr);
   // hot_qos reliable: control (best-effort, volatile, keep-last 1, 3 ms) made reliable.
@@ -189,7 +199,7 @@ TEST(TransportProfileSettings, KeyedLayoutPutsTheHotQosOnTheKeyedTopics) {
   bs::TransportProfile p;
   p.layout = bs::TopicLayout::kKeyed;
   const auto a = bs::announcement_of(p, "x", "h", 1);
-  EXPECT_EQ(a.settings.size(), 24u);  // the catalogue topics and the four views (above)
+  EXPECT_EQ(a.settings.size(), 25u);  // the catalogue topics and the five views (above)
   EXPECT_EQ(line_of(a, "bolter/joint_state/1"), nullptr);
   EXPECT_EQ(*line_of(a, "bolter/joint_state"),
             "bolter/joint_state reliability=best_effort durability=volatile history=keep_last(1) "
@@ -278,17 +288,17 @@ TEST(TransportProfileCompare, ViewRateDisagreementNamesEachViewTopic) {
   theirs.view_rate_hz = 25.0;
   none.view_rate_hz = 0.0;
   const auto o = bs::announcement_of(ours, "bridge", "h", 1);
-  // At another rate: the four view topics' rate_hz differ, nothing else.
+  // At another rate: the five view topics' rate_hz differ, nothing else.
   const auto d = bs::compare(o, bs::announcement_of(theirs, "plant_emulator", "A", 3));
-  ASSERT_EQ(d.size(), 4u);
+  ASSERT_EQ(d.size(), 5u);
   for (const auto& x : d) {
     EXPECT_EQ(x.setting, "rate_hz") << x.topic;
     EXPECT_EQ(x.theirs, "25");
     EXPECT_EQ(x.ours, "50");
   }
-  // Without views: the four are absent on their side (a bridge reading them would see nothing).
+  // Without views: the five are absent on their side (a bridge reading them would see nothing).
   const auto n = bs::compare(o, bs::announcement_of(none, "plant_emulator", "A", 3));
-  ASSERT_EQ(n.size(), 4u);
+  ASSERT_EQ(n.size(), 5u);
   for (const auto& x : n) {
     EXPECT_EQ(x.setting, "layout") << x.topic;
     EXPECT_EQ(x.theirs, "absent");

@@ -288,11 +288,13 @@ int run(int argc, char** argv) {
         "client must give to publish goals and emergency stops)",
         listen));
   so.limits.max_rate_hz = rate_hz;
-  // Half a period of the limit, within 1 to 20 ms: a client at 50 Hz gets each sample at most
-  // 10 ms after the bridge did, and the I/O thread wakes 100 times a second, not per sample.
+  // A period of the limit, within 1 to 20 ms: a client at 50 Hz gets each sample at most 20 ms
+  // after the bridge did, and the I/O thread and each client wake 50 times a second, not per
+  // sample. A flush then carries one view tick's samples of every writer (written in the same
+  // millisecond) and the statuses that came since: one send per client and view period.
   if (rate_hz > 0)
     so.flush_period = std::chrono::duration_cast<std::chrono::nanoseconds>(
-        std::clamp<std::chrono::duration<double>>(std::chrono::duration<double>(0.5 / rate_hz), 1ms,
+        std::clamp<std::chrono::duration<double>>(std::chrono::duration<double>(1.0 / rate_hz), 1ms,
                                                   20ms));
   so.max_queued_frames = queue;
   const auto catalogue = served_topics(arms);

@@ -95,6 +95,8 @@ void JointNode::connect(bt::Participant& participant) {
       "bolter/valve_command", bt::WriterOptions{.qos = options_.command_qos});
   command_view_ = {participant, "bolter/valve_command", options_.view_period_ticks, 1};
   status_writer_ = participant.create_writer<msg::ControllerStatus>("bolter/controller_status");
+  status_view_ = {participant, "bolter/controller_status",
+                  bs::view_period_of("bolter/controller_status", options_.view_period_ticks), 1};
   change_reader_ = participant.create_reader<msg::ParameterChange>("bolter/parameter_change");
   heartbeat_ = std::make_unique<bs::Heartbeat>(participant, service_, 1.0);
   next_beat_ = std::chrono::steady_clock::now();
@@ -153,7 +155,7 @@ void JointNode::publish_status() {
     status_.saturated(snap.saturated);
     status_.missed_inputs(snap.missed);
     status_.message(snap.hold ? "holding: valve centred (inputs stale or plant holding)" : "");
-    status_writer_.write(status_);
+    write_status();
   }
   if (std::chrono::steady_clock::now() >= next_beat_) {
     next_beat_ += 1s;
@@ -163,7 +165,7 @@ void JointNode::publish_status() {
       status_.header().stamp_ns(bs::realtime_ns());
       status_.mode(msg::MODE_INACTIVE);
       status_.message("configured; waiting for the first joint state and reference");
-      status_writer_.write(status_);
+      write_status();
       heartbeat_->beat(msg::HEALTH_OK, "configured; waiting for the first joint state");
     } else if (snap.hold)
       heartbeat_->beat(msg::HEALTH_WARN,
@@ -171,6 +173,11 @@ void JointNode::publish_status() {
     else
       heartbeat_->beat(msg::HEALTH_OK, fmt::format("tick {}", snap.tick));
   }
+}
+
+void JointNode::write_status() {
+  status_writer_.write(status_);
+  status_view_.write(status_);
 }
 
 void JointNode::answer_change(std::uint64_t id, msg::ChangeResult result, std::uint64_t tick,
@@ -182,7 +189,7 @@ void JointNode::answer_change(std::uint64_t id, msg::ChangeResult result, std::u
   // At once, not with the next block of ticks: the console waits for it.
   status_.header().seq(++status_seq_);
   status_.header().stamp_ns(bs::realtime_ns());
-  status_writer_.write(status_);
+  write_status();
 }
 
 void JointNode::poll_parameter_changes() {

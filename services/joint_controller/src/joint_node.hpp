@@ -44,8 +44,10 @@ struct NodeOptions {
   // nullopt = each topic's own catalogue profile (--hot-qos control), as in the other services.
   std::optional<transport::QosProfile> hot_qos;
   std::optional<transport::QosProfile> command_qos;
-  int status_every = 50;                // ticks per ControllerStatus
-  std::uint64_t view_period_ticks = 0;  // bolter/valve_command/view (0: none)
+  int status_every = 50;  // ticks per ControllerStatus
+  // The streams' view period (transport_profile.hpp): bolter/valve_command/view, and whether
+  // bolter/controller_status/view is written (0: neither).
+  std::uint64_t view_period_ticks = 0;
 };
 
 class JointNode {
@@ -90,6 +92,7 @@ class JointNode {
     bool hold = false;
   };
 
+  void write_status();  // status_ on its topic and its view
   void answer_change(std::uint64_t id, msg::ChangeResult result, std::uint64_t tick,
                      const std::string& reason);
   void judge_feedforward(const msg::ParameterChange& m);
@@ -113,6 +116,7 @@ class JointNode {
   transport::Writer<msg::ValveCommand> command_writer_;
   services::ViewWriter<msg::ValveCommand> command_view_;
   transport::Writer<msg::ControllerStatus> status_writer_;
+  services::ViewWriter<msg::ControllerStatus> status_view_;  // every status, for live views
   std::unique_ptr<services::Heartbeat> heartbeat_;
   transport::Reader<msg::JointState> state_reader_;
   transport::Reader<msg::ShapedReference> reference_reader_;

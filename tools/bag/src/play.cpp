@@ -26,9 +26,10 @@ using namespace std::chrono_literals;
 int play(const br::Recording& bag, bt::ParticipantOptions popts, const PlayOptions& o,
          const bt::ShutdownSignal& shutdown) {
   popts.extra_topics = bs::service_topics();
-  // The loop-rate streams' view topics (common/service/README.md), as the recorded writers
-  // wrote them: the ticks that are multiples of the profile's period at the recording's sample
-  // time (its parameter file; without one there is no period to keep and no view is played).
+  // The view topics (common/service/README.md), as the recorded writers wrote them: a stream's
+  // samples of the ticks that are multiples of the profile's period at the recording's sample
+  // time (its parameter file; without one there is no period to keep and no view is played),
+  // every controller status.
   std::uint64_t view_period = 0;
   try {
     const auto params = bolter::config::parse_params(bb::recorded_file(bag, "params").content,
@@ -40,7 +41,11 @@ int play(const br::Recording& bag, bt::ParticipantOptions popts, const PlayOptio
     std::cerr << "bolter-bag play: no view topics: " << e.what() << "\n";
   }
   auto participant = bt::Participant::create(popts);
-  std::map<std::int64_t, bt::RawWriter> views;
+  struct View {
+    bt::RawWriter writer;
+    std::uint64_t period;  // ticks (transport_profile.hpp view_period_of)
+  };
+  std::map<std::int64_t, View> views;
   std::map<std::int64_t, bt::RawWriter> writers;
   std::map<std::int64_t, const br::Codec*> codecs;  // only well-formed samples are published
   std::vector<std::int64_t> ids;
@@ -73,10 +78,11 @@ int play(const br::Recording& bag, bt::ParticipantOptions popts, const PlayOptio
       qos.history = bt::History::kKeepAll;
     }
     writers.emplace(t.id, participant.create_raw_writer(t.name, {.qos = qos}));
-    if (view_period > 0 && bs::has_view(t.name))
-      views.emplace(t.id, participant.create_raw_writer(
-                              bs::view_topic(t.name),
-                              {.qos = o.reliable ? qos : bs::view_qos()}));  // as its stream's
+    if (const auto period = bs::view_period_of(t.name, view_period); period > 0)
+      views.emplace(t.id, View{participant.create_raw_writer(
+                                   bs::view_topic(t.name),
+                                   {.qos = o.reliable ? qos : bs::view_qos()}),  // as its topic's
+                               period});
     codecs[t.id] = br::find_codec(t.type_name);
     ids.push_back(t.id);
   }
@@ -124,8 +130,9 @@ int play(const br::Recording& bag, bt::ParticipantOptions popts, const PlayOptio
       }
       writers.at(v.topic_id).write(v.data);
       if (const auto view = views.find(v.topic_id); view != views.end())
-        if (const auto h = codec->header(v.data); h && bs::on_view_tick(h->tick, view_period))
-          view->second.write(v.data);
+        if (const auto h = codec->header(v.data);
+            h && bs::on_view_tick(h->tick, view->second.period))
+          view->second.writer.write(v.data);
       ++played;
       if (show) show(++n, total);
       return true;

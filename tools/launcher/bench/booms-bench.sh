@@ -45,9 +45,14 @@ run() {  # ROW RUN
   local row=$1 r=$2
   case $row in
     rt-*) "$launch" "$out/$row.yaml" --duration "$rt_seconds" --quiet ;;
-    pair) "$launch" "$here/full-cyclone.yaml" --duration "$seconds" --quiet >"$out/$row.$r.b.log" 2>&1 &
-      "$launch" "$here/full-cyclone.yaml" --duration "$seconds" --quiet
-      wait $! || echo "booms-bench: $row run $r (second system) failed (see $out)" >&2 ;;
+    # Each in a fresh namespace of its own: a launcher already inside one (ctest's) stays there,
+    # and two systems on one domain would read each other's samples.
+    pair) "$root/tools/bolter-isolated" "$launch" "$here/full-cyclone.yaml" --duration "$seconds" \
+        --quiet >"$out/$row.$r.b.log" 2>&1 &
+      "$root/tools/bolter-isolated" "$launch" "$here/full-cyclone.yaml" --duration "$seconds" --quiet
+      local first=$?
+      wait $! || echo "booms-bench: $row run $r (second system) failed (see $out)" >&2
+      [ "$first" = 0 ] ;;
     *) "$launch" "$here/$row.yaml" --duration "$seconds" --quiet ;;
   esac >"$out/$row.$r.log" 2>&1 || echo "booms-bench: $row run $r failed (see $out)" >&2
 }
@@ -67,7 +72,8 @@ per_tick() {
   ticks=$(grep -o 'run ended at tick [0-9]*' "$1" | awk '{print $5}')
   [ -n "$cpu" ] && [ -n "$ticks" ] && awk -v c="$cpu" -v t="$ticks" 'BEGIN{printf "%.1f\n", 1e6 * c / t}'
 }
-median() { grep . | sort -g | awk '{a[NR]=$1} END {if (NR == 0) {print "-"; exit} m = (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2; printf "%.1f", m}'; }
+# "-" when no run of the row succeeded.
+median() { { grep . || true; } | sort -g | awk '{a[NR]=$1} END {if (NR == 0) {print "-"; exit} m = (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2; printf "%.1f", m}'; }
 declare -A cpu_of
 for row in "${rows[@]}"; do
   cpu_of[$row]=$(for r in $(seq 1 "$repeats"); do per_tick "$out/$row.$r.log"; done | median)

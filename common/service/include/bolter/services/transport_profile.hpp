@@ -75,11 +75,19 @@ const std::vector<std::string>& hot_path_qos_names();
 // without a deadline, keep-last 1: "bolter/joint_state/view", an arm's
 // "bolter/left/joint_state/view". Readers that want every sample (controllers, planner,
 // recorder) keep reading the topic itself.
+// The joint controllers' bolter/controller_status (20 Hz each) has a view too, with every
+// status: the topic is reliable (a parameter change's answer must arrive), and a reliable
+// writer wakes its event thread at each write for every reader it has, so six of them cost the
+// loop more for one live view than all the streams' views together.
 std::string view_topic(const std::string& topic);  // view_topic("bolter/joint_state")
 // Whether a catalogue topic, or an arm's copy of one ("bolter/left/joint_state"), has a view
-// topic (a loop-rate stream).
+// topic (a loop-rate stream, or bolter/controller_status).
 bool has_view(const std::string& topic);
-// The four view topics.
+// The ticks between two samples of `topic`'s view given the streams' (view_period_ticks): the
+// same for a loop-rate stream; for bolter/controller_status, whose statuses come at most at the
+// view rate, 1 (each one); 0 when there is no view.
+std::uint64_t view_period_of(const std::string& topic, std::uint64_t stream_period_ticks);
+// The five view topics.
 std::vector<transport::TopicInfo> view_topics();
 // The QoS of a view topic's writers and readers.
 transport::QosProfile view_qos();
