@@ -12,4 +12,4 @@ bolter_warnings(bolter_mcap)
 
 bolter_add_unit_test(mcap_test
   SOURCES test/writer_test.cpp test/reader_test.cpp
-  LIBS bolter::mcap PkgConfig::ZSTD ZLIB::ZLIB)
+  LIBS bolter::mcap bolter::test_files PkgConfig::ZSTD ZLIB::ZLIB)

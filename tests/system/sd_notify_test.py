@@ -9,6 +9,7 @@ more often than a quarter of the interval, and stop cleanly on SIGTERM. Runs ins
 bolter-isolated (ctest)."""
 import os
 import selectors
+import shutil
 import signal
 import socket
 import subprocess
@@ -100,4 +101,5 @@ finally:
             fail(f"{n} did not stop on SIGTERM")
         if rc != 0:
             fail(f"{n} exited {rc} after SIGTERM")
+shutil.rmtree(work, ignore_errors=True)  # kept when a check failed: the services' output is there
 print("PASS")

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <sstream>
@@ -39,6 +40,7 @@ void expect_refused(const std::string& text, const std::string& key, const std::
     EXPECT_NE(msg.find(key), std::string::npos) << msg;
     EXPECT_NE(msg.find(what), std::string::npos) << msg;
   }
+  std::filesystem::remove(path);
 }
 
 }  // namespace
@@ -196,6 +198,7 @@ TEST(GeometryFile, JointLimitsRefuseAJointsFileWithOtherNames) {
     EXPECT_NE(msg.find("boom_slew"), std::string::npos) << msg;
     EXPECT_NE(msg.find("boom_swing"), std::string::npos) << msg;
   }
+  std::filesystem::remove(path);
 }
 
 TEST(GeometryFile, WithoutBoomsTheMachineHasTheRightBoomAndItsMirrorImage) {

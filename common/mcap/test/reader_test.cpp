@@ -2,7 +2,6 @@
 // a summary), and files built here byte by byte after the specification's record tables
 // (unknown opcodes, lz4, hostile lengths), independent of the writer.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -14,6 +13,7 @@
 
 #include "bolter/mcap/reader.hpp"
 #include "bolter/mcap/writer.hpp"
+#include "bolter/testing/temp_dir.hpp"
 
 namespace bm = bolter::mcap;
 namespace fs = std::filesystem;
@@ -26,11 +26,11 @@ Bytes slurp(const fs::path& p) {
   return {std::istreambuf_iterator<char>(in), {}};
 }
 
-// Per process: ctest runs each case (each compression of a parameterised one) in its own
-// process, in parallel.
+// A file in this process's own directory, removed with it when the process ends (ctest runs
+// each case, each compression of a parameterised one, in its own process, in parallel).
 fs::path temp(const std::string& name) {
-  return fs::temp_directory_path() /
-         ("bolter_mcap_reader_test_" + std::to_string(::getpid()) + "_" + name);
+  static const bolter::testing::TempDir dir("bolter-mcap-reader-test");
+  return dir.path / name;
 }
 
 void put(Bytes& b, std::uint64_t v, int n) {

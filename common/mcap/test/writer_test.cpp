@@ -2,7 +2,6 @@
 // here by offsets computed from those tables (not by the writer's code). The independent reader
 // test is tests/mcap (npm's @mcap/core).
 #include <gtest/gtest.h>
-#include <unistd.h>
 #include <zlib.h>
 #include <zstd.h>
 
@@ -15,6 +14,7 @@
 #include <vector>
 
 #include "bolter/mcap/writer.hpp"
+#include "bolter/testing/temp_dir.hpp"
 
 namespace bm = bolter::mcap;
 namespace fs = std::filesystem;
@@ -48,11 +48,11 @@ bm::WriterOptions options(const std::string& library,
   return o;
 }
 
-// Per process: ctest runs each case (each compression of a parameterised one) in its own
-// process, in parallel.
+// A file in this process's own directory, removed with it when the process ends (ctest runs
+// each case, each compression of a parameterised one, in its own process, in parallel).
 fs::path temp(const std::string& name) {
-  return fs::temp_directory_path() /
-         ("bolter_mcap_test_" + std::to_string(::getpid()) + "_" + name);
+  static const bolter::testing::TempDir dir("bolter-mcap-writer-test");
+  return dir.path / name;
 }
 
 }  // namespace
