@@ -17,7 +17,7 @@ bolter_add_unit_test(kinematics_test
   SOURCES test/cylinder_triangle_test.cpp test/geometry_file_test.cpp test/forward_test.cpp
           test/inverse_test.cpp test/gravity_test.cpp test/clearance_test.cpp
           test/test_geometry.cpp
-  LIBS bolter::kinematics)
+  LIBS bolter::kinematics bolter::test_files)
 target_compile_definitions(kinematics_test PRIVATE
   BOLTER_PARAMS_DIR="${BOLTER_SOURCE_DIR}/deploy/params")
 

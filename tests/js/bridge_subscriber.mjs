@@ -3,8 +3,8 @@
 // A Foxglove WebSocket client (npm's @foxglove/ws-protocol over `ws`) that subscribes to every
 // channel a bolter-bridge advertises, as a Foxglove layout showing everything would, or to the
 // channels of the TOPICs given (comma-separated), and counts what it receives for SECONDS.
-// Prints {messages, bytes, channels, receiving_s, cpu_s} (services/bridge/bench): receiving_s from
-// the first message to the end; cpu_s: this process's user and system CPU over the whole run.
+// Prints {messages, bytes, channels, receiving_s} (services/bridge/bench): receiving_s from the
+// first message to the end.
 import wsProtocol from "@foxglove/ws-protocol";  // CommonJS: its exports through the default
 import WebSocket from "ws";
 
@@ -24,8 +24,6 @@ client.on("message", ({ data }) => {
 });
 setTimeout(() => {
   client.close();
-  const { user, system } = process.cpuUsage();  // microseconds
-  const cpu_s = (user + system) / 1e6;
   const receiving_s = first === null ? 0 : (performance.now() - first) / 1e3;
-  process.stdout.write(JSON.stringify({ messages, bytes, channels, receiving_s, cpu_s }) + "\n", () => process.exit(0));
+  process.stdout.write(JSON.stringify({ messages, bytes, channels, receiving_s }) + "\n", () => process.exit(0));
 }, Number(seconds) * 1000);

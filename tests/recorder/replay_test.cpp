@@ -191,6 +191,22 @@ fs::path record_golden_with(const fs::path& dir, const std::string& topic) {
   return dir / "run" / "golden.bag";
 }
 
+// The samples of `topic` in a recording whose tick is a multiple of `every`, byte for byte.
+std::multiset<std::string> samples_of(const br::BagReader& bag, const std::string& topic,
+                                      std::uint64_t every = 1) {
+  std::multiset<std::string> out;
+  const auto* t = bag.find_topic(topic);
+  if (t == nullptr) return out;
+  br::SampleFilter f;
+  f.topic_ids = {t->id};
+  bag.for_each_sample(f, [&](const br::SampleView& v) {
+    if (v.tick && *v.tick % every == 0)
+      out.emplace(reinterpret_cast<const char*>(v.data.data()), v.data.size());
+    return true;
+  });
+  return out;
+}
+
 }  // namespace
 
 TEST(PlayViews, WritesEachStreamsViewTopicAsItsWritersDo) {
@@ -216,20 +232,6 @@ TEST(PlayViews, WritesEachStreamsViewTopicAsItsWritersDo) {
       sample_time_s = bolter::config::parse_params(f.content, "p").sample_time_s();
   ASSERT_GT(sample_time_s, 0) << "the golden recording holds its parameter file";
   const auto period = static_cast<std::uint64_t>(std::llround(1.0 / (50.0 * sample_time_s)));
-  const auto samples_of = [](const br::BagReader& bag, const std::string& topic,
-                             std::uint64_t every) {
-    std::multiset<std::string> out;
-    const auto* t = bag.find_topic(topic);
-    if (t == nullptr) return out;
-    br::SampleFilter f;
-    f.topic_ids = {t->id};
-    bag.for_each_sample(f, [&](const br::SampleView& v) {
-      if (v.tick && *v.tick % every == 0)
-        out.emplace(reinterpret_cast<const char*>(v.data.data()), v.data.size());
-      return true;
-    });
-    return out;
-  };
   const auto want = samples_of(golden, "bolter/joint_state", period);
   const auto got = samples_of(views, "bolter/joint_state/view", 1);
   EXPECT_GT(want.size(), 6u * 5u) << "the golden run spans several view periods";
@@ -255,21 +257,8 @@ TEST(PlayViews, WritesEveryControllerStatusToItsView) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   rec.signal(SIGTERM);
   ASSERT_EQ(rec.wait(), 0) << rec.output();
-  const auto samples_of = [](const fs::path& file, const std::string& topic) {
-    std::multiset<std::string> out;
-    const br::BagReader reader(file);
-    const auto* t = reader.find_topic(topic);
-    if (t == nullptr) return out;
-    br::SampleFilter f;
-    f.topic_ids = {t->id};
-    reader.for_each_sample(f, [&](const br::SampleView& v) {
-      out.emplace(reinterpret_cast<const char*>(v.data.data()), v.data.size());
-      return true;
-    });
-    return out;
-  };
-  const auto want = samples_of(bag, "bolter/controller_status");
-  const auto got = samples_of(dir / "views.bag", "bolter/controller_status/view");
+  const auto want = samples_of(br::BagReader(bag), "bolter/controller_status");
+  const auto got = samples_of(br::BagReader(dir / "views.bag"), "bolter/controller_status/view");
   // A status a joint at least (each controller's main thread writes one as its state's tick
   // enters a block of 50; the 150-tick lockstep run may pass a block between two looks).
   EXPECT_GE(want.size(), 6u);

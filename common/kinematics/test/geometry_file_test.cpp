@@ -3,13 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <sstream>
 #include <string>
 
 #include "bolter/kinematics/boom.hpp"
+#include "bolter/testing/temp_dir.hpp"
 #include "test_geometry.hpp"
 
 namespace bk = bolter::kinematics;
@@ -22,15 +22,9 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 
 // Writes `text` to a real file and expects load_geometry to refuse it naming the file and `key`.
 void expect_refused(const std::string& text, const std::string& key, const std::string& what) {
-  // One file per check: ctest runs the tests of this file in parallel processes.
-  static int serial = 0;
-  const std::string path = testing::TempDir() + "bad-geometry-" +
-                           testing::UnitTest::GetInstance()->current_test_info()->name() + "-" +
-                           std::to_string(++serial) + ".yaml";
-  {
-    std::ofstream out(path);
-    out << text;
-  }
+  // One directory per check, removed with it.
+  const bolter::testing::TempDir dir("bad-geometry");
+  const std::string path = dir.write("geometry.yaml", text).string();
   try {
     (void)bk::load_geometry(path);
     ADD_FAILURE() << "accepted:\n" << text;
@@ -40,7 +34,6 @@ void expect_refused(const std::string& text, const std::string& key, const std::
     EXPECT_NE(msg.find(key), std::string::npos) << msg;
     EXPECT_NE(msg.find(what), std::string::npos) << msg;
   }
-  std::filesystem::remove(path);
 }
 
 }  // namespace
@@ -185,11 +178,8 @@ TEST(GeometryFile, JointLimitsRefuseAJointsFileWithOtherNames) {
   std::ostringstream buffer;
   buffer << in.rdbuf();
   const std::string text = replace(buffer.str(), "name: boom_swing", "name: boom_slew");
-  const std::string path = testing::TempDir() + "joints-renamed.yaml";
-  {
-    std::ofstream out(path);
-    out << text;
-  }
+  const bolter::testing::TempDir dir("joints-renamed");
+  const std::string path = dir.write("joints.yaml", text).string();
   try {
     (void)bk::load_joint_limits(path);
     ADD_FAILURE();
@@ -198,7 +188,6 @@ TEST(GeometryFile, JointLimitsRefuseAJointsFileWithOtherNames) {
     EXPECT_NE(msg.find("boom_slew"), std::string::npos) << msg;
     EXPECT_NE(msg.find("boom_swing"), std::string::npos) << msg;
   }
-  std::filesystem::remove(path);
 }
 
 TEST(GeometryFile, WithoutBoomsTheMachineHasTheRightBoomAndItsMirrorImage) {

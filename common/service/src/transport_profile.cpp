@@ -84,6 +84,7 @@ std::vector<bt::TopicInfo> per_joint_topics() {
 std::string view_topic(const std::string& topic) { return topic + "/view"; }
 
 namespace {
+// The one status topic with a view; it carries each status (20 Hz, below the view rate).
 constexpr std::string_view kStatusWithView = "bolter/controller_status";
 
 // The catalogue topic a name is, or is an arm's copy of; nullptr when neither.
@@ -93,16 +94,20 @@ const bt::TopicInfo* catalogue_topic(const std::string& topic) {
     if (const auto split = bt::split_arm_topic(topic)) t = bt::find_topic(split->second);
   return t;
 }
+
+// view_period_of() for a catalogue topic (nullptr: none).
+std::uint64_t view_period(const bt::TopicInfo* t, std::uint64_t stream_period_ticks) {
+  if (t == nullptr) return 0;
+  if (t->default_profile == "control") return stream_period_ticks;
+  return t->name == kStatusWithView && stream_period_ticks > 0 ? 1 : 0;
+}
 }  // namespace
 
-bool has_view(const std::string& topic) {
-  const bt::TopicInfo* t = catalogue_topic(topic);
-  return t != nullptr && (t->default_profile == "control" || t->name == kStatusWithView);
-}
+// A period of 1 stands for "views on" here: which topics have one does not depend on the rate.
+bool has_view(const std::string& topic) { return view_period(catalogue_topic(topic), 1) > 0; }
 
 std::uint64_t view_period_of(const std::string& topic, std::uint64_t stream_period_ticks) {
-  if (stream_period_ticks == 0 || !has_view(topic)) return 0;
-  return catalogue_topic(topic)->name == kStatusWithView ? 1 : stream_period_ticks;
+  return view_period(catalogue_topic(topic), stream_period_ticks);
 }
 
 std::vector<bt::TopicInfo> view_topics() {

@@ -112,11 +112,7 @@ def one_run(deployment, clients, topics, server):
     if not ready.wait(60):
         system.kill()
         sys.exit(f"no '{started}': {''.join(lines)[-2000:]}")
-    loop = children(system.pid)
-    expected = 10 if deployment == BRIDGE else 9  # the deployment's processes
-    if len(loop) != expected:
-        system.kill()
-        sys.exit(f"{deployment}: {len(loop)} processes at READY, not {expected}: {sorted(loop.values())}")
+    loop = children(system.pid)  # every process is started before any is READY
     subs = [subprocess.Popen(SCHED + ["node", source / "tests/js/bridge_subscriber.mjs", f"ws://127.0.0.1:{PORT}",
                               str(SETTLE + seconds + 1)] + ([topics] if topics else []), stdout=subprocess.PIPE,
                              text=True)
@@ -138,22 +134,27 @@ def one_run(deployment, clients, topics, server):
     text = "".join(lines)
     if rc != 0:
         sys.exit(f"{deployment} failed ({rc}): {text[-2000:]}")
+    # The launcher names every process it ran in its per-process CPU line: all measured?
+    launched = re.search(r"CPU from tick 0 to the end per process: (.*)", text).group(1).count(",") + 1
+    if len(loop) != launched:
+        sys.exit(f"{deployment}: {len(loop)} processes measured, {launched} launched: {sorted(loop.values())}")
     if any(end[pid] == 0 for pid in loop):
         sys.exit(f"{deployment}: a process ended before the window's end: {text[-2000:]}")
     ticks = (t1 - t0) * RATE_HZ
-    per = {}  # us/tick by process name (the six controllers together)
+    used = {pid: (end[pid] - at[pid]) * 1e6 / ticks for pid in list(loop) + client_pids}  # us/tick
+    per = {}  # by process name (the six controllers together)
     for pid, comm in loop.items():
-        per[comm] = per.get(comm, 0.0) + (end[pid] - at[pid]) * 1e6 / ticks
-    total = sum(end[pid] - at[pid] for pid in loop) * 1e6 / ticks
-    bridge = sum((end[pid] - at[pid]) for pid, comm in loop.items() if comm == "bolter-bridge") * 1e6 / ticks
+        per[comm] = per.get(comm, 0.0) + used[pid]
+    total = sum(used[pid] for pid in loop)
+    bridge = per.get("bolter-bridge", 0.0)
     got = [json.loads(s.stdout.read()) for s in subs]
     rate = statistics.mean(g["messages"] / g["receiving_s"] if g["receiving_s"] else 0 for g in got) if got else 0
     # The clients' own CPU (not in "all": they stand for the operator's computers), us/tick.
-    clients_cpu = sum(end[pid] - at[pid] for pid in client_pids) * 1e6 / ticks
+    clients_cpu = sum(used[pid] for pid in client_pids)
     # Each process's share, on stderr (not in RESULTS.md): where an added cost goes.
     print(f"{deployment} clients={clients} topics={topics or 'all'} server={server}: " + ", ".join(
         f"{n} {v:.0f}" for n, v in sorted(per.items())) + " us/tick", file=sys.stderr)
-    return {"ticks": ticks, "total": total, "bridge": bridge, "rate": rate, "clients": clients_cpu}
+    return {"total": total, "bridge": bridge, "rate": rate, "clients": clients_cpu}
 
 
 # The machine's CPU per tick drifts by several per cent over minutes (and the first run after an
